@@ -1,0 +1,33 @@
+# The README's two commands. Each does its own set-up on a machine that has only python3 and make.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.icaro-installed
+OUT    ?= reports/latest
+
+.PHONY: test validate bench install clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+
+$(STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[test]'
+	touch $(STAMP)
+
+install: $(STAMP)
+
+## make test: the test suite, then the 1 % gate on every validation case.
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+	$(BIN)/icaro validate --out reports/gate
+
+## make validate: the full validation suite and its reports (HTML, PDF, CSV, JSON) in $(OUT).
+validate: $(STAMP)
+	$(BIN)/icaro validate --out $(OUT)
+
+## make bench: speed and memory figures of the paper's model against Pinocchio.
+bench: $(STAMP)
+	$(BIN)/icaro bench --json reports/bench.json
+
+clean:
+	rm -rf $(VENV) reports/latest reports/gate reports/bench.json

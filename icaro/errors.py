@@ -1,0 +1,27 @@
+"""Exception classes of icaro: each message says what was wrong and what was expected, on one line."""
+
+from __future__ import annotations
+
+
+class IcaroError(Exception):
+    """Base class of every error icaro raises on purpose (the command line turns it into exit 2)."""
+
+
+class ParamsError(IcaroError, ValueError):
+    """A parameter file (or a parameter set built in code) is missing a key or holds a bad value."""
+
+
+class InputError(IcaroError, ValueError):
+    """An array argument has the wrong shape or holds non-finite values."""
+
+
+class ReachError(IcaroError, ValueError):
+    """A state lies outside the legs' reach or within the singularity margin (q_3 near zero)."""
+
+
+class ClosureError(IcaroError, RuntimeError):
+    """The loop-closure solver of the multibody model did not converge for a sample."""
+
+
+class CaseError(IcaroError, ValueError):
+    """A validation case file is missing, unreadable or invalid."""
