@@ -1,7 +1,8 @@
 """The ``icaro`` command line: ``icaro validate``, ``icaro cases``, ``icaro urdf``, ``icaro bench``.
 
 Each sub-command lives in the module that owns its concept and registers itself here through a
-``register(subparsers)`` function that sets ``func`` (returning the exit code) on its parser. The
+``register(subparsers, name)`` function that adds the command ``name`` and sets ``func`` (returning
+the exit code) on its parser. The
 modules are imported only when their command runs, so ``icaro urdf`` does not pay for matplotlib.
 
 Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad input, with a one-line message
@@ -36,15 +37,11 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    seen: set[str] = set()
     for name, (module, help_) in _COMMANDS.items():
         if command is not None and name != command:
             sub.add_parser(name, help=help_, add_help=False)
-            continue
-        if module in seen:
-            continue
-        seen.add(module)
-        importlib.import_module(module).register(sub)
+        else:
+            importlib.import_module(module).register(sub, name)
     return parser
 
 

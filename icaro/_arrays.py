@@ -1,0 +1,36 @@
+"""Shape and finiteness checks shared by the public functions that take states."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import InputError
+
+
+def as_states(name: str, x: object) -> tuple[np.ndarray, bool]:
+    """``x`` as a float array of shape (N, 3), and whether it was a single state of shape (3,).
+
+    Raises:
+        InputError: naming ``name`` when the shape is not (3,) or (N, 3) or a value is not finite.
+    """
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"argument '{name}': expected an array of numbers of shape (3,) or (N, 3)") from None
+    single = a.ndim == 1
+    if not ((single and a.shape == (3,)) or (a.ndim == 2 and a.shape[1] == 3 and a.shape[0] > 0)):
+        raise InputError(f"argument '{name}': expected shape (3,) or (N, 3) with N >= 1, got {a.shape}")
+    a2 = a.reshape(-1, 3)
+    bad = ~np.isfinite(a2).all(axis=1)
+    if bad.any():
+        raise InputError(f"argument '{name}': non-finite value at sample {int(np.argmax(bad))}")
+    return a2, single
+
+
+def same_shape(names: tuple[str, ...], arrays: tuple[np.ndarray, ...]) -> None:
+    """Raise InputError unless every array has the shape of the first."""
+    for n, a in zip(names[1:], arrays[1:]):
+        if a.shape != arrays[0].shape:
+            raise InputError(
+                f"argument '{n}': expected the shape of '{names[0]}' {arrays[0].shape}, got {a.shape}"
+            )
