@@ -86,7 +86,8 @@ def leg_geometry(params: Params, qa: np.ndarray) -> LegGeometry:
     # The component of D_i perpendicular to a_i: D with its i-th coordinate zeroed.
     D_perp = D * (1.0 - np.eye(3))
     q3 = np.sqrt(np.einsum("nik,nik->ni", D_perp, D_perp))
-    s3 = D_perp / q3[..., None]
+    with np.errstate(invalid="ignore", divide="ignore"):  # q3 = 0 is reported by check_reach
+        s3 = D_perp / q3[..., None]
     w = np.cross(AXES[None, :, :], s3)
     # Leg coordinates of s3: (0, sin q2, -cos q2) = R_i^T s3.
     s3_leg = np.einsum("iab,nia->nib", LEG_ROTATIONS, s3)

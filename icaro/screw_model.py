@@ -1,4 +1,4 @@
-"""Inverse dynamics of I.Ca.Ro. by screw theory and virtual work: eqs (40)-(50) of the paper.
+r"""Inverse dynamics of I.Ca.Ro. by screw theory and virtual work: eqs (40)-(50) of the paper.
 
 The paper's model, numpy only (importing this module never imports Pinocchio):
 

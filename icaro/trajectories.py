@@ -182,7 +182,12 @@ def _point(params: Params, value: Sequence[float] | np.ndarray | None, name: str
 
 
 def _vec3(value: float | Sequence[float], name: str) -> np.ndarray:
-    a = np.broadcast_to(np.asarray(value, dtype=float), (3,)).copy() if np.ndim(value) == 0 else np.asarray(value, dtype=float)
+    try:
+        a = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: expected a number or 3 finite numbers, got {value!r}") from None
+    if a.ndim == 0:
+        a = np.full(3, float(a))
     if a.shape != (3,) or not np.all(np.isfinite(a)):
         raise InputError(f"{name}: expected a number or 3 finite numbers, got {value!r}")
     return a

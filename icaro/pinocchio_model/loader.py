@@ -1,0 +1,188 @@
+"""The Pinocchio model of I.Ca.Ro.: the spanning tree from the URDF, the loop closures from its YAML.
+
+A :class:`RobotModel` plays the part of Pinocchio's ``Model`` for the closed-loop robot: the tree
+``pin.Model`` (gravity set from the parameter set, since a URDF carries none), the 6D weld
+constraints ``pin.RigidConstraintModel`` that close legs 2 and 3 onto the platform, and the index
+bookkeeping (actuated / passive velocity indices, closure frames). Working buffers (``pin.Data``)
+are created per call by :meth:`RobotModel.create_data`.
+
+Why 6D welds: the platform is a rigid body, so cutting each loop *at the weld* between {D_i} and
+the platform's frame of D_i leaves a tree made of exactly the robot's joints (5 per leg) and lets
+Pinocchio's own 6D frame constraint close it, with no joint-level constraint to emulate.
+
+Why the platform's inertia is shared across the welds: the link after joint 5 of legs 2 and 3 is
+massless, so those leaf joints have no inertia and ``pin.constraintDynamics`` (whose KKT Cholesky
+pivots on the tree's joint-space inertia from the leaves up) returns NaN; checked on this machine
+with Pinocchio 4.1. Bodies joined by a weld move as one rigid body, whose spatial inertia is the sum
+of theirs, so moving a share of the platform's spatial inertia onto the leaf link of each welded leg
+(expressed at the weld, where the frames coincide) changes neither the motion nor the actuator
+forces, only how the internal weld wrenches split. The URDF keeps the physical bodies (the whole
+platform on leg 1); the share is applied here, when the ``pin.Model`` is built, from the closures
+the YAML lists. If the cross and the platform both weigh nothing no share can help; forward
+dynamics then reports it (inverse dynamics never needs the tree to be invertible).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import yaml
+
+from ..errors import ParamsError
+from ..params import Params
+from .urdf import urdf_text, yaml_text
+
+BAUMGARTE_OMEGA = 20.0
+"""rad/s, natural frequency of the constraint stabilisation: Kp = omega^2, Kd = 2 omega (critical
+damping). Far above the robot's motion bandwidth (a few Hz), far below 1/dt of a 1 ms step."""
+
+
+@dataclass(frozen=True, eq=False)
+class RobotModel:
+    """The closed-loop robot in Pinocchio (constants only; see the module docstring).
+
+    Attributes:
+        model: the spanning tree, 15 one-dof joints (nq == nv == 15), gravity in {0}, m/s^2.
+        constraint_models: the 6D welds ``[leg_i_D, platform_D_i]``, i = 2, 3, LOCAL frame,
+            with Baumgarte gains set (``pin.StdVec_RigidConstraintModel``).
+        closure_frames: (leg-side frame id, platform-side frame id) of each weld.
+        actuated: velocity indices of the actuated sliders, in the order of qa (shape (3,)).
+        passive: velocity indices of the 12 passive joints.
+        actuated_names: joint names of ``actuated``.
+    """
+
+    model: pin.Model
+    constraint_models: pin.StdVec_RigidConstraintModel
+    closure_frames: tuple[tuple[int, int], ...]
+    actuated: np.ndarray
+    passive: np.ndarray
+    actuated_names: tuple[str, ...]
+
+    def create_data(self) -> tuple[pin.Data, pin.StdVec_RigidConstraintData]:
+        """Fresh working buffers: the tree's ``pin.Data`` and one ``RigidConstraintData`` per weld."""
+        cdatas = pin.StdVec_RigidConstraintData()
+        for cm in self.constraint_models:
+            cdatas.append(cm.createData())
+        return self.model.createData(), cdatas
+
+    @property
+    def n_constraints(self) -> int:
+        """Rows of the closure constraint (6 per weld)."""
+        return 6 * len(self.closure_frames)
+
+
+def _closures_from_yaml(text: str, source: str) -> tuple[list[tuple[str, str]], list[str]]:
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParamsError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(doc, dict) or not {"closed_loop", "type", "name_mot"} <= set(doc):
+        raise ParamsError(f"{source}: expected the keys closed_loop, type and name_mot")
+    loops, types, motors = doc["closed_loop"], doc["type"], doc["name_mot"]
+    if len(loops) != len(types) or any(len(pair) != 2 for pair in loops):
+        raise ParamsError(f"{source}: closed_loop must be a list of frame pairs, one type each")
+    bad = [t for t in types if str(t).lower() != "6d"]
+    if bad:
+        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
+    return [(str(a), str(b)) for a, b in loops], [str(m) for m in motors]
+
+
+def _frame_id(model: pin.Model, name: str, source: str) -> int:
+    if not model.existFrame(name):
+        raise ParamsError(f"{source}: frame {name!r} of the closures is not in the URDF")
+    return model.getFrameId(name)
+
+
+def _share_inertia_across_welds(model: pin.Model, closures: list[tuple[int, int]]) -> None:
+    """Move a share of the platform-side joint's inertia onto each welded leaf (exact, see module doc).
+
+    The platform side of every weld hangs on the same joint (the platform's); its inertia (platform
+    plus whatever is merged on that joint) is split in ``len(closures) + 1`` equal parts: one stays,
+    one goes across each weld, expressed in the leg-side joint through the coinciding frames.
+    """
+    sides = {model.frames[fb].parentJoint for _, fb in closures}
+    if len(sides) != 1:
+        raise ParamsError("every closure must weld onto the same platform body")
+    jp = sides.pop()
+    share = 1.0 / (len(closures) + 1)
+    Y_p = model.inertias[jp]  # in the platform joint's frame
+    pi_share = share * Y_p.toDynamicParameters()
+    Y_share = pin.Inertia.FromDynamicParameters(pi_share)
+    model.inertias[jp] = pin.Inertia.FromDynamicParameters(pi_share.copy())  # the part that stays
+    for fa, fb in closures:
+        frame_a, frame_b = model.frames[fa], model.frames[fb]
+        # jointA_M_jointP: the two frames coincide when assembled, so
+        # ^{jA}M_{jP} = ^{jA}M_{fa} (^{jP}M_{fb})^{-1}.
+        jA_M_jP = frame_a.placement * frame_b.placement.inverse()
+        ja = frame_a.parentJoint
+        model.inertias[ja] = pin.Inertia.FromDynamicParameters(
+            model.inertias[ja].toDynamicParameters() + jA_M_jP.act(Y_share).toDynamicParameters())
+
+
+def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> RobotModel:
+    """Build a :class:`RobotModel` from URDF and YAML texts (``pin.buildModelFromXML``).
+
+    Args:
+        urdf: the spanning tree.
+        sidecar: the closures in Gepetto's convention (``closed_loop``, ``type``, ``name_mot``).
+        gravity: m/s^2, shape (3,), in {0}.
+    """
+    model = pin.buildModelFromXML(urdf)
+    if model.nq != model.nv:
+        raise ParamsError(f"{source}: expected one-dof joints only (nq == nv), got nq={model.nq}, nv={model.nv}")
+    model.gravity.linear = np.asarray(gravity, dtype=float)
+    pairs, motors = _closures_from_yaml(sidecar, source)
+    closures = [(_frame_id(model, a, source), _frame_id(model, b, source)) for a, b in pairs]
+    _share_inertia_across_welds(model, closures)
+
+    cmodels = pin.StdVec_RigidConstraintModel()
+    gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)
+    for (fa, fb), (na, nb) in zip(closures, pairs):
+        frame_a, frame_b = model.frames[fa], model.frames[fb]
+        cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, frame_a.parentJoint, frame_a.placement,
+                                      frame_b.parentJoint, frame_b.placement, pin.ReferenceFrame.LOCAL)
+        cm.name = f"{na}={nb}"
+        cm.setBaumgarteCorrectorParameters(gains)
+        cmodels.append(cm)
+
+    actuated = []
+    for name in motors:
+        if not model.existJointName(name):
+            raise ParamsError(f"{source}: actuated joint {name!r} is not in the URDF")
+        actuated.append(model.joints[model.getJointId(name)].idx_v)
+    act = np.array(actuated, dtype=int)
+    passive = np.array([k for k in range(model.nv) if k not in set(actuated)], dtype=int)
+    if len(passive) != 6 * len(closures):
+        raise ParamsError(f"{source}: {len(passive)} passive joints for {6 * len(closures)} closure equations; "
+                          "the closure would not determine them")
+    return RobotModel(model, cmodels, tuple(closures), act, passive, tuple(motors))
+
+
+def load_model(urdf_path: str | Path, yaml_path: str | Path | None = None, *,
+               gravity: np.ndarray) -> RobotModel:
+    """Read a URDF and its YAML sidecar (default: same stem, ``.yaml``) into a :class:`RobotModel`.
+
+    Args:
+        gravity: m/s^2 in {0} (a URDF carries none), e.g. ``params.gravity``.
+    """
+    urdf_path = Path(urdf_path)
+    yaml_path = urdf_path.with_suffix(".yaml") if yaml_path is None else Path(yaml_path)
+    try:
+        urdf, side = urdf_path.read_text(encoding="utf-8"), yaml_path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParamsError(f"cannot read the robot files ({exc})") from None
+    return model_from_text(urdf, side, gravity, source=str(urdf_path))
+
+
+@functools.lru_cache(maxsize=16)
+def build_model(params: Params) -> RobotModel:
+    """The :class:`RobotModel` of ``params``, from the URDF and YAML the generator writes for it.
+
+    Cached per Params object (hashable by identity; a Params is immutable), so repeated calls on one
+    parameter set build the model once.
+    """
+    return model_from_text(urdf_text(params), yaml_text(params), params.gravity, source=params.source)

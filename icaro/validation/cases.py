@@ -1,0 +1,288 @@
+"""Validation cases: TOML files under ``validation/``, loaded and validated once.
+
+A user adds a case by dropping a file ``<name>.toml`` in that folder; the file's stem is the case's
+name. Schema (SI units; points are platform positions p relative to home,
+``params.workspace_center``, m, in {0}, so a case holds for any parameter set):
+
+.. code-block:: toml
+
+    title = "..."                  # one line
+    description = "..."            # optional, what the motion is
+    source = "..."                 # where the numbers come from (the paper's section, figure, ...)
+    paper_finding = "..."          # the paper's finding, shown beside ours in the reports
+    paper_figures = "Figs 8, 9"    # optional
+    gated = true                   # optional (default true): does the 1 % gate apply?
+    gated_note = "..."             # required when gated = false: why not
+
+    [motion]
+    kind = "harmonic" | "line" | "circle" | "constant_speed_circle"
+    dt = <s>                       # sampling period
+    ...                            # the kind's keys, see MOTION_KEYS
+
+    [models]                       # optional
+    paper_model_neglects = ["cross"]   # bodies the paper's model leaves out (params.without)
+    multibody_neglects = []            # bodies the multibody model leaves out
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from .. import trajectories
+from ..errors import CaseError
+from ..params import BODY_NAMES, Params
+from ..trajectories import Trajectory
+
+# key -> (kind of value, required)
+_Spec = Mapping[str, tuple[str, bool]]
+
+MOTION_KEYS: Mapping[str, _Spec] = {
+    "harmonic": {
+        "amplitude": ("positive3", True),      # m, A_i
+        "frequency": ("positive3", False),     # Hz, f_i (or peak_speed)
+        "peak_speed": ("positive3", False),    # m/s, A_i omega_i (or frequency)
+        "phase": ("vec3", False),              # rad
+        "center_from_home": ("vec3", False),   # m
+        "duration": ("positive", True),        # s
+    },
+    "line": {
+        "direction": ("vec3", True),           # any non-zero vector, normalised
+        "distance": ("positive", True),        # m
+        "start_from_home": ("vec3", False),    # m (default: home)
+        "v_max": ("positive", True),           # m/s
+        "a_max": ("positive", True),           # m/s^2
+        "j_max": ("positive", True),           # m/s^3
+    },
+    "circle": {
+        "diameter": ("positive", True),        # m
+        "v_max": ("positive", True),           # m/s, path speed
+        "a_max": ("positive", True),           # m/s^2, tangential
+        "j_max": ("positive", False),          # m/s^3 (default a_max^2 / v_max: triangular)
+        "laps": ("positive", False),           # turns (default 1)
+        "center_from_home": ("vec3", False),   # m
+        "start_angle_deg": ("number", False),  # deg from u of trajectories.horizontal_basis
+        "approach": ("bool", False),           # move from home to the circle first (default true)
+    },
+    "constant_speed_circle": {
+        "diameter": ("positive", True),
+        "speed": ("positive", True),           # m/s
+        "laps": ("positive", False),
+        "center_from_home": ("vec3", False),
+        "start_angle_deg": ("number", False),
+    },
+}
+_COMMON_MOTION_KEYS: _Spec = {"kind": ("str", True), "dt": ("positive", True)}
+_TOP_KEYS: _Spec = {
+    "title": ("str", True),
+    "description": ("str", False),
+    "source": ("str", True),
+    "paper_finding": ("str", True),
+    "paper_figures": ("str", False),
+    "gated": ("bool", False),
+    "gated_note": ("str", False),
+    "motion": ("table", True),
+    "models": ("table", False),
+}
+_MODELS_KEYS: _Spec = {"paper_model_neglects": ("bodies", False), "multibody_neglects": ("bodies", False)}
+
+
+def default_cases_dir() -> Path:
+    """``validation/`` at the root of the repository (beside the ``icaro`` package)."""
+    return Path(__file__).resolve().parents[2] / "validation"
+
+
+@dataclass(frozen=True)
+class Case:
+    """One validated case file (see the module docstring for the schema)."""
+
+    name: str
+    path: Path
+    title: str
+    source: str
+    paper_finding: str
+    motion: Mapping[str, Any]
+    description: str = ""
+    paper_figures: str = ""
+    gated: bool = True
+    gated_note: str = ""
+    paper_model_neglects: tuple[str, ...] = ()
+    multibody_neglects: tuple[str, ...] = ()
+
+    @property
+    def kind(self) -> str:
+        return str(self.motion["kind"])
+
+    def trajectory(self, params: Params, *, samples: int | None = None) -> Trajectory:
+        """The case's motion for ``params`` (home = ``params.workspace_center``), sampled at the
+        case's ``dt`` or, when given, at ``samples`` instants over the same duration.
+
+        Raises:
+            ReachError: the motion leaves the workspace cube or the legs' reach (names the sample).
+        """
+        m = dict(self.motion)
+        home = np.asarray(params.workspace_center, dtype=float)
+        timing = {"samples": samples} if samples is not None else {"dt": m["dt"]}
+        kind = m["kind"]
+        if kind == "harmonic":
+            return trajectories.harmonic(
+                params, m["amplitude"], frequency=m.get("frequency"), peak_speed=m.get("peak_speed"),
+                phase=m.get("phase", 0.0), center=home + m.get("center_from_home", 0.0),
+                duration=m["duration"], **timing)
+        if kind == "line":
+            d = np.asarray(m["direction"], dtype=float)
+            start = home + m.get("start_from_home", 0.0)
+            end = start + m["distance"] * d / np.linalg.norm(d)
+            return trajectories.line(params, end, start=start, v_max=m["v_max"], a_max=m["a_max"],
+                                     j_max=m["j_max"], **timing)
+        if kind == "circle":
+            return trajectories.circle(
+                params, radius=m["diameter"] / 2, v_max=m["v_max"], a_max=m["a_max"],
+                j_max=m.get("j_max"), laps=m.get("laps", 1.0), center=home + m.get("center_from_home", 0.0),
+                start_angle=math.radians(m.get("start_angle_deg", 0.0)), approach=m.get("approach", True),
+                **timing)
+        if kind == "constant_speed_circle":
+            return trajectories.constant_speed_circle(
+                params, radius=m["diameter"] / 2, speed=m["speed"], laps=m.get("laps", 1.0),
+                center=home + m.get("center_from_home", 0.0),
+                start_angle=math.radians(m.get("start_angle_deg", 0.0)), **timing)
+        raise CaseError(f"{self.path}: unknown motion kind {kind!r}")  # load_case prevents this
+
+
+def _check_value(value: Any, kind: str, key: str, where: str) -> Any:
+    def bad(expected: str) -> CaseError:
+        return CaseError(f"{where}: key '{key}': expected {expected}, got {value!r}")
+
+    def is_num(x: Any) -> bool:
+        return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+    if kind == "str":
+        if not isinstance(value, str) or not value.strip():
+            raise bad("a non-empty string")
+        return value.strip()
+    if kind == "bool":
+        if not isinstance(value, bool):
+            raise bad("true or false")
+        return value
+    if kind == "table":
+        if not isinstance(value, Mapping):
+            raise bad("a table")
+        return value
+    if kind == "number":
+        if not is_num(value):
+            raise bad("a finite number")
+        return float(value)
+    if kind == "positive":
+        if not is_num(value) or value <= 0:
+            raise bad("a positive number")
+        return float(value)
+    if kind in ("vec3", "positive3"):
+        expected = "a positive number or 3 positive numbers" if kind == "positive3" else "a number or 3 numbers"
+        if is_num(value):
+            arr = [float(value)] * 3
+        elif isinstance(value, list) and len(value) == 3 and all(is_num(x) for x in value):
+            arr = [float(x) for x in value]
+        else:
+            raise bad(expected)
+        if kind == "positive3" and min(arr) <= 0:
+            raise bad(expected)
+        return arr
+    if kind == "bodies":
+        if not isinstance(value, list) or not all(isinstance(x, str) and x in BODY_NAMES for x in value):
+            raise bad(f"a list of body names among {', '.join(BODY_NAMES)}")
+        return tuple(value)
+    raise AssertionError(kind)
+
+
+def _check_table(raw: Mapping[str, Any], spec: _Spec, prefix: str, where: str) -> dict[str, Any]:
+    out = {}
+    for key in raw:
+        if key not in spec:
+            raise CaseError(f"{where}: unknown key '{prefix}{key}': expected one of {', '.join(spec)}")
+    for key, (kind, required) in spec.items():
+        if key in raw:
+            out[key] = _check_value(raw[key], kind, prefix + key, where)
+        elif required:
+            raise CaseError(f"{where}: missing key '{prefix}{key}'")
+    return out
+
+
+def load_case(path: str | Path) -> Case:
+    """Read and validate one case file.
+
+    Raises:
+        CaseError: one line naming the file and the key at fault.
+    """
+    path = Path(path)
+    where = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise CaseError(f"{where}: cannot read the case file ({exc.strerror or exc})") from None
+    try:
+        raw = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{where}: not valid TOML ({exc})") from None
+    top = _check_table(raw, _TOP_KEYS, "", where)
+    motion_raw = top["motion"]
+    kind = _check_value(motion_raw.get("kind"), "str", "motion.kind", where) if "kind" in motion_raw else None
+    if kind is None:
+        raise CaseError(f"{where}: missing key 'motion.kind'")
+    if kind not in MOTION_KEYS:
+        raise CaseError(f"{where}: key 'motion.kind': expected one of {', '.join(MOTION_KEYS)}, got {kind!r}")
+    motion = _check_table(motion_raw, {**_COMMON_MOTION_KEYS, **MOTION_KEYS[kind]}, "motion.", where)
+    if kind == "harmonic" and (("frequency" in motion) == ("peak_speed" in motion)):
+        raise CaseError(f"{where}: [motion]: give exactly one of 'frequency' (Hz) or 'peak_speed' (m/s)")
+    if kind == "line" and not any(motion["direction"]):
+        raise CaseError(f"{where}: key 'motion.direction': expected a non-zero vector")
+    models = _check_table(top.get("models", {}), _MODELS_KEYS, "models.", where)
+    gated = top.get("gated", True)
+    if not gated and "gated_note" not in top:
+        raise CaseError(f"{where}: key 'gated_note': required when gated = false (say why the gate does not apply)")
+    return Case(
+        name=path.stem,
+        path=path,
+        title=top["title"],
+        description=top.get("description", ""),
+        source=top["source"],
+        paper_finding=top["paper_finding"],
+        paper_figures=top.get("paper_figures", ""),
+        gated=gated,
+        gated_note=top.get("gated_note", ""),
+        motion=motion,
+        paper_model_neglects=models.get("paper_model_neglects", ()),
+        multibody_neglects=models.get("multibody_neglects", ()),
+    )
+
+
+# The paper's order first (MODEL.md section 6), then any other case alphabetically.
+_PAPER_ORDER = ("harmonic", "line", "circle", "fast_circle", "paper_fidelity")
+
+
+def load_cases(names: list[str] | tuple[str, ...] | None = None, *,
+               cases_dir: str | Path | None = None) -> list[Case]:
+    """The cases called ``names`` (every ``*.toml`` of ``cases_dir`` when None or empty), validated.
+
+    Raises:
+        CaseError: the folder is missing, a name is unknown, or a file is invalid.
+    """
+    folder = Path(cases_dir) if cases_dir is not None else default_cases_dir()
+    if not folder.is_dir():
+        raise CaseError(f"{folder}: no such folder of validation cases")
+    available = {p.stem: p for p in folder.glob("*.toml")}
+    if names:
+        unknown = [n for n in names if n not in available]
+        if unknown:
+            listed = ", ".join(sorted(available)) or "none"
+            raise CaseError(f"unknown case {unknown[0]!r} in {folder} (available: {listed})")
+        chosen = list(dict.fromkeys(names))
+    else:
+        if not available:
+            raise CaseError(f"{folder}: no case files (*.toml)")
+        chosen = sorted(available, key=lambda n: (_PAPER_ORDER.index(n) if n in _PAPER_ORDER else len(_PAPER_ORDER), n))
+    return [load_case(available[n]) for n in chosen]
