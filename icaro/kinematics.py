@@ -95,12 +95,13 @@ def leg_geometry(params: Params, qa: np.ndarray) -> LegGeometry:
     return LegGeometry(q2=q2, q3=q3, s3=s3, w=w, D=D)
 
 
-def check_reach(params: Params, qa: object) -> None:
+def check_reach(params: Params, qa: object, *, first_sample: int = 0) -> None:
     """Raise :class:`ReachError` unless every q_{3,i} lies within ``params.q3_range``.
 
     Below the range the state is within the singularity margin (q_{3,i} -> 0 puts D_i on the leg's
     axis, where the passive rates of eq. 23 divide by zero); above it the leg cannot reach.
-    The message names the first offending sample and leg.
+    The message names the first offending sample (counted from ``first_sample``, for a block cut
+    out of a longer batch) and leg.
     """
     a, _ = as_states("qa", qa)
     q3 = leg_geometry(params, a).q3
@@ -111,7 +112,7 @@ def check_reach(params: Params, qa: object) -> None:
         v = q3[n, i]
         why = "within the singularity margin" if v < lo else "beyond the leg's reach"
         raise ReachError(
-            f"sample {n}, leg {i + 1}: q_3 = {v:.6g} m is {why} (allowed range [{lo:g}, {hi:g}] m)"
+            f"sample {first_sample + n}, leg {i + 1}: q_3 = {v:.6g} m is {why} (allowed range [{lo:g}, {hi:g}] m)"
         )
 
 

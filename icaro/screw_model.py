@@ -10,21 +10,51 @@ reproduce the paper's model, which neglects them, pass ``params.without("cross")
 
 Simplified models (eqs 49, 50): ``"no_coriolis"`` drops V; ``"diagonal_mass"`` replaces M by
 M' = diag(M_11, M_22, M_33) (and keeps V and G).
+
+Two evaluations of the same sum
+-------------------------------
+:func:`inverse_dynamics_by_bodies` is eq. (46) word for word: the wrench of every one of the 13
+bodies (eq. 40), its twist Jacobian J_{j,i} in {0} (eqs 28-37, :mod:`icaro.screws`), and the
+generic virtual-work sum τ = -Σ J_{j,i}ᵀ F_{j,i} of :mod:`icaro.virtual_work`.
+
+:func:`inverse_dynamics`, the one to call, evaluates the same sum factorised. Every body of leg i
+moves with the leg's joint rates q̇_{j,i} = (q̇_1, q̇_2, q̇_3), and these are linear in q̇_a
+(eqs 23, 24): q̇_{j,i} = T_i q̇_a with rows T_i = (a_iᵀ; (a_i × s_{3,i})ᵀ / q_{3,i}; s_{3,i}ᵀ). So
+J_{j,i} = J^{leg}_{j,i} T_i and eq. (46) becomes τ = Σ_i T_iᵀ Q_i + m_T (q̈_a - g), where Q_i =
+-Σ_j J^{leg}_{j,i}ᵀ F_{j,i} is the generalised force of leg i's joints and m_T the mass that only
+translates with the platform (the platform and the three crosses). Written in frame {A} of the leg,
+whose axes are (a_i, a_i × s_3, -s_3), the leg's Jacobians are sparse and constant but for q_3,
+so Q_i takes a closed form (see :func:`_leg_forces`). The tests hold the two evaluations equal to
+1e-12; the factorised one is what makes the model cheap enough for a 1 kHz controller.
 """
 
 from __future__ import annotations
 
-from typing import Literal, NamedTuple
+import math
+import weakref
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 
 from . import virtual_work
 from ._arrays import as_states, same_shape
+from .errors import InputError
+from .kinematics import check_reach
 from .params import Params
 from .screws import body_kinematics, body_masses
 
 Model = Literal["full", "no_coriolis", "diagonal_mass"]
 MODELS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
+
+CHUNK = 16384
+"""Samples per block of the batch evaluation: bounds the temporaries (a few MB) and keeps them in
+cache; 1e6 samples then need little more memory than their inputs and outputs."""
+
+# Leg i's coordinates of a vector x of {0}: x[_PERM[i]] (R_iᵀ x, eq. 5, with R_i a permutation);
+# back to {0}: x_leg[_INV[i]].
+_PERM = np.array([[0, 1, 2], [1, 2, 0], [2, 0, 1]])
+_INV = np.argsort(_PERM, axis=1)
+_LEGS = np.arange(3)[:, None]
 
 
 class Forces(NamedTuple):
@@ -39,6 +69,154 @@ class Forces(NamedTuple):
     gravity: np.ndarray
 
 
+class _LegConstants(NamedTuple):
+    """Constants of the closed form of one leg's joint forces, from the parameter set (SI units)."""
+
+    m_a: float   # slider + link 1 + link 2: every body of the leg moves with q̇_1 along a_i
+    m2: float    # link 2
+    c2y: float   # link 2's centre of mass in {A}: (c2x - c, c2y, c2z - q3)
+    c2z: float
+    K0: float    # moment of inertia about the axis a_i but for link 2's q_3-dependent part
+    mc_y: float  # first moments m1 r1y + m2 r2y and m1 r1z about the axis, constant parts
+    mc_z: float
+    m_T: float   # platform + 3 crosses: they only translate with p
+    e_r: float   # e / √2: D_i = p + e_i in leg coordinates is p_leg - e_r (0, 1, 1)
+    c: float
+    q3_lo: float
+    q3_hi: float
+
+
+_CONSTANTS: "weakref.WeakKeyDictionary[Params, tuple[_LegConstants, tuple[float, float, float]]]" = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _constants(params: Params) -> tuple[_LegConstants, tuple[float, float, float]]:
+    """The leg constants and gravity of a parameter set, computed once per (immutable) set."""
+    try:
+        return _CONSTANTS[params]
+    except KeyError:
+        out = _CONSTANTS[params] = (_leg_constants(params), tuple(float(x) for x in params.gravity))
+        return out
+
+
+def _leg_constants(params: Params) -> _LegConstants:
+    b = params.bodies
+    s, l1, l2 = b["slider"], b["link1"], b["link2"]
+    r1 = l1.com
+    c2y, c2z = float(l2.com[1]), float(l2.com[2])
+    K0 = l1.inertia[0, 0] + l1.mass * (r1[1] ** 2 + r1[2] ** 2) + l2.inertia[0, 0] + l2.mass * c2y**2
+    return _LegConstants(
+        m_a=s.mass + l1.mass + l2.mass,
+        m2=l2.mass,
+        c2y=c2y,
+        c2z=c2z,
+        K0=float(K0),
+        mc_y=float(l1.mass * r1[1] + l2.mass * c2y),
+        mc_z=float(l1.mass * r1[2]),
+        m_T=b["platform"].mass + 3 * b["cross"].mass,
+        e_r=params.e / math.sqrt(2.0),
+        c=params.c,
+        q3_lo=params.q3_range[0],
+        q3_hi=params.q3_range[1],
+    )
+
+
+def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, ...]:
+    r"""Leg i's share of τ_M, τ_V, τ_G, in leg coordinates, by virtual work on its joints.
+
+    Arguments are the leg coordinates (x, y, z components) of the platform position ``p``,
+    velocity ``v`` = q̇_a, acceleration ``a`` = q̈_a and gravity ``g``, as tuples of floats (one
+    sample) or arrays (a batch): the same arithmetic serves both.
+
+    With D = p_leg - e/√2 (0, 1, 1), q_3 = |D_⊥| and s_3 = (0, s_y, s_z) (eqs 8, 9), the joint
+    rates are q̇_1 = v_x, q̇_2 = (a × s_3)·v / q_3, q̇_3 = s_3·v (eqs 23, 24) and, at q̈_a = 0,
+    q̈_2 = -2 q̇_3 q̇_2 / q_3, q̈_3 = q_3 q̇_2² (eq. 39). In {A} (axes a, a × s_3, -s_3) the leg's
+    kinetic energy is
+
+    .. math:: T = \tfrac12 m_a \dot q_1^2 + \tfrac12 K(q_3) \dot q_2^2 - m_2 c_{2y} \dot q_2 \dot q_3
+              + \tfrac12 m_2 \dot q_3^2, \quad K = K_0 + m_2 (c_{2z} - q_3)^2
+
+    (K: moment of inertia of links 1 and 2 about a_i; c_2 link 2's centre of mass in {B}). The
+    joint forces -Σ_j J^{leg}_jᵀ F_j of the wrenches of eq. (40) are then
+
+    - Q_1 = m_a q̈_1 - m_a g_x
+    - Q_2 = K q̈_2 - m_2 c_{2y} q̈_3 + K' q̇_2 q̇_3 + (m_1 r_{1y} + m_2 c_{2y}) g·s_3
+      + (m_1 r_{1z} + m_2 (c_{2z} - q_3)) g·(a × s_3)
+    - Q_3 = m_2 q̈_3 - m_2 c_{2y} q̈_2 - ½ K' q̇_2² - m_2 g·s_3,   K' = 2 m_2 (q_3 - c_{2z}),
+
+    and the leg adds T_iᵀ Q_i = a Q_1 + (a × s_3) Q_2 / q_3 + s_3 Q_3 to τ (eq. 46).
+    Only I_xx of links 1 and 2 enters: ω = q̇_2 a_i, and the rest of ω × Iω is a moment across a_i
+    that the joints carry.
+
+    Returns:
+        (τ_M, τ_V, τ_G, q_3, (M_yy, M_zz, M_yz)): the first three as (x, y, z) tuples in leg
+        coordinates; q_3 for the reach check; and the leg's share of the mass matrix in leg
+        coordinates (its xx entry is m_a, the others zero), or None when ``mass`` is false.
+    """
+    p_x, p_y, p_z = p
+    Dy, Dz = p_y - k.e_r, p_z - k.e_r
+    q3 = (Dy * Dy + Dz * Dz) ** 0.5
+    inv_q3 = 1.0 / q3
+    sy, sz = Dy * inv_q3, Dz * inv_q3           # s_3; a × s_3 = (0, -sz, sy)
+
+    v_x, v_y, v_z = v
+    q2d = (sy * v_z - sz * v_y) * inv_q3
+    q3d = sy * v_y + sz * v_z
+    a_x, a_y, a_z = a
+    q2dd = (sy * a_z - sz * a_y) * inv_q3       # the parts proportional to q̈_a
+    q3dd = sy * a_y + sz * a_z
+    b2 = -2.0 * q3d * q2d * inv_q3              # the velocity products (J̇ q̇)
+    b3 = q3 * q2d * q2d
+
+    r2z = k.c2z - q3
+    K = k.K0 + k.m2 * r2z * r2z
+    dK = -2.0 * k.m2 * r2z
+    m2c = k.m2 * k.c2y
+
+    g_x, g_y, g_z = g
+    g_s = sy * g_y + sz * g_z                   # g·s_3
+    g_w = sy * g_z - sz * g_y                   # g·(a × s_3)
+
+    def to_actuators(Q1, Q2, Q3):
+        Q2 = Q2 * inv_q3
+        return (Q1, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
+
+    tau_M = to_actuators(k.m_a * a_x, K * q2dd - m2c * q3dd, k.m2 * q3dd - m2c * q2dd)
+    tau_V = to_actuators(
+        0.0 * a_x,
+        K * b2 - m2c * b3 + dK * q2d * q3d,
+        k.m2 * b3 - m2c * b2 - 0.5 * dK * q2d * q2d,
+    )
+    tau_G = to_actuators(
+        -k.m_a * g_x,
+        k.mc_y * g_s + (k.mc_z + k.m2 * r2z) * g_w,
+        -k.m2 * g_s,
+    )
+    if not mass:
+        return tau_M, tau_V, tau_G, q3, None
+    # T_iᵀ diag-block(m_a, [[K, -m2c], [-m2c, m2]]) T_i in the (y, z) plane of leg coordinates.
+    Kq = K * inv_q3 * inv_q3
+    cq = m2c * inv_q3
+    M_yy = Kq * sz * sz + k.m2 * sy * sy + 2.0 * cq * sy * sz
+    M_zz = Kq * sy * sy + k.m2 * sz * sz - 2.0 * cq * sy * sz
+    M_yz = (k.m2 - Kq) * sy * sz - cq * (sy * sy - sz * sz)
+    return tau_M, tau_V, tau_G, q3, (M_yy, M_zz, M_yz)
+
+
+def _check_model(model: str) -> None:
+    if model not in MODELS:
+        raise InputError(f"argument 'model': expected one of {', '.join(MODELS)}, got {model!r}")
+
+
+def _states(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    a, single = as_states("qa", qa)
+    ad, _ = as_states("qda", qda)
+    add, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (a, ad, add))
+    return a, ad, add, single
+
+
 def inverse_dynamics(
     params: Params,
     qa: object,
@@ -49,35 +227,151 @@ def inverse_dynamics(
 ) -> Forces:
     r"""Actuator forces for a motion of the actuated joints (eqs 40-47; 49, 50 for the simplified models).
 
-    For every body, the wrench of gravity and inertia about its centre of mass (eq. 40) is split in
-    the part proportional to q̈_a, the velocity products and gravity; virtual work (eq. 46),
-    τ = -Σ J_{j,i}ᵀ F_{j,i}, maps each part to the actuators:
-    τ_M = M q̈_a, τ_V = -Σ Jᵀ F(q̈_a = 0, g = 0), τ_G = -Σ J_vᵀ m g.
+    τ = M q̈_a + V + G (eq. 47) with τ_M = M q̈_a, τ_V the velocity products and τ_G gravity,
+    evaluated by the factorised virtual-work sum of the module docstring, in blocks of
+    :data:`CHUNK` samples (a single state takes a scalar path of the same arithmetic).
 
     Args:
         params: the parameter set.
         qa: actuated positions q_{1,i}, m, shape (3,) or (N, 3).
         qda: actuated velocities, m/s, same shape.
         qdda: actuated accelerations, m/s², same shape.
-        model: "full", "no_coriolis" (V dropped) or "diagonal_mass" (M' = diag M, eq. 50).
+        model: "full"; "no_coriolis" (τ_V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
+
+    Returns:
+        :class:`Forces`, N, each field of the input's shape.
 
     Raises:
         InputError: wrong shapes or non-finite values, naming the argument and the sample.
         ReachError: a state outside the legs' reach or within the singularity margin, naming the
             sample and the leg.
     """
-    if model not in MODELS:
-        from .errors import InputError
+    _check_model(model)
+    k, g = _constants(params)
+    if np.shape(qa) == (3,):
+        return _inverse_dynamics_one(params, k, g, qa, qda, qdda, model)
+    a, ad, add, single = _states(qa, qda, qdda)
+    out = np.empty((4,) + a.shape)
+    for start in range(0, a.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        out[:, sl] = _inverse_dynamics_block(params, k, g, a[sl], ad[sl], add[sl], model, start)
+    forces = Forces(*out)
+    return Forces(*(x[0] for x in forces)) if single else forces
 
-        raise InputError(f"argument 'model': expected one of {', '.join(MODELS)}, got {model!r}")
+
+def _inverse_dynamics_block(params, k, g, a, ad, add, model, offset) -> np.ndarray:
+    """τ_total, τ_M, τ_V, τ_G of a block of samples, shape (4, n, 3)."""
+    # Leg coordinates, shape (n, 3 legs) per component: the legs run side by side.
+    p = (a - k.c)[:, _PERM]
+    v = ad[:, _PERM]
+    acc = add[:, _PERM]
+    g_leg = np.asarray(g)[_PERM]
+    comps = lambda x: (x[..., 0], x[..., 1], x[..., 2])  # noqa: E731
+    with np.errstate(divide="ignore", invalid="ignore"):  # q_3 = 0 is reported just below
+        tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(k, comps(p), comps(v), comps(acc), comps(g_leg),
+                                                     mass=model == "diagonal_mass")
+    if not ((q3 >= k.q3_lo) & (q3 <= k.q3_hi)).all():
+        check_reach(params, a, first_sample=offset)
+
+    def to_base(t_leg) -> np.ndarray:
+        stacked = np.stack(np.broadcast_arrays(*t_leg), axis=-1)      # (n, leg, 3) in leg coordinates
+        return stacked[:, _LEGS, _INV].sum(axis=1)
+
+    out = np.empty((4,) + a.shape)
+    if model == "diagonal_mass":
+        M_y, M_z, _ = M_leg
+        diag_leg = np.stack([np.full_like(M_y, k.m_a), M_y, M_z], axis=-1)
+        out[1] = (diag_leg[:, _LEGS, _INV].sum(axis=1) + k.m_T) * add
+    else:
+        out[1] = to_base(tau_M) + k.m_T * add
+    out[2] = 0.0 if model == "no_coriolis" else to_base(tau_V)
+    out[3] = to_base(tau_G) - k.m_T * np.asarray(g)
+    out[0] = out[1] + out[2] + out[3]
+    return out
+
+
+def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
+    """The scalar path for one state (a control loop's call): the arithmetic of :func:`_leg_forces` on floats."""
+    try:
+        q, v, acc = (x.tolist() if isinstance(x, np.ndarray) else [float(y) for y in x] for x in (qa, qda, qdda))
+        ok = len(v) == len(acc) == 3 and math.isfinite(sum(q) + sum(v) + sum(acc))
+    except (TypeError, ValueError):
+        ok = False
+    if not ok:
+        _states(qa, qda, qdda)  # raises the error the batch path gives
+    diagonal = model == "diagonal_mass"
+    t_M, t_V, t_G = [0.0] * 3, [0.0] * 3, [0.0] * 3
+    for perm in _PERM_T:
+        i0, i1, i2 = perm
+        a_leg = (acc[i0], acc[i1], acc[i2])
+        try:
+            tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(
+                k, (q[i0] - k.c, q[i1] - k.c, q[i2] - k.c), (v[i0], v[i1], v[i2]), a_leg, (g[i0], g[i1], g[i2]),
+                mass=diagonal)
+        except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
+            q3 = 0.0
+        if not k.q3_lo <= q3 <= k.q3_hi:
+            check_reach(params, np.array(q))
+        if diagonal:
+            tau_M = (k.m_a * a_leg[0], M_leg[0] * a_leg[1], M_leg[1] * a_leg[2])
+        for j in range(3):
+            t_M[perm[j]] += tau_M[j]
+            t_V[perm[j]] += tau_V[j]
+            t_G[perm[j]] += tau_G[j]
+    m_T = k.m_T
+    M = [t_M[j] + m_T * acc[j] for j in range(3)]
+    V = [0.0] * 3 if model == "no_coriolis" else t_V
+    G = [t_G[j] - m_T * g[j] for j in range(3)]
+    out = np.array([[M[j] + V[j] + G[j] for j in range(3)], M, V, G])
+    return Forces(out[0], out[1], out[2], out[3])
+
+
+_PERM_T = tuple(tuple(int(x) for x in row) for row in _PERM)
+
+
+def mass_matrix(params: Params, qa: object) -> np.ndarray:
+    """M(q_a) of eq. (47), kg, shape (3, 3) or (N, 3, 3): symmetric positive definite.
+
+    M = m_T I + Σ_i R_i (T_iᵀ M^{leg}_i T_i) R_iᵀ, the factorised form of Σ J_{j,i}ᵀ Λ_{j,i} J_{j,i}
+    (module docstring).
+    """
     a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    add, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a, ad, add))
+    check_reach(params, a)
+    k, _ = _constants(params)
+    p = (a - k.c)[:, _PERM]
+    zero = (np.zeros_like(p[..., 0]),) * 3
+    *_, (M_yy, M_zz, M_yz) = _leg_forces(k, (p[..., 0], p[..., 1], p[..., 2]), zero, zero, zero)
+    n = a.shape[0]
+    M_leg = np.zeros((n, 3, 3, 3))
+    M_leg[..., 0, 0] = k.m_a
+    M_leg[..., 1, 1], M_leg[..., 2, 2] = M_yy, M_zz
+    M_leg[..., 1, 2] = M_leg[..., 2, 1] = M_yz
+    # Row/column r of {0} is row/column _INV[i, r] of leg i's coordinates.
+    M = M_leg[:, _LEGS[:, :, None], _INV[:, :, None], _INV[:, None, :]].sum(axis=1) + k.m_T * np.eye(3)
+    return M[0] if single else M
 
-    k = body_kinematics(params, a, ad)
+
+def inverse_dynamics_by_bodies(
+    params: Params,
+    qa: object,
+    qda: object,
+    qdda: object,
+    *,
+    model: Model = "full",
+) -> Forces:
+    r"""The same forces by eq. (46) written out over the 13 bodies (the reference evaluation).
+
+    For every body the wrench of eq. (40) is split in the part proportional to q̈_a, the
+    velocity products and gravity, and the generic virtual-work sum of :mod:`icaro.virtual_work`
+    maps each part to the actuators: τ_M = M q̈_a with M = Σ Jᵀ Λ J, τ_V = -Σ Jᵀ F(q̈_a = 0, g = 0),
+    τ_G = -Σ J_vᵀ m g. Same arguments, units and errors as :func:`inverse_dynamics`; some 30 times
+    slower.
+    """
+    _check_model(model)
+    a, ad, add, single = _states(qa, qda, qdda)
+    kin = body_kinematics(params, a, ad)
     m = body_masses(params)
-    M = virtual_work.mass_matrix(k.jacobian, m, k.inertia)
+    M = virtual_work.mass_matrix(kin.jacobian, m, kin.inertia)
     if model == "diagonal_mass":
         tau_M = np.einsum("nii,ni->ni", M, add)
     else:
@@ -85,36 +379,28 @@ def inverse_dynamics(
     if model == "no_coriolis":
         tau_V = np.zeros_like(tau_M)
     else:
-        F_V = virtual_work.inertial_wrench(m, k.inertia, k.omega, k.omega_dot_bias, k.accel_bias, np.zeros(3))
-        tau_V = virtual_work.generalized_forces(k.jacobian, F_V)
+        F_V = virtual_work.inertial_wrench(m, kin.inertia, kin.omega, kin.omega_dot_bias, kin.accel_bias, np.zeros(3))
+        tau_V = virtual_work.generalized_forces(kin.jacobian, F_V)
     # Gravity acts on the force half only: τ_G = -Σ J_vᵀ m g.
-    tau_G = -np.einsum("nbkj,b,k->nj", k.jacobian[:, :, 3:, :], m, params.gravity)
+    tau_G = -np.einsum("nbkj,b,k->nj", kin.jacobian[:, :, 3:, :], m, params.gravity)
     out = Forces(tau_M + tau_V + tau_G, tau_M, tau_V, tau_G)
     return Forces(*(x[0] for x in out)) if single else out
 
 
-def mass_matrix(params: Params, qa: object) -> np.ndarray:
-    """M(q_a) of eq. (47), kg, shape (3, 3) or (N, 3, 3): symmetric positive definite."""
-    a, single = as_states("qa", qa)
-    k = body_kinematics(params, a, np.zeros_like(a))
-    M = virtual_work.mass_matrix(k.jacobian, body_masses(params), k.inertia)
-    return M[0] if single else M
-
-
 def kinetic_energy(params: Params, qa: object, qda: object) -> np.ndarray:
-    """Kinetic energy of all bodies, J, shape () or (N,): Σ ½ m v_G² + ½ ωᵀ ^0I ω."""
+    """Kinetic energy of all bodies, J, shape () or (N,): Σ ½ m v_G² + ½ ωᵀ ^0I ω (from eq. 28's twists)."""
     a, single = as_states("qa", qa)
     ad, _ = as_states("qda", qda)
     same_shape(("qa", "qda"), (a, ad))
-    k = body_kinematics(params, a, ad)
-    twist = np.einsum("nbkj,nj->nbk", k.jacobian, ad)
-    T = virtual_work.kinetic_energy(twist, body_masses(params), k.inertia)
+    kin = body_kinematics(params, a, ad)
+    twist = np.einsum("nbkj,nj->nbk", kin.jacobian, ad)
+    T = virtual_work.kinetic_energy(twist, body_masses(params), kin.inertia)
     return T[0] if single else T
 
 
 def potential_energy(params: Params, qa: object) -> np.ndarray:
     """Gravitational potential energy of all bodies, J, shape () or (N,): -Σ m g·x_G (zero at {0})."""
     a, single = as_states("qa", qa)
-    k = body_kinematics(params, a, np.zeros_like(a))
-    U = -np.einsum("b,nbk,k->n", body_masses(params), k.com, params.gravity)
+    kin = body_kinematics(params, a, np.zeros_like(a))
+    U = -np.einsum("b,nbk,k->n", body_masses(params), kin.com, params.gravity)
     return U[0] if single else U

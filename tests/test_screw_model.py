@@ -180,3 +180,56 @@ def test_importing_the_model_does_not_import_pinocchio():
             "print(bad); sys.exit(1 if bad else 0)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
+
+
+@pytest.mark.parametrize("model", sm.MODELS)
+def test_factorised_sum_equals_the_body_by_body_sum(params, model):
+    """inverse_dynamics (factorised, eq. 46 through the leg joints) = the 13-body sum of eq. (46)."""
+    from tests.conftest import random_states
+    qa, qda, qdda = random_states(params, 3000, seed=11)
+    fast = sm.inverse_dynamics(params, qa, qda, qdda, model=model)
+    ref = sm.inverse_dynamics_by_bodies(params, qa, qda, qdda, model=model)
+    scale = np.max(np.abs(ref.total))
+    for f, r in zip(fast, ref):
+        assert np.max(np.abs(f - r)) <= 1e-12 * scale
+    # The single-state (scalar) path is the same arithmetic on floats.
+    for n in range(0, 3000, 97):
+        one = sm.inverse_dynamics(params, qa[n], qda[n], qdda[n], model=model)
+        for f, r in zip(one, ref):
+            assert np.max(np.abs(f - r[n])) <= 1e-12 * scale
+    # Lists work as well as arrays on the scalar path.
+    lst = sm.inverse_dynamics(params, list(qa[0]), list(qda[0]), list(qdda[0]), model=model)
+    np.testing.assert_array_equal(lst.total, sm.inverse_dynamics(params, qa[0], qda[0], qdda[0], model=model).total)
+
+
+def test_mass_matrix_equals_the_body_sum(params, states):
+    from icaro import screws, virtual_work
+    qa = states[0]
+    k = screws.body_kinematics(params, qa, 0 * qa)
+    ref = virtual_work.mass_matrix(k.jacobian, screws.body_masses(params), k.inertia)
+    np.testing.assert_allclose(sm.mass_matrix(params, qa), ref, rtol=0, atol=1e-12 * np.max(np.abs(ref)))
+
+
+def test_chunked_batch_reports_the_global_sample(params, monkeypatch):
+    """A bad sample in a later block is named by its index in the whole batch; nothing is returned."""
+    monkeypatch.setattr(sm, "CHUNK", 4)
+    home = actuated_from_platform(params, params.workspace_center)
+    qa = np.tile(home, (10, 1))
+    qa[9, 1:] = params.e / np.sqrt(2) + params.c
+    with pytest.raises(icaro.ReachError, match="sample 9, leg 1"):
+        sm.inverse_dynamics(params, qa, 0 * qa, 0 * qa)
+    ok = sm.inverse_dynamics(params, qa[:9], 0 * qa[:9], 0 * qa[:9])
+    np.testing.assert_allclose(ok.total, np.tile(ok.total[0], (9, 1)))
+
+
+def test_scalar_path_errors(params):
+    home = actuated_from_platform(params, params.workspace_center)
+    z = np.zeros(3)
+    exactly_singular = home.copy()
+    exactly_singular[1:] = params.e / np.sqrt(2) + params.c
+    with pytest.raises(icaro.ReachError, match="sample 0, leg 1"):
+        sm.inverse_dynamics(params, exactly_singular, z, z)
+    with pytest.raises(icaro.InputError, match="'qda': expected shape"):
+        sm.inverse_dynamics(params, home, [0.0, 0.0], z)
+    with pytest.raises(icaro.InputError, match="'qa': non-finite"):
+        sm.inverse_dynamics(params, [np.nan, 0.5, 0.5], z, z)
