@@ -154,8 +154,9 @@ def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, .
         coordinates; q_3 for the reach check; and the leg's share of the mass matrix in leg
         coordinates (its xx entry is m_a, the others zero), or None when ``mass`` is false.
     """
+    m_a, m2, c2y, c2z, K0, mc_y, mc_z, _, e_r = k[:9]
     p_x, p_y, p_z = p
-    Dy, Dz = p_y - k.e_r, p_z - k.e_r
+    Dy, Dz = p_y - e_r, p_z - e_r
     q3 = (Dy * Dy + Dz * Dz) ** 0.5
     inv_q3 = 1.0 / q3
     sy, sz = Dy * inv_q3, Dz * inv_q3           # s_3; a × s_3 = (0, -sz, sy)
@@ -169,38 +170,34 @@ def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, .
     b2 = -2.0 * q3d * q2d * inv_q3              # the velocity products (J̇ q̇)
     b3 = q3 * q2d * q2d
 
-    r2z = k.c2z - q3
-    K = k.K0 + k.m2 * r2z * r2z
-    dK = -2.0 * k.m2 * r2z
-    m2c = k.m2 * k.c2y
+    r2z = c2z - q3
+    K = K0 + m2 * r2z * r2z
+    dK = -2.0 * m2 * r2z
+    m2c = m2 * c2y
 
     g_x, g_y, g_z = g
     g_s = sy * g_y + sz * g_z                   # g·s_3
     g_w = sy * g_z - sz * g_y                   # g·(a × s_3)
 
-    def to_actuators(Q1, Q2, Q3):
-        Q2 = Q2 * inv_q3
-        return (Q1, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
-
-    tau_M = to_actuators(k.m_a * a_x, K * q2dd - m2c * q3dd, k.m2 * q3dd - m2c * q2dd)
-    tau_V = to_actuators(
-        0.0 * a_x,
-        K * b2 - m2c * b3 + dK * q2d * q3d,
-        k.m2 * b3 - m2c * b2 - 0.5 * dK * q2d * q2d,
-    )
-    tau_G = to_actuators(
-        -k.m_a * g_x,
-        k.mc_y * g_s + (k.mc_z + k.m2 * r2z) * g_w,
-        -k.m2 * g_s,
-    )
+    # Joint forces (Q_1, Q_2 / q_3, Q_3) of each contribution, then T_iᵀ Q = (Q_1, s_y Q_3 - s_z Q_2 / q_3,
+    # s_z Q_3 + s_y Q_2 / q_3) in leg coordinates (written out: this also runs on floats, once per leg).
+    Q2 = (K * q2dd - m2c * q3dd) * inv_q3
+    Q3 = m2 * q3dd - m2c * q2dd
+    tau_M = (m_a * a_x, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
+    Q2 = (K * b2 - m2c * b3 + dK * q2d * q3d) * inv_q3
+    Q3 = m2 * b3 - m2c * b2 - 0.5 * dK * q2d * q2d
+    tau_V = (0.0, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
+    Q2 = (mc_y * g_s + (mc_z + m2 * r2z) * g_w) * inv_q3
+    Q3 = -m2 * g_s
+    tau_G = (-m_a * g_x, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
     if not mass:
         return tau_M, tau_V, tau_G, q3, None
     # T_iᵀ diag-block(m_a, [[K, -m2c], [-m2c, m2]]) T_i in the (y, z) plane of leg coordinates.
     Kq = K * inv_q3 * inv_q3
     cq = m2c * inv_q3
-    M_yy = Kq * sz * sz + k.m2 * sy * sy + 2.0 * cq * sy * sz
-    M_zz = Kq * sy * sy + k.m2 * sz * sz - 2.0 * cq * sy * sz
-    M_yz = (k.m2 - Kq) * sy * sz - cq * (sy * sy - sz * sz)
+    M_yy = Kq * sz * sz + m2 * sy * sy + 2.0 * cq * sy * sz
+    M_zz = Kq * sy * sy + m2 * sz * sz - 2.0 * cq * sy * sz
+    M_yz = (m2 - Kq) * sy * sz - cq * (sy * sy - sz * sz)
     return tau_M, tau_V, tau_G, q3, (M_yy, M_zz, M_yz)
 
 
@@ -322,7 +319,7 @@ def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
     M = [t_M[j] + m_T * acc[j] for j in range(3)]
     V = [0.0] * 3 if model == "no_coriolis" else t_V
     G = [t_G[j] - m_T * g[j] for j in range(3)]
-    out = np.array([[M[j] + V[j] + G[j] for j in range(3)], M, V, G])
+    out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2]] + M + V + G).reshape(4, 3)
     return Forces(out[0], out[1], out[2], out[3])
 
 

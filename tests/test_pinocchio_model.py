@@ -1,0 +1,416 @@
+"""The Pinocchio model: independence from the paper's model, closure, dynamics, errors, and the
+cross-check against the screw model (icaro.screw_model)."""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import icaro.pinocchio_model as pm
+from icaro.errors import ClosureError, InputError, ReachError
+from icaro.params import load_params
+from icaro.pinocchio_model import closure as closure_mod
+
+PACKAGE_DIR = Path(pm.__file__).resolve().parent
+PAPER_MODULES = ("icaro.kinematics", "icaro.screws", "icaro.screw_model", "icaro.virtual_work")
+ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro.pinocchio_model")
+
+
+@pytest.fixture(scope="module")
+def params():
+    return load_params()
+
+
+def random_states(params, n, seed):
+    """Random (qa, qda, qdda) with qa over the workspace cube, |qda| <= 0.6 m/s, |qdda| <= 4 m/s^2."""
+    rng = np.random.default_rng(seed)
+    lo, hi = params.workspace_bounds
+    qa = rng.uniform(lo, hi, (n, 3)) + params.c
+    return qa, rng.uniform(-0.6, 0.6, (n, 3)), rng.uniform(-4.0, 4.0, (n, 3))
+
+
+def harmonic(params, t):
+    """A smooth motion of the sliders (the paper's harmonic case, smaller): q, q', q''."""
+    amp, w, phase = np.array([0.12, 0.1, 0.08]), np.array([3.0, 4.0, 5.0]), np.array([0.0, 0.5, 1.0])
+    c0 = params.workspace_center + params.c
+    t = np.asarray(t, dtype=float)[..., None]
+    s, c = np.sin(w * t + phase), np.cos(w * t + phase)
+    return c0 + amp * s, amp * w * c, -amp * w**2 * s
+
+
+# --- the import rule -------------------------------------------------------------------------------
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:  # relative: resolve against icaro.pinocchio_model
+                base = ["icaro", "pinocchio_model"][: 2 - (node.level - 1)]
+                mod = ".".join(base + ([node.module] if node.module else []))
+                out.add(mod)
+                out.update(f"{mod}.{a.name}" for a in node.names)
+            else:
+                out.add(node.module or "")
+                out.update(f"{node.module}.{a.name}" for a in node.names)
+    return out
+
+
+def test_no_module_of_the_package_imports_the_paper_model():
+    modules = sorted(PACKAGE_DIR.glob("*.py"))
+    assert {p.name for p in modules} >= {"__init__.py", "urdf.py", "loader.py", "closure.py", "dynamics.py"}
+    for path in modules:
+        for name in _imports(path):
+            if name == "icaro" or name.startswith("icaro."):
+                assert name.startswith(ALLOWED_ICARO) or name in ("icaro.params", "icaro.errors"), \
+                    f"{path.name} imports {name}: only {', '.join(ALLOWED_ICARO)} are allowed"
+                assert not name.startswith(PAPER_MODULES), f"{path.name} imports the paper model ({name})"
+
+
+def test_importing_and_running_the_package_loads_no_paper_module():
+    code = (
+        "import sys, numpy as np\n"
+        "import icaro.pinocchio_model as pm\n"
+        "from icaro.params import load_params\n"
+        "p = load_params()\n"
+        "q = p.workspace_center + p.c\n"
+        "t = pm.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
+        "pm.forward_dynamics(p, q, np.zeros(3), t)\n"
+        "pm.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
+        f"bad = [m for m in sys.modules if m.startswith({PAPER_MODULES!r})]\n"
+        "print(','.join(bad))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == ""
+
+
+# --- closure ---------------------------------------------------------------------------------------
+
+def test_closure_residual_and_kinematics(params):
+    qa, qd, qdd = random_states(params, 200, seed=1)
+    st = pm.joint_state(params, qa, qd, qdd)
+    assert np.all(st.residual < 1e-12)
+    robot = pm.build_model(params)
+    model = robot.model
+    data = model.createData()
+    fid = model.getFrameId("platform")
+    for k in range(len(qa)):
+        pin.forwardKinematics(model, data, st.q[k], st.v[k], st.a[k])
+        M = pin.updateFramePlacement(model, data, fid)
+        # Pinocchio's kinematics: the platform only translates, p = qa - c(1,1,1) (MODEL.md 2).
+        np.testing.assert_allclose(M.rotation, np.eye(3), atol=1e-12)
+        np.testing.assert_allclose(M.translation, qa[k] - params.c, atol=1e-12)
+        v = pin.getFrameVelocity(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(v.angular, 0.0, atol=1e-12)
+        np.testing.assert_allclose(v.linear, qd[k], atol=1e-12)
+        acc = pin.getFrameClassicalAcceleration(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(acc.angular, 0.0, atol=1e-10)
+        np.testing.assert_allclose(acc.linear, qdd[k], atol=1e-10)
+    # The translational mode of the U-joints: q4 = -q2, q5 = 0 on every leg.
+    q = st.q.reshape(-1, 3, 5)
+    np.testing.assert_allclose(q[..., 3], -q[..., 1], atol=1e-12)
+    np.testing.assert_allclose(q[..., 4], 0.0, atol=1e-12)
+
+
+def test_newton_converges_from_a_poor_start(params):
+    """The geometric start is only a start: Newton on Pinocchio's residual finds the same root."""
+    robot = pm.build_model(params)
+    data, _ = robot.create_data()
+    qa = params.workspace_center + params.c + np.array([0.2, -0.1, 0.25])
+    exact = closure_mod.close_sample(robot, params, data, qa)
+    rng = np.random.default_rng(3)
+    poor = exact.q.copy()
+    poor[robot.passive] += rng.uniform(-0.15, 0.15, robot.passive.shape)  # q_a stays given
+    q, err, _ = closure_mod._newton(robot, data, poor, index=0)
+    assert err < 1e-12
+    np.testing.assert_allclose(q[robot.passive], exact.q[robot.passive], atol=1e-11)
+
+
+def test_warm_start_along_a_trajectory(params):
+    t = np.linspace(0.0, 1.0, 201)
+    qa, qd, qdd = harmonic(params, t)
+    st = pm.joint_state(params, qa, qd, qdd)
+    assert np.all(st.residual < 1e-12)
+    assert pm.passive_joint_positions(params, qa).shape == (201, 12)
+    assert pm.passive_joint_positions(params, qa[0]).shape == (12,)
+
+
+def test_velocity_and_acceleration_satisfy_the_constraint(params):
+    qa, qd, qdd = random_states(params, 50, seed=2)
+    robot = pm.build_model(params)
+    data, _ = robot.create_data()
+    for k in range(len(qa)):
+        s = closure_mod.close_sample(robot, params, data, qa[k], qda=qd[k], qdda=qdd[k])
+        np.testing.assert_allclose(s.jacobian @ s.v, 0.0, atol=1e-12)
+        # Second-order check of the drift, independent of it: the weld's relative velocity stays zero,
+        # so d/dt (J_c v) = J_c a + gamma = 0; compare J_c(q + h v) v(t + h) by central differences.
+        h = 1e-6
+        vals = []
+        for sign in (+1, -1):
+            qh = s.q + sign * h * s.v + 0.5 * h * h * s.a
+            vh = s.v + sign * h * s.a
+            pin.computeJointJacobians(robot.model, data, qh)
+            pin.updateFramePlacements(robot.model, data)
+            Jh = np.vstack([pin.getFrameJacobian(robot.model, data, fb, pin.ReferenceFrame.LOCAL)
+                            - pin.getFrameJacobian(robot.model, data, fa, pin.ReferenceFrame.LOCAL)
+                            for fa, fb in robot.closure_frames])
+            vals.append(Jh @ vh)
+        np.testing.assert_allclose((vals[0] - vals[1]) / (2 * h), 0.0, atol=1e-6)
+
+
+# --- dynamics --------------------------------------------------------------------------------------
+
+def test_shapes(params):
+    q = params.workspace_center + params.c
+    z = np.zeros(3)
+    assert pm.inverse_dynamics(params, q, z, z).shape == (3,)
+    assert pm.inverse_dynamics(params, [q, q], [z, z], [z, z]).shape == (2, 3)
+    assert pm.forward_dynamics(params, q, z, z).shape == (3,)
+    assert pm.forward_dynamics(params, [q], [z], [z]).shape == (1, 3)
+
+
+def test_energy_balance_of_inverse_dynamics(params):
+    """Power of the motors = d/dt (kinetic + potential energy), energies from Pinocchio."""
+    t = np.linspace(0.2, 1.2, 101)
+    qa, qd, qdd = harmonic(params, t)
+    tau = pm.inverse_dynamics(params, qa, qd, qdd)
+    power = np.sum(tau * qd, axis=1)
+    h = 1e-5
+    robot = pm.build_model(params)
+    model, data = robot.model, robot.model.createData()
+
+    def energy(tt):
+        q, v = pm.joint_state(params, *harmonic(params, tt)[:2])[:2]
+        out = []
+        for k in range(len(tt)):
+            out.append(pin.computeKineticEnergy(model, data, q[k], v[k])
+                       + pin.computePotentialEnergy(model, data, q[k]))
+        return np.array(out)
+
+    dE = (energy(t + h) - energy(t - h)) / (2 * h)
+    assert np.max(np.abs(power - dE)) < 1e-6 * np.max(np.abs(power))
+
+
+def test_simulate_conserves_energy_without_motors(params):
+    q0 = params.workspace_center + params.c
+    sim = pm.simulate(params, q0, np.array([0.1, -0.2, 0.05]), lambda t, qa, qda: np.zeros(3), 1e-3, 0.15)
+    robot = pm.build_model(params)
+    model, data = robot.model, robot.model.createData()
+    E = np.array([pin.computeKineticEnergy(model, data, q, v) + pin.computePotentialEnergy(model, data, q)
+                  for q, v in zip(sim.q, sim.v)])
+    assert np.max(np.abs(E - E[0])) < 1e-6 * np.max(np.abs(E))
+    assert np.max(sim.residual) < 1e-9
+    # Free fall of the platform along gravity (the sliders carry every mass, all of it falls).
+    assert np.all(np.diff(sim.qda @ params.gravity) > 0)
+
+
+def test_forward_dynamics_matches_own_inverse_dynamics(params):
+    qa, qd, qdd = random_states(params, 200, seed=4)
+    tau = pm.inverse_dynamics(params, qa, qd, qdd)
+    np.testing.assert_allclose(pm.forward_dynamics(params, qa, qd, tau), qdd, atol=1e-8)
+
+
+# --- errors ----------------------------------------------------------------------------------------
+
+def test_bad_shapes_and_values(params):
+    q = params.workspace_center + params.c
+    z = np.zeros(3)
+    with pytest.raises(InputError, match="'qa'"):
+        pm.inverse_dynamics(params, np.zeros(4), z, z)
+    with pytest.raises(InputError, match="'qda'"):
+        pm.inverse_dynamics(params, q, np.zeros((2, 2)), z)
+    with pytest.raises(InputError, match="same shape"):
+        pm.inverse_dynamics(params, [q, q], [z, z], [z])
+    with pytest.raises(InputError, match="sample 1"):
+        pm.inverse_dynamics(params, [q, q], [z, [0.0, np.nan, 0.0]], [z, z])
+    with pytest.raises(InputError, match="'tau'"):
+        pm.forward_dynamics(params, q, z, [np.inf, 0.0, 0.0])
+    with pytest.raises(InputError):
+        pm.inverse_dynamics(params, "abc", z, z)
+    with pytest.raises(InputError):
+        pm.simulate(params, [q, q], z, lambda t, a, b: z, 1e-3, 0.01)
+    with pytest.raises(InputError, match="step 0"):
+        pm.simulate(params, q, z, lambda t, a, b: np.zeros(2), 1e-3, 0.01)
+
+
+def test_outside_the_workspace_names_the_sample(params):
+    qa, qd, qdd = random_states(params, 5, seed=5)
+    qa[3, 1] = params.workspace_bounds[1][1] + params.c + 0.01
+    with pytest.raises(ReachError, match=r"^sample 3: slider 2 .* outside the workspace cube"):
+        pm.inverse_dynamics(params, qa, qd, qdd)
+    with pytest.raises(ReachError, match="sample 3"):
+        pm.forward_dynamics(params, qa, qd, qdd)
+
+
+def test_outside_the_stroke_names_the_sample(params):
+    narrow = dataclasses.replace(params, q3_range=(0.3, 1.1))
+    lo = narrow.workspace_bounds[0] + narrow.c
+    qa = np.array([narrow.workspace_center + narrow.c, lo])  # the low corner brings D_i near each axis
+    with pytest.raises(ReachError, match=r"^sample 1: leg \d needs q3 = .* outside its stroke"):
+        pm.inverse_dynamics(narrow, qa, np.zeros((2, 3)), np.zeros((2, 3)))
+
+
+def test_near_a_singularity(params):
+    """D_1 on leg 1's axis (q_{3,1} = 0): the closure refuses the state."""
+    e = params.e / np.sqrt(2.0)
+    p = np.array([0.5, e, e])  # D_1 = p + e_1 = (0.5, 0, 0)
+    wide = dataclasses.replace(params, workspace_center=p, q3_range=(1e-12, 2.0))
+    with pytest.raises((ReachError, ClosureError), match="sample 0"):
+        pm.inverse_dynamics(wide, p + wide.c, np.zeros(3), np.zeros(3))
+
+
+def test_newton_failure_is_never_silent(params, monkeypatch):
+    robot = pm.build_model(params)
+    poor = closure_mod.geometric_guess
+
+    def bad_guess(robot_, params_, qa):
+        q = poor(robot_, params_, qa)
+        q[robot_.passive] += 0.2
+        return q
+
+    monkeypatch.setattr(closure_mod, "geometric_guess", bad_guess)
+    monkeypatch.setattr(closure_mod, "MAX_ITERATIONS", 2)
+    q = params.workspace_center + params.c
+    with pytest.raises(ClosureError, match=r"^sample 0: Newton did not close the loops"):
+        pm.inverse_dynamics(params, q, np.zeros(3), np.zeros(3))
+    assert robot is pm.build_model(params)  # cached per Params object
+
+
+# --- against the paper's model (icaro.screw_model) -------------------------------------------------
+
+N_RANDOM = 1000
+
+
+@pytest.fixture(scope="module")
+def compared(params):
+    import icaro.screw_model as screw_model
+
+    qa, qd, qdd = random_states(params, N_RANDOM, seed=20130185)
+    tau_screw = screw_model.inverse_dynamics(params, qa, qd, qdd).total
+    start = time.perf_counter()
+    tau_pin = pm.inverse_dynamics(params, qa, qd, qdd)
+    per_sample = (time.perf_counter() - start) / N_RANDOM
+    print(f"\npinocchio_model.inverse_dynamics: {per_sample * 1e6:.0f} us per sample over {N_RANDOM} samples")
+    return qa, qd, qdd, tau_screw, tau_pin
+
+
+def _relative(tau_a, tau_b):
+    return np.max(np.abs(tau_a - tau_b), axis=0) / np.max(np.abs(tau_b), axis=0)
+
+
+def test_agrees_with_the_screw_model(compared):
+    *_, tau_screw, tau_pin = compared
+    eps = _relative(tau_pin, tau_screw)
+    print(f"\nlargest relative disagreement per axis: {eps}")
+    assert np.all(eps < 1e-9), eps
+
+
+def test_agrees_with_the_screw_model_along_a_trajectory(params):
+    """Same check where Newton runs (warm-started from the previous sample, not the geometric start)."""
+    import icaro.screw_model as screw_model
+
+    qa, qd, qdd = harmonic(params, np.linspace(0.0, 3.0, 301))
+    eps = _relative(pm.inverse_dynamics(params, qa, qd, qdd), screw_model.inverse_dynamics(params, qa, qd, qdd).total)
+    assert np.all(eps < 1e-9), eps
+
+
+def test_round_trip_through_forward_dynamics(params, compared):
+    qa, qd, qdd, tau_screw, _ = compared
+    back = pm.forward_dynamics(params, qa, qd, tau_screw)
+    print(f"\nround trip max |qdd error|: {np.max(np.abs(back - qdd)):.3g} m/s^2")
+    np.testing.assert_allclose(back, qdd, rtol=0, atol=1e-8)
+
+
+@pytest.mark.parametrize("body", ["link2", "platform", "link1", "slider"])
+def test_a_one_percent_mass_change_is_detected(params, compared, body):
+    import icaro.screw_model as screw_model
+
+    qa, qd, qdd, tau_screw, tau_pin = compared
+    heavier = params.with_body(body, mass=1.01 * params.body(body).mass)
+    eps_pin = _relative(pm.inverse_dynamics(heavier, qa[:200], qd[:200], qdd[:200]), tau_screw[:200])
+    eps_screw = _relative(tau_pin[:200], screw_model.inverse_dynamics(heavier, qa[:200], qd[:200], qdd[:200]).total)
+    assert np.max(eps_pin) > 1e-4 and np.max(eps_screw) > 1e-4
+
+
+def test_simulation_follows_the_screw_model_feedforward(params):
+    """The screw model's forces along a motion, applied open loop, reproduce that motion."""
+    import icaro.screw_model as screw_model
+
+    def tau_of_t(t, qa, qda):
+        return screw_model.inverse_dynamics(params, *harmonic(params, t)).total
+
+    q0, qd0, _ = harmonic(params, 0.0)
+    sim = pm.simulate(params, q0, qd0, tau_of_t, 2e-3, 0.4)
+    ref_q, ref_qd, ref_qdd = harmonic(params, sim.t)
+    assert np.max(np.abs(sim.qa - ref_q)) < 1e-7
+    assert np.max(np.abs(sim.qdda - ref_qdd)) < 1e-5
+    assert np.max(sim.residual) < 1e-10
+
+
+# --- the inertia shared across the welds (loader) --------------------------------------------------
+
+def _unshared(params):
+    """The tree exactly as the URDF has it (massless leaves on legs 2, 3) and its 6D welds."""
+    robot = pm.build_model(params)
+    model = pin.buildModelFromXML(pm.urdf_text(params))
+    model.gravity.linear = params.gravity
+    cms = pin.StdVec_RigidConstraintModel()
+    for cm in robot.constraint_models:
+        cms.append(pin.RigidConstraintModel(cm))
+    return model, cms
+
+
+def test_massless_leaves_defeat_constraint_dynamics_hence_the_share(params):
+    """Why the loader shares the platform's inertia: without it pin.constraintDynamics gives NaN."""
+    model, cms = _unshared(params)
+    data = model.createData()
+    cds = pin.StdVec_RigidConstraintData()
+    for cm in cms:
+        cds.append(cm.createData())
+    pin.initConstraintDynamics(model, data, cms, cds)
+    st = pm.joint_state(params, params.workspace_center + params.c, np.zeros(3))
+    ddq = pin.constraintDynamics(model, data, st.q, st.v, np.zeros(15), cms, cds, pin.ProximalSettings(1e-13, 0.0, 10))
+    assert not np.all(np.isfinite(ddq))
+
+
+def test_the_share_changes_no_actuator_force(params):
+    """rnea on the URDF's own tree (platform whole on leg 1) gives the same tau_a as the shared tree."""
+    model, _ = _unshared(params)
+    data = model.createData()
+    robot = pm.build_model(params)
+    qa, qd, qdd = random_states(params, 100, seed=6)
+    st = pm.joint_state(params, qa, qd, qdd)
+    rdata, _ = robot.create_data()
+    tau = np.empty((100, 3))
+    for k in range(100):
+        Jc = closure_mod.close_sample(robot, params, rdata, qa[k]).jacobian
+        system = np.zeros((15, 15))
+        system[robot.actuated, np.arange(3)] = 1.0
+        system[:, 3:] = Jc.T
+        tau[k] = np.linalg.solve(system, pin.rnea(model, data, st.q[k], st.v[k], st.a[k]))[:3]
+    np.testing.assert_allclose(tau, pm.inverse_dynamics(params, qa, qd, qdd), rtol=0, atol=1e-10)
+
+
+def test_massless_crosses_as_in_the_paper(params):
+    """The paper's model neglects the U-joint crosses; both models agree on that set too, and forward
+    dynamics still works (the leaves of legs 2, 3 carry their share of the platform)."""
+    import icaro.screw_model as screw_model
+
+    light = params.without("cross")
+    qa, qd, qdd = random_states(light, 200, seed=7)
+    tau_screw = screw_model.inverse_dynamics(light, qa, qd, qdd).total
+    tau_pin = pm.inverse_dynamics(light, qa, qd, qdd)
+    assert np.all(_relative(tau_pin, tau_screw) < 1e-9)
+    np.testing.assert_allclose(pm.forward_dynamics(light, qa, qd, tau_screw), qdd, rtol=0, atol=1e-8)
+    # and the crosses matter: the full set differs
+    assert np.max(_relative(pm.inverse_dynamics(params, qa, qd, qdd), tau_screw)) > 1e-4
