@@ -32,5 +32,5 @@ def same_shape(names: tuple[str, ...], arrays: tuple[np.ndarray, ...]) -> None:
     for n, a in zip(names[1:], arrays[1:]):
         if a.shape != arrays[0].shape:
             raise InputError(
-                f"argument '{n}': expected the shape of '{names[0]}' {arrays[0].shape}, got {a.shape}"
+                f"argument '{n}': expected the same shape as '{names[0]}' {arrays[0].shape}, got {a.shape}"
             )

@@ -160,7 +160,7 @@ def test_cross_is_counted(params, states):
 def test_bad_input(params):
     home = actuated_from_platform(params, params.workspace_center)
     z = np.zeros(3)
-    with pytest.raises(icaro.InputError, match="'qda': expected the shape of 'qa'"):
+    with pytest.raises(icaro.InputError, match="'qda': expected the same shape as 'qa'"):
         sm.inverse_dynamics(params, home, np.zeros((2, 3)), z)
     with pytest.raises(icaro.InputError, match="'qdda': non-finite value at sample 0"):
         sm.inverse_dynamics(params, home, z, [0, np.inf, 0])

@@ -28,7 +28,7 @@ import pinocchio as pin
 
 from ..errors import ClosureError, InputError, ReachError
 from ..params import Params
-from ._inputs import as_samples, same_shape
+from .._arrays import as_states as as_samples, same_shape
 from .loader import RobotModel, build_model
 from .urdf import LEG_ROTATIONS, attachment_offset
 
@@ -238,7 +238,7 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
         if qda is None:
             raise InputError("argument 'qdda': needs qda as well")
         arrays["qdda"] = as_samples("qdda", qdda)[0]
-    same_shape(arrays)
+    same_shape(tuple(arrays), tuple(arrays.values()))
     robot = build_model(params)
     data, _ = robot.create_data()
     n, nv = a_qa.shape[0], robot.model.nv

@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from ..errors import ClosureError, InputError
 from ..params import Params
-from ._inputs import as_samples, same_shape
+from .._arrays import as_states as as_samples, same_shape
 from .closure import close_sample, _check_stroke, _check_workspace
 from .loader import RobotModel, build_model
 
@@ -58,7 +58,7 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
     a_qa, single = as_samples("qa", qa)
     a_qd, _ = as_samples("qda", qda)
     a_qdd, _ = as_samples("qdda", qdda)
-    same_shape({"qa": a_qa, "qda": a_qd, "qdda": a_qdd})
+    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
     robot = build_model(params)
     model = robot.model
     data, _ = robot.create_data()
@@ -107,7 +107,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     a_qa, single = as_samples("qa", qa)
     a_qd, _ = as_samples("qda", qda)
     a_tau, _ = as_samples("tau", tau)
-    same_shape({"qa": a_qa, "qda": a_qd, "tau": a_tau})
+    same_shape(("qa", "qda", "tau"), (a_qa, a_qd, a_tau))
     robot = build_model(params)
     data, cdatas = robot.create_data()
     pin.initConstraintDynamics(robot.model, data, robot.constraint_models, cdatas)
