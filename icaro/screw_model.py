@@ -290,20 +290,20 @@ def _inverse_dynamics_block(params, k, g, a, ad, add, model, offset) -> np.ndarr
 def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
     """The scalar path for one state (a control loop's call): the arithmetic of :func:`_leg_forces` on floats."""
     try:
-        q, v, acc = (x.tolist() if isinstance(x, np.ndarray) else [float(y) for y in x] for x in (qa, qda, qdda))
+        q, v, acc = (x.tolist() if type(x) is np.ndarray else [float(y) for y in x] for x in (qa, qda, qdda))
         ok = len(v) == len(acc) == 3 and math.isfinite(sum(q) + sum(v) + sum(acc))
     except (TypeError, ValueError):
         ok = False
     if not ok:
         _states(qa, qda, qdda)  # raises the error the batch path gives
     diagonal = model == "diagonal_mass"
-    t_M, t_V, t_G = [0.0] * 3, [0.0] * 3, [0.0] * 3
-    for perm in _PERM_T:
-        i0, i1, i2 = perm
+    c = k.c
+    M, V, G = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+    for i0, i1, i2 in _PERM_T:
         a_leg = (acc[i0], acc[i1], acc[i2])
         try:
             tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(
-                k, (q[i0] - k.c, q[i1] - k.c, q[i2] - k.c), (v[i0], v[i1], v[i2]), a_leg, (g[i0], g[i1], g[i2]),
+                k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), a_leg, (g[i0], g[i1], g[i2]),
                 mass=diagonal)
         except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
             q3 = 0.0
@@ -311,16 +311,17 @@ def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
             check_reach(params, np.array(q))
         if diagonal:
             tau_M = (k.m_a * a_leg[0], M_leg[0] * a_leg[1], M_leg[1] * a_leg[2])
-        for j in range(3):
-            t_M[perm[j]] += tau_M[j]
-            t_V[perm[j]] += tau_V[j]
-            t_G[perm[j]] += tau_G[j]
+        # Back to {0}: component j of leg coordinates is component perm[j] of {0}.
+        M[i0] += tau_M[0]; M[i1] += tau_M[1]; M[i2] += tau_M[2]  # noqa: E702
+        V[i0] += tau_V[0]; V[i1] += tau_V[1]; V[i2] += tau_V[2]  # noqa: E702
+        G[i0] += tau_G[0]; G[i1] += tau_G[1]; G[i2] += tau_G[2]  # noqa: E702
     m_T = k.m_T
-    M = [t_M[j] + m_T * acc[j] for j in range(3)]
-    V = [0.0] * 3 if model == "no_coriolis" else t_V
-    G = [t_G[j] - m_T * g[j] for j in range(3)]
-    out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2]] + M + V + G).reshape(4, 3)
-    return Forces(out[0], out[1], out[2], out[3])
+    M = [M[0] + m_T * acc[0], M[1] + m_T * acc[1], M[2] + m_T * acc[2]]
+    if model == "no_coriolis":
+        V = [0.0, 0.0, 0.0]
+    G = [G[0] - m_T * g[0], G[1] - m_T * g[1], G[2] - m_T * g[2]]
+    out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2]] + M + V + G)
+    return Forces(out[0:3], out[3:6], out[6:9], out[9:12])
 
 
 _PERM_T = tuple(tuple(int(x) for x in row) for row in _PERM)

@@ -1,0 +1,28 @@
+"""icaro bench: runs end to end on small sizes and writes every documented key (no time is asserted)."""
+
+from __future__ import annotations
+
+import json
+
+from icaro import cli
+
+KEYS = ("screw_full_batch_us", "screw_no_coriolis_batch_us", "screw_diagonal_mass_batch_us",
+        "screw_full_single_us", "pinocchio_us", "ratio_batch", "ratio_single", "peak_mib_1e6", "seconds_1e6")
+
+
+def test_bench_writes_its_figures(tmp_path, capsys):
+    out = tmp_path / "b" / "bench.json"
+    code = cli.main(["bench", "--samples", "500", "--pinocchio-samples", "5", "--repeats", "2",
+                     "--big-samples", "2000", "--no-validate", "--json", str(out)])
+    assert code == 0
+    data = json.loads(out.read_text())
+    for key in KEYS:
+        assert data[key] > 0, key
+    assert data["ratio_batch"] == data["pinocchio_us"] / data["screw_full_batch_us"]
+    assert "| ratio Pinocchio / screw model, batch |" in capsys.readouterr().out
+
+
+def test_bench_rejects_bad_sizes(capsys):
+    assert cli.main(["bench", "--samples", "0", "--no-validate"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--samples" in err[0]
