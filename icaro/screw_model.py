@@ -41,7 +41,7 @@ from ._arrays import as_states, same_shape
 from .errors import InputError
 from .kinematics import check_reach
 from .params import Params
-from .screws import body_kinematics, body_masses
+from .screws import body_kinematics, body_masses, body_twists
 
 Model = Literal["full", "no_coriolis", "diagonal_mass"]
 MODELS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
@@ -387,12 +387,11 @@ def inverse_dynamics_by_bodies(
 
 def kinetic_energy(params: Params, qa: object, qda: object) -> np.ndarray:
     """Kinetic energy of all bodies, J, shape () or (N,): Σ ½ m v_G² + ½ ωᵀ ^0I ω (from eq. 28's twists)."""
-    a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    same_shape(("qa", "qda"), (a, ad))
-    kin = body_kinematics(params, a, ad)
-    twist = np.einsum("nbkj,nj->nbk", kin.jacobian, ad)
-    T = virtual_work.kinetic_energy(twist, body_masses(params), kin.inertia)
+    twist = body_twists(params, qa, qda)
+    single = twist.ndim == 2
+    a = np.asarray(qa, dtype=float).reshape(-1, 3)
+    inertia = body_kinematics(params, a, np.zeros_like(a)).inertia
+    T = virtual_work.kinetic_energy(twist.reshape(inertia.shape[:2] + (6,)), body_masses(params), inertia)
     return T[0] if single else T
 
 

@@ -209,7 +209,7 @@ def _json_default(x: Any) -> Any:
 
 
 def _clean(x: Any) -> Any:
-    """Non-finite floats as null-free strings are not JSON: write them as "nan"/"inf" strings."""
+    """Non-finite floats are not JSON: write them as the strings "nan", "inf" (and still fail)."""
     if isinstance(x, float) and not np.isfinite(x):
         return str(x)
     if isinstance(x, dict):
