@@ -1,0 +1,254 @@
+"""The validation reports: report.html (self-contained: figures embedded as base64 PNG, no network)
+and report.pdf (a summary page with the table, the findings beside the paper's, then the figures).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import textwrap
+from pathlib import Path
+from typing import Any, Sequence
+
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")  # before anything imports pyplot: no display, fast raster
+
+from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from .figures import case_figures  # noqa: E402
+
+PNG_DPI = 80
+FIGURE_CAPTIONS = {
+    "error": "Actuator forces of the multibody model (reference) and of the paper's model, and their "
+             "eq. 48 error per axis (log scale; the dotted line is the gate).",
+    "contributions": "The three contributions of eq. 47 to each motor's force: inertia, Coriolis/centripetal, "
+                     "gravity (paper's model).",
+    "diagonal_mass": "Inertia term with the full mass matrix M and with its diagonal M' (eqs 49, 50), and the "
+                     "eq. 51 error.",
+    "sketch": "The robot at a few instants, the platform's path and the workspace cube (frame {0}).",
+}
+
+
+def _num(x: float, digits: int = 3) -> str:
+    """A number for people: 3 significant digits, no exponent above 1e-3 (99.96 -> '100.0')."""
+    if not np.isfinite(x):
+        return str(x)
+    if abs(x) >= 10:
+        return f"{x:.1f}"
+    if abs(x) >= 1e-3 or x == 0:
+        return f"{x:.{digits}g}"
+    return f"{x:.{max(digits - 1, 1)}e}"
+
+
+def _pct(values: Sequence[float], digits: int = 3) -> str:
+    return " / ".join(_num(100 * float(v), digits) for v in values)
+
+
+def our_finding(c: dict[str, Any]) -> str:
+    """Our finding for one case, from its summary entry (the numbers, phrased like the paper's)."""
+    sh = c["shares"]
+    peak = {k: max(v) for k, v in sh.items()}
+    dominant = max(peak, key=peak.get)
+    names = {"inertia": "inertia (tau_M)", "coriolis": "Coriolis/centripetal (tau_V)", "gravity": "gravity (tau_G)"}
+    verdict = "under" if c["passed"] else "NOT under"
+    gate_note = "" if c["gated"] else " (ungated case)"
+    parts = [
+        f"eq. 48: max {_pct(c['max_error'])} %, mean {_pct(c['mean_error'])} % per axis, "
+        f"{verdict} the gate{gate_note}",
+        f"{names[dominant]} dominates",
+        f"tau_V share {_pct(sh['coriolis'], 2)} % "
+        f"({'negligible' if peak['coriolis'] < 0.02 else 'small' if peak['coriolis'] < 0.1 else 'NOT negligible'})",
+        f"max|tau_M,i| = {_pct(sh['inertia'], 2)} % of max|tau_i|",
+        f"tau_G share {_pct(sh['gravity'], 2)} %",
+        f"M' overestimates |tau_M| by up to {max(c['eq51_max_overestimate_N']):.3g} N, "
+        f"eq. 51 max {_pct(c['eq51_max_error'])} %",
+    ]
+    lim = c["motor_limits"]
+    parts.append(f"peak force {max(lim['max_force']):.4g} N ({100 * max(lim['force_ratio']):.3g} % of the limit"
+                 f"{', EXCEEDED' if lim['force_exceeded'] else ''}), peak slider speed "
+                 f"{max(lim['max_speed']):.3g} m/s{' (EXCEEDED)' if lim['speed_exceeded'] else ''}")
+    return "; ".join(parts) + "."
+
+
+TABLE_HEADER = ("case", "gated", "samples", "max eq.48 [%] (1/2/3)", "mean eq.48 [%]", "result",
+                "max eq.51 [%]", "share M/V/G [%] (max over motors)", "peak |tau| [N]", "limits")
+
+
+def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
+    """The summary table, one row per case (strings), columns :data:`TABLE_HEADER`."""
+    rows = []
+    for name, c in summary["cases"].items():
+        sh, lim = c["shares"], c["motor_limits"]
+        flags = [f for f, on in (("force", lim["force_exceeded"]), ("speed", lim["speed_exceeded"])) if on]
+        rows.append((
+            name,
+            "yes" if c["gated"] else "no",
+            str(c["samples"]),
+            _pct(c["max_error"], 2),
+            _pct(c["mean_error"], 2),
+            ("pass" if c["passed"] else "FAIL") if c["gated"] else
+            ("under gate (ungated)" if c["passed"] else "over gate (ungated)"),
+            _num(100 * max(c["eq51_max_error"])),
+            " / ".join(_num(100 * max(sh[k])) for k in ("inertia", "coriolis", "gravity")),
+            f"{max(lim['max_force']):.4g}",
+            ("exceeded: " + ", ".join(flags)) if flags else "within",
+        ))
+    return rows
+
+
+def format_table(summary: dict[str, Any]) -> str:
+    """The summary table as plain text (for the terminal)."""
+    rows = [TABLE_HEADER] + table_rows(summary)
+    widths = [max(len(r[k]) for r in rows) for k in range(len(TABLE_HEADER))]
+    lines = ["  ".join(v.ljust(w) for v, w in zip(r, widths)).rstrip() for r in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    verdict = "PASSED" if summary["passed"] else "FAILED"
+    lines.append(f"gate {100 * summary['gate']:g} % on every gated case: {verdict}")
+    return "\n".join(lines)
+
+
+# ----------------------------------------------------------------------------------------------
+
+
+def _png(fig: Figure) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=PNG_DPI)
+    return buf.getvalue()
+
+
+def _text_page(title: str, blocks: Sequence[tuple[str, Sequence[str]]], *, size=(11.69, 8.27)) -> Figure:
+    """A text page for the PDF: a title, then (heading, paragraphs) blocks, wrapped."""
+    fig = Figure(figsize=size)
+    fig.text(0.05, 0.95, title, fontsize=14, weight="bold", va="top")
+    y = 0.90
+    for head, paragraphs in blocks:
+        fig.text(0.05, y, head, fontsize=9, weight="bold", va="top")
+        y -= 0.026
+        for body in paragraphs:
+            for line in textwrap.wrap(body, 160, subsequent_indent="    "):
+                fig.text(0.07, y, line, fontsize=7.2, va="top", family="monospace")
+                y -= 0.019
+        y -= 0.012
+    return fig
+
+
+def _summary_page(summary: dict[str, Any]) -> Figure:
+    fig = Figure(figsize=(11.69, 8.27))
+    verdict = "PASSED" if summary["passed"] else "FAILED"
+    fig.text(0.04, 0.95, "I.Ca.Ro. validation: the paper's model against the multibody model (eq. 48)",
+             fontsize=14, weight="bold", va="top")
+    info = [
+        f"gate: max eq. 48 error < {100 * summary['gate']:g} % on every axis of every gated case: {verdict}",
+        f"paper's model parameters: {summary.get('params')}",
+        f"multibody parameters: {summary.get('multibody_params')}",
+        f"shares: {summary['share_definition']}",
+        f"created {summary.get('created', '')}; models computed in {summary['timing_s']['models']:.2f} s",
+    ]
+    for k, line in enumerate(info):
+        fig.text(0.04, 0.89 - 0.03 * k, line, fontsize=8.5, va="top")
+    ax = fig.add_axes((0.02, 0.05, 0.96, 0.65))
+    ax.axis("off")
+    rows = table_rows(summary)
+    labels = [h.replace(" (", "\n(") for h in TABLE_HEADER]
+    chars = [max([len(r[k]) for r in rows] + [max(len(x) for x in labels[k].split("\n"))]) + 2
+             for k in range(len(labels))]
+    tab = ax.table(cellText=rows, colLabels=labels, loc="upper center", cellLoc="center",
+                   colWidths=[w / sum(chars) for w in chars])
+    tab.auto_set_font_size(False)
+    tab.set_fontsize(7.5)
+    tab.scale(1.0, 2.2)
+    for (r, col), cell in tab.get_celld().items():
+        if r == 0:
+            cell.set_facecolor("#dde4ee")
+            cell.set_height(cell.get_height() * 1.4)
+        elif col == 5:
+            cell.set_facecolor("#d9f2d9" if rows[r - 1][5] == "pass" else "#f8d7d7" if "FAIL" in rows[r - 1][5]
+                               and rows[r - 1][1] == "yes" else "#fff2cc")
+    return fig
+
+
+_CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1150px;margin:2em auto;
+padding:0 1em;color:#222;line-height:1.4}
+h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;font-size:0.85em;margin:1em 0}
+th,td{border:1px solid #bbb;padding:4px 8px;text-align:center}th{background:#dde4ee}
+td.pass{background:#d9f2d9}td.fail{background:#f8d7d7}td.ungated{background:#fff2cc}
+table.find td{text-align:left;vertical-align:top;width:50%}
+figure{margin:1em 0}figure img{max-width:100%}figcaption{font-size:0.85em;color:#555}
+.verdict-pass{color:#1a7f1a;font-weight:bold}.verdict-fail{color:#b00;font-weight:bold}
+code{background:#f3f3f3;padding:0 3px}
+"""
+
+
+def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
+    e = html.escape
+    ok = summary["passed"]
+    out = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
+           "<title>I.Ca.Ro. validation report</title>", f"<style>{_CSS}</style></head><body>",
+           "<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
+           f"<p>Gate: max<sub>t</sub> &epsilon;<sub>i</sub> (eq. 48) &lt; {100 * summary['gate']:g} % on every axis "
+           f"of every gated case: <span class='verdict-{'pass' if ok else 'fail'}'>{'PASSED' if ok else 'FAILED'}"
+           "</span></p>",
+           f"<p>Paper's model parameters: <code>{e(str(summary.get('params')))}</code><br>"
+           f"Multibody parameters: <code>{e(str(summary.get('multibody_params')))}</code><br>"
+           f"Created {e(summary.get('created', ''))}; models computed in {summary['timing_s']['models']:.2f} s.</p>",
+           "<p>&epsilon;<sub>i</sub>(t) = |&tau;<sub>r,i</sub> &minus; &tau;<sub>m,i</sub>| / max<sub>t</sub>"
+           "|&tau;<sub>r,i</sub>| (eq. 48), &tau;<sub>r</sub> the multibody reference, &tau;<sub>m</sub> the paper's "
+           "model; &epsilon;'<sub>i</sub> = |&tau;<sub>M,i</sub> &minus; &tau;<sub>M',i</sub>| / max<sub>t</sub>"
+           f"|&tau;<sub>M,i</sub>| (eq. 51). Shares: {e(summary['share_definition'])}.</p>",
+           "<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in TABLE_HEADER) + "</tr>"]
+    for row in table_rows(summary):
+        cls = "pass" if row[5] == "pass" else ("ungated" if row[1] == "no" else "fail")
+        out.append("<tr>" + "".join(f"<td class='{cls}'>{e(v)}</td>" if k == 5 else f"<td>{e(v)}</td>"
+                                     for k, v in enumerate(row)) + "</tr>")
+    out.append("</table>")
+    for name, c in summary["cases"].items():
+        out.append(f"<h2 id='{e(name)}'>{e(name)}: {e(c['title'])}</h2>")
+        if c.get("description"):
+            out.append(f"<p>{e(c['description'])}</p>")
+        if not c["gated"]:
+            out.append(f"<p><b>Ungated:</b> {e(c['gated_note'])}</p>")
+        out.append(f"<p><small>Numbers from: {e(c.get('source', ''))} &mdash; case file <code>{e(c['file'])}</code>; "
+                   f"{c['samples']} samples over {c['duration_s']:.3g} s.</small></p>")
+        figs = f" ({e(c['paper_figures'])})" if c.get("paper_figures") else ""
+        out.append("<table class='find'><tr><th>the paper's finding" + figs + "</th><th>ours</th></tr>"
+                   f"<tr><td>{e(c['paper_finding'])}</td><td>{e(c['our_finding'])}</td></tr></table>")
+        for key, data in pngs.get(name, {}).items():
+            b64 = base64.b64encode(data).decode("ascii")
+            out.append(f"<figure><img alt='{e(name)} {e(key)}' src='data:image/png;base64,{b64}'>"
+                       f"<figcaption>{e(FIGURE_CAPTIONS[key])}</figcaption></figure>")
+    out.append("</body></html>")
+    return "\n".join(out)
+
+
+def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence[Any]) -> None:
+    """Write ``figures/<case>_<figure>.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
+    folder = Path(folder)
+    (folder / "figures").mkdir(exist_ok=True)
+    for r in results:  # the texts the reports show beside the paper's
+        summary["cases"][r.case.name]["description"] = r.case.description
+        summary["cases"][r.case.name]["source"] = r.case.source
+    pngs: dict[str, dict[str, bytes]] = {}
+    with PdfPages(folder / "report.pdf") as pdf:
+        pdf.savefig(_summary_page(summary))
+        blocks = []
+        for name, c in summary["cases"].items():
+            blocks.append((f"{name}: {c['title']}", [
+                f"PAPER ({c.get('paper_figures', '')}): {c['paper_finding']}",
+                f"OURS: {c['our_finding']}"] + ([] if c["gated"] else [f"UNGATED: {c['gated_note']}"])))
+        pdf.savefig(_text_page("The paper's findings (MODEL.md section 6) and ours", blocks))
+        for r in results:
+            pngs[r.case.name] = {}
+            for key, fig in case_figures(r).items():
+                data = _png(fig)
+                (folder / "figures" / f"{r.case.name}_{key}.png").write_bytes(data)
+                pngs[r.case.name][key] = data
+                pdf.savefig(fig)
+        info = pdf.infodict()
+        info["Title"] = "I.Ca.Ro. validation report"
+    (folder / "report.html").write_text(_html(summary, pngs), encoding="utf-8")
