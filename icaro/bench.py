@@ -37,6 +37,7 @@ from typing import Callable
 import numpy as np
 
 from . import screw_model, trajectories
+from ._files import write_atomic
 from .errors import InputError
 from .params import Params, load_params
 
@@ -199,8 +200,5 @@ def _main(args: argparse.Namespace) -> int:
                  big_samples=args.big_samples, validate=not args.no_validate, progress=lambda s: print(f"[bench] {s}", file=sys.stderr, flush=True))
     print(format_table(result))
     if args.json is not None:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        tmp = args.json.with_name(args.json.name + ".tmp")
-        tmp.write_text(json.dumps(result, indent=2) + "\n")
-        os.replace(tmp, args.json)
+        write_atomic(args.json, json.dumps(result, indent=2) + "\n")
     return 0

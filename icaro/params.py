@@ -23,7 +23,6 @@ passive prismatic joint 3: its lower end is the singularity margin, its upper en
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -31,6 +30,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ._files import parse_toml, read_toml
 from .errors import ParamsError
 
 BODY_NAMES: tuple[str, ...] = ("slider", "link1", "link2", "cross", "platform")
@@ -164,17 +164,11 @@ def load_params(path: str | Path | None = None) -> Params:
     """
     if path is None:
         ref = resources.files("icaro") / "data" / "icaro.toml"
-        text, source = ref.read_text(encoding="utf-8"), str(ref)
+        source = str(ref)
+        raw = parse_toml(ref.read_text(encoding="utf-8"), source, ParamsError)
     else:
         source = str(path)
-        try:
-            text = Path(path).read_text(encoding="utf-8")
-        except OSError as exc:
-            raise ParamsError(f"{source}: cannot read the parameter file ({exc.strerror or exc})") from None
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ParamsError(f"{source}: not valid TOML ({exc})") from None
+        raw = read_toml(path, "parameter file", ParamsError)
     return params_from_dict(raw, source=source)
 
 

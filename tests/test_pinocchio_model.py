@@ -21,7 +21,7 @@ from icaro.pinocchio_model import closure as closure_mod
 
 PACKAGE_DIR = Path(pm.__file__).resolve().parent
 PAPER_MODULES = ("icaro.kinematics", "icaro.screws", "icaro.screw_model", "icaro.virtual_work")
-ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro._arrays", "icaro.pinocchio_model")
+ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro._arrays", "icaro._files", "icaro.pinocchio_model")
 
 
 @pytest.fixture(scope="module")

@@ -25,14 +25,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
 import numpy as np
 
+from .._files import write_atomic
 from ..params import Params, load_params
 
 LEG_ROTATIONS: tuple[np.ndarray, ...] = (
@@ -256,22 +255,6 @@ def sidecar_path(urdf_path: str | Path) -> Path:
     return Path(urdf_path).with_suffix(".yaml")
 
 
-def _write_atomic(path: Path, text: str) -> None:
-    # A temp file in the same directory then os.replace: a reader never sees a half-written file.
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
-
-
 @dataclass(frozen=True)
 class WrittenFiles:
     """Paths written by :func:`write_urdf`."""
@@ -283,9 +266,9 @@ class WrittenFiles:
 def write_urdf(params: Params, out: str | Path) -> WrittenFiles:
     """Write the URDF of ``params`` to ``out`` and its YAML sidecar beside it (same stem, .yaml)."""
     out = Path(out)
-    _write_atomic(out, urdf_text(params))
+    write_atomic(out, urdf_text(params))
     side = sidecar_path(out)
-    _write_atomic(side, yaml_text(params))
+    write_atomic(side, yaml_text(params))
     return WrittenFiles(out, side)
 
 

@@ -27,7 +27,6 @@ name. Schema (SI units; points are platform positions p relative to home,
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
@@ -35,6 +34,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from .. import trajectories
+from .._files import read_toml
 from ..errors import CaseError
 from ..params import BODY_NAMES, Params
 from ..trajectories import Trajectory
@@ -220,14 +220,7 @@ def load_case(path: str | Path) -> Case:
     """
     path = Path(path)
     where = str(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise CaseError(f"{where}: cannot read the case file ({exc.strerror or exc})") from None
-    try:
-        raw = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise CaseError(f"{where}: not valid TOML ({exc})") from None
+    raw = read_toml(path, "case file", CaseError)
     top = _check_table(raw, _TOP_KEYS, "", where)
     motion_raw = top["motion"]
     kind = _check_value(motion_raw.get("kind"), "str", "motion.kind", where) if "kind" in motion_raw else None

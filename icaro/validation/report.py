@@ -188,7 +188,7 @@ code{background:#f3f3f3;padding:0 3px}
 def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
     e = html.escape
     ok = summary["passed"]
-    out = [f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
+    out = ["<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
            "<title>I.Ca.Ro. validation report</title>", f"<style>{_CSS}</style></head><body>",
            "<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
            f"<p>Gate: max<sub>t</sub> &epsilon;<sub>i</sub> (eq. 48) &lt; {100 * summary['gate']:g} % on every axis "
