@@ -44,7 +44,10 @@ def register(subparsers: argparse._SubParsersAction, name: str) -> None:
     """Add the command ``name`` ("validate" or "cases") to ``subparsers``."""
     if name == "validate":
         p = subparsers.add_parser(name, help="run the validation cases and write the reports",
-                                  description=__doc__.split("\n\n")[1])
+                                  description="Run the validation cases (every case of validation/ by default): both models on "
+                                              "the same motions, compared by eq. 48. One progress line per case on stderr, "
+                                              "the summary table on stdout. Exit 0 when every gated case is under the gate, "
+                                              "1 when one is not, 2 on bad input.")
         p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: every case)")
         p.add_argument("--params", type=Path, default=None,
                        help="parameter file of both models (default: the bundled reference set)")
