@@ -43,7 +43,9 @@ def energy_residual(params, n=2001, h=1e-3):
 
 def test_energy_balance_along_a_harmonic_trajectory(params):
     # h = 1e-3 s: truncation ~1e-12 and round-off ~1e-16 |E| / h ~ 1e-11 of the power.
-    assert energy_residual(params) < 1e-9
+    residual = energy_residual(params)
+    print(f"\nenergy balance residual over the harmonic motion: {residual:.2g} of max |tau . qd|")
+    assert residual < 1e-9
 
 
 def test_energy_balance_detects_a_wrong_inertia(params):
