@@ -16,10 +16,10 @@ $(STAMP): pyproject.toml | $(BIN)/python
 
 install: $(STAMP)
 
-## make test: the test suite, then the 1 % gate on every validation case.
+## make test: the 1 % gate on every validation case, then the test suite (whose summary closes the output).
 test: $(STAMP)
+	$(BIN)/icaro validate --no-reports --out reports/gate
 	$(BIN)/python -m pytest -q
-	$(BIN)/icaro validate --out reports/gate
 
 ## make validate: the full validation suite and its reports (HTML, PDF, CSV, JSON) in $(OUT).
 validate: $(STAMP)
