@@ -198,10 +198,10 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         if k == steps:
             break
         # RK4 on (q, v); every joint is one-dof and Euclidean (nq == nv), so pin.integrate is q + dq.
-        a2, _ = accel(t + dt / 2, pin.integrate(model, q, v * dt / 2), v + a1 * dt / 2, k)
         v2 = v + a1 * dt / 2
-        a3, _ = accel(t + dt / 2, pin.integrate(model, q, v2 * dt / 2), v + a2 * dt / 2, k)
+        a2, _ = accel(t + dt / 2, pin.integrate(model, q, v * dt / 2), v2, k)
         v3 = v + a2 * dt / 2
+        a3, _ = accel(t + dt / 2, pin.integrate(model, q, v2 * dt / 2), v3, k)
         v4 = v + a3 * dt
         a4, _ = accel(t + dt, pin.integrate(model, q, v3 * dt), v4, k)
         q = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)

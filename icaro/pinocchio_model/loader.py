@@ -34,7 +34,7 @@ import yaml
 
 from ..errors import ParamsError
 from ..params import Params
-from .urdf import urdf_text, yaml_text
+from .urdf import sidecar_path, urdf_text, yaml_text
 
 BAUMGARTE_OMEGA = 20.0
 """rad/s, natural frequency of the constraint stabilisation: Kp = omega^2, Kd = 2 omega (critical
@@ -170,7 +170,7 @@ def load_model(urdf_path: str | Path, yaml_path: str | Path | None = None, *,
         gravity: m/s^2 in {0} (a URDF carries none), e.g. ``params.gravity``.
     """
     urdf_path = Path(urdf_path)
-    yaml_path = urdf_path.with_suffix(".yaml") if yaml_path is None else Path(yaml_path)
+    yaml_path = sidecar_path(urdf_path) if yaml_path is None else Path(yaml_path)
     try:
         urdf, side = urdf_path.read_text(encoding="utf-8"), yaml_path.read_text(encoding="utf-8")
     except OSError as exc:

@@ -53,12 +53,6 @@ PASSIVE_JOINTS: tuple[str, ...] = tuple(f"leg{i}_q{j}" for i in LEGS for j in (2
 CLOSURES: tuple[tuple[str, str], ...] = tuple((f"leg{i}_D", f"platform_D{i}") for i in (2, 3))
 """(leg-side frame, platform-side frame) of each loop closure; they coincide when assembled."""
 
-# Body of the parameter set carried by each link (the massless links carry none).
-LINK_BODIES: dict[str, str] = {
-    **{f"leg{i}_{b}": b for i in LEGS for b in ("slider", "link1", "link2", "cross")},
-    "platform": "platform",
-}
-
 DEFAULT_URDF = Path("urdf/icaro.urdf")
 """Where ``icaro urdf`` writes by default (relative to the working directory)."""
 
