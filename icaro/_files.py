@@ -32,6 +32,17 @@ def parse_toml(text: str, source: str, error: type[IcaroError]) -> dict[str, Any
         raise error(f"{source}: not valid TOML ({exc})") from None
 
 
+def make_ordinary(path: str | Path, mode: int) -> None:
+    """Give ``path`` the permissions ``mode`` less the process umask (what ``open`` or ``mkdir`` would).
+
+    ``tempfile.mkstemp`` and ``mkdtemp`` create private files; an output renamed from one would
+    otherwise stay readable by its owner only.
+    """
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, mode & ~umask)
+
+
 def write_atomic(path: str | Path, text: str) -> None:
     """Write ``text`` to ``path`` through a temporary file in the same folder and ``os.replace``.
 
@@ -43,9 +54,7 @@ def write_atomic(path: str | Path, text: str) -> None:
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp's file is private; the output is an ordinary file
+        make_ordinary(tmp, 0o666)
         os.replace(tmp, path)
     except BaseException:
         try:

@@ -26,6 +26,7 @@ from typing import Any, Callable, Iterator, Sequence
 
 import numpy as np
 
+from .._files import make_ordinary
 from ..errors import InputError
 from ..params import Params
 from ..trajectories import Trajectory
@@ -180,9 +181,7 @@ def atomic_directory(out: str | Path) -> Iterator[Path]:
         raise InputError(f"--out {out}: exists and is not a directory")
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o777 & ~umask)  # mkdtemp makes it private; the report is an ordinary folder
+    make_ordinary(tmp, 0o777)
     try:
         yield tmp
     except BaseException:
