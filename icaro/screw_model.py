@@ -154,7 +154,7 @@ def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, .
         coordinates; q_3 for the reach check; and the leg's share of the mass matrix in leg
         coordinates (its xx entry is m_a, the others zero), or None when ``mass`` is false.
     """
-    m_a, m2, c2y, c2z, K0, mc_y, mc_z, _, e_r = k[:9]
+    m_a, m2, c2y, c2z, K0, mc_y, mc_z, _m_T, e_r, _c, _q3_lo, _q3_hi = k
     p_x, p_y, p_z = p
     Dy, Dz = p_y - e_r, p_z - e_r
     q3 = (Dy * Dy + Dz * Dz) ** 0.5
@@ -256,33 +256,40 @@ def inverse_dynamics(
     return Forces(*(x[0] for x in forces)) if single else forces
 
 
-def _inverse_dynamics_block(params, k, g, a, ad, add, model, offset) -> np.ndarray:
-    """τ_total, τ_M, τ_V, τ_G of a block of samples, shape (4, n, 3)."""
-    # Leg coordinates, shape (n, 3 legs) per component: the legs run side by side.
-    p = (a - k.c)[:, _PERM]
-    v = ad[:, _PERM]
-    acc = add[:, _PERM]
-    g_leg = np.asarray(g)[_PERM]
-    comps = lambda x: (x[..., 0], x[..., 1], x[..., 2])  # noqa: E731
+def _batch_leg_forces(params: Params, k: _LegConstants, g, a, ad, add, *, mass: bool, offset: int = 0):
+    """:func:`_leg_forces` of every leg of a block of samples (arrays (n, 3 legs) per component),
+    then the reach check of the block (sample indices counted from ``offset``)."""
+    def comps(x):
+        return x[..., 0], x[..., 1], x[..., 2]
+
+    # Leg coordinates: leg i's components of a vector of {0} are x[_PERM[i]]; the legs run side by side.
     with np.errstate(divide="ignore", invalid="ignore"):  # q_3 = 0 is reported just below
-        tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(k, comps(p), comps(v), comps(acc), comps(g_leg),
-                                                     mass=model == "diagonal_mass")
+        out = _leg_forces(k, comps((a - k.c)[:, _PERM]), comps(ad[:, _PERM]), comps(add[:, _PERM]),
+                          comps(np.asarray(g)[_PERM]), mass=mass)
+    q3 = out[3]
     if not ((q3 >= k.q3_lo) & (q3 <= k.q3_hi)).all():
         check_reach(params, a, first_sample=offset)
+    return out
 
-    def to_base(t_leg) -> np.ndarray:
-        stacked = np.stack(np.broadcast_arrays(*t_leg), axis=-1)      # (n, leg, 3) in leg coordinates
-        return stacked[:, _LEGS, _INV].sum(axis=1)
 
+def _to_base(x_leg) -> np.ndarray:
+    """Σ_i R_i x_i: leg-coordinate vectors (x, y, z components, each (n, 3 legs)) summed in {0}, (n, 3)."""
+    stacked = np.stack(np.broadcast_arrays(*x_leg), axis=-1)  # (n, leg, 3)
+    return stacked[:, _LEGS, _INV].sum(axis=1)
+
+
+def _inverse_dynamics_block(params, k, g, a, ad, add, model, offset) -> np.ndarray:
+    """τ_total, τ_M, τ_V, τ_G of a block of samples, shape (4, n, 3)."""
+    diagonal = model == "diagonal_mass"
+    tau_M, tau_V, tau_G, _, M_leg = _batch_leg_forces(params, k, g, a, ad, add, mass=diagonal, offset=offset)
     out = np.empty((4,) + a.shape)
-    if model == "diagonal_mass":
-        M_y, M_z, _ = M_leg
-        diag_leg = np.stack([np.full_like(M_y, k.m_a), M_y, M_z], axis=-1)
-        out[1] = (diag_leg[:, _LEGS, _INV].sum(axis=1) + k.m_T) * add
+    if diagonal:
+        M_yy, M_zz, _ = M_leg
+        out[1] = (_to_base((k.m_a, M_yy, M_zz)) + k.m_T) * add
     else:
-        out[1] = to_base(tau_M) + k.m_T * add
-    out[2] = 0.0 if model == "no_coriolis" else to_base(tau_V)
-    out[3] = to_base(tau_G) - k.m_T * np.asarray(g)
+        out[1] = _to_base(tau_M) + k.m_T * add
+    out[2] = 0.0 if model == "no_coriolis" else _to_base(tau_V)
+    out[3] = _to_base(tau_G) - k.m_T * np.asarray(g)
     out[0] = out[1] + out[2] + out[3]
     return out
 
@@ -334,11 +341,9 @@ def mass_matrix(params: Params, qa: object) -> np.ndarray:
     (module docstring).
     """
     a, single = as_states("qa", qa)
-    check_reach(params, a)
-    k, _ = _constants(params)
-    p = (a - k.c)[:, _PERM]
-    zero = (np.zeros_like(p[..., 0]),) * 3
-    *_, (M_yy, M_zz, M_yz) = _leg_forces(k, (p[..., 0], p[..., 1], p[..., 2]), zero, zero, zero)
+    k, g = _constants(params)
+    zero = np.zeros_like(a)
+    *_, (M_yy, M_zz, M_yz) = _batch_leg_forces(params, k, g, a, zero, zero, mass=True)
     n = a.shape[0]
     M_leg = np.zeros((n, 3, 3, 3))
     M_leg[..., 0, 0] = k.m_a
