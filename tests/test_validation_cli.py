@@ -170,8 +170,9 @@ def test_exit_2_console_script_one_line(tmp_path):
     assert len(proc.stderr.strip().splitlines()) == 1 and "Traceback" not in proc.stderr
 
 
-def test_outputs_are_atomic(tmp_path, capsys):
-    """A run that fails half-way (the second case leaves the workspace) keeps the existing report."""
+def test_outputs_are_atomic(tmp_path, capsys, monkeypatch):
+    """A refused motion fails before any model runs; a run that fails half-way keeps the existing
+    report and leaves no temporary behind."""
     cases = tmp_path / "cases"
     cases.mkdir()
     good = (Path(__file__).parents[1] / "validation" / "line.toml").read_text()
@@ -182,13 +183,33 @@ def test_outputs_are_atomic(tmp_path, capsys):
     (out / "summary.json").write_text('{"previous": true}')
     code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
                             "--out", str(out)], capsys)
-    # The first case ran (its progress line), then the second was refused: one error line.
-    assert code == 2 and err.splitlines()[0].startswith("[1/2] a_good")
+    # Every motion is generated before any case runs: no progress line, one error line.
+    assert code == 2 and not err.startswith("[1/2]")
     _one_line_error(code, err.splitlines()[-1])
     assert "workspace cube" in err and "sample" in err
     assert [p.name for p in out.iterdir()] == ["summary.json"]
     assert json.loads((out / "summary.json").read_text()) == {"previous": True}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cases", "out"]  # no temporary left
+    # A failure half-way, after the first case has written its CSVs into the temporary folder.
+    (cases / "b_out_of_cube.toml").write_text(good)
+    from icaro.errors import ClosureError
+    from icaro.validation import run as run_mod
+    real_run_case = run_mod.run_case
+
+    def second_case_fails(case, *args, **kwargs):
+        if case.name == "b_out_of_cube":
+            raise ClosureError("sample 3: Newton did not close the loops (injected)")
+        return real_run_case(case, *args, **kwargs)
+
+    monkeypatch.setattr(run_mod, "run_case", second_case_fails)
+    code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
+                            "--out", str(out)], capsys)
+    assert code == 2 and err.splitlines()[0].startswith("[1/2] a_good")
+    _one_line_error(code, err.splitlines()[-1])
+    assert json.loads((out / "summary.json").read_text()) == {"previous": True}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cases", "out"]
+    monkeypatch.setattr(run_mod, "run_case", real_run_case)
+    (cases / "b_out_of_cube.toml").unlink()
     # A run that succeeds replaces the folder as a whole.
     code, _, _ = run_cli(["validate", "a_good", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
                           "--out", str(out)], capsys)

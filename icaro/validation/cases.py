@@ -93,8 +93,10 @@ _MODELS_KEYS: _Spec = {"paper_model_neglects": ("bodies", False), "multibody_neg
 
 
 def default_cases_dir() -> Path:
-    """``validation/`` at the root of the repository (beside the ``icaro`` package)."""
-    return Path(__file__).resolve().parents[2] / "validation"
+    """``validation/`` at the root of the repository (beside the ``icaro`` package) when the package
+    runs from a checkout; otherwise (an installed copy) ``validation/`` in the working directory."""
+    beside = Path(__file__).resolve().parents[2] / "validation"
+    return beside if beside.is_dir() else Path.cwd() / "validation"
 
 
 @dataclass(frozen=True)
@@ -266,7 +268,7 @@ def load_cases(names: list[str] | tuple[str, ...] | None = None, *,
     """
     folder = Path(cases_dir) if cases_dir is not None else default_cases_dir()
     if not folder.is_dir():
-        raise CaseError(f"{folder}: no such folder of validation cases")
+        raise CaseError(f"{folder}: no such folder of validation cases (give one with --cases-dir)")
     available = {p.stem: p for p in folder.glob("*.toml")}
     if names:
         unknown = [n for n in names if n not in available]

@@ -230,9 +230,6 @@ def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence
     """Write ``figures/<case>_<figure>.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
     folder = Path(folder)
     (folder / "figures").mkdir(exist_ok=True)
-    for r in results:  # the texts the reports show beside the paper's
-        summary["cases"][r.case.name]["description"] = r.case.description
-        summary["cases"][r.case.name]["source"] = r.case.source
     pngs: dict[str, dict[str, bytes]] = {}
     with PdfPages(folder / "report.pdf") as pdf:
         pdf.savefig(_summary_page(summary))

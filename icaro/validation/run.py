@@ -92,13 +92,16 @@ class CaseResult:
             "timing_s": dict(self.timing),
             "paper_figures": self.case.paper_figures,
             "paper_finding": self.case.paper_finding,
+            "description": self.case.description,
+            "source": self.case.source,
         }
         out["our_finding"] = our_finding(out)
         return out
 
 
 def run_case(case: Case, params: Params, multibody_params: Params | None = None, *,
-             gate: float = DEFAULT_GATE, samples: int | None = None) -> CaseResult:
+             gate: float = DEFAULT_GATE, samples: int | None = None,
+             trajectory: Trajectory | None = None) -> CaseResult:
     """Drive both models with the case's motion and compute the metrics.
 
     Args:
@@ -108,6 +111,7 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
             removed).
         gate: the bound on max_t ε_i (eq. 48).
         samples: resample the motion at this many instants (default: the case's dt).
+        trajectory: the case's motion, if already generated (``case.trajectory(params, samples=...)``).
 
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
@@ -117,7 +121,7 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     pm = params.without(*case.paper_model_neglects)
     pr = (multibody_params or params).without(*case.multibody_neglects)
     t0 = time.perf_counter()
-    traj = case.trajectory(params, samples=samples)
+    traj = case.trajectory(params, samples=samples) if trajectory is None else trajectory
     t1 = time.perf_counter()
     forces = screw_model.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, model="full")
     diag = screw_model.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, model="diagonal_mass")
@@ -231,10 +235,12 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
     """
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
+    # Every motion first: a refused one fails the run before any model is evaluated.
+    motions = [case.trajectory(params, samples=samples) for case in cases]
     with atomic_directory(out) as tmp:
         results = []
-        for k, case in enumerate(cases, 1):
-            r = run_case(case, params, multibody_params, gate=gate, samples=samples)
+        for k, (case, motion) in enumerate(zip(cases, motions), 1):
+            r = run_case(case, params, multibody_params, gate=gate, samples=samples, trajectory=motion)
             results.append(r)
             e = metrics.error_stats(r.eps)
             tag = "pass" if r.passed else "FAIL"
