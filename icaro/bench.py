@@ -41,10 +41,6 @@ from ._files import write_atomic
 from .errors import InputError
 from .params import Params, load_params
 
-# The harmonic case's motion law (validation/harmonic.toml).
-HARMONIC_AMPLITUDE = (0.25, 0.22, 0.20)   # m
-HARMONIC_PEAK_SPEED = 0.6                 # m/s
-HARMONIC_DURATION = 6.0                   # s
 
 
 def _stats(samples: list[float]) -> dict[str, float]:
@@ -63,9 +59,11 @@ def _time_per_sample(fn: Callable[[], object], n_samples: int, repeats: int) -> 
 
 
 def harmonic_trajectory(params: Params, samples: int) -> trajectories.Trajectory:
-    """The harmonic case's motion with ``samples`` samples over its 6 s."""
-    return trajectories.harmonic(params, HARMONIC_AMPLITUDE, peak_speed=HARMONIC_PEAK_SPEED,
-                                 duration=HARMONIC_DURATION, samples=samples)
+    """The motion of ``validation/harmonic.toml`` resampled at ``samples`` instants over its duration."""
+    from .validation.cases import load_cases
+
+    (case,) = load_cases(["harmonic"])
+    return case.trajectory(params, samples=samples)
 
 
 def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_samples: int = 500,
