@@ -1,19 +1,23 @@
 """icaro: the dynamic model of the I.Ca.Ro. 3-CPU translational parallel robot.
 
-The paper's model (screw theory and virtual work, Carbonari et al. 2013) lives in numpy-only
-modules; the independent Pinocchio model and the validation harness are separate, and importing
-``icaro`` never imports Pinocchio.
+Three parts, imports pointing one way (cli -> validation, control, identification -> paper,
+multibody -> params):
+
+- :mod:`icaro.paper`: the paper's model (screw theory and virtual work, Carbonari et al. 2013),
+  numpy only; importing ``icaro`` or ``icaro.paper`` never imports a multibody engine.
+- :mod:`icaro.multibody`: the independent multibody engines (Pinocchio; MuJoCo and Drake as
+  extras) behind one interface, on the same tree URDF and loop closures.
+- :mod:`icaro.validation`: the cases, metrics (eq. 48), reports and benchmark that compare them.
 
 Public surface::
 
     icaro.load_params(path=None) -> Params
-    icaro.screw_model.inverse_dynamics(params, qa, qda, qdda, *, model="full") -> Forces
-    icaro.screw_model.mass_matrix(params, qa)
-    icaro.pinocchio_model.inverse_dynamics(params, qa, qda, qdda)       # needs pin
-    icaro.pinocchio_model.forward_dynamics(params, qa, qda, tau)        # needs pin
+    icaro.paper.inverse_dynamics(params, qa, qda, qdda, *, variant="full") -> Forces
+    icaro.paper.mass_matrix(params, qa)
+    icaro.multibody.engine("pinocchio").inverse_dynamics(params, qa, qda, qdda)   # needs pin
 """
 
-from .errors import CaseError, ClosureError, IcaroError, InputError, ParamsError, ReachError
+from .errors import CaseError, ClosureError, IcaroError, InputError, OutputError, ParamsError, ReachError
 from .params import BODY_NAMES, Body, Params, load_params
 
 __all__ = [
@@ -23,6 +27,7 @@ __all__ = [
     "ClosureError",
     "IcaroError",
     "InputError",
+    "OutputError",
     "Params",
     "ParamsError",
     "ReachError",

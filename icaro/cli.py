@@ -1,30 +1,29 @@
-"""The ``icaro`` command line: ``icaro validate``, ``icaro cases``, ``icaro urdf``, ``icaro bench``.
+"""The ``icaro`` command line: every parser is here; each handler imports what it needs when it runs.
 
-Each sub-command lives in the module that owns its concept and registers itself here through a
-``register(subparsers, name)`` function that adds the command ``name`` and sets ``func`` (returning
-the exit code) on its parser. The
-modules are imported only when their command runs, so ``icaro urdf`` does not pay for matplotlib.
+    icaro validate [CASE ...]   run the validation cases and write the reports
+    icaro cases                 list the validation cases, one line each
+    icaro urdf                  write the URDF (and its closure sidecar) of a parameter set
+    icaro bench                 time the paper's model against the multibody engines
 
-Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad input, with a one-line message
-on stderr and no traceback.
+``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
+the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
+input, with a one-line message on stderr and no traceback; 130 interrupted (Ctrl-C), 143
+terminated (SIGTERM). An interrupted or terminated run leaves its previous outputs intact.
 """
 
 from __future__ import annotations
 
 import argparse
-import importlib
+import math
+import signal
 import sys
-from typing import Sequence
+import time
+from pathlib import Path
+from typing import Callable, Sequence
 
 from .errors import IcaroError
 
-# command name -> (module that registers it, one-line help)
-_COMMANDS: dict[str, tuple[str, str]] = {
-    "validate": ("icaro.validation.cli", "run the validation cases and write the reports"),
-    "cases": ("icaro.validation.cli", "list the validation cases, one line each"),
-    "urdf": ("icaro.pinocchio_model.urdf", "write the URDF of a parameter set"),
-    "bench": ("icaro.bench", "time the paper's model against Pinocchio"),
-}
+DEFAULT_OUT = Path("reports/latest")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -32,35 +31,236 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser(command: str | None = None) -> argparse.ArgumentParser:
-    """The argument parser; only ``command``'s module is imported (all of them when None)."""
+# -- argument types ---------------------------------------------------------------------------
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not (math.isfinite(value) and 0 < value < 1):
+        raise argparse.ArgumentTypeError(f"expected a fraction in (0, 1) such as 0.01 for 1 %, got {text!r}")
+    return value
+
+
+def _int_at_least(low: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {value}")
+        return value
+
+    parse.__name__ = f"integer >= {low}"
+    return parse
+
+
+def _path(text: str) -> Path:
+    if text.strip() == "":
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    return Path(text)
+
+
+def _cases_dir_help() -> str:
+    from .validation.cases import default_cases_dir
+
+    try:
+        return f"folder of case files (default: {default_cases_dir()})"
+    except IcaroError:
+        return "folder of case files (default: the bundled cases)"
+
+
+# -- parsers ----------------------------------------------------------------------------------
+
+
+def _add_validate(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("validate", help="run the validation cases and write the reports",
+                       description="Run the validation cases (every bundled case by default): the paper's model "
+                                   "and the multibody engine on the same motions, compared by eq. 48. One progress "
+                                   "line per case on stderr, the summary table on stdout. Exit 0 when every gated "
+                                   "case is under the gate, 1 when one is not, 2 on bad input.")
+    p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: every case)")
+    p.add_argument("--params", type=_path, default=None, metavar="FILE",
+                   help="parameter file of both models (default: the bundled reference set)")
+    p.add_argument("--multibody-params", type=_path, default=None, metavar="FILE",
+                   help="parameter file of the multibody model only (default: --params)")
+    p.add_argument("--out", type=_path, default=DEFAULT_OUT, metavar="DIR",
+                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_OUT})")
+    p.add_argument("--gate", type=_fraction, default=0.01, help="bound on max eq. 48 error (default 0.01 = 1 %%)")
+    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+    p.add_argument("--samples", type=_int_at_least(2), default=None, metavar="N",
+                   help="resample every case at N instants (faster; default: each case's dt)")
+    p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
+    p.set_defaults(func=cmd_validate)
+
+
+def _add_cases(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("cases", help="list the validation cases, one line each")
+    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+    p.set_defaults(func=cmd_cases)
+
+
+def _add_urdf(sub: argparse._SubParsersAction) -> None:
+    from .multibody.urdf import DEFAULT_URDF
+
+    p = sub.add_parser("urdf", help="write the URDF (and its .yaml sidecar of loop closures) of a parameter set",
+                       description="Write the URDF of I.Ca.Ro.'s spanning tree and, beside it with the same stem, "
+                                   "the .yaml sidecar listing the loop closures and the actuated joints. An existing "
+                                   "file is replaced only if icaro wrote it.")
+    p.add_argument("--params", type=_path, default=None, metavar="FILE",
+                   help="parameter set (TOML); default: the bundled reference set")
+    p.add_argument("--out", type=_path, default=DEFAULT_URDF, metavar="FILE.urdf",
+                   help=f"URDF to write (default: {DEFAULT_URDF}); the sidecar goes to the same stem .yaml")
+    p.set_defaults(func=cmd_urdf)
+
+
+def _add_bench(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bench", help="time the paper's model against the multibody engines",
+                       description="Time the paper's model (batch and single sample) against the multibody "
+                                   "engine's constrained inverse dynamics on the harmonic trajectory, in one run.")
+    p.add_argument("--samples", type=_int_at_least(2), default=100_000, metavar="N", help="batch size (default 100000)")
+    p.add_argument("--pinocchio-samples", type=_int_at_least(2), default=500, metavar="N",
+                   help="samples of the trajectory given to the engine (default 500)")
+    p.add_argument("--repeats", type=_int_at_least(2), default=7, metavar="N",
+                   help="repetitions of each measurement (default 7)")
+    p.add_argument("--big-samples", type=_int_at_least(2), default=1_000_000, metavar="N",
+                   help="size of the large batch timed for seconds_1e6 and peak_mib_1e6 (default 1000000)")
+    p.add_argument("--params", type=_path, default=None, metavar="FILE",
+                   help="parameter file (default: the reference set)")
+    p.add_argument("--json", type=_path, default=None, metavar="FILE",
+                   help="write the figures to this JSON file (replaced only if icaro bench wrote it)")
+    p.add_argument("--no-validate", action="store_true", help="skip timing `icaro validate`")
+    p.set_defaults(func=cmd_bench)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The parser of every command."""
     parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for name, (module, help_) in _COMMANDS.items():
-        if command is not None and name != command:
-            sub.add_parser(name, help=help_, add_help=False)
-        else:
-            importlib.import_module(module).register(sub, name)
+    for add in (_add_validate, _add_cases, _add_urdf, _add_bench):
+        add(sub)
     return parser
+
+
+# -- handlers ---------------------------------------------------------------------------------
+
+
+def _progress(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from ._output import check_output_directory
+    from .params import load_params
+    from .validation.cases import load_cases
+
+    # Every input is checked before any computation, so bad input fails fast with exit 2.
+    check_output_directory(args.out)
+    params = load_params(args.params)
+    multibody_params = load_params(args.multibody_params) if args.multibody_params is not None else None
+    cases = load_cases(args.cases, cases_dir=args.cases_dir)
+
+    from .validation.report import format_table
+    from .validation.run import run_validation
+
+    start = time.perf_counter()
+    summary = run_validation(cases, params, multibody_params, out=args.out, gate=args.gate, samples=args.samples,
+                             figures=not args.no_reports, progress=_progress)
+    print(format_table(summary))
+    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
+    return 0 if summary["passed"] else 1
+
+
+def cmd_cases(args: argparse.Namespace) -> int:
+    from .validation.cases import load_cases
+
+    cases = load_cases(None, cases_dir=args.cases_dir)
+    width = max(len(c.name) for c in cases)
+    kw = max(len(c.kind) for c in cases)
+    for c in cases:
+        print(f"{c.name:<{width}}  {c.kind:<{kw}}  {'gated  ' if c.gated else 'ungated'}  {c.title}")
+    return 0
+
+
+def cmd_urdf(args: argparse.Namespace) -> int:
+    from .multibody.urdf import write_urdf
+    from .params import load_params
+
+    params = load_params(args.params)
+    files = write_urdf(params, args.out)
+    print(f"wrote {files.urdf} and {files.yaml}")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    import json
+
+    from ._output import check_output_file, write_output_file
+    from .params import load_params
+    from .validation import bench
+
+    if args.json is not None:
+        check_output_file(args.json, signature=bench.JSON_SIGNATURE, flag="--json")
+    params = load_params(args.params)
+    result = bench.run(params, samples=args.samples, repeats=args.repeats, pinocchio_samples=args.pinocchio_samples,
+                       big_samples=args.big_samples, validate=not args.no_validate,
+                       progress=lambda s: _progress(f"[bench] {s}"))
+    print(bench.format_table(result))
+    if args.json is not None:
+        write_output_file(args.json, json.dumps({"written_by": "icaro bench", **result}, indent=2) + "\n",
+                          signature=bench.JSON_SIGNATURE, flag="--json")
+    return 0
+
+
+# -- entry point ------------------------------------------------------------------------------
+
+
+# A package the numpy-only install lacks -> the extra that brings it.
+_EXTRAS = {"pinocchio": "validation", "pandas": "validation", "matplotlib": "validation", "yaml": "validation",
+           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake"}
+
+
+class Terminated(BaseException):
+    """Raised in the main thread on SIGTERM, so that every ``finally`` (temporary outputs) runs."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise Terminated()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
-    args_list = list(sys.argv[1:] if argv is None else argv)
-    command = next((a for a in args_list if a in _COMMANDS), None)
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        parser = build_parser(command)
-        args = parser.parse_args(args_list)
+        try:
+            args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+        except SystemExit as exc:  # --help (0) or a usage error (2, already printed on one line)
+            return exc.code if isinstance(exc.code, int) else 2
         return int(args.func(args) or 0)
     except IcaroError as exc:
         print(f"icaro: error: {exc}", file=sys.stderr)
         return 2
+    except ModuleNotFoundError as exc:
+        extra = _EXTRAS.get((exc.name or "").split(".")[0])
+        if extra is None:
+            raise
+        print(f"icaro: error: this command needs the package {exc.name!r}, which is not installed: "
+              f"pip install 'icaro[{extra}]'", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
-        print("icaro: interrupted", file=sys.stderr)
+        print("icaro: interrupted; previous outputs are kept", file=sys.stderr)
         return 130
+    except Terminated:
+        print("icaro: terminated; previous outputs are kept", file=sys.stderr)
+        return 143
     except BrokenPipeError:
         return 0
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -25,3 +25,7 @@ class ClosureError(IcaroError, RuntimeError):
 
 class CaseError(IcaroError, ValueError):
     """A validation case file is missing, unreadable or invalid."""
+
+
+class OutputError(IcaroError, ValueError):
+    """An output path that icaro must not (or cannot) write: it would replace something icaro did not make."""

@@ -1,7 +1,7 @@
 """The physical parameter set of a robot of the I.Ca.Ro. family, read from TOML and validated once.
 
 The set plays the part of Pinocchio's ``Model``: constants only, frozen, built and checked once,
-then passed to pure functions of ``(params, state)``. Schema (SI units; frames of MODEL.md):
+then passed to pure functions of ``(params, state)``. Schema (SI units; frames of docs/model.md):
 
 .. code-block:: toml
 

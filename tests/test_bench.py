@@ -6,8 +6,8 @@ import json
 
 from icaro import cli
 
-KEYS = ("screw_full_batch_us", "screw_no_coriolis_batch_us", "screw_diagonal_mass_batch_us",
-        "screw_full_single_us", "pinocchio_us", "ratio_batch", "ratio_single", "peak_mib_1e6", "seconds_1e6")
+KEYS = ("paper_full_batch_us", "paper_no_coriolis_batch_us", "paper_diagonal_mass_batch_us",
+        "paper_full_single_us", "pinocchio_us", "ratio_batch", "ratio_single", "peak_mib_1e6", "seconds_1e6")
 
 
 def test_bench_writes_its_figures(tmp_path, capsys):
@@ -18,8 +18,10 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     data = json.loads(out.read_text())
     for key in KEYS:
         assert data[key] > 0, key
-    assert data["ratio_batch"] == data["pinocchio_us"] / data["screw_full_batch_us"]
-    assert "| ratio Pinocchio / screw model, batch |" in capsys.readouterr().out
+    assert data["ratio_batch"] == data["pinocchio_us"] / data["paper_full_batch_us"]
+    assert len(data["agreement_max_rel"]) == 3 and max(data["agreement_max_rel"]) < 1e-9
+    assert data["round_trip_max_abs"] < 1e-8
+    assert "| ratio Pinocchio / paper model, batch |" in capsys.readouterr().out
 
 
 def test_bench_rejects_bad_sizes(capsys):

@@ -13,8 +13,9 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from icaro._output import MARKER
 from icaro.cli import main
-from icaro.validation.run import CSV_COLUMNS
+from icaro.validation.results import CSV_COLUMNS
 
 ICARO = Path(sys.executable).with_name("icaro")
 REFERENCE = resources.files("icaro") / "data" / "icaro.toml"
@@ -22,7 +23,7 @@ REFERENCE = resources.files("icaro") / "data" / "icaro.toml"
 
 def expected_columns():
     cols = ["t"]
-    for name in ("qa", "qda", "qdda", "tau_model", "tau_multibody", "tau_M", "tau_V", "tau_G", "err"):
+    for name in ("qa", "qda", "qdda", "tau_paper", "tau_multibody", "tau_M", "tau_V", "tau_G", "err"):
         cols += [f"{name}_{i}" for i in (1, 2, 3)]
     return cols
 
@@ -78,11 +79,11 @@ def test_csv_columns(small_run):
     assert len(df) == 40 and df.notna().all().all()
     # err_i is eq. 48 of the two force columns.
     for i in (1, 2, 3):
-        ref, mod = df[f"tau_multibody_{i}"], df[f"tau_model_{i}"]
+        ref, mod = df[f"tau_multibody_{i}"], df[f"tau_paper_{i}"]
         # (The CSV holds 10 significant digits.)
         assert ((ref - mod).abs() / ref.abs().max() - df[f"err_{i}"]).abs().max() < 1e-8
         parts = df[f"tau_M_{i}"] + df[f"tau_V_{i}"] + df[f"tau_G_{i}"]
-        assert (parts - df[f"tau_model_{i}"]).abs().max() < 1e-8 * df[f"tau_model_{i}"].abs().max()
+        assert (parts - df[f"tau_paper_{i}"]).abs().max() < 1e-8 * df[f"tau_paper_{i}"].abs().max()
 
 
 def test_summary_json(small_run):
@@ -157,9 +158,8 @@ def test_exit_2_invalid_params(tmp_path, capsys):
     code, _, err = run_cli(["validate", "line", "--multibody-params", str(tmp_path / "absent.toml"),
                             "--out", str(tmp_path / "o")], capsys)
     _one_line_error(code, err)
-    with pytest.raises(SystemExit) as exc:  # argparse's own one-line error, exit 2
-        main(["validate", "line", "--gate", "five"])
-    assert exc.value.code == 2
+    # argparse's own one-line error, exit 2 (main returns it rather than raising SystemExit)
+    assert main(["validate", "line", "--gate", "five"]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
 
 
@@ -179,15 +179,16 @@ def test_outputs_are_atomic(tmp_path, capsys, monkeypatch):
     (cases / "a_good.toml").write_text(good)
     (cases / "b_out_of_cube.toml").write_text(good.replace("distance = 0.5", "distance = 0.9"))
     out = tmp_path / "out"
-    out.mkdir()
+    out.mkdir()  # a previous report, as icaro marks it
     (out / "summary.json").write_text('{"previous": true}')
+    (out / MARKER).write_text(json.dumps({"written_by": "icaro", "files": ["summary.json"]}))
     code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
                             "--out", str(out)], capsys)
     # Every motion is generated before any case runs: no progress line, one error line.
     assert code == 2 and not err.startswith("[1/2]")
     _one_line_error(code, err.splitlines()[-1])
     assert "workspace cube" in err and "sample" in err
-    assert [p.name for p in out.iterdir()] == ["summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == [MARKER, "summary.json"]
     assert json.loads((out / "summary.json").read_text()) == {"previous": True}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["cases", "out"]  # no temporary left
     # A failure half-way, after the first case has written its CSVs into the temporary folder.

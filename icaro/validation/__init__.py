@@ -1,14 +1,20 @@
-"""The validation suite: drive the paper's model and the multibody model with identical actuated-joint
+"""The validation suite: drive the paper's model and the multibody engine with identical actuated-joint
 motions and compare their actuator forces (eq. 48 of the paper), then report.
 
-Modules, imports pointing one way (cli -> run -> cases, metrics, figures, report -> models):
+Modules, imports pointing one way (run -> report -> figures -> results -> metrics, findings, cases
+-> trajectories -> the models):
 
 - :mod:`.cases`: the case files (TOML under ``validation/``), loaded and validated.
+- :mod:`.trajectories`: the analytic motions of the cases, with exact derivatives.
 - :mod:`.metrics`: eq. 48, eq. 51, the contributions' shares, the motor-limit flags (arrays only).
+- :mod:`.findings`: our finding for a case, in words, from its summary (beside the metrics).
+- :mod:`.results`: :class:`~.results.CaseResult`, the CSV tables and the run's summary.
 - :mod:`.run`: run one case or a list of them; write the outputs atomically.
 - :mod:`.figures`: the per-case figures (like the paper's Figs 8-13) and the 3D sketch.
 - :mod:`.report`: report.html (self-contained) and report.pdf.
-- :mod:`.cli`: the ``icaro validate`` and ``icaro cases`` commands.
+- :mod:`.bench`: the benchmark behind ``icaro bench``.
+
+The command line (``icaro validate``, ``icaro cases``, ``icaro bench``) is in :mod:`icaro.cli`.
 """
 
 from .cases import Case, default_cases_dir, load_case, load_cases

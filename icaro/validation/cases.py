@@ -33,11 +33,11 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .. import trajectories
+from . import trajectories
 from .._files import read_toml
 from ..errors import CaseError
 from ..params import BODY_NAMES, Params
-from ..trajectories import Trajectory
+from .trajectories import Trajectory
 
 # key -> (kind of value, required)
 _Spec = Mapping[str, tuple[str, bool]]
@@ -255,7 +255,7 @@ def load_case(path: str | Path) -> Case:
     )
 
 
-# The paper's order first (MODEL.md section 6), then any other case alphabetically.
+# The paper's order first (docs/model.md section 6), then any other case alphabetically.
 _PAPER_ORDER = ("harmonic", "line", "circle", "fast_circle", "paper_fidelity")
 
 

@@ -14,7 +14,7 @@ from matplotlib.ticker import LogLocator, NullLocator
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..params import Params
-    from .run import CaseResult
+    from .results import CaseResult
 
 AXIS_COLORS = ("tab:blue", "tab:orange", "tab:green")
 PART_STYLE = {
@@ -34,7 +34,7 @@ def _finish(fig: Figure, title: str, *, right: float = 0.98, wspace: float = 0.2
     return fig
 
 
-def error_figure(t: np.ndarray, tau_ref: np.ndarray, tau_model: np.ndarray, eps: np.ndarray, *,
+def error_figure(t: np.ndarray, tau_ref: np.ndarray, tau_paper: np.ndarray, eps: np.ndarray, *,
                  gate: float | None, title: str) -> Figure:
     """Left: τ_r (multibody) and τ_m (paper's model) per motor. Right: eq. 48, ε_i(t) in %, with
     the gate (like the paper's Fig. 8); on a log scale when the errors sit decades below it."""
@@ -49,7 +49,7 @@ def error_figure(t: np.ndarray, tau_ref: np.ndarray, tau_model: np.ndarray, eps:
     for i in range(3):
         a, b = axes[i, 0], axes[i, 1]
         a.plot(t, tau_ref[:, i], color=AXIS_COLORS[i], lw=1.8, label="τ_r multibody")
-        a.plot(t, tau_model[:, i], color="black", lw=1.0, ls="--", label="τ_m paper's model")
+        a.plot(t, tau_paper[:, i], color="black", lw=1.0, ls="--", label="τ_m paper's model")
         a.set_ylabel(f"motor {i + 1} force [N]")
         a.grid(alpha=0.3)
         top = max(float(np.nanmax(pct[:, i])) if np.any(np.isfinite(pct[:, i])) else 1.0,
@@ -121,8 +121,8 @@ def diagonal_mass_figure(t: np.ndarray, tau_M: np.ndarray, tau_M_diag: np.ndarra
 def robot_sketch(params: "Params", qa: np.ndarray, *, t: np.ndarray | None = None, title: str,
                  instants: int = 3) -> Figure:
     """A 3D sketch of the robot at a few instants along the motion, with the platform's path and
-    the workspace cube, in {0} (m). Uses :func:`icaro.kinematics.joint_origins`."""
-    from .. import kinematics
+    the workspace cube, in {0} (m). Uses :func:`icaro.paper.kinematics.joint_origins`."""
+    from ..paper import kinematics
 
     qa = np.asarray(qa, dtype=float)
     p_path = kinematics.platform_position(params, qa)
@@ -174,13 +174,13 @@ def case_figures(result: "CaseResult") -> dict[str, Figure]:
     c, tr = result.case, result.trajectory
     name = f"{c.name}: {c.title}"
     return {
-        "error": error_figure(tr.t, result.tau_multibody, result.tau_model, result.eps,
+        "error": error_figure(tr.t, result.tau_multibody, result.tau_paper, result.eps,
                               gate=result.gate,  # drawn for ungated cases too, for scale
                               title=f"{name}\nactuator forces and eq. 48 error"),
-        "contributions": contributions_figure(tr.t, result.tau_model, result.tau_M, result.tau_V, result.tau_G,
-                                              max_force=result.params_model.max_force,
+        "contributions": contributions_figure(tr.t, result.tau_paper, result.tau_M, result.tau_V, result.tau_G,
+                                              max_force=result.params_paper.max_force,
                                               title=f"{name}\ncontributions to the actuator forces (eq. 47, paper's model)"),
         "diagonal_mass": diagonal_mass_figure(tr.t, result.tau_M, result.tau_M_diag, result.eps51,
                                               title=f"{name}\ninertia term with M and with M' = diag M (eqs 49-51)"),
-        "sketch": robot_sketch(result.params_model, tr.qa, t=tr.t, title=name),
+        "sketch": robot_sketch(result.params_paper, tr.qa, t=tr.t, title=name),
     }

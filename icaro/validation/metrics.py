@@ -29,20 +29,20 @@ def _relative(ref: np.ndarray, other: np.ndarray) -> np.ndarray:
         return np.abs(ref - other) / scale
 
 
-def eq48_error(tau_ref: object, tau_model: object) -> np.ndarray:
+def eq48_error(tau_ref: object, tau_paper: object) -> np.ndarray:
     r"""The paper's eq. (48), per axis and sample:
 
     .. math:: \varepsilon_i(t) = \frac{|\tau_{r,i}(t) - \tau_{m,i}(t)|}{\max_t |\tau_{r,i}(t)|}
 
     Args:
         tau_ref: τ_r, the multibody model's forces (the reference), N, shape (N, 3).
-        tau_model: τ_m, the paper's model's forces, N, same shape.
+        tau_paper: τ_m, the paper's model's forces, N, same shape.
 
     Returns:
         ε, dimensionless (0.01 = 1 %), shape (N, 3). Non-finite inputs, or a reference that is
         zero throughout on an axis, give non-finite entries (which fail the gate).
     """
-    ref, mod = _pair("tau_ref", tau_ref, "tau_model", tau_model)
+    ref, mod = _pair("tau_ref", tau_ref, "tau_paper", tau_paper)
     return _relative(ref, mod)
 
 

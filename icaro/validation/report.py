@@ -20,6 +20,8 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from .figures import case_figures  # noqa: E402
+from .._report import CSS, png_bytes, text_page  # noqa: E402
+from .findings import fmt_num, fmt_pct  # noqa: E402
 
 PNG_DPI = 80
 FIGURE_CAPTIONS = {
@@ -31,47 +33,6 @@ FIGURE_CAPTIONS = {
                      "eq. 51 error.",
     "sketch": "The robot at a few instants, the platform's path and the workspace cube (frame {0}).",
 }
-
-
-def _num(x: float, digits: int = 3) -> str:
-    """A number for people: 3 significant digits, no exponent above 1e-3 (99.96 -> '100.0')."""
-    if not np.isfinite(x):
-        return str(x)
-    if abs(x) >= 10:
-        return f"{x:.1f}"
-    if abs(x) >= 1e-3 or x == 0:
-        return f"{x:.{digits}g}"
-    return f"{x:.{max(digits - 1, 1)}e}"
-
-
-def _pct(values: Sequence[float], digits: int = 3) -> str:
-    return " / ".join(_num(100 * float(v), digits) for v in values)
-
-
-def our_finding(c: dict[str, Any]) -> str:
-    """Our finding for one case, from its summary entry (the numbers, phrased like the paper's)."""
-    sh = c["shares"]
-    peak = {k: max(v) for k, v in sh.items()}
-    dominant = max(peak, key=peak.get)
-    names = {"inertia": "inertia (tau_M)", "coriolis": "Coriolis/centripetal (tau_V)", "gravity": "gravity (tau_G)"}
-    verdict = "under" if c["passed"] else "NOT under"
-    gate_note = "" if c["gated"] else " (ungated case)"
-    parts = [
-        f"eq. 48: max {_pct(c['max_error'])} %, mean {_pct(c['mean_error'])} % per axis, "
-        f"{verdict} the gate{gate_note}",
-        f"{names[dominant]} dominates",
-        f"tau_V share {_pct(sh['coriolis'], 2)} % "
-        f"({'negligible' if peak['coriolis'] < 0.02 else 'small' if peak['coriolis'] < 0.1 else 'NOT negligible'})",
-        f"max|tau_M,i| = {_pct(sh['inertia'], 2)} % of max|tau_i|",
-        f"tau_G share {_pct(sh['gravity'], 2)} %",
-        f"M' overestimates |tau_M| by up to {max(c['eq51_max_overestimate_N']):.3g} N, "
-        f"eq. 51 max {_pct(c['eq51_max_error'])} %",
-    ]
-    lim = c["motor_limits"]
-    parts.append(f"peak force {max(lim['max_force']):.4g} N ({100 * max(lim['force_ratio']):.3g} % of the limit"
-                 f"{', EXCEEDED' if lim['force_exceeded'] else ''}), peak slider speed "
-                 f"{max(lim['max_speed']):.3g} m/s{' (EXCEEDED)' if lim['speed_exceeded'] else ''}")
-    return "; ".join(parts) + "."
 
 
 TABLE_HEADER = ("case", "gated", "samples", "max eq.48 [%] (1/2/3)", "mean eq.48 [%]", "result",
@@ -88,12 +49,12 @@ def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
             name,
             "yes" if c["gated"] else "no",
             str(c["samples"]),
-            _pct(c["max_error"], 2),
-            _pct(c["mean_error"], 2),
+            fmt_pct(c["max_error"], 2),
+            fmt_pct(c["mean_error"], 2),
             ("pass" if c["passed"] else "FAIL") if c["gated"] else
             ("under gate (ungated)" if c["passed"] else "over gate (ungated)"),
-            _num(100 * max(c["eq51_max_error"])),
-            " / ".join(_num(100 * max(sh[k])) for k in ("inertia", "coriolis", "gravity")),
+            fmt_num(100 * max(c["eq51_max_error"])),
+            " / ".join(fmt_num(100 * max(sh[k])) for k in ("inertia", "coriolis", "gravity")),
             f"{max(lim['max_force']):.4g}",
             ("exceeded: " + ", ".join(flags)) if flags else "within",
         ))
@@ -112,28 +73,6 @@ def format_table(summary: dict[str, Any]) -> str:
 
 
 # ----------------------------------------------------------------------------------------------
-
-
-def _png(fig: Figure) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=PNG_DPI)
-    return buf.getvalue()
-
-
-def _text_page(title: str, blocks: Sequence[tuple[str, Sequence[str]]], *, size=(11.69, 8.27)) -> Figure:
-    """A text page for the PDF: a title, then (heading, paragraphs) blocks, wrapped."""
-    fig = Figure(figsize=size)
-    fig.text(0.05, 0.95, title, fontsize=14, weight="bold", va="top")
-    y = 0.90
-    for head, paragraphs in blocks:
-        fig.text(0.05, y, head, fontsize=9, weight="bold", va="top")
-        y -= 0.026
-        for body in paragraphs:
-            for line in textwrap.wrap(body, 160, subsequent_indent="    "):
-                fig.text(0.07, y, line, fontsize=7.2, va="top", family="monospace")
-                y -= 0.019
-        y -= 0.012
-    return fig
 
 
 def _summary_page(summary: dict[str, Any]) -> Figure:
@@ -171,25 +110,11 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
     return fig
 
 
-_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1150px;margin:2em auto;
-padding:0 1em;color:#222;line-height:1.4}
-h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}
-table{border-collapse:collapse;font-size:0.85em;margin:1em 0}
-th,td{border:1px solid #bbb;padding:4px 8px;text-align:center}th{background:#dde4ee}
-td.pass{background:#d9f2d9}td.fail{background:#f8d7d7}td.ungated{background:#fff2cc}
-table.find td{text-align:left;vertical-align:top;width:50%}
-figure{margin:1em 0}figure img{max-width:100%}figcaption{font-size:0.85em;color:#555}
-.verdict-pass{color:#1a7f1a;font-weight:bold}.verdict-fail{color:#b00;font-weight:bold}
-code{background:#f3f3f3;padding:0 3px}
-"""
-
-
 def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
     e = html.escape
     ok = summary["passed"]
     out = ["<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
-           "<title>I.Ca.Ro. validation report</title>", f"<style>{_CSS}</style></head><body>",
+           "<title>I.Ca.Ro. validation report</title>", f"<style>{CSS}</style></head><body>",
            "<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
            f"<p>Gate: max<sub>t</sub> &epsilon;<sub>i</sub> (eq. 48) &lt; {100 * summary['gate']:g} % on every axis "
            f"of every gated case: <span class='verdict-{'pass' if ok else 'fail'}'>{'PASSED' if ok else 'FAILED'}"
@@ -238,11 +163,11 @@ def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence
             blocks.append((f"{name}: {c['title']}", [
                 f"PAPER ({c.get('paper_figures', '')}): {c['paper_finding']}",
                 f"OURS: {c['our_finding']}"] + ([] if c["gated"] else [f"UNGATED: {c['gated_note']}"])))
-        pdf.savefig(_text_page("The paper's findings (MODEL.md section 6) and ours", blocks))
+        pdf.savefig(text_page("The paper's findings (docs/model.md section 6) and ours", blocks))
         for r in results:
             pngs[r.case.name] = {}
             for key, fig in case_figures(r).items():
-                data = _png(fig)
+                data = png_bytes(fig)
                 (folder / "figures" / f"{r.case.name}_{key}.png").write_bytes(data)
                 pngs[r.case.name][key] = data
                 pdf.savefig(fig)

@@ -2,11 +2,10 @@
 model, the metrics of :mod:`.metrics`, and the outputs (CSV, summary.json, figures, reports), written
 atomically.
 
-Output folder layout::
+Output folder layout (written through :func:`icaro._output.output_directory`)::
 
-    summary.json            the run's summary (schema in :func:`summary_dict`)
-    <case>.csv              per sample: t, qa_i, qda_i, qdda_i, tau_model_i, tau_multibody_i,
-                            tau_M_i, tau_V_i, tau_G_i, err_i (SI units; err_i is eq. 48)
+    summary.json            the run's summary (schema in :func:`.results.summary_dict`)
+    <case>.csv              per sample, the columns of :data:`.results.CSV_COLUMNS`
     <case>_eq51.csv         per sample: t, tau_M_i, tau_Mdiag_i, err51_i (eq. 51)
     figures/<case>_*.png    the figures of the report
     report.html, report.pdf
@@ -15,88 +14,18 @@ Output folder layout::
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import tempfile
 import time
-from contextlib import contextmanager
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterator, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from .._files import make_ordinary
-from ..errors import InputError
+from .._output import output_directory
 from ..params import Params
-from ..trajectories import Trajectory
+from .trajectories import Trajectory
 from . import metrics
 from .cases import Case
-
-DEFAULT_GATE = 0.01
-"""The paper's bound on eq. 48: max_t ε_i < 1 % on every axis."""
-
-SHARE_DEFINITION = "share_X,i = max_t |tau_X,i| / max_t |tau_i| (the paper's |tau_M,i|max / |tau_i|max, Fig. 11)"
-
-
-@dataclass
-class CaseResult:
-    """The arrays and the metrics of one case (forces N, (N, 3); see the module docstring)."""
-
-    case: Case
-    trajectory: Trajectory
-    tau_model: np.ndarray       # τ_m, the paper's model (eq. 47)
-    tau_multibody: np.ndarray   # τ_r, the multibody reference
-    tau_M: np.ndarray
-    tau_V: np.ndarray
-    tau_G: np.ndarray
-    tau_M_diag: np.ndarray      # τ_M' = M' q̈_a, M' = diag M (eqs 49, 50)
-    eps: np.ndarray             # eq. 48
-    eps51: np.ndarray           # eq. 51
-    params_model: Params
-    params_multibody: Params
-    gate: float
-    timing: dict[str, float] = field(default_factory=dict)
-
-    @property
-    def passed(self) -> bool:
-        return metrics.gate_passed(self.eps, self.gate)
-
-    def summary(self) -> dict[str, Any]:
-        """This case's entry of summary.json."""
-        from .report import our_finding
-
-        e48, e51 = metrics.error_stats(self.eps), metrics.error_stats(self.eps51)
-        t = self.trajectory.t
-        out: dict[str, Any] = {
-            "title": self.case.title,
-            "kind": self.case.kind,
-            "file": str(self.case.path),
-            "max_error": e48["max"],
-            "mean_error": e48["mean"],
-            "passed": self.passed,
-            "gated": self.case.gated,
-            "gated_note": self.case.gated_note,
-            "samples": int(t.size),
-            "duration_s": float(t[-1] - t[0]),
-            "paper_model_neglects": list(self.case.paper_model_neglects),
-            "multibody_neglects": list(self.case.multibody_neglects),
-            "eq51_max_error": e51["max"],
-            "eq51_mean_error": e51["mean"],
-            "eq51_max_abs_N": np.max(np.abs(self.tau_M - self.tau_M_diag), axis=0).tolist(),
-            "eq51_max_overestimate_N": np.max(np.abs(self.tau_M_diag) - np.abs(self.tau_M), axis=0).tolist(),
-            "shares": metrics.shares(self.tau_model, self.tau_M, self.tau_V, self.tau_G),
-            "motor_limits": metrics.motor_limits(
-                self.tau_multibody, self.trajectory.qda,
-                max_force=self.params_multibody.max_force, max_speed=self.params_multibody.max_speed),
-            "timing_s": dict(self.timing),
-            "paper_figures": self.case.paper_figures,
-            "paper_finding": self.case.paper_finding,
-            "description": self.case.description,
-            "source": self.case.source,
-        }
-        out["our_finding"] = our_finding(out)
-        return out
+from .results import DEFAULT_GATE, CaseResult, eq51_frame, results_frame, summary_dict
 
 
 def run_case(case: Case, params: Params, multibody_params: Params | None = None, *,
@@ -116,94 +45,29 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
     """
-    from .. import pinocchio_model, screw_model
+    from .. import multibody
+    from ..paper import dynamics as paper_dynamics
 
     pm = params.without(*case.paper_model_neglects)
     pr = (multibody_params or params).without(*case.multibody_neglects)
     t0 = time.perf_counter()
     traj = case.trajectory(params, samples=samples) if trajectory is None else trajectory
     t1 = time.perf_counter()
-    forces = screw_model.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, model="full")
-    diag = screw_model.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, model="diagonal_mass")
+    forces = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="full")
+    diag = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="diagonal_mass")
     t2 = time.perf_counter()
-    tau_r = np.asarray(pinocchio_model.inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda), dtype=float)
+    reference = multibody.engine(multibody.REFERENCE_ENGINE)
+    tau_r = np.asarray(reference.inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda), dtype=float)
     t3 = time.perf_counter()
     return CaseResult(
         case=case, trajectory=traj,
-        tau_model=np.asarray(forces.total), tau_multibody=tau_r,
+        tau_paper=np.asarray(forces.total), tau_multibody=tau_r,
         tau_M=np.asarray(forces.inertia), tau_V=np.asarray(forces.coriolis), tau_G=np.asarray(forces.gravity),
         tau_M_diag=np.asarray(diag.inertia),
         eps=metrics.eq48_error(tau_r, forces.total), eps51=metrics.eq51_error(forces.inertia, diag.inertia),
-        params_model=pm, params_multibody=pr, gate=gate,
-        timing={"trajectory": t1 - t0, "paper_model": t2 - t1, "multibody": t3 - t2},
+        params_paper=pm, params_multibody=pr, gate=gate,
+        timing={"trajectory": t1 - t0, "paper": t2 - t1, "multibody": t3 - t2},
     )
-
-
-CSV_COLUMNS: tuple[str, ...] = ("t",) + tuple(
-    f"{name}_{i}" for name in ("qa", "qda", "qdda", "tau_model", "tau_multibody", "tau_M", "tau_V", "tau_G", "err")
-    for i in (1, 2, 3)
-)
-"""Columns of ``<case>.csv``: s, m, m/s, m/s^2, N (five times), eq. 48 (dimensionless)."""
-
-
-def results_frame(result: CaseResult):
-    """The per-sample table of a case as a pandas DataFrame with the columns :data:`CSV_COLUMNS`."""
-    import pandas as pd
-
-    tr = result.trajectory
-    blocks = [tr.qa, tr.qda, tr.qdda, result.tau_model, result.tau_multibody,
-              result.tau_M, result.tau_V, result.tau_G, result.eps]
-    return pd.DataFrame(np.column_stack([tr.t, *blocks]), columns=list(CSV_COLUMNS))
-
-
-def eq51_frame(result: CaseResult):
-    """t, tau_M_i, tau_Mdiag_i, err51_i (s, N, N, eq. 51) as a DataFrame."""
-    import pandas as pd
-
-    cols = ["t"] + [f"{n}_{i}" for n in ("tau_M", "tau_Mdiag", "err51") for i in (1, 2, 3)]
-    data = np.column_stack([result.trajectory.t, result.tau_M, result.tau_M_diag, result.eps51])
-    return pd.DataFrame(data, columns=cols)
-
-
-def summary_dict(results: Sequence[CaseResult], *, gate: float, meta: dict[str, Any] | None = None) -> dict[str, Any]:
-    """summary.json: {"passed", "gate", "cases": {name: {...}}, ...}; "passed" is True when every
-    gated case passes (a non-finite error fails)."""
-    cases = {r.case.name: r.summary() for r in results}
-    passed = all(c["passed"] for c in cases.values() if c["gated"])
-    out: dict[str, Any] = {"passed": passed, "gate": gate, "share_definition": SHARE_DEFINITION}
-    out.update(meta or {})
-    out["cases"] = cases
-    return out
-
-
-@contextmanager
-def atomic_directory(out: str | Path) -> Iterator[Path]:
-    """A fresh temporary folder beside ``out``, renamed to ``out`` when the block succeeds (the
-    previous ``out`` is replaced only then) and deleted when it fails."""
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise InputError(f"--out {out}: exists and is not a directory")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.tmp-", dir=out.parent))
-    make_ordinary(tmp, 0o777)
-    try:
-        yield tmp
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    old = None
-    if out.exists():
-        old = out.parent / f".{out.name}.old-{os.getpid()}-{time.time_ns()}"
-        os.rename(out, old)
-    try:
-        os.rename(tmp, out)
-    except BaseException:
-        if old is not None:
-            os.rename(old, out)
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
 
 
 def _json_default(x: Any) -> Any:
@@ -237,7 +101,7 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
     start = time.perf_counter()
     # Every motion first: a refused one fails the run before any model is evaluated.
     motions = [case.trajectory(params, samples=samples) for case in cases]
-    with atomic_directory(out) as tmp:
+    with output_directory(out, command="validate") as tmp:
         results = []
         for k, (case, motion) in enumerate(zip(cases, motions), 1):
             r = run_case(case, params, multibody_params, gate=gate, samples=samples, trajectory=motion)

@@ -1,97 +1,26 @@
-"""The Pinocchio model: independence from the paper's model, closure, dynamics, errors, and the
-cross-check against the screw model (icaro.screw_model)."""
+"""The Pinocchio engine: closure, dynamics, errors, the inertia shared across the welds, the cache.
+(Its agreement with the paper's model is in test_agreement.py; its independence in
+test_multibody_independence.py.)"""
 
 from __future__ import annotations
 
-import ast
 import dataclasses
-import subprocess
-import sys
-import time
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
-import icaro.pinocchio_model as pm
+import icaro.multibody.pinocchio as pm
 from icaro.errors import ClosureError, InputError, ReachError
-from icaro.params import load_params
-from icaro.pinocchio_model import closure as closure_mod
-
-PACKAGE_DIR = Path(pm.__file__).resolve().parent
-PAPER_MODULES = ("icaro.kinematics", "icaro.screws", "icaro.screw_model", "icaro.virtual_work")
-ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro._arrays", "icaro._files", "icaro.pinocchio_model")
-
-
-@pytest.fixture(scope="module")
-def params():
-    return load_params()
+from icaro.multibody.urdf import urdf_text
+from tests.helpers import random_states as _random_states, small_harmonic as harmonic
+from icaro.multibody.pinocchio import closure as closure_mod
 
 
 def random_states(params, n, seed):
     """Random (qa, qda, qdda) with qa over the workspace cube, |qda| <= 0.6 m/s, |qdda| <= 4 m/s^2."""
-    rng = np.random.default_rng(seed)
-    lo, hi = params.workspace_bounds
-    qa = rng.uniform(lo, hi, (n, 3)) + params.c
-    return qa, rng.uniform(-0.6, 0.6, (n, 3)), rng.uniform(-4.0, 4.0, (n, 3))
+    return _random_states(params, n, seed, accel=4.0)
 
-
-def harmonic(params, t):
-    """A smooth motion of the sliders (the paper's harmonic case, smaller): q, q', q''."""
-    amp, w, phase = np.array([0.12, 0.1, 0.08]), np.array([3.0, 4.0, 5.0]), np.array([0.0, 0.5, 1.0])
-    c0 = params.workspace_center + params.c
-    t = np.asarray(t, dtype=float)[..., None]
-    s, c = np.sin(w * t + phase), np.cos(w * t + phase)
-    return c0 + amp * s, amp * w * c, -amp * w**2 * s
-
-
-# --- the import rule -------------------------------------------------------------------------------
-
-def _imports(path: Path) -> set[str]:
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    out = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            out.update(a.name for a in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:  # relative: resolve against icaro.pinocchio_model
-                base = ["icaro", "pinocchio_model"][: 2 - (node.level - 1)]
-                mod = ".".join(base + ([node.module] if node.module else []))
-                out.add(mod)
-                out.update(f"{mod}.{a.name}" for a in node.names)
-            else:
-                out.add(node.module or "")
-                out.update(f"{node.module}.{a.name}" for a in node.names)
-    return out
-
-
-def test_no_module_of_the_package_imports_the_paper_model():
-    modules = sorted(PACKAGE_DIR.glob("*.py"))
-    assert {p.name for p in modules} >= {"__init__.py", "urdf.py", "loader.py", "closure.py", "dynamics.py"}
-    for path in modules:
-        for name in _imports(path):
-            if name == "icaro" or name.startswith("icaro."):
-                assert name.startswith(ALLOWED_ICARO) or name in ("icaro.params", "icaro.errors"), \
-                    f"{path.name} imports {name}: only {', '.join(ALLOWED_ICARO)} are allowed"
-                assert not name.startswith(PAPER_MODULES), f"{path.name} imports the paper model ({name})"
-
-
-def test_importing_and_running_the_package_loads_no_paper_module():
-    code = (
-        "import sys, numpy as np\n"
-        "import icaro.pinocchio_model as pm\n"
-        "from icaro.params import load_params\n"
-        "p = load_params()\n"
-        "q = p.workspace_center + p.c\n"
-        "t = pm.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
-        "pm.forward_dynamics(p, q, np.zeros(3), t)\n"
-        "pm.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
-        f"bad = [m for m in sys.modules if m.startswith({PAPER_MODULES!r})]\n"
-        "print(','.join(bad))\n"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert proc.stdout.strip() == ""
 
 
 # --- closure ---------------------------------------------------------------------------------------
@@ -107,7 +36,7 @@ def test_closure_residual_and_kinematics(params):
     for k in range(len(qa)):
         pin.forwardKinematics(model, data, st.q[k], st.v[k], st.a[k])
         M = pin.updateFramePlacement(model, data, fid)
-        # Pinocchio's kinematics: the platform only translates, p = qa - c(1,1,1) (MODEL.md 2).
+        # Pinocchio's kinematics: the platform only translates, p = qa - c(1,1,1) (docs/model.md 2).
         np.testing.assert_allclose(M.rotation, np.eye(3), atol=1e-12)
         np.testing.assert_allclose(M.translation, qa[k] - params.c, atol=1e-12)
         v = pin.getFrameVelocity(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
@@ -286,83 +215,12 @@ def test_newton_failure_is_never_silent(params, monkeypatch):
     assert robot is pm.build_model(params)  # cached per Params object
 
 
-# --- against the paper's model (icaro.screw_model) -------------------------------------------------
-
-N_RANDOM = 1000
-
-
-@pytest.fixture(scope="module")
-def compared(params):
-    import icaro.screw_model as screw_model
-
-    qa, qd, qdd = random_states(params, N_RANDOM, seed=20130185)
-    tau_screw = screw_model.inverse_dynamics(params, qa, qd, qdd).total
-    start = time.perf_counter()
-    tau_pin = pm.inverse_dynamics(params, qa, qd, qdd)
-    per_sample = (time.perf_counter() - start) / N_RANDOM
-    print(f"\npinocchio_model.inverse_dynamics: {per_sample * 1e6:.0f} us per sample over {N_RANDOM} samples")
-    return qa, qd, qdd, tau_screw, tau_pin
-
-
-def _relative(tau_a, tau_b):
-    return np.max(np.abs(tau_a - tau_b), axis=0) / np.max(np.abs(tau_b), axis=0)
-
-
-def test_agrees_with_the_screw_model(compared):
-    *_, tau_screw, tau_pin = compared
-    eps = _relative(tau_pin, tau_screw)
-    print(f"\nlargest relative disagreement per axis: {eps}")
-    assert np.all(eps < 1e-9), eps
-
-
-def test_agrees_with_the_screw_model_along_a_trajectory(params):
-    """Same check where Newton runs (warm-started from the previous sample, not the geometric start)."""
-    import icaro.screw_model as screw_model
-
-    qa, qd, qdd = harmonic(params, np.linspace(0.0, 3.0, 301))
-    eps = _relative(pm.inverse_dynamics(params, qa, qd, qdd), screw_model.inverse_dynamics(params, qa, qd, qdd).total)
-    assert np.all(eps < 1e-9), eps
-
-
-def test_round_trip_through_forward_dynamics(params, compared):
-    qa, qd, qdd, tau_screw, _ = compared
-    back = pm.forward_dynamics(params, qa, qd, tau_screw)
-    print(f"\nround trip max |qdd error|: {np.max(np.abs(back - qdd)):.3g} m/s^2")
-    np.testing.assert_allclose(back, qdd, rtol=0, atol=1e-8)
-
-
-@pytest.mark.parametrize("body", ["link2", "platform", "link1", "slider"])
-def test_a_one_percent_mass_change_is_detected(params, compared, body):
-    import icaro.screw_model as screw_model
-
-    qa, qd, qdd, tau_screw, tau_pin = compared
-    heavier = params.with_body(body, mass=1.01 * params.body(body).mass)
-    eps_pin = _relative(pm.inverse_dynamics(heavier, qa[:200], qd[:200], qdd[:200]), tau_screw[:200])
-    eps_screw = _relative(tau_pin[:200], screw_model.inverse_dynamics(heavier, qa[:200], qd[:200], qdd[:200]).total)
-    assert np.max(eps_pin) > 1e-4 and np.max(eps_screw) > 1e-4
-
-
-def test_simulation_follows_the_screw_model_feedforward(params):
-    """The screw model's forces along a motion, applied open loop, reproduce that motion."""
-    import icaro.screw_model as screw_model
-
-    def tau_of_t(t, qa, qda):
-        return screw_model.inverse_dynamics(params, *harmonic(params, t)).total
-
-    q0, qd0, _ = harmonic(params, 0.0)
-    sim = pm.simulate(params, q0, qd0, tau_of_t, 2e-3, 0.4)
-    ref_q, ref_qd, ref_qdd = harmonic(params, sim.t)
-    assert np.max(np.abs(sim.qa - ref_q)) < 1e-7
-    assert np.max(np.abs(sim.qdda - ref_qdd)) < 1e-5
-    assert np.max(sim.residual) < 1e-10
-
-
 # --- the inertia shared across the welds (loader) --------------------------------------------------
 
 def _unshared(params):
     """The tree exactly as the URDF has it (massless leaves on legs 2, 3) and its 6D welds."""
     robot = pm.build_model(params)
-    model = pin.buildModelFromXML(pm.urdf_text(params))
+    model = pin.buildModelFromXML(urdf_text(params))
     model.gravity.linear = params.gravity
     cms = pin.StdVec_RigidConstraintModel()
     for cm in robot.constraint_models:
@@ -399,18 +257,3 @@ def test_the_share_changes_no_actuator_force(params):
         system[:, 3:] = Jc.T
         tau[k] = np.linalg.solve(system, pin.rnea(model, data, st.q[k], st.v[k], st.a[k]))[:3]
     np.testing.assert_allclose(tau, pm.inverse_dynamics(params, qa, qd, qdd), rtol=0, atol=1e-10)
-
-
-def test_massless_crosses_as_in_the_paper(params):
-    """The paper's model neglects the U-joint crosses; both models agree on that set too, and forward
-    dynamics still works (the leaves of legs 2, 3 carry their share of the platform)."""
-    import icaro.screw_model as screw_model
-
-    light = params.without("cross")
-    qa, qd, qdd = random_states(light, 200, seed=7)
-    tau_screw = screw_model.inverse_dynamics(light, qa, qd, qdd).total
-    tau_pin = pm.inverse_dynamics(light, qa, qd, qdd)
-    assert np.all(_relative(tau_pin, tau_screw) < 1e-9)
-    np.testing.assert_allclose(pm.forward_dynamics(light, qa, qd, tau_screw), qdd, rtol=0, atol=1e-8)
-    # and the crosses matter: the full set differs
-    assert np.max(_relative(pm.inverse_dynamics(params, qa, qd, qdd), tau_screw)) > 1e-4

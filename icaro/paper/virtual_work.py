@@ -3,7 +3,7 @@
 Nothing here is specific to I.Ca.Ro.: given, for each body b, its twist Jacobian J_b (twist
 (ω; v_G) = J_b q̇, angular part first, v_G the velocity of the centre of mass, all in one inertial
 frame), its mass and inertia about the centre of mass in that frame, these functions give the
-generalised forces. The same code serves the parallel robot (``icaro.screw_model``) and, in the
+generalised forces. The same code serves the parallel robot (``icaro.paper.dynamics``) and, in the
 tests, serial arms whose Jacobians come from Pinocchio.
 
 Shapes: a leading batch shape ``...`` (samples), then B bodies, then the twist axis (6) and the n

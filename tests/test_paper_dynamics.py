@@ -1,4 +1,4 @@
-"""icaro.screw_model: energy balance, properties of M, V and G, the simplified models, bad input."""
+"""icaro.paper.dynamics: energy balance, properties of M, V and G, the simplified models, bad input."""
 
 from __future__ import annotations
 
@@ -9,18 +9,9 @@ import numpy as np
 import pytest
 
 import icaro
-from icaro import screw_model as sm
-from icaro.kinematics import actuated_from_platform
-
-
-def harmonic(params, t):
-    """A harmonic motion of each slider at its own frequency over most of the cube (exact derivatives)."""
-    amp = np.array([0.25, 0.22, 0.2])
-    w = params.max_speed / amp * np.array([1.0, 0.9, 0.8])
-    phase = np.array([0.0, 1.0, 2.0])
-    c = actuated_from_platform(params, params.workspace_center)
-    arg = np.outer(t, w) + phase
-    return c + amp * np.sin(arg), amp * w * np.cos(arg), -amp * w**2 * np.sin(arg)
+from icaro.paper import dynamics as sm
+from icaro.paper.kinematics import actuated_from_platform
+from tests.helpers import paper_harmonic as harmonic
 
 
 def energy(params, qa, qda):
@@ -52,7 +43,7 @@ def test_energy_balance_detects_a_wrong_inertia(params):
     """The energy check is not blind: drop the Coriolis terms and the balance breaks."""
     t = np.linspace(0.0, 10.0, 501)
     qa, qda, qdda = harmonic(params, t)
-    tau = sm.inverse_dynamics(params, qa, qda, qdda, model="no_coriolis").total
+    tau = sm.inverse_dynamics(params, qa, qda, qdda, variant="no_coriolis").total
     h = 1e-4
     dE = (energy(params, *harmonic(params, t + h)[:2]) - energy(params, *harmonic(params, t - h)[:2])) / (2 * h)
     power = np.einsum("ni,ni->n", tau, qda)
@@ -70,9 +61,9 @@ def test_mass_matrix_spd_and_kinetic_energy(params, states):
 
 def test_kinetic_energy_independent_of_jacobians(params, states):
     """T from finite-difference velocities of the centres of mass and rotations, not from J."""
-    from tests.test_screws import _com_and_rotation  # the same finite differences as the Jacobian tests
+    from tests.helpers import com_and_rotation as _com_and_rotation  # the same finite differences as the Jacobian tests
 
-    from icaro.screws import body_kinematics, body_masses
+    from icaro.paper.screws import body_kinematics, body_masses
     qa, qda, _ = states
     h = 1e-6
     (c_p, R_p), (c_m, R_m) = _com_and_rotation(params, qa + h * qda), _com_and_rotation(params, qa - h * qda)
@@ -117,7 +108,7 @@ def test_split_adds_up_and_is_quadratic(params, states):
 
 def test_total_matches_virtual_work_of_the_full_wrenches(params, states):
     """τ from one virtual-work sum of the complete wrenches (eq. 46) equals the split form (47)."""
-    from icaro import screws, virtual_work
+    from icaro.paper import screws, virtual_work
     qa, qda, qdda = states
     k = screws.body_kinematics(params, qa, qda)
     acc = screws.body_accelerations(params, qa, qda, qdda)
@@ -130,8 +121,8 @@ def test_total_matches_virtual_work_of_the_full_wrenches(params, states):
 def test_simplified_models(params, states):
     qa, qda, qdda = states
     full = sm.inverse_dynamics(params, qa, qda, qdda)
-    nc = sm.inverse_dynamics(params, qa, qda, qdda, model="no_coriolis")
-    dm = sm.inverse_dynamics(params, qa, qda, qdda, model="diagonal_mass")
+    nc = sm.inverse_dynamics(params, qa, qda, qdda, variant="no_coriolis")
+    dm = sm.inverse_dynamics(params, qa, qda, qdda, variant="diagonal_mass")
     np.testing.assert_array_equal(nc.coriolis, 0.0)
     np.testing.assert_allclose(nc.total, full.inertia + full.gravity, rtol=1e-14)
     M = sm.mass_matrix(params, qa)
@@ -166,8 +157,8 @@ def test_bad_input(params):
         sm.inverse_dynamics(params, home, np.zeros((2, 3)), z)
     with pytest.raises(icaro.InputError, match="'qdda': non-finite value at sample 0"):
         sm.inverse_dynamics(params, home, z, [0, np.inf, 0])
-    with pytest.raises(icaro.InputError, match="'model': expected one of"):
-        sm.inverse_dynamics(params, home, z, z, model="lumped")
+    with pytest.raises(icaro.InputError, match="'variant': expected one of"):
+        sm.inverse_dynamics(params, home, z, z, variant="lumped")
     singular = np.tile(home, (3, 1))
     singular[1, [0, 2]] = params.e / np.sqrt(2) + params.c   # D_2 on the y axis
     with pytest.raises(icaro.ReachError, match="sample 1, leg 2"):
@@ -177,35 +168,35 @@ def test_bad_input(params):
 
 
 def test_importing_the_model_does_not_import_pinocchio():
-    code = ("import sys, icaro, icaro.screw_model, icaro.screws, icaro.kinematics, icaro.virtual_work;"
-            "bad = [m for m in ('pinocchio', 'matplotlib', 'pandas') if m in sys.modules];"
+    code = ("import sys, icaro, icaro.paper.dynamics, icaro.paper.screws, icaro.paper.kinematics, icaro.paper.virtual_work;"
+            "bad = [m for m in ('pinocchio', 'mujoco', 'pydrake', 'matplotlib', 'pandas') if m in sys.modules];"
             "print(bad); sys.exit(1 if bad else 0)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stdout + out.stderr
 
 
-@pytest.mark.parametrize("model", sm.MODELS)
-def test_factorised_sum_equals_the_body_by_body_sum(params, model):
+@pytest.mark.parametrize("variant", sm.VARIANTS)
+def test_factorised_sum_equals_the_body_by_body_sum(params, variant):
     """inverse_dynamics (factorised, eq. 46 through the leg joints) = the 13-body sum of eq. (46)."""
-    from tests.conftest import random_states
+    from tests.helpers import random_states
     qa, qda, qdda = random_states(params, 3000, seed=11)
-    fast = sm.inverse_dynamics(params, qa, qda, qdda, model=model)
-    ref = sm.inverse_dynamics_by_bodies(params, qa, qda, qdda, model=model)
+    fast = sm.inverse_dynamics(params, qa, qda, qdda, variant=variant)
+    ref = sm.inverse_dynamics_by_bodies(params, qa, qda, qdda, variant=variant)
     scale = np.max(np.abs(ref.total))
     for f, r in zip(fast, ref):
         assert np.max(np.abs(f - r)) <= 1e-12 * scale
     # The single-state (scalar) path is the same arithmetic on floats.
     for n in range(0, 3000, 97):
-        one = sm.inverse_dynamics(params, qa[n], qda[n], qdda[n], model=model)
+        one = sm.inverse_dynamics(params, qa[n], qda[n], qdda[n], variant=variant)
         for f, r in zip(one, ref):
             assert np.max(np.abs(f - r[n])) <= 1e-12 * scale
     # Lists work as well as arrays on the scalar path.
-    lst = sm.inverse_dynamics(params, list(qa[0]), list(qda[0]), list(qdda[0]), model=model)
-    np.testing.assert_array_equal(lst.total, sm.inverse_dynamics(params, qa[0], qda[0], qdda[0], model=model).total)
+    lst = sm.inverse_dynamics(params, list(qa[0]), list(qda[0]), list(qdda[0]), variant=variant)
+    np.testing.assert_array_equal(lst.total, sm.inverse_dynamics(params, qa[0], qda[0], qdda[0], variant=variant).total)
 
 
 def test_mass_matrix_equals_the_body_sum(params, states):
-    from icaro import screws, virtual_work
+    from icaro.paper import screws, virtual_work
     qa = states[0]
     k = screws.body_kinematics(params, qa, 0 * qa)
     ref = virtual_work.mass_matrix(k.jacobian, screws.body_masses(params), k.inertia)

@@ -1,4 +1,4 @@
-"""icaro.virtual_work is generic: on serial arms nobody here wrote it reproduces pinocchio.rnea.
+"""icaro.paper.virtual_work is generic: on serial arms nobody here wrote it reproduces pinocchio.rnea.
 
 The Jacobians and accelerations of the bodies come from Pinocchio (any source would do); the
 virtual-work summation, the inertial wrenches and the mass matrix are icaro's.
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from icaro import virtual_work
+from icaro.paper import virtual_work
 
 pin = pytest.importorskip("pinocchio")
 erd = pytest.importorskip("example_robot_data")

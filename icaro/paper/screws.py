@@ -1,4 +1,4 @@
-"""Differential kinematics of I.Ca.Ro. with screws: eqs (12)-(39) of the paper (MODEL.md section 3).
+"""Differential kinematics of I.Ca.Ro. with screws: eqs (12)-(39) of the paper (docs/model.md section 3).
 
 Screws are 6-vectors with the angular part first, as in the paper: a twist is (ω; v), a wrench
 (f; m). Joint screws and the reciprocal screws are written in frame {1}: origin at the platform
@@ -15,9 +15,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import as_states, same_shape
+from .._arrays import as_states, same_shape
 from .kinematics import AXES, LEG_ROTATIONS, LegGeometry, attachment_offsets, check_reach, leg_geometry, link_rotations
-from .params import Params
+from ..params import Params
 
 LEG_BODIES: tuple[str, ...] = ("slider", "link1", "link2", "cross")
 BODIES: tuple[tuple[str, int | None], ...] = tuple(

@@ -5,7 +5,7 @@ Equations of motion of the tree with the weld constraints (J_c from :mod:`.closu
 .. math:: M(q)\,\dot v + b(q, v) = S^\top \tau_a + J_c^\top \lambda, \qquad J_c \dot v + \gamma = 0,
 
 S selecting the three actuated sliders; τ_a,i is the force motor i exerts on slider i along +a_i,
-N, the convention of the paper model (MODEL.md section 4).
+N, the convention of the paper model (docs/model.md section 4).
 
 - Inverse dynamics: the closure gives (q, v, \dot v); ``pin.rnea`` gives
   τ_tree = M \dot v + b, and the 15 x 15 system [S^T  J_c^T] [τ_a; λ] = τ_tree gives τ_a.
@@ -15,14 +15,14 @@ N, the convention of the paper model (MODEL.md section 4).
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ClosureError, InputError
-from ..params import Params
-from .._arrays import as_states as as_samples, same_shape
+from ...errors import ClosureError, InputError
+from ...params import Params
+from ..._arrays import as_states as as_samples, same_shape
+from ..interface import Simulation, TauFunction
 from .closure import close_sample, _check_stroke, _check_workspace
 from .loader import RobotModel, build_model
 
@@ -119,29 +119,6 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
         out[k] = _constrained_acceleration(robot, data, cdatas, s.q, s.v, a_tau[k], k)[robot.actuated]
     return out[0] if single else out
 
-
-class Simulation(NamedTuple):
-    """A simulated trajectory, K = number of steps + 1 samples.
-
-    Attributes:
-        t: s, shape (K,).
-        qa, qda, qdda: sliders, m, m/s, m/s^2, shape (K, 3).
-        tau: the applied actuator forces, N, shape (K, 3).
-        q, v: the tree's joints, shape (K, 15).
-        residual: max |log6| of the welds, rad / m, shape (K,): the drift Baumgarte keeps bounded.
-    """
-
-    t: np.ndarray
-    qa: np.ndarray
-    qda: np.ndarray
-    qdda: np.ndarray
-    tau: np.ndarray
-    q: np.ndarray
-    v: np.ndarray
-    residual: np.ndarray
-
-
-TauFunction = Callable[[float, np.ndarray, np.ndarray], object]
 
 
 def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, dt: float,

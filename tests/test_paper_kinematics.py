@@ -1,4 +1,4 @@
-"""icaro.kinematics: the chain of eqs (2)-(11) closes, FK inverts IK, and reach errors name the leg."""
+"""icaro.paper.kinematics: the chain of eqs (2)-(11) closes, FK inverts IK, and reach errors name the leg."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import icaro
-from icaro import kinematics as kin
+from icaro.paper import kinematics as kin
 
 
 def _rot_x(t):
@@ -60,8 +60,11 @@ def test_forward_inverts_inverse(params, states):
 def test_joint_positions_shape_and_mode(params):
     q = kin.joint_positions(params, params.workspace_center + params.c)
     assert q.shape == (3, 5)
-    np.testing.assert_allclose(q[:, 3], -q[:, 2 - 1])
-    np.testing.assert_array_equal(q[:, 4], 0.0)
+    # The translational mode, checked by composing the rotations rather than restating q4 = -q2:
+    # the U-joint undoes joint 2, so {D} keeps the leg's base orientation (eqs 2, 10, 11).
+    for i in range(3):
+        R = _rot_x(q[i, 1]) @ _rot_x(q[i, 3]) @ _rot_y(q[i, 4])
+        np.testing.assert_allclose(R, np.eye(3), atol=1e-15)
     # At home every leg is the same by symmetry.
     np.testing.assert_allclose(q, q[[1, 2, 0]])
 

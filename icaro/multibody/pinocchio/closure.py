@@ -26,11 +26,12 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from ..errors import ClosureError, InputError, ReachError
-from ..params import Params
-from .._arrays import as_states as as_samples, same_shape
+from ...errors import ClosureError, InputError, ReachError
+from ...params import Params
+from ..._arrays import as_states as as_samples, same_shape
 from .loader import RobotModel, build_model
-from .urdf import LEG_ROTATIONS, attachment_offset
+from ..interface import JointState
+from ..urdf import LEG_ROTATIONS, attachment_offset
 
 TOLERANCE = 1e-12
 """Largest admissible |r| component of the closed loops (rad and m)."""
@@ -202,20 +203,6 @@ def close_sample(robot: RobotModel, params: Params, data: pin.Data, qa: np.ndarr
             a[A] = qdda
             a[P] = -np.linalg.solve(JP, Jc[:, A] @ qdda + gamma)
     return ClosedState(q, v, a, Jc, err, sensitivity)
-
-
-class JointState(NamedTuple):
-    """Assembled joint vectors of the tree, shape (15,) or (N, 15) (Pinocchio's joint order).
-
-    Attributes:
-        q: positions (m, rad); v: velocities (m/s, rad/s) or None; a: accelerations or None.
-        residual: max |r| of the closure per sample, shape () or (N,).
-    """
-
-    q: np.ndarray
-    v: np.ndarray | None
-    a: np.ndarray | None
-    residual: np.ndarray
 
 
 def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:

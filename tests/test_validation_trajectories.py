@@ -1,4 +1,4 @@
-"""icaro.trajectories: exact derivatives, the v_max / a_max bounds, continuity, the refusals."""
+"""icaro.validation.trajectories: exact derivatives, the v_max / a_max bounds, continuity, the refusals."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pytest
 
 from icaro import load_params
 from icaro.errors import InputError, ReachError
-from icaro import trajectories as T
+from icaro.validation import trajectories as T
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,6 @@
 """Position kinematics of I.Ca.Ro.: joint positions and body poses from the actuated joints.
 
-Frames (MODEL.md section 2): {0} the base; leg i's frames are leg 1's pre-multiplied by the fixed
+Frames (docs/model.md section 2): {0} the base; leg i's frames are leg 1's pre-multiplied by the fixed
 rotation ``LEG_ROTATIONS[i]`` (eq. 5), so that a_i, the leg's actuated axis, is the i-th axis of
 {0}; the platform frame {1} sits at p with the identity orientation (eq. 1).
 All arrays carry a leading sample axis; leg quantities carry a leg axis after it.
@@ -12,9 +12,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import as_states
-from .errors import ReachError
-from .params import Params
+from .._arrays import as_states
+from ..errors import ReachError
+from ..params import Params
 
 LEG_ROTATIONS: np.ndarray = np.array(
     [
@@ -32,7 +32,7 @@ AXES.setflags(write=False)
 
 
 def attachment_offsets(params: Params) -> np.ndarray:
-    """e_i, rows of shape (3, 3), in {0}: D_i = p + e_i (eq. 4, MODEL.md's reading of the signs).
+    """e_i, rows of shape (3, 3), in {0}: D_i = p + e_i (eq. 4, our reading (docs/model.md section 2) of the signs).
 
     e_1 = -(e/√2)(0, 1, 1), e_2 = -(e/√2)(1, 0, 1), e_3 = -(e/√2)(1, 1, 0).
     """
@@ -78,7 +78,7 @@ class LegGeometry(NamedTuple):
 def leg_geometry(params: Params, qa: np.ndarray) -> LegGeometry:
     """Joints 2 and 3 of every leg from the actuated positions ``qa`` of shape (N, 3) (eqs 8, 9).
 
-    q_{2,i} = atan2(D_y, -D_z) and q_{3,i} = hypot(D_y, D_z) in leg i's coordinates (MODEL.md uses
+    q_{2,i} = atan2(D_y, -D_z) and q_{3,i} = hypot(D_y, D_z) in leg i's coordinates (we use
     hypot where the paper divides by sin q_{2,i}). No reach check: see :func:`check_reach`.
     """
     p = qa - params.c
@@ -120,7 +120,7 @@ def joint_positions(params: Params, qa: object, *, check: bool = True) -> np.nda
     """All 15 joint positions from the actuated ones, shape (3 legs, 5) or (N, 3, 5).
 
     Column j-1 holds q_{j,i}: q_1 = q_a (m), q_2 (rad), q_3 (m), q_4 = -q_2 (rad), q_5 = 0 (rad),
-    the translational assembly mode of MODEL.md section 2.
+    the translational assembly mode of docs/model.md section 2.
     """
     a, single = as_states("qa", qa)
     if check:

@@ -4,7 +4,7 @@ The paper's model, numpy only (importing this module never imports Pinocchio):
 
 .. math:: \tau = M(q_a)\,\ddot q_a + V(q_a, \dot q_a) + G(q_a)      (47)
 
-τ_i is the force motor i exerts on slider i along +a_i (MODEL.md section 4), in newtons. Every body
+τ_i is the force motor i exerts on slider i along +a_i (docs/model.md section 4), in newtons. Every body
 of the parameter set counts, the U-joint crosses included (they only translate with D_i); to
 reproduce the paper's model, which neglects them, pass ``params.without("cross")``.
 
@@ -14,8 +14,8 @@ M' = diag(M_11, M_22, M_33) (and keeps V and G).
 Two evaluations of the same sum
 -------------------------------
 :func:`inverse_dynamics_by_bodies` is eq. (46) word for word: the wrench of every one of the 13
-bodies (eq. 40), its twist Jacobian J_{j,i} in {0} (eqs 28-37, :mod:`icaro.screws`), and the
-generic virtual-work sum τ = -Σ J_{j,i}ᵀ F_{j,i} of :mod:`icaro.virtual_work`.
+bodies (eq. 40), its twist Jacobian J_{j,i} in {0} (eqs 28-37, :mod:`icaro.paper.screws`), and the
+generic virtual-work sum τ = -Σ J_{j,i}ᵀ F_{j,i} of :mod:`icaro.paper.virtual_work`.
 
 :func:`inverse_dynamics`, the one to call, evaluates the same sum factorised. Every body of leg i
 moves with the leg's joint rates q̇_{j,i} = (q̇_1, q̇_2, q̇_3), and these are linear in q̇_a
@@ -37,14 +37,15 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 
 from . import virtual_work
-from ._arrays import as_states, same_shape
-from .errors import InputError
+from .._arrays import as_states, same_shape
+from ..errors import InputError
 from .kinematics import check_reach
-from .params import Params
+from ..params import Params
 from .screws import body_kinematics, body_masses, body_twists
 
-Model = Literal["full", "no_coriolis", "diagonal_mass"]
-MODELS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
+Variant = Literal["full", "no_coriolis", "diagonal_mass"]
+VARIANTS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
+"""The paper's model and its two simplifications (eqs 49, 50), the ``variant`` of :func:`inverse_dynamics`."""
 
 CHUNK = 16384
 """Samples per block of the batch evaluation: bounds the temporaries (a few MB) and keeps them in
@@ -201,9 +202,9 @@ def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, .
     return tau_M, tau_V, tau_G, q3, (M_yy, M_zz, M_yz)
 
 
-def _check_model(model: str) -> None:
-    if model not in MODELS:
-        raise InputError(f"argument 'model': expected one of {', '.join(MODELS)}, got {model!r}")
+def _check_variant(variant: object) -> None:
+    if not isinstance(variant, str) or variant not in VARIANTS:
+        raise InputError(f"argument 'variant': expected one of {', '.join(VARIANTS)}, got {variant!r}")
 
 
 def _states(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
@@ -220,7 +221,7 @@ def inverse_dynamics(
     qda: object,
     qdda: object,
     *,
-    model: Model = "full",
+    variant: Variant = "full",
 ) -> Forces:
     r"""Actuator forces for a motion of the actuated joints (eqs 40-47; 49, 50 for the simplified models).
 
@@ -233,7 +234,7 @@ def inverse_dynamics(
         qa: actuated positions q_{1,i}, m, shape (3,) or (N, 3).
         qda: actuated velocities, m/s, same shape.
         qdda: actuated accelerations, m/s², same shape.
-        model: "full"; "no_coriolis" (τ_V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
+        variant: "full"; "no_coriolis" (τ_V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
 
     Returns:
         :class:`Forces`, N, each field of the input's shape.
@@ -243,15 +244,15 @@ def inverse_dynamics(
         ReachError: a state outside the legs' reach or within the singularity margin, naming the
             sample and the leg.
     """
-    _check_model(model)
+    _check_variant(variant)
     k, g = _constants(params)
     if np.shape(qa) == (3,):
-        return _inverse_dynamics_one(params, k, g, qa, qda, qdda, model)
+        return _inverse_dynamics_one(params, k, g, qa, qda, qdda, variant)
     a, ad, add, single = _states(qa, qda, qdda)
     out = np.empty((4,) + a.shape)
     for start in range(0, a.shape[0], CHUNK):
         sl = slice(start, start + CHUNK)
-        out[:, sl] = _inverse_dynamics_block(params, k, g, a[sl], ad[sl], add[sl], model, start)
+        out[:, sl] = _inverse_dynamics_block(params, k, g, a[sl], ad[sl], add[sl], variant, start)
     forces = Forces(*out)
     return Forces(*(x[0] for x in forces)) if single else forces
 
@@ -278,9 +279,9 @@ def _to_base(x_leg) -> np.ndarray:
     return stacked[:, _LEGS, _INV].sum(axis=1)
 
 
-def _inverse_dynamics_block(params, k, g, a, ad, add, model, offset) -> np.ndarray:
+def _inverse_dynamics_block(params, k, g, a, ad, add, variant, offset) -> np.ndarray:
     """τ_total, τ_M, τ_V, τ_G of a block of samples, shape (4, n, 3)."""
-    diagonal = model == "diagonal_mass"
+    diagonal = variant == "diagonal_mass"
     tau_M, tau_V, tau_G, _, M_leg = _batch_leg_forces(params, k, g, a, ad, add, mass=diagonal, offset=offset)
     out = np.empty((4,) + a.shape)
     if diagonal:
@@ -288,13 +289,13 @@ def _inverse_dynamics_block(params, k, g, a, ad, add, model, offset) -> np.ndarr
         out[1] = (_to_base((k.m_a, M_yy, M_zz)) + k.m_T) * add
     else:
         out[1] = _to_base(tau_M) + k.m_T * add
-    out[2] = 0.0 if model == "no_coriolis" else _to_base(tau_V)
+    out[2] = 0.0 if variant == "no_coriolis" else _to_base(tau_V)
     out[3] = _to_base(tau_G) - k.m_T * np.asarray(g)
     out[0] = out[1] + out[2] + out[3]
     return out
 
 
-def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
+def _inverse_dynamics_one(params, k, g, qa, qda, qdda, variant) -> Forces:
     """The scalar path for one state (a control loop's call): the arithmetic of :func:`_leg_forces` on floats."""
     try:
         q, v, acc = (x.tolist() if type(x) is np.ndarray else [float(y) for y in x] for x in (qa, qda, qdda))
@@ -303,7 +304,7 @@ def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
         ok = False
     if not ok:
         _states(qa, qda, qdda)  # raises the error the batch path gives
-    diagonal = model == "diagonal_mass"
+    diagonal = variant == "diagonal_mass"
     c = k.c
     M, V, G = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
     for i0, i1, i2 in _PERM_T:
@@ -324,7 +325,7 @@ def _inverse_dynamics_one(params, k, g, qa, qda, qdda, model) -> Forces:
         G[i0] += tau_G[0]; G[i1] += tau_G[1]; G[i2] += tau_G[2]  # noqa: E702
     m_T = k.m_T
     M = [M[0] + m_T * acc[0], M[1] + m_T * acc[1], M[2] + m_T * acc[2]]
-    if model == "no_coriolis":
+    if variant == "no_coriolis":
         V = [0.0, 0.0, 0.0]
     G = [G[0] - m_T * g[0], G[1] - m_T * g[1], G[2] - m_T * g[2]]
     out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2]] + M + V + G)
@@ -360,26 +361,26 @@ def inverse_dynamics_by_bodies(
     qda: object,
     qdda: object,
     *,
-    model: Model = "full",
+    variant: Variant = "full",
 ) -> Forces:
     r"""The same forces by eq. (46) written out over the 13 bodies (the reference evaluation).
 
     For every body the wrench of eq. (40) is split in the part proportional to q̈_a, the
-    velocity products and gravity, and the generic virtual-work sum of :mod:`icaro.virtual_work`
+    velocity products and gravity, and the generic virtual-work sum of :mod:`icaro.paper.virtual_work`
     maps each part to the actuators: τ_M = M q̈_a with M = Σ Jᵀ Λ J, τ_V = -Σ Jᵀ F(q̈_a = 0, g = 0),
     τ_G = -Σ J_vᵀ m g. Same arguments, units and errors as :func:`inverse_dynamics`; about two orders
     of magnitude slower.
     """
-    _check_model(model)
+    _check_variant(variant)
     a, ad, add, single = _states(qa, qda, qdda)
     kin = body_kinematics(params, a, ad)
     m = body_masses(params)
     M = virtual_work.mass_matrix(kin.jacobian, m, kin.inertia)
-    if model == "diagonal_mass":
+    if variant == "diagonal_mass":
         tau_M = np.einsum("nii,ni->ni", M, add)
     else:
         tau_M = np.einsum("nij,nj->ni", M, add)
-    if model == "no_coriolis":
+    if variant == "no_coriolis":
         tau_V = np.zeros_like(tau_M)
     else:
         F_V = virtual_work.inertial_wrench(m, kin.inertia, kin.omega, kin.omega_dot_bias, kin.accel_bias, np.zeros(3))

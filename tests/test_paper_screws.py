@@ -1,12 +1,13 @@
-"""icaro.screws: reciprocity, J_x = J_q = I, and every Jacobian against finite differences."""
+"""icaro.paper.screws: reciprocity, J_x = J_q = I, and every Jacobian against finite differences."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from icaro import kinematics as kin
-from icaro import screws
+from icaro.paper import kinematics as kin
+from icaro.paper import screws
+from tests.helpers import com_and_rotation as _com_and_rotation
 
 H = 1e-6  # central differences: truncation ~ H^2 |q'''| ~ 1e-12, round-off ~ 1e-16 / H ~ 1e-10
 
@@ -33,9 +34,11 @@ def test_joint_screws_match_joint_motion(params, states):
     qa = states[0][:3]
     q = kin.joint_positions(params, qa)
     S = screws.joint_screws(params, qa)
-    # Joint 3 translates along s_3 (eq. 12): the leg's D moves by s3 per unit q3.
-    g = kin.leg_geometry(params, qa)
-    np.testing.assert_allclose(S[:, :, 2, 3:], g.s3)
+    # Joint 3 translates along s_3 (eq. 12), the unit vector from leg i's axis to D_i, computed here
+    # from D_i = p + e_i alone: D_i less its projection on a_i, normalised.
+    D = kin.platform_position(params, qa)[:, None, :] + kin.attachment_offsets(params)[None]
+    radial = D - np.einsum("nik,ik->ni", D, kin.AXES)[..., None] * kin.AXES
+    np.testing.assert_allclose(S[:, :, 2, 3:], radial / np.linalg.norm(radial, axis=-1, keepdims=True), atol=1e-14)
     # Joint 2 is the axis a_i through q_1 a_i: its moment vanishes there.
     r_A = q[:, :, 0, None] * kin.AXES - kin.platform_position(params, qa)[:, None, :]
     moment_at_A = S[:, :, 1, 3:] - np.cross(r_A, S[:, :, 1, :3])
@@ -50,17 +53,6 @@ def test_constraint_matrix_against_finite_differences(params, states):
     q_minus = kin.joint_positions(params, qa - H * qda)
     fd = (q_plus - q_minus)[..., 1:] / (2 * H)
     np.testing.assert_allclose(rates, fd, rtol=0, atol=1e-7)
-
-
-def _com_and_rotation(params, qa):
-    k = screws.body_kinematics(params, qa, np.zeros_like(qa))
-    poses = kin.body_poses(params, qa)
-    n = qa.shape[0]
-    R = np.empty((n, 13, 3, 3))
-    Rl = R[:, :12].reshape(n, 3, 4, 3, 3)
-    Rl[:, :, 0], Rl[:, :, 1], Rl[:, :, 2], Rl[:, :, 3] = poses.R_0S, poses.R_0A, poses.R_0B, poses.R_0C
-    R[:, 12] = np.eye(3)
-    return k.com, R
 
 
 def test_body_jacobians_against_finite_differences(params, states):

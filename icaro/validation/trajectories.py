@@ -1,7 +1,7 @@
 """Actuated-joint motions for the validation cases, generated analytically.
 
 Every motion is written for the platform position p(t) (m, in {0}) with exact first and second
-derivatives, then mapped to the actuated joints: the robot is "Cartesian" (MODEL.md section 2,
+derivatives, then mapped to the actuated joints: the robot is "Cartesian" (docs/model.md section 2,
 eqs 17-19: J_x = J_q = I), so q_a = p + c (1, 1, 1), qd_a = pd and qdd_a = pdd.
 
 Public surface (each returns a :class:`Trajectory` ``(t, qa, qda, qdda)``, arrays (N,) and (N, 3),
@@ -20,7 +20,7 @@ SI units)::
 
 Every generator refuses, with a :class:`~icaro.errors.ReachError` naming the sample, a motion that
 leaves the workspace cube (``params.workspace_bounds``) or whose passive strokes q_3 leave
-``params.q3_range`` (the singularity margin, via :func:`icaro.kinematics.check_reach`). Motor
+``params.q3_range`` (the singularity margin, via :func:`icaro.paper.kinematics.check_reach`). Motor
 limits (``params.max_speed``, ``params.max_force``) are not enforced here: the validation results
 flag them.
 
@@ -40,8 +40,8 @@ from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
-from .errors import InputError, ReachError
-from .params import Params
+from ..errors import InputError, ReachError
+from ..params import Params
 
 __all__ = [
     "Trajectory",
@@ -271,7 +271,7 @@ def sample_motion(params: Params, motion: _Motion, *, dt: float | None = None,
                   samples: int | None = None) -> Trajectory:
     """Sample a platform motion, map it to the actuated joints, and refuse it when it leaves the
     workspace cube or the legs' reach (:class:`ReachError` naming the sample)."""
-    from . import kinematics  # the paper's kinematics, MODEL.md section 2
+    from ..paper import kinematics  # the paper's kinematics, docs/model.md section 2
 
     t = _times(motion.duration, dt, samples)
     p, pd, pdd = motion(t)

@@ -32,9 +32,9 @@ import numpy as np
 import pinocchio as pin
 import yaml
 
-from ..errors import ParamsError
-from ..params import Params
-from .urdf import sidecar_path, urdf_text, yaml_text
+from ...errors import ParamsError
+from ...params import Params
+from ..urdf import sidecar_path, urdf_text, yaml_text
 
 BAUMGARTE_OMEGA = 20.0
 """rad/s, natural frequency of the constraint stabilisation: Kp = omega^2, Kd = 2 omega (critical

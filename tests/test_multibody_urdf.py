@@ -13,8 +13,9 @@ import yaml
 
 from icaro.cli import main
 from icaro.params import BODY_NAMES, load_params
-from icaro.pinocchio_model import build_model, load_model, urdf_text, yaml_text
-from icaro.pinocchio_model.urdf import LEG_ROTATIONS, attachment_offset
+from icaro.multibody.pinocchio import build_model, load_model
+from icaro.multibody.urdf import urdf_text, yaml_text
+from icaro.multibody.urdf import LEG_ROTATIONS, attachment_offset
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED_URDF = ROOT / "urdf" / "icaro.urdf"
@@ -127,7 +128,7 @@ def test_committed_pair_loads_to_the_same_model_as_the_params(params):
 def test_inertia_sharing_keeps_the_total(params):
     """The loader moves platform inertia across the welds; at an assembled state the system's
     total spatial inertia is unchanged (the welded bodies coincide)."""
-    from icaro.pinocchio_model import joint_state
+    from icaro.multibody.pinocchio import joint_state
 
     raw, shared = _raw_model(), build_model(params).model
     q = joint_state(params, params.workspace_center + params.c + np.array([0.1, -0.05, 0.2])).q

@@ -1,0 +1,71 @@
+"""Pieces every icaro report shares: PNG bytes of a figure, a wrapped text page for a PDF, the
+HTML page's style sheet and shell, a base64 figure. Matplotlib without pyplot (no global state).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import textwrap
+import io
+from typing import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")  # before anything imports pyplot: no display, fast raster
+
+from matplotlib.figure import Figure  # noqa: E402
+
+PNG_DPI = 80
+
+
+def png_bytes(fig: Figure, dpi: int = PNG_DPI) -> bytes:
+    """The figure as PNG bytes (for a file and for a base64 ``<img>`` in a self-contained page)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return buf.getvalue()
+
+
+def text_page(title: str, blocks: Sequence[tuple[str, Sequence[str]]], *, size=(11.69, 8.27)) -> Figure:
+    """A text page for the PDF: a title, then (heading, paragraphs) blocks, wrapped."""
+    fig = Figure(figsize=size)
+    fig.text(0.05, 0.95, title, fontsize=14, weight="bold", va="top")
+    y = 0.90
+    for head, paragraphs in blocks:
+        fig.text(0.05, y, head, fontsize=9, weight="bold", va="top")
+        y -= 0.026
+        for body in paragraphs:
+            for line in textwrap.wrap(body, 160, subsequent_indent="    "):
+                fig.text(0.07, y, line, fontsize=7.2, va="top", family="monospace")
+                y -= 0.019
+        y -= 0.012
+    return fig
+
+
+CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1150px;margin:2em auto;
+padding:0 1em;color:#222;line-height:1.4}
+h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;font-size:0.85em;margin:1em 0}
+th,td{border:1px solid #bbb;padding:4px 8px;text-align:center}th{background:#dde4ee}
+td.pass{background:#d9f2d9}td.fail{background:#f8d7d7}td.ungated{background:#fff2cc}
+table.find td{text-align:left;vertical-align:top;width:50%}
+figure{margin:1em 0}figure img{max-width:100%}figcaption{font-size:0.85em;color:#555}
+.verdict-pass{color:#1a7f1a;font-weight:bold}.verdict-fail{color:#b00;font-weight:bold}
+code{background:#f3f3f3;padding:0 3px}
+"""
+
+
+
+
+def html_page(title: str, body: str) -> str:
+    """A self-contained HTML document: ``title``, the shared style sheet, ``body`` (already markup)."""
+    return ("<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+            f"<title>{html.escape(title)}</title><style>{CSS}</style></head><body>\n{body}\n</body></html>\n")
+
+
+def img_figure(png: bytes, caption: str, alt: str = "") -> str:
+    """A ``<figure>`` embedding ``png`` as base64 (no file, no network) with its caption."""
+    b64 = base64.b64encode(png).decode("ascii")
+    return (f"<figure><img alt='{html.escape(alt or caption)}' src='data:image/png;base64,{b64}'>"
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")

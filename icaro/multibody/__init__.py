@@ -1,0 +1,77 @@
+"""The independent multibody models of I.Ca.Ro., one subpackage per engine behind one interface
+(:mod:`.interface`): ``pinocchio`` today, ``mujoco`` and ``drake`` as optional extras.
+
+They share nothing with the paper's model (:mod:`icaro.paper`) but the parameter set, the tree
+URDF and its closure sidecar (:mod:`.urdf`) and the trajectories. Importing this package imports no
+engine; :func:`engine` imports the one asked for.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+from types import ModuleType
+
+from ..errors import IcaroError
+from .interface import Engine, JointState, Simulation, TauFunction
+
+ENGINES: tuple[str, ...] = ("pinocchio", "mujoco", "drake")
+"""Every engine icaro knows, in the order reports list them; the first is the reference."""
+
+REFERENCE_ENGINE = "pinocchio"
+
+# engine -> (the package it needs, the pip extra that installs it)
+_REQUIREMENTS: dict[str, tuple[str, str]] = {
+    "pinocchio": ("pinocchio", "validation"),
+    "mujoco": ("mujoco", "mujoco"),
+    "drake": ("pydrake", "drake"),
+}
+
+
+class EngineError(IcaroError, ValueError):
+    """An engine that icaro does not know, or whose package is not installed."""
+
+
+def _check_name(name: str) -> None:
+    if name not in ENGINES:
+        raise EngineError(f"unknown engine {name!r}: expected one of {', '.join(ENGINES)}")
+
+
+def is_available(name: str) -> bool:
+    """Whether engine ``name``'s package is installed (imports nothing heavy: a spec lookup)."""
+    _check_name(name)
+    return importlib.util.find_spec(_REQUIREMENTS[name][0]) is not None
+
+
+def available_engines() -> tuple[str, ...]:
+    """The engines whose packages are installed, in :data:`ENGINES` order."""
+    return tuple(n for n in ENGINES if is_available(n))
+
+
+def engine(name: str) -> Engine:
+    """The engine subpackage ``icaro.multibody.<name>`` (see :class:`.interface.Engine`).
+
+    Raises:
+        EngineError: ``name`` is not one of :data:`ENGINES`, or its package is not installed
+            (the message names the pip extra to install).
+    """
+    _check_name(name)
+    package, extra = _REQUIREMENTS[name]
+    if not is_available(name):
+        raise EngineError(f"engine {name!r} needs the package {package!r}: pip install 'icaro[{extra}]'")
+    module: ModuleType = importlib.import_module(f"{__name__}.{name}")
+    return module  # type: ignore[return-value]
+
+
+__all__ = [
+    "ENGINES",
+    "REFERENCE_ENGINE",
+    "Engine",
+    "EngineError",
+    "JointState",
+    "Simulation",
+    "TauFunction",
+    "available_engines",
+    "engine",
+    "is_available",
+]

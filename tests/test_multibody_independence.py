@@ -1,0 +1,86 @@
+"""The multibody side shares nothing with the paper's model: no module of icaro.multibody imports
+icaro.paper (nor one engine another), checked on the source (ast) and on a running process."""
+
+from __future__ import annotations
+
+import ast
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import icaro.multibody as mb
+
+PACKAGE_DIR = Path(mb.__file__).resolve().parent
+ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro._arrays", "icaro._files", "icaro._output")
+
+
+def _imports(path: Path) -> set[str]:
+    """Absolute names of everything ``path`` imports (relative imports resolved)."""
+    package = ["icaro"] + list(path.relative_to(PACKAGE_DIR.parent).parent.parts)
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package[: len(package) - (node.level - 1)]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            out.add(mod)
+            out.update(f"{mod}.{a.name}" for a in node.names)
+    return out
+
+
+def _engine_of(path: Path) -> str | None:
+    rel = path.relative_to(PACKAGE_DIR).parts
+    return rel[0] if len(rel) > 1 else None
+
+
+def test_no_module_of_the_multibody_side_imports_the_paper_model():
+    modules = sorted(PACKAGE_DIR.rglob("*.py"))
+    assert {p.relative_to(PACKAGE_DIR).as_posix() for p in modules} >= {
+        "__init__.py", "interface.py", "urdf.py", "pinocchio/loader.py", "pinocchio/closure.py", "pinocchio/dynamics.py"}
+    for path in modules:
+        own = _engine_of(path)
+        for name in _imports(path):
+            if not (name == "icaro" or name.startswith("icaro.")):
+                continue
+            where = path.relative_to(PACKAGE_DIR)
+            assert not name.startswith("icaro.paper"), f"{where} imports the paper model ({name})"
+            if name.startswith(ALLOWED_ICARO):
+                continue
+            assert name.startswith("icaro.multibody"), f"{where} imports {name}"
+            parts = name.split(".")
+            other = parts[2] if len(parts) > 2 else None
+            if other in mb.ENGINES and own is not None:
+                assert other == own, f"{where} (engine {own}) imports another engine ({name})"
+
+
+def test_running_the_pinocchio_engine_loads_no_paper_module():
+    pytest.importorskip("pinocchio")
+    code = (
+        "import sys, numpy as np\n"
+        "from icaro import multibody\n"
+        "from icaro.params import load_params\n"
+        "pm = multibody.engine('pinocchio')\n"
+        "p = load_params()\n"
+        "q = p.workspace_center + p.c\n"
+        "t = pm.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
+        "pm.forward_dynamics(p, q, np.zeros(3), t)\n"
+        "pm.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
+        "print(','.join(m for m in sys.modules if m.startswith('icaro.paper')))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == ""
+
+
+def test_an_unknown_or_missing_engine_is_a_clear_error(monkeypatch):
+    with pytest.raises(mb.EngineError, match="unknown engine 'bullet'"):
+        mb.engine("bullet")
+    monkeypatch.setitem(mb._REQUIREMENTS, "drake", ("no_such_package_xyz", "drake"))
+    with pytest.raises(mb.EngineError, match=r"pip install 'icaro\[drake\]'"):
+        mb.engine("drake")
+    assert "drake" not in mb.available_engines()
