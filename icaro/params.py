@@ -16,7 +16,7 @@ then passed to pure functions of ``(params, state)``. Schema (SI units; frames o
     [workspace]       center = [x,y,z]  edge = <m>    # platform position p at the cube's centre
 
 ``com`` is in metres in the body's own frame, ``inertia`` in kg m^2 about the centre of mass along
-that frame's axes. ``q3_range`` (an extension of the schema the issue gives) is the stroke of the
+that frame's axes. ``q3_range`` (an extension of the schema the paper suggests) is the stroke of the
 passive prismatic joint 3: its lower end is the singularity margin, its upper end the reach.
 """
 

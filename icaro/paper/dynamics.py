@@ -123,12 +123,12 @@ def _leg_constants(params: Params) -> _LegConstants:
     )
 
 
-def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, ...]:
+def _leg_forces(k: _LegConstants, p_leg, v_leg, a_leg, g_leg, mass: bool = True) -> tuple[Any, ...]:
     r"""Leg i's share of τ_M, τ_V, τ_G, in leg coordinates, by virtual work on its joints.
 
-    Arguments are the leg coordinates (x, y, z components) of the platform position ``p``,
-    velocity ``v`` = q̇_a, acceleration ``a`` = q̈_a and gravity ``g``, as tuples of floats (one
-    sample) or arrays (a batch): the same arithmetic serves both.
+    Arguments are the leg coordinates (x, y, z components, i.e. R_iᵀ x of eq. 5) of the platform
+    position ``p_leg``, velocity ``v_leg`` = q̇_a, acceleration ``a_leg`` = q̈_a and gravity
+    ``g_leg``, as tuples of floats (one sample) or arrays (a batch): the same arithmetic serves both.
 
     With D = p_leg - e/√2 (0, 1, 1), q_3 = |D_⊥| and s_3 = (0, s_y, s_z) (eqs 8, 9), the joint
     rates are q̇_1 = v_x, q̇_2 = (a × s_3)·v / q_3, q̇_3 = s_3·v (eqs 23, 24) and, at q̈_a = 0,
@@ -156,16 +156,16 @@ def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, .
         coordinates (its xx entry is m_a, the others zero), or None when ``mass`` is false.
     """
     m_a, m2, c2y, c2z, K0, mc_y, mc_z, _m_T, e_r, _c, _q3_lo, _q3_hi = k
-    p_x, p_y, p_z = p
+    p_x, p_y, p_z = p_leg
     Dy, Dz = p_y - e_r, p_z - e_r
     q3 = (Dy * Dy + Dz * Dz) ** 0.5
     inv_q3 = 1.0 / q3
     sy, sz = Dy * inv_q3, Dz * inv_q3           # s_3; a × s_3 = (0, -sz, sy)
 
-    v_x, v_y, v_z = v
+    v_x, v_y, v_z = v_leg
     q2d = (sy * v_z - sz * v_y) * inv_q3
     q3d = sy * v_y + sz * v_z
-    a_x, a_y, a_z = a
+    a_x, a_y, a_z = a_leg
     q2dd = (sy * a_z - sz * a_y) * inv_q3       # the parts proportional to q̈_a
     q3dd = sy * a_y + sz * a_z
     b2 = -2.0 * q3d * q2d * inv_q3              # the velocity products (J̇ q̇)
@@ -176,7 +176,7 @@ def _leg_forces(k: _LegConstants, p, v, a, g, mass: bool = True) -> tuple[Any, .
     dK = -2.0 * m2 * r2z
     m2c = m2 * c2y
 
-    g_x, g_y, g_z = g
+    g_x, g_y, g_z = g_leg
     g_s = sy * g_y + sz * g_z                   # g·s_3
     g_w = sy * g_z - sz * g_y                   # g·(a × s_3)
 
@@ -208,11 +208,11 @@ def _check_variant(variant: object) -> None:
 
 
 def _states(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
-    a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    add, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a, ad, add))
-    return a, ad, add, single
+    qa, single = as_states("qa", qa)
+    qda, _ = as_states("qda", qda)
+    qdda, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (qa, qda, qdda))
+    return qa, qda, qdda, single
 
 
 def inverse_dynamics(
@@ -245,19 +245,19 @@ def inverse_dynamics(
             sample and the leg.
     """
     _check_variant(variant)
-    k, g = _constants(params)
+    k, gravity = _constants(params)
     if np.shape(qa) == (3,):
-        return _inverse_dynamics_one(params, k, g, qa, qda, qdda, variant)
-    a, ad, add, single = _states(qa, qda, qdda)
-    out = np.empty((4,) + a.shape)
-    for start in range(0, a.shape[0], CHUNK):
+        return _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant)
+    qa, qda, qdda, single = _states(qa, qda, qdda)
+    out = np.empty((4,) + qa.shape)
+    for start in range(0, qa.shape[0], CHUNK):
         sl = slice(start, start + CHUNK)
-        out[:, sl] = _inverse_dynamics_block(params, k, g, a[sl], ad[sl], add[sl], variant, start)
+        out[:, sl] = _inverse_dynamics_block(params, k, gravity, qa[sl], qda[sl], qdda[sl], variant, start)
     forces = Forces(*out)
     return Forces(*(x[0] for x in forces)) if single else forces
 
 
-def _batch_leg_forces(params: Params, k: _LegConstants, g, a, ad, add, *, mass: bool, offset: int = 0):
+def _batch_leg_forces(params: Params, k: _LegConstants, gravity, qa, qda, qdda, *, mass: bool, offset: int = 0):
     """:func:`_leg_forces` of every leg of a block of samples (arrays (n, 3 legs) per component),
     then the reach check of the block (sample indices counted from ``offset``)."""
     def comps(x):
@@ -265,11 +265,11 @@ def _batch_leg_forces(params: Params, k: _LegConstants, g, a, ad, add, *, mass: 
 
     # Leg coordinates: leg i's components of a vector of {0} are x[_PERM[i]]; the legs run side by side.
     with np.errstate(divide="ignore", invalid="ignore"):  # q_3 = 0 is reported just below
-        out = _leg_forces(k, comps((a - k.c)[:, _PERM]), comps(ad[:, _PERM]), comps(add[:, _PERM]),
-                          comps(np.asarray(g)[_PERM]), mass=mass)
+        out = _leg_forces(k, comps((qa - k.c)[:, _PERM]), comps(qda[:, _PERM]), comps(qdda[:, _PERM]),
+                          comps(np.asarray(gravity)[_PERM]), mass=mass)
     q3 = out[3]
     if not ((q3 >= k.q3_lo) & (q3 <= k.q3_hi)).all():
-        check_reach(params, a, first_sample=offset)
+        check_reach(params, qa, first_sample=offset)
     return out
 
 
@@ -279,23 +279,23 @@ def _to_base(x_leg) -> np.ndarray:
     return stacked[:, _LEGS, _INV].sum(axis=1)
 
 
-def _inverse_dynamics_block(params, k, g, a, ad, add, variant, offset) -> np.ndarray:
+def _inverse_dynamics_block(params, k, gravity, qa, qda, qdda, variant, offset) -> np.ndarray:
     """τ_total, τ_M, τ_V, τ_G of a block of samples, shape (4, n, 3)."""
     diagonal = variant == "diagonal_mass"
-    tau_M, tau_V, tau_G, _, M_leg = _batch_leg_forces(params, k, g, a, ad, add, mass=diagonal, offset=offset)
-    out = np.empty((4,) + a.shape)
+    tau_M, tau_V, tau_G, _, M_leg = _batch_leg_forces(params, k, gravity, qa, qda, qdda, mass=diagonal, offset=offset)
+    out = np.empty((4,) + qa.shape)
     if diagonal:
         M_yy, M_zz, _ = M_leg
-        out[1] = (_to_base((k.m_a, M_yy, M_zz)) + k.m_T) * add
+        out[1] = (_to_base((k.m_a, M_yy, M_zz)) + k.m_T) * qdda
     else:
-        out[1] = _to_base(tau_M) + k.m_T * add
+        out[1] = _to_base(tau_M) + k.m_T * qdda
     out[2] = 0.0 if variant == "no_coriolis" else _to_base(tau_V)
-    out[3] = _to_base(tau_G) - k.m_T * np.asarray(g)
+    out[3] = _to_base(tau_G) - k.m_T * np.asarray(gravity)
     out[0] = out[1] + out[2] + out[3]
     return out
 
 
-def _inverse_dynamics_one(params, k, g, qa, qda, qdda, variant) -> Forces:
+def _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant) -> Forces:
     """The scalar path for one state (a control loop's call): the arithmetic of :func:`_leg_forces` on floats."""
     try:
         q, v, acc = (x.tolist() if type(x) is np.ndarray else [float(y) for y in x] for x in (qa, qda, qdda))
@@ -307,11 +307,11 @@ def _inverse_dynamics_one(params, k, g, qa, qda, qdda, variant) -> Forces:
     diagonal = variant == "diagonal_mass"
     c = k.c
     M, V, G = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-    for i0, i1, i2 in _PERM_T:
+    for i0, i1, i2 in _PERM_TUPLES:
         a_leg = (acc[i0], acc[i1], acc[i2])
         try:
             tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(
-                k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), a_leg, (g[i0], g[i1], g[i2]),
+                k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), a_leg, (gravity[i0], gravity[i1], gravity[i2]),
                 mass=diagonal)
         except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
             q3 = 0.0
@@ -327,12 +327,12 @@ def _inverse_dynamics_one(params, k, g, qa, qda, qdda, variant) -> Forces:
     M = [M[0] + m_T * acc[0], M[1] + m_T * acc[1], M[2] + m_T * acc[2]]
     if variant == "no_coriolis":
         V = [0.0, 0.0, 0.0]
-    G = [G[0] - m_T * g[0], G[1] - m_T * g[1], G[2] - m_T * g[2]]
+    G = [G[0] - m_T * gravity[0], G[1] - m_T * gravity[1], G[2] - m_T * gravity[2]]
     out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2]] + M + V + G)
     return Forces(out[0:3], out[3:6], out[6:9], out[9:12])
 
 
-_PERM_T = tuple(tuple(int(x) for x in row) for row in _PERM)
+_PERM_TUPLES = tuple(tuple(int(x) for x in row) for row in _PERM)
 
 
 def mass_matrix(params: Params, qa: object) -> np.ndarray:
@@ -341,11 +341,11 @@ def mass_matrix(params: Params, qa: object) -> np.ndarray:
     M = m_T I + Σ_i R_i (T_iᵀ M^{leg}_i T_i) R_iᵀ, the factorised form of Σ J_{j,i}ᵀ Λ_{j,i} J_{j,i}
     (module docstring).
     """
-    a, single = as_states("qa", qa)
-    k, g = _constants(params)
-    zero = np.zeros_like(a)
-    *_, (M_yy, M_zz, M_yz) = _batch_leg_forces(params, k, g, a, zero, zero, mass=True)
-    n = a.shape[0]
+    qa, single = as_states("qa", qa)
+    k, gravity = _constants(params)
+    zero = np.zeros_like(qa)
+    *_, (M_yy, M_zz, M_yz) = _batch_leg_forces(params, k, gravity, qa, zero, zero, mass=True)
+    n = qa.shape[0]
     M_leg = np.zeros((n, 3, 3, 3))
     M_leg[..., 0, 0] = k.m_a
     M_leg[..., 1, 1], M_leg[..., 2, 2] = M_yy, M_zz
@@ -372,14 +372,14 @@ def inverse_dynamics_by_bodies(
     of magnitude slower.
     """
     _check_variant(variant)
-    a, ad, add, single = _states(qa, qda, qdda)
-    kin = body_kinematics(params, a, ad)
+    qa, qda, qdda, single = _states(qa, qda, qdda)
+    kin = body_kinematics(params, qa, qda)
     m = body_masses(params)
     M = virtual_work.mass_matrix(kin.jacobian, m, kin.inertia)
     if variant == "diagonal_mass":
-        tau_M = np.einsum("nii,ni->ni", M, add)
+        tau_M = np.einsum("nii,ni->ni", M, qdda)
     else:
-        tau_M = np.einsum("nij,nj->ni", M, add)
+        tau_M = np.einsum("nij,nj->ni", M, qdda)
     if variant == "no_coriolis":
         tau_V = np.zeros_like(tau_M)
     else:
@@ -395,15 +395,15 @@ def kinetic_energy(params: Params, qa: object, qda: object) -> np.ndarray:
     """Kinetic energy of all bodies, J, shape () or (N,): Σ ½ m v_G² + ½ ωᵀ ^0I ω (from eq. 28's twists)."""
     twist = body_twists(params, qa, qda)
     single = twist.ndim == 2
-    a = np.asarray(qa, dtype=float).reshape(-1, 3)
-    inertia = body_kinematics(params, a, np.zeros_like(a)).inertia
-    T = virtual_work.kinetic_energy(twist.reshape(inertia.shape[:2] + (6,)), body_masses(params), inertia)
-    return T[0] if single else T
+    qa = np.asarray(qa, dtype=float).reshape(-1, 3)
+    inertia = body_kinematics(params, qa, np.zeros_like(qa)).inertia
+    energy = virtual_work.kinetic_energy(twist.reshape(inertia.shape[:2] + (6,)), body_masses(params), inertia)
+    return energy[0] if single else energy
 
 
 def potential_energy(params: Params, qa: object) -> np.ndarray:
     """Gravitational potential energy of all bodies, J, shape () or (N,): -Σ m g·x_G (zero at {0})."""
-    a, single = as_states("qa", qa)
-    kin = body_kinematics(params, a, np.zeros_like(a))
+    qa, single = as_states("qa", qa)
+    kin = body_kinematics(params, qa, np.zeros_like(qa))
     U = -np.einsum("b,nbk,k->n", body_masses(params), kin.com, params.gravity)
     return U[0] if single else U

@@ -32,7 +32,8 @@ AXES.setflags(write=False)
 
 
 def attachment_offsets(params: Params) -> np.ndarray:
-    """e_i, rows of shape (3, 3), in {0}: D_i = p + e_i (eq. 4, our reading (docs/model.md section 2) of the signs).
+    """e_i, rows of shape (3, 3), in {0}: D_i = p + e_i (the text after eq. 1; our reading of the signs,
+    docs/model.md section 2).
 
     e_1 = -(e/√2)(0, 1, 1), e_2 = -(e/√2)(1, 0, 1), e_3 = -(e/√2)(1, 1, 0).
     """
@@ -45,8 +46,8 @@ def platform_position(params: Params, qa: object) -> np.ndarray:
     Args:
         qa: actuated joint positions q_{1,i}, m, shape (3,) or (N, 3).
     """
-    a, single = as_states("qa", qa)
-    p = a - params.c
+    qa, single = as_states("qa", qa)
+    p = qa - params.c
     return p[0] if single else p
 
 
@@ -64,14 +65,14 @@ class LegGeometry(NamedTuple):
         q2: q_{2,i}, rad, (N, 3).
         q3: q_{3,i}, m, (N, 3): distance of D_i from the axis a_i.
         s3: unit vector of joint 3, from the axis toward D_i, (N, 3, 3).
-        w: a_i × s_{3,i}, (N, 3, 3), the y axis of {A}.
+        y_A: a_i × s_{3,i}, (N, 3, 3), the y axis of {A}.
         D: attachment points D_i, m, (N, 3, 3).
     """
 
     q2: np.ndarray
     q3: np.ndarray
     s3: np.ndarray
-    w: np.ndarray
+    y_A: np.ndarray
     D: np.ndarray
 
 
@@ -88,11 +89,11 @@ def leg_geometry(params: Params, qa: np.ndarray) -> LegGeometry:
     q3 = np.sqrt(np.einsum("nik,nik->ni", D_perp, D_perp))
     with np.errstate(invalid="ignore", divide="ignore"):  # q3 = 0 is reported by check_reach
         s3 = D_perp / q3[..., None]
-    w = np.cross(AXES[None, :, :], s3)
+    y_A = np.cross(AXES[None, :, :], s3)
     # Leg coordinates of s3: (0, sin q2, -cos q2) = R_i^T s3.
     s3_leg = np.einsum("iab,nia->nib", LEG_ROTATIONS, s3)
     q2 = np.arctan2(s3_leg[..., 1], -s3_leg[..., 2])
-    return LegGeometry(q2=q2, q3=q3, s3=s3, w=w, D=D)
+    return LegGeometry(q2=q2, q3=q3, s3=s3, y_A=y_A, D=D)
 
 
 def check_reach(params: Params, qa: object, *, first_sample: int = 0) -> None:
@@ -103,8 +104,8 @@ def check_reach(params: Params, qa: object, *, first_sample: int = 0) -> None:
     The message names the first offending sample (counted from ``first_sample``, for a block cut
     out of a longer batch) and leg.
     """
-    a, _ = as_states("qa", qa)
-    q3 = leg_geometry(params, a).q3
+    qa, _ = as_states("qa", qa)
+    q3 = leg_geometry(params, qa).q3
     lo, hi = params.q3_range
     bad = (q3 < lo) | (q3 > hi) | ~np.isfinite(q3)
     if bad.any():
@@ -122,18 +123,18 @@ def joint_positions(params: Params, qa: object, *, check: bool = True) -> np.nda
     Column j-1 holds q_{j,i}: q_1 = q_a (m), q_2 (rad), q_3 (m), q_4 = -q_2 (rad), q_5 = 0 (rad),
     the translational assembly mode of docs/model.md section 2.
     """
-    a, single = as_states("qa", qa)
+    qa, single = as_states("qa", qa)
     if check:
-        check_reach(params, a)
-    g = leg_geometry(params, a)
-    q = np.stack([a, g.q2, g.q3, -g.q2, np.zeros_like(g.q2)], axis=-1)
+        check_reach(params, qa)
+    leg = leg_geometry(params, qa)
+    q = np.stack([qa, leg.q2, leg.q3, -leg.q2, np.zeros_like(leg.q2)], axis=-1)
     return q[0] if single else q
 
 
 def link_rotations(geometry: LegGeometry) -> np.ndarray:
     """^0R_A = ^0R_B = R_i Rot_x(q_{2,i}), shape (N, 3, 3, 3): columns a_i, a_i × s_3, -s_3 (eqs 2, 3)."""
-    a = np.broadcast_to(AXES, geometry.s3.shape)
-    return np.stack([a, geometry.w, -geometry.s3], axis=-1)
+    axes = np.broadcast_to(AXES, geometry.s3.shape)
+    return np.stack([axes, geometry.y_A, -geometry.s3], axis=-1)
 
 
 class BodyPoses(NamedTuple):
@@ -160,17 +161,17 @@ def body_poses(params: Params, qa: object, *, check: bool = True) -> BodyPoses:
     {S} = Trans(q_1 a_i) R_i, {A} = {S} Rot_x(q_2), {B} = {A} Trans(-c, 0, -q_3),
     {C} = {B} Rot_x(q_4) (orientation R_i, since q_4 = -q_2), origin D_i; {1} at p.
     """
-    a, single = as_states("qa", qa)
+    qa, single = as_states("qa", qa)
     if check:
-        check_reach(params, a)
-    g = leg_geometry(params, a)
-    n = a.shape[0]
+        check_reach(params, qa)
+    leg = leg_geometry(params, qa)
+    n = qa.shape[0]
     R_i = np.broadcast_to(LEG_ROTATIONS, (n, 3, 3, 3))
-    o_S = a[:, :, None] * AXES[None, :, :]
-    R_0A = link_rotations(g)
-    o_B = o_S - params.c * AXES[None] + g.q3[..., None] * g.s3
+    o_S = qa[:, :, None] * AXES[None, :, :]
+    R_0A = link_rotations(leg)
+    o_B = o_S - params.c * AXES[None] + leg.q3[..., None] * leg.s3
     poses = BodyPoses(R_0S=R_i, o_S=o_S, R_0A=R_0A, o_A=o_S, R_0B=R_0A, o_B=o_B,
-                      R_0C=R_i, o_C=g.D, o_1=a - params.c)
+                      R_0C=R_i, o_C=leg.D, o_1=qa - params.c)
     if single:
         poses = BodyPoses(*(x[0] for x in poses))
     return poses

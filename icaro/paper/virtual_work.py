@@ -6,6 +6,9 @@ frame), its mass and inertia about the centre of mass in that frame, these funct
 generalised forces. The same code serves the parallel robot (``icaro.paper.dynamics``) and, in the
 tests, serial arms whose Jacobians come from Pinocchio.
 
+Wrenches here are (moment; force), :data:`WRENCH_LAYOUT`, the layout dual to the twist (ω; v_G)
+under the plain dot product (the screws of :mod:`icaro.paper.screws` are (f; m) instead).
+
 Shapes: a leading batch shape ``...`` (samples), then B bodies, then the twist axis (6) and the n
 coordinates: J has shape (..., B, 6, n), wrenches (..., B, 6), inertias (..., B, 3, 3), masses (B,)
 or (..., B).
@@ -14,6 +17,9 @@ or (..., B).
 from __future__ import annotations
 
 import numpy as np
+
+WRENCH_LAYOUT = "(m; f)"
+"""A body wrench here is moment then force: F_bᵀ x_b is the power for the twist x_b = (ω; v_G)."""
 
 
 def inertial_wrench(
@@ -39,14 +45,14 @@ def inertial_wrench(
     Returns:
         Wrenches (moment; force), N m and N, shape (..., B, 6).
     """
-    I_w = np.einsum("...ij,...j->...i", inertia, omega)
-    I_wd = np.einsum("...ij,...j->...i", inertia, omega_dot)
-    moment = -I_wd - np.cross(omega, I_w)
+    I_omega = np.einsum("...ij,...j->...i", inertia, omega)
+    I_omega_dot = np.einsum("...ij,...j->...i", inertia, omega_dot)
+    moment = -I_omega_dot - np.cross(omega, I_omega)
     force = np.asarray(mass)[..., None] * (np.asarray(gravity) - accel)
     return np.concatenate([moment, force], axis=-1)
 
 
-def generalized_forces(jacobian: np.ndarray, wrench: np.ndarray) -> np.ndarray:
+def generalized_forces(jacobian: np.ndarray, wrench_mf: np.ndarray) -> np.ndarray:
     r"""Actuator forces that balance the bodies' wrenches by virtual work (eqs 42-46).
 
     With δx_b = J_b δq the virtual displacement of body b, the virtual work of the actuators,
@@ -58,12 +64,12 @@ def generalized_forces(jacobian: np.ndarray, wrench: np.ndarray) -> np.ndarray:
 
     Args:
         jacobian: (..., B, 6, n).
-        wrench: (..., B, 6), e.g. from :func:`inertial_wrench`.
+        wrench_mf: (..., B, 6), layout (m; f), e.g. from :func:`inertial_wrench`.
 
     Returns:
         τ, (..., n): the generalised forces the actuators exert.
     """
-    return -np.einsum("...bkj,...bk->...j", jacobian, wrench)
+    return -np.einsum("...bkj,...bk->...j", jacobian, wrench_mf)
 
 
 def mass_matrix(jacobian: np.ndarray, mass: np.ndarray, inertia: np.ndarray) -> np.ndarray:
@@ -76,17 +82,17 @@ def mass_matrix(jacobian: np.ndarray, mass: np.ndarray, inertia: np.ndarray) -> 
     Returns:
         M, (..., n, n), symmetric positive semi-definite.
     """
-    J_w = jacobian[..., :3, :]
+    J_omega = jacobian[..., :3, :]
     J_v = jacobian[..., 3:, :]
     m = np.asarray(mass)
     return np.einsum("...b,...bki,...bkj->...ij", np.broadcast_to(m, J_v.shape[:-2]), J_v, J_v) + np.einsum(
-        "...bki,...bkl,...blj->...ij", J_w, inertia, J_w
+        "...bki,...bkl,...blj->...ij", J_omega, inertia, J_omega
     )
 
 
 def kinetic_energy(twist: np.ndarray, mass: np.ndarray, inertia: np.ndarray) -> np.ndarray:
     """T = Σ_b ½ m_b |v_G,b|² + ½ ω_bᵀ I_b ω_b, J, from twists (..., B, 6) (ω; v_G)."""
-    w, v = twist[..., :3], twist[..., 3:]
+    omega, v_G = twist[..., :3], twist[..., 3:]
     m = np.asarray(mass)
-    return 0.5 * (np.einsum("...b,...bk,...bk->...", np.broadcast_to(m, v.shape[:-1]), v, v)
-                  + np.einsum("...bk,...bkl,...bl->...", w, inertia, w))
+    return 0.5 * (np.einsum("...b,...bk,...bk->...", np.broadcast_to(m, v_G.shape[:-1]), v_G, v_G)
+                  + np.einsum("...bk,...bkl,...bl->...", omega, inertia, omega))

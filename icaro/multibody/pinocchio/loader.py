@@ -12,8 +12,8 @@ Pinocchio's own 6D frame constraint close it, with no joint-level constraint to 
 
 Why the platform's inertia is shared across the welds: the link after joint 5 of legs 2 and 3 is
 massless, so those leaf joints have no inertia and ``pin.constraintDynamics`` (whose KKT Cholesky
-pivots on the tree's joint-space inertia from the leaves up) returns NaN; checked on this machine
-with Pinocchio 4.1. Bodies joined by a weld move as one rigid body, whose spatial inertia is the sum
+pivots on the tree's joint-space inertia from the leaves up) returns NaN (with Pinocchio 4.1;
+a test pins this down). Bodies joined by a weld move as one rigid body, whose spatial inertia is the sum
 of theirs, so moving a share of the platform's spatial inertia onto the leaf link of each welded leg
 (expressed at the weld, where the frames coincide) changes neither the motion nor the actuator
 forces, only how the internal weld wrenches split. The URDF keeps the physical bodies (the whole
