@@ -1,0 +1,342 @@
+r"""The MuJoCo model of I.Ca.Ro.: the spanning tree from the URDF, site welds from its YAML sidecar.
+
+The URDF the generator writes for a parameter set (``urdf_text`` / ``yaml_text``, the committed
+``urdf/icaro.urdf`` + ``urdf/icaro.yaml`` for the reference set) is read by
+``mujoco.MjSpec.from_string``, after injecting these compiler options (:data:`COMPILER_OPTIONS`):
+
+- ``fusestatic="false"``: by default MuJoCo fuses the bodies of fixed joints into their parent,
+  which merges ``platform`` and the closure frames ``platform_D2``, ``platform_D3`` into
+  ``leg1_D``; the welds then have no frame to attach to.
+- ``inertiafromgeom="false"``, ``balanceinertia="false"``, ``discardvisual="true"``: the inertias
+  are the URDF's, untouched; visual boxes carry no mass.
+
+Then, in MuJoCo terms (:func:`spec_from_text`):
+
+- Gravity ^0g from the parameter set (m/s^2, in {0}); nothing else comes from it.
+- Contacts off, joint limits off (the model is limit-free, like the paper's). The URDF's slider
+  limits are kept aside as the workspace cube (:attr:`MujocoRobot.actuated_range`) and joint 3's as
+  its stroke (:attr:`MujocoRobot.stroke_range`).
+- A site at the origin of each closure frame, and one ``mjEQ_WELD`` per closure between the two
+  sites (site-based: the welded pose is "sites coincide"; a *body*-based weld would take its
+  relative pose from qpos0 = 0, which is not an assembled configuration of this robot).
+- The welds made stiff for simulation (:data:`WELD_SOLREF`, :data:`WELD_SOLIMP`, MuJoCo's safety
+  clamp of the time constant to 2 timesteps disabled with ``mjDSBL_REFSAFE``).
+- A motor actuator on each slider with ctrlrange ±max_force taken from the URDF's effort limit
+  (the simulator applies forces through ``qfrc_applied`` instead, unclamped).
+
+Why the platform's inertia is moved across the welds: the leaf bodies ``leg2_D`` and ``leg3_D``
+carry no mass (the URDF hangs the whole platform on leg 1), and MuJoCo refuses to compile a moving
+body without mass ("mass and inertia of moving bodies must be larger than mjMINVAL"). Two bodies
+joined by a weld move as one rigid body, whose spatial inertia is the sum of theirs, so moving a
+share of the platform's spatial inertia onto each welded leaf (expressed in the leaf's frame through
+the coinciding closure frames) changes neither the motion nor the actuator forces, only how the
+internal weld wrenches split: of the platform's mass m_p, inertia I_p (about its com c_p, in {1}),
+1/3 stays and 1/3 goes to each leaf, with
+
+.. math:: c' = R\,c_p + t, \qquad I' = R\,I_p\,R^\top, \qquad (R, t) = {}^{D_i}T_{1} = ({}^{1}T_{D_i})^{-1}
+
+and the leaf's own inertia (zero here) added by the parallel-axis theorem.
+"""
+
+from __future__ import annotations
+
+import functools
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import yaml
+
+from ...errors import ParamsError
+from ...params import Params
+from ..urdf import urdf_text, yaml_text  # the URDF generator every engine reads
+
+COMPILER_OPTIONS = ('<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="false" '
+                    'inertiafromgeom="false"/></mujoco>')
+"""Injected into the URDF's ``<robot>`` element before ``MjSpec.from_string`` (module docstring)."""
+
+WELD_SOLREF = (0.0005, 1.0)
+"""(time constant s, damping ratio) of the weld constraints: stiff (0.5 ms), critically damped."""
+
+WELD_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
+"""(d_min, d_max, width m, midpoint, power) of the weld impedance: close to a hard constraint."""
+
+SITE_PREFIX = "closure_"
+"""The weld sites are called ``closure_<frame>`` after the closure frame they sit at."""
+
+
+@dataclass(frozen=True, eq=False)
+class MujocoRobot:
+    """The closed-loop robot in MuJoCo (constants; per-call buffers are ``mujoco.MjData(robot.model)``).
+
+    Attributes:
+        model: the compiled ``mujoco.MjModel``: 15 one-dof joints (nq == nv == 15), two site welds.
+        spec: the ``mujoco.MjSpec`` it was compiled from (``spec.to_xml()`` to inspect it).
+        joint_names: the 15 movable joints in the URDF's order (the order of every q, v of icaro).
+        qpos_index: MuJoCo's qpos (== dof) address of each joint of ``joint_names``, shape (15,).
+        actuated: positions in ``joint_names`` of the sliders, in the order of qa (shape (3,)).
+        passive: positions in ``joint_names`` of the 12 passive joints.
+        actuated_dof, passive_dof, stroke_dof: the same joints' MuJoCo qpos (== dof) addresses;
+            every internal vector is in MuJoCo's order, the public ones in the URDF's.
+        closure_sites: (leg-side site id, platform-side site id) per weld.
+        closure_bodies: body ids of those sites, same layout.
+        actuated_range: (3, 2) the URDF's slider limits, m: the workspace cube in slider coordinates.
+        stroke_index: positions in ``joint_names`` of joint 3 of each leg, shape (3,).
+        stroke_range: (3, 2) the URDF's limits of joint 3, m: singularity margin and reach.
+    """
+
+    model: mujoco.MjModel
+    spec: mujoco.MjSpec
+    joint_names: tuple[str, ...]
+    qpos_index: np.ndarray
+    actuated: np.ndarray
+    passive: np.ndarray
+    closure_sites: tuple[tuple[int, int], ...]
+    closure_bodies: tuple[tuple[int, int], ...]
+    actuated_range: np.ndarray
+    stroke_index: np.ndarray
+    stroke_range: np.ndarray
+
+    @property
+    def actuated_dof(self) -> np.ndarray:
+        return self.qpos_index[self.actuated]
+
+    @property
+    def passive_dof(self) -> np.ndarray:
+        return self.qpos_index[self.passive]
+
+    @property
+    def stroke_dof(self) -> np.ndarray:
+        return self.qpos_index[self.stroke_index]
+
+    @property
+    def n_constraints(self) -> int:
+        """Rows of the closure constraint (6 per weld)."""
+        return 6 * len(self.closure_sites)
+
+
+def with_compiler_options(urdf: str, options: str = COMPILER_OPTIONS, *, source: str = "<text>") -> str:
+    """The URDF text with MuJoCo's ``<mujoco>`` extension element inserted right after ``<robot ...>``."""
+    start = urdf.find("<robot")
+    end = urdf.find(">", start)
+    if start < 0 or end < 0:
+        raise ParamsError(f"{source}: no <robot> element in the URDF")
+    return urdf[:end + 1] + "\n  " + options + urdf[end + 1:]
+
+
+def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], dict[str, str]]:
+    """The movable joints of a URDF in document order, and each joint's child link."""
+    try:
+        root = ET.fromstring(urdf)
+    except ET.ParseError as exc:
+        raise ParamsError(f"{source}: not valid XML ({exc})") from None
+    names, child = [], {}
+    for j in root.iter("joint"):
+        if j.get("type") != "fixed":
+            names.append(str(j.get("name")))
+            child[names[-1]] = str(j.find("child").get("link")) if j.find("child") is not None else ""
+    return names, child
+
+
+def closures_from_yaml(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, str]], list[str]]:
+    """(leg-side frame, platform-side frame) pairs and the actuated joints of a YAML sidecar
+    (Gepetto's example-parallel-robots convention: ``closed_loop``, ``type``, ``name_mot``)."""
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParamsError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(doc, dict) or not {"closed_loop", "type", "name_mot"} <= set(doc):
+        raise ParamsError(f"{source}: expected the keys closed_loop, type and name_mot")
+    loops, types, motors = doc["closed_loop"], doc["type"], doc["name_mot"]
+    if (not isinstance(loops, list) or not isinstance(types, list) or len(loops) != len(types)
+            or any(not isinstance(p, list) or len(p) != 2 for p in loops)):
+        raise ParamsError(f"{source}: closed_loop must be a list of frame pairs, one type each")
+    bad = [t for t in types if str(t).lower() != "6d"]
+    if bad:
+        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
+    return [(str(a), str(b)) for a, b in loops], [str(m) for m in motors]
+
+
+def _rotation(quat: np.ndarray) -> np.ndarray:
+    R = np.empty(9)
+    mujoco.mju_quat2Mat(R, np.asarray(quat, dtype=float))
+    return R.reshape(3, 3)
+
+
+def _inertia_of(body: mujoco._specs.MjsBody) -> tuple[float, np.ndarray, np.ndarray]:
+    """(mass kg, com m, inertia about the com kg m^2) of a spec body, in the body's frame."""
+    if not body.explicitinertial or body.mass == 0.0:
+        return 0.0, np.zeros(3), np.zeros((3, 3))
+    f = np.asarray(body.fullinertia, dtype=float)
+    if np.all(np.isfinite(f)):
+        I = np.array([[f[0], f[3], f[4]], [f[3], f[1], f[5]], [f[4], f[5], f[2]]])
+    else:  # principal moments along iquat
+        R = _rotation(body.iquat)
+        I = R @ np.diag(body.inertia) @ R.T
+    return float(body.mass), np.asarray(body.ipos, dtype=float).copy(), I
+
+
+def _set_inertia(body: mujoco._specs.MjsBody, mass: float, com: np.ndarray, I: np.ndarray) -> None:
+    body.explicitinertial = True
+    body.mass = mass
+    body.ipos = com
+    body.iquat = [1.0, 0.0, 0.0, 0.0]
+    body.fullinertia = [I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]]
+
+
+def _sum_inertias(m1: float, c1: np.ndarray, I1: np.ndarray, m2: float, c2: np.ndarray,
+                  I2: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
+    """Two rigidly joined bodies (one frame) as one: mass, com, inertia about the com (parallel axes)."""
+    m = m1 + m2
+    if m == 0.0:
+        return 0.0, np.zeros(3), np.zeros((3, 3))
+    c = (m1 * c1 + m2 * c2) / m
+
+    def shift(mi: float, d: np.ndarray) -> np.ndarray:
+        return mi * (d @ d * np.eye(3) - np.outer(d, d))
+
+    return m, c, I1 + shift(m1, c1 - c) + I2 + shift(m2, c2 - c)
+
+
+def _pose_in_parent(body: mujoco._specs.MjsBody) -> tuple[np.ndarray, np.ndarray]:
+    return _rotation(body.quat), np.asarray(body.pos, dtype=float).copy()
+
+
+def move_inertia_across_welds(spec: mujoco.MjSpec, pairs: list[tuple[str, str]], *, source: str) -> None:
+    """Move 1/(welds + 1) of the platform body's spatial inertia onto each leg-side leaf (module doc).
+
+    Every platform-side closure frame must be a fixed child body of one platform body; the leg-side
+    frame is a body whose origin coincides with it when the robot is assembled.
+    """
+    parents = set()
+    for _, b in pairs:
+        frame = spec.body(b)
+        if frame is None:
+            raise ParamsError(f"{source}: closure frame {b!r} is not a body of the URDF (fused?)")
+        if frame.joints:
+            raise ParamsError(f"{source}: closure frame {b!r} must be fixed to the platform")
+        parents.add(frame.parent.name)
+    if len(parents) != 1:
+        raise ParamsError(f"{source}: every closure must weld onto the same platform body")
+    platform = spec.body(parents.pop())
+    m_p, c_p, I_p = _inertia_of(platform)
+    share = 1.0 / (len(pairs) + 1)
+    _set_inertia(platform, share * m_p, c_p, share * I_p)  # the part that stays
+    for a, b in pairs:
+        leaf = spec.body(a)
+        if leaf is None:
+            raise ParamsError(f"{source}: closure frame {a!r} is not a body of the URDF")
+        R_1D, t_1D = _pose_in_parent(spec.body(b))  # ^1T_{D_i}; ^{D_i}T_1 is its inverse
+        R, t = R_1D.T, -R_1D.T @ t_1D
+        m, c, I = _sum_inertias(*_inertia_of(leaf), share * m_p, R @ c_p + t, share * (R @ I_p @ R.T))
+        _set_inertia(leaf, m, c, I)
+
+
+def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>",
+                   move_inertia: bool = True, site_welds: bool = True) -> mujoco.MjSpec:
+    """The ``MjSpec`` of the closed-loop robot (module docstring), not yet compiled.
+
+    Args:
+        urdf, sidecar: the URDF of the spanning tree and its YAML sidecar.
+        gravity: m/s^2, shape (3,), in {0}.
+        move_inertia: False only to show why it is needed (the spec then fails to compile).
+        site_welds: False only to show why sites are needed: body-based welds instead, whose
+            relative pose MuJoCo takes from qpos0.
+    """
+    try:
+        spec = mujoco.MjSpec.from_string(with_compiler_options(urdf, source=source))
+    except ValueError as exc:
+        raise ParamsError(f"{source}: MuJoCo cannot read the URDF ({str(exc).splitlines()[0]})") from None
+    pairs, _ = closures_from_yaml(sidecar, source=source)
+    spec.option.gravity = np.asarray(gravity, dtype=float)
+    spec.option.disableflags |= (mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT
+                                 | mujoco.mjtDisableBit.mjDSBL_REFSAFE)
+    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+    for j in spec.joints:
+        j.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+    if move_inertia:
+        move_inertia_across_welds(spec, pairs, source=source)
+    for a, b in pairs:
+        for name in (a, b):
+            body = spec.body(name)
+            if body is None:
+                raise ParamsError(f"{source}: closure frame {name!r} is not a body of the URDF")
+            if site_welds:
+                body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
+        eq = spec.add_equality(name=f"{a}={b}", type=mujoco.mjtEq.mjEQ_WELD)
+        if site_welds:
+            eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + a, SITE_PREFIX + b
+        else:
+            eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_BODY, a, b
+        eq.solref, eq.solimp = WELD_SOLREF, WELD_SOLIMP
+    return spec
+
+
+def _limits(urdf: str, name: str, source: str) -> tuple[float, float]:
+    root = ET.fromstring(urdf)
+    for j in root.iter("joint"):
+        if j.get("name") == name:
+            lim = j.find("limit")
+            if lim is None or lim.get("lower") is None or lim.get("upper") is None:
+                break
+            return float(lim.get("lower")), float(lim.get("upper"))
+    raise ParamsError(f"{source}: joint {name!r} needs <limit lower upper> (the workspace / stroke)")
+
+
+def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> MujocoRobot:
+    """Build and compile the :class:`MujocoRobot` from URDF and YAML texts.
+
+    Raises:
+        ParamsError: a file MuJoCo cannot read or compile, a closure frame or motor not in the URDF,
+            or closures that would not determine the passive joints.
+    """
+    spec = spec_from_text(urdf, sidecar, gravity, source=source)
+    pairs, motors = closures_from_yaml(sidecar, source=source)
+    names, _ = urdf_joints(urdf, source=source)
+    # motors as actuators (not used by the simulator, which applies qfrc_applied; a user's handle)
+    root = ET.fromstring(urdf)
+    effort = {j.get("name"): j.find("limit").get("effort") for j in root.iter("joint")
+              if j.find("limit") is not None and j.find("limit").get("effort") is not None}
+    for name in motors:
+        if name not in names:
+            raise ParamsError(f"{source}: actuated joint {name!r} is not in the URDF")
+        act = spec.add_actuator(name=f"motor_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.set_to_motor()
+        if name in effort:
+            f = float(effort[name])
+            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
+            act.ctrlrange = [-f, f]
+    try:
+        model = spec.compile()
+    except ValueError as exc:
+        raise ParamsError(f"{source}: MuJoCo cannot compile the robot ({str(exc).splitlines()[0]})") from None
+    if model.nq != model.nv or model.njnt != len(names):
+        raise ParamsError(f"{source}: expected one-dof joints only, got nq={model.nq}, nv={model.nv}")
+    qpos_index = np.array([model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
+                           for n in names], dtype=int)
+    actuated = np.array([names.index(n) for n in motors], dtype=int)
+    passive = np.array([k for k in range(len(names)) if k not in set(actuated)], dtype=int)
+    if len(passive) != 6 * len(pairs):
+        raise ParamsError(f"{source}: {len(passive)} passive joints for {6 * len(pairs)} closure equations; "
+                          "the closure would not determine them")
+    sites = tuple(tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + n) for n in pair)
+                  for pair in pairs)
+    bodies = tuple(tuple(int(model.site_bodyid[s]) for s in pair) for pair in sites)
+    # joint 3 of each leg: the passive prismatic joint (the stroke q_3), by its name leg<i>_q3
+    strokes = [k for k, n in enumerate(names) if n.endswith("_q3")]
+    return MujocoRobot(
+        model=model, spec=spec, joint_names=tuple(names), qpos_index=qpos_index, actuated=actuated,
+        passive=passive, closure_sites=sites, closure_bodies=bodies,
+        actuated_range=np.array([_limits(urdf, n, source) for n in motors]),
+        stroke_index=np.array(strokes, dtype=int),
+        stroke_range=np.array([_limits(urdf, names[k], source) for k in strokes]))
+
+
+@functools.lru_cache(maxsize=16)
+def build_model(params: Params) -> MujocoRobot:
+    """The :class:`MujocoRobot` of ``params``, from the URDF and YAML the generator writes for it.
+
+    Cached per Params object (hashable by identity; a Params is immutable): one compile per set.
+    """
+    return robot_from_text(urdf_text(params), yaml_text(params), params.gravity, source=params.source)
