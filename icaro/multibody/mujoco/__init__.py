@@ -1,0 +1,43 @@
+"""The MuJoCo engine: an independent multibody model of I.Ca.Ro. (needs ``mujoco``: ``pip install 'icaro[mujoco]'``).
+
+It shares nothing with the paper's model but the parameter set: the URDF + YAML sidecar the
+generator writes for it are compiled by ``mujoco.MjSpec`` with site-based welds (:mod:`.model`),
+the loops are closed by Newton on MuJoCo's site poses and Jacobians (:mod:`.closure`), and the
+dynamics come from MuJoCo's ``mj_rne``, ``mj_makeM``, ``mj_jacDot`` and its RK4 integrator
+(:mod:`.dynamics`), the calls of :class:`icaro.multibody.interface.Engine`. Units and sign convention are the paper model's: q_a in m, τ_i the force of
+motor i on slider i along +a_i, in N. Joint vectors of the tree are in the URDF's joint order.
+
+Public surface (the engine protocol)::
+
+    NAME = "mujoco"
+    inverse_dynamics(params, qa, qda, qdda) -> tau          # (3,) or (N, 3)
+    forward_dynamics(params, qa, qda, tau) -> qdda
+    simulate(params, qa0, qda0, tau_of_t, dt, duration) -> Simulation
+    joint_state(params, qa, qda=None, qdda=None) -> JointState
+    native_inverse_dynamics(params, qa, qda, qdda) -> tau   # mj_inverse at the sliders: a finding
+    build_model(params) -> MujocoRobot; robot_from_text(urdf, yaml, gravity) -> MujocoRobot
+"""
+
+from __future__ import annotations
+
+from ..interface import JointState, Simulation
+from .closure import geometric_guess, joint_state
+from .dynamics import forward_dynamics, inverse_dynamics, native_inverse_dynamics, simulate
+from .model import MujocoRobot, build_model, robot_from_text
+
+NAME = "mujoco"
+
+__all__ = [
+    "NAME",
+    "JointState",
+    "MujocoRobot",
+    "Simulation",
+    "build_model",
+    "forward_dynamics",
+    "geometric_guess",
+    "inverse_dynamics",
+    "joint_state",
+    "native_inverse_dynamics",
+    "robot_from_text",
+    "simulate",
+]

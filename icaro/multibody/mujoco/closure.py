@@ -1,0 +1,307 @@
+r"""Loop closure in MuJoCo: passive joint positions, velocities and accelerations from MuJoCo's sites.
+
+For the two welds k (sites a_k on ``leg{i}_D``, b_k on ``platform_D{i}``) the residual is the site
+pose error that MuJoCo's kinematics (``mj_kinematics``: ``site_xpos``, ``site_xmat``) gives, in {0}:
+
+.. math:: r_k(q) = \begin{bmatrix} {}^0p_{b_k} - {}^0p_{a_k} \\
+          \tfrac12 \operatorname{vee}(W_k - W_k^\top) \end{bmatrix}, \qquad W_k = {}^0R_{b_k}\,{}^0R_{a_k}^\top
+
+(the rotation part is sin θ times the axis of the relative rotation, zero exactly when the frames
+coincide). Newton on the 12 passive joints q_P uses MuJoCo's site Jacobians (``mj_jacSite``, world
+frame, after ``mj_comPos``): ∂r_k/∂q = J_{b_k} − J_{a_k} (exact for the position rows, exact at
+r = 0 for the rotation rows). Once closed, J_c = [J_b − J_a]_k (12 x 15) gives
+
+.. math:: J_c v = 0, \qquad J_c \dot v + \dot J_c v = 0,
+
+solved for the passive components, with \dot J_c from ``mj_jacDot`` (after ``mj_comVel``: skipped,
+it returns wrong numbers silently). No finite differences.
+
+Starting point: :func:`geometric_guess`, a closed form from the parameter set's geometry (each leg
+aimed at its attachment point, the platform translated). It is only where Newton starts; the
+engine's own residual decides (max |r| < :data:`TOLERANCE`, else :class:`~icaro.errors.ClosureError`).
+On this robot the guess is already the assembled configuration, so Newton usually stops at its first
+check: no warm start from the previous sample is used (it would cost iterations).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from ...errors import ClosureError, InputError, ParamsError, ReachError
+from ...params import Params
+from ..._arrays import as_states, same_shape
+from ..interface import JointState
+from .model import MujocoRobot, build_model
+
+TOLERANCE = 1e-12
+"""Largest admissible |r| component of the closed loops (m, and rad for the rotation part)."""
+
+MAX_ITERATIONS = 30
+
+SINGULAR_CONDITION = 1e8
+"""1-norm condition number of the passive block J_cP beyond which the state counts as singular."""
+
+_SLACK = 1e-9  # m: rounding slack on the workspace cube and the q_3 stroke
+
+LEG_ROTATIONS: tuple[np.ndarray, ...] = (
+    np.eye(3),
+    np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
+    np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]),
+)
+"""R_i of the robot's geometry (MODEL.md eq. 5), used by the starting guess only."""
+
+
+def geometric_guess(params: Params, robot: MujocoRobot, qa: np.ndarray) -> np.ndarray:
+    r"""Newton's starting point (only that), shape (N, 15) in the URDF's order, for q_a of shape (N, 3).
+
+    The platform at p = q_a − c(1, 1, 1); in leg i's coordinates its attachment point is
+    d_i = R_i^T (p + e_i), e_1 = −(e/√2)(0, 1, 1), e_i = R_i e_1; link 2 aimed at it:
+    q_2 = atan2(d_y, −d_z), q_3 = |(d_y, d_z)|, q_4 = −q_2 (the U-joint undoes link 1's roll), q_5 = 0.
+    """
+    col = _guess_columns(robot)
+    p = qa - params.c
+    e1 = -(params.e / math.sqrt(2.0)) * np.array([0.0, 1.0, 1.0])
+    q = np.zeros((qa.shape[0], len(robot.joint_names)))
+    for i, R in enumerate(LEG_ROTATIONS):
+        d = (p + R @ e1) @ R  # rows: R^T (p + e_i)
+        angle = np.arctan2(d[:, 1], -d[:, 2])
+        q[:, col[i, 0]] = qa[:, i]
+        q[:, col[i, 1]] = angle
+        q[:, col[i, 2]] = np.hypot(d[:, 1], d[:, 2])
+        q[:, col[i, 3]] = -angle
+        q[:, col[i, 4]] = 0.0
+    return q
+
+
+def _guess_columns(robot: MujocoRobot) -> np.ndarray:
+    """(3, 5) positions in ``robot.joint_names`` of joints leg<i>_q<j> (the generator's names)."""
+    try:
+        return np.array([[robot.joint_names.index(f"leg{i}_q{j}") for j in range(1, 6)] for i in (1, 2, 3)])
+    except ValueError:
+        raise ParamsError("the URDF's joints must be called leg<i>_q<j>, i = 1..3, j = 1..5 "
+                          "(the starting guess places them by name)") from None
+
+
+class Workspace:
+    """Working buffers of one evaluation (an ``MjData`` and Jacobian arrays): MuJoCo's Data side.
+
+    Every vector here is in MuJoCo's qpos / dof order (``robot.actuated_dof`` etc. index it).
+    """
+
+    def __init__(self, robot: MujocoRobot, model: mujoco.MjModel | None = None) -> None:
+        m = robot.model if model is None else model  # a copy with other options (the simulator's)
+        self.robot = robot
+        self.model = m
+        self.data = mujoco.MjData(m)
+        sites = [s for pair in robot.closure_sites for s in pair]  # a_0, b_0, a_1, b_1
+        self.site_ids = np.array(sites, dtype=int)
+        n = len(sites)
+        self.jac = np.zeros((n, 2, 3, m.nv))      # (site, linear/angular, xyz, dof), world frame
+        self.jac_dot = np.zeros((n, 2, 3, m.nv))
+        # views made once: mj_jacSite / mj_jacDot write into them
+        self._jac_args = [(self.jac[k, 0], self.jac[k, 1], s) for k, s in enumerate(sites)]
+        self._jac_dot_args = [(self.jac_dot[k, 0], self.jac_dot[k, 1], s, int(m.site_bodyid[s]))
+                              for k, s in enumerate(sites)]
+
+    def residual(self) -> np.ndarray:
+        """r (12,) of the welds at the current ``site_xpos``/``site_xmat`` (after ``mj_kinematics``)."""
+        d = self.data
+        return weld_residual(d.site_xpos[self.site_ids][None], d.site_xmat[self.site_ids][None])[0]
+
+    def site_jacobians(self) -> np.ndarray:
+        """The sites' (linear, angular) Jacobians into ``self.jac`` (needs kinematics + ``mj_comPos``)."""
+        m, d = self.model, self.data
+        for jp, jr, s in self._jac_args:
+            mujoco.mj_jacSite(m, d, jp, jr, s)
+        return self.jac
+
+    def closure_jacobian(self) -> np.ndarray:
+        """J_c (12, nv), world frame: [J_b − J_a; J^ω_b − J^ω_a] per weld."""
+        jac = self.site_jacobians()
+        return (jac[1::2] - jac[0::2]).reshape(-1, self.model.nv)
+
+    def closure_bias(self) -> np.ndarray:
+        r"""\dot J_c v (12,), world frame (needs kinematics, comPos, qvel and ``mj_comVel``)."""
+        m, d, jd = self.model, self.data, self.jac_dot
+        xpos = d.site_xpos
+        for jp, jr, s, body in self._jac_dot_args:
+            mujoco.mj_jacDot(m, d, jp, jr, xpos[s], body)
+        return (jd[1::2] - jd[0::2]).reshape(-1, m.nv) @ d.qvel
+
+
+def weld_residual(site_xpos: np.ndarray, site_xmat: np.ndarray) -> np.ndarray:
+    """r (N, 12) from sites' positions (N, 4, 3) and rotation matrices (N, 4, 9), ordered a_0, b_0,
+    a_1, b_1: per weld [p_b − p_a; ½ vee(W − Wᵀ)], W = R_b R_aᵀ, in {0} (module docstring)."""
+    n = site_xpos.shape[0]
+    P = site_xpos.reshape(n, -1, 2, 3)
+    R = site_xmat.reshape(n, -1, 2, 3, 3)
+    W = R[:, :, 1] @ np.swapaxes(R[:, :, 0], -1, -2)
+    w = 0.5 * (W[..., [2, 0, 1], [1, 2, 0]] - W[..., [1, 2, 0], [2, 0, 1]])
+    return np.concatenate([P[:, :, 1] - P[:, :, 0], w], axis=-1).reshape(n, -1)
+
+
+class Assembled(NamedTuple):
+    """Assembled samples, in MuJoCo's qpos / dof order (``robot.qpos_index`` maps the URDF's onto it).
+
+    Attributes:
+        q (N, 15); v (N, 15) or None; a (N, 15) or None.
+        jacobian: J_c (N, 12, 15), world frame.
+        sensitivity: ∂q_P/∂q_a = −J_cP^{-1} J_cA (N, 12, 3): also maps passive forces onto the sliders.
+        residual: max |r| per sample (N,), m / rad.
+    """
+
+    q: np.ndarray
+    v: np.ndarray | None
+    a: np.ndarray | None
+    jacobian: np.ndarray
+    sensitivity: np.ndarray
+    residual: np.ndarray
+
+
+def check_workspace(robot: MujocoRobot, qa: np.ndarray, first: int = 0) -> None:
+    """ReachError unless every q_a (N, 3) lies in the URDF's slider limits (the workspace cube);
+    names the first offending sample (index offset by ``first``)."""
+    lo, hi = robot.actuated_range[:, 0], robot.actuated_range[:, 1]
+    out = (qa < lo - _SLACK) | (qa > hi + _SLACK)
+    if out.any():
+        k, i = (int(x) for x in np.argwhere(out)[0])
+        raise ReachError(f"sample {k + first}: slider {i + 1} at {qa[k, i]:.6g} m is outside the workspace cube "
+                         f"[{lo[i]:.6g}, {hi[i]:.6g}] m")
+
+
+def check_stroke(robot: MujocoRobot, q: np.ndarray, first: int = 0) -> None:
+    """ReachError unless every leg's q_3 lies in the URDF's limits of joint 3 (reach, singularity
+    margin); q (N, 15) in MuJoCo's order; names the first offending sample."""
+    q3 = q[:, robot.stroke_dof]
+    lo, hi = robot.stroke_range[:, 0], robot.stroke_range[:, 1]
+    out = (q3 < lo - _SLACK) | (q3 > hi + _SLACK)
+    if out.any():
+        k, leg = (int(x) for x in np.argwhere(out)[0])
+        raise ReachError(f"sample {k + first}: leg {leg + 1} needs q3 = {q3[k, leg]:.6g} m, outside its stroke "
+                         f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m (reach or singularity margin)")
+
+
+def newton(ws: Workspace, q0: np.ndarray, index: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """Newton on the passive joints from q0 (MuJoCo order, q_a held): (q, J_c at q, max |r|).
+
+    Raises ClosureError unless max |r| < TOLERANCE within MAX_ITERATIONS: never an unconverged q.
+    """
+    m, d, P = ws.model, ws.data, ws.robot.passive_dof
+    q = q0.copy()
+    err = math.inf
+    for _ in range(MAX_ITERATIONS):
+        d.qpos[:] = q
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)  # cdof and subtree com: what mj_jacSite needs
+        r = ws.residual()
+        err = float(np.max(np.abs(r)))
+        Jc = ws.closure_jacobian()
+        if err < TOLERANCE:
+            return q, Jc, err
+        try:
+            q[P] -= np.linalg.solve(Jc[:, P], r)
+        except np.linalg.LinAlgError:
+            raise ClosureError(f"sample {index}: the closure Jacobian is singular (residual {err:.3g})") from None
+        if not np.all(np.isfinite(q)):
+            break
+    raise ClosureError(f"sample {index}: Newton did not close the loops in {MAX_ITERATIONS} iterations "
+                       f"(residual {err:.3g}, tolerance {TOLERANCE:g})")
+
+
+def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | None = None,
+             qdda: np.ndarray | None = None) -> Assembled:
+    r"""Assemble N samples: positions by Newton from the geometric guess, then v and \dot v from J_c.
+
+    One pass over the samples evaluates MuJoCo's site poses and Jacobians at the guess (Newton runs
+    only where the residual is not yet below TOLERANCE); the linear algebra (J_cP^{-1}, sensitivities,
+    velocities) is batched over the samples; a second pass evaluates \dot J_c v (``mj_jacDot``,
+    after ``mj_comVel``) for the accelerations.
+
+    Args:
+        qa: m, (N, 3); qda: m/s, (N, 3) or None; qdda: m/s^2, (N, 3) or None (needs qda).
+
+    Raises:
+        ReachError: q_a outside the workspace cube, or a leg's q_3 outside its stroke.
+        ClosureError: Newton did not reach max |r| < TOLERANCE, or J_cP is singular.
+    """
+    robot, m, d = ws.robot, ws.model, ws.data
+    A, P = robot.actuated_dof, robot.passive_dof
+    n, nv, ns = qa.shape[0], m.nv, len(ws.site_ids)
+    check_workspace(robot, qa)
+    Q = np.empty((n, nv))
+    Q[:, robot.qpos_index] = geometric_guess(params, robot, qa)
+    xpos, xmat = np.empty((n, ns, 3)), np.empty((n, ns, 9))
+    jac = np.empty((n,) + ws.jac.shape)
+    ids = ws.site_ids
+    for k in range(n):
+        d.qpos[:] = Q[k]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)  # cdof and subtree com: what mj_jacSite needs
+        xpos[k], xmat[k] = d.site_xpos[ids], d.site_xmat[ids]
+        jac[k] = ws.site_jacobians()
+    err = np.max(np.abs(weld_residual(xpos, xmat)), axis=1)
+    Jc = (jac[:, 1::2] - jac[:, 0::2]).reshape(n, -1, nv)
+    for k in np.flatnonzero(~(err < TOLERANCE)):  # the guess is usually exact: Newton where it is not
+        Q[k], Jc[k], err[k] = newton(ws, Q[k], int(k))
+    check_stroke(robot, Q)
+    JP = Jc[:, :, P]
+    try:
+        JP_inv = np.linalg.inv(JP)
+    except np.linalg.LinAlgError:
+        k = next(k for k in range(n) if np.linalg.matrix_rank(JP[k]) < JP.shape[1])
+        raise ClosureError(f"sample {k}: the closure is singular here (J_c has no inverse)") from None
+    cond = np.abs(JP).sum(axis=1).max(axis=1) * np.abs(JP_inv).sum(axis=1).max(axis=1)  # 1-norm
+    bad = np.flatnonzero(~(cond < SINGULAR_CONDITION))
+    if bad.size:
+        raise ClosureError(f"sample {bad[0]}: the closure is singular here "
+                           f"(condition number of J_c {cond[bad[0]]:.3g})")
+    sens = -JP_inv @ Jc[:, :, A]
+    V = Acc = None
+    if qda is not None:
+        V = np.empty((n, nv))
+        V[:, A] = qda
+        V[:, P] = np.einsum("nij,nj->ni", sens, qda)
+        if qdda is not None:
+            Acc = np.empty((n, nv))
+            Acc[:, A] = qdda
+            gamma = np.empty((n, Jc.shape[1]))
+            for k in range(n):
+                d.qpos[:] = Q[k]
+                d.qvel[:] = V[k]
+                mujoco.mj_kinematics(m, d)
+                mujoco.mj_comPos(m, d)
+                mujoco.mj_comVel(m, d)  # cvel, cdof_dot: what mj_jacDot needs (else silently wrong)
+                gamma[k] = ws.closure_bias()
+            Acc[:, P] = np.einsum("nij,nj->ni", sens, qdda) - np.einsum("nij,nj->ni", JP_inv, gamma)
+    return Assembled(Q, V, Acc, Jc, sens, err)
+
+
+def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
+    """All 15 joints of the tree, in the URDF's order, from the actuated ones (module doc).
+
+    Args:
+        qa: m, shape (3,) or (N, 3); qda: m/s, same shape, or None; qdda: m/s^2, or None (needs qda).
+
+    Raises:
+        InputError, ReachError, ClosureError (naming the sample index).
+    """
+    a_qa, single = as_states("qa", qa)
+    arrays = {"qa": a_qa}
+    if qda is not None:
+        arrays["qda"] = as_states("qda", qda)[0]
+    if qdda is not None:
+        if qda is None:
+            raise InputError("argument 'qdda': needs qda as well")
+        arrays["qdda"] = as_states("qdda", qdda)[0]
+    same_shape(tuple(arrays), tuple(arrays.values()))
+    robot = build_model(params)
+    s = assemble(Workspace(robot), params, a_qa, arrays.get("qda"), arrays.get("qdda"))
+    idx = robot.qpos_index
+    q, v, a = s.q[:, idx], None if s.v is None else s.v[:, idx], None if s.a is None else s.a[:, idx]
+    if single:
+        return JointState(q[0], None if v is None else v[0], None if a is None else a[0], s.residual[0])
+    return JointState(q, v, a, s.residual)

@@ -1,0 +1,231 @@
+r"""Inverse and forward dynamics of the closed-loop robot from MuJoCo's quantities, and simulation.
+
+Equations of motion of the tree with the weld constraints (J_c, \dot J_c v from :mod:`.closure`):
+
+.. math:: M(q)\,\dot v + b(q, v) = S^\top \tau_a + J_c^\top \lambda, \qquad J_c \dot v + \dot J_c v = 0,
+
+S selecting the three actuated sliders; τ_a,i is the force motor i exerts on slider i along +a_i,
+N, the convention of the paper model (MODEL.md section 4).
+
+- Inverse dynamics: the closure gives (q, v, \dot v); ``mj_rne`` (after ``mj_comPos`` and
+  ``mj_comVel``) gives τ_tree = M \dot v + b (plus armature · \dot v, which ``mj_rne`` leaves out;
+  zero here), and the square system [S^T  J_c^T] [τ_a; λ] = τ_tree gives τ_a. It is solved by
+  block elimination: the passive rows give λ = J_cP^{-T} τ_tree,P, the actuated rows
+  τ_a = τ_tree,A − J_cA^T λ = τ_tree,A + (∂q_P/∂q_a)^T τ_tree,P.
+- Forward dynamics: the exact KKT system of the welded tree from MuJoCo's own M (``mj_makeM``,
+  ``mj_fullM``), b (``mj_rne`` without acceleration) and J_c, \dot J_c v,
+  [M  J_c^T; J_c  0] [\dot v; −λ] = [S^T τ_a − b; −\dot J_c v]; not MuJoCo's soft-constraint solver.
+- Simulation: MuJoCo's own integrator (RK4, ``mj_forward`` + ``mj_RungeKutta``) with its own,
+  soft but stiff, weld constraints (:data:`.model.WELD_SOLREF`, :data:`.model.WELD_SOLIMP`).
+- :func:`native_inverse_dynamics`: what ``mj_inverse`` says at the sliders (a finding, not the
+  engine's answer; see its docstring).
+"""
+
+from __future__ import annotations
+
+import copy
+
+import mujoco
+import numpy as np
+
+from ...errors import InputError
+from ...params import Params
+from ..._arrays import as_states, same_shape
+from ..interface import Simulation, TauFunction
+from .closure import Workspace, assemble, check_stroke, check_workspace
+from .model import build_model
+
+
+def tree_forces(m: mujoco.MjModel, d: mujoco.MjData, q: np.ndarray, v: np.ndarray, a: np.ndarray,
+                out: np.ndarray) -> np.ndarray:
+    r"""τ_tree = M(q) a + c(q, v) of the tree (gravity included), MuJoCo order, into ``out`` (nv,).
+
+    ``mj_rne`` reads the composite inertias and motion subspaces (``mj_comPos``) and the body
+    velocities and \dot{cdof} (``mj_comVel``): without those stages it returns wrong numbers and no
+    error, so they are run here from q, v. ``mj_rne`` leaves the armature out; it is added.
+    """
+    d.qpos[:] = q
+    d.qvel[:] = v
+    d.qacc[:] = a
+    mujoco.mj_kinematics(m, d)
+    mujoco.mj_comPos(m, d)
+    mujoco.mj_comVel(m, d)
+    mujoco.mj_rne(m, d, 1, out)
+    out += m.dof_armature * a
+    return out
+
+
+def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
+    r"""Actuator forces τ_a for a motion of the sliders: ``mj_rne`` on the tree + the closure.
+
+    Solves :math:`[S^\top\ J_c^\top]\,[\tau_a;\ \lambda] = \mathrm{rne}(q, v, \dot v)` per sample
+    (block elimination, module docstring), after the closure of :mod:`.closure`.
+
+    Args:
+        params: the parameter set (its URDF + YAML, and its gravity).
+        qa: slider positions q_{1,i}, m, shape (3,) or (N, 3).
+        qda: slider velocities, m/s, same shape.
+        qdda: slider accelerations, m/s^2, same shape.
+
+    Returns:
+        τ_a, N, the force motor i exerts on slider i along +a_i; the shape of ``qa``.
+
+    Raises:
+        InputError: wrong shapes or non-finite values.
+        ReachError / ClosureError: a sample the closure cannot reach (message names its index).
+    """
+    a_qa, single = as_states("qa", qa)
+    a_qd, _ = as_states("qda", qda)
+    a_qdd, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
+    robot = build_model(params)
+    ws = Workspace(robot)
+    m, d = ws.model, ws.data
+    s = assemble(ws, params, a_qa, a_qd, a_qdd)
+    T = np.empty((a_qa.shape[0], m.nv))
+    for k in range(a_qa.shape[0]):
+        tree_forces(m, d, s.q[k], s.v[k], s.a[k], T[k])
+    tau = T[:, robot.actuated_dof] + np.einsum("nij,ni->nj", s.sensitivity, T[:, robot.passive_dof])
+    return tau[0] if single else tau
+
+
+def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
+    r"""Slider accelerations under actuator forces: the exact KKT system from MuJoCo's M, b, J_c.
+
+    .. math:: \begin{bmatrix} M & J_c^\top \\ J_c & 0 \end{bmatrix}
+              \begin{bmatrix} \dot v \\ -\lambda \end{bmatrix} =
+              \begin{bmatrix} S^\top \tau_a - b \\ -\dot J_c v \end{bmatrix}
+
+    with M from ``mj_makeM``/``mj_fullM`` (armature included), b from ``mj_rne`` (no acceleration),
+    J_c from ``mj_jacSite`` and \dot J_c v from ``mj_jacDot``, at the state the closure assembles.
+
+    Args:
+        qa: m, qda: m/s, tau: N (force of motor i on slider i along +a_i); shape (3,) or (N, 3).
+
+    Returns:
+        q̈_a, m/s^2, the shape of ``qa``.
+
+    Raises:
+        InputError, ReachError, ClosureError (naming the sample index).
+    """
+    a_qa, single = as_states("qa", qa)
+    a_qd, _ = as_states("qda", qda)
+    a_tau, _ = as_states("tau", tau)
+    same_shape(("qa", "qda", "tau"), (a_qa, a_qd, a_tau))
+    robot = build_model(params)
+    ws = Workspace(robot)
+    m, d = ws.model, ws.data
+    s = assemble(ws, params, a_qa, a_qd)
+    n, nv, nc = a_qa.shape[0], m.nv, s.jacobian.shape[1]
+    K = np.zeros((n, nv + nc, nv + nc))
+    rhs = np.zeros((n, nv + nc))
+    bias, M = np.empty(nv), np.empty((nv, nv))
+    for k in range(n):
+        d.qpos[:] = s.q[k]
+        d.qvel[:] = s.v[k]
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_comVel(m, d)
+        mujoco.mj_makeM(m, d)  # composite-rigid-body M + armature (needs mj_comPos)
+        mujoco.mj_fullM(m, d, M)
+        K[k, :nv, :nv] = M
+        mujoco.mj_rne(m, d, 0, bias)  # c(q, v): gravity, Coriolis, centrifugal
+        rhs[k, :nv] = -bias
+        rhs[k, nv:] = -ws.closure_bias()
+    K[:, :nv, nv:] = np.swapaxes(s.jacobian, 1, 2)
+    K[:, nv:, :nv] = s.jacobian
+    rhs[:, robot.actuated_dof] += a_tau
+    out = np.linalg.solve(K, rhs[..., None])[:, robot.actuated_dof, 0]
+    return out[0] if single else out
+
+
+def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
+    r"""What MuJoCo's own ``mj_inverse`` returns at the sliders: a finding, not the right answer.
+
+    The state (q, v, \dot v) is the exact closed-chain one (closure, J_c, \dot J_c v), so the welds
+    hold to round-off; MuJoCo's soft welds then carry (almost) no force in its inverse constraint
+    model, and ``qfrc_inverse`` at the sliders is each leg's own tree dynamics (with the platform's
+    inertia split as :mod:`.model` does), not the closed chain's: users of ``mj_inverse`` on a
+    closed chain get this silently. The projection of :func:`inverse_dynamics` is the fix.
+
+    Args / Returns / Raises: as :func:`inverse_dynamics` (N, shape of ``qa``).
+    """
+    a_qa, single = as_states("qa", qa)
+    a_qd, _ = as_states("qda", qda)
+    a_qdd, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
+    robot = build_model(params)
+    ws = Workspace(robot)
+    m, d = ws.model, ws.data
+    s = assemble(ws, params, a_qa, a_qd, a_qdd)
+    tau = np.empty_like(a_qa)
+    for k in range(a_qa.shape[0]):
+        d.qpos[:], d.qvel[:], d.qacc[:] = s.q[k], s.v[k], s.a[k]
+        mujoco.mj_inverse(m, d)
+        tau[k] = d.qfrc_inverse[robot.actuated_dof]
+    return tau[0] if single else tau
+
+
+def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, dt: float,
+             duration: float) -> Simulation:
+    r"""Integrate the closed-loop dynamics with MuJoCo's own integrator and soft, stiff welds.
+
+    MuJoCo's RK4 (``mj_forward`` then ``mj_RungeKutta(m, d, 4)``, i.e. ``mj_step``) with timestep
+    ``dt``, on a copy of the engine's model; the welds are MuJoCo's constraints with time constant
+    0.5 ms, damping ratio 1, impedance 0.9999 (:mod:`.model`). The actuator forces
+    ``tau_of_t(t, qa, qda)`` (N, shape (3,)) enter through ``qfrc_applied``, which MuJoCo holds
+    over the whole RK4 step; so each step samples them once, at its midpoint t_k + dt/2 (with the
+    sliders' state at t_k), which keeps the forcing second-order accurate.
+
+    Args:
+        qa0: m, shape (3,); qda0: m/s, shape (3,) (the closure assembles the tree from them).
+        dt: s, step; duration: s.
+
+    Returns:
+        :class:`~icaro.multibody.interface.Simulation`: tau[k] is the force held over the step from
+        t[k] (sampled at t[k] + dt/2), qdda[k] MuJoCo's qacc at sample k under it, q and v in the
+        URDF's joint order, residual the site welds' max |r| (m / rad): how far the soft welds give.
+
+    Raises:
+        InputError: bad arguments or a non-finite force; ReachError: the motion leaves the
+            workspace cube or a leg's stroke (names the step); ClosureError: the start.
+    """
+    qa0_, single0 = as_states("qa0", qa0)
+    qda0_, single1 = as_states("qda0", qda0)
+    if not (single0 and single1):
+        raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
+    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
+        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt}, {duration}")
+    robot = build_model(params)
+    start = assemble(Workspace(robot), params, qa0_, qda0_)
+
+    model = copy.copy(robot.model)  # the cached model stays untouched
+    model.opt.timestep = float(dt)
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    ws = Workspace(robot, model)
+    m, d = ws.model, ws.data
+    d.qpos[:], d.qvel[:] = start.q[0], start.v[0]
+    A = robot.actuated_dof
+    steps = int(round(duration / dt))
+    K = steps + 1
+    out_q, out_v = np.empty((K, m.nq)), np.empty((K, m.nv))
+    out_a, out_tau, res = np.empty((K, 3)), np.empty((K, 3)), np.empty(K)
+    for k in range(K):
+        t = k * dt
+        f, single = as_states(f"tau_of_t at step {k}", tau_of_t(t + dt / 2, d.qpos[A].copy(), d.qvel[A].copy()))
+        if not single:
+            raise InputError(f"tau_of_t at step {k}: expected shape (3,)")
+        d.qfrc_applied[A] = f[0]
+        mujoco.mj_forward(m, d)
+        out_q[k], out_v[k], out_a[k], out_tau[k] = d.qpos, d.qvel, d.qacc[A], f[0]
+        res[k] = float(np.max(np.abs(ws.residual())))
+        check_workspace(robot, out_q[k:k + 1, A], k)
+        check_stroke(robot, out_q[k:k + 1], k)
+        if k == steps:
+            break
+        mujoco.mj_RungeKutta(m, d, 4)
+    idx = robot.qpos_index
+    return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q[:, idx], out_v[:, idx], res)
+
+
+__all__ = ["Simulation", "forward_dynamics", "inverse_dynamics", "native_inverse_dynamics", "simulate", "tree_forces"]
