@@ -32,7 +32,7 @@ from ...errors import InputError
 from ...params import Params
 from ..._arrays import as_states, same_shape
 from ..interface import Simulation, TauFunction
-from .closure import Workspace, assemble, check_stroke, check_workspace
+from .closure import Workspace, assemble, check_stroke, check_workspace, weld_residual
 from .model import build_model
 
 
@@ -177,6 +177,12 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     over the whole RK4 step; so each step samples them once, at its midpoint t_k + dt/2 (with the
     sliders' state at t_k), which keeps the forcing second-order accurate.
 
+    Step size: the weld mode (time constant 0.5 ms) must be resolved. Measured along the harmonic
+    case over 2 s with the paper's forces: at dt = 0.5 ms the sliders follow to 0.10 µm, the welds
+    give 3e-8 m, the slider velocities are within 7e-6 m/s; at dt = 1 ms the positions still follow
+    to 0.44 µm but that mode is barely damped by RK4 and MuJoCo's weld velocity error (efc_vel)
+    reaches 7e-4 m/s, visible in qda (3e-4 m/s) and qdda (0.8 m/s^2).
+
     Args:
         qa0: m, shape (3,); qda0: m/s, shape (3,) (the closure assembles the tree from them).
         dt: s, step; duration: s.
@@ -206,24 +212,38 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     m, d = ws.model, ws.data
     d.qpos[:], d.qvel[:] = start.q[0], start.v[0]
     A = robot.actuated_dof
+    # the workspace cube and the strokes as one box on six joints: a cheap test per step, the
+    # detailed checks (which name the joint) only when it fails
+    box = np.concatenate([A, robot.stroke_dof])
+    box_lo = np.concatenate([robot.actuated_range[:, 0], robot.stroke_range[:, 0]])
+    box_hi = np.concatenate([robot.actuated_range[:, 1], robot.stroke_range[:, 1]])
+    mid, half = (box_lo + box_hi) / 2, (box_hi - box_lo) / 2 + 1e-9
+    sites = ws.site_ids
     steps = int(round(duration / dt))
     K = steps + 1
     out_q, out_v = np.empty((K, m.nq)), np.empty((K, m.nv))
-    out_a, out_tau, res = np.empty((K, 3)), np.empty((K, 3)), np.empty(K)
+    out_a, out_tau = np.empty((K, 3)), np.empty((K, 3))
+    xpos, xmat = np.empty((K, len(sites), 3)), np.empty((K, len(sites), 9))
     for k in range(K):
         t = k * dt
-        f, single = as_states(f"tau_of_t at step {k}", tau_of_t(t + dt / 2, d.qpos[A].copy(), d.qvel[A].copy()))
-        if not single:
-            raise InputError(f"tau_of_t at step {k}: expected shape (3,)")
-        d.qfrc_applied[A] = f[0]
+        out = tau_of_t(t + dt / 2, d.qpos[A], d.qvel[A])  # fancy indexing: copies
+        f = np.asarray(out, dtype=float) if isinstance(out, np.ndarray) else None
+        if f is None or f.shape != (3,) or not np.isfinite(f).all():
+            f, single = as_states(f"tau_of_t at step {k}", out)
+            if not single:
+                raise InputError(f"tau_of_t at step {k}: expected shape (3,)")
+            f = f[0]
+        d.qfrc_applied[A] = f
         mujoco.mj_forward(m, d)
-        out_q[k], out_v[k], out_a[k], out_tau[k] = d.qpos, d.qvel, d.qacc[A], f[0]
-        res[k] = float(np.max(np.abs(ws.residual())))
-        check_workspace(robot, out_q[k:k + 1, A], k)
-        check_stroke(robot, out_q[k:k + 1], k)
+        out_q[k], out_v[k], out_a[k], out_tau[k] = d.qpos, d.qvel, d.qacc[A], f
+        xpos[k], xmat[k] = d.site_xpos[sites], d.site_xmat[sites]
+        if (np.abs(out_q[k, box] - mid) > half).any():
+            check_workspace(robot, out_q[k:k + 1, A], k)
+            check_stroke(robot, out_q[k:k + 1], k)
         if k == steps:
             break
         mujoco.mj_RungeKutta(m, d, 4)
+    res = np.max(np.abs(weld_residual(xpos, xmat)), axis=1)
     idx = robot.qpos_index
     return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q[:, idx], out_v[:, idx], res)
 

@@ -6,7 +6,10 @@ The URDF the generator writes for a parameter set (``urdf_text`` / ``yaml_text``
 
 - ``fusestatic="false"``: by default MuJoCo fuses the bodies of fixed joints into their parent,
   which merges ``platform`` and the closure frames ``platform_D2``, ``platform_D3`` into
-  ``leg1_D``; the welds then have no frame to attach to.
+  ``leg1_D`` (and ``base`` into the world): the frames the sidecar names are then no bodies of the
+  compiled model. (Sites added to the spec before compiling are carried into the fused body, so
+  the site welds below would survive fusing; checked, 9e-16 on the torques. The option keeps every
+  URDF link a body of its own, addressable by name.)
 - ``inertiafromgeom="false"``, ``balanceinertia="false"``, ``discardvisual="true"``: the inertias
   are the URDF's, untouched; visual boxes carry no mass.
 
