@@ -305,3 +305,17 @@ def test_bad_input_is_a_clear_error(params):
         mj.simulate(params, home, np.zeros(3), lambda t, a, b: np.zeros(3), 0.0, 1.0)
     with pytest.raises(InputError, match="tau_of_t at step 0"):
         mj.simulate(params, home, np.zeros(3), lambda t, a, b: np.zeros(2), 1e-3, 1e-2)
+
+
+def test_bad_robot_files_are_a_clear_error(params):
+    from icaro.errors import ParamsError
+
+    u, y, g = urdf_text(params), yaml_text(params), params.gravity
+    with pytest.raises(ParamsError, match="no <robot> element"):
+        mj.robot_from_text("<foo/>", y, g)
+    with pytest.raises(ParamsError, match="expected the keys closed_loop, type and name_mot"):
+        mj.robot_from_text(u, "closed_loop: []\n", g)
+    with pytest.raises(ParamsError, match="closure frame 'platform_D9'"):
+        mj.robot_from_text(u, y.replace("platform_D3", "platform_D9"), g)
+    with pytest.raises(ParamsError, match="actuated joint 'leg9_q1'"):
+        mj.robot_from_text(u, y.replace("leg3_q1", "leg9_q1"), g)

@@ -44,6 +44,7 @@ and the leaf's own inertia (zero here) added by the parallel-axis theorem.
 from __future__ import annotations
 
 import functools
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
@@ -121,11 +122,11 @@ class MujocoRobot:
 
 def with_compiler_options(urdf: str, options: str = COMPILER_OPTIONS, *, source: str = "<text>") -> str:
     """The URDF text with MuJoCo's ``<mujoco>`` extension element inserted right after ``<robot ...>``."""
-    start = urdf.find("<robot")
-    end = urdf.find(">", start)
-    if start < 0 or end < 0:
-        raise ParamsError(f"{source}: no <robot> element in the URDF")
-    return urdf[:end + 1] + "\n  " + options + urdf[end + 1:]
+    for match in re.finditer(r"<robot\b[^>]*>", urdf):
+        opened, closed = urdf.rfind("<!--", 0, match.start()), urdf.rfind("-->", 0, match.start())
+        if opened <= closed:  # not inside a comment
+            return urdf[:match.end()] + "\n  " + options + urdf[match.end():]
+    raise ParamsError(f"{source}: no <robot> element in the URDF")
 
 
 def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], dict[str, str]]:
