@@ -18,7 +18,6 @@ from icaro import paper  # noqa: E402
 from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
 from icaro.multibody.mujoco import closure as closure_mod  # noqa: E402
 from icaro.multibody.mujoco import model as model_mod  # noqa: E402
-from icaro.multibody.mujoco.dynamics import tree_forces  # noqa: E402
 from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
 from icaro.validation.cases import load_cases  # noqa: E402
 from tests.helpers import random_states  # noqa: E402
@@ -238,42 +237,47 @@ def test_trap_a_body_based_weld_takes_its_pose_from_qpos0(params):
 
 def test_trap_mj_rne_needs_the_com_stages(params):
     """(3) mj_rne (and mj_jacDot) on stale com-position / com-velocity stages return wrong numbers
-    without an error; the engine runs mj_comPos and mj_comVel first."""
+    without an error; the engine's closure pass runs mj_comPos and mj_comVel on each sample first."""
     robot = mj.build_model(params)
     m = robot.model
     qa, qd, qdd = random_states(params, 2, seed=5)
-    st = mj.joint_state(params, qa, qd, qdd)
-    idx = robot.qpos_index
-    q, v, a = st.q[1][np.argsort(idx)], st.v[1][np.argsort(idx)], st.a[1][np.argsort(idx)]
+    ws = closure_mod.Workspace(robot)
+    engine = []
 
-    # truth from MuJoCo's full pipeline: M a + qfrc_bias
-    d_ref = mujoco.MjData(m)
-    d_ref.qpos[:], d_ref.qvel[:] = q, v
-    mujoco.mj_forward(m, d_ref)
-    M = np.empty((m.nv, m.nv))
-    mujoco.mj_fullM(m, d_ref, M)
-    truth = M @ a + d_ref.qfrc_bias
+    def rne_as_the_engine_calls_it(k, a):
+        ws.data.qacc[:] = a
+        out = np.empty(m.nv)
+        mujoco.mj_rne(m, ws.data, 1, out)
+        engine.append(out)
 
-    # the same MjData as a user would reuse it: last evaluated at another state, then only kinematics
+    s = closure_mod.assemble(ws, params, qa, qd, qdd, visit=rne_as_the_engine_calls_it)
+
+    def truth(k):  # MuJoCo's full pipeline on a fresh MjData: M a + qfrc_bias
+        d = mujoco.MjData(m)
+        d.qpos[:], d.qvel[:] = s.q[k], s.v[k]
+        mujoco.mj_forward(m, d)
+        M = np.empty((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        return M @ s.a[k] + d.qfrc_bias
+
+    # an MjData as a user would reuse it: last evaluated at sample 0, then sample 1 and kinematics only
     d = mujoco.MjData(m)
-    d.qpos[:], d.qvel[:] = st.q[0][np.argsort(idx)], st.v[0][np.argsort(idx)]
+    d.qpos[:], d.qvel[:] = s.q[0], s.v[0]
     mujoco.mj_forward(m, d)
-    d.qpos[:], d.qvel[:], d.qacc[:] = q, v, a
+    d.qpos[:], d.qvel[:], d.qacc[:] = s.q[1], s.v[1], s.a[1]
     mujoco.mj_kinematics(m, d)
     stale = np.empty(m.nv)
     mujoco.mj_rne(m, d, 1, stale)
-    ws = closure_mod.Workspace(robot)
     ws.data = d
-    stale_bias = ws.closure_bias()
+    stale_drift = ws.closure_bias()
 
-    engine = tree_forces(m, d, q, v, a, np.empty(m.nv))
-    fresh_bias = ws.closure_bias()
-    scale = np.max(np.abs(truth))
-    print(f"\nmj_rne on stale stages: {np.max(np.abs(stale - truth)) / scale:.2g} relative error; "
-          f"after mj_comPos + mj_comVel: {np.max(np.abs(engine - truth)) / scale:.2g}")
-    assert np.max(np.abs(engine - truth)) < 1e-12 * scale
-    assert np.max(np.abs(stale - truth)) > 1e-3 * scale
-    assert np.max(np.abs(stale_bias - fresh_bias)) > 1e-3 * np.max(np.abs(fresh_bias))
+    scale = np.max(np.abs(truth(1)))
+    err_engine = max(np.max(np.abs(engine[k] - truth(k))) for k in range(2)) / scale
+    err_stale = np.max(np.abs(stale - truth(1))) / scale
+    print(f"\nmj_rne on stale stages: {err_stale:.2g} relative error; as the engine calls it: {err_engine:.2g}")
+    assert err_engine < 1e-12
+    assert err_stale > 1e-3
+    assert np.max(np.abs(stale_drift - s.drift[1])) > 1e-3 * np.max(np.abs(s.drift[1]))
 
 
 # --- the native answer: a finding --------------------------------------------------------------------

@@ -26,7 +26,7 @@ check: no warm start from the previous sample is used (it would cost iterations)
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import mujoco
 import numpy as np
@@ -151,6 +151,7 @@ class Assembled(NamedTuple):
         q (N, 15); v (N, 15) or None; a (N, 15) or None.
         jacobian: J_c (N, 12, 15), world frame.
         sensitivity: ∂q_P/∂q_a = −J_cP^{-1} J_cA (N, 12, 3): also maps passive forces onto the sliders.
+        drift: \\dot J_c v (N, 12), world frame, or None when the second pass did not run.
         residual: max |r| per sample (N,), m / rad.
     """
 
@@ -159,7 +160,12 @@ class Assembled(NamedTuple):
     a: np.ndarray | None
     jacobian: np.ndarray
     sensitivity: np.ndarray
+    drift: np.ndarray | None
     residual: np.ndarray
+
+
+Visitor = Callable[[int, "np.ndarray | None"], None]
+"""``visit(k, a_k)``: called by :func:`assemble` with the MjData at sample k (module doc)."""
 
 
 def check_workspace(robot: MujocoRobot, qa: np.ndarray, first: int = 0) -> None:
@@ -213,13 +219,16 @@ def newton(ws: Workspace, q0: np.ndarray, index: int) -> tuple[np.ndarray, np.nd
 
 
 def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | None = None,
-             qdda: np.ndarray | None = None) -> Assembled:
+             qdda: np.ndarray | None = None, visit: Visitor | None = None) -> Assembled:
     r"""Assemble N samples: positions by Newton from the geometric guess, then v and \dot v from J_c.
 
-    One pass over the samples evaluates MuJoCo's site poses and Jacobians at the guess (Newton runs
-    only where the residual is not yet below TOLERANCE); the linear algebra (J_cP^{-1}, sensitivities,
-    velocities) is batched over the samples; a second pass evaluates \dot J_c v (``mj_jacDot``,
-    after ``mj_comVel``) for the accelerations.
+    A first pass over the samples evaluates MuJoCo's site poses and Jacobians at the guess (Newton
+    runs only where the residual is not yet below TOLERANCE); the linear algebra (J_cP^{-1},
+    sensitivities, velocities) is batched over the samples; a second pass (when ``qda`` is given
+    and ``qdda`` or ``visit`` is) loads (q_k, v_k), runs ``mj_kinematics``, ``mj_comPos`` and
+    ``mj_comVel`` (without which ``mj_jacDot`` and ``mj_rne`` return wrong numbers silently),
+    evaluates \dot J_c v and, with ``qdda``, \dot v_P = −J_cP^{-1}(J_cA q̈_a + \dot J_c v); then
+    calls ``visit(k, a_k)`` (a_k None without ``qdda``), ``ws.data`` being at that sample.
 
     Args:
         qa: m, (N, 3); qda: m/s, (N, 3) or None; qdda: m/s^2, (N, 3) or None (needs qda).
@@ -234,15 +243,23 @@ def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | No
     check_workspace(robot, qa)
     Q = np.empty((n, nv))
     Q[:, robot.qpos_index] = geometric_guess(params, robot, qa)
-    xpos, xmat = np.empty((n, ns, 3)), np.empty((n, ns, 9))
+    kinematics, com_pos, com_vel = mujoco.mj_kinematics, mujoco.mj_comPos, mujoco.mj_comVel
+    qpos, qvel, site_xpos, site_xmat = d.qpos, d.qvel, d.site_xpos, d.site_xmat  # views, bound once
+    every_site = ns == m.nsite
+    xpos, xmat = np.empty((n, m.nsite if every_site else ns, 3)), np.empty((n, m.nsite if every_site else ns, 9))
     jac = np.empty((n,) + ws.jac.shape)
     ids = ws.site_ids
     for k in range(n):
-        d.qpos[:] = Q[k]
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)  # cdof and subtree com: what mj_jacSite needs
-        xpos[k], xmat[k] = d.site_xpos[ids], d.site_xmat[ids]
+        qpos[:] = Q[k]
+        kinematics(m, d)
+        com_pos(m, d)  # cdof and subtree com: what mj_jacSite needs
+        if every_site:
+            xpos[k], xmat[k] = site_xpos, site_xmat
+        else:
+            xpos[k], xmat[k] = site_xpos[ids], site_xmat[ids]
         jac[k] = ws.site_jacobians()
+    if every_site:
+        xpos, xmat = xpos[:, ids], xmat[:, ids]
     err = np.max(np.abs(weld_residual(xpos, xmat)), axis=1)
     Jc = (jac[:, 1::2] - jac[:, 0::2]).reshape(n, -1, nv)
     for k in np.flatnonzero(~(err < TOLERANCE)):  # the guess is usually exact: Newton where it is not
@@ -260,24 +277,29 @@ def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | No
         raise ClosureError(f"sample {bad[0]}: the closure is singular here "
                            f"(condition number of J_c {cond[bad[0]]:.3g})")
     sens = -JP_inv @ Jc[:, :, A]
-    V = Acc = None
+    V = Acc = gamma = None
     if qda is not None:
         V = np.empty((n, nv))
         V[:, A] = qda
         V[:, P] = np.einsum("nij,nj->ni", sens, qda)
-        if qdda is not None:
-            Acc = np.empty((n, nv))
-            Acc[:, A] = qdda
+        if qdda is not None or visit is not None:
             gamma = np.empty((n, Jc.shape[1]))
+            if qdda is not None:
+                Acc = np.empty((n, nv))
+                Acc[:, A] = qdda
+                a_known = np.einsum("nij,nj->ni", sens, qdda)  # the part of a_P that needs no drift
             for k in range(n):
-                d.qpos[:] = Q[k]
-                d.qvel[:] = V[k]
-                mujoco.mj_kinematics(m, d)
-                mujoco.mj_comPos(m, d)
-                mujoco.mj_comVel(m, d)  # cvel, cdof_dot: what mj_jacDot needs (else silently wrong)
-                gamma[k] = ws.closure_bias()
-            Acc[:, P] = np.einsum("nij,nj->ni", sens, qdda) - np.einsum("nij,nj->ni", JP_inv, gamma)
-    return Assembled(Q, V, Acc, Jc, sens, err)
+                qpos[:] = Q[k]
+                qvel[:] = V[k]
+                kinematics(m, d)
+                com_pos(m, d)
+                com_vel(m, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need (else silently wrong)
+                g = gamma[k] = ws.closure_bias()
+                if Acc is not None:
+                    Acc[k, P] = a_known[k] - JP_inv[k] @ g
+                if visit is not None:
+                    visit(k, None if Acc is None else Acc[k])
+    return Assembled(Q, V, Acc, Jc, sens, gamma, err)
 
 
 def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:

@@ -8,7 +8,7 @@ S selecting the three actuated sliders; τ_a,i is the force motor i exerts on sl
 N, the convention of the paper model (MODEL.md section 4).
 
 - Inverse dynamics: the closure gives (q, v, \dot v); ``mj_rne`` (after ``mj_comPos`` and
-  ``mj_comVel``) gives τ_tree = M \dot v + b (plus armature · \dot v, which ``mj_rne`` leaves out;
+  ``mj_comVel``: without them it returns wrong numbers silently) gives τ_tree = M \dot v + b (plus armature · \dot v, which ``mj_rne`` leaves out;
   zero here), and the square system [S^T  J_c^T] [τ_a; λ] = τ_tree gives τ_a. It is solved by
   block elimination: the passive rows give λ = J_cP^{-T} τ_tree,P, the actuated rows
   τ_a = τ_tree,A − J_cA^T λ = τ_tree,A + (∂q_P/∂q_a)^T τ_tree,P.
@@ -36,30 +36,12 @@ from .closure import Workspace, assemble, check_stroke, check_workspace, weld_re
 from .model import build_model
 
 
-def tree_forces(m: mujoco.MjModel, d: mujoco.MjData, q: np.ndarray, v: np.ndarray, a: np.ndarray,
-                out: np.ndarray) -> np.ndarray:
-    r"""τ_tree = M(q) a + c(q, v) of the tree (gravity included), MuJoCo order, into ``out`` (nv,).
-
-    ``mj_rne`` reads the composite inertias and motion subspaces (``mj_comPos``) and the body
-    velocities and \dot{cdof} (``mj_comVel``): without those stages it returns wrong numbers and no
-    error, so they are run here from q, v. ``mj_rne`` leaves the armature out; it is added.
-    """
-    d.qpos[:] = q
-    d.qvel[:] = v
-    d.qacc[:] = a
-    mujoco.mj_kinematics(m, d)
-    mujoco.mj_comPos(m, d)
-    mujoco.mj_comVel(m, d)
-    mujoco.mj_rne(m, d, 1, out)
-    out += m.dof_armature * a
-    return out
-
-
 def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
     r"""Actuator forces τ_a for a motion of the sliders: ``mj_rne`` on the tree + the closure.
 
     Solves :math:`[S^\top\ J_c^\top]\,[\tau_a;\ \lambda] = \mathrm{rne}(q, v, \dot v)` per sample
-    (block elimination, module docstring), after the closure of :mod:`.closure`.
+    (block elimination, module docstring), ``mj_rne`` running in the closure's second pass, where
+    ``mj_comPos`` and ``mj_comVel`` have run on the sample (:func:`.closure.assemble`).
 
     Args:
         params: the parameter set (its URDF + YAML, and its gravity).
@@ -81,10 +63,15 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
     robot = build_model(params)
     ws = Workspace(robot)
     m, d = ws.model, ws.data
-    s = assemble(ws, params, a_qa, a_qd, a_qdd)
     T = np.empty((a_qa.shape[0], m.nv))
-    for k in range(a_qa.shape[0]):
-        tree_forces(m, d, s.q[k], s.v[k], s.a[k], T[k])
+    qacc, rne = d.qacc, mujoco.mj_rne
+
+    def tree_forces(k: int, a: np.ndarray | None) -> None:  # M a + c(q, v), gravity included
+        qacc[:] = a
+        rne(m, d, 1, T[k])
+
+    s = assemble(ws, params, a_qa, a_qd, a_qdd, visit=tree_forces)
+    T += m.dof_armature * s.a  # mj_rne leaves the armature out (zero in this URDF)
     tau = T[:, robot.actuated_dof] + np.einsum("nij,ni->nj", s.sensitivity, T[:, robot.passive_dof])
     return tau[0] if single else tau
 
@@ -115,23 +102,20 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     robot = build_model(params)
     ws = Workspace(robot)
     m, d = ws.model, ws.data
-    s = assemble(ws, params, a_qa, a_qd)
-    n, nv, nc = a_qa.shape[0], m.nv, s.jacobian.shape[1]
+    n, nv, nc = a_qa.shape[0], m.nv, robot.n_constraints
     K = np.zeros((n, nv + nc, nv + nc))
     rhs = np.zeros((n, nv + nc))
     bias, M = np.empty(nv), np.empty((nv, nv))
-    for k in range(n):
-        d.qpos[:] = s.q[k]
-        d.qvel[:] = s.v[k]
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_comVel(m, d)
+
+    def mass_and_bias(k: int, a: None) -> None:
         mujoco.mj_makeM(m, d)  # composite-rigid-body M + armature (needs mj_comPos)
         mujoco.mj_fullM(m, d, M)
         K[k, :nv, :nv] = M
         mujoco.mj_rne(m, d, 0, bias)  # c(q, v): gravity, Coriolis, centrifugal
         rhs[k, :nv] = -bias
-        rhs[k, nv:] = -ws.closure_bias()
+
+    s = assemble(ws, params, a_qa, a_qd, visit=mass_and_bias)
+    rhs[:, nv:] = -s.drift
     K[:, :nv, nv:] = np.swapaxes(s.jacobian, 1, 2)
     K[:, nv:, :nv] = s.jacobian
     rhs[:, robot.actuated_dof] += a_tau
@@ -157,12 +141,14 @@ def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: objec
     robot = build_model(params)
     ws = Workspace(robot)
     m, d = ws.model, ws.data
-    s = assemble(ws, params, a_qa, a_qd, a_qdd)
     tau = np.empty_like(a_qa)
-    for k in range(a_qa.shape[0]):
-        d.qpos[:], d.qvel[:], d.qacc[:] = s.q[k], s.v[k], s.a[k]
+
+    def mj_inverse(k: int, a: np.ndarray | None) -> None:
+        d.qacc[:] = a
         mujoco.mj_inverse(m, d)
         tau[k] = d.qfrc_inverse[robot.actuated_dof]
+
+    assemble(ws, params, a_qa, a_qd, a_qdd, visit=mj_inverse)
     return tau[0] if single else tau
 
 
@@ -248,4 +234,4 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q[:, idx], out_v[:, idx], res)
 
 
-__all__ = ["Simulation", "forward_dynamics", "inverse_dynamics", "native_inverse_dynamics", "simulate", "tree_forces"]
+__all__ = ["Simulation", "forward_dynamics", "inverse_dynamics", "native_inverse_dynamics", "simulate"]
