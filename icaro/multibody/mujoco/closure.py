@@ -52,7 +52,7 @@ LEG_ROTATIONS: tuple[np.ndarray, ...] = (
     np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
     np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]),
 )
-"""R_i of the robot's geometry (MODEL.md eq. 5), used by the starting guess only."""
+"""R_i of the robot's geometry (eq. 5, docs/model.md section 2), used by the starting guess only."""
 
 
 def geometric_guess(params: Params, robot: MujocoRobot, qa: np.ndarray) -> np.ndarray:

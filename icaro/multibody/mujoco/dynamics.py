@@ -5,7 +5,7 @@ Equations of motion of the tree with the weld constraints (J_c, \dot J_c v from 
 .. math:: M(q)\,\dot v + b(q, v) = S^\top \tau_a + J_c^\top \lambda, \qquad J_c \dot v + \dot J_c v = 0,
 
 S selecting the three actuated sliders; τ_a,i is the force motor i exerts on slider i along +a_i,
-N, the convention of the paper model (MODEL.md section 4).
+N, the convention of the paper model (docs/model.md section 4).
 
 - Inverse dynamics: the closure gives (q, v, \dot v); ``mj_rne`` (after ``mj_comPos`` and
   ``mj_comVel``: without them it returns wrong numbers silently) gives τ_tree = M \dot v + b (plus armature · \dot v, which ``mj_rne`` leaves out;
