@@ -18,10 +18,21 @@ def read_toml(path: str | Path, what: str, error: type[IcaroError]) -> dict[str,
         what: what the file is, for the message ("parameter file", "case file").
     """
     try:
-        text = Path(path).read_text(encoding="utf-8")
+        data = Path(path).read_bytes()
+    except IsADirectoryError:
+        raise error(f"{path}: is a folder; expected a {what} (TOML)") from None
     except OSError as exc:
         raise error(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
-    return parse_toml(text, str(path), error)
+    return parse_toml(decode_text(data, str(path), what, error), str(path), error)
+
+
+def decode_text(data: bytes, source: str, what: str, error: type[IcaroError]) -> str:
+    """``data`` as UTF-8 text (a leading byte-order mark is dropped); anything else is ``error``."""
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise error(f"{source}: the {what} is not UTF-8 text (byte 0x{data[exc.start]:02x} at offset "
+                    f"{exc.start}); save it as UTF-8") from None
 
 
 def parse_toml(text: str, source: str, error: type[IcaroError]) -> dict[str, Any]:

@@ -91,7 +91,7 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
                    help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_OUT})")
     p.add_argument("--gate", type=_fraction, default=0.01, help="bound on max eq. 48 error (default 0.01 = 1 %%)")
     p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
-    p.add_argument("--samples", type=_int_at_least(2), default=None, metavar="N",
+    p.add_argument("--samples", type=_int_at_least(100), default=None, metavar="N",
                    help="resample every case at N instants (faster; default: each case's dt)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
     p.set_defaults(func=cmd_validate)

@@ -86,6 +86,33 @@ class Body:
         object.__setattr__(self, "inertia", _frozen(self.inertia))
 
 
+class _ReadOnlyBodies(Mapping[str, "Body"]):
+    """name -> Body, read-only (and picklable, unlike a mappingproxy): ``bodies[name] = ...`` raises."""
+
+    __slots__ = ("_data",)
+
+    def __init__(self, bodies: Mapping[str, "Body"]) -> None:
+        object.__setattr__(self, "_data", dict(bodies))
+
+    def __getitem__(self, name: str) -> "Body":
+        return self._data[name]
+
+    def __iter__(self):
+        return iter(self._data)
+
+    def __len__(self) -> int:
+        return len(self._data)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Params.bodies is read-only; use params.with_body(name, ...) for a changed copy")
+
+    def __reduce__(self):
+        return (_ReadOnlyBodies, (self._data,))
+
+    def __repr__(self) -> str:
+        return repr(self._data)
+
+
 @dataclass(frozen=True, eq=False)
 class Params:
     """A validated, immutable parameter set (see the module docstring for the schema).
@@ -118,7 +145,9 @@ class Params:
         object.__setattr__(self, "gravity", _frozen(self.gravity))
         object.__setattr__(self, "workspace_center", _frozen(self.workspace_center))
         object.__setattr__(self, "q3_range", tuple(float(v) for v in self.q3_range))
-        object.__setattr__(self, "bodies", dict(self.bodies))
+        # Read-only: the models cache constants per Params object, so a body changed in place
+        # would be silently ignored. Use with_body() for a changed copy.
+        object.__setattr__(self, "bodies", _ReadOnlyBodies(self.bodies))
         _check(self)
 
     def body(self, name: str) -> Body:
@@ -263,12 +292,19 @@ def _check(p: Params) -> None:
     if set(p.bodies) != set(BODY_NAMES):
         raise ParamsError(f"{p.source}: key 'bodies': expected the bodies {', '.join(BODY_NAMES)}")
     for name, b in p.bodies.items():
+        if not isinstance(b, Body) or b.name != name:
+            raise ParamsError(f"{p.source}: key 'bodies.{name}': expected a Body named {name!r}")
         key = f"bodies.{name}"
         if not (math.isfinite(b.mass) and b.mass >= 0):
             raise ParamsError(f"{p.source}: key '{key}.mass': expected a non-negative mass in kg, got {b.mass}")
         if b.com.shape != (3,) or not np.all(np.isfinite(b.com)):
             raise ParamsError(f"{p.source}: key '{key}.com': expected 3 finite numbers")
         _check_inertia(b.inertia, f"{key}.inertia", p.source)
+    # The sliders and the platform translate with q_a, so each adds its mass times the identity to
+    # M(q_a) (eq. 47); with both massless M can be singular and the forward dynamics undefined.
+    if not p.bodies["slider"].mass + p.bodies["platform"].mass > 0:
+        raise ParamsError(f"{p.source}: keys 'bodies.slider.mass', 'bodies.platform.mass': expected at least "
+                          "one of them > 0 (else the mass matrix can be singular)")
 
 
 def _check_inertia(inertia: np.ndarray, key: str, source: str) -> None:

@@ -22,7 +22,7 @@ distance = 0.1
 v_max = 0.6
 a_max = 1.4
 j_max = 7.0
-dt = 0.01
+dt = 0.005
 """
 
 
@@ -38,8 +38,8 @@ def test_shipped_cases_load_in_the_papers_order():
 def test_shipped_cases_generate_motions_in_the_workspace():
     params = load_params()
     for c in load_cases(None):
-        tr = c.trajectory(params, samples=50)
-        assert tr.qa.shape == (50, 3)
+        tr = c.trajectory(params, samples=100)
+        assert tr.qa.shape == (100, 3)
         assert np.max(np.abs(tr.qda)) <= params.max_speed * (1 + 1e-9)
 
 
@@ -74,7 +74,7 @@ def test_good_case(tmp_path):
     (lambda s: s.replace("v_max = 0.6", 'v_max = "fast"'), "motion.v_max"),
     (lambda s: s.replace("direction = [1, 0, 0]", "direction = [1, 0]"), "motion.direction"),
     (lambda s: s.replace("direction = [1, 0, 0]", "direction = [0, 0, 0]"), "non-zero"),
-    (lambda s: s.replace("dt = 0.01\n", ""), "missing key 'motion.dt'"),
+    (lambda s: s.replace("dt = 0.005\n", ""), "missing key 'motion.dt'"),
     (lambda s: "gated = false\n" + s, "gated_note"),
     (lambda s: "gated = 0\n" + s, "'gated'"),
     (lambda s: s + '[models]\npaper_model_neglects = ["wheel"]\n', "models.paper_model_neglects"),

@@ -48,7 +48,7 @@ def run_cli(args, capsys):
 def small_run(tmp_path_factory):
     """One real run of two cases, few samples, with the reports."""
     out = tmp_path_factory.mktemp("run") / "out"
-    proc = subprocess.run([str(ICARO), "validate", "fast_circle", "line", "--samples", "40", "--out", str(out)],
+    proc = subprocess.run([str(ICARO), "validate", "fast_circle", "line", "--samples", "100", "--out", str(out)],
                           capture_output=True, text=True, timeout=300)
     return proc, out
 
@@ -76,7 +76,7 @@ def test_csv_columns(small_run):
     assert list(CSV_COLUMNS) == expected_columns()
     df = pd.read_csv(out / "line.csv")
     assert list(df.columns) == expected_columns()
-    assert len(df) == 40 and df.notna().all().all()
+    assert len(df) == 100 and df.notna().all().all()
     # err_i is eq. 48 of the two force columns.
     for i in (1, 2, 3):
         ref, mod = df[f"tau_multibody_{i}"], df[f"tau_paper_{i}"]
@@ -104,7 +104,7 @@ def test_summary_json(small_run):
 def test_gate_fails_on_a_model_perturbed_for_one_model_only(tmp_path):
     bad = perturbed_params(tmp_path)
     out = tmp_path / "gate"
-    proc = subprocess.run([str(ICARO), "validate", "line", "--samples", "30", "--no-reports",
+    proc = subprocess.run([str(ICARO), "validate", "line", "--samples", "100", "--no-reports",
                            "--multibody-params", str(bad), "--out", str(out)],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 1, proc.stderr
@@ -113,7 +113,7 @@ def test_gate_fails_on_a_model_perturbed_for_one_model_only(tmp_path):
     assert max(s["cases"]["line"]["max_error"]) > 0.01
     assert "FAILED" in proc.stdout
     # The same file for both models: they agree again.
-    code = main(["validate", "line", "--samples", "30", "--no-reports", "--params", str(bad),
+    code = main(["validate", "line", "--samples", "100", "--no-reports", "--params", str(bad),
                  "--out", str(tmp_path / "both")])
     assert code == 0
 
@@ -182,7 +182,7 @@ def test_outputs_are_atomic(tmp_path, capsys, monkeypatch):
     out.mkdir()  # a previous report, as icaro marks it
     (out / "summary.json").write_text('{"previous": true}')
     (out / MARKER).write_text(json.dumps({"written_by": "icaro", "files": ["summary.json"]}))
-    code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
+    code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "100", "--no-reports",
                             "--out", str(out)], capsys)
     # Every motion is generated before any case runs: no progress line, one error line.
     assert code == 2 and not err.startswith("[1/2]")
@@ -203,7 +203,7 @@ def test_outputs_are_atomic(tmp_path, capsys, monkeypatch):
         return real_run_case(case, *args, **kwargs)
 
     monkeypatch.setattr(run_mod, "run_case", second_case_fails)
-    code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
+    code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "100", "--no-reports",
                             "--out", str(out)], capsys)
     assert code == 2 and err.splitlines()[0].startswith("[1/2] a_good")
     _one_line_error(code, err.splitlines()[-1])
@@ -212,7 +212,7 @@ def test_outputs_are_atomic(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(run_mod, "run_case", real_run_case)
     (cases / "b_out_of_cube.toml").unlink()
     # A run that succeeds replaces the folder as a whole.
-    code, _, _ = run_cli(["validate", "a_good", "--cases-dir", str(cases), "--samples", "20", "--no-reports",
+    code, _, _ = run_cli(["validate", "a_good", "--cases-dir", str(cases), "--samples", "100", "--no-reports",
                           "--out", str(out)], capsys)
     assert code == 0
     assert "a_good" in json.loads((out / "summary.json").read_text())["cases"]

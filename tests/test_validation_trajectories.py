@@ -44,7 +44,7 @@ def test_harmonic_derivatives_and_peak_speed(params):
 
 
 def test_harmonic_frequency_and_phase(params):
-    tr = T.harmonic(params, 0.1, frequency=[0.5, 1.0, 2.0], phase=[0.0, 1.0, 2.0], duration=1.0, samples=11)
+    tr = T.harmonic(params, 0.1, frequency=[0.5, 1.0, 2.0], phase=[0.0, 1.0, 2.0], duration=1.0, samples=101)
     t = tr.t
     expected = params.workspace_center + params.c + 0.1 * np.sin(2 * np.pi * np.array([0.5, 1.0, 2.0]) * t[:, None] + [0, 1, 2])
     assert np.allclose(tr.qa, expected)
@@ -129,10 +129,10 @@ def test_constant_speed_circle(params):
 
 
 def test_samples_override(params):
-    tr = T.constant_speed_circle(params, radius=0.05, speed=0.6, samples=7)
-    assert tr.t.shape == (7,) and tr.qa.shape == tr.qda.shape == tr.qdda.shape == (7, 3)
+    tr = T.constant_speed_circle(params, radius=0.05, speed=0.6, samples=107)
+    assert tr.t.shape == (107,) and tr.qa.shape == tr.qda.shape == tr.qdda.shape == (107, 3)
     with pytest.raises(InputError):
-        T.constant_speed_circle(params, radius=0.05, speed=0.6, samples=7, dt=0.01)
+        T.constant_speed_circle(params, radius=0.05, speed=0.6, samples=107, dt=0.01)
     with pytest.raises(InputError):
         T.constant_speed_circle(params, radius=0.05, speed=0.6)
 

@@ -207,6 +207,14 @@ def _check_variant(variant: object) -> None:
         raise InputError(f"argument 'variant': expected one of {', '.join(VARIANTS)}, got {variant!r}")
 
 
+def _is_one_state(qa: object) -> bool:
+    """Whether ``qa`` looks like one state of shape (3,) (the scalar path); ragged input is not."""
+    try:
+        return np.shape(qa) == (3,)
+    except ValueError:
+        return False
+
+
 def _states(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
     qa, single = as_states("qa", qa)
     qda, _ = as_states("qda", qda)
@@ -246,7 +254,7 @@ def inverse_dynamics(
     """
     _check_variant(variant)
     k, gravity = _constants(params)
-    if np.shape(qa) == (3,):
+    if _is_one_state(qa):
         return _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant)
     qa, qda, qdda, single = _states(qa, qda, qdda)
     out = np.empty((4,) + qa.shape)
@@ -339,20 +347,28 @@ def mass_matrix(params: Params, qa: object) -> np.ndarray:
     """M(q_a) of eq. (47), kg, shape (3, 3) or (N, 3, 3): symmetric positive definite.
 
     M = m_T I + Σ_i R_i (T_iᵀ M^{leg}_i T_i) R_iᵀ, the factorised form of Σ J_{j,i}ᵀ Λ_{j,i} J_{j,i}
-    (module docstring).
+    (module docstring). Evaluated in blocks of :data:`CHUNK` samples, like :func:`inverse_dynamics`,
+    so the temporaries stay small whatever N.
     """
     qa, single = as_states("qa", qa)
     k, gravity = _constants(params)
+    M = np.empty((qa.shape[0], 3, 3))
+    for start in range(0, qa.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        M[sl] = _mass_matrix_block(params, k, gravity, qa[sl], start)
+    return M[0] if single else M
+
+
+def _mass_matrix_block(params: Params, k: _LegConstants, gravity, qa: np.ndarray, offset: int) -> np.ndarray:
     zero = np.zeros_like(qa)
-    *_, (M_yy, M_zz, M_yz) = _batch_leg_forces(params, k, gravity, qa, zero, zero, mass=True)
+    *_, (M_yy, M_zz, M_yz) = _batch_leg_forces(params, k, gravity, qa, zero, zero, mass=True, offset=offset)
     n = qa.shape[0]
     M_leg = np.zeros((n, 3, 3, 3))
     M_leg[..., 0, 0] = k.m_a
     M_leg[..., 1, 1], M_leg[..., 2, 2] = M_yy, M_zz
     M_leg[..., 1, 2] = M_leg[..., 2, 1] = M_yz
     # Row/column r of {0} is row/column _INV[i, r] of leg i's coordinates.
-    M = M_leg[:, _LEGS[:, :, None], _INV[:, :, None], _INV[:, None, :]].sum(axis=1) + k.m_T * np.eye(3)
-    return M[0] if single else M
+    return M_leg[:, _LEGS[:, :, None], _INV[:, :, None], _INV[:, None, :]].sum(axis=1) + k.m_T * np.eye(3)
 
 
 def inverse_dynamics_by_bodies(

@@ -35,7 +35,7 @@ import numpy as np
 
 from . import trajectories
 from .._files import read_toml
-from ..errors import CaseError
+from ..errors import CaseError, InputError, ReachError
 from ..params import BODY_NAMES, Params
 from .trajectories import Trajectory
 
@@ -93,10 +93,13 @@ _MODELS_KEYS: _Spec = {"paper_model_neglects": ("bodies", False), "multibody_neg
 
 
 def default_cases_dir() -> Path:
-    """``validation/`` at the root of the repository (beside the ``icaro`` package) when the package
-    runs from a checkout; otherwise (an installed copy) ``validation/`` in the working directory."""
+    """Where the cases are: ``validation/`` at the root of the repository when icaro runs from a
+    checkout (an editable install); otherwise the copy an installed package carries
+    (``icaro/data/cases``, made from ``validation/`` when the package is built)."""
     beside = Path(__file__).resolve().parents[2] / "validation"
-    return beside if beside.is_dir() else Path.cwd() / "validation"
+    if beside.is_dir() and any(beside.glob("*.toml")):
+        return beside
+    return Path(__file__).resolve().parents[1] / "data" / "cases"
 
 
 @dataclass(frozen=True)
@@ -120,16 +123,30 @@ class Case:
     def kind(self) -> str:
         return str(self.motion["kind"])
 
-    def trajectory(self, params: Params, *, samples: int | None = None) -> Trajectory:
+    def trajectory(self, params: Params, *, samples: int | None = None,
+                   max_samples: int | None = None) -> Trajectory:
         """The case's motion for ``params`` (home = ``params.workspace_center``), sampled at the
         case's ``dt`` or, when given, at ``samples`` instants over the same duration.
 
+        Args:
+            max_samples: refuse a sampling finer than this (the memory a run can hold).
+
         Raises:
-            ReachError: the motion leaves the workspace cube or the legs' reach (names the sample).
+            ReachError: the motion leaves the workspace cube or the legs' reach; InputError: the
+                sampling is too coarse, too fine for ``max_samples``, or the motion cannot be built
+                for ``params`` (a horizontal circle without gravity). Every message starts with the
+                case's name and file.
         """
+        try:
+            return self._trajectory(params, samples=samples, max_samples=max_samples)
+        except (ReachError, InputError) as exc:
+            raise type(exc)(f"case {self.name!r} ({self.path}): {exc}") from None
+
+    def _trajectory(self, params: Params, *, samples: int | None, max_samples: int | None) -> Trajectory:
         m = dict(self.motion)
         home = np.asarray(params.workspace_center, dtype=float)
-        timing = {"samples": samples} if samples is not None else {"dt": m["dt"]}
+        timing: dict[str, Any] = {"samples": samples} if samples is not None else {"dt": m["dt"]}
+        timing["max_samples"] = max_samples
         kind = m["kind"]
         if kind == "harmonic":
             return trajectories.harmonic(

@@ -21,6 +21,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from .._output import output_directory
+from .._resources import available_memory
 from ..params import Params
 from .trajectories import Trajectory
 from . import metrics
@@ -28,9 +29,23 @@ from .cases import Case
 from .results import DEFAULT_GATE, CaseResult, eq51_frame, results_frame, summary_dict
 
 
+BYTES_PER_SAMPLE = 4096
+"""Memory a validation run needs per sample, all outputs and figures included: measured at about
+2 KiB (peak resident memory of the harmonic case at 1e5 samples with figures), doubled."""
+
+PROGRESS_BLOCK = 20_000
+"""Samples per block of the multibody engine's loop; a longer case reports its progress per block."""
+
+
+def sample_budget() -> int:
+    """How many samples a run may hold in all on this machine (60 % of the memory available now)."""
+    return int(0.6 * available_memory() / BYTES_PER_SAMPLE)
+
+
 def run_case(case: Case, params: Params, multibody_params: Params | None = None, *,
              gate: float = DEFAULT_GATE, samples: int | None = None,
-             trajectory: Trajectory | None = None) -> CaseResult:
+             trajectory: Trajectory | None = None,
+             progress: Callable[[str], None] | None = None) -> CaseResult:
     """Drive both models with the case's motion and compute the metrics.
 
     Args:
@@ -41,6 +56,7 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
         gate: the bound on max_t ε_i (eq. 48).
         samples: resample the motion at this many instants (default: the case's dt).
         trajectory: the case's motion, if already generated (``case.trajectory(params, samples=...)``).
+        progress: called with a line per block of :data:`PROGRESS_BLOCK` samples of a long case.
 
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
@@ -57,7 +73,13 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     diag = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="diagonal_mass")
     t2 = time.perf_counter()
     reference = multibody.engine(multibody.REFERENCE_ENGINE)
-    tau_r = np.asarray(reference.inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda), dtype=float)
+    n = traj.t.size
+    tau_r = np.empty((n, 3))
+    for start in range(0, n, PROGRESS_BLOCK):
+        sl = slice(start, start + PROGRESS_BLOCK)
+        tau_r[sl] = reference.inverse_dynamics(pr, traj.qa[sl], traj.qda[sl], traj.qdda[sl])
+        if progress is not None and n > PROGRESS_BLOCK:
+            progress(f"    {case.name}: multibody engine, {min(start + PROGRESS_BLOCK, n)}/{n} samples")
     t3 = time.perf_counter()
     return CaseResult(
         case=case, trajectory=traj,
@@ -99,12 +121,17 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
     """
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
-    # Every motion first: a refused one fails the run before any model is evaluated.
-    motions = [case.trajectory(params, samples=samples) for case in cases]
+    # Every motion first: a refused one (out of reach, too coarse, or more samples than the memory
+    # can hold, all cases together) fails the run before any model is evaluated.
+    budget = sample_budget()
+    motions = []
+    for case in cases:
+        motions.append(case.trajectory(params, samples=samples, max_samples=budget))
+        budget -= motions[-1].t.size
     with output_directory(out, command="validate") as tmp:
         results = []
         for k, (case, motion) in enumerate(zip(cases, motions), 1):
-            r = run_case(case, params, multibody_params, gate=gate, samples=samples, trajectory=motion)
+            r = run_case(case, params, multibody_params, gate=gate, samples=samples, trajectory=motion, progress=say)
             results.append(r)
             e = metrics.error_stats(r.eps)
             tag = "pass" if r.passed else "FAIL"

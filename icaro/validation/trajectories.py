@@ -41,6 +41,7 @@ from typing import Callable, NamedTuple, Sequence
 import numpy as np
 
 from ..errors import InputError, ReachError
+from .._resources import available_memory
 from ..params import Params
 
 __all__ = [
@@ -164,7 +165,8 @@ def horizontal_basis(params: Params) -> tuple[np.ndarray, np.ndarray, np.ndarray
     g = np.asarray(params.gravity, dtype=float)
     gn = np.linalg.norm(g)
     if gn == 0:
-        raise InputError("horizontal_basis: the parameter set has no gravity, so no 'horizontal' plane")
+        raise InputError(f"{params.source}: key 'gravity.vector' is zero, so a horizontal circle (in the plane "
+                         "perpendicular to gravity) is not defined; give a non-zero gravity")
     n = -g / gn
     seed = np.array([1.0, 0.0, 0.0]) if abs(n[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
     u = seed - (seed @ n) * n
@@ -255,25 +257,43 @@ def _sequence(motions: Sequence[_Motion]) -> _Motion:
 # --------------------------------------------------------------------------------------------
 
 
-def _times(duration: float, dt: float | None, samples: int | None) -> np.ndarray:
+MIN_SAMPLES = 100
+"""The fewest instants a motion is sampled at: eq. 48 normalises by max_t |τ_r|, which a coarser
+sampling misses (and a gate on two samples would say nothing)."""
+
+
+def _times(duration: float, dt: float | None, samples: int | None, max_samples: int | None = None) -> np.ndarray:
     if (dt is None) == (samples is None):
         raise InputError("give exactly one of dt (s) or samples (count) to sample a motion")
     if samples is not None:
-        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-            raise InputError(f"samples: expected an integer >= 2, got {samples!r}")
-        return np.linspace(0.0, duration, int(samples))
-    dt = _positive(dt, "dt")
-    n = max(int(math.ceil(duration / dt - 1e-9)), 1) + 1
+        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < MIN_SAMPLES:
+            raise InputError(f"samples: expected an integer >= {MIN_SAMPLES}, got {samples!r}")
+        n = int(samples)
+        what = f"samples = {n}:"
+    else:
+        dt = _positive(dt, "dt")
+        n_float = duration / dt
+        if n_float + 1 < MIN_SAMPLES:
+            raise InputError(f"dt = {dt:g} s gives {int(n_float) + 1} samples over {duration:.4g} s; expected at least "
+                             f"{MIN_SAMPLES} (dt <= {duration / (MIN_SAMPLES - 1):.3g} s)")
+        n = max(int(math.ceil(n_float - 1e-9)), 1) + 1 if n_float < 1e15 else int(1e15)
+        what = f"dt = {dt:g} s gives {n:.3g} samples over {duration:.4g} s;"
+    if max_samples is not None and n > max_samples:
+        raise InputError(f"{what} at most {max_samples:.3g} fit in this machine's memory; "
+                         "use a larger dt or fewer samples")
     return np.linspace(0.0, duration, n)
 
 
 def sample_motion(params: Params, motion: _Motion, *, dt: float | None = None,
-                  samples: int | None = None) -> Trajectory:
+                  samples: int | None = None,
+                  max_samples: int | None = None) -> Trajectory:
     """Sample a platform motion, map it to the actuated joints, and refuse it when it leaves the
     workspace cube or the legs' reach (:class:`ReachError` naming the sample)."""
     from ..paper import kinematics  # the paper's kinematics, docs/model.md section 2
 
-    t = _times(motion.duration, dt, samples)
+    if max_samples is None:  # at the very least, the trajectory's own ten columns must fit
+        max_samples = int(0.5 * available_memory() / (10 * 8))
+    t = _times(motion.duration, dt, samples, max_samples)
     p, pd, pdd = motion(t)
     lo, hi = params.workspace_bounds
     out = (p < lo - _BOUNDS_TOL) | (p > hi + _BOUNDS_TOL)
@@ -298,7 +318,8 @@ def harmonic(params: Params, amplitude: float | Sequence[float], *,
              frequency: float | Sequence[float] | None = None,
              peak_speed: float | Sequence[float] | None = None,
              phase: float | Sequence[float] = 0.0, center: Sequence[float] | None = None,
-             duration: float, dt: float | None = None, samples: int | None = None) -> Trajectory:
+             duration: float, dt: float | None = None, samples: int | None = None,
+                  max_samples: int | None = None) -> Trajectory:
     r"""Each slider harmonic at its own frequency (the paper's first simulation, Figs 8, 9):
 
     .. math:: p_i(t) = c_i + A_i \sin(\omega_i t + \varphi_i), \qquad \omega_i = 2\pi f_i
@@ -324,23 +345,25 @@ def harmonic(params: Params, amplitude: float | Sequence[float], *,
         arg = omega * t[:, None] + phi
         return c + A * np.sin(arg), A * omega * np.cos(arg), -A * omega**2 * np.sin(arg)
 
-    return sample_motion(params, _Motion(_positive(duration, "duration"), fn), dt=dt, samples=samples)
+    return sample_motion(params, _Motion(_positive(duration, "duration"), fn), dt=dt, samples=samples, max_samples=max_samples)
 
 
 def line(params: Params, end: Sequence[float], *, start: Sequence[float] | None = None,
          v_max: float, a_max: float, j_max: float, dt: float | None = None,
-         samples: int | None = None) -> Trajectory:
+         samples: int | None = None,
+                  max_samples: int | None = None) -> Trajectory:
     """A rest-to-rest straight line from ``start`` (default home) to ``end`` (m, {0}) with the
     trapezoidal-jerk profile of :func:`scurve`: |pd| <= v_max, |pdd| <= a_max, acceleration
     continuous (the paper's line, Fig 10)."""
     p0, p1 = _point(params, start, "start"), _point(params, end, "end")
     m = _line_motion(p0, p1, _positive(v_max, "v_max"), _positive(a_max, "a_max"), _positive(j_max, "j_max"))
-    return sample_motion(params, m, dt=dt, samples=samples)
+    return sample_motion(params, m, dt=dt, samples=samples, max_samples=max_samples)
 
 
 def circle(params: Params, *, radius: float, v_max: float, a_max: float, j_max: float | None = None,
            laps: float = 1.0, center: Sequence[float] | None = None, start_angle: float = 0.0,
-           approach: bool = True, dt: float | None = None, samples: int | None = None) -> Trajectory:
+           approach: bool = True, dt: float | None = None, samples: int | None = None,
+                  max_samples: int | None = None) -> Trajectory:
     """Home to a point of a horizontal circle, then rest-to-rest along ``laps`` turns of it (the
     paper's circle, Fig 11).
 
@@ -362,12 +385,13 @@ def circle(params: Params, *, radius: float, v_max: float, a_max: float, j_max: 
         first = c + r * (np.cos(start_angle) * u + np.sin(start_angle) * w)
         if np.linalg.norm(first - home) > 1e-12:
             pieces.insert(0, _line_motion(home, first, v, a, j))
-    return sample_motion(params, _sequence(pieces), dt=dt, samples=samples)
+    return sample_motion(params, _sequence(pieces), dt=dt, samples=samples, max_samples=max_samples)
 
 
 def constant_speed_circle(params: Params, *, radius: float, speed: float, laps: float = 1.0,
                           center: Sequence[float] | None = None, start_angle: float = 0.0,
-                          dt: float | None = None, samples: int | None = None) -> Trajectory:
+                          dt: float | None = None, samples: int | None = None,
+                  max_samples: int | None = None) -> Trajectory:
     """A horizontal circle run at constant ``speed`` (m/s) from the first sample, no ramps (the
     paper's fast circle, Figs 12, 13): s(t) = speed t, normal acceleration speed^2 / radius."""
     r, v = _positive(radius, "radius"), _positive(speed, "speed")
@@ -379,4 +403,4 @@ def constant_speed_circle(params: Params, *, radius: float, speed: float, laps: 
         return v * t, np.full_like(t, v), np.zeros_like(t)
 
     return sample_motion(params, _arc_motion(c, r, u, w, float(start_angle), law, duration),
-                         dt=dt, samples=samples)
+                         dt=dt, samples=samples, max_samples=max_samples)
