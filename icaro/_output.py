@@ -112,6 +112,8 @@ def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") 
                 raise OutputError(f"{flag} {shown}: holds {foreign!r}, which icaro did not write; "
                                   "move it away or pick a new or empty folder")
     parent = _existing_ancestor(target.parent)
+    if not parent.is_dir():
+        raise OutputError(f"{flag} {shown}: {parent} is a file, not a folder; pick another folder")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{flag} {shown}: cannot write in {parent} (permission denied); pick another folder")
     return target
@@ -162,7 +164,8 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
         try:
             fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
         except OSError as exc:
-            raise OutputError(f"{flag} {shown}: cannot create the lock {path} ({_describe(exc)})") from None
+            raise OutputError(f"{flag} {shown}: cannot write in {target.parent} ({_describe(exc)}); "
+                              "pick another folder") from None
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
@@ -258,10 +261,10 @@ def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str
     """
     shown = os.fspath(path)
     target = _resolve(path, flag)
-    if suffix is not None and target.suffix != suffix:
-        raise OutputError(f"{flag} {shown}: expected a file name ending in {suffix}")
     if target.is_dir():
         raise OutputError(f"{flag} {shown}: is a folder; expected a file path")
+    if suffix is not None and target.suffix != suffix:
+        raise OutputError(f"{flag} {shown}: expected a file name ending in {suffix}")
     if target.exists():
         try:
             with open(target, "rb") as f:
@@ -272,7 +275,7 @@ def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str
             raise OutputError(f"{flag} {shown}: exists and was not written by icaro; pick a new path")
     parent = _existing_ancestor(target.parent)
     if not parent.is_dir():
-        raise OutputError(f"{flag} {shown}: {parent} is not a folder")
+        raise OutputError(f"{flag} {shown}: {parent} is a file, not a folder")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{flag} {shown}: cannot write in {parent} (permission denied)")
     return target

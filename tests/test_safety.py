@@ -127,7 +127,7 @@ def test_a_parent_of_the_working_folder_is_refused(tmp_path, capsys, monkeypatch
 def test_a_parent_that_is_a_file_is_refused(tmp_path, capsys):
     (tmp_path / "file").write_text("x")
     code, _, err = run_cli(["validate", "line", *FAST, "--out", tmp_path / "file" / "out"], capsys)
-    one_line_error(code, err, "cannot")
+    one_line_error(code, err, "is a file, not a folder")
     assert (tmp_path / "file").read_text() == "x"
 
 
