@@ -1,0 +1,318 @@
+r"""The Drake model of I.Ca.Ro.: the spanning tree from the URDF, the loop closures from its YAML.
+
+A :class:`DrakeRobot` holds what never changes for one parameter set: the finalised continuous
+``MultibodyPlant`` of the tree (``time_step = 0``, used for kinematics and dynamics), a prepared
+``Context`` (cloned per call, never mutated by a public function), the closure frame pairs and the
+index maps from joint names to Drake's position / velocity slots.
+
+Three things Drake needs here that a URDF does not say (each pinned by a test):
+
+- the URDF has no ``world`` link, so Drake would give ``base`` a quaternion floating joint (22
+  positions, 21 velocities): ``base`` is welded to the world before ``Finalize()``;
+- gravity comes from the parameter set (Drake's default is -9.81 m/s^2 along z of {0}, not this
+  robot's), set before ``Finalize()``;
+- the leaf links ``leg2_D`` and ``leg3_D`` are massless, so the tree's mass matrix is singular in
+  their joints and Drake's forward dynamics and discrete solver cannot use it. Bodies joined by a weld
+  move as one rigid body whose spatial inertia is the sum of theirs, so moving a share of the platform's
+  spatial inertia across each weld (expressed at the weld, where the paired frames coincide) changes
+  neither the motion nor the actuator forces, only how the internal weld wrenches split. The share is
+  computed with Drake's ``CalcSpatialInertia`` of the welded group and written into the context with
+  ``RigidBody.SetSpatialInertiaInBodyFrame`` (:func:`share_inertia_across_welds`); the URDF keeps the
+  physical bodies.
+
+Coordinates are always mapped by joint name (``Joint.position_start()``), never by position: the
+tree vectors the engine returns are in the URDF's order of its 15 one-dof joints.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import numpy as np
+import yaml
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
+from pydrake.multibody.tree import BodyIndex, Frame, RigidBody, SpatialInertia
+from pydrake.systems.framework import Context
+
+from ...errors import ParamsError
+from ...params import Params
+from ..urdf import urdf_text, yaml_text
+
+
+def _urdf_and_yaml(params: Params) -> tuple[str, str]:
+    """The URDF + YAML texts the project's generator (:mod:`icaro.multibody.urdf`) writes for ``params``."""
+    return urdf_text(params), yaml_text(params)
+
+
+def closures_from_yaml(text: str, source: str) -> tuple[list[tuple[str, str]], list[str]]:
+    """(leg-side frame, platform-side frame) pairs and actuated joint names from the YAML sidecar.
+
+    The sidecar follows Gepetto's example-parallel-robots convention: keys ``closed_loop`` (frame
+    pairs), ``type`` (``6d`` = weld, the only kind supported) and ``name_mot`` (actuated joints).
+    """
+    try:
+        doc = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ParamsError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
+    if not isinstance(doc, dict) or not {"closed_loop", "type", "name_mot"} <= set(doc):
+        raise ParamsError(f"{source}: expected the keys closed_loop, type and name_mot")
+    loops, types, motors = doc["closed_loop"], doc["type"], doc["name_mot"]
+    if len(loops) != len(types) or any(len(pair) != 2 for pair in loops):
+        raise ParamsError(f"{source}: closed_loop must be a list of frame pairs, one type each")
+    bad = [t for t in types if str(t).lower() != "6d"]
+    if bad:
+        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
+    return [(str(a), str(b)) for a, b in loops], [str(m) for m in motors]
+
+
+def tree_joint_names(urdf: str, source: str) -> tuple[str, ...]:
+    """Names of the URDF's movable joints in document order (the order of the tree vectors q, v)."""
+    try:
+        root = ET.fromstring(urdf)
+    except ET.ParseError as exc:
+        raise ParamsError(f"{source}: not valid URDF XML ({exc})") from None
+    return tuple(j.get("name", "") for j in root.iter("joint") if j.get("type") != "fixed")
+
+
+def new_plant(urdf: str, gravity: np.ndarray, time_step: float = 0.0) -> MultibodyPlant:
+    """A ``MultibodyPlant`` of the tree, not yet finalised: base welded to the world, gravity set.
+
+    Args:
+        urdf: the spanning tree's URDF text.
+        gravity: m/s^2, shape (3,), in {0} (= Drake's world frame).
+        time_step: s; 0 for the continuous plant, > 0 for a discrete one.
+    """
+    plant = MultibodyPlant(time_step)  # a named variable: a temporary passed to Parser crashes
+    Parser(plant).AddModelsFromString(urdf, "urdf")
+    # No world link in the URDF: without this weld Drake floats the base on a quaternion joint.
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
+    # Drake's default gravity is -9.81 along z; this robot's "down" is -(1, 1, 1)/sqrt(3).
+    plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, dtype=float))
+    return plant
+
+
+def share_inertia_across_welds(plant: MultibodyPlant, context: Context,
+                               closures: list[tuple[Frame, Frame]]) -> None:
+    r"""Move a share of the platform's spatial inertia onto each welded leaf, in ``context``.
+
+    The platform-side frames B_k of the closures all belong to one welded group G (the platform and
+    the massless frames fixed to it). With n closures, G's spatial inertia is split in n + 1 equal
+    parts: every body of G keeps 1/(n + 1) of its own, and the leaf body of each leg-side frame A_k
+    gains :math:`M_{G,A_k} / (n + 1)`, G's spatial inertia about A_k's origin expressed in A_k, which
+    is Drake's ``CalcSpatialInertia(context, B_k, G)`` since A_k and B_k coincide when assembled
+    (exact for welded bodies; module docstring). Must run before the context is used.
+    """
+    groups = {frozenset(int(b.index()) for b in plant.GetBodiesWeldedTo(fb.body())) for _, fb in closures}
+    if len(groups) != 1:
+        raise ParamsError("every closure must weld onto the same platform body")
+    indexes = [BodyIndex(i) for i in sorted(groups.pop())]
+    share = 1.0 / (len(closures) + 1)
+    # Everything read before anything is written: the composite inertias need the original bodies.
+    about_B = [plant.CalcSpatialInertia(context, fb, indexes) for _, fb in closures]
+    own = [plant.get_body(i).CalcSpatialInertiaInBodyFrame(context) for i in indexes]
+    for i, M in zip(indexes, own):
+        plant.get_body(i).SetSpatialInertiaInBodyFrame(context, _scaled(M, share))
+    for (fa, _), M_GB_B in zip(closures, about_B):
+        leaf: RigidBody = fa.body()
+        # M about A_k's origin in A_k (= about B_k in B_k), then to the leaf's body frame L.
+        X_LA = fa.GetFixedPoseInBodyFrame()
+        M_L = _scaled(M_GB_B, share).ReExpress(X_LA.rotation()).Shift(-X_LA.translation())
+        total = leaf.CalcSpatialInertiaInBodyFrame(context)
+        total += M_L
+        leaf.SetSpatialInertiaInBodyFrame(context, total)
+
+
+def _scaled(M: SpatialInertia, s: float) -> SpatialInertia:
+    """s times a spatial inertia (same centre of mass and unit inertia, s times the mass)."""
+    return SpatialInertia(M.get_mass() * s, M.get_com(), M.get_unit_inertia(), skip_validity_check=True)
+
+
+@dataclass(frozen=True, eq=False)
+class DrakeRobot:
+    """The closed-loop robot in Drake (constants only; see the module docstring).
+
+    Attributes:
+        plant: the finalised continuous ``MultibodyPlant`` of the tree (15 one-dof joints).
+        context: a prepared context (platform inertia shared across the welds); clone it, never
+            mutate it (:meth:`new_context`).
+        closures: (leg-side frame A_k, platform-side frame B_k) of each weld, Drake frames.
+        joint_names: the 15 movable joints, in the URDF's order (the order of the tree vectors).
+        to_drake_q, to_drake_v: for each tree index (URDF order), the Drake position / velocity slot.
+        actuated: tree indices of the actuated sliders, in the order of qa (shape (3,)).
+        passive: tree indices of the 12 passive joints.
+        legs: per leg (in the order of qa), the tree indices of its joints q1..q5, by name
+            (``leg{i}_q{j}``, the generator's names).
+        q3: tree indices of joint 3 of each leg (the strokes), legs 1, 2, 3.
+        lower, upper: position limits of the 15 joints, tree order (m, rad), from the URDF.
+        leg_rotations: R_i, the rotation of each actuated slider's joint frame in ``base`` (the
+            legs' frames, in the order of qa).
+        gravity: m/s^2 in {0}, as set in the plant.
+        urdf: the text the plant was built from (for the discrete plant).
+    """
+
+    plant: MultibodyPlant
+    context: Context
+    closures: tuple[tuple[Frame, Frame], ...]
+    joint_names: tuple[str, ...]
+    to_drake_q: np.ndarray
+    to_drake_v: np.ndarray
+    actuated: np.ndarray
+    passive: np.ndarray
+    legs: tuple[tuple[int, ...], ...]
+    q3: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    leg_rotations: tuple[np.ndarray, ...]
+    gravity: np.ndarray
+    urdf: str
+
+    @functools.cached_property
+    def leg_rotations_t(self) -> np.ndarray:
+        """(9, 3): the R_i^T stacked (for the geometric guess)."""
+        return np.vstack([R.T for R in self.leg_rotations])
+
+    @functools.cached_property
+    def slider_limits(self) -> tuple[tuple[float, float], ...]:
+        """(lower, upper) limits of the sliders, m, in the order of qa (the workspace cube + c)."""
+        return tuple((float(self.lower[k]), float(self.upper[k])) for k in self.actuated)
+
+    @functools.cached_property
+    def strokes(self) -> tuple[tuple[int, float, float], ...]:
+        """(tree index, lower, upper) of joint 3 of each leg, m (the reach / singularity margin)."""
+        return tuple((int(k), float(self.lower[k]), float(self.upper[k])) for k in self.q3)
+
+    @functools.cached_property
+    def same_order(self) -> bool:
+        """Whether Drake's position and velocity slots happen to follow the URDF's joint order."""
+        ident = np.arange(len(self.joint_names))
+        return bool(np.array_equal(self.to_drake_q, ident) and np.array_equal(self.to_drake_v, ident))
+
+    def new_context(self) -> Context:
+        """A fresh working context (a clone of the prepared one)."""
+        return self.context.Clone()
+
+    @property
+    def n_constraints(self) -> int:
+        """Rows of the closure constraint (6 per weld)."""
+        return 6 * len(self.closures)
+
+
+def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> DrakeRobot:
+    """Build a :class:`DrakeRobot` from URDF and YAML texts.
+
+    Args:
+        urdf: the spanning tree; sidecar: its closures (Gepetto's convention); gravity: m/s^2 in {0}.
+    """
+    pairs, motors = closures_from_yaml(sidecar, source)
+    names = tree_joint_names(urdf, source)
+    plant = new_plant(urdf, gravity)
+    plant.Finalize()
+    if plant.num_positions() != len(names) or plant.num_velocities() != len(names):
+        raise ParamsError(f"{source}: expected {len(names)} one-dof joints, Drake has nq={plant.num_positions()}, "
+                          f"nv={plant.num_velocities()}")
+    joints = [plant.GetJointByName(n) for n in names]
+    to_q = np.array([j.position_start() for j in joints], dtype=int)
+    to_v = np.array([j.velocity_start() for j in joints], dtype=int)
+
+    def frame(name: str) -> Frame:
+        if not plant.HasFrameNamed(name):
+            raise ParamsError(f"{source}: frame {name!r} of the closures is not in the URDF")
+        return plant.GetFrameByName(name)
+
+    closures = tuple((frame(a), frame(b)) for a, b in pairs)
+    for m in motors:
+        if m not in names:
+            raise ParamsError(f"{source}: actuated joint {m!r} is not a movable joint of the URDF")
+    actuated = np.array([names.index(m) for m in motors], dtype=int)
+    passive = np.array([k for k in range(len(names)) if k not in set(actuated.tolist())], dtype=int)
+    if len(passive) != 6 * len(closures):
+        raise ParamsError(f"{source}: {len(passive)} passive joints for {6 * len(closures)} closure equations; "
+                          "the closure would not determine them")
+    legs = []
+    for m in motors:  # "leg{i}_q1" -> the indices of "leg{i}_q1" .. "leg{i}_q5"
+        leg = [f"{m.rsplit('_', 1)[0]}_q{j}" for j in range(1, 6)]
+        missing = [n for n in leg if n not in names]
+        if missing:
+            raise ParamsError(f"{source}: joint {missing[0]!r} of the leg of {m!r} is not a movable joint of the URDF")
+        legs.append(tuple(names.index(n) for n in leg))
+    q3 = np.array([leg[2] for leg in legs], dtype=int)
+    lower = np.array([j.position_lower_limits()[0] for j in joints])
+    upper = np.array([j.position_upper_limits()[0] for j in joints])
+    rotations = tuple(joints[k].frame_on_parent().GetFixedPoseInBodyFrame().rotation().matrix() for k in actuated)
+    context = plant.CreateDefaultContext()
+    share_inertia_across_welds(plant, context, list(closures))
+    return DrakeRobot(plant, context, closures, names, to_q, to_v, actuated, passive, tuple(legs), q3, lower, upper,
+                      rotations, np.array(gravity, dtype=float), urdf)
+
+
+@functools.lru_cache(maxsize=16)
+def build_robot(params: Params) -> DrakeRobot:
+    """The :class:`DrakeRobot` of ``params``, from the URDF and YAML the generator writes for it.
+
+    Cached per Params object (hashable by identity; a Params is immutable). Only gravity is taken
+    from ``params`` directly; everything else comes from the two texts.
+    """
+    urdf, sidecar = _urdf_and_yaml(params)
+    return robot_from_text(urdf, sidecar, params.gravity, source=params.source)
+
+
+@dataclass(frozen=True, eq=False)
+class DiscretePlant:
+    """Drake's discrete (SAP) plant of the closed robot: welds as ``AddWeldConstraint``, motors as
+    ``AddJointActuator`` on the sliders.
+
+    Attributes:
+        plant: the finalised discrete plant, time step ``time_step`` s.
+        context: a prepared context (inertia shared as in the continuous plant); clone it.
+        to_drake_q, to_drake_v: tree index (URDF order) -> Drake slot, as in :class:`DrakeRobot`.
+        time_step: s.
+    """
+
+    plant: MultibodyPlant
+    context: Context
+    closures: tuple[tuple[Frame, Frame], ...]
+    to_drake_q: np.ndarray
+    to_drake_v: np.ndarray
+    time_step: float
+
+
+@functools.lru_cache(maxsize=8)
+def build_discrete_plant(params: Params, time_step: float) -> DiscretePlant:
+    r"""Drake's own closed-loop plant: discrete, SAP solver, welds at the closure frames.
+
+    ``AddWeldConstraint`` works only on a discrete SAP plant (a continuous plant raises "Continuous
+    time does not support constraints"). SAP treats each weld as a stiff, near-rigid compliant
+    constraint solved implicitly once per step: its answer is first order in ``time_step``. The
+    sliders get ``AddJointActuator`` (the URDF has no ``<transmission>``) with no effort limit (the
+    models compared are saturation-free), and the joint limits are lifted, since SAP enforces them
+    as constraints and the other models have none.
+    """
+    robot = build_robot(params)
+    urdf = robot.urdf
+    plant = new_plant(urdf, params.gravity, time_step)
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    for name in robot.joint_names:
+        j = plant.GetJointByName(name)
+        j.set_position_limits([-math.inf], [math.inf])
+    for fa, fb in robot.closures:
+        a, b = plant.GetFrameByName(fa.name()), plant.GetFrameByName(fb.name())
+        plant.AddWeldConstraint(a.body(), a.GetFixedPoseInBodyFrame(), b.body(), b.GetFixedPoseInBodyFrame())
+    for k in robot.actuated:
+        name = robot.joint_names[k]
+        plant.AddJointActuator(f"{name}_motor", plant.GetJointByName(name), math.inf)
+    plant.Finalize()
+    joints = [plant.GetJointByName(n) for n in robot.joint_names]
+    closures = tuple((plant.GetFrameByName(fa.name()), plant.GetFrameByName(fb.name())) for fa, fb in robot.closures)
+    context = plant.CreateDefaultContext()
+    share_inertia_across_welds(plant, context, list(closures))
+    return DiscretePlant(plant, context, closures, np.array([j.position_start() for j in joints], dtype=int),
+                         np.array([j.velocity_start() for j in joints], dtype=int), float(time_step))
+
+
+__all__ = ["DiscretePlant", "DrakeRobot", "build_discrete_plant", "build_robot",
+           "closures_from_yaml", "new_plant", "robot_from_text", "share_inertia_across_welds",
+           "tree_joint_names"]
