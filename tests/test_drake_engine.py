@@ -1,0 +1,453 @@
+"""The Drake engine (icaro.multibody.drake): independence, closure, closed-chain inverse dynamics
+against the paper model and the Pinocchio model, forward dynamics, Drake's own SAP simulation,
+and each of Drake's traps pinned by a test that fails if its workaround is removed."""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pydrake")
+
+from pydrake.multibody.parsing import Parser  # noqa: E402
+from pydrake.multibody.plant import MultibodyPlant  # noqa: E402
+from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces  # noqa: E402
+from pydrake.systems.analysis import Simulator  # noqa: E402
+
+import icaro.multibody as mb  # noqa: E402
+import icaro.multibody.drake as dk  # noqa: E402
+from icaro import paper  # noqa: E402
+from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
+from icaro.multibody.drake import closure as dclosure  # noqa: E402
+from icaro.multibody.drake import dynamics as ddynamics  # noqa: E402
+from icaro.multibody.drake import plant as dplant  # noqa: E402
+from icaro.validation import trajectories  # noqa: E402
+from icaro.validation.cases import default_cases_dir, load_case  # noqa: E402
+from tests.helpers import random_states  # noqa: E402
+
+PACKAGE_DIR = Path(dk.__file__).resolve().parent
+PAPER_MODULES = ("icaro.paper",)
+OTHER_ENGINES = ("icaro.multibody.pinocchio", "icaro.multibody.mujoco", "pinocchio", "mujoco")
+N_RANDOM = 1000
+TOL = 1e-9
+
+
+def _relative(tau, reference):
+    """max |tau - reference| / max |reference| per axis (eq. 48 style, as fractions)."""
+    return np.max(np.abs(tau - reference), axis=0) / np.max(np.abs(reference), axis=0)
+
+
+def _paper(params, qa, qd, qdd):
+    return paper.inverse_dynamics(params, qa, qd, qdd).total
+
+
+def _pinocchio(params, qa, qd, qdd):
+    pytest.importorskip("pinocchio")
+    return mb.engine("pinocchio").inverse_dynamics(params, qa, qd, qdd)
+
+
+@pytest.fixture(scope="module")
+def compared(params):
+    qa, qd, qdd = random_states(params, N_RANDOM, seed=20130185)
+    return qa, qd, qdd, dk.inverse_dynamics(params, qa, qd, qdd), _paper(params, qa, qd, qdd)
+
+
+@pytest.fixture(scope="module")
+def harmonic_case(params):
+    return load_case(default_cases_dir() / "harmonic.toml").trajectory(params)
+
+
+# --- independence -----------------------------------------------------------------------------------
+
+def _imports(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:  # relative: resolve against icaro.multibody.drake
+                base = ["icaro", "multibody", "drake"][: 3 - (node.level - 1)]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            out.add(mod)
+            out.update(f"{mod}.{a.name}" for a in node.names)
+    return out
+
+
+def test_no_module_of_the_engine_imports_the_paper_model_or_another_engine():
+    modules = sorted(PACKAGE_DIR.glob("*.py"))
+    assert {p.name for p in modules} >= {"__init__.py", "plant.py", "closure.py", "dynamics.py"}
+    for path in modules:
+        for name in _imports(path):
+            assert not name.startswith(PAPER_MODULES), f"{path.name} imports the paper model ({name})"
+            assert not name.startswith(OTHER_ENGINES), f"{path.name} imports another engine ({name})"
+
+
+def test_running_the_engine_loads_no_paper_module():
+    code = (
+        "import sys, numpy as np\n"
+        "import icaro.multibody.drake as dk\n"
+        "from icaro.params import load_params\n"
+        "p = load_params()\n"
+        "q = p.workspace_center + p.c\n"
+        "t = dk.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
+        "dk.forward_dynamics(p, q, np.zeros(3), t)\n"
+        "dk.native_inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
+        "dk.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
+        f"bad = [m for m in sys.modules if m.startswith({PAPER_MODULES + OTHER_ENGINES!r})]\n"
+        "print(','.join(bad))\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert proc.stdout.strip() == ""
+
+
+def test_engine_protocol_and_cache(params):
+    assert dk.NAME == "drake"
+    assert mb.engine("drake") is dk and "drake" in mb.available_engines()
+    for name in ("inverse_dynamics", "forward_dynamics", "simulate", "joint_state", "native_inverse_dynamics"):
+        assert callable(getattr(dk, name))
+    assert dk.build_robot(params) is dk.build_robot(params)
+    q = params.workspace_center + params.c
+    assert isinstance(dk.joint_state(params, q), mb.JointState)
+    assert isinstance(dk.simulate(params, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 1e-3), mb.Simulation)
+
+
+def test_the_model_is_the_committed_urdf(params):
+    """For the reference set the engine's texts are the committed urdf/icaro.urdf and .yaml."""
+    root = Path(__file__).resolve().parents[1] / "urdf"
+    urdf, sidecar = dplant._urdf_and_yaml(params)
+    assert urdf == (root / "icaro.urdf").read_text(encoding="utf-8")
+    assert sidecar == (root / "icaro.yaml").read_text(encoding="utf-8")
+
+
+# --- closure ----------------------------------------------------------------------------------------
+
+def test_closure_residual_and_constraints(params):
+    qa, qd, qdd = random_states(params, 200, seed=1)
+    st = dk.joint_state(params, qa, qd, qdd)
+    assert st.q.shape == st.v.shape == st.a.shape == (200, 15)
+    assert np.max(st.residual) < 1e-12
+    robot = dk.build_robot(params)
+    ctx = robot.new_context()
+    for k in range(0, 200, 20):  # the engine's own J_c and b, at the returned state
+        dclosure.set_positions(robot, ctx, st.q[k])
+        dclosure.set_velocities(robot, ctx, st.v[k])
+        Jc = dclosure.closure_jacobian(robot, ctx)
+        assert np.max(np.abs(Jc @ st.v[k])) < 1e-12
+        assert np.max(np.abs(Jc @ st.a[k] + dclosure.bias_accelerations(robot, ctx))) < 1e-11
+    np.testing.assert_array_equal(st.q[:, robot.actuated], qa)
+
+
+def test_tree_vectors_are_in_the_urdf_joint_order_by_name(params):
+    robot = dk.build_robot(params)
+    names = [n for n in robot.joint_names]
+    assert names == [f"leg{i}_q{j}" for i in (1, 2, 3) for j in range(1, 6)]
+    qa, qd, _ = random_states(params, 1, seed=2)
+    st = dk.joint_state(params, qa[0], qd[0])
+    ctx = robot.new_context()
+    dclosure.set_positions(robot, ctx, st.q)
+    dclosure.set_velocities(robot, ctx, st.v)
+    for k, name in enumerate(names):
+        joint = robot.plant.GetJointByName(name)
+        assert joint.GetOnePosition(ctx) == st.q[k]
+        assert joint.GetOneVelocity(ctx) == st.v[k]
+
+
+def test_agrees_with_the_pinocchio_closure(params):
+    pytest.importorskip("pinocchio")
+    pm = mb.engine("pinocchio")
+    qa, qd, qdd = random_states(params, 100, seed=4)
+    a, b = dk.joint_state(params, qa, qd, qdd), pm.joint_state(params, qa, qd, qdd)
+    for x, y in zip(a[:3], b[:3]):
+        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)
+
+
+def test_newton_converges_from_a_poor_start(params):
+    """The geometric guess is only a start: Newton on Drake's (angular; linear) residual and
+    Jacobian rows finds the same root from far off (a mismatched row order would not converge)."""
+    robot = dk.build_robot(params)
+    ctx = robot.new_context()
+    qa = params.workspace_center + params.c + np.array([0.2, -0.1, 0.25])
+    exact = dclosure.close_sample(robot, params, ctx, qa)
+    poor = exact.q.copy()
+    poor[robot.passive] += np.random.default_rng(3).uniform(-0.15, 0.15, robot.passive.shape)
+    q, err = dclosure._newton(robot, ctx, poor, index=0)
+    assert err < 1e-12
+    np.testing.assert_allclose(q[robot.passive], exact.q[robot.passive], atol=1e-11)
+
+
+# --- inverse dynamics: agreement --------------------------------------------------------------------
+
+def test_agrees_with_the_paper_model_on_random_states(compared):
+    *_, tau, tau_paper = compared
+    eps = _relative(tau, tau_paper)
+    print(f"\ndrake vs paper model, {N_RANDOM} random states: {eps}")
+    assert np.all(eps < TOL), eps
+
+
+def test_agrees_with_the_pinocchio_model_on_random_states(params, compared):
+    qa, qd, qdd, tau, _ = compared
+    eps = _relative(tau, _pinocchio(params, qa, qd, qdd))
+    print(f"\ndrake vs pinocchio, {N_RANDOM} random states: {eps}")
+    assert np.all(eps < TOL), eps
+
+
+def test_agrees_along_the_harmonic_validation_case(params, harmonic_case):
+    tr = harmonic_case
+    tau = dk.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda)
+    eps_paper = _relative(tau, _paper(params, tr.qa, tr.qda, tr.qdda))
+    eps_pin = _relative(tau, _pinocchio(params, tr.qa, tr.qda, tr.qdda))
+    print(f"\nharmonic case ({tr.t.size} samples): drake vs paper {eps_paper}, vs pinocchio {eps_pin}")
+    assert np.all(eps_paper < TOL) and np.all(eps_pin < TOL)
+
+
+def test_shapes(params):
+    q = params.workspace_center + params.c
+    z = np.zeros(3)
+    assert dk.inverse_dynamics(params, q, z, z).shape == (3,)
+    assert dk.inverse_dynamics(params, q[None], z[None], z[None]).shape == (1, 3)
+    assert dk.forward_dynamics(params, q, z, z).shape == (3,)
+    assert dk.native_inverse_dynamics(params, q, z, z).shape == (3,)
+    st = dk.joint_state(params, q)
+    assert st.q.shape == (15,) and st.v is None and st.a is None and st.residual.shape == ()
+
+
+def test_a_one_percent_mass_change_is_detected(params, compared):
+    qa, qd, qdd, _, tau_paper = compared
+    heavier = params.with_body("link2", mass=1.01 * params.body("link2").mass)
+    assert np.max(_relative(dk.inverse_dynamics(heavier, qa[:100], qd[:100], qdd[:100]), tau_paper[:100])) > 1e-4
+
+
+def test_native_inverse_dynamics_is_far_from_the_truth(params, compared):
+    """Drake's CalcInverseDynamics at the sliders ignores the welds (leg 1 carries the platform):
+    the answer users get silently. Measured, not typed: its relative error is of order one."""
+    qa, qd, qdd, tau, _ = compared
+    native = dk.native_inverse_dynamics(params, qa, qd, qdd)
+    eps = _relative(native, tau)
+    print(f"\nnative CalcInverseDynamics vs closed chain: relative error {eps}")
+    assert np.all(eps > 0.1), eps
+
+
+# --- forward dynamics -------------------------------------------------------------------------------
+
+def test_forward_dynamics_round_trip(params, compared):
+    qa, qd, qdd, _, tau_paper = compared
+    back = dk.forward_dynamics(params, qa[:300], qd[:300], tau_paper[:300])
+    print(f"\nforward(paper tau) max |qdd error|: {np.max(np.abs(back - qdd[:300])):.3g} m/s^2")
+    np.testing.assert_allclose(back, qdd[:300], rtol=0, atol=1e-8)
+
+
+def test_forward_dynamics_agrees_with_pinocchio_under_any_force(params):
+    """Arbitrary motor forces (not an inverse-dynamics answer): Drake's KKT solve against
+    Pinocchio's constraintDynamics."""
+    pytest.importorskip("pinocchio")
+    qa, qd, _ = random_states(params, 100, seed=9)
+    tau = np.random.default_rng(9).uniform(-400.0, 400.0, (100, 3))
+    ours, theirs = dk.forward_dynamics(params, qa, qd, tau), mb.engine("pinocchio").forward_dynamics(params, qa, qd, tau)
+    print(f"\nforward dynamics, drake vs pinocchio: max |dqdd| {np.max(np.abs(ours - theirs)):.3g} m/s^2")
+    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-8)
+
+
+# --- Drake's own simulation -------------------------------------------------------------------------
+
+def _open_loop(params, dt, duration):
+    """The harmonic case's motion sampled at the plant's step, the paper model's tau applied open loop."""
+    m = load_case(default_cases_dir() / "harmonic.toml").motion
+    tr = trajectories.harmonic(params, m["amplitude"], peak_speed=m["peak_speed"], phase=m["phase"],
+                               duration=duration, dt=dt)
+    tau = _paper(params, tr.qa, tr.qda, tr.qdda)
+    sim = dk.simulate(params, tr.qa[0], tr.qda[0], lambda t, qa, qda: tau[int(round(t / dt))], dt, duration)
+    np.testing.assert_allclose(sim.t, tr.t, rtol=0, atol=1e-12)
+    return sim, tr
+
+
+def test_sap_simulation_follows_the_paper_model_feedforward(params):
+    """Drake's discrete SAP plant (welds by AddWeldConstraint, compliant by construction; first order
+    in the step) driven open loop by the paper model's tau along the harmonic case for 0.5 s.
+    Seen: 2.9 um at 1 ms, 0.8 um at 0.5 ms, weld residual 4.5e-6 and 1.1e-6; the bounds leave a
+    factor ~3 and require both to shrink with the step (at least 1.5x for half the step)."""
+    sim1, tr1 = _open_loop(params, 1e-3, 0.5)
+    sim2, tr2 = _open_loop(params, 5e-4, 0.5)
+    dev1, dev2 = np.max(np.abs(sim1.qa - tr1.qa)), np.max(np.abs(sim2.qa - tr2.qa))
+    print(f"\nSAP open loop, 0.5 s: slider deviation {dev1 * 1e6:.2f} um at dt = 1 ms, {dev2 * 1e6:.2f} um at "
+          f"0.5 ms; weld residual {sim1.residual.max():.2g} / {sim2.residual.max():.2g}")
+    assert sim1.q.shape == (501, 15) and sim1.qdda.shape == (501, 3) and sim1.residual.shape == (501,)
+    assert dev1 < 1e-5 and dev2 < dev1 / 1.5
+    assert sim1.residual.max() < 1.5e-5 and sim2.residual.max() < sim1.residual.max()
+    # SAP's compliant welds: the first step is off by about 1.2 m/s^2; once they have settled (20 ms)
+    # the step's acceleration follows the motion's (seen: 4.7e-5 m/s^2 at 1 ms, 2.2e-5 at 0.5 ms)
+    settled = slice(20, None)
+    assert np.max(np.abs(sim1.qdda[settled] - tr1.qdda[settled])) < 1.5e-4
+
+
+# --- the traps --------------------------------------------------------------------------------------
+
+def _raw_plant(params):
+    plant = MultibodyPlant(0.0)
+    Parser(plant).AddModelsFromString(dplant._urdf_and_yaml(params)[0], "urdf")
+    return plant
+
+
+def test_trap_the_base_floats_unless_welded_to_the_world(params):
+    raw = _raw_plant(params)
+    raw.Finalize()
+    assert (raw.num_positions(), raw.num_velocities()) == (22, 21)  # a quaternion floating base
+    robot = dk.build_robot(params)
+    assert (robot.plant.num_positions(), robot.plant.num_velocities()) == (15, 15)
+
+
+def test_trap_gravity_comes_from_the_params_and_is_set_before_finalize(params):
+    raw = _raw_plant(params)
+    default = np.array(raw.gravity_field().gravity_vector())
+    assert np.max(np.abs(default - params.gravity)) > 1.0  # Drake's default -9.81 z is not this robot's
+    unfinalised = dplant.new_plant(dplant._urdf_and_yaml(params)[0], params.gravity)
+    assert not unfinalised.is_finalized()
+    np.testing.assert_array_equal(unfinalised.gravity_field().gravity_vector(), params.gravity)
+    # and it flows through: another gravity (down along -z) still agrees with the paper model
+    tilted = dataclasses.replace(params, gravity=np.array([0.0, 0.0, -9.81]), source="gravity along -z")
+    qa, qd, qdd = random_states(tilted, 50, seed=8)
+    assert np.all(_relative(dk.inverse_dynamics(tilted, qa, qd, qdd), _paper(tilted, qa, qd, qdd)) < TOL)
+
+
+def test_trap_inverse_dynamics_needs_the_force_elements_for_gravity(params):
+    """At rest the closed-chain forces are gravity's alone; CalcInverseDynamics with an empty
+    MultibodyForces returns zero there, the engine (force elements passed in) the paper's load."""
+    qa = params.workspace_center + params.c
+    z = np.zeros(3)
+    tau = dk.inverse_dynamics(params, qa, z, z)
+    np.testing.assert_allclose(tau, _paper(params, qa, z, z), rtol=1e-12, atol=1e-9)
+    assert np.min(np.abs(tau)) > 10.0
+    robot = dk.build_robot(params)
+    ctx = robot.new_context()
+    s = dclosure.close_sample(robot, params, ctx, qa, qda=z, qdda=z)
+    empty = robot.plant.CalcInverseDynamics(ctx, s.a, MultibodyForces(robot.plant))
+    assert np.max(np.abs(empty)) < 1e-12
+
+
+def test_trap_spatial_vectors_are_angular_then_linear(params, compared):
+    """Drake's spatial vectors are (angular; linear) (Pinocchio's are the reverse). A slider moves
+    its body along a_i: its Jacobian column is in the last three rows. Stacking the bias
+    accelerations the other way round breaks the agreement by far."""
+    robot = dk.build_robot(params)
+    ctx = robot.new_context()
+    dclosure.close_sample(robot, params, ctx, params.workspace_center + params.c)
+    plant = robot.plant
+    J = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, plant.GetFrameByName("leg1_slider"),
+                                          np.zeros(3), plant.world_frame(), plant.world_frame())
+    col = J[:, robot.to_drake_v[robot.actuated[0]]]
+    np.testing.assert_allclose(col, [0, 0, 0, 1, 0, 0], atol=1e-15)
+
+    qa, qd, qdd, tau, tau_paper = compared
+    assert np.all(_relative(tau, tau_paper) < TOL)
+    right = dclosure.spatial_coefficients
+    try:
+        dclosure.spatial_coefficients = lambda v: np.concatenate([v.translational(), v.rotational()])
+        wrong = dk.inverse_dynamics(params, qa[:100], qd[:100], qdd[:100])
+    finally:
+        dclosure.spatial_coefficients = right
+    eps = _relative(wrong, tau_paper[:100])
+    print(f"\n(linear; angular) bias rows: relative error {eps}")
+    assert np.max(eps) > 1e-3
+
+
+def test_trap_massless_leaves_defeat_the_sap_plant_hence_the_share(params):
+    """The URDF's leaves leg2_D, leg3_D weigh nothing: Drake's discrete plant refuses to step them.
+    The engine's context carries a third of the platform across each weld, and steps."""
+    discrete = dk.build_discrete_plant(params, 1e-3)
+    st = dk.joint_state(params, params.workspace_center + params.c, np.zeros(3))
+    for context, works in ((discrete.plant.CreateDefaultContext(), False), (discrete.context.Clone(), True)):
+        discrete.plant.SetPositions(context, st.q)
+        discrete.plant.get_actuation_input_port().FixValue(context, np.zeros(3))
+        sim = Simulator(discrete.plant, context)
+        if works:
+            sim.AdvanceTo(0.01)
+        else:
+            with pytest.raises(RuntimeError, match="positive-definite"):
+                sim.AdvanceTo(0.01)
+
+
+def test_the_share_changes_no_actuator_force(params, compared):
+    """Inverse dynamics on the URDF's own bodies (platform whole on leg 1) gives the same tau_a."""
+    qa, qd, qdd, tau, _ = compared
+    robot = dk.build_robot(params)
+    unshared = robot.plant.CreateDefaultContext()
+    out = np.empty((50, 3))
+    for k in range(50):
+        s = dclosure.close_sample(robot, params, unshared, qa[k], qda=qd[k], qdda=qdd[k])
+        tree = ddynamics.tree_inverse_dynamics(robot, unshared, s.a)
+        out[k] = tree[robot.actuated] + s.sensitivity.T @ tree[robot.passive]
+    np.testing.assert_allclose(out, tau[:50], rtol=0, atol=1e-10)
+
+
+# --- errors -----------------------------------------------------------------------------------------
+
+def test_bad_shapes_and_values(params):
+    q = params.workspace_center + params.c
+    z = np.zeros(3)
+    with pytest.raises(InputError, match="qda"):
+        dk.inverse_dynamics(params, q, np.zeros(2), z)
+    with pytest.raises(InputError, match="qa"):
+        dk.inverse_dynamics(params, [np.nan, 0, 0], z, z)
+    with pytest.raises(InputError, match="qdda"):
+        dk.inverse_dynamics(params, q[None].repeat(2, 0), z[None].repeat(2, 0), z)
+    with pytest.raises(InputError, match="tau"):
+        dk.forward_dynamics(params, q, z, "x")
+    with pytest.raises(InputError, match="dt"):
+        dk.simulate(params, q, z, lambda t, a, b: z, 0.0, 1.0)
+    with pytest.raises(InputError, match="tau_of_t"):
+        dk.simulate(params, q, z, lambda t, a, b: np.zeros(4), 1e-3, 2e-3)
+
+
+def test_outside_the_workspace_names_the_sample(params):
+    qa = np.tile(params.workspace_center + params.c, (3, 1))
+    qa[2, 1] += params.workspace_edge
+    with pytest.raises(ReachError, match="sample 2: slider 2"):
+        dk.inverse_dynamics(params, qa, np.zeros((3, 3)), np.zeros((3, 3)))
+
+
+def test_newton_failure_is_never_silent(params, monkeypatch):
+    good = dclosure.geometric_guess
+
+    def poor_guess(robot, params_, qa):
+        q = good(robot, params_, qa)
+        q[robot.passive] += 0.2
+        return q
+
+    monkeypatch.setattr(dclosure, "geometric_guess", poor_guess)
+    monkeypatch.setattr(dclosure, "MAX_ITERATIONS", 2)
+    with pytest.raises(ClosureError, match=r"^sample 0: Newton did not close the loops"):
+        dk.inverse_dynamics(params, params.workspace_center + params.c, np.zeros(3), np.zeros(3))
+
+
+def test_outside_the_stroke_names_the_sample(params):
+    narrow = dataclasses.replace(params, q3_range=(0.3, 1.1))
+    lo = narrow.workspace_bounds[0] + narrow.c
+    qa = np.array([narrow.workspace_center + narrow.c, lo])  # the low corner brings D_i near each axis
+    with pytest.raises(ReachError, match=r"^sample 1: leg \d needs q3 = .* outside its stroke"):
+        dk.inverse_dynamics(narrow, qa, np.zeros((2, 3)), np.zeros((2, 3)))
+
+
+def test_near_a_singularity(params):
+    """D_1 on leg 1's axis (q_{3,1} = 0): the closure refuses the state."""
+    e = params.e / np.sqrt(2.0)
+    p = np.array([0.5, e, e])  # D_1 = p + e_1 = (0.5, 0, 0)
+    wide = dataclasses.replace(params, workspace_center=p, q3_range=(1e-12, 2.0))
+    with pytest.raises((ReachError, ClosureError), match="sample 0"):
+        dk.inverse_dynamics(wide, p + wide.c, np.zeros(3), np.zeros(3))
+
+
+def test_simulation_outside_the_workspace_names_the_step(params):
+    """A force that drives slider 1 out of the cube: Drake's plant follows, the engine stops there."""
+    q = params.workspace_center + params.c
+    q[0] = params.workspace_bounds[1][0] + params.c - 1e-3
+    push = np.array([4000.0, 0.0, 0.0])
+    with pytest.raises(ReachError, match=r"^sample \d+: slider 1"):
+        dk.simulate(params, q, np.array([0.5, 0.0, 0.0]), lambda t, a, b: push, 1e-3, 0.2)
