@@ -200,6 +200,19 @@ def test_agrees_with_the_pinocchio_model_on_random_states(params, compared):
     assert np.all(eps < TOL), eps
 
 
+def test_agrees_with_the_mujoco_model(params, compared, harmonic_case):
+    """The third engine: MuJoCo's closed-chain answer on the random states and the harmonic case."""
+    pytest.importorskip("mujoco")
+    mj = mb.engine("mujoco")
+    qa, qd, qdd, tau, _ = compared
+    eps_random = _relative(tau, mj.inverse_dynamics(params, qa, qd, qdd))
+    tr = harmonic_case
+    eps_case = _relative(dk.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda),
+                         mj.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda))
+    print(f"\ndrake vs mujoco: {N_RANDOM} random states {eps_random}, harmonic case {eps_case}")
+    assert np.all(eps_random < TOL) and np.all(eps_case < TOL)
+
+
 def test_agrees_along_the_harmonic_validation_case(params, harmonic_case):
     tr = harmonic_case
     tau = dk.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda)
