@@ -1,0 +1,247 @@
+r"""The paper's model as a linear regression on the inertial parameters: τ = Y(q_a, q̇_a, q̈_a) π.
+
+Numpy only. Every term of eq. (46), τ = -Σ_{j,i} J_{j,i}ᵀ F_{j,i}, is linear in the standard
+inertial parameters of the bodies. Per body type of the parameter set (:data:`icaro.params.BODY_NAMES`;
+the three legs share theirs) the ten standard parameters are, in Pinocchio's order,
+
+.. math:: \pi_b = (m,\; m c_x,\; m c_y,\; m c_z,\; I_{xx},\; I_{xy},\; I_{yy},\; I_{xz},\; I_{yz},\; I_{zz})
+
+with c the centre of mass and I the inertia *about the origin of the body's frame* (not the
+centre of mass), both along that frame's axes ({S}, {A}, {B}, {C}, {1}: :data:`icaro.params.BODY_FRAMES`):
+I_O = I_G + m (|c|² 1 - c cᵀ). Units: kg, kg m, kg m². π stacks the five bodies, 50 entries
+(:data:`STANDARD_NAMES`: ``m_slider``, ``mx_slider``, ..., ``Izz_platform``; a leg body's entry is
+the parameter of *one* leg's body).
+
+Derivation. For a body with frame origin O, orientation ^0R, angular velocity ω, angular
+acceleration ω̇ and origin acceleration a_O (all from the screw kinematics of eqs 28-39), the
+Newton-Euler wrench of eq. (40) moved to O and written in the body frame (subscript b) is
+
+.. math:: f_b = m\,(a_b - g_b) + [\dot\omega_b]_\times\, mc + [\omega_b]_\times^2\, mc
+
+.. math:: n_b = I_O \dot\omega_b + \omega_b \times I_O \omega_b + mc \times (a_b - g_b)
+
+and the body adds J_{O}ᵀ (^0R n_b; ^0R f_b) to τ, J_O being the twist Jacobian (ω; v_O) of eq. (28)
+at the frame's origin. The kinematics of the origins are those :func:`icaro.screws.body_kinematics`
+gives for bodies whose centres of mass sit at their frames' origins (the parameter set with every
+``com`` set to zero), so the regressor reuses the paper model's screws and Jacobians unchanged.
+
+Splitting the accelerations as in eq. (47) gives Y = Y_M + Y_V + Y_G: Y_M from J q̈_a (ω = 0, no
+gravity), Y_V from the velocity products (ω = J_ω q̇_a, ω̇ and a_O the J̇ q̇_a terms of eq. 39),
+Y_G from gravity alone (a_O - g = -g).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import NamedTuple
+
+import numpy as np
+
+from ._arrays import as_states, same_shape
+from .errors import InputError, ParamsError
+from .kinematics import LEG_ROTATIONS, check_reach, leg_geometry, link_rotations
+from .params import BODY_NAMES, Body, Params
+from .screws import BODIES, body_kinematics
+
+PARAMETERS_PER_BODY: tuple[str, ...] = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
+"""The ten standard parameters of a body, Pinocchio's order (``Inertia.toDynamicParameters``)."""
+
+STANDARD_NAMES: tuple[str, ...] = tuple(f"{p}_{b}" for b in BODY_NAMES for p in PARAMETERS_PER_BODY)
+"""Names of the 50 entries of π: ``m_slider``, ``mx_slider``, ..., ``Izz_platform``."""
+
+N_STANDARD = len(STANDARD_NAMES)
+
+CHUNK = 2048
+"""Samples per block: the per-body temporaries are (n, 13, 6, 10) floats, about 13 MB a block."""
+
+_BODY_TYPE = np.array([BODY_NAMES.index(name) for name, _ in BODIES])  # body type of each of the 13 bodies
+
+
+class Regressor(NamedTuple):
+    """Y and its three parts (eq. 47), each of shape (3, 50) or (N, 3, 50); τ = Y π in N."""
+
+    total: np.ndarray
+    inertia: np.ndarray
+    coriolis: np.ndarray
+    gravity: np.ndarray
+
+
+def body_parameters(body: Body) -> np.ndarray:
+    r"""π_b of one body, shape (10,): (m, m c, I_O) with I_O = I_G + m (|c|² 1 - c cᵀ) (module doc)."""
+    m, c = float(body.mass), np.asarray(body.com, dtype=float)
+    I = body.inertia + m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
+    return np.array([m, *(m * c), I[0, 0], I[0, 1], I[1, 1], I[0, 2], I[1, 2], I[2, 2]])
+
+
+def standard_parameters(params: Params) -> np.ndarray:
+    """π of a parameter set, shape (50,), ordered as :data:`STANDARD_NAMES` (kg, kg m, kg m²)."""
+    return np.concatenate([body_parameters(params.body(name)) for name in BODY_NAMES])
+
+
+def body_from_parameters(name: str, pi_b: object) -> Body:
+    r"""The :class:`Body` of π_b = (m, m c, I_O): c = mc / m, I_G = I_O - m (|c|² 1 - c cᵀ).
+
+    Raises:
+        ParamsError: when π_b is not physical for that body: a negative mass, a first moment
+            without mass, or an I_G that is not a valid inertia (the parameter set's own checks).
+    """
+    x = np.asarray(pi_b, dtype=float)
+    if x.shape != (10,) or not np.all(np.isfinite(x)):
+        raise InputError(f"argument 'pi_b' of body {name!r}: expected 10 finite numbers")
+    m, mc = float(x[0]), x[1:4]
+    if m < 0:
+        raise ParamsError(f"body {name!r}: mass {m:g} kg is negative")
+    if m == 0:
+        if np.any(mc != 0):
+            raise ParamsError(f"body {name!r}: first moment {mc.tolist()} kg m without mass")
+        c = np.zeros(3)
+    else:
+        c = mc / m
+    Ixx, Ixy, Iyy, Ixz, Iyz, Izz = x[4:]
+    I_O = np.array([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
+    I_G = I_O - m * (np.dot(c, c) * np.eye(3) - np.outer(c, c))
+    return Body(name=name, mass=m, com=c, inertia=I_G)
+
+
+def params_from_standard(params: Params, pi: object, *, source: str | None = None) -> Params:
+    """``params`` (geometry, gravity, limits) with the bodies of π (shape (50,)), validated again.
+
+    Raises:
+        ParamsError: π describes a body that is not physical (see :func:`body_from_parameters`).
+    """
+    x = np.asarray(pi, dtype=float)
+    if x.shape != (N_STANDARD,):
+        raise InputError(f"argument 'pi': expected shape ({N_STANDARD},), got {x.shape}")
+    bodies = {name: body_from_parameters(name, x[10 * k:10 * k + 10]) for k, name in enumerate(BODY_NAMES)}
+    return replace(params, bodies=bodies, source=source or f"{params.source} (bodies from π)")
+
+
+def _frames_only(params: Params) -> Params:
+    """The set with every centre of mass at its frame's origin: its body kinematics are the origins'."""
+    bodies = {name: Body(name=name, mass=b.mass, com=np.zeros(3), inertia=b.inertia)
+              for name, b in params.bodies.items()}
+    return replace(params, bodies=bodies, source=f"{params.source} (frame origins)")
+
+
+def _skew(w: np.ndarray) -> np.ndarray:
+    """[w]×, shape (..., 3, 3)."""
+    S = np.zeros(w.shape + (3,))
+    S[..., 0, 1], S[..., 0, 2] = -w[..., 2], w[..., 1]
+    S[..., 1, 0], S[..., 1, 2] = w[..., 2], -w[..., 0]
+    S[..., 2, 0], S[..., 2, 1] = -w[..., 1], w[..., 0]
+    return S
+
+
+def _inertia_map(w: np.ndarray) -> np.ndarray:
+    """L(w) with I w = L(w) (Ixx, Ixy, Iyy, Ixz, Iyz, Izz), shape (..., 3, 6)."""
+    L = np.zeros(w.shape + (6,))
+    x, y, z = w[..., 0], w[..., 1], w[..., 2]
+    L[..., 0, 0], L[..., 0, 1], L[..., 0, 3] = x, y, z
+    L[..., 1, 1], L[..., 1, 2], L[..., 1, 4] = x, y, z
+    L[..., 2, 3], L[..., 2, 4], L[..., 2, 5] = x, y, z
+    return L
+
+
+def _wrench_regressor(omega: np.ndarray, omega_dot: np.ndarray, acc: np.ndarray) -> np.ndarray:
+    r"""A(ω, ω̇, a) with (n_b; f_b) = A π_b (module doc), body-frame inputs (..., 3); shape (..., 6, 10).
+
+    ``acc`` is a_b - g_b, the origin's acceleration less gravity.
+    """
+    A = np.zeros(omega.shape[:-1] + (6, 10))
+    Sw, Swd, Sa = _skew(omega), _skew(omega_dot), _skew(acc)
+    # moment about O: I ω̇ + ω × I ω - [a]× mc
+    A[..., :3, 4:] = _inertia_map(omega_dot) + Sw @ _inertia_map(omega)
+    A[..., :3, 1:4] = -Sa
+    # force: m a + ([ω̇]× + [ω]×²) mc
+    A[..., 3:, 0] = acc
+    A[..., 3:, 1:4] = Swd + Sw @ Sw
+    return A
+
+
+def _rotations(params: Params, qa: np.ndarray) -> np.ndarray:
+    """^0R of the 13 bodies of :data:`icaro.screws.BODIES`, shape (N, 13, 3, 3)."""
+    n = qa.shape[0]
+    R_0A = link_rotations(leg_geometry(params, qa))   # (N, leg, 3, 3): links 1 and 2
+    R = np.empty((n, 13, 3, 3))
+    Rl = R[:, :12].reshape(n, 3, 4, 3, 3)
+    Rl[:, :, 0] = LEG_ROTATIONS                        # slider {S}
+    Rl[:, :, 1] = R_0A                                 # link 1 {A}
+    Rl[:, :, 2] = R_0A                                 # link 2 {B}
+    Rl[:, :, 3] = LEG_ROTATIONS                        # cross {C}: q_4 = -q_2
+    R[:, 12] = np.eye(3)                               # platform {1}
+    return R
+
+
+def _block(params: Params, frames: Params, a: np.ndarray, ad: np.ndarray, add: np.ndarray,
+           offset: int) -> np.ndarray:
+    """Y_M, Y_V, Y_G of a block of samples, shape (3 parts, n, 3, 50)."""
+    check_reach(params, a, first_sample=offset)
+    kin = body_kinematics(frames, a, ad, check=False)
+    R = _rotations(params, a)
+    Rt = np.swapaxes(R, -1, -2)
+    J = kin.jacobian                                   # (n, 13, 6, 3): (ω; v_O) in {0}
+    n = a.shape[0]
+
+    def body_frame(x):                                 # {0} vectors (n, 13, 3) -> body frames
+        return np.einsum("nbij,nbj->nbi", Rt, x)
+
+    zero = np.zeros((n, 13, 3))
+    J_omega, J_v = J[:, :, :3], J[:, :, 3:]
+    parts = (
+        (zero, np.einsum("nbkj,nj->nbk", J_omega, add), np.einsum("nbkj,nj->nbk", J_v, add)),   # M
+        (kin.omega, kin.omega_dot_bias, kin.accel_bias),                                      # V
+        (zero, zero, np.broadcast_to(-np.asarray(params.gravity), (n, 13, 3))),               # G
+    )
+    out = np.zeros((3, n, 3, N_STANDARD))
+    for k, (w, wd, acc) in enumerate(parts):
+        A_b = _wrench_regressor(body_frame(w), body_frame(wd), body_frame(acc))   # (n, 13, 6, 10)
+        A_0 = np.concatenate([R @ A_b[:, :, :3], R @ A_b[:, :, 3:]], axis=2)      # wrench in {0}
+        Y13 = np.einsum("nbkj,nbkp->nbjp", J, A_0)                                # (n, 13, 3, 10)
+        for t in range(len(BODY_NAMES)):
+            out[k, :, :, 10 * t:10 * t + 10] = Y13[:, _BODY_TYPE == t].sum(axis=1)
+    return out
+
+
+def regressor(params: Params, qa: object, qda: object, qdda: object) -> Regressor:
+    r"""Y(q_a, q̇_a, q̈_a) of τ = Y π (module doc), split as eq. (47): Y = Y_M + Y_V + Y_G.
+
+    Only the geometry and gravity of ``params`` enter (its bodies do not): Y π for any π of
+    :func:`standard_parameters` gives :func:`icaro.screw_model.inverse_dynamics` of that set.
+
+    Args:
+        params: the parameter set (geometry c, e, q3_range and gravity).
+        qa: m, shape (3,) or (N, 3); qda: m/s; qdda: m/s², same shape.
+
+    Returns:
+        :class:`Regressor`, each field (3, 50) or (N, 3, 50): N per unit of each standard parameter
+        (N/kg, N/(kg m), N/(kg m²)).
+
+    Raises:
+        InputError: wrong shapes or non-finite values; ReachError: a state outside the legs' reach.
+    """
+    a, single = as_states("qa", qa)
+    ad, _ = as_states("qda", qda)
+    add, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (a, ad, add))
+    frames = _frames_only(params)
+    out = np.empty((3,) + a.shape + (N_STANDARD,))
+    for start in range(0, a.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start)
+    parts = [out[0], out[1], out[2]]
+    total = parts[0] + parts[1] + parts[2]
+    res = Regressor(total, *parts)
+    return Regressor(*(x[0] for x in res)) if single else res
+
+
+__all__ = [
+    "N_STANDARD",
+    "PARAMETERS_PER_BODY",
+    "Regressor",
+    "STANDARD_NAMES",
+    "body_from_parameters",
+    "body_parameters",
+    "params_from_standard",
+    "regressor",
+    "standard_parameters",
+]
