@@ -51,8 +51,8 @@ STANDARD_NAMES: tuple[str, ...] = tuple(f"{p}_{b}" for b in BODY_NAMES for p in 
 
 N_STANDARD = len(STANDARD_NAMES)
 
-CHUNK = 2048
-"""Samples per block: the per-body temporaries are (n, 13, 6, 10) floats, about 13 MB a block."""
+CHUNK = 1024
+"""Samples per block: the per-body temporaries are (3, n, 13, 6, 10) floats, about 20 MB a block."""
 
 _BODY_TYPE = np.array([BODY_NAMES.index(name) for name, _ in BODIES])  # body type of each of the 13 bodies
 
@@ -173,36 +173,38 @@ def _rotations(params: Params, qa: np.ndarray) -> np.ndarray:
 
 
 def _block(params: Params, frames: Params, a: np.ndarray, ad: np.ndarray, add: np.ndarray,
-           offset: int) -> np.ndarray:
+           offset: int, check: bool) -> np.ndarray:
     """Y_M, Y_V, Y_G of a block of samples, shape (3 parts, n, 3, 50)."""
-    check_reach(params, a, first_sample=offset)
-    kin = body_kinematics(frames, a, ad, check=False)
+    if check:
+        check_reach(params, a, first_sample=offset)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kin = body_kinematics(frames, a, ad, check=False)
     R = _rotations(params, a)
     Rt = np.swapaxes(R, -1, -2)
     J = kin.jacobian                                   # (n, 13, 6, 3): (ω; v_O) in {0}
     n = a.shape[0]
 
-    def body_frame(x):                                 # {0} vectors (n, 13, 3) -> body frames
-        return np.einsum("nbij,nbj->nbi", Rt, x)
-
     zero = np.zeros((n, 13, 3))
     J_omega, J_v = J[:, :, :3], J[:, :, 3:]
-    parts = (
-        (zero, np.einsum("nbkj,nj->nbk", J_omega, add), np.einsum("nbkj,nj->nbk", J_v, add)),   # M
-        (kin.omega, kin.omega_dot_bias, kin.accel_bias),                                      # V
-        (zero, zero, np.broadcast_to(-np.asarray(params.gravity), (n, 13, 3))),               # G
-    )
+    # The three parts of eq. (47) side by side: (ω, ω̇, a_O - g) in {0}, shape (3 parts, n, 13, 3).
+    w = np.stack([zero, kin.omega, zero])
+    wd = np.stack([(J_omega @ add[:, None, :, None])[..., 0], kin.omega_dot_bias, zero])
+    acc = np.stack([(J_v @ add[:, None, :, None])[..., 0], kin.accel_bias,
+                    np.broadcast_to(-np.asarray(params.gravity), (n, 13, 3))])
+
+    def body_frame(x):                                 # {0} vectors -> body frames: ^0Rᵀ x
+        return (Rt @ x[..., None])[..., 0]
+
+    A_b = _wrench_regressor(body_frame(w), body_frame(wd), body_frame(acc))   # (3, n, 13, 6, 10)
+    A_0 = np.concatenate([R @ A_b[..., :3, :], R @ A_b[..., 3:, :]], axis=-2)  # wrench in {0}
+    Y13 = np.swapaxes(J, -1, -2) @ A_0                                        # (3, n, 13, 3, 10)
     out = np.zeros((3, n, 3, N_STANDARD))
-    for k, (w, wd, acc) in enumerate(parts):
-        A_b = _wrench_regressor(body_frame(w), body_frame(wd), body_frame(acc))   # (n, 13, 6, 10)
-        A_0 = np.concatenate([R @ A_b[:, :, :3], R @ A_b[:, :, 3:]], axis=2)      # wrench in {0}
-        Y13 = np.einsum("nbkj,nbkp->nbjp", J, A_0)                                # (n, 13, 3, 10)
-        for t in range(len(BODY_NAMES)):
-            out[k, :, :, 10 * t:10 * t + 10] = Y13[:, _BODY_TYPE == t].sum(axis=1)
+    for t in range(len(BODY_NAMES)):
+        out[:, :, :, 10 * t:10 * t + 10] = Y13[:, :, _BODY_TYPE == t].sum(axis=2)
     return out
 
 
-def regressor(params: Params, qa: object, qda: object, qdda: object) -> Regressor:
+def regressor(params: Params, qa: object, qda: object, qdda: object, *, check: bool = True) -> Regressor:
     r"""Y(q_a, q̇_a, q̈_a) of τ = Y π (module doc), split as eq. (47): Y = Y_M + Y_V + Y_G.
 
     Only the geometry and gravity of ``params`` enter (its bodies do not): Y π for any π of
@@ -211,6 +213,8 @@ def regressor(params: Params, qa: object, qda: object, qdda: object) -> Regresso
     Args:
         params: the parameter set (geometry c, e, q3_range and gravity).
         qa: m, shape (3,) or (N, 3); qda: m/s; qdda: m/s², same shape.
+        check: the legs' reach check (an optimiser probing outside the workspace turns it off and
+            keeps its own constraints; beyond the reach the result is meaningless or non-finite).
 
     Returns:
         :class:`Regressor`, each field (3, 50) or (N, 3, 50): N per unit of each standard parameter
@@ -227,7 +231,7 @@ def regressor(params: Params, qa: object, qda: object, qdda: object) -> Regresso
     out = np.empty((3,) + a.shape + (N_STANDARD,))
     for start in range(0, a.shape[0], CHUNK):
         sl = slice(start, start + CHUNK)
-        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start)
+        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check)
     parts = [out[0], out[1], out[2]]
     total = parts[0] + parts[1] + parts[2]
     res = Regressor(total, *parts)
