@@ -11,7 +11,8 @@ least squares on the unscaled columns). Then
 
 β being the r base parameters, each a standard parameter plus a combination of the dependent ones.
 
-Rank tolerance: |R_kk| > :data:`RANK_TOL` |R_11| on the column-normalised matrix; the report gives the
+Rank tolerance: columns whose norm is below :data:`RANK_TOL` times the largest are zero columns
+(round-off), then |R_kk| > :data:`RANK_TOL` |R_11| on the column-normalised matrix; the report gives the
 gap (the last kept and the first dropped |R_kk| / |R_11|). On this robot the kept values are above
 1e-2 and the dropped ones below 1e-14, so any tolerance in between gives the same rank.
 """
@@ -121,6 +122,10 @@ def base_parameters(W: object, standard_names: tuple[str, ...], *, tolerance: fl
     n = len(standard_names)
     if A.ndim != 2 or A.shape[1] != n or not np.all(np.isfinite(A)):
         raise InputError(f"argument 'W': expected a finite (rows, {n}) or (N, 3, {n}) array, got {np.shape(W)}")
+    norms = np.linalg.norm(A, axis=0)
+    # A column at round-off level (exactly zero but for the arithmetic, as in an engine's regressor)
+    # is a zero column, not a unit vector of noise once normalised.
+    A = np.where(norms > tolerance * float(np.max(norms)), A, 0.0)
     norms = np.linalg.norm(A, axis=0)
     An = A / np.where(norms > 0, norms, 1.0)
     _, R, piv = scipy.linalg.qr(An, mode="economic", pivoting=True)

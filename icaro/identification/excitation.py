@@ -28,7 +28,7 @@ import scipy.optimize
 from ..errors import IcaroError
 from ..kinematics import leg_geometry
 from ..params import Params
-from ..regressor import STANDARD_NAMES, regressor, standard_parameters
+from ..regressor import regressor_total, standard_parameters
 from .base import BaseParameters
 
 PERIOD = 6.0
@@ -132,7 +132,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
     def evaluate(x):
         m = FourierMotion.from_vector(x, H, period)
         q, qd, qdd = m(t)
-        Y = regressor(model_params, q, qd, qdd, check=False).total
+        Y = regressor_total(model_params, q, qd, qdd, check=False)
         if not np.all(np.isfinite(Y)):
             return m, q, qd, None, None
         return m, q, qd, Y, Y @ pi
@@ -168,7 +168,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
                                       constraints=[{"type": "ineq", "fun": constraints}],
                                       options={"maxiter": max_iterations, "ftol": 1e-6})
         x = res.x
-        if np.min(constraints(x)) < -1e-6:
+        if np.min(constraints(x)) < -(1 - MARGIN):  # beyond a limit itself (not just its margin)
             continue
         f = objective(x)
         if best is None or f < best[0]:
@@ -182,7 +182,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
     fine = np.arange(10 * GRID) * (period / (10 * GRID))
     for _ in range(60):
         q, qd, qdd = motion(fine)
-        Y = regressor(model_params, q, qd, qdd, check=False).total
+        Y = regressor_total(model_params, q, qd, qdd, check=False)
         ok = np.all(np.isfinite(Y))
         if ok:
             g = limits_margin(model_params, model_params, q, qd, Y @ pi)

@@ -173,8 +173,8 @@ def _rotations(params: Params, qa: np.ndarray) -> np.ndarray:
 
 
 def _block(params: Params, frames: Params, a: np.ndarray, ad: np.ndarray, add: np.ndarray,
-           offset: int, check: bool) -> np.ndarray:
-    """Y_M, Y_V, Y_G of a block of samples, shape (3 parts, n, 3, 50)."""
+           offset: int, check: bool, split: bool) -> np.ndarray:
+    """Y_M, Y_V, Y_G of a block of samples, shape (3 parts, n, 3, 50); Y alone, (1, n, 3, 50), if not split."""
     if check:
         check_reach(params, a, first_sample=offset)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -184,21 +184,28 @@ def _block(params: Params, frames: Params, a: np.ndarray, ad: np.ndarray, add: n
     J = kin.jacobian                                   # (n, 13, 6, 3): (ω; v_O) in {0}
     n = a.shape[0]
 
-    zero = np.zeros((n, 13, 3))
     J_omega, J_v = J[:, :, :3], J[:, :, 3:]
-    # The three parts of eq. (47) side by side: (ω, ω̇, a_O - g) in {0}, shape (3 parts, n, 13, 3).
-    w = np.stack([zero, kin.omega, zero])
-    wd = np.stack([(J_omega @ add[:, None, :, None])[..., 0], kin.omega_dot_bias, zero])
-    acc = np.stack([(J_v @ add[:, None, :, None])[..., 0], kin.accel_bias,
-                    np.broadcast_to(-np.asarray(params.gravity), (n, 13, 3))])
+    wd_M = (J_omega @ add[:, None, :, None])[..., 0]
+    a_M = (J_v @ add[:, None, :, None])[..., 0]
+    minus_g = np.broadcast_to(-np.asarray(params.gravity), (n, 13, 3))
+    if split:
+        # The three parts of eq. (47) side by side: (ω, ω̇, a_O - g) in {0}, shape (3 parts, n, 13, 3).
+        zero = np.zeros((n, 13, 3))
+        w = np.stack([zero, kin.omega, zero])
+        wd = np.stack([wd_M, kin.omega_dot_bias, zero])
+        acc = np.stack([a_M, kin.accel_bias, minus_g])
+    else:
+        w = kin.omega[None]
+        wd = (wd_M + kin.omega_dot_bias)[None]
+        acc = (a_M + kin.accel_bias + minus_g)[None]
 
     def body_frame(x):                                 # {0} vectors -> body frames: ^0Rᵀ x
         return (Rt @ x[..., None])[..., 0]
 
-    A_b = _wrench_regressor(body_frame(w), body_frame(wd), body_frame(acc))   # (3, n, 13, 6, 10)
+    A_b = _wrench_regressor(body_frame(w), body_frame(wd), body_frame(acc))   # (parts, n, 13, 6, 10)
     A_0 = np.concatenate([R @ A_b[..., :3, :], R @ A_b[..., 3:, :]], axis=-2)  # wrench in {0}
-    Y13 = np.swapaxes(J, -1, -2) @ A_0                                        # (3, n, 13, 3, 10)
-    out = np.zeros((3, n, 3, N_STANDARD))
+    Y13 = np.swapaxes(J, -1, -2) @ A_0                                        # (parts, n, 13, 3, 10)
+    out = np.zeros((w.shape[0], n, 3, N_STANDARD))
     for t in range(len(BODY_NAMES)):
         out[:, :, :, 10 * t:10 * t + 10] = Y13[:, :, _BODY_TYPE == t].sum(axis=2)
     return out
@@ -231,11 +238,25 @@ def regressor(params: Params, qa: object, qda: object, qdda: object, *, check: b
     out = np.empty((3,) + a.shape + (N_STANDARD,))
     for start in range(0, a.shape[0], CHUNK):
         sl = slice(start, start + CHUNK)
-        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check)
+        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check, True)
     parts = [out[0], out[1], out[2]]
     total = parts[0] + parts[1] + parts[2]
     res = Regressor(total, *parts)
     return Regressor(*(x[0] for x in res)) if single else res
+
+
+def regressor_total(params: Params, qa: object, qda: object, qdda: object, *, check: bool = True) -> np.ndarray:
+    """Y of :func:`regressor` alone (not split in its three parts; a third of the work), (3, 50) or (N, 3, 50)."""
+    a, single = as_states("qa", qa)
+    ad, _ = as_states("qda", qda)
+    add, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (a, ad, add))
+    frames = _frames_only(params)
+    out = np.empty(a.shape + (N_STANDARD,))
+    for start in range(0, a.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        out[sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check, False)[0]
+    return out[0] if single else out
 
 
 __all__ = [
@@ -247,5 +268,6 @@ __all__ = [
     "body_parameters",
     "params_from_standard",
     "regressor",
+    "regressor_total",
     "standard_parameters",
 ]

@@ -1,0 +1,236 @@
+r"""The identification experiment: a plant standing in for the robot, noisy measurements, least squares.
+
+The plant is the Pinocchio engine (:mod:`icaro.pinocchio_model`) on a "true" parameter set the
+identification never reads: its inverse dynamics along the exciting motion gives the motor forces.
+The identification sees only sampled positions and forces, both noisy (:class:`Noise`), and the
+geometry and gravity of its own parameter set; velocities and accelerations are estimated from the
+noisy positions (:func:`estimate_states`), never taken from the simulator.
+
+Estimator: weighted least squares on the base regressor, τ = W_b β + ε, weights 1/σ_i per motor:
+
+.. math:: \hat\beta = (W_b^\top \Sigma^{-1} W_b)^{-1} W_b^\top \Sigma^{-1} \tau, \qquad
+          \mathrm{cov}\,\hat\beta = (W_b^\top \Sigma^{-1} W_b)^{-1},
+
+Σ = diag(σ̂_i²) estimated from the residual of an ordinary least-squares pass, per motor (so
+σ̂_i also carries the regressor's error from the estimated velocities and accelerations). σ of
+each base parameter is the square root of the diagonal of the covariance.
+
+Physical consistency is not enforced: the base parameters are combinations whose physical
+realisability has no simple closed form here. Two necessary conditions are checked and reported:
+the translating mass β(m_slider_R) > 0 and the axial moment of inertia β(Ixx_link1_R) > 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import NamedTuple
+
+import numpy as np
+import scipy.signal
+
+from ..errors import InputError
+from ..params import Body, Params
+from ..regressor import regressor_total
+from .base import BaseParameters
+from .excitation import FourierMotion
+
+SAMPLE_RATE = 1000.0
+"""Hz, the controller's sampling of positions and forces."""
+
+
+@dataclass(frozen=True)
+class Noise:
+    """Measurement noise, white and Gaussian (standard deviations).
+
+    Attributes:
+        force: N, on each motor force: 2 N, about 0.5 % of the motors' 420 N (a force estimated
+            from the motor current through a calibrated force constant).
+        position: m, on each slider position: 5 µm (a linear encoder of 1 µm resolution with
+            electrical noise and mounting vibration; conservative).
+    """
+
+    force: float = 2.0
+    position: float = 5e-6
+
+
+@dataclass(frozen=True)
+class Filter:
+    """Savitzky-Golay estimation of q, q̇, q̈ from the noisy positions (``scipy.signal.savgol_filter``).
+
+    A local polynomial of degree ``order`` fitted over ``window`` samples (0.201 s at 1 kHz),
+    differentiated analytically; zero phase. At the excitation's highest harmonic (0.67 Hz) the
+    gain error of the second derivative is below 1e-4. Half a window at each end of the record is
+    dropped (the fit is one-sided there).
+    """
+
+    window: int = 201
+    order: int = 4
+
+
+def plant_params(reference: Params) -> Params:
+    """The default "true" robot: the reference set changed the way a real I.Ca.Ro. would differ.
+
+    - slider: +5 % mass (carriage bolts, cable chain); inertia scaled alike;
+    - link 1: +3 % mass, centre of mass moved by (+2, -3, +4) mm in {A}, +4 % inertia;
+    - link 2: -2 % mass, centre of mass moved by (+5, -4, +10) mm in {B}, +3 % inertia;
+    - U-joint crosses: 0.40 kg each instead of 0.254 (the steel cross with its four needle
+      bearings and caps), inertia scaled with the mass;
+    - platform: a 2.0 kg payload, a 0.1 m cube whose centre is 0.05 m along the platform's normal
+      (the vertical (1,1,1)/√3) above p, added to the platform by the parallel-axis theorem.
+    """
+    b = reference.bodies
+    out = reference
+    s = b["slider"]
+    out = out.with_body("slider", mass=1.05 * s.mass, inertia=1.05 * s.inertia)
+    l1 = b["link1"]
+    out = out.with_body("link1", mass=1.03 * l1.mass, com=l1.com + np.array([0.002, -0.003, 0.004]),
+                        inertia=1.04 * l1.inertia)
+    l2 = b["link2"]
+    out = out.with_body("link2", mass=0.98 * l2.mass, com=l2.com + np.array([0.005, -0.004, 0.010]),
+                        inertia=1.03 * l2.inertia)
+    c = b["cross"]
+    out = out.with_body("cross", mass=0.40, inertia=c.inertia * (0.40 / c.mass))
+    p = b["platform"]
+    m_load, side = 2.0, 0.1
+    r_load = 0.05 * np.ones(3) / np.sqrt(3.0)
+    m = p.mass + m_load
+    com = (p.mass * p.com + m_load * r_load) / m
+    I = np.zeros((3, 3))
+    for mass, r, I_own in ((p.mass, p.com, p.inertia), (m_load, r_load, m_load * side**2 / 6 * np.eye(3))):
+        d = r - com
+        I += I_own + mass * (d @ d * np.eye(3) - np.outer(d, d))
+    out = out.with_body("platform", mass=m, com=com, inertia=I)
+    return replace(out, source="plant: reference set +5 % slider, +3 %/-2 % links with shifted centres, "
+                                "0.40 kg crosses, 2.0 kg payload")
+
+
+class Record(NamedTuple):
+    """Sampled data of one experiment: t (N,) s; qa (N, 3) m; tau (N, 3) N."""
+
+    t: np.ndarray
+    qa: np.ndarray
+    tau: np.ndarray
+
+
+class Experiment(NamedTuple):
+    """A recorded experiment: the measurements the identification sees, and the exact signals.
+
+    Attributes:
+        measured: noisy positions and forces.
+        exact: the exact positions and plant forces (for the noise-free test and the figures).
+        qda, qdda: the exact velocities and accelerations (m/s, m/s²), never used by the estimator
+            but in the noise-free check.
+    """
+
+    measured: Record
+    exact: Record
+    qda: np.ndarray
+    qdda: np.ndarray
+
+
+def record(plant_inverse_dynamics, plant: Params, motion: FourierMotion, *, periods: int,
+           noise: Noise = Noise(), seed: int = 0, rate: float = SAMPLE_RATE) -> Experiment:
+    """Run the exciting motion on the plant for ``periods`` periods and sample it at ``rate``.
+
+    The plant's forces are its inverse dynamics along the exact motion (the plant follows the
+    motion perfectly; the controller is not modelled). The motion is periodic, so the plant's
+    forces over one period are computed once and repeat; the noise is drawn afresh for every sample.
+
+    Args:
+        plant_inverse_dynamics: ``(params, qa, qda, qdda) -> tau``, the engine's inverse dynamics.
+        periods: number of periods recorded (≥ 1).
+    """
+    if periods < 1:
+        raise InputError(f"argument 'periods': expected at least 1, got {periods}")
+    n1 = int(round(motion.period * rate))
+    t1 = np.arange(n1) / rate
+    q1, qd1, qdd1 = motion(t1)
+    tau1 = np.asarray(plant_inverse_dynamics(plant, q1, qd1, qdd1))
+    t = np.arange(n1 * periods) / rate
+    q, qd, qdd, tau = (np.tile(x, (periods, 1)) for x in (q1, qd1, qdd1, tau1))
+    rng = np.random.default_rng(seed)
+    measured = Record(t, q + rng.normal(0.0, noise.position, q.shape), tau + rng.normal(0.0, noise.force, tau.shape))
+    return Experiment(measured, Record(t, q, tau), qd, qdd)
+
+
+def estimate_states(t: np.ndarray, qa: np.ndarray, filt: Filter = Filter()
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """q̂, q̂̇, q̂̈ from sampled positions by :class:`Filter`, and the mask of samples kept.
+
+    Returns:
+        (qa, qda, qdda, keep): the first three (N, 3) in m, m/s, m/s²; ``keep`` (N,) bool drops half
+        a window at each end.
+    """
+    dt = float(t[1] - t[0])
+    if qa.shape[0] < 2 * filt.window:
+        raise InputError(f"argument 'qa': {qa.shape[0]} samples, expected at least {2 * filt.window}")
+    est = [scipy.signal.savgol_filter(qa, filt.window, filt.order, deriv=d, delta=dt, axis=0) for d in (0, 1, 2)]
+    keep = np.zeros(qa.shape[0], dtype=bool)
+    h = filt.window // 2
+    keep[h:qa.shape[0] - h] = True
+    return est[0], est[1], est[2], keep
+
+
+class Estimate(NamedTuple):
+    """Weighted least-squares estimate of the base parameters.
+
+    Attributes:
+        beta: identified base parameters, (r,).
+        sigma: their standard deviations, (r,).
+        covariance: (r, r).
+        residual_rms: N, per motor, of the weighted fit's residual (the σ̂_i of the weights).
+        samples: number of samples used.
+    """
+
+    beta: np.ndarray
+    sigma: np.ndarray
+    covariance: np.ndarray
+    residual_rms: np.ndarray
+    samples: int
+
+
+def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
+    """The estimator of the module docstring; W_b (N, 3, r), tau (N, 3)."""
+    N, _, r = W_b.shape
+    A = W_b.reshape(-1, r)
+    y = tau.reshape(-1)
+    beta0 = np.linalg.lstsq(A, y, rcond=None)[0]
+    res = (y - A @ beta0).reshape(N, 3)
+    sig = np.sqrt(np.sum(res**2, axis=0) / (N - r / 3.0))
+    w = np.tile(1.0 / sig, N)
+    Aw, yw = A * w[:, None], y * w
+    beta = np.linalg.lstsq(Aw, yw, rcond=None)[0]
+    cov = np.linalg.inv(Aw.T @ Aw)
+    res = (y - A @ beta).reshape(N, 3)
+    return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N)
+
+
+def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: Filter = Filter(),
+             states: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> Estimate:
+    """Identify the base parameters from a record.
+
+    Args:
+        model_params: the identification's parameter set; only its geometry and gravity are used.
+        data: positions and forces.
+        states: exact (qa, qda, qdda) to use instead of the filter's estimates (the noise-free check).
+    """
+    if states is None:
+        q, qd, qdd, keep = estimate_states(data.t, data.qa, filt)
+    else:
+        q, qd, qdd = states
+        keep = np.ones(q.shape[0], dtype=bool)
+    Y = regressor_total(model_params, q[keep], qd[keep], qdd[keep])
+    return weighted_least_squares(base.columns(Y), data.tau[keep])
+
+
+def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
+    """The necessary conditions of the module docstring, by base-parameter name."""
+    out = {}
+    for name in ("m_slider_R", "Ixx_link1_R"):
+        if name in base.names:
+            out[f"{name} > 0"] = bool(beta[base.names.index(name)] > 0)
+    return out
+
+
+__all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "consistency",
+           "estimate_states", "identify", "plant_params", "record", "weighted_least_squares"]

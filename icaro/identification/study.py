@@ -1,0 +1,244 @@
+"""The identification study behind ``icaro identify``: every number of its summary, from one function.
+
+Steps (each documented in its module):
+
+1. base parameters of the paper model's regressor (:mod:`.base`) on random states, checked against
+   the Pinocchio engine's own joint-torque regressor projected through the loop closure
+   (:mod:`icaro.pinocchio_model.regressor`): same rank, same combinations, same base values;
+2. which base parameters gravity alone, velocity alone and acceleration alone excite;
+3. the exciting motion (:mod:`.excitation`) and its condition number beside the harmonic case's;
+4. the experiment on the plant (:mod:`.experiment`) and the weighted least squares;
+5. the cross-check on the circle cases: eq. 48 of the reference set's model and of the identified
+   model against the plant;
+6. the paper's simplification: what neglecting the U-joint crosses changes in the base parameters,
+   and the cross mass at which the paper's "< 1 %" on its harmonic case stops holding.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any, Callable
+
+import numpy as np
+
+from ..errors import IcaroError
+from ..kinematics import actuated_from_platform, leg_geometry
+from ..params import Params
+from ..regressor import STANDARD_NAMES, regressor, standard_parameters
+from ..screw_model import inverse_dynamics as paper_inverse_dynamics
+from ..validation.cases import load_cases
+from ..validation.metrics import eq48_error
+from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
+from .excitation import HARMONICS, PERIOD, FourierMotion, condition_number, optimise_excitation
+from .experiment import (SAMPLE_RATE, Estimate, Experiment, Filter, Noise, consistency, estimate_states,
+                         identify, record)
+
+CROSS_CHECK_CASES = ("circle", "fast_circle")
+"""The validation motions of the cross-check (the identification never sees them)."""
+HARMONIC_CASE = "harmonic"
+GATE = 0.01
+"""The paper's "< 1 %" (eq. 48) on its harmonic case."""
+PERIODS = 3
+"""Periods of the exciting motion recorded by default (18 s at 1 kHz)."""
+BASE_STATES = 300
+"""Random states of the stacked regressor that fixes the base parameters."""
+ENGINE_STATES = 60
+"""Random states of the engine's projected regressor (the independent rank count)."""
+
+
+def random_states(params: Params, n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """n states with p uniform in the workspace cube (kept where every q_3 is in its stroke),
+    velocities uniform within ±max_speed and accelerations within ±5 m/s²."""
+    rng = np.random.default_rng(seed)
+    lo, hi = params.workspace_bounds
+    qa = np.empty((0, 3))
+    while qa.shape[0] < n:
+        cand = actuated_from_platform(params, rng.uniform(lo, hi, size=(2 * n, 3)))
+        q3 = leg_geometry(params, cand).q3
+        ok = np.all((q3 >= params.q3_range[0]) & (q3 <= params.q3_range[1]), axis=1)
+        qa = np.vstack([qa, cand[ok]])
+    qa = qa[:n]
+    return qa, rng.uniform(-params.max_speed, params.max_speed, (n, 3)), rng.uniform(-5.0, 5.0, (n, 3))
+
+
+def find_base(model_params: Params, *, seed: int = 0) -> tuple[BaseParameters, Any]:
+    """The base parameters of the paper model's regressor on :data:`BASE_STATES` random states."""
+    Y = regressor(model_params, *random_states(model_params, BASE_STATES, seed))
+    return base_parameters(Y.total, STANDARD_NAMES), Y
+
+
+def engine_check(model_params: Params, base: BaseParameters, *, seed: int = 1) -> dict[str, Any]:
+    """The independent count: the engine's projected regressor's rank, combinations and base values."""
+    from ..pinocchio_model.regressor import actuator_regressor
+
+    states = random_states(model_params, ENGINE_STATES, seed)
+    Y_engine = actuator_regressor(model_params, *states)
+    Y_paper = regressor(model_params, *states).total
+    engine_base = base_parameters(Y_engine, STANDARD_NAMES)
+    pi = standard_parameters(model_params)
+    same_groups = (engine_base.rank == base.rank and np.array_equal(engine_base.independent, base.independent)
+                   and np.allclose(engine_base.K, base.K, rtol=1e-9, atol=1e-9))
+    return {
+        "rank": engine_base.rank,
+        "same_combinations": bool(same_groups),
+        "base_values": engine_base.values(pi).tolist(),
+        "max_base_value_difference": float(np.max(np.abs(engine_base.values(pi) - base.values(pi)))),
+        "max_column_difference_relative": float(np.max(np.abs(Y_engine - Y_paper)) / np.max(np.abs(Y_paper))),
+        "states": ENGINE_STATES,
+    }
+
+
+def _case_trajectory(name: str, params: Params):
+    cases = {c.name: c for c in load_cases()}
+    if name not in cases:
+        raise IcaroError(f"validation case {name!r} not found (expected in validation/{name}.toml)")
+    return cases[name].trajectory(params)
+
+
+def cross_mass_bound(model_params: Params, *, gate: float = GATE) -> dict[str, Any]:
+    """The cross mass at which the paper's model (crosses neglected) reaches ``gate`` on the harmonic case.
+
+    The robot with crosses of mass m (the reference cross's shape, inertia scaled with m) has
+    τ(m) = τ_0 + (m / m_ref) Y π_cross, exactly (τ is linear in π); the paper's model is τ_0 (no
+    crosses). max_{i,t} ε_i (eq. 48, τ(m) the reference) grows with m; bisection on m to 1e-6 kg.
+    """
+    traj = _case_trajectory(HARMONIC_CASE, model_params)
+    Y = regressor(model_params, traj.qa, traj.qda, traj.qdda).total
+    pi = standard_parameters(model_params)
+    k = list(STANDARD_NAMES).index("m_cross")
+    pi_cross = np.zeros_like(pi)
+    pi_cross[k:k + 10] = pi[k:k + 10]
+    m_ref = float(pi[k])
+    tau0 = Y @ (pi - pi_cross)
+    dtau = Y @ pi_cross / m_ref  # per kg of cross
+
+    def err(m: float) -> float:
+        return float(np.max(eq48_error(tau0 + m * dtau, tau0)))
+
+    lo, hi = 0.0, 1.0
+    while err(hi) < gate:
+        hi *= 2.0
+    while hi - lo > 1e-6:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if err(mid) < gate else (lo, mid)
+    return {"mass_kg": 0.5 * (lo + hi), "reference_mass_kg": m_ref, "eq48_at_reference_mass": err(m_ref),
+            "case": HARMONIC_CASE, "gate": gate}
+
+
+def _eq48_max(ref: np.ndarray, model: np.ndarray) -> list[float]:
+    return np.max(eq48_error(ref, model), axis=0).tolist()
+
+
+def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
+              filt: Filter = Filter(), seed: int = 0,
+              progress: Callable[[str], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Run the study; returns (summary, arrays for the figures).
+
+    Args:
+        model_params: what the identification believes (geometry, gravity, limits; its bodies give
+            the "before" model and the excitation's force limit).
+        plant: the robot stand-in's true set (Pinocchio engine); only its forces are observed.
+    """
+    from ..pinocchio_model import inverse_dynamics as plant_inverse_dynamics
+
+    say = progress or (lambda _msg: None)
+    t0 = time.perf_counter()
+    timing: dict[str, float] = {}
+    base, Y_rand = find_base(model_params, seed=seed)
+    excited = {"gravity": excited_by(Y_rand.gravity, base), "velocity": excited_by(Y_rand.coriolis, base),
+               "acceleration": excited_by(Y_rand.inertia, base)}
+    say(f"base parameters: rank {base.rank} of {len(STANDARD_NAMES)}")
+    engine = engine_check(model_params, base, seed=seed + 1)
+    say(f"engine's projected regressor: rank {engine['rank']}, same combinations: {engine['same_combinations']}")
+    timing["base"] = time.perf_counter() - t0
+
+    t1 = time.perf_counter()
+    motion, cond_exc = optimise_excitation(model_params, base, seed=seed)
+    harm = _case_trajectory(HARMONIC_CASE, model_params)
+    cond_harm = condition_number(base, regressor(model_params, harm.qa, harm.qda, harm.qdda).total)
+    timing["excitation"] = time.perf_counter() - t1
+    say(f"excitation: condition number {cond_exc:.3g} (harmonic case {cond_harm:.3g})")
+
+    t2 = time.perf_counter()
+    exp = record(plant_inverse_dynamics, plant, motion, periods=periods, noise=noise, seed=seed + 7)
+    est = identify(model_params, base, exp.measured, filt=filt)
+    timing["experiment"] = time.perf_counter() - t2
+    beta_true = base.values(standard_parameters(plant))
+    beta_ref = base.values(standard_parameters(model_params))
+    say(f"identified {base.rank} base parameters from {est.samples} samples")
+
+    t3 = time.perf_counter()
+    cross_check: dict[str, Any] = {}
+    traces: dict[str, Any] = {}
+    paper_params = model_params.without("cross")
+    for name in CROSS_CHECK_CASES:
+        tr = _case_trajectory(name, model_params)
+        tau_plant = np.asarray(plant_inverse_dynamics(plant, tr.qa, tr.qda, tr.qdda))
+        tau_before = paper_inverse_dynamics(model_params, tr.qa, tr.qda, tr.qdda).total
+        tau_paper = paper_inverse_dynamics(paper_params, tr.qa, tr.qda, tr.qdda).total
+        tau_after = base.columns(regressor(model_params, tr.qa, tr.qda, tr.qdda).total) @ est.beta
+        cross_check[name] = {"eq48_before": _eq48_max(tau_plant, tau_before),
+                             "eq48_after": _eq48_max(tau_plant, tau_after),
+                             "eq48_paper_no_crosses": _eq48_max(tau_plant, tau_paper),
+                             "samples": int(tr.t.size)}
+        traces[name] = {"t": tr.t, "plant": tau_plant, "before": tau_before, "after": tau_after}
+    bound = cross_mass_bound(model_params)
+    # The bound through the engine (not the regressor): the robot with crosses of the bound's mass.
+    m_b = bound["mass_kg"]
+    c = model_params.body("cross")
+    heavy = model_params.with_body("cross", mass=m_b, inertia=c.inertia * (m_b / c.mass))
+    tau_heavy = np.asarray(plant_inverse_dynamics(heavy, harm.qa, harm.qda, harm.qdda))
+    bound["eq48_at_bound_engine"] = float(np.max(eq48_error(
+        tau_heavy, paper_inverse_dynamics(paper_params, harm.qa, harm.qda, harm.qdda).total)))
+    delta = base.values(standard_parameters(model_params)) - base.values(standard_parameters(paper_params))
+    timing["cross_check"] = time.perf_counter() - t3
+
+    # The fit on the exciting motion itself, for the figure and the residual.
+    q, qd, qdd, keep = estimate_states(exp.measured.t, exp.measured.qa, filt)
+    n_show = int(round(motion.period * SAMPLE_RATE))
+    sl = np.flatnonzero(keep)[:n_show]
+    tau_fit = base.columns(regressor(model_params, q[sl], qd[sl], qdd[sl]).total) @ est.beta
+    traces["excitation"] = {"t": exp.measured.t[sl], "measured": exp.measured.tau[sl], "fit": tau_fit,
+                            "plant": exp.exact.tau[sl], "qa": exp.exact.qa[sl]}
+
+    params_rows = []
+    for k, name in enumerate(base.names):
+        params_rows.append({"name": name, "combination": base.combinations[k], "true": float(beta_true[k]),
+                            "identified": float(est.beta[k]), "sigma": float(est.sigma[k]),
+                            "reference": float(beta_ref[k]),
+                            "error_over_sigma": float((est.beta[k] - beta_true[k]) / est.sigma[k])})
+    crosses = {"changed": {base.names[k]: float(delta[k]) for k in range(base.rank) if abs(delta[k]) > 1e-12},
+               "relative": {base.names[k]: float(delta[k] / beta_ref[k]) for k in range(base.rank)
+                            if abs(delta[k]) > 1e-12},
+               "unchanged": [base.names[k] for k in range(base.rank) if abs(delta[k]) <= 1e-12],
+               "mass_bound": bound}
+    summary = {
+        "model_params": model_params.source,
+        "plant_params": plant.source,
+        "rank": base.rank,
+        "standard_parameters": len(STANDARD_NAMES),
+        "rank_tolerance": RANK_TOL,
+        "rank_gap": list(base.gap),
+        "base_parameters": params_rows,
+        "excited_by": excited,
+        "engine_check": engine,
+        "condition_number": {"excitation": cond_exc, "harmonic": cond_harm},
+        "excitation": {**motion.as_dict(), "periods_recorded": periods, "duration_s": periods * motion.period,
+                       "sample_rate_hz": SAMPLE_RATE,
+                       "objective": "cond_2 of the stacked base regressor (SI units, unscaled)"},
+        "noise": {"force_N": noise.force, "position_m": noise.position},
+        "filter": {"kind": "Savitzky-Golay", "window_samples": filt.window, "order": filt.order},
+        "estimate": {"samples": est.samples, "residual_rms_N": est.residual_rms.tolist(),
+                     "consistency": consistency(base, est.beta),
+                     "enforced": "nothing (unconstrained weighted least squares); necessary conditions checked"},
+        "cross_check": cross_check,
+        "crosses": crosses,
+        "timing_s": {**timing, "total": time.perf_counter() - t0},
+    }
+    arrays = {"traces": traces, "base": base, "estimate": est, "beta_true": beta_true, "beta_ref": beta_ref,
+              "motion": motion}
+    return summary, arrays
+
+
+__all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "random_states",
+           "run_study"]
