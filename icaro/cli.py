@@ -4,6 +4,7 @@
     icaro cases                 list the validation cases, one line each
     icaro urdf                  write the URDF (and its closure sidecar) of a parameter set
     icaro bench                 time the paper's model against the multibody engines
+    icaro identify              identify the inertial parameters from (simulated) measurements
 
 ``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
 the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
@@ -24,6 +25,7 @@ from typing import Callable, Sequence
 from .errors import IcaroError
 
 DEFAULT_OUT = Path("reports/latest")
+DEFAULT_IDENTIFY_OUT = Path("reports/identify")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -136,12 +138,34 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_bench)
 
 
+def _add_identify(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("identify", help="identify the inertial parameters from (simulated) measurements",
+                       description="Identify the base inertial parameters of the paper's model from the motor forces "
+                                   "the Pinocchio engine gives on a 'true' parameter set along an optimised exciting "
+                                   "motion (noisy forces and positions, derivatives estimated by filtering), then "
+                                   "cross-check on the circle cases. Writes summary.json, base_parameters.csv, "
+                                   "figures, report.html and report.pdf.")
+    p.add_argument("--plant-params", type=_path, default=None, metavar="FILE",
+                   help="the robot stand-in's true parameter set (default: the reference set changed like a "
+                        "real robot: heavier crosses, a 2 kg payload, a few per cent on the links)")
+    p.add_argument("--model-params", type=_path, default=None, metavar="FILE",
+                   help="what the identification believes (geometry, gravity, limits; its bodies give the "
+                        "'before' model); default: the bundled reference set")
+    p.add_argument("--out", type=_path, default=DEFAULT_IDENTIFY_OUT, metavar="DIR",
+                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_IDENTIFY_OUT})")
+    p.add_argument("--periods", type=_int_at_least(1), default=3, metavar="N",
+                   help="periods of the exciting motion recorded (default 3, 18 s at 1 kHz)")
+    p.add_argument("--seed", type=_int_at_least(0), default=0, metavar="N", help="random seed (default 0)")
+    p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
+    p.set_defaults(func=cmd_identify)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
     parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for add in (_add_validate, _add_cases, _add_urdf, _add_bench):
+    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify):
         add(sub)
     return parser
 
@@ -213,6 +237,27 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.json is not None:
         write_output_file(args.json, json.dumps({"written_by": "icaro bench", **result}, indent=2) + "\n",
                           signature=bench.JSON_SIGNATURE, flag="--json")
+    return 0
+
+
+def cmd_identify(args: argparse.Namespace) -> int:
+    from ._output import check_output_directory, output_directory
+    from .params import load_params
+
+    check_output_directory(args.out)
+    model_params = load_params(args.model_params)
+
+    from .identification.experiment import plant_params
+    from .identification.study import format_table, run_study, write_study
+
+    plant = load_params(args.plant_params) if args.plant_params is not None else plant_params(model_params)
+    start = time.perf_counter()
+    summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed,
+                                progress=lambda s: _progress(f"[identify] {s}"))
+    with output_directory(args.out, command="identify") as tmp:
+        write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
+    print(format_table(summary))
+    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
     return 0
 
 

@@ -26,9 +26,9 @@ import numpy as np
 import scipy.optimize
 
 from ..errors import IcaroError
-from ..kinematics import leg_geometry
+from ..paper.kinematics import leg_geometry
 from ..params import Params
-from ..regressor import regressor_total, standard_parameters
+from ..paper.regressor import regressor_total, standard_parameters
 from .base import BaseParameters
 
 PERIOD = 6.0

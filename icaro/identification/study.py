@@ -4,7 +4,7 @@ Steps (each documented in its module):
 
 1. base parameters of the paper model's regressor (:mod:`.base`) on random states, checked against
    the Pinocchio engine's own joint-torque regressor projected through the loop closure
-   (:mod:`icaro.pinocchio_model.regressor`): same rank, same combinations, same base values;
+   (:mod:`icaro.multibody.pinocchio.regressor`): same rank, same combinations, same base values;
 2. which base parameters gravity alone, velocity alone and acceleration alone excite;
 3. the exciting motion (:mod:`.excitation`) and its condition number beside the harmonic case's;
 4. the experiment on the plant (:mod:`.experiment`) and the weighted least squares;
@@ -22,10 +22,10 @@ from typing import Any, Callable
 import numpy as np
 
 from ..errors import IcaroError
-from ..kinematics import actuated_from_platform, leg_geometry
+from ..paper.kinematics import actuated_from_platform, leg_geometry
 from ..params import Params
-from ..regressor import STANDARD_NAMES, regressor, standard_parameters
-from ..screw_model import inverse_dynamics as paper_inverse_dynamics
+from ..paper.regressor import STANDARD_NAMES, regressor, standard_parameters
+from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
@@ -69,7 +69,7 @@ def find_base(model_params: Params, *, seed: int = 0) -> tuple[BaseParameters, A
 
 def engine_check(model_params: Params, base: BaseParameters, *, seed: int = 1) -> dict[str, Any]:
     """The independent count: the engine's projected regressor's rank, combinations and base values."""
-    from ..pinocchio_model.regressor import actuator_regressor
+    from ..multibody.pinocchio.regressor import actuator_regressor
 
     states = random_states(model_params, ENGINE_STATES, seed)
     Y_engine = actuator_regressor(model_params, *states)
@@ -139,7 +139,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
             the "before" model and the excitation's force limit).
         plant: the robot stand-in's true set (Pinocchio engine); only its forces are observed.
     """
-    from ..pinocchio_model import inverse_dynamics as plant_inverse_dynamics
+    from ..multibody.pinocchio import inverse_dynamics as plant_inverse_dynamics
 
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
@@ -240,5 +240,60 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     return summary, arrays
 
 
-__all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "random_states",
-           "run_study"]
+
+
+def format_table(summary: dict[str, Any]) -> str:
+    """The terminal summary: base parameters, condition numbers, the eq. 48 cross-check (< 100 columns)."""
+    lines = [f"{'base parameter':<14} {'true':>11} {'identified':>11} {'sigma':>9} {'err/sigma':>9}  combination"]
+    for r in summary["base_parameters"]:
+        combo = r["combination"] if len(r["combination"]) <= 42 else r["combination"][:39] + "..."
+        lines.append(f"{r['name']:<14} {r['true']:>11.6g} {r['identified']:>11.6g} {r['sigma']:>9.2g} "
+                     f"{r['error_over_sigma']:>9.2f}  {combo}")
+    c = summary["condition_number"]
+    lines.append(f"condition number: excitation {c['excitation']:.4g}, harmonic case {c['harmonic']:.4g}")
+    lines.append(f"{'eq. 48 max, %':<14} {'before (reference set)':<26} {'after (identified)':<26}")
+    for name, x in summary["cross_check"].items():
+        lines.append(f"{name:<14} {' '.join(f'{100 * v:.3g}' for v in x['eq48_before']):<26} "
+                     f"{' '.join(f'{100 * v:.3g}' for v in x['eq48_after']):<26}")
+    mb = summary["crosses"]["mass_bound"]
+    lines.append(f"crosses: change {', '.join(f'{k} {v:+.4g}' for k, v in summary['crosses']['changed'].items())}; "
+                 f"the paper's < 1 % holds up to {mb['mass_kg']:.4g} kg per cross")
+    return "\n".join(lines)
+
+
+def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
+                reports: bool = True) -> None:
+    """summary.json, base_parameters.csv and (unless ``reports`` is false) the figures and reports."""
+    import csv
+    import json
+    from pathlib import Path
+
+    folder = Path(folder)
+    (folder / "summary.json").write_text(json.dumps(_clean(summary), indent=2) + "\n", encoding="utf-8")
+    with open(folder / "base_parameters.csv", "w", newline="", encoding="utf-8") as f:
+        w = csv.writer(f)
+        w.writerow(["name", "combination", "true", "identified", "sigma", "reference"])
+        for r in summary["base_parameters"]:
+            w.writerow([r["name"], r["combination"], repr(r["true"]), repr(r["identified"]), repr(r["sigma"]),
+                        repr(r["reference"])])
+    if reports:
+        from .report import write_reports
+
+        write_reports(folder, summary, arrays, model_params)
+
+
+def _clean(x: Any) -> Any:
+    """JSON-ready: numpy scalars to floats, non-finite floats to strings."""
+    if isinstance(x, dict):
+        return {str(k): _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_clean(v) for v in x]
+    if isinstance(x, (np.floating, np.integer)):
+        x = x.item()
+    if isinstance(x, float) and not np.isfinite(x):
+        return str(x)
+    return x
+
+
+__all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "format_table",
+           "random_states", "run_study", "write_study"]

@@ -21,7 +21,7 @@ Newton-Euler wrench of eq. (40) moved to O and written in the body frame (subscr
 .. math:: n_b = I_O \dot\omega_b + \omega_b \times I_O \omega_b + mc \times (a_b - g_b)
 
 and the body adds J_{O}ᵀ (^0R n_b; ^0R f_b) to τ, J_O being the twist Jacobian (ω; v_O) of eq. (28)
-at the frame's origin. The kinematics of the origins are those :func:`icaro.screws.body_kinematics`
+at the frame's origin. The kinematics of the origins are those :func:`icaro.paper.screws.body_kinematics`
 gives for bodies whose centres of mass sit at their frames' origins (the parameter set with every
 ``com`` set to zero), so the regressor reuses the paper model's screws and Jacobians unchanged.
 
@@ -37,10 +37,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import as_states, same_shape
-from .errors import InputError, ParamsError
-from .kinematics import LEG_ROTATIONS, check_reach, leg_geometry, link_rotations
-from .params import BODY_NAMES, Body, Params
+from .._arrays import as_states, same_shape
+from ..errors import InputError, ParamsError
+from .kinematics import body_poses, check_reach
+from ..params import BODY_NAMES, Body, Params
 from .screws import BODIES, body_kinematics
 
 PARAMETERS_PER_BODY: tuple[str, ...] = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
@@ -159,16 +159,14 @@ def _wrench_regressor(omega: np.ndarray, omega_dot: np.ndarray, acc: np.ndarray)
 
 
 def _rotations(params: Params, qa: np.ndarray) -> np.ndarray:
-    """^0R of the 13 bodies of :data:`icaro.screws.BODIES`, shape (N, 13, 3, 3)."""
+    """^0R of the 13 bodies of :data:`icaro.paper.screws.BODIES` (from :func:`.kinematics.body_poses`),
+    shape (N, 13, 3, 3)."""
+    poses = body_poses(params, qa, check=False)
     n = qa.shape[0]
-    R_0A = link_rotations(leg_geometry(params, qa))   # (N, leg, 3, 3): links 1 and 2
     R = np.empty((n, 13, 3, 3))
     Rl = R[:, :12].reshape(n, 3, 4, 3, 3)
-    Rl[:, :, 0] = LEG_ROTATIONS                        # slider {S}
-    Rl[:, :, 1] = R_0A                                 # link 1 {A}
-    Rl[:, :, 2] = R_0A                                 # link 2 {B}
-    Rl[:, :, 3] = LEG_ROTATIONS                        # cross {C}: q_4 = -q_2
-    R[:, 12] = np.eye(3)                               # platform {1}
+    Rl[:, :, 0], Rl[:, :, 1], Rl[:, :, 2], Rl[:, :, 3] = poses.R_0S, poses.R_0A, poses.R_0B, poses.R_0C
+    R[:, 12] = np.eye(3)
     return R
 
 
@@ -215,7 +213,7 @@ def regressor(params: Params, qa: object, qda: object, qdda: object, *, check: b
     r"""Y(q_a, q̇_a, q̈_a) of τ = Y π (module doc), split as eq. (47): Y = Y_M + Y_V + Y_G.
 
     Only the geometry and gravity of ``params`` enter (its bodies do not): Y π for any π of
-    :func:`standard_parameters` gives :func:`icaro.screw_model.inverse_dynamics` of that set.
+    :func:`standard_parameters` gives :func:`icaro.paper.dynamics.inverse_dynamics` of that set.
 
     Args:
         params: the parameter set (geometry c, e, q3_range and gravity).

@@ -25,9 +25,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .._arrays import as_states as as_samples, same_shape
-from ..errors import ParamsError
-from ..params import BODY_NAMES, Params
+from ..._arrays import as_states as as_samples, same_shape
+from ...errors import ParamsError
+from ...params import BODY_NAMES, Params
 from .closure import close_sample
 from .loader import build_model
 
