@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.icaro-installed
 OUT    ?= reports/latest
 
-.PHONY: test validate bench install clean
+.PHONY: test validate bench identify install clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -29,5 +29,9 @@ validate: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/icaro bench --json reports/bench.json
 
+## make identify: identify the inertial parameters from the engine's simulated measurements; reports in reports/identify.
+identify: $(STAMP)
+	$(BIN)/icaro identify --out reports/identify
+
 clean:
-	rm -rf $(VENV) reports/latest reports/gate reports/bench.json
+	rm -rf $(VENV) reports/latest reports/gate reports/bench.json reports/identify
