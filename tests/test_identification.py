@@ -137,7 +137,7 @@ def test_excitation_within_limits_and_better_than_harmonic(params, base, motion)
     t = np.linspace(0.0, m.period, 2001)
     q, qd, qdd = m(t)
     tau = regressor_total(params, q, qd, qdd) @ standard_parameters(params)
-    assert np.min(limits_margin(params, params, q, qd, tau)) >= -0.02 - 1e-9  # within the full limits
+    assert np.min(limits_margin(params, q, qd, tau)) >= -0.02 - 1e-9  # within the full limits
     h = next(c for c in load_cases() if c.name == "harmonic").trajectory(params)
     assert cond < condition_number(base, regressor_total(params, h.qa, h.qda, h.qdda))
     # The series' derivatives are the exact ones.

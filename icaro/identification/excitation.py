@@ -87,9 +87,12 @@ class FourierMotion:
                 "a_m_per_s": self.a.tolist(), "b_m_per_s": self.b.tolist()}
 
 
-def limits_margin(params: Params, model_params: Params, qa: np.ndarray, qda: np.ndarray,
-                  tau: np.ndarray) -> np.ndarray:
-    """The limits as g ≥ 0 (fractions of each limit), shape (N, 18): cube (6), stroke (6), speed (3), force (3)."""
+def limits_margin(params: Params, qa: np.ndarray, qda: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """The limits as g ≥ 0, shape (N, 18): cube (6), stroke (6), speed (3), force (3).
+
+    Each margin is a fraction of its limit's range (half the cube's edge, half the stroke, the
+    speed, the force) less 1 - :data:`MARGIN`: g = 0 at 98 % of the limit, g = -0.02 at the limit.
+    """
     lo, hi = params.workspace_bounds
     p = qa - params.c
     half = 0.5 * params.workspace_edge
@@ -100,7 +103,7 @@ def limits_margin(params: Params, model_params: Params, qa: np.ndarray, qda: np.
         (hi - p) / half - (1 - MARGIN), (p - lo) / half - (1 - MARGIN),
         (q3 - q3lo) / span3 - (1 - MARGIN), (q3hi - q3) / span3 - (1 - MARGIN),
         MARGIN - np.abs(qda) / params.max_speed,
-        MARGIN - np.abs(tau) / model_params.max_force,
+        MARGIN - np.abs(tau) / params.max_force,
     ], axis=1)
 
 
@@ -158,7 +161,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
         _, q, qd, Y, tau = cached(x)
         if Y is None:
             return -np.ones(18 * GRID)
-        return limits_margin(model_params, model_params, q, qd, tau).ravel()
+        return limits_margin(model_params, q, qd, tau).ravel()
 
     best: tuple[float, np.ndarray] | None = None
     for _ in range(starts):
@@ -185,7 +188,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
         Y = regressor_total(model_params, q, qd, qdd, check=False)
         ok = np.all(np.isfinite(Y))
         if ok:
-            g = limits_margin(model_params, model_params, q, qd, Y @ pi)
+            g = limits_margin(model_params, q, qd, Y @ pi)
             if np.min(g) >= -(1 - MARGIN):
                 return motion, condition_number(base, Y)
         motion = FourierMotion(motion.q0, 0.995 * motion.a, 0.995 * motion.b, period)

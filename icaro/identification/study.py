@@ -139,8 +139,9 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
             the "before" model and the excitation's force limit).
         plant: the robot stand-in's true set (Pinocchio engine); only its forces are observed.
     """
-    from ..multibody.pinocchio import inverse_dynamics as plant_inverse_dynamics
+    from ..multibody import engine
 
+    plant_inverse_dynamics = engine("pinocchio").inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
     timing: dict[str, float] = {}

@@ -20,8 +20,10 @@ Newton-Euler wrench of eq. (40) moved to O and written in the body frame (subscr
 
 .. math:: n_b = I_O \dot\omega_b + \omega_b \times I_O \omega_b + mc \times (a_b - g_b)
 
-and the body adds J_{O}ᵀ (^0R n_b; ^0R f_b) to τ, J_O being the twist Jacobian (ω; v_O) of eq. (28)
-at the frame's origin. The kinematics of the origins are those :func:`icaro.paper.screws.body_kinematics`
+(the wrench the body needs, inertia less gravity: F_{j,i} of eq. 46 is its opposite), and the body
+adds J_Oᵀ (^0R n_b; ^0R f_b) to τ, J_O being the twist Jacobian (ω; v_O) of eq. (28) at the frame's
+origin; the wrench is in the (m; f) layout of :mod:`icaro.paper.virtual_work`, which pairs with a
+twist (ω; v) by the plain dot product. The kinematics of the origins are those :func:`icaro.paper.screws.body_kinematics`
 gives for bodies whose centres of mass sit at their frames' origins (the parameter set with every
 ``com`` set to zero), so the regressor reuses the paper model's screws and Jacobians unchanged.
 
@@ -39,8 +41,8 @@ import numpy as np
 
 from .._arrays import as_states, same_shape
 from ..errors import InputError, ParamsError
-from .kinematics import body_poses, check_reach
 from ..params import BODY_NAMES, Body, Params
+from .kinematics import body_poses, check_reach
 from .screws import BODIES, body_kinematics
 
 PARAMETERS_PER_BODY: tuple[str, ...] = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
@@ -143,7 +145,7 @@ def _inertia_map(w: np.ndarray) -> np.ndarray:
 
 
 def _wrench_regressor(omega: np.ndarray, omega_dot: np.ndarray, acc: np.ndarray) -> np.ndarray:
-    r"""A(ω, ω̇, a) with (n_b; f_b) = A π_b (module doc), body-frame inputs (..., 3); shape (..., 6, 10).
+    r"""A(ω, ω̇, a) with (n_b; f_b) = A π_b (module doc; (m; f) layout), body-frame inputs (..., 3); shape (..., 6, 10).
 
     ``acc`` is a_b - g_b, the origin's acceleration less gravity.
     """
