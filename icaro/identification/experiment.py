@@ -59,7 +59,8 @@ class Filter:
 
     A local polynomial of degree ``order`` fitted over ``window`` samples (0.201 s at 1 kHz),
     differentiated analytically; zero phase. At the excitation's highest harmonic (0.67 Hz) the
-    gain error of the second derivative is below 1e-4. Half a window at each end of the record is
+    relative gain error is 4e-5 on the second derivative and 6e-5 on the first (measured on a
+    sine at 1 kHz; 3e-3 and 5e-3 at 2 Hz). Half a window at each end of the record is
     dropped (the fit is one-sided there).
     """
 
@@ -100,8 +101,8 @@ def plant_params(reference: Params) -> Params:
         d = r - com
         I += I_own + mass * (d @ d * np.eye(3) - np.outer(d, d))
     out = out.with_body("platform", mass=m, com=com, inertia=I)
-    return replace(out, source="plant: reference set +5 % slider, +3 %/-2 % links with shifted centres, "
-                                "0.40 kg crosses, 2.0 kg payload")
+    return replace(out, source=f"{reference.source} made a real robot (identification.experiment.plant_params): "
+                                "+5 % slider, +3 %/-2 % links with moved centres, 0.40 kg crosses, 2.0 kg payload")
 
 
 class Record(NamedTuple):

@@ -176,7 +176,7 @@ def sections(summary: dict[str, Any]) -> list[tuple[str, list[str], list[str]]]:
         ("The paper's simplification (U-joint crosses neglected)", [
             f"neglecting the crosses changes {ch}; unchanged: {', '.join(cr['unchanged'])}.",
             f"the paper's '< 1 %' on its harmonic case holds up to crosses of {mb['mass_kg']:.4g} kg each "
-            f"(bisection on the cross mass; the engine gives eq. 48 = {100 * mb['eq48_at_bound_engine']:.4g} % there); "
+            f"(bisection on the cross mass; the engine gives eq. 48 = {100 * mb['eq48_at_bound_engine']:.4f} % there); "
             f"the reference set's {mb['reference_mass_kg']:g} kg crosses give {100 * mb['eq48_at_reference_mass']:.3g} %.",
         ], []),
     ]
