@@ -226,3 +226,37 @@ def test_identify_cli_bad_input(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "missing.toml" in err and "\n" == err[-1] and err.count("\n") == 1
     assert main(["identify", "--periods", "0"]) == 2
+
+
+def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):
+    from icaro._output import output_directory
+    from icaro.identification.study import format_table, run_study, write_study
+
+    summary, arrays = run_study(params, plant, periods=1, motion=motion[0])
+    out = tmp_path / "identify"
+    with output_directory(out, command="identify") as tmp:
+        write_study(tmp, summary, arrays, params)
+    for name in ("summary.json", "base_parameters.csv", "report.html", "report.pdf", "figures/forces.png",
+                 "figures/parameters.png", "figures/cross_check.png"):
+        assert (out / name).is_file(), name
+    import json
+
+    s = json.loads((out / "summary.json").read_text())
+    assert s["rank"] == 6 == len(s["base_parameters"])
+    assert set(s["base_parameters"][0]) >= {"name", "combination", "true", "identified", "sigma"}
+    assert set(s["condition_number"]) == {"excitation", "harmonic"}
+    assert s["condition_number"]["excitation"] < s["condition_number"]["harmonic"]
+    for case in ("circle", "fast_circle"):
+        c = s["cross_check"][case]
+        assert len(c["eq48_before"]) == len(c["eq48_after"]) == 3
+        # The identified model is far closer to the plant than the reference set on unseen motions.
+        assert max(c["eq48_after"]) < 0.1 * max(c["eq48_before"])
+    assert s["engine_check"]["rank"] == 6 and s["engine_check"]["same_combinations"]
+    assert list(s["crosses"]["changed"]) == ["m_slider_R"]
+    assert abs(s["crosses"]["changed"]["m_slider_R"] - 3 * params.body("cross").mass) < 1e-12
+    html = (out / "report.html").read_text()
+    import re
+
+    assert "data:image/png;base64," in html
+    assert "http" not in re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)  # self-contained
+    assert "m_slider_R" in format_table(summary)

@@ -29,7 +29,7 @@ from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
-from .excitation import HARMONICS, PERIOD, FourierMotion, condition_number, optimise_excitation
+from .excitation import GRID, FourierMotion, condition_number, optimise_excitation
 from .experiment import (SAMPLE_RATE, Estimate, Experiment, Filter, Noise, consistency, estimate_states,
                          identify, record)
 
@@ -130,7 +130,7 @@ def _eq48_max(ref: np.ndarray, model: np.ndarray) -> list[float]:
 
 
 def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
-              filt: Filter = Filter(), seed: int = 0,
+              filt: Filter = Filter(), seed: int = 0, motion: FourierMotion | None = None,
               progress: Callable[[str], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run the study; returns (summary, arrays for the figures).
 
@@ -138,6 +138,8 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         model_params: what the identification believes (geometry, gravity, limits; its bodies give
             the "before" model and the excitation's force limit).
         plant: the robot stand-in's true set (Pinocchio engine); only its forces are observed.
+        motion: an exciting motion to use instead of optimising one (its condition number is
+            still computed and reported).
     """
     from ..multibody import engine
 
@@ -154,7 +156,11 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     timing["base"] = time.perf_counter() - t0
 
     t1 = time.perf_counter()
-    motion, cond_exc = optimise_excitation(model_params, base, seed=seed)
+    if motion is None:
+        motion, cond_exc = optimise_excitation(model_params, base, seed=seed)
+    else:
+        fine = np.linspace(0.0, motion.period, 10 * GRID, endpoint=False)
+        cond_exc = condition_number(base, regressor(model_params, *motion(fine)).total)
     harm = _case_trajectory(HARMONIC_CASE, model_params)
     cond_harm = condition_number(base, regressor(model_params, harm.qa, harm.qda, harm.qdda).total)
     timing["excitation"] = time.perf_counter() - t1
