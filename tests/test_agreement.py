@@ -40,7 +40,7 @@ def test_agrees_with_the_paper_model_on_random_states(compared):
 
 
 def test_agrees_with_the_paper_model_along_a_trajectory(params):
-    """Same check where Newton runs (warm-started from the previous sample, not the geometric start)."""
+    """Same check along a trajectory (every sample closed by Newton from the geometric guess)."""
     qa, qd, qdd = harmonic(params, np.linspace(0.0, 3.0, 301))
     eps = _relative(pm.inverse_dynamics(params, qa, qd, qdd), paper.inverse_dynamics(params, qa, qd, qdd).total)
     assert np.all(eps < 1e-9), eps

@@ -65,13 +65,29 @@ def test_newton_converges_from_a_poor_start(params):
     np.testing.assert_allclose(q[robot.passive], exact.q[robot.passive], atol=1e-11)
 
 
-def test_warm_start_along_a_trajectory(params):
+def test_closure_along_a_trajectory(params):
     t = np.linspace(0.0, 1.0, 201)
     qa, qd, qdd = harmonic(params, t)
     st = pm.joint_state(params, qa, qd, qdd)
     assert np.all(st.residual < 1e-12)
     assert pm.passive_joint_positions(params, qa).shape == (201, 12)
     assert pm.passive_joint_positions(params, qa[0]).shape == (12,)
+
+
+def test_the_geometric_guess_needs_no_newton_step(params, monkeypatch):
+    """Why every sample starts from the geometric guess: it is this robot's closed form, so Newton's
+    first residual is already under the tolerance (one evaluation per sample, no step)."""
+    calls = []
+    evaluate = closure_mod._evaluate
+
+    def counted(*args):
+        calls.append(1)
+        return evaluate(*args)
+
+    monkeypatch.setattr(closure_mod, "_evaluate", counted)
+    qa, qd, qdd = random_states(params, 100, seed=8)
+    st = pm.joint_state(params, qa, qd, qdd)
+    assert len(calls) == 100 and np.all(st.residual < closure_mod.TOLERANCE)
 
 
 def test_velocity_and_acceleration_satisfy_the_constraint(params):

@@ -14,12 +14,19 @@ spatial accelerations from ``forwardKinematics(q, v, 0)``, no finite differences
 
 .. math:: J_c v = 0, \qquad J_c \dot v + \gamma = 0,
 
-solved for the passive components. Nothing here uses the paper's closed-form kinematics: the
-geometric starting guess below is only where Newton starts; Pinocchio's residual decides.
+solved for the passive components with :math:`J_{cP}^{-1}`, computed once per sample.
+
+Where Newton starts: every sample from the geometric guess of :func:`geometric_guess` (each leg
+aimed at its attachment point), a closed form of this robot's translational mode, so the first
+residual is usually already below :data:`TOLERANCE` and Newton does not iterate; warm-starting
+from the previous sample of a trajectory, as this module once did, iterated more. The guess is only
+a start: Pinocchio's own residual decides, and a sample whose residual is not below
+:data:`TOLERANCE` after Newton is refused. Nothing here uses the paper's closed-form kinematics.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -37,13 +44,14 @@ TOLERANCE = 1e-12
 """Largest admissible |r| component of the closed loops (rad and m)."""
 
 MAX_ITERATIONS = 30
-WARM_START_SPAN = 0.05
-"""m: a previous sample whose q_a lies within this (max-norm) is a warm start; else the geometric guess."""
 
 SINGULAR_CONDITION = 1e8
-"""Condition number of the passive block of J_c beyond which the state counts as singular."""
+"""1-norm condition number ‖J_cP‖₁ ‖J_cP⁻¹‖₁ of the passive block of J_c beyond which the state
+counts as singular (within a factor 12 of the 2-norm one; the 1-norm one comes with the inverse
+the sample needs anyway)."""
 
 _SLACK = 1e-9  # m: rounding slack on the workspace cube and the q_3 stroke
+_LOCAL = pin.ReferenceFrame.LOCAL
 
 
 class ClosedState(NamedTuple):
@@ -55,8 +63,9 @@ class ClosedState(NamedTuple):
         a: joint accelerations, or None if not asked for.
         jacobian: J_c, shape (12, 15), LOCAL at the coinciding weld frames.
         residual: max |r| of the closure, rad / m.
-        sensitivity: dq_P/dq_a = -J_cP^{-1} J_cA, shape (12, 3): the tangent the next sample's
-            warm start is predicted along.
+        sensitivity: dq_P/dq_a = -J_cP^{-1} J_cA, shape (12, 3) (v_P = sensitivity q̇_a).
+        passive_inverse: J_cP^{-1}, shape (12, 12): with it the weld forces of an inverse dynamics
+            are λ = J_cP^{-T} τ_P (block elimination of [S^T J_c^T]).
     """
 
     q: np.ndarray
@@ -65,38 +74,79 @@ class ClosedState(NamedTuple):
     jacobian: np.ndarray
     residual: float
     sensitivity: np.ndarray
+    passive_inverse: np.ndarray
+
+
+class _Constants(NamedTuple):
+    """Per-robot constants of the checks (read once from the pin.Model, not per sample)."""
+
+    act_lo: tuple[float, ...]
+    act_hi: tuple[float, ...]
+    stroke: tuple[tuple[int, float, float], ...]  # (q index of q_{3,i}, lower, upper)
+
+
+@functools.lru_cache(maxsize=16)
+def _constants(robot: RobotModel) -> _Constants:
+    model = robot.model
+    lo, hi = np.array(model.lowerPositionLimit), np.array(model.upperPositionLimit)
+    return _Constants(tuple(float(x) for x in lo[robot.actuated]), tuple(float(x) for x in hi[robot.actuated]),
+                      tuple((k, float(lo[k]), float(hi[k])) for k in range(2, model.nq, 5)))
+
+
+@functools.lru_cache(maxsize=16)
+def _guess_constants(params: Params) -> tuple[tuple[tuple[float, ...], tuple[float, float]], ...]:
+    """Per leg: the rows 2, 3 of R_i^T (as floats) and the leg coordinates (y, z) of R_i^T (e_i - c(1,1,1))."""
+    out = []
+    for i, R in enumerate(LEG_ROTATIONS):
+        off = R.T @ (attachment_offset(params, i + 1) - params.c)
+        out.append((tuple(float(x) for x in R[:, 1]) + tuple(float(x) for x in R[:, 2]),
+                    (float(off[1]), float(off[2]))))
+    return tuple(out)
 
 
 def geometric_guess(robot: RobotModel, params: Params, qa: np.ndarray) -> np.ndarray:
     """A starting point for Newton (only that): each leg aimed at its attachment point.
 
-    Places the platform at q_a - c(1,1,1) and points link 2 of each leg at p + e_i, with the U-joint
-    undoing link 1's roll. Newton on Pinocchio's residual then decides the configuration.
+    Places the platform at p = q_a - c(1,1,1) and points link 2 of each leg at D_i = p + e_i
+    (in leg coordinates d = R_i^T D_i: q_2 = atan2(d_y, -d_z), q_3 = |(d_y, d_z)|), with the
+    U-joint undoing link 1's roll (q_4 = -q_2, q_5 = 0). Newton on Pinocchio's residual then
+    decides the configuration.
     """
-    q = np.zeros(robot.model.nq)
-    p = qa - params.c
-    for i, R in enumerate(LEG_ROTATIONS):
-        d = R.T @ (p + attachment_offset(params, i + 1))  # leg coordinates
-        angle = math.atan2(d[1], -d[2])
-        q[5 * i:5 * i + 5] = (qa[i], angle, math.hypot(d[1], d[2]), -angle, 0.0)
-    return q
+    x0, x1, x2 = (float(v) for v in qa)
+    q = [0.0] * robot.model.nq
+    for i, ((r10, r11, r12, r20, r21, r22), (oy, oz)) in enumerate(_guess_constants(params)):
+        dy = r10 * x0 + r11 * x1 + r12 * x2 + oy
+        dz = r20 * x0 + r21 * x1 + r22 * x2 + oz
+        angle = math.atan2(dy, -dz)
+        q[5 * i:5 * i + 5] = ((x0, x1, x2)[i], angle, math.hypot(dy, dz), -angle, 0.0)
+    return np.array(q)
 
 
-def _residual_and_jacobians(robot: RobotModel, data: pin.Data,
-                            q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """r(q), its Jacobian dr/dq, and J_c = J_b - J_a (the constraint Jacobian once r = 0)."""
+class _Evaluation(NamedTuple):
+    r: np.ndarray        # (12,) the weld residual
+    jacobian: np.ndarray  # (12, 15) J_c = J_b - J_a
+    parts: tuple          # per weld (^aM_b, J_a, J_b), for Newton's dr/dq if needed
+
+
+def _evaluate(robot: RobotModel, data: pin.Data, q: np.ndarray) -> _Evaluation:
+    """r(q) and J_c = J_b - J_a (the constraint Jacobian once r = 0): one kinematics pass."""
     model = robot.model
     pin.computeJointJacobians(model, data, q)
-    pin.updateFramePlacements(model, data)
-    r, J, Jc = [], [], []
-    for fa, fb in robot.closure_frames:
-        M = data.oMf[fa].actInv(data.oMf[fb])  # ^aM_b
-        Ja = pin.getFrameJacobian(model, data, fa, pin.ReferenceFrame.LOCAL)
-        Jb = pin.getFrameJacobian(model, data, fb, pin.ReferenceFrame.LOCAL)
-        r.append(pin.log6(M).vector)
-        J.append(pin.Jlog6(M) @ (Jb - M.inverse().action @ Ja))
-        Jc.append(Jb - Ja)
-    return np.concatenate(r), np.vstack(J), np.vstack(Jc)
+    n = robot.n_constraints
+    r, Jc, parts = np.empty(n), np.empty((n, model.nv)), []
+    for k, (fa, fb) in enumerate(robot.closure_frames):
+        M = pin.updateFramePlacement(model, data, fa).actInv(pin.updateFramePlacement(model, data, fb))  # ^aM_b
+        Ja = pin.getFrameJacobian(model, data, fa, _LOCAL)
+        Jb = pin.getFrameJacobian(model, data, fb, _LOCAL)
+        r[6 * k:6 * k + 6] = pin.log6(M).vector
+        np.subtract(Jb, Ja, out=Jc[6 * k:6 * k + 6])
+        parts.append((M, Ja, Jb))
+    return _Evaluation(r, Jc, tuple(parts))
+
+
+def _residual_jacobian(ev: _Evaluation) -> np.ndarray:
+    """dr/dq = J_log(M) (J_b - Ad_{M^{-1}} J_a) per weld, stacked (12, 15)."""
+    return np.vstack([pin.Jlog6(M) @ (Jb - M.inverse().action @ Ja) for M, Ja, Jb in ev.parts])
 
 
 def _newton(robot: RobotModel, data: pin.Data, q0: np.ndarray,
@@ -109,12 +159,12 @@ def _newton(robot: RobotModel, data: pin.Data, q0: np.ndarray,
     P = robot.passive
     err = math.inf
     for _ in range(MAX_ITERATIONS):
-        r, J, Jc = _residual_and_jacobians(robot, data, q)
-        err = float(np.max(np.abs(r)))
+        ev = _evaluate(robot, data, q)
+        err = float(np.max(np.abs(ev.r)))
         if err < TOLERANCE:
-            return q, err, Jc
+            return q, err, ev.jacobian
         try:
-            q[P] -= np.linalg.solve(J[:, P], r)
+            q[P] -= np.linalg.solve(_residual_jacobian(ev)[:, P], ev.r)
         except np.linalg.LinAlgError:
             raise ClosureError(f"sample {index}: the closure Jacobian is singular (residual {err:.3g})") from None
         if not np.all(np.isfinite(q)):
@@ -124,34 +174,29 @@ def _newton(robot: RobotModel, data: pin.Data, q0: np.ndarray,
 
 
 def _check_workspace(robot: RobotModel, qa: np.ndarray, index: int) -> None:
-    model = robot.model
-    lo, hi = model.lowerPositionLimit[robot.actuated], model.upperPositionLimit[robot.actuated]
-    out = np.flatnonzero((qa < lo - _SLACK) | (qa > hi + _SLACK))
-    if out.size:
-        i = int(out[0])
-        raise ReachError(f"sample {index}: slider {i + 1} at {qa[i]:.6g} m is outside the workspace cube "
-                         f"[{lo[i]:.6g}, {hi[i]:.6g}] m")
+    k = _constants(robot)
+    for i, (x, lo, hi) in enumerate(zip(qa.tolist(), k.act_lo, k.act_hi)):
+        if not lo - _SLACK <= x <= hi + _SLACK:
+            raise ReachError(f"sample {index}: slider {i + 1} at {x:.6g} m is outside the workspace cube "
+                             f"[{lo:.6g}, {hi:.6g}] m")
 
 
 def _check_stroke(robot: RobotModel, q: np.ndarray, index: int) -> None:
-    model = robot.model
-    for leg, k in enumerate(range(2, model.nq, 5)):  # q_{3,i}: third joint of each leg
-        lo, hi = model.lowerPositionLimit[k], model.upperPositionLimit[k]
-        if not lo - _SLACK <= q[k] <= hi + _SLACK:
-            raise ReachError(f"sample {index}: leg {leg + 1} needs q3 = {q[k]:.6g} m, outside its stroke "
+    for leg, (k, lo, hi) in enumerate(_constants(robot).stroke):  # q_{3,i}: third joint of each leg
+        x = float(q[k])
+        if not lo - _SLACK <= x <= hi + _SLACK:
+            raise ReachError(f"sample {index}: leg {leg + 1} needs q3 = {x:.6g} m, outside its stroke "
                              f"[{lo:.6g}, {hi:.6g}] m (reach or singularity margin)")
 
 
 def close_sample(robot: RobotModel, params: Params, data: pin.Data, qa: np.ndarray, *,
-                 qda: np.ndarray | None = None, qdda: np.ndarray | None = None,
-                 warm_start: ClosedState | None = None, index: int = 0) -> ClosedState:
-    """Assemble one sample: Newton for q, then v from J_c and a from J_c and the drift.
+                 qda: np.ndarray | None = None, qdda: np.ndarray | None = None, index: int = 0) -> ClosedState:
+    """Assemble one sample: Newton from the geometric guess for q, then v from J_c and a from J_c
+    and the drift (module docstring).
 
     Args:
         qa: actuated positions, m, shape (3,).
         qda, qdda: actuated velocities (m/s) and accelerations (m/s^2), or None.
-        warm_start: the previous sample of a trajectory; used when its q_a lies within
-            WARM_START_SPAN, Newton then starts from its q moved along its tangent (first order).
         index: the sample's index, for error messages.
 
     Raises:
@@ -159,56 +204,40 @@ def close_sample(robot: RobotModel, params: Params, data: pin.Data, qa: np.ndarr
         ClosureError: Newton did not converge, or J_c is singular there.
     """
     _check_workspace(robot, qa, index)
-    guesses = []
-    if warm_start is not None:
-        dqa = qa - warm_start.q[robot.actuated]
-        if np.max(np.abs(dqa)) <= WARM_START_SPAN:
-            q_warm = warm_start.q.copy()
-            q_warm[robot.actuated] = qa
-            q_warm[robot.passive] += warm_start.sensitivity @ dqa
-            guesses.append(q_warm)
-    guesses.append(geometric_guess(robot, params, qa))
-    error: Exception | None = None
-    for guess in guesses:  # a warm start that fails, or lands off the branch, falls back on the guess
-        try:
-            q, err, Jc = _newton(robot, data, guess, index)
-            _check_stroke(robot, q, index)
-            break
-        except (ClosureError, ReachError) as exc:
-            error = exc
-    else:
-        assert error is not None
-        raise error
+    q, err, Jc = _newton(robot, data, geometric_guess(robot, params, qa), index)
+    _check_stroke(robot, q, index)
 
     model = robot.model
     A, P = robot.actuated, robot.passive
     # J_c from Newton's last evaluation, at the closed configuration (the weld frames coincide).
-    JP = Jc[:, P]
-    cond = np.linalg.cond(JP)
-    if cond > SINGULAR_CONDITION:
+    JP, JA = Jc[:, P], Jc[:, A]
+    try:
+        JP_inv = np.linalg.inv(JP)
+    except np.linalg.LinAlgError:
+        JP_inv = None
+    cond = math.inf if JP_inv is None else float(np.abs(JP).sum(axis=0).max() * np.abs(JP_inv).sum(axis=0).max())
+    if not cond <= SINGULAR_CONDITION:
         raise ClosureError(f"sample {index}: the closure is singular here (condition number of J_c {cond:.3g})")
-    sensitivity = -np.linalg.solve(JP, Jc[:, A])
+    sensitivity = -(JP_inv @ JA)
     v = a = None
     if qda is not None:
-        v = np.zeros(model.nv)
+        v = np.empty(model.nv)
         v[A] = qda
         v[P] = sensitivity @ qda
         if qdda is not None:
             pin.forwardKinematics(model, data, q, v, np.zeros(model.nv))
-            gamma = np.concatenate([
-                pin.getFrameAcceleration(model, data, fb, pin.ReferenceFrame.LOCAL).vector
-                - pin.getFrameAcceleration(model, data, fa, pin.ReferenceFrame.LOCAL).vector
-                for fa, fb in robot.closure_frames])
-            a = np.zeros(model.nv)
+            gamma = np.empty(robot.n_constraints)
+            for k, (fa, fb) in enumerate(robot.closure_frames):
+                gamma[6 * k:6 * k + 6] = (pin.getFrameAcceleration(model, data, fb, _LOCAL).vector
+                                          - pin.getFrameAcceleration(model, data, fa, _LOCAL).vector)
+            a = np.empty(model.nv)
             a[A] = qdda
-            a[P] = -np.linalg.solve(JP, Jc[:, A] @ qdda + gamma)
-    return ClosedState(q, v, a, Jc, err, sensitivity)
+            a[P] = -(JP_inv @ (JA @ qdda + gamma))
+    return ClosedState(q, v, a, Jc, err, sensitivity, JP_inv)
 
 
 def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
     """All 15 joints of the tree from the actuated ones (Newton closure, J_c, drift; module doc).
-
-    Samples are solved in order, each warm-started from the previous one (a trajectory).
 
     Args:
         qa: m, shape (3,) or (N, 3); qda: m/s, same shape, or None; qdda: m/s^2, or None
@@ -233,16 +262,14 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
     V = np.empty((n, nv)) if qda is not None else None
     Acc = np.empty((n, nv)) if qdda is not None else None
     res = np.empty(n)
-    warm = None
-    for k in range(n):  # sequential: Newton is warm-started from the previous sample
+    for k in range(n):
         s = close_sample(robot, params, data, a_qa[k], qda=arrays["qda"][k] if V is not None else None,
-                         qdda=arrays["qdda"][k] if Acc is not None else None, warm_start=warm, index=k)
+                         qdda=arrays["qdda"][k] if Acc is not None else None, index=k)
         Q[k], res[k] = s.q, s.residual
         if V is not None:
             V[k] = s.v
         if Acc is not None:
             Acc[k] = s.a
-        warm = s
     if single:
         return JointState(Q[0], None if V is None else V[0], None if Acc is None else Acc[0], res[0])
     return JointState(Q, V, Acc, res)

@@ -8,7 +8,8 @@ S selecting the three actuated sliders; τ_a,i is the force motor i exerts on sl
 N, the convention of the paper model (docs/model.md section 4).
 
 - Inverse dynamics: the closure gives (q, v, \dot v); ``pin.rnea`` gives
-  τ_tree = M \dot v + b, and the 15 x 15 system [S^T  J_c^T] [τ_a; λ] = τ_tree gives τ_a.
+  τ_tree = M \dot v + b, and the 15 x 15 system [S^T  J_c^T] [τ_a; λ] = τ_tree gives τ_a (solved by
+  blocks with the closure's J_cP^{-1}).
 - Forward dynamics: ``pin.constraintDynamics`` (Pinocchio's proximal KKT solver) with τ = S^T τ_a
   and the welds' Baumgarte stabilisation (:data:`.loader.BAUMGARTE_OMEGA`).
 """
@@ -40,7 +41,8 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
 
     Solves :math:`[S^\top\ J_c^\top]\,[\tau_a;\ \lambda] = \mathrm{rnea}(q, v, \dot v)` per sample
     (``pin.rnea`` with ``model.gravity`` = params.gravity), after the Newton closure of
-    :mod:`.closure` (warm-started from the previous sample).
+    :mod:`.closure` (started from its geometric guess), by block elimination with the
+    closure's J_cP^{-1}: λ = J_cP^{-T} τ_tree,P, τ_a = τ_tree,A − J_cA^T λ.
 
     Args:
         params: the parameter set.
@@ -60,20 +62,16 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
     a_qdd, _ = as_samples("qdda", qdda)
     same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
     robot = build_model(params)
-    model = robot.model
+    model, A, P = robot.model, robot.actuated, robot.passive
     data, _ = robot.create_data()
-    n_act = len(robot.actuated)
-    # [S^T  J_c^T]: the S^T block is constant, the J_c^T block is refilled per sample.
-    system = np.zeros((model.nv, n_act + robot.n_constraints))
-    system[robot.actuated, np.arange(n_act)] = 1.0
-    tau = np.empty((a_qa.shape[0], n_act))
-    warm = None
-    for k in range(a_qa.shape[0]):  # per sample: the Newton closure is warm-started from the last one
-        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], warm_start=warm, index=k)
-        warm = s
+    tau = np.empty((a_qa.shape[0], len(A)))
+    for k in range(a_qa.shape[0]):  # per sample: Newton from the geometric guess (closure module)
+        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], index=k)
         tau_tree = pin.rnea(model, data, s.q, s.v, s.a)
-        system[:, n_act:] = s.jacobian.T
-        tau[k] = np.linalg.solve(system, tau_tree)[:n_act]
+        # [S^T J_c^T][tau_a; lambda] = tau_tree by blocks: the passive rows give J_cP^T lambda = tau_P,
+        # the actuated rows tau_a = tau_A - J_cA^T lambda.
+        lam = s.passive_inverse.T @ tau_tree[P]
+        tau[k] = tau_tree[A] - s.jacobian[:, A].T @ lam
     return tau[0] if single else tau
 
 
@@ -112,10 +110,8 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     data, cdatas = robot.create_data()
     pin.initConstraintDynamics(robot.model, data, robot.constraint_models, cdatas)
     out = np.empty_like(a_qa)
-    warm = None
     for k in range(a_qa.shape[0]):
-        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], warm_start=warm, index=k)
-        warm = s
+        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], index=k)
         out[k] = _constrained_acceleration(robot, data, cdatas, s.q, s.v, a_tau[k], k)[robot.actuated]
     return out[0] if single else out
 
