@@ -81,9 +81,11 @@ def _cases_dir_help() -> str:
 def _add_validate(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("validate", help="run the validation cases and write the reports",
                        description="Run the validation cases (every bundled case by default): the paper's model "
-                                   "and the multibody engine on the same motions, compared by eq. 48. One progress "
-                                   "line per case on stderr, the summary table on stdout. Exit 0 when every gated "
-                                   "case is under the gate, 1 when one is not, 2 on bad input.")
+                                   "and the multibody engines on the same motions, compared by eq. 48, and each "
+                                   "model's forces driving the other's forward dynamics. One progress line per case "
+                                   "on stderr, the summary table on stdout. Exit 0 when every gated case is under "
+                                   "the gate (and Pinocchio's forward dynamics follows the paper model's), 1 when "
+                                   "one is not, 2 on bad input.")
     p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: every case)")
     p.add_argument("--params", type=_path, default=None, metavar="FILE",
                    help="parameter file of both models (default: the bundled reference set)")
@@ -96,6 +98,11 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--samples", type=_int_at_least(100), default=None, metavar="N",
                    help="resample every case at N instants (faster; default: each case's dt)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
+    p.add_argument("--engines", default=None, metavar="LIST",
+                   help="comma-separated multibody engines to compare, of pinocchio, mujoco, drake (default: every "
+                        "installed one); pinocchio, the reference of the gate, always runs")
+    p.add_argument("--no-forward", action="store_true",
+                   help="skip the forward-dynamics cross-validation (and its gate on the exact pair)")
     p.set_defaults(func=cmd_validate)
 
 
@@ -183,7 +190,10 @@ def cmd_validate(args: argparse.Namespace) -> int:
     from .validation.cases import load_cases
 
     # Every input is checked before any computation, so bad input fails fast with exit 2.
+    from .validation.engines import parse_engine_list, resolve_engines
+
     check_output_directory(args.out)
+    engines = resolve_engines(None if args.engines is None else parse_engine_list(args.engines))
     params = load_params(args.params)
     multibody_params = load_params(args.multibody_params) if args.multibody_params is not None else None
     cases = load_cases(args.cases, cases_dir=args.cases_dir)
@@ -193,7 +203,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     start = time.perf_counter()
     summary = run_validation(cases, params, multibody_params, out=args.out, gate=args.gate, samples=args.samples,
-                             figures=not args.no_reports, progress=_progress)
+                             figures=not args.no_reports, progress=_progress, engines=engines,
+                             forward=not args.no_forward)
     print(format_table(summary))
     print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
     return 0 if summary["passed"] else 1

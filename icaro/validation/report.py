@@ -22,6 +22,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from .figures import case_figures  # noqa: E402
 from .._report import CSS, png_bytes, text_page  # noqa: E402
 from .findings import fmt_num, fmt_pct  # noqa: E402
+from .engines_report import engines_html, engines_pages  # noqa: E402
 
 PNG_DPI = 80
 FIGURE_CAPTIONS = {
@@ -67,8 +68,17 @@ def format_table(summary: dict[str, Any]) -> str:
     widths = [max(len(r[k]) for r in rows) for k in range(len(TABLE_HEADER))]
     lines = ["  ".join(v.ljust(w) for v, w in zip(r, widths)).rstrip() for r in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    verdict = "PASSED" if summary["passed"] else "FAILED"
-    lines.append(f"gate {100 * summary['gate']:g} % on every gated case: {verdict}")
+    eq48 = summary.get("gate_eq48_passed", summary["passed"])
+    lines.append(f"gate {100 * summary['gate']:g} % on every gated case: {'PASSED' if eq48 else 'FAILED'}")
+    agreement = summary.get("engine_agreement", {})
+    if agreement:
+        lines.append("engines agree (worst eq. 48 over the cases): "
+                     + ", ".join(f"{pair} {e:.2g}" for pair, e in agreement.items()))
+    fg = summary.get("forward_gate", {})
+    if fg.get("ran"):
+        lines.append(f"forward dynamics, exact pair ({', '.join(fg['engines'])} and the paper model) within "
+                     f"{1e6 * fg['tolerance_m']:g} um over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms: "
+                     f"{'PASSED' if fg['passed'] else 'FAILED'}")
     return "\n".join(lines)
 
 
@@ -77,7 +87,7 @@ def format_table(summary: dict[str, Any]) -> str:
 
 def _summary_page(summary: dict[str, Any]) -> Figure:
     fig = Figure(figsize=(11.69, 8.27))
-    verdict = "PASSED" if summary["passed"] else "FAILED"
+    verdict = "PASSED" if summary.get("gate_eq48_passed", summary["passed"]) else "FAILED"
     fig.text(0.04, 0.95, "I.Ca.Ro. validation: the paper's model against the multibody model (eq. 48)",
              fontsize=14, weight="bold", va="top")
     info = [
@@ -87,6 +97,13 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
         f"shares: {summary['share_definition']}",
         f"created {summary.get('created', '')}; models computed in {summary['timing_s']['models']:.2f} s",
     ]
+    fg = summary.get("forward_gate", {})
+    if fg.get("ran"):
+        info.insert(1, f"forward dynamics of the exact pair ({', '.join(fg['engines'])} and the paper model) within "
+                       f"{1e6 * fg['tolerance_m']:g} um over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms: "
+                       f"{'PASSED' if fg['passed'] else 'FAILED'}")
+    if summary.get("engines"):
+        info.insert(2, f"engines: {', '.join(summary['engines'])} (reference: {summary.get('reference_engine')})")
     for k, line in enumerate(info):
         fig.text(0.04, 0.89 - 0.03 * k, line, fontsize=8.5, va="top")
     ax = fig.add_axes((0.02, 0.05, 0.96, 0.65))
@@ -112,13 +129,21 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
 
 def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
     e = html.escape
-    ok = summary["passed"]
+    ok = summary.get("gate_eq48_passed", summary["passed"])
+    fg = summary.get("forward_gate", {})
+    fwd_line = ""
+    if fg.get("ran"):
+        fok = fg["passed"]
+        fwd_line = (f"<p>Forward dynamics of the exact pair ({e(', '.join(fg['engines']))} and the paper model) within "
+                    f"{1e6 * fg['tolerance_m']:g} &micro;m over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms: "
+                    f"<span class='verdict-{'pass' if fok else 'fail'}'>{'PASSED' if fok else 'FAILED'}</span> "
+                    "(<a href='#engines'>engines section</a>)</p>")
     out = ["<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
            "<title>I.Ca.Ro. validation report</title>", f"<style>{CSS}</style></head><body>",
            "<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
            f"<p>Gate: max<sub>t</sub> &epsilon;<sub>i</sub> (eq. 48) &lt; {100 * summary['gate']:g} % on every axis "
            f"of every gated case: <span class='verdict-{'pass' if ok else 'fail'}'>{'PASSED' if ok else 'FAILED'}"
-           "</span></p>",
+           "</span></p>", fwd_line,
            f"<p>Paper's model parameters: <code>{e(str(summary.get('params')))}</code><br>"
            f"Multibody parameters: <code>{e(str(summary.get('multibody_params')))}</code><br>"
            f"Created {e(summary.get('created', ''))}; models computed in {summary['timing_s']['models']:.2f} s.</p>",
@@ -132,6 +157,7 @@ def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
         out.append("<tr>" + "".join(f"<td class='{cls}'>{e(v)}</td>" if k == 5 else f"<td>{e(v)}</td>"
                                      for k, v in enumerate(row)) + "</tr>")
     out.append("</table>")
+    out.append(engines_html(summary))
     for name, c in summary["cases"].items():
         out.append(f"<h2 id='{e(name)}'>{e(name)}: {e(c['title'])}</h2>")
         if c.get("description"):
@@ -164,6 +190,8 @@ def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence
                 f"PAPER ({c.get('paper_figures', '')}): {c['paper_finding']}",
                 f"OURS: {c['our_finding']}"] + ([] if c["gated"] else [f"UNGATED: {c['gated_note']}"])))
         pdf.savefig(text_page("The paper's findings (docs/model.md section 6) and ours", blocks))
+        for page in engines_pages(summary):
+            pdf.savefig(page)
         for r in results:
             pngs[r.case.name] = {}
             for key, fig in case_figures(r).items():

@@ -4,6 +4,8 @@ per-sample tables (the CSV files) and the run's summary (summary.json).
 Columns of ``<case>.csv`` (SI units): t, qa_i, qda_i, qdda_i, tau_paper_i (τ_m, the paper's model),
 tau_multibody_i (τ_r, the multibody engine, the reference), tau_M_i, tau_V_i, tau_G_i (the paper
 model's parts), err_i (eq. 48). ``<case>_eq51.csv``: t, tau_M_i, tau_Mdiag_i, err51_i (eq. 51).
+``<case>_engines.csv``: t, then per engine tau_<engine>_i (its closed-chain inverse dynamics) and,
+when it has one, native_<engine>_i (its native API's answer, a finding), N.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import numpy as np
 from ..params import Params
 from . import metrics
 from .cases import Case
+from .engines import EngineRun, pairwise_agreement
 from .findings import our_finding
 from .trajectories import Trajectory
 
@@ -43,10 +46,23 @@ class CaseResult:
     params_multibody: Params
     gate: float
     timing: dict[str, float] = field(default_factory=dict)
+    engines: dict[str, EngineRun] = field(default_factory=dict)  # every engine's inverse dynamics
+    forward: dict[str, dict[str, Any]] = field(default_factory=dict)  # per engine, :mod:`.forward`
 
     @property
     def passed(self) -> bool:
+        """The 1 % gate (eq. 48) on the reference engine."""
         return metrics.gate_passed(self.eps, self.gate)
+
+    @property
+    def forward_passed(self) -> bool:
+        """Every gated forward cross-validation (the exact pair) within its tolerance (True if none)."""
+        return all(f["within_tolerance"] for f in self.forward.values() if f["gated"])
+
+    @property
+    def engine_agreement(self) -> dict[str, float]:
+        """{"a/b": max eq. 48 of engine b against engine a} along this case."""
+        return pairwise_agreement({name: run.tau for name, run in self.engines.items()})
 
     def summary(self) -> dict[str, Any]:
         """This case's entry of summary.json."""
@@ -78,6 +94,10 @@ class CaseResult:
             "paper_finding": self.case.paper_finding,
             "description": self.case.description,
             "source": self.case.source,
+            "engines": {name: run.summary() for name, run in self.engines.items()},
+            "engine_agreement": self.engine_agreement,
+            "forward": self.forward,
+            "forward_passed": self.forward_passed,
         }
         out["our_finding"] = our_finding(out)
         return out
@@ -109,12 +129,42 @@ def eq51_frame(result: CaseResult):
     return pd.DataFrame(data, columns=cols)
 
 
+def engines_frame(result: CaseResult):
+    """t, tau_<engine>_i and native_<engine>_i (N) of every engine along a case, as a DataFrame."""
+    import pandas as pd
+
+    cols, blocks = ["t"], [result.trajectory.t[:, None]]
+    for name, run in result.engines.items():
+        cols += [f"tau_{name}_{i}" for i in (1, 2, 3)]
+        blocks.append(run.tau)
+        if run.native is not None:
+            cols += [f"native_{name}_{i}" for i in (1, 2, 3)]
+            blocks.append(run.native)
+    return pd.DataFrame(np.hstack(blocks), columns=cols)
+
+
 def summary_dict(results: Sequence[CaseResult], *, gate: float, meta: dict[str, Any] | None = None) -> dict[str, Any]:
-    """summary.json: {"passed", "gate", "cases": {name: {...}}, ...}; "passed" is True when every
-    gated case passes (a non-finite error fails)."""
+    """summary.json: {"passed", "gate", "forward_gate", "engine_agreement", "cases": {name: {...}}, ...}.
+
+    "passed" is True when every gated case passes the 1 % gate (a non-finite error fails) and its
+    gated forward cross-validation (:mod:`.forward`) is within tolerance. "engine_agreement":
+    {"a/b": the worst eq. 48 of engine b against engine a over the cases}.
+    """
+    from . import forward
+
     cases = {r.case.name: r.summary() for r in results}
-    passed = all(c["passed"] for c in cases.values() if c["gated"])
-    out: dict[str, Any] = {"passed": passed, "gate": gate, "share_definition": SHARE_DEFINITION}
+    eq48 = all(c["passed"] for c in cases.values() if c["gated"])
+    fwd = all(c["forward_passed"] for c in cases.values() if c["gated"])
+    agreement: dict[str, float] = {}
+    for c in cases.values():
+        for pair, e in c["engine_agreement"].items():
+            agreement[pair] = max(agreement.get(pair, 0.0), e) if np.isfinite(e) else float("nan")
+    out: dict[str, Any] = {"passed": eq48 and fwd, "gate": gate, "share_definition": SHARE_DEFINITION,
+                           "gate_eq48_passed": eq48,
+                           "forward_gate": {"passed": fwd, "tolerance_m": forward.GATE_M, "step_s": forward.STEP_S,
+                                            "window_s": forward.WINDOW_S, "engines": list(forward.GATED_ENGINES),
+                                            "ran": any(c["forward"] for c in cases.values())}}
     out.update(meta or {})
+    out["engine_agreement"] = agreement
     out["cases"] = cases
     return out

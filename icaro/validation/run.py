@@ -7,6 +7,7 @@ Output folder layout (written through :func:`icaro._output.output_directory`)::
     summary.json            the run's summary (schema in :func:`.results.summary_dict`)
     <case>.csv              per sample, the columns of :data:`.results.CSV_COLUMNS`
     <case>_eq51.csv         per sample: t, tau_M_i, tau_Mdiag_i, err51_i (eq. 51)
+    <case>_engines.csv      per sample: t, tau_<engine>_i, native_<engine>_i of every engine run
     figures/<case>_*.png    the figures of the report
     report.html, report.pdf
 """
@@ -22,11 +23,12 @@ import numpy as np
 
 from .._output import output_directory
 from .._resources import available_memory
+from ..multibody import REFERENCE_ENGINE
 from ..params import Params
 from .trajectories import Trajectory
 from . import metrics
 from .cases import Case
-from .results import DEFAULT_GATE, CaseResult, eq51_frame, results_frame, summary_dict
+from .results import DEFAULT_GATE, CaseResult, engines_frame, eq51_frame, results_frame, summary_dict
 
 
 BYTES_PER_SAMPLE = 4096
@@ -44,9 +46,9 @@ def sample_budget() -> int:
 
 def run_case(case: Case, params: Params, multibody_params: Params | None = None, *,
              gate: float = DEFAULT_GATE, samples: int | None = None,
-             trajectory: Trajectory | None = None,
-             progress: Callable[[str], None] | None = None) -> CaseResult:
-    """Drive both models with the case's motion and compute the metrics.
+             trajectory: Trajectory | None = None, engines: Sequence[str] | None = None,
+             forward: bool = True, progress: Callable[[str], None] | None = None) -> CaseResult:
+    """Drive the paper's model and every engine with the case's motion and compute the metrics.
 
     Args:
         case: the case.
@@ -57,12 +59,20 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
         samples: resample the motion at this many instants (default: the case's dt).
         trajectory: the case's motion, if already generated (``case.trajectory(params, samples=...)``).
         progress: called with a line per block of :data:`PROGRESS_BLOCK` samples of a long case.
+        engines: the engines to run (:func:`.engines.resolve_engines`; default every installed
+            one); the reference (Pinocchio) always runs, its forces are ``tau_multibody``.
+        forward: also cross-validate the forward dynamics (:mod:`.forward`) over the case's first
+            :data:`.forward.WINDOW_S` seconds, independent of ``samples``.
 
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
+        EngineError: an engine asked for is unknown or not installed.
     """
     from .. import multibody
     from ..paper import dynamics as paper_dynamics
+    from . import engines as engines_mod, forward as forward_mod
+
+    names = engines_mod.resolve_engines(engines)
 
     pm = params.without(*case.paper_model_neglects)
     pr = (multibody_params or params).without(*case.multibody_neglects)
@@ -71,8 +81,10 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     t1 = time.perf_counter()
     forces = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="full")
     diag = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="diagonal_mass")
-    t2 = time.perf_counter()
+    t_paper = time.perf_counter()
     reference = multibody.engine(multibody.REFERENCE_ENGINE)
+    reference.inverse_dynamics(pr, traj.qa[:1], traj.qda[:1], traj.qdda[:1])  # model build and cache, untimed
+    t2 = time.perf_counter()
     n = traj.t.size
     tau_r = np.empty((n, 3))
     for start in range(0, n, PROGRESS_BLOCK):
@@ -81,6 +93,14 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
         if progress is not None and n > PROGRESS_BLOCK:
             progress(f"    {case.name}: multibody engine, {min(start + PROGRESS_BLOCK, n)}/{n} samples")
     t3 = time.perf_counter()
+    runs = engines_mod.run_engines(names, pr, traj.qa, traj.qda, traj.qdda, np.asarray(forces.total),
+                                   reference_tau=tau_r, reference_seconds=t3 - t2)
+    t4 = time.perf_counter()
+    fwd = {}
+    if forward:
+        grid = forward_mod.stage_grid(case, params)
+        fwd = {name: forward_mod.cross_validate(name, grid, pm, pr, gated=case.gated) for name in names}
+    t5 = time.perf_counter()
     return CaseResult(
         case=case, trajectory=traj,
         tau_paper=np.asarray(forces.total), tau_multibody=tau_r,
@@ -88,7 +108,9 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
         tau_M_diag=np.asarray(diag.inertia),
         eps=metrics.eq48_error(tau_r, forces.total), eps51=metrics.eq51_error(forces.inertia, diag.inertia),
         params_paper=pm, params_multibody=pr, gate=gate,
-        timing={"trajectory": t1 - t0, "paper": t2 - t1, "multibody": t3 - t2},
+        timing={"trajectory": t1 - t0, "paper": t_paper - t1, "multibody": t3 - t2, "engines": t4 - t3,
+                "forward": t5 - t4},
+        engines=runs, forward=fwd,
     )
 
 
@@ -113,12 +135,18 @@ def _clean(x: Any) -> Any:
 
 def run_validation(cases: Sequence[Case], params: Params, multibody_params: Params | None = None, *,
                    out: str | Path, gate: float = DEFAULT_GATE, samples: int | None = None,
-                   figures: bool = True, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
+                   figures: bool = True, progress: Callable[[str], None] | None = None,
+                   engines: Sequence[str] | None = None, forward: bool = True) -> dict[str, Any]:
     """Run ``cases`` and write every output to ``out`` atomically; returns the summary.
 
+    ``engines`` and ``forward`` as in :func:`run_case`.
+
     Raises:
-        IcaroError: a case's motion is refused (nothing is written; an existing ``out`` is kept).
+        IcaroError: a case's motion is refused, or an engine is unknown or not installed (nothing
+            is written; an existing ``out`` is kept).
     """
+    from .engines import resolve_engines
+
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
     # Every motion first: a refused one (out of reach, too coarse, or more samples than the memory
@@ -128,24 +156,35 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
     for case in cases:
         motions.append(case.trajectory(params, samples=samples, max_samples=budget))
         budget -= motions[-1].t.size
+    names = resolve_engines(engines)
     with output_directory(out, command="validate") as tmp:
         results = []
         for k, (case, motion) in enumerate(zip(cases, motions), 1):
-            r = run_case(case, params, multibody_params, gate=gate, samples=samples, trajectory=motion, progress=say)
+            r = run_case(case, params, multibody_params, gate=gate, samples=samples, trajectory=motion,
+                         engines=names, forward=forward, progress=say)
             results.append(r)
             e = metrics.error_stats(r.eps)
             tag = "pass" if r.passed else "FAIL"
             if not case.gated:
                 tag += " (ungated)"
+            fwd = ""
+            if r.forward:
+                worst = max((max(f.get("max_deviation_m", [np.inf])) for f in r.forward.values() if f["gated"]),
+                            default=None)
+                if worst is not None:
+                    fwd = f", forward {1e6 * worst:.3g} µm {'pass' if r.forward_passed else 'FAIL'}"
             say(f"[{k}/{len(cases)}] {case.name}: {r.trajectory.t.size} samples, max eq.48 error "
-                + "/".join(f"{100 * v:.3g}" for v in e["max"]) + f" %  {tag}  "
-                f"(multibody {r.timing['multibody']:.2f} s)")
+                + "/".join(f"{100 * v:.3g}" for v in e["max"]) + f" %  {tag}{fwd}  "
+                f"(engines {r.timing['multibody'] + r.timing['engines']:.2f} s, forward {r.timing['forward']:.2f} s)")
             results_frame(r).to_csv(tmp / f"{case.name}.csv", index=False, float_format="%.10g")
             eq51_frame(r).to_csv(tmp / f"{case.name}_eq51.csv", index=False, float_format="%.10g")
+            engines_frame(r).to_csv(tmp / f"{case.name}_engines.csv", index=False, float_format="%.12g")
         meta = {
             "params": params.source,
             "multibody_params": (multibody_params or params).source,
             "samples_override": samples,
+            "engines": list(names),
+            "reference_engine": REFERENCE_ENGINE,
             "created": time.strftime("%Y-%m-%d %H:%M:%S %z"),
         }
         summary = summary_dict(results, gate=gate, meta=meta)

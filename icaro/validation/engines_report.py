@@ -1,0 +1,198 @@
+"""The engines section of the validation reports, from summary.json's entries only (no model calls):
+
+- the matrix of pairwise eq. 48 agreement (every engine with every other, and with the paper model);
+- each engine's native closed-chain API against the paper model, beside its projected answer: a
+  finding, phrased from the numbers (:func:`native_findings`);
+- the forward-dynamics cross-validation table (:mod:`.forward`);
+- each engine's time per sample of inverse dynamics along every case.
+
+:func:`engines_html` gives the HTML section, :func:`engines_pages` the PDF pages (text pages of
+:mod:`icaro._report`).
+"""
+
+from __future__ import annotations
+
+import html
+from typing import Any, Sequence
+
+from matplotlib.figure import Figure
+
+from .._report import text_page
+from .findings import fmt_num
+
+PAPER = "paper model"
+
+
+def _engines(summary: dict[str, Any]) -> list[str]:
+    names: list[str] = []
+    for c in summary["cases"].values():
+        for n in c.get("engines", {}):
+            if n not in names:
+                names.append(n)
+    return names
+
+
+def _same_parameters(summary: dict[str, Any], c: dict[str, Any]) -> bool:
+    """Whether the paper model and the engines carry the same parameter set on case ``c``."""
+    return (summary.get("params") == summary.get("multibody_params")
+            and sorted(c["paper_model_neglects"]) == sorted(c["multibody_neglects"]))
+
+
+def agreement_matrix(summary: dict[str, Any]) -> tuple[list[str], list[list[float | None]]]:
+    """(labels, matrix): worst eq. 48 over the cases of the row's model against the column's.
+
+    Engines against engines from ``summary["engine_agreement"]``; an engine against the paper model
+    from its ``max_error`` over the cases where both carry the same parameters (None if no case does).
+    Symmetric by construction (the diagonal is None).
+    """
+    names = _engines(summary)
+    labels = names + [PAPER]
+    m: list[list[float | None]] = [[None] * len(labels) for _ in labels]
+    agreement = summary.get("engine_agreement", {})
+    for i, a in enumerate(names):
+        for j, b in enumerate(names):
+            key = f"{a}/{b}" if f"{a}/{b}" in agreement else f"{b}/{a}"
+            if i != j and key in agreement:
+                m[i][j] = agreement[key]
+        same = [max(c["engines"][a]["max_error"]) for c in summary["cases"].values()
+                if a in c.get("engines", {}) and _same_parameters(summary, c)]
+        if same:
+            m[i][-1] = m[-1][i] = max(same)
+    return labels, m
+
+
+def native_findings(summary: dict[str, Any]) -> list[str]:
+    """One sentence per engine with a native closed-chain API: how far it is from the paper model,
+    and what the projection through the welds gives instead (both worst over the cases)."""
+    out = []
+    for name in _engines(summary):
+        native, projected = [], []
+        for case, c in summary["cases"].items():
+            e = c.get("engines", {}).get(name)
+            if e is None or e["native_max_error"] is None or not _same_parameters(summary, c):
+                continue
+            k = max(range(3), key=lambda i: e["native_max_error"][i])
+            native.append((e["native_max_error"][k], case, k + 1))
+            projected.append(max(e["max_error"]))
+        if not native:
+            continue
+        worst, case, axis = max(native)
+        best = min(native)
+        out.append(f"{name}: its native closed-chain answer misses the paper model by {fmt_num(100 * best[0])} % "
+                   f"to {fmt_num(100 * worst)} % of the peak force (eq. 48, worst on {case}, motor {axis}); the "
+                   f"same engine with the welds projected out ([S^T J_c^T][tau_a; lambda] = tau_tree) agrees to "
+                   f"{max(projected):.2g}.")
+    return out
+
+
+FORWARD_HEADER = ("case", "engine", "gated", "paper->engine dev [um]", "closure residual",
+                  "energy bal. (rel)", "engine->paper dev [um]", "energy bal. (rel)", "result")
+
+
+def forward_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
+    """The forward-dynamics table, one row per (case, engine), columns :data:`FORWARD_HEADER`."""
+    rows = []
+    for case, c in summary["cases"].items():
+        for name, f in c.get("forward", {}).items():
+            if "error" in f:
+                rows.append((case, name, "yes" if f["gated"] else "no", "failed: " + f["error"], "", "", "", "",
+                             "FAIL" if f["gated"] else "-"))
+                continue
+            back = f["paper_from_engine"]
+            verdict = ("pass" if f["within_tolerance"] else "FAIL") if f["gated"] else (
+                "within" if f["within_tolerance"] else "beyond") + " tol."
+            rows.append((case, name, "yes" if f["gated"] else "no",
+                         fmt_num(1e6 * max(f["max_deviation_m"])), f"{f['closure_residual_max']:.2g}",
+                         f"{f['energy_balance_rel']:.2g}", fmt_num(1e6 * max(back["max_deviation_m"])),
+                         f"{back['energy_balance_rel']:.2g}", verdict))
+    return rows
+
+
+def timing_rows(summary: dict[str, Any]) -> tuple[list[str], list[tuple[str, ...]]]:
+    """(header, rows): µs per sample of each engine's inverse dynamics along each case."""
+    names = _engines(summary)
+    rows = []
+    for case, c in summary["cases"].items():
+        rows.append((case, str(c["samples"])) + tuple(
+            fmt_num(c["engines"][n]["us_per_sample"]) if n in c.get("engines", {}) else "-" for n in names))
+    return ["case", "samples"] + [f"{n} [us/sample]" for n in names], rows
+
+
+def _fmt_cell(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2g}"
+
+
+def forward_note(summary: dict[str, Any]) -> str:
+    g = summary.get("forward_gate", {})
+    return (f"Forward dynamics: over the first {g.get('window_s', 0):g} s of each case at a step of "
+            f"{1e3 * g.get('step_s', 0):g} ms, the paper model's forces drive each engine's simulation open loop "
+            "(paper->engine) and each engine's inverse-dynamics forces drive the paper model's RK4 simulation "
+            "(engine->paper); deviations are the sliders' largest distance from the prescribed motion. Gate on "
+            f"the exact pair ({', '.join(g.get('engines', []))} and the paper model, both directions, gated cases): "
+            f"{1e6 * g.get('tolerance_m', 0):g} um, from RK4's order and step (icaro/validation/forward.py): "
+            f"{'PASSED' if g.get('passed') else 'FAILED'}. Energy balance: max |E - E0 - W| over the energy the "
+            "motors exchange. MuJoCo (stiff soft welds) and Drake (discrete SAP, compliant welds, first order) "
+            "are reported, not gated.")
+
+
+def engines_html(summary: dict[str, Any]) -> str:
+    """The engines section of report.html (markup)."""
+    e = html.escape
+    labels, m = agreement_matrix(summary)
+    out = ["<h2 id='engines'>Multibody engines</h2>",
+           f"<p>Engines run: {e(', '.join(_engines(summary)))}; the reference of the 1 % gate and of the "
+           f"tau_multibody columns: {e(str(summary.get('reference_engine', '')))}. Each solves the closed chain with its "
+           "own kinematics and dynamics from the same URDF and closure sidecar.</p>",
+           "<h3>Pairwise agreement (eq. 48, worst over the cases)</h3>",
+           "<table><tr><th></th>" + "".join(f"<th>{e(x)}</th>" for x in labels) + "</tr>"]
+    for lab, row in zip(labels, m):
+        out.append(f"<tr><th>{e(lab)}</th>" + "".join(f"<td>{_fmt_cell(x)}</td>" for x in row) + "</tr>")
+    out.append("</table><p><small>Paper model column: the cases on which both models carry the same "
+               "parameters. Round-off is about 1e-13; the tests hold every pair to 1e-9.</small></p>")
+    found = native_findings(summary)
+    out.append("<h3>The engines' native closed-chain APIs (a finding, not gated)</h3>")
+    if found:
+        out.append("<ul>" + "".join(f"<li>{e(s)}</li>" for s in found) + "</ul>")
+    else:
+        out.append("<p>No engine with a native closed-chain API ran.</p>")
+    out.append("<h3>Forward dynamics, cross-validated</h3>")
+    out.append(f"<p>{e(forward_note(summary))}</p>")
+    rows = forward_rows(summary)
+    if rows:
+        out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in FORWARD_HEADER) + "</tr>")
+        for r in rows:
+            cls = "pass" if r[-1] == "pass" else "fail" if r[-1] == "FAIL" else "ungated"
+            out.append("<tr>" + "".join(f"<td class='{cls}'>{e(v)}</td>" if k == len(r) - 1 else f"<td>{e(v)}</td>"
+                                        for k, v in enumerate(r)) + "</tr>")
+        out.append("</table>")
+    else:
+        out.append("<p>Not run (--no-forward).</p>")
+    head, trows = timing_rows(summary)
+    out.append("<h3>Inverse dynamics, time per sample</h3><table><tr>"
+               + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>")
+    out += ["<tr>" + "".join(f"<td>{e(v)}</td>" for v in r) + "</tr>" for r in trows]
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def _text_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
+    lines = ["  ".join(str(v).ljust(w) for v, w in zip(r, widths)) for r in [header, *rows]]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return lines
+
+
+def engines_pages(summary: dict[str, Any]) -> list[Figure]:
+    """The engines section of report.pdf: two text pages (tables as monospace text)."""
+    labels, m = agreement_matrix(summary)
+    matrix = _text_table([""] + labels, [[lab] + [_fmt_cell(x) for x in row] for lab, row in zip(labels, m)])
+    head, trows = timing_rows(summary)
+    first = [
+        ("Pairwise agreement (eq. 48, worst over the cases; paper model: cases with identical parameters)", matrix),
+        ("Native closed-chain APIs (a finding, not gated)", native_findings(summary) or ["none ran"]),
+        ("Inverse dynamics, time per sample", _text_table(head, trows)),
+    ]
+    rows = forward_rows(summary)
+    second = [("Forward dynamics, cross-validated", [forward_note(summary)]
+               + (_text_table(FORWARD_HEADER, rows) if rows else ["not run (--no-forward)"]))]
+    return [text_page("Multibody engines", first), text_page("Multibody engines: forward dynamics", second)]
