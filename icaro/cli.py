@@ -128,11 +128,14 @@ def _add_urdf(sub: argparse._SubParsersAction) -> None:
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bench", help="time the paper's model against the multibody engines",
-                       description="Time the paper's model (batch and single sample) against the multibody "
+                       description="Time the paper's model (batch and single sample) against each multibody "
                                    "engine's constrained inverse dynamics on the harmonic trajectory, in one run.")
     p.add_argument("--samples", type=_int_at_least(2), default=100_000, metavar="N", help="batch size (default 100000)")
-    p.add_argument("--pinocchio-samples", type=_int_at_least(2), default=500, metavar="N",
-                   help="samples of the trajectory given to the engine (default 500)")
+    p.add_argument("--pinocchio-samples", "--engine-samples", type=_int_at_least(2), default=500, metavar="N",
+                   dest="pinocchio_samples", help="samples of the harmonic case given to each engine (default 500)")
+    p.add_argument("--engines", default=None, metavar="LIST",
+                   help="comma-separated engines to time, of pinocchio, mujoco, drake (default: every installed one; "
+                        "pinocchio, the reference, always runs)")
     p.add_argument("--repeats", type=_int_at_least(2), default=7, metavar="N",
                    help="repetitions of each measurement (default 7)")
     p.add_argument("--big-samples", type=_int_at_least(2), default=1_000_000, metavar="N",
@@ -237,12 +240,14 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from ._output import check_output_file, write_output_file
     from .params import load_params
     from .validation import bench
+    from .validation.engines import parse_engine_list, resolve_engines
 
     if args.json is not None:
         check_output_file(args.json, signature=bench.JSON_SIGNATURE, flag="--json")
+    engines = resolve_engines(None if args.engines is None else parse_engine_list(args.engines))
     params = load_params(args.params)
     result = bench.run(params, samples=args.samples, repeats=args.repeats, pinocchio_samples=args.pinocchio_samples,
-                       big_samples=args.big_samples, validate=not args.no_validate,
+                       big_samples=args.big_samples, validate=not args.no_validate, engines=engines,
                        progress=lambda s: _progress(f"[bench] {s}"))
     print(bench.format_table(result))
     if args.json is not None:

@@ -28,3 +28,25 @@ def test_bench_rejects_bad_sizes(capsys):
     assert cli.main(["bench", "--samples", "0", "--no-validate"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--samples" in err[0]
+
+
+def test_bench_times_every_engine(tmp_path, capsys):
+    from icaro import multibody
+
+    out = tmp_path / "bench.json"
+    assert cli.main(["bench", "--samples", "300", "--engine-samples", "4", "--repeats", "2",
+                     "--big-samples", "1000", "--no-validate", "--json", str(out)]) == 0
+    data = json.loads(out.read_text())
+    assert data["engines"] == list(multibody.available_engines())
+    for name in data["engines"]:
+        assert data[f"{name}_us"] > 0 and data[f"{name}_ratio_batch"] > 0, name
+        assert data[f"{name}_ratio_single"] == data[f"{name}_us"] / data["paper_full_single_us"]
+        assert max(data[f"{name}_agreement_max_rel"]) < 1e-9 and data[f"{name}_round_trip_max_abs"] < 1e-8
+    assert data["ratio_batch"] == data["pinocchio_ratio_batch"]
+    assert capsys.readouterr().out.count("constrained inverse dynamics") == len(data["engines"])
+
+
+def test_bench_rejects_an_unknown_engine(capsys):
+    assert cli.main(["bench", "--engines", "bullet", "--no-validate"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "unknown engine 'bullet'" in err[0]

@@ -1,4 +1,4 @@
-"""``icaro bench``: how fast the paper's model is, against Pinocchio's constrained dynamics, in one run.
+"""``icaro bench``: how fast the paper's model is, against every multibody engine's constrained dynamics, in one run.
 
 Every figure is measured in this process on the same harmonic trajectory (the motion law of
 ``validation/harmonic.toml``), as the median of repeated runs with their min and max, so the
@@ -10,15 +10,18 @@ Figures (keys of the JSON file; times in microseconds per sample unless said oth
 - ``paper_full_batch_us``, ``paper_no_coriolis_batch_us``, ``paper_diagonal_mass_batch_us``:
   :func:`icaro.paper_dynamics.inverse_dynamics` on a batch of ``--samples`` samples;
 - ``paper_full_single_us``: the same on one sample per call (a 1 kHz control loop's call);
-- ``pinocchio_us``: :func:`icaro.pinocchio_engine.inverse_dynamics` on ``pinocchio_samples`` of
-  the trajectory's samples (evenly spaced: the Newton closure warm-starts from the previous one);
-- ``ratio_batch``, ``ratio_single``: Pinocchio per sample over the paper model per sample;
+- ``<engine>_us`` for every engine run (``engines``; default every installed one):
+  ``icaro.multibody.engine(name).inverse_dynamics`` on ``pinocchio_samples`` of the trajectory's
+  samples (evenly spaced along the harmonic case), after one untimed call that builds the model;
+- ``<engine>_ratio_batch``, ``<engine>_ratio_single``: that engine per sample over the paper model
+  per sample; ``ratio_batch``, ``ratio_single``: the same for Pinocchio, the reference;
 - ``seconds_1e6``, ``peak_mib_1e6``: wall time and peak memory (tracemalloc, the allocations made
   during the call: outputs and temporaries) of the full model on 1 000 000 samples;
 - ``agreement_max_rel``: per axis, max |τ_engine − τ_paper| / max |τ_paper| over ``agreement_samples``
   random states (p uniform in the workspace cube, |q̇_a| ≤ 0.6 m/s, |q̈_a| ≤ 4 m/s²; seed fixed);
   ``round_trip_max_abs``: max |q̈_a − q̈_a'| (m/s²) where q̈_a' is the engine's forward dynamics of
-  the paper model's τ on the same states. The headline result, printed where users read it;
+  the paper model's τ on the same states (both of the reference engine; ``<engine>_agreement_max_rel``
+  and ``<engine>_round_trip_max_abs`` of every engine). The headline result, printed where users read it;
 - ``validate_seconds``: wall time of ``icaro validate`` on every case, run as a separate process
   (``--no-validate`` skips it).
 """
@@ -35,7 +38,7 @@ import tempfile
 import time
 import tracemalloc
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -45,6 +48,8 @@ from .._files import write_atomic
 from ..errors import InputError
 from ..params import Params
 
+
+DISPLAY_NAMES = {"pinocchio": "Pinocchio", "mujoco": "MuJoCo", "drake": "Drake"}
 
 JSON_SIGNATURE = '"written_by": "icaro bench"'
 """What opens every JSON file ``icaro bench --json`` writes (and lets it replace one it wrote)."""
@@ -75,13 +80,19 @@ def harmonic_trajectory(params: Params, samples: int) -> trajectories.Trajectory
 
 def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_samples: int = 500,
         big_samples: int = 1_000_000, agreement_samples: int = 1000, validate: bool = True,
-        progress: Callable[[str], None] = lambda s: None) -> dict:
+        engines: Sequence[str] | None = None, progress: Callable[[str], None] = lambda s: None) -> dict:
     """Measure every figure of the module docstring; returns them as a dict (see the JSON keys).
 
     ``big_samples`` is the size of the large batch behind ``seconds_1e6`` and ``peak_mib_1e6``
     (1 000 000 unless a test asks for less; the JSON records it as ``big_samples``).
+    ``pinocchio_samples``: the samples of the harmonic case given to each engine. ``engines``: as
+    :func:`icaro.validation.engines.resolve_engines` (default every installed one; the reference
+    always runs).
     """
-    from ..multibody import pinocchio as pinocchio_engine  # only the benchmark needs both models in one process
+    from .. import multibody  # only the benchmark needs the models in one process
+    from .engines import resolve_engines
+
+    names = resolve_engines(engines)
 
     if min(samples, pinocchio_samples, repeats, big_samples) < 2:
         raise InputError("--samples, --pinocchio-samples, --big-samples and --repeats: expected integers >= 2")
@@ -110,14 +121,20 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
 
     n_pin = min(samples, pinocchio_samples)
     idx = np.linspace(0, samples - 1, n_pin).round().astype(int)
-    progress(f"Pinocchio, {n_pin} samples")
-    s = _time_per_sample(lambda: pinocchio_engine.inverse_dynamics(params, qa[idx], qda[idx], qdda[idx]),
-                         n_pin, max(3, repeats // 2))
-    out["pinocchio_us"] = s["median"]
-    out["pinocchio_us_range"] = [s["min"], s["max"]]
+    out["engines"] = list(names)
     out["pinocchio_samples"] = n_pin
-    out["ratio_batch"] = out["pinocchio_us"] / out["paper_full_batch_us"]
-    out["ratio_single"] = out["pinocchio_us"] / out["paper_full_single_us"]
+    for name in names:
+        eng = multibody.engine(name)
+        progress(f"{name}, {n_pin} samples")
+        eng.inverse_dynamics(params, qa[:1], qda[:1], qdda[:1])  # builds and caches the model: not timed
+        s = _time_per_sample(lambda: eng.inverse_dynamics(params, qa[idx], qda[idx], qdda[idx]),
+                             n_pin, max(3, repeats // 2))
+        out[f"{name}_us"] = s["median"]
+        out[f"{name}_us_range"] = [s["min"], s["max"]]
+        out[f"{name}_ratio_batch"] = out[f"{name}_us"] / out["paper_full_batch_us"]
+        out[f"{name}_ratio_single"] = out[f"{name}_us"] / out["paper_full_single_us"]
+    out["ratio_batch"] = out["pinocchio_ratio_batch"]
+    out["ratio_single"] = out["pinocchio_ratio_single"]
 
     progress(f"paper model, full, {big_samples} samples")
     out["big_samples"] = big_samples
@@ -138,17 +155,22 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
     out["input_mib_1e6"] = (big.qa.nbytes + big.qda.nbytes + big.qdda.nbytes) / 2**20
     del big
 
-    progress(f"agreement with the Pinocchio engine, {agreement_samples} random states")
+    progress(f"agreement with the engines, {agreement_samples} random states")
     rng = np.random.default_rng(20130185)
     lo, hi = params.workspace_bounds
     ra = rng.uniform(lo, hi, (agreement_samples, 3)) + params.c
     rd, rdd = rng.uniform(-0.6, 0.6, (agreement_samples, 3)), rng.uniform(-4.0, 4.0, (agreement_samples, 3))
     tau_paper = paper_dynamics.inverse_dynamics(params, ra, rd, rdd).total
-    tau_engine = pinocchio_engine.inverse_dynamics(params, ra, rd, rdd)
     out["agreement_samples"] = agreement_samples
-    out["agreement_max_rel"] = (np.max(np.abs(tau_engine - tau_paper), axis=0) / np.max(np.abs(tau_paper), axis=0)).tolist()
-    back = pinocchio_engine.forward_dynamics(params, ra, rd, tau_paper)
-    out["round_trip_max_abs"] = float(np.max(np.abs(back - rdd)))
+    for name in names:
+        eng = multibody.engine(name)
+        tau_engine = eng.inverse_dynamics(params, ra, rd, rdd)
+        out[f"{name}_agreement_max_rel"] = (np.max(np.abs(tau_engine - tau_paper), axis=0)
+                                            / np.max(np.abs(tau_paper), axis=0)).tolist()
+        back = eng.forward_dynamics(params, ra, rd, tau_paper)
+        out[f"{name}_round_trip_max_abs"] = float(np.max(np.abs(back - rdd)))
+    out["agreement_max_rel"] = out["pinocchio_agreement_max_rel"]
+    out["round_trip_max_abs"] = out["pinocchio_round_trip_max_abs"]
 
     if validate:
         progress("icaro validate, every case (separate process)")
@@ -182,16 +204,21 @@ def format_table(r: dict) -> str:
         lines.append(f"| paper model, {variant}, batch of {r['samples']} (µs/sample) | {r[k]:.3g} | {rng(k)} |")
     lines.append(f"| paper model, full, one sample per call (µs/call) | {r['paper_full_single_us']:.3g} | "
                  f"{rng('paper_full_single_us')} |")
-    lines.append(f"| Pinocchio constrained inverse dynamics, {r['pinocchio_samples']} samples (µs/sample) | "
-                 f"{r['pinocchio_us']:.4g} | {rng('pinocchio_us')} |")
-    lines.append(f"| ratio Pinocchio / paper model, batch | {r['ratio_batch']:.0f} | |")
-    lines.append(f"| ratio Pinocchio / paper model, single sample | {r['ratio_single']:.1f} | |")
+    for name in r.get("engines", ["pinocchio"]):
+        who = DISPLAY_NAMES.get(name, name)
+        lines.append(f"| {who} constrained inverse dynamics, {r['pinocchio_samples']} samples of the harmonic "
+                     f"(µs/sample) | {r[name + '_us']:.4g} | {rng(name + '_us')} |")
+        lines.append(f"| ratio {who} / paper model, batch | {r[name + '_ratio_batch']:.0f} | |")
+        lines.append(f"| ratio {who} / paper model, single sample | {r[name + '_ratio_single']:.1f} | |")
     lines.append(f"| paper model, full, {r['big_samples']} samples (s) | {r['seconds_1e6']:.3g} | {rng('seconds_1e6')} |")
     lines.append(f"| peak memory of those {r['big_samples']} samples (MiB; inputs {r['input_mib_1e6']:.0f} MiB) | "
                  f"{r['peak_mib_1e6']:.0f} | |")
-    lines.append(f"| largest disagreement with Pinocchio, {r['agreement_samples']} random states (of max |τ|, "
-                 f"axes 1/2/3) | {' / '.join(f'{x:.2g}' for x in r['agreement_max_rel'])} | |")
-    lines.append(f"| forward-dynamics round trip, max |q̈ error| (m/s²) | {r['round_trip_max_abs']:.2g} | |")
+    for name in r.get("engines", ["pinocchio"]):
+        lines.append(f"| largest disagreement of {DISPLAY_NAMES.get(name, name)} with the paper model, {r['agreement_samples']} random "
+                     f"states (of max |τ|, axes 1/2/3) | "
+                     f"{' / '.join(f'{x:.2g}' for x in r[name + '_agreement_max_rel'])} | |")
+        lines.append(f"| {DISPLAY_NAMES.get(name, name)} forward-dynamics round trip, max |q̈ error| (m/s²) | "
+                     f"{r[name + '_round_trip_max_abs']:.2g} | |")
     if "validate_seconds" in r:
         lines.append(f"| `icaro validate`, every case, wall time (s; exit {r['validate_exit_code']}) | "
                      f"{r['validate_seconds']:.1f} | |")
