@@ -23,7 +23,7 @@ ENGINES = multibody.available_engines()
 def line_run(tmp_path_factory):
     """One run of the line case, every installed engine, forward dynamics included, no figures."""
     out = tmp_path_factory.mktemp("eng") / "out"
-    assert main(["validate", "line", "--samples", "60", "--no-reports", "--out", str(out)]) == 0
+    assert main(["validate", "line", "--samples", "100", "--no-reports", "--out", str(out)]) == 0
     return json.loads((out / "summary.json").read_text()), out
 
 
@@ -83,7 +83,7 @@ def test_reports_engines_section(line_run):
 
 def test_engines_option(tmp_path, capsys):
     out = tmp_path / "o"
-    assert main(["validate", "line", "--samples", "20", "--no-reports", "--no-forward", "--engines", "pinocchio",
+    assert main(["validate", "line", "--samples", "100", "--no-reports", "--no-forward", "--engines", "pinocchio",
                  "--out", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["engines"] == ["pinocchio"] and s["engine_agreement"] == {}
