@@ -11,23 +11,24 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 
 $(STAMP): pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,engines]'
 	touch $(STAMP)
 
 install: $(STAMP)
 
-## make test: the 1 % gate on every validation case, then the test suite (whose summary closes the output).
+## make test: the gates on every validation case (eq. 48 under 1 %, forward dynamics of the exact pair) with
+## all three engines (installed here with the `engines` extra), then the test suite (whose summary closes the output).
 test: $(STAMP)
-	$(BIN)/icaro validate --no-reports --out reports/gate
+	$(BIN)/icaro validate --no-reports --engines pinocchio,mujoco,drake --out reports/gate
 	$(BIN)/python -m pytest -q
 
-## make validate: the full validation suite and its reports (HTML, PDF, CSV, JSON) in $(OUT).
+## make validate: the full validation suite, all three engines, and its reports (HTML, PDF, CSV, JSON) in $(OUT).
 validate: $(STAMP)
-	$(BIN)/icaro validate --out $(OUT)
+	$(BIN)/icaro validate --engines pinocchio,mujoco,drake --out $(OUT)
 
-## make bench: speed and memory figures of the paper's model against Pinocchio.
+## make bench: speed and memory figures of the paper's model against the three engines.
 bench: $(STAMP)
-	$(BIN)/icaro bench --json reports/bench.json
+	$(BIN)/icaro bench --engines pinocchio,mujoco,drake --json reports/bench.json
 
 ## make identify: identify the inertial parameters from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)
