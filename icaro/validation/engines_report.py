@@ -79,7 +79,7 @@ def native_findings(summary: dict[str, Any]) -> list[str]:
         worst, case, axis = max(native)
         best = min(native)
         out.append(f"{name}: its native closed-chain answer misses the paper model by {fmt_num(100 * best[0])} % "
-                   f"to {fmt_num(100 * worst)} % of the peak force (eq. 48, worst on {case}, motor {axis}); the "
+                   f"to {fmt_num(100 * worst)} % (eq. 48 with its answer as tau_r; worst on {case}, motor {axis}); the "
                    f"same engine with the welds projected out ([S^T J_c^T][tau_a; lambda] = tau_tree) agrees to "
                    f"{max(projected):.2g}.")
     return out
