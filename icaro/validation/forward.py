@@ -30,15 +30,18 @@ within :data:`GATE_M` of the prescribed motion. Why 1 µm at STEP_S = 1 ms over 
   harmonic case it is ~1e-14 m (measured: 4e-14 m, and 16 times less per halving of h).
 - The rest-to-rest cases (line, circle) use a trapezoidal-jerk law: τ(t) has a kink wherever the
   jerk switches, and across a kink RK4 is only Simpson's rule on a function with a jump Δj in its
-  derivative, which costs at most Δj h² / 24 of velocity per switch. With the largest per-slider
-  jerk jump of the cases (the line's j_max = 7 m/s³ along (1, −1, 1)/√3, 4.0 m/s³ per slider, a
-  switch from +j to 0 or 0 to −j), at most 4 switches within the window and W = 0.5 s:
-  4 · 4.0 · (1e-3)² / 24 · 0.5 ≈ 3.4e-7 m (measured: ≤ 1.4e-8 m).
+  derivative, which costs at most Δj h² / 24 of velocity per switch. Over the window the open-loop
+  robot is a double integrator to within 0.5 % (measured on every case: a velocity error δv gives
+  at most 1.005 δv t of position), so the position error stays below n_s Δj h² W / 24. With the
+  largest per-slider jerk jump of the cases (the line's j_max = 7 m/s³ along (1, −1, 1)/√3, 4.0
+  m/s³ per slider), n_s = 4 switches allowed for (the line has 3 within the window, at t = 0,
+  0.2 and 0.43 s) and W = 0.5 s: 4 · 4.0 · (1e-3)² / 24 · 0.5 ≈ 3.4e-7 m (measured: 1.9e-9 m on the line, 1.4e-9 m on
+  the circle, and halving h halves it).
 
-So 1 µm is three times the worst-case integrator bound and 70 times the largest error seen, while a
-real model difference is far larger: a 5 % heavier link 2 moves the sliders by millimetres within
-the window (the tests hold it). MuJoCo (stiff soft welds) and Drake (discrete SAP, compliant welds,
-first order in h) are reported, not gated.
+So 1 µm is three times the worst-case integrator bound and 500 times the largest error seen, while
+a real model difference is far larger: a 5 % heavier link 2 moves the sliders by 4 mm within 0.2 s
+and 24 mm within the window (the tests hold it). MuJoCo (stiff soft welds) and Drake (discrete
+SAP, compliant welds, first order in h) are reported, not gated.
 """
 
 from __future__ import annotations
