@@ -150,3 +150,13 @@ def test_the_gate_tolerance_is_above_the_integrator_error_at_a_kink(params):
         devs.append(max(r["max_deviation_m"]))
     print("line, step 2 ms / 1 ms:", devs)
     assert devs[1] < devs[0] and devs[1] < 0.1 * forward.GATE_M
+
+
+def test_reports_carry_the_engines_section(tmp_path):
+    out = tmp_path / "r"
+    assert main(["validate", "line", "--samples", "100", "--no-forward", "--out", str(out)]) == 0
+    page = (out / "report.html").read_text()
+    assert "<h2 id='engines'>Multibody engines</h2>" in page and "Pairwise agreement" in page
+    natives = [n for n in ENGINES if n != "pinocchio"]  # Pinocchio has none (test_engines.py)
+    assert (out / "figures" / "line_native.png").exists() == bool(natives)
+    assert ("native closed-chain inverse dynamics" in page) == bool(natives)

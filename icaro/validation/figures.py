@@ -184,3 +184,31 @@ def case_figures(result: "CaseResult") -> dict[str, Figure]:
                                               title=f"{name}\ninertia term with M and with M' = diag M (eqs 49-51)"),
         "sketch": robot_sketch(result.params_paper, tr.qa, t=tr.t, title=name),
     }
+
+
+def native_figure(result: "CaseResult") -> Figure | None:
+    """The engines' native closed-chain answers against the right one, along one case: per motor,
+    the paper model's τ, each engine's projected τ (through its welds) and its native τ (e.g.
+    MuJoCo's ``mj_inverse`` at the sliders, Drake's ``CalcInverseDynamics``), N. None when no
+    engine of the run has a native answer."""
+    natives = {n: r for n, r in result.engines.items() if r.native is not None}
+    if not natives:
+        return None
+    t = result.trajectory.t
+    fig = Figure(figsize=(10.0, 6.0))
+    axes = fig.subplots(3, 1, sharex=True)
+    styles = ("--", ":", "-.")
+    for i, ax in enumerate(axes):
+        ax.plot(t, result.tau_paper[:, i], color="black", lw=2.2, label="paper model")
+        for k, (name, run) in enumerate(result.engines.items()):
+            ax.plot(t, run.tau[:, i], lw=1.0, ls=styles[k % 3], label=f"{name}, projected")
+        for k, (name, run) in enumerate(natives.items()):
+            ax.plot(t, run.native[:, i], lw=1.4, color=("tab:red", "tab:purple", "tab:brown")[k % 3],
+                    ls=styles[k % 3], label=f"{name}, native")
+        ax.set_ylabel(f"motor {i + 1} [N]")
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t [s]")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, ncol=6, loc="upper center", bbox_to_anchor=(0.5, 0.925))
+    return _finish(fig, f"{result.case.name}: the engines' native closed-chain inverse dynamics against the "
+                        "projected one and the paper model")

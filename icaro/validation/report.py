@@ -19,8 +19,8 @@ matplotlib.use("Agg")  # before anything imports pyplot: no display, fast raster
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from .figures import case_figures  # noqa: E402
-from .._report import CSS, png_bytes, text_page  # noqa: E402
+from .figures import case_figures, native_figure  # noqa: E402
+from .._report import CSS, img_figure, png_bytes, text_page  # noqa: E402
 from .findings import fmt_num, fmt_pct  # noqa: E402
 from .engines_report import engines_html, engines_pages  # noqa: E402
 
@@ -34,6 +34,12 @@ FIGURE_CAPTIONS = {
                      "eq. 51 error.",
     "sketch": "The robot at a few instants, the platform's path and the workspace cube (frame {0}).",
 }
+
+
+NATIVE_CAPTION = ("The engines' own closed-chain inverse dynamics (native: MuJoCo's mj_inverse at the sliders, "
+                  "Drake's CalcInverseDynamics), each engine's answer projected through its welds, and the paper "
+                  "model, along the first case: the projected answers lie on the paper model's, the native ones "
+                  "miss the share the welds carry.")
 
 
 TABLE_HEADER = ("case", "gated", "samples", "max eq.48 [%] (1/2/3)", "mean eq.48 [%]", "result",
@@ -127,7 +133,7 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
     return fig
 
 
-def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
+def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]], native_png: bytes | None = None) -> str:
     e = html.escape
     ok = summary.get("gate_eq48_passed", summary["passed"])
     fg = summary.get("forward_gate", {})
@@ -158,6 +164,8 @@ def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]]) -> str:
                                      for k, v in enumerate(row)) + "</tr>")
     out.append("</table>")
     out.append(engines_html(summary))
+    if native_png is not None:
+        out.append(img_figure(native_png, NATIVE_CAPTION, alt="native closed-chain inverse dynamics"))
     for name, c in summary["cases"].items():
         out.append(f"<h2 id='{e(name)}'>{e(name)}: {e(c['title'])}</h2>")
         if c.get("description"):
@@ -192,6 +200,13 @@ def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence
         pdf.savefig(text_page("The paper's findings (docs/model.md section 6) and ours", blocks))
         for page in engines_pages(summary):
             pdf.savefig(page)
+        native_png = None
+        shown = next((r for r in results if any(e.native is not None for e in r.engines.values())), None)
+        if shown is not None:
+            fig = native_figure(shown)
+            native_png = png_bytes(fig)
+            (folder / "figures" / f"{shown.case.name}_native.png").write_bytes(native_png)
+            pdf.savefig(fig)
         for r in results:
             pngs[r.case.name] = {}
             for key, fig in case_figures(r).items():
@@ -201,4 +216,4 @@ def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence
                 pdf.savefig(fig)
         info = pdf.infodict()
         info["Title"] = "I.Ca.Ro. validation report"
-    (folder / "report.html").write_text(_html(summary, pngs), encoding="utf-8")
+    (folder / "report.html").write_text(_html(summary, pngs, native_png), encoding="utf-8")
