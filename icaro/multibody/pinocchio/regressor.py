@@ -106,7 +106,7 @@ def tree_parameters(params: Params) -> np.ndarray:
 def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
     r"""Y_a with τ_a = Y_a π_tree, shape (3, 10 n_joints) or (N, 3, 10 n_joints) (module docstring).
 
-    Per sample: the Newton closure (warm-started) gives (q, v, \dot v), ``pin.computeJointTorqueRegressor``
+    Per sample: the Newton closure (from its geometric guess) gives (q, v, \dot v), ``pin.computeJointTorqueRegressor``
     gives Y_tree, and the 15 x 15 system [Sᵀ J_cᵀ] maps it to the actuators.
     """
     a_qa, single = as_samples("qa", qa)
@@ -120,10 +120,8 @@ def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: objec
     system = np.zeros((model.nv, n_act + robot.n_constraints))
     system[robot.actuated, np.arange(n_act)] = 1.0
     out = np.empty((a_qa.shape[0], n_act, 10 * (model.njoints - 1)))
-    warm = None
     for k in range(a_qa.shape[0]):
-        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], warm_start=warm, index=k)
-        warm = s
+        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], index=k)
         Y_tree = pin.computeJointTorqueRegressor(model, data, s.q, s.v, s.a)
         system[:, n_act:] = s.jacobian.T
         out[k] = np.linalg.solve(system, Y_tree)[:n_act]
