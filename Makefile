@@ -36,3 +36,13 @@ identify: $(STAMP)
 
 clean:
 	rm -rf $(VENV) reports/latest reports/gate reports/bench.json reports/identify
+
+## make control: the control study (every case x controller in closed loop: the paper's model in the
+## controllers, the Pinocchio model as the robot) and its reports (HTML, PDF, CSV, JSON) in reports/control.
+.PHONY: control clean-control
+control: $(STAMP)
+	$(BIN)/icaro control --out reports/control
+
+clean: clean-control
+clean-control:
+	rm -rf reports/control

@@ -5,6 +5,7 @@
     icaro urdf                  write the URDF (and its closure sidecar) of a parameter set
     icaro bench                 time the paper's model against the multibody engines
     icaro identify              identify the inertial parameters from (simulated) measurements
+    icaro control [CASE ...]    the control study: the paper's model in the controllers, the engine as the robot
 
 ``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
 the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
@@ -15,6 +16,7 @@ terminated (SIGTERM). An interrupted or terminated run leaves its previous outpu
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import signal
 import sys
@@ -26,6 +28,7 @@ from .errors import IcaroError
 
 DEFAULT_OUT = Path("reports/latest")
 DEFAULT_IDENTIFY_OUT = Path("reports/identify")
+DEFAULT_CONTROL_OUT = Path("reports/control")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -170,12 +173,84 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_identify)
 
 
+def _number(low: float, *, strict: bool) -> Callable[[str], float]:
+    """A finite float > low (``strict``) or >= low."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or (value <= low if strict else value < low):
+            raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} {low:g}, got {text!r}")
+        return value
+
+    parse.__name__ = f"number {'>' if strict else '>='} {low:g}"
+    return parse
+
+
+def _names(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
+    return names
+
+
+def _step_check(text: str) -> str | list[str]:
+    return text if text in ("all", "none") else _names(text)
+
+
+def _add_control(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("control", help="the control study: the paper's model in the controllers, the engine as the robot",
+                       description="Closed-loop simulations: controllers built on the paper's model (PD, PD + gravity, "
+                                   "PD + feedforward, computed torque in its three variants) drive the Pinocchio "
+                                   "model, standing in for the robot, along the validation motions, at a fixed "
+                                   "rate with a zero-order hold and the motors' force limit. One progress line per "
+                                   "run on stderr; the RMS table and the paper's claims on stdout. Exit 0 when the "
+                                   "study ran (a run that leaves the workspace is reported, not an error), 2 on "
+                                   "bad input.")
+    p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: every case)")
+    p.add_argument("--controllers", type=_names, default=None, metavar="NAME[,NAME...]",
+                   help="comma-separated controllers (default: all of pd, pd_gravity, feedforward, "
+                        "computed_torque_full, computed_torque_no_coriolis, computed_torque_diagonal_mass)")
+    p.add_argument("--plant-params", type=_path, default=None, metavar="FILE",
+                   help="parameter file of the robot stand-in (default: the reference set, crosses included)")
+    p.add_argument("--model-params", type=_path, default=None, metavar="FILE",
+                   help="parameter file the controllers believe (default: the reference set without the U-joint "
+                        "crosses, the paper's model as the paper has it)")
+    p.add_argument("--rate", type=_number(0, strict=True), default=1000.0, metavar="HZ",
+                   help="controller rate (default 1000)")
+    p.add_argument("--out", type=_path, default=DEFAULT_CONTROL_OUT, metavar="DIR",
+                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_CONTROL_OUT})")
+    p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
+                   help="worker processes for the independent runs (default 2)")
+    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+    p.add_argument("--natural-frequency", type=_number(0, strict=True), default=10.0, metavar="HZ",
+                   help="closed-loop natural frequency f_n = omega_n / 2 pi of every controller (default 10)")
+    p.add_argument("--damping", type=_number(0, strict=True), default=1.0, metavar="ZETA",
+                   help="closed-loop damping of every controller (default 1, critical)")
+    p.add_argument("--encoder-resolution", type=_number(0, strict=False), default=0.0, metavar="M",
+                   help="quantisation of the measured slider positions, m per count (default 0: exact)")
+    p.add_argument("--position-noise", type=_number(0, strict=False), default=0.0, metavar="M",
+                   help="standard deviation of the position noise, m (default 0)")
+    p.add_argument("--velocity-noise", type=_number(0, strict=False), default=0.0, metavar="M_PER_S",
+                   help="standard deviation of the velocity noise, m/s (default 0)")
+    p.add_argument("--seed", type=_int_at_least(0), default=0, metavar="N", help="seed of the noise (default 0)")
+    p.add_argument("--duration-cap", type=_number(0, strict=True), default=None, metavar="S",
+                   help="stop every case at this time, s (default: the whole motion)")
+    p.add_argument("--step-check", type=_step_check, default=None, metavar="NAME[,NAME...]|all|none",
+                   help="controllers whose runs are repeated at half the plant step, on every case, to show "
+                        "the step is fine enough (default: pd,computed_torque_full, the largest and the "
+                        "smallest errors; all: every run, about 1.6 times slower)")
+    p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
+    p.set_defaults(func=cmd_control)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
     parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify):
+    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control):
         add(sub)
     return parser
 
@@ -274,6 +349,52 @@ def cmd_identify(args: argparse.Namespace) -> int:
         write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
     print(format_table(summary))
     print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+def cmd_control(args: argparse.Namespace) -> int:
+    from ._output import check_output_directory, output_directory
+    from .control.controllers import CONTROLLERS, Gains, check_names
+    from .control.plant import Sensor
+    from .control.study import DEFAULT_STEP_CHECK, StudyConfig
+    from .params import load_params
+    from .validation.cases import load_cases
+
+    # Every input is checked before any simulation, so bad input fails fast with exit 2.
+    start = time.perf_counter()
+    check_output_directory(args.out)
+    plant_params = load_params(args.plant_params)
+    if args.model_params is not None:
+        model_params = load_params(args.model_params)
+    else:  # the paper's model as the paper has it: the U-joint crosses neglected
+        reference_set = load_params()
+        model_params = dataclasses.replace(reference_set.without("cross"),
+                                           source=f"{reference_set.source} without the U-joint crosses")
+    cases = load_cases(args.cases, cases_dir=args.cases_dir)
+    controllers = check_names(args.controllers or list(CONTROLLERS))
+    if args.step_check is None:
+        step_check: str | tuple[str, ...] = DEFAULT_STEP_CHECK
+    elif args.step_check in ("all", "none"):
+        step_check = "all" if args.step_check == "all" else ()
+    else:
+        step_check = check_names(args.step_check)
+    config = StudyConfig(rate_hz=args.rate, gains=Gains(omega_n=2 * math.pi * args.natural_frequency, zeta=args.damping),
+                         sensor=Sensor(position_resolution_m=args.encoder_resolution,
+                                       position_noise_m=args.position_noise,
+                                       velocity_noise_m_s=args.velocity_noise, seed=args.seed),
+                         duration_cap_s=args.duration_cap, step_check=step_check)
+
+    from .control.report import format_table
+    from .control.study import run_study, write_outputs
+
+    with output_directory(args.out, command="control") as tmp:
+        summary, outputs, _ = run_study(cases, controllers, plant_params, model_params, config, jobs=args.jobs,
+                                        csv_folder=tmp, progress=_progress)
+        write_outputs(tmp, summary, outputs, reports=not args.no_reports, progress=_progress, started=start)
+    print(format_table(summary))
+    t = summary["timing_s"]
+    print(f"outputs in {args.out} (simulations {t['simulations']:.1f} s on {args.jobs} process(es), "
+          f"total {t['total']:.1f} s)")
     return 0
 
 
