@@ -29,9 +29,10 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import multiprocessing
 import shutil
+import signal
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Callable, NamedTuple, Sequence
@@ -448,6 +449,12 @@ def parameter_differences(plant_params: Params, model_params: Params) -> dict[st
     return out
 
 
+def _worker_signals() -> None:
+    """In a worker: SIGTERM ends it quietly (the pool's terminate), Ctrl-C is the main process's."""
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_params: Params, model_params: Params,
               config: StudyConfig | None = None, *, jobs: int = 1, csv_folder: Path | None = None,
               progress: Callable[[str], None] | None = None) -> tuple[dict[str, Any], list[RunOutput],
@@ -500,8 +507,11 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
         for task in tasks:
             done(_run_one(task))
     else:
-        with ProcessPoolExecutor(max_workers=min(jobs, len(tasks))) as pool:
-            for o in pool.map(_run_one, tasks):
+        # multiprocessing's Pool, not concurrent.futures: leaving the block terminates the workers,
+        # so on an error, Ctrl-C or SIGTERM none of them runs on (or writes into csv_folder) after
+        # the caller has removed its temporary outputs.
+        with multiprocessing.get_context().Pool(min(jobs, len(tasks)), initializer=_worker_signals) as pool:
+            for o in pool.imap_unordered(_run_one, tasks, chunksize=1):
                 done(o)
     for dup, orig in same_as.items():
         outputs += [o._replace(case=dup) for o in outputs if o.case == orig]
