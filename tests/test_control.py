@@ -358,3 +358,23 @@ def test_a_foreign_output_folder_is_refused(tmp_path, capsys):
     code, _, err = _cli(["control", "line", "--duration-cap", "0.01", "--out", str(out)], capsys)
     assert code == 2 and "was not written by icaro" in err
     assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_sigterm_mid_study_leaves_no_outputs_and_no_workers(tmp_path):
+    """Terminated while its workers run: exit 143, no output folder, no temporary, no worker left
+    writing into it (the pool is terminated before the temporary folder is removed)."""
+    import os
+    import signal
+    import time
+
+    icaro_bin = Path(sys.executable).with_name("icaro")
+    proc = subprocess.Popen([str(icaro_bin), "control", "--duration-cap", "1.0", "--jobs", "2", "--out", "out"],
+                            cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    line = proc.stderr.readline()  # the first run is done: the others are in the workers
+    assert line.startswith("[1/"), line
+    proc.send_signal(signal.SIGTERM)
+    rest = proc.stderr.read()
+    assert proc.wait(timeout=60) == 143
+    assert "terminated" in rest and "Traceback" not in rest
+    time.sleep(0.5)  # a stray worker would write its CSV within a run's time
+    assert os.listdir(tmp_path) == []
