@@ -240,7 +240,7 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--step-check", type=_step_check, default=None, metavar="NAME[,NAME...]|all|none",
                    help="controllers whose runs are repeated at half the plant step, on every case, to show "
                         "the step is fine enough (default: pd,computed_torque_full, the largest and the "
-                        "smallest errors; all: every run, about twice as long)")
+                        "smallest errors; all: every run, about 1.5 times the work)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
     p.set_defaults(func=cmd_control)
 
