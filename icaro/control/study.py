@@ -12,9 +12,11 @@ samples land on both ends of the motion, as ``case.trajectory`` samples them; T 
 is in the summary.
 
 The plant step: h = T / substeps with the fewest substeps making h ≤ ``max_plant_step_s`` (1 ms: one
-RK4 step per period at 1 kHz). Every run is repeated with h / 2 (same controller instants, same
-noise), and the summary gives the largest relative change of the RMS and max errors per slider:
-the evidence that the plant's own integration error is far below the tracking errors compared.
+RK4 step per period at 1 kHz). The runs of the controllers of ``StudyConfig.step_check`` (by
+default PD and full computed torque; "all": every run) are repeated with h / 2 (same controller
+instants, same noise), and the summary gives the largest relative change of their RMS and max
+errors per slider: the evidence that the plant's own integration error is far below the tracking
+errors compared.
 
 Output folder::
 
@@ -397,6 +399,7 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
                                     if "compute_us" in by[(r.name, ctrl)].metrics]))
              for ctrl in controllers}
     period_us = 1e6 / config.rate_hz
+    kp, kd = config.gains.decentralised(model_params)
     return {
         "plant_params": plant_params.source,
         "model_params": model_params.source,
@@ -406,8 +409,7 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
         "rate_hz": config.rate_hz,
         "gains": {"omega_n_rad_s": config.gains.omega_n, "natural_frequency_hz": config.gains.omega_n / (2 * math.pi),
                   "zeta": config.gains.zeta, "kp_1_s2": config.gains.kp, "kd_1_s": config.gains.kd,
-                  "decentralised_kp_n_m": make_controller("pd", model_params, config.gains).kp.tolist(),
-                  "decentralised_kd_n_s_m": make_controller("pd", model_params, config.gains).kd.tolist(),
+                  "decentralised_kp_n_m": kp.tolist(), "decentralised_kd_n_s_m": kd.tolist(),
                   "rule": "same closed-loop omega_n and zeta for all: computed torque kp = omega_n^2, "
                           "kd = 2 zeta omega_n; decentralised Kp_i = M_ii(home) omega_n^2, "
                           "Kd_i = 2 zeta omega_n M_ii(home), M the paper model's on the model set"},
