@@ -319,6 +319,10 @@ def test_the_outputs_follow_the_schema(two_runs):
     # paper_fidelity has the harmonic motion and, under the default sets, the same parameters.
     assert s["case_info"]["paper_fidelity"]["same_runs_as"] == "harmonic"
     assert s["cases"]["paper_fidelity"] == s["cases"]["harmonic"]
+    # The crosses the model neglects only translate: the engine holds them at home with their weight
+    # along each axis, 3 m_cross |g| / sqrt 3 per motor (gravity along -(1, 1, 1)).
+    cross = icaro.load_params().body("cross").mass
+    np.testing.assert_allclose(s["gravity_gap_at_home"]["force_n"], 3 * cross * 9.81 / np.sqrt(3), rtol=1e-9)
     assert s["plant_step_s"] == pytest.approx(1e-3, rel=1e-3)
     assert s["step_halving_max_relative_change"] < 0.01
     assert s["controller_cost_us"]["computed_torque_full"] > 0

@@ -139,6 +139,12 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
     mismatch = ("The plant and the model carry the same parameters: only the hold, the integrator and the "
                 "sensor stand between the model and the robot." if not diff else
                 "The plant differs from what the controllers believe: " + "; ".join(masses + others) + ".")
+    gap = summary.get("gravity_gap_at_home")
+    if gap and max(abs(x) for x in gap["force_n"]) > 1e-6:
+        mismatch += (f" At rest at home the controllers miss {max(abs(x) for x in gap['force_n']):.3g} N per motor "
+                     f"(the engine's static forces less the model's G), which computed torque turns into a static "
+                     f"error of {um(max(gap['static_error_m']))} µm per slider (M^-1 dG / omega_n^2): the size of "
+                     "the model-based controllers' errors here.")
     lines = [
         f"Plant (the robot): {summary['plant']}, parameters {summary['plant_params']}.",
         f"Controllers: the paper's model (screw theory + virtual work, eq. 47; eqs 49, 50 for the variants) on "

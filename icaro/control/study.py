@@ -43,7 +43,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..params import Params
-from ..paper.dynamics import inverse_dynamics
+from ..paper.dynamics import inverse_dynamics, mass_matrix
 from ..validation.trajectories import MIN_SAMPLES
 from .controllers import CONTROLLERS, Gains, check_names, make_controller
 from .plant import LoopResult, PinocchioPlant, Sensor, closed_loop
@@ -416,6 +416,7 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
         "sensor": asdict(config.sensor),
         "max_force_n": plant_params.max_force,
         "plant_vs_model": parameter_differences(plant_params, model_params),
+        "gravity_gap_at_home": gravity_gap(plant_params, model_params, config.gains),
         "plant_step_s": config.max_plant_step_s if not refs else
         float(refs[0].t[1] - refs[0].t[0]) / config.substeps(float(refs[0].t[1] - refs[0].t[0])),
         "step_halving_max_relative_change": max(changes) if changes else None,
@@ -455,6 +456,23 @@ def _worker_signals() -> None:
     """In a worker: SIGTERM ends it quietly (the pool's terminate), Ctrl-C is the main process's."""
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def gravity_gap(plant_params: Params, model_params: Params, gains: Gains) -> dict[str, list[float]]:
+    """What the controllers miss at rest at home, and the error it costs: ΔG, the force holding the
+    plant at home (the engine's constrained inverse dynamics at q̇_a = q̈_a = 0) less the paper
+    model's G on the model set, N per motor; and e = M̂⁻¹ ΔG / ω_n², m, the static error computed
+    torque is left with (ë + k_d ė + k_p e = M̂⁻¹ ΔG), M̂ the model's mass matrix at home. When the
+    sets differ by bodies that only weigh, like the crosses, this is the size of the model-based
+    controllers' errors."""
+    from ..multibody.pinocchio import inverse_dynamics as engine_inverse_dynamics
+
+    home = np.asarray(model_params.workspace_center, dtype=float) + model_params.c
+    zero = np.zeros(3)
+    gap = np.asarray(engine_inverse_dynamics(plant_params, home, zero, zero)) - \
+        inverse_dynamics(model_params, home, zero, zero).total
+    e = np.linalg.solve(mass_matrix(model_params, home), gap) / gains.kp
+    return {"force_n": gap.tolist(), "static_error_m": np.abs(e).tolist()}
 
 
 def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_params: Params, model_params: Params,
