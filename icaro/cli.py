@@ -324,7 +324,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
     result = bench.run(params, samples=args.samples, repeats=args.repeats, pinocchio_samples=args.pinocchio_samples,
                        big_samples=args.big_samples, validate=not args.no_validate, engines=engines,
                        progress=lambda s: _progress(f"[bench] {s}"))
+    from .control.bench import format_rows, loop_costs
+
+    _progress("[bench] control loop: every controller's call, one plant period")
+    result["control"] = loop_costs(params.without("cross"), params, repeats=max(2, args.repeats // 2))
     print(bench.format_table(result))
+    print("\n".join(format_rows(result["control"])))
     if args.json is not None:
         write_output_file(args.json, json.dumps({"written_by": "icaro bench", **result}, indent=2) + "\n",
                           signature=bench.JSON_SIGNATURE, flag="--json")

@@ -21,7 +21,15 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert data["ratio_batch"] == data["pinocchio_us"] / data["paper_full_batch_us"]
     assert len(data["agreement_max_rel"]) == 3 and max(data["agreement_max_rel"]) < 1e-9
     assert data["round_trip_max_abs"] < 1e-8
-    assert "| ratio Pinocchio / paper model, batch |" in capsys.readouterr().out
+    from icaro.control.controllers import CONTROLLERS
+
+    ctl = data["control"]  # the control loop's cost per step, in the same run
+    assert set(ctl["controllers"]) == set(CONTROLLERS) and ctl["plant_step_us"] > 0
+    assert all(c["us_per_call"] > 0 and c["share_of_period"] == c["us_per_call"] / 1000.0
+               for c in ctl["controllers"].values())
+    printed = capsys.readouterr().out
+    assert "| ratio Pinocchio / paper model, batch |" in printed
+    assert "| controller computed_torque_full, one call of the 1000 Hz loop" in printed
 
 
 def test_bench_rejects_bad_sizes(capsys):
