@@ -34,3 +34,16 @@ def same_shape(names: tuple[str, ...], arrays: tuple[np.ndarray, ...]) -> None:
             raise InputError(
                 f"argument '{n}': expected the same shape as '{names[0]}' {arrays[0].shape}, got {a.shape}"
             )
+
+
+def as_motion(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """(qa, qda, qdda) as float arrays of shape (N, 3), and whether they were single states.
+
+    Raises:
+        InputError: as :func:`as_states`, or the three shapes differ.
+    """
+    a, single = as_states("qa", qa)
+    ad, _ = as_states("qda", qda)
+    add, _ = as_states("qdda", qdda)
+    same_shape(("qa", "qda", "qdda"), (a, ad, add))
+    return a, ad, add, single

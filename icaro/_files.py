@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import tempfile
 import tomllib
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from .errors import IcaroError
 
@@ -73,3 +77,25 @@ def write_atomic(path: str | Path, text: str) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+def _json_ready(x: Any) -> Any:
+    """numpy scalars and arrays to Python numbers and lists; non-finite floats to the strings
+    "nan", "inf", "-inf" (JSON has no such numbers; a reader still sees they are not finite)."""
+    if isinstance(x, dict):
+        return {str(k): _json_ready(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_json_ready(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return _json_ready(x.tolist())
+    if isinstance(x, (np.floating, np.integer, np.bool_)):
+        x = x.item()
+    if isinstance(x, float) and not math.isfinite(x):
+        return str(x)
+    return x
+
+
+def to_json(data: Any) -> str:
+    """``data`` as indented JSON text ending in a newline (see :func:`_json_ready`); anything
+    else that JSON cannot hold is written as its ``str``."""
+    return json.dumps(_json_ready(data), indent=2, default=str, allow_nan=False) + "\n"

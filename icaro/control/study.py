@@ -29,7 +29,6 @@ Output folder::
 from __future__ import annotations
 
 import hashlib
-import json
 import math
 import multiprocessing
 import shutil
@@ -41,6 +40,7 @@ from typing import Any, Callable, NamedTuple, Sequence
 
 import numpy as np
 
+from .._files import to_json
 from ..errors import InputError
 from ..params import Params
 from ..paper.dynamics import inverse_dynamics, mass_matrix
@@ -575,22 +575,8 @@ def rms_table_frame(summary: dict[str, Any]):
     return frame
 
 
-def _json_default(x: Any) -> Any:
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    return str(x)
 
 
-def _clean(x: Any) -> Any:
-    if isinstance(x, float) and not math.isfinite(x):
-        return str(x)
-    if isinstance(x, dict):
-        return {k: _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    return x
 
 
 def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOutput], *, reports: bool = True,
@@ -618,7 +604,7 @@ def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOu
     if started is not None:
         timing["total"] = time.perf_counter() - started
     (folder / "summary.json").write_text(
-        json.dumps(_clean(summary), indent=2, default=_json_default, allow_nan=False) + "\n", encoding="utf-8")
+        to_json(summary), encoding="utf-8")
 
 
 __all__ = ["CSV_COLUMNS", "CaseReference", "RunOutput", "StudyConfig", "case_reference", "claims",

@@ -21,6 +21,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .._files import to_json
 from ..errors import IcaroError
 from ..paper.kinematics import actuated_from_platform, leg_geometry
 from ..params import Params
@@ -272,11 +273,10 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
                 reports: bool = True) -> None:
     """summary.json, base_parameters.csv and (unless ``reports`` is false) the figures and reports."""
     import csv
-    import json
     from pathlib import Path
 
     folder = Path(folder)
-    (folder / "summary.json").write_text(json.dumps(_clean(summary), indent=2) + "\n", encoding="utf-8")
+    (folder / "summary.json").write_text(to_json(summary), encoding="utf-8")
     with open(folder / "base_parameters.csv", "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(["name", "combination", "true", "identified", "sigma", "reference"])
@@ -289,17 +289,6 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
         write_reports(folder, summary, arrays, model_params)
 
 
-def _clean(x: Any) -> Any:
-    """JSON-ready: numpy scalars to floats, non-finite floats to strings."""
-    if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    if isinstance(x, (np.floating, np.integer)):
-        x = x.item()
-    if isinstance(x, float) and not np.isfinite(x):
-        return str(x)
-    return x
 
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "format_table",

@@ -37,7 +37,7 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 
 from . import virtual_work
-from .._arrays import as_states, same_shape
+from .._arrays import as_states, same_shape, as_motion
 from ..errors import InputError
 from .kinematics import check_reach
 from ..params import Params
@@ -215,14 +215,6 @@ def _is_one_state(qa: object) -> bool:
         return False
 
 
-def _states(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
-    qa, single = as_states("qa", qa)
-    qda, _ = as_states("qda", qda)
-    qdda, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (qa, qda, qdda))
-    return qa, qda, qdda, single
-
-
 def inverse_dynamics(
     params: Params,
     qa: object,
@@ -256,7 +248,7 @@ def inverse_dynamics(
     k, gravity = _constants(params)
     if _is_one_state(qa):
         return _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant)
-    qa, qda, qdda, single = _states(qa, qda, qdda)
+    qa, qda, qdda, single = as_motion(qa, qda, qdda)
     out = np.empty((4,) + qa.shape)
     for start in range(0, qa.shape[0], CHUNK):
         sl = slice(start, start + CHUNK)
@@ -311,7 +303,7 @@ def _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant) -> Forces:
     except (TypeError, ValueError):
         ok = False
     if not ok:
-        _states(qa, qda, qdda)  # raises the error the batch path gives
+        as_motion(qa, qda, qdda)  # raises the error the batch path gives
     diagonal = variant == "diagonal_mass"
     c = k.c
     M, V, G = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
@@ -388,7 +380,7 @@ def inverse_dynamics_by_bodies(
     of magnitude slower.
     """
     _check_variant(variant)
-    qa, qda, qdda, single = _states(qa, qda, qdda)
+    qa, qda, qdda, single = as_motion(qa, qda, qdda)
     kin = body_kinematics(params, qa, qda)
     m = body_masses(params)
     M = virtual_work.mass_matrix(kin.jacobian, m, kin.inertia)

@@ -14,13 +14,13 @@ Output folder layout (written through :func:`icaro._output.output_directory`)::
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from .._files import to_json
 from .._output import output_directory
 from .._resources import available_memory
 from ..multibody import REFERENCE_ENGINE
@@ -114,23 +114,8 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     )
 
 
-def _json_default(x: Any) -> Any:
-    if isinstance(x, (np.floating, np.integer)):
-        return x.item()
-    if isinstance(x, np.ndarray):
-        return x.tolist()
-    return str(x)
 
 
-def _clean(x: Any) -> Any:
-    """Non-finite floats are not JSON: write them as the strings "nan", "inf" (and still fail)."""
-    if isinstance(x, float) and not np.isfinite(x):
-        return str(x)
-    if isinstance(x, dict):
-        return {k: _clean(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_clean(v) for v in x]
-    return x
 
 
 def run_validation(cases: Sequence[Case], params: Params, multibody_params: Params | None = None, *,
@@ -196,5 +181,5 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
             write_reports(tmp, summary, results)
         summary["timing_s"]["total"] = time.perf_counter() - start
         (tmp / "summary.json").write_text(
-            json.dumps(_clean(summary), indent=2, default=_json_default, allow_nan=False) + "\n", encoding="utf-8")
+            to_json(summary), encoding="utf-8")
     return summary

@@ -30,7 +30,7 @@ import numpy as np
 
 from ...errors import InputError
 from ...params import Params
-from ..._arrays import as_states, same_shape
+from ..._arrays import as_states, same_shape, as_motion
 from ..interface import Simulation, TauFunction
 from .closure import Workspace, assemble, check_stroke, check_workspace, weld_residual
 from .model import build_model
@@ -56,10 +56,7 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
         InputError: wrong shapes or non-finite values.
         ReachError / ClosureError: a sample the closure cannot reach (message names its index).
     """
-    a_qa, single = as_states("qa", qa)
-    a_qd, _ = as_states("qda", qda)
-    a_qdd, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_model(params)
     ws = Workspace(robot)
     m, d = ws.model, ws.data
@@ -134,10 +131,7 @@ def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: objec
 
     Args / Returns / Raises: as :func:`inverse_dynamics` (N, shape of ``qa``).
     """
-    a_qa, single = as_states("qa", qa)
-    a_qd, _ = as_states("qda", qda)
-    a_qdd, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_model(params)
     ws = Workspace(robot)
     m, d = ws.model, ws.data

@@ -22,7 +22,7 @@ import pinocchio as pin
 
 from ...errors import ClosureError, InputError
 from ...params import Params
-from ..._arrays import as_states as as_samples, same_shape
+from ..._arrays import as_states as as_samples, same_shape, as_motion
 from ..interface import Simulation, TauFunction
 from .closure import close_sample, _check_stroke, _check_workspace
 from .loader import RobotModel, build_model
@@ -57,10 +57,7 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
         InputError: wrong shapes or non-finite values.
         ReachError / ClosureError: a sample the closure cannot reach (message names its index).
     """
-    a_qa, single = as_samples("qa", qa)
-    a_qd, _ = as_samples("qda", qda)
-    a_qdd, _ = as_samples("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_model(params)
     model, A, P = robot.model, robot.actuated, robot.passive
     data, _ = robot.create_data()
