@@ -1,4 +1,4 @@
-"""Identification (issue 12): the regressor of the paper's model, the base parameters against the
+"""Identification: the regressor of the paper's model, the base parameters against the
 Pinocchio engine's projected regressor, and the experiment (noise-free and noisy)."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Model-based control of I.Ca.Ro. (issue 11): controllers built on the paper's model drive the
+"""Model-based control of I.Ca.Ro.: controllers built on the paper's model drive the
 independent Pinocchio model, standing in for the robot, along the validation motions.
 
 Modules, imports pointing one way (study -> plant, controllers -> interface):

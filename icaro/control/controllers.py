@@ -100,7 +100,7 @@ class Gains:
     def decentralised(self, model_params: Params) -> tuple[np.ndarray, np.ndarray]:
         r"""(K_p, K_d) of a decentralised controller, N/m and N s/m, shape (3,) each:
         K_p,i = M̂_ii ω_n², K_d,i = 2ζω_n M̂_ii, M̂ the paper model's mass matrix (eq. 47) at home,
-        q_a = p_home + c (1, 1, 1) (eq. 17)."""
+        q_a = p_home + c (1, 1, 1) (the Cartesian robot: J_x = J_q = I, eqs 17-19; docs/model.md section 2)."""
         home = np.asarray(model_params.workspace_center, dtype=float) + model_params.c
         m_ii = np.diag(mass_matrix(model_params, home)).copy()
         return m_ii * self.kp, m_ii * self.kd

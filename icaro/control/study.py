@@ -144,7 +144,7 @@ def case_reference(case: Any, plant_params: Params, model_params: Params, config
     case's ``multibody_neglects``, the model set without its ``paper_model_neglects`` (as
     ``icaro validate`` applies them).
 
-    The platform reference is p_ref = q_ref − c (1, 1, 1): the robot is Cartesian (eq. 17,
+    The platform reference is p_ref = q_ref − c (1, 1, 1): the robot is Cartesian (eqs 17-19,
     J_x = J_q = I), with the model set's c.
 
     Raises:
@@ -286,8 +286,8 @@ def run_csv_path(folder: Path, case: str, controller: str) -> Path:
 
 def claims(summary_cases: dict[str, dict[str, Any]],
            case_info: dict[str, dict[str, Any]] | None = None) -> list[dict[str, Any]]:
-    """The paper's three claims about control (its conclusions and section 6, as issue 11 quotes
-    them) beside our measured answers.
+    """The paper's three claims about control (its conclusions and section 6, in its
+    words) beside our measured answers.
 
     Each ratio is the RMS tracking error norm of one controller over another's, on
     :data:`CLAIM_CASE` when it was run (else the first case), with the range over every case.

@@ -1,1 +1,1 @@
-"""Identification of I.Ca.Ro.'s inertial parameters from measured motor forces (issue 12)."""
+"""Identification of I.Ca.Ro.'s inertial parameters from measured motor forces."""

@@ -195,9 +195,9 @@ def cross_validate(name: str, grid: Grid, paper_params: Params, engine_params: P
 
     Keys: those of :func:`engine_from_paper` (paper → engine), ``"paper_from_engine"`` (engine →
     paper), ``"step_s"``, ``"window_s"``, ``"gated"`` (this engine on a gated case is the exact
-    pair), ``"tolerance_m"`` (:data:`GATE_M`), ``"passed"`` (both directions within it; reported
+    pair), ``"tolerance_m"`` (:data:`GATE_M`), ``"within_tolerance"`` (both directions within it; reported
     for every engine, binding for the gated ones) and ``"error"`` (a simulation that failed, e.g.
-    left the workspace: then ``"passed"`` is false).
+    left the workspace: then ``"within_tolerance"`` is false).
     """
     out: dict[str, Any] = {"step_s": grid.step, "window_s": grid.steps * grid.step,
                            "gated": bool(gated and name in GATED_ENGINES), "tolerance_m": GATE_M}

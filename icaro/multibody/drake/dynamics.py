@@ -98,9 +98,11 @@ def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: objec
     """What Drake's ``CalcInverseDynamics`` returns at the sliders for the assembled motion, N.
 
     The tree's generalised forces at the three actuated joints for the closed-loop (q, v, v̇), with
-    gravity: Drake's API knows nothing of the welds, so the platform hangs on leg 1 alone and legs 2
-    and 3 carry only themselves. This is the answer a user gets silently; reported as a finding, far
-    from the closed-chain τ_a of :func:`inverse_dynamics`. Shapes and errors as there.
+    gravity, on the tree whose platform inertia is shared a third per leg across the welds (the
+    engine's model): Drake's API knows nothing of the welds, so each leg carries only its own bodies
+    and its third of the platform, and no weld force passes between the legs. This is the answer a
+    user gets silently; reported as a finding, far from the closed-chain τ_a of
+    :func:`inverse_dynamics`. Shapes and errors as there.
     """
     arrays, single = states_from_arguments(qa, qda, qdda)
     robot = build_robot(params)
