@@ -226,6 +226,12 @@ def test_identify_cli_bad_input(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "missing.toml" in err and "\n" == err[-1] and err.count("\n") == 1
     assert main(["identify", "--periods", "0"]) == 2
+    capsys.readouterr()
+    # more samples than the memory holds: refused from the count, before any work, one line
+    assert main(["identify", "--periods", "1000000000", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "memory" in err and "'periods'" in err
+    assert not (tmp_path / "o").exists()
 
 
 def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):

@@ -28,6 +28,7 @@ from typing import NamedTuple
 import numpy as np
 import scipy.signal
 
+from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Body, Params
 from ..paper.regressor import regressor_total
@@ -35,6 +36,10 @@ from .base import BaseParameters
 from .excitation import FourierMotion
 
 SAMPLE_RATE = 1000.0
+
+BYTES_PER_SAMPLE = 2048
+"""Memory the study needs per recorded sample: measured at about 0.9 KiB (peak resident memory of
+``icaro identify`` at 3 and 12 periods), doubled."""
 """Hz, the controller's sampling of positions and forces."""
 
 
@@ -129,6 +134,21 @@ class Experiment(NamedTuple):
     qdda: np.ndarray
 
 
+def check_length(periods: int, period: float, rate: float = SAMPLE_RATE) -> None:
+    """Refuse, before any work, an experiment that has no period or would not fit in the memory.
+
+    Raises:
+        InputError: naming ``periods``, with the sample count and what fits.
+    """
+    if periods < 1:
+        raise InputError(f"argument 'periods': expected at least 1, got {periods}")
+    n = int(round(period * rate)) * periods
+    budget = int(0.6 * available_memory() / BYTES_PER_SAMPLE)
+    if n > budget:
+        raise InputError(f"argument 'periods': {periods} periods of {period:g} s at {rate:g} Hz are {n:.3g} samples; "
+                         f"at most {budget:.3g} fit in this machine's memory (about {fmt_bytes(BYTES_PER_SAMPLE)} each)")
+
+
 def record(plant_inverse_dynamics, plant: Params, motion: FourierMotion, *, periods: int,
            noise: Noise = Noise(), seed: int = 0, rate: float = SAMPLE_RATE) -> Experiment:
     """Run the exciting motion on the plant for ``periods`` periods and sample it at ``rate``.
@@ -141,8 +161,7 @@ def record(plant_inverse_dynamics, plant: Params, motion: FourierMotion, *, peri
         plant_inverse_dynamics: ``(params, qa, qda, qdda) -> tau``, the engine's inverse dynamics.
         periods: number of periods recorded (≥ 1).
     """
-    if periods < 1:
-        raise InputError(f"argument 'periods': expected at least 1, got {periods}")
+    check_length(periods, motion.period, rate)
     n1 = int(round(motion.period * rate))
     t1 = np.arange(n1) / rate
     q1, qd1, qdd1 = motion(t1)

@@ -30,8 +30,8 @@ from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
-from .excitation import GRID, FourierMotion, condition_number, optimise_excitation
-from .experiment import (SAMPLE_RATE, Estimate, Experiment, Filter, Noise, consistency, estimate_states,
+from .excitation import GRID, PERIOD, FourierMotion, condition_number, optimise_excitation
+from .experiment import (SAMPLE_RATE, Estimate, check_length, Experiment, Filter, Noise, consistency, estimate_states,
                          identify, record)
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")
@@ -144,6 +144,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     """
     from ..multibody import engine
 
+    check_length(periods, motion.period if motion is not None else PERIOD)  # before any work
     plant_inverse_dynamics = engine("pinocchio").inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
