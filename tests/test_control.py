@@ -347,6 +347,7 @@ def test_the_outputs_follow_the_schema(two_runs):
     (["--position-noise", "nan"], "--position-noise"),
     (["--step-check", "pd,nope"], "unknown controller 'nope'"),
     (["--rate", "20"], "--rate 20: case"),
+    (["--rate", "1e6"], "available; lower --rate"),  # more than the memory holds: refused from the count
 ])
 def test_bad_input_exits_2_with_one_line(args, message, tmp_path, capsys):
     code, out, err = _cli(["control", *args, "--out", str(tmp_path / "out")], capsys)

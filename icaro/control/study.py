@@ -41,6 +41,7 @@ from typing import Any, Callable, NamedTuple, Sequence
 import numpy as np
 
 from .._files import to_json
+from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Params
 from ..paper.dynamics import inverse_dynamics, mass_matrix
@@ -136,6 +137,28 @@ def params_fingerprint(params: Params) -> bytes:
         b = params.bodies[name]
         numbers += [b.mass, *b.com, *np.ravel(b.inertia)]
     return np.asarray(numbers, dtype=float).tobytes()
+
+
+BYTES_PER_RUN_SAMPLE = 4096
+"""Memory one closed-loop sample costs the study, its CSV and figures included: about 30 floats
+of arrays per sample plus the text of the CSV, estimated at 1 KiB and taken four times over."""
+
+
+def _check_memory(cases: Sequence[Any], model_params: Params, config: StudyConfig, controllers: int) -> None:
+    """Refuse, before any motion is sampled at the loop's rate, a study whose runs would not fit in
+    the memory (:data:`BYTES_PER_RUN_SAMPLE`; every case times every controller, an upper bound)."""
+    samples = 0
+    for case in cases:
+        model_c = model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
+        duration = float(case.trajectory(model_c).t[-1])  # at the case's own dt: cheap
+        if config.duration_cap_s is not None:
+            duration = min(duration, config.duration_cap_s)
+        samples += (round(duration * config.rate_hz) + 1) * controllers
+    need, available = samples * BYTES_PER_RUN_SAMPLE, available_memory()
+    if need > 0.6 * available:
+        raise InputError(f"--rate {config.rate_hz:g}: {len(cases)} cases x {controllers} controllers hold {samples:.3g} "
+                         f"samples in all, about {fmt_bytes(need)}, and {fmt_bytes(available)} is available; lower "
+                         "--rate or run fewer cases or controllers")
 
 
 def case_reference(case: Any, plant_params: Params, model_params: Params, config: StudyConfig) -> CaseReference:
@@ -499,6 +522,7 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"--jobs: expected an integer >= 1, got {jobs!r}")
     start = time.perf_counter()
+    _check_memory(cases, model_params, config, len(names))
     refs = [case_reference(c, plant_params, model_params, config) for c in cases]  # every motion first
     # A case whose runs are bound to equal an earlier case's (same motion, same physical parameter
     # sets: paper_fidelity and harmonic under the default sets) is run once and reported under both names.
@@ -512,6 +536,7 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
             first[k] = ref.name
     tasks = [(ref, n, config, csv_folder) for ref in refs if ref.name not in same_as for n in names]
     tasks.sort(key=lambda task: -task[0].t.size)  # longest first: the pool ends together
+
     outputs: list[RunOutput] = []
 
     def done(o: RunOutput) -> None:
