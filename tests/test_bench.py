@@ -58,3 +58,9 @@ def test_bench_rejects_an_unknown_engine(capsys):
     assert cli.main(["bench", "--engines", "bullet", "--no-validate"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "unknown engine 'bullet'" in err[0]
+
+
+def test_bench_refuses_a_batch_larger_than_the_memory(capsys):
+    assert cli.main(["bench", "--samples", "100000000000", "--no-validate"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "available; ask for fewer" in err[0]

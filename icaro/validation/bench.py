@@ -45,11 +45,16 @@ import numpy as np
 from ..paper import dynamics as paper_dynamics
 from . import trajectories
 from .._files import write_atomic
+from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Params
 
 
 DISPLAY_NAMES = {"pinocchio": "Pinocchio", "mujoco": "MuJoCo", "drake": "Drake"}
+
+BYTES_PER_SAMPLE = 512
+"""Memory a batch sample of the benchmark costs: its trajectory (10 floats) and the paper model's
+four force arrays, about 180 B as measured (105 MiB for 1e6 samples), taken almost three times over."""
 
 JSON_SIGNATURE = '"written_by": "icaro bench"'
 """What opens every JSON file ``icaro bench --json`` writes (and lets it replace one it wrote)."""
@@ -96,6 +101,11 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
 
     if min(samples, pinocchio_samples, repeats, big_samples) < 2:
         raise InputError("--samples, --pinocchio-samples, --big-samples and --repeats: expected integers >= 2")
+    largest = max(samples, big_samples)
+    available = available_memory()
+    if largest * BYTES_PER_SAMPLE > 0.6 * available:
+        raise InputError(f"--samples / --big-samples: {largest} samples need about {fmt_bytes(largest * BYTES_PER_SAMPLE)}, "
+                         f"and {fmt_bytes(available)} is available; ask for fewer")
     traj = harmonic_trajectory(params, samples)
     qa, qda, qdda = traj.qa, traj.qda, traj.qdda
     out: dict = {"samples": samples, "repeats": repeats}
