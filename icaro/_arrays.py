@@ -47,3 +47,23 @@ def as_motion(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.nda
     add, _ = as_states("qdda", qdda)
     same_shape(("qa", "qda", "qdda"), (a, ad, add))
     return a, ad, add, single
+
+
+def as_partial_motion(qa: object, qda: object | None = None, qdda: object | None = None
+                      ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None, bool]:
+    """Like :func:`as_motion`, with velocities and accelerations optional (accelerations need
+    velocities): what a closed joint state is asked for.
+
+    Raises:
+        InputError: as :func:`as_states`, the shapes differ, or ``qdda`` comes without ``qda``.
+    """
+    arrays = {"qa": as_states("qa", qa)}
+    if qda is not None:
+        arrays["qda"] = as_states("qda", qda)
+    if qdda is not None:
+        if qda is None:
+            raise InputError("argument 'qdda': needs qda as well")
+        arrays["qdda"] = as_states("qdda", qdda)
+    same_shape(tuple(arrays), tuple(a for a, _ in arrays.values()))
+    get = {k: a for k, (a, _) in arrays.items()}
+    return get["qa"], get.get("qda"), get.get("qdda"), arrays["qa"][1]

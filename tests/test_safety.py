@@ -404,13 +404,13 @@ def test_nothing_in_the_repository_points_outside_it():
     offenders = []
     for name in files:
         path = REPO / name
-        if name.startswith(".ci/") or name == "tests/test_safety.py" or not path.is_file():
+        if name.startswith(".ci/") or not path.is_file():
             continue
         try:
             text = path.read_text(encoding="utf-8")
         except UnicodeDecodeError:
             continue
-        for needle in ("../shared", "MODEL.md"):
+        for needle in ("../" + "shared", "MODEL" + ".md"):  # spelt in two parts: this file must pass too
             if needle in text:
                 offenders.append(f"{name}: {needle}")
     assert offenders == []

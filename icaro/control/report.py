@@ -165,7 +165,7 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
            "relative)." if halving is not None else "no run was repeated with h/2 (--step-check none)."),
         "Durations: " + ("every case's whole motion." if not caps else
                          f"capped at {cap:g} s: " + ", ".join(caps) + "."),
-        f"Cost of a controller step (median, µs): " + ", ".join(f"{_short(k)} {v:.1f}" for k, v in costs.items())
+        "Cost of a controller step (median, µs): " + ", ".join(f"{_short(k)} {v:.1f}" for k, v in costs.items())
         + (f"; the paper's model in the loop (computed torque, full) takes {ct:.1f} µs = "
            f"{100 * ct * summary['rate_hz'] * 1e-6:.2g} % of the period." if ct is not None else "."),
         f"Wall time: simulations {summary['timing_s']['simulations']:.1f} s on {summary['timing_s']['jobs']} "

@@ -30,7 +30,7 @@ import scipy.signal
 
 from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
-from ..params import Body, Params
+from ..params import Params
 from ..paper.regressor import regressor_total
 from .base import BaseParameters
 from .excitation import FourierMotion

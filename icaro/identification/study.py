@@ -31,7 +31,7 @@ from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
 from .excitation import GRID, PERIOD, FourierMotion, condition_number, optimise_excitation
-from .experiment import (SAMPLE_RATE, Estimate, check_length, Experiment, Filter, Noise, consistency, estimate_states,
+from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, consistency, estimate_states,
                          identify, record)
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")

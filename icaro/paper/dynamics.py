@@ -37,7 +37,7 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 
 from . import virtual_work
-from .._arrays import as_states, same_shape, as_motion
+from .._arrays import as_motion, as_states
 from ..errors import InputError
 from .kinematics import check_reach
 from ..params import Params

@@ -28,7 +28,6 @@ Figures (keys of the JSON file; times in microseconds per sample unless said oth
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import statistics
@@ -44,7 +43,6 @@ import numpy as np
 
 from ..paper import dynamics as paper_dynamics
 from . import trajectories
-from .._files import write_atomic
 from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Params

@@ -6,13 +6,10 @@ from __future__ import annotations
 
 import base64
 import html
-import io
-import textwrap
 from pathlib import Path
 from typing import Any, Sequence
 
 import matplotlib
-import numpy as np
 
 matplotlib.use("Agg")  # before anything imports pyplot: no display, fast raster
 

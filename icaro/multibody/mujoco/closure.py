@@ -31,9 +31,9 @@ from typing import Callable, NamedTuple
 import mujoco
 import numpy as np
 
-from ...errors import ClosureError, InputError, ParamsError, ReachError
+from ...errors import ClosureError, ParamsError, ReachError
 from ...params import Params
-from ..._arrays import as_states, same_shape
+from ..._arrays import as_partial_motion
 from ..interface import JointState
 from .model import MujocoRobot, build_model
 
@@ -311,17 +311,9 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    a_qa, single = as_states("qa", qa)
-    arrays = {"qa": a_qa}
-    if qda is not None:
-        arrays["qda"] = as_states("qda", qda)[0]
-    if qdda is not None:
-        if qda is None:
-            raise InputError("argument 'qdda': needs qda as well")
-        arrays["qdda"] = as_states("qdda", qdda)[0]
-    same_shape(tuple(arrays), tuple(arrays.values()))
+    a_qa, a_qd, a_qdd, single = as_partial_motion(qa, qda, qdda)
     robot = build_model(params)
-    s = assemble(Workspace(robot), params, a_qa, arrays.get("qda"), arrays.get("qdda"))
+    s = assemble(Workspace(robot), params, a_qa, a_qd, a_qdd)
     idx = robot.qpos_index
     q, v, a = s.q[:, idx], None if s.v is None else s.v[:, idx], None if s.a is None else s.a[:, idx]
     if single:

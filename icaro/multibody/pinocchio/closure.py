@@ -33,9 +33,9 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ClosureError, InputError, ReachError
+from ...errors import ClosureError, ReachError
 from ...params import Params
-from ..._arrays import as_states as as_samples, same_shape
+from ..._arrays import as_partial_motion
 from .loader import RobotModel, build_model
 from ..interface import JointState
 from ..urdf import LEG_ROTATIONS, attachment_offset
@@ -246,15 +246,7 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    a_qa, single = as_samples("qa", qa)
-    arrays = {"qa": a_qa}
-    if qda is not None:
-        arrays["qda"] = as_samples("qda", qda)[0]
-    if qdda is not None:
-        if qda is None:
-            raise InputError("argument 'qdda': needs qda as well")
-        arrays["qdda"] = as_samples("qdda", qdda)[0]
-    same_shape(tuple(arrays), tuple(arrays.values()))
+    a_qa, a_qd, a_qdd, single = as_partial_motion(qa, qda, qdda)
     robot = build_model(params)
     data, _ = robot.create_data()
     n, nv = a_qa.shape[0], robot.model.nv
@@ -263,8 +255,8 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
     Acc = np.empty((n, nv)) if qdda is not None else None
     res = np.empty(n)
     for k in range(n):
-        s = close_sample(robot, params, data, a_qa[k], qda=arrays["qda"][k] if V is not None else None,
-                         qdda=arrays["qdda"][k] if Acc is not None else None, index=k)
+        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k] if V is not None else None,
+                         qdda=a_qdd[k] if Acc is not None else None, index=k)
         Q[k], res[k] = s.q, s.residual
         if V is not None:
             V[k] = s.v
