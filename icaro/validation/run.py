@@ -86,15 +86,15 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     reference.inverse_dynamics(pr, traj.qa[:1], traj.qda[:1], traj.qdda[:1])  # model build and cache, untimed
     t2 = time.perf_counter()
     n = traj.t.size
-    tau_r = np.empty((n, 3))
+    tau_multibody = np.empty((n, 3))
     for start in range(0, n, PROGRESS_BLOCK):
         sl = slice(start, start + PROGRESS_BLOCK)
-        tau_r[sl] = reference.inverse_dynamics(pr, traj.qa[sl], traj.qda[sl], traj.qdda[sl])
+        tau_multibody[sl] = reference.inverse_dynamics(pr, traj.qa[sl], traj.qda[sl], traj.qdda[sl])
         if progress is not None and n > PROGRESS_BLOCK:
             progress(f"    {case.name}: multibody engine, {min(start + PROGRESS_BLOCK, n)}/{n} samples")
     t3 = time.perf_counter()
     runs = engines_mod.run_engines(names, pr, traj.qa, traj.qda, traj.qdda, np.asarray(forces.total),
-                                   reference_tau=tau_r, reference_seconds=t3 - t2)
+                                   reference_tau=tau_multibody, reference_seconds=t3 - t2)
     t4 = time.perf_counter()
     fwd = {}
     if forward:
@@ -103,19 +103,15 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     t5 = time.perf_counter()
     return CaseResult(
         case=case, trajectory=traj,
-        tau_paper=np.asarray(forces.total), tau_multibody=tau_r,
+        tau_paper=np.asarray(forces.total), tau_multibody=tau_multibody,
         tau_M=np.asarray(forces.inertia), tau_V=np.asarray(forces.coriolis), tau_G=np.asarray(forces.gravity),
         tau_M_diag=np.asarray(diag.inertia),
-        eps=metrics.eq48_error(tau_r, forces.total), eps51=metrics.eq51_error(forces.inertia, diag.inertia),
+        eps=metrics.eq48_error(tau_multibody, forces.total), eps51=metrics.eq51_error(forces.inertia, diag.inertia),
         params_paper=pm, params_multibody=pr, gate=gate,
         timing={"trajectory": t1 - t0, "paper": t_paper - t1, "multibody": t3 - t2, "engines": t4 - t3,
                 "forward": t5 - t4},
         engines=runs, forward=fwd,
     )
-
-
-
-
 
 
 def run_validation(cases: Sequence[Case], params: Params, multibody_params: Params | None = None, *,
@@ -180,6 +176,5 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
             say("writing figures and reports ...")
             write_reports(tmp, summary, results)
         summary["timing_s"]["total"] = time.perf_counter() - start
-        (tmp / "summary.json").write_text(
-            to_json(summary), encoding="utf-8")
+        (tmp / "summary.json").write_text(to_json(summary), encoding="utf-8")
     return summary
