@@ -147,6 +147,24 @@ def test_newton_closes_the_loops_from_a_perturbed_guess(params, monkeypatch):
         mj.joint_state(params, qa, qd, qdd)
 
 
+def test_a_half_turn_at_a_weld_is_not_a_closed_loop(params):
+    """½ vee(W − Wᵀ) is sin θ times the axis: zero for a half-turn too. The closure's weld error is
+    not: sites at one point, one of them turned by π about any axis, is far from closed."""
+    st = mj.joint_state(params, params.workspace_center + params.c)
+    robot = mj.build_model(params)
+    d = mujoco.MjData(robot.model)
+    d.qpos[robot.qpos_index] = st.q
+    mujoco.mj_kinematics(robot.model, d)
+    ids = [s for pair in robot.closure_sites for s in pair]
+    xpos, xmat = d.site_xpos[ids][None].copy(), d.site_xmat[ids][None].copy()
+    assert closure_mod.weld_error(xpos, xmat)[0] < closure_mod.TOLERANCE
+    axis = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
+    half_turn = 2.0 * np.outer(axis, axis) - np.eye(3)  # rotation by π about axis
+    xmat[0, 1] = (half_turn @ xmat[0, 1].reshape(3, 3)).ravel()  # platform-side site of weld 0
+    assert np.max(np.abs(closure_mod.weld_residual(xpos, xmat))) < 1e-12
+    assert closure_mod.weld_error(xpos, xmat)[0] == pytest.approx(2.0)
+
+
 # --- forward dynamics and simulation -----------------------------------------------------------------
 
 def test_forward_dynamics_round_trips_the_paper_forces(params, random_set):

@@ -6,8 +6,10 @@ pose error that MuJoCo's kinematics (``mj_kinematics``: ``site_xpos``, ``site_xm
 .. math:: r_k(q) = \begin{bmatrix} {}^0p_{b_k} - {}^0p_{a_k} \\
           \tfrac12 \operatorname{vee}(W_k - W_k^\top) \end{bmatrix}, \qquad W_k = {}^0R_{b_k}\,{}^0R_{a_k}^\top
 
-(the rotation part is sin θ times the axis of the relative rotation, zero exactly when the frames
-coincide). Newton on the 12 passive joints q_P uses MuJoCo's site Jacobians (``mj_jacSite``, world
+(the rotation part is sin θ times the axis of the relative rotation θ: zero at θ = 0, and also at
+θ = π, a half-turn about a common axis). So the closure is judged by the weld error
+max(|r|, 1 − cos θ_k) (:func:`weld_error`), zero exactly when the frames coincide; near θ = 0 the
+second term is θ²/2, far below |r|. Newton on the 12 passive joints q_P uses MuJoCo's site Jacobians (``mj_jacSite``, world
 frame, after ``mj_comPos``): ∂r_k/∂q = J_{b_k} − J_{a_k} (exact for the position rows, exact at
 r = 0 for the rotation rows). Once closed, J_c = [J_b − J_a]_k (12 x 15) gives
 
@@ -18,7 +20,7 @@ it returns wrong numbers silently). No finite differences.
 
 Starting point: :func:`geometric_guess`, a closed form from the parameter set's geometry (each leg
 aimed at its attachment point, the platform translated). It is only where Newton starts; the
-engine's own residual decides (max |r| < :data:`TOLERANCE`, else :class:`~icaro.errors.ClosureError`).
+engine's own weld error decides (below :data:`TOLERANCE`, else :class:`~icaro.errors.ClosureError`).
 On this robot the guess is already the assembled configuration, so Newton usually stops at its first
 check: no warm start from the previous sample is used (it would cost iterations).
 """
@@ -38,7 +40,8 @@ from ..interface import JointState
 from .model import MujocoRobot, build_model
 
 TOLERANCE = 1e-12
-"""Largest admissible |r| component of the closed loops (m, and rad for the rotation part)."""
+"""Largest admissible weld error max(|r|, 1 − cos θ) of the closed loops (m, and rad for the
+rotation part; :func:`weld_error`)."""
 
 MAX_ITERATIONS = 30
 
@@ -107,10 +110,11 @@ class Workspace:
         self._jac_dot_args = [(self.jac_dot[k, 0], self.jac_dot[k, 1], s, int(m.site_bodyid[s]))
                               for k, s in enumerate(sites)]
 
-    def residual(self) -> np.ndarray:
-        """r (12,) of the welds at the current ``site_xpos``/``site_xmat`` (after ``mj_kinematics``)."""
+    def residual(self) -> tuple[np.ndarray, float]:
+        """(r (12,), the weld error) at the current ``site_xpos``/``site_xmat`` (after ``mj_kinematics``)."""
         d = self.data
-        return weld_residual(d.site_xpos[self.site_ids][None], d.site_xmat[self.site_ids][None])[0]
+        r, gap = _residual_and_gap(d.site_xpos[self.site_ids][None], d.site_xmat[self.site_ids][None])
+        return r[0], float(max(np.max(np.abs(r)), np.max(gap)))
 
     def site_jacobians(self) -> np.ndarray:
         """The sites' (linear, angular) Jacobians into ``self.jac`` (needs kinematics + ``mj_comPos``)."""
@@ -133,15 +137,29 @@ class Workspace:
         return (jd[1::2] - jd[0::2]).reshape(-1, m.nv) @ d.qvel
 
 
-def weld_residual(site_xpos: np.ndarray, site_xmat: np.ndarray) -> np.ndarray:
-    """r (N, 12) from sites' positions (N, 4, 3) and rotation matrices (N, 4, 9), ordered a_0, b_0,
-    a_1, b_1: per weld [p_b − p_a; ½ vee(W − Wᵀ)], W = R_b R_aᵀ, in {0} (module docstring)."""
+def _residual_and_gap(site_xpos: np.ndarray, site_xmat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(r (N, 12), 1 − cos θ per weld (N, welds)), W = R_b R_aᵀ, 1 − cos θ = (3 − tr W)/2."""
     n = site_xpos.shape[0]
     P = site_xpos.reshape(n, -1, 2, 3)
     R = site_xmat.reshape(n, -1, 2, 3, 3)
     W = R[:, :, 1] @ np.swapaxes(R[:, :, 0], -1, -2)
     w = 0.5 * (W[..., [2, 0, 1], [1, 2, 0]] - W[..., [1, 2, 0], [2, 0, 1]])
-    return np.concatenate([P[:, :, 1] - P[:, :, 0], w], axis=-1).reshape(n, -1)
+    gap = 0.5 * (3.0 - np.trace(W, axis1=-2, axis2=-1))
+    return np.concatenate([P[:, :, 1] - P[:, :, 0], w], axis=-1).reshape(n, -1), gap
+
+
+def weld_residual(site_xpos: np.ndarray, site_xmat: np.ndarray) -> np.ndarray:
+    """r (N, 12) from sites' positions (N, 4, 3) and rotation matrices (N, 4, 9), ordered a_0, b_0,
+    a_1, b_1: per weld [p_b − p_a; ½ vee(W − Wᵀ)], W = R_b R_aᵀ, in {0} (module docstring).
+    Zero also for a half-turn (θ = π): judge a closure by :func:`weld_error`."""
+    return _residual_and_gap(site_xpos, site_xmat)[0]
+
+
+def weld_error(site_xpos: np.ndarray, site_xmat: np.ndarray) -> np.ndarray:
+    """max(|r|, 1 − cos θ_k) per sample (N,), m / rad: zero exactly when every weld's frames
+    coincide (:func:`weld_residual` alone is zero at θ = π too); arguments as there."""
+    r, gap = _residual_and_gap(site_xpos, site_xmat)
+    return np.maximum(np.max(np.abs(r), axis=1), np.max(gap, axis=1))
 
 
 class Assembled(NamedTuple):
@@ -152,7 +170,7 @@ class Assembled(NamedTuple):
         jacobian: J_c (N, 12, 15), world frame.
         sensitivity: ∂q_P/∂q_a = −J_cP^{-1} J_cA (N, 12, 3): also maps passive forces onto the sliders.
         drift: \\dot J_c v (N, 12), world frame, or None when the second pass did not run.
-        residual: max |r| per sample (N,), m / rad.
+        residual: the weld error per sample (N,), m / rad (:func:`weld_error`).
     """
 
     q: np.ndarray
@@ -192,9 +210,9 @@ def check_stroke(robot: MujocoRobot, q: np.ndarray, first: int = 0) -> None:
 
 
 def newton(ws: Workspace, q0: np.ndarray, index: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """Newton on the passive joints from q0 (MuJoCo order, q_a held): (q, J_c at q, max |r|).
+    """Newton on the passive joints from q0 (MuJoCo order, q_a held): (q, J_c at q, weld error).
 
-    Raises ClosureError unless max |r| < TOLERANCE within MAX_ITERATIONS: never an unconverged q.
+    Raises ClosureError unless the weld error < TOLERANCE within MAX_ITERATIONS: never an unconverged q.
     """
     m, d, P = ws.model, ws.data, ws.robot.passive_dof
     q = q0.copy()
@@ -203,8 +221,7 @@ def newton(ws: Workspace, q0: np.ndarray, index: int) -> tuple[np.ndarray, np.nd
         d.qpos[:] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)  # cdof and subtree com: what mj_jacSite needs
-        r = ws.residual()
-        err = float(np.max(np.abs(r)))
+        r, err = ws.residual()
         Jc = ws.closure_jacobian()
         if err < TOLERANCE:
             return q, Jc, err
@@ -235,7 +252,7 @@ def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | No
 
     Raises:
         ReachError: q_a outside the workspace cube, or a leg's q_3 outside its stroke.
-        ClosureError: Newton did not reach max |r| < TOLERANCE, or J_cP is singular.
+        ClosureError: Newton did not bring the weld error below TOLERANCE, or J_cP is singular.
     """
     robot, m, d = ws.robot, ws.model, ws.data
     A, P = robot.actuated_dof, robot.passive_dof
@@ -260,7 +277,7 @@ def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | No
         jac[k] = ws.site_jacobians()
     if every_site:
         xpos, xmat = xpos[:, ids], xmat[:, ids]
-    err = np.max(np.abs(weld_residual(xpos, xmat)), axis=1)
+    err = weld_error(xpos, xmat)
     Jc = (jac[:, 1::2] - jac[:, 0::2]).reshape(n, -1, nv)
     for k in np.flatnonzero(~(err < TOLERANCE)):  # the guess is usually exact: Newton where it is not
         Q[k], Jc[k], err[k] = newton(ws, Q[k], int(k))

@@ -32,7 +32,7 @@ from ...errors import InputError
 from ...params import Params
 from ..._arrays import as_states, same_shape, as_motion
 from ..interface import Simulation, TauFunction
-from .closure import Workspace, assemble, check_stroke, check_workspace, weld_residual
+from .closure import Workspace, assemble, check_stroke, check_workspace, weld_error
 from .model import build_model
 
 
@@ -170,7 +170,8 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     Returns:
         :class:`~icaro.multibody.interface.Simulation`: tau[k] is the force held over the step from
         t[k] (sampled at t[k] + dt/2), qdda[k] MuJoCo's qacc at sample k under it, q and v in the
-        URDF's joint order, residual the site welds' max |r| (m / rad): how far the soft welds give.
+        URDF's joint order, residual the site welds' error (m / rad, :func:`.closure.weld_error`): how
+        far the soft welds give.
 
     Raises:
         InputError: bad arguments or a non-finite force; ReachError: the motion leaves the
@@ -223,7 +224,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         if k == steps:
             break
         mujoco.mj_RungeKutta(m, d, 4)
-    res = np.max(np.abs(weld_residual(xpos, xmat)), axis=1)
+    res = weld_error(xpos, xmat)
     idx = robot.qpos_index
     return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q[:, idx], out_v[:, idx], res)
 
