@@ -5,6 +5,7 @@ forward dynamics against the paper model's; the native closed-chain API, a findi
 
 from __future__ import annotations
 
+import importlib
 import itertools
 
 import numpy as np
@@ -110,3 +111,22 @@ def test_engine_sees_a_one_percent_mass_change(params, states, taus, name):
     heavier = params.with_body("link2", mass=1.01 * params.body("link2").mass)
     tau = multibody.engine(name).inverse_dynamics(heavier, qa, qd, qdd)
     assert np.max(_relative(taus[name][:100], tau)) > 1e-4
+
+
+@pytest.mark.parametrize("sidecar, message", [
+    ("closed_loop: 3\ntype: [6d]\nname_mot: [leg1_q1]\n", "closed_loop must be a list of frame pairs"),
+    ("closed_loop: [[a, b, c]]\ntype: [6d]\nname_mot: [leg1_q1]\n", "closed_loop must be a list of frame pairs"),
+    ("closed_loop: [[a, b]]\ntype: [3d]\nname_mot: [leg1_q1]\n", "only 6d closures"),
+    ("closed_loop: [[a, b]]\ntype: [6d]\nname_mot: leg1_q1\n", "name_mot must be a list"),
+])
+@pytest.mark.parametrize("name", ENGINES)
+def test_a_bad_closure_sidecar_is_a_params_error_in_every_engine(params, name, sidecar, message):
+    """Every engine reads the sidecar through icaro.multibody.sidecar: one message, never a traceback."""
+    from icaro.errors import ParamsError
+    from icaro.multibody.urdf import urdf_text
+
+    where = {"pinocchio": ("loader", "model_from_text"), "mujoco": ("model", "robot_from_text"),
+             "drake": ("plant", "robot_from_text")}[name]
+    build = getattr(importlib.import_module(f"icaro.multibody.{name}.{where[0]}"), where[1])
+    with pytest.raises(ParamsError, match=message):
+        build(urdf_text(params), sidecar, params.gravity, source="icaro.yaml")

@@ -32,7 +32,6 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
 import numpy as np
-import yaml
 from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, Frame, RigidBody, SpatialInertia
@@ -40,33 +39,13 @@ from pydrake.systems.framework import Context
 
 from ...errors import ParamsError
 from ...params import Params
+from ..sidecar import closures_from_yaml
 from ..urdf import urdf_text, yaml_text
 
 
 def _urdf_and_yaml(params: Params) -> tuple[str, str]:
     """The URDF + YAML texts the project's generator (:mod:`icaro.multibody.urdf`) writes for ``params``."""
     return urdf_text(params), yaml_text(params)
-
-
-def closures_from_yaml(text: str, source: str) -> tuple[list[tuple[str, str]], list[str]]:
-    """(leg-side frame, platform-side frame) pairs and actuated joint names from the YAML sidecar.
-
-    The sidecar follows Gepetto's example-parallel-robots convention: keys ``closed_loop`` (frame
-    pairs), ``type`` (``6d`` = weld, the only kind supported) and ``name_mot`` (actuated joints).
-    """
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParamsError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    if not isinstance(doc, dict) or not {"closed_loop", "type", "name_mot"} <= set(doc):
-        raise ParamsError(f"{source}: expected the keys closed_loop, type and name_mot")
-    loops, types, motors = doc["closed_loop"], doc["type"], doc["name_mot"]
-    if len(loops) != len(types) or any(len(pair) != 2 for pair in loops):
-        raise ParamsError(f"{source}: closed_loop must be a list of frame pairs, one type each")
-    bad = [t for t in types if str(t).lower() != "6d"]
-    if bad:
-        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
-    return [(str(a), str(b)) for a, b in loops], [str(m) for m in motors]
 
 
 def tree_joint_names(urdf: str, source: str) -> tuple[str, ...]:
@@ -207,7 +186,7 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     Args:
         urdf: the spanning tree; sidecar: its closures (Gepetto's convention); gravity: m/s^2 in {0}.
     """
-    pairs, motors = closures_from_yaml(sidecar, source)
+    pairs, motors = closures_from_yaml(sidecar, source=source)
     names = tree_joint_names(urdf, source)
     plant = new_plant(urdf, gravity)
     plant.Finalize()

@@ -50,10 +50,9 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-import yaml
-
 from ...errors import ParamsError
 from ...params import Params
+from ..sidecar import closures_from_yaml
 from ..urdf import urdf_text, yaml_text  # the URDF generator every engine reads
 
 COMPILER_OPTIONS = ('<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="false" '
@@ -141,25 +140,6 @@ def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], dict[s
             names.append(str(j.get("name")))
             child[names[-1]] = str(j.find("child").get("link")) if j.find("child") is not None else ""
     return names, child
-
-
-def closures_from_yaml(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, str]], list[str]]:
-    """(leg-side frame, platform-side frame) pairs and the actuated joints of a YAML sidecar
-    (Gepetto's example-parallel-robots convention: ``closed_loop``, ``type``, ``name_mot``)."""
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParamsError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    if not isinstance(doc, dict) or not {"closed_loop", "type", "name_mot"} <= set(doc):
-        raise ParamsError(f"{source}: expected the keys closed_loop, type and name_mot")
-    loops, types, motors = doc["closed_loop"], doc["type"], doc["name_mot"]
-    if (not isinstance(loops, list) or not isinstance(types, list) or len(loops) != len(types)
-            or any(not isinstance(p, list) or len(p) != 2 for p in loops)):
-        raise ParamsError(f"{source}: closed_loop must be a list of frame pairs, one type each")
-    bad = [t for t in types if str(t).lower() != "6d"]
-    if bad:
-        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
-    return [(str(a), str(b)) for a, b in loops], [str(m) for m in motors]
 
 
 def _rotation(quat: np.ndarray) -> np.ndarray:

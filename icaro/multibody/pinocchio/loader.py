@@ -30,10 +30,10 @@ from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
-import yaml
 
 from ...errors import ParamsError
 from ...params import Params
+from ..sidecar import closures_from_yaml
 from ..urdf import sidecar_path, urdf_text, yaml_text
 
 BAUMGARTE_OMEGA = 20.0
@@ -73,22 +73,6 @@ class RobotModel:
     def n_constraints(self) -> int:
         """Rows of the closure constraint (6 per weld)."""
         return 6 * len(self.closure_frames)
-
-
-def _closures_from_yaml(text: str, source: str) -> tuple[list[tuple[str, str]], list[str]]:
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise ParamsError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    if not isinstance(doc, dict) or not {"closed_loop", "type", "name_mot"} <= set(doc):
-        raise ParamsError(f"{source}: expected the keys closed_loop, type and name_mot")
-    loops, types, motors = doc["closed_loop"], doc["type"], doc["name_mot"]
-    if len(loops) != len(types) or any(len(pair) != 2 for pair in loops):
-        raise ParamsError(f"{source}: closed_loop must be a list of frame pairs, one type each")
-    bad = [t for t in types if str(t).lower() != "6d"]
-    if bad:
-        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
-    return [(str(a), str(b)) for a, b in loops], [str(m) for m in motors]
 
 
 def _frame_id(model: pin.Model, name: str, source: str) -> int:
@@ -135,7 +119,7 @@ def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     if model.nq != model.nv:
         raise ParamsError(f"{source}: expected one-dof joints only (nq == nv), got nq={model.nq}, nv={model.nv}")
     model.gravity.linear = np.asarray(gravity, dtype=float)
-    pairs, motors = _closures_from_yaml(sidecar, source)
+    pairs, motors = closures_from_yaml(sidecar, source=source)
     closures = [(_frame_id(model, a, source), _frame_id(model, b, source)) for a, b in pairs]
     _share_inertia_across_welds(model, closures)
 
