@@ -37,6 +37,7 @@ from ...errors import ClosureError, ParamsError, ReachError
 from ...params import Params
 from ..._arrays import as_partial_motion
 from ..interface import JointState
+from ..urdf import LEG_ROTATIONS, attachment_offset  # R_i (eq. 5) and e_i of the generator's geometry
 from .model import MujocoRobot, build_model
 
 TOLERANCE = 1e-12
@@ -50,13 +51,6 @@ SINGULAR_CONDITION = 1e8
 
 _SLACK = 1e-9  # m: rounding slack on the workspace cube and the q_3 stroke
 
-LEG_ROTATIONS: tuple[np.ndarray, ...] = (
-    np.eye(3),
-    np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]),
-    np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]),
-)
-"""R_i of the robot's geometry (eq. 5, docs/model.md section 2), used by the starting guess only."""
-
 
 def geometric_guess(params: Params, robot: MujocoRobot, qa: np.ndarray) -> np.ndarray:
     r"""Newton's starting point (only that), shape (N, 15) in the URDF's order, for q_a of shape (N, 3).
@@ -64,13 +58,13 @@ def geometric_guess(params: Params, robot: MujocoRobot, qa: np.ndarray) -> np.nd
     The platform at p = q_a − c(1, 1, 1); in leg i's coordinates its attachment point is
     d_i = R_i^T (p + e_i), e_1 = −(e/√2)(0, 1, 1), e_i = R_i e_1; link 2 aimed at it:
     q_2 = atan2(d_y, −d_z), q_3 = |(d_y, d_z)|, q_4 = −q_2 (the U-joint undoes link 1's roll), q_5 = 0.
+    R_i and e_i are those of the URDF generator (:mod:`icaro.multibody.urdf`).
     """
     col = _guess_columns(robot)
     p = qa - params.c
-    e1 = -(params.e / math.sqrt(2.0)) * np.array([0.0, 1.0, 1.0])
     q = np.zeros((qa.shape[0], len(robot.joint_names)))
     for i, R in enumerate(LEG_ROTATIONS):
-        d = (p + R @ e1) @ R  # rows: R^T (p + e_i)
+        d = (p + attachment_offset(params, i + 1)) @ R  # rows: R^T (p + e_i)
         angle = np.arctan2(d[:, 1], -d[:, 2])
         q[:, col[i, 0]] = qa[:, i]
         q[:, col[i, 1]] = angle
