@@ -257,8 +257,7 @@ def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str 
     return spec
 
 
-def _limits(urdf: str, name: str, source: str) -> tuple[float, float]:
-    root = ET.fromstring(urdf)
+def _limits(root: ET.Element, name: str, source: str) -> tuple[float, float]:
     for j in root.iter("joint"):
         if j.get("name") == name:
             lim = j.find("limit")
@@ -277,7 +276,7 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     """
     spec = spec_from_text(urdf, sidecar, gravity, source=source)
     pairs, motors = closures_from_yaml(sidecar, source=source)
-    names, _ = urdf_joints(urdf, source=source)
+    names, _ = urdf_joints(urdf, source=source)  # the XML is checked there
     # motors as actuators (not used by the simulator, which applies qfrc_applied; a user's handle)
     root = ET.fromstring(urdf)
     effort = {j.get("name"): j.find("limit").get("effort") for j in root.iter("joint")
@@ -312,9 +311,9 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     return MujocoRobot(
         model=model, spec=spec, joint_names=tuple(names), qpos_index=qpos_index, actuated=actuated,
         passive=passive, closure_sites=sites, closure_bodies=bodies,
-        actuated_range=np.array([_limits(urdf, n, source) for n in motors]),
+        actuated_range=np.array([_limits(root, n, source) for n in motors]),
         stroke_index=np.array(strokes, dtype=int),
-        stroke_range=np.array([_limits(urdf, names[k], source) for k in strokes]))
+        stroke_range=np.array([_limits(root, names[k], source) for k in strokes]))
 
 
 @functools.lru_cache(maxsize=16)
