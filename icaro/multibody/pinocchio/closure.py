@@ -33,7 +33,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ClosureError, ReachError
+from ...errors import ClosureError, ParamsError, ReachError
 from ...params import Params
 from ..._arrays import as_partial_motion
 from .loader import RobotModel, build_model
@@ -78,19 +78,28 @@ class ClosedState(NamedTuple):
 
 
 class _Constants(NamedTuple):
-    """Per-robot constants of the checks (read once from the pin.Model, not per sample)."""
+    """Per-robot constants of the checks and the guess (read once from the pin.Model, not per sample)."""
 
     act_lo: tuple[float, ...]
     act_hi: tuple[float, ...]
     stroke: tuple[tuple[int, float, float], ...]  # (q index of q_{3,i}, lower, upper)
+    legs: tuple[np.ndarray, ...]  # per leg, the q indices of joints leg<i>_q1 .. leg<i>_q5
 
 
 @functools.lru_cache(maxsize=16)
 def _constants(robot: RobotModel) -> _Constants:
     model = robot.model
     lo, hi = np.array(model.lowerPositionLimit), np.array(model.upperPositionLimit)
+    legs = []
+    for i in (1, 2, 3):  # by name (the generator's leg<i>_q<j>), not by position in the tree
+        names = [f"leg{i}_q{j}" for j in range(1, 6)]
+        missing = [n for n in names if not model.existJointName(n)]
+        if missing:
+            raise ParamsError(f"joint {missing[0]!r} is not in the URDF: the joints must be called leg<i>_q<j>, "
+                              "i = 1..3, j = 1..5 (the starting guess places them by name)")
+        legs.append(np.array([model.joints[model.getJointId(n)].idx_q for n in names]))
     return _Constants(tuple(float(x) for x in lo[robot.actuated]), tuple(float(x) for x in hi[robot.actuated]),
-                      tuple((k, float(lo[k]), float(hi[k])) for k in range(2, model.nq, 5)))
+                      tuple((int(leg[2]), float(lo[leg[2]]), float(hi[leg[2]])) for leg in legs), tuple(legs))
 
 
 @functools.lru_cache(maxsize=16)
@@ -113,13 +122,14 @@ def geometric_guess(robot: RobotModel, params: Params, qa: np.ndarray) -> np.nda
     decides the configuration.
     """
     x0, x1, x2 = (float(v) for v in qa)
-    q = [0.0] * robot.model.nq
+    q = np.zeros(robot.model.nq)
+    legs = _constants(robot).legs
     for i, ((r10, r11, r12, r20, r21, r22), (oy, oz)) in enumerate(_guess_constants(params)):
         dy = r10 * x0 + r11 * x1 + r12 * x2 + oy
         dz = r20 * x0 + r21 * x1 + r22 * x2 + oz
         angle = math.atan2(dy, -dz)
-        q[5 * i:5 * i + 5] = ((x0, x1, x2)[i], angle, math.hypot(dy, dz), -angle, 0.0)
-    return np.array(q)
+        q[legs[i]] = ((x0, x1, x2)[i], angle, math.hypot(dy, dz), -angle, 0.0)
+    return q
 
 
 class _Evaluation(NamedTuple):
