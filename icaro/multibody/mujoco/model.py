@@ -83,7 +83,6 @@ class MujocoRobot:
         actuated_dof, passive_dof, stroke_dof: the same joints' MuJoCo qpos (== dof) addresses;
             every internal vector is in MuJoCo's order, the public ones in the URDF's.
         closure_sites: (leg-side site id, platform-side site id) per weld.
-        closure_bodies: body ids of those sites, same layout.
         actuated_range: (3, 2) the URDF's slider limits, m: the workspace cube in slider coordinates.
         stroke_index: positions in ``joint_names`` of joint 3 of each leg, shape (3,).
         stroke_range: (3, 2) the URDF's limits of joint 3, m: singularity margin and reach.
@@ -96,7 +95,6 @@ class MujocoRobot:
     actuated: np.ndarray
     passive: np.ndarray
     closure_sites: tuple[tuple[int, int], ...]
-    closure_bodies: tuple[tuple[int, int], ...]
     actuated_range: np.ndarray
     stroke_index: np.ndarray
     stroke_range: np.ndarray
@@ -128,18 +126,13 @@ def with_compiler_options(urdf: str, options: str = COMPILER_OPTIONS, *, source:
     raise ParamsError(f"{source}: no <robot> element in the URDF")
 
 
-def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], dict[str, str]]:
-    """The movable joints of a URDF in document order, and each joint's child link."""
+def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], ET.Element]:
+    """The movable joints of a URDF in document order, and the parsed document."""
     try:
         root = ET.fromstring(urdf)
     except ET.ParseError as exc:
         raise ParamsError(f"{source}: not valid XML ({exc})") from None
-    names, child = [], {}
-    for j in root.iter("joint"):
-        if j.get("type") != "fixed":
-            names.append(str(j.get("name")))
-            child[names[-1]] = str(j.find("child").get("link")) if j.find("child") is not None else ""
-    return names, child
+    return [str(j.get("name")) for j in root.iter("joint") if j.get("type") != "fixed"], root
 
 
 def _rotation(quat: np.ndarray) -> np.ndarray:
@@ -276,9 +269,8 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     """
     spec = spec_from_text(urdf, sidecar, gravity, source=source)
     pairs, motors = closures_from_yaml(sidecar, source=source)
-    names, _ = urdf_joints(urdf, source=source)  # the XML is checked there
+    names, root = urdf_joints(urdf, source=source)
     # motors as actuators (not used by the simulator, which applies qfrc_applied; a user's handle)
-    root = ET.fromstring(urdf)
     effort = {j.get("name"): j.find("limit").get("effort") for j in root.iter("joint")
               if j.find("limit") is not None and j.find("limit").get("effort") is not None}
     for name in motors:
@@ -305,12 +297,11 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
                           "the closure would not determine them")
     sites = tuple(tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + n) for n in pair)
                   for pair in pairs)
-    bodies = tuple(tuple(int(model.site_bodyid[s]) for s in pair) for pair in sites)
     # joint 3 of each leg: the passive prismatic joint (the stroke q_3), by its name leg<i>_q3
     strokes = [k for k, n in enumerate(names) if n.endswith("_q3")]
     return MujocoRobot(
         model=model, spec=spec, joint_names=tuple(names), qpos_index=qpos_index, actuated=actuated,
-        passive=passive, closure_sites=sites, closure_bodies=bodies,
+        passive=passive, closure_sites=sites,
         actuated_range=np.array([_limits(root, n, source) for n in motors]),
         stroke_index=np.array(strokes, dtype=int),
         stroke_range=np.array([_limits(root, names[k], source) for k in strokes]))
