@@ -31,8 +31,8 @@ import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import Context
 
-from ..._arrays import as_states, same_shape
-from ...errors import ClosureError, InputError, ReachError
+from ..._arrays import as_partial_motion
+from ...errors import ClosureError, ReachError
 from ...params import Params
 from ..interface import JointState
 from .plant import DrakeRobot, build_robot
@@ -268,21 +268,6 @@ def close_sample(robot: DrakeRobot, params: Params, context: Context, qa: np.nda
     return ClosedState(q, v, a, Jc, err, sensitivity)
 
 
-def states_from_arguments(qa: object, qda: object | None, qdda: object | None,
-                          third: str = "qdda") -> tuple[dict[str, np.ndarray], bool]:
-    """Check shapes: (name -> (N, 3) array) of the given arguments, and whether qa was one state."""
-    a_qa, single = as_states("qa", qa)
-    arrays = {"qa": a_qa}
-    if qda is not None:
-        arrays["qda"] = as_states("qda", qda)[0]
-    if qdda is not None:
-        if qda is None:
-            raise InputError(f"argument '{third}': needs qda as well")
-        arrays[third] = as_states(third, qdda)[0]
-    same_shape(tuple(arrays), tuple(arrays.values()))
-    return arrays, single
-
-
 def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
     """All 15 joints of the tree from the actuated ones (Newton closure, J_c, bias; module doc).
 
@@ -295,17 +280,17 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    arrays, single = states_from_arguments(qa, qda, qdda)
+    a_qa, a_qd, a_qdd, single = as_partial_motion(qa, qda, qdda)
     robot = build_robot(params)
     context = robot.new_context()
-    n, nv = arrays["qa"].shape[0], len(robot.joint_names)
+    n, nv = a_qa.shape[0], len(robot.joint_names)
     Q = np.empty((n, nv))
-    V = np.empty((n, nv)) if qda is not None else None
-    Acc = np.empty((n, nv)) if qdda is not None else None
+    V = np.empty((n, nv)) if a_qd is not None else None
+    Acc = np.empty((n, nv)) if a_qdd is not None else None
     res = np.empty(n)
     for k in range(n):
-        s = close_sample(robot, params, context, arrays["qa"][k], qda=arrays["qda"][k] if V is not None else None,
-                         qdda=arrays["qdda"][k] if Acc is not None else None, index=k)
+        s = close_sample(robot, params, context, a_qa[k], qda=None if a_qd is None else a_qd[k],
+                         qdda=None if a_qdd is None else a_qdd[k], index=k)
         Q[k], res[k] = s.q, s.residual
         if V is not None:
             V[k] = s.v

@@ -29,12 +29,12 @@ from pydrake.multibody.tree import MultibodyForces
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context
 
-from ..._arrays import as_states
+from ..._arrays import as_motion, as_states, same_shape
 from ...errors import InputError
 from ...params import Params
 from ..interface import Simulation, TauFunction
 from .closure import (bias_accelerations, check_stroke, check_workspace, close_sample, set_positions,
-                      set_velocities, states_from_arguments, weld_residual)
+                      set_velocities, weld_residual)
 from .plant import DrakeRobot, build_discrete_plant, build_robot
 
 
@@ -78,17 +78,14 @@ def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> n
         InputError: wrong shapes or non-finite values.
         ReachError / ClosureError: a sample the closure cannot reach (message names its index).
     """
-    if qda is None or qdda is None:
-        raise InputError("arguments 'qda', 'qdda': expected arrays of shape (3,) or (N, 3), got None")
-    arrays, single = states_from_arguments(qa, qda, qdda)
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_robot(params)
     context = robot.new_context()
     A, P = robot.actuated, robot.passive
-    n = arrays["qa"].shape[0]
+    n = a_qa.shape[0]
     tau = np.empty((n, len(A)))
     for k in range(n):
-        s = close_sample(robot, params, context, arrays["qa"][k], qda=arrays["qda"][k], qdda=arrays["qdda"][k],
-                         index=k)
+        s = close_sample(robot, params, context, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], index=k)
         tau_tree = tree_inverse_dynamics(robot, context, s.a)
         tau[k] = tau_tree[A] + s.sensitivity.T @ tau_tree[P]
     return tau[0] if single else tau
@@ -104,14 +101,13 @@ def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: objec
     user gets silently; reported as a finding, far from the closed-chain τ_a of
     :func:`inverse_dynamics`. Shapes and errors as there.
     """
-    arrays, single = states_from_arguments(qa, qda, qdda)
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_robot(params)
     context = robot.new_context()
-    n = arrays["qa"].shape[0]
+    n = a_qa.shape[0]
     tau = np.empty((n, len(robot.actuated)))
     for k in range(n):
-        s = close_sample(robot, params, context, arrays["qa"][k], qda=arrays["qda"][k], qdda=arrays["qdda"][k],
-                         index=k)
+        s = close_sample(robot, params, context, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], index=k)
         tau[k] = tree_inverse_dynamics(robot, context, s.a)[robot.actuated]
     return tau[0] if single else tau
 
@@ -157,16 +153,17 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    if qda is None or tau is None:
-        raise InputError("arguments 'qda', 'tau': expected arrays of shape (3,) or (N, 3), got None")
-    arrays, single = states_from_arguments(qa, qda, tau, third="tau")
+    a_qa, single = as_states("qa", qa)
+    a_qd, _ = as_states("qda", qda)
+    a_tau, _ = as_states("tau", tau)
+    same_shape(("qa", "qda", "tau"), (a_qa, a_qd, a_tau))
     robot = build_robot(params)
     context = robot.new_context()
-    out = np.empty_like(arrays["qa"])
+    out = np.empty_like(a_qa)
     for k in range(out.shape[0]):
-        s = close_sample(robot, params, context, arrays["qa"][k], qda=arrays["qda"][k], index=k)
+        s = close_sample(robot, params, context, a_qa[k], qda=a_qd[k], index=k)
         set_velocities(robot, context, s.v)
-        out[k] = constrained_acceleration(robot, context, s.jacobian, arrays["tau"][k])[robot.actuated]
+        out[k] = constrained_acceleration(robot, context, s.jacobian, a_tau[k])[robot.actuated]
     return out[0] if single else out
 
 
