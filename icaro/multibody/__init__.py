@@ -1,8 +1,8 @@
 """The independent multibody models of I.Ca.Ro., one subpackage per engine behind one interface
-(:mod:`.interface`): ``pinocchio`` today, ``mujoco`` and ``drake`` as optional extras.
+(:mod:`.interface`): ``pinocchio`` (the reference), ``mujoco`` and ``drake``, optional extras.
 
 They share nothing with the paper's model (:mod:`icaro.paper`) but the parameter set, the tree
-URDF and its closure sidecar (:mod:`.urdf`) and the trajectories. Importing this package imports no
+URDF and its closure sidecar (:mod:`.urdf`, read by :mod:`.sidecar`) and the trajectories. Importing this package imports no
 engine; :func:`engine` imports the one asked for.
 """
 

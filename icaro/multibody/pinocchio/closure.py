@@ -18,8 +18,8 @@ solved for the passive components with :math:`J_{cP}^{-1}`, computed once per sa
 
 Where Newton starts: every sample from the geometric guess of :func:`geometric_guess` (each leg
 aimed at its attachment point), a closed form of this robot's translational mode, so the first
-residual is usually already below :data:`TOLERANCE` and Newton does not iterate; warm-starting
-from the previous sample of a trajectory, as this module once did, iterated more. The guess is only
+residual is usually already below :data:`TOLERANCE` and Newton does not iterate (a warm start
+from the previous sample of a trajectory would iterate more). The guess is only
 a start: Pinocchio's own residual decides, and a sample whose residual is not below
 :data:`TOLERANCE` after Newton is refused. Nothing here uses the paper's closed-form kinematics.
 """
