@@ -99,6 +99,17 @@ def test_bad_controller_arguments_are_named(model_params):
         Gains(omega_n=-1.0)
 
 
+def test_the_controller_never_runs_slower_than_its_rate(model_params):
+    """T = D / ⌈D rate⌉ <= 1 / rate on every case, so at 1 kHz the plant takes one RK4 step of at
+    most 1 ms per period everywhere (the fast circle's D rate = 1047.2 would give T > 1 ms rounded)."""
+    config = StudyConfig()
+    for case in load_cases([]):
+        ref = case_reference(case, model_params, model_params, config)
+        T = float(ref.t[1] - ref.t[0])
+        assert 1e-3 * (1 - 1 / ref.t.size) < T <= 1e-3 * (1 + 1e-12), case.name
+        assert config.substeps(T) == 1, case.name
+
+
 # -- the sensor and the plant -----------------------------------------------------------------
 
 

@@ -16,8 +16,8 @@ controller), whereas a digital controller holds its output between samples.
 
 The loop (:func:`closed_loop`), as on the real robot:
 
-- the controller runs at the instants t_k = k T (T = t[1] − t[0]; :mod:`.study` makes it 1 / rate to
-  within 0.05 %) on the *measured* actuated state
+- the controller runs at the instants t_k = k T (T = t[1] − t[0]; :mod:`.study` makes it at most
+  1 / rate, shorter by less than 0.1 %) on the *measured* actuated state
   (:class:`Sensor`: optional encoder quantisation and Gaussian noise from a seeded generator); its
   computation is taken as instantaneous (τ_k acts from t_k on);
 - the motors apply τ_k clipped at ±``max_force`` of the plant's parameter set (the physical

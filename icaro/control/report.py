@@ -149,7 +149,7 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
         f"Plant (the robot): {summary['plant']}, parameters {summary['plant_params']}.",
         f"Controllers: the paper's model (screw theory + virtual work, eq. 47; eqs 49, 50 for the variants) on "
         f"{summary['model_params']}; they never see the plant's parameters. {mismatch}",
-        f"Digital loop: controller at {summary['rate_hz']:g} Hz (per case T = D / round(D rate), see each case's "
+        f"Digital loop: controller at {summary['rate_hz']:g} Hz (per case T = D / ceil(D rate) <= 1 / rate, see each case's "
         f"effective rate in summary.json), zero-order hold, computation taken as instantaneous; sensor {sensor}; "
         f"applied force clipped at ±{summary['max_force_n']:g} N (the plant's limits.max_force), every clipped "
         "sample counted.",

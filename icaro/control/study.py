@@ -6,13 +6,13 @@ paper's model on the model set) drives the plant of :mod:`.plant` (the Pinocchio
 set) along it, from the reference's first state. The runs are independent, so they go to a pool of
 processes (``jobs``); the results do not depend on how many.
 
-The controller's instants: a case of duration D runs K = round(D · rate) periods of T = D / K (the
-samples land on both ends of the motion, as ``case.trajectory`` samples them; T differs from
-1 / rate by at most 1 / (2 K) relative: 0.05 % for the shortest case at 1 kHz). The effective rate
-is in the summary.
+The controller's instants: a case of duration D runs K = ⌈D · rate⌉ periods of T = D / K
+(:func:`controller_periods`; the samples land on both ends of the motion, as ``case.trajectory``
+samples them; T ≤ 1 / rate, shorter by less than 1 / K relative: 0.1 % for the shortest case at
+1 kHz). The effective rate is in the summary.
 
 The plant step: h = T / substeps with the fewest substeps making h ≤ ``max_plant_step_s`` (1 ms: one
-RK4 step per period at 1 kHz). The runs of the controllers of ``StudyConfig.step_check`` (by
+RK4 step per period at 1 kHz, on every case since T ≤ 1 / rate). The runs of the controllers of ``StudyConfig.step_check`` (by
 default PD and full computed torque; "all": every run) are repeated with h / 2 (same controller
 instants, same noise), and the summary gives the largest relative change of their RMS and max
 errors per slider: the evidence that the plant's own integration error is far below the tracking
@@ -144,39 +144,66 @@ BYTES_PER_RUN_SAMPLE = 4096
 of arrays per sample plus the text of the CSV, estimated at 1 KiB and taken four times over."""
 
 
-def _check_memory(cases: Sequence[Any], model_params: Params, config: StudyConfig, controllers: int) -> None:
+def controller_periods(duration: float, rate_hz: float) -> int:
+    """K = ⌈D · rate⌉ (at least 1): the periods T = D / K of a motion of ``duration`` D (s) at
+    ``rate_hz``, so that T ≤ 1 / rate (the round-off of D · rate an integer forgiven)."""
+    return max(1, math.ceil(duration * rate_hz - 1e-9))
+
+
+def _check_memory(durations: Sequence[float], config: StudyConfig, controllers: int) -> None:
     """Refuse, before any motion is sampled at the loop's rate, a study whose runs would not fit in
-    the memory (:data:`BYTES_PER_RUN_SAMPLE`; every case times every controller, an upper bound)."""
+    the memory (:data:`BYTES_PER_RUN_SAMPLE`; every case times every controller, an upper bound).
+
+    Args:
+        durations: each case's duration, s (:func:`case_duration`).
+    """
     samples = 0
-    for case in cases:
-        model_c = model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
-        duration = float(case.trajectory(model_c).t[-1])  # at the case's own dt: cheap
+    for duration in durations:
         if config.duration_cap_s is not None:
             duration = min(duration, config.duration_cap_s)
-        samples += (round(duration * config.rate_hz) + 1) * controllers
+        samples += (controller_periods(duration, config.rate_hz) + 1) * controllers
     need, available = samples * BYTES_PER_RUN_SAMPLE, available_memory()
     if need > 0.6 * available:
-        raise InputError(f"--rate {config.rate_hz:g}: {len(cases)} cases x {controllers} controllers hold {samples:.3g} "
+        raise InputError(f"--rate {config.rate_hz:g}: {len(durations)} cases x {controllers} controllers hold {samples:.3g} "
                          f"samples in all, about {fmt_bytes(need)}, and {fmt_bytes(available)} is available; lower "
                          "--rate or run fewer cases or controllers")
 
 
-def case_reference(case: Any, plant_params: Params, model_params: Params, config: StudyConfig) -> CaseReference:
+def _model_set(case: Any, model_params: Params) -> Params:
+    """The model set without the case's ``paper_model_neglects`` (as ``icaro validate`` applies them)."""
+    return model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
+
+
+def case_duration(case: Any, model_params: Params) -> float:
+    """The duration D of the case's motion on the model set, s (sampled at the case's own dt: cheap).
+
+    Raises:
+        ReachError: the motion leaves the workspace or the legs' reach.
+    """
+    return float(case.trajectory(_model_set(case, model_params)).t[-1])
+
+
+def case_reference(case: Any, plant_params: Params, model_params: Params, config: StudyConfig, *,
+                   duration: float | None = None) -> CaseReference:
     """The case's motion on the model set, sampled at K + 1 instants over its duration, K =
-    round(D · rate) (module docstring), cut at ``config.duration_cap_s``; the plant set without the
-    case's ``multibody_neglects``, the model set without its ``paper_model_neglects`` (as
+    ⌈D · rate⌉ (:func:`controller_periods`), cut at ``config.duration_cap_s``; the plant set without
+    the case's ``multibody_neglects``, the model set without its ``paper_model_neglects`` (as
     ``icaro validate`` applies them).
 
     The platform reference is p_ref = q_ref − c (1, 1, 1): the robot is Cartesian (eqs 17-19,
     J_x = J_q = I), with the model set's c.
 
+    Args:
+        duration: D, s, when the caller has it (:func:`case_duration`).
+
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
     """
     plant_c = plant_params.without(*case.multibody_neglects) if case.multibody_neglects else plant_params
-    model_c = model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
-    duration = float(case.trajectory(model_c).t[-1])  # at the case's own dt: its duration
-    K = max(1, round(duration * config.rate_hz))
+    model_c = _model_set(case, model_params)
+    if duration is None:
+        duration = case_duration(case, model_params)
+    K = controller_periods(duration, config.rate_hz)
     if K + 1 < MIN_SAMPLES:
         raise InputError(f"--rate {config.rate_hz:g}: case {case.name!r} lasts {duration:.4g} s, which gives "
                          f"{K + 1} controller instants; expected at least {MIN_SAMPLES}")
@@ -440,8 +467,8 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
         "max_force_n": plant_params.max_force,
         "plant_vs_model": parameter_differences(plant_params, model_params),
         "gravity_gap_at_home": gravity_gap(plant_params, model_params, config.gains),
-        "plant_step_s": config.max_plant_step_s if not refs else
-        float(refs[0].t[1] - refs[0].t[0]) / config.substeps(float(refs[0].t[1] - refs[0].t[0])),
+        "plant_step_s": max((p / config.substeps(p) for p in (float(r.t[1] - r.t[0]) for r in refs)),
+                            default=config.max_plant_step_s),
         "step_halving_max_relative_change": max(changes) if changes else None,
         "step_halving_controllers": (list(controllers) if config.step_check == "all" else
                                      [c for c in controllers if c in config.step_check]),
@@ -522,8 +549,10 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"--jobs: expected an integer >= 1, got {jobs!r}")
     start = time.perf_counter()
-    _check_memory(cases, model_params, config, len(names))
-    refs = [case_reference(c, plant_params, model_params, config) for c in cases]  # every motion first
+    durations = [case_duration(c, model_params) for c in cases]
+    _check_memory(durations, config, len(names))
+    refs = [case_reference(c, plant_params, model_params, config, duration=d)  # every motion first
+            for c, d in zip(cases, durations)]
     # A case whose runs are bound to equal an earlier case's (same motion, same physical parameter
     # sets: paper_fidelity and harmonic under the default sets) is run once and reported under both names.
     first: dict[str, str] = {}
@@ -632,5 +661,6 @@ def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOu
         to_json(summary), encoding="utf-8")
 
 
-__all__ = ["CSV_COLUMNS", "CaseReference", "RunOutput", "StudyConfig", "case_reference", "claims",
-           "rms_table_frame", "run_frame", "run_metrics", "run_study", "summary_dict", "write_outputs"]
+__all__ = ["CSV_COLUMNS", "CaseReference", "RunOutput", "StudyConfig", "case_duration", "case_reference", "claims",
+           "controller_periods", "rms_table_frame", "run_frame", "run_metrics", "run_study", "summary_dict",
+           "write_outputs"]
