@@ -315,6 +315,21 @@ def test_the_closed_loop_is_deterministic(two_runs):
     np.testing.assert_allclose(data["qa_meas_1_m"] / 1e-6, np.round(data["qa_meas_1_m"] / 1e-6), atol=1e-5)
 
 
+def test_a_case_reported_under_another_cases_runs_is_what_running_it_alone_gives(two_runs, tmp_path, capsys):
+    """paper_fidelity, run once with harmonic (the same motion and sets), noise on: alone, it writes
+    the same bytes (the noise is the motion's, not the case name's)."""
+    _, a, _ = two_runs
+    alone = tmp_path / "alone"
+    code, _, err = _cli(["control", "paper_fidelity", "--controllers", "pd,computed_torque_full", "--duration-cap",
+                         "0.15", "--encoder-resolution", "1e-6", "--position-noise", "5e-7", "--velocity-noise", "1e-4",
+                         "--seed", "11", "--step-check", "none", "--no-reports", "--jobs", "1", "--out", str(alone)],
+                        capsys)
+    assert code == 0, err
+    for name in ("pd", "computed_torque_full"):
+        rel = Path("runs") / "paper_fidelity" / f"{name}.csv"
+        assert (alone / rel).read_bytes() == (a / rel).read_bytes(), rel
+
+
 def test_the_outputs_follow_the_schema(two_runs):
     _, a, _ = two_runs
     s = json.loads((a / "summary.json").read_text())

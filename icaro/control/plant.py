@@ -56,8 +56,9 @@ class Sensor:
     """What the controller reads: the plant's slider positions and velocities, optionally degraded.
 
     q_meas = r round((q + n_q) / r), q̇_meas = q̇ + n_q̇, with n_q ~ N(0, σ_q²), n_q̇ ~ N(0, σ_q̇²) drawn
-    per sample and per slider from a generator seeded by (``seed``, the run's key), so a run is
-    reproducible and every controller of a case sees the same noise.
+    per sample and per slider from a generator seeded by (``seed``, the run's key; the study's key
+    is the reference motion's), so a run is reproducible and every controller of a case sees the
+    same noise.
 
     Attributes:
         position_resolution_m: r, m per encoder count (0: exact positions).
@@ -85,7 +86,7 @@ class Sensor:
         return self.position_resolution_m == 0 and self.position_noise_m == 0 and self.velocity_noise_m_s == 0
 
     def generator(self, key: str) -> np.random.Generator:
-        """The noise generator of the run ``key`` (e.g. the case's name): the same for the same key."""
+        """The noise generator of the run ``key`` (e.g. a hash of the reference): the same for the same key."""
         return np.random.default_rng(np.random.SeedSequence([self.seed, zlib.crc32(key.encode("utf-8"))]))
 
     def read(self, rng: np.random.Generator, qa: np.ndarray, qda: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -274,12 +274,15 @@ def _run_one(task: tuple[CaseReference, str, StudyConfig, Path | None]) -> RunOu
     period = float(ref.t[1] - ref.t[0])
     n = config.substeps(period)
     args = (ref.t, ref.qa, ref.qda, ref.qdda, ref.p)
-    result = closed_loop(plant, controller, *args, substeps=n, sensor=config.sensor, noise_key=ref.name)
+    # The noise stream is the motion's, not the case's name: a case run once for two names (run_study)
+    # is then what running either alone gives, noise included.
+    noise_key = ref.key()
+    result = closed_loop(plant, controller, *args, substeps=n, sensor=config.sensor, noise_key=noise_key)
     m = run_metrics(result)
     m["effective_rate_hz"] = 1.0 / period
     if config.checks_step(name):
         fine = closed_loop(plant, make_controller(name, model_params, config.gains), *args, substeps=2 * n,
-                           sensor=config.sensor, noise_key=ref.name, observe=False)
+                           sensor=config.sensor, noise_key=noise_key, observe=False)
         mf = run_metrics(fine)
         check: dict[str, Any] = {"plant_step_s": fine.plant_step_s, "completed": mf["completed"]}
         if m["completed"] and mf["completed"]:
