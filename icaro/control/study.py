@@ -346,8 +346,9 @@ def claims(summary_cases: dict[str, dict[str, Any]],
     :data:`CLAIM_CASE` when it was run (else the first case), with the range over every case.
     Verdict rules, fixed here: claim 1 holds when computed torque's error is below PD's on every
     case; claim 2 holds when dropping V raises the error by at most 10 % on every case; claim 3
-    holds when computed torque with M' asks somewhere for a larger |τ| than with M on the same
-    case (the overestimate, in N), reported with what it does to the error.
+    holds when |M' q̈_ref| exceeds |M q̈_ref| somewhere along the case's reference (the paper's
+    model on the model set; the overestimate, in N, from ``case_info``'s ``model_terms_n``),
+    reported with what M' does to the error in the loop.
     """
     names = list(summary_cases)
     if not names:
@@ -393,9 +394,13 @@ def claims(summary_cases: dict[str, dict[str, Any]],
         v = term("coriolis_max_n")
         size = "" if v is None else f"; the omitted tau_V is up to {v:.3g} N along the reference"
         if max(known) <= 1.10:
-            return f"holds: dropping V changes the RMS error by at most {100 * (max(known) - 1):.3g} %" + size
+            return (f"holds: dropping V changes the RMS error by {100 * (min(known) - 1):+.3g} % to "
+                    f"{100 * (max(known) - 1):+.3g} % over the cases" + size)
+        pd = ratio(case, "computed_torque_no_coriolis", "pd")
+        vs_pd = ("" if pd is None else f", {1 / pd:.3g}x below PD's there" if pd < 1 else
+                 f", {pd:.3g}x PD's there")
         return (f"not for tracking: dropping V multiplies the RMS error by {r:.3g} on {case} "
-                f"({min(known):.3g} to {max(known):.3g} over the cases), though it stays far below PD's" + size)
+                f"({min(known):.3g} to {max(known):.3g} over the cases){vs_pd}" + size)
 
     def v3(r: float, known: list[float]) -> str:
         excess, change = term("diagonal_mass_excess_max_n"), term("diagonal_mass_change_max_n")
