@@ -245,6 +245,18 @@ def test_pd_with_the_same_natural_frequency_does_measurably_worse(matched_harmon
     assert np.all(ratio > 10)
 
 
+def test_the_error_curves_keep_every_peak():
+    """The error figures draw the largest |e| of each stride, the last, shorter stride's too."""
+    from icaro.control.figures import MAX_POINTS, _decimate_peaks
+
+    n = 2 * MAX_POINTS + 1  # stride 3, one sample left over
+    t, y = np.arange(n, dtype=float), np.zeros(n)
+    y[[0, 1001, n - 1]] = [-3.0, 2.0, 5.0]
+    tt, yy = _decimate_peaks(t, y)
+    assert tt.size <= MAX_POINTS + 1 and {0.0, 1001.0, n - 1.0} <= set(tt) and np.all(np.diff(tt) > 0)
+    np.testing.assert_array_equal(yy[np.isin(tt, [0, 1001, n - 1])], [-3.0, 2.0, 5.0])
+
+
 # -- the command line: saturation, determinism, outputs, bad input ----------------------------
 
 

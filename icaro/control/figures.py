@@ -42,7 +42,8 @@ def _style(name: str, k: int) -> dict[str, Any]:
 
 
 def _decimate_peaks(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """At most about MAX_POINTS points: per stride, the sample of largest |y| (peaks kept)."""
+    """At most about MAX_POINTS points: per stride, the sample of largest |y| (peaks kept, those of
+    the last, shorter stride too)."""
     n = t.size
     stride = max(1, int(np.ceil(n / MAX_POINTS)))
     if stride == 1:
@@ -50,6 +51,8 @@ def _decimate_peaks(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarra
     m = (n // stride) * stride
     blocks = np.abs(y[:m]).reshape(-1, stride)
     idx = np.arange(0, m, stride) + np.argmax(blocks, axis=1)
+    if m < n:
+        idx = np.append(idx, m + int(np.argmax(np.abs(y[m:]))))
     return t[idx], y[idx]
 
 
@@ -134,15 +137,15 @@ def rms_bar_figure(summary: Mapping[str, Any], *, title: str) -> Figure:
     ax = fig.add_subplot()
     width = 0.8 / max(len(controllers), 1)
     x = np.arange(len(cases))
+    shown: list[float] = []
     for k, ctrl in enumerate(controllers):
-        vals = [summary["cases"][c][ctrl].get("rms_error_norm_m", np.nan) * 1e6
+        vals = [summary["cases"][c][ctrl]["rms_error_norm_m"] * 1e6
                 if summary["cases"][c][ctrl].get("completed") else np.nan for c in cases]
         ax.bar(x + (k - (len(controllers) - 1) / 2) * width, vals, width, color=_style(ctrl, k)["color"],
                label=_style(ctrl, k)["label"])
+        shown += [v for v in vals if np.isfinite(v) and v > 0]
     ax.set_yscale("log")
-    shown = [v for ctrl in controllers for c in cases for v in
-             [summary["cases"][c][ctrl].get("rms_error_norm_m", np.nan) * 1e6] if np.isfinite(v) and v > 0]
-    if shown:  # from the decade below the smallest bar
+    if shown:  # from the decade below the smallest bar (a stopped run has none)
         ax.set_ylim(bottom=10.0 ** np.floor(np.log10(min(shown))))
     ax.yaxis.set_major_formatter(PLAIN)
     ax.yaxis.set_minor_locator(NullLocator())
