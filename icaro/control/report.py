@@ -14,6 +14,7 @@ from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from .figures import CONTROLLER_STYLE, error_figure, force_figure, rms_bar_figure  # noqa: E402
+
 SHORT = {
     "pd": "PD",
     "pd_gravity": "PD+G",
@@ -132,6 +133,7 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
             for n, i in summary["case_info"].items() if i["capped"]]
     costs = summary["controller_cost_us"]
     ct = costs.get("computed_torque_full")
+    ct_share = summary["controller_cost_fraction_of_period"].get("computed_torque_full")
     diff = summary.get("plant_vs_model", {})
     masses = [f"{k.split('.')[0]} {v[0]:g} kg in the plant, {v[1]:g} kg in the model" for k, v in diff.items()
               if k.endswith(".mass")]
@@ -167,7 +169,7 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
                          f"capped at {cap:g} s: " + ", ".join(caps) + "."),
         "Cost of a controller step (median, µs): " + ", ".join(f"{_short(k)} {v:.1f}" for k, v in costs.items())
         + (f"; the paper's model in the loop (computed torque, full) takes {ct:.1f} µs = "
-           f"{100 * ct * summary['rate_hz'] * 1e-6:.2g} % of the period." if ct is not None else "."),
+           f"{100 * ct_share:.2g} % of the period." if ct is not None else "."),
         f"Wall time: simulations {summary['timing_s']['simulations']:.1f} s on {summary['timing_s']['jobs']} "
         f"process(es); created {summary.get('created', '')}.",
     ]

@@ -225,7 +225,7 @@ def run_metrics(r: LoopResult) -> dict[str, Any]:
         return {"completed": False, "failure": r.failure}
     rms = np.sqrt(np.mean(e**2, axis=0))
     p_err = np.linalg.norm(r.p - r.p_ref, axis=1)
-    us = r.compute_us[np.isfinite(r.compute_us)]
+    us = r.compute_us  # every kept sample was timed (closed_loop cuts the arrays at the last one)
     return {
         "rms_error_m": rms.tolist(),
         "max_error_m": np.max(np.abs(e), axis=0).tolist(),
@@ -637,14 +637,11 @@ def rms_table_frame(summary: dict[str, Any]):
     return frame
 
 
-
-
-
-
 def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOutput], *, reports: bool = True,
                   progress: Callable[[str], None] | None = None, started: float | None = None) -> None:
     """Write the CSVs, the figures and reports (unless ``reports`` is false) and summary.json into
-    ``folder`` (which the caller makes safe: :func:`icaro.control.command.control_command`).
+    ``folder`` (which the caller makes safe: ``icaro control`` writes into the temporary folder of
+    :func:`icaro._output.output_directory`).
 
     ``started``: the ``time.perf_counter()`` of the command's start; summary.json then records the
     whole wall time as ``timing_s.total`` (inputs, simulations, outputs), written last."""
@@ -665,8 +662,7 @@ def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOu
     timing["outputs"] = time.perf_counter() - start
     if started is not None:
         timing["total"] = time.perf_counter() - started
-    (folder / "summary.json").write_text(
-        to_json(summary), encoding="utf-8")
+    (folder / "summary.json").write_text(to_json(summary), encoding="utf-8")
 
 
 __all__ = ["CSV_COLUMNS", "CaseReference", "RunOutput", "StudyConfig", "case_duration", "case_reference", "claims",
