@@ -97,6 +97,8 @@ def test_bad_controller_arguments_are_named(model_params):
         ComputedTorque(model_params, Gains(), "no_gravity")
     with pytest.raises(icaro.InputError, match="'omega_n'"):
         Gains(omega_n=-1.0)
+    with pytest.raises(icaro.InputError, match="'zeta'"):
+        Gains(zeta=True)
 
 
 def test_the_controller_never_runs_slower_than_its_rate(model_params):
@@ -129,6 +131,8 @@ def test_sensor_quantises_and_its_noise_is_seeded():
     assert exact[0] is not qa
     with pytest.raises(icaro.InputError, match="position_noise_m"):
         Sensor(position_noise_m=-1.0)
+    with pytest.raises(icaro.InputError, match="position_resolution_m"):
+        Sensor(position_resolution_m=True)
 
 
 def test_the_plant_hovers_under_the_engines_own_gravity_forces():

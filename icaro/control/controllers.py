@@ -84,7 +84,7 @@ class Gains:
     def __post_init__(self) -> None:
         for name in ("omega_n", "zeta"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise InputError(f"gains: '{name}' expected a positive finite number, got {value!r}")
 
     @property

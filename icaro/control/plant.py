@@ -75,7 +75,7 @@ class Sensor:
     def __post_init__(self) -> None:
         for name in ("position_resolution_m", "position_noise_m", "velocity_noise_m_s"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+            if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InputError(f"sensor: '{name}' expected a non-negative finite number, got {value!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise InputError(f"sensor: 'seed' expected a non-negative integer, got {self.seed!r}")
