@@ -12,11 +12,11 @@ samples them; T ≤ 1 / rate, shorter by less than 1 / K relative: 0.1 % for the
 1 kHz). The effective rate is in the summary.
 
 The plant step: h = T / substeps with the fewest substeps making h ≤ ``max_plant_step_s`` (1 ms: one
-RK4 step per period at 1 kHz, on every case since T ≤ 1 / rate). The runs of the controllers of ``StudyConfig.step_check`` (by
-default PD and full computed torque; "all": every run) are repeated with h / 2 (same controller
-instants, same noise), and the summary gives the largest relative change of their RMS and max
-errors per slider: the evidence that the plant's own integration error is far below the tracking
-errors compared.
+RK4 step per period at 1 kHz, on every case since T ≤ 1 / rate). The runs of the controllers of
+``StudyConfig.step_check`` (by default PD and full computed torque; "all": every run) are repeated
+with h / 2 (same controller instants, same noise), and the summary gives the largest relative
+change of their RMS and max errors per slider: the evidence that the plant's own integration error
+is far below the tracking errors compared.
 
 Output folder::
 
@@ -164,8 +164,8 @@ def _check_memory(durations: Sequence[float], config: StudyConfig, controllers: 
         samples += (controller_periods(duration, config.rate_hz) + 1) * controllers
     need, available = samples * BYTES_PER_RUN_SAMPLE, available_memory()
     if need > 0.6 * available:
-        raise InputError(f"--rate {config.rate_hz:g}: {len(durations)} cases x {controllers} controllers hold {samples:.3g} "
-                         f"samples in all, about {fmt_bytes(need)}, and {fmt_bytes(available)} is available; lower "
+        raise InputError(f"--rate {config.rate_hz:g}: {len(durations)} cases x {controllers} controllers hold "
+                         f"{samples:.3g} samples in all, about {fmt_bytes(need)}, and {fmt_bytes(available)} is available; lower "
                          "--rate or run fewer cases or controllers")
 
 
@@ -430,13 +430,17 @@ def claims(summary_cases: dict[str, dict[str, Any]],
 
 def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], cases: Sequence[Any],
                  controllers: Sequence[str], plant_params: Params, model_params: Params, config: StudyConfig,
-                 meta: dict[str, Any]) -> dict[str, Any]:
+                 meta: dict[str, Any], same_as: dict[str, str] | None = None) -> dict[str, Any]:
     """summary.json: ``{"cases": {case: {controller: metrics}}, "claims": [...], ...}`` (SI units).
 
     Per run (:func:`run_metrics`): ``rms_error_m``, ``max_error_m``, ``peak_force_n``,
     ``saturation_fraction`` (per slider), ``rms_error_norm_m``, ``platform_error_max_m``,
     ``compute_us``, ``closure_residual_max``, ``step_halving``, ``completed``, ``failure``.
+
+    ``same_as``: case -> the earlier case whose runs it reports (:func:`run_study`); such a case
+    is marked ``same_runs_as`` in ``case_info`` and not counted twice in the controllers' cost.
     """
+    same_as = same_as or {}
     by = {(o.case, o.controller): o for o in outputs}
     info = {c.name: c for c in cases}
     summary_cases: dict[str, dict[str, Any]] = {}
@@ -450,11 +454,14 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
                                "samples": int(ref.t.size), "effective_rate_hz": 1.0 / float(ref.t[1] - ref.t[0]),
                                "plant_neglects": list(c.multibody_neglects),
                                "model_neglects": list(c.paper_model_neglects),
-                               "model_terms_n": model_terms(ref)}
+                               "model_terms_n": (case_info[same_as[ref.name]]["model_terms_n"] if ref.name in same_as
+                                                 else model_terms(ref))}
+        if ref.name in same_as:
+            case_info[ref.name]["same_runs_as"] = same_as[ref.name]
     halving = [o.metrics.get("step_halving", {}) for o in outputs]
     changes = [max(h["rms_relative_change"], h["max_relative_change"]) for h in halving if "rms_relative_change" in h]
     costs = {ctrl: float(np.median([by[(r.name, ctrl)].metrics["compute_us"]["median"] for r in refs
-                                    if "compute_us" in by[(r.name, ctrl)].metrics]))
+                                    if r.name not in same_as and "compute_us" in by[(r.name, ctrl)].metrics]))
              for ctrl in controllers}
     period_us = 1e6 / config.rate_hz
     kp, kd = config.gains.decentralised(model_params)
@@ -608,9 +615,7 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
                          "run_wall_s": {f"{o.case}/{o.controller}": o.wall_s for o in outputs
                                         if o.case not in same_as}},
             "created": time.strftime("%Y-%m-%d %H:%M:%S %z")}
-    summary = summary_dict(outputs, refs, cases, names, plant_params, model_params, config, meta)
-    for dup, orig in same_as.items():
-        summary["case_info"][dup]["same_runs_as"] = orig
+    summary = summary_dict(outputs, refs, cases, names, plant_params, model_params, config, meta, same_as)
     return summary, outputs, refs
 
 
