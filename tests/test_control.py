@@ -97,6 +97,19 @@ def test_bad_controller_arguments_are_named(model_params):
         ComputedTorque(model_params, Gains(), "no_gravity")
     with pytest.raises(icaro.InputError, match="'omega_n'"):
         Gains(omega_n=-1.0)
+    with pytest.raises(icaro.InputError, match="'zeta'"):
+        Gains(zeta=True)
+
+
+def test_the_controller_never_runs_slower_than_its_rate(model_params):
+    """T = D / ⌈D rate⌉ <= 1 / rate on every case, so at 1 kHz the plant takes one RK4 step of at
+    most 1 ms per period everywhere (the fast circle's D rate = 1047.2 would give T > 1 ms rounded)."""
+    config = StudyConfig()
+    for case in load_cases([]):
+        ref = case_reference(case, model_params, model_params, config)
+        T = float(ref.t[1] - ref.t[0])
+        assert 1e-3 * (1 - 1 / ref.t.size) < T <= 1e-3 * (1 + 1e-12), case.name
+        assert config.substeps(T) == 1, case.name
 
 
 # -- the sensor and the plant -----------------------------------------------------------------
@@ -118,6 +131,8 @@ def test_sensor_quantises_and_its_noise_is_seeded():
     assert exact[0] is not qa
     with pytest.raises(icaro.InputError, match="position_noise_m"):
         Sensor(position_noise_m=-1.0)
+    with pytest.raises(icaro.InputError, match="position_resolution_m"):
+        Sensor(position_resolution_m=True)
 
 
 def test_the_plant_hovers_under_the_engines_own_gravity_forces():
@@ -234,6 +249,18 @@ def test_pd_with_the_same_natural_frequency_does_measurably_worse(matched_harmon
     assert np.all(ratio > 10)
 
 
+def test_the_error_curves_keep_every_peak():
+    """The error figures draw the largest |e| of each stride, the last, shorter stride's too."""
+    from icaro.control.figures import MAX_POINTS, _decimate_peaks
+
+    n = 2 * MAX_POINTS + 1  # stride 3, one sample left over
+    t, y = np.arange(n, dtype=float), np.zeros(n)
+    y[[0, 1001, n - 1]] = [-3.0, 2.0, 5.0]
+    tt, yy = _decimate_peaks(t, y)
+    assert tt.size <= MAX_POINTS + 1 and {0.0, 1001.0, n - 1.0} <= set(tt) and np.all(np.diff(tt) > 0)
+    np.testing.assert_array_equal(yy[np.isin(tt, [0, 1001, n - 1])], [-3.0, 2.0, 5.0])
+
+
 # -- the command line: saturation, determinism, outputs, bad input ----------------------------
 
 
@@ -302,6 +329,21 @@ def test_the_closed_loop_is_deterministic(two_runs):
     # The noise is on: what the controller read is not the plant's state, and it sits on the counts.
     assert np.any(data["qa_meas_1_m"] != data["qa_1_m"])
     np.testing.assert_allclose(data["qa_meas_1_m"] / 1e-6, np.round(data["qa_meas_1_m"] / 1e-6), atol=1e-5)
+
+
+def test_a_case_reported_under_another_cases_runs_is_what_running_it_alone_gives(two_runs, tmp_path, capsys):
+    """paper_fidelity, run once with harmonic (the same motion and sets), noise on: alone, it writes
+    the same bytes (the noise is the motion's, not the case name's)."""
+    _, a, _ = two_runs
+    alone = tmp_path / "alone"
+    code, _, err = _cli(["control", "paper_fidelity", "--controllers", "pd,computed_torque_full", "--duration-cap",
+                         "0.15", "--encoder-resolution", "1e-6", "--position-noise", "5e-7", "--velocity-noise", "1e-4",
+                         "--seed", "11", "--step-check", "none", "--no-reports", "--jobs", "1", "--out", str(alone)],
+                        capsys)
+    assert code == 0, err
+    for name in ("pd", "computed_torque_full"):
+        rel = Path("runs") / "paper_fidelity" / f"{name}.csv"
+        assert (alone / rel).read_bytes() == (a / rel).read_bytes(), rel
 
 
 def test_the_outputs_follow_the_schema(two_runs):

@@ -16,8 +16,8 @@ controller), whereas a digital controller holds its output between samples.
 
 The loop (:func:`closed_loop`), as on the real robot:
 
-- the controller runs at the instants t_k = k T (T = t[1] − t[0]; :mod:`.study` makes it 1 / rate to
-  within 0.05 %) on the *measured* actuated state
+- the controller runs at the instants t_k = k T (T = t[1] − t[0]; :mod:`.study` makes it at most
+  1 / rate, shorter by less than 0.1 %) on the *measured* actuated state
   (:class:`Sensor`: optional encoder quantisation and Gaussian noise from a seeded generator); its
   computation is taken as instantaneous (τ_k acts from t_k on);
 - the motors apply τ_k clipped at ±``max_force`` of the plant's parameter set (the physical
@@ -56,8 +56,9 @@ class Sensor:
     """What the controller reads: the plant's slider positions and velocities, optionally degraded.
 
     q_meas = r round((q + n_q) / r), q̇_meas = q̇ + n_q̇, with n_q ~ N(0, σ_q²), n_q̇ ~ N(0, σ_q̇²) drawn
-    per sample and per slider from a generator seeded by (``seed``, the run's key), so a run is
-    reproducible and every controller of a case sees the same noise.
+    per sample and per slider from a generator seeded by (``seed``, the run's key; the study's key
+    is the reference motion's), so a run is reproducible and every controller of a case sees the
+    same noise.
 
     Attributes:
         position_resolution_m: r, m per encoder count (0: exact positions).
@@ -74,7 +75,7 @@ class Sensor:
     def __post_init__(self) -> None:
         for name in ("position_resolution_m", "position_noise_m", "velocity_noise_m_s"):
             value = getattr(self, name)
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+            if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InputError(f"sensor: '{name}' expected a non-negative finite number, got {value!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise InputError(f"sensor: 'seed' expected a non-negative integer, got {self.seed!r}")
@@ -85,7 +86,7 @@ class Sensor:
         return self.position_resolution_m == 0 and self.position_noise_m == 0 and self.velocity_noise_m_s == 0
 
     def generator(self, key: str) -> np.random.Generator:
-        """The noise generator of the run ``key`` (e.g. the case's name): the same for the same key."""
+        """The noise generator of the run ``key`` (e.g. a hash of the reference): the same for the same key."""
         return np.random.default_rng(np.random.SeedSequence([self.seed, zlib.crc32(key.encode("utf-8"))]))
 
     def read(self, rng: np.random.Generator, qa: np.ndarray, qda: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -6,17 +6,17 @@ paper's model on the model set) drives the plant of :mod:`.plant` (the Pinocchio
 set) along it, from the reference's first state. The runs are independent, so they go to a pool of
 processes (``jobs``); the results do not depend on how many.
 
-The controller's instants: a case of duration D runs K = round(D · rate) periods of T = D / K (the
-samples land on both ends of the motion, as ``case.trajectory`` samples them; T differs from
-1 / rate by at most 1 / (2 K) relative: 0.05 % for the shortest case at 1 kHz). The effective rate
-is in the summary.
+The controller's instants: a case of duration D runs K = ⌈D · rate⌉ periods of T = D / K
+(:func:`controller_periods`; the samples land on both ends of the motion, as ``case.trajectory``
+samples them; T ≤ 1 / rate, shorter by less than 1 / K relative: 0.1 % for the shortest case at
+1 kHz). The effective rate is in the summary.
 
 The plant step: h = T / substeps with the fewest substeps making h ≤ ``max_plant_step_s`` (1 ms: one
-RK4 step per period at 1 kHz). The runs of the controllers of ``StudyConfig.step_check`` (by
-default PD and full computed torque; "all": every run) are repeated with h / 2 (same controller
-instants, same noise), and the summary gives the largest relative change of their RMS and max
-errors per slider: the evidence that the plant's own integration error is far below the tracking
-errors compared.
+RK4 step per period at 1 kHz, on every case since T ≤ 1 / rate). The runs of the controllers of
+``StudyConfig.step_check`` (by default PD and full computed torque; "all": every run) are repeated
+with h / 2 (same controller instants, same noise), and the summary gives the largest relative
+change of their RMS and max errors per slider: the evidence that the plant's own integration error
+is far below the tracking errors compared.
 
 Output folder::
 
@@ -144,39 +144,66 @@ BYTES_PER_RUN_SAMPLE = 4096
 of arrays per sample plus the text of the CSV, estimated at 1 KiB and taken four times over."""
 
 
-def _check_memory(cases: Sequence[Any], model_params: Params, config: StudyConfig, controllers: int) -> None:
+def controller_periods(duration: float, rate_hz: float) -> int:
+    """K = ⌈D · rate⌉ (at least 1): the periods T = D / K of a motion of ``duration`` D (s) at
+    ``rate_hz``, so that T ≤ 1 / rate (the round-off of D · rate an integer forgiven)."""
+    return max(1, math.ceil(duration * rate_hz - 1e-9))
+
+
+def _check_memory(durations: Sequence[float], config: StudyConfig, controllers: int) -> None:
     """Refuse, before any motion is sampled at the loop's rate, a study whose runs would not fit in
-    the memory (:data:`BYTES_PER_RUN_SAMPLE`; every case times every controller, an upper bound)."""
+    the memory (:data:`BYTES_PER_RUN_SAMPLE`; every case times every controller, an upper bound).
+
+    Args:
+        durations: each case's duration, s (:func:`case_duration`).
+    """
     samples = 0
-    for case in cases:
-        model_c = model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
-        duration = float(case.trajectory(model_c).t[-1])  # at the case's own dt: cheap
+    for duration in durations:
         if config.duration_cap_s is not None:
             duration = min(duration, config.duration_cap_s)
-        samples += (round(duration * config.rate_hz) + 1) * controllers
+        samples += (controller_periods(duration, config.rate_hz) + 1) * controllers
     need, available = samples * BYTES_PER_RUN_SAMPLE, available_memory()
     if need > 0.6 * available:
-        raise InputError(f"--rate {config.rate_hz:g}: {len(cases)} cases x {controllers} controllers hold {samples:.3g} "
-                         f"samples in all, about {fmt_bytes(need)}, and {fmt_bytes(available)} is available; lower "
+        raise InputError(f"--rate {config.rate_hz:g}: {len(durations)} cases x {controllers} controllers hold "
+                         f"{samples:.3g} samples in all, about {fmt_bytes(need)}, and {fmt_bytes(available)} is available; lower "
                          "--rate or run fewer cases or controllers")
 
 
-def case_reference(case: Any, plant_params: Params, model_params: Params, config: StudyConfig) -> CaseReference:
+def _model_set(case: Any, model_params: Params) -> Params:
+    """The model set without the case's ``paper_model_neglects`` (as ``icaro validate`` applies them)."""
+    return model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
+
+
+def case_duration(case: Any, model_params: Params) -> float:
+    """The duration D of the case's motion on the model set, s (sampled at the case's own dt: cheap).
+
+    Raises:
+        ReachError: the motion leaves the workspace or the legs' reach.
+    """
+    return float(case.trajectory(_model_set(case, model_params)).t[-1])
+
+
+def case_reference(case: Any, plant_params: Params, model_params: Params, config: StudyConfig, *,
+                   duration: float | None = None) -> CaseReference:
     """The case's motion on the model set, sampled at K + 1 instants over its duration, K =
-    round(D · rate) (module docstring), cut at ``config.duration_cap_s``; the plant set without the
-    case's ``multibody_neglects``, the model set without its ``paper_model_neglects`` (as
+    ⌈D · rate⌉ (:func:`controller_periods`), cut at ``config.duration_cap_s``; the plant set without
+    the case's ``multibody_neglects``, the model set without its ``paper_model_neglects`` (as
     ``icaro validate`` applies them).
 
     The platform reference is p_ref = q_ref − c (1, 1, 1): the robot is Cartesian (eqs 17-19,
     J_x = J_q = I), with the model set's c.
 
+    Args:
+        duration: D, s, when the caller has it (:func:`case_duration`).
+
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
     """
     plant_c = plant_params.without(*case.multibody_neglects) if case.multibody_neglects else plant_params
-    model_c = model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
-    duration = float(case.trajectory(model_c).t[-1])  # at the case's own dt: its duration
-    K = max(1, round(duration * config.rate_hz))
+    model_c = _model_set(case, model_params)
+    if duration is None:
+        duration = case_duration(case, model_params)
+    K = controller_periods(duration, config.rate_hz)
     if K + 1 < MIN_SAMPLES:
         raise InputError(f"--rate {config.rate_hz:g}: case {case.name!r} lasts {duration:.4g} s, which gives "
                          f"{K + 1} controller instants; expected at least {MIN_SAMPLES}")
@@ -198,7 +225,7 @@ def run_metrics(r: LoopResult) -> dict[str, Any]:
         return {"completed": False, "failure": r.failure}
     rms = np.sqrt(np.mean(e**2, axis=0))
     p_err = np.linalg.norm(r.p - r.p_ref, axis=1)
-    us = r.compute_us[np.isfinite(r.compute_us)]
+    us = r.compute_us  # every kept sample was timed (closed_loop cuts the arrays at the last one)
     return {
         "rms_error_m": rms.tolist(),
         "max_error_m": np.max(np.abs(e), axis=0).tolist(),
@@ -247,12 +274,15 @@ def _run_one(task: tuple[CaseReference, str, StudyConfig, Path | None]) -> RunOu
     period = float(ref.t[1] - ref.t[0])
     n = config.substeps(period)
     args = (ref.t, ref.qa, ref.qda, ref.qdda, ref.p)
-    result = closed_loop(plant, controller, *args, substeps=n, sensor=config.sensor, noise_key=ref.name)
+    # The noise stream is the motion's, not the case's name: a case run once for two names (run_study)
+    # is then what running either alone gives, noise included.
+    noise_key = ref.key()
+    result = closed_loop(plant, controller, *args, substeps=n, sensor=config.sensor, noise_key=noise_key)
     m = run_metrics(result)
     m["effective_rate_hz"] = 1.0 / period
     if config.checks_step(name):
         fine = closed_loop(plant, make_controller(name, model_params, config.gains), *args, substeps=2 * n,
-                           sensor=config.sensor, noise_key=ref.name, observe=False)
+                           sensor=config.sensor, noise_key=noise_key, observe=False)
         mf = run_metrics(fine)
         check: dict[str, Any] = {"plant_step_s": fine.plant_step_s, "completed": mf["completed"]}
         if m["completed"] and mf["completed"]:
@@ -316,8 +346,9 @@ def claims(summary_cases: dict[str, dict[str, Any]],
     :data:`CLAIM_CASE` when it was run (else the first case), with the range over every case.
     Verdict rules, fixed here: claim 1 holds when computed torque's error is below PD's on every
     case; claim 2 holds when dropping V raises the error by at most 10 % on every case; claim 3
-    holds when computed torque with M' asks somewhere for a larger |τ| than with M on the same
-    case (the overestimate, in N), reported with what it does to the error.
+    holds when |M' q̈_ref| exceeds |M q̈_ref| somewhere along the case's reference (the paper's
+    model on the model set; the overestimate, in N, from ``case_info``'s ``model_terms_n``),
+    reported with what M' does to the error in the loop.
     """
     names = list(summary_cases)
     if not names:
@@ -363,9 +394,13 @@ def claims(summary_cases: dict[str, dict[str, Any]],
         v = term("coriolis_max_n")
         size = "" if v is None else f"; the omitted tau_V is up to {v:.3g} N along the reference"
         if max(known) <= 1.10:
-            return f"holds: dropping V changes the RMS error by at most {100 * (max(known) - 1):.3g} %" + size
+            return (f"holds: dropping V changes the RMS error by {100 * (min(known) - 1):+.3g} % to "
+                    f"{100 * (max(known) - 1):+.3g} % over the cases" + size)
+        pd = ratio(case, "computed_torque_no_coriolis", "pd")
+        vs_pd = ("" if pd is None else f", {1 / pd:.3g}x below PD's there" if pd < 1 else
+                 f", {pd:.3g}x PD's there")
         return (f"not for tracking: dropping V multiplies the RMS error by {r:.3g} on {case} "
-                f"({min(known):.3g} to {max(known):.3g} over the cases), though it stays far below PD's" + size)
+                f"({min(known):.3g} to {max(known):.3g} over the cases){vs_pd}" + size)
 
     def v3(r: float, known: list[float]) -> str:
         excess, change = term("diagonal_mass_excess_max_n"), term("diagonal_mass_change_max_n")
@@ -395,13 +430,17 @@ def claims(summary_cases: dict[str, dict[str, Any]],
 
 def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], cases: Sequence[Any],
                  controllers: Sequence[str], plant_params: Params, model_params: Params, config: StudyConfig,
-                 meta: dict[str, Any]) -> dict[str, Any]:
+                 meta: dict[str, Any], same_as: dict[str, str] | None = None) -> dict[str, Any]:
     """summary.json: ``{"cases": {case: {controller: metrics}}, "claims": [...], ...}`` (SI units).
 
     Per run (:func:`run_metrics`): ``rms_error_m``, ``max_error_m``, ``peak_force_n``,
     ``saturation_fraction`` (per slider), ``rms_error_norm_m``, ``platform_error_max_m``,
     ``compute_us``, ``closure_residual_max``, ``step_halving``, ``completed``, ``failure``.
+
+    ``same_as``: case -> the earlier case whose runs it reports (:func:`run_study`); such a case
+    is marked ``same_runs_as`` in ``case_info`` and not counted twice in the controllers' cost.
     """
+    same_as = same_as or {}
     by = {(o.case, o.controller): o for o in outputs}
     info = {c.name: c for c in cases}
     summary_cases: dict[str, dict[str, Any]] = {}
@@ -415,11 +454,14 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
                                "samples": int(ref.t.size), "effective_rate_hz": 1.0 / float(ref.t[1] - ref.t[0]),
                                "plant_neglects": list(c.multibody_neglects),
                                "model_neglects": list(c.paper_model_neglects),
-                               "model_terms_n": model_terms(ref)}
+                               "model_terms_n": (case_info[same_as[ref.name]]["model_terms_n"] if ref.name in same_as
+                                                 else model_terms(ref))}
+        if ref.name in same_as:
+            case_info[ref.name]["same_runs_as"] = same_as[ref.name]
     halving = [o.metrics.get("step_halving", {}) for o in outputs]
     changes = [max(h["rms_relative_change"], h["max_relative_change"]) for h in halving if "rms_relative_change" in h]
     costs = {ctrl: float(np.median([by[(r.name, ctrl)].metrics["compute_us"]["median"] for r in refs
-                                    if "compute_us" in by[(r.name, ctrl)].metrics]))
+                                    if r.name not in same_as and "compute_us" in by[(r.name, ctrl)].metrics]))
              for ctrl in controllers}
     period_us = 1e6 / config.rate_hz
     kp, kd = config.gains.decentralised(model_params)
@@ -440,8 +482,8 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
         "max_force_n": plant_params.max_force,
         "plant_vs_model": parameter_differences(plant_params, model_params),
         "gravity_gap_at_home": gravity_gap(plant_params, model_params, config.gains),
-        "plant_step_s": config.max_plant_step_s if not refs else
-        float(refs[0].t[1] - refs[0].t[0]) / config.substeps(float(refs[0].t[1] - refs[0].t[0])),
+        "plant_step_s": max((p / config.substeps(p) for p in (float(r.t[1] - r.t[0]) for r in refs)),
+                            default=config.max_plant_step_s),
         "step_halving_max_relative_change": max(changes) if changes else None,
         "step_halving_controllers": (list(controllers) if config.step_check == "all" else
                                      [c for c in controllers if c in config.step_check]),
@@ -522,8 +564,10 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"--jobs: expected an integer >= 1, got {jobs!r}")
     start = time.perf_counter()
-    _check_memory(cases, model_params, config, len(names))
-    refs = [case_reference(c, plant_params, model_params, config) for c in cases]  # every motion first
+    durations = [case_duration(c, model_params) for c in cases]
+    _check_memory(durations, config, len(names))
+    refs = [case_reference(c, plant_params, model_params, config, duration=d)  # every motion first
+            for c, d in zip(cases, durations)]
     # A case whose runs are bound to equal an earlier case's (same motion, same physical parameter
     # sets: paper_fidelity and harmonic under the default sets) is run once and reported under both names.
     first: dict[str, str] = {}
@@ -571,9 +615,7 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
                          "run_wall_s": {f"{o.case}/{o.controller}": o.wall_s for o in outputs
                                         if o.case not in same_as}},
             "created": time.strftime("%Y-%m-%d %H:%M:%S %z")}
-    summary = summary_dict(outputs, refs, cases, names, plant_params, model_params, config, meta)
-    for dup, orig in same_as.items():
-        summary["case_info"][dup]["same_runs_as"] = orig
+    summary = summary_dict(outputs, refs, cases, names, plant_params, model_params, config, meta, same_as)
     return summary, outputs, refs
 
 
@@ -600,14 +642,11 @@ def rms_table_frame(summary: dict[str, Any]):
     return frame
 
 
-
-
-
-
 def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOutput], *, reports: bool = True,
                   progress: Callable[[str], None] | None = None, started: float | None = None) -> None:
     """Write the CSVs, the figures and reports (unless ``reports`` is false) and summary.json into
-    ``folder`` (which the caller makes safe: :func:`icaro.control.command.control_command`).
+    ``folder`` (which the caller makes safe: ``icaro control`` writes into the temporary folder of
+    :func:`icaro._output.output_directory`).
 
     ``started``: the ``time.perf_counter()`` of the command's start; summary.json then records the
     whole wall time as ``timing_s.total`` (inputs, simulations, outputs), written last."""
@@ -628,9 +667,9 @@ def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOu
     timing["outputs"] = time.perf_counter() - start
     if started is not None:
         timing["total"] = time.perf_counter() - started
-    (folder / "summary.json").write_text(
-        to_json(summary), encoding="utf-8")
+    (folder / "summary.json").write_text(to_json(summary), encoding="utf-8")
 
 
-__all__ = ["CSV_COLUMNS", "CaseReference", "RunOutput", "StudyConfig", "case_reference", "claims",
-           "rms_table_frame", "run_frame", "run_metrics", "run_study", "summary_dict", "write_outputs"]
+__all__ = ["CSV_COLUMNS", "CaseReference", "RunOutput", "StudyConfig", "case_duration", "case_reference", "claims",
+           "controller_periods", "rms_table_frame", "run_frame", "run_metrics", "run_study", "summary_dict",
+           "write_outputs"]
