@@ -38,7 +38,8 @@ class JointState(NamedTuple):
 
     Attributes:
         q: positions (m, rad); v: velocities (m/s, rad/s) or None; a: accelerations or None.
-        residual: max |r| of the engine's closure residual per sample, shape () or (N,).
+        residual: the engine's own measure of how far the welded frames are apart (rad / m; zero only
+            when they coincide), per sample, shape () or (N,).
     """
 
     q: np.ndarray
@@ -55,7 +56,7 @@ class Simulation(NamedTuple):
         qa, qda, qdda: sliders, m, m/s, m/s^2, shape (K, 3).
         tau: the applied actuator forces, N, shape (K, 3).
         q, v: the tree's joints, shape (K, 15), in the URDF's joint order.
-        residual: the engine's closure residual per sample (rad / m), shape (K,).
+        residual: the engine's closure residual per sample, as in :class:`JointState`, shape (K,).
     """
 
     t: np.ndarray
