@@ -39,7 +39,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._arrays import as_states, same_shape
+from .._arrays import as_motion
 from ..errors import InputError, ParamsError
 from ..params import BODY_NAMES, Body, Params
 from .kinematics import body_poses, check_reach
@@ -84,6 +84,7 @@ def body_from_parameters(name: str, pi_b: object) -> Body:
     r"""The :class:`Body` of π_b = (m, m c, I_O): c = mc / m, I_G = I_O - m (|c|² 1 - c cᵀ).
 
     Raises:
+        InputError: ``pi_b`` is not 10 finite numbers.
         ParamsError: when π_b is not physical for that body: a negative mass, a first moment
             without mass, or an I_G that is not a valid inertia (the parameter set's own checks).
     """
@@ -109,6 +110,7 @@ def params_from_standard(params: Params, pi: object, *, source: str | None = Non
     """``params`` (geometry, gravity, limits) with the bodies of π (shape (50,)), validated again.
 
     Raises:
+        InputError: ``pi`` is not of shape (50,).
         ParamsError: π describes a body that is not physical (see :func:`body_from_parameters`).
     """
     x = np.asarray(pi, dtype=float)
@@ -211,6 +213,18 @@ def _block(params: Params, frames: Params, a: np.ndarray, ad: np.ndarray, add: n
     return out
 
 
+def _stacked(params: Params, qa: object, qda: object, qdda: object, check: bool, split: bool
+             ) -> tuple[np.ndarray, bool]:
+    """:func:`_block` over every sample, block by block: (parts, N, 3, 50), and whether one state was given."""
+    a, ad, add, single = as_motion(qa, qda, qdda)
+    frames = _frames_only(params)
+    out = np.empty((3 if split else 1,) + a.shape + (N_STANDARD,))
+    for start in range(0, a.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check, split)
+    return out, single
+
+
 def regressor(params: Params, qa: object, qda: object, qdda: object, *, check: bool = True) -> Regressor:
     r"""Y(q_a, q̇_a, q̈_a) of τ = Y π (module doc), split as eq. (47): Y = Y_M + Y_V + Y_G.
 
@@ -230,33 +244,15 @@ def regressor(params: Params, qa: object, qda: object, qdda: object, *, check: b
     Raises:
         InputError: wrong shapes or non-finite values; ReachError: a state outside the legs' reach.
     """
-    a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    add, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a, ad, add))
-    frames = _frames_only(params)
-    out = np.empty((3,) + a.shape + (N_STANDARD,))
-    for start in range(0, a.shape[0], CHUNK):
-        sl = slice(start, start + CHUNK)
-        out[:, sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check, True)
-    parts = [out[0], out[1], out[2]]
-    total = parts[0] + parts[1] + parts[2]
-    res = Regressor(total, *parts)
+    out, single = _stacked(params, qa, qda, qdda, check, True)
+    res = Regressor(out[0] + out[1] + out[2], out[0], out[1], out[2])
     return Regressor(*(x[0] for x in res)) if single else res
 
 
 def regressor_total(params: Params, qa: object, qda: object, qdda: object, *, check: bool = True) -> np.ndarray:
-    """Y of :func:`regressor` alone (not split in its three parts; a third of the work), (3, 50) or (N, 3, 50)."""
-    a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    add, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a, ad, add))
-    frames = _frames_only(params)
-    out = np.empty(a.shape + (N_STANDARD,))
-    for start in range(0, a.shape[0], CHUNK):
-        sl = slice(start, start + CHUNK)
-        out[sl] = _block(params, frames, a[sl], ad[sl], add[sl], start, check, False)[0]
-    return out[0] if single else out
+    """Y of :func:`regressor` alone, not split in its three parts (less work), (3, 50) or (N, 3, 50)."""
+    out, single = _stacked(params, qa, qda, qdda, check, False)
+    return out[0, 0] if single else out[0]
 
 
 __all__ = [
