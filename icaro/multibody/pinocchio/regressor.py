@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..._arrays import as_states as as_samples, same_shape
+from ..._arrays import as_motion
 from ...errors import ParamsError
 from ...params import BODY_NAMES, Params
 from .closure import close_sample
@@ -109,10 +109,7 @@ def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: objec
     Per sample: the Newton closure (from its geometric guess) gives (q, v, \dot v), ``pin.computeJointTorqueRegressor``
     gives Y_tree, and the 15 x 15 system [Sᵀ J_cᵀ] maps it to the actuators.
     """
-    a_qa, single = as_samples("qa", qa)
-    a_qd, _ = as_samples("qda", qda)
-    a_qdd, _ = as_samples("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a_qa, a_qd, a_qdd))
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_model(params)
     model = robot.model
     data, _ = robot.create_data()
