@@ -114,7 +114,8 @@ def base_parameters(W: object, standard_names: tuple[str, ...], *, tolerance: fl
     """The base parameters of a stacked regressor ``W`` of shape (rows, n) or (N, 3, n).
 
     Raises:
-        InputError: ``W`` not 2- or 3-dimensional with ``len(standard_names)`` columns, or rank 0.
+        InputError: ``W`` not 2- or 3-dimensional with ``len(standard_names)`` columns, rank 0, or a
+            rank that the in-order column selection does not reproduce (a column at the tolerance).
     """
     A = np.asarray(W, dtype=float)
     if A.ndim == 3:
@@ -128,7 +129,7 @@ def base_parameters(W: object, standard_names: tuple[str, ...], *, tolerance: fl
     A = np.where(norms > tolerance * float(np.max(norms)), A, 0.0)
     norms = np.linalg.norm(A, axis=0)
     An = A / np.where(norms > 0, norms, 1.0)
-    _, R, piv = scipy.linalg.qr(An, mode="economic", pivoting=True)
+    _, R, _ = scipy.linalg.qr(An, mode="economic", pivoting=True)
     d = np.abs(np.diag(R))
     diag = np.zeros(n)
     diag[:d.size] = d / d[0] if d.size and d[0] > 0 else 0.0
@@ -136,7 +137,11 @@ def base_parameters(W: object, standard_names: tuple[str, ...], *, tolerance: fl
     if r == 0:
         raise InputError("argument 'W': the regressor is zero (no motion, no gravity?)")
     independent = _first_independent(An, r, tolerance)
-    dependent = np.array([k for k in range(n) if k not in set(independent.tolist())], dtype=int)
+    if independent.size != r:
+        # The two counts use the same tolerance; they differ only when a column sits at it.
+        raise InputError(f"argument 'W': the rank is not clear at tolerance {tolerance:g} (pivoted QR: {r}, "
+                         f"columns in order: {independent.size}); use more or richer states")
+    dependent = np.setdiff1d(np.arange(n), independent)
     Kd = np.linalg.lstsq(A[:, independent], A[:, dependent], rcond=None)[0] if dependent.size else np.zeros((r, 0))
     scale = max(1.0, float(np.max(np.abs(Kd)))) if Kd.size else 1.0
     Kd = np.where(np.abs(Kd) < COEFFICIENT_TOL * scale, 0.0, Kd)
