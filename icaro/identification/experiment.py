@@ -36,11 +36,11 @@ from .base import BaseParameters
 from .excitation import FourierMotion
 
 SAMPLE_RATE = 1000.0
+"""Hz, the controller's sampling of positions and forces."""
 
 BYTES_PER_SAMPLE = 2048
 """Memory the study needs per recorded sample: measured at about 0.9 KiB (peak resident memory of
 ``icaro identify`` at 3 and 12 periods), doubled."""
-"""Hz, the controller's sampling of positions and forces."""
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class Noise:
 class Filter:
     """Savitzky-Golay estimation of q, q̇, q̈ from the noisy positions (``scipy.signal.savgol_filter``).
 
-    A local polynomial of degree ``order`` fitted over ``window`` samples (0.201 s at 1 kHz),
+    A local polynomial of degree ``order`` fitted over ``window`` samples (0.2 s at 1 kHz),
     differentiated analytically; zero phase. At the excitation's highest harmonic (0.67 Hz) the
     relative gain error is 4e-5 on the second derivative and 6e-5 on the first (measured on a
     sine at 1 kHz; 3e-3 and 5e-3 at 2 Hz). Half a window at each end of the record is
@@ -198,8 +198,11 @@ class Estimate(NamedTuple):
         beta: identified base parameters, (r,).
         sigma: their standard deviations, (r,).
         covariance: (r, r).
-        residual_rms: N, per motor, of the weighted fit's residual (the σ̂_i of the weights).
+        residual_rms: N, per motor, RMS of the weighted fit's residual (the weights' σ̂_i come from
+            the ordinary pass's residual, with its degrees of freedom).
         samples: number of samples used.
+        fitted: N, the fit's forces W_b β̂ on the samples used, (samples, 3).
+        used: which samples of the record were used, bool (N_record,) (the filter drops the ends).
     """
 
     beta: np.ndarray
@@ -207,6 +210,8 @@ class Estimate(NamedTuple):
     covariance: np.ndarray
     residual_rms: np.ndarray
     samples: int
+    fitted: np.ndarray
+    used: np.ndarray
 
 
 def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
@@ -221,8 +226,10 @@ def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
     Aw, yw = A * w[:, None], y * w
     beta = np.linalg.lstsq(Aw, yw, rcond=None)[0]
     cov = np.linalg.inv(Aw.T @ Aw)
-    res = (y - A @ beta).reshape(N, 3)
-    return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N)
+    fitted = (A @ beta).reshape(N, 3)
+    res = tau - fitted
+    return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N, fitted,
+                    np.ones(N, dtype=bool))
 
 
 def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: Filter = Filter(),
@@ -240,7 +247,7 @@ def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: 
         q, qd, qdd = states
         keep = np.ones(q.shape[0], dtype=bool)
     Y = regressor_total(model_params, q[keep], qd[keep], qdd[keep])
-    return weighted_least_squares(base.columns(Y), data.tau[keep])
+    return weighted_least_squares(base.columns(Y), data.tau[keep])._replace(used=keep)
 
 
 def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
