@@ -73,9 +73,6 @@ class FourierMotion:
         qdd = -(s * kw) @ self.a.T + (c * kw) @ self.b.T
         return q, qd, qdd
 
-    def to_vector(self) -> np.ndarray:
-        return np.concatenate([self.q0, self.a.ravel(), self.b.ravel()])
-
     @classmethod
     def from_vector(cls, x: np.ndarray, harmonics: int, period: float) -> "FourierMotion":
         H = harmonics
@@ -105,6 +102,12 @@ def limits_margin(params: Params, qa: np.ndarray, qda: np.ndarray, tau: np.ndarr
         MARGIN - np.abs(qda) / params.max_speed,
         MARGIN - np.abs(tau) / params.max_force,
     ], axis=1)
+
+
+def fine_grid(period: float) -> np.ndarray:
+    """s, the grid ten times finer than :data:`GRID` over one period: where the limits are re-checked
+    and the reported condition number is taken."""
+    return np.arange(10 * GRID) * (period / (10 * GRID))
 
 
 def condition_number(base: BaseParameters, Y: np.ndarray) -> float:
@@ -182,7 +185,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
     # The limits between the optimiser's grid samples: on a grid ten times finer, at the full limits.
     # Where the optimum overshoots there, its oscillating part shrinks by 0.5 % steps (the cube is
     # convex about q0, and speeds and inertial forces scale with it).
-    fine = np.arange(10 * GRID) * (period / (10 * GRID))
+    fine = fine_grid(period)
     for _ in range(60):
         q, qd, qdd = motion(fine)
         Y = regressor_total(model_params, q, qd, qdd, check=False)
@@ -195,5 +198,5 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
     raise ExcitationError("the exciting motion breaks a limit between the optimiser's grid samples")
 
 
-__all__ = ["ExcitationError", "FourierMotion", "HARMONICS", "PERIOD", "condition_number", "limits_margin",
-           "optimise_excitation"]
+__all__ = ["ExcitationError", "FourierMotion", "HARMONICS", "PERIOD", "condition_number", "fine_grid",
+           "limits_margin", "optimise_excitation"]
