@@ -25,14 +25,13 @@ from .._files import to_json
 from ..errors import IcaroError
 from ..paper.kinematics import actuated_from_platform, leg_geometry
 from ..params import Params
-from ..paper.regressor import STANDARD_NAMES, regressor, standard_parameters
+from ..paper.regressor import STANDARD_NAMES, regressor, regressor_total, standard_parameters
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
-from .excitation import GRID, PERIOD, FourierMotion, condition_number, optimise_excitation
-from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, consistency, estimate_states,
-                         identify, record)
+from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitation
+from .experiment import SAMPLE_RATE, check_length, Filter, Noise, consistency, identify, record
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")
 """The validation motions of the cross-check (the identification never sees them)."""
@@ -74,7 +73,7 @@ def engine_check(model_params: Params, base: BaseParameters, *, seed: int = 1) -
 
     states = random_states(model_params, ENGINE_STATES, seed)
     Y_engine = actuator_regressor(model_params, *states)
-    Y_paper = regressor(model_params, *states).total
+    Y_paper = regressor_total(model_params, *states)
     engine_base = base_parameters(Y_engine, STANDARD_NAMES)
     pi = standard_parameters(model_params)
     same_groups = (engine_base.rank == base.rank and np.array_equal(engine_base.independent, base.independent)
@@ -96,15 +95,19 @@ def _case_trajectory(name: str, params: Params):
     return cases[name].trajectory(params)
 
 
-def cross_mass_bound(model_params: Params, *, gate: float = GATE) -> dict[str, Any]:
+def cross_mass_bound(model_params: Params, *, gate: float = GATE, Y: np.ndarray | None = None) -> dict[str, Any]:
     """The cross mass at which the paper's model (crosses neglected) reaches ``gate`` on the harmonic case.
 
     The robot with crosses of mass m (the reference cross's shape, inertia scaled with m) has
     τ(m) = τ_0 + (m / m_ref) Y π_cross, exactly (τ is linear in π); the paper's model is τ_0 (no
     crosses). max_{i,t} ε_i (eq. 48, τ(m) the reference) grows with m; bisection on m to 1e-6 kg.
+
+    Args:
+        Y: the regressor along the harmonic case, (N, 3, 50), when the caller has it already.
     """
-    traj = _case_trajectory(HARMONIC_CASE, model_params)
-    Y = regressor(model_params, traj.qa, traj.qda, traj.qdda).total
+    if Y is None:
+        traj = _case_trajectory(HARMONIC_CASE, model_params)
+        Y = regressor_total(model_params, traj.qa, traj.qda, traj.qdda)
     pi = standard_parameters(model_params)
     k = list(STANDARD_NAMES).index("m_cross")
     pi_cross = np.zeros_like(pi)
@@ -153,18 +156,19 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     excited = {"gravity": excited_by(Y_rand.gravity, base), "velocity": excited_by(Y_rand.coriolis, base),
                "acceleration": excited_by(Y_rand.inertia, base)}
     say(f"base parameters: rank {base.rank} of {len(STANDARD_NAMES)}")
-    engine = engine_check(model_params, base, seed=seed + 1)
-    say(f"engine's projected regressor: rank {engine['rank']}, same combinations: {engine['same_combinations']}")
+    engine_summary = engine_check(model_params, base, seed=seed + 1)
+    say(f"engine's projected regressor: rank {engine_summary['rank']}, "
+        f"same combinations: {engine_summary['same_combinations']}")
     timing["base"] = time.perf_counter() - t0
 
     t1 = time.perf_counter()
     if motion is None:
         motion, cond_exc = optimise_excitation(model_params, base, seed=seed)
     else:
-        fine = np.linspace(0.0, motion.period, 10 * GRID, endpoint=False)
-        cond_exc = condition_number(base, regressor(model_params, *motion(fine)).total)
+        cond_exc = condition_number(base, regressor_total(model_params, *motion(fine_grid(motion.period))))
     harm = _case_trajectory(HARMONIC_CASE, model_params)
-    cond_harm = condition_number(base, regressor(model_params, harm.qa, harm.qda, harm.qdda).total)
+    Y_harm = regressor_total(model_params, harm.qa, harm.qda, harm.qdda)
+    cond_harm = condition_number(base, Y_harm)
     timing["excitation"] = time.perf_counter() - t1
     say(f"excitation: condition number {cond_exc:.3g} (harmonic case {cond_harm:.3g})")
 
@@ -185,13 +189,13 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         tau_plant = np.asarray(plant_inverse_dynamics(plant, tr.qa, tr.qda, tr.qdda))
         tau_before = paper_inverse_dynamics(model_params, tr.qa, tr.qda, tr.qdda).total
         tau_paper = paper_inverse_dynamics(paper_params, tr.qa, tr.qda, tr.qdda).total
-        tau_after = base.columns(regressor(model_params, tr.qa, tr.qda, tr.qdda).total) @ est.beta
+        tau_after = base.columns(regressor_total(model_params, tr.qa, tr.qda, tr.qdda)) @ est.beta
         cross_check[name] = {"eq48_before": _eq48_max(tau_plant, tau_before),
                              "eq48_after": _eq48_max(tau_plant, tau_after),
                              "eq48_paper_no_crosses": _eq48_max(tau_plant, tau_paper),
                              "samples": int(tr.t.size)}
         traces[name] = {"t": tr.t, "plant": tau_plant, "before": tau_before, "after": tau_after}
-    bound = cross_mass_bound(model_params)
+    bound = cross_mass_bound(model_params, Y=Y_harm)
     # The bound through the engine (not the regressor): the robot with crosses of the bound's mass.
     m_b = bound["mass_kg"]
     c = model_params.body("cross")
@@ -199,16 +203,14 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     tau_heavy = np.asarray(plant_inverse_dynamics(heavy, harm.qa, harm.qda, harm.qdda))
     bound["eq48_at_bound_engine"] = float(np.max(eq48_error(
         tau_heavy, paper_inverse_dynamics(paper_params, harm.qa, harm.qda, harm.qdda).total)))
-    delta = base.values(standard_parameters(model_params)) - base.values(standard_parameters(paper_params))
+    delta = beta_ref - base.values(standard_parameters(paper_params))
     timing["cross_check"] = time.perf_counter() - t3
 
-    # The fit on the exciting motion itself, for the figure and the residual.
-    q, qd, qdd, keep = estimate_states(exp.measured.t, exp.measured.qa, filt)
+    # The fit on the exciting motion itself (one period of the samples it used), for the figure.
     n_show = int(round(motion.period * SAMPLE_RATE))
-    sl = np.flatnonzero(keep)[:n_show]
-    tau_fit = base.columns(regressor(model_params, q[sl], qd[sl], qdd[sl]).total) @ est.beta
-    traces["excitation"] = {"t": exp.measured.t[sl], "measured": exp.measured.tau[sl], "fit": tau_fit,
-                            "plant": exp.exact.tau[sl], "qa": exp.exact.qa[sl]}
+    sl = np.flatnonzero(est.used)[:n_show]
+    traces["excitation"] = {"t": exp.measured.t[sl], "measured": exp.measured.tau[sl], "fit": est.fitted[:n_show],
+                            "plant": exp.exact.tau[sl], "qa": exp.exact.qa[sl], "qda": exp.qda[sl]}
 
     params_rows = []
     for k, name in enumerate(base.names):
@@ -230,7 +232,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         "rank_gap": list(base.gap),
         "base_parameters": params_rows,
         "excited_by": excited,
-        "engine_check": engine,
+        "engine_check": engine_summary,
         "condition_number": {"excitation": cond_exc, "harmonic": cond_harm},
         "excitation": {**motion.as_dict(), "periods_recorded": periods, "duration_s": periods * motion.period,
                        "sample_rate_hz": SAMPLE_RATE,
@@ -247,8 +249,6 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     arrays = {"traces": traces, "base": base, "estimate": est, "beta_true": beta_true, "beta_ref": beta_ref,
               "motion": motion}
     return summary, arrays
-
-
 
 
 def format_table(summary: dict[str, Any]) -> str:
@@ -288,8 +288,6 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
         from .report import write_reports
 
         write_reports(folder, summary, arrays, model_params)
-
-
 
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "format_table",
