@@ -94,14 +94,12 @@ def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Fi
     fig = Figure(figsize=(11, 5), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
     t = tr["t"] - tr["t"][0]
-    q = tr["qa"]
-    dt = t[1] - t[0]
-    v = np.gradient(q, dt, axis=0)
+    q, v = tr["qa"], tr["qda"]
     lo, hi = params.workspace_bounds
     for i in range(3):
         ax1.plot(t, q[:, i] - params.c, label=f"p{i + 1} = q{i + 1} - c")
         ax2.plot(t, v[:, i], label=f"q̇{i + 1}")
-    for y in (lo[0], hi[0]):
+    for y in np.unique(np.concatenate([lo, hi])):  # the cube's faces on every axis
         ax1.axhline(y, color="k", ls=":", lw=0.8)
     for y in (-params.max_speed, params.max_speed):
         ax2.axhline(y, color="k", ls=":", lw=0.8)
