@@ -22,7 +22,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .._files import to_json
-from ..errors import IcaroError
+from ..errors import IcaroError, ParamsError
 from ..paper.kinematics import actuated_from_platform, leg_geometry
 from ..params import Params
 from ..paper.regressor import STANDARD_NAMES, regressor, regressor_total, standard_parameters
@@ -44,20 +44,35 @@ BASE_STATES = 300
 """Random states of the stacked regressor that fixes the base parameters."""
 ENGINE_STATES = 60
 """Random states of the engine's projected regressor (the independent rank count)."""
+_DRAW_ROUNDS = 50
+"""Rounds of 2 n draws in the cube :func:`random_states` makes before it gives up on the stroke."""
 
 
 def random_states(params: Params, n: int, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """n states with p uniform in the workspace cube (kept where every q_3 is in its stroke),
-    velocities uniform within ±max_speed and accelerations within ±5 m/s²."""
+    velocities uniform within ±max_speed and accelerations within ±5 m/s².
+
+    Raises:
+        ParamsError: fewer than one draw in a hundred of the cube has every q_3 in the stroke (a
+            parameter set whose cube and ``geometry.q3_range`` hardly overlap).
+    """
     rng = np.random.default_rng(seed)
     lo, hi = params.workspace_bounds
-    qa = np.empty((0, 3))
-    while qa.shape[0] < n:
+    kept = []
+    found = 0
+    for _ in range(_DRAW_ROUNDS):
         cand = actuated_from_platform(params, rng.uniform(lo, hi, size=(2 * n, 3)))
         q3 = leg_geometry(params, cand).q3
         ok = np.all((q3 >= params.q3_range[0]) & (q3 <= params.q3_range[1]), axis=1)
-        qa = np.vstack([qa, cand[ok]])
-    qa = qa[:n]
+        kept.append(cand[ok])
+        found += int(ok.sum())
+        if found >= n:
+            break
+    else:
+        raise ParamsError(f"{params.source}: key 'geometry.q3_range': {found} of {_DRAW_ROUNDS * 2 * n} points of "
+                          f"the workspace cube have every q_3 in {list(params.q3_range)}; expected the cube "
+                          "inside the stroke")
+    qa = np.vstack(kept)[:n]
     return qa, rng.uniform(-params.max_speed, params.max_speed, (n, 3)), rng.uniform(-5.0, 5.0, (n, 3))
 
 
