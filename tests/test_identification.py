@@ -3,6 +3,8 @@ Pinocchio engine's projected regressor, and the experiment (noise-free and noisy
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -92,6 +94,15 @@ def test_base_parameters_of_a_known_regressor():
     assert bp.rank == 3
     assert bp.combinations == ("p0 + 2 p1 + p5", "p2", "p4 + 1/2 p5")
     np.testing.assert_allclose(W @ np.arange(6.0), bp.columns(W) @ bp.values(np.arange(6.0)), atol=1e-12)
+
+
+def test_base_parameters_bad_input():
+    from icaro.errors import InputError
+
+    with pytest.raises(InputError, match="'W'"):
+        base_parameters(np.ones((10, 4)), ("p0", "p1", "p2"))
+    with pytest.raises(InputError, match="zero"):
+        base_parameters(np.zeros((10, 3)), ("p0", "p1", "p2"))
 
 
 def test_base_parameters_of_the_robot(params, base):
@@ -231,6 +242,18 @@ def test_identify_cli_bad_input(tmp_path, capsys):
     assert main(["identify", "--periods", "1000000000", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "memory" in err and "'periods'" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_identify_refuses_a_cube_outside_the_stroke(params, tmp_path, capsys):
+    """A parameter set whose workspace cube has no state within q3_range: one line, exit 2 (no endless draw)."""
+    source = Path(params.source).read_text(encoding="utf-8")
+    assert "q3_range = [0.10, 1.10]" in source
+    bad = tmp_path / "short_stroke.toml"
+    bad.write_text(source.replace("q3_range = [0.10, 1.10]", "q3_range = [5.0, 6.0]"), encoding="utf-8")
+    assert main(["identify", "--model-params", str(bad), "--out", str(tmp_path / "o"), "--no-reports"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "q3_range" in err and "short_stroke.toml" in err
     assert not (tmp_path / "o").exists()
 
 
