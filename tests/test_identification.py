@@ -230,6 +230,12 @@ def test_cross_mass_bound_is_where_the_paper_model_reaches_one_percent(params):
     paper = inverse_dynamics(params.without("cross"), h.qa, h.qda, h.qdda).total
     err = np.max(eq48_error(inverse_dynamics(heavy, h.qa, h.qda, h.qdda).total, paper))
     assert abs(err - 0.01) < 1e-5
+    # A model without crosses (the paper's own) has the same bound, and its plant gets point-mass crosses.
+    bare = params.without("cross")
+    assert abs(cross_mass_bound(bare)["mass_kg"] - m) < 1e-9
+    assert ex.plant_params(bare).body("cross").mass == 0.40
+    np.testing.assert_allclose(inverse_dynamics(ex.with_cross_mass(bare, m), h.qa, h.qda, h.qdda).total,
+                               inverse_dynamics(heavy, h.qa, h.qda, h.qdda).total, rtol=0, atol=1e-9)
 
 
 def test_identify_cli_bad_input(tmp_path, capsys):

@@ -73,6 +73,16 @@ class Filter:
     order: int = 4
 
 
+def with_cross_mass(params: Params, mass: float) -> Params:
+    """``params`` with U-joint crosses of ``mass`` kg: the set's own cross shape, its inertia scaled
+    with the mass, or a point mass at {C}'s origin when the set has no cross (the cross only
+    translates, ω = 0: neither its inertia nor its first moment does any work on the motors)."""
+    c = params.body("cross")
+    inertia = c.inertia * (mass / c.mass) if c.mass > 0 else np.zeros((3, 3))
+    com = c.com if c.mass > 0 else np.zeros(3)
+    return params.with_body("cross", mass=mass, com=com, inertia=inertia)
+
+
 def plant_params(reference: Params) -> Params:
     """The default "true" robot: the reference set changed the way a real I.Ca.Ro. would differ.
 
@@ -80,7 +90,7 @@ def plant_params(reference: Params) -> Params:
     - link 1: +3 % mass, centre of mass moved by (+2, -3, +4) mm in {A}, +4 % inertia;
     - link 2: -2 % mass, centre of mass moved by (+5, -4, +10) mm in {B}, +3 % inertia;
     - U-joint crosses: 0.40 kg each instead of 0.254 (the steel cross with its four needle
-      bearings and caps), inertia scaled with the mass;
+      bearings and caps), inertia scaled with the mass (:func:`with_cross_mass`);
     - platform: a 2.0 kg payload, a 0.1 m cube whose centre is 0.05 m along the platform's normal
       (the vertical (1,1,1)/√3) above p, added to the platform by the parallel-axis theorem.
     """
@@ -94,8 +104,7 @@ def plant_params(reference: Params) -> Params:
     l2 = b["link2"]
     out = out.with_body("link2", mass=0.98 * l2.mass, com=l2.com + np.array([0.005, -0.004, 0.010]),
                         inertia=1.03 * l2.inertia)
-    c = b["cross"]
-    out = out.with_body("cross", mass=0.40, inertia=c.inertia * (0.40 / c.mass))
+    out = with_cross_mass(out, 0.40)
     p = b["platform"]
     m_load, side = 2.0, 0.1
     r_load = 0.05 * np.ones(3) / np.sqrt(3.0)
@@ -260,4 +269,4 @@ def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
 
 
 __all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "consistency",
-           "estimate_states", "identify", "plant_params", "record", "weighted_least_squares"]
+           "estimate_states", "identify", "plant_params", "record", "weighted_least_squares", "with_cross_mass"]

@@ -143,7 +143,7 @@ def sections(summary: dict[str, Any]) -> list[tuple[str, list[str], list[str]]]:
     s = summary
     cr = s["crosses"]
     mb = cr["mass_bound"]
-    ch = ", ".join(f"{k} by {v:+.4g} ({100 * cr['relative'][k]:+.3g} %)" for k, v in cr["changed"].items())
+    ch = ", ".join(f"{k} by {v:+.4g} ({100 * cr['relative'][k]:+.3g} %)" for k, v in cr["changed"].items()) or "nothing"
     eng = s["engine_check"]
     ex = s["excited_by"]
     return [

@@ -31,7 +31,7 @@ from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
 from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitation
-from .experiment import SAMPLE_RATE, check_length, Filter, Noise, consistency, identify, record
+from .experiment import SAMPLE_RATE, check_length, Filter, Noise, consistency, identify, record, with_cross_mass
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")
 """The validation motions of the cross-check (the identification never sees them)."""
@@ -113,9 +113,11 @@ def _case_trajectory(name: str, params: Params):
 def cross_mass_bound(model_params: Params, *, gate: float = GATE, Y: np.ndarray | None = None) -> dict[str, Any]:
     """The cross mass at which the paper's model (crosses neglected) reaches ``gate`` on the harmonic case.
 
-    The robot with crosses of mass m (the reference cross's shape, inertia scaled with m) has
-    τ(m) = τ_0 + (m / m_ref) Y π_cross, exactly (τ is linear in π); the paper's model is τ_0 (no
-    crosses). max_{i,t} ε_i (eq. 48, τ(m) the reference) grows with m; bisection on m to 1e-6 kg.
+    The robot with crosses of mass m has τ(m) = τ_0 + m Y_m, exactly: τ is linear in π, and Y_m, the
+    column of ``m_cross``, is the crosses' only one that is not zero (a cross only translates, so
+    its first moment and inertia do no work; :func:`.experiment.with_cross_mass`). The paper's
+    model is τ_0 (no crosses). max_{i,t} ε_i (eq. 48, τ(m) the reference) grows with m; bisection on
+    m to 1e-6 kg.
 
     Args:
         Y: the regressor along the harmonic case, (N, 3, 50), when the caller has it already.
@@ -123,13 +125,10 @@ def cross_mass_bound(model_params: Params, *, gate: float = GATE, Y: np.ndarray 
     if Y is None:
         traj = _case_trajectory(HARMONIC_CASE, model_params)
         Y = regressor_total(model_params, traj.qa, traj.qda, traj.qdda)
-    pi = standard_parameters(model_params)
-    k = list(STANDARD_NAMES).index("m_cross")
-    pi_cross = np.zeros_like(pi)
-    pi_cross[k:k + 10] = pi[k:k + 10]
-    m_ref = float(pi[k])
-    tau0 = Y @ (pi - pi_cross)
-    dtau = Y @ pi_cross / m_ref  # per kg of cross
+    k = STANDARD_NAMES.index("m_cross")
+    tau0 = Y @ standard_parameters(model_params.without("cross"))
+    dtau = Y[..., k]  # per kg of cross
+    m_ref = float(model_params.body("cross").mass)
 
     def err(m: float) -> float:
         return float(np.max(eq48_error(tau0 + m * dtau, tau0)))
@@ -212,9 +211,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         traces[name] = {"t": tr.t, "plant": tau_plant, "before": tau_before, "after": tau_after}
     bound = cross_mass_bound(model_params, Y=Y_harm)
     # The bound through the engine (not the regressor): the robot with crosses of the bound's mass.
-    m_b = bound["mass_kg"]
-    c = model_params.body("cross")
-    heavy = model_params.with_body("cross", mass=m_b, inertia=c.inertia * (m_b / c.mass))
+    heavy = with_cross_mass(model_params, bound["mass_kg"])
     tau_heavy = np.asarray(plant_inverse_dynamics(heavy, harm.qa, harm.qda, harm.qdda))
     bound["eq48_at_bound_engine"] = float(np.max(eq48_error(
         tau_heavy, paper_inverse_dynamics(paper_params, harm.qa, harm.qda, harm.qdda).total)))
@@ -280,7 +277,8 @@ def format_table(summary: dict[str, Any]) -> str:
         lines.append(f"{name:<14} {' '.join(f'{100 * v:.3g}' for v in x['eq48_before']):<26} "
                      f"{' '.join(f'{100 * v:.3g}' for v in x['eq48_after']):<26}")
     mb = summary["crosses"]["mass_bound"]
-    lines.append(f"crosses: change {', '.join(f'{k} {v:+.4g}' for k, v in summary['crosses']['changed'].items())}; "
+    changed = ", ".join(f"{k} {v:+.4g}" for k, v in summary["crosses"]["changed"].items()) or "nothing"
+    lines.append(f"crosses: change {changed}; "
                  f"the paper's < 1 % holds up to {mb['mass_kg']:.4g} kg per cross")
     return "\n".join(lines)
 
