@@ -36,11 +36,11 @@ from .base import BaseParameters
 from .excitation import FourierMotion
 
 SAMPLE_RATE = 1000.0
+"""Hz, the controller's sampling of positions and forces."""
 
 BYTES_PER_SAMPLE = 2048
 """Memory the study needs per recorded sample: measured at about 0.9 KiB (peak resident memory of
 ``icaro identify`` at 3 and 12 periods), doubled."""
-"""Hz, the controller's sampling of positions and forces."""
 
 
 @dataclass(frozen=True)
@@ -62,7 +62,7 @@ class Noise:
 class Filter:
     """Savitzky-Golay estimation of q, q̇, q̈ from the noisy positions (``scipy.signal.savgol_filter``).
 
-    A local polynomial of degree ``order`` fitted over ``window`` samples (0.201 s at 1 kHz),
+    A local polynomial of degree ``order`` fitted over ``window`` samples (0.2 s at 1 kHz),
     differentiated analytically; zero phase. At the excitation's highest harmonic (0.67 Hz) the
     relative gain error is 4e-5 on the second derivative and 6e-5 on the first (measured on a
     sine at 1 kHz; 3e-3 and 5e-3 at 2 Hz). Half a window at each end of the record is
@@ -73,6 +73,16 @@ class Filter:
     order: int = 4
 
 
+def with_cross_mass(params: Params, mass: float) -> Params:
+    """``params`` with U-joint crosses of ``mass`` kg: the set's own cross shape, its inertia scaled
+    with the mass, or a point mass at {C}'s origin when the set has no cross (the cross only
+    translates, ω = 0: neither its inertia nor its first moment does any work on the motors)."""
+    c = params.body("cross")
+    inertia = c.inertia * (mass / c.mass) if c.mass > 0 else np.zeros((3, 3))
+    com = c.com if c.mass > 0 else np.zeros(3)
+    return params.with_body("cross", mass=mass, com=com, inertia=inertia)
+
+
 def plant_params(reference: Params) -> Params:
     """The default "true" robot: the reference set changed the way a real I.Ca.Ro. would differ.
 
@@ -80,7 +90,7 @@ def plant_params(reference: Params) -> Params:
     - link 1: +3 % mass, centre of mass moved by (+2, -3, +4) mm in {A}, +4 % inertia;
     - link 2: -2 % mass, centre of mass moved by (+5, -4, +10) mm in {B}, +3 % inertia;
     - U-joint crosses: 0.40 kg each instead of 0.254 (the steel cross with its four needle
-      bearings and caps), inertia scaled with the mass;
+      bearings and caps), inertia scaled with the mass (:func:`with_cross_mass`);
     - platform: a 2.0 kg payload, a 0.1 m cube whose centre is 0.05 m along the platform's normal
       (the vertical (1,1,1)/√3) above p, added to the platform by the parallel-axis theorem.
     """
@@ -94,8 +104,7 @@ def plant_params(reference: Params) -> Params:
     l2 = b["link2"]
     out = out.with_body("link2", mass=0.98 * l2.mass, com=l2.com + np.array([0.005, -0.004, 0.010]),
                         inertia=1.03 * l2.inertia)
-    c = b["cross"]
-    out = out.with_body("cross", mass=0.40, inertia=c.inertia * (0.40 / c.mass))
+    out = with_cross_mass(out, 0.40)
     p = b["platform"]
     m_load, side = 2.0, 0.1
     r_load = 0.05 * np.ones(3) / np.sqrt(3.0)
@@ -198,8 +207,11 @@ class Estimate(NamedTuple):
         beta: identified base parameters, (r,).
         sigma: their standard deviations, (r,).
         covariance: (r, r).
-        residual_rms: N, per motor, of the weighted fit's residual (the σ̂_i of the weights).
+        residual_rms: N, per motor, RMS of the weighted fit's residual (the weights' σ̂_i come from
+            the ordinary pass's residual, with its degrees of freedom).
         samples: number of samples used.
+        fitted: N, the fit's forces W_b β̂ on the samples used, (samples, 3).
+        used: which samples of the record were used, bool (N_record,) (the filter drops the ends).
     """
 
     beta: np.ndarray
@@ -207,6 +219,8 @@ class Estimate(NamedTuple):
     covariance: np.ndarray
     residual_rms: np.ndarray
     samples: int
+    fitted: np.ndarray
+    used: np.ndarray
 
 
 def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
@@ -221,8 +235,10 @@ def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
     Aw, yw = A * w[:, None], y * w
     beta = np.linalg.lstsq(Aw, yw, rcond=None)[0]
     cov = np.linalg.inv(Aw.T @ Aw)
-    res = (y - A @ beta).reshape(N, 3)
-    return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N)
+    fitted = (A @ beta).reshape(N, 3)
+    res = tau - fitted
+    return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N, fitted,
+                    np.ones(N, dtype=bool))
 
 
 def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: Filter = Filter(),
@@ -240,7 +256,7 @@ def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: 
         q, qd, qdd = states
         keep = np.ones(q.shape[0], dtype=bool)
     Y = regressor_total(model_params, q[keep], qd[keep], qdd[keep])
-    return weighted_least_squares(base.columns(Y), data.tau[keep])
+    return weighted_least_squares(base.columns(Y), data.tau[keep])._replace(used=keep)
 
 
 def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
@@ -253,4 +269,4 @@ def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
 
 
 __all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "consistency",
-           "estimate_states", "identify", "plant_params", "record", "weighted_least_squares"]
+           "estimate_states", "identify", "plant_params", "record", "weighted_least_squares", "with_cross_mass"]
