@@ -295,3 +295,17 @@ def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):
     assert "data:image/png;base64," in html
     assert "http" not in re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)  # self-contained
     assert "m_slider_R" in format_table(summary)
+
+
+def test_weighted_least_squares_with_a_residual_exactly_zero():
+    """A motor whose forces are fit exactly (noise-free, or never loaded) keeps finite weights."""
+    from icaro.identification.experiment import weighted_least_squares
+
+    rng = np.random.default_rng(0)
+    W = rng.normal(size=(200, 3, 6))
+    W[:, 0, :] = 0.0  # motor 1 sees nothing: its residual is exactly zero
+    beta = rng.normal(size=6)
+    tau = np.einsum("nkr,r->nk", W, beta)
+    est = weighted_least_squares(W, tau)
+    assert np.all(np.isfinite(est[0])) and np.all(np.isfinite(est[1]))
+    np.testing.assert_allclose(est[0], beta, rtol=0, atol=1e-12)

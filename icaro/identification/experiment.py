@@ -231,6 +231,9 @@ def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
     beta0 = np.linalg.lstsq(A, y, rcond=None)[0]
     res = (y - A @ beta0).reshape(N, 3)
     sig = np.sqrt(np.sum(res**2, axis=0) / (N - r / 3.0))
+    # Noise-free data fit to round-off: a floor far below any real noise keeps the weights finite
+    # (they then fall back to equal ones, which is what such data call for).
+    sig = np.maximum(sig, 1e-12 * max(float(np.max(np.abs(tau))), 1.0))
     w = np.tile(1.0 / sig, N)
     Aw, yw = A * w[:, None], y * w
     beta = np.linalg.lstsq(Aw, yw, rcond=None)[0]
