@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import InputError
@@ -36,17 +38,45 @@ def same_shape(names: tuple[str, ...], arrays: tuple[np.ndarray, ...]) -> None:
             )
 
 
-def as_motion(qa: object, qda: object, qdda: object) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
-    """(qa, qda, qdda) as float arrays of shape (N, 3), and whether they were single states.
+def as_motion(qa: object, qda: object, qdda: object, *, names: tuple[str, str, str] = ("qa", "qda", "qdda")
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """Three state arguments (positions, velocities, accelerations, or forces: ``names`` says, for
+    the messages) as float arrays of shape (N, 3), and whether they were single states.
 
     Raises:
         InputError: as :func:`as_states`, or the three shapes differ.
     """
-    a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    add, _ = as_states("qdda", qdda)
-    same_shape(("qa", "qda", "qdda"), (a, ad, add))
+    a, single = as_states(names[0], qa)
+    ad, _ = as_states(names[1], qda)
+    add, _ = as_states(names[2], qdda)
+    same_shape(names, (a, ad, add))
     return a, ad, add, single
+
+
+def as_initial_state(qa0: object, qda0: object, dt: object, duration: object
+                     ) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """The start of a simulation: one state (qa0 m, qda0 m/s, each shape (3,)), a step dt > 0 s and
+    a duration >= 0 s, checked.
+
+    Raises:
+        InputError: naming the argument.
+    """
+    q0, s0 = as_states("qa0", qa0)
+    v0, s1 = as_states("qda0", qda0)
+    if not (s0 and s1):
+        raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
+    ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
+    if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
+        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
+    return q0[0], v0[0], float(dt), float(duration)
+
+
+def as_force(name: str, value: object) -> np.ndarray:
+    """One actuator force vector (N, shape (3,)), checked; ``name`` says where it came from."""
+    f, single = as_states(name, value)
+    if not single:
+        raise InputError(f"{name}: expected shape (3,), got {np.shape(value)}")
+    return f[0]
 
 
 def as_partial_motion(qa: object, qda: object | None = None, qdda: object | None = None

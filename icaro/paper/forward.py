@@ -28,8 +28,8 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 
-from .._arrays import as_states, same_shape
-from ..errors import InputError, ReachError
+from .._arrays import as_force, as_initial_state, as_motion
+from ..errors import ReachError
 from ..params import Params
 # The single-state path shares the dynamics module's closed form of one leg (its private helpers,
 # on purpose: one arithmetic for both directions of eq. 47).
@@ -131,10 +131,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object, *,
         ReachError: a state outside the legs' reach or within the singularity margin.
     """
     _check_variant(variant)
-    a, single = as_states("qa", qa)
-    ad, _ = as_states("qda", qda)
-    f, _ = as_states("tau", tau)
-    same_shape(("qa", "qda", "tau"), (a, ad, f))
+    a, ad, f, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
     if single:
         return np.array(_accelerations_one(params, a[0].tolist(), ad[0].tolist(), f[0].tolist(), variant))
     return _accelerations(params, a, ad, f, variant)
@@ -168,13 +165,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         ReachError: the motion leaves the legs' reach (naming the step and its time).
     """
     _check_variant(variant)
-    q0, s0 = as_states("qa0", qa0)
-    v0, s1 = as_states("qda0", qda0)
-    if not (s0 and s1):
-        raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
-    if not (isinstance(dt, (int, float)) and isinstance(duration, (int, float))
-            and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt}, {duration}")
+    q0, v0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
     steps = int(round(duration / dt))
     K = steps + 1
     t_out = np.arange(K) * dt
@@ -182,15 +173,13 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         raw = tau_of_t(t, q.copy(), v.copy())
-        f, single = as_states(f"tau_of_t at step {k}", raw)
-        if not single:
-            raise InputError(f"tau_of_t at step {k}: expected shape (3,), got {np.shape(raw)}")
+        f = as_force(f"tau_of_t at step {k}", raw)
         try:
-            return np.array(_accelerations_one(params, q.tolist(), v.tolist(), f[0].tolist(), variant)), f[0]
+            return np.array(_accelerations_one(params, q.tolist(), v.tolist(), f.tolist(), variant)), f
         except ReachError as exc:
             raise ReachError(f"simulation step {k} (t = {t:.6g} s): {exc}") from None
 
-    q, v = q0[0].copy(), v0[0].copy()
+    q, v = q0.copy(), v0.copy()
     for k in range(K):
         t = float(t_out[k])
         a1, f = accel(t, q, v, k)

@@ -29,8 +29,7 @@ from pydrake.multibody.tree import MultibodyForces
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import Context
 
-from ..._arrays import as_motion, as_states, same_shape
-from ...errors import InputError
+from ..._arrays import as_force, as_initial_state, as_motion
 from ...params import Params
 from ..interface import Simulation, TauFunction
 from .closure import (bias_accelerations, check_stroke, check_workspace, close_sample, set_positions,
@@ -153,10 +152,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    a_qa, single = as_states("qa", qa)
-    a_qd, _ = as_states("qda", qda)
-    a_tau, _ = as_states("tau", tau)
-    same_shape(("qa", "qda", "tau"), (a_qa, a_qd, a_tau))
+    a_qa, a_qd, a_tau, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
     robot = build_robot(params)
     context = robot.new_context()
     out = np.empty_like(a_qa)
@@ -193,14 +189,9 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         InputError: bad arguments or a non-finite force; ReachError: the motion leaves the
             workspace cube or a leg's stroke (names the step); ClosureError at the start.
     """
-    qa0_, single0 = as_states("qa0", qa0)
-    qda0_, single1 = as_states("qda0", qda0)
-    if not (single0 and single1):
-        raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
-    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt}, {duration}")
+    qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
     robot = build_robot(params)
-    start = close_sample(robot, params, robot.new_context(), qa0_[0], qda=qda0_[0])
+    start = close_sample(robot, params, robot.new_context(), qa0, qda=qda0)
     discrete = build_discrete_plant(params, float(dt))
     plant = discrete.plant
     context = discrete.context.Clone()
@@ -234,11 +225,9 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         set_positions(robot, residual_context, q)
         res[k] = float(np.max(np.abs(weld_residual(robot, residual_context))))
         t = k * dt
-        f, single = as_states(f"tau_of_t at step {k}", tau_of_t(t, q[A].copy(), out_v[k][A].copy()))
-        if not single:
-            raise InputError(f"tau_of_t at step {k}: expected shape (3,)")
-        out_tau[k] = f[0]
-        actuation.FixValue(context, f[0][slot])
+        f = as_force(f"tau_of_t at step {k}", tau_of_t(t, q[A].copy(), out_v[k][A].copy()))
+        out_tau[k] = f
+        actuation.FixValue(context, f[slot])
         simulator.AdvanceTo((k + 1) * dt)
     qdda = (out_v[1:, A] - out_v[:-1, A]) / dt
     return Simulation(np.arange(K) * dt, out_q[:K, A], out_v[:K, A], qdda, out_tau, out_q[:K], out_v[:K], res)

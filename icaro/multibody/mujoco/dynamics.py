@@ -28,9 +28,8 @@ import copy
 import mujoco
 import numpy as np
 
-from ...errors import InputError
 from ...params import Params
-from ..._arrays import as_states, same_shape, as_motion
+from ..._arrays import as_force, as_initial_state, as_motion
 from ..interface import Simulation, TauFunction
 from .closure import Workspace, assemble, check_stroke, check_workspace, weld_error
 from .model import build_model
@@ -92,10 +91,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    a_qa, single = as_states("qa", qa)
-    a_qd, _ = as_states("qda", qda)
-    a_tau, _ = as_states("tau", tau)
-    same_shape(("qa", "qda", "tau"), (a_qa, a_qd, a_tau))
+    a_qa, a_qd, a_tau, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
     robot = build_model(params)
     ws = Workspace(robot)
     m, d = ws.model, ws.data
@@ -177,14 +173,9 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         InputError: bad arguments or a non-finite force; ReachError: the motion leaves the
             workspace cube or a leg's stroke (names the step); ClosureError: the start.
     """
-    qa0_, single0 = as_states("qa0", qa0)
-    qda0_, single1 = as_states("qda0", qda0)
-    if not (single0 and single1):
-        raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
-    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt}, {duration}")
+    qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
     robot = build_model(params)
-    start = assemble(Workspace(robot), params, qa0_, qda0_)
+    start = assemble(Workspace(robot), params, qa0[None], qda0[None])
 
     model = copy.copy(robot.model)  # the cached model stays untouched
     model.opt.timestep = float(dt)
@@ -210,10 +201,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         out = tau_of_t(t + dt / 2, d.qpos[A], d.qvel[A])  # fancy indexing: copies
         f = np.asarray(out, dtype=float) if isinstance(out, np.ndarray) else None
         if f is None or f.shape != (3,) or not np.isfinite(f).all():
-            f, single = as_states(f"tau_of_t at step {k}", out)
-            if not single:
-                raise InputError(f"tau_of_t at step {k}: expected shape (3,)")
-            f = f[0]
+            f = as_force(f"tau_of_t at step {k}", out)
         d.qfrc_applied[A] = f
         mujoco.mj_forward(m, d)
         out_q[k], out_v[k], out_a[k], out_tau[k] = d.qpos, d.qvel, d.qacc[A], f

@@ -20,9 +20,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ClosureError, InputError
+from ...errors import ClosureError
 from ...params import Params
-from ..._arrays import as_states as as_samples, same_shape, as_motion
+from ..._arrays import as_force, as_initial_state, as_motion
 from ..interface import Simulation, TauFunction
 from .closure import close_sample, _check_stroke, _check_workspace
 from .loader import RobotModel, build_model
@@ -99,10 +99,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
     """
-    a_qa, single = as_samples("qa", qa)
-    a_qd, _ = as_samples("qda", qda)
-    a_tau, _ = as_samples("tau", tau)
-    same_shape(("qa", "qda", "tau"), (a_qa, a_qd, a_tau))
+    a_qa, a_qd, a_tau, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
     robot = build_model(params)
     data, cdatas = robot.create_data()
     pin.initConstraintDynamics(robot.model, data, robot.constraint_models, cdatas)
@@ -131,17 +128,12 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         InputError: bad arguments or a non-finite force; ReachError: the motion leaves the
             workspace cube or a leg's stroke (names the step); ClosureError.
     """
-    qa0_, single0 = as_samples("qa0", qa0)
-    qda0_, single1 = as_samples("qda0", qda0)
-    if not (single0 and single1):
-        raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
-    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt}, {duration}")
+    qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
     robot = build_model(params)
     model, A = robot.model, robot.actuated
     data, cdatas = robot.create_data()
     pin.initConstraintDynamics(model, data, robot.constraint_models, cdatas)
-    s = close_sample(robot, params, data, qa0_[0], qda=qda0_[0])
+    s = close_sample(robot, params, data, qa0, qda=qda0)
     q, v = s.q, s.v
     steps = int(round(duration / dt))
     K = steps + 1
@@ -149,10 +141,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     out_a, out_tau, res = np.empty((K, 3)), np.empty((K, 3)), np.empty(K)
 
     def force(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
-        f, single = as_samples(f"tau_of_t at step {k}", tau_of_t(t, q[A].copy(), v[A].copy()))
-        if not single:
-            raise InputError(f"tau_of_t at step {k}: expected shape (3,)")
-        return f[0]
+        return as_force(f"tau_of_t at step {k}", tau_of_t(t, q[A].copy(), v[A].copy()))
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         f = force(t, q, v, k)
