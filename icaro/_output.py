@@ -111,12 +111,17 @@ def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") 
             if foreign is not None:
                 raise OutputError(f"{flag} {shown}: holds {foreign!r}, which icaro did not write; "
                                   "move it away or pick a new or empty folder")
+    _check_parent(target, flag, shown)
+    return target
+
+
+def _check_parent(target: Path, flag: str, shown: str) -> None:
+    """OutputError unless the nearest existing ancestor of ``target`` is a folder we may write in."""
     parent = _existing_ancestor(target.parent)
     if not parent.is_dir():
         raise OutputError(f"{flag} {shown}: {parent} is a file, not a folder; pick another folder")
     if not os.access(parent, os.W_OK | os.X_OK):
         raise OutputError(f"{flag} {shown}: cannot write in {parent} (permission denied); pick another folder")
-    return target
 
 
 def _existing_ancestor(path: Path) -> Path:
@@ -273,11 +278,7 @@ def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str
             raise OutputError(f"{flag} {shown}: exists and cannot be read ({_describe(exc)})") from None
         if signature not in head:
             raise OutputError(f"{flag} {shown}: exists and was not written by icaro; pick a new path")
-    parent = _existing_ancestor(target.parent)
-    if not parent.is_dir():
-        raise OutputError(f"{flag} {shown}: {parent} is a file, not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
-        raise OutputError(f"{flag} {shown}: cannot write in {parent} (permission denied)")
+    _check_parent(target, flag, shown)
     return target
 
 
