@@ -100,3 +100,16 @@ def test_leaving_the_reach_names_the_step(params):
     with pytest.raises(ReachError):
         paper.forward_dynamics(params, q + np.array([5.0, 0.0, 0.0]), np.zeros(3), np.zeros(3))
 
+
+
+@pytest.mark.parametrize("variant", ["full", "no_coriolis", "diagonal_mass"])
+def test_bias_and_mass_in_one_pass_equal_the_two_calls(params, variant):
+    """The forward dynamics' single pass gives eq. 47's V + G and M as inverse_dynamics and mass_matrix do."""
+    from icaro.paper.dynamics import bias_and_mass_matrix, inverse_dynamics, mass_matrix
+    from tests.helpers import random_states
+
+    qa, qda, _ = random_states(params, 500, seed=9)
+    bias, M = bias_and_mass_matrix(params, qa, qda, variant=variant)
+    np.testing.assert_allclose(bias, inverse_dynamics(params, qa, qda, np.zeros_like(qa), variant=variant).total,
+                               rtol=0, atol=1e-10)
+    np.testing.assert_allclose(M, mass_matrix(params, qa), rtol=0, atol=1e-12)

@@ -353,8 +353,34 @@ def mass_matrix(params: Params, qa: object) -> np.ndarray:
 
 def _mass_matrix_block(params: Params, k: _LegConstants, gravity, qa: np.ndarray, offset: int) -> np.ndarray:
     zero = np.zeros_like(qa)
-    *_, (M_yy, M_zz, M_yz) = _batch_leg_forces(params, k, gravity, qa, zero, zero, mass=True, offset=offset)
-    n = qa.shape[0]
+    *_, M_leg = _batch_leg_forces(params, k, gravity, qa, zero, zero, mass=True, offset=offset)
+    return _mass_in_base(k, M_leg)
+
+
+def bias_and_mass_matrix(params: Params, qa: np.ndarray, qda: np.ndarray, *,
+                         variant: Variant = "full") -> tuple[np.ndarray, np.ndarray]:
+    """(V + G, M) of eq. (47) at checked states (N, 3), from one pass of the leg kinematics: what
+    the forward dynamics q̈_a = M⁻¹(τ − V − G) needs. V is dropped for ``"no_coriolis"`` (eq. 49);
+    M is the full matrix whatever the variant. N and kg, shapes (N, 3) and (N, 3, 3).
+    """
+    _check_variant(variant)
+    k, gravity = _constants(params)
+    bias, M = np.empty(qa.shape), np.empty(qa.shape + (3,))
+    for start in range(0, qa.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        _, tau_V, tau_G, _, M_leg = _batch_leg_forces(params, k, gravity, qa[sl], qda[sl], np.zeros_like(qa[sl]),
+                                                      mass=True, offset=start)
+        bias[sl] = _to_base(tau_G) - k.m_T * np.asarray(gravity)
+        if variant != "no_coriolis":
+            bias[sl] += _to_base(tau_V)
+        M[sl] = _mass_in_base(k, M_leg)
+    return bias, M
+
+
+def _mass_in_base(k: _LegConstants, M_leg_terms) -> np.ndarray:
+    """M in {0}, (n, 3, 3), from the legs' (M_yy, M_zz, M_yz) in leg coordinates (each (n, 3 legs))."""
+    M_yy, M_zz, M_yz = M_leg_terms
+    n = np.shape(M_yy)[0]
     M_leg = np.zeros((n, 3, 3, 3))
     M_leg[..., 0, 0] = k.m_a
     M_leg[..., 1, 1], M_leg[..., 2, 2] = M_yy, M_zz

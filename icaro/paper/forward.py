@@ -33,7 +33,7 @@ from ..errors import ReachError
 from ..params import Params
 # The single-state path shares the dynamics module's closed form of one leg (its private helpers,
 # on purpose: one arithmetic for both directions of eq. 47).
-from .dynamics import VARIANTS, Variant, _check_variant, _constants, _leg_forces, inverse_dynamics, mass_matrix
+from .dynamics import VARIANTS, Variant, _check_variant, _constants, _leg_forces, bias_and_mass_matrix
 from .kinematics import check_reach
 
 # Leg i's coordinates of a vector x of {0} are x[_PERM[i]] (R_iᵀ x, eq. 5; R_i is a permutation).
@@ -62,9 +62,7 @@ class PaperSimulation(NamedTuple):
 def _accelerations(params: Params, qa: np.ndarray, qda: np.ndarray, tau: np.ndarray,
                    variant: Variant) -> np.ndarray:
     """q̈_a of a block (N, 3) of checked states: M⁻¹ (τ − V − G), batched 3 x 3 solves."""
-    zero = np.zeros_like(qa)
-    bias = inverse_dynamics(params, qa, qda, zero, variant=variant).total  # V + G (G only for no_coriolis)
-    M = mass_matrix(params, qa)
+    bias, M = bias_and_mass_matrix(params, qa, qda, variant=variant)  # V + G (G only for no_coriolis), M
     if variant == "diagonal_mass":
         return (tau - bias) / np.diagonal(M, axis1=-2, axis2=-1)
     return np.linalg.solve(M, (tau - bias)[..., None])[..., 0]
