@@ -1,11 +1,12 @@
-"""Reading TOML input and writing output files so that a failure never leaves half a file."""
+"""Reading TOML input (UTF-8, named errors), the permissions of temporary outputs, and JSON text.
+
+Writing output files and folders safely is :mod:`icaro._output`."""
 
 from __future__ import annotations
 
 import json
 import math
 import os
-import tempfile
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -56,27 +57,6 @@ def make_ordinary(path: str | Path, mode: int) -> None:
     umask = os.umask(0)
     os.umask(umask)
     os.chmod(path, mode & ~umask)
-
-
-def write_atomic(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file in the same folder and ``os.replace``.
-
-    A reader never sees a half-written file, and an existing file survives a failed write.
-    """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-        make_ordinary(tmp, 0o666)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
 
 
 def _json_ready(x: Any) -> Any:
