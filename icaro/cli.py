@@ -82,6 +82,8 @@ def _cases_dir_help() -> str:
 
 
 def _add_validate(sub: argparse._SubParsersAction) -> None:
+    from .validation.trajectories import MIN_SAMPLES
+
     p = sub.add_parser("validate", help="run the validation cases and write the reports",
                        description="Run the validation cases (every bundled case by default): the paper's model "
                                    "and the multibody engines on the same motions, compared by eq. 48, and each "
@@ -98,7 +100,7 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
                    help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_OUT})")
     p.add_argument("--gate", type=_fraction, default=0.01, help="bound on max eq. 48 error (default 0.01 = 1 %%)")
     p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
-    p.add_argument("--samples", type=_int_at_least(100), default=None, metavar="N",
+    p.add_argument("--samples", type=_int_at_least(MIN_SAMPLES), default=None, metavar="N",
                    help="resample every case at N instants (faster; default: each case's dt)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
     p.add_argument("--engines", default=None, metavar="LIST",
