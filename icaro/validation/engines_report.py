@@ -13,11 +13,13 @@
 from __future__ import annotations
 
 import html
+import math
 from typing import Any, Sequence
 
 from matplotlib.figure import Figure
 
 from .._report import text_page
+from .engines import AGREEMENT_TOLERANCE
 from .findings import fmt_num
 
 PAPER = "paper model"
@@ -122,8 +124,17 @@ def _fmt_cell(x: float | None) -> str:
     return "-" if x is None else f"{x:.2g}"
 
 
+UNGATED_WHY = {"mujoco": "stiff soft welds", "drake": "discrete SAP, compliant welds, first order"}
+"""Why an engine's forward dynamics is not held to the exact pair's tolerance (:mod:`.forward`)."""
+
+
 def forward_note(summary: dict[str, Any]) -> str:
+    """The forward-dynamics paragraph: the method, the gate and its verdict, and the engines that
+    ran forward but are not gated (from the summary)."""
     g = summary.get("forward_gate", {})
+    gated = set(g.get("engines", []))
+    ungated = [n for n in _engines(summary) if n not in gated
+               and any(n in c.get("forward", {}) for c in summary["cases"].values())]
     return (f"Forward dynamics: over the first {g.get('window_s', 0):g} s of each case at a step of "
             f"{1e3 * g.get('step_s', 0):g} ms, the paper model's forces drive each engine's simulation open loop "
             "(paper->engine) and each engine's inverse-dynamics forces drive the paper model's RK4 simulation "
@@ -131,8 +142,9 @@ def forward_note(summary: dict[str, Any]) -> str:
             f"the exact pair ({', '.join(g.get('engines', []))} and the paper model, both directions, gated cases): "
             f"{1e6 * g.get('tolerance_m', 0):g} um, from RK4's order and step (icaro/validation/forward.py): "
             f"{'PASSED' if g.get('passed') else 'FAILED'}. Energy balance: max |E - E0 - W| over the energy the "
-            "motors exchange. MuJoCo (stiff soft welds) and Drake (discrete SAP, compliant welds, first order) "
-            "are reported, not gated.")
+            "motors exchange." + (f" {', '.join(ungated)}: reported, not gated"
+                                  f"{''.join(f'; {n}: {UNGATED_WHY[n]}' for n in ungated if n in UNGATED_WHY)}."
+                                  if ungated else ""))
 
 
 def engines_html(summary: dict[str, Any]) -> str:
@@ -147,8 +159,12 @@ def engines_html(summary: dict[str, Any]) -> str:
            "<table><tr><th></th>" + "".join(f"<th>{e(x)}</th>" for x in labels) + "</tr>"]
     for lab, row in zip(labels, m):
         out.append(f"<tr><th>{e(lab)}</th>" + "".join(f"<td>{_fmt_cell(x)}</td>" for x in row) + "</tr>")
+    worst = max((x if math.isfinite(x) else math.inf for row in m for x in row if x is not None), default=None)
+    held = "" if worst is None else (
+        f" Worst entry {worst:.2g}: {'within' if worst < AGREEMENT_TOLERANCE else 'BEYOND'} the "
+        f"{AGREEMENT_TOLERANCE:g} the tests hold every pair to.")
     out.append("</table><p><small>Paper model column: the cases on which both models carry the same "
-               "parameters. Round-off is about 1e-13; the tests hold every pair to 1e-9.</small></p>")
+               f"parameters.{held}</small></p>")
     found = native_findings(summary)
     out.append("<h3>The engines' native closed-chain APIs (a finding, not gated)</h3>")
     if found:
@@ -175,9 +191,10 @@ def engines_html(summary: dict[str, Any]) -> str:
     return "\n".join(out)
 
 
-def _text_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+def text_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    """A table as lines of monospace text: columns padded to their widest cell, a rule under the header."""
     widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
-    lines = ["  ".join(str(v).ljust(w) for v, w in zip(r, widths)) for r in [header, *rows]]
+    lines = ["  ".join(str(v).ljust(w) for v, w in zip(r, widths)).rstrip() for r in [header, *rows]]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return lines
 
@@ -185,14 +202,14 @@ def _text_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[st
 def engines_pages(summary: dict[str, Any]) -> list[Figure]:
     """The engines section of report.pdf: two text pages (tables as monospace text)."""
     labels, m = agreement_matrix(summary)
-    matrix = _text_table([""] + labels, [[lab] + [_fmt_cell(x) for x in row] for lab, row in zip(labels, m)])
+    matrix = text_table([""] + labels, [[lab] + [_fmt_cell(x) for x in row] for lab, row in zip(labels, m)])
     head, trows = timing_rows(summary)
     first = [
         ("Pairwise agreement (eq. 48, worst over the cases; paper model: cases with identical parameters)", matrix),
         ("Native closed-chain APIs (a finding, not gated)", native_findings(summary) or ["none ran"]),
-        ("Inverse dynamics, time per sample", _text_table(head, trows)),
+        ("Inverse dynamics, time per sample", text_table(head, trows)),
     ]
     rows = forward_rows(summary)
     second = [("Forward dynamics, cross-validated", [forward_note(summary)]
-               + (_text_table(FORWARD_HEADER, rows) if rows else ["not run (--no-forward)"]))]
+               + (text_table(FORWARD_HEADER, rows) if rows else ["not run (--no-forward)"]))]
     return [text_page("Multibody engines", first), text_page("Multibody engines: forward dynamics", second)]

@@ -4,24 +4,19 @@ and report.pdf (a summary page with the table, the findings beside the paper's, 
 
 from __future__ import annotations
 
-import base64
 import html
 from pathlib import Path
 from typing import Any, Sequence
 
-import matplotlib
+from .._report import html_page, img_figure, png_bytes, text_page  # first: selects the Agg backend
 
-matplotlib.use("Agg")  # before anything imports pyplot: no display, fast raster
+from matplotlib.backends.backend_pdf import PdfPages
+from matplotlib.figure import Figure
 
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
+from .figures import case_figures, native_figure
+from .findings import fmt_num, fmt_pct
+from .engines_report import engines_html, engines_pages, text_table
 
-from .figures import case_figures, native_figure  # noqa: E402
-from .._report import CSS, img_figure, png_bytes, text_page  # noqa: E402
-from .findings import fmt_num, fmt_pct  # noqa: E402
-from .engines_report import engines_html, engines_pages  # noqa: E402
-
-PNG_DPI = 80
 FIGURE_CAPTIONS = {
     "error": "Actuator forces of the multibody model (reference) and of the paper's model, and their "
              "eq. 48 error per axis (log scale; the dotted line is the gate).",
@@ -35,12 +30,21 @@ FIGURE_CAPTIONS = {
 
 NATIVE_CAPTION = ("The engines' own closed-chain inverse dynamics (native: MuJoCo's mj_inverse at the sliders, "
                   "Drake's CalcInverseDynamics), each engine's answer projected through its welds, and the paper "
-                  "model, along the first case: the projected answers lie on the paper model's, the native ones "
-                  "miss the share the welds carry.")
+                  "model, along the first case with a native answer; how far each lies from the paper model: the "
+                  "engines section.")
 
 
 TABLE_HEADER = ("case", "gated", "samples", "max eq.48 [%] (1/2/3)", "mean eq.48 [%]", "result",
                 "max eq.51 [%]", "share M/V/G [%] (max over motors)", "peak |tau| [N]", "limits")
+
+
+def forward_gate_line(summary: dict[str, Any], micro: str = "um") -> str | None:
+    """The forward-dynamics gate in one sentence without its verdict, or None when it did not run."""
+    fg = summary.get("forward_gate", {})
+    if not fg.get("ran"):
+        return None
+    return (f"forward dynamics of the exact pair ({', '.join(fg['engines'])} and the paper model) within "
+            f"{1e6 * fg['tolerance_m']:g} {micro} over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms")
 
 
 def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
@@ -67,21 +71,16 @@ def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
 
 def format_table(summary: dict[str, Any]) -> str:
     """The summary table as plain text (for the terminal)."""
-    rows = [TABLE_HEADER] + table_rows(summary)
-    widths = [max(len(r[k]) for r in rows) for k in range(len(TABLE_HEADER))]
-    lines = ["  ".join(v.ljust(w) for v, w in zip(r, widths)).rstrip() for r in rows]
-    lines.insert(1, "  ".join("-" * w for w in widths))
+    lines = text_table(TABLE_HEADER, table_rows(summary))
     eq48 = summary.get("gate_eq48_passed", summary["passed"])
     lines.append(f"gate {100 * summary['gate']:g} % on every gated case: {'PASSED' if eq48 else 'FAILED'}")
     agreement = summary.get("engine_agreement", {})
     if agreement:
         lines.append("engines agree (worst eq. 48 over the cases): "
                      + ", ".join(f"{pair} {e:.2g}" for pair, e in agreement.items()))
-    fg = summary.get("forward_gate", {})
-    if fg.get("ran"):
-        lines.append(f"forward dynamics, exact pair ({', '.join(fg['engines'])} and the paper model) within "
-                     f"{1e6 * fg['tolerance_m']:g} um over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms: "
-                     f"{'PASSED' if fg['passed'] else 'FAILED'}")
+    fwd = forward_gate_line(summary)
+    if fwd is not None:
+        lines.append(f"{fwd}: {'PASSED' if summary['forward_gate']['passed'] else 'FAILED'}")
     return "\n".join(lines)
 
 
@@ -100,11 +99,9 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
         f"shares: {summary['share_definition']}",
         f"created {summary.get('created', '')}; models computed in {summary['timing_s']['models']:.2f} s",
     ]
-    fg = summary.get("forward_gate", {})
-    if fg.get("ran"):
-        info.insert(1, f"forward dynamics of the exact pair ({', '.join(fg['engines'])} and the paper model) within "
-                       f"{1e6 * fg['tolerance_m']:g} um over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms: "
-                       f"{'PASSED' if fg['passed'] else 'FAILED'}")
+    fwd = forward_gate_line(summary)
+    if fwd is not None:
+        info.insert(1, f"{fwd}: {'PASSED' if summary['forward_gate']['passed'] else 'FAILED'}")
     if summary.get("engines"):
         info.insert(2, f"engines: {', '.join(summary['engines'])} (reference: {summary.get('reference_engine')})")
     for k, line in enumerate(info):
@@ -133,17 +130,14 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
 def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]], native_png: bytes | None = None) -> str:
     e = html.escape
     ok = summary.get("gate_eq48_passed", summary["passed"])
-    fg = summary.get("forward_gate", {})
+    fwd = forward_gate_line(summary, micro="\u00b5m")
     fwd_line = ""
-    if fg.get("ran"):
-        fok = fg["passed"]
-        fwd_line = (f"<p>Forward dynamics of the exact pair ({e(', '.join(fg['engines']))} and the paper model) within "
-                    f"{1e6 * fg['tolerance_m']:g} &micro;m over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms: "
+    if fwd is not None:
+        fok = summary["forward_gate"]["passed"]
+        fwd_line = (f"<p>{e(fwd[0].upper() + fwd[1:])}: "
                     f"<span class='verdict-{'pass' if fok else 'fail'}'>{'PASSED' if fok else 'FAILED'}</span> "
                     "(<a href='#engines'>engines section</a>)</p>")
-    out = ["<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
-           "<title>I.Ca.Ro. validation report</title>", f"<style>{CSS}</style></head><body>",
-           "<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
+    out = ["<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
            f"<p>Gate: max<sub>t</sub> &epsilon;<sub>i</sub> (eq. 48) &lt; {100 * summary['gate']:g} % on every axis "
            f"of every gated case: <span class='verdict-{'pass' if ok else 'fail'}'>{'PASSED' if ok else 'FAILED'}"
            "</span></p>", fwd_line,
@@ -175,11 +169,8 @@ def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]], native_png
         out.append("<table class='find'><tr><th>the paper's finding" + figs + "</th><th>ours</th></tr>"
                    f"<tr><td>{e(c['paper_finding'])}</td><td>{e(c['our_finding'])}</td></tr></table>")
         for key, data in pngs.get(name, {}).items():
-            b64 = base64.b64encode(data).decode("ascii")
-            out.append(f"<figure><img alt='{e(name)} {e(key)}' src='data:image/png;base64,{b64}'>"
-                       f"<figcaption>{e(FIGURE_CAPTIONS[key])}</figcaption></figure>")
-    out.append("</body></html>")
-    return "\n".join(out)
+            out.append(img_figure(data, FIGURE_CAPTIONS[key], alt=f"{name} {key}"))
+    return html_page("I.Ca.Ro. validation report", "\n".join(out))
 
 
 def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence[Any]) -> None:
