@@ -42,7 +42,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from ..paper import dynamics as paper_dynamics
-from . import trajectories
+from . import metrics, trajectories
 from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Params
@@ -173,8 +173,8 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
     for name in names:
         eng = multibody.engine(name)
         tau_engine = eng.inverse_dynamics(params, ra, rd, rdd)
-        out[f"{name}_agreement_max_rel"] = (np.max(np.abs(tau_engine - tau_paper), axis=0)
-                                            / np.max(np.abs(tau_paper), axis=0)).tolist()
+        # eq. 48 with the paper model as the reference: max_t |τ_e − τ_p| / max_t |τ_p| per axis
+        out[f"{name}_agreement_max_rel"] = np.max(metrics.eq48_error(tau_paper, tau_engine), axis=0).tolist()
         back = eng.forward_dynamics(params, ra, rd, tau_paper)
         out[f"{name}_round_trip_max_abs"] = float(np.max(np.abs(back - rdd)))
     out["agreement_max_rel"] = out["pinocchio_agreement_max_rel"]
