@@ -312,8 +312,7 @@ def cmd_urdf(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    import json
-
+    from ._files import to_json
     from ._output import check_output_file, write_output_file
     from .params import load_params
     from .validation import bench
@@ -333,7 +332,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     print(bench.format_table(result))
     print("\n".join(format_rows(result["control"])))
     if args.json is not None:
-        write_output_file(args.json, json.dumps({"written_by": "icaro bench", **result}, indent=2) + "\n",
+        write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
                           signature=bench.JSON_SIGNATURE, flag="--json")
     return 0
 
