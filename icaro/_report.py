@@ -6,8 +6,9 @@ from __future__ import annotations
 
 import base64
 import html
-import textwrap
 import io
+import string
+import textwrap
 from typing import Sequence
 
 import matplotlib
@@ -42,18 +43,21 @@ def text_page(title: str, blocks: Sequence[tuple[str, Sequence[str]]], *, size=(
     return fig
 
 
-CSS = """
+CELL_COLORS = {"head": "#dde4ee", "pass": "#d9f2d9", "fail": "#f8d7d7", "ungated": "#fff2cc"}
+"""Table cell backgrounds of the HTML style sheet, for the PDF tables too: header, pass, fail, ungated."""
+
+CSS = string.Template("""
 body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1150px;margin:2em auto;
 padding:0 1em;color:#222;line-height:1.4}
 h1{font-size:1.6em}h2{margin-top:2em;border-bottom:1px solid #ccc}
 table{border-collapse:collapse;font-size:0.85em;margin:1em 0}
-th,td{border:1px solid #bbb;padding:4px 8px;text-align:center}th{background:#dde4ee}
-td.pass{background:#d9f2d9}td.fail{background:#f8d7d7}td.ungated{background:#fff2cc}
+th,td{border:1px solid #bbb;padding:4px 8px;text-align:center}th{background:$head}
+td.pass{background:$pass}td.fail{background:$fail}td.ungated{background:$ungated}
 table.find td{text-align:left;vertical-align:top;width:50%}
 figure{margin:1em 0}figure img{max-width:100%}figcaption{font-size:0.85em;color:#555}
 .verdict-pass{color:#1a7f1a;font-weight:bold}.verdict-fail{color:#b00;font-weight:bold}
 code{background:#f3f3f3;padding:0 3px}
-"""
+""").substitute(CELL_COLORS)
 
 
 

@@ -8,7 +8,7 @@ import html
 from pathlib import Path
 from typing import Any, Sequence
 
-from .._report import html_page, img_figure, png_bytes, text_page  # first: selects the Agg backend
+from .._report import CELL_COLORS, html_page, img_figure, png_bytes, text_page  # first: selects the Agg backend
 
 from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
@@ -69,6 +69,11 @@ def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
     return rows
 
 
+def _result_class(row: Sequence[str]) -> str:
+    """"pass", "fail" or "ungated": the colour of a :func:`table_rows` row's result cell."""
+    return "pass" if row[5] == "pass" else "ungated" if row[1] == "no" else "fail"
+
+
 def format_table(summary: dict[str, Any]) -> str:
     """The summary table as plain text (for the terminal)."""
     lines = text_table(TABLE_HEADER, table_rows(summary))
@@ -119,11 +124,10 @@ def _summary_page(summary: dict[str, Any]) -> Figure:
     tab.scale(1.0, 2.2)
     for (r, col), cell in tab.get_celld().items():
         if r == 0:
-            cell.set_facecolor("#dde4ee")
+            cell.set_facecolor(CELL_COLORS["head"])
             cell.set_height(cell.get_height() * 1.4)
         elif col == 5:
-            cell.set_facecolor("#d9f2d9" if rows[r - 1][5] == "pass" else "#f8d7d7" if "FAIL" in rows[r - 1][5]
-                               and rows[r - 1][1] == "yes" else "#fff2cc")
+            cell.set_facecolor(CELL_COLORS[_result_class(rows[r - 1])])
     return fig
 
 
@@ -150,7 +154,7 @@ def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]], native_png
            f"|&tau;<sub>M,i</sub>| (eq. 51). Shares: {e(summary['share_definition'])}.</p>",
            "<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in TABLE_HEADER) + "</tr>"]
     for row in table_rows(summary):
-        cls = "pass" if row[5] == "pass" else ("ungated" if row[1] == "no" else "fail")
+        cls = _result_class(row)
         out.append("<tr>" + "".join(f"<td class='{cls}'>{e(v)}</td>" if k == 5 else f"<td>{e(v)}</td>"
                                      for k, v in enumerate(row)) + "</tr>")
     out.append("</table>")
