@@ -1,5 +1,6 @@
 """The validation reports: report.html (self-contained: figures embedded as base64 PNG, no network)
-and report.pdf (a summary page with the table, the findings beside the paper's, then the figures).
+and report.pdf (a summary page with the table, the findings beside the paper's, the engines' pages
+of :mod:`.engines_report`, then the figures).
 """
 
 from __future__ import annotations
@@ -19,7 +20,8 @@ from .engines_report import engines_html, engines_pages, text_table
 
 FIGURE_CAPTIONS = {
     "error": "Actuator forces of the multibody model (reference) and of the paper's model, and their "
-             "eq. 48 error per axis (log scale; the dotted line is the gate).",
+             "eq. 48 error per axis (on a log scale when the errors span decades or sit far below the gate; "
+             "the dotted line is the gate).",
     "contributions": "The three contributions of eq. 47 to each motor's force: inertia, Coriolis/centripetal, "
                      "gravity (paper's model).",
     "diagonal_mass": "Inertia term with the full mass matrix M and with its diagonal M' (eqs 49, 50), and the "
