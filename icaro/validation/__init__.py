@@ -9,9 +9,15 @@ Modules, imports pointing one way (run -> report -> figures -> results -> metric
 - :mod:`.metrics`: eq. 48, eq. 51, the contributions' shares, the motor-limit flags (arrays only).
 - :mod:`.findings`: our finding for a case, in words, from its summary (beside the metrics).
 - :mod:`.results`: :class:`~.results.CaseResult`, the CSV tables and the run's summary.
+- :mod:`.engines`: which multibody engines run, their inverse dynamics along a case and their
+  pairwise agreement.
+- :mod:`.forward`: the forward-dynamics cross-validation (each model's forces drive the other's
+  simulation).
 - :mod:`.run`: run one case or a list of them; write the outputs atomically.
-- :mod:`.figures`: the per-case figures (like the paper's Figs 8-13) and the 3D sketch.
-- :mod:`.report`: report.html (self-contained) and report.pdf.
+- :mod:`.figures`: the per-case figures (like the paper's Figs 8-13), the native-API figure and the
+  3D sketch.
+- :mod:`.report`: report.html (self-contained) and report.pdf; :mod:`.engines_report` their
+  engines section.
 - :mod:`.bench`: the benchmark behind ``icaro bench``.
 
 The command line (``icaro validate``, ``icaro cases``, ``icaro bench``) is in :mod:`icaro.cli`.

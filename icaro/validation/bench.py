@@ -8,7 +8,7 @@ machine is noisy, and the benchmark prints and records, it does not judge.
 Figures (keys of the JSON file; times in microseconds per sample unless said otherwise):
 
 - ``paper_full_batch_us``, ``paper_no_coriolis_batch_us``, ``paper_diagonal_mass_batch_us``:
-  :func:`icaro.paper_dynamics.inverse_dynamics` on a batch of ``--samples`` samples;
+  :func:`icaro.paper.dynamics.inverse_dynamics` on a batch of ``--samples`` samples;
 - ``paper_full_single_us``: the same on one sample per call (a 1 kHz control loop's call);
 - ``<engine>_us`` for every engine run (``engines``; default every installed one):
   ``icaro.multibody.engine(name).inverse_dynamics`` on ``pinocchio_samples`` of the trajectory's
@@ -21,7 +21,7 @@ Figures (keys of the JSON file; times in microseconds per sample unless said oth
   random states (p uniform in the workspace cube, |q̇_a| ≤ 0.6 m/s, |q̈_a| ≤ 4 m/s²; seed fixed);
   ``round_trip_max_abs``: max |q̈_a − q̈_a'| (m/s²) where q̈_a' is the engine's forward dynamics of
   the paper model's τ on the same states (both of the reference engine; ``<engine>_agreement_max_rel``
-  and ``<engine>_round_trip_max_abs`` of every engine). The headline result, printed where users read it;
+  and ``<engine>_round_trip_max_abs`` of every engine);
 - ``validate_seconds``: wall time of ``icaro validate`` on every case, run as a separate process
   (``--no-validate`` skips it).
 """
