@@ -142,9 +142,8 @@ def forward_note(summary: dict[str, Any]) -> str:
             f"the exact pair ({', '.join(g.get('engines', []))} and the paper model, both directions, gated cases): "
             f"{1e6 * g.get('tolerance_m', 0):g} um, from RK4's order and step (icaro/validation/forward.py): "
             f"{'PASSED' if g.get('passed') else 'FAILED'}. Energy balance: max |E - E0 - W| over the energy the "
-            "motors exchange." + (f" {', '.join(ungated)}: reported, not gated"
-                                  f"{''.join(f'; {n}: {UNGATED_WHY[n]}' for n in ungated if n in UNGATED_WHY)}."
-                                  if ungated else ""))
+            "motors exchange." + (" " + ", ".join(f"{n} ({UNGATED_WHY[n]})" if n in UNGATED_WHY else n for n in ungated)
+                                  + ": reported, not gated." if ungated else ""))
 
 
 def engines_html(summary: dict[str, Any]) -> str:
