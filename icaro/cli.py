@@ -82,6 +82,7 @@ def _cases_dir_help() -> str:
 
 
 def _add_validate(sub: argparse._SubParsersAction) -> None:
+    from .validation.results import DEFAULT_GATE
     from .validation.trajectories import MIN_SAMPLES
 
     p = sub.add_parser("validate", help="run the validation cases and write the reports",
@@ -98,7 +99,8 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
                    help="parameter file of the multibody model only (default: --params)")
     p.add_argument("--out", type=_path, default=DEFAULT_OUT, metavar="DIR",
                    help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_OUT})")
-    p.add_argument("--gate", type=_fraction, default=0.01, help="bound on max eq. 48 error (default 0.01 = 1 %%)")
+    p.add_argument("--gate", type=_fraction, default=DEFAULT_GATE,
+                   help=f"bound on max eq. 48 error (default {DEFAULT_GATE:g} = {100 * DEFAULT_GATE:g} %%)")
     p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
     p.add_argument("--samples", type=_int_at_least(MIN_SAMPLES), default=None, metavar="N",
                    help="resample every case at N instants (faster; default: each case's dt)")
