@@ -9,7 +9,7 @@ import html
 import io
 import string
 import textwrap
-from typing import Sequence
+from typing import Callable, Sequence
 
 import matplotlib
 
@@ -73,3 +73,33 @@ def img_figure(png: bytes, caption: str, alt: str = "") -> str:
     b64 = base64.b64encode(png).decode("ascii")
     return (f"<figure><img alt='{html.escape(alt or caption)}' src='data:image/png;base64,{b64}'>"
             f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def text_table(header: Sequence[str], rows: Sequence[Sequence[str]], *, right_from: int | None = None) -> list[str]:
+    """A table as lines of monospace text: columns padded to their widest cell, a rule under the
+    header; the columns from ``right_from`` on are right-aligned (numbers)."""
+    table = [list(map(str, header))] + [list(map(str, r)) for r in rows]
+    widths = [max(len(r[k]) for r in table) for k in range(len(header))]
+
+    def cell(k: int, v: str, w: int) -> str:
+        return v.rjust(w) if right_from is not None and k >= right_from else v.ljust(w)
+
+    lines = ["  ".join(cell(k, v, w) for k, (v, w) in enumerate(zip(r, widths))).rstrip() for r in table]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return lines
+
+
+def html_table(header: Sequence[str], rows: Sequence[Sequence[str]], *, cls: str = "",
+               cell_class: Callable[[Sequence[str], int], str | None] | None = None) -> str:
+    """A ``<table>`` of escaped text cells; ``cell_class(row, column)`` may give a cell its CSS class."""
+    e = html.escape
+    out = [f"<table class='{e(cls)}'><tr>" if cls else "<table><tr>"]
+    out[0] += "".join(f"<th>{e(str(h))}</th>" for h in header) + "</tr>"
+    for r in rows:
+        cells = []
+        for k, v in enumerate(r):
+            c = cell_class(r, k) if cell_class is not None else None
+            cells.append(f"<td class='{e(c)}'>{e(str(v))}</td>" if c else f"<td>{e(str(v))}</td>")
+        out.append("<tr>" + "".join(cells) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)

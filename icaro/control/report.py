@@ -8,7 +8,7 @@ import textwrap
 from pathlib import Path
 from typing import Any, Sequence
 
-from .._report import html_page, img_figure, png_bytes, text_page  # first: selects the Agg backend
+from .._report import CELL_COLORS, html_page, html_table, img_figure, png_bytes, text_page, text_table  # first: selects the Agg backend
 
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
@@ -58,13 +58,8 @@ def rms_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 def format_table(summary: dict[str, Any]) -> str:
     """The RMS table as plain text (the terminal), then the claims, one line each."""
-    header, rows = rms_rows(summary)
-    table = [header] + rows
-    widths = [max(len(r[k]) for r in table) for k in range(len(header))]
     lines = ["RMS tracking error |e| [µm] (e = q_ref - q_a of the plant)"]
-    lines += ["  ".join(v.rjust(w) if k else v.ljust(w) for k, (v, w) in enumerate(zip(r, widths))).rstrip()
-              for r in table]
-    lines.insert(2, "  ".join("-" * w for w in widths))
+    lines += text_table(*rms_rows(summary), right_from=1)
     for k, c in enumerate(summary.get("claims", []), 1):
         lines.append(f"claim {k}: {c['claim']}: {c['verdict']}")
     sat = [(case, ctrl, m["saturated_samples"]) for case, runs in summary["cases"].items()
@@ -201,21 +196,12 @@ def _table_page(title: str, header: list[str], rows: list[list[str]], notes: Seq
     for (r, _col), cell in tab.get_celld().items():
         cell.set_height(0.045 * (lines[r - 1] if r else 1.3))
         if r == 0:
-            cell.set_facecolor("#dde4ee")
+            cell.set_facecolor(CELL_COLORS["head"])
     tab.auto_set_column_width(list(range(len(header))))
     return fig
 
 
 _EXTRA_CSS = "table.claims td{text-align:left;vertical-align:top}.stopped{color:#b00}"
-
-
-def _html_table(header: list[str], rows: list[list[str]], cls: str = "") -> str:
-    e = html.escape
-    out = [f"<table class='{cls}'><tr>" + "".join(f"<th>{e(h)}</th>" for h in header) + "</tr>"]
-    for r in rows:
-        out.append("<tr>" + "".join(f"<td>{e(v)}</td>" for v in r) + "</tr>")
-    out.append("</table>")
-    return "\n".join(out)
 
 
 def _html(summary: dict[str, Any], pngs: dict[str, bytes]) -> str:
@@ -224,9 +210,9 @@ def _html(summary: dict[str, Any], pngs: dict[str, bytes]) -> str:
            "<h1>I.Ca.Ro. control study: the paper's model in the controller, the multibody model as the robot</h1>"]
     out += [f"<p>{e(line)}</p>" for line in setup_lines(summary)]
     out.append("<h2>The paper's claims and our measured answers</h2>")
-    out.append(_html_table(*claim_rows(summary), cls="claims"))
+    out.append(html_table(*claim_rows(summary), cls="claims"))
     out.append("<h2>RMS tracking error |e| [µm]</h2>")
-    out.append(_html_table(*rms_rows(summary)))
+    out.append(html_table(*rms_rows(summary)))
     out.append(f"<p><small>{e(LEGEND)}. e = q_ref &minus; q_a, the plant's slider positions; the RMS of the "
                "Euclidean norm over the run.</small></p>")
     if "rms" in pngs:
@@ -236,7 +222,7 @@ def _html(summary: dict[str, Any], pngs: dict[str, bytes]) -> str:
         out.append(f"<p><small>case file <code>{e(info['file'])}</code>; {info['samples']} controller samples over "
                    f"{info['duration_s']:.4g} s{' (capped)' if info['capped'] else ''}, effective rate "
                    f"{info['effective_rate_hz']:.6g} Hz.</small></p>")
-        out.append(_html_table(*detail_rows(summary, case)))
+        out.append(html_table(*detail_rows(summary, case)))
         stopped = [f"{c}: {m['failure']}" for c, m in summary["cases"][case].items() if not m.get("completed")]
         out += [f"<p class='stopped'>Stopped early: {e(s)}</p>" for s in stopped]
         for key in ("error", "forces"):

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .._report import html_page, img_figure, png_bytes, text_page
+from .._report import html_page, html_table, img_figure, png_bytes, text_page
 
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402  (after _report selected Agg)
 from matplotlib.figure import Figure  # noqa: E402
@@ -195,21 +195,16 @@ def _html(summary: dict[str, Any], pngs: dict[str, bytes]) -> str:
         body.append(f"<h2>{e(head)}</h2>")
         body.extend(f"<p>{e(x)}</p>" for x in prose)
         if head == "Base parameters":
-            body.append("<table><tr><th>name</th><th>combination</th><th>true</th><th>identified</th><th>σ</th>"
-                        "<th>(id. − true)/σ</th><th>reference</th></tr>")
-            for r in summary["base_parameters"]:
-                body.append(f"<tr><td>{e(r['name'])}</td><td>{e(r['combination'])}</td><td>{_fmt(r['true'])}</td>"
-                            f"<td>{_fmt(r['identified'])}</td><td>{r['sigma']:.2g}</td>"
-                            f"<td>{r['error_over_sigma']:.2f}</td><td>{_fmt(r['reference'])}</td></tr>")
-            body.append("</table>")
+            body.append(html_table(
+                ["name", "combination", "true", "identified", "σ", "(id. − true)/σ", "reference"],
+                [[r["name"], r["combination"], _fmt(r["true"]), _fmt(r["identified"]), f"{r['sigma']:.2g}",
+                  f"{r['error_over_sigma']:.2f}", _fmt(r["reference"])] for r in summary["base_parameters"]]))
         if head.startswith("Cross-check"):
-            body.append("<table><tr><th>case</th><th>eq. 48 before (reference set), %</th><th>after (identified), %</th>"
-                        "<th>paper's model (no crosses), %</th></tr>")
-            for name, c in summary["cross_check"].items():
-                cells = [" ".join(f"{100 * x:.3g}" for x in c[k]) for k in ("eq48_before", "eq48_after",
-                                                                           "eq48_paper_no_crosses")]
-                body.append(f"<tr><td>{e(name)}</td>" + "".join(f"<td>{v}</td>" for v in cells) + "</tr>")
-            body.append("</table>")
+            body.append(html_table(
+                ["case", "eq. 48 before (reference set), %", "after (identified), %", "paper's model (no crosses), %"],
+                [[name] + [" ".join(f"{100 * x:.3g}" for x in c[k]) for k in ("eq48_before", "eq48_after",
+                                                                             "eq48_paper_no_crosses")]
+                 for name, c in summary["cross_check"].items()]))
     for key, data in pngs.items():
         body.append(img_figure(data, CAPTIONS[key], alt=key))
     return html_page("I.Ca.Ro. identification report", "\n".join(body))

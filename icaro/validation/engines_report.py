@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import html
 import math
-from typing import Any, Sequence
+from typing import Any
 
 from matplotlib.figure import Figure
 
-from .._report import text_page
+from .._report import html_table, text_page, text_table
 from .engines import AGREEMENT_TOLERANCE
 from .findings import fmt_num
 
@@ -174,28 +174,13 @@ def engines_html(summary: dict[str, Any]) -> str:
     out.append(f"<p>{e(forward_note(summary))}</p>")
     rows = forward_rows(summary)
     if rows:
-        out.append("<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in FORWARD_HEADER) + "</tr>")
-        for r in rows:
-            cls = "pass" if r[-1] == "pass" else "fail" if r[-1] == "FAIL" else "ungated"
-            out.append("<tr>" + "".join(f"<td class='{cls}'>{e(v)}</td>" if k == len(r) - 1 else f"<td>{e(v)}</td>"
-                                        for k, v in enumerate(r)) + "</tr>")
-        out.append("</table>")
+        out.append(html_table(FORWARD_HEADER, rows, cell_class=lambda r, k: (
+            None if k != len(r) - 1 else "pass" if r[-1] == "pass" else "fail" if r[-1] == "FAIL" else "ungated")))
     else:
         out.append("<p>Not run (--no-forward).</p>")
     head, trows = timing_rows(summary)
-    out.append("<h3>Inverse dynamics, time per sample</h3><table><tr>"
-               + "".join(f"<th>{e(h)}</th>" for h in head) + "</tr>")
-    out += ["<tr>" + "".join(f"<td>{e(v)}</td>" for v in r) + "</tr>" for r in trows]
-    out.append("</table>")
+    out.append("<h3>Inverse dynamics, time per sample</h3>" + html_table(head, trows))
     return "\n".join(out)
-
-
-def text_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
-    """A table as lines of monospace text: columns padded to their widest cell, a rule under the header."""
-    widths = [max(len(str(r[k])) for r in [header, *rows]) for k in range(len(header))]
-    lines = ["  ".join(str(v).ljust(w) for v, w in zip(r, widths)).rstrip() for r in [header, *rows]]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return lines
 
 
 def engines_pages(summary: dict[str, Any]) -> list[Figure]:

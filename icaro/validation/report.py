@@ -9,14 +9,14 @@ import html
 from pathlib import Path
 from typing import Any, Sequence
 
-from .._report import CELL_COLORS, html_page, img_figure, png_bytes, text_page  # first: selects the Agg backend
+from .._report import CELL_COLORS, html_page, html_table, img_figure, png_bytes, text_page, text_table  # first: selects the Agg backend
 
 from matplotlib.backends.backend_pdf import PdfPages
 from matplotlib.figure import Figure
 
 from .figures import case_figures, native_figure
 from .findings import fmt_num, fmt_pct
-from .engines_report import engines_html, engines_pages, text_table
+from .engines_report import engines_html, engines_pages
 
 FIGURE_CAPTIONS = {
     "error": "Actuator forces of the multibody model (reference) and of the paper's model, and their "
@@ -154,12 +154,7 @@ def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]], native_png
            "|&tau;<sub>r,i</sub>| (eq. 48), &tau;<sub>r</sub> the multibody reference, &tau;<sub>m</sub> the paper's "
            "model; &epsilon;'<sub>i</sub> = |&tau;<sub>M,i</sub> &minus; &tau;<sub>M',i</sub>| / max<sub>t</sub>"
            f"|&tau;<sub>M,i</sub>| (eq. 51). Shares: {e(summary['share_definition'])}.</p>",
-           "<table><tr>" + "".join(f"<th>{e(h)}</th>" for h in TABLE_HEADER) + "</tr>"]
-    for row in table_rows(summary):
-        cls = _result_class(row)
-        out.append("<tr>" + "".join(f"<td class='{cls}'>{e(v)}</td>" if k == 5 else f"<td>{e(v)}</td>"
-                                     for k, v in enumerate(row)) + "</tr>")
-    out.append("</table>")
+           html_table(TABLE_HEADER, table_rows(summary), cell_class=lambda r, k: _result_class(r) if k == 5 else None)]
     out.append(engines_html(summary))
     if native_png is not None:
         out.append(img_figure(native_png, NATIVE_CAPTION, alt="native closed-chain inverse dynamics"))
