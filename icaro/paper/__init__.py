@@ -9,7 +9,7 @@ Modules, imports pointing one way (dynamics -> screws, virtual_work -> kinematic
   screws, J_x, J_q, the constraint matrix A, body twist Jacobians and accelerations.
 - :mod:`.virtual_work`: the generic virtual-work sum of eqs (40)-(46), for any mechanism.
 - :mod:`.dynamics`: inverse dynamics τ = M q̈ + V + G (eq. 47), split into its parts, the
-  simplified variants (eqs 49, 50), the mass matrix and the energies.
+  simplified variants (V dropped; M' = diag M, eqs 49, 50), the mass matrix and the energies.
 - :mod:`.forward`: forward dynamics q̈_a = M⁻¹(τ − V − G) (eq. 47 solved for q̈_a) and an RK4
   simulation of the 3-dof model.
 

@@ -8,8 +8,9 @@ The paper's model, numpy only (importing this module never imports Pinocchio):
 of the parameter set counts, the U-joint crosses included (they only translate with D_i); to
 reproduce the paper's model, which neglects them, pass ``params.without("cross")``.
 
-Simplified models (eqs 49, 50): ``"no_coriolis"`` drops V; ``"diagonal_mass"`` replaces M by
-M' = diag(M_11, M_22, M_33) (and keeps V and G).
+Simplified models: ``"no_coriolis"`` drops V (τ ≈ M q̈_a + G, the simplification the paper draws from
+eq. 47's split, unnumbered); ``"diagonal_mass"`` replaces M by M' = diag(M_11, M_22, M_33) (eq. 50),
+τ_M' = M' q̈_a (eq. 49), and keeps V and G.
 
 Two evaluations of the same sum
 -------------------------------
@@ -45,7 +46,7 @@ from .screws import body_kinematics, body_masses, body_twists
 
 Variant = Literal["full", "no_coriolis", "diagonal_mass"]
 VARIANTS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
-"""The paper's model and its two simplifications (eqs 49, 50), the ``variant`` of :func:`inverse_dynamics`."""
+"""The paper's model and its two simplifications (V dropped; M' of eqs 49, 50), the ``variant`` of :func:`inverse_dynamics`."""
 
 CHUNK = 16384
 """Samples per block of the batch evaluation: bounds the temporaries (a few MB) and keeps them in
@@ -223,7 +224,7 @@ def inverse_dynamics(
     *,
     variant: Variant = "full",
 ) -> Forces:
-    r"""Actuator forces for a motion of the actuated joints (eqs 40-47; 49, 50 for the simplified models).
+    r"""Actuator forces for a motion of the actuated joints (eqs 40-47; 49, 50 for M').
 
     τ = M q̈_a + V + G (eq. 47) with τ_M = M q̈_a, τ_V the velocity products and τ_G gravity,
     evaluated by the factorised virtual-work sum of the module docstring, in blocks of
@@ -234,7 +235,8 @@ def inverse_dynamics(
         qa: actuated positions q_{1,i}, m, shape (3,) or (N, 3).
         qda: actuated velocities, m/s, same shape.
         qdda: actuated accelerations, m/s², same shape.
-        variant: "full"; "no_coriolis" (τ_V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
+        variant: "full"; "no_coriolis" (τ_V dropped: τ ≈ M q̈_a + G, after eq. 47);
+            "diagonal_mass" (τ_M' = M' q̈_a, M' = diag M, eqs 49, 50).
 
     Returns:
         :class:`Forces`, N, each field of the input's shape.
@@ -360,7 +362,7 @@ def _mass_matrix_block(params: Params, k: _LegConstants, gravity, qa: np.ndarray
 def bias_and_mass_matrix(params: Params, qa: np.ndarray, qda: np.ndarray, *,
                          variant: Variant = "full") -> tuple[np.ndarray, np.ndarray]:
     """(V + G, M) of eq. (47) at checked states (N, 3), from one pass of the leg kinematics: what
-    the forward dynamics q̈_a = M⁻¹(τ − V − G) needs. V is dropped for ``"no_coriolis"`` (eq. 49);
+    the forward dynamics q̈_a = M⁻¹(τ − V − G) needs. V is dropped for ``"no_coriolis"``;
     M is the full matrix whatever the variant. N and kg, shapes (N, 3) and (N, 3, 3).
     """
     _check_variant(variant)

@@ -8,10 +8,11 @@ so its forward dynamics is the 3 x 3 solve
 
 .. math:: \ddot q_a = M(q_a)^{-1}\,\big(\tau - V(q_a, \dot q_a) - G(q_a)\big),
 
-with M from :func:`.dynamics.mass_matrix` and V + G = :func:`.dynamics.inverse_dynamics` at
-q̈_a = 0 (the same factorised virtual-work sum, eqs 40-46). M is symmetric positive definite over
-the reachable workspace, so the solve is well posed. The simplified variants of eqs (49), (50)
-carry over: ``"no_coriolis"`` drops V, ``"diagonal_mass"`` solves with M' = diag(M).
+with V + G and M from one pass of the factorised virtual-work sum (eqs 40-46) at q̈_a = 0
+(:func:`.dynamics.bias_and_mass_matrix`; the scalar path of one state does the same per leg).
+M is symmetric positive definite over the reachable workspace, so the solve is well posed. The
+simplified variants carry over: ``"no_coriolis"`` drops V, ``"diagonal_mass"`` solves with
+M' = diag(M) (eq. 50).
 
 :func:`simulate` integrates this 3-dof ODE in (q_a, q̇_a) with the classical fourth-order
 Runge-Kutta method (global error O(dt⁴) for smooth forces): the paper's model needs no closure,
@@ -117,7 +118,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object, *,
         qa: actuated positions q_{1,i}, m, shape (3,) or (N, 3).
         qda: actuated velocities, m/s, same shape.
         tau: actuator forces, N (force of motor i on slider i along +a_i), same shape.
-        variant: "full"; "no_coriolis" (V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
+        variant: "full"; "no_coriolis" (V dropped, after eq. 47); "diagonal_mass" (M' = diag M, eq. 50).
 
     Returns:
         q̈_a, m/s², the shape of ``qa``. ``inverse_dynamics(params, qa, qda, forward_dynamics(params,

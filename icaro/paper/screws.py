@@ -22,7 +22,7 @@ from .kinematics import AXES, LEG_ROTATIONS, LegGeometry, attachment_offsets, ch
 from ..params import Params
 
 WRENCH_LAYOUT = "(f; m)"
-"""A wrench here is force then moment (ray coordinates), paired with a twist (ω; v) by eq. (14)'s product."""
+"""A wrench here is force then moment (ray coordinates), paired with a twist (ω; v) by the reciprocal product of eqs (17), (18)."""
 
 LEG_BODIES: tuple[str, ...] = ("slider", "link1", "link2", "cross")
 BODIES: tuple[tuple[str, int | None], ...] = tuple(
