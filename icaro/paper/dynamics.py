@@ -38,11 +38,11 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 
 from . import virtual_work
-from .._arrays import as_motion, as_states
+from .._arrays import as_motion, as_states, same_shape
 from ..errors import InputError
 from .kinematics import check_reach
 from ..params import Params
-from .screws import body_kinematics, body_masses, body_twists
+from .screws import body_kinematics, body_masses
 
 Variant = Literal["full", "no_coriolis", "diagonal_mass"]
 VARIANTS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
@@ -429,11 +429,12 @@ def inverse_dynamics_by_bodies(
 
 def kinetic_energy(params: Params, qa: object, qda: object) -> np.ndarray:
     """Kinetic energy of all bodies, J, shape () or (N,): Σ ½ m v_G² + ½ ωᵀ ^0I ω (from eq. 28's twists)."""
-    twist = body_twists(params, qa, qda)
-    single = twist.ndim == 2
-    qa = np.asarray(qa, dtype=float).reshape(-1, 3)
-    inertia = body_kinematics(params, qa, np.zeros_like(qa)).inertia
-    energy = virtual_work.kinetic_energy(twist.reshape(inertia.shape[:2] + (6,)), body_masses(params), inertia)
+    qa, single = as_states("qa", qa)
+    qda, _ = as_states("qda", qda)
+    same_shape(("qa", "qda"), (qa, qda))
+    kin = body_kinematics(params, qa, qda)
+    twist = np.einsum("nbkj,nj->nbk", kin.jacobian, qda)
+    energy = virtual_work.kinetic_energy(twist, body_masses(params), kin.inertia)
     return energy[0] if single else energy
 
 

@@ -34,11 +34,8 @@ from ..errors import ReachError
 from ..params import Params
 # The single-state path shares the dynamics module's closed form of one leg (its private helpers,
 # on purpose: one arithmetic for both directions of eq. 47).
-from .dynamics import VARIANTS, Variant, _check_variant, _constants, _leg_forces, bias_and_mass_matrix
+from .dynamics import _PERM_TUPLES, VARIANTS, Variant, _check_variant, _constants, _leg_forces, bias_and_mass_matrix
 from .kinematics import check_reach
-
-# Leg i's coordinates of a vector x of {0} are x[_PERM[i]] (R_iᵀ x, eq. 5; R_i is a permutation).
-_PERM = ((0, 1, 2), (1, 2, 0), (2, 0, 1))
 
 TauFunction = Callable[[float, np.ndarray, np.ndarray], object]
 """``tau_of_t(t, qa, qda) -> tau``: s, m (3,), m/s (3,) -> N (3,): the actuator forces of a simulation."""
@@ -78,7 +75,7 @@ def _accelerations_one(params: Params, q: list[float], v: list[float], f: list[f
     c = k.c
     bias = [-k.m_T * g[0], -k.m_T * g[1], -k.m_T * g[2]]  # the translating mass's gravity
     M = [[k.m_T, 0.0, 0.0], [0.0, k.m_T, 0.0], [0.0, 0.0, k.m_T]]
-    for perm in _PERM:
+    for perm in _PERM_TUPLES:  # leg i's coordinates of x are x[perm] (R_iᵀ x, eq. 5)
         i0, i1, i2 = perm
         try:
             _, tau_V, tau_G, q3, (M_yy, M_zz, M_yz) = _leg_forces(
