@@ -34,6 +34,9 @@ from .errors import OutputError
 MARKER = ".icaro-output"
 """The marker file of a folder icaro wrote: JSON with the icaro version, the command and the files."""
 
+_LOCK_SIGNATURE = b"icaro output lock\n"
+"""The text of a lock file (:func:`_lock`): only a file holding it (or nothing yet) is ever removed."""
+
 
 def _version() -> str:
     from . import __version__
@@ -78,6 +81,26 @@ def _foreign_entry(folder: Path, known: set[str]) -> str | None:
             if path.is_symlink():
                 return (rel_root / name).as_posix()
     return None
+
+
+def _not_owned(folder: Path) -> str | None:
+    """Why ``folder`` (an existing folder) may not be replaced, or None: it is empty, or it has
+    icaro's marker and nothing the marker does not list."""
+    if folder.is_symlink():
+        return "is a symbolic link"
+    if not folder.is_dir():
+        return "is not a folder"
+    try:
+        entries = os.listdir(folder)
+    except OSError as exc:
+        return f"cannot be read ({_describe(exc)})"
+    if not entries:
+        return None
+    known = _icaro_files(folder)
+    if known is None:
+        return f"is not empty and was not written by icaro (no {MARKER} marker)"
+    foreign = _foreign_entry(folder, known)
+    return None if foreign is None else f"holds {foreign!r}, which icaro did not write"
 
 
 def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") -> Path:
@@ -162,13 +185,24 @@ def _remove_created(created: list[Path]) -> None:
 def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
     """An exclusive lock on ``target`` for this process (a lock file beside it, flock'ed).
 
-    The kernel drops the lock when the process dies, so a killed run leaves no stale lock.
+    The kernel drops the lock when the process dies, so a killed run leaves no stale lock. The
+    file holds :data:`_LOCK_SIGNATURE`; a file of that name that holds anything else, or a symbolic
+    link there, is not icaro's: it is refused, never locked through or removed.
     """
     path = target.parent / f".{target.name}.icaro-lock"
     while True:
         try:
-            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+                os.write(fd, _LOCK_SIGNATURE)
+            except FileExistsError:
+                fd = os.open(path, os.O_RDWR | os.O_NOFOLLOW)
+        except FileNotFoundError:
+            continue  # the run holding it finished and removed it between the two opens
         except OSError as exc:
+            if exc.errno == errno.ELOOP:
+                raise OutputError(f"{flag} {shown}: {path} is a symbolic link, not icaro's lock file; "
+                                  "remove it or pick another folder") from None
             raise OutputError(f"{flag} {shown}: cannot write in {target.parent} ({_describe(exc)}); "
                               "pick another folder") from None
         try:
@@ -179,8 +213,13 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
                 raise OutputError(f"{flag} {shown}: another icaro run is writing this folder; "
                                   "wait for it to finish or pick another folder") from None
             raise OutputError(f"{flag} {shown}: cannot lock {path} ({_describe(exc)})") from None
+        # An empty file is a lock another run has just created and not yet signed.
+        if os.pread(fd, len(_LOCK_SIGNATURE) + 1, 0) not in (b"", _LOCK_SIGNATURE):
+            os.close(fd)
+            raise OutputError(f"{flag} {shown}: {path} exists and is not icaro's lock file; "
+                              "move it away or pick another folder")
         try:  # the file we locked must still be the one at the path (a finishing run unlinks it)
-            same = os.fstat(fd).st_ino == os.stat(path).st_ino
+            same = os.fstat(fd).st_ino == os.stat(path, follow_symlinks=False).st_ino
         except FileNotFoundError:
             same = False
         if same:
@@ -210,7 +249,8 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
     When the block raises (an error, KeyboardInterrupt, the SIGTERM the command line turns into
     an exception), the temporary folder is removed and ``out`` is left as it was. On success the
     marker file is written, then the previous ``out`` (an icaro folder or an empty one) is
-    swapped out and removed.
+    moved aside, checked once more (a file another program put there meanwhile keeps it: it is
+    moved back and the run refused) and removed.
 
     Args:
         out: the output folder (a symlink is written through, into its target).
@@ -235,9 +275,17 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
                 _write_marker(tmp, command)
                 check_output_directory(target, flag=flag)  # again: it may have changed meanwhile
                 old = None
-                if target.exists():
+                if target.exists() or target.is_symlink():
                     old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
                     os.rename(target, old / "previous")
+                    # Once more, now that no other program can reach it by its name: what is about
+                    # to be removed must still be icaro's alone.
+                    why = _not_owned(old / "previous")
+                    if why is not None:
+                        os.rename(old / "previous", target)
+                        os.rmdir(old)
+                        raise OutputError(f"{flag} {shown}: {why} (changed during the run); "
+                                          "it is kept; move it away or pick a new or empty folder")
                 try:
                     os.rename(tmp, target)
                 except BaseException:

@@ -210,6 +210,46 @@ def test_two_runs_into_one_folder_the_second_is_refused(tmp_path):
     assert (out / "summary.json").is_file() and leftovers(tmp_path) == []
 
 
+def test_a_user_file_named_like_the_lock_is_refused_and_kept(tmp_path, capsys):
+    out = tmp_path / "out"
+    lock = tmp_path / ".out.icaro-lock"
+    lock.write_text("my notes\n")
+    code, _, err = run_cli(["validate", "line", *FAST, "--out", out], capsys)
+    one_line_error(code, err, "not icaro's lock file")
+    assert lock.read_text() == "my notes\n" and not out.exists()
+    dangling = tmp_path / "elsewhere.txt"
+    lock.unlink()
+    lock.symlink_to(dangling)
+    code, _, err = run_cli(["validate", "line", *FAST, "--out", out], capsys)
+    one_line_error(code, err, "symbolic link")
+    assert lock.is_symlink() and not dangling.exists() and not out.exists()
+
+
+def test_a_file_put_into_the_old_folder_during_the_run_is_kept(tmp_path, monkeypatch):
+    from icaro import _output
+
+    out = tmp_path / "out"
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "a.txt").write_text("first\n")
+    real_check = _output.check_output_directory
+    calls = []
+
+    def check_then_intrude(path, **kw):  # another program writes between icaro's last check and its swap
+        result = real_check(path, **kw)
+        calls.append(path)
+        if len(calls) == 2:
+            (out / "mine.txt").write_text("keep me\n")
+        return result
+
+    monkeypatch.setattr(_output, "check_output_directory", check_then_intrude)
+    with pytest.raises(icaro.errors.OutputError, match="mine.txt"):
+        with _output.output_directory(out, command="test") as tmp:
+            (tmp / "a.txt").write_text("second\n")
+    assert len(calls) == 2
+    assert (out / "mine.txt").read_text() == "keep me\n" and (out / "a.txt").read_text() == "first\n"
+    assert leftovers(tmp_path) == []
+
+
 # --- the same rules for icaro urdf and icaro bench ---------------------------------------------------
 
 
