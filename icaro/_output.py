@@ -121,19 +121,9 @@ def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") 
     if target.exists() and not target.is_dir():
         raise OutputError(f"{flag} {shown}: exists and is not a folder; pick a new or empty folder")
     if target.is_dir():
-        try:
-            entries = os.listdir(target)
-        except OSError as exc:
-            raise OutputError(f"{flag} {shown}: cannot be read ({_describe(exc)})") from None
-        if entries:
-            known = _icaro_files(target)
-            if known is None:
-                raise OutputError(f"{flag} {shown}: folder exists, is not empty and was not written by icaro "
-                                  f"(no {MARKER} marker); pick a new or empty folder")
-            foreign = _foreign_entry(target, known)
-            if foreign is not None:
-                raise OutputError(f"{flag} {shown}: holds {foreign!r}, which icaro did not write; "
-                                  "move it away or pick a new or empty folder")
+        why = _not_owned(target)
+        if why is not None:
+            raise OutputError(f"{flag} {shown}: {why}; move it away or pick a new or empty folder")
     _check_parent(target, flag, shown)
     return target
 
