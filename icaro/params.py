@@ -55,7 +55,8 @@ _SCHEMA: Mapping[str, tuple[str, ...]] = {
 _BODY_KEYS = ("mass", "com", "inertia")
 
 # Tolerance on the inertia checks (symmetry, eigenvalues, triangle inequality), relative to the
-# largest principal moment: the printed values of Table 1 carry four significant digits.
+# matrix's largest entry in absolute value (at most its largest principal moment): room for
+# round-off only, not for the four significant digits Table 1 prints.
 _INERTIA_RTOL = 1e-9
 
 

@@ -49,8 +49,10 @@ VARIANTS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
 """The paper's model and its two simplifications (V dropped; M' of eqs 49, 50), the ``variant`` of :func:`inverse_dynamics`."""
 
 CHUNK = 16384
-"""Samples per block of the batch evaluation: bounds the temporaries (a few MB) and keeps them in
-cache; 1e6 samples then need little more memory than their inputs and outputs."""
+"""Samples per block of the batch evaluation: it bounds the temporaries, about 1 kB per sample of
+the block whatever N (tracemalloc peak less the output, reference set: 14 MB for
+:func:`inverse_dynamics`, 17 MB for :func:`mass_matrix`), so 1e6 samples need their inputs, their
+outputs and one block's temporaries."""
 
 # Leg i's coordinates of a vector x of {0}: x[_PERM[i]] (R_iᵀ x, eq. 5, with R_i a permutation);
 # back to {0}: x_leg[_INV[i]].
