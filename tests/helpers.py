@@ -46,11 +46,16 @@ def small_harmonic(params: icaro.Params, t: object):
 def com_and_rotation(params: icaro.Params, qa: np.ndarray):
     """Centres of mass (N, 13, 3) and rotations (N, 13, 3, 3) of the 13 bodies, in {0}, from the
     position kinematics only (eqs 1-11), for finite differences of the twists."""
-    k = screws.body_kinematics(params, qa, np.zeros_like(qa))
     poses = kinematics.body_poses(params, qa)
     n = qa.shape[0]
     R = np.empty((n, 13, 3, 3))
     Rl = R[:, :12].reshape(n, 3, 4, 3, 3)
     Rl[:, :, 0], Rl[:, :, 1], Rl[:, :, 2], Rl[:, :, 3] = poses.R_0S, poses.R_0A, poses.R_0B, poses.R_0C
     R[:, 12] = np.eye(3)
-    return k.com, R
+    # x_G = o + R c, c the centre of mass in the body's own frame (BODY_FRAMES), from the poses alone.
+    com = np.empty((n, 13, 3))
+    cl = com[:, :12].reshape(n, 3, 4, 3)
+    for j, (name, o) in enumerate(zip(screws.LEG_BODIES, (poses.o_S, poses.o_A, poses.o_B, poses.o_C))):
+        cl[:, :, j] = o + np.einsum("nijk,k->nij", Rl[:, :, j], params.body(name).com)
+    com[:, 12] = poses.o_1 + params.body("platform").com
+    return com, R

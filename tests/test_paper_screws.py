@@ -84,3 +84,9 @@ def test_body_list(params):
     assert len(screws.BODIES) == 13
     assert screws.body_masses(params).sum() == pytest.approx(
         3 * sum(params.body(b).mass for b in screws.LEG_BODIES) + params.body("platform").mass)
+
+
+def test_centres_of_mass_match_the_body_poses(params, states):
+    qa = states[0]
+    com, _ = _com_and_rotation(params, qa)  # o + R c from the position kinematics alone
+    np.testing.assert_allclose(screws.body_kinematics(params, qa, np.zeros_like(qa)).com, com, rtol=0, atol=1e-14)
