@@ -41,7 +41,8 @@ def attachment_offsets(params: Params) -> np.ndarray:
 
 
 def platform_position(params: Params, qa: object) -> np.ndarray:
-    """Forward kinematics, p = q_a - c (1, 1, 1), m in {0} (J_x = J_q = I, eqs 17-19).
+    """Forward kinematics, p = q_a - c (1, 1, 1), m in {0}: the a_i component of D_i is q_{1,i} - c (eq. 8)
+    and p_i, since e_i has none along a_i (docs/model.md section 2).
 
     Args:
         qa: actuated joint positions q_{1,i}, m, shape (3,) or (N, 3).
