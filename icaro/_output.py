@@ -218,8 +218,9 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
     try:
         yield
     finally:
-        try:
-            os.unlink(path)
+        try:  # only the file we locked: whatever else has come to the path meanwhile stays
+            if os.stat(path, follow_symlinks=False).st_ino == os.fstat(fd).st_ino:
+                os.unlink(path)
         except OSError:
             pass
         os.close(fd)

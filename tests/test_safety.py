@@ -250,6 +250,17 @@ def test_a_file_put_into_the_old_folder_during_the_run_is_kept(tmp_path, monkeyp
     assert leftovers(tmp_path) == []
 
 
+def test_a_file_that_replaces_the_lock_during_the_run_is_kept(tmp_path):
+    from icaro import _output
+
+    out, lock = tmp_path / "out", tmp_path / ".out.icaro-lock"
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "a.txt").write_text("a\n")
+        lock.unlink()
+        lock.write_text("someone else's\n")
+    assert lock.read_text() == "someone else's\n" and (out / "a.txt").is_file()
+
+
 # --- the same rules for icaro urdf and icaro bench ---------------------------------------------------
 
 
