@@ -406,8 +406,8 @@ def inverse_dynamics_by_bodies(
     For every body the wrench of eq. (40) is split in the part proportional to q̈_a, the
     velocity products and gravity, and the generic virtual-work sum of :mod:`icaro.paper.virtual_work`
     maps each part to the actuators: τ_M = M q̈_a with M = Σ Jᵀ Λ J, τ_V = -Σ Jᵀ F(q̈_a = 0, g = 0),
-    τ_G = -Σ J_vᵀ m g. Same arguments, units and errors as :func:`inverse_dynamics`; about two orders
-    of magnitude slower.
+    τ_G = -Σ J_vᵀ m g. Same arguments, units and errors as :func:`inverse_dynamics`; some 40 times
+    slower (20 000 random states: 0.79 s against 21 ms).
     """
     _check_variant(variant)
     qa, qda, qdda, single = as_motion(qa, qda, qdda)
