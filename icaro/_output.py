@@ -32,7 +32,8 @@ from ._files import make_ordinary
 from .errors import OutputError
 
 MARKER = ".icaro-output"
-"""The marker file of a folder icaro wrote: JSON with the icaro version, the command and the files."""
+"""The marker file of a folder icaro wrote: JSON with the icaro version, the command, the files and
+the sub-folders."""
 
 _LOCK_SIGNATURE = b"icaro output lock\n"
 """The text of a lock file (:func:`_lock`): only a file holding it (or nothing yet) is ever removed."""
@@ -57,19 +58,22 @@ def _resolve(out: str | os.PathLike[str], flag: str) -> Path:
 
 
 def _icaro_files(folder: Path) -> set[str] | None:
-    """The files icaro recorded in ``folder``'s marker, or None when it has no valid marker."""
+    """The files icaro recorded in ``folder``'s marker, and its sub-folders with a trailing "/",
+    or None when it has no valid marker."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-        files = data["files"]
-        if data.get("written_by") != "icaro" or not isinstance(files, list):
+        files, folders = data["files"], data.get("folders", [])
+        if data.get("written_by") != "icaro" or not isinstance(files, list) or not isinstance(folders, list):
             return None
-        return {str(f) for f in files}
+        return {str(f) for f in files} | {f"{d}/" for d in folders}
     except (OSError, ValueError, KeyError, TypeError):
         return None
 
 
 def _foreign_entry(folder: Path, known: set[str]) -> str | None:
-    """The first entry of ``folder`` (relative path) that icaro did not record, or None."""
+    """The first entry of ``folder`` (relative path) that icaro did not record, or None: a file not
+    in ``known``, a symbolic link to a folder, or a folder that is neither recorded nor on the way
+    to a recorded file (an empty folder someone made is not icaro's either)."""
     for root, dirs, files in os.walk(folder):
         rel_root = Path(root).relative_to(folder)
         for name in sorted(files):
@@ -77,9 +81,9 @@ def _foreign_entry(folder: Path, known: set[str]) -> str | None:
             if rel != MARKER and rel not in known:
                 return rel
         for name in sorted(dirs):
-            path = Path(root) / name
-            if path.is_symlink():
-                return (rel_root / name).as_posix()
+            rel = (rel_root / name).as_posix()
+            if (Path(root) / name).is_symlink() or not any(k.startswith(rel + "/") for k in known):
+                return rel
     return None
 
 
@@ -227,8 +231,10 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
 
 
 def _write_marker(folder: Path, command: str) -> None:
-    files = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
-    data = {"written_by": "icaro", "version": _version(), "command": command, "files": files}
+    entries = sorted(folder.rglob("*"))
+    files = [p.relative_to(folder).as_posix() for p in entries if p.is_file()]
+    folders = [p.relative_to(folder).as_posix() for p in entries if p.is_dir() and not p.is_symlink()]
+    data = {"written_by": "icaro", "version": _version(), "command": command, "files": files, "folders": folders}
     (folder / MARKER).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
 
 

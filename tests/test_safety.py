@@ -261,6 +261,23 @@ def test_a_file_that_replaces_the_lock_during_the_run_is_kept(tmp_path):
     assert lock.read_text() == "someone else's\n" and (out / "a.txt").is_file()
 
 
+def test_an_empty_folder_someone_made_inside_an_icaro_folder_is_kept(tmp_path):
+    from icaro import _output
+
+    out = tmp_path / "out"
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "figures").mkdir()
+        (tmp / "figures" / "a.txt").write_text("a\n")
+        (tmp / "empty").mkdir()  # icaro's own empty folder is recorded and may be replaced
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "b.txt").write_text("b\n")
+    (out / "mine").mkdir()
+    with pytest.raises(icaro.errors.OutputError, match="'mine'"):
+        with _output.output_directory(out, command="test") as tmp:
+            pass
+    assert (out / "mine").is_dir() and (out / "b.txt").is_file()
+
+
 # --- the same rules for icaro urdf and icaro bench ---------------------------------------------------
 
 
