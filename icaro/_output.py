@@ -5,7 +5,7 @@ Every command that writes goes through here:
 - a folder of outputs (``icaro validate --out DIR`` and the studies) is built in a fresh temporary
   folder beside it and renamed into place at the end (:func:`output_directory`). An existing
   folder is replaced only when icaro made it: the folder carries a marker file, :data:`MARKER`,
-  that lists every file icaro wrote there, and a folder holding anything else is refused. An empty
+  that lists every file and folder icaro wrote there, and a folder holding anything else is refused. An empty
   folder is fine. A failure, Ctrl-C or SIGTERM leaves the previous folder as it was and no
   temporary behind; two runs into the same folder at once: the second is refused.
 - a single file (``icaro urdf --out``, ``icaro bench --json``) is written through a temporary
