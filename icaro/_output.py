@@ -5,7 +5,7 @@ Every command that writes goes through here:
 - a folder of outputs (``icaro validate --out DIR`` and the studies) is built in a fresh temporary
   folder beside it and renamed into place at the end (:func:`output_directory`). An existing
   folder is replaced only when icaro made it: the folder carries a marker file, :data:`MARKER`,
-  that lists every file icaro wrote there, and a folder holding anything else is refused. An empty
+  that lists every file and folder icaro wrote there, and a folder holding anything else is refused. An empty
   folder is fine. A failure, Ctrl-C or SIGTERM leaves the previous folder as it was and no
   temporary behind; two runs into the same folder at once: the second is refused.
 - a single file (``icaro urdf --out``, ``icaro bench --json``) is written through a temporary
@@ -32,7 +32,11 @@ from ._files import make_ordinary
 from .errors import OutputError
 
 MARKER = ".icaro-output"
-"""The marker file of a folder icaro wrote: JSON with the icaro version, the command and the files."""
+"""The marker file of a folder icaro wrote: JSON with the icaro version, the command, the files and
+the sub-folders."""
+
+_LOCK_SIGNATURE = b"icaro output lock\n"
+"""The text of a lock file (:func:`_lock`): only a file holding it (or nothing yet) is ever removed."""
 
 
 def _version() -> str:
@@ -54,19 +58,22 @@ def _resolve(out: str | os.PathLike[str], flag: str) -> Path:
 
 
 def _icaro_files(folder: Path) -> set[str] | None:
-    """The files icaro recorded in ``folder``'s marker, or None when it has no valid marker."""
+    """The files icaro recorded in ``folder``'s marker, and its sub-folders with a trailing "/",
+    or None when it has no valid marker."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-        files = data["files"]
-        if data.get("written_by") != "icaro" or not isinstance(files, list):
+        files, folders = data["files"], data.get("folders", [])
+        if data.get("written_by") != "icaro" or not isinstance(files, list) or not isinstance(folders, list):
             return None
-        return {str(f) for f in files}
+        return {str(f) for f in files} | {f"{d}/" for d in folders}
     except (OSError, ValueError, KeyError, TypeError):
         return None
 
 
 def _foreign_entry(folder: Path, known: set[str]) -> str | None:
-    """The first entry of ``folder`` (relative path) that icaro did not record, or None."""
+    """The first entry of ``folder`` (relative path) that icaro did not record, or None: a file not
+    in ``known``, a symbolic link to a folder, or a folder that is neither recorded nor on the way
+    to a recorded file (an empty folder someone made is not icaro's either)."""
     for root, dirs, files in os.walk(folder):
         rel_root = Path(root).relative_to(folder)
         for name in sorted(files):
@@ -74,10 +81,30 @@ def _foreign_entry(folder: Path, known: set[str]) -> str | None:
             if rel != MARKER and rel not in known:
                 return rel
         for name in sorted(dirs):
-            path = Path(root) / name
-            if path.is_symlink():
-                return (rel_root / name).as_posix()
+            rel = (rel_root / name).as_posix()
+            if (Path(root) / name).is_symlink() or not any(k.startswith(rel + "/") for k in known):
+                return rel
     return None
+
+
+def _not_owned(folder: Path) -> str | None:
+    """Why ``folder`` (an existing folder) may not be replaced, or None: it is empty, or it has
+    icaro's marker and nothing the marker does not list."""
+    if folder.is_symlink():
+        return "is a symbolic link"
+    if not folder.is_dir():
+        return "is not a folder"
+    try:
+        entries = os.listdir(folder)
+    except OSError as exc:
+        return f"cannot be read ({_describe(exc)})"
+    if not entries:
+        return None
+    known = _icaro_files(folder)
+    if known is None:
+        return f"is not empty and was not written by icaro (no {MARKER} marker)"
+    foreign = _foreign_entry(folder, known)
+    return None if foreign is None else f"holds {foreign!r}, which icaro did not write"
 
 
 def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") -> Path:
@@ -98,19 +125,9 @@ def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") 
     if target.exists() and not target.is_dir():
         raise OutputError(f"{flag} {shown}: exists and is not a folder; pick a new or empty folder")
     if target.is_dir():
-        try:
-            entries = os.listdir(target)
-        except OSError as exc:
-            raise OutputError(f"{flag} {shown}: cannot be read ({_describe(exc)})") from None
-        if entries:
-            known = _icaro_files(target)
-            if known is None:
-                raise OutputError(f"{flag} {shown}: folder exists, is not empty and was not written by icaro "
-                                  f"(no {MARKER} marker); pick a new or empty folder")
-            foreign = _foreign_entry(target, known)
-            if foreign is not None:
-                raise OutputError(f"{flag} {shown}: holds {foreign!r}, which icaro did not write; "
-                                  "move it away or pick a new or empty folder")
+        why = _not_owned(target)
+        if why is not None:
+            raise OutputError(f"{flag} {shown}: {why}; move it away or pick a new or empty folder")
     _check_parent(target, flag, shown)
     return target
 
@@ -162,13 +179,24 @@ def _remove_created(created: list[Path]) -> None:
 def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
     """An exclusive lock on ``target`` for this process (a lock file beside it, flock'ed).
 
-    The kernel drops the lock when the process dies, so a killed run leaves no stale lock.
+    The kernel drops the lock when the process dies, so a killed run leaves no stale lock. The
+    file holds :data:`_LOCK_SIGNATURE`; a file of that name that holds anything else, or a symbolic
+    link there, is not icaro's: it is refused, never locked through or removed.
     """
     path = target.parent / f".{target.name}.icaro-lock"
     while True:
         try:
-            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+                os.write(fd, _LOCK_SIGNATURE)
+            except FileExistsError:
+                fd = os.open(path, os.O_RDWR | os.O_NOFOLLOW)
+        except FileNotFoundError:
+            continue  # the run holding it finished and removed it between the two opens
         except OSError as exc:
+            if exc.errno == errno.ELOOP:
+                raise OutputError(f"{flag} {shown}: {path} is a symbolic link, not icaro's lock file; "
+                                  "remove it or pick another folder") from None
             raise OutputError(f"{flag} {shown}: cannot write in {target.parent} ({_describe(exc)}); "
                               "pick another folder") from None
         try:
@@ -179,8 +207,13 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
                 raise OutputError(f"{flag} {shown}: another icaro run is writing this folder; "
                                   "wait for it to finish or pick another folder") from None
             raise OutputError(f"{flag} {shown}: cannot lock {path} ({_describe(exc)})") from None
+        # An empty file is a lock another run has just created and not yet signed.
+        if os.pread(fd, len(_LOCK_SIGNATURE) + 1, 0) not in (b"", _LOCK_SIGNATURE):
+            os.close(fd)
+            raise OutputError(f"{flag} {shown}: {path} exists and is not icaro's lock file; "
+                              "move it away or pick another folder")
         try:  # the file we locked must still be the one at the path (a finishing run unlinks it)
-            same = os.fstat(fd).st_ino == os.stat(path).st_ino
+            same = os.fstat(fd).st_ino == os.stat(path, follow_symlinks=False).st_ino
         except FileNotFoundError:
             same = False
         if same:
@@ -189,16 +222,19 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
     try:
         yield
     finally:
-        try:
-            os.unlink(path)
+        try:  # only the file we locked: whatever else has come to the path meanwhile stays
+            if os.stat(path, follow_symlinks=False).st_ino == os.fstat(fd).st_ino:
+                os.unlink(path)
         except OSError:
             pass
         os.close(fd)
 
 
 def _write_marker(folder: Path, command: str) -> None:
-    files = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
-    data = {"written_by": "icaro", "version": _version(), "command": command, "files": files}
+    entries = sorted(folder.rglob("*"))
+    files = [p.relative_to(folder).as_posix() for p in entries if p.is_file()]
+    folders = [p.relative_to(folder).as_posix() for p in entries if p.is_dir() and not p.is_symlink()]
+    data = {"written_by": "icaro", "version": _version(), "command": command, "files": files, "folders": folders}
     (folder / MARKER).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
 
 
@@ -210,7 +246,8 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
     When the block raises (an error, KeyboardInterrupt, the SIGTERM the command line turns into
     an exception), the temporary folder is removed and ``out`` is left as it was. On success the
     marker file is written, then the previous ``out`` (an icaro folder or an empty one) is
-    swapped out and removed.
+    moved aside, checked once more (a file another program put there meanwhile keeps it: it is
+    moved back and the run refused) and removed.
 
     Args:
         out: the output folder (a symlink is written through, into its target).
@@ -235,9 +272,17 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
                 _write_marker(tmp, command)
                 check_output_directory(target, flag=flag)  # again: it may have changed meanwhile
                 old = None
-                if target.exists():
+                if target.exists() or target.is_symlink():
                     old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
                     os.rename(target, old / "previous")
+                    # Once more, now that no other program can reach it by its name: what is about
+                    # to be removed must still be icaro's alone.
+                    why = _not_owned(old / "previous")
+                    if why is not None:
+                        os.rename(old / "previous", target)
+                        os.rmdir(old)
+                        raise OutputError(f"{flag} {shown}: {why} (changed during the run); "
+                                          "it is kept; move it away or pick a new or empty folder")
                 try:
                     os.rename(tmp, target)
                 except BaseException:

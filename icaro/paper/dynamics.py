@@ -8,8 +8,9 @@ The paper's model, numpy only (importing this module never imports Pinocchio):
 of the parameter set counts, the U-joint crosses included (they only translate with D_i); to
 reproduce the paper's model, which neglects them, pass ``params.without("cross")``.
 
-Simplified models (eqs 49, 50): ``"no_coriolis"`` drops V; ``"diagonal_mass"`` replaces M by
-M' = diag(M_11, M_22, M_33) (and keeps V and G).
+Simplified models: ``"no_coriolis"`` drops V (τ ≈ M q̈_a + G, the simplification the paper draws from
+eq. 47's split, unnumbered); ``"diagonal_mass"`` replaces M by M' = diag(M_11, M_22, M_33) (eq. 50),
+τ_M' = M' q̈_a (eq. 49), and keeps V and G.
 
 Two evaluations of the same sum
 -------------------------------
@@ -37,19 +38,21 @@ from typing import Any, Literal, NamedTuple
 import numpy as np
 
 from . import virtual_work
-from .._arrays import as_motion, as_states
+from .._arrays import as_motion, as_states, same_shape
 from ..errors import InputError
 from .kinematics import check_reach
 from ..params import Params
-from .screws import body_kinematics, body_masses, body_twists
+from .screws import body_kinematics, body_masses
 
 Variant = Literal["full", "no_coriolis", "diagonal_mass"]
 VARIANTS: tuple[str, ...] = ("full", "no_coriolis", "diagonal_mass")
-"""The paper's model and its two simplifications (eqs 49, 50), the ``variant`` of :func:`inverse_dynamics`."""
+"""The paper's model and its two simplifications (V dropped; M' of eqs 49, 50), the ``variant`` of :func:`inverse_dynamics`."""
 
 CHUNK = 16384
-"""Samples per block of the batch evaluation: bounds the temporaries (a few MB) and keeps them in
-cache; 1e6 samples then need little more memory than their inputs and outputs."""
+"""Samples per block of the batch evaluation: it bounds the temporaries, about 1 kB per sample of
+the block whatever N (tracemalloc peak less the output, reference set: 14 MB for
+:func:`inverse_dynamics`, 17 MB for :func:`mass_matrix`), so 1e6 samples need their inputs, their
+outputs and one block's temporaries."""
 
 # Leg i's coordinates of a vector x of {0}: x[_PERM[i]] (R_iᵀ x, eq. 5, with R_i a permutation);
 # back to {0}: x_leg[_INV[i]].
@@ -223,7 +226,7 @@ def inverse_dynamics(
     *,
     variant: Variant = "full",
 ) -> Forces:
-    r"""Actuator forces for a motion of the actuated joints (eqs 40-47; 49, 50 for the simplified models).
+    r"""Actuator forces for a motion of the actuated joints (eqs 40-47; 49, 50 for M').
 
     τ = M q̈_a + V + G (eq. 47) with τ_M = M q̈_a, τ_V the velocity products and τ_G gravity,
     evaluated by the factorised virtual-work sum of the module docstring, in blocks of
@@ -234,7 +237,8 @@ def inverse_dynamics(
         qa: actuated positions q_{1,i}, m, shape (3,) or (N, 3).
         qda: actuated velocities, m/s, same shape.
         qdda: actuated accelerations, m/s², same shape.
-        variant: "full"; "no_coriolis" (τ_V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
+        variant: "full"; "no_coriolis" (τ_V dropped: τ ≈ M q̈_a + G, after eq. 47);
+            "diagonal_mass" (τ_M' = M' q̈_a, M' = diag M, eqs 49, 50).
 
     Returns:
         :class:`Forces`, N, each field of the input's shape.
@@ -360,7 +364,7 @@ def _mass_matrix_block(params: Params, k: _LegConstants, gravity, qa: np.ndarray
 def bias_and_mass_matrix(params: Params, qa: np.ndarray, qda: np.ndarray, *,
                          variant: Variant = "full") -> tuple[np.ndarray, np.ndarray]:
     """(V + G, M) of eq. (47) at checked states (N, 3), from one pass of the leg kinematics: what
-    the forward dynamics q̈_a = M⁻¹(τ − V − G) needs. V is dropped for ``"no_coriolis"`` (eq. 49);
+    the forward dynamics q̈_a = M⁻¹(τ − V − G) needs. V is dropped for ``"no_coriolis"``;
     M is the full matrix whatever the variant. N and kg, shapes (N, 3) and (N, 3, 3).
     """
     _check_variant(variant)
@@ -402,8 +406,8 @@ def inverse_dynamics_by_bodies(
     For every body the wrench of eq. (40) is split in the part proportional to q̈_a, the
     velocity products and gravity, and the generic virtual-work sum of :mod:`icaro.paper.virtual_work`
     maps each part to the actuators: τ_M = M q̈_a with M = Σ Jᵀ Λ J, τ_V = -Σ Jᵀ F(q̈_a = 0, g = 0),
-    τ_G = -Σ J_vᵀ m g. Same arguments, units and errors as :func:`inverse_dynamics`; about two orders
-    of magnitude slower.
+    τ_G = -Σ J_vᵀ m g. Same arguments, units and errors as :func:`inverse_dynamics`; some 40 times
+    slower (20 000 random states: 0.79 s against 21 ms).
     """
     _check_variant(variant)
     qa, qda, qdda, single = as_motion(qa, qda, qdda)
@@ -427,11 +431,12 @@ def inverse_dynamics_by_bodies(
 
 def kinetic_energy(params: Params, qa: object, qda: object) -> np.ndarray:
     """Kinetic energy of all bodies, J, shape () or (N,): Σ ½ m v_G² + ½ ωᵀ ^0I ω (from eq. 28's twists)."""
-    twist = body_twists(params, qa, qda)
-    single = twist.ndim == 2
-    qa = np.asarray(qa, dtype=float).reshape(-1, 3)
-    inertia = body_kinematics(params, qa, np.zeros_like(qa)).inertia
-    energy = virtual_work.kinetic_energy(twist.reshape(inertia.shape[:2] + (6,)), body_masses(params), inertia)
+    qa, single = as_states("qa", qa)
+    qda, _ = as_states("qda", qda)
+    same_shape(("qa", "qda"), (qa, qda))
+    kin = body_kinematics(params, qa, qda)
+    twist = np.einsum("nbkj,nj->nbk", kin.jacobian, qda)
+    energy = virtual_work.kinetic_energy(twist, body_masses(params), kin.inertia)
     return energy[0] if single else energy
 
 

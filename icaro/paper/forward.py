@@ -8,10 +8,11 @@ so its forward dynamics is the 3 x 3 solve
 
 .. math:: \ddot q_a = M(q_a)^{-1}\,\big(\tau - V(q_a, \dot q_a) - G(q_a)\big),
 
-with M from :func:`.dynamics.mass_matrix` and V + G = :func:`.dynamics.inverse_dynamics` at
-q̈_a = 0 (the same factorised virtual-work sum, eqs 40-46). M is symmetric positive definite over
-the reachable workspace, so the solve is well posed. The simplified variants of eqs (49), (50)
-carry over: ``"no_coriolis"`` drops V, ``"diagonal_mass"`` solves with M' = diag(M).
+with V + G and M from one pass of the factorised virtual-work sum (eqs 40-46) at q̈_a = 0
+(:func:`.dynamics.bias_and_mass_matrix`; the scalar path of one state does the same per leg).
+M is symmetric positive definite over the reachable workspace, so the solve is well posed. The
+simplified variants carry over: ``"no_coriolis"`` drops V, ``"diagonal_mass"`` solves with
+M' = diag(M) (eq. 50).
 
 :func:`simulate` integrates this 3-dof ODE in (q_a, q̇_a) with the classical fourth-order
 Runge-Kutta method (global error O(dt⁴) for smooth forces): the paper's model needs no closure,
@@ -33,11 +34,8 @@ from ..errors import ReachError
 from ..params import Params
 # The single-state path shares the dynamics module's closed form of one leg (its private helpers,
 # on purpose: one arithmetic for both directions of eq. 47).
-from .dynamics import VARIANTS, Variant, _check_variant, _constants, _leg_forces, bias_and_mass_matrix
+from .dynamics import _PERM_TUPLES, VARIANTS, Variant, _check_variant, _constants, _leg_forces, bias_and_mass_matrix
 from .kinematics import check_reach
-
-# Leg i's coordinates of a vector x of {0} are x[_PERM[i]] (R_iᵀ x, eq. 5; R_i is a permutation).
-_PERM = ((0, 1, 2), (1, 2, 0), (2, 0, 1))
 
 TauFunction = Callable[[float, np.ndarray, np.ndarray], object]
 """``tau_of_t(t, qa, qda) -> tau``: s, m (3,), m/s (3,) -> N (3,): the actuator forces of a simulation."""
@@ -77,7 +75,7 @@ def _accelerations_one(params: Params, q: list[float], v: list[float], f: list[f
     c = k.c
     bias = [-k.m_T * g[0], -k.m_T * g[1], -k.m_T * g[2]]  # the translating mass's gravity
     M = [[k.m_T, 0.0, 0.0], [0.0, k.m_T, 0.0], [0.0, 0.0, k.m_T]]
-    for perm in _PERM:
+    for perm in _PERM_TUPLES:  # leg i's coordinates of x are x[perm] (R_iᵀ x, eq. 5)
         i0, i1, i2 = perm
         try:
             _, tau_V, tau_G, q3, (M_yy, M_zz, M_yz) = _leg_forces(
@@ -117,7 +115,7 @@ def forward_dynamics(params: Params, qa: object, qda: object, tau: object, *,
         qa: actuated positions q_{1,i}, m, shape (3,) or (N, 3).
         qda: actuated velocities, m/s, same shape.
         tau: actuator forces, N (force of motor i on slider i along +a_i), same shape.
-        variant: "full"; "no_coriolis" (V dropped, eq. 49); "diagonal_mass" (M' = diag M, eq. 50).
+        variant: "full"; "no_coriolis" (V dropped, after eq. 47); "diagonal_mass" (M' = diag M, eq. 50).
 
     Returns:
         q̈_a, m/s², the shape of ``qa``. ``inverse_dynamics(params, qa, qda, forward_dynamics(params,
