@@ -21,7 +21,7 @@ With e = q_ref − q_a and ė = q̇_ref − q̇_a (m, m/s):
 
   .. math:: \tau = \hat M(q_a)\,(\ddot q_{ref} + k_d \dot e + k_p e) + \hat V(q_a, \dot q_a) + \hat G(q_a)
 
-  with M̂, V̂ as each variant of the paper's model has them (eq. 47 full; eq. 49 V̂ = 0; eq. 50
+  with M̂, V̂ as each variant of the paper's model has them (eq. 47 full; V̂ = 0 without Coriolis; eq. 50
   M̂ = M' = diag M). One call of the paper's inverse dynamics at (q_a, q̇_a, q̈_cmd) gives exactly
   this sum.
 
@@ -149,7 +149,7 @@ class ComputedTorque:
     r"""τ = M̂(q_a)(q̈_ref + k_d ė + k_p e) + V̂(q_a, q̇_a) + Ĝ(q_a), with M̂, V̂ of ``variant``.
 
     Args:
-        variant: "full" (eq. 47), "no_coriolis" (eq. 49: V̂ = 0), "diagonal_mass" (eq. 50:
+        variant: "full" (eq. 47), "no_coriolis" (V̂ = 0: τ ≈ M q̈ + G, after eq. 47), "diagonal_mass" (eq. 50:
             M̂ = M' = diag M, V̂ and Ĝ kept).
     """
 

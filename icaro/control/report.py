@@ -144,7 +144,7 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
                      "the model-based controllers' errors here.")
     lines = [
         f"Plant (the robot): {summary['plant']}, parameters {summary['plant_params']}.",
-        f"Controllers: the paper's model (screw theory + virtual work, eq. 47; eqs 49, 50 for the variants) on "
+        f"Controllers: the paper's model (screw theory + virtual work, eq. 47; τ_V dropped, or M' = diag M of eq. 50, for the variants) on "
         f"{summary['model_params']}; they never see the plant's parameters. {mismatch}",
         f"Digital loop: controller at {summary['rate_hz']:g} Hz (per case T = D / ceil(D rate) <= 1 / rate, see each case's "
         f"effective rate in summary.json), zero-order hold, computation taken as instantaneous; sensor {sensor}; "

@@ -419,7 +419,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
             "\"a control based on the dynamic model can actually improve the performances\" (conclusions)",
             "computed_torque_full", "pd", v1),
         row("The Coriolis terms may be omitted",
-            "the Coriolis terms \"may be omitted\" (tau_V negligible in Figs 8-12; eq. 49)",
+            "the Coriolis terms \"may be omitted\" (tau_V negligible in Figs 8-12; tau ~ M qdd + G, after eq. 47)",
             "computed_torque_no_coriolis", "computed_torque_full", v2),
         row("The diagonal mass matrix M' overestimates the inertia term",
             "M' = diag M \"overestimates the inertia term\": by up to 30 N, eps' <= 18 % (eqs 50, 51, Fig 13)",
@@ -621,7 +621,7 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
 
 def model_terms(ref: CaseReference) -> dict[str, list[float]]:
     """The paper model's terms the simplified controllers change, along the case's reference (the
-    controllers' parameter set), N per slider: max_t |τ_V| (what no_coriolis drops, eq. 49),
+    controllers' parameter set), N per slider: max_t |τ_V| (what no_coriolis drops),
     max_t |τ_M' − τ_M| and max_t (|τ_M'| − |τ_M|) (what diagonal_mass changes and by how much it
     overestimates, eqs 50, 51)."""
     full = inverse_dynamics(ref.model_params, ref.qa, ref.qda, ref.qdda)
