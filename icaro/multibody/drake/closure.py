@@ -34,6 +34,7 @@ from pydrake.systems.framework import Context
 from ..._arrays import as_partial_motion
 from ...errors import ClosureError, ReachError
 from ...params import Params
+from ..newton import close_by_newton
 from ..interface import JointState
 from .plant import DrakeRobot, build_robot
 
@@ -182,28 +183,18 @@ def spatial_coefficients(vector: object) -> np.ndarray:
 
 
 def _newton(robot: DrakeRobot, context: Context, q0: np.ndarray, index: int) -> tuple[np.ndarray, float]:
-    """Newton on the passive joints from q0 (q_a held); returns (q, max |r|), ``context`` at q.
+    """Newton on the passive joints from q0 (q_a held; :func:`icaro.multibody.newton.close_by_newton`)
+    on Drake's residual and Jacobian; returns (q, max |r|), ``context`` at q.
 
     Raises ClosureError unless max |r| < TOLERANCE within MAX_ITERATIONS: never an unconverged q.
     """
-    q = q0.copy()
-    P = robot.passive
-    err = math.inf
-    for _ in range(MAX_ITERATIONS):
+    def evaluate(q: np.ndarray):
         set_positions(robot, context, q)
         r = weld_residual(robot, context)
-        err = max(map(abs, r.tolist()))
-        if err < TOLERANCE:
-            return q, err
-        J = residual_jacobian(r, closure_jacobian(robot, context))
-        try:
-            q[P] -= np.linalg.solve(J[:, P], r)
-        except np.linalg.LinAlgError:
-            raise ClosureError(f"sample {index}: the closure Jacobian is singular (residual {err:.3g})") from None
-        if not np.all(np.isfinite(q)):
-            break
-    raise ClosureError(f"sample {index}: Newton did not close the loops in {MAX_ITERATIONS} iterations "
-                       f"(residual {err:.3g}, tolerance {TOLERANCE:g})")
+        return r, max(map(abs, r.tolist())), lambda: residual_jacobian(r, closure_jacobian(robot, context))
+
+    return close_by_newton(q0, robot.passive, evaluate, tolerance=TOLERANCE, max_iterations=MAX_ITERATIONS,
+                           index=index)
 
 
 def check_workspace(robot: DrakeRobot, qa: np.ndarray, index: int) -> None:

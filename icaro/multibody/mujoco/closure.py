@@ -27,7 +27,6 @@ check: no warm start from the previous sample is used (it would cost iterations)
 
 from __future__ import annotations
 
-import math
 from typing import Callable, NamedTuple
 
 import mujoco
@@ -36,6 +35,7 @@ import numpy as np
 from ...errors import ClosureError, ParamsError, ReachError
 from ...params import Params
 from ..._arrays import as_partial_motion
+from ..newton import close_by_newton
 from ..interface import JointState
 from ..urdf import LEG_ROTATIONS, attachment_offset  # R_i (eq. 5) and e_i of the generator's geometry
 from .model import MujocoRobot, build_model
@@ -204,29 +204,26 @@ def check_stroke(robot: MujocoRobot, q: np.ndarray, first: int = 0) -> None:
 
 
 def newton(ws: Workspace, q0: np.ndarray, index: int) -> tuple[np.ndarray, np.ndarray, float]:
-    """Newton on the passive joints from q0 (MuJoCo order, q_a held): (q, J_c at q, weld error).
+    """Newton on the passive joints from q0 (MuJoCo order, q_a held;
+    :func:`icaro.multibody.newton.close_by_newton`) on MuJoCo's site residual and ``mj_jacSite``:
+    (q, J_c at q, weld error).
 
     Raises ClosureError unless the weld error < TOLERANCE within MAX_ITERATIONS: never an unconverged q.
     """
-    m, d, P = ws.model, ws.data, ws.robot.passive_dof
-    q = q0.copy()
-    err = math.inf
-    for _ in range(MAX_ITERATIONS):
+    m, d = ws.model, ws.data
+    last: dict[str, np.ndarray] = {}
+
+    def evaluate(q: np.ndarray):
         d.qpos[:] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_comPos(m, d)  # cdof and subtree com: what mj_jacSite needs
         r, err = ws.residual()
-        Jc = ws.closure_jacobian()
-        if err < TOLERANCE:
-            return q, Jc, err
-        try:
-            q[P] -= np.linalg.solve(Jc[:, P], r)
-        except np.linalg.LinAlgError:
-            raise ClosureError(f"sample {index}: the closure Jacobian is singular (residual {err:.3g})") from None
-        if not np.all(np.isfinite(q)):
-            break
-    raise ClosureError(f"sample {index}: Newton did not close the loops in {MAX_ITERATIONS} iterations "
-                       f"(residual {err:.3g}, tolerance {TOLERANCE:g})")
+        last["Jc"] = Jc = ws.closure_jacobian()
+        return r, err, lambda: Jc
+
+    q, err = close_by_newton(q0, ws.robot.passive_dof, evaluate, tolerance=TOLERANCE,
+                             max_iterations=MAX_ITERATIONS, index=index)
+    return q, last["Jc"], err
 
 
 def assemble(ws: Workspace, params: Params, qa: np.ndarray, qda: np.ndarray | None = None,

@@ -37,6 +37,7 @@ from ...errors import ClosureError, ParamsError, ReachError
 from ...params import Params
 from ..._arrays import as_partial_motion
 from .loader import RobotModel, build_model
+from ..newton import close_by_newton
 from ..interface import JointState
 from ..urdf import LEG_ROTATIONS, attachment_offset
 
@@ -161,26 +162,20 @@ def _residual_jacobian(ev: _Evaluation) -> np.ndarray:
 
 def _newton(robot: RobotModel, data: pin.Data, q0: np.ndarray,
             index: int) -> tuple[np.ndarray, float, np.ndarray]:
-    """Newton on the passive joints from q0 (q_a held); returns (q, max |r|, J_c at q).
+    """Newton on the passive joints from q0 (q_a held; :func:`icaro.multibody.newton.close_by_newton`)
+    on Pinocchio's residual and Jacobians; returns (q, max |r|, J_c at q).
 
     Raises ClosureError unless max |r| < TOLERANCE within MAX_ITERATIONS: never an unconverged q.
     """
-    q = q0.copy()
-    P = robot.passive
-    err = math.inf
-    for _ in range(MAX_ITERATIONS):
-        ev = _evaluate(robot, data, q)
-        err = float(np.max(np.abs(ev.r)))
-        if err < TOLERANCE:
-            return q, err, ev.jacobian
-        try:
-            q[P] -= np.linalg.solve(_residual_jacobian(ev)[:, P], ev.r)
-        except np.linalg.LinAlgError:
-            raise ClosureError(f"sample {index}: the closure Jacobian is singular (residual {err:.3g})") from None
-        if not np.all(np.isfinite(q)):
-            break
-    raise ClosureError(f"sample {index}: Newton did not close the loops in {MAX_ITERATIONS} iterations "
-                       f"(residual {err:.3g}, tolerance {TOLERANCE:g})")
+    last = {}
+
+    def evaluate(q: np.ndarray):
+        last["ev"] = ev = _evaluate(robot, data, q)
+        return ev.r, float(np.max(np.abs(ev.r))), lambda: _residual_jacobian(ev)
+
+    q, err = close_by_newton(q0, robot.passive, evaluate, tolerance=TOLERANCE, max_iterations=MAX_ITERATIONS,
+                             index=index)
+    return q, err, last["ev"].jacobian
 
 
 def _check_workspace(robot: RobotModel, qa: np.ndarray, index: int) -> None:
