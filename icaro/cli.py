@@ -63,6 +63,32 @@ def _int_at_least(low: int) -> Callable[[str], int]:
     return parse
 
 
+def _number(low: float, *, strict: bool) -> Callable[[str], float]:
+    """A finite float > low (``strict``) or >= low."""
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or (value <= low if strict else value < low):
+            raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} {low:g}, got {text!r}")
+        return value
+
+    parse.__name__ = f"number {'>' if strict else '>='} {low:g}"
+    return parse
+
+
+def _names(text: str) -> list[str]:
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
+    return names
+
+
+def _step_check(text: str) -> str | list[str]:
+    return text if text in ("all", "none") else _names(text)
+
+
 def _path(text: str) -> Path:
     if text.strip() == "":
         raise argparse.ArgumentTypeError("expected a path, got an empty string")
@@ -175,32 +201,6 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=_int_at_least(0), default=0, metavar="N", help="random seed (default 0)")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
     p.set_defaults(func=cmd_identify)
-
-
-def _number(low: float, *, strict: bool) -> Callable[[str], float]:
-    """A finite float > low (``strict``) or >= low."""
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not math.isfinite(value) or (value <= low if strict else value < low):
-            raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} {low:g}, got {text!r}")
-        return value
-
-    parse.__name__ = f"number {'>' if strict else '>='} {low:g}"
-    return parse
-
-
-def _names(text: str) -> list[str]:
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
-    return names
-
-
-def _step_check(text: str) -> str | list[str]:
-    return text if text in ("all", "none") else _names(text)
 
 
 def _add_control(sub: argparse._SubParsersAction) -> None:

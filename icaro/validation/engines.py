@@ -62,7 +62,7 @@ def resolve_engines(names: Sequence[str] | None) -> tuple[str, ...]:
 def parse_engine_list(text: str) -> tuple[str, ...]:
     """``"pinocchio,mujoco"`` -> ("pinocchio", "mujoco"); every name checked (EngineError otherwise)."""
     names = tuple(s.strip() for s in text.split(","))
-    if not names or any(not n for n in names):
+    if any(not n for n in names):  # "" and "a,,b" alike (split always gives one name at least)
         raise EngineError(f"--engines: expected a comma-separated list of {', '.join(ENGINES)}, got {text!r}")
     for n in names:
         if n not in ENGINES:
