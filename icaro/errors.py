@@ -29,3 +29,7 @@ class CaseError(IcaroError, ValueError):
 
 class OutputError(IcaroError, ValueError):
     """An output path that icaro must not (or cannot) write: it would replace something icaro did not make."""
+
+
+class DescriptionError(IcaroError, ValueError):
+    """A robot's URDF or loop-closure sidecar that icaro cannot use (names the file and the key)."""

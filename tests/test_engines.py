@@ -114,10 +114,10 @@ def test_engine_sees_a_one_percent_mass_change(params, states, taus, name):
 
 
 @pytest.mark.parametrize("sidecar, message", [
-    ("closed_loop: 3\ntype: [6d]\nname_mot: [leg1_q1]\n", "closed_loop must be a list of frame pairs"),
-    ("closed_loop: [[a, b, c]]\ntype: [6d]\nname_mot: [leg1_q1]\n", "closed_loop must be a list of frame pairs"),
+    ("closed_loop: 3\ntype: [6d]\nname_mot: [leg1_q1]\n", "closed_loop: expected a list of frame pairs"),
+    ("closed_loop: [[a, b, c]]\ntype: [6d]\nname_mot: [leg1_q1]\n", r"closed_loop\[0\]: expected a pair of frame names"),
     ("closed_loop: [[a, b]]\ntype: [3d]\nname_mot: [leg1_q1]\n", "only 6d closures"),
-    ("closed_loop: [[a, b]]\ntype: [6d]\nname_mot: leg1_q1\n", "name_mot must be a list"),
+    ("closed_loop: [[a, b]]\ntype: [6d]\nname_mot: leg1_q1\n", "name_mot: expected a list of joint names"),
 ])
 @pytest.mark.parametrize("name", ENGINES)
 def test_a_bad_closure_sidecar_is_a_params_error_in_every_engine(params, name, sidecar, message):

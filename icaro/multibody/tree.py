@@ -1,0 +1,116 @@
+r"""What an engine supplies for any closed-chain robot: its own model of the spanning tree.
+
+The closed-chain algebra (:mod:`.closed_chain`: assembly, velocity and acceleration completion,
+the elimination and KKT solves, simulation) is written once and calls an engine only through a
+:class:`TreeModel`, built by the engine's ``load_tree(description)`` from a
+:class:`~.description.RobotDescription` (``description.tree_urdf`` is the text it loads,
+``description.gravity`` its gravity). Every joint vector in and out of a :class:`TreeModel` is in
+the description's joint order (``description.joint_names``, the URDF's order of its one-dof
+joints; an engine maps to its own order by joint name). Units: m and rad, m/s and rad/s, N and N m.
+
+The closure rows (one block per closure of ``description.closures``, in that order; all vectors in
+the root (world) frame; :math:`p_f` is the origin of frame f, :math:`R_f` its orientation,
+:math:`J^{lin}_f`, :math:`J^{ang}_f` the Jacobians of its origin's velocity and its angular velocity
+in world coordinates, Pinocchio's LOCAL_WORLD_ALIGNED):
+
+- a ``6d`` closure (a, b) has 6 rows: residual :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]`,
+  Jacobian :math:`J_c = [J^{lin}_b - J^{lin}_a;\ J^{ang}_b - J^{ang}_a]`;
+- a ``3d`` closure has the first 3 of them.
+
+:math:`J_c` is the exact derivative of the position rows, and of the orientation rows where the loop
+is closed (:math:`R_a = R_b`); away from it, it is the derivative to first order in |r|, which is
+what Newton's and Levenberg–Marquardt's steps need. The drift :math:`\gamma = \dot J_c v` is
+:math:`[a^{lin}_b - a^{lin}_a;\ \alpha_b - \alpha_a]` with zero joint accelerations (classical
+accelerations of the origins and angular accelerations, world coordinates), so that
+:math:`\ddot r = J_c \dot v + \gamma` on a closed configuration.
+
+The tree's dynamics: :math:`\tau = M(q)\dot v + b(q, v)`, b holding the Coriolis, centrifugal
+and gravity terms (gravity ``description.gravity``), τ the generalised forces on the joints (N for
+prismatic, N m for revolute joints).
+"""
+
+from __future__ import annotations
+
+from typing import Callable, NamedTuple, Protocol, Sequence
+
+import numpy as np
+
+from .description import RobotDescription
+
+
+class TreeModel(Protocol):
+    """An engine's model of a robot's spanning tree (module docstring for the conventions)."""
+
+    description: RobotDescription
+    engine: str
+    """The engine's name (``"pinocchio"``, ``"mujoco"``, ``"drake"``)."""
+
+    def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(r, J_c): the closure residual (m,) and the constraint Jacobian (m, nv) at q (nv,)."""
+        ...
+
+    def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """γ = J̇_c v, shape (m,), at (q, v)."""
+        ...
+
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """The tree's τ = M(q) a + b(q, v), shape (nv,) (the engine's RNEA or equivalent)."""
+        ...
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q), shape (nv, nv), symmetric."""
+        ...
+
+    def bias(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """b(q, v) = τ at zero acceleration, shape (nv,)."""
+        ...
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """U(q) = -Σ m_i gᵀ c_i, J (the engine's own; only differences are compared)."""
+        ...
+
+    def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
+        """World positions of the origins of the named links, shape (len(frames), 3), m."""
+        ...
+
+
+GeneralisedForce = Callable[[float], np.ndarray]
+"""``tau_of_t(t) -> τ``: s -> the generalised forces on the tree's joints, shape (nv,)."""
+
+
+class NativeRun(NamedTuple):
+    """A simulation by an engine's own closed-loop forward path (its constraint solver, its
+    integrator), K samples: t (K,) s; q, v (K, nv) in the description's joint order."""
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+
+
+class EngineFacts(NamedTuple):
+    """What icaro knows about an engine, kept in the engine's subpackage (``FACTS``).
+
+    Attributes:
+        display: the name reports print ("Pinocchio").
+        native_forward: the engine's own forward path that :func:`native_forward` runs, in words.
+        native_inverse: the engine's own inverse dynamics that :func:`native_inverse_dynamics`
+            calls, and what it gets wrong on a closed chain, in words.
+        native_forward_gated: whether the native forward path is exact enough to gate (a compliant
+            or regularised constraint solver is reported, not gated), and why, in words.
+    """
+
+    display: str
+    native_forward: str
+    native_inverse: str
+    native_forward_gated: tuple[bool, str]
+
+
+ENGINE_MODULE = """Every engine subpackage ``icaro.multibody.<name>`` provides, in its module ``mechanism``::
+
+    FACTS: EngineFacts
+    load_tree(description: RobotDescription) -> TreeModel
+    native_forward(tree, q0, v0, tau_of_t: GeneralisedForce, dt, duration) -> NativeRun
+    native_inverse_dynamics(tree, q, v, a) -> np.ndarray (nv,)   # the engine's own API, a finding
+"""
+
+__all__ = ["ENGINE_MODULE", "EngineFacts", "GeneralisedForce", "NativeRun", "TreeModel"]
