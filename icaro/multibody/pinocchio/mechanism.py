@@ -1,0 +1,436 @@
+r"""Pinocchio's model of any closed-chain robot's spanning tree: the :class:`~icaro.multibody.tree.TreeModel`
+of ``icaro.multibody.pinocchio`` (:data:`icaro.multibody.tree.ENGINE_MODULE`).
+
+:func:`load_tree` builds the tree from ``description.tree_urdf`` (``pin.buildModelFromXML``; a URDF
+carries no gravity, so ``model.gravity`` is set from ``description.gravity``) and returns a
+:class:`PinocchioTree`, cached per description. Every vector in and out is in the description's joint
+order: Pinocchio numbers the joints depth-first through the tree, which differs from the URDF's order
+when the URDF lists a branch's joints apart; the tree maps by joint name (:attr:`PinocchioTree.index`).
+
+The closure rows follow :mod:`icaro.multibody.tree`, all in world coordinates: per closure (a, b) the
+frames' world placements (``computeJointJacobians`` then ``updateFramePlacement``), the residual
+:math:`[p_b - p_a;\ \log_3(R_b R_a^\top)]` (equal to :math:`R_a \log_3(R_a^\top R_b)`, since
+:math:`R \log_3(X) = \log_3(R X R^\top)`), and :math:`J_c = J_b - J_a` from
+``getFrameJacobian(..., LOCAL_WORLD_ALIGNED)`` (rows: the origin's velocity, then the angular
+velocity). The drift γ is the same difference of ``getFrameClassicalAcceleration(...,
+LOCAL_WORLD_ALIGNED)`` after ``forwardKinematics(q, v, 0)``: the classical acceleration of each
+origin and the angular acceleration, at zero joint accelerations, so that
+:math:`\ddot r = J_c \dot v + \gamma` where the loop is closed. The tree's dynamics are Pinocchio's:
+τ = ``rnea``, M = ``crba`` (upper triangle, symmetrised here), b = ``nonLinearEffects``, U =
+``computePotentialEnergy``; the identification regressor is ``computeJointTorqueRegressor``
+(:func:`joint_torque_regressor`).
+
+Pinocchio's own closed-loop paths (the ``native_*`` functions, findings beside icaro's closed-chain
+algebra): :func:`native_forward` integrates ``pin.constraintDynamics`` with one
+``RigidConstraintModel`` per closure (``CONTACT_6D`` for a weld, ``CONTACT_3D`` for a point contact,
+placed at the two frames, LOCAL), Baumgarte stabilisation and RK4; :func:`native_inverse_dynamics` is
+what Pinocchio's API gives a user who ignores the loops, ``pin.rnea`` on the tree.
+
+A :class:`PinocchioTree` owns one ``pin.Data`` (working buffers) that every call reuses: a tree is not
+to be shared between threads. Units: m, rad, s, kg, N, N m.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from ...errors import ClosureError, DescriptionError
+from ..description import RobotDescription
+from ..tree import EngineFacts, GeneralisedForce, NativeRun
+from .loader import BAUMGARTE_OMEGA
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_BODY = pin.FrameType.BODY
+_placement, _jacobian = pin.updateFramePlacement, pin.getFrameJacobian
+_classical_acceleration = pin.getFrameClassicalAcceleration
+
+PROXIMAL_ACCURACY = 1e-12
+"""Absolute accuracy of the proximal iterations of ``pin.constraintDynamics`` on the constraint
+acceleration residual (m/s² and rad/s²)."""
+
+PROXIMAL_MU = 1e-8
+"""The proximal regularisation μ of ``pin.constraintDynamics`` (its KKT matrix is
+[[M, J_cᵀ], [J_c, −μ I]]). μ > 0 because redundant rows are normal in a closed chain (a planar loop
+closed by a 3d contact or a weld, welds that repeat each other): with μ = 0 the KKT matrix is
+singular there and the solve returns NaN. The proximal iterations converge to the exact constrained
+acceleration (λ_{k+1} solves the regularised system about λ_k; only the least-norm split of λ among
+redundant rows is left unresolved, which the motion does not see) at the rate μ / (σ + μ), σ the
+smallest non-zero eigenvalue of J_c M⁻¹ J_cᵀ; 1e-8 keeps that a few iterations on the robots tested
+while keeping the pivots of the factorisation far from round-off (see the tests)."""
+
+PROXIMAL_MAX_ITER = 10
+"""Most proximal iterations per call. The accelerations have converged after 2 or 3 on the robots
+tested; with redundant rows Pinocchio's own stopping test never fires (the split of λ among them is
+undetermined), so every call there runs all 10 (a few µs more)."""
+
+REGRESSOR_PARAMETERS = ("m", "m*c_x", "m*c_y", "m*c_z", "I_xx", "I_xy", "I_yy", "I_xz", "I_yz", "I_zz")
+"""The ten dynamic parameters of a body in :func:`joint_torque_regressor`'s columns, Pinocchio's order:
+mass (kg), first moment (kg m) and rotational inertia about the joint frame's origin (kg m²), all in
+the joint's frame (the frame of the joint whose child the body is, at q = 0 of that joint)."""
+
+FACTS = EngineFacts(
+    display="Pinocchio",
+    native_forward=("pin.constraintDynamics (Pinocchio's proximal KKT solve of the tree with one "
+                    "RigidConstraintModel per closure: CONTACT_6D for a weld, CONTACT_3D for a point contact, "
+                    "at the two frames, LOCAL), Baumgarte stabilisation (Kp = w^2, Kd = 2w, "
+                    f"w = {BAUMGARTE_OMEGA:g} rad/s), proximal mu = {PROXIMAL_MU:g}, RK4 on (q, v)"),
+    native_inverse=("pin.rnea on the spanning tree: the generalised forces that move the tree along (q, v, a) "
+                    "with the loops cut, i.e. without the closure forces J_c^T lambda; Pinocchio has no "
+                    "closed-chain inverse dynamics of its own, so on a closed chain these are not the motor forces"),
+    native_forward_gated=(True, "an exact KKT solve (proximal iterations to an accuracy of "
+                                f"{PROXIMAL_ACCURACY:g}); the Baumgarte terms vanish on a closed state, so the "
+                                "run differs from the closed-chain motion by the integration error and "
+                                "a residual that stabilisation keeps small"),
+)
+
+
+def _frame(model: pin.Model, name: str, source: str) -> int:
+    if not model.existFrame(name, _BODY):
+        raise DescriptionError(f"{source}: link {name!r} is not a frame of the Pinocchio model")
+    return model.getFrameId(name, _BODY)
+
+
+class PinocchioTree:
+    """The spanning tree in Pinocchio (:class:`~icaro.multibody.tree.TreeModel`; module docstring).
+
+    Attributes:
+        description: the robot.
+        engine: ``"pinocchio"``.
+        model: the ``pin.Model`` of the tree (joints in Pinocchio's depth-first order, gravity set).
+        data: its ``pin.Data``, reused by every call.
+        index: Pinocchio's velocity index of each joint of the description, shape (nv,):
+            ``x_pin[index] = x`` for a joint vector x in the description's order.
+        closure_frames: (frame id of a, frame id of b, rows) per closure.
+    """
+
+    engine = "pinocchio"
+
+    def __init__(self, description: RobotDescription) -> None:
+        source = description.source
+        try:
+            model = pin.buildModelFromXML(description.tree_urdf)
+        except (ValueError, RuntimeError) as exc:
+            raise DescriptionError(f"{source}: Pinocchio cannot build the tree ({exc})") from None
+        if model.nq != model.nv or model.nv != description.nv:
+            raise DescriptionError(f"{source}: Pinocchio built nq = {model.nq}, nv = {model.nv} for "
+                                   f"{description.nv} one-dof joints")
+        model.gravity.linear = np.array(description.gravity, dtype=float)
+        index = []
+        for name in description.joint_names:
+            if not model.existJointName(name):
+                raise DescriptionError(f"{source}: joint {name!r} is not in the Pinocchio model")
+            index.append(model.joints[model.getJointId(name)].idx_v)
+        self.description = description
+        self.model = model
+        self.data = model.createData()
+        self.index = np.array(index, dtype=int)
+        self.inverse_index = np.argsort(self.index)  # x = x_pin[index]; x_pin = x[inverse_index]
+        self._identity = bool(np.array_equal(self.index, np.arange(model.nv)))
+        self.closure_frames = tuple((_frame(model, c.frame_a, source), _frame(model, c.frame_b, source), c.rows)
+                                    for c in description.closures)
+        self.rows = m = description.constraint_rows
+        self._zero = np.zeros(model.nv)
+        self._lower = np.tril_indices(model.nv, -1)
+        # Working buffers of closure() and drift(), and per closure the views of its rows in them
+        # (copied out at return): the hot path allocates nothing else.
+        self._r, self._J, self._gamma = np.empty(m), np.empty((m, model.nv)), np.empty(m)
+        self._closure_views, self._drift_views, i = [], [], 0
+        for fa, fb, n in self.closure_frames:
+            self._closure_views.append((fa, fb, n == 6, self._r[i:i + 3], self._r[i + 3:i + n], self._J[i:i + n]))
+            self._drift_views.append((fa, fb, n, self._gamma[i:i + n]))
+            i += n
+        # Regressor columns in the description's order: the body of joint k is the block of its joint id.
+        jids = [model.getJointId(name) for name in description.joint_names]
+        self._regressor_columns = np.concatenate([np.arange(10 * (j - 1), 10 * j) for j in jids])
+
+    # -- order mapping -------------------------------------------------------------------------------
+    def to_pinocchio(self, x: np.ndarray) -> np.ndarray:
+        """A joint vector in the description's order -> Pinocchio's order."""
+        return x if self._identity else x.take(self.inverse_index)
+
+    def from_pinocchio(self, x: np.ndarray) -> np.ndarray:
+        """A joint vector in Pinocchio's order -> the description's order."""
+        return x if self._identity else x.take(self.index)
+
+    # -- TreeModel -----------------------------------------------------------------------------------
+    def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(r, J_c) at q (nv,): residual (m,) in m and rad, J_c (m, nv), world coordinates (module doc)."""
+        model, data = self.model, self.data
+        pin.computeJointJacobians(model, data, q if self._identity else q.take(self.inverse_index))
+        for fa, fb, weld, r_p, r_w, J in self._closure_views:
+            Ma, Mb = _placement(model, data, fa), _placement(model, data, fb)
+            np.subtract(Mb.translation, Ma.translation, out=r_p)
+            if weld:  # R_a log3(R_a^T R_b), the relative rotation in world coordinates
+                np.dot(Ma.rotation, pin.log3(Ma.actInv(Mb).rotation), out=r_w)
+                np.subtract(_jacobian(model, data, fb, _LWA), _jacobian(model, data, fa, _LWA), out=J)
+            else:
+                np.subtract(_jacobian(model, data, fb, _LWA)[:3], _jacobian(model, data, fa, _LWA)[:3], out=J)
+        return self._r.copy(), (self._J.copy() if self._identity else self._J.take(self.index, axis=1))
+
+    def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """γ = J̇_c v (m,), m/s² and rad/s²: the frames' classical accelerations at zero joint accelerations."""
+        model, data = self.model, self.data
+        if self._identity:
+            pin.forwardKinematics(model, data, q, v, self._zero)
+        else:
+            pin.forwardKinematics(model, data, q.take(self.inverse_index), v.take(self.inverse_index), self._zero)
+        for fa, fb, n, g in self._drift_views:
+            ab = _classical_acceleration(model, data, fb, _LWA).vector
+            aa = _classical_acceleration(model, data, fa, _LWA).vector
+            if n == 6:
+                np.subtract(ab, aa, out=g)
+            else:
+                np.subtract(ab[:3], aa[:3], out=g)
+        return self._gamma.copy()
+
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """τ = M(q) a + b(q, v) of the tree (``pin.rnea``), (nv,), N or N m."""
+        if self._identity:
+            return pin.rnea(self.model, self.data, q, v, a)  # a new array (Pinocchio 4.1 returns copies)
+        p = self.inverse_index
+        return pin.rnea(self.model, self.data, q.take(p), v.take(p), a.take(p)).take(self.index)
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) (nv, nv), kg, kg m, kg m²: ``pin.crba`` (its upper triangle), symmetrised."""
+        M = pin.crba(self.model, self.data, self.to_pinocchio(q))  # a new array (Pinocchio 4.1 returns copies)
+        M[self._lower] = M.T[self._lower]
+        return M if self._identity else M[np.ix_(self.index, self.index)]
+
+    def bias(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """b(q, v) (nv,): Coriolis, centrifugal and gravity terms (``pin.nonLinearEffects``)."""
+        return self.from_pinocchio(pin.nonLinearEffects(self.model, self.data, self.to_pinocchio(q),
+                                                        self.to_pinocchio(v)))
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """U(q) = −Σ m_i gᵀ c_i, J (``pin.computePotentialEnergy``)."""
+        return float(pin.computePotentialEnergy(self.model, self.data, self.to_pinocchio(q)))
+
+    def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
+        """World positions of the named links' origins, (len(frames), 3), m."""
+        model, data = self.model, self.data
+        ids = [_frame(model, name, self.description.source) for name in frames]
+        pin.forwardKinematics(model, data, self.to_pinocchio(q))
+        out = np.empty((len(ids), 3))
+        for k, fid in enumerate(ids):
+            out[k] = pin.updateFramePlacement(model, data, fid).translation
+        return out
+
+    def dynamic_parameters(self) -> np.ndarray:
+        """π (10 nv,): the bodies' dynamic parameters in :func:`joint_torque_regressor`'s column order."""
+        model = self.model
+        return np.concatenate([np.array(model.inertias[model.getJointId(name)].toDynamicParameters())
+                               for name in self.description.joint_names])
+
+
+@functools.lru_cache(maxsize=32)
+def load_tree(description: RobotDescription) -> PinocchioTree:
+    """The :class:`PinocchioTree` of ``description`` (cached per description object).
+
+    Raises:
+        DescriptionError: Pinocchio does not build the tree the description reads (a joint or a
+            closure frame missing, nq != nv).
+    """
+    return PinocchioTree(description)
+
+
+def joint_torque_regressor(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    r"""Y with τ_tree = Y π (``pin.computeJointTorqueRegressor``), shape (nv, 10 nv).
+
+    Rows in the description's joint order; columns ten per body (:data:`REGRESSOR_PARAMETERS`), the
+    bodies in the order of :func:`regressor_bodies` (the child link of each joint, description order,
+    with every link fixed to it merged in); π = :meth:`PinocchioTree.dynamic_parameters`. Gravity is
+    ``description.gravity``.
+    """
+    Y = pin.computeJointTorqueRegressor(tree.model, tree.data, tree.to_pinocchio(q), tree.to_pinocchio(v),
+                                        tree.to_pinocchio(a))
+    return Y.take(tree.index, axis=0).take(tree._regressor_columns, axis=1)
+
+
+def regressor_bodies(tree: PinocchioTree) -> tuple[str, ...]:
+    """The body of each block of ten columns of :func:`joint_torque_regressor`: the child link of
+    each joint, description order (links fixed to it are merged into it)."""
+    return tuple(j.child for j in tree.description.joints)
+
+
+def native_inverse_dynamics(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """What Pinocchio's API gives a user who ignores the loops: ``pin.rnea`` on the tree, (nv,).
+
+    A finding, not the closed chain's inverse dynamics: it leaves out the closure forces J_cᵀλ, so
+    on a closed chain its values on the motors are not the motor forces (``FACTS.native_inverse``).
+    """
+    return tree.inverse_dynamics(np.asarray(q, dtype=float), np.asarray(v, dtype=float),
+                                 np.asarray(a, dtype=float))
+
+
+# -- Pinocchio's own closed-loop forward dynamics -----------------------------------------------------
+
+def _subtree_is_inert(model: pin.Model, jid: int) -> bool:
+    """True if no body of joint jid's subtree has inertia: M's row and column of jid are zero."""
+    return all(not np.any(model.inertias[k].toDynamicParameters()) for k in model.subtrees[jid])
+
+
+def _share_welded_inertia(model: pin.Model, welds: list[tuple[int, int]]) -> pin.Model:
+    r"""A copy of ``model`` with the spatial inertia of every set of welded bodies shared equally among them.
+
+    Bodies joined by 6d welds (directly or through other welds) move as one rigid body once the loops
+    are closed: its spatial inertia is the sum of theirs, and how that sum is split among them changes
+    neither the closed-chain motion nor the forces on the joints, only how the internal weld wrenches
+    split (an exact remedy, not a placeholder mass). A weld (a, b) relates the two joint frames by
+    :math:`{}^{j_a}M_{j_b} = {}^{j_a}M_a\,({}^{j_b}M_b)^{-1}` (the frames a and b coincide), which
+    carries inertias between them. Sets welded to the ground (joint 0) do not move and are left alone.
+    """
+    shared = pin.Model(model)
+    neighbours: dict[int, list[tuple[int, pin.SE3]]] = {}
+    for fa, fb in welds:
+        A, B = model.frames[fa], model.frames[fb]
+        if A.parentJoint == B.parentJoint:
+            continue
+        a_M_b = A.placement * B.placement.inverse()
+        neighbours.setdefault(A.parentJoint, []).append((B.parentJoint, a_M_b))
+        neighbours.setdefault(B.parentJoint, []).append((A.parentJoint, a_M_b.inverse()))
+    seen: set[int] = set()
+    for start in sorted(neighbours):
+        if start in seen:
+            continue
+        placement = {start: pin.SE3.Identity()}  # ^{start}M_j for every member j, breadth first
+        queue = [start]
+        while queue:
+            j = queue.pop(0)
+            for k, j_M_k in neighbours[j]:
+                if k not in placement:
+                    placement[k] = placement[j] * j_M_k
+                    queue.append(k)
+        seen.update(placement)
+        if 0 in placement:
+            continue
+        total = sum((placement[j].act(model.inertias[j]).toDynamicParameters() for j in placement),
+                    np.zeros(10))
+        share = pin.Inertia.FromDynamicParameters(total / len(placement))
+        for j, s_M_j in placement.items():
+            shared.inertias[j] = s_M_j.actInv(share)
+    return shared
+
+
+@functools.lru_cache(maxsize=32)
+def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidConstraintModel, bool]:
+    """(model, constraint models, whether the welded inertia was shared) for ``pin.constraintDynamics``.
+
+    The KKT factorisation of ``pin.constraintDynamics`` pivots on the tree's joint-space inertia from
+    the leaves up, so a joint whose subtree carries no inertia (a massless leaf at a weld: I.Ca.Ro.'s
+    legs 2 and 3) makes it return NaN (Pinocchio 4.1). Only then is the inertia of welded bodies shared
+    (:func:`_share_welded_inertia`, exact); a joint whose subtree still has none raises.
+    """
+    model, source = tree.model, tree.description.source
+    inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
+    remedied = bool(inert)
+    if inert:
+        welds = [(fa, fb) for fa, fb, n in tree.closure_frames if n == 6]
+        model = _share_welded_inertia(model, welds)
+        inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
+        if inert:
+            raise ClosureError(f"{source}: joint {model.names[inert[0]]!r} moves no inertia (its subtree is "
+                               "massless) and no weld joins it to a body with inertia; pin.constraintDynamics "
+                               "cannot factorise the tree")
+    gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)
+    cmodels = pin.StdVec_RigidConstraintModel()
+    for (fa, fb, n), c in zip(tree.closure_frames, tree.description.closures):
+        A, B = model.frames[fa], model.frames[fb]
+        kind = pin.ContactType.CONTACT_6D if n == 6 else pin.ContactType.CONTACT_3D
+        cm = pin.RigidConstraintModel(kind, model, A.parentJoint, A.placement, B.parentJoint, B.placement,
+                                      pin.ReferenceFrame.LOCAL)
+        cm.name = f"{c.frame_a}={c.frame_b}"
+        cm.setBaumgarteCorrectorParameters(gains)
+        cmodels.append(cm)
+    return model, cmodels, remedied
+
+
+class _ConstraintDynamics:
+    """``pin.constraintDynamics`` on the tree's forward model (:func:`_forward_model`), with its buffers."""
+
+    def __init__(self, tree: PinocchioTree) -> None:
+        self.model, self.cmodels, _ = _forward_model(tree)
+        self.data = self.model.createData()
+        self.cdatas = pin.StdVec_RigidConstraintData()
+        for cm in self.cmodels:
+            self.cdatas.append(cm.createData())
+        pin.initConstraintDynamics(self.model, self.data, self.cmodels, self.cdatas)
+        self.settings = pin.ProximalSettings(PROXIMAL_ACCURACY, PROXIMAL_MU, PROXIMAL_MAX_ITER)
+        self.source = tree.description.source
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, where: str) -> np.ndarray:
+        """v̇ (nv,) at (q, v) under τ, all in Pinocchio's order; ClosureError if not finite."""
+        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cmodels, self.cdatas, self.settings)
+        if not np.all(np.isfinite(a)):
+            raise ClosureError(f"{self.source}: {where}: pin.constraintDynamics returned non-finite accelerations")
+        return np.array(a)
+
+
+def native_acceleration(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """One call of Pinocchio's closed-loop forward dynamics (the stage of :func:`native_forward`): v̇ (nv,)
+    at (q, v) under the generalised forces τ (nv,), all in the description's order."""
+    solve = _ConstraintDynamics(tree)
+    p = tree.to_pinocchio
+    return tree.from_pinocchio(solve(p(np.asarray(q, dtype=float)), p(np.asarray(v, dtype=float)),
+                                     p(np.asarray(tau, dtype=float)), "native_acceleration"))
+
+
+def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: GeneralisedForce, dt: float,
+                   duration: float) -> NativeRun:
+    r"""Pinocchio's own closed-loop forward path: RK4 at dt on (q, v) with ``pin.constraintDynamics``.
+
+    Each stage solves the tree's KKT system with the closures (``FACTS.native_forward``): :math:`M \dot v
+    + b = \tau + J^\top\lambda`, :math:`J \dot v = -\gamma - K_d J v - K_p e`, e the constraints' placement
+    errors (Baumgarte, :data:`.loader.BAUMGARTE_OMEGA`), with the proximal settings
+    :data:`PROXIMAL_ACCURACY`, :data:`PROXIMAL_MU`, :data:`PROXIMAL_MAX_ITER`. If a joint's subtree is
+    massless the welded bodies' inertia is shared first (:func:`_forward_model`, exact).
+
+    Args:
+        q0, v0: the initial state (nv,), description order; assembled (r = 0, J_c v0 = 0) for a
+            meaningful run.
+        tau_of_t: t (s) -> generalised forces on the tree's joints (nv,), description order.
+        dt, duration: s.
+
+    Returns:
+        t (K,), q, v (K, nv) in the description's order, K = round(duration / dt) + 1.
+
+    Raises:
+        ClosureError: a non-finite acceleration (names the step), or a tree Pinocchio cannot factorise.
+    """
+    solve = _ConstraintDynamics(tree)
+    to_pin, nv = tree.to_pinocchio, tree.model.nv
+
+    def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
+        tau = np.asarray(tau_of_t(t), dtype=float).reshape(-1)
+        if tau.shape != (nv,):
+            raise ClosureError(f"tau_of_t at step {k}: expected {nv} generalised forces, got shape {tau.shape}")
+        return solve(q, v, to_pin(tau), f"step {k}")
+
+    steps = int(round(duration / dt))
+    out_q, out_v = np.empty((steps + 1, nv)), np.empty((steps + 1, nv))
+    q, v = to_pin(np.array(q0, dtype=float)), to_pin(np.array(v0, dtype=float))
+    for k in range(steps + 1):
+        out_q[k], out_v[k] = q, v
+        if k == steps:
+            break
+        t = k * dt  # RK4 on (q, v): one-dof joints, nq == nv, so the configuration is Euclidean
+        a1 = accel(t, q, v, k)
+        v2 = v + 0.5 * dt * a1
+        a2 = accel(t + 0.5 * dt, q + 0.5 * dt * v, v2, k)
+        v3 = v + 0.5 * dt * a2
+        a3 = accel(t + 0.5 * dt, q + 0.5 * dt * v2, v3, k)
+        v4 = v + dt * a3
+        a4 = accel(t + dt, q + dt * v3, v4, k)
+        q = q + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v = v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    if not tree._identity:
+        out_q, out_v = out_q[:, tree.index], out_v[:, tree.index]
+    return NativeRun(np.arange(steps + 1) * dt, out_q, out_v)
+
+
+__all__ = ["FACTS", "PROXIMAL_ACCURACY", "PROXIMAL_MAX_ITER", "PROXIMAL_MU", "PinocchioTree",
+           "REGRESSOR_PARAMETERS", "joint_torque_regressor", "load_tree", "native_acceleration",
+           "native_forward", "native_inverse_dynamics", "regressor_bodies"]

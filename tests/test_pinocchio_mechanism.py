@@ -1,0 +1,423 @@
+"""The Pinocchio tree of any closed-chain robot (icaro.multibody.pinocchio.mechanism): the closure rows
+against finite differences, the drift, the dynamics identities, the joint-order mapping, the
+regressor, and Pinocchio's own closed-loop forward path, on I.Ca.Ro. and on a planar four-bar
+closed by a point contact (3d) written below.
+
+Finite-difference tolerances: central differences with step h = 1e-6 have a truncation error of
+order h² |f'''| ~ 1e-12 and a round-off of order eps |f| / h ~ 1e-10 on quantities of order 1, so
+1e-8 (absolute, on Jacobian entries of order 0.1 to 1) leaves a margin of 100 and still catches a
+wrong column or sign (errors of order 0.1).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import icaro.multibody.pinocchio as pm
+from icaro.errors import ClosureError, DescriptionError
+from icaro.multibody.description import describe, load_description
+from icaro.multibody.pinocchio import mechanism as mm
+from icaro.multibody.tree import EngineFacts, NativeRun, TreeModel
+from tests.helpers import random_states
+
+H = 1e-6
+FD_ATOL = 1e-8
+
+# --- a planar four-bar in a tilted plane, closed by a point contact --------------------------------
+# Ground pivots O (crank) and B (rocker) at distance D; crank L1, coupler L2, rocker L3; every axis is
+# the plane's normal, the plane turned by TILT (roll, pitch, yaw) so that no constraint row is zero:
+# the 3d contact gives 3 rows of rank 2 (a redundant row that is not trivially zero).
+L1, L2, L3, D = 0.1, 0.35, 0.25, 0.3
+TILT = (0.3, 0.2, 0.1)
+MASSES = {"crank": 0.5, "coupler": 0.8, "rocker": 0.6}
+LENGTHS = {"crank": L1, "coupler": L2, "rocker": L3}
+
+
+def _link(name: str, mass: float | None = None) -> str:
+    if mass is None:
+        return f'<link name="{name}"/>'
+    length = LENGTHS[name]
+    rod = mass * length**2 / 12
+    return (f'<link name="{name}"><inertial><origin xyz="{length / 2} 0 0" rpy="0 0 0"/><mass value="{mass}"/>'
+            f'<inertia ixx="1e-4" ixy="0" ixz="0" iyy="{rod}" iyz="0" izz="{rod}"/></inertial></link>')
+
+
+def _joint(name: str, jtype: str, parent: str, child: str, xyz: str, rpy: str = "0 0 0") -> str:
+    axis = '<axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/>' if jtype == "revolute" else ""
+    return (f'<joint name="{name}" type="{jtype}"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}" rpy="{rpy}"/>{axis}</joint>')
+
+
+def _tilt() -> np.ndarray:
+    return pin.rpy.rpyToMatrix(*TILT)
+
+
+ORDER = ("rocker_joint", "crank_joint", "coupler_joint")
+"""The order the four-bar's URDF lists its joints in: not depth-first (Pinocchio's is crank, coupler,
+rocker), and a cycle, so that a map confused with its inverse shows."""
+
+
+def fourbar_urdf(order: tuple[str, ...] = ORDER, masses: dict[str, float] = MASSES) -> str:
+    """The four-bar's URDF, its three joints written in ``order``."""
+    rpy = " ".join(repr(x) for x in TILT)
+    pivot = " ".join(repr(float(x)) for x in _tilt() @ np.array([D, 0.0, 0.0]))
+    joints = {"crank_joint": _joint("crank_joint", "revolute", "ground", "crank", "0 0 0", rpy),
+              "rocker_joint": _joint("rocker_joint", "revolute", "ground", "rocker", pivot, rpy),
+              "coupler_joint": _joint("coupler_joint", "revolute", "crank", "coupler", f"{L1} 0 0")}
+    parts = (['<robot name="fourbar">', _link("ground")] + [_link(n, masses.get(n)) for n in MASSES]
+             + [_link("coupler_tip"), _link("rocker_tip")] + [joints[n] for n in order]
+             + [_joint("coupler_tip_joint", "fixed", "coupler", "coupler_tip", f"{L2} 0 0"),
+                _joint("rocker_tip_joint", "fixed", "rocker", "rocker_tip", f"{L3} 0 0"), "</robot>"])
+    return "\n".join(parts)
+
+
+FOURBAR_SIDECAR = "closed_loop: [['coupler_tip', 'rocker_tip']]\ntype: ['3d']\nname_mot: ['crank_joint']\n"
+
+
+def fourbar_assembled(theta: float, order: tuple[str, ...] = ORDER) -> np.ndarray:
+    """The joint angles in ``order`` closing the loop at crank angle theta (test data: the two
+    circles' intersection in the plane; an angle φ about the plane's normal turns x to (cos φ, sin φ)
+    in the plane's coordinates (x, -z))."""
+    A = np.array([L1 * math.cos(theta), L1 * math.sin(theta)])
+    B = np.array([D, 0.0])
+    d = float(np.linalg.norm(B - A))
+    x = (L2**2 - L3**2 + d**2) / (2 * d)
+    u = (B - A) / d
+    C = A + x * u + math.sqrt(L2**2 - x**2) * np.array([-u[1], u[0]])
+    angles = {"crank_joint": theta, "rocker_joint": math.atan2(C[1] - B[1], C[0] - B[0]),
+              "coupler_joint": math.atan2(C[1] - A[1], C[0] - A[0]) - theta}
+    return np.array([angles[n] for n in order])
+
+
+@pytest.fixture(scope="module")
+def fourbar() -> mm.PinocchioTree:
+    return mm.load_tree(describe(fourbar_urdf(), FOURBAR_SIDECAR))
+
+
+@pytest.fixture(scope="module")
+def icaro_tree(params) -> mm.PinocchioTree:
+    """I.Ca.Ro. from its URDF and sidecar, with the parameter set's gravity (the robot's frame is tilted:
+    gravity is not along -z there)."""
+    return mm.load_tree(load_description("urdf/icaro.urdf", gravity=params.gravity))
+
+
+@pytest.fixture(scope="module")
+def icaro_states(params):
+    """Assembled I.Ca.Ro. states from the existing engine (URDF order; test data only)."""
+    qa, qd, qdd = random_states(params, 4, seed=7, accel=4.0)
+    return pm.joint_state(params, qa, qd, qdd)
+
+
+def _fourbar_state(tree, theta=0.7, speed=2.0):
+    q = fourbar_assembled(theta)
+    _, J = tree.closure(q)
+    v = speed * np.linalg.svd(J)[2][-1]  # J_c v = 0
+    return q, v
+
+
+def _fd_jacobian(f, q):
+    return np.stack([(f(q + H * e) - f(q - H * e)) / (2 * H) for e in np.eye(len(q))], axis=1)
+
+
+def _position_rows(tree) -> np.ndarray:
+    rows, i = [], 0
+    for c in tree.description.closures:
+        rows += list(range(i, i + 3))
+        i += c.rows
+    return np.array(rows)
+
+
+# --- the protocol ----------------------------------------------------------------------------------
+
+def test_tree_is_a_tree_model_and_cached(fourbar):
+    methods = [n for n in vars(TreeModel) if not n.startswith("_") and callable(getattr(TreeModel, n))]
+    assert len(methods) == 7 and all(callable(getattr(fourbar, n)) for n in methods)
+    assert fourbar.engine == "pinocchio" and fourbar.description.name == "fourbar"
+    assert mm.load_tree(fourbar.description) is fourbar
+    assert isinstance(mm.FACTS, EngineFacts) and mm.FACTS.display == "Pinocchio"
+    assert fourbar.model.nv == 3 and fourbar.rows == 3
+
+
+def test_outputs_are_fresh_arrays(icaro_tree, icaro_states):
+    """The tree reuses one pin.Data: what it returns must not be overwritten by the next call."""
+    q0, q1, v = icaro_states.q[0], icaro_states.q[1], icaro_states.v[0]
+    r0, J0 = icaro_tree.closure(q0)
+    g0, tau0, M0 = icaro_tree.drift(q0, v), icaro_tree.inverse_dynamics(q0, v, v), icaro_tree.mass_matrix(q0)
+    keep = [x.copy() for x in (r0, J0, g0, tau0, M0)]
+    icaro_tree.closure(q1), icaro_tree.drift(q1, 2 * v), icaro_tree.inverse_dynamics(q1, v, 2 * v)
+    icaro_tree.mass_matrix(q1)
+    for a, b in zip((r0, J0, g0, tau0, M0), keep):
+        np.testing.assert_array_equal(a, b)
+
+
+# --- the joint order -------------------------------------------------------------------------------
+
+def test_joint_order_is_the_description_s_not_pinocchio_s(fourbar):
+    """The URDF lists rocker, crank, coupler; Pinocchio numbers depth-first (crank, coupler, rocker).
+    Checked against closed forms that do not go through Pinocchio: the coupler's origin is the
+    crank's tip, and the rocker's own entry of M is its inertia about its pivot, m L²/3."""
+    assert fourbar.description.joint_names == ORDER
+    assert [fourbar.model.names[j] for j in range(1, 4)] == ["crank_joint", "coupler_joint", "rocker_joint"]
+    q = np.array([-1.1, 0.4, 2.0])  # rocker, crank, coupler
+    p = fourbar.frame_positions(q, ["coupler"])[0]
+    np.testing.assert_allclose(p, _tilt() @ (L1 * np.array([math.cos(0.4), 0.0, -math.sin(0.4)])), atol=1e-15)
+    M = fourbar.mass_matrix(q)
+    assert M[0, 0] == pytest.approx(MASSES["rocker"] * L3**2 / 3, rel=1e-12)
+    assert M[0, 1] == M[1, 0] == M[0, 2] == 0.0  # the rocker's branch is apart from the crank's
+    assert M[1, 2] != 0.0
+
+
+def test_joint_order_mapping_matches_a_depth_first_twin(fourbar):
+    """The same robot written depth-first: every output agrees by joint name."""
+    twin = mm.load_tree(describe(fourbar_urdf(("crank_joint", "coupler_joint", "rocker_joint")), FOURBAR_SIDECAR))
+    assert set(fourbar.index) == {0, 1, 2} and not np.array_equal(fourbar.index, fourbar.inverse_index)
+    assert np.array_equal(twin.index, np.arange(3)) and not np.array_equal(fourbar.index, np.arange(3))
+    perm = [fourbar.description.joint_names.index(n) for n in twin.description.joint_names]  # twin k <- ours
+    rng = np.random.default_rng(3)
+    q, v, a = rng.normal(size=(3, 3))
+    qt, vt, at = q[perm], v[perm], a[perm]
+    r, J = fourbar.closure(q)
+    rt, Jt = twin.closure(qt)
+    np.testing.assert_array_equal(r, rt)
+    np.testing.assert_array_equal(J[:, perm], Jt)
+    np.testing.assert_array_equal(fourbar.drift(q, v), twin.drift(qt, vt))
+    np.testing.assert_array_equal(fourbar.inverse_dynamics(q, v, a)[perm], twin.inverse_dynamics(qt, vt, at))
+    np.testing.assert_array_equal(fourbar.mass_matrix(q)[np.ix_(perm, perm)], twin.mass_matrix(qt))
+    np.testing.assert_array_equal(fourbar.bias(q, v)[perm], twin.bias(qt, vt))
+    assert fourbar.potential_energy(q) == twin.potential_energy(qt)
+    Y, Yt = mm.joint_torque_regressor(fourbar, q, v, a), mm.joint_torque_regressor(twin, qt, vt, at)
+    cols = np.concatenate([np.arange(10 * k, 10 * k + 10) for k in perm])
+    np.testing.assert_array_equal(Y[np.ix_(perm, cols)], Yt)
+    assert [mm.regressor_bodies(fourbar)[k] for k in perm] == list(mm.regressor_bodies(twin))
+
+
+# --- closure rows ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("robot", ["fourbar", "icaro"])
+def test_position_rows_are_the_derivative_of_r_everywhere(robot, fourbar, icaro_tree, icaro_states):
+    tree = fourbar if robot == "fourbar" else icaro_tree
+    base = fourbar_assembled(0.7) if robot == "fourbar" else icaro_states.q[0]
+    q = base + 0.2 * np.random.default_rng(5).normal(size=base.shape)  # off the closed loops
+    r, J = tree.closure(q)
+    assert np.max(np.abs(r)) > 1e-3
+    rows = _position_rows(tree)
+    fd = _fd_jacobian(lambda x: tree.closure(x)[0][rows], q)
+    np.testing.assert_allclose(J[rows], fd, atol=FD_ATOL, rtol=0)
+
+
+def test_position_rows_are_frame_position_differences(fourbar, icaro_tree, icaro_states):
+    for tree, q in ((fourbar, np.array([0.3, -0.5, 1.7])), (icaro_tree, icaro_states.q[1] + 0.05)):
+        r, _ = tree.closure(q)
+        i = 0
+        for c in tree.description.closures:
+            pa, pb = tree.frame_positions(q, [c.frame_a, c.frame_b])
+            np.testing.assert_array_equal(r[i:i + 3], pb - pa)
+            i += c.rows
+
+
+def test_orientation_rows_at_an_assembled_configuration(icaro_tree, icaro_states):
+    """I.Ca.Ro.'s welds: all 12 rows of J_c are dr/dq where the loops are closed (r = 0)."""
+    for q in icaro_states.q[:2]:
+        r, J = icaro_tree.closure(q)
+        assert np.max(np.abs(r)) < 1e-12
+        np.testing.assert_allclose(J, _fd_jacobian(lambda x: icaro_tree.closure(x)[0], q), atol=FD_ATOL, rtol=0)
+
+
+def test_orientation_rows_are_world_aligned(icaro_tree, icaro_states):
+    """The orientation rows are R_a log3(R_a^T R_b), a rotation vector in world axes: R_b = exp(w) R_a."""
+    q = icaro_states.q[2] + 0.03
+    r, _ = icaro_tree.closure(q)
+    model, data = icaro_tree.model, icaro_tree.model.createData()
+    pin.framesForwardKinematics(model, data, icaro_tree.to_pinocchio(q))
+    for k, (fa, fb, n) in enumerate(icaro_tree.closure_frames):
+        Ra, Rb = data.oMf[fa].rotation, data.oMf[fb].rotation
+        w = r[6 * k + 3:6 * k + 6]
+        np.testing.assert_allclose(pin.exp3(w) @ Ra, Rb, atol=1e-14)  # R_b = exp([w]) R_a: w is in world axes
+
+
+def test_closure_at_assembled_icaro_is_zero(icaro_tree, icaro_states):
+    for q in icaro_states.q:
+        r, J = icaro_tree.closure(q)
+        assert np.max(np.abs(r)) < 1e-12
+        assert np.linalg.matrix_rank(J) == 12
+
+
+def test_fourbar_assembled_and_redundant(fourbar):
+    r, J = fourbar.closure(fourbar_assembled(1.2))
+    assert np.max(np.abs(r)) < 1e-15
+    assert np.linalg.matrix_rank(J) == 2 and np.min(np.max(np.abs(J), axis=1)) > 0.05  # no row is zero
+
+
+# --- drift -----------------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("robot", ["fourbar", "icaro"])
+def test_drift_is_the_derivative_of_jc_along_v(robot, fourbar, icaro_tree, icaro_states):
+    """γ = J̇_c v exactly (not only on the closed loops): (J_c(q + h v) − J_c(q − h v)) v / 2h."""
+    tree = fourbar if robot == "fourbar" else icaro_tree
+    rng = np.random.default_rng(11)
+    base = fourbar_assembled(0.7) if robot == "fourbar" else icaro_states.q[0]
+    for q in (base, base + 0.1 * rng.normal(size=base.shape)):
+        v = rng.normal(size=base.shape)
+        fd = (tree.closure(q + H * v)[1] - tree.closure(q - H * v)[1]) @ v / (2 * H)
+        np.testing.assert_allclose(tree.drift(q, v), fd, atol=FD_ATOL, rtol=0)
+
+
+def test_drift_closes_the_acceleration(icaro_tree, icaro_states):
+    """On the closed loops J_c a + γ = 0 for the existing engine's (v, a) (its own drift, LOCAL)."""
+    for q, v, a in zip(icaro_states.q, icaro_states.v, icaro_states.a):
+        _, J = icaro_tree.closure(q)
+        np.testing.assert_allclose(J @ v, 0.0, atol=1e-12)
+        np.testing.assert_allclose(J @ a + icaro_tree.drift(q, v), 0.0, atol=1e-10)
+
+
+# --- tree dynamics ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("robot", ["fourbar", "icaro"])
+def test_dynamics_identities(robot, fourbar, icaro_tree, icaro_states):
+    """rnea = M a + b; M symmetric positive (semi)definite; ∂U/∂q = b(q, 0) (gravity).
+
+    ∂U/∂q by central differences: U ~ 10 J here, so the round-off is eps U / h ~ 1e-9 N m."""
+    tree = fourbar if robot == "fourbar" else icaro_tree
+    rng = np.random.default_rng(2)
+    nv = tree.description.nv
+    q = (fourbar_assembled(0.7) if robot == "fourbar" else icaro_states.q[3]) + 0.1 * rng.normal(size=nv)
+    v, a = rng.normal(size=(2, nv))
+    M, b = tree.mass_matrix(q), tree.bias(q, v)
+    assert np.array_equal(M, M.T) and np.min(np.linalg.eigvalsh(M)) > -1e-14
+    tau = tree.inverse_dynamics(q, v, a)
+    np.testing.assert_allclose(tau, M @ a + b, atol=1e-12 * np.max(np.abs(tau)))
+    g = tree.bias(q, np.zeros(nv))
+    fd = np.array([(tree.potential_energy(q + H * e) - tree.potential_energy(q - H * e)) / (2 * H)
+                   for e in np.eye(nv)])
+    np.testing.assert_allclose(g, fd, atol=1e-7 * max(1.0, np.max(np.abs(g))))
+    assert np.max(np.abs(g)) > 0.1
+
+
+def test_gravity_comes_from_the_description(fourbar):
+    q = np.array([-1.1, 0.4, 2.0])
+    g = fourbar.bias(q, np.zeros(3))
+    other = mm.load_tree(describe(fourbar_urdf(), FOURBAR_SIDECAR, gravity=(0.0, 0.0, -2 * 9.81)))
+    np.testing.assert_allclose(other.bias(q, np.zeros(3)), 2 * g, rtol=1e-14)
+    flat = mm.load_tree(describe(fourbar_urdf(), FOURBAR_SIDECAR, gravity=(0.0, 0.0, 0.0)))
+    assert np.max(np.abs(flat.bias(q, np.zeros(3)))) == 0.0 and flat.potential_energy(q) == 0.0
+
+
+def test_regressor_reproduces_rnea(fourbar, icaro_tree, icaro_states):
+    for tree, q in ((fourbar, np.array([0.3, -0.5, 1.7])), (icaro_tree, icaro_states.q[0])):
+        nv = tree.description.nv
+        v, a = np.random.default_rng(4).normal(size=(2, nv))
+        Y = mm.joint_torque_regressor(tree, q, v, a)
+        assert Y.shape == (nv, 10 * nv)
+        tau = tree.inverse_dynamics(q, v, a)
+        np.testing.assert_allclose(Y @ tree.dynamic_parameters(), tau, atol=1e-12 * np.max(np.abs(tau)))
+    assert mm.regressor_bodies(fourbar) == ("rocker", "crank", "coupler")
+    assert len(mm.REGRESSOR_PARAMETERS) == 10
+
+
+def test_native_inverse_dynamics_is_the_tree_s_and_not_the_motor_forces(params, icaro_tree, icaro_states):
+    """The finding: pin.rnea on the tree is not I.Ca.Ro.'s motor forces (the loops' forces are left out)."""
+    s, motors = icaro_states, icaro_tree.description.motor_indices
+    tau_closed = pm.inverse_dynamics(params, s.q[:, motors], s.v[:, motors], s.a[:, motors])
+    for k in range(len(s.q)):
+        native = mm.native_inverse_dynamics(icaro_tree, s.q[k], s.v[k], s.a[k])
+        np.testing.assert_array_equal(native, icaro_tree.inverse_dynamics(s.q[k], s.v[k], s.a[k]))
+        assert np.max(np.abs(native[motors] - tau_closed[k])) > 0.05 * np.max(np.abs(tau_closed[k]))
+
+
+def test_pinocchio_parse_failure_is_a_description_error():
+    bad = fourbar_urdf().replace('xyz="0.1 0 0"', 'xyz="0.1 zero 0"')
+    with pytest.raises(DescriptionError, match="Pinocchio cannot build"):
+        mm.load_tree(describe(bad, FOURBAR_SIDECAR))
+
+
+# --- Pinocchio's closed-loop forward path ----------------------------------------------------------
+
+def _kkt_acceleration(tree, q, v, tau):
+    """v̇ of M v̇ + b = τ + J_cᵀλ, J_c v̇ + γ = 0 by a least-squares KKT solve (redundant rows allowed)."""
+    M, b, (_, J), g = tree.mass_matrix(q), tree.bias(q, v), tree.closure(q), tree.drift(q, v)
+    m, n = J.shape
+    K = np.block([[M, J.T], [J, np.zeros((m, m))]])
+    return np.linalg.lstsq(K, np.concatenate([tau - b, -g]), rcond=None)[0][:n]
+
+
+def test_native_acceleration_is_the_exact_constrained_one(fourbar, icaro_tree, icaro_states):
+    """pin.constraintDynamics against a plain KKT solve of this tree: on the four-bar (a redundant row,
+    μ > 0 needed) and on I.Ca.Ro. (whose massless leaves need the welded inertia shared: the KKT solve
+    uses the URDF's own inertia, so this checks that the sharing changes no motion)."""
+    rng = np.random.default_rng(8)
+    cases = [(fourbar,) + _fourbar_state(fourbar)] + [(icaro_tree, q, v) for q, v in zip(icaro_states.q, icaro_states.v)]
+    for tree, q, v in cases:
+        tau = rng.normal(size=len(q)) * 10
+        ref = _kkt_acceleration(tree, q, v, tau)
+        np.testing.assert_allclose(mm.native_acceleration(tree, q, v, tau), ref, atol=1e-11 * np.max(np.abs(ref)))
+    assert mm._forward_model(icaro_tree)[2] and not mm._forward_model(fourbar)[2]
+
+
+def test_redundant_rows_need_mu(fourbar, monkeypatch):
+    """Why PROXIMAL_MU > 0: with μ = 0 the four-bar's KKT matrix is singular (a redundant row) and
+    Pinocchio's answer is NaN or, its pivot being round-off, finite and wrong (seen here: 20 times
+    too large); with μ > 0 it is exact (test above)."""
+    q, v = _fourbar_state(fourbar)
+    ref = _kkt_acceleration(fourbar, q, v, np.zeros(3))
+    monkeypatch.setattr(mm, "PROXIMAL_MU", 0.0)
+    try:
+        a = mm.native_acceleration(fourbar, q, v, np.zeros(3))
+    except ClosureError:
+        return
+    assert np.max(np.abs(a - ref)) > 0.01 * np.max(np.abs(ref))
+
+
+def test_massless_leaves_without_sharing_give_nan(params, icaro_states, monkeypatch):
+    """Why the welded inertia is shared on I.Ca.Ro.: without it pin.constraintDynamics returns NaN."""
+    tree = mm.load_tree(load_description("urdf/icaro.urdf", gravity=params.gravity))  # a new description: a new cache entry
+    monkeypatch.setattr(mm, "_subtree_is_inert", lambda model, j: False)
+    with pytest.raises(ClosureError, match="non-finite"):
+        mm.native_acceleration(tree, icaro_states.q[0], icaro_states.v[0], np.zeros(15))
+
+
+def test_a_massless_subtree_no_weld_can_help_is_refused():
+    tree = mm.load_tree(describe(fourbar_urdf(masses={"crank": 0.5, "coupler": 0.8}), FOURBAR_SIDECAR))
+    with pytest.raises(ClosureError, match="'rocker_joint' moves no inertia"):
+        mm.native_acceleration(tree, fourbar_assembled(0.7), np.zeros(3), np.zeros(3))
+
+
+def test_native_forward_holds_icaro_closed_and_matches_the_existing_engine(params, icaro_tree, icaro_states):
+    """Motor forces held constant for 0.2 s at 1 ms: the loops stay closed (Baumgarte), and the run
+    agrees with the existing I.Ca.Ro. engine's simulate (the same Pinocchio solver and inertia
+    sharing, μ = 0 there: the difference is the proximal iterations' round-off)."""
+    q0 = icaro_states.q[0]
+    motors = icaro_tree.description.motor_indices
+    force = np.array([20.0, -10.0, 60.0])
+    tau = np.zeros(15)
+    tau[motors] = force
+    v0 = np.zeros(15)
+    run = mm.native_forward(icaro_tree, q0, v0, lambda t: tau, 1e-3, 0.2)
+    assert isinstance(run, NativeRun) and run.q.shape == (201, 15) and run.t[-1] == pytest.approx(0.2)
+    residual = max(np.max(np.abs(icaro_tree.closure(q)[0])) for q in run.q)
+    assert residual < 1e-9
+    assert np.max(np.abs(run.q[-1, motors] - q0[motors])) > 1e-3  # it moved
+    ref = pm.simulate(params, q0[motors], v0[motors], lambda t, qa, qda: force, 1e-3, 0.2)
+    np.testing.assert_allclose(run.q, ref.q, atol=1e-10)
+    np.testing.assert_allclose(run.v, ref.v, atol=1e-9)
+
+
+def test_native_forward_holds_the_fourbar_closed_and_keeps_energy(fourbar):
+    """No force, gravity only, 0.5 s at 1 ms: the contact holds and T + U stays constant (RK4's error)."""
+    q0, v0 = _fourbar_state(fourbar, speed=3.0)
+    run = mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(3), 1e-3, 0.5)
+    assert run.q.shape == (501, 3)
+    assert max(np.max(np.abs(fourbar.closure(q)[0])) for q in run.q) < 1e-9
+    energy = [0.5 * v @ fourbar.mass_matrix(q) @ v + fourbar.potential_energy(q) for q, v in zip(run.q, run.v)]
+    kinetic = 0.5 * v0 @ fourbar.mass_matrix(q0) @ v0
+    assert np.ptp(energy) < 1e-6 * kinetic
+    assert np.ptp(run.q[:, ORDER.index("crank_joint")]) > 0.5  # the crank turned
+
+
+def test_native_forward_refuses_a_wrong_force(fourbar):
+    q0, v0 = _fourbar_state(fourbar)
+    with pytest.raises(ClosureError, match="step 0: expected 3 generalised forces"):
+        mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
