@@ -63,8 +63,21 @@ def engine(name: str) -> Engine:
     return module  # type: ignore[return-value]
 
 
+def __getattr__(name: str):
+    # The mechanism loader (any closed-chain robot) needs scipy: imported on first use only.
+    if name in ("load_mechanism", "Mechanism", "load_description", "RobotDescription"):
+        from . import description, mechanism
+
+        return getattr(mechanism, name, None) or getattr(description, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 __all__ = [
     "ENGINES",
+    "Mechanism",
+    "RobotDescription",
+    "load_description",
+    "load_mechanism",
     "REFERENCE_ENGINE",
     "Engine",
     "EngineError",

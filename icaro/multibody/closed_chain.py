@@ -1,0 +1,519 @@
+r"""The closed-chain algebra, written once: every engine calls it with its own primitives.
+
+An engine supplies a :class:`~.tree.TreeModel` of the robot's spanning tree (its own closure
+residual r(q), constraint Jacobian J_c, drift γ = J̇_c v, tree inverse dynamics, mass matrix,
+bias, potential energy); this module closes the loops and solves the constrained dynamics with
+nothing else. Joint vectors are in the description's joint order (nq = nv, one coordinate per joint).
+
+**Structure** (:func:`analyse`, at an assembled configuration). The m closure rows need not be
+independent (a planar loop closed by a weld: 6 rows of rank 3). Pivoted QR of J_cᵀ keeps
+``rank`` independent rows J_r; the others are redundant. The motors are independent coordinates
+by definition; pivoted QR on the passive block of J_r picks the ``rank`` best-conditioned passive
+joints as the dependent ones, and the passive joints left over are idle mobilities (a rod spinning
+about its own axis): the independent coordinates are the motors then the idle joints, and
+mobility = nv − rank = their number. The square block :math:`J_d = J_r[:, \mathrm{dependent}]`
+is invertible away from singularities; its condition number measures how close one is.
+
+**Velocities and accelerations** (:func:`complete_velocity`, :func:`complete_acceleration`). With
+the coordinates' rates given, :math:`J_r v = 0` and :math:`J_r \dot v + \gamma_r = 0` fix the
+dependent ones: :math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`,
+:math:`\dot v_d = -J_d^{-1}(J_{r,c}\,\ddot q_c + \gamma_r)`; so :math:`v = N \dot q_c` with
+:math:`N_c = I`, :math:`N_d = -J_d^{-1} J_{r,c}` (:func:`null_basis`), and :math:`J_c N = 0`.
+
+**Inverse dynamics** (:func:`inverse_dynamics`). The tree's equations with the closure forces,
+:math:`\tau_{tree}(q, v, \dot v) = M \dot v + b = S^\top \tau_c + J_c^\top \lambda`, S selecting
+the coordinates. Multiplying by :math:`N^\top` (:math:`N^\top J_c^\top = 0`,
+:math:`N^\top S^\top = I`) eliminates λ: :math:`\tau_c = N^\top \tau_{tree}`, unique whatever the
+redundant rows. The dependent rows give :math:`J_d^\top \lambda_r = \tau_{tree,d}`, hence the
+closure's generalised force :math:`J_c^\top\lambda = J_r^\top \lambda_r` (unique); λ itself is not
+unique when rows are redundant, and the least-norm one is reported
+(:math:`\lambda = (J_c^\top)^+ J_r^\top \lambda_r`). The forces on idle coordinates are what holds
+them still (zero when the idle motion is decoupled from the rest).
+
+**Forward dynamics** (:func:`forward_dynamics`), in the independent coordinates:
+:math:`\dot v = N \ddot q_c + \dot v_0` (:math:`\dot v_0` the acceleration with
+:math:`\ddot q_c = 0`) in the tree's equations, times :math:`N^\top`:
+:math:`(N^\top M N)\,\ddot q_c = \tau_c - N^\top (b + M \dot v_0)`. :math:`N^\top M N` is the
+mechanism's mass matrix; it needs no invertible tree M (massless leaves are fine).
+
+**Assembly** (:func:`assemble`): damped Gauss–Newton (Levenberg–Marquardt) on every free joint,
+projected onto the joint limits, from a given start, with deterministic restarts; and, sample by
+sample along a motion (:func:`close`), Newton on the dependent joints with the coordinates held,
+from the previous sample (continuation). Both use J_c as the residual's Jacobian: exact for the
+position rows, first-order exact for the orientation rows (:mod:`.tree`), so Newton still
+converges quadratically onto r = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Callable, NamedTuple
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import ClosureError
+from .tree import TreeModel
+
+ASSEMBLY_TOLERANCE = 1e-12
+"""Largest admissible |r| component of an assembled configuration (m, rad)."""
+
+ROUND_OFF_FLOOR = 1e-9
+"""|r| (m, rad) below which Newton may also stop once its steps stall at round-off (large robots
+whose coordinates are of order 1 carry residuals of some 1e-14 that no step removes)."""
+
+RANK_TOLERANCE = 1e-9
+"""A pivot of the pivoted QR of J_cᵀ (or of the passive block) counts as zero below this fraction of
+the largest one: the rank-revealing threshold. Structural zeros (a planar loop's out-of-plane
+rows) come out at round-off, 1e-16 of the largest; a genuine row of a near-singular configuration
+stays far above 1e-9 unless the configuration is singular to within 1e-9."""
+
+SINGULAR_CONDITION = 1e8
+"""1-norm condition number ‖J_d‖₁‖J_d⁻¹‖₁ of the dependent block past which a configuration
+counts as singular (forces there are amplified by that factor; eq. 48 at 1e-9 needs it well below
+1e7 to keep round-off honest, so 1e8 is the refusal bound, reported along every motion)."""
+
+MAX_NEWTON = 30
+MAX_LM = 400
+RESTARTS = 12
+
+
+class Structure(NamedTuple):
+    """The structure of the closed chain at a configuration (module docstring).
+
+    Attributes:
+        rows: constraint rows m; rank: rank of J_c.
+        independent_rows, redundant_rows: row indices (sorted).
+        motors: joint indices of the motors, sidecar order; idle: joint indices of the idle
+            mobilities, joint order; coordinates: motors then idle (the independent coordinates);
+            dependent: the other joints, in the order of J_d's columns.
+        condition: 1-norm condition number of J_d at that configuration.
+    """
+
+    rows: int
+    rank: int
+    independent_rows: np.ndarray
+    redundant_rows: np.ndarray
+    motors: np.ndarray
+    idle: np.ndarray
+    coordinates: np.ndarray
+    dependent: np.ndarray
+    condition: float
+
+    @property
+    def nv(self) -> int:
+        return len(self.coordinates) + len(self.dependent)
+
+    @property
+    def mobility(self) -> int:
+        return len(self.coordinates)
+
+
+def _rank(pivots: np.ndarray) -> int:
+    d = np.abs(pivots)
+    if d.size == 0 or d[0] == 0.0:
+        return 0
+    return int(np.count_nonzero(d > RANK_TOLERANCE * d[0]))
+
+
+def _condition(Jd: np.ndarray, Jd_inv: np.ndarray) -> float:
+    if Jd.size == 0:
+        return 1.0
+    return float(np.abs(Jd).sum(axis=0).max() * np.abs(Jd_inv).sum(axis=0).max())
+
+
+def analyse(J_c: np.ndarray, motors: np.ndarray, *, nv: int, idle: np.ndarray | None = None) -> Structure:
+    """The :class:`Structure` of J_c (m, nv) at an assembled configuration.
+
+    Args:
+        motors: joint indices of the motors.
+        idle: joint indices the user names as the idle coordinates (default: chosen by pivoted QR).
+
+    Raises:
+        ClosureError: the motors are not independent (the closures fix a combination of them),
+            or the named idle joints leave the dependent block singular.
+    """
+    J_c = np.asarray(J_c, dtype=float).reshape(-1, nv)
+    motors = np.asarray(motors, dtype=int)
+    m = J_c.shape[0]
+    if m:
+        _, R, perm = scipy.linalg.qr(J_c.T, mode="economic", pivoting=True)
+        rank = _rank(np.diag(R))
+        independent, redundant = np.sort(perm[:rank]), np.sort(perm[rank:])
+    else:
+        rank, independent, redundant = 0, np.zeros(0, int), np.zeros(0, int)
+    Jr = J_c[independent]
+    passive = np.array([j for j in range(nv) if j not in set(motors.tolist())], dtype=int)
+    if idle is not None:
+        idle = np.sort(np.asarray(idle, dtype=int))
+        dependent = np.array([j for j in passive if j not in set(idle.tolist())], dtype=int)
+        if len(dependent) != rank:
+            raise ClosureError(f"{len(idle)} idle coordinates named; the closures leave {len(passive) - rank} "
+                               f"(mobility {nv - rank}, {len(motors)} motors)")
+    elif rank:
+        _, Rp, permp = scipy.linalg.qr(Jr[:, passive], mode="economic", pivoting=True)
+        if _rank(np.diag(Rp)) < rank or Rp.shape[0] < rank:
+            raise ClosureError(f"the motors are not independent coordinates: the closures fix a combination of "
+                               f"them (rank of J_c {rank}, of its passive block {_rank(np.diag(Rp))})")
+        dependent = passive[np.sort(permp[:rank])]
+        idle = np.array([j for j in passive if j not in set(dependent.tolist())], dtype=int)
+    else:
+        dependent, idle = np.zeros(0, int), passive
+    Jd = Jr[:, dependent]
+    try:
+        Jd_inv = np.linalg.inv(Jd) if rank else Jd.T
+    except np.linalg.LinAlgError:
+        raise ClosureError("the dependent block of J_c is singular here (the named idle joints, or a singular "
+                           "configuration)") from None
+    return Structure(m, rank, independent, redundant, motors, idle, np.concatenate([motors, idle]).astype(int),
+                     dependent, _condition(Jd, Jd_inv))
+
+
+def assemble(tree: TreeModel, q0: np.ndarray, *, held: np.ndarray | None = None, lower: np.ndarray | None = None,
+             upper: np.ndarray | None = None, tolerance: float = ASSEMBLY_TOLERANCE,
+             restarts: int = RESTARTS) -> tuple[np.ndarray, float]:
+    r"""A configuration with r(q) = 0 near ``q0``: Levenberg–Marquardt on the joints not ``held``.
+
+    Each step solves :math:`(J_f^\top J_f + \mu I)\,\delta = -J_f^\top r` on the free joints f,
+    projects q + δ onto [lower, upper] (NaN or None: no limit) and is kept if it lowers |r|²
+    (then μ /= 3, else μ *= 4). A run that stalls restarts from the start perturbed by a seeded,
+    growing random offset (``restarts`` times); the best configuration found is returned with its
+    max |r|, converged or not (the caller decides; :func:`icaro.multibody.mechanism.load_mechanism`
+    refuses one above ``tolerance``).
+    """
+    nv = len(q0)
+    lo = np.full(nv, -np.inf) if lower is None else np.where(np.isnan(lower), -np.inf, lower)
+    hi = np.full(nv, np.inf) if upper is None else np.where(np.isnan(upper), np.inf, upper)
+    free = np.ones(nv, bool)
+    if held is not None:
+        free[np.asarray(held, dtype=int)] = False
+    rng = np.random.default_rng(0)
+    span = np.where(np.isfinite(hi - lo), hi - lo, 2 * math.pi)
+    best_q, best_err = np.clip(np.asarray(q0, float), lo, hi), math.inf
+    for attempt in range(restarts + 1):
+        start = np.asarray(q0, float).copy()
+        if attempt:
+            start[free] += rng.uniform(-0.5, 0.5, free.sum()) * span[free] * min(1.0, attempt / 4)
+        q, err = _levenberg_marquardt(tree, np.clip(start, lo, hi), free, lo, hi, tolerance)
+        if err < best_err:
+            best_q, best_err = q, err
+        if best_err < tolerance:
+            break
+    return best_q, best_err
+
+
+def _levenberg_marquardt(tree: TreeModel, q: np.ndarray, free: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                         tolerance: float) -> tuple[np.ndarray, float]:
+    r, J = tree.closure(q)
+    cost = float(r @ r)
+    mu = 1e-3
+    for _ in range(MAX_LM):
+        err = float(np.max(np.abs(r))) if r.size else 0.0
+        if err < tolerance:
+            return q, err
+        Jf = J[:, free]
+        H = Jf.T @ Jf
+        g = Jf.T @ r
+        try:
+            step = np.linalg.solve(H + mu * np.eye(H.shape[0]) * max(1.0, float(np.max(np.diag(H)))), -g)
+        except np.linalg.LinAlgError:
+            mu *= 4
+            continue
+        trial = q.copy()
+        trial[free] += step
+        np.clip(trial, lo, hi, out=trial)
+        r_t, J_t = tree.closure(trial)
+        cost_t = float(r_t @ r_t) if np.all(np.isfinite(r_t)) else math.inf
+        if cost_t < cost:
+            q, r, J, cost = trial, r_t, J_t, cost_t
+            mu = max(mu / 3, 1e-15)
+        else:
+            mu *= 4
+            if mu > 1e10:
+                break
+    return q, float(np.max(np.abs(r))) if r.size else 0.0
+
+
+def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordinates: np.ndarray, *,
+          index: int = 0, where: str = "") -> tuple[np.ndarray, np.ndarray, float]:
+    r"""(q, J_c, max |r|): the dependent joints closed by Newton with the coordinates held at
+    ``q_coordinates``, from ``q_guess`` (the previous sample along a motion):
+    :math:`\delta q_d = -J_d^{-1} r_r`, until max |r| over every row is below
+    :data:`ASSEMBLY_TOLERANCE` (or below :data:`ROUND_OFF_FLOOR` once steps stall at round-off).
+
+    Raises:
+        ClosureError: naming sample ``index`` (and ``where``, e.g. its time): no convergence in
+            :data:`MAX_NEWTON` steps, or a singular J_d.
+    """
+    q = np.array(q_guess, dtype=float)
+    q[structure.coordinates] = q_coordinates
+    rows, dep = structure.independent_rows, structure.dependent
+    err, last_step = math.inf, math.inf
+    for _ in range(MAX_NEWTON):
+        r, J = tree.closure(q)
+        err = float(np.max(np.abs(r))) if r.size else 0.0
+        if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and last_step < 1e-13 * (1 + np.max(np.abs(q)))):
+            return q, J, err
+        if not dep.size:
+            break
+        try:
+            step = np.linalg.solve(J[np.ix_(rows, dep)], r[rows])
+        except np.linalg.LinAlgError:
+            raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})") from None
+        q[dep] -= step
+        last_step = float(np.max(np.abs(step)))
+        if not np.all(np.isfinite(q)):
+            break
+    raise ClosureError(f"sample {index}{where}: Newton did not close the loops in {MAX_NEWTON} steps "
+                       f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
+
+
+class _Blocks(NamedTuple):
+    """J_c split for one configuration: J_r's coordinate block, J_d⁻¹, the condition number."""
+
+    Jrc: np.ndarray
+    Jd_inv: np.ndarray
+    condition: float
+
+
+def _blocks(J_c: np.ndarray, s: Structure, index: int = 0, where: str = "") -> _Blocks:
+    Jr = J_c[s.independent_rows]
+    Jd = Jr[:, s.dependent]
+    if not s.rank:
+        return _Blocks(Jr[:, s.coordinates], np.zeros((0, 0)), 1.0)
+    try:
+        Jd_inv = np.linalg.inv(Jd)
+    except np.linalg.LinAlgError:
+        raise ClosureError(f"sample {index}{where}: the closure is singular here") from None
+    return _Blocks(Jr[:, s.coordinates], Jd_inv, _condition(Jd, Jd_inv))
+
+
+def null_basis(J_c: np.ndarray, structure: Structure) -> np.ndarray:
+    """N (nv, n_c) with v = N q̇_c and J_c N = 0 (module docstring)."""
+    b = _blocks(J_c, structure)
+    return _null_basis(b, structure)
+
+
+def _null_basis(b: _Blocks, s: Structure) -> np.ndarray:
+    N = np.zeros((s.nv, s.mobility))
+    N[s.coordinates] = np.eye(s.mobility)
+    if s.rank:
+        N[s.dependent] = -(b.Jd_inv @ b.Jrc)
+    return N
+
+
+def complete_velocity(J_c: np.ndarray, structure: Structure, qd_c: np.ndarray) -> np.ndarray:
+    """v (nv,) from the coordinates' rates q̇_c: v_d = −J_d⁻¹ J_{r,c} q̇_c."""
+    return _velocity(_blocks(J_c, structure), structure, qd_c)
+
+
+def _velocity(b: _Blocks, s: Structure, qd_c: np.ndarray) -> np.ndarray:
+    v = np.empty(s.nv)
+    v[s.coordinates] = qd_c
+    if s.rank:
+        v[s.dependent] = -(b.Jd_inv @ (b.Jrc @ qd_c))
+    return v
+
+
+def complete_acceleration(J_c: np.ndarray, gamma: np.ndarray, structure: Structure,
+                          qdd_c: np.ndarray) -> np.ndarray:
+    """v̇ (nv,) from q̈_c and the drift γ: v̇_d = −J_d⁻¹ (J_{r,c} q̈_c + γ_r)."""
+    return _acceleration(_blocks(J_c, structure), gamma, structure, qdd_c)
+
+
+def _acceleration(b: _Blocks, gamma: np.ndarray, s: Structure, qdd_c: np.ndarray) -> np.ndarray:
+    a = np.empty(s.nv)
+    a[s.coordinates] = qdd_c
+    if s.rank:
+        a[s.dependent] = -(b.Jd_inv @ (b.Jrc @ qdd_c + gamma[s.independent_rows]))
+    return a
+
+
+class ClosedMotion(NamedTuple):
+    """A motion of the closed chain, N samples: q, v, a (N, nv) in joint order; residual (N,)
+    max |r| (m, rad); condition (N,) the condition number of J_d at each sample."""
+
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    residual: np.ndarray
+    condition: np.ndarray
+
+
+def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c: np.ndarray, qd_c: np.ndarray,
+                 qdd_c: np.ndarray, *, times: np.ndarray | None = None,
+                 singular_condition: float = SINGULAR_CONDITION) -> ClosedMotion:
+    """Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
+    ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
+
+    Raises:
+        ClosureError: a sample that does not close, or whose condition number exceeds
+            ``singular_condition`` (naming the sample, its time if ``times`` is given, the number).
+    """
+    q_c, qd_c, qdd_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_c, qd_c, qdd_c))
+    n = q_c.shape[0]
+    Q, V, A = np.empty((n, structure.nv)), np.empty((n, structure.nv)), np.empty((n, structure.nv))
+    res, cond = np.empty(n), np.empty(n)
+    q = np.asarray(q_start, dtype=float)
+    for k in range(n):
+        where = "" if times is None else f" (t = {times[k]:.6g} s)"
+        q, J, res[k] = close(tree, structure, q, q_c[k], index=k, where=where)
+        b = _blocks(J, structure, k, where)
+        if not b.condition <= singular_condition:
+            raise ClosureError(f"sample {k}{where}: the closure is near a singularity (condition number "
+                               f"{b.condition:.3g} > {singular_condition:.3g}); try a smaller amplitude")
+        v = _velocity(b, structure, qd_c[k])
+        Q[k], V[k], cond[k] = q, v, b.condition
+        A[k] = _acceleration(b, tree.drift(q, v), structure, qdd_c[k])
+    return ClosedMotion(Q, V, A, res, cond)
+
+
+class Inverse(NamedTuple):
+    """Constrained inverse dynamics along a motion, N samples.
+
+    Attributes:
+        tau: forces on the independent coordinates (N, n_c), motors first (N or N m).
+        jt_lambda: the closures' generalised force J_cᵀλ (N, nv), unique.
+        lam: the closure wrenches of least norm (N, m) (not unique when rows are redundant).
+        tau_tree: the tree's inverse dynamics M v̇ + b (N, nv).
+    """
+
+    tau: np.ndarray
+    jt_lambda: np.ndarray
+    lam: np.ndarray
+    tau_tree: np.ndarray
+
+
+def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion) -> Inverse:
+    """τ_c = Nᵀ τ_tree, J_cᵀλ = J_rᵀ λ_r with J_dᵀ λ_r = τ_tree,d, λ of least norm (module docstring)."""
+    s = structure
+    n = motion.q.shape[0]
+    tau = np.empty((n, s.mobility))
+    jt = np.empty((n, s.nv))
+    lam = np.zeros((n, s.rows))
+    tt = np.empty((n, s.nv))
+    for k in range(n):
+        q, v, a = motion.q[k], motion.v[k], motion.a[k]
+        tt[k] = t_tree = tree.inverse_dynamics(q, v, a)
+        if not s.rank:
+            tau[k], jt[k] = t_tree[s.coordinates], 0.0
+            continue
+        r_unused, J = tree.closure(q)
+        b = _blocks(J, s, k)
+        lam_r = b.Jd_inv.T @ t_tree[s.dependent]
+        tau[k] = t_tree[s.coordinates] - b.Jrc.T @ lam_r
+        jt[k] = J[s.independent_rows].T @ lam_r
+        if len(s.redundant_rows):
+            lam[k] = np.linalg.lstsq(J.T, jt[k], rcond=None)[0]
+        else:
+            lam[k, s.independent_rows] = lam_r
+    return Inverse(tau, jt, lam, tt)
+
+
+def forward_dynamics(tree: TreeModel, structure: Structure, q: np.ndarray, v: np.ndarray,
+                     tau_c: np.ndarray) -> np.ndarray:
+    """q̈_c from (NᵀMN) q̈_c = τ_c − Nᵀ(b + M v̇₀) at assembled states (module docstring); q, v (N, nv)
+    or (nv,), τ_c (N, n_c) or (n_c,); the shape of τ_c.
+
+    Raises:
+        ClosureError: the mechanism's mass matrix NᵀMN is singular (a mobility without inertia).
+    """
+    single = np.ndim(tau_c) == 1
+    q, v, tau_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, v, tau_c))
+    out = np.empty_like(tau_c)
+    for k in range(q.shape[0]):
+        out[k] = _forward_one(tree, structure, q[k], v[k], tau_c[k], k)
+    return out[0] if single else out
+
+
+def _forward_one(tree: TreeModel, s: Structure, q: np.ndarray, v: np.ndarray, tau_c: np.ndarray,
+                 index: int) -> np.ndarray:
+    _, J = tree.closure(q)
+    b = _blocks(J, s, index)
+    N = _null_basis(b, s)
+    a0 = _acceleration(b, tree.drift(q, v), s, np.zeros(s.mobility))
+    M = tree.mass_matrix(q)
+    Mc = N.T @ M @ N
+    rhs = tau_c - N.T @ (tree.bias(q, v) + M @ a0)
+    try:
+        return scipy.linalg.solve(Mc, rhs, assume_a="sym")
+    except (np.linalg.LinAlgError, scipy.linalg.LinAlgError):
+        raise ClosureError(f"sample {index}: the mechanism's mass matrix NᵀMN is singular (a mobility without "
+                           "inertia)") from None
+
+
+class ClosedSimulation(NamedTuple):
+    """A simulated motion, K samples: t (K,) s; q, v (K, nv); tau (K, n_c) the applied coordinate
+    forces; residual (K,) max |r|."""
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    residual: np.ndarray
+
+
+CoordinateForce = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+"""``tau_of_t(t, q_c, qd_c) -> τ_c`` (n_c,)."""
+
+
+def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.ndarray, tau_of_t: CoordinateForce,
+             dt: float, duration: float) -> ClosedSimulation:
+    """Integrate the closed chain in its coordinates by classical RK4 (step dt), the dependent joints
+    closed by :func:`close` at every stage (so the loops never drift open), from the assembled q0.
+    """
+    s = structure
+    steps = int(round(duration / dt))
+    K = steps + 1
+    T, Q, V = np.arange(K) * dt, np.empty((K, s.nv)), np.empty((K, s.nv))
+    F, R = np.empty((K, s.mobility)), np.empty(K)
+    c = s.coordinates
+    state = {"q": np.asarray(q0, dtype=float)}
+
+    def deriv(t: float, x: np.ndarray, xd: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+        q, J, res = close(tree, s, state["q"], x, index=k)
+        state["q"] = q
+        b = _blocks(J, s, k)
+        v = _velocity(b, s, xd)
+        f = np.asarray(tau_of_t(t, x.copy(), xd.copy()), dtype=float)
+        return _forward_one(tree, s, q, v, f, k), f, v, res
+
+    x, xd = np.asarray(q0, float)[c].copy(), np.asarray(qd_c0, float).copy()
+    for k in range(K):
+        t = T[k]
+        a1, f, v, res = deriv(t, x, xd, k)
+        Q[k], V[k], F[k], R[k] = state["q"], v, f, res
+        if k == steps:
+            break
+        q_k = state["q"]
+        a2 = deriv(t + dt / 2, x + xd * dt / 2, xd + a1 * dt / 2, k)[0]
+        a3 = deriv(t + dt / 2, x + (xd + a1 * dt / 2) * dt / 2, xd + a2 * dt / 2, k)[0]
+        a4 = deriv(t + dt, x + (xd + a2 * dt / 2) * dt, xd + a3 * dt, k)[0]
+        x = x + dt * (xd + (a1 + a2 + a3) * dt / 6)
+        xd = xd + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6
+        state["q"] = q_k
+    return ClosedSimulation(T, Q, V, F, R)
+
+
+def kinetic_energy(tree: TreeModel, q: np.ndarray, v: np.ndarray) -> float:
+    """T = ½ vᵀ M(q) v, J."""
+    return 0.5 * float(v @ tree.mass_matrix(q) @ v)
+
+
+def energy_balance(tree: TreeModel, t: np.ndarray, q: np.ndarray, v: np.ndarray, tau_full: np.ndarray) -> float:
+    r"""Relative energy residual of a motion: :math:`\max_t |W(t) - \Delta(T + U)(t)| / \int |P|\,dt`,
+    with the power :math:`P = \tau^\top v` of the generalised forces on the joints (the closure
+    forces do no work: :math:`v^\top J_c^\top \lambda = 0`) integrated by the trapezoid rule, so the
+    residual is of order dt² (the rule's) on an exact motion.
+    """
+    P = np.einsum("ij,ij->i", tau_full, v)
+    W = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * np.diff(t))])
+    E = np.array([kinetic_energy(tree, qk, vk) + tree.potential_energy(qk) for qk, vk in zip(q, v)])
+    scale = float(np.sum(0.5 * (np.abs(P[1:]) + np.abs(P[:-1])) * np.diff(t)))
+    return float(np.max(np.abs(W - (E - E[0]))) / scale) if scale > 0 else 0.0
+
+
+__all__ = ["ASSEMBLY_TOLERANCE", "ClosedMotion", "ClosedSimulation", "CoordinateForce", "Inverse",
+           "RANK_TOLERANCE", "SINGULAR_CONDITION", "Structure", "analyse", "assemble", "close", "close_motion",
+           "complete_acceleration", "complete_velocity", "energy_balance", "forward_dynamics", "inverse_dynamics",
+           "kinetic_energy", "null_basis", "simulate"]

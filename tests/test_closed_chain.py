@@ -1,0 +1,155 @@
+"""The shared closed-chain algebra (icaro.multibody.closed_chain) on an engine-free tree whose
+closure is linear, r = A q - c: every answer has a closed form to hold it against (the engines'
+trees are tested in tests/test_<engine>_mechanism.py, and the algebra on them in tests/test_check.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from icaro.errors import ClosureError
+from icaro.multibody import closed_chain as cc
+
+
+class LinearTree:
+    """A tree of nv joints with r(q) = A q - c, constant M, potential U = 1/2 qᵀ K q + gᵀ q."""
+
+    engine = "linear"
+    description = None
+
+    def __init__(self, A, c, M, K, g):
+        self.A, self.c, self.M, self.K, self.g = A, c, M, K, g
+
+    def closure(self, q):
+        return self.A @ q - self.c, self.A.copy()
+
+    def drift(self, q, v):
+        return np.zeros(self.A.shape[0])
+
+    def inverse_dynamics(self, q, v, a):
+        return self.M @ a + self.bias(q, v)
+
+    def mass_matrix(self, q):
+        return self.M
+
+    def bias(self, q, v):
+        return self.K @ q + self.g
+
+    def potential_energy(self, q):
+        return 0.5 * q @ self.K @ q + self.g @ q
+
+    def frame_positions(self, q, frames):
+        return np.zeros((len(frames), 3))
+
+
+def _tree(seed=0, redundant=True):
+    """6 joints, motors 0 and 1, joint 5 in no closure (idle), 3 independent rows + 1 redundant."""
+    rng = np.random.default_rng(seed)
+    A = np.zeros((4, 6))
+    A[:3, :5] = rng.normal(size=(3, 5))
+    A[3] = A[0] + 2 * A[1] if redundant else 0.0
+    c = A @ rng.normal(size=6)
+    B = rng.normal(size=(6, 6))
+    return LinearTree(A, c, B @ B.T + 6 * np.eye(6), np.diag(rng.uniform(1, 2, 6)), rng.normal(size=6))
+
+
+def test_structure_finds_the_redundant_row_and_the_idle_joint():
+    t = _tree()
+    q, err = cc.assemble(t, np.zeros(6))
+    assert err < cc.ASSEMBLY_TOLERANCE
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    assert (s.rows, s.rank, len(s.redundant_rows)) == (4, 3, 1)
+    assert s.idle.tolist() == [5] and s.coordinates.tolist() == [0, 1, 5]
+    assert sorted(s.dependent.tolist()) == [2, 3, 4] and s.mobility == 3
+
+
+def test_named_idle_coordinates_and_locked_motors():
+    t = _tree()
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6, idle=np.array([5]))
+    assert s.idle.tolist() == [5]
+    with pytest.raises(ClosureError, match="idle coordinates named"):
+        cc.analyse(t.A, np.array([0, 1]), nv=6, idle=np.array([4, 5]))
+    locked = np.zeros((3, 3))
+    locked[:, 0] = 1.0  # every row sees joint 0 only: the closure fixes the motor
+    with pytest.raises(ClosureError, match="motors are not independent"):
+        cc.analyse(locked, np.array([0]), nv=3)
+
+
+def test_inverse_dynamics_is_the_least_squares_solution_of_the_full_system():
+    """[Sᵀ J_cᵀ][τ; λ] = τ_tree, solved by a generic least-squares solver, gives the same τ and J_cᵀλ."""
+    t = _tree()
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    rng = np.random.default_rng(3)
+    qd_c, qdd_c = rng.normal(size=(5, 3)), rng.normal(size=(5, 3))
+    q_c = q[s.coordinates] + 0.1 * rng.normal(size=(5, 3))
+    motion = cc.close_motion(t, s, q, q_c, qd_c, qdd_c)
+    assert np.all(np.abs(t.A @ motion.v.T) < 1e-12) and np.all(np.abs(t.A @ motion.a.T) < 1e-12)
+    inv = cc.inverse_dynamics(t, s, motion)
+    S = np.zeros((3, 6))
+    S[np.arange(3), s.coordinates] = 1.0
+    for k in range(5):
+        tau_tree = t.inverse_dynamics(motion.q[k], motion.v[k], motion.a[k])
+        x = np.linalg.lstsq(np.hstack([S.T, t.A.T]), tau_tree, rcond=None)[0]
+        np.testing.assert_allclose(inv.tau[k], x[:3], atol=1e-12 * np.max(np.abs(tau_tree)))
+        np.testing.assert_allclose(inv.jt_lambda[k], t.A.T @ x[3:], atol=1e-12 * np.max(np.abs(tau_tree)))
+        np.testing.assert_allclose(t.A.T @ inv.lam[k], inv.jt_lambda[k], atol=1e-12 * np.max(np.abs(tau_tree)))
+        # least norm: λ has no component in the null space of J_cᵀ (the redundant combination)
+        null = np.linalg.svd(t.A.T)[2][-1]
+        assert abs(null @ inv.lam[k]) < 1e-12 * np.max(np.abs(inv.lam[k]))
+
+
+def test_forward_dynamics_inverts_inverse_dynamics():
+    t = _tree(1)
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    rng = np.random.default_rng(4)
+    motion = cc.close_motion(t, s, q, q[s.coordinates] + rng.normal(size=(4, 3)) * 0.1, rng.normal(size=(4, 3)),
+                             rng.normal(size=(4, 3)))
+    inv = cc.inverse_dynamics(t, s, motion)
+    qdd = cc.forward_dynamics(t, s, motion.q, motion.v, inv.tau)
+    np.testing.assert_allclose(qdd, motion.a[:, s.coordinates], atol=1e-12)
+
+
+def test_simulation_conserves_energy_to_the_integrators_order():
+    """Free motion (τ_c = 0): T + U constant; RK4's error falls 16-fold when dt halves."""
+    t = _tree(2)
+    t.K = t.K * 60  # natural frequencies of a few rad/s, so RK4's truncation error stands above round-off
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    drifts = []
+    for dt in (0.04, 0.02):
+        sim = cc.simulate(t, s, q, np.array([0.5, -0.3, 0.2]), lambda *_: np.zeros(3), dt, 2.0)
+        E = [cc.kinetic_energy(t, qk, vk) + t.potential_energy(qk) for qk, vk in zip(sim.q, sim.v)]
+        drifts.append(np.max(np.abs(np.array(E) - E[0])))
+        assert np.max(sim.residual) < 1e-9
+    assert drifts[1] < drifts[0] / 12
+
+
+def test_energy_balance_of_a_driven_motion_is_second_order():
+    t = _tree(5)
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    residuals = []
+    for n in (200, 400):
+        time = np.linspace(0, 2, n)
+        w = 2 * np.pi * 0.7
+        q_c = q[s.coordinates] + 0.2 * np.sin(w * time)[:, None] * np.array([1, -1, 0.5])
+        qd_c = 0.2 * w * np.cos(w * time)[:, None] * np.array([1, -1, 0.5])
+        qdd_c = -0.2 * w * w * np.sin(w * time)[:, None] * np.array([1, -1, 0.5])
+        motion = cc.close_motion(t, s, q, q_c, qd_c, qdd_c)
+        inv = cc.inverse_dynamics(t, s, motion)
+        tau_full = np.zeros((n, 6))
+        tau_full[:, s.coordinates] = inv.tau
+        residuals.append(cc.energy_balance(t, time, motion.q, motion.v, tau_full))
+    assert residuals[0] < 1e-3 and 3.5 < residuals[0] / residuals[1] < 4.5
+
+
+def test_a_closure_that_cannot_close_is_refused():
+    t = _tree()
+    t.c = t.c + np.array([0, 0, 0, 1.0])  # the redundant row now contradicts the others
+    q, err = cc.assemble(t, np.zeros(6), restarts=1)
+    assert err > 1e-3
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    with pytest.raises(ClosureError, match="sample 0"):
+        cc.close(t, s, q, q[s.coordinates])
