@@ -331,41 +331,64 @@ def _acceleration(b: _Blocks, gamma: np.ndarray, s: Structure, qdd_c: np.ndarray
 
 class ClosedMotion(NamedTuple):
     """A motion of the closed chain, N samples: q, v, a (N, nv) in joint order; residual (N,)
-    max |r| (m, rad); condition (N,) the condition number of J_d at each sample."""
+    max |r| (m, rad); condition (N,) the condition number of J_d at each sample; jacobian
+    (N, m, nv) J_c at each sample (kept for the inverse dynamics, which needs it again)."""
 
     q: np.ndarray
     v: np.ndarray
     a: np.ndarray
     residual: np.ndarray
     condition: np.ndarray
+    jacobian: np.ndarray
 
 
 def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c: np.ndarray, qd_c: np.ndarray,
                  qdd_c: np.ndarray, *, times: np.ndarray | None = None,
                  singular_condition: float = SINGULAR_CONDITION) -> ClosedMotion:
-    """Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
+    r"""Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
     ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
+
+    Continuation: Newton for sample k+1 starts from sample k moved along the closure's tangent,
+    :math:`q \mathrel{+}= N_k\,\Delta q_c` (:math:`\Delta q_c = q_{c,k+1} - q_{c,k}`), plus the
+    second-order term seen backwards, :math:`(q_{k-1} - q_k - N_k \Delta'_c)\,|\Delta q_c|^2 /
+    |\Delta'_c|^2` (:math:`\Delta'_c = q_{c,k-1} - q_{c,k}`): on a smooth, evenly sampled motion the
+    start is then of order h³ away from the solution. If Newton fails from there, it tries again from
+    sample k itself.
 
     Raises:
         ClosureError: a sample that does not close, or whose condition number exceeds
             ``singular_condition`` (naming the sample, its time if ``times`` is given, the number).
     """
+    s = structure
     q_c, qd_c, qdd_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_c, qd_c, qdd_c))
     n = q_c.shape[0]
-    Q, V, A = np.empty((n, structure.nv)), np.empty((n, structure.nv)), np.empty((n, structure.nv))
-    res, cond = np.empty(n), np.empty(n)
-    q = np.asarray(q_start, dtype=float)
+    Q, V, A = np.empty((n, s.nv)), np.empty((n, s.nv)), np.empty((n, s.nv))
+    res, cond, jac = np.empty(n), np.empty(n), np.empty((n, s.rows, s.nv))
+    guess = np.asarray(q_start, dtype=float).copy()
     for k in range(n):
         where = "" if times is None else f" (t = {times[k]:.6g} s)"
-        q, J, res[k] = close(tree, structure, q, q_c[k], index=k, where=where)
-        b = _blocks(J, structure, k, where)
+        try:
+            q, jac[k], res[k] = close(tree, s, guess, q_c[k], index=k, where=where)
+        except ClosureError:
+            if not k:
+                raise
+            q, jac[k], res[k] = close(tree, s, Q[k - 1], q_c[k], index=k, where=where)
+        b = _blocks(jac[k], s, k, where)
         if not b.condition <= singular_condition:
             raise ClosureError(f"sample {k}{where}: the closure is near a singularity (condition number "
                                f"{b.condition:.3g} > {singular_condition:.3g}); try a smaller amplitude")
-        v = _velocity(b, structure, qd_c[k])
+        v = _velocity(b, s, qd_c[k])
         Q[k], V[k], cond[k] = q, v, b.condition
-        A[k] = _acceleration(b, tree.drift(q, v), structure, qdd_c[k])
-    return ClosedMotion(Q, V, A, res, cond)
+        A[k] = _acceleration(b, tree.drift(q, v), s, qdd_c[k])
+        if k + 1 < n:
+            step = q_c[k + 1] - q_c[k]
+            guess = q + _velocity(b, s, step)
+            if k:  # the curvature seen from sample k back to k-1, scaled to the step ahead
+                back = q_c[k - 1] - q_c[k]
+                nb = float(back @ back)
+                if nb > 0:
+                    guess += (Q[k - 1] - q - _velocity(b, s, back)) * (float(step @ step) / nb)
+    return ClosedMotion(Q, V, A, res, cond, jac)
 
 
 class Inverse(NamedTuple):
@@ -398,7 +421,7 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
         if not s.rank:
             tau[k], jt[k] = t_tree[s.coordinates], 0.0
             continue
-        r_unused, J = tree.closure(q)
+        J = motion.jacobian[k]
         b = _blocks(J, s, k)
         lam_r = b.Jd_inv.T @ t_tree[s.dependent]
         tau[k] = t_tree[s.coordinates] - b.Jrc.T @ lam_r
