@@ -332,7 +332,8 @@ def _acceleration(b: _Blocks, gamma: np.ndarray, s: Structure, qdd_c: np.ndarray
 class ClosedMotion(NamedTuple):
     """A motion of the closed chain, N samples: q, v, a (N, nv) in joint order; residual (N,)
     max |r| (m, rad); condition (N,) the condition number of J_d at each sample; jacobian
-    (N, m, nv) J_c at each sample (kept for the inverse dynamics, which needs it again)."""
+    (N, m, nv) J_c and dependent_inverse (N, rank, rank) J_d⁻¹ at each sample (kept for the
+    inverse dynamics, which needs them again)."""
 
     q: np.ndarray
     v: np.ndarray
@@ -340,10 +341,11 @@ class ClosedMotion(NamedTuple):
     residual: np.ndarray
     condition: np.ndarray
     jacobian: np.ndarray
+    dependent_inverse: np.ndarray
 
 
 def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c: np.ndarray, qd_c: np.ndarray,
-                 qdd_c: np.ndarray, *, times: np.ndarray | None = None,
+                 qdd_c: np.ndarray, *, times: np.ndarray | None = None, guesses: np.ndarray | None = None,
                  singular_condition: float = SINGULAR_CONDITION) -> ClosedMotion:
     r"""Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
     ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
@@ -353,7 +355,8 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     second-order term seen backwards, :math:`(q_{k-1} - q_k - N_k \Delta'_c)\,|\Delta q_c|^2 /
     |\Delta'_c|^2` (:math:`\Delta'_c = q_{c,k-1} - q_{c,k}`): on a smooth, evenly sampled motion the
     start is then of order h³ away from the solution. If Newton fails from there, it tries again from
-    sample k itself.
+    sample k itself. ``guesses`` (N, nv), if given, replaces continuation: Newton starts sample k
+    from ``guesses[k]`` (a robot's own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused).
 
     Raises:
         ClosureError: a sample that does not close, or whose condition number exceeds
@@ -364,13 +367,14 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     n = q_c.shape[0]
     Q, V, A = np.empty((n, s.nv)), np.empty((n, s.nv)), np.empty((n, s.nv))
     res, cond, jac = np.empty(n), np.empty(n), np.empty((n, s.rows, s.nv))
-    guess = np.asarray(q_start, dtype=float).copy()
+    inv = np.empty((n, s.rank, s.rank))
+    guess = np.asarray(q_start if guesses is None else guesses[0], dtype=float).copy()
     for k in range(n):
         where = "" if times is None else f" (t = {times[k]:.6g} s)"
         try:
             q, jac[k], res[k] = close(tree, s, guess, q_c[k], index=k, where=where)
         except ClosureError:
-            if not k:
+            if not k or guesses is not None:
                 raise
             q, jac[k], res[k] = close(tree, s, Q[k - 1], q_c[k], index=k, where=where)
         b = _blocks(jac[k], s, k, where)
@@ -378,9 +382,12 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
             raise ClosureError(f"sample {k}{where}: the closure is near a singularity (condition number "
                                f"{b.condition:.3g} > {singular_condition:.3g}); try a smaller amplitude")
         v = _velocity(b, s, qd_c[k])
-        Q[k], V[k], cond[k] = q, v, b.condition
+        Q[k], V[k], cond[k], inv[k] = q, v, b.condition, b.Jd_inv
         A[k] = _acceleration(b, tree.drift(q, v), s, qdd_c[k])
-        if k + 1 < n:
+        if guesses is not None:
+            if k + 1 < n:
+                guess = guesses[k + 1]
+        elif k + 1 < n:
             step = q_c[k + 1] - q_c[k]
             guess = q + _velocity(b, s, step)
             if k:  # the curvature seen from sample k back to k-1, scaled to the step ahead
@@ -388,7 +395,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
                 nb = float(back @ back)
                 if nb > 0:
                     guess += (Q[k - 1] - q - _velocity(b, s, back)) * (float(step @ step) / nb)
-    return ClosedMotion(Q, V, A, res, cond, jac)
+    return ClosedMotion(Q, V, A, res, cond, jac, inv)
 
 
 class Inverse(NamedTuple):
@@ -422,9 +429,8 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
             tau[k], jt[k] = t_tree[s.coordinates], 0.0
             continue
         J = motion.jacobian[k]
-        b = _blocks(J, s, k)
-        lam_r = b.Jd_inv.T @ t_tree[s.dependent]
-        tau[k] = t_tree[s.coordinates] - b.Jrc.T @ lam_r
+        lam_r = motion.dependent_inverse[k].T @ t_tree[s.dependent]
+        tau[k] = t_tree[s.coordinates] - J[np.ix_(s.independent_rows, s.coordinates)].T @ lam_r
         jt[k] = J[s.independent_rows].T @ lam_r
         if len(s.redundant_rows):
             lam[k] = np.linalg.lstsq(J.T, jt[k], rcond=None)[0]
