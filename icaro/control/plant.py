@@ -185,6 +185,103 @@ class PinocchioPlant:
                 f"[{self.lower[j] + LIMIT_SLACK:.6g}, {self.upper[j] - LIMIT_SLACK:.6g}] (workspace cube or stroke)")
 
 
+class EnginePlant:
+    r"""The same robot stand-in in any engine, through the engine interface only: the engine's tree
+    (:func:`icaro.multibody.mechanism.tree_model`) and the shared closed-chain algebra
+    (:mod:`icaro.multibody.closed_chain`). The state is the sliders' (q_a, q̇_a) with the tree closed
+    on them; RK4 on (q_a, q̇_a) with the mechanism's forward dynamics
+    :math:`(N^\top M N)\,\ddot q_a = \tau_a - N^\top(b + M \dot v_0)`, the passive joints closed by
+    Newton at every stage (the loops cannot drift open, so no Baumgarte term is needed). Same calls
+    as :class:`PinocchioPlant`.
+    """
+
+    def __init__(self, params: Params, engine: str) -> None:
+        from ..multibody import icaro_robot
+
+        self.params = params
+        self.engine = engine
+        self.tree, self.structure = icaro_robot.tree_and_structure(params, engine)
+        self._robot = icaro_robot
+        d = self.tree.description
+        self.lower = np.array([j.lower for j in d.joints]) - LIMIT_SLACK
+        self.upper = np.array([j.upper for j in d.joints]) + LIMIT_SLACK
+        self.names = d.joint_names
+        self.q = np.zeros(d.nv)
+        self.v = np.zeros(d.nv)
+
+    def _close(self, qa: np.ndarray, qda: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, v, J_c) closed at (qa, qda), Newton from the current q."""
+        from ..multibody.closed_chain import close, complete_velocity
+
+        q, J, _ = close(self.tree, self.structure, self.q, qa)
+        return q, complete_velocity(J, self.structure, qda), J
+
+    def assemble(self, qa: np.ndarray, qda: np.ndarray) -> None:
+        """The tree closed at ``qa`` (m), ``qda`` (m/s), Newton from I.Ca.Ro.'s geometric guess."""
+        self.q = self._robot.geometric_guess(self.params, np.asarray(qa, float)[None])[0]
+        self.q, self.v, self._J = self._close(np.asarray(qa, float), np.asarray(qda, float))
+
+    @property
+    def qa(self) -> np.ndarray:
+        return self.q[self.structure.coordinates]
+
+    @property
+    def qda(self) -> np.ndarray:
+        return self.v[self.structure.coordinates]
+
+    def _acceleration(self, q: np.ndarray, v: np.ndarray, J: np.ndarray, tau_a: np.ndarray) -> np.ndarray:
+        from ..multibody.closed_chain import forward_dynamics
+
+        return forward_dynamics(self.tree, self.structure, q, v, tau_a, jacobian=J)
+
+    def _stage(self, x: np.ndarray, xd: np.ndarray, tau_a: np.ndarray) -> np.ndarray:
+        q, v, J = self._close(x, xd)
+        return self._acceleration(q, v, J, tau_a)
+
+    def integrate(self, tau_a: np.ndarray, h: float, steps: int) -> None:
+        """Advance by ``steps`` classic RK4 steps of ``h`` s on (q_a, q̇_a) under ``tau_a`` (N) held;
+        every stage closes the passive joints from the step's start (Newton)."""
+        x, xd = self.qa, self.qda
+        for _ in range(steps):
+            a1 = self._acceleration(self.q, self.v, self._J, tau_a)
+            a2 = self._stage(x + 0.5 * h * xd, xd + 0.5 * h * a1, tau_a)
+            a3 = self._stage(x + 0.5 * h * (xd + 0.5 * h * a1), xd + 0.5 * h * a2, tau_a)
+            a4 = self._stage(x + h * (xd + 0.5 * h * a2), xd + h * a3, tau_a)
+            x = x + h * (xd + h * (a1 + a2 + a3) / 6.0)
+            xd = xd + h * (a1 + 2.0 * (a2 + a3) + a4) / 6.0
+            self.q, self.v, self._J = self._close(x, xd)
+
+    def observe(self) -> tuple[np.ndarray, float]:
+        """(platform position p, m in {0}, the engine's ``platform`` frame; max |r| of the closures)."""
+        r, _ = self.tree.closure(self.q)
+        return self.tree.frame_positions(self.q, ["platform"])[0], float(np.max(np.abs(r)))
+
+    def limit_violation(self) -> str | None:
+        """None when every joint lies within its limits, else which joint, where, and its range."""
+        q = self.q
+        if (q >= self.lower).all() and (q <= self.upper).all() and math.isfinite(self.v.sum()):
+            return None
+        if not np.all(np.isfinite(q)) or not np.all(np.isfinite(self.v)):
+            return "the plant's state is not finite"
+        j = int(np.flatnonzero((q < self.lower) | (q > self.upper))[0])
+        return (f"joint {self.names[j]} at {q[j]:.6g} is outside its range "
+                f"[{self.lower[j] + LIMIT_SLACK:.6g}, {self.upper[j] - LIMIT_SLACK:.6g}] (workspace cube or stroke)")
+
+
+PLANT_ENGINES = ("pinocchio", "mujoco", "drake")
+"""Engines a plant can be built on: ``pinocchio`` is :class:`PinocchioPlant` (Pinocchio's own
+constrained forward dynamics, the study's default), the others :class:`EnginePlant`."""
+
+
+def make_plant(params: Params, engine: str = "pinocchio") -> PinocchioPlant | EnginePlant:
+    """The plant of ``engine`` on ``params`` (see :data:`PLANT_ENGINES`)."""
+    if engine == "pinocchio":
+        return PinocchioPlant(params)
+    if engine not in PLANT_ENGINES:
+        raise InputError(f"plant engine {engine!r}: expected one of {', '.join(PLANT_ENGINES)}")
+    return EnginePlant(params, engine)
+
+
 class LoopResult(NamedTuple):
     """One closed-loop run, sampled at the controller's instants (K samples; SI units).
 
@@ -232,7 +329,7 @@ class LoopResult(NamedTuple):
         return np.abs(self.tau_cmd) > self.max_force
 
 
-def closed_loop(plant: PinocchioPlant, controller: Controller, t: np.ndarray, qa_ref: np.ndarray,
+def closed_loop(plant: PinocchioPlant | EnginePlant, controller: Controller, t: np.ndarray, qa_ref: np.ndarray,
                 qda_ref: np.ndarray, qdda_ref: np.ndarray, p_ref: np.ndarray, *, substeps: int = 1,
                 sensor: Sensor | None = None, noise_key: str = "", observe: bool = True) -> LoopResult:
     """Run ``controller`` on ``plant`` along a reference sampled at the controller's instants.
@@ -315,4 +412,4 @@ def closed_loop(plant: PinocchioPlant, controller: Controller, t: np.ndarray, qa
         residual=residual[:n], compute_us=compute_us[:n], max_force=max_force, plant_step_s=h, failure=failure)
 
 
-__all__ = ["LoopResult", "PinocchioPlant", "Sensor", "closed_loop"]
+__all__ = ["EnginePlant", "LoopResult", "PLANT_ENGINES", "PinocchioPlant", "Sensor", "closed_loop", "make_plant"]

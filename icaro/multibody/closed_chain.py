@@ -440,24 +440,27 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
 
 
 def forward_dynamics(tree: TreeModel, structure: Structure, q: np.ndarray, v: np.ndarray,
-                     tau_c: np.ndarray) -> np.ndarray:
+                     tau_c: np.ndarray, *, jacobian: np.ndarray | None = None) -> np.ndarray:
     """q̈_c from (NᵀMN) q̈_c = τ_c − Nᵀ(b + M v̇₀) at assembled states (module docstring); q, v (N, nv)
-    or (nv,), τ_c (N, n_c) or (n_c,); the shape of τ_c.
+    or (nv,), τ_c (N, n_c) or (n_c,); the shape of τ_c. ``jacobian``: J_c at q if the caller has it
+    ((N, m, nv) or (m, nv)), saving a closure evaluation.
 
     Raises:
         ClosureError: the mechanism's mass matrix NᵀMN is singular (a mobility without inertia).
     """
     single = np.ndim(tau_c) == 1
     q, v, tau_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, v, tau_c))
+    J = None if jacobian is None else np.asarray(jacobian, dtype=float).reshape(q.shape[0], structure.rows, -1)
     out = np.empty_like(tau_c)
     for k in range(q.shape[0]):
-        out[k] = _forward_one(tree, structure, q[k], v[k], tau_c[k], k)
+        out[k] = _forward_one(tree, structure, q[k], v[k], tau_c[k], k, None if J is None else J[k])
     return out[0] if single else out
 
 
 def _forward_one(tree: TreeModel, s: Structure, q: np.ndarray, v: np.ndarray, tau_c: np.ndarray,
-                 index: int) -> np.ndarray:
-    _, J = tree.closure(q)
+                 index: int, J: np.ndarray | None = None) -> np.ndarray:
+    if J is None:
+        _, J = tree.closure(q)
     b = _blocks(J, s, index)
     N = _null_basis(b, s)
     a0 = _acceleration(b, tree.drift(q, v), s, np.zeros(s.mobility))
@@ -465,10 +468,13 @@ def _forward_one(tree: TreeModel, s: Structure, q: np.ndarray, v: np.ndarray, ta
     Mc = N.T @ M @ N
     rhs = tau_c - N.T @ (tree.bias(q, v) + M @ a0)
     try:
-        return scipy.linalg.solve(Mc, rhs, assume_a="sym")
-    except (np.linalg.LinAlgError, scipy.linalg.LinAlgError):
-        raise ClosureError(f"sample {index}: the mechanism's mass matrix NᵀMN is singular (a mobility without "
-                           "inertia)") from None
+        qdd = np.linalg.solve(Mc, rhs)
+    except np.linalg.LinAlgError:
+        qdd = np.full_like(rhs, np.nan)
+    if np.all(np.isfinite(qdd)):
+        return qdd
+    raise ClosureError(f"sample {index}: the mechanism's mass matrix NᵀMN is singular (a mobility without "
+                       "inertia)")
 
 
 class ClosedSimulation(NamedTuple):
@@ -505,7 +511,7 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
         b = _blocks(J, s, k)
         v = _velocity(b, s, xd)
         f = np.asarray(tau_of_t(t, x.copy(), xd.copy()), dtype=float)
-        return _forward_one(tree, s, q, v, f, k), f, v, res
+        return _forward_one(tree, s, q, v, f, k, J), f, v, res
 
     x, xd = np.asarray(q0, float)[c].copy(), np.asarray(qd_c0, float).copy()
     for k in range(K):
