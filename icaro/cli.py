@@ -245,6 +245,9 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
                    help="controllers whose runs are repeated at half the plant step, on every case, to show "
                         "the step is fine enough (default: pd,computed_torque_full, the largest and the "
                         "smallest errors; all: every run, about 1.5 times the work)")
+    p.add_argument("--plant-engine", choices=("pinocchio", "mujoco", "drake"), default="pinocchio",
+                   help="engine of the robot stand-in (default pinocchio: its own constrained forward dynamics; "
+                        "mujoco, drake: the engine's tree through icaro's closed-chain algebra)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
     p.set_defaults(func=cmd_control)
 
@@ -390,7 +393,7 @@ def cmd_control(args: argparse.Namespace) -> int:
                          sensor=Sensor(position_resolution_m=args.encoder_resolution,
                                        position_noise_m=args.position_noise,
                                        velocity_noise_m_s=args.velocity_noise, seed=args.seed),
-                         duration_cap_s=args.duration_cap, step_check=step_check)
+                         duration_cap_s=args.duration_cap, step_check=step_check, plant_engine=args.plant_engine)
 
     from .control.report import format_table
     from .control.study import run_study, write_outputs

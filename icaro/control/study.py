@@ -47,7 +47,7 @@ from ..params import Params
 from ..paper.dynamics import inverse_dynamics, mass_matrix
 from ..validation.trajectories import MIN_SAMPLES
 from .controllers import CONTROLLERS, Gains, check_names, make_controller
-from .plant import LoopResult, PinocchioPlant, Sensor, closed_loop
+from .plant import PLANT_ENGINES, LoopResult, Sensor, closed_loop, make_plant
 
 DEFAULT_RATE_HZ = 1000.0
 MAX_PLANT_STEP_S = 1e-3
@@ -74,6 +74,7 @@ class StudyConfig:
             torque, are the largest and the smallest tracking errors, so the largest forces and
             the largest relative sensitivity to the plant's own error.
         duration_cap_s: stop every case at this time, s (None: the whole motion).
+        plant_engine: the engine of the robot stand-in (:func:`~.plant.make_plant`).
     """
 
     rate_hz: float = DEFAULT_RATE_HZ
@@ -82,6 +83,7 @@ class StudyConfig:
     max_plant_step_s: float = MAX_PLANT_STEP_S
     step_check: tuple[str, ...] | str = DEFAULT_STEP_CHECK
     duration_cap_s: float | None = None
+    plant_engine: str = "pinocchio"
 
     def __post_init__(self) -> None:
         def positive(name: str, value: Any) -> None:
@@ -94,6 +96,8 @@ class StudyConfig:
             positive("duration cap", self.duration_cap_s)
         if self.step_check != "all":
             check_names(list(self.step_check))
+        if self.plant_engine not in PLANT_ENGINES:
+            raise InputError(f"plant engine {self.plant_engine!r}: expected one of {', '.join(PLANT_ENGINES)}")
 
     def checks_step(self, controller: str) -> bool:
         """Whether ``controller``'s runs are repeated at half the plant step."""
@@ -270,7 +274,7 @@ def _run_one(task: tuple[CaseReference, str, StudyConfig, Path | None]) -> RunOu
     plant_params, model_params = ref.plant_params, ref.model_params
     start = time.perf_counter()
     controller = make_controller(name, model_params, config.gains)
-    plant = PinocchioPlant(plant_params)
+    plant = make_plant(plant_params, config.plant_engine)
     period = float(ref.t[1] - ref.t[0])
     n = config.substeps(period)
     args = (ref.t, ref.qa, ref.qda, ref.qdda, ref.p)
@@ -468,8 +472,11 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
     return {
         "plant_params": plant_params.source,
         "model_params": model_params.source,
-        "plant": "icaro.multibody.pinocchio: constrained forward dynamics (pin.constraintDynamics, 6D welds, "
-                 "Baumgarte), RK4 on the tree's (q, v)",
+        "plant": ("icaro.multibody.pinocchio: constrained forward dynamics (pin.constraintDynamics, 6D welds, "
+                  "Baumgarte), RK4 on the tree's (q, v)" if config.plant_engine == "pinocchio" else
+                  f"icaro.multibody.{config.plant_engine}: the engine's tree through the shared closed-chain "
+                  "algebra (forward dynamics N^T M N), RK4 on the sliders, passive joints closed at every stage"),
+        "plant_engine": config.plant_engine,
         "controllers": list(controllers),
         "rate_hz": config.rate_hz,
         "gains": {"omega_n_rad_s": config.gains.omega_n, "natural_frequency_hz": config.gains.omega_n / (2 * math.pi),
