@@ -421,3 +421,43 @@ def test_native_forward_refuses_a_wrong_force(fourbar):
     q0, v0 = _fourbar_state(fourbar)
     with pytest.raises(ClosureError, match="step 0: expected 3 generalised forces"):
         mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
+
+
+# --- with the shared closed-chain algebra ----------------------------------------------------------
+
+def test_closed_chain_inverse_dynamics_on_icaro_matches_the_existing_engine(params):
+    """closed_chain with this tree (I.Ca.Ro.'s description from the parameter set) against the
+    I.Ca.Ro.-specific Pinocchio engine (its own Newton, J_c LOCAL, inertia shared across the welds):
+    the same physics by two routes, to 1e-9 relative; and forward dynamics gives q̈_a back."""
+    from icaro.multibody import closed_chain as cc, icaro_robot
+
+    qa, qd, qdd = random_states(params, 30, seed=5, accel=4.0)
+    tau = icaro_robot.inverse_dynamics("pinocchio", params, qa, qd, qdd)
+    ref = pm.inverse_dynamics(params, qa, qd, qdd)
+    assert np.max(np.abs(tau - ref)) < 1e-9 * np.max(np.abs(ref))
+    tree, s = icaro_robot.tree_and_structure(params, "pinocchio")
+    assert isinstance(tree, mm.PinocchioTree)
+    motion = icaro_robot.closed_motion("pinocchio", params, qa, qd, qdd)
+    back = cc.forward_dynamics(tree, s, motion.q, motion.v, tau, jacobian=motion.jacobian)
+    np.testing.assert_allclose(back, qdd, atol=1e-9 * np.max(np.abs(qdd)))
+
+
+def test_fourbar_as_a_mechanism_and_its_forward_dynamics_two_ways():
+    """load the four-bar as a mechanism (assembled by closed_chain on this tree: 3 rows of rank 2,
+    mobility 1), then q̈ of the crank under a torque by the shared reduced dynamics and by
+    pin.constraintDynamics agree."""
+    from icaro.multibody import closed_chain as cc
+    from icaro.multibody.mechanism import build_mechanism
+
+    mech = build_mechanism(describe(fourbar_urdf(), FOURBAR_SIDECAR), home=fourbar_assembled(0.9))
+    s = mech.structure
+    assert (s.rows, s.rank, len(s.redundant_rows), s.mobility) == (3, 2, 1, 1)
+    assert mech.coordinate_names == ("crank_joint",)
+    tree = mm.load_tree(mech.description)
+    _, J = tree.closure(mech.home)
+    v = cc.complete_velocity(J, s, np.array([2.5]))
+    qdd_c = cc.forward_dynamics(tree, s, mech.home, v, np.array([0.3]))
+    tau = np.zeros(3)
+    tau[s.coordinates] = 0.3
+    native = mm.native_acceleration(tree, mech.home, v, tau)
+    np.testing.assert_allclose(native[s.coordinates], qdd_c, rtol=1e-10)
