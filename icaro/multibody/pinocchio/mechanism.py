@@ -178,13 +178,9 @@ class PinocchioTree:
             pin.forwardKinematics(model, data, q, v, self._zero)
         else:
             pin.forwardKinematics(model, data, q.take(self.inverse_index), v.take(self.inverse_index), self._zero)
-        for fa, fb, n, g in self._drift_views:
-            ab = _classical_acceleration(model, data, fb, _LWA).vector
-            aa = _classical_acceleration(model, data, fa, _LWA).vector
-            if n == 6:
-                np.subtract(ab, aa, out=g)
-            else:
-                np.subtract(ab[:3], aa[:3], out=g)
+        for fa, fb, n, g in self._drift_views:  # the difference of two pin.Motion, then one copy out
+            d = _classical_acceleration(model, data, fb, _LWA) - _classical_acceleration(model, data, fa, _LWA)
+            g[:] = d.vector if n == 6 else d.linear
         return self._gamma.copy()
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
