@@ -141,7 +141,7 @@ def _rotation(quat: np.ndarray) -> np.ndarray:
     return R.reshape(3, 3)
 
 
-def _inertia_of(body: mujoco._specs.MjsBody) -> tuple[float, np.ndarray, np.ndarray]:
+def inertia_of(body: mujoco._specs.MjsBody) -> tuple[float, np.ndarray, np.ndarray]:
     """(mass kg, com m, inertia about the com kg m^2) of a spec body, in the body's frame."""
     if not body.explicitinertial or body.mass == 0.0:
         return 0.0, np.zeros(3), np.zeros((3, 3))
@@ -154,7 +154,7 @@ def _inertia_of(body: mujoco._specs.MjsBody) -> tuple[float, np.ndarray, np.ndar
     return float(body.mass), np.asarray(body.ipos, dtype=float).copy(), I
 
 
-def _set_inertia(body: mujoco._specs.MjsBody, mass: float, com: np.ndarray, I: np.ndarray) -> None:
+def set_inertia(body: mujoco._specs.MjsBody, mass: float, com: np.ndarray, I: np.ndarray) -> None:
     body.explicitinertial = True
     body.mass = mass
     body.ipos = com
@@ -180,34 +180,133 @@ def _pose_in_parent(body: mujoco._specs.MjsBody) -> tuple[np.ndarray, np.ndarray
     return _rotation(body.quat), np.asarray(body.pos, dtype=float).copy()
 
 
-def move_inertia_across_welds(spec: mujoco.MjSpec, pairs: list[tuple[str, str]], *, source: str) -> None:
-    """Move 1/(welds + 1) of the platform body's spatial inertia onto each leg-side leaf (module doc).
+def _moving_root(body: mujoco._specs.MjsBody) -> mujoco._specs.MjsBody:
+    """The body with a joint that ``body`` is fixed to (itself if it has one; the world if none)."""
+    while not body.joints and body.parent is not None and body.parent.name != body.name:
+        if body.parent.name == "world":
+            return body.parent
+        body = body.parent
+    return body
 
-    Every platform-side closure frame must be a fixed child body of one platform body; the leg-side
-    frame is a body whose origin coincides with it when the robot is assembled.
+
+def _rigid_members(root: mujoco._specs.MjsBody) -> list[mujoco._specs.MjsBody]:
+    """``root`` and every body fixed to it (no joint in between), depth first."""
+    out, stack = [], [root]
+    while stack:
+        body = stack.pop()
+        out.append(body)
+        stack.extend(child for child in body.bodies if not child.joints)
+    return out
+
+
+def _pose_in_root(body: mujoco._specs.MjsBody, root: mujoco._specs.MjsBody) -> tuple[np.ndarray, np.ndarray]:
+    """(R, t) = ^{root}T_{body} of a body fixed to ``root``."""
+    R, t = np.eye(3), np.zeros(3)
+    while body.name != root.name:
+        R_p, t_p = _pose_in_parent(body)
+        R, t = R_p @ R, R_p @ t + t_p
+        body = body.parent
+    return R, t
+
+
+def _subtree_mass(body: mujoco._specs.MjsBody) -> float:
+    return inertia_of(body)[0] + sum(_subtree_mass(child) for child in body.bodies)
+
+
+def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str]] | list[tuple[str, str, str]], *,
+                              minimum: float = 0.0, source: str) -> list[str]:
+    r"""Give every moving body MuJoCo would refuse (the mass of its subtree not above ``minimum``)
+    that a ``6d`` closure welds to a massive body a share of that body's spatial inertia (module
+    doc): exact for the constrained dynamics, welded bodies moving as one.
+
+    A weld (a, b) joins the rigid body of frame a (the moving body X that a is fixed to, and every
+    body fixed to X) and that of frame b (moving body Y). When X is too light and Y's rigid body is
+    not, each body Z of Y's rigid body with a mass keeps 1/(k + 1) of its inertia and each of the k
+    bodies X welded to Y receives 1/(k + 1), expressed in X's frame through the coinciding frames:
+    :math:`{}^{X}T_{Z} = {}^{X}T_{a}\,({}^{Y}T_{b})^{-1}\,{}^{Y}T_{Z}`. Pairs (a, b) count as ``6d``.
+    Returns the names of the bodies that received inertia.
     """
-    parents = set()
-    for _, b in pairs:
-        frame = spec.body(b)
-        if frame is None:
-            raise ParamsError(f"{source}: closure frame {b!r} is not a body of the URDF (fused?)")
-        if frame.joints:
-            raise ParamsError(f"{source}: closure frame {b!r} must be fixed to the platform")
-        parents.add(frame.parent.name)
-    if len(parents) != 1:
-        raise ParamsError(f"{source}: every closure must weld onto the same platform body")
-    platform = spec.body(parents.pop())
-    m_p, c_p, I_p = _inertia_of(platform)
-    share = 1.0 / (len(pairs) + 1)
-    _set_inertia(platform, share * m_p, c_p, share * I_p)  # the part that stays
-    for a, b in pairs:
-        leaf = spec.body(a)
-        if leaf is None:
-            raise ParamsError(f"{source}: closure frame {a!r} is not a body of the URDF")
-        R_1D, t_1D = _pose_in_parent(spec.body(b))  # ^1T_{D_i}; ^{D_i}T_1 is its inverse
-        R, t = R_1D.T, -R_1D.T @ t_1D
-        m, c, I = _sum_inertias(*_inertia_of(leaf), share * m_p, R @ c_p + t, share * (R @ I_p @ R.T))
-        _set_inertia(leaf, m, c, I)
+    receivers: dict[str, list[tuple[mujoco._specs.MjsBody, np.ndarray, np.ndarray]]] = {}
+    for closure in closures:
+        if len(closure) == 3 and closure[2] != "6d":
+            continue
+        frames = [spec.body(closure[0]), spec.body(closure[1])]
+        for k, frame in enumerate(frames):
+            if frame is None:
+                raise ParamsError(f"{source}: closure frame {closure[k]!r} is not a body of the URDF (fused?)")
+        for x_frame, y_frame in (frames, frames[::-1]):
+            X, Y = _moving_root(x_frame), _moving_root(y_frame)
+            if (not X.joints or not Y.joints or _subtree_mass(X) > minimum
+                    or sum(inertia_of(z)[0] for z in _rigid_members(Y)) <= minimum
+                    or any(X.name == x.name for x, _, _ in receivers.get(Y.name, []))):
+                continue
+            R_xa, t_xa = _pose_in_root(x_frame, X)
+            R_yb, t_yb = _pose_in_root(y_frame, Y)
+            R = R_xa @ R_yb.T  # ^X T_Y = ^X T_a (^Y T_b)^-1
+            receivers.setdefault(Y.name, []).append((X, R, t_xa - R @ t_yb))
+    for donor, takers in receivers.items():
+        share = 1.0 / (len(takers) + 1)
+        Y = spec.body(donor)
+        for Z in _rigid_members(Y):
+            m_z, c_z, I_z = inertia_of(Z)
+            if m_z == 0.0:
+                continue
+            R_yz, t_yz = _pose_in_root(Z, Y)
+            set_inertia(Z, share * m_z, c_z, share * I_z)  # the part that stays
+            for X, R_xy, t_xy in takers:
+                R, t = R_xy @ R_yz, R_xy @ t_yz + t_xy  # ^X T_Z
+                m, c, I = _sum_inertias(*inertia_of(X), share * m_z, R @ c_z + t, share * (R @ I_z @ R.T))
+                set_inertia(X, m, c, I)
+    return [X.name for takers in receivers.values() for X, _, _ in takers]
+
+
+def tree_spec(urdf: str, gravity: np.ndarray, *, source: str = "<text>",
+              error: type[Exception] = ParamsError) -> mujoco.MjSpec:
+    """The ``MjSpec`` of a URDF's spanning tree, not yet compiled: :data:`COMPILER_OPTIONS` injected
+    (every link a body of its own, the URDF's inertias untouched), gravity (m/s^2, shape (3,), in the
+    root frame), contacts and joint limits off, dense Jacobians. No closure, no actuator.
+
+    Raises:
+        error (``ParamsError`` by default): no ``<robot>`` element, or a URDF MuJoCo cannot read.
+    """
+    try:
+        spec = mujoco.MjSpec.from_string(with_compiler_options(urdf, source=source))
+    except ParamsError as exc:
+        raise error(str(exc)) from None
+    except ValueError as exc:
+        raise error(f"{source}: MuJoCo cannot read the URDF ({str(exc).splitlines()[0]})") from None
+    spec.option.gravity = np.asarray(gravity, dtype=float)
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT
+    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+    for j in spec.joints:
+        j.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+    return spec
+
+
+def add_closure_constraints(spec: mujoco.MjSpec, closures: list[tuple[str, str, str]], *, source: str = "<text>",
+                            error: type[Exception] = ParamsError, site_welds: bool = True) -> None:
+    """One equality constraint per closure (a, b, kind) between sites at the two frames' origins
+    (``closure_<frame>``, added once per frame): ``mjEQ_WELD`` for ``6d`` ("the sites coincide"),
+    ``mjEQ_CONNECT`` for ``3d`` ("their origins coincide"), stiff (:data:`WELD_SOLREF`,
+    :data:`WELD_SOLIMP`). ``site_welds`` False only to show why sites are needed: body-based welds,
+    whose relative pose MuJoCo takes from qpos0.
+
+    Raises:
+        error: a closure frame that is no body of the spec.
+    """
+    for a, b, kind in closures:
+        for name in (a, b):
+            body = spec.body(name)
+            if body is None:
+                raise error(f"{source}: closure frame {name!r} is not a body of the URDF")
+            if site_welds and spec.site(SITE_PREFIX + name) is None:
+                body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
+        eq = spec.add_equality(name=f"{a}={b}", type=mujoco.mjtEq.mjEQ_WELD if kind == "6d" else mujoco.mjtEq.mjEQ_CONNECT)
+        if site_welds:
+            eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + a, SITE_PREFIX + b
+        else:
+            eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_BODY, a, b
+        eq.solref, eq.solimp = WELD_SOLREF, WELD_SOLIMP
 
 
 def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>",
@@ -221,32 +320,12 @@ def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str 
         site_welds: False only to show why sites are needed: body-based welds instead, whose
             relative pose MuJoCo takes from qpos0.
     """
-    try:
-        spec = mujoco.MjSpec.from_string(with_compiler_options(urdf, source=source))
-    except ValueError as exc:
-        raise ParamsError(f"{source}: MuJoCo cannot read the URDF ({str(exc).splitlines()[0]})") from None
+    spec = tree_spec(urdf, gravity, source=source, error=ParamsError)
     pairs, _ = closures_from_yaml(sidecar, source=source)
-    spec.option.gravity = np.asarray(gravity, dtype=float)
-    spec.option.disableflags |= (mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT
-                                 | mujoco.mjtDisableBit.mjDSBL_REFSAFE)
-    spec.option.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
-    for j in spec.joints:
-        j.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
     if move_inertia:
         move_inertia_across_welds(spec, pairs, source=source)
-    for a, b in pairs:
-        for name in (a, b):
-            body = spec.body(name)
-            if body is None:
-                raise ParamsError(f"{source}: closure frame {name!r} is not a body of the URDF")
-            if site_welds:
-                body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
-        eq = spec.add_equality(name=f"{a}={b}", type=mujoco.mjtEq.mjEQ_WELD)
-        if site_welds:
-            eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + a, SITE_PREFIX + b
-        else:
-            eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_BODY, a, b
-        eq.solref, eq.solimp = WELD_SOLREF, WELD_SOLIMP
+    add_closure_constraints(spec, [(a, b, "6d") for a, b in pairs], source=source, site_welds=site_welds)
     return spec
 
 

@@ -1,0 +1,356 @@
+r"""MuJoCo's model of any closed-chain robot's spanning tree: the :class:`~icaro.multibody.tree.TreeModel`
+of :mod:`icaro.multibody.tree`, and MuJoCo's own closed-loop paths (``ENGINE_MODULE`` there).
+
+:func:`load_tree` compiles ``description.tree_urdf`` with ``mujoco.MjSpec`` (:func:`.model.tree_spec`:
+every URDF link a body of its own, ``fusestatic="false"``; the URDF's inertias untouched; gravity
+``description.gravity``; contacts and joint limits off) and adds a site at the origin of every
+closure frame. Every quantity then comes from MuJoCo's own functions, in MuJoCo's dof order, and is
+mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
+
+- closure residual and J_c: the sites' poses (``mj_kinematics``: ``site_xpos``, ``site_xmat``) and
+  Jacobians (``mj_jacSite``, world frame, after ``mj_comPos``), in the rows of :mod:`.tree`:
+  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]` (``mju_subQuat``), :math:`J_c = J_b - J_a`;
+- drift :math:`\gamma = \dot J_c v`: ``mj_jacDot`` at the sites (after ``mj_comPos`` and
+  ``mj_comVel``: skipped, it is silently wrong);
+- :math:`\tau = M a + b`: ``mj_rne`` with ``flg_acc=1`` (after ``mj_comPos``, ``mj_comVel``);
+  M: ``mj_makeM`` + ``mj_fullM``; b: ``mj_rne`` with ``flg_acc=0`` (what MuJoCo puts in
+  ``qfrc_bias``); U: ``mj_energyPos`` (energy flag on); link origins: ``xpos``. Armature is zero
+  (a URDF has none; ``mj_rne`` would leave it out, ``mj_makeM`` would not).
+
+Massless moving bodies (:data:`PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
+subtree has a mass or a principal moment of inertia below mjMINVAL (1e-15): "mass and inertia of
+moving bodies must be larger than mjMINVAL" (a body with a massive child compiles; a massless
+leaf, or a point mass with zero inertia, does not). CAD leaf links and I.Ca.Ro.'s ``leg2_D``,
+``leg3_D`` are such bodies. The tree model gives every body with a mass or a principal moment
+below mjMINVAL a placeholder inertia for the compiler only, then writes the URDF's exact values back
+into the compiled ``MjModel`` (``body_mass``, ``body_inertia``, ``body_iquat``, and
+``body_subtreemass``, the one derived constant the smooth dynamics read; ``mj_setConst`` would
+also recompute the constraint solver's weights and warn about the singular M): MuJoCo's runtime functions compute with the URDF's exact
+inertias (a massless leaf gives M a zero row, as in Pinocchio). Gram masses compile as they are.
+
+MuJoCo's own closed-loop paths (:func:`native_forward`, :func:`native_inverse_dynamics`) run on a
+second model, the *plant*: the same tree with MuJoCo's equality constraints between the sites
+(``mjEQ_WELD`` for a ``6d`` closure, ``mjEQ_CONNECT`` for ``3d``; :func:`.model.add_closure_constraints`),
+stiff (solref 0.5 ms, ratio 1, MuJoCo's safety clamp ``mjDSBL_REFSAFE`` off; solimp 0.9999). Its
+constraint solver needs M positive definite, so the placeholder cannot be written back there:
+a massless body welded (6d) to a massive one receives a share of that body's spatial inertia
+across the weld (:func:`.model.move_inertia_across_welds`: exact for the constrained dynamics,
+welded bodies moving as one); a massless body with no such weld keeps :data:`PLACEHOLDER`
+(stated in :data:`FACTS`).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+from typing import Sequence
+
+import mujoco
+import numpy as np
+
+from ...errors import DescriptionError, InputError
+from ..description import RobotDescription
+from ..tree import EngineFacts, GeneralisedForce, NativeRun
+from .closure import Workspace
+from .model import (SITE_PREFIX, add_closure_constraints, inertia_of, move_inertia_across_welds, set_inertia,
+                    tree_spec)
+
+MINVAL = 1e-15
+"""MuJoCo's mjMINVAL: the smallest mass and principal moment of inertia of a moving body it compiles."""
+
+PLACEHOLDER = (1e-3, 1e-6)
+"""(kg, kg m^2): the mass and the principal moments a body below :data:`MINVAL` is compiled with
+(added to what it has); written back to the URDF's values in the tree model, kept in the plant
+only for a body that no 6d weld gives a share of a partner's inertia."""
+
+FACTS = EngineFacts(
+    display="MuJoCo",
+    native_forward=("MuJoCo's RK4 (mj_RungeKutta) on its own soft equality constraints between sites at the "
+                    "closure frames (mjEQ_WELD for 6d, mjEQ_CONNECT for 3d), made stiff: solref (0.5 ms, 1) with "
+                    "mjDSBL_REFSAFE, solimp 0.9999; forces through qfrc_applied, sampled at each step's midpoint. "
+                    "A massless body welded to a massive one gets a share of its spatial inertia (exact); a "
+                    f"massless body with no weld gets a placeholder of {PLACEHOLDER[0]} kg, {PLACEHOLDER[1]} kg m^2 "
+                    "in this plant only."),
+    native_inverse=("mj_inverse with the equality constraints on, at the exact closed-chain state: its soft "
+                    "constraints carry (almost) no force when the motion already satisfies them, so qfrc_inverse "
+                    "is the tree's own M a + b, not the closed chain's actuator forces."),
+    native_forward_gated=(False, "MuJoCo's equality constraints are soft (a stiff spring-damper with a "
+                                 "0.5 ms time constant): the loops open by micrometres, so its trajectory is "
+                                 "reported, not gated."),
+)
+
+
+def _placeholder_inertias(spec: mujoco.MjSpec) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
+    """Give every moving body below :data:`MINVAL` (mass or a principal moment) :data:`PLACEHOLDER` on top
+    of what it has; return (name, mass kg, com m, inertia about the com kg m^2, body frame) of each
+    as the URDF gives it."""
+    changed = []
+    for body in spec.bodies[1:]:  # [0] is the world; bodies without a joint are not checked
+        if not body.joints:
+            continue
+        mass, com, inertia = inertia_of(body)
+        if mass >= MINVAL and np.linalg.eigvalsh(inertia)[0] >= MINVAL:
+            continue
+        changed.append((body.name, mass, com, inertia))
+        set_inertia(body, mass + PLACEHOLDER[0], com, inertia + PLACEHOLDER[1] * np.eye(3))
+    return changed
+
+
+def _write_back(model: mujoco.MjModel, changed: list[tuple[str, float, np.ndarray, np.ndarray]]) -> None:
+    """The URDF's exact inertias into the compiled model (principal moments along ``body_iquat``)."""
+    for name, mass, com, inertia in changed:
+        k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+        moments, axes = np.linalg.eigh(inertia)
+        if np.linalg.det(axes) < 0:
+            axes[:, 0] = -axes[:, 0]
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, np.ascontiguousarray(axes).reshape(-1))
+        model.body_mass[k], model.body_ipos[k] = mass, com
+        model.body_inertia[k], model.body_iquat[k] = np.maximum(moments, 0.0), quat
+    subtree = model.body_mass.copy()  # the subtree masses mj_comPos divides by (parents precede children)
+    for k in range(model.nbody - 1, 0, -1):
+        subtree[model.body_parentid[k]] += subtree[k]
+    model.body_subtreemass[:] = subtree
+
+
+def _compile(spec: mujoco.MjSpec, source: str) -> mujoco.MjModel:
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise DescriptionError(f"{source}: MuJoCo cannot compile the tree ({' '.join(str(exc).split())})") from None
+
+
+class MujocoTree:
+    """MuJoCo's model of ``description``'s spanning tree (module docstring; a :class:`TreeModel`).
+
+    Attributes:
+        description: the robot; engine: ``"mujoco"``.
+        model, data: the compiled ``MjModel`` (URDF inertias exact) and its working ``MjData``
+            (one evaluation at a time: not for concurrent use).
+        spec: the ``MjSpec`` compiled (with the placeholders; ``spec.to_xml()`` to inspect it).
+        dof: MuJoCo's dof (== qpos) address of each joint of ``description.joint_names``, (nv,).
+        closure_sites: (site at frame a, site at frame b) per closure.
+        placeholders: the bodies compiled with :data:`PLACEHOLDER` and written back.
+    """
+
+    engine = "mujoco"
+
+    def __init__(self, description: RobotDescription) -> None:
+        self.description = description
+        spec = tree_spec(description.tree_urdf, description.gravity, source=description.source,
+                         error=DescriptionError)
+        spec.option.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
+        for name in {f for c in description.closures for f in (c.frame_a, c.frame_b)}:
+            body = spec.body(name)
+            if body is None:
+                raise DescriptionError(f"{description.source}: closure frame {name!r} is not a body MuJoCo compiled")
+            body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
+        changed = _placeholder_inertias(spec)
+        model = _compile(spec, description.source)
+        _write_back(model, changed)
+        self.spec, self.model, self.data = spec, model, mujoco.MjData(model)
+        self.placeholders = tuple(c[0] for c in changed)
+        joint = mujoco.mjtObj.mjOBJ_JOINT
+        if model.nq != model.nv or model.nv != description.nv:
+            raise DescriptionError(f"{description.source}: MuJoCo compiled nq={model.nq}, nv={model.nv} for "
+                                   f"{description.nv} one-dof joints")
+        self.dof = np.array([model.jnt_dofadr[mujoco.mj_name2id(model, joint, n)] for n in description.joint_names])
+        self._ordered = bool(np.array_equal(self.dof, np.arange(model.nv)))
+        site = mujoco.mjtObj.mjOBJ_SITE
+        self.closure_sites = tuple((mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_a),
+                                    mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_b))
+                                   for c in description.closures)
+        self._ws = Workspace(self)  # site Jacobians and jacDot, 6 rows per closure
+        self._ws.data = self.data
+        self._rows = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
+                                    + [np.zeros(0, dtype=int)])
+        self._all_rows = len(self._rows) == 6 * len(description.closures)
+        self._quat = np.empty((2, 4))
+        self._log = np.empty(3)
+        self._out = np.empty(model.nv)
+        self._M = np.empty((model.nv, model.nv))
+        self._bodies: dict[tuple[str, ...], np.ndarray] = {}
+        self._plant: mujoco.MjModel | None = None
+
+    # --- state in MuJoCo's order -------------------------------------------------------------
+    def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None) -> None:
+        d = self.data
+        if self._ordered:
+            d.qpos[:] = q
+            if v is not None:
+                d.qvel[:] = v
+            if a is not None:
+                d.qacc[:] = a
+        else:
+            d.qpos[self.dof] = q
+            if v is not None:
+                d.qvel[self.dof] = v
+            if a is not None:
+                d.qacc[self.dof] = a
+        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_comPos(self.model, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
+        if v is not None:
+            mujoco.mj_comVel(self.model, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need
+
+    def _vector(self, x: np.ndarray) -> np.ndarray:
+        return x.copy() if self._ordered else x[self.dof]
+
+    def _rows_of(self, x: np.ndarray) -> np.ndarray:
+        x = x if self._all_rows else x[self._rows]
+        return x if self._ordered else x[:, self.dof] if x.ndim == 2 else x
+
+    # --- the TreeModel ----------------------------------------------------------------------
+    def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's sites."""
+        self._set(q)
+        d, quat, log = self.data, self._quat, self._log
+        r = np.empty((len(self.closure_sites), 6))
+        for k, (a, b) in enumerate(self.closure_sites):
+            r[k, :3] = d.site_xpos[b] - d.site_xpos[a]
+            mujoco.mju_mat2Quat(quat[0], d.site_xmat[a])
+            mujoco.mju_mat2Quat(quat[1], d.site_xmat[b])
+            mujoco.mju_subQuat(log, quat[1], quat[0])  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b) in frame a
+            r[k, 3:] = d.site_xmat[a].reshape(3, 3) @ log
+        r = r.reshape(-1)
+        J = self._ws.closure_jacobian()
+        return (r if self._all_rows else r[self._rows]), self._rows_of(J)
+
+    def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """γ = J̇_c v (m,) at (q, v): ``mj_jacDot`` at the closure sites."""
+        self._set(q, v)
+        g = self._ws.closure_bias()
+        return g if self._all_rows else g[self._rows]
+
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """τ = M(q) a + b(q, v), (nv,): ``mj_rne(flg_acc=1)``."""
+        self._set(q, v, a)
+        mujoco.mj_rne(self.model, self.data, 1, self._out)
+        return self._vector(self._out)
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) (nv, nv): ``mj_makeM`` (composite rigid bodies) and ``mj_fullM``."""
+        self._set(q)
+        mujoco.mj_makeM(self.model, self.data)
+        mujoco.mj_fullM(self.model, self.data, self._M)
+        return self._M.copy() if self._ordered else self._M[np.ix_(self.dof, self.dof)]
+
+    def bias(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """b(q, v) (nv,): ``mj_rne(flg_acc=0)``, MuJoCo's ``qfrc_bias`` (gravity, Coriolis, centrifugal)."""
+        self._set(q, v)
+        mujoco.mj_rne(self.model, self.data, 0, self._out)
+        return self._vector(self._out)
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """U(q) = -Σ m_i gᵀ c_i, J: ``mj_energyPos``."""
+        d = self.data
+        d.qpos[self.dof] = q
+        mujoco.mj_kinematics(self.model, d)
+        mujoco.mj_energyPos(self.model, d)
+        return float(d.energy[0])
+
+    def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
+        """World positions of the named links' origins (len(frames), 3), m: MuJoCo's ``xpos``."""
+        key = tuple(frames)
+        ids = self._bodies.get(key)
+        if ids is None:
+            ids = np.array([self._body(f) for f in key], dtype=int)
+            self._bodies[key] = ids
+        d = self.data
+        d.qpos[self.dof] = q
+        mujoco.mj_kinematics(self.model, d)
+        return d.xpos[ids].copy()
+
+    def _body(self, name: str) -> int:
+        k = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        if k < 0:
+            raise DescriptionError(f"{self.description.source}: frame {name!r} is not a link of the robot")
+        return k
+
+    # --- MuJoCo's own closed-loop model ------------------------------------------------------
+    def plant(self) -> mujoco.MjModel:
+        """The plant (module docstring): the tree with MuJoCo's stiff equality constraints (cached)."""
+        if self._plant is None:
+            self._plant = _plant(self.description)
+        return self._plant
+
+
+def _plant(description: RobotDescription) -> mujoco.MjModel:
+    spec = tree_spec(description.tree_urdf, description.gravity, source=description.source, error=DescriptionError)
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
+    closures = [(c.frame_a, c.frame_b, c.kind) for c in description.closures]
+    move_inertia_across_welds(spec, closures, minimum=MINVAL, source=description.source)
+    _placeholder_inertias(spec)  # what no weld could give
+    add_closure_constraints(spec, closures, source=description.source, error=DescriptionError)
+    return _compile(spec, description.source)
+
+
+@functools.lru_cache(maxsize=32)
+def load_tree(description: RobotDescription) -> MujocoTree:
+    """MuJoCo's :class:`MujocoTree` of ``description`` (cached per description object).
+
+    Raises:
+        DescriptionError: a URDF MuJoCo cannot read or compile, or a closure frame it did not keep.
+    """
+    return MujocoTree(description)
+
+
+def _state(tree: MujocoTree, name: str, x: object) -> np.ndarray:
+    a = np.asarray(x, dtype=float)
+    if a.shape != (tree.description.nv,) or not np.all(np.isfinite(a)):
+        raise InputError(f"{name}: expected {tree.description.nv} finite numbers (the joints in URDF order), "
+                         f"got shape {a.shape}")
+    return a
+
+
+def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: GeneralisedForce, dt: float,
+                   duration: float) -> NativeRun:
+    r"""MuJoCo's own closed-loop simulation: RK4 (``mj_RungeKutta``, step ``dt``) on the plant's
+    stiff equality constraints (module docstring), from (q0, v0) (assembled, in joint order).
+
+    The generalised forces ``tau_of_t(t)`` (nv,), joint order, N / N m, enter through
+    ``qfrc_applied``, which MuJoCo holds over a whole RK4 step: each step samples them once, at its
+    midpoint :math:`t_k + dt/2` (second-order accurate forcing).
+
+    Returns:
+        :class:`NativeRun`: t (K,) s, K = round(duration / dt) + 1; q, v (K, nv) in joint order.
+
+    Raises:
+        InputError: bad q0, v0, dt, duration, or a non-finite force.
+    """
+    q0, v0 = _state(tree, "q0", q0), _state(tree, "v0", v0)
+    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
+        raise InputError(f"dt, duration: expected dt > 0 and duration >= 0 (s), got {dt!r}, {duration!r}")
+    m = copy.copy(tree.plant())
+    m.opt.timestep = float(dt)
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    d = mujoco.MjData(m)
+    dof = tree.dof
+    d.qpos[dof], d.qvel[dof] = q0, v0
+    steps = int(round(duration / dt))
+    q, v = np.empty((steps + 1, m.nv)), np.empty((steps + 1, m.nv))
+    for k in range(steps + 1):
+        q[k], v[k] = d.qpos, d.qvel
+        if k == steps:
+            break
+        f = np.asarray(tau_of_t(k * dt + dt / 2), dtype=float)
+        if f.shape != (m.nv,) or not np.all(np.isfinite(f)):
+            raise InputError(f"tau_of_t at step {k}: expected {m.nv} finite numbers, got shape {f.shape}")
+        d.qfrc_applied[dof] = f
+        mujoco.mj_forward(m, d)
+        mujoco.mj_RungeKutta(m, d, 4)
+    return NativeRun(np.arange(steps + 1) * dt, q[:, dof], v[:, dof])
+
+
+def native_inverse_dynamics(tree: MujocoTree, q: object, v: object, a: object) -> np.ndarray:
+    """What MuJoCo's own ``mj_inverse`` gives on the plant (equality constraints on), (nv,) in joint
+    order: a finding, wrong on a closed chain (:data:`FACTS`), not the closed chain's forces."""
+    q, v, a = _state(tree, "q", q), _state(tree, "v", v), _state(tree, "a", a)
+    m = tree.plant()
+    d = mujoco.MjData(m)
+    d.qpos[tree.dof], d.qvel[tree.dof], d.qacc[tree.dof] = q, v, a
+    mujoco.mj_inverse(m, d)
+    return d.qfrc_inverse[tree.dof].copy()
+
+
+__all__ = ["FACTS", "MINVAL", "MujocoTree", "PLACEHOLDER", "load_tree", "native_forward",
+           "native_inverse_dynamics"]

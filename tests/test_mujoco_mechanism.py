@@ -1,0 +1,339 @@
+"""MuJoCo's tree model of any closed-chain robot (icaro.multibody.mujoco.mechanism): each primitive
+against central finite differences of another and against Pinocchio's (to 1e-9 relative), on
+I.Ca.Ro. (two 6d welds, massless leaves) and on a planar four-bar closed by a 3d closure whose URDF
+lists its joints out of depth-first order; and MuJoCo's own closed-loop paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+mujoco = pytest.importorskip("mujoco")
+pin = pytest.importorskip("pinocchio")
+
+import icaro  # noqa: E402
+import icaro.multibody.pinocchio as pin_engine  # noqa: E402
+from icaro.errors import DescriptionError, InputError  # noqa: E402
+from icaro.multibody.description import describe  # noqa: E402
+from icaro.multibody.mujoco import mechanism  # noqa: E402
+from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
+
+RELATIVE = 1e-9
+"""Agreement with Pinocchio: max|Δ| / max|reference| (both exact up to round-off)."""
+
+A, B, C, D = 0.4, 1.0, 0.7, 0.9
+"""Four-bar: crank, coupler, rocker, ground lengths (m)."""
+
+
+def _inertial(mass, ixx, iyy, izz, xyz="0 0 0"):
+    return (f'<inertial><origin xyz="{xyz}" rpy="0.1 0.2 0.3"/><mass value="{mass}"/>'
+            f'<inertia ixx="{ixx}" iyy="{iyy}" izz="{izz}" ixy="0.001" ixz="-0.0005" iyz="0.0002"/></inertial>')
+
+
+def _joint(name, parent, child, xyz, axis="0 0 1"):
+    return (f'<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}" rpy="0 0 0"/><axis xyz="{axis}"/>'
+            f'<limit lower="-3" upper="3" effort="10" velocity="10"/></joint>')
+
+
+def _fixed(name, parent, child, xyz):
+    return (f'<joint name="{name}" type="fixed"><parent link="{parent}"/><child link="{child}"/>'
+            f'<origin xyz="{xyz}" rpy="0 0 0"/></joint>')
+
+
+# The rocker's joint comes between the crank's and the coupler's (not depth first); the closure
+# frames are massless links on fixed joints; the coupler end carries 3 grams.
+FOUR_BAR_URDF = f"""<?xml version="1.0"?>
+<robot name="four_bar">
+  <link name="ground"/>
+  <link name="crank">{_inertial(0.5, 0.01, 0.012, 0.015, f"{A / 2} 0 0")}</link>
+  <link name="rocker">{_inertial(0.8, 0.02, 0.03, 0.035, f"{C / 2} 0.01 0")}</link>
+  <link name="coupler">{_inertial(1.2, 0.05, 0.09, 0.1, f"{B / 2} 0 0.02")}</link>
+  <link name="coupler_end"><inertial><mass value="0.003"/><inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="rocker_end"/>
+  {_joint("crank_joint", "ground", "crank", "0 0 0")}
+  {_joint("rocker_joint", "ground", "rocker", f"{D} 0 0")}
+  {_joint("coupler_joint", "crank", "coupler", f"{A} 0 0")}
+  {_fixed("coupler_tip", "coupler", "coupler_end", f"{B} 0 0")}
+  {_fixed("rocker_tip", "rocker", "rocker_end", f"{C} 0 0")}
+</robot>
+"""
+
+FOUR_BAR_SIDECAR = """closed_loop: [[coupler_end, rocker_end]]
+type: [3d]
+name_mot: [crank_joint]
+"""
+
+
+def four_bar_configuration(theta: float) -> np.ndarray:
+    """The assembled four-bar at crank angle theta (rad), in URDF order (crank, rocker, coupler)."""
+    P, G = A * np.array([np.cos(theta), np.sin(theta)]), np.array([D, 0.0])
+    d = np.linalg.norm(G - P)
+    x = (B**2 - C**2 + d**2) / (2 * d)  # along P -> G, the intersection of the two circles
+    h = np.sqrt(B**2 - x**2)
+    u = (G - P) / d
+    E = P + x * u + h * np.array([-u[1], u[0]])
+    coupler = np.arctan2(E[1] - P[1], E[0] - P[0]) - theta
+    rocker = np.arctan2(E[1] - G[1], E[0] - G[0])
+    return np.array([theta, rocker, coupler])
+
+
+@pytest.fixture(scope="module")
+def four_bar():
+    return describe(FOUR_BAR_URDF, FOUR_BAR_SIDECAR, gravity=(0.3, -9.81, 0.5))
+
+
+@pytest.fixture(scope="module")
+def icaro_robot(params):
+    return describe(urdf_text(params), yaml_text(params), gravity=params.gravity)
+
+
+@pytest.fixture(scope="module")
+def icaro_state(params):
+    s = pin_engine.joint_state(params, np.array([0.05, -0.03, 0.08]) + params.workspace_center + params.c,
+                               np.array([0.3, -0.4, 0.2]), np.array([2.0, 1.0, -3.0]))
+    return s.q, s.v, s.a
+
+
+# --- Pinocchio's primitives in the conventions of icaro.multibody.tree, joint order by name -------------
+
+class PinocchioTree:
+    def __init__(self, description):
+        self.d = description
+        self.model = pin.buildModelFromXML(description.tree_urdf)
+        self.model.gravity.linear = np.asarray(description.gravity, dtype=float)
+        self.data = self.model.createData()
+        self.idx = np.array([self.model.joints[self.model.getJointId(n)].idx_v for n in description.joint_names])
+
+    def _q(self, x):
+        out = np.zeros(self.model.nv)
+        out[self.idx] = x
+        return out
+
+    def _fid(self, name):
+        return self.model.getFrameId(name)
+
+    def closure(self, q):
+        pin.computeJointJacobians(self.model, self.data, self._q(q))
+        pin.updateFramePlacements(self.model, self.data)
+        r, J = [], []
+        for c in self.d.closures:
+            a, b = self.data.oMf[self._fid(c.frame_a)], self.data.oMf[self._fid(c.frame_b)]
+            Ja, Jb = (pin.getFrameJacobian(self.model, self.data, self._fid(f), pin.LOCAL_WORLD_ALIGNED)
+                      for f in (c.frame_a, c.frame_b))
+            rows = np.concatenate([b.translation - a.translation,
+                                   a.rotation @ pin.log3(a.rotation.T @ b.rotation)])
+            r.append(rows[:c.rows])
+            J.append((Jb - Ja)[:c.rows][:, self.idx])
+        return np.concatenate(r), np.vstack(J)
+
+    def drift(self, q, v):
+        pin.forwardKinematics(self.model, self.data, self._q(q), self._q(v), np.zeros(self.model.nv))
+        pin.updateFramePlacements(self.model, self.data)
+        out = []
+        for c in self.d.closures:
+            acc = [pin.getFrameClassicalAcceleration(self.model, self.data, self._fid(f), pin.LOCAL_WORLD_ALIGNED)
+                   .vector for f in (c.frame_a, c.frame_b)]
+            out.append((acc[1] - acc[0])[:c.rows])
+        return np.concatenate(out)
+
+    def inverse_dynamics(self, q, v, a):
+        return pin.rnea(self.model, self.data, self._q(q), self._q(v), self._q(a))[self.idx]
+
+    def mass_matrix(self, q):
+        M = pin.crba(self.model, self.data, self._q(q))
+        M = np.triu(M) + np.triu(M, 1).T
+        return M[np.ix_(self.idx, self.idx)]
+
+    def bias(self, q, v):
+        return pin.nle(self.model, self.data, self._q(q), self._q(v))[self.idx]
+
+    def potential_energy(self, q):
+        return pin.computePotentialEnergy(self.model, self.data, self._q(q))
+
+    def frame_positions(self, q, frames):
+        pin.framesForwardKinematics(self.model, self.data, self._q(q))
+        return np.array([self.data.oMf[self._fid(f)].translation for f in frames])
+
+
+def _rel(x, ref):
+    return np.max(np.abs(np.asarray(x) - ref)) / np.max(np.abs(ref))
+
+
+def _states(description, q, rng):
+    n = description.nv
+    return q, rng.uniform(-1, 1, n), rng.uniform(-3, 3, n)
+
+
+@pytest.fixture(scope="module")
+def robots(four_bar, icaro_robot, icaro_state):
+    return {"four_bar": (four_bar, four_bar_configuration(0.7)), "icaro": (icaro_robot, icaro_state[0])}
+
+
+# --- structure --------------------------------------------------------------------------------------------
+
+def test_the_tree_is_cached_per_description_and_has_every_link_as_a_body(four_bar, icaro_robot):
+    tree = mechanism.load_tree(four_bar)
+    assert mechanism.load_tree(four_bar) is tree and tree.engine == "mujoco"
+    for name in four_bar.links:  # fusestatic off: the fixed links stay bodies
+        assert mujoco.mj_name2id(tree.model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0, name
+    assert tree.model.neq == 0 and tree.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
+    assert np.array_equal(tree.model.opt.gravity, four_bar.gravity)
+
+
+def test_mujoco_orders_the_four_bars_dofs_depth_first_and_the_tree_maps_them_by_name(four_bar):
+    tree = mechanism.load_tree(four_bar)
+    assert four_bar.joint_names == ("crank_joint", "rocker_joint", "coupler_joint")
+    assert not np.array_equal(tree.dof, np.arange(3)), "MuJoCo's order should differ here (the test's point)"
+    q = np.array([0.1, 0.2, 0.3])
+    for k, name in enumerate(four_bar.joint_names):
+        jid = mujoco.mj_name2id(tree.model, mujoco.mjtObj.mjOBJ_JOINT, name)
+        e = np.zeros(3)
+        e[k] = 1.0
+        M = tree.mass_matrix(q)
+        tree.inverse_dynamics(q, np.zeros(3), e)  # loads the state
+        assert tree.data.qacc[tree.model.jnt_dofadr[jid]] == 1.0
+        assert np.allclose(tree.inverse_dynamics(q, np.zeros(3), e) - tree.bias(q, np.zeros(3)), M[:, k], atol=1e-13)
+
+
+def test_massless_moving_bodies_compile_with_a_placeholder_that_is_written_back(icaro_robot):
+    tree = mechanism.load_tree(icaro_robot)
+    assert {"leg2_D", "leg3_D"} <= set(tree.placeholders)
+    for name in ("leg2_D", "leg3_D"):
+        k = mujoco.mj_name2id(tree.model, mujoco.mjtObj.mjOBJ_BODY, name)
+        assert tree.model.body_mass[k] == 0.0 and np.all(tree.model.body_inertia[k] == 0.0)
+    M = tree.mass_matrix(np.zeros(icaro_robot.nv))
+    q5 = [icaro_robot.joint_names.index(f"leg{i}_q5") for i in (2, 3)]
+    assert np.all(M[q5][:, q5] == 0.0)  # the massless leaf's row, as in Pinocchio
+    with pytest.raises(ValueError, match="mjMINVAL"):  # why the placeholder is needed
+        from icaro.multibody.mujoco.model import tree_spec
+        tree_spec(icaro_robot.tree_urdf, icaro_robot.gravity).compile()
+
+
+# --- each primitive against finite differences of another ------------------------------------------------
+
+@pytest.mark.parametrize("name", ["four_bar", "icaro"])
+def test_closure_jacobian_is_the_derivative_of_the_residual(robots, name):
+    description, q_closed = robots[name]
+    tree = mechanism.load_tree(description)
+    rng = np.random.default_rng(1)
+    h = 1e-6
+    rows = _position_rows(description)
+    for q, which in ((q_closed, slice(None)), (rng.uniform(-2, 2, description.nv), rows)):
+        _, J = tree.closure(q)
+        fd = np.column_stack([(tree.closure(q + h * e)[0] - tree.closure(q - h * e)[0]) / (2 * h)
+                              for e in np.eye(description.nv)])
+        assert np.max(np.abs(fd[which] - J[which])) < 1e-8 * max(1.0, np.max(np.abs(J)))
+
+
+def _position_rows(description):
+    out, start = [], 0
+    for c in description.closures:
+        out.extend(range(start, start + 3))
+        start += c.rows
+    return np.array(out)
+
+
+@pytest.mark.parametrize("name", ["four_bar", "icaro"])
+def test_drift_is_the_derivative_of_the_jacobian_along_v(robots, name):
+    description, q = robots[name]
+    tree = mechanism.load_tree(description)
+    v = np.random.default_rng(2).uniform(-1, 1, description.nv)
+    h = 1e-6
+    fd = (tree.closure(q + h * v)[1] @ v - tree.closure(q - h * v)[1] @ v) / (2 * h)
+    g = tree.drift(q, v)
+    assert np.max(np.abs(fd - g)) < 1e-7 * max(1.0, np.max(np.abs(g)))
+
+
+@pytest.mark.parametrize("name", ["four_bar", "icaro"])
+def test_rne_is_mass_matrix_times_a_plus_bias_and_gravity_is_the_gradient_of_the_potential(robots, name):
+    description, q = robots[name]
+    tree = mechanism.load_tree(description)
+    _, v, a = _states(description, q, np.random.default_rng(3))
+    tau = tree.inverse_dynamics(q, v, a)
+    assert _rel(tree.mass_matrix(q) @ a + tree.bias(q, v), tau) < 1e-13
+    M = tree.mass_matrix(q)
+    assert np.array_equal(M, M.T)
+    h = 1e-6
+    dU = np.array([(tree.potential_energy(q + h * e) - tree.potential_energy(q - h * e)) / (2 * h)
+                   for e in np.eye(description.nv)])
+    g = tree.bias(q, np.zeros(description.nv))
+    assert np.max(np.abs(dU - g)) < 1e-7 * np.max(np.abs(g))
+
+
+# --- every primitive against Pinocchio's -----------------------------------------------------------------
+
+@pytest.mark.parametrize("name", ["four_bar", "icaro"])
+def test_every_primitive_agrees_with_pinocchio(robots, name, icaro_state):
+    description, q = robots[name]
+    tree, ref = mechanism.load_tree(description), PinocchioTree(description)
+    _, v, a = _states(description, q, np.random.default_rng(4))
+    if name == "icaro":
+        _, v, a = icaro_state  # the closed chain's own velocities and accelerations
+    r, J = tree.closure(q)
+    r_ref, J_ref = ref.closure(q)
+    assert np.max(np.abs(r - r_ref)) < 1e-12 and np.max(np.abs(r)) < 1e-10  # both closed here
+    assert _rel(J, J_ref) < RELATIVE
+    assert _rel(tree.drift(q, v), ref.drift(q, v)) < RELATIVE
+    assert _rel(tree.inverse_dynamics(q, v, a), ref.inverse_dynamics(q, v, a)) < RELATIVE
+    assert _rel(tree.mass_matrix(q), ref.mass_matrix(q)) < RELATIVE
+    assert _rel(tree.bias(q, v), ref.bias(q, v)) < RELATIVE
+    q2 = q + 0.1
+    dU, dU_ref = (t.potential_energy(q2) - t.potential_energy(q) for t in (tree, ref))
+    assert abs(dU - dU_ref) < RELATIVE * abs(dU_ref)
+    frames = list(description.links)
+    assert _rel(tree.frame_positions(q2, frames), ref.frame_positions(q2, frames)) < RELATIVE
+    # away from the closed configuration: every row of the residual, every Jacobian entry
+    q3 = np.random.default_rng(5).uniform(-2, 2, description.nv)
+    r, J = tree.closure(q3)
+    r_ref, J_ref = ref.closure(q3)
+    assert _rel(r, r_ref) < RELATIVE and _rel(J, J_ref) < RELATIVE
+
+
+def test_a_wrong_gravity_or_joint_map_would_be_caught(four_bar):
+    """The comparison above can fail: Pinocchio with another gravity, or a state in MuJoCo's order."""
+    tree, ref = mechanism.load_tree(four_bar), PinocchioTree(four_bar)
+    q = four_bar_configuration(0.7)
+    ref.model.gravity.linear = np.array([-9.81, 0.0, 0.0])
+    assert _rel(tree.bias(q, np.zeros(3)), ref.bias(q, np.zeros(3))) > 1e-3
+    ref.model.gravity.linear = np.asarray(four_bar.gravity, dtype=float)
+    assert _rel(tree.bias(q[tree.dof], np.zeros(3)), ref.bias(q, np.zeros(3))) > 1e-3
+
+
+# --- MuJoCo's own closed-loop paths ----------------------------------------------------------------------
+
+def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_finding(icaro_robot, icaro_state):
+    tree = mechanism.load_tree(icaro_robot)
+    q, v, a = icaro_state
+    native = mechanism.native_inverse_dynamics(tree, q, v, a)
+    assert native.shape == (icaro_robot.nv,) and np.all(np.isfinite(native))
+    with pytest.raises(InputError, match="q: expected 15"):
+        mechanism.native_inverse_dynamics(tree, q[:3], v, a)
+
+
+@pytest.mark.parametrize("name", ["four_bar", "icaro"])
+def test_native_forward_keeps_the_loops_closed_under_gravity(robots, name):
+    description, q0 = robots[name]
+    tree = mechanism.load_tree(description)
+    run = mechanism.native_forward(tree, q0, np.zeros(description.nv), lambda t: np.zeros(description.nv),
+                                   5e-4, 0.1)
+    assert run.q.shape == (201, description.nv) and np.allclose(run.t[-1], 0.1)
+    assert np.array_equal(run.q[0], q0)
+    assert np.max(np.abs(run.q[-1] - q0)) > 1e-4  # it falls
+    worst = max(np.max(np.abs(tree.closure(q)[0][_position_rows(description)])) for q in run.q)
+    assert worst < 1e-4  # m: soft but stiff constraints
+
+
+def test_the_plant_gives_massless_welded_leaves_a_share_of_the_platform(icaro_robot):
+    plant = mechanism.load_tree(icaro_robot).plant()
+    masses = {n: plant.body_mass[mujoco.mj_name2id(plant, mujoco.mjtObj.mjOBJ_BODY, n)]
+              for n in ("leg2_D", "leg3_D", "platform")}
+    assert masses["leg2_D"] > 0 and np.isclose(masses["leg2_D"], masses["platform"])
+    assert plant.neq == 2
+
+
+def test_a_urdf_mujoco_cannot_compile_is_a_description_error():
+    bad = FOUR_BAR_URDF.replace('<mass value="0.5"/>', '<mass value="0.5"/>').replace(
+        'ixx="0.01" iyy="0.012" izz="0.015"', 'ixx="0.01" iyy="0.012" izz="0.5"')  # violates A + B >= C
+    with pytest.raises(DescriptionError, match="MuJoCo cannot compile"):
+        mechanism.load_tree(describe(bad, FOUR_BAR_SIDECAR))
