@@ -111,7 +111,7 @@ class PinocchioTree:
         return out
 
     def _fid(self, name):
-        return self.model.getFrameId(name)
+        return self.model.getFrameId(name, pin.BODY)
 
     def closure(self, q):
         pin.computeJointJacobians(self.model, self.data, self._q(q))
@@ -302,11 +302,38 @@ def test_a_wrong_gravity_or_joint_map_would_be_caught(four_bar):
 
 # --- MuJoCo's own closed-loop paths ----------------------------------------------------------------------
 
-def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_finding(icaro_robot, icaro_state):
-    tree = mechanism.load_tree(icaro_robot)
+def test_without_the_write_back_the_placeholder_would_show_against_pinocchio(icaro_robot, icaro_state, monkeypatch):
     q, v, a = icaro_state
+    ref = PinocchioTree(icaro_robot).inverse_dynamics(q, v, a)
+    monkeypatch.setattr(mechanism, "_write_back", lambda model, changed: None)
+    broken = mechanism.MujocoTree(icaro_robot)  # not the cached one
+    assert _rel(broken.inverse_dynamics(q, v, a), ref) > 1e-6
+
+
+def test_closed_chain_inverse_dynamics_with_this_tree_is_the_icaro_engines(params):
+    from icaro.multibody import icaro_robot
+    from icaro.multibody.mujoco import inverse_dynamics as icaro_engine
+    from icaro.validation.cases import load_cases
+
+    tr = load_cases(["harmonic"])[0].trajectory(params)
+    qa, qda, qdda = tr.qa[::40], tr.qda[::40], tr.qdda[::40]
+    tau = icaro_robot.inverse_dynamics("mujoco", params, qa, qda, qdda)
+    assert mechanism.load_tree(icaro_robot.description(params)) is icaro_robot.tree_and_structure(params, "mujoco")[0]
+    assert _rel(tau, icaro_engine(params, qa, qda, qdda)) < RELATIVE
+
+
+def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_finding(params, icaro_robot):
+    from icaro.multibody import icaro_robot as robot
+
+    qa, qda, qdda = (np.array(x)[None] for x in ((0.05, -0.03, 0.08), (0.3, -0.4, 0.2), (2.0, 1.0, -3.0)))
+    qa = qa + params.workspace_center + params.c
+    motion = robot.closed_motion("mujoco", params, qa, qda, qdda)
+    closed = robot.inverse_dynamics("mujoco", params, qa, qda, qdda)[0]
+    tree = mechanism.load_tree(icaro_robot)
+    q, v, a = motion.q[0], motion.v[0], motion.a[0]
     native = mechanism.native_inverse_dynamics(tree, q, v, a)
     assert native.shape == (icaro_robot.nv,) and np.all(np.isfinite(native))
+    assert _rel(native[icaro_robot.motor_indices], closed) > 0.3  # mj_inverse misses the closure's load
     with pytest.raises(InputError, match="q: expected 15"):
         mechanism.native_inverse_dynamics(tree, q[:3], v, a)
 

@@ -53,7 +53,7 @@ from ..description import RobotDescription
 from ..tree import EngineFacts, GeneralisedForce, NativeRun
 from .closure import Workspace
 from .model import (SITE_PREFIX, add_closure_constraints, inertia_of, move_inertia_across_welds, set_inertia,
-                    tree_spec)
+                    subtree_mass, tree_spec)
 
 MINVAL = 1e-15
 """MuJoCo's mjMINVAL: the smallest mass and principal moment of inertia of a moving body it compiles."""
@@ -81,15 +81,17 @@ FACTS = EngineFacts(
 
 
 def _placeholder_inertias(spec: mujoco.MjSpec) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
-    """Give every moving body below :data:`MINVAL` (mass or a principal moment) :data:`PLACEHOLDER` on top
-    of what it has; return (name, mass kg, com m, inertia about the com kg m^2, body frame) of each
-    as the URDF gives it."""
+    """Give every moving body MuJoCo would refuse :data:`PLACEHOLDER` on top of what it has: the
+    mass of its subtree below :data:`MINVAL`, or no massive descendant and a principal moment below
+    it. Returns (name, mass kg, com m, inertia about the com kg m^2, body frame) of each as the
+    URDF gives it."""
     changed = []
     for body in spec.bodies[1:]:  # [0] is the world; bodies without a joint are not checked
         if not body.joints:
             continue
         mass, com, inertia = inertia_of(body)
-        if mass >= MINVAL and np.linalg.eigvalsh(inertia)[0] >= MINVAL:
+        subtree = subtree_mass(body)
+        if subtree >= MINVAL and (subtree > mass or np.linalg.eigvalsh(inertia)[0] >= MINVAL):
             continue
         changed.append((body.name, mass, com, inertia))
         set_inertia(body, mass + PLACEHOLDER[0], com, inertia + PLACEHOLDER[1] * np.eye(3))
@@ -165,8 +167,16 @@ class MujocoTree:
         self._rows = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
                                     + [np.zeros(0, dtype=int)])
         self._all_rows = len(self._rows) == 6 * len(description.closures)
-        self._quat = np.empty((2, 4))
-        self._log = np.empty(3)
+        d = self.data
+        self._qpos, self._qvel, self._qacc, self._xpos = d.qpos, d.qvel, d.qacc, d.xpos  # views, bound once
+        body = mujoco.mjtObj.mjOBJ_BODY
+        self._frame_a = np.array([mujoco.mj_name2id(model, body, c.frame_a) for c in description.closures], dtype=int)
+        self._frame_b = np.array([mujoco.mj_name2id(model, body, c.frame_b) for c in description.closures], dtype=int)
+        self._r = np.zeros((len(description.closures), 6))
+        self._log = np.zeros((len(description.closures), 3))
+        self._rotation_args = [(self._r[k, 3:], self._log[k], d.xquat[a], d.xquat[b])
+                               for k, (a, b, c) in enumerate(zip(self._frame_a, self._frame_b, description.closures))
+                               if c.kind == "6d"]
         self._out = np.empty(model.nv)
         self._M = np.empty((model.nv, model.nv))
         self._bodies: dict[tuple[str, ...], np.ndarray] = {}
@@ -174,23 +184,23 @@ class MujocoTree:
 
     # --- state in MuJoCo's order -------------------------------------------------------------
     def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None) -> None:
-        d = self.data
         if self._ordered:
-            d.qpos[:] = q
+            self._qpos[:] = q
             if v is not None:
-                d.qvel[:] = v
+                self._qvel[:] = v
             if a is not None:
-                d.qacc[:] = a
+                self._qacc[:] = a
         else:
-            d.qpos[self.dof] = q
+            self._qpos[self.dof] = q
             if v is not None:
-                d.qvel[self.dof] = v
+                self._qvel[self.dof] = v
             if a is not None:
-                d.qacc[self.dof] = a
-        mujoco.mj_kinematics(self.model, d)
-        mujoco.mj_comPos(self.model, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
+                self._qacc[self.dof] = a
+        m, d = self.model, self.data
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
         if v is not None:
-            mujoco.mj_comVel(self.model, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need
+            mujoco.mj_comVel(m, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need
 
     def _vector(self, x: np.ndarray) -> np.ndarray:
         return x.copy() if self._ordered else x[self.dof]
@@ -201,19 +211,18 @@ class MujocoTree:
 
     # --- the TreeModel ----------------------------------------------------------------------
     def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's sites."""
+        """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's poses of
+        the closure frames (bodies, their sites at the origin) and ``mj_jacSite``."""
         self._set(q)
-        d, quat, log = self.data, self._quat, self._log
-        r = np.empty((len(self.closure_sites), 6))
-        for k, (a, b) in enumerate(self.closure_sites):
-            r[k, :3] = d.site_xpos[b] - d.site_xpos[a]
-            mujoco.mju_mat2Quat(quat[0], d.site_xmat[a])
-            mujoco.mju_mat2Quat(quat[1], d.site_xmat[b])
-            mujoco.mju_subQuat(log, quat[1], quat[0])  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b) in frame a
-            r[k, 3:] = d.site_xmat[a].reshape(3, 3) @ log
-        r = r.reshape(-1)
+        r, ia, ib = self._r, self._frame_a, self._frame_b
+        xpos = self._xpos
+        r[:, :3] = xpos[ib] - xpos[ia]
+        for rot, log, qa, qb in self._rotation_args:  # views into r and d.xquat, made once
+            mujoco.mju_subQuat(log, qb, qa)  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b), in frame a
+            mujoco.mju_rotVecQuat(rot, log, qa)  # R_a log3(R_a^T R_b), world frame
         J = self._ws.closure_jacobian()
-        return (r if self._all_rows else r[self._rows]), self._rows_of(J)
+        flat = r.reshape(-1)
+        return (flat.copy() if self._all_rows else flat[self._rows]), self._rows_of(J)
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,) at (q, v): ``mj_jacDot`` at the closure sites."""

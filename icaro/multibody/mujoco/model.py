@@ -209,8 +209,8 @@ def _pose_in_root(body: mujoco._specs.MjsBody, root: mujoco._specs.MjsBody) -> t
     return R, t
 
 
-def _subtree_mass(body: mujoco._specs.MjsBody) -> float:
-    return inertia_of(body)[0] + sum(_subtree_mass(child) for child in body.bodies)
+def subtree_mass(body: mujoco._specs.MjsBody) -> float:
+    return inertia_of(body)[0] + sum(subtree_mass(child) for child in body.bodies)
 
 
 def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str]] | list[tuple[str, str, str]], *,
@@ -236,7 +236,7 @@ def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str
                 raise ParamsError(f"{source}: closure frame {closure[k]!r} is not a body of the URDF (fused?)")
         for x_frame, y_frame in (frames, frames[::-1]):
             X, Y = _moving_root(x_frame), _moving_root(y_frame)
-            if (not X.joints or not Y.joints or _subtree_mass(X) > minimum
+            if (not X.joints or not Y.joints or subtree_mass(X) > minimum
                     or sum(inertia_of(z)[0] for z in _rigid_members(Y)) <= minimum
                     or any(X.name == x.name for x, _, _ in receivers.get(Y.name, []))):
                 continue
