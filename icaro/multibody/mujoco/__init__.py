@@ -16,6 +16,10 @@ Public surface (the engine protocol)::
     joint_state(params, qa, qda=None, qdda=None) -> JointState
     native_inverse_dynamics(params, qa, qda, qdda) -> tau   # mj_inverse at the sliders: a finding
     build_model(params) -> MujocoRobot; robot_from_text(urdf, yaml, gravity) -> MujocoRobot
+
+Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
+:data:`icaro.multibody.tree.ENGINE_MODULE` (``load_tree``, ``native_forward``,
+``native_inverse_dynamics``, ``FACTS``).
 """
 
 from __future__ import annotations

@@ -39,6 +39,11 @@ internal weld wrenches split: of the platform's mass m_p, inertia I_p (about its
 .. math:: c' = R\,c_p + t, \qquad I' = R\,I_p\,R^\top, \qquad (R, t) = {}^{D_i}T_{1} = ({}^{1}T_{D_i})^{-1}
 
 and the leaf's own inertia (zero here) added by the parallel-axis theorem.
+
+:func:`move_inertia_across_welds` does the same for any robot (:mod:`.mechanism`'s plant): each
+moving body too light for MuJoCo that a weld joins to a massive rigid body takes its share.
+:func:`tree_spec` (the URDF's tree) and :func:`add_closure_constraints` (weld or connect between
+sites) are the steps every MuJoCo model here is built from.
 """
 
 from __future__ import annotations
