@@ -89,11 +89,12 @@ class Workspace:
     Every vector here is in MuJoCo's qpos / dof order (``robot.actuated_dof`` etc. index it).
     """
 
-    def __init__(self, robot: MujocoRobot, model: mujoco.MjModel | None = None) -> None:
+    def __init__(self, robot: MujocoRobot, model: mujoco.MjModel | None = None,
+                 data: mujoco.MjData | None = None) -> None:
         m = robot.model if model is None else model  # a copy with other options (the simulator's)
         self.robot = robot
         self.model = m
-        self.data = mujoco.MjData(m)
+        self.data = mujoco.MjData(m) if data is None else data
         sites = [s for pair in robot.closure_sites for s in pair]  # a_0, b_0, a_1, b_1
         self.site_ids = np.array(sites, dtype=int)
         n = len(sites)
@@ -101,8 +102,9 @@ class Workspace:
         self.jac_dot = np.zeros((n, 2, 3, m.nv))
         # views made once: mj_jacSite / mj_jacDot write into them
         self._jac_args = [(self.jac[k, 0], self.jac[k, 1], s) for k, s in enumerate(sites)]
-        self._jac_dot_args = [(self.jac_dot[k, 0], self.jac_dot[k, 1], s, int(m.site_bodyid[s]))
-                              for k, s in enumerate(sites)]
+        self._jac_dot_args = [(self.jac_dot[k, 0], self.jac_dot[k, 1], self.data.site_xpos[s], int(m.site_bodyid[s]))
+                              for k, s in enumerate(sites)]  # site_xpos rows: views, updated in place
+        self._qvel = self.data.qvel
 
     def residual(self) -> tuple[np.ndarray, float]:
         """(r (12,), the weld error) at the current ``site_xpos``/``site_xmat`` (after ``mj_kinematics``)."""
@@ -125,10 +127,9 @@ class Workspace:
     def closure_bias(self) -> np.ndarray:
         r"""\dot J_c v (12,), world frame (needs kinematics, comPos, qvel and ``mj_comVel``)."""
         m, d, jd = self.model, self.data, self.jac_dot
-        xpos = d.site_xpos
-        for jp, jr, s, body in self._jac_dot_args:
-            mujoco.mj_jacDot(m, d, jp, jr, xpos[s], body)
-        return (jd[1::2] - jd[0::2]).reshape(-1, m.nv) @ d.qvel
+        for jp, jr, point, body in self._jac_dot_args:
+            mujoco.mj_jacDot(m, d, jp, jr, point, body)
+        return (jd[1::2] - jd[0::2]).reshape(-1, m.nv) @ self._qvel
 
 
 def _residual_and_gap(site_xpos: np.ndarray, site_xmat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

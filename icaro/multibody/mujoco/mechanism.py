@@ -162,8 +162,7 @@ class MujocoTree:
         self.closure_sites = tuple((mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_a),
                                     mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_b))
                                    for c in description.closures)
-        self._ws = Workspace(self)  # site Jacobians and jacDot, 6 rows per closure
-        self._ws.data = self.data
+        self._ws = Workspace(self, model, self.data)  # site Jacobians and jacDot, 6 rows per closure
         self._rows = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
                                     + [np.zeros(0, dtype=int)])
         self._all_rows = len(self._rows) == 6 * len(description.closures)
@@ -252,7 +251,7 @@ class MujocoTree:
     def potential_energy(self, q: np.ndarray) -> float:
         """U(q) = -Σ m_i gᵀ c_i, J: ``mj_energyPos``."""
         d = self.data
-        d.qpos[self.dof] = q
+        self._qpos[self.dof] = q
         mujoco.mj_kinematics(self.model, d)
         mujoco.mj_energyPos(self.model, d)
         return float(d.energy[0])
@@ -264,10 +263,9 @@ class MujocoTree:
         if ids is None:
             ids = np.array([self._body(f) for f in key], dtype=int)
             self._bodies[key] = ids
-        d = self.data
-        d.qpos[self.dof] = q
-        mujoco.mj_kinematics(self.model, d)
-        return d.xpos[ids].copy()
+        self._qpos[self.dof] = q
+        mujoco.mj_kinematics(self.model, self.data)
+        return self._xpos[ids]
 
     def _body(self, name: str) -> int:
         k = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
