@@ -1,0 +1,129 @@
+"""Check the robots of this folder with Pinocchio directly (not icaro's closed-chain code): closure
+residual at q = 0 and at the middle of the joint limits, a plain Levenberg-Marquardt assembly from
+the middle of the limits, then rank(J_c), redundant rows, mobility nv - rank, and the idle
+mobilities (pivoted QR on the passive columns). Prints one block per robot; the facts of
+README.md come from it: ``.venv/bin/python robots/check_robots.py``.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import scipy.linalg
+
+from icaro.multibody.description import load_description
+
+HERE = Path(__file__).resolve().parent
+
+
+def residual_and_jacobian(model, data, desc, q):
+    pin.framesForwardKinematics(model, data, q)
+    pin.computeJointJacobians(model, data, q)
+    rows, jac = [], []
+    for c in desc.closures:
+        fa, fb = model.getFrameId(c.frame_a, pin.BODY), model.getFrameId(c.frame_b, pin.BODY)
+        Ma, Mb = data.oMf[fa], data.oMf[fb]
+        Ja = pin.getFrameJacobian(model, data, fa, pin.LOCAL_WORLD_ALIGNED)
+        Jb = pin.getFrameJacobian(model, data, fb, pin.LOCAL_WORLD_ALIGNED)
+        r = np.concatenate([Mb.translation - Ma.translation, Ma.rotation @ pin.log3(Ma.rotation.T @ Mb.rotation)])
+        J = Jb - Ja
+        k = c.rows
+        rows.append(r[:k])
+        jac.append(J[:k])
+    return np.concatenate(rows), np.vstack(jac)
+
+
+def to_pin(model, desc, q_desc):
+    q = pin.neutral(model)
+    for k, j in enumerate(desc.joints):
+        q[model.joints[model.getJointId(j.name)].idx_q] = q_desc[k]
+    return q
+
+
+def columns(model, desc):
+    return np.array([model.joints[model.getJointId(j.name)].idx_v for j in desc.joints])
+
+
+def check(path: Path) -> None:
+    desc = load_description(path)
+    model = pin.buildModelFromXML(desc.tree_urdf)
+    data = model.createData()
+    cols = columns(model, desc)
+    middle = np.array([0.5 * (j.lower + j.upper) if j.has_limits else 0.0 for j in desc.joints])
+    r0, _ = residual_and_jacobian(model, data, desc, to_pin(model, desc, np.zeros(desc.nv)))
+    qd = middle.copy()
+    r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, qd))
+    r_mid = np.linalg.norm(r)
+    lam, it = 1e-3, 0
+    for it in range(100):
+        r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, qd))
+        if np.linalg.norm(r) < 1e-13:
+            break
+        Jd = J[:, cols]
+        step = -np.linalg.solve(Jd.T @ Jd + lam * np.eye(desc.nv), Jd.T @ r)
+        qd = qd + step
+    r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, qd))
+    Jd = J[:, cols]
+    s = np.linalg.svd(Jd, compute_uv=False)
+    rank = int(np.sum(s > 1e-10 * s[0]))
+    motors = desc.motor_indices
+    passive = np.setdiff1d(np.arange(desc.nv), motors)
+    # dependent joints: a pivoted QR of the passive block picks rank of them; the rest are idle
+    _, _, piv = scipy.linalg.qr(Jd[:, passive], pivoting=True)
+    idle = passive[np.sort(piv[rank:])]
+    dep = passive[piv[:rank]]
+    Jdep = Jd[:, dep]
+    sd = np.linalg.svd(Jdep, compute_uv=False)
+    cond = sd[0] / sd[rank - 1]
+    lo = np.array([j.lower if j.has_limits else -np.inf for j in desc.joints])
+    hi = np.array([j.upper if j.has_limits else np.inf for j in desc.joints])
+    inside = bool(np.all(qd >= lo) and np.all(qd <= hi))
+    # a plain LM from a start 0.1 off the middle on every joint (the basin of the assembly)
+    rng = np.random.default_rng(0)
+    qp = middle + 0.1 * rng.uniform(-1, 1, desc.nv)
+    for it_p in range(200):
+        rp, Jp = residual_and_jacobian(model, data, desc, to_pin(model, desc, qp))
+        if np.linalg.norm(rp) < 1e-12:
+            break
+        Jpd = Jp[:, cols]
+        qp = qp - np.linalg.solve(Jpd.T @ Jpd + 1e-6 * np.eye(desc.nv), Jpd.T @ rp)
+    # the motors swept by +-25 % of their half-range (idle held), dependent joints closed by Newton
+    held = np.concatenate([motors, idle])
+    worst_cond, worst_out, q = cond, 0.0, qd.copy()
+    for phase in np.linspace(0, 2 * np.pi, 41):
+        target = qd[motors] + 0.25 * 0.5 * (hi[motors] - lo[motors]) * np.sin(phase)
+        q[motors] = target
+        for _ in range(30):
+            rr, JJ = residual_and_jacobian(model, data, desc, to_pin(model, desc, q))
+            if np.linalg.norm(rr) < 1e-13:
+                break
+            q[dep] -= np.linalg.lstsq(JJ[:, cols][:, dep], rr, rcond=None)[0]
+        sv = np.linalg.svd(JJ[:, cols][:, dep], compute_uv=False)
+        worst_cond = max(worst_cond, sv[0] / sv[rank - 1])
+        worst_out = max(worst_out, float(np.max(np.maximum(lo - q, q - hi))))
+        assert np.linalg.norm(rr) < 1e-12, (path, phase, np.linalg.norm(rr))
+    del held
+    print(f"{path.name}: {desc.nv} joints ({len(desc.fixed_joints)} fixed), {len(desc.closures)} closures, "
+          f"{desc.constraint_rows} rows, rank {rank}, redundant {desc.constraint_rows - rank}, "
+          f"mobility {desc.nv - rank}, motors {len(desc.motors)}, idle {len(idle)}: "
+          f"{[desc.joint_names[i] for i in idle]}")
+    print(f"    |r(0)| = {np.linalg.norm(r0):.3g}, |r(middle)| = {r_mid:.2g}, LM {it} iterations -> "
+          f"{np.linalg.norm(r):.1e}, max |q - middle| = {np.max(np.abs(qd - middle)):.1e}, inside limits {inside}, "
+          f"condition {cond:.3g}, total mass {sum(desc.link_masses.values()):.3g} kg, "
+          f"lightest {min(m for m in desc.link_masses.values() if m > 0) * 1e3:.3g} g, meshes {len(desc.meshes)}")
+    print(f"    LM from middle + U(-0.1, 0.1): {it_p} iterations -> {np.linalg.norm(rp):.1e}; motors swept +-25 % of "
+          f"their half-range: worst condition {worst_cond:.3g}, worst limit excess {worst_out:.3g} (<= 0: inside)")
+
+
+def main(argv: list[str]) -> int:
+    paths = [Path(a) for a in argv] or sorted(HERE.glob("*.urdf"))
+    for p in paths:
+        check(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,174 @@
+"""icaro.multibody.description on the test robots of robots/ (written by robots/make_robots.py) and
+on every bad input it can detect before any engine runs."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from icaro.errors import DescriptionError
+from icaro.multibody.description import OPEN_LIMIT, load_description
+
+ROOT = Path(__file__).resolve().parent.parent
+ROBOTS = ROOT / "robots"
+NAMES = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg")
+
+
+def _make_robots():
+    spec = importlib.util.spec_from_file_location("make_robots", ROBOTS / "make_robots.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_NUMBER = re.compile(r"-?\d+(?:\.\d*)?(?:e[-+]?\d+)?")
+
+
+def _same_text(a: str, b: str) -> bool:
+    """Equal text, numbers equal to 1e-12 relative (a last-digit difference of libm across machines)."""
+    na, nb = _NUMBER.findall(a), _NUMBER.findall(b)
+    if _NUMBER.sub("#", a) != _NUMBER.sub("#", b) or len(na) != len(nb):
+        return False
+    return all(abs(float(x) - float(y)) <= 1e-12 * max(1.0, abs(float(x))) for x, y in zip(na, nb))
+
+
+def test_committed_robots_are_what_the_script_writes():
+    for name, text in _make_robots().files().items():
+        assert _same_text((ROBOTS / name).read_text(encoding="utf-8"), text), f"robots/{name}: run robots/make_robots.py"
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_joint_order_is_the_urdf_order(name):
+    path = ROBOTS / f"{name}.urdf"
+    desc = load_description(path)
+    xml_joints = ET.parse(path).getroot().findall("joint")
+    assert desc.joint_names == tuple(j.get("name") for j in xml_joints if j.get("type") != "fixed")
+    assert tuple(j.name for j in desc.fixed_joints) == tuple(j.get("name") for j in xml_joints
+                                                            if j.get("type") == "fixed")
+    assert desc.sidecar_path == path.with_suffix(".yaml")
+
+
+def test_closures_and_motors_of_the_sidecars():
+    five3, five6, four, delta, leg = (load_description(ROBOTS / f"{n}.urdf") for n in NAMES)
+    assert [(c.frame_a, c.frame_b, c.kind) for c in five3.closures] == [("tip1", "tip2", "3d")]
+    assert five3.constraint_rows == 3 and five3.motors == ("m1", "m2")
+    assert [(c.frame_a, c.frame_b, c.kind) for c in five6.closures] == [("effector", "tip2", "6d")]
+    assert five6.constraint_rows == 6 and five6.nv == 5
+    assert four.motors == ("crank",) and four.constraint_rows == 6
+    assert [c.kind for c in delta.closures] == ["6d", "3d", "3d", "3d", "3d"]
+    assert delta.constraint_rows == 18 and delta.nv == 27
+    assert delta.motors == ("arm1/motor", "arm2/motor", "arm3/motor")
+    assert list(delta.motor_indices) == [delta.joint_names.index(m) for m in delta.motors]
+    assert [c.kind for c in leg.closures] == ["3d", "6d"] and leg.constraint_rows == 9
+    assert leg.motors == ("hip", "knee/actuator", "ankle/motor")
+
+
+def test_cad_traits_meshes_stripped_grams_and_names():
+    delta = load_description(ROBOTS / "delta.urdf")
+    assert len(delta.meshes) == 22 and all(m.startswith("package://") for m in delta.meshes)
+    assert not any(Path(m.replace("package://", "/")).exists() for m in delta.meshes)
+    tree = ET.fromstring(delta.tree_urdf)
+    assert not list(tree.iter("mesh")) and not list(tree.iter("visual")) and not list(tree.iter("collision"))
+    masses = [m for m in delta.link_masses.values() if m > 0]
+    assert min(masses) == pytest.approx(0.002) and max(masses) >= 0.15
+    inertias = [float(el.get("ixx")) for el in tree.iter("inertia")]
+    assert min(inertias) < 1e-7 < max(inertias)
+    assert all("/" in n for n in delta.joint_names) and any("." in n for n in delta.links)
+
+
+def test_continuous_becomes_revolute_and_limits_open():
+    leg = load_description(ROBOTS / "leg.urdf")
+    by_name = {j.name: j for j in leg.joints}
+    assert by_name["knee"].type == "continuous" and not by_name["knee"].has_limits
+    assert by_name["foot/pin"].type == "revolute" and not by_name["foot/pin"].has_limits  # no <limit> at all
+    assert by_name["hip"].has_limits and by_name["knee/actuator"].type == "prismatic"
+    tree = {j.get("name"): j for j in ET.fromstring(leg.tree_urdf).findall("joint")}
+    assert tree["knee"].get("type") == "revolute"
+    for name in leg.joint_names:
+        lim = tree[name].find("limit")
+        assert float(lim.get("lower")) == -OPEN_LIMIT and float(lim.get("upper")) == OPEN_LIMIT
+
+
+def test_fixed_joints_are_kept_as_links():
+    leg = load_description(ROBOTS / "leg.urdf")
+    assert {j.name for j in leg.fixed_joints} >= {"pelvis/imu", "foot/sole"}
+    assert {"imu", "sole", "knee/rod_tip", "shank/lever"} <= set(leg.links)
+    tree = ET.fromstring(leg.tree_urdf)
+    assert {j.get("name") for j in tree.findall("joint") if j.get("type") == "fixed"} == \
+        {j.name for j in leg.fixed_joints}
+
+
+def test_the_tree_robot_has_every_joint_a_motor():
+    example_robot_data = pytest.importorskip("example_robot_data")
+    path = Path(example_robot_data.getModelPath("ur_description/urdf/ur5_robot.urdf")) / \
+        "ur_description/urdf/ur5_robot.urdf"
+    desc = load_description(path)
+    assert desc.closures == () and desc.motors == desc.joint_names and desc.nv == 6
+
+
+# -- bad inputs: a DescriptionError naming the file ------------------------------------------
+
+
+def _copy(tmp_path: Path, name: str, urdf_edit=None, yaml_edit=None) -> Path:
+    urdf = (ROBOTS / f"{name}.urdf").read_text(encoding="utf-8")
+    side = (ROBOTS / f"{name}.yaml").read_text(encoding="utf-8")
+    (tmp_path / f"{name}.urdf").write_text(urdf_edit(urdf) if urdf_edit else urdf, encoding="utf-8")
+    (tmp_path / f"{name}.yaml").write_text(yaml_edit(side) if yaml_edit else side, encoding="utf-8")
+    return tmp_path / f"{name}.urdf"
+
+
+def _refused(path, match, closures=None):
+    with pytest.raises(DescriptionError, match=match) as info:
+        load_description(path, closures)
+    assert "\n" not in str(info.value)
+    return str(info.value)
+
+
+def test_unknown_frame_is_refused(tmp_path):
+    path = _copy(tmp_path, "leg", yaml_edit=lambda s: s.replace("'shank/lever'", "'shank/levr'"))
+    msg = _refused(path, "closed_loop\\[0\\]: frame 'shank/levr' is not a link")
+    assert str(path.with_suffix(".yaml")) in msg
+
+
+def test_unknown_motor_is_refused(tmp_path):
+    path = _copy(tmp_path, "delta", yaml_edit=lambda s: s.replace('"arm3/motor"', '"arm4/motor"'))
+    assert str(path.with_suffix(".yaml")) in _refused(path, "name_mot\\[2\\]: joint 'arm4/motor' is not in")
+
+
+@pytest.mark.parametrize("kind", ["floating", "planar"])
+def test_floating_and_planar_joints_are_refused(tmp_path, kind):
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace('name="rocker" type="revolute"',
+                                                                     f'name="rocker" type="{kind}"'))
+    assert str(path) in _refused(path, f"joint 'rocker' is a {kind} joint")
+
+
+def test_sidecar_lists_of_different_lengths_are_refused(tmp_path):
+    path = _copy(tmp_path, "leg", yaml_edit=lambda s: s.replace("type: ['3d', '6d']", "type: ['3d']"))
+    _refused(path, "closed_loop has 2 pairs and type 1 entries")
+
+
+def test_not_utf8_is_refused(tmp_path):
+    path = _copy(tmp_path, "four_bar")
+    path.write_bytes(path.read_bytes().replace(b"four_bar", b"four_b\xe9r", 1))
+    assert str(path) in _refused(path, "UTF-8")
+
+
+def test_not_xml_is_refused(tmp_path):
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace("</robot>", ""))
+    assert str(path) in _refused(path, "not valid XML")
+
+
+def test_a_folder_or_a_fifo_as_the_urdf_is_refused(tmp_path):
+    assert str(tmp_path) in _refused(tmp_path, "a folder; expected a URDF")
+    fifo = tmp_path / "robot.urdf"
+    os.mkfifo(fifo)
+    assert str(fifo) in _refused(fifo, "not a regular file; expected a URDF")
+
+
+def test_a_missing_sidecar_given_is_refused(tmp_path):
+    _refused(ROBOTS / "leg.urdf", "not found; expected a closure sidecar", closures=tmp_path / "nope.yaml")
