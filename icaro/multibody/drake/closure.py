@@ -112,7 +112,7 @@ def set_velocities(robot: DrakeRobot, context: Context, v: np.ndarray) -> None:
     robot.plant.SetVelocities(context, x)
 
 
-def _log_so3(R: np.ndarray) -> np.ndarray:
+def log_so3(R: np.ndarray) -> np.ndarray:
     """The rotation vector phi of R (R = exp([phi]x)), rad; |phi| <= pi."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
     wx, wy, wz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)  # sin(theta) n
@@ -146,7 +146,7 @@ def weld_residual(robot: DrakeRobot, context: Context) -> np.ndarray:
     r = np.empty(robot.n_constraints)
     for k, (fa, fb) in enumerate(robot.closures):
         X_AB = fb.CalcPose(context, fa).GetAsMatrix34()  # [R_AB | p_AB]
-        r[6 * k:6 * k + 3] = _log_so3(X_AB[:, :3])
+        r[6 * k:6 * k + 3] = log_so3(X_AB[:, :3])
         r[6 * k + 3:6 * k + 6] = X_AB[:, 3]
     return r
 
@@ -293,4 +293,4 @@ def joint_state(params: Params, qa: object, qda: object | None = None, qdda: obj
 
 
 __all__ = ["ClosedState", "JointState", "TOLERANCE", "bias_accelerations", "close_sample", "closure_jacobian",
-           "geometric_guess", "joint_state", "weld_residual"]
+           "geometric_guess", "joint_state", "log_so3", "weld_residual"]

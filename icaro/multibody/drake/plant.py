@@ -30,6 +30,7 @@ import functools
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 from pydrake.multibody.parsing import Parser
@@ -57,52 +58,95 @@ def tree_joint_names(urdf: str, source: str) -> tuple[str, ...]:
     return tuple(j.get("name", "") for j in root.iter("joint") if j.get("type") != "fixed")
 
 
-def new_plant(urdf: str, gravity: np.ndarray, time_step: float = 0.0) -> MultibodyPlant:
-    """A ``MultibodyPlant`` of the tree, not yet finalised: base welded to the world, gravity set.
+def new_plant(urdf: str, gravity: np.ndarray, time_step: float = 0.0, *, root: str = "base") -> MultibodyPlant:
+    """A ``MultibodyPlant`` of the tree, not yet finalised: its root welded to the world, gravity set.
 
     Args:
         urdf: the spanning tree's URDF text.
         gravity: m/s^2, shape (3,), in {0} (= Drake's world frame).
         time_step: s; 0 for the continuous plant, > 0 for a discrete one.
+        root: the URDF's root link (``world`` is Drake's world body already: nothing to weld).
     """
     plant = MultibodyPlant(time_step)  # a named variable: a temporary passed to Parser crashes
     Parser(plant).AddModelsFromString(urdf, "urdf")
-    # No world link in the URDF: without this weld Drake floats the base on a quaternion joint.
-    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("base"))
-    # Drake's default gravity is -9.81 along z; this robot's "down" is -(1, 1, 1)/sqrt(3).
+    # No world link in the URDF: without this weld Drake floats the root on a quaternion joint.
+    if root != "world":
+        plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(root))
+    # Drake's default gravity is -9.81 along z; I.Ca.Ro.'s "down" is -(1, 1, 1)/sqrt(3).
     plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, dtype=float))
     return plant
 
 
-def share_inertia_across_welds(plant: MultibodyPlant, context: Context,
-                               closures: list[tuple[Frame, Frame]]) -> None:
-    r"""Move a share of the platform's spatial inertia onto each welded leaf, in ``context``.
+def closed_loop_plant(urdf: str, gravity: np.ndarray, time_step: float, *, root: str = "base",
+                      joints: Sequence[str] = (), welds: Sequence[tuple[str, str]] = (),
+                      balls: Sequence[tuple[str, str]] = (), actuated: Sequence[str] = ()) -> MultibodyPlant:
+    r"""Drake's own closed-loop plant, finalised: discrete (SAP), the closures as Drake constraints.
 
-    The platform-side frames B_k of the closures all belong to one welded group G (the platform and
-    the massless frames fixed to it). With n closures, G's spatial inertia is split in n + 1 equal
-    parts: every body of G keeps 1/(n + 1) of its own, and the leaf body of each leg-side frame A_k
-    gains :math:`M_{G,A_k} / (n + 1)`, G's spatial inertia about A_k's origin expressed in A_k, which
-    is Drake's ``CalcSpatialInertia(context, B_k, G)`` since A_k and B_k coincide when assembled
-    (exact for welded bodies; module docstring). Must run before the context is used.
+    ``AddWeldConstraint`` (frames a and b coincide: ``welds``) and ``AddBallConstraint`` (their
+    origins coincide: ``balls``) work only on a discrete SAP plant (a continuous plant raises
+    "Continuous time does not support constraints"). SAP treats each one as a stiff, near-rigid
+    compliant constraint solved implicitly once per step: its answer is first order in
+    ``time_step``. The position limits of ``joints`` are lifted (SAP would enforce them as
+    constraints; the models compared are limit-free), and each joint in ``actuated`` gets an
+    ``AddJointActuator`` without effort limit (a URDF without ``<transmission>`` has none).
+
+    Args:
+        urdf, gravity, root: as :func:`new_plant`; time_step: s, > 0.
+        joints: names of the joints whose limits are lifted.
+        welds, balls: (frame a, frame b) names of the 6d and 3d closures.
+        actuated: joint names, in the order of the actuation input port.
     """
-    groups = {frozenset(int(b.index()) for b in plant.GetBodiesWeldedTo(fb.body())) for _, fb in closures}
-    if len(groups) != 1:
-        raise ParamsError("every closure must weld onto the same platform body")
-    indexes = [BodyIndex(i) for i in sorted(groups.pop())]
-    share = 1.0 / (len(closures) + 1)
-    # Everything read before anything is written: the composite inertias need the original bodies.
-    about_B = [plant.CalcSpatialInertia(context, fb, indexes) for _, fb in closures]
-    own = [plant.get_body(i).CalcSpatialInertiaInBodyFrame(context) for i in indexes]
-    for i, M in zip(indexes, own):
-        plant.get_body(i).SetSpatialInertiaInBodyFrame(context, _scaled(M, share))
-    for (fa, _), M_GB_B in zip(closures, about_B):
-        leaf: RigidBody = fa.body()
-        # M about A_k's origin in A_k (= about B_k in B_k), then to the leaf's body frame L.
-        X_LA = fa.GetFixedPoseInBodyFrame()
-        M_L = _scaled(M_GB_B, share).ReExpress(X_LA.rotation()).Shift(-X_LA.translation())
-        total = leaf.CalcSpatialInertiaInBodyFrame(context)
-        total += M_L
-        leaf.SetSpatialInertiaInBodyFrame(context, total)
+    plant = new_plant(urdf, gravity, time_step, root=root)
+    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
+    for name in joints:
+        plant.GetJointByName(name).set_position_limits([-math.inf], [math.inf])
+    for name_a, name_b in welds:
+        a, b = plant.GetFrameByName(name_a), plant.GetFrameByName(name_b)
+        plant.AddWeldConstraint(a.body(), a.GetFixedPoseInBodyFrame(), b.body(), b.GetFixedPoseInBodyFrame())
+    for name_a, name_b in balls:
+        a, b = plant.GetFrameByName(name_a), plant.GetFrameByName(name_b)
+        plant.AddBallConstraint(a.body(), a.GetFixedPoseInBodyFrame().translation(), b.body(),
+                                b.GetFixedPoseInBodyFrame().translation())
+    for name in actuated:
+        plant.AddJointActuator(f"{name}_motor", plant.GetJointByName(name), math.inf)
+    plant.Finalize()
+    return plant
+
+
+def share_inertia_across_welds(plant: MultibodyPlant, context: Context,
+                               closures: Sequence[tuple[Frame, Frame]]) -> None:
+    r"""Move a share of each welded group's spatial inertia onto the leaves welded to it, in ``context``.
+
+    The closures (leg-side frame A_k, platform-side frame B_k) are 6d welds. They are grouped by
+    the welded group G of B_k's body (G: the bodies joined to it by fixed joints; a group welded to
+    the world is left alone, nothing of it moves). With n closures onto G, G's spatial inertia is
+    split in n + 1 equal parts: every body of G keeps 1/(n + 1) of its own, and the body of each
+    A_k gains :math:`M_{G,A_k} / (n + 1)`, G's spatial inertia about A_k's origin expressed in A_k,
+    which is Drake's ``CalcSpatialInertia(context, B_k, G)`` since A_k and B_k coincide when
+    assembled (exact for welded bodies; module docstring). Must run before the context is used.
+    """
+    world = int(plant.world_body().index())
+    groups: dict[frozenset[int], list[tuple[Frame, Frame]]] = {}
+    for fa, fb in closures:
+        group = frozenset(int(b.index()) for b in plant.GetBodiesWeldedTo(fb.body()))
+        if world not in group:
+            groups.setdefault(group, []).append((fa, fb))
+    for group, pairs in groups.items():
+        indexes = [BodyIndex(i) for i in sorted(group)]
+        share = 1.0 / (len(pairs) + 1)
+        # Everything read before anything is written: the composite inertias need the original bodies.
+        about_B = [plant.CalcSpatialInertia(context, fb, indexes) for _, fb in pairs]
+        own = [plant.get_body(i).CalcSpatialInertiaInBodyFrame(context) for i in indexes]
+        for i, M in zip(indexes, own):
+            plant.get_body(i).SetSpatialInertiaInBodyFrame(context, _scaled(M, share))
+        for (fa, _), M_GB_B in zip(pairs, about_B):
+            leaf: RigidBody = fa.body()
+            # M about A_k's origin in A_k (= about B_k in B_k), then to the leaf's body frame L.
+            X_LA = fa.GetFixedPoseInBodyFrame()
+            M_L = _scaled(M_GB_B, share).ReExpress(X_LA.rotation()).Shift(-X_LA.translation())
+            total = leaf.CalcSpatialInertiaInBodyFrame(context)
+            total += M_L
+            leaf.SetSpatialInertiaInBodyFrame(context, total)
 
 
 def _scaled(M: SpatialInertia, s: float) -> SpatialInertia:
@@ -261,29 +305,12 @@ class DiscretePlant:
 
 @functools.lru_cache(maxsize=8)
 def build_discrete_plant(params: Params, time_step: float) -> DiscretePlant:
-    r"""Drake's own closed-loop plant: discrete, SAP solver, welds at the closure frames.
-
-    ``AddWeldConstraint`` works only on a discrete SAP plant (a continuous plant raises "Continuous
-    time does not support constraints"). SAP treats each weld as a stiff, near-rigid compliant
-    constraint solved implicitly once per step: its answer is first order in ``time_step``. The
-    sliders get ``AddJointActuator`` (the URDF has no ``<transmission>``) with no effort limit (the
-    models compared are saturation-free), and the joint limits are lifted, since SAP enforces them
-    as constraints and the other models have none.
-    """
+    r"""Drake's own closed-loop plant of I.Ca.Ro.: :func:`closed_loop_plant` with the two welds and
+    motors on the sliders, the platform's inertia shared across the welds (the leaves are massless)."""
     robot = build_robot(params)
-    urdf = robot.urdf
-    plant = new_plant(urdf, params.gravity, time_step)
-    plant.set_discrete_contact_approximation(DiscreteContactApproximation.kSap)
-    for name in robot.joint_names:
-        j = plant.GetJointByName(name)
-        j.set_position_limits([-math.inf], [math.inf])
-    for fa, fb in robot.closures:
-        a, b = plant.GetFrameByName(fa.name()), plant.GetFrameByName(fb.name())
-        plant.AddWeldConstraint(a.body(), a.GetFixedPoseInBodyFrame(), b.body(), b.GetFixedPoseInBodyFrame())
-    for k in robot.actuated:
-        name = robot.joint_names[k]
-        plant.AddJointActuator(f"{name}_motor", plant.GetJointByName(name), math.inf)
-    plant.Finalize()
+    plant = closed_loop_plant(robot.urdf, params.gravity, time_step, joints=robot.joint_names,
+                              welds=[(fa.name(), fb.name()) for fa, fb in robot.closures],
+                              actuated=[robot.joint_names[k] for k in robot.actuated])
     joints = [plant.GetJointByName(n) for n in robot.joint_names]
     closures = tuple((plant.GetFrameByName(fa.name()), plant.GetFrameByName(fb.name())) for fa, fb in robot.closures)
     context = plant.CreateDefaultContext()
@@ -292,6 +319,6 @@ def build_discrete_plant(params: Params, time_step: float) -> DiscretePlant:
                          np.array([j.velocity_start() for j in joints], dtype=int), float(time_step))
 
 
-__all__ = ["DiscretePlant", "DrakeRobot", "build_discrete_plant", "build_robot",
+__all__ = ["DiscretePlant", "DrakeRobot", "build_discrete_plant", "build_robot", "closed_loop_plant",
            "closures_from_yaml", "new_plant", "robot_from_text", "share_inertia_across_welds",
            "tree_joint_names"]
