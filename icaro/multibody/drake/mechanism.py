@@ -1,0 +1,325 @@
+r"""Drake's model of any closed-chain robot: the spanning tree as a :class:`~icaro.multibody.tree.TreeModel`,
+and Drake's own closed-loop paths (what :data:`icaro.multibody.tree.ENGINE_MODULE` asks of an engine).
+
+:func:`load_tree` loads ``description.tree_urdf`` into a continuous ``MultibodyPlant``
+(:func:`.plant.new_plant`: the root welded to the world, gravity ``description.gravity`` set
+before ``Finalize()``) and answers every primitive from Drake's own calls on one cached
+``Context``, in the conventions of :mod:`icaro.multibody.tree` (joint vectors in the description's
+joint order, mapped by joint name through ``Joint.velocity_start()``; closure rows world-aligned,
+(linear; angular)):
+
+- closure residual from ``Frame.CalcPoseInWorld`` of the paired frames a, b:
+  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]` (3d: the position rows);
+- :math:`J_c = [J^{lin}_b - J^{lin}_a;\ J^{ang}_b - J^{ang}_a]` from
+  ``CalcJacobianSpatialVelocity(kV, frame, origin, world, world)`` (Drake's rows are
+  (angular; linear); reordered);
+- :math:`\gamma = \dot J_c v` from ``CalcBiasSpatialAcceleration(kV, ...)`` (the classical
+  acceleration of each frame's origin and its angular acceleration at zero :math:`\dot v`);
+- :math:`\tau = M\dot v + b` from ``CalcInverseDynamics`` with the force elements' contribution
+  (``CalcForceElementsContribution``: gravity is a force element, an empty ``MultibodyForces``
+  leaves it out); M from ``CalcMassMatrix``; :math:`b = C(q,v)v - \tau_g(q)` from ``CalcBiasTerm``
+  minus ``CalcGravityGeneralizedForces`` (Drake's τ_g is the generalised force gravity applies:
+  it enters b with a minus sign); U from ``CalcPotentialEnergy``.
+
+Massless bodies (I.Ca.Ro.'s ``leg2_D``, ``leg3_D``) are accepted by the continuous plant: its
+inverse dynamics, bias and mass matrix never invert M (M is then singular, as the description's
+tree is). Drake's discrete SAP plant refuses them ("An internal mass matrix associated with the
+joint ... is not positive-definite"): :func:`native_forward` then shares the welded bodies'
+inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`, exact for a rigid weld).
+
+A :class:`DrakeTree` holds one mutable Context: use one tree per thread.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from typing import Sequence
+
+import numpy as np
+from pydrake.multibody.tree import Frame, JacobianWrtVariable, MultibodyForces
+from pydrake.systems.analysis import Simulator
+
+from ...errors import ClosureError, DescriptionError, InputError
+from ..description import RobotDescription
+from ..tree import EngineFacts, GeneralisedForce, NativeRun
+from .closure import log_so3
+from .plant import closed_loop_plant, new_plant, share_inertia_across_welds
+
+FACTS = EngineFacts(
+    display="Drake",
+    native_forward=("Drake's discrete MultibodyPlant with the SAP solver: 6d closures as AddWeldConstraint, 3d "
+                    "closures as AddBallConstraint, the generalised forces on every joint through the applied "
+                    "generalized force input port, held over each time step dt; joint limits lifted; with massless "
+                    "bodies, a share of each welded group's inertia moved across its 6d welds (exact for rigid welds)"),
+    native_inverse=("CalcInverseDynamics on the spanning tree (gravity through CalcForceElementsContribution): the "
+                    "tree's generalised forces for the closed-chain motion; it ignores the closures, so no load "
+                    "passes across them and each chain carries only its own bodies"),
+    native_forward_gated=(False, "SAP's weld and ball constraints are compliant by construction (a stiff, near-rigid "
+                                 "regularisation solved implicitly once per step): the loops yield a little and the "
+                                 "answer is first order in dt; reported, not gated"),
+)
+
+_KV = JacobianWrtVariable.kV
+_ORIGIN = np.zeros(3)
+_SINGULAR = 1e-12
+"""A mass matrix whose smallest eigenvalue is below this times its largest counts as singular."""
+
+
+class DrakeTree:
+    """Drake's continuous ``MultibodyPlant`` of ``description``'s spanning tree (:class:`TreeModel`).
+
+    Attributes:
+        description: the robot; engine: ``"drake"``.
+        plant: the finalised continuous plant (do not mutate); context: its one working Context.
+        to_drake: for each joint k of the description, its Drake position / velocity slot (nq == nv).
+        same_order: whether Drake's slots follow the description's joint order.
+    """
+
+    engine = "drake"
+
+    def __init__(self, description: RobotDescription) -> None:
+        self.description = description
+        try:
+            plant = new_plant(description.tree_urdf, description.gravity, root=description.root)
+            plant.Finalize()
+        except RuntimeError as exc:
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+            raise DescriptionError(f"{description.source}: Drake cannot load the tree: {first}") from None
+        names = description.joint_names
+        nv = len(names)
+        if plant.num_positions() != nv or plant.num_velocities() != nv:
+            raise DescriptionError(f"{description.source}: expected {nv} one-dof joints, Drake has "
+                                   f"nq={plant.num_positions()}, nv={plant.num_velocities()}")
+        joints = [plant.GetJointByName(n) for n in names]
+        to_q = np.array([j.position_start() for j in joints], dtype=int)
+        to_v = np.array([j.velocity_start() for j in joints], dtype=int)
+        if not np.array_equal(to_q, to_v):  # one-dof joints: Drake keeps the two orders equal
+            raise DescriptionError(f"{description.source}: Drake orders positions and velocities differently")
+        self.plant = plant
+        self.context = plant.CreateDefaultContext()
+        self.to_drake = to_v
+        self.same_order = bool(np.array_equal(to_v, np.arange(nv)))
+        self._to_description = to_v                       # x_description = x_drake[to_v]
+        self._from_description = np.argsort(to_v)        # x_drake = x_description[argsort]
+        self._world = plant.world_frame()
+        self._forces = MultibodyForces(plant)
+        self._frames: dict[str, Frame] = {}
+        # The closures' distinct frames (each Drake call once per frame), and D (m, 6 x frames): the
+        # rows of J_c and γ from Drake's stacked (angular; linear) rows of those frames, J_c = D J_frames.
+        used: list[Frame] = []
+        self._closures = []
+        for c in description.closures:
+            fa, fb = self.frame(c.frame_a), self.frame(c.frame_b)
+            self._closures.append((fa, fb, c.kind == "6d"))
+            used += [f for f in (fa, fb) if f not in used]
+        self.rows = description.constraint_rows
+        D = np.zeros((self.rows, 6 * len(used)))
+        row = 0
+        for (fa, fb, _), c in zip(self._closures, description.closures):
+            ia, ib = used.index(fa), used.index(fb)
+            for j, col in enumerate((3, 4, 5, 0, 1, 2)[:c.rows]):  # linear rows, then angular (6d)
+                D[row + j, 6 * ib + col] = 1.0
+                D[row + j, 6 * ia + col] = -1.0
+            row += c.rows
+        self._closure_frames = tuple(used)
+        self._D = D
+        self._q_key = self._v_key = b""
+
+    # -- state -------------------------------------------------------------------------------
+    def frame(self, name: str) -> Frame:
+        """Drake's frame of the link ``name`` (its body frame), cached."""
+        f = self._frames.get(name)
+        if f is None:
+            if name not in self.description.links:
+                raise InputError(f"frame {name!r}: not a link of {self.description.source}")
+            f = self._frames[name] = self.plant.GetFrameByName(name)
+        return f
+
+    def _set(self, q: np.ndarray, v: np.ndarray | None = None) -> None:
+        """Write q (and v) into the context unless they are what it holds (Drake's caches stay valid)."""
+        q = np.asarray(q, dtype=float)
+        key = q.tobytes()
+        if key != self._q_key:
+            self.plant.SetPositions(self.context, q if self.same_order else q[self._from_description])
+            self._q_key = key
+        if v is not None:
+            v = np.asarray(v, dtype=float)
+            key = v.tobytes()
+            if key != self._v_key:
+                self.plant.SetVelocities(self.context, v if self.same_order else v[self._from_description])
+                self._v_key = key
+
+    def _vector(self, x: np.ndarray) -> np.ndarray:
+        """A Drake-ordered joint vector in the description's order."""
+        return x if self.same_order else x[self._to_description]
+
+    # -- TreeModel -----------------------------------------------------------------------------
+    def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(r, J_c) at q: shapes (m,), (m, nv), rows world-aligned (linear; angular) (module docstring)."""
+        self._set(q)
+        plant, ctx, W = self.plant, self.context, self._world
+        parts = []
+        for fa, fb, six in self._closures:
+            Xa = fa.CalcPoseInWorld(ctx).GetAsMatrix34()
+            Xb = fb.CalcPoseInWorld(ctx).GetAsMatrix34()
+            parts.append(Xb[:, 3] - Xa[:, 3])
+            if six:
+                Ra = Xa[:, :3]
+                parts.append(Ra @ log_so3(Ra.T @ Xb[:, :3]))
+        J = self._D @ np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
+                                 for f in self._closure_frames])
+        return np.concatenate(parts), (J if self.same_order else J[:, self._to_description])
+
+    def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """γ = J̇_c v (m,): differences of ``CalcBiasSpatialAcceleration`` (kV) of the paired frames."""
+        self._set(q, v)
+        plant, ctx, W = self.plant, self.context, self._world
+        return self._D @ np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
+                                         for f in self._closure_frames])
+
+    def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """τ = M a + b (nv,), ``CalcInverseDynamics`` with the force elements (gravity)."""
+        self._set(q, v)
+        plant, ctx = self.plant, self.context
+        plant.CalcForceElementsContribution(ctx, self._forces)
+        a = np.asarray(a, dtype=float)
+        tau = plant.CalcInverseDynamics(ctx, a if self.same_order else a[self._from_description], self._forces)
+        return self._vector(tau)
+
+    def mass_matrix(self, q: np.ndarray) -> np.ndarray:
+        """M(q) (nv, nv), ``CalcMassMatrix``."""
+        self._set(q)
+        M = self.plant.CalcMassMatrix(self.context)
+        return M if self.same_order else M[np.ix_(self._to_description, self._to_description)]
+
+    def bias(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """b(q, v) = C(q, v) v − τ_g(q) (nv,): ``CalcBiasTerm`` − ``CalcGravityGeneralizedForces``."""
+        self._set(q, v)
+        plant, ctx = self.plant, self.context
+        return self._vector(plant.CalcBiasTerm(ctx) - plant.CalcGravityGeneralizedForces(ctx))
+
+    def potential_energy(self, q: np.ndarray) -> float:
+        """U(q) = −Σ m_i gᵀ c_i, J (``CalcPotentialEnergy``: gravity is the only potential here)."""
+        self._set(q)
+        return float(self.plant.CalcPotentialEnergy(self.context))
+
+    def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
+        """World positions of the origins of the named links (len(frames), 3), m."""
+        found = [self.frame(n) for n in frames]
+        self._set(q)
+        out = np.empty((len(found), 3))
+        for i, f in enumerate(found):
+            out[i] = f.CalcPoseInWorld(self.context).translation()
+        return out
+
+
+@functools.lru_cache(maxsize=32)
+def load_tree(description: RobotDescription) -> DrakeTree:
+    """Drake's :class:`DrakeTree` of ``description`` (cached per description object).
+
+    Raises:
+        DescriptionError: Drake refuses the tree URDF (its first line of explanation).
+    """
+    return DrakeTree(description)
+
+
+def _state(name: str, x: object, n: int) -> np.ndarray:
+    try:
+        a = np.array(x, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"argument '{name}': expected {n} numbers") from None
+    if a.shape != (n,) or not np.all(np.isfinite(a)):
+        raise InputError(f"argument '{name}': expected {n} finite numbers, got shape {a.shape}")
+    return a
+
+
+class _Discrete:
+    """Drake's closed-loop discrete plant of a tree at one time step (built by :func:`_discrete`)."""
+
+    def __init__(self, tree: DrakeTree, dt: float, share: bool) -> None:
+        d = tree.description
+        welds = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "6d"]
+        balls = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "3d"]
+        plant = closed_loop_plant(d.tree_urdf, d.gravity, dt, root=d.root, joints=d.joint_names,
+                                  welds=welds, balls=balls)
+        self.plant = plant
+        self.context = plant.CreateDefaultContext()
+        if share:
+            share_inertia_across_welds(plant, self.context,
+                                       [(plant.GetFrameByName(a), plant.GetFrameByName(b)) for a, b in welds])
+        self.to_drake = np.array([plant.GetJointByName(n).velocity_start() for n in d.joint_names], dtype=int)
+
+
+@functools.lru_cache(maxsize=8)
+def _discrete(tree: DrakeTree, dt: float, share: bool) -> _Discrete:
+    return _Discrete(tree, dt, share)
+
+
+def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: GeneralisedForce, dt: float,
+                   duration: float) -> NativeRun:
+    r"""Drake's own closed-loop simulation: the discrete SAP plant (:func:`.plant.closed_loop_plant`), step dt.
+
+    6d closures are ``AddWeldConstraint``, 3d ones ``AddBallConstraint``; the generalised forces
+    ``tau_of_t(t_k)`` (nv,) enter every joint through the applied generalized force input port,
+    held over step k. SAP solves each step implicitly with compliant constraints: first order in dt
+    (:data:`FACTS`). Where the tree's mass matrix at q0 is singular (massless bodies, which the SAP
+    solver refuses), a share of each welded group's inertia is moved across its 6d welds (exact for
+    rigid welds; :func:`.plant.share_inertia_across_welds`). The state starts at (q0, v0) as given.
+
+    Args:
+        q0: rad / m, v0: rad/s / m/s, shape (nv,), the description's joint order; dt > 0, duration >= 0, s.
+
+    Returns:
+        :class:`NativeRun` with K = round(duration / dt) + 1 samples at t_k = k dt.
+
+    Raises:
+        InputError: bad arguments or a force of the wrong shape; ClosureError: Drake's solver fails.
+    """
+    nv = tree.description.nv
+    q0, v0 = _state("q0", q0, nv), _state("v0", v0, nv)
+    ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
+    if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
+        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
+    eig = np.linalg.eigvalsh(tree.mass_matrix(q0))
+    share = bool(eig[0] <= _SINGULAR * eig[-1])
+    sim = _discrete(tree, float(dt), share)
+    plant, to_drake = sim.plant, sim.to_drake
+    context = sim.context.Clone()
+    x = np.empty(nv)
+    x[to_drake] = q0
+    plant.SetPositions(context, x)
+    x[to_drake] = v0
+    plant.SetVelocities(context, x)
+    port = plant.get_applied_generalized_force_input_port()
+    simulator = Simulator(plant, context)
+    steps = int(round(duration / dt))
+    t = np.arange(steps + 1) * float(dt)
+    Q, V = np.empty((steps + 1, nv)), np.empty((steps + 1, nv))
+    try:
+        simulator.Initialize()
+        for k in range(steps + 1):
+            Q[k] = plant.GetPositions(context)[to_drake]
+            V[k] = plant.GetVelocities(context)[to_drake]
+            if k == steps:
+                break
+            tau = _state(f"tau_of_t({t[k]:.6g})", tau_of_t(float(t[k])), nv)
+            x[to_drake] = tau
+            port.FixValue(context, x)
+            simulator.AdvanceTo(float(t[k + 1]))
+    except RuntimeError as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {first}") from None
+    return NativeRun(t, Q, V)
+
+
+def native_inverse_dynamics(tree: DrakeTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Drake's own answer for a closed-chain motion: ``CalcInverseDynamics`` on the tree, (nv,), N / N m.
+
+    Drake's API knows nothing of the closures: every chain carries only its own bodies and no load
+    crosses a loop. A finding (:data:`FACTS`), far from the closed chain's τ at the motors.
+    """
+    return tree.inverse_dynamics(q, v, a)
+
+
+__all__ = ["DrakeTree", "FACTS", "load_tree", "native_forward", "native_inverse_dynamics"]
