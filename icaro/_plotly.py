@@ -1,0 +1,93 @@
+"""Interactive plots of the HTML reports: plotly's offline JavaScript, once per page, and 2D plots
+(zoom, hover values, curves toggled from the legend) as HTML fragments.
+
+Nothing is fetched at view time: :func:`plotly_script` inlines the plotly.js bundle that ships
+with the plotly Python package (``plotly.offline.get_plotlyjs``), and every fragment of this
+module and of :mod:`icaro._viewer` only calls ``Plotly.newPlot`` on it. The PNG figures of the
+PDF stay matplotlib's (:mod:`icaro._report`).
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import uuid
+from typing import Mapping, Sequence
+
+import numpy as np
+
+PALETTE = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f")
+
+
+@functools.lru_cache(maxsize=1)
+def plotly_js() -> str:
+    """The plotly.js bundle (minified JavaScript, about 4.8 MB) of the installed plotly package."""
+    from plotly.offline import get_plotlyjs
+
+    return get_plotlyjs()
+
+
+def plotly_script() -> str:
+    """``<script>`` with plotly.js inline: put it once in a page, before any plot fragment."""
+    return "<script type='text/javascript'>" + plotly_js().replace("</script", "<\\/script") + "</script>"
+
+
+def _clean(y: np.ndarray, digits: int = 7) -> list:
+    """Floats for JSON at ``digits`` significant digits; NaN and inf as null (a gap)."""
+    a = np.asarray(y, dtype=float).reshape(-1)
+    return [float(f"{v:.{digits}g}") if np.isfinite(v) else None for v in a]
+
+
+def plot_div(data: list[dict], layout: dict, *, height_px: int = 360, div_id: str | None = None) -> str:
+    """A ``<div>`` + ``<script>`` drawing plotly ``data`` (trace dicts) with ``layout``."""
+    div = div_id or f"plot-{uuid.uuid4().hex[:12]}"
+    lay = {"height": height_px, "margin": {"l": 60, "r": 20, "t": 40, "b": 45},
+           "legend": {"font": {"size": 12}}, "hovermode": "x unified", **layout}
+    payload = json.dumps({"data": data, "layout": lay}, separators=(",", ":")).replace("</", "<\\/")
+    return (f"<div id='{div}' class='plot' style='width:100%;height:{int(height_px)}px'></div>\n"
+            "<script>(function(){var f=" + payload + ";"
+            f"Plotly.newPlot('{div}',f.data,f.layout,{{responsive:true,displaylogo:false}});}})();</script>")
+
+
+def line_traces(x: np.ndarray, series: Mapping[str, np.ndarray], *, dash: Mapping[str, str] | None = None,
+                color: Mapping[str, str] | None = None, xaxis: str = "x", yaxis: str = "y",
+                legendgroup: Mapping[str, str] | None = None, showlegend: bool = True,
+                max_points: int = 2000) -> list[dict]:
+    """One line trace per series over ``x`` (thinned evenly to ``max_points`` samples)."""
+    xv = np.asarray(x, dtype=float)
+    idx = np.unique(np.linspace(0, xv.shape[0] - 1, min(xv.shape[0], max_points)).round().astype(int))
+    out = []
+    for k, (name, y) in enumerate(series.items()):
+        line = {"color": (color or {}).get(name, PALETTE[k % len(PALETTE)]), "width": 1.6}
+        if dash and name in dash:
+            line["dash"] = dash[name]
+        tr = {"type": "scatter", "mode": "lines", "name": name, "x": _clean(xv[idx]),
+              "y": _clean(np.asarray(y, dtype=float)[idx]), "line": line, "xaxis": xaxis, "yaxis": yaxis,
+              "showlegend": showlegend}
+        if legendgroup and name in legendgroup:
+            tr["legendgroup"] = legendgroup[name]
+        out.append(tr)
+    return out
+
+
+def lines_html(x: np.ndarray, series: Mapping[str, np.ndarray], *, title: str, xlabel: str, ylabel: str,
+               log_y: bool = False, hlines: Sequence[tuple[float, str]] = (), height_px: int = 360,
+               dash: Mapping[str, str] | None = None) -> str:
+    """An interactive line plot: ``series`` (name -> y, same length as ``x``) against ``x``.
+
+    ``xlabel`` and ``ylabel`` carry their units, e.g. ``"t (s)"``; ``hlines`` are (y, label)
+    dotted horizontal lines (a gate, a limit).
+    """
+    data = line_traces(x, series, dash=dash)
+    shapes, notes = [], []
+    for y, label in hlines:
+        shapes.append({"type": "line", "xref": "paper", "x0": 0, "x1": 1, "y0": y, "y1": y,
+                       "line": {"dash": "dot", "color": "#555", "width": 1}})
+        notes.append({"xref": "paper", "x": 1, "y": float(np.log10(y)) if log_y and y > 0 else y,
+                      "text": label, "showarrow": False, "xanchor": "right", "yanchor": "bottom",
+                      "font": {"size": 11, "color": "#555"}})
+    layout = {"title": {"text": title, "font": {"size": 14}}, "xaxis": {"title": {"text": xlabel}},
+              "yaxis": {"title": {"text": ylabel}, "type": "log" if log_y else "linear",
+                        "exponentformat": "power" if log_y else "none"},
+              "shapes": shapes, "annotations": notes}
+    return plot_div(data, layout, height_px=height_px)
