@@ -140,7 +140,9 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_cases(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("cases", help="list the validation cases, one line each")
+    p = sub.add_parser("cases", help="list the validation cases, one line each",
+                       description="List the validation cases, one line each: name, motion kind, gated or not, "
+                                   "title. A case is a TOML file of the cases folder.")
     p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
     p.set_defaults(func=cmd_cases)
 
@@ -164,8 +166,9 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                        description="Time the paper's model (batch and single sample) against each multibody "
                                    "engine's constrained inverse dynamics on the harmonic trajectory, in one run.")
     p.add_argument("--samples", type=_int_at_least(2), default=100_000, metavar="N", help="batch size (default 100000)")
-    p.add_argument("--pinocchio-samples", "--engine-samples", type=_int_at_least(2), default=500, metavar="N",
-                   dest="pinocchio_samples", help="samples of the harmonic case given to each engine (default 500)")
+    p.add_argument("--engine-samples", "--pinocchio-samples", type=_int_at_least(2), default=500, metavar="N",
+                   dest="pinocchio_samples", help="samples of the harmonic case given to each engine (default 500; "
+                                                  "--pinocchio-samples is its old name)")
     p.add_argument("--engines", default=None, metavar="LIST",
                    help="comma-separated engines to time, of pinocchio, mujoco, drake (default: every installed one; "
                         "pinocchio, the reference, always runs)")
@@ -251,9 +254,14 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
-    parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot.")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    sub.required = True
+    from . import __version__
+
+    parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot: the paper's model, "
+                                               "its validation against multibody engines, and the studies built on it.",
+                     epilog="Run 'icaro COMMAND --help' for a command's options.")
+    parser.add_argument("--version", action="version", version=f"icaro {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, title="commands")
+    sub.required = False  # a bare `icaro` prints the usage and the commands (main)
     for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control):
         add(sub)
     return parser
@@ -355,7 +363,9 @@ def cmd_identify(args: argparse.Namespace) -> int:
                                 progress=lambda s: _progress(f"[identify] {s}"))
     with output_directory(args.out, command="identify") as tmp:
         write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
-    print(format_table(summary))
+    from ._terminal import fit_terminal
+
+    print(fit_terminal(format_table(summary).splitlines()))
     print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
     return 0
 
@@ -427,9 +437,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
         try:
-            args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
+            parser = build_parser()
+            args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
         except SystemExit as exc:  # --help (0) or a usage error (2, already printed on one line)
             return exc.code if isinstance(exc.code, int) else 2
+        if getattr(args, "func", None) is None:  # no command: the usage and the list of commands
+            parser.print_help()
+            return 2
         return int(args.func(args) or 0)
     except IcaroError as exc:
         print(f"icaro: error: {exc}", file=sys.stderr)

@@ -8,6 +8,7 @@ import textwrap
 from pathlib import Path
 from typing import Any, Sequence
 
+from .._terminal import fit_terminal
 from .._report import CELL_COLORS, html_page, html_table, img_figure, png_bytes, text_page, text_table  # first: selects the Agg backend
 
 from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
@@ -69,7 +70,7 @@ def format_table(summary: dict[str, Any]) -> str:
     stopped = [f"{case}/{ctrl}: {m['failure']}" for case, runs in summary["cases"].items()
                for ctrl, m in runs.items() if not m.get("completed")]
     lines += [f"STOPPED {s}" for s in stopped]
-    return "\n".join(lines)
+    return fit_terminal(lines)
 
 
 def detail_rows(summary: dict[str, Any], case: str) -> tuple[list[str], list[list[str]]]:

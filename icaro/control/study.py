@@ -42,6 +42,7 @@ import numpy as np
 
 from .._files import to_json
 from .._resources import available_memory, fmt_bytes
+from .._terminal import fit_terminal, span
 from ..errors import InputError
 from ..params import Params
 from ..paper.dynamics import inverse_dynamics, mass_matrix
@@ -379,7 +380,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
     def v1(r: float, known: list[float]) -> str:
         if max(known) < 1:
             text = (f"holds: computed torque's RMS error is {1 / r:.3g}x smaller than PD's on {case}, "
-                    f"{1 / max(known):.3g}x to {1 / min(known):.3g}x over the cases")
+                    f"{span(1 / max(known), 1 / min(known), unit='x')} over the cases")
         else:
             text = f"does not hold on every case: ratio up to {max(known):.3g}"
         g = ratio(case, "computed_torque_full", "pd_gravity")
@@ -400,7 +401,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
         vs_pd = ("" if pd is None else f", {1 / pd:.3g}x below PD's there" if pd < 1 else
                  f", {pd:.3g}x PD's there")
         return (f"not for tracking: dropping V multiplies the RMS error by {r:.3g} on {case} "
-                f"({min(known):.3g} to {max(known):.3g} over the cases){vs_pd}" + size)
+                f"({span(min(known), max(known))} over the cases){vs_pd}" + size)
 
     def v3(r: float, known: list[float]) -> str:
         excess, change = term("diagonal_mass_excess_max_n"), term("diagonal_mass_change_max_n")
@@ -412,7 +413,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
         else:
             head = "does not hold: |M' qdd| never exceeds |M qdd| along the reference"
         return (head + f"; in the loop M' multiplies the RMS error by {r:.3g} on {case} "
-                f"({min(known):.3g} to {max(known):.3g} over the cases)")
+                f"({span(min(known), max(known))} over the cases)")
 
     out = [
         row("A control based on the dynamic model improves the performance",
@@ -582,15 +583,20 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     tasks.sort(key=lambda task: -task[0].t.size)  # longest first: the pool ends together
 
     outputs: list[RunOutput] = []
+    # Simulations, the repetitions at half the plant step included, so the counts add up.
+    n_sims = sum(1 + bool(config.checks_step(task[1])) for task in tasks)
+    sims = [0]
 
     def done(o: RunOutput) -> None:
         outputs.append(o)
         m = o.metrics
+        sims[0] += 1 + ("step_halving" in m)
         state = "" if m["completed"] else f"  STOPPED: {m['failure']}"
         rms = m.get("rms_error_norm_m")
-        say(f"[{len(outputs)}/{len(tasks)}] {o.case} {o.controller}: RMS error "
-            f"{'n/a' if rms is None else f'{rms * 1e6:.4g} um'}, saturated "
-            f"{m.get('saturated_samples', 0)} samples ({o.wall_s:.1f} s){state}")
+        again = " + h/2" if "step_halving" in m else ""
+        say(fit_terminal([f"[{len(outputs)}/{len(tasks)} runs, {sims[0]}/{n_sims} simulations] {o.case} "
+                          f"{o.controller}{again}: RMS {'n/a' if rms is None else f'{rms * 1e6:.4g} µm'}, "
+                          f"{m.get('saturated_samples', 0)} saturated ({o.wall_s:.1f} s){state}"]))
 
     if jobs == 1 or len(tasks) == 1:
         for task in tasks:

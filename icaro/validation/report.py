@@ -9,6 +9,7 @@ import html
 from pathlib import Path
 from typing import Any, Sequence
 
+from .._terminal import fit_terminal
 from .._report import CELL_COLORS, html_page, html_table, img_figure, png_bytes, text_page, text_table  # first: selects the Agg backend
 
 from matplotlib.backends.backend_pdf import PdfPages
@@ -76,9 +77,15 @@ def _result_class(row: Sequence[str]) -> str:
     return "pass" if row[5] == "pass" else "ungated" if row[1] == "no" else "fail"
 
 
+TERMINAL_COLUMNS = (0, 1, 2, 3, 5, 8, 9)
+"""The columns of :data:`TABLE_HEADER` the terminal shows (within 100 columns; the reports have all)."""
+
+
 def format_table(summary: dict[str, Any]) -> str:
-    """The summary table as plain text (for the terminal)."""
-    lines = text_table(TABLE_HEADER, table_rows(summary))
+    """The summary table as plain text for the terminal, within 100 columns (the columns of
+    :data:`TERMINAL_COLUMNS`; report.html, report.pdf and summary.json have every column)."""
+    rows = [[r[k] for k in TERMINAL_COLUMNS] for r in table_rows(summary)]
+    lines = text_table([TABLE_HEADER[k] for k in TERMINAL_COLUMNS], rows)
     eq48 = summary.get("gate_eq48_passed", summary["passed"])
     lines.append(f"gate {100 * summary['gate']:g} % on every gated case: {'PASSED' if eq48 else 'FAILED'}")
     agreement = summary.get("engine_agreement", {})
@@ -88,7 +95,7 @@ def format_table(summary: dict[str, Any]) -> str:
     fwd = forward_gate_line(summary)
     if fwd is not None:
         lines.append(f"{fwd}: {'PASSED' if summary['forward_gate']['passed'] else 'FAILED'}")
-    return "\n".join(lines)
+    return fit_terminal(lines)
 
 
 # ----------------------------------------------------------------------------------------------

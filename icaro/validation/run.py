@@ -23,6 +23,7 @@ import numpy as np
 from .._files import to_json
 from .._output import output_directory
 from .._resources import available_memory
+from .._terminal import fit_terminal
 from ..multibody import REFERENCE_ENGINE
 from ..params import Params
 from .trajectories import Trajectory
@@ -146,18 +147,17 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
                          engines=names, forward=forward, progress=say)
             results.append(r)
             e = metrics.error_stats(r.eps)
-            tag = "pass" if r.passed else "FAIL"
-            if not case.gated:
-                tag += " (ungated)"
+            tag = ("pass" if r.passed else "FAIL") if case.gated else \
+                ("under the gate (ungated)" if r.passed else "over the gate (ungated)")
             fwd = ""
             if r.forward:
                 worst = max((max(f.get("max_deviation_m", [np.inf])) for f in r.forward.values() if f["gated"]),
                             default=None)
                 if worst is not None:
-                    fwd = f", forward {1e6 * worst:.3g} µm {'pass' if r.forward_passed else 'FAIL'}"
-            say(f"[{k}/{len(cases)}] {case.name}: {r.trajectory.t.size} samples, max eq.48 error "
-                + "/".join(f"{100 * v:.3g}" for v in e["max"]) + f" %  {tag}{fwd}  "
-                f"(engines {r.timing['multibody'] + r.timing['engines']:.2f} s, forward {r.timing['forward']:.2f} s)")
+                    fwd = f", forward {1e6 * worst:.2g} µm {'pass' if r.forward_passed else 'FAIL'}"
+            seconds = r.timing["multibody"] + r.timing["engines"] + r.timing["forward"]
+            say(fit_terminal([f"[{k}/{len(cases)}] {case.name}: {r.trajectory.t.size} samples, max eq. 48 "
+                              + "/".join(f"{100 * v:.2g}" for v in e["max"]) + f" %  {tag}{fwd}  ({seconds:.1f} s)"]))
             results_frame(r).to_csv(tmp / f"{case.name}.csv", index=False, float_format="%.10g")
             eq51_frame(r).to_csv(tmp / f"{case.name}_eq51.csv", index=False, float_format="%.10g")
             engines_frame(r).to_csv(tmp / f"{case.name}_engines.csv", index=False, float_format="%.12g")
