@@ -1,4 +1,6 @@
 # The README's commands. Each does its own set-up on a machine that has only python3 and make.
+# PYTHON: the interpreter the virtual environment is made with (3.11 or newer), a name on PATH or a
+# path: make test PYTHON=/path/to/python3.12
 PYTHON  ?= python3
 VENV    ?= .venv
 BIN     := $(VENV)/bin
@@ -6,13 +8,18 @@ STAMP   := $(VENV)/.icaro-installed
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
-.PHONY: test validate bench control identify install clean
+.PHONY: test validate bench control identify install clean browser
 
 $(BIN)/python:
+	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: the interpreter '$(PYTHON)' is not found; name one (3.11 or newer): make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' || { echo "make: $(PYTHON) is Python $$($(PYTHON) -c 'import platform; print(platform.python_version())'); icaro needs 3.11 or newer: make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
+	@echo "make: creating the virtual environment $(VENV) with $(PYTHON) (first run only)"
 	$(PYTHON) -m venv $(VENV)
 
 # Everything: the validation suite, the tests, and the optional engines MuJoCo and Drake.
 $(STAMP): pyproject.toml setup.py | $(BIN)/python
+	@echo "make: installing icaro with Pinocchio, MuJoCo, Drake and the test tools into $(VENV) (first run only:"
+	@echo "      the engines make it some 2 GB on disk; it takes minutes, mostly the download)"
 	$(BIN)/python -m pip install --quiet -e '.[test,engines]'
 	touch $(STAMP)
 
@@ -20,7 +27,7 @@ install: $(STAMP)
 
 ## make test: the gates on every validation case (eq. 48 under 1 %, forward dynamics of the exact
 ## pair) with all three engines, then the test suite (whose summary closes the output).
-test: $(STAMP)
+test: $(STAMP) browser
 	$(BIN)/icaro validate --no-reports --engines $(ENGINES) --out reports/gate
 	$(BIN)/python -m pytest -q
 
@@ -40,6 +47,16 @@ control: $(STAMP)
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)
 	$(BIN)/icaro identify --out reports/identify
+
+## make browser: headless Chromium and poppler for the tests that open the reports (installed with
+## apt-get when running as root and missing; otherwise those tests are skipped, saying why).
+browser:
+	@if command -v chromium >/dev/null 2>&1 && command -v pdftoppm >/dev/null 2>&1; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	  echo "make: installing chromium and poppler-utils with apt-get (for the report tests; first run only)"; \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium poppler-utils >/dev/null \
+	  || echo "make: apt-get could not install chromium; the browser tests will be skipped"; \
+	else echo "make: no chromium (apt-get install chromium poppler-utils as root); the browser tests will be skipped"; fi
 
 clean:
 	rm -rf $(VENV) reports/latest reports/gate reports/bench.json reports/control reports/identify
