@@ -6,6 +6,7 @@
     icaro bench                 time the paper's model against the multibody engines
     icaro identify              identify the inertial parameters from (simulated) measurements
     icaro control [CASE ...]    the control study: the paper's model in the controllers, the engine as the robot
+    icaro check ROBOT.urdf      any closed-chain robot (URDF + closure sidecar) in every engine, agreement gated
 
 ``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
 the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
@@ -29,6 +30,7 @@ from .errors import IcaroError
 DEFAULT_OUT = Path("reports/latest")
 DEFAULT_IDENTIFY_OUT = Path("reports/identify")
 DEFAULT_CONTROL_OUT = Path("reports/control")
+DEFAULT_CHECK_OUT = Path("reports/check")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -252,6 +254,91 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_control)
 
 
+def _vector3(text: str) -> tuple[float, float, float]:
+    try:
+        values = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected three comma-separated numbers GX,GY,GZ, got {text!r}") from None
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected three finite comma-separated numbers GX,GY,GZ, got {text!r}")
+    return values  # type: ignore[return-value]
+
+
+def _joint_values(text: str) -> dict[str, float]:
+    out = {}
+    for item in (x.strip() for x in text.split(",")):
+        name, sep, value = item.rpartition("=")
+        try:
+            out[name] = float(value)
+        except ValueError:
+            name = ""
+        if not sep or not name or not math.isfinite(out.get(name, math.nan)):
+            raise argparse.ArgumentTypeError(f"expected JOINT=VALUE[,JOINT=VALUE...], got {item!r}")
+    return out
+
+
+def _perturbation(text: str) -> tuple[str, str, float]:
+    engine, _, rest = text.partition(":")
+    link, _, factor = rest.rpartition(":")
+    try:
+        value = float(factor)
+    except ValueError:
+        value = math.nan
+    if not engine or not link or not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected ENGINE:LINK:FACTOR with FACTOR > 0, got {text!r}")
+    return engine, link, value
+
+
+def _add_check(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("check", help="any closed-chain robot (URDF + closure sidecar) in every engine, agreement gated",
+                       description="Read a robot's tree URDF and its loop-closure sidecar (the .yaml beside it: "
+                                   "closed_loop, type 6d/3d, name_mot), assemble it, analyse its structure (rank, "
+                                   "redundant rows, mobility, idle coordinates), run a motion of its motors in every "
+                                   "engine (constrained inverse dynamics, forward round trip, energy balance, the "
+                                   "engines' native paths) and gate the engines' agreement (eq. 48 per coordinate). "
+                                   "Writes summary.json, one CSV per engine, report.html and report.pdf. Exit 0 "
+                                   "passed, 1 a gate failed, 2 bad input.")
+    p.add_argument("robot", type=_path, metavar="ROBOT.urdf", help="the URDF of the robot's spanning tree")
+    p.add_argument("--closures", type=_path, default=None, metavar="FILE",
+                   help="the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
+    p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
+                   help="gravity in the URDF's root frame, m/s^2 (default 0,0,-9.81; a URDF has none; write "
+                        "negative values as --gravity=-5.66,-5.66,-5.66)")
+    p.add_argument("--structure", action="store_true", help="print the structure table and stop")
+    p.add_argument("--engines", default=None, metavar="LIST",
+                   help="comma-separated engines (default: pinocchio,mujoco,drake; one that cannot run is skipped "
+                        "with a note)")
+    p.add_argument("--motion", default="harmonic", metavar="harmonic|random|FILE.csv",
+                   help="harmonic motors about home (default), random states near home, or a CSV with columns t, "
+                        "q_<c>, qd_<c>, qdd_<c> for every coordinate")
+    p.add_argument("--amplitude", type=_number(0, strict=True), default=None, metavar="X",
+                   help="motion amplitude, a fraction of each motor's half range of limits (rad or m without "
+                        "limits; default 0.2)")
+    p.add_argument("--frequency", type=_number(0, strict=True), default=None, metavar="HZ",
+                   help="base frequency of the harmonic motion (default 0.5)")
+    p.add_argument("--duration", type=_number(0, strict=True), default=None, metavar="S",
+                   help="duration of the harmonic motion (default 2)")
+    p.add_argument("--samples", type=_int_at_least(2), default=None, metavar="N", help="samples (default 201)")
+    p.add_argument("--home", type=_joint_values, default=None, metavar="JOINT=VALUE[,...]",
+                   help="where assembly starts for the joints named (default: the middle of the limits, 0 "
+                        "without limits)")
+    p.add_argument("--idle", type=_names, default=None, metavar="NAMES",
+                   help="the idle coordinates (default: chosen by pivoted QR); held still")
+    p.add_argument("--model", default=None, metavar="package.module:function",
+                   help="a model of the robot, f(q_c, qd_c, qdd_c) -> forces, arrays (N, n_c) in the coordinates' "
+                        "order: gated against the reference engine (I.Ca.Ro.: icaro.check.paper:forces)")
+    p.add_argument("--gate", type=_number(0, strict=True), default=None, metavar="TOL",
+                   help="relative tolerance of the agreement (eq. 48), round trips and model (default 1e-9)")
+    p.add_argument("--native-duration", type=_number(0, strict=False), default=None, metavar="S",
+                   help="span of the engines' native forward paths from the start (default 0.5; 0 skips them)")
+    p.add_argument("--perturb-engine", type=_perturbation, default=None, metavar="ENGINE:LINK:FACTOR",
+                   help="test aid: ENGINE models LINK with its mass and inertia times FACTOR (the gate must fail)")
+    p.add_argument("--out", type=_path, default=DEFAULT_CHECK_OUT, metavar="DIR",
+                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_CHECK_OUT})")
+    p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
+    p.set_defaults(func=cmd_check)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
     from . import __version__
@@ -262,7 +349,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"icaro {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, title="commands")
     sub.required = False  # a bare `icaro` prints the usage and the commands (main)
-    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control):
+    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control, _add_check):
         add(sub)
     return parser
 
@@ -414,6 +501,12 @@ def cmd_control(args: argparse.Namespace) -> int:
     print(f"outputs in {args.out} (simulations {t['simulations']:.1f} s on {args.jobs} process(es), "
           f"total {t['total']:.1f} s)")
     return 0
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from .check.main import check_command
+
+    return check_command(args, progress=_progress)
 
 
 # -- entry point ------------------------------------------------------------------------------

@@ -13,7 +13,7 @@ import icaro
 
 ROOT = Path(icaro.__file__).resolve().parent
 
-LAYER = {"cli": 4, "control": 3, "identification": 3, "validation": 2, "paper": 1, "multibody": 1}
+LAYER = {"cli": 4, "check": 3, "control": 3, "identification": 3, "validation": 2, "paper": 1, "multibody": 1}
 """Layer of each top part of the package; everything else (params, errors, _files, ...) is 0."""
 
 

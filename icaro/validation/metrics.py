@@ -46,6 +46,21 @@ def eq48_error(tau_ref: object, tau_paper: object) -> np.ndarray:
     return _relative(ref, mod)
 
 
+def eq48_error_coordinates(tau_ref: object, tau: object) -> np.ndarray:
+    """Eq. (48) on any robot's coordinates: as :func:`eq48_error`, shapes (N, n) for any n >= 1
+    (``icaro check``: the forces on a mechanism's independent coordinates, N or N m).
+
+    Raises:
+        InputError: not two arrays of the same shape (N, n).
+    """
+    ref, other = np.asarray(tau_ref, dtype=float), np.asarray(tau, dtype=float)
+    if ref.ndim != 2 or min(ref.shape) < 1:
+        raise InputError(f"argument 'tau_ref': expected shape (N, n), got {ref.shape}")
+    if other.shape != ref.shape:
+        raise InputError(f"argument 'tau': expected shape {ref.shape} like 'tau_ref', got {other.shape}")
+    return _relative(ref, other)
+
+
 def eq51_error(tau_M: object, tau_M_diag: object) -> np.ndarray:
     r"""The paper's eq. (51): the error of the diagonal-mass model (eqs 49, 50) on the inertia term,
 

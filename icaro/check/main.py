@@ -1,0 +1,77 @@
+"""``icaro check``'s command: the arguments checked in order (bad input: one line, exit 2, before
+the engines run), then the run, the outputs and the exit code (0 passed, 1 a gate failed)."""
+
+from __future__ import annotations
+
+import argparse
+import time
+from typing import Callable
+
+from ..errors import InputError
+
+
+def check_command(args: argparse.Namespace, progress: Callable[[str], None] | None = None) -> int:
+    """Run ``icaro check`` with the parsed ``args`` (see ``icaro check --help``)."""
+    from .._output import check_output_directory, output_directory
+    from ..multibody import ENGINES
+    from ..multibody.description import load_description
+    from ..multibody.mechanism import build_mechanism
+    from ..validation.engines import parse_engine_list
+    from . import motions
+    from .outputs import write_csvs, write_summary
+    from .report import format_result, format_structure, write_reports
+    from .run import DEFAULT_TOLERANCE, NATIVE_DURATION, choose_engines, load_model, perturbed, run_check
+
+    if not args.structure:
+        check_output_directory(args.out)
+    names = None if args.engines is None else parse_engine_list(args.engines)
+    reference, run, notes = choose_engines(names)
+    description = load_description(args.robot, args.closures, gravity=args.gravity)
+    if args.model is not None:
+        load_model(args.model)
+    if args.perturb_engine is not None:
+        engine, link, factor = args.perturb_engine
+        if engine not in ENGINES or engine not in run:
+            raise InputError(f"--perturb-engine: engine {engine!r} is not among the engines run ({', '.join(run)})")
+        perturbed(description, link, factor)
+    motion_kind = args.motion
+    if motion_kind not in ("harmonic", "random"):
+        from pathlib import Path
+
+        if not Path(motion_kind).is_file():
+            raise InputError(f"--motion: expected harmonic, random or a CSV file, got {motion_kind!r} (not a file)")
+    mechanism = build_mechanism(description, home=args.home, idle=args.idle, engine=reference)
+    if args.structure:
+        print(format_structure(mechanism))
+        for n in notes:
+            print(f"note: {n}")
+        return 0
+    amplitude = motions.DEFAULT_AMPLITUDE if args.amplitude is None else args.amplitude
+    frequency = motions.DEFAULT_FREQUENCY if args.frequency is None else args.frequency
+    samples = motions.DEFAULT_SAMPLES if args.samples is None else args.samples
+    if motion_kind == "harmonic":
+        duration = motions.DEFAULT_DURATION if args.duration is None else args.duration
+        motion = motions.harmonic(mechanism, amplitude=amplitude, frequency=frequency, duration=duration,
+                                  samples=samples)
+    elif motion_kind == "random":
+        motion = motions.random_states(mechanism, amplitude=amplitude, frequency=frequency, samples=samples)
+    else:
+        motion = motions.read_csv(motion_kind, mechanism)
+    motions.check_limits(mechanism, motion)
+    start = time.perf_counter()
+    result = run_check(mechanism, motion, engines=names, tolerance=DEFAULT_TOLERANCE if args.gate is None else args.gate,
+                       model=args.model, perturb=args.perturb_engine,
+                       native_duration=NATIVE_DURATION if args.native_duration is None else args.native_duration,
+                       progress=progress)
+    with output_directory(args.out, command="check") as folder:
+        write_summary(result, folder / "summary.json")
+        write_csvs(result, folder)
+        if not args.no_reports:
+            write_reports(result, folder)
+    print(format_structure(mechanism))
+    print(format_result(result))
+    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
+    return 0 if result.passed else 1
+
+
+__all__ = ["check_command"]

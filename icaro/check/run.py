@@ -1,0 +1,337 @@
+r"""``icaro check``'s computation: any robot, along a motion, in every engine, and their agreement.
+
+For each engine (each with its own :class:`~icaro.multibody.tree.TreeModel` of the tree, closing
+the loops with its own primitives from the reference engine's assembled home):
+
+1. the motion closed sample by sample (:func:`~icaro.multibody.closed_chain.close_motion`, which
+   refuses a sample past :data:`~icaro.multibody.closed_chain.SINGULAR_CONDITION` naming it);
+2. the constrained inverse dynamics: τ on every independent coordinate, J_cᵀλ, λ of least norm
+   (:func:`~icaro.multibody.closed_chain.inverse_dynamics`), timed (µs per sample: closing plus
+   inverse dynamics);
+3. the round trip: the forward dynamics in the coordinates driven by those τ gives back q̈_c,
+   :math:`\max |\ddot q_c^{fd} - \ddot q_c| / \max |\ddot q_c|` (exact maths: round-off);
+4. the energy balance along the motion (:func:`~icaro.multibody.closed_chain.energy_balance`, a
+   trapezoid rule: of order dt², reported, not gated);
+5. the engine's native closed-loop forward path over the first :data:`NATIVE_DURATION` s, driven by
+   the inverse-dynamics forces (a cubic spline of τ_c in t, on the coordinates), its deviation
+   from the motion: the largest distance between the same link origin in the two (m);
+6. the engine's native inverse dynamics as a finding: eq. 48 of its coordinate components against ours.
+
+Agreement (the gate): eq. 48 per coordinate of each engine against the reference, every pair
+(:func:`coordinate_error`); the gate passes when every pair, the round trips and a ``--model``
+agree within ``tolerance`` (:data:`DEFAULT_TOLERANCE`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import importlib.util
+import itertools
+import time
+import xml.etree.ElementTree as ET
+from typing import Callable, NamedTuple, Sequence
+
+import numpy as np
+
+from .. import multibody
+from ..errors import InputError
+from ..multibody import closed_chain as cc
+from ..multibody.description import RobotDescription
+from ..multibody.mechanism import Mechanism, tree_model
+from ..validation import metrics
+from .motions import Motion, check_limits
+
+DEFAULT_TOLERANCE = 1e-9
+r"""Relative (eq. 48) tolerance of the engines' agreement, the round trips and a ``--model``. The
+engines compute the same exact equations with different algorithms (each its own kinematics, RNEA,
+closure Jacobian and drift); their forces differ by round-off amplified by the condition number
+of the closure (below 1e3 on the test robots): some 1e-13 to 1e-11, so 1e-9 (issue 19's figure)
+leaves two orders of margin while a 1 % heavier link (1e-3 and more) fails it by far."""
+
+NATIVE_DURATION = 0.5
+"""s: the native forward path runs over the first half second of the motion."""
+
+NATIVE_STEP = 1e-3
+"""s: the largest step of the native forward path (the motion's sample interval divided evenly)."""
+
+ModelFunction = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
+"""``f(q_c, qd_c, qdd_c) -> τ_c``, arrays (N, n_c) in the mechanism's coordinate order."""
+
+
+class EngineResult(NamedTuple):
+    """One engine along the motion (module docstring); None where a figure was not computed (the
+    reason in ``notes``)."""
+
+    name: str
+    motion: cc.ClosedMotion
+    inverse: cc.Inverse
+    round_trip: float
+    energy_residual: float | None
+    native_forward_deviation_m: float | None
+    native_max_error: float | None
+    us_per_sample: float
+    notes: tuple[str, ...]
+
+
+class CheckResult(NamedTuple):
+    """Everything ``icaro check`` reports (module docstring).
+
+    Attributes:
+        mechanism, motion: the robot and the motion of its coordinates.
+        reference: the reference engine's name; engines: name -> :class:`EngineResult`.
+        errors: name -> eq. 48 per sample and coordinate against the reference, (N, n_c).
+        agreement: "a/b" -> max eq. 48 of b against a, every pair.
+        model_name, model_tau, model_error: a ``--model``'s forces and its eq. 48 against the
+            reference, or None.
+        tolerance, passed: the gate.
+        notes: skipped engines and other remarks, one line each.
+    """
+
+    mechanism: Mechanism
+    motion: Motion
+    reference: str
+    engines: dict[str, EngineResult]
+    errors: dict[str, np.ndarray]
+    agreement: dict[str, float]
+    model_name: str | None
+    model_tau: np.ndarray | None
+    model_error: np.ndarray | None
+    tolerance: float
+    passed: bool
+    notes: tuple[str, ...]
+
+    @property
+    def reference_result(self) -> EngineResult:
+        return self.engines[self.reference]
+
+    def idle_force_max(self) -> float:
+        """max |τ| over the idle coordinates (N or N m; 0 without idle mobilities)."""
+        n_m = len(self.mechanism.structure.motors)
+        tau = self.reference_result.inverse.tau[:, n_m:]
+        return float(np.max(np.abs(tau))) if tau.size else 0.0
+
+    def motor_force_max(self) -> float:
+        n_m = len(self.mechanism.structure.motors)
+        return float(np.max(np.abs(self.reference_result.inverse.tau[:, :n_m])))
+
+
+def adapter_missing(engine: str) -> str | None:
+    """Why engine ``engine`` cannot run a closed-chain check (its package or its adapter module
+    ``icaro.multibody.<engine>.mechanism`` missing), or None when it can."""
+    if not multibody.is_available(engine):
+        return f"{engine}: skipped, its package is not installed"
+    if importlib.util.find_spec(f"icaro.multibody.{engine}.mechanism") is None:
+        return f"{engine}: skipped, icaro.multibody.{engine}.mechanism (its tree model) is not available"
+    return None
+
+
+def choose_engines(names: Sequence[str] | None) -> tuple[str, tuple[str, ...], tuple[str, ...]]:
+    """(reference, engines to run (reference first), notes on those skipped). The reference is
+    Pinocchio when it can run, else the first that can.
+
+    Raises:
+        InputError: no requested engine can run.
+    """
+    wanted = tuple(multibody.ENGINES if names is None else names)
+    ok, notes = [], []
+    for e in multibody.ENGINES:
+        if e not in wanted and not (e == multibody.REFERENCE_ENGINE and names is not None):
+            continue
+        why = adapter_missing(e)
+        if why is None:
+            ok.append(e)
+        elif e in wanted or e == multibody.REFERENCE_ENGINE:
+            notes.append(why)
+    if not ok:
+        raise InputError("--engines: no engine can run (" + "; ".join(notes) + ")")
+    reference = multibody.REFERENCE_ENGINE if multibody.REFERENCE_ENGINE in ok else ok[0]
+    if reference != multibody.REFERENCE_ENGINE:
+        notes.append(f"the reference is {reference} ({multibody.REFERENCE_ENGINE} cannot run)")
+    run = [reference] + [e for e in ok if e != reference and e in wanted]
+    return reference, tuple(run), tuple(notes)
+
+
+def perturbed(description: RobotDescription, link: str, factor: float) -> RobotDescription:
+    """``description`` with link ``link``'s mass and inertia multiplied by ``factor`` (a test aid:
+    one engine given a different robot must fail the gate).
+
+    Raises:
+        InputError: an unknown link, or one without an ``<inertial>``.
+    """
+    robot = ET.fromstring(description.tree_urdf)
+    el = next((e for e in robot.findall("link") if e.get("name") == link), None)
+    if el is None or el.find("inertial") is None:
+        raise InputError(f"--perturb-engine: link {link!r} is not a link with an <inertial> of {description.source}")
+    mass = el.find("inertial/mass")
+    mass.set("value", repr(float(mass.get("value")) * factor))
+    inertia = el.find("inertial/inertia")
+    for key in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
+        if inertia is not None and inertia.get(key) is not None:
+            inertia.set(key, repr(float(inertia.get(key)) * factor))
+    masses = dict(description.link_masses)
+    masses[link] = masses.get(link, 0.0) * factor
+    text = '<?xml version="1.0"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
+    return dataclasses.replace(description, tree_urdf=text, link_masses=masses)
+
+
+def coordinate_error(mechanism: Mechanism, tau_ref: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    r"""Eq. 48 per sample and coordinate, (N, n_c): on a motor,
+    :math:`|\tau_{r,i} - \tau_i| / \max_t |\tau_{r,i}|`; on an idle coordinate (whose force is zero
+    when its motion is decoupled) the same difference over the largest motor force,
+    :math:`\max_{t, j \in motors} |\tau_{r,j}|`, since its own scale may be round-off."""
+    n_m = len(mechanism.structure.motors)
+    err = np.empty_like(tau_ref)
+    err[:, :n_m] = metrics.eq48_error_coordinates(tau_ref[:, :n_m], tau[:, :n_m])
+    if tau_ref.shape[1] > n_m:
+        scale = float(np.max(np.abs(tau_ref[:, :n_m])))
+        err[:, n_m:] = np.abs(tau_ref[:, n_m:] - tau[:, n_m:]) / (scale if scale > 0 else np.nan)
+    return err
+
+
+def _native_forward(module, tree, mechanism: Mechanism, motion: Motion, closed: cc.ClosedMotion,
+                    tau_c: np.ndarray, duration: float) -> tuple[float | None, str | None]:
+    """(largest link-origin deviation in m, or None, and the reason when None)."""
+    from scipy.interpolate import CubicSpline
+
+    if not motion.timed:
+        return None, "native forward path skipped: the random states carry no time"
+    t = motion.t
+    within = np.flatnonzero(t <= t[0] + duration + 1e-12)
+    if within.size < 4:
+        return None, f"native forward path skipped: fewer than 4 samples in the first {duration:g} s"
+    h = float(t[1] - t[0])
+    if not np.allclose(np.diff(t[within]), h, rtol=1e-9, atol=0):
+        return None, "native forward path skipped: the samples are not evenly spaced"
+    sub = int(np.ceil(h / NATIVE_STEP - 1e-9))
+    dt = h / sub
+    s = mechanism.structure
+    spline = CubicSpline(t[within] - t[0], tau_c[within], axis=0)
+    full = np.zeros(s.nv)
+
+    def tau_of_t(x: float) -> np.ndarray:
+        full[s.coordinates] = spline(min(x, t[within[-1]] - t[0]))
+        return full.copy()
+
+    span = float(t[within[-1]] - t[0])
+    run = module.native_forward(tree, closed.q[0], closed.v[0], tau_of_t, dt, span)
+    links = [ln for ln in mechanism.description.links if ln != mechanism.description.root]
+    worst = 0.0
+    for j, k in enumerate(within):
+        step = j * sub
+        if step >= run.q.shape[0]:
+            break
+        a = tree.frame_positions(run.q[step], links)
+        b = tree.frame_positions(closed.q[k], links)
+        worst = max(worst, float(np.max(np.linalg.norm(a - b, axis=1))))
+    return worst, None
+
+
+def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description: RobotDescription | None = None,
+               native_duration: float = NATIVE_DURATION, check_joint_limits: bool = False) -> EngineResult:
+    """One engine along ``motion`` (module docstring, steps 1-6). ``description``: the robot this
+    engine models (default the mechanism's; :func:`perturbed` for the test aid)."""
+    module = importlib.import_module(f"icaro.multibody.{engine}.mechanism")
+    tree = tree_model(description or mechanism.description, engine)
+    s = mechanism.structure
+    notes = []
+    t0 = time.perf_counter()
+    closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t)
+    inverse = cc.inverse_dynamics(tree, s, closed)
+    seconds = time.perf_counter() - t0
+    if check_joint_limits:
+        check_limits(mechanism, motion, closed.q)
+    qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau)
+    scale = float(np.max(np.abs(motion.qdd_c)))
+    round_trip = float(np.max(np.abs(qdd_fd - motion.qdd_c)) / scale) if scale > 0 else float(
+        np.max(np.abs(qdd_fd - motion.qdd_c)))
+    energy = None
+    if motion.timed:
+        full = np.zeros_like(closed.v)
+        full[:, s.coordinates] = inverse.tau
+        energy = cc.energy_balance(tree, motion.t, closed.q, closed.v, full)
+    else:
+        notes.append("energy balance skipped: the random states carry no time")
+    deviation, why = (None, "native forward path skipped (--native-duration 0)") if native_duration <= 0 else \
+        _native_forward(module, tree, mechanism, motion, closed, inverse.tau, native_duration)
+    if why:
+        notes.append(why)
+    native = np.array([module.native_inverse_dynamics(tree, q, v, a)[s.coordinates]
+                       for q, v, a in zip(closed.q, closed.v, closed.a)])
+    native_err = float(np.max(coordinate_error(mechanism, inverse.tau, native)))
+    return EngineResult(engine, closed, inverse, round_trip, energy, deviation, native_err,
+                        1e6 * seconds / len(motion.t), tuple(notes))
+
+
+def load_model(spec: str) -> ModelFunction:
+    """The function named ``package.module:function``.
+
+    Raises:
+        InputError: not of that form, the module cannot be imported, or the name is not a callable.
+    """
+    module_name, sep, func_name = spec.partition(":")
+    if not sep or not module_name or not func_name:
+        raise InputError(f"--model: expected package.module:function, got {spec!r}")
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as exc:
+        raise InputError(f"--model: cannot import {module_name!r} ({exc})") from None
+    func = getattr(module, func_name, None)
+    if not callable(func):
+        raise InputError(f"--model: {module_name!r} has no function {func_name!r}")
+    return func
+
+
+def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | None = None,
+              tolerance: float = DEFAULT_TOLERANCE, model: str | None = None,
+              perturb: tuple[str, str, float] | None = None, native_duration: float = NATIVE_DURATION,
+              progress: Callable[[str], None] | None = None) -> CheckResult:
+    """Run ``motion`` in every engine and a ``--model`` and gate their agreement (module docstring).
+
+    Args:
+        engines: engine names (default all); ones that cannot run are skipped with a note.
+        perturb: (engine, link, factor): that engine models the robot with the link's inertia
+            scaled (a test aid: the gate must fail).
+
+    Raises:
+        IcaroError: bad input (a model that is not importable, a perturbation naming an unknown
+            link), a motion that leaves the joint limits once closed or passes near a singularity.
+    """
+    reference, run, notes = choose_engines(engines)
+    notes = list(notes)
+    func = load_model(model) if model is not None else None
+    descriptions = {e: mechanism.description for e in run}
+    if perturb is not None:
+        e, link, factor = perturb
+        if e not in run:
+            raise InputError(f"--perturb-engine: engine {e!r} is not among the engines run ({', '.join(run)})")
+        descriptions[e] = perturbed(mechanism.description, link, factor)
+        notes.append(f"test aid: {e} models link {link!r} with its inertia times {factor:g}")
+    results = {}
+    for e in run:
+        if progress:
+            progress(f"{e}: {len(motion.t)} samples")
+        results[e] = run_engine(e, mechanism, motion, description=descriptions[e], native_duration=native_duration,
+                                check_joint_limits=e == reference)
+    ref_tau = results[reference].inverse.tau
+    errors = {e: coordinate_error(mechanism, ref_tau, r.inverse.tau) for e, r in results.items() if e != reference}
+    agreement = {f"{a}/{b}": float(np.max(coordinate_error(mechanism, results[a].inverse.tau,
+                                                           results[b].inverse.tau)))
+                 for a, b in itertools.combinations(results, 2)}
+    model_tau = model_error = None
+    if func is not None:
+        model_tau = np.asarray(func(motion.q_c.copy(), motion.qd_c.copy(), motion.qdd_c.copy()), dtype=float)
+        if model_tau.shape != ref_tau.shape:
+            raise InputError(f"--model {model}: returned shape {model_tau.shape}, expected {ref_tau.shape} "
+                             f"(samples, coordinates {', '.join(mechanism.coordinate_names)})")
+        model_error = coordinate_error(mechanism, ref_tau, model_tau)
+    checks = list(agreement.values()) + [r.round_trip for r in results.values()]
+    if model_error is not None:
+        checks.append(float(np.max(model_error)))
+    passed = bool(all(np.isfinite(c) and c <= tolerance for c in checks))
+    return CheckResult(mechanism, motion, reference, results, errors, agreement, model, model_tau, model_error,
+                       tolerance, passed, tuple(notes))
+
+
+__all__ = ["CheckResult", "DEFAULT_TOLERANCE", "EngineResult", "NATIVE_DURATION", "ModelFunction", "adapter_missing",
+           "choose_engines", "coordinate_error", "load_model", "perturbed", "run_check", "run_engine"]
