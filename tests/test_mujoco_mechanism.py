@@ -5,6 +5,8 @@ lists its joints out of depth-first order; and MuJoCo's own closed-loop paths.""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -364,3 +366,34 @@ def test_a_urdf_mujoco_cannot_compile_is_a_description_error():
         'ixx="0.01" iyy="0.012" izz="0.015"', 'ixx="0.01" iyy="0.012" izz="0.5"')  # violates A + B >= C
     with pytest.raises(DescriptionError, match="MuJoCo cannot compile"):
         mechanism.load_tree(describe(bad, FOUR_BAR_SIDECAR))
+
+
+# --- the project's test robots (robots/): 3d and 6d closures, redundant rows, gram masses, idle spins ----
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+
+
+@pytest.mark.parametrize("name", ["four_bar", "five_bar_3d", "five_bar_6d", "leg", "delta"])
+def test_every_primitive_agrees_with_pinocchio_on_the_test_robots(name):
+    from icaro.multibody.description import load_description
+    from icaro.multibody.mechanism import start_configuration
+
+    d = load_description(ROBOTS / f"{name}.urdf", gravity=(0.5, -1.0, -9.81))
+    tree, ref = mechanism.load_tree(d), PinocchioTree(d)
+    q = start_configuration(d)  # the middle of the limits: the assembled design pose
+    rng = np.random.default_rng(6)
+    v, a = rng.uniform(-1, 1, d.nv), rng.uniform(-3, 3, d.nv)
+    r, J = tree.closure(q)
+    r_ref, J_ref = ref.closure(q)
+    assert np.max(np.abs(r)) < 1e-12 and np.max(np.abs(r - r_ref)) < 1e-12
+    assert _rel(J, J_ref) < RELATIVE
+    assert _rel(tree.drift(q, v), ref.drift(q, v)) < RELATIVE
+    assert _rel(tree.inverse_dynamics(q, v, a), ref.inverse_dynamics(q, v, a)) < RELATIVE
+    assert _rel(tree.mass_matrix(q), ref.mass_matrix(q)) < RELATIVE
+    assert _rel(tree.bias(q, v), ref.bias(q, v)) < RELATIVE
+    q2 = q + rng.uniform(-0.5, 0.5, d.nv)
+    r, J = tree.closure(q2)
+    r_ref, J_ref = ref.closure(q2)
+    assert _rel(r, r_ref) < RELATIVE and _rel(J, J_ref) < RELATIVE
+    run = mechanism.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 5e-4, 0.02)
+    assert max(np.max(np.abs(tree.closure(x)[0][_position_rows(d)])) for x in run.q) < 1e-5  # m
