@@ -73,7 +73,8 @@ FACTS = EngineFacts(
                     "in this plant only."),
     native_inverse=("mj_inverse with the equality constraints on, at the exact closed-chain state: its soft "
                     "constraints carry (almost) no force when the motion already satisfies them, so qfrc_inverse "
-                    "is the tree's own M a + b, not the closed chain's actuator forces."),
+                    "is the tree's own M a + b, not the closed chain's actuator forces (on I.Ca.Ro. at the start of "
+                    "the harmonic case: 104 N per slider instead of 239 N, 0.56 relative)."),
     native_forward_gated=(False, "MuJoCo's equality constraints are soft (a stiff spring-damper with a "
                                  "0.5 ms time constant): the loops open by micrometres, so its trajectory is "
                                  "reported, not gated."),
@@ -173,6 +174,8 @@ class MujocoTree:
         self._frame_b = np.array([mujoco.mj_name2id(model, body, c.frame_b) for c in description.closures], dtype=int)
         self._r = np.zeros((len(description.closures), 6))
         self._log = np.zeros((len(description.closures), 3))
+        self._position_args = [(self._r[k, :3], d.xpos[b], d.xpos[a])
+                               for k, (a, b) in enumerate(zip(self._frame_a, self._frame_b))]
         self._rotation_args = [(self._r[k, 3:], self._log[k], d.xquat[a], d.xquat[b])
                                for k, (a, b, c) in enumerate(zip(self._frame_a, self._frame_b, description.closures))
                                if c.kind == "6d"]
@@ -213,14 +216,13 @@ class MujocoTree:
         """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's poses of
         the closure frames (bodies, their sites at the origin) and ``mj_jacSite``."""
         self._set(q)
-        r, ia, ib = self._r, self._frame_a, self._frame_b
-        xpos = self._xpos
-        r[:, :3] = xpos[ib] - xpos[ia]
-        for rot, log, qa, qb in self._rotation_args:  # views into r and d.xquat, made once
+        for gap, pb, pa in self._position_args:  # views into r and d.xpos, made once
+            mujoco.mju_sub3(gap, pb, pa)  # p_b - p_a, world frame
+        for rot, log, qa, qb in self._rotation_args:  # views into r and d.xquat
             mujoco.mju_subQuat(log, qb, qa)  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b), in frame a
             mujoco.mju_rotVecQuat(rot, log, qa)  # R_a log3(R_a^T R_b), world frame
         J = self._ws.closure_jacobian()
-        flat = r.reshape(-1)
+        flat = self._r.reshape(-1)
         return (flat.copy() if self._all_rows else flat[self._rows]), self._rows_of(J)
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
