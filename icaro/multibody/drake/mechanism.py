@@ -66,6 +66,12 @@ _SINGULAR = 1e-12
 """A mass matrix whose smallest eigenvalue is below this times its largest counts as singular."""
 
 
+def _one_line(exc: Exception, limit: int = 400) -> str:
+    """Drake's explanation on one line (its messages span several), at most ``limit`` characters."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 class DrakeTree:
     """Drake's continuous ``MultibodyPlant`` of ``description``'s spanning tree (:class:`TreeModel`).
 
@@ -84,8 +90,7 @@ class DrakeTree:
             plant = new_plant(description.tree_urdf, description.gravity, root=description.root)
             plant.Finalize()
         except RuntimeError as exc:
-            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            raise DescriptionError(f"{description.source}: Drake cannot load the tree: {first}") from None
+            raise DescriptionError(f"{description.source}: Drake cannot load the tree: {_one_line(exc)}") from None
         names = description.joint_names
         nv = len(names)
         if plant.num_positions() != nv or plant.num_velocities() != nv:
@@ -308,8 +313,8 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
             port.FixValue(context, x)
             simulator.AdvanceTo(float(t[k + 1]))
     except RuntimeError as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {first}") from None
+        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {_one_line(exc)}"
+                           ) from None
     return NativeRun(t, Q, V)
 
 

@@ -68,7 +68,11 @@ def new_plant(urdf: str, gravity: np.ndarray, time_step: float = 0.0, *, root: s
         root: the URDF's root link (``world`` is Drake's world body already: nothing to weld).
     """
     plant = MultibodyPlant(time_step)  # a named variable: a temporary passed to Parser crashes
-    Parser(plant).AddModelsFromString(urdf, "urdf")
+    parser = Parser(plant)
+    # Strict: a warning (say, an inertia Drake finds physically invalid and replaces) is an error,
+    # so Drake never silently models something other than the URDF the other engines load.
+    parser.SetStrictParsing()
+    parser.AddModelsFromString(urdf, "urdf")
     # No world link in the URDF: without this weld Drake floats the root on a quaternion joint.
     if root != "world":
         plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(root))

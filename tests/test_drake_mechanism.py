@@ -1,0 +1,340 @@
+"""Drake's TreeModel of any closed-chain robot (icaro.multibody.drake.mechanism): each primitive
+against finite differences of another, against Pinocchio's on the same tree URDF, the joint-order
+mapping, Drake's own SAP closed loop (welds and balls) and its native inverse dynamics.
+
+Robots: I.Ca.Ro. (two 6d closures, massless leaves, gravity along -(1, 1, 1)) at an assembled
+configuration, and a planar four-bar with a 3d closure whose URDF lists its joints child first
+(neither depth-first nor breadth-first), both at random and at assembled configurations.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("pydrake")
+pin = pytest.importorskip("pinocchio")
+
+import icaro  # noqa: E402
+from icaro.errors import ClosureError, DescriptionError, InputError  # noqa: E402
+from icaro.multibody.description import RobotDescription, describe  # noqa: E402
+from icaro.multibody.drake import mechanism as dm  # noqa: E402
+from icaro.multibody.pinocchio import joint_state  # noqa: E402
+from icaro.multibody.tree import EngineFacts, NativeRun  # noqa: E402
+from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
+
+AGREE = 1e-9
+"""Relative agreement of two engines' exact computations (round-off is ~1e-15; the margin covers
+the conditioning of the mass matrix and Pinocchio's own order of operations)."""
+
+L1, L2, L3, GROUND = 0.4, 1.0, 0.7, 0.8  # m: crank, coupler, rocker, ground link (Grashof: 1.4 <= 1.5)
+
+
+def _rod(name: str, mass: float, length: float) -> str:
+    i = mass * length**2 / 12.0
+    return (f'<link name="{name}"><inertial><origin xyz="{length / 2} 0 0"/><mass value="{mass}"/>'
+            f'<inertia ixx="1e-3" iyy="{i}" izz="{i + 1e-3}" ixy="0" ixz="0" iyz="0"/></inertial></link>')
+
+
+# Joints written child first (j2, j_tip, j3, j1): Drake's own order differs from the URDF's.
+FOURBAR_URDF = f"""<?xml version="1.0"?>
+<robot name="fourbar">
+  <link name="base"/>
+  {_rod("crank", 1.0, L1)}
+  {_rod("coupler", 2.0, L2)}
+  {_rod("rocker", 1.5, L3)}
+  <link name="coupler_tip"/>
+  <link name="rocker_tip"/>
+  <joint name="j2" type="revolute"><parent link="crank"/><child link="coupler"/>
+    <origin xyz="{L1} 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="10"/></joint>
+  <joint name="coupler_tip_joint" type="fixed"><parent link="coupler"/><child link="coupler_tip"/>
+    <origin xyz="{L2} 0 0"/></joint>
+  <joint name="j3" type="revolute"><parent link="base"/><child link="rocker"/>
+    <origin xyz="{GROUND} 0 0"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="10"/></joint>
+  <joint name="rocker_tip_joint" type="fixed"><parent link="rocker"/><child link="rocker_tip"/>
+    <origin xyz="{L3} 0 0" rpy="0.3 -0.2 0.5"/></joint>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="crank"/><axis xyz="0 0 1"/></joint>
+</robot>
+"""
+FOURBAR_SIDECAR = """closed_loop: [['coupler_tip', 'rocker_tip']]
+type: ['3d']
+name_mot: ['j1']
+"""
+
+
+@pytest.fixture(scope="module")
+def icaro_robot() -> tuple[RobotDescription, np.ndarray]:
+    params = icaro.load_params()
+    d = describe(urdf_text(params), yaml_text(params), gravity=params.gravity)
+    qa = params.workspace_center + params.c + np.array([0.05, -0.04, 0.03])
+    return d, joint_state(params, qa).q  # URDF order; assembled by the Pinocchio model (test data only)
+
+
+@pytest.fixture(scope="module")
+def fourbar() -> tuple[RobotDescription, np.ndarray]:
+    d = describe(FOURBAR_URDF, FOURBAR_SIDECAR, gravity=(0.0, -9.81, 0.0))
+    return d, fourbar_assembled(d, 0.7)
+
+
+def fourbar_assembled(d: RobotDescription, crank: float) -> np.ndarray:
+    """The four-bar closed at crank angle ``crank`` (circle intersection, elbow up), description order."""
+    A = L1 * np.array([math.cos(crank), math.sin(crank)])
+    O3 = np.array([GROUND, 0.0])
+    dist = np.linalg.norm(O3 - A)
+    x = (L2**2 - L3**2 + dist**2) / (2 * dist)
+    u = (O3 - A) / dist
+    B = A + x * u + math.sqrt(L2**2 - x**2) * np.array([-u[1], u[0]])
+    angles = {"j1": crank, "j2": math.atan2(*(B - A)[::-1]) - crank, "j3": math.atan2(*(B - O3)[::-1])}
+    return np.array([angles[n] for n in d.joint_names])
+
+
+def _robots(request):
+    return request.getfixturevalue(request.param)
+
+
+@pytest.fixture(params=["icaro_robot", "fourbar"])
+def robot(request):
+    return _robots(request)
+
+
+def pinocchio_primitives(d: RobotDescription, q, v, a) -> dict[str, object]:
+    """Every TreeModel primitive computed by Pinocchio on ``d.tree_urdf`` (LOCAL_WORLD_ALIGNED rows)."""
+    model = pin.buildModelFromXML(d.tree_urdf)
+    model.gravity.linear = np.asarray(d.gravity, dtype=float)
+    data = model.createData()
+    idx = np.array([model.joints[model.getJointId(n)].idx_v for n in d.joint_names])
+    to_pin = lambda x: np.asarray(x, dtype=float)[np.argsort(idx)]  # noqa: E731
+    qp, vp, ap = to_pin(q), to_pin(v), to_pin(a)
+    pin.forwardKinematics(model, data, qp, vp, np.zeros(model.nv))
+    pin.computeJointJacobians(model, data, qp)
+    pin.updateFramePlacements(model, data)
+    r, J, g = [], [], []
+    LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    for c in d.closures:
+        fa, fb = model.getFrameId(c.frame_a), model.getFrameId(c.frame_b)
+        Xa, Xb = data.oMf[fa], data.oMf[fb]
+        Jab = pin.getFrameJacobian(model, data, fb, LWA) - pin.getFrameJacobian(model, data, fa, LWA)
+        gab = (pin.getFrameClassicalAcceleration(model, data, fb, LWA).vector
+               - pin.getFrameClassicalAcceleration(model, data, fa, LWA).vector)
+        rab = np.concatenate([Xb.translation - Xa.translation,
+                              Xa.rotation @ pin.log3(Xa.rotation.T @ Xb.rotation)])
+        r.append(rab[:c.rows])
+        J.append(Jab[:c.rows][:, idx])
+        g.append(gab[:c.rows])
+    M = pin.crba(model, data, qp)
+    M = np.triu(M) + np.triu(M, 1).T
+    out = {"r": np.concatenate(r), "J": np.vstack(J), "gamma": np.concatenate(g),
+           "tau": pin.rnea(model, data, qp, vp, ap)[idx], "M": M[np.ix_(idx, idx)],
+           "b": pin.nle(model, data, qp, vp)[idx], "U": pin.computePotentialEnergy(model, data, qp)}
+    pin.framesForwardKinematics(model, data, qp)
+    out["frames"] = np.array([data.oMf[model.getFrameId(n)].translation for n in d.links])
+    return out
+
+
+def drake_primitives(d: RobotDescription, q, v, a) -> dict[str, object]:
+    tree = dm.load_tree(d)
+    r, J = tree.closure(q)
+    return {"r": r, "J": J, "gamma": tree.drift(q, v), "tau": tree.inverse_dynamics(q, v, a),
+            "M": tree.mass_matrix(q), "b": tree.bias(q, v), "U": tree.potential_energy(q),
+            "frames": tree.frame_positions(q, d.links)}
+
+
+def rel(x, ref) -> float:
+    x, ref = np.asarray(x, dtype=float), np.asarray(ref, dtype=float)
+    return float(np.max(np.abs(x - ref)) / max(np.max(np.abs(ref)), 1e-300))
+
+
+def random_state(d: RobotDescription, q: np.ndarray, seed: int, spread: float):
+    rng = np.random.default_rng(seed)
+    return q + spread * rng.normal(size=d.nv), rng.normal(size=d.nv), rng.normal(size=d.nv)
+
+
+@pytest.mark.parametrize("spread", [0.0, 0.3])
+def test_every_primitive_agrees_with_pinocchio(robot, spread):
+    d, q0 = robot
+    q, v, a = random_state(d, q0, 1, spread)
+    ours, ref = drake_primitives(d, q, v, a), pinocchio_primitives(d, q, v, a)
+    for key in ("J", "gamma", "tau", "M", "b", "frames"):
+        assert rel(ours[key], ref[key]) < AGREE, key
+    # r is ~1e-16 once assembled: compared absolutely there (m and rad), relatively elsewhere
+    assert (rel(ours["r"], ref["r"]) < AGREE) if spread else np.max(np.abs(ours["r"])) < 1e-12
+    assert abs(ours["U"] - ref["U"]) < AGREE * abs(ref["U"])
+
+
+def test_the_assembled_configurations_close(robot):
+    d, q = robot
+    r, J = dm.load_tree(d).closure(q)
+    assert r.shape == (d.constraint_rows,) and J.shape == (d.constraint_rows, d.nv)
+    assert np.max(np.abs(r)) < 1e-12
+
+
+# Central differences, step h: truncation h^2 |f'''| / 6 ~ 1e-13 and round-off eps |f| / h ~ 1e-10
+# at h = 1e-6 for these sizes (|p| ~ 1 m, |r'''| ~ 10): 1e-8 relative to the largest entry.
+H, FD = 1e-6, 1e-8
+
+
+def central(f, x: np.ndarray, direction: np.ndarray, h: float = H) -> np.ndarray:
+    return (f(x + h * direction) - f(x - h * direction)) / (2 * h)
+
+
+def test_closure_jacobian_is_the_derivative_of_the_residual(robot):
+    d, q0 = robot
+    tree = dm.load_tree(d)
+    pos = np.concatenate([np.arange(k, k + 3) for k in np.cumsum([0] + [c.rows for c in d.closures])[:-1]])
+    for q, rows in ((random_state(d, q0, 2, 0.3)[0], pos), (q0, np.arange(d.constraint_rows))):
+        # position rows everywhere, every row (orientation too) where the loop is closed
+        _, J = tree.closure(q)
+        fd = np.column_stack([central(lambda x: tree.closure(x)[0], q, e) for e in np.eye(d.nv)])
+        assert rel(J[rows], fd[rows]) < FD
+
+
+def test_orientation_rows_are_first_order_away_from_closure(icaro_robot):
+    """Away from a closed loop the orientation rows of J_c are not r's derivative (the convention):
+    the test above would catch a J_c that is."""
+    d, q0 = icaro_robot
+    tree = dm.load_tree(d)
+    q = random_state(d, q0, 3, 0.3)[0]
+    _, J = tree.closure(q)
+    fd = np.column_stack([central(lambda x: tree.closure(x)[0], q, e) for e in np.eye(d.nv)])
+    assert rel(J[3:6], fd[3:6]) > 1e-4
+
+
+def test_drift_is_the_derivative_of_jc_v_along_v(robot):
+    d, q0 = robot
+    tree = dm.load_tree(d)
+    q, v, _ = random_state(d, q0, 4, 0.3)
+    fd = central(lambda x: tree.closure(x)[1] @ v, q, v)
+    assert rel(tree.drift(q, v), fd) < FD
+
+
+def test_inverse_dynamics_is_m_a_plus_b(robot):
+    d, q0 = robot
+    tree = dm.load_tree(d)
+    q, v, a = random_state(d, q0, 5, 0.3)
+    tau = tree.inverse_dynamics(q, v, a)
+    assert rel(tau, tree.mass_matrix(q) @ a + tree.bias(q, v)) < 1e-12
+    assert rel(tree.inverse_dynamics(q, v, np.zeros(d.nv)), tree.bias(q, v)) < 1e-12
+    M = tree.mass_matrix(q)
+    assert np.array_equal(M, M.T)
+
+
+def test_gravity_is_the_gradient_of_the_potential(robot):
+    d, q0 = robot
+    tree = dm.load_tree(d)
+    q = random_state(d, q0, 6, 0.3)[0]
+    # h = 1e-5: round-off eps |U| / h ~ 1e-9 N against |b| ~ 10-100 N
+    grad = np.array([central(lambda x: np.array([tree.potential_energy(x)]), q, e, 1e-5)[0] for e in np.eye(d.nv)])
+    assert rel(grad, tree.bias(q, np.zeros(d.nv))) < 1e-7
+
+
+def test_joint_vectors_are_in_the_description_order(fourbar):
+    """The four-bar's URDF lists its joints child first; Drake orders them its own way, and every
+    vector still follows the URDF: the same robot written depth first gives the same numbers per name."""
+    d, q = fourbar
+    tree = dm.load_tree(d)
+    assert d.joint_names == ("j2", "j3", "j1")
+    assert not tree.same_order
+    names = ["j1", "j2", "j3"]
+    head, rest = FOURBAR_URDF.split('<joint name="j2"', 1)
+    j2, rest = rest.split('<joint name="j3"', 1)
+    j3, j1 = rest.split('<joint name="j1"', 1)
+    j1, tail = j1.split("</joint>", 1)
+    ordered = head + '<joint name="j1"' + j1 + "</joint>\n  <joint name=\"j2\"" + j2 + '<joint name="j3"' + j3 + tail
+    d2 = describe(ordered, FOURBAR_SIDECAR, gravity=d.gravity)
+    assert d2.joint_names == tuple(names)
+    perm = [d.joint_names.index(n) for n in names]  # d's index of each of d2's joints
+    tree2 = dm.load_tree(d2)
+    _, v, a = random_state(d, q, 7, 0.0)
+    assert np.allclose(tree2.inverse_dynamics(q[perm], v[perm], a[perm]), tree.inverse_dynamics(q, v, a)[perm],
+                       rtol=0, atol=1e-12)
+    assert np.allclose(tree2.mass_matrix(q[perm]), tree.mass_matrix(q)[np.ix_(perm, perm)], rtol=0, atol=1e-12)
+    assert np.allclose(tree2.closure(q[perm])[1], tree.closure(q)[1][:, perm], rtol=0, atol=1e-12)
+
+
+def test_the_root_is_welded_and_gravity_is_the_descriptions(fourbar):
+    d, q = fourbar
+    tree = dm.load_tree(d)
+    assert tree.plant.num_positions() == tree.plant.num_velocities() == d.nv  # no floating base
+    double = describe(FOURBAR_URDF, FOURBAR_SIDECAR, gravity=2 * d.gravity)
+    b0 = tree.bias(q, np.zeros(d.nv))
+    assert rel(dm.load_tree(double).bias(q, np.zeros(d.nv)), 2 * b0) < 1e-12 and np.max(np.abs(b0)) > 1.0
+
+
+def test_the_context_follows_every_new_state(fourbar):
+    """States are written only when they change (by value): an array changed in place is seen."""
+    d, q = fourbar
+    tree = dm.load_tree(d)
+    x = q.copy()
+    r0 = tree.closure(x)[0].copy()
+    x[0] += 0.1
+    assert np.max(np.abs(tree.closure(x)[0] - r0)) > 1e-3
+    v = np.ones(d.nv)
+    g1 = tree.drift(x, v).copy()
+    v[1] = 3.0
+    assert np.max(np.abs(tree.drift(x, v) - g1)) > 1e-3
+
+
+def test_load_tree_is_cached_and_massless_bodies_are_accepted(icaro_robot):
+    d, q = icaro_robot
+    tree = dm.load_tree(d)
+    assert dm.load_tree(d) is tree and tree.engine == "drake" and tree.description is d
+    eig = np.linalg.eigvalsh(tree.mass_matrix(q))
+    assert eig[0] < 1e-12 * eig[-1]  # leg2_D, leg3_D are massless: M singular, yet the tree's dynamics work
+
+
+def test_bad_inputs_raise_icaro_errors(fourbar):
+    d, q = fourbar
+    tree = dm.load_tree(d)
+    with pytest.raises(InputError, match="nowhere"):
+        tree.frame_positions(q, ["nowhere"])
+    with pytest.raises(InputError, match="q0"):
+        dm.native_forward(tree, q[:2], q, lambda t: np.zeros(3), 1e-3, 0.01)
+    with pytest.raises(InputError, match="dt"):
+        dm.native_forward(tree, q, q, lambda t: np.zeros(3), 0.0, 0.01)
+    with pytest.raises(InputError, match="tau_of_t"):
+        dm.native_forward(tree, q, q, lambda t: np.zeros(2), 1e-3, 0.01)
+    bad = FOURBAR_URDF.replace('izz="0.16', 'izz="9.16')  # violates the triangle inequality
+    assert bad != FOURBAR_URDF
+    with pytest.raises(DescriptionError, match="Drake"):
+        dm.DrakeTree(describe(bad, FOURBAR_SIDECAR))
+
+
+def test_facts_say_the_native_forward_is_not_gated():
+    assert isinstance(dm.FACTS, EngineFacts) and dm.FACTS.display == "Drake"
+    gated, why = dm.FACTS.native_forward_gated
+    assert gated is False and "first order in dt" in why
+
+
+def test_native_forward_holds_a_ball_closure(fourbar):
+    """Drake's SAP plant with AddBallConstraint: the four-bar falls under gravity from rest; the
+    compliant ball joint keeps the loop closed to a small residual while the crank turns."""
+    d, q = fourbar
+    tree = dm.load_tree(d)
+    run = dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.3)
+    assert isinstance(run, NativeRun) and run.q.shape == (301, d.nv) and np.allclose(run.t[-1], 0.3)
+    k = d.joint_names.index("j1")
+    assert abs(run.q[-1, k] - q[k]) > 0.05  # it moved
+    worst = max(np.max(np.abs(tree.closure(x)[0])) for x in run.q)
+    assert worst < 1e-3  # m: compliant, first order in dt (FACTS)
+
+
+def test_native_forward_welds_icaro_with_its_massless_leaves(icaro_robot, monkeypatch):
+    """The SAP plant refuses I.Ca.Ro.'s massless leaves; native_forward shares the platform's
+    inertia across the welds and runs, the welds holding to a small residual under gravity."""
+    d, q = icaro_robot
+    tree = dm.load_tree(d)
+    run = dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.05)
+    worst = max(np.max(np.abs(tree.closure(x)[0])) for x in run.q)
+    assert worst < 1e-4 and np.max(np.abs(run.q[-1] - q)) > 1e-6
+    monkeypatch.setattr(dm, "_SINGULAR", -1.0)  # never share: Drake's own refusal, as a ClosureError
+    with pytest.raises(ClosureError, match="positive-definite"):
+        dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.01)
+
+
+def test_native_inverse_dynamics_is_the_trees(icaro_robot):
+    d, q = icaro_robot
+    tree = dm.load_tree(d)
+    _, v, a = random_state(d, q, 8, 0.0)
+    assert np.array_equal(dm.native_inverse_dynamics(tree, q, v, a), tree.inverse_dynamics(q, v, a))
