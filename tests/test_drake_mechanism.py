@@ -338,3 +338,34 @@ def test_native_inverse_dynamics_is_the_trees(icaro_robot):
     tree = dm.load_tree(d)
     _, v, a = random_state(d, q, 8, 0.0)
     assert np.array_equal(dm.native_inverse_dynamics(tree, q, v, a), tree.inverse_dynamics(q, v, a))
+
+
+def test_native_forward_is_first_order_in_dt(fourbar):
+    """Against the exact closed-chain motion (closed_chain.simulate: RK4 in the coordinates on the
+    same tree, loops closed by Newton at every stage; RK4's own error at 5 ms is ~1e-9 rad here),
+    SAP's error halves with dt: first order, as FACTS says."""
+    from icaro.multibody import closed_chain as cc
+
+    d, q0 = fourbar
+    tree = dm.load_tree(d)
+    s = cc.analyse(tree.closure(q0)[1], d.motor_indices, nv=d.nv)
+    assert (s.rank, s.mobility) == (2, 1)  # planar: the ball's z row is redundant
+    exact = cc.simulate(tree, s, q0, np.zeros(1), lambda t, x, xd: np.zeros(1), 5e-3, 0.1).q[-1]
+    err = [np.max(np.abs(dm.native_forward(tree, q0, np.zeros(d.nv), lambda t: np.zeros(d.nv), dt, 0.1).q[-1] - exact))
+           for dt in (2e-3, 1e-3)]
+    assert 1.6 < err[0] / err[1] < 2.4 and err[1] < 3e-3  # rad (seen: 2.9e-3, 1.5e-3)
+
+
+def test_closed_chain_inverse_dynamics_matches_the_icaro_engine():
+    """closed_chain's inverse dynamics on this tree equals the I.Ca.Ro.-specific Drake engine
+    (icaro.multibody.drake.inverse_dynamics) along the harmonic validation case (every 40th sample)."""
+    import icaro.multibody.drake as dk
+    from icaro.multibody import icaro_robot
+    from icaro.validation.cases import default_cases_dir, load_case
+
+    params = icaro.load_params()
+    tr = load_case(default_cases_dir() / "harmonic.toml").trajectory(params)
+    qa, qda, qdda = tr.qa[::40], tr.qda[::40], tr.qdda[::40]
+    tau = icaro_robot.inverse_dynamics("drake", params, qa, qda, qdda)
+    ref = dk.inverse_dynamics(params, qa, qda, qdda)
+    assert rel(tau, ref) < AGREE
