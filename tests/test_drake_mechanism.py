@@ -10,6 +10,7 @@ configuration, and a planar four-bar with a 3d closure whose URDF lists its join
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,7 +20,7 @@ pin = pytest.importorskip("pinocchio")
 
 import icaro  # noqa: E402
 from icaro.errors import ClosureError, DescriptionError, InputError  # noqa: E402
-from icaro.multibody.description import RobotDescription, describe  # noqa: E402
+from icaro.multibody.description import RobotDescription, describe, load_description  # noqa: E402
 from icaro.multibody.drake import mechanism as dm  # noqa: E402
 from icaro.multibody.pinocchio import joint_state  # noqa: E402
 from icaro.multibody.tree import EngineFacts, NativeRun  # noqa: E402
@@ -106,6 +107,7 @@ def pinocchio_primitives(d: RobotDescription, q, v, a) -> dict[str, object]:
     data = model.createData()
     idx = np.array([model.joints[model.getJointId(n)].idx_v for n in d.joint_names])
     to_pin = lambda x: np.asarray(x, dtype=float)[np.argsort(idx)]  # noqa: E731
+    body = lambda name: model.getFrameId(name, pin.FrameType.BODY)  # a fixed joint may share its child's name  # noqa: E731
     qp, vp, ap = to_pin(q), to_pin(v), to_pin(a)
     pin.forwardKinematics(model, data, qp, vp, np.zeros(model.nv))
     pin.computeJointJacobians(model, data, qp)
@@ -113,7 +115,7 @@ def pinocchio_primitives(d: RobotDescription, q, v, a) -> dict[str, object]:
     r, J, g = [], [], []
     LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     for c in d.closures:
-        fa, fb = model.getFrameId(c.frame_a), model.getFrameId(c.frame_b)
+        fa, fb = body(c.frame_a), body(c.frame_b)
         Xa, Xb = data.oMf[fa], data.oMf[fb]
         Jab = pin.getFrameJacobian(model, data, fb, LWA) - pin.getFrameJacobian(model, data, fa, LWA)
         gab = (pin.getFrameClassicalAcceleration(model, data, fb, LWA).vector
@@ -129,7 +131,7 @@ def pinocchio_primitives(d: RobotDescription, q, v, a) -> dict[str, object]:
            "tau": pin.rnea(model, data, qp, vp, ap)[idx], "M": M[np.ix_(idx, idx)],
            "b": pin.nle(model, data, qp, vp)[idx], "U": pin.computePotentialEnergy(model, data, qp)}
     pin.framesForwardKinematics(model, data, qp)
-    out["frames"] = np.array([data.oMf[model.getFrameId(n)].translation for n in d.links])
+    out["frames"] = np.array([data.oMf[body(n)].translation for n in d.links])
     return out
 
 
@@ -369,3 +371,21 @@ def test_closed_chain_inverse_dynamics_matches_the_icaro_engine():
     tau = icaro_robot.inverse_dynamics("drake", params, qa, qda, qdda)
     ref = dk.inverse_dynamics(params, qa, qda, qdda)
     assert rel(tau, ref) < AGREE
+
+
+ROBOTS = sorted((Path(__file__).resolve().parents[1] / "robots").glob("*.urdf"))
+"""The test robots of ``robots/`` (another branch writes them; none here means nothing to run)."""
+
+
+@pytest.mark.parametrize("urdf", ROBOTS, ids=[p.stem for p in ROBOTS])
+def test_every_test_robot_agrees_with_pinocchio(urdf):
+    """Each robot of robots/ (3d and 6d closures, names with / and ., fixed joints named as their
+    child, tiny inertias) loads in Drake and every primitive agrees with Pinocchio's, near the middle
+    of its joint limits."""
+    d = load_description(urdf)
+    mid = np.array([0.0 if j.lower is None or j.upper is None else (j.lower + j.upper) / 2 for j in d.joints])
+    q, v, a = random_state(d, mid, 9, 0.1)
+    ours, ref = drake_primitives(d, q, v, a), pinocchio_primitives(d, q, v, a)
+    for key in ("r", "J", "gamma", "tau", "M", "b", "frames"):
+        assert rel(ours[key], ref[key]) < AGREE, key
+    assert abs(ours["U"] - ref["U"]) <= AGREE * max(abs(ref["U"]), 1.0)

@@ -133,12 +133,12 @@ class DrakeTree:
 
     # -- state -------------------------------------------------------------------------------
     def frame(self, name: str) -> Frame:
-        """Drake's frame of the link ``name`` (its body frame), cached."""
+        """The body frame of the link ``name`` (by body: a fixed joint may share its child's name), cached."""
         f = self._frames.get(name)
         if f is None:
             if name not in self.description.links:
                 raise InputError(f"frame {name!r}: not a link of {self.description.source}")
-            f = self._frames[name] = self.plant.GetFrameByName(name)
+            f = self._frames[name] = self.plant.GetBodyByName(name).body_frame()
         return f
 
     def _set(self, q: np.ndarray, v: np.ndarray | None = None) -> None:
@@ -169,19 +169,18 @@ class DrakeTree:
             Xa = fa.CalcPoseInWorld(ctx).GetAsMatrix34()
             Xb = fb.CalcPoseInWorld(ctx).GetAsMatrix34()
             parts.append(Xb[:, 3] - Xa[:, 3])
-            if six:
-                Ra = Xa[:, :3]
-                parts.append(Ra @ log_so3(Ra.T @ Xb[:, :3]))
-        J = self._D @ np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
-                                 for f in self._closure_frames])
+            if six:  # R_a log(R_aᵀ R_b) = log(R_b R_aᵀ)
+                parts.append(log_so3(np.dot(Xb[:, :3], Xa[:, :3].T)))
+        J = np.dot(self._D, np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
+                                       for f in self._closure_frames]))
         return np.concatenate(parts), (J if self.same_order else J[:, self._to_description])
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,): differences of ``CalcBiasSpatialAcceleration`` (kV) of the paired frames."""
         self._set(q, v)
         plant, ctx, W = self.plant, self.context, self._world
-        return self._D @ np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
-                                         for f in self._closure_frames])
+        return np.dot(self._D, np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
+                                               for f in self._closure_frames]))
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """τ = M a + b (nv,), ``CalcInverseDynamics`` with the force elements (gravity)."""
