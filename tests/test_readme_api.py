@@ -48,6 +48,8 @@ API = {
 OPTIONAL = {
     "icaro.multibody.mujoco": ("mujoco", ["build_model", "geometric_guess", "inverse_dynamics", "native_inverse_dynamics"]),
     "icaro.multibody.drake": ("pydrake", ["build_robot", "build_discrete_plant", "inverse_dynamics"]),
+    "icaro.multibody.drake.mechanism": ("pydrake", ["load_tree", "DrakeTree", "native_forward",
+                                                    "native_inverse_dynamics", "FACTS"]),
 }
 
 
