@@ -8,8 +8,10 @@ before ``Finalize()``) and answers every primitive from Drake's own calls on one
 joint order, mapped by joint name through ``Joint.velocity_start()``; closure rows world-aligned,
 (linear; angular)):
 
-- closure residual from ``Frame.CalcPoseInWorld`` of the paired frames a, b:
-  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]` (3d: the position rows);
+- closure residual from ``Frame.CalcPoseInWorld`` of the paired frames a, b (the links' body
+  frames, looked up by body: a fixed joint may carry its child link's name):
+  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]`, computed as :math:`\log_3(R_b R_a^\top)`, the
+  same vector (3d: the position rows);
 - :math:`J_c = [J^{lin}_b - J^{lin}_a;\ J^{ang}_b - J^{ang}_a]` from
   ``CalcJacobianSpatialVelocity(kV, frame, origin, world, world)`` (Drake's rows are
   (angular; linear); reordered);
@@ -26,6 +28,11 @@ inverse dynamics, bias and mass matrix never invert M (M is then singular, as th
 tree is). Drake's discrete SAP plant refuses them ("An internal mass matrix associated with the
 joint ... is not positive-definite"): :func:`native_forward` then shares the welded bodies'
 inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`, exact for a rigid weld).
+
+The URDF is parsed strictly (:func:`.plant.new_plant`): where Drake would warn and model something
+else (an inertia it finds physically invalid), :func:`load_tree` raises DescriptionError instead.
+A massless body that is not the leaf of a 6d closure (or that only a 3d closure holds) still
+stops the SAP plant: :func:`native_forward` raises ClosureError with Drake's message.
 
 A :class:`DrakeTree` holds one mutable Context: use one tree per thread.
 """

@@ -20,6 +20,10 @@ Three things Drake needs here that a URDF does not say (each pinned by a test):
   ``RigidBody.SetSpatialInertiaInBodyFrame`` (:func:`share_inertia_across_welds`); the URDF keeps the
   physical bodies.
 
+The URDF is parsed strictly (``Parser.SetStrictParsing``): a parser warning, such as an inertia
+Drake finds physically invalid and would replace, is an error, so Drake never models something
+other than the file the other engines load.
+
 Coordinates are always mapped by joint name (``Joint.position_start()``), never by position: the
 tree vectors the engine returns are in the URDF's order of its 15 one-dof joints.
 """
