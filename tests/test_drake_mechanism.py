@@ -389,3 +389,22 @@ def test_every_test_robot_agrees_with_pinocchio(urdf):
     for key in ("r", "J", "gamma", "tau", "M", "b", "frames"):
         assert rel(ours[key], ref[key]) < AGREE, key
     assert abs(ours["U"] - ref["U"]) <= AGREE * max(abs(ref["U"]), 1.0)
+
+
+def test_closures_onto_the_ground():
+    """A closure frame welded to the world (here ``base``) has no Jacobian nor drift in Drake's calls,
+    which skip it: the rows still agree with Pinocchio's and with finite differences."""
+    sidecar = """closed_loop: [['coupler_tip', 'rocker_tip'], ['base', 'rocker'], ['coupler', 'base']]
+type: ['3d', '6d', '3d']
+name_mot: ['j1']
+"""
+    d = describe(FOURBAR_URDF, sidecar, gravity=(0.0, -9.81, 0.0))
+    tree = dm.load_tree(d)
+    assert len(tree._closure_frames) == 4  # coupler_tip, rocker_tip, rocker, coupler: base skipped
+    q, v, a = random_state(d, np.zeros(d.nv), 10, 1.0)
+    ours, ref = drake_primitives(d, q, v, a), pinocchio_primitives(d, q, v, a)
+    for key in ("r", "J", "gamma"):
+        assert rel(ours[key], ref[key]) < AGREE, key
+    fd = np.column_stack([central(lambda x: tree.closure(x)[0], q, e) for e in np.eye(d.nv)])
+    pos = np.r_[0:6, 9:12]  # the position rows (3d, then the 6d closure's first three, then 3d)
+    assert rel(ours["J"][pos], fd[pos]) < FD

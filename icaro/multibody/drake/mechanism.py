@@ -117,22 +117,24 @@ class DrakeTree:
         self._world = plant.world_frame()
         self._forces = MultibodyForces(plant)
         self._frames: dict[str, Frame] = {}
-        # The closures' distinct frames (each Drake call once per frame), and D (m, 6 x frames): the
-        # rows of J_c and γ from Drake's stacked (angular; linear) rows of those frames, J_c = D J_frames.
+        # The closures' distinct moving frames (each Drake call once per frame; a frame welded to the
+        # world has no Jacobian nor bias), and D (m, 6 x frames): the rows of J_c and γ from Drake's
+        # stacked (angular; linear) rows of those frames, J_c = D J_frames.
+        fixed = {int(b.index()) for b in plant.GetBodiesWeldedTo(plant.world_body())}
         used: list[Frame] = []
         self._closures = []
         for c in description.closures:
             fa, fb = self.frame(c.frame_a), self.frame(c.frame_b)
             self._closures.append((fa, fb, c.kind == "6d"))
-            used += [f for f in (fa, fb) if f not in used]
+            used += [f for f in (fa, fb) if f not in used and int(f.body().index()) not in fixed]
         self.rows = description.constraint_rows
         D = np.zeros((self.rows, 6 * len(used)))
         row = 0
         for (fa, fb, _), c in zip(self._closures, description.closures):
-            ia, ib = used.index(fa), used.index(fb)
-            for j, col in enumerate((3, 4, 5, 0, 1, 2)[:c.rows]):  # linear rows, then angular (6d)
-                D[row + j, 6 * ib + col] = 1.0
-                D[row + j, 6 * ia + col] = -1.0
+            for f, sign in ((fb, 1.0), (fa, -1.0)):
+                if f in used:
+                    for j, col in enumerate((3, 4, 5, 0, 1, 2)[:c.rows]):  # linear rows, then angular (6d)
+                        D[row + j, 6 * used.index(f) + col] = sign
             row += c.rows
         self._closure_frames = tuple(used)
         self._D = D
@@ -179,7 +181,7 @@ class DrakeTree:
             if six:  # R_a log(R_aᵀ R_b) = log(R_b R_aᵀ)
                 parts.append(log_so3(np.dot(Xb[:, :3], Xa[:, :3].T)))
         J = np.dot(self._D, np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
-                                       for f in self._closure_frames]))
+                                       for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
         return np.concatenate(parts), (J if self.same_order else J[:, self._to_description])
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -187,7 +189,7 @@ class DrakeTree:
         self._set(q, v)
         plant, ctx, W = self.plant, self.context, self._world
         return np.dot(self._D, np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
-                                               for f in self._closure_frames]))
+                                               for f in self._closure_frames] or [np.zeros(0)]))
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """τ = M a + b (nv,), ``CalcInverseDynamics`` with the force elements (gravity)."""
