@@ -127,7 +127,8 @@ def pinocchio_primitives(d: RobotDescription, q, v, a) -> dict[str, object]:
         g.append(gab[:c.rows])
     M = pin.crba(model, data, qp)
     M = np.triu(M) + np.triu(M, 1).T
-    out = {"r": np.concatenate(r), "J": np.vstack(J), "gamma": np.concatenate(g),
+    out = {"r": np.concatenate(r or [np.zeros(0)]), "J": np.vstack(J or [np.zeros((0, d.nv))]),
+           "gamma": np.concatenate(g or [np.zeros(0)]),
            "tau": pin.rnea(model, data, qp, vp, ap)[idx], "M": M[np.ix_(idx, idx)],
            "b": pin.nle(model, data, qp, vp)[idx], "U": pin.computePotentialEnergy(model, data, qp)}
     pin.framesForwardKinematics(model, data, qp)
@@ -408,3 +409,15 @@ name_mot: ['j1']
     fd = np.column_stack([central(lambda x: tree.closure(x)[0], q, e) for e in np.eye(d.nv)])
     pos = np.r_[0:6, 9:12]  # the position rows (3d, then the 6d closure's first three, then 3d)
     assert rel(ours["J"][pos], fd[pos]) < FD
+
+
+def test_a_tree_robot_has_no_closure_rows():
+    """No sidecar: a tree robot, every joint a motor, zero closure rows; the dynamics as before."""
+    d = describe(FOURBAR_URDF)
+    tree = dm.load_tree(d)
+    q, v, a = random_state(d, np.zeros(d.nv), 11, 1.0)
+    r, J = tree.closure(q)
+    assert r.shape == (0,) and J.shape == (0, d.nv) and tree.drift(q, v).shape == (0,)
+    assert rel(tree.inverse_dynamics(q, v, a), pinocchio_primitives(d, q, v, a)["tau"]) < AGREE
+    run = dm.native_forward(tree, q, v, lambda t: np.zeros(d.nv), 1e-3, 0.01)
+    assert run.q.shape == (11, d.nv)

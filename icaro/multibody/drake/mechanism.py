@@ -182,7 +182,8 @@ class DrakeTree:
                 parts.append(log_so3(np.dot(Xb[:, :3], Xa[:, :3].T)))
         J = np.dot(self._D, np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
                                        for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
-        return np.concatenate(parts), (J if self.same_order else J[:, self._to_description])
+        r = np.concatenate(parts) if parts else np.zeros(0)
+        return r, (J if self.same_order else J[:, self._to_description])
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,): differences of ``CalcBiasSpatialAcceleration`` (kV) of the paired frames."""
