@@ -8,8 +8,10 @@ before ``Finalize()``) and answers every primitive from Drake's own calls on one
 joint order, mapped by joint name through ``Joint.velocity_start()``; closure rows world-aligned,
 (linear; angular)):
 
-- closure residual from ``Frame.CalcPoseInWorld`` of the paired frames a, b:
-  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]` (3d: the position rows);
+- closure residual from ``Frame.CalcPoseInWorld`` of the paired frames a, b (the links' body
+  frames, looked up by body: a fixed joint may carry its child link's name):
+  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]`, computed as :math:`\log_3(R_b R_a^\top)`, the
+  same vector (3d: the position rows);
 - :math:`J_c = [J^{lin}_b - J^{lin}_a;\ J^{ang}_b - J^{ang}_a]` from
   ``CalcJacobianSpatialVelocity(kV, frame, origin, world, world)`` (Drake's rows are
   (angular; linear); reordered);
@@ -26,6 +28,11 @@ inverse dynamics, bias and mass matrix never invert M (M is then singular, as th
 tree is). Drake's discrete SAP plant refuses them ("An internal mass matrix associated with the
 joint ... is not positive-definite"): :func:`native_forward` then shares the welded bodies'
 inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`, exact for a rigid weld).
+
+The URDF is parsed strictly (:func:`.plant.new_plant`): where Drake would warn and model something
+else (an inertia it finds physically invalid), :func:`load_tree` raises DescriptionError instead.
+A massless body that is not the leaf of a 6d closure (or that only a 3d closure holds) still
+stops the SAP plant: :func:`native_forward` raises ClosureError with Drake's message.
 
 A :class:`DrakeTree` holds one mutable Context: use one tree per thread.
 """
@@ -66,6 +73,12 @@ _SINGULAR = 1e-12
 """A mass matrix whose smallest eigenvalue is below this times its largest counts as singular."""
 
 
+def _one_line(exc: Exception, limit: int = 400) -> str:
+    """Drake's explanation on one line (its messages span several), at most ``limit`` characters."""
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
 class DrakeTree:
     """Drake's continuous ``MultibodyPlant`` of ``description``'s spanning tree (:class:`TreeModel`).
 
@@ -84,8 +97,7 @@ class DrakeTree:
             plant = new_plant(description.tree_urdf, description.gravity, root=description.root)
             plant.Finalize()
         except RuntimeError as exc:
-            first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-            raise DescriptionError(f"{description.source}: Drake cannot load the tree: {first}") from None
+            raise DescriptionError(f"{description.source}: Drake cannot load the tree: {_one_line(exc)}") from None
         names = description.joint_names
         nv = len(names)
         if plant.num_positions() != nv or plant.num_velocities() != nv:
@@ -105,22 +117,24 @@ class DrakeTree:
         self._world = plant.world_frame()
         self._forces = MultibodyForces(plant)
         self._frames: dict[str, Frame] = {}
-        # The closures' distinct frames (each Drake call once per frame), and D (m, 6 x frames): the
-        # rows of J_c and γ from Drake's stacked (angular; linear) rows of those frames, J_c = D J_frames.
+        # The closures' distinct moving frames (each Drake call once per frame; a frame welded to the
+        # world has no Jacobian nor bias), and D (m, 6 x frames): the rows of J_c and γ from Drake's
+        # stacked (angular; linear) rows of those frames, J_c = D J_frames.
+        fixed = {int(b.index()) for b in plant.GetBodiesWeldedTo(plant.world_body())}
         used: list[Frame] = []
         self._closures = []
         for c in description.closures:
             fa, fb = self.frame(c.frame_a), self.frame(c.frame_b)
             self._closures.append((fa, fb, c.kind == "6d"))
-            used += [f for f in (fa, fb) if f not in used]
+            used += [f for f in (fa, fb) if f not in used and int(f.body().index()) not in fixed]
         self.rows = description.constraint_rows
         D = np.zeros((self.rows, 6 * len(used)))
         row = 0
         for (fa, fb, _), c in zip(self._closures, description.closures):
-            ia, ib = used.index(fa), used.index(fb)
-            for j, col in enumerate((3, 4, 5, 0, 1, 2)[:c.rows]):  # linear rows, then angular (6d)
-                D[row + j, 6 * ib + col] = 1.0
-                D[row + j, 6 * ia + col] = -1.0
+            for f, sign in ((fb, 1.0), (fa, -1.0)):
+                if f in used:
+                    for j, col in enumerate((3, 4, 5, 0, 1, 2)[:c.rows]):  # linear rows, then angular (6d)
+                        D[row + j, 6 * used.index(f) + col] = sign
             row += c.rows
         self._closure_frames = tuple(used)
         self._D = D
@@ -128,12 +142,12 @@ class DrakeTree:
 
     # -- state -------------------------------------------------------------------------------
     def frame(self, name: str) -> Frame:
-        """Drake's frame of the link ``name`` (its body frame), cached."""
+        """The body frame of the link ``name`` (by body: a fixed joint may share its child's name), cached."""
         f = self._frames.get(name)
         if f is None:
             if name not in self.description.links:
                 raise InputError(f"frame {name!r}: not a link of {self.description.source}")
-            f = self._frames[name] = self.plant.GetFrameByName(name)
+            f = self._frames[name] = self.plant.GetBodyByName(name).body_frame()
         return f
 
     def _set(self, q: np.ndarray, v: np.ndarray | None = None) -> None:
@@ -164,19 +178,19 @@ class DrakeTree:
             Xa = fa.CalcPoseInWorld(ctx).GetAsMatrix34()
             Xb = fb.CalcPoseInWorld(ctx).GetAsMatrix34()
             parts.append(Xb[:, 3] - Xa[:, 3])
-            if six:
-                Ra = Xa[:, :3]
-                parts.append(Ra @ log_so3(Ra.T @ Xb[:, :3]))
-        J = self._D @ np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
-                                 for f in self._closure_frames])
-        return np.concatenate(parts), (J if self.same_order else J[:, self._to_description])
+            if six:  # R_a log(R_aᵀ R_b) = log(R_b R_aᵀ)
+                parts.append(log_so3(np.dot(Xb[:, :3], Xa[:, :3].T)))
+        J = np.dot(self._D, np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
+                                       for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
+        r = np.concatenate(parts) if parts else np.zeros(0)
+        return r, (J if self.same_order else J[:, self._to_description])
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,): differences of ``CalcBiasSpatialAcceleration`` (kV) of the paired frames."""
         self._set(q, v)
         plant, ctx, W = self.plant, self.context, self._world
-        return self._D @ np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
-                                         for f in self._closure_frames])
+        return np.dot(self._D, np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
+                                               for f in self._closure_frames] or [np.zeros(0)]))
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """τ = M a + b (nv,), ``CalcInverseDynamics`` with the force elements (gravity)."""
@@ -308,8 +322,8 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
             port.FixValue(context, x)
             simulator.AdvanceTo(float(t[k + 1]))
     except RuntimeError as exc:
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {first}") from None
+        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {_one_line(exc)}"
+                           ) from None
     return NativeRun(t, Q, V)
 
 

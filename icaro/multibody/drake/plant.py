@@ -20,6 +20,10 @@ Three things Drake needs here that a URDF does not say (each pinned by a test):
   ``RigidBody.SetSpatialInertiaInBodyFrame`` (:func:`share_inertia_across_welds`); the URDF keeps the
   physical bodies.
 
+The URDF is parsed strictly (``Parser.SetStrictParsing``): a parser warning, such as an inertia
+Drake finds physically invalid and would replace, is an error, so Drake never models something
+other than the file the other engines load.
+
 Coordinates are always mapped by joint name (``Joint.position_start()``), never by position: the
 tree vectors the engine returns are in the URDF's order of its 15 one-dof joints.
 """
@@ -68,7 +72,11 @@ def new_plant(urdf: str, gravity: np.ndarray, time_step: float = 0.0, *, root: s
         root: the URDF's root link (``world`` is Drake's world body already: nothing to weld).
     """
     plant = MultibodyPlant(time_step)  # a named variable: a temporary passed to Parser crashes
-    Parser(plant).AddModelsFromString(urdf, "urdf")
+    parser = Parser(plant)
+    # Strict: a warning (say, an inertia Drake finds physically invalid and replaces) is an error,
+    # so Drake never silently models something other than the URDF the other engines load.
+    parser.SetStrictParsing()
+    parser.AddModelsFromString(urdf, "urdf")
     # No world link in the URDF: without this weld Drake floats the root on a quaternion joint.
     if root != "world":
         plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(root))
