@@ -331,8 +331,8 @@ def test_native_forward_welds_icaro_with_its_massless_leaves(icaro_robot, monkey
     run = dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.05)
     worst = max(np.max(np.abs(tree.closure(x)[0])) for x in run.q)
     assert worst < 1e-4 and np.max(np.abs(run.q[-1] - q)) > 1e-6
-    monkeypatch.setattr(dm, "_SINGULAR", -1.0)  # never share: Drake's own refusal, as a ClosureError
-    with pytest.raises(ClosureError, match="positive-definite"):
+    monkeypatch.setattr(dm, "_discrete", lambda tree, dt: dm._Discrete(tree, dt, share=False))
+    with pytest.raises(ClosureError, match="positive-definite"):  # Drake's own refusal, as a ClosureError
         dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.01)
 
 
@@ -421,3 +421,22 @@ def test_a_tree_robot_has_no_closure_rows():
     assert rel(tree.inverse_dynamics(q, v, a), pinocchio_primitives(d, q, v, a)["tau"]) < AGREE
     run = dm.native_forward(tree, q, v, lambda t: np.zeros(d.nv), 1e-3, 0.01)
     assert run.q.shape == (11, d.nv)
+
+
+def test_native_forward_shares_the_heavier_side_across_welds(monkeypatch):
+    """robots/four_bar welds its coupler (0.35 kg) onto a 0.02 kg pin: falling for 0.1 s at dt = 1 ms,
+    SAP holds that weld softly (seen: 1.9e-4 m open); with a share of the coupler's inertia moved onto
+    the pin (exact for a rigid weld) it stays closed to 1.5e-6 m."""
+    from icaro.multibody.mechanism import load_mechanism
+
+    m = load_mechanism(Path(__file__).resolve().parents[1] / "robots" / "four_bar.urdf")
+    tree = dm.load_tree(m.description)
+    nv = m.description.nv
+
+    def worst() -> float:
+        run = dm.native_forward(tree, m.home, np.zeros(nv), lambda t: np.zeros(nv), 1e-3, 0.1)
+        return max(float(np.max(np.abs(tree.closure(x)[0]))) for x in run.q)
+
+    assert worst() < 1e-5
+    monkeypatch.setattr(dm, "_discrete", lambda tree, dt: dm._Discrete(tree, dt, share=False))
+    assert worst() > 5e-5

@@ -26,8 +26,9 @@ joint order, mapped by joint name through ``Joint.velocity_start()``; closure ro
 Massless bodies (I.Ca.Ro.'s ``leg2_D``, ``leg3_D``) are accepted by the continuous plant: its
 inverse dynamics, bias and mass matrix never invert M (M is then singular, as the description's
 tree is). Drake's discrete SAP plant refuses them ("An internal mass matrix associated with the
-joint ... is not positive-definite"): :func:`native_forward` then shares the welded bodies'
-inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`, exact for a rigid weld).
+joint ... is not positive-definite") and holds welds on light bodies softly: :func:`native_forward`
+shares the heavier side's inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`,
+exact for a rigid weld).
 
 The URDF is parsed strictly (:func:`.plant.new_plant`): where Drake would warn and model something
 else (an inertia it finds physically invalid), :func:`load_tree` raises DescriptionError instead.
@@ -57,8 +58,9 @@ FACTS = EngineFacts(
     display="Drake",
     native_forward=("Drake's discrete MultibodyPlant with the SAP solver: 6d closures as AddWeldConstraint, 3d "
                     "closures as AddBallConstraint, the generalised forces on every joint through the applied "
-                    "generalized force input port, held over each time step dt; joint limits lifted; with massless "
-                    "bodies, a share of each welded group's inertia moved across its 6d welds (exact for rigid welds)"),
+                    "generalized force input port, held over each time step dt; joint limits lifted; across each 6d "
+                    "weld a share of the heavier side's inertia moved onto the lighter side (exact for a rigid weld; "
+                    "SAP refuses massless bodies and holds welds on light ones softly)"),
     native_inverse=("CalcInverseDynamics on the spanning tree (gravity through CalcForceElementsContribution): the "
                     "tree's generalised forces for the closed-chain motion; it ignores the closures, so no load "
                     "passes across them and each chain carries only its own bodies"),
@@ -69,8 +71,6 @@ FACTS = EngineFacts(
 
 _KV = JacobianWrtVariable.kV
 _ORIGIN = np.zeros(3)
-_SINGULAR = 1e-12
-"""A mass matrix whose smallest eigenvalue is below this times its largest counts as singular."""
 
 
 def _one_line(exc: Exception, limit: int = 400) -> str:
@@ -251,7 +251,7 @@ def _state(name: str, x: object, n: int) -> np.ndarray:
 class _Discrete:
     """Drake's closed-loop discrete plant of a tree at one time step (built by :func:`_discrete`)."""
 
-    def __init__(self, tree: DrakeTree, dt: float, share: bool) -> None:
+    def __init__(self, tree: DrakeTree, dt: float, share: bool = True) -> None:
         d = tree.description
         welds = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "6d"]
         balls = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "3d"]
@@ -260,14 +260,15 @@ class _Discrete:
         self.plant = plant
         self.context = plant.CreateDefaultContext()
         if share:
-            share_inertia_across_welds(plant, self.context,
-                                       [(plant.GetFrameByName(a), plant.GetFrameByName(b)) for a, b in welds])
+            body = lambda name: plant.GetBodyByName(name).body_frame()  # noqa: E731
+            share_inertia_across_welds(plant, self.context, [(body(a), body(b)) for a, b in welds],
+                                       heavier_donates=True)
         self.to_drake = np.array([plant.GetJointByName(n).velocity_start() for n in d.joint_names], dtype=int)
 
 
 @functools.lru_cache(maxsize=8)
-def _discrete(tree: DrakeTree, dt: float, share: bool) -> _Discrete:
-    return _Discrete(tree, dt, share)
+def _discrete(tree: DrakeTree, dt: float) -> _Discrete:
+    return _Discrete(tree, dt)
 
 
 def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: GeneralisedForce, dt: float,
@@ -277,9 +278,11 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
     6d closures are ``AddWeldConstraint``, 3d ones ``AddBallConstraint``; the generalised forces
     ``tau_of_t(t_k)`` (nv,) enter every joint through the applied generalized force input port,
     held over step k. SAP solves each step implicitly with compliant constraints: first order in dt
-    (:data:`FACTS`). Where the tree's mass matrix at q0 is singular (massless bodies, which the SAP
-    solver refuses), a share of each welded group's inertia is moved across its 6d welds (exact for
-    rigid welds; :func:`.plant.share_inertia_across_welds`). The state starts at (q0, v0) as given.
+    (:data:`FACTS`). Across every 6d weld, a share of the heavier side's welded group of bodies is
+    moved onto the lighter side (:func:`.plant.share_inertia_across_welds`; exact for a rigid weld):
+    SAP refuses massless bodies, and regularises a weld more softly the lighter the bodies it holds
+    (seen on robots/: the weld residual 50 to 1000 times smaller, the links' deviation from the exact
+    motion 2 to 8 times smaller at dt = 1 ms). The state starts at (q0, v0) as given.
 
     Args:
         q0: rad / m, v0: rad/s / m/s, shape (nv,), the description's joint order; dt > 0, duration >= 0, s.
@@ -295,9 +298,7 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
     ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
     if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
         raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
-    eig = np.linalg.eigvalsh(tree.mass_matrix(q0))
-    share = bool(eig[0] <= _SINGULAR * eig[-1])
-    sim = _discrete(tree, float(dt), share)
+    sim = _discrete(tree, float(dt))
     plant, to_drake = sim.plant, sim.to_drake
     context = sim.context.Clone()
     x = np.empty(nv)

@@ -101,7 +101,7 @@ def closed_loop_plant(urdf: str, gravity: np.ndarray, time_step: float, *, root:
     Args:
         urdf, gravity, root: as :func:`new_plant`; time_step: s, > 0.
         joints: names of the joints whose limits are lifted.
-        welds, balls: (frame a, frame b) names of the 6d and 3d closures.
+        welds, balls: (link a, link b) names of the 6d and 3d closures (their body frames).
         actuated: joint names, in the order of the actuation input port.
     """
     plant = new_plant(urdf, gravity, time_step, root=root)
@@ -109,10 +109,10 @@ def closed_loop_plant(urdf: str, gravity: np.ndarray, time_step: float, *, root:
     for name in joints:
         plant.GetJointByName(name).set_position_limits([-math.inf], [math.inf])
     for name_a, name_b in welds:
-        a, b = plant.GetFrameByName(name_a), plant.GetFrameByName(name_b)
+        a, b = plant.GetBodyByName(name_a).body_frame(), plant.GetBodyByName(name_b).body_frame()
         plant.AddWeldConstraint(a.body(), a.GetFixedPoseInBodyFrame(), b.body(), b.GetFixedPoseInBodyFrame())
     for name_a, name_b in balls:
-        a, b = plant.GetFrameByName(name_a), plant.GetFrameByName(name_b)
+        a, b = plant.GetBodyByName(name_a).body_frame(), plant.GetBodyByName(name_b).body_frame()
         plant.AddBallConstraint(a.body(), a.GetFixedPoseInBodyFrame().translation(), b.body(),
                                 b.GetFixedPoseInBodyFrame().translation())
     for name in actuated:
@@ -122,23 +122,36 @@ def closed_loop_plant(urdf: str, gravity: np.ndarray, time_step: float, *, root:
 
 
 def share_inertia_across_welds(plant: MultibodyPlant, context: Context,
-                               closures: Sequence[tuple[Frame, Frame]]) -> None:
-    r"""Move a share of each welded group's spatial inertia onto the leaves welded to it, in ``context``.
+                               closures: Sequence[tuple[Frame, Frame]], *, heavier_donates: bool = False) -> None:
+    r"""Move a share of each welded group's spatial inertia onto the bodies welded to it, in ``context``.
 
     The closures (leg-side frame A_k, platform-side frame B_k) are 6d welds. They are grouped by
-    the welded group G of B_k's body (G: the bodies joined to it by fixed joints; a group welded to
-    the world is left alone, nothing of it moves). With n closures onto G, G's spatial inertia is
-    split in n + 1 equal parts: every body of G keeps 1/(n + 1) of its own, and the body of each
-    A_k gains :math:`M_{G,A_k} / (n + 1)`, G's spatial inertia about A_k's origin expressed in A_k,
-    which is Drake's ``CalcSpatialInertia(context, B_k, G)`` since A_k and B_k coincide when
-    assembled (exact for welded bodies; module docstring). Must run before the context is used.
+    the welded group G of B_k's body (G: the bodies joined to it by fixed joints), the donor; with
+    ``heavier_donates`` the donor of a closure is whichever side's group is the heavier (A_k and
+    B_k swap roles when A_k's is). A closure with a side welded to the world is left alone (its
+    inertia takes no part in the dynamics, and none may be moved there). With n closures onto G,
+    G's spatial inertia is split in n + 1 equal parts: every body of G keeps 1/(n + 1) of its own,
+    and the body of each A_k gains :math:`M_{G,A_k} / (n + 1)`, G's spatial inertia about A_k's
+    origin expressed in A_k, which is Drake's ``CalcSpatialInertia(context, B_k, G)`` since A_k and
+    B_k coincide when assembled (exact for welded bodies; module docstring). Must run before the
+    context is used.
     """
     world = int(plant.world_body().index())
+
+    def welded(frame: Frame) -> frozenset[int]:
+        return frozenset(int(b.index()) for b in plant.GetBodiesWeldedTo(frame.body()))
+
+    def mass(frame: Frame, group: frozenset[int]) -> float:
+        return plant.CalcSpatialInertia(context, frame, [BodyIndex(i) for i in sorted(group)]).get_mass()
+
     groups: dict[frozenset[int], list[tuple[Frame, Frame]]] = {}
     for fa, fb in closures:
-        group = frozenset(int(b.index()) for b in plant.GetBodiesWeldedTo(fb.body()))
-        if world not in group:
-            groups.setdefault(group, []).append((fa, fb))
+        ga, gb = welded(fa), welded(fb)
+        if world in ga or world in gb:
+            continue
+        if heavier_donates and mass(fa, ga) > mass(fb, gb):
+            fa, fb, gb = fb, fa, ga
+        groups.setdefault(gb, []).append((fa, fb))
     for group, pairs in groups.items():
         indexes = [BodyIndex(i) for i in sorted(group)]
         share = 1.0 / (len(pairs) + 1)
