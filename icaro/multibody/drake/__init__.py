@@ -17,6 +17,10 @@ Engine protocol (:mod:`icaro.multibody.interface`; ``icaro.multibody.engine("dra
     simulate(params, qa0, qda0, tau_of_t, dt, duration) -> Simulation
     joint_state(params, qa, qda=None, qdda=None) -> JointState
     native_inverse_dynamics(params, qa, qda, qdda) -> tau   # the tree's answer, ignoring the welds
+
+Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
+:data:`icaro.multibody.tree.ENGINE_MODULE` (``load_tree``, ``native_forward``,
+``native_inverse_dynamics``, ``FACTS``).
 """
 
 from ..interface import JointState, Simulation
