@@ -440,3 +440,23 @@ def test_native_forward_shares_the_heavier_side_across_welds(monkeypatch):
     assert worst() < 1e-5
     monkeypatch.setattr(dm, "_discrete", lambda tree, dt: dm._Discrete(tree, dt, share=False))
     assert worst() > 5e-5
+
+
+def test_drift_is_drakes_bias_spatial_acceleration(robot):
+    """The one-call drift (every body's acceleration at v̇ = 0) is CalcBiasSpatialAcceleration(kV)
+    of each closure frame, to round-off."""
+    from pydrake.multibody.tree import JacobianWrtVariable
+
+    d, q0 = robot
+    tree = dm.load_tree(d)
+    q, v, _ = random_state(d, q0, 12, 0.3)
+    gamma = tree.drift(q, v)
+    plant, ctx, W = tree.plant, tree.context, tree.plant.world_frame()
+    bias = {}
+    for c in d.closures:
+        for name in (c.frame_a, c.frame_b):
+            f = plant.GetBodyByName(name).body_frame()
+            A = plant.CalcBiasSpatialAcceleration(ctx, JacobianWrtVariable.kV, f, np.zeros(3), W, W).get_coeffs()
+            bias[name] = np.r_[A[3:], A[:3]]  # (linear; angular)
+    ref = np.concatenate([(bias[c.frame_b] - bias[c.frame_a])[:c.rows] for c in d.closures])
+    assert rel(gamma, ref) < 1e-14

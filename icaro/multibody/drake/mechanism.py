@@ -15,8 +15,11 @@ joint order, mapped by joint name through ``Joint.velocity_start()``; closure ro
 - :math:`J_c = [J^{lin}_b - J^{lin}_a;\ J^{ang}_b - J^{ang}_a]` from
   ``CalcJacobianSpatialVelocity(kV, frame, origin, world, world)`` (Drake's rows are
   (angular; linear); reordered);
-- :math:`\gamma = \dot J_c v` from ``CalcBiasSpatialAcceleration(kV, ...)`` (the classical
-  acceleration of each frame's origin and its angular acceleration at zero :math:`\dot v`);
+- :math:`\gamma = \dot J_c v`: the classical acceleration of each frame's origin and its angular
+  acceleration at :math:`\dot v = 0`, from one ``CalcSpatialAccelerationsFromVdot(context, 0)``
+  (every body's :math:`A_{WB}` at its origin, which is the frame's; the numbers of
+  ``CalcBiasSpatialAcceleration(kV, frame, origin, world, world)`` frame by frame, in one call:
+  a test checks the two agree);
 - :math:`\tau = M\dot v + b` from ``CalcInverseDynamics`` with the force elements' contribution
   (``CalcForceElementsContribution``: gravity is a force element, an empty ``MultibodyForces``
   leaves it out); M from ``CalcMassMatrix``; :math:`b = C(q,v)v - \tau_g(q)` from ``CalcBiasTerm``
@@ -137,6 +140,8 @@ class DrakeTree:
                         D[row + j, 6 * used.index(f) + col] = sign
             row += c.rows
         self._closure_frames = tuple(used)
+        self._closure_bodies = tuple(int(f.body().index()) for f in used)  # A_WB is listed by BodyIndex
+        self._zero_v = np.zeros(nv)
         self._D = D
         self._q_key = self._v_key = b""
 
@@ -186,11 +191,10 @@ class DrakeTree:
         return r, (J if self.same_order else J[:, self._to_description])
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """γ = J̇_c v (m,): differences of ``CalcBiasSpatialAcceleration`` (kV) of the paired frames."""
+        """γ = J̇_c v (m,): the paired bodies' spatial accelerations at v̇ = 0 (module docstring)."""
         self._set(q, v)
-        plant, ctx, W = self.plant, self.context, self._world
-        return np.dot(self._D, np.concatenate([plant.CalcBiasSpatialAcceleration(ctx, _KV, f, _ORIGIN, W, W).get_coeffs()
-                                               for f in self._closure_frames] or [np.zeros(0)]))
+        A = self.plant.CalcSpatialAccelerationsFromVdot(self.context, self._zero_v)
+        return np.dot(self._D, np.concatenate([A[i].get_coeffs() for i in self._closure_bodies] or [np.zeros(0)]))
 
     def inverse_dynamics(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """τ = M a + b (nv,), ``CalcInverseDynamics`` with the force elements (gravity)."""
