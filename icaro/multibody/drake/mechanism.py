@@ -185,8 +185,8 @@ class DrakeTree:
             parts.append(Xb[:, 3] - Xa[:, 3])
             if six:  # R_a log(R_aᵀ R_b) = log(R_b R_aᵀ)
                 parts.append(log_so3(np.dot(Xb[:, :3], Xa[:, :3].T)))
-        J = np.dot(self._D, np.vstack([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
-                                       for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
+        J = np.dot(self._D, np.concatenate([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
+                                            for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
         r = np.concatenate(parts) if parts else np.zeros(0)
         return r, (J if self.same_order else J[:, self._to_description])
 
