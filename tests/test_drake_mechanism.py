@@ -460,3 +460,14 @@ def test_drift_is_drakes_bias_spatial_acceleration(robot):
             bias[name] = np.r_[A[3:], A[:3]]  # (linear; angular)
     ref = np.concatenate([(bias[c.frame_b] - bias[c.frame_a])[:c.rows] for c in d.closures])
     assert rel(gamma, ref) < 1e-14
+
+
+def test_a_root_named_world_is_drakes_world(fourbar):
+    """A URDF whose root link is ``world`` is already fixed in Drake (nothing to weld, no floating base)."""
+    d0, q = fourbar
+    d = describe(FOURBAR_URDF.replace('"base"', '"world"'), FOURBAR_SIDECAR, gravity=d0.gravity)
+    assert d.root == "world"
+    tree = dm.load_tree(d)
+    assert tree.plant.num_positions() == d.nv
+    _, v, a = random_state(d, q, 13, 0.0)
+    assert rel(tree.inverse_dynamics(q, v, a), dm.load_tree(d0).inverse_dynamics(q, v, a)) < 1e-14
