@@ -285,8 +285,8 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
     (:data:`FACTS`). Across every 6d weld, a share of the heavier side's welded group of bodies is
     moved onto the lighter side (:func:`.plant.share_inertia_across_welds`; exact for a rigid weld):
     SAP refuses massless bodies, and regularises a weld more softly the lighter the bodies it holds
-    (seen on robots/: the weld residual 50 to 1000 times smaller, the links' deviation from the exact
-    motion 2 to 8 times smaller at dt = 1 ms). The state starts at (q0, v0) as given.
+    (docs/closed-chains.md section 6 gives what the share changed on robots/). The state starts at
+    (q0, v0) as given.
 
     Args:
         q0: rad / m, v0: rad/s / m/s, shape (nv,), the description's joint order; dt > 0, duration >= 0, s.
