@@ -315,6 +315,13 @@ def test_regressor_reproduces_rnea(fourbar, icaro_tree, icaro_states):
         tau = tree.inverse_dynamics(q, v, a)
         np.testing.assert_allclose(Y @ tree.dynamic_parameters(), tau, atol=1e-12 * np.max(np.abs(tau)))
     assert mm.regressor_bodies(fourbar) == ("rocker", "crank", "coupler")
+    assert mm.body_links(fourbar) == (("rocker", "rocker_tip"), ("crank",), ("coupler", "coupler_tip"))
+    for tree in (fourbar, icaro_tree):  # the links named are those Pinocchio merged: their masses add up
+        masses = tree.dynamic_parameters()[::10]
+        want = [sum(tree.description.link_masses[ln] for ln in links) for links in mm.body_links(tree)]
+        np.testing.assert_allclose(masses, want, rtol=1e-14)
+    links = dict(zip(mm.regressor_bodies(icaro_tree), mm.body_links(icaro_tree)))
+    assert links["leg1_D"] == ("leg1_D", "platform", "platform_D2", "platform_D3") and links["leg2_D"] == ("leg2_D",)
     assert len(mm.REGRESSOR_PARAMETERS) == 10
 
 

@@ -252,6 +252,24 @@ def regressor_bodies(tree: PinocchioTree) -> tuple[str, ...]:
     return tuple(j.child for j in tree.description.joints)
 
 
+def body_links(tree: PinocchioTree) -> tuple[tuple[str, ...], ...]:
+    """Per block of ten regressor columns (:func:`regressor_bodies`' order), every link whose inertia
+    that body carries: the joint's child link first, then the links fixed to it (through fixed joints,
+    recursively), URDF order. A link fixed to the root belongs to no body (it does not move)."""
+    fixed_children: dict[str, list[str]] = {}
+    for j in tree.description.fixed_joints:
+        fixed_children.setdefault(j.parent, []).append(j.child)
+    out = []
+    for j in tree.description.joints:
+        links, stack = [], [j.child]
+        while stack:
+            link = stack.pop(0)
+            links.append(link)
+            stack.extend(fixed_children.get(link, []))
+        out.append(tuple(links))
+    return tuple(out)
+
+
 def native_inverse_dynamics(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
     """What Pinocchio's API gives a user who ignores the loops: ``pin.rnea`` on the tree, (nv,).
 
@@ -428,5 +446,5 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
 
 __all__ = ["FACTS", "PROXIMAL_ACCURACY", "PROXIMAL_MAX_ITER", "PROXIMAL_MU", "PinocchioTree",
-           "REGRESSOR_PARAMETERS", "joint_torque_regressor", "load_tree", "native_acceleration",
+           "REGRESSOR_PARAMETERS", "body_links", "joint_torque_regressor", "load_tree", "native_acceleration",
            "native_forward", "native_inverse_dynamics", "regressor_bodies"]
