@@ -23,7 +23,9 @@ origin and the angular acceleration, at zero joint accelerations, so that
 Pinocchio's own closed-loop paths (the ``native_*`` functions, findings beside icaro's closed-chain
 algebra): :func:`native_forward` integrates ``pin.constraintDynamics`` with one
 ``RigidConstraintModel`` per closure (``CONTACT_6D`` for a weld, ``CONTACT_3D`` for a point contact,
-placed at the two frames, LOCAL), Baumgarte stabilisation and RK4; :func:`native_inverse_dynamics` is
+placed at the two frames, LOCAL), Baumgarte stabilisation and RK4 (where a joint's subtree is
+massless, on a copy of the model whose welded bodies share their inertia, an exact remedy; the
+:class:`PinocchioTree` itself always keeps the URDF's inertias); :func:`native_inverse_dynamics` is
 what Pinocchio's API gives a user who ignores the loops, ``pin.rnea`` on the tree.
 
 A :class:`PinocchioTree` owns one ``pin.Data`` (working buffers) that every call reuses: a tree is not
@@ -49,14 +51,15 @@ _placement, _jacobian = pin.updateFramePlacement, pin.getFrameJacobian
 _classical_acceleration = pin.getFrameClassicalAcceleration
 
 PROXIMAL_ACCURACY = 1e-12
-"""Absolute accuracy of the proximal iterations of ``pin.constraintDynamics`` on the constraint
-acceleration residual (m/s² and rad/s²)."""
+"""The accuracy handed to ``pin.ProximalSettings`` (Pinocchio's stopping test on its proximal
+iterates). What the tests hold is the result: the accelerations against a plain KKT solve."""
 
 PROXIMAL_MU = 1e-8
 """The proximal regularisation μ of ``pin.constraintDynamics`` (its KKT matrix is
 [[M, J_cᵀ], [J_c, −μ I]]). μ > 0 because redundant rows are normal in a closed chain (a planar loop
 closed by a 3d contact or a weld, welds that repeat each other): with μ = 0 the KKT matrix is
-singular there and the solve returns NaN. The proximal iterations converge to the exact constrained
+singular there and the solve returns NaN or, where round-off leaves a tiny pivot, finite and wrong
+accelerations (a tilted planar four-bar: 20 times too large; see the tests). The proximal iterations converge to the exact constrained
 acceleration (λ_{k+1} solves the regularised system about λ_k; only the least-norm split of λ among
 redundant rows is left unresolved, which the motion does not see) at the rate μ / (σ + μ), σ the
 smallest non-zero eigenvalue of J_c M⁻¹ J_cᵀ; 1e-8 keeps that a few iterations on the robots tested
@@ -81,10 +84,10 @@ FACTS = EngineFacts(
     native_inverse=("pin.rnea on the spanning tree: the generalised forces that move the tree along (q, v, a) "
                     "with the loops cut, i.e. without the closure forces J_c^T lambda; Pinocchio has no "
                     "closed-chain inverse dynamics of its own, so on a closed chain these are not the motor forces"),
-    native_forward_gated=(True, "an exact KKT solve (proximal iterations to an accuracy of "
-                                f"{PROXIMAL_ACCURACY:g}); the Baumgarte terms vanish on a closed state, so the "
-                                "run differs from the closed-chain motion by the integration error and "
-                                "a residual that stabilisation keeps small"),
+    native_forward_gated=(True, "an exact KKT solve (the proximal iterations converge to the constrained "
+                                "acceleration: within 1e-11 relative of a plain KKT solve in the tests); the "
+                                "Baumgarte terms vanish on a closed state, so the run differs from the "
+                                "closed-chain motion by RK4's error and a residual the stabilisation keeps small"),
 )
 
 
