@@ -468,3 +468,14 @@ def test_fourbar_as_a_mechanism_and_its_forward_dynamics_two_ways():
     tau[s.coordinates] = 0.3
     native = mm.native_acceleration(tree, mech.home, v, tau)
     np.testing.assert_allclose(native[s.coordinates], qdd_c, rtol=1e-10)
+
+
+def test_a_tree_robot_has_no_rows_and_plain_forward_dynamics():
+    """No sidecar: no constraint rows, and Pinocchio's forward path is M⁻¹(τ − b)."""
+    tree = mm.load_tree(describe(fourbar_urdf()))
+    q, v, tau = np.array([0.1, 0.2, 0.3]), np.ones(3), np.array([0.2, -0.1, 0.05])
+    r, J = tree.closure(q)
+    assert r.shape == (0,) and J.shape == (0, 3) and tree.drift(q, v).shape == (0,)
+    ref = np.linalg.solve(tree.mass_matrix(q), tau - tree.bias(q, v))
+    np.testing.assert_allclose(mm.native_acceleration(tree, q, v, tau), ref, rtol=1e-11, atol=1e-12)
+    assert mm.native_forward(tree, q, v, lambda t: tau, 1e-3, 0.01).q.shape == (11, 3)
