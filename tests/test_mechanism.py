@@ -1,0 +1,106 @@
+"""icaro.multibody.mechanism: loading, assembly and structure of every test robot (robots/ and
+urdf/icaro.urdf), against the facts robots/check_robots.py measured with Pinocchio directly (not
+through icaro's closed-chain code), and the refusals of robots that cannot be assembled."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import icaro
+from icaro.errors import ClosureError, DescriptionError
+from icaro.multibody import closed_chain as cc
+from icaro.multibody.description import describe, load_description
+from icaro.multibody.mechanism import build_mechanism, load_mechanism, outside_limits, tree_model
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOTS = ROOT / "robots"
+ICARO_GRAVITY = icaro.load_params().gravity
+
+# robot: (joints, rows, rank, mobility, motors, idle) as robots/README.md gives them
+FACTS = {
+    "five_bar_3d": (4, 3, 2, 2, 2, 0),
+    "five_bar_6d": (5, 6, 3, 2, 2, 0),
+    "four_bar": (4, 6, 3, 1, 1, 0),
+    "delta": (27, 18, 18, 9, 3, 6),
+    "leg": (10, 9, 6, 4, 3, 1),
+}
+
+
+def _path(name: str) -> Path:
+    return ROOT / "urdf" / "icaro.urdf" if name == "icaro" else ROBOTS / f"{name}.urdf"
+
+
+@pytest.mark.parametrize("name", sorted(FACTS))
+def test_structure_of_every_test_robot(name):
+    m = load_mechanism(_path(name))
+    joints, rows, rank, mobility, motors, idle = FACTS[name]
+    s = m.structure
+    assert (m.nv, s.rows, s.rank, m.mobility, len(m.motor_names), len(m.idle_names)) == FACTS[name]
+    assert m.redundant_rows == rows - rank == len(s.redundant_rows)
+    assert m.coordinate_names[:motors] == m.motor_names
+    assert m.home_residual < cc.ASSEMBLY_TOLERANCE and not outside_limits(m.description, m.home)
+    assert 1 <= s.condition < 1e4
+
+
+def test_the_idle_joints_are_the_rod_spins():
+    assert load_mechanism(ROBOTS / "leg.urdf").idle_names == ("knee/ball/r3",)
+    idle = load_mechanism(ROBOTS / "delta.urdf").idle_names
+    # one spin per rod (arm i, rod a or b), taken at either of its spherical-like ends (their third axis)
+    rods = {(n.split("/")[0], n.split("/")[1].split(".")[1]) for n in idle}
+    assert len(idle) == 6 and rods == {(f"arm{i}", s) for i in (1, 2, 3) for s in "ab"}
+    assert all(n.endswith("/r3") for n in idle)
+
+
+def test_icaro_assembles_on_its_working_configuration_from_the_middle_of_its_limits():
+    """From q = 0 the same Levenberg–Marquardt closes the loops on collapsed legs (q3 = 0, outside the
+    stroke); from the middle of the limits, on the working configuration."""
+    m = load_mechanism(_path("icaro"), gravity=ICARO_GRAVITY)
+    d = m.description
+    q3 = [d.joint_names.index(f"leg{i}_q3") for i in (1, 2, 3)]
+    assert np.all(m.home[q3] > 0.1) and m.structure.rank == 12
+    tree = tree_model(d)
+    q, err = cc.assemble(tree, np.zeros(d.nv))
+    assert err < cc.ASSEMBLY_TOLERANCE and np.all(np.abs(q[q3]) < 1e-6) and outside_limits(d, q)
+
+
+def test_a_tree_robot_has_no_rows_and_every_joint_a_motor():
+    example_robot_data = pytest.importorskip("example_robot_data")
+    path = Path(example_robot_data.getModelPath("ur_description/urdf/ur5_robot.urdf")) / "ur_description/urdf/ur5_robot.urdf"
+    m = load_mechanism(path)
+    assert m.structure.rows == 0 and m.mobility == m.nv == 6 and m.coordinate_names == m.joint_names
+
+
+def test_a_home_the_user_gives_is_where_assembly_starts():
+    d = load_description(ROBOTS / "four_bar.urdf")
+    mid = build_mechanism(d)
+    given = build_mechanism(d, home={"crank": float(mid.home[d.joint_names.index("crank")]) + 0.2})
+    k = d.joint_names.index("crank")
+    assert abs(given.home[k] - mid.home[k]) > 0.03 and given.home_residual < cc.ASSEMBLY_TOLERANCE
+    with pytest.raises(DescriptionError, match="home: joint 'nope'"):
+        build_mechanism(d, home={"nope": 0.0})
+
+
+def test_named_idle_coordinates():
+    m = load_mechanism(ROBOTS / "leg.urdf", idle=["knee/ball/r3"])
+    assert m.idle_names == ("knee/ball/r3",)
+    with pytest.raises(DescriptionError, match="a motor cannot be an idle"):
+        load_mechanism(ROBOTS / "leg.urdf", idle=[load_description(ROBOTS / "leg.urdf").motors[0]])
+
+
+
+def test_a_closure_that_cannot_be_assembled_is_refused_naming_the_residual():
+    """The four-bar's loop closed onto a frame 1 m away from where the rocker can reach."""
+    text = (ROBOTS / "four_bar.urdf").read_text()
+    sidecar = (ROBOTS / "four_bar.yaml").read_text()
+    far = text.replace("</robot>", '<link name="far"/><joint name="far_fix" type="fixed"><parent link="'
+                       + load_description(ROBOTS / "four_bar.urdf").root
+                       + '"/><child link="far"/><origin xyz="3 0 0" rpy="0 0 0"/></joint></robot>')
+    import yaml
+
+    doc = yaml.safe_load(sidecar)
+    doc["closed_loop"][0][1] = "far"
+    with pytest.raises(ClosureError, match=r"cannot be assembled .* residual \S+ reached"):
+        build_mechanism(describe(far, yaml.safe_dump(doc)))
