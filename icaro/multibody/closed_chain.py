@@ -88,6 +88,9 @@ class Structure(NamedTuple):
             mobilities, joint order; coordinates: motors then idle (the independent coordinates);
             dependent: the other joints, in the order of J_d's columns.
         condition: 1-norm condition number of J_d at that configuration.
+
+    The methods :meth:`dependent_block` and :meth:`coordinate_block` cut J_d and J_{r,c} out of a
+    J_c with one ``take`` each (the hot path calls them once per sample).
     """
 
     rows: int
@@ -107,6 +110,26 @@ class Structure(NamedTuple):
     @property
     def mobility(self) -> int:
         return len(self.coordinates)
+
+    def dependent_block(self, J_c: np.ndarray) -> np.ndarray:
+        """J_d = J_c[independent_rows][:, dependent], (rank, rank)."""
+        return J_c.take(_block_index(self.independent_rows, self.dependent, J_c.shape[1]))
+
+    def coordinate_block(self, J_c: np.ndarray) -> np.ndarray:
+        """J_{r,c} = J_c[independent_rows][:, coordinates], (rank, n_c)."""
+        return J_c.take(_block_index(self.independent_rows, self.coordinates, J_c.shape[1]))
+
+
+_BLOCKS: dict[tuple[bytes, bytes, int], np.ndarray] = {}
+
+
+def _block_index(rows: np.ndarray, cols: np.ndarray, nv: int) -> np.ndarray:
+    """Flat indices of J[rows][:, cols] in a C-ordered (m, nv) J, (len(rows), len(cols)), memoised."""
+    key = (rows.tobytes(), cols.tobytes(), nv)
+    idx = _BLOCKS.get(key)
+    if idx is None:
+        idx = _BLOCKS[key] = rows[:, None] * nv + cols[None, :]
+    return idx
 
 
 def _rank(pivots: np.ndarray) -> int:
@@ -257,7 +280,7 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
         if not dep.size:
             break
         try:
-            step = np.linalg.solve(J[np.ix_(rows, dep)], r[rows])
+            step = np.linalg.solve(structure.dependent_block(J), r[rows])
         except np.linalg.LinAlgError:
             raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})") from None
         q[dep] -= step
@@ -277,15 +300,14 @@ class _Blocks(NamedTuple):
 
 
 def _blocks(J_c: np.ndarray, s: Structure, index: int = 0, where: str = "") -> _Blocks:
-    Jr = J_c[s.independent_rows]
-    Jd = Jr[:, s.dependent]
     if not s.rank:
-        return _Blocks(Jr[:, s.coordinates], np.zeros((0, 0)), 1.0)
+        return _Blocks(np.zeros((0, s.mobility)), np.zeros((0, 0)), 1.0)
+    Jd = s.dependent_block(J_c)
     try:
         Jd_inv = np.linalg.inv(Jd)
     except np.linalg.LinAlgError:
         raise ClosureError(f"sample {index}{where}: the closure is singular here") from None
-    return _Blocks(Jr[:, s.coordinates], Jd_inv, _condition(Jd, Jd_inv))
+    return _Blocks(s.coordinate_block(J_c), Jd_inv, _condition(Jd, Jd_inv))
 
 
 def null_basis(J_c: np.ndarray, structure: Structure) -> np.ndarray:
@@ -430,7 +452,7 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
             continue
         J = motion.jacobian[k]
         lam_r = motion.dependent_inverse[k].T @ t_tree[s.dependent]
-        tau[k] = t_tree[s.coordinates] - J[np.ix_(s.independent_rows, s.coordinates)].T @ lam_r
+        tau[k] = t_tree[s.coordinates] - s.coordinate_block(J).T @ lam_r
         jt[k] = J[s.independent_rows].T @ lam_r
         if len(s.redundant_rows):
             lam[k] = np.linalg.lstsq(J.T, jt[k], rcond=None)[0]
