@@ -479,3 +479,53 @@ def test_a_tree_robot_has_no_rows_and_plain_forward_dynamics():
     ref = np.linalg.solve(tree.mass_matrix(q), tau - tree.bias(q, v))
     np.testing.assert_allclose(mm.native_acceleration(tree, q, v, tau), ref, rtol=1e-11, atol=1e-12)
     assert mm.native_forward(tree, q, v, lambda t: tau, 1e-3, 0.01).q.shape == (11, 3)
+
+
+# --- the test robots of robots/ --------------------------------------------------------------------
+
+ROBOT_NAMES = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg")
+
+
+@pytest.fixture(scope="module", params=ROBOT_NAMES)
+def robot(request):
+    from pathlib import Path
+
+    from icaro.multibody.mechanism import load_mechanism
+
+    m = load_mechanism(Path(__file__).resolve().parents[1] / "robots" / f"{request.param}.urdf")
+    return m, mm.load_tree(m.description)
+
+
+def test_every_test_robot_rows_and_drift_against_finite_differences(robot):
+    """At each robot's assembled home: every row of J_c (3d and 6d closures, redundant rows, names with
+    '/' and '.', joints out of depth-first order) is dr/dq, and γ is J̇_c v."""
+    m, tree = robot
+    q = m.home
+    r, J = tree.closure(q)
+    assert np.max(np.abs(r)) < 1e-12
+    np.testing.assert_allclose(J, _fd_jacobian(lambda x: tree.closure(x)[0], q), atol=FD_ATOL, rtol=0)
+    v = np.random.default_rng(1).normal(size=m.nv)
+    fd = (tree.closure(q + H * v)[1] - tree.closure(q - H * v)[1]) @ v / (2 * H)
+    np.testing.assert_allclose(tree.drift(q, v), fd, atol=FD_ATOL, rtol=0)
+
+
+def test_every_test_robot_native_acceleration_is_the_kkt_one(robot):
+    """pin.constraintDynamics against a plain KKT solve at home, within 100 eps cond(K) (both solves are
+    backward stable; cond(K) on its rank is 1e2 on the five-bar, 8e7 on the Delta robot, whose 2 g
+    rods hang beside 0.35 kg arms)."""
+    from icaro.multibody import closed_chain as cc
+
+    m, tree = robot
+    q = m.home
+    _, J = tree.closure(q)
+    rng = np.random.default_rng(2)
+    v = cc.complete_velocity(J, m.structure, rng.normal(size=m.mobility))
+    M = tree.mass_matrix(q)
+    K = np.block([[M, J.T], [J, np.zeros((J.shape[0], J.shape[0]))]])
+    sv = np.linalg.svd(K, compute_uv=False)
+    cond = sv[0] / sv[m.nv + m.structure.rank - 1]
+    for _ in range(3):
+        tau = rng.normal(size=m.nv)
+        ref = _kkt_acceleration(tree, q, v, tau)
+        err = np.max(np.abs(mm.native_acceleration(tree, q, v, tau) - ref)) / np.max(np.abs(ref))
+        assert err < 100 * np.finfo(float).eps * cond
