@@ -18,7 +18,7 @@ import pinocchio as pin
 import pytest
 
 import icaro.multibody.pinocchio as pm
-from icaro.errors import ClosureError, DescriptionError
+from icaro.errors import ClosureError, DescriptionError, InputError
 from icaro.multibody.description import describe, load_description
 from icaro.multibody.pinocchio import mechanism as mm
 from icaro.multibody.tree import EngineFacts, NativeRun, TreeModel
@@ -426,8 +426,10 @@ def test_native_forward_holds_the_fourbar_closed_and_keeps_energy(fourbar):
 
 def test_native_forward_refuses_a_wrong_force(fourbar):
     q0, v0 = _fourbar_state(fourbar)
-    with pytest.raises(ClosureError, match="step 0: expected 3 generalised forces"):
+    with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): expected 3 finite generalised forces, got 2"):
         mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
+    with pytest.raises(InputError, match=r"step 1 \(t = 0.002 s\).* not all finite"):
+        mm.native_forward(fourbar, q0, v0, lambda t: np.array([0.0, np.nan if t > 1.5e-3 else 0.0, 0.0]), 1e-3, 0.01)
 
 
 # --- with the shared closed-chain algebra ----------------------------------------------------------

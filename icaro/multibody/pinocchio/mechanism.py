@@ -40,7 +40,7 @@ from typing import Sequence
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ClosureError, DescriptionError
+from ...errors import ClosureError, DescriptionError, InputError
 from ..description import RobotDescription
 from ..tree import EngineFacts, GeneralisedForce, NativeRun
 from .loader import BAUMGARTE_OMEGA
@@ -416,14 +416,16 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
     Raises:
         ClosureError: a non-finite acceleration (names the step), or a tree Pinocchio cannot factorise.
+        InputError: ``tau_of_t`` gave the wrong number of forces or a non-finite one (names the step).
     """
     solve = _ConstraintDynamics(tree)
     to_pin, nv = tree.to_pinocchio, tree.model.nv
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
         tau = np.asarray(tau_of_t(t), dtype=float).reshape(-1)
-        if tau.shape != (nv,):
-            raise ClosureError(f"tau_of_t at step {k}: expected {nv} generalised forces, got shape {tau.shape}")
+        if tau.shape != (nv,) or not np.all(np.isfinite(tau)):
+            raise InputError(f"tau_of_t at step {k} (t = {t:.6g} s): expected {nv} finite generalised forces, "
+                             f"got {tau.size} values" + ("" if tau.shape != (nv,) else " not all finite"))
         return solve(q, v, to_pin(tau), f"step {k}")
 
     steps = int(round(duration / dt))
