@@ -531,3 +531,19 @@ def test_every_test_robot_native_acceleration_is_the_kkt_one(robot):
         ref = _kkt_acceleration(tree, q, v, tau)
         err = np.max(np.abs(mm.native_acceleration(tree, q, v, tau) - ref)) / np.max(np.abs(ref))
         assert err < 100 * np.finfo(float).eps * cond
+
+
+def test_closed_chain_regressor_gives_the_motor_forces(params):
+    """Nᵀ Y π = τ_c: the tree's regressor through the closure's null basis gives I.Ca.Ro.'s motor
+    forces (what identification builds on)."""
+    from icaro.multibody import closed_chain as cc, icaro_robot
+
+    qa, qd, qdd = random_states(params, 5, seed=9, accel=4.0)
+    tree, s = icaro_robot.tree_and_structure(params, "pinocchio")
+    motion = icaro_robot.closed_motion("pinocchio", params, qa, qd, qdd)
+    tau = icaro_robot.inverse_dynamics("pinocchio", params, qa, qd, qdd)
+    pi = tree.dynamic_parameters()
+    for k in range(len(qa)):
+        N = cc.null_basis(motion.jacobian[k], s)
+        Y = mm.joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k])
+        np.testing.assert_allclose(N.T @ Y @ pi, tau[k], atol=1e-10 * np.max(np.abs(tau)))
