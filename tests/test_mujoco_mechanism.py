@@ -353,6 +353,29 @@ def test_native_forward_keeps_the_loops_closed_under_gravity(robots, name):
     assert worst < 1e-4  # m: soft but stiff constraints
 
 
+def test_native_forward_on_icaro_is_the_icaro_engines_simulation(params, icaro_robot):
+    """The same MuJoCo stepping, welds and inertia transfer: the same trajectory under the same forces."""
+    import icaro.multibody.mujoco as icaro_engine
+    from icaro.multibody import icaro_robot as robot
+
+    qa0, qda0 = params.workspace_center + params.c, np.array([0.2, -0.1, 0.3])
+    start = robot.closed_motion("mujoco", params, qa0[None], qda0[None], np.zeros((1, 3)))
+    motors = icaro_robot.motor_indices
+
+    def force(t):
+        return np.array([240.0, 230.0 + 40 * np.sin(20 * t), 250.0])
+
+    def tau(t):
+        out = np.zeros(icaro_robot.nv)
+        out[motors] = force(t)
+        return out
+
+    run = mechanism.native_forward(mechanism.load_tree(icaro_robot), start.q[0], start.v[0], tau, 1e-3, 0.05)
+    old = icaro_engine.simulate(params, qa0, qda0, lambda t, q, v: force(t), 1e-3, 0.05)
+    assert np.max(np.abs(run.q - old.q)) < 1e-12 and np.max(np.abs(run.v - old.v)) < 1e-10
+    assert np.max(np.abs(run.q[-1] - run.q[0])) > 1e-3
+
+
 def test_the_plant_gives_massless_welded_leaves_a_share_of_the_platform(icaro_robot):
     plant = mechanism.load_tree(icaro_robot).plant()
     masses = {n: plant.body_mass[mujoco.mj_name2id(plant, mujoco.mjtObj.mjOBJ_BODY, n)]
