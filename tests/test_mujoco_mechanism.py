@@ -51,7 +51,8 @@ FOUR_BAR_URDF = f"""<?xml version="1.0"?>
   <link name="crank">{_inertial(0.5, 0.01, 0.012, 0.015, f"{A / 2} 0 0")}</link>
   <link name="rocker">{_inertial(0.8, 0.02, 0.03, 0.035, f"{C / 2} 0.01 0")}</link>
   <link name="coupler">{_inertial(1.2, 0.05, 0.09, 0.1, f"{B / 2} 0 0.02")}</link>
-  <link name="coupler_end"><inertial><mass value="0.003"/><inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="coupler_end"><inertial><mass value="0.003"/>
+    <inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <link name="rocker_end"/>
   {_joint("crank_joint", "ground", "crank", "0 0 0")}
   {_joint("rocker_joint", "ground", "rocker", f"{D} 0 0")}

@@ -7,9 +7,10 @@ every URDF link a body of its own, ``fusestatic="false"``; the URDF's inertias u
 closure frame. Every quantity then comes from MuJoCo's own functions, in MuJoCo's dof order, and is
 mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
 
-- closure residual and J_c: the sites' poses (``mj_kinematics``: ``site_xpos``, ``site_xmat``) and
-  Jacobians (``mj_jacSite``, world frame, after ``mj_comPos``), in the rows of :mod:`.tree`:
-  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]` (``mju_subQuat``), :math:`J_c = J_b - J_a`;
+- closure residual and J_c: the closure frames' poses (``mj_kinematics``: ``xpos``, ``xquat`` of
+  their bodies, where their sites sit) and the sites' Jacobians (``mj_jacSite``, world frame, after
+  ``mj_comPos``), in the rows of :mod:`.tree`: :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]`
+  (``mju_subQuat``, ``mju_rotVecQuat``), :math:`J_c = J_b - J_a`;
 - drift :math:`\gamma = \dot J_c v`: ``mj_jacDot`` at the sites (after ``mj_comPos`` and
   ``mj_comVel``: skipped, it is silently wrong);
 - :math:`\tau = M a + b`: ``mj_rne`` with ``flg_acc=1`` (after ``mj_comPos``, ``mj_comVel``);
@@ -18,15 +19,17 @@ mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
   (a URDF has none; ``mj_rne`` would leave it out, ``mj_makeM`` would not).
 
 Massless moving bodies (:data:`PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
-subtree has a mass or a principal moment of inertia below mjMINVAL (1e-15): "mass and inertia of
-moving bodies must be larger than mjMINVAL" (a body with a massive child compiles; a massless
-leaf, or a point mass with zero inertia, does not). CAD leaf links and I.Ca.Ro.'s ``leg2_D``,
-``leg3_D`` are such bodies. The tree model gives every body with a mass or a principal moment
-below mjMINVAL a placeholder inertia for the compiler only, then writes the URDF's exact values back
-into the compiled ``MjModel`` (``body_mass``, ``body_inertia``, ``body_iquat``, and
+subtree has no mass, or a point mass with no inertia and no massive descendant: "mass and inertia
+of moving bodies must be larger than mjMINVAL" (1e-15; a massless body with a massive child
+compiles). CAD leaf links and I.Ca.Ro.'s ``leg2_D``, ``leg3_D`` are such bodies. The tree model
+compiles them with a placeholder inertia added, then writes the URDF's exact values back into the
+compiled ``MjModel`` (``body_mass``, ``body_ipos``, ``body_inertia``, ``body_iquat``, and
 ``body_subtreemass``, the one derived constant the smooth dynamics read; ``mj_setConst`` would
-also recompute the constraint solver's weights and warn about the singular M): MuJoCo's runtime functions compute with the URDF's exact
-inertias (a massless leaf gives M a zero row, as in Pinocchio). Gram masses compile as they are.
+also recompute the constraint solver's weights and warn about the singular M). MuJoCo's runtime
+functions then compute with the URDF's exact inertias (a massless leaf gives M a zero row, as in
+Pinocchio): nothing of the placeholder remains. Kept instead, it would show: measured on I.Ca.Ro.
+along the harmonic case, the closed-chain τ moves by 4.5e-5 relative per 1e-3 kg (linearly; 4.5e-11
+at 1e-9 kg). Gram masses compile as they are.
 
 MuJoCo's own closed-loop paths (:func:`native_forward`, :func:`native_inverse_dynamics`) run on a
 second model, the *plant*: the same tree with MuJoCo's equality constraints between the sites

@@ -306,7 +306,8 @@ def add_closure_constraints(spec: mujoco.MjSpec, closures: list[tuple[str, str, 
                 raise error(f"{source}: closure frame {name!r} is not a body of the URDF")
             if site_welds and spec.site(SITE_PREFIX + name) is None:
                 body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
-        eq = spec.add_equality(name=f"{a}={b}", type=mujoco.mjtEq.mjEQ_WELD if kind == "6d" else mujoco.mjtEq.mjEQ_CONNECT)
+        kind_of = mujoco.mjtEq.mjEQ_WELD if kind == "6d" else mujoco.mjtEq.mjEQ_CONNECT
+        eq = spec.add_equality(name=f"{a}={b}", type=kind_of)
         if site_welds:
             eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + a, SITE_PREFIX + b
         else:
