@@ -248,6 +248,22 @@ def test_drift_is_the_derivative_of_the_jacobian_along_v(robots, name):
     assert np.max(np.abs(fd - g)) < 1e-7 * max(1.0, np.max(np.abs(g)))
 
 
+def test_without_mj_comvel_jacdot_and_rne_would_be_silently_wrong(robots):
+    """Why drift and inverse_dynamics run mj_comVel first: skipped, MuJoCo returns other numbers."""
+    description, q = robots["icaro"]
+    tree = mechanism.load_tree(description)
+    v, a = np.full(description.nv, 0.5), np.ones(description.nv)
+    good_drift, good_tau = tree.drift(q, v), tree.inverse_dynamics(q, v, a)
+    tree.inverse_dynamics(q, np.zeros(description.nv), a)  # cvel, cdof_dot of v = 0 left behind
+    tree._qvel[tree.dof] = v
+    mujoco.mj_kinematics(tree.model, tree.data)
+    mujoco.mj_comPos(tree.model, tree.data)
+    stale_drift = tree._ws.closure_bias()
+    out = np.empty(description.nv)
+    mujoco.mj_rne(tree.model, tree.data, 1, out)
+    assert _rel(stale_drift, good_drift) > 1e-3 and _rel(out[tree.dof], good_tau) > 1e-6
+
+
 @pytest.mark.parametrize("name", ["four_bar", "icaro"])
 def test_rne_is_mass_matrix_times_a_plus_bias_and_gravity_is_the_gradient_of_the_potential(robots, name):
     description, q = robots[name]
