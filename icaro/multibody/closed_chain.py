@@ -387,9 +387,8 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     s = structure
     q_c, qd_c, qdd_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_c, qd_c, qdd_c))
     n = q_c.shape[0]
-    Q, V, A = np.empty((n, s.nv)), np.empty((n, s.nv)), np.empty((n, s.nv))
-    res, cond, jac = np.empty(n), np.empty(n), np.empty((n, s.rows, s.nv))
-    inv = np.empty((n, s.rank, s.rank))
+    Q, res, jac = np.empty((n, s.nv)), np.empty(n), np.empty((n, s.rows, s.nv))
+    # Positions, sample by sample (Newton; continuation needs the previous sample).
     guess = np.asarray(q_start if guesses is None else guesses[0], dtype=float).copy()
     for k in range(n):
         where = "" if times is None else f" (t = {times[k]:.6g} s)"
@@ -399,25 +398,49 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
             if not k or guesses is not None:
                 raise
             q, jac[k], res[k] = close(tree, s, Q[k - 1], q_c[k], index=k, where=where)
-        b = _blocks(jac[k], s, k, where)
-        if not b.condition <= singular_condition:
-            raise ClosureError(f"sample {k}{where}: the closure is near a singularity (condition number "
-                               f"{b.condition:.3g} > {singular_condition:.3g}); try a smaller amplitude")
-        v = _velocity(b, s, qd_c[k])
-        Q[k], V[k], cond[k], inv[k] = q, v, b.condition, b.Jd_inv
-        A[k] = _acceleration(b, tree.drift(q, v), s, qdd_c[k])
+        Q[k] = q
+        if k + 1 == n:
+            break
         if guesses is not None:
-            if k + 1 < n:
-                guess = guesses[k + 1]
-        elif k + 1 < n:
-            step = q_c[k + 1] - q_c[k]
-            guess = q + _velocity(b, s, step)
-            if k:  # the curvature seen from sample k back to k-1, scaled to the step ahead
-                back = q_c[k - 1] - q_c[k]
-                nb = float(back @ back)
-                if nb > 0:
-                    guess += (Q[k - 1] - q - _velocity(b, s, back)) * (float(step @ step) / nb)
+            guess = guesses[k + 1]
+            continue
+        b = _blocks(jac[k], s, k, where)
+        if not b.condition <= singular_condition:  # refused here, before continuing past a singularity
+            raise _near_singularity(k, where, b.condition, singular_condition)
+        step = q_c[k + 1] - q_c[k]
+        guess = q + _velocity(b, s, step)
+        if k:  # the curvature seen from sample k back to k-1, scaled to the step ahead
+            back = q_c[k - 1] - q_c[k]
+            nb = float(back @ back)
+            if nb > 0:
+                guess += (Q[k - 1] - q - _velocity(b, s, back)) * (float(step @ step) / nb)
+    # Velocities and accelerations: the linear algebra over every sample at once.
+    Jd = jac.reshape(n, -1).take(_block_index(s.independent_rows, s.dependent, s.nv), axis=1)
+    Jrc = jac.reshape(n, -1).take(_block_index(s.independent_rows, s.coordinates, s.nv), axis=1)
+    try:
+        inv = np.linalg.inv(Jd) if s.rank else np.zeros((n, 0, 0))
+    except np.linalg.LinAlgError:
+        k = next(k for k in range(n) if np.linalg.matrix_rank(Jd[k]) < s.rank)
+        raise ClosureError(f"sample {k}{'' if times is None else f' (t = {times[k]:.6g} s)'}: the closure is "
+                           "singular here") from None
+    cond = (np.abs(Jd).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)) if s.rank else np.ones(n)
+    bad = np.flatnonzero(~(cond <= singular_condition))
+    if bad.size:
+        k = int(bad[0])
+        raise _near_singularity(k, "" if times is None else f" (t = {times[k]:.6g} s)", cond[k], singular_condition)
+    V, A = np.empty((n, s.nv)), np.empty((n, s.nv))
+    V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
+    if s.rank:
+        V[:, s.dependent] = -np.einsum("nij,nj->ni", inv, np.einsum("nij,nj->ni", Jrc, qd_c))
+        gamma = np.array([tree.drift(Q[k], V[k]) for k in range(n)]).reshape(n, s.rows)
+        rhs = np.einsum("nij,nj->ni", Jrc, qdd_c) + gamma[:, s.independent_rows]
+        A[:, s.dependent] = -np.einsum("nij,nj->ni", inv, rhs)
     return ClosedMotion(Q, V, A, res, cond, jac, inv)
+
+
+def _near_singularity(k: int, where: str, condition: float, bound: float) -> ClosureError:
+    return ClosureError(f"sample {k}{where}: the closure is near a singularity (condition number {condition:.3g} > "
+                        f"{bound:.3g}); try a smaller amplitude")
 
 
 class Inverse(NamedTuple):
@@ -437,27 +460,23 @@ class Inverse(NamedTuple):
 
 
 def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion) -> Inverse:
-    """τ_c = Nᵀ τ_tree, J_cᵀλ = J_rᵀ λ_r with J_dᵀ λ_r = τ_tree,d, λ of least norm (module docstring)."""
+    """τ_c = Nᵀ τ_tree, J_cᵀλ = J_rᵀ λ_r with J_dᵀ λ_r = τ_tree,d, λ of least norm (module docstring):
+    the tree's inverse dynamics sample by sample (the engine), the elimination over every sample at once."""
     s = structure
     n = motion.q.shape[0]
-    tau = np.empty((n, s.mobility))
-    jt = np.empty((n, s.nv))
+    tt = np.array([tree.inverse_dynamics(motion.q[k], motion.v[k], motion.a[k]) for k in range(n)]).reshape(n, s.nv)
     lam = np.zeros((n, s.rows))
-    tt = np.empty((n, s.nv))
-    for k in range(n):
-        q, v, a = motion.q[k], motion.v[k], motion.a[k]
-        tt[k] = t_tree = tree.inverse_dynamics(q, v, a)
-        if not s.rank:
-            tau[k], jt[k] = t_tree[s.coordinates], 0.0
-            continue
-        J = motion.jacobian[k]
-        lam_r = motion.dependent_inverse[k].T @ t_tree[s.dependent]
-        tau[k] = t_tree[s.coordinates] - s.coordinate_block(J).T @ lam_r
-        jt[k] = J[s.independent_rows].T @ lam_r
-        if len(s.redundant_rows):
-            lam[k] = np.linalg.lstsq(J.T, jt[k], rcond=None)[0]
-        else:
-            lam[k, s.independent_rows] = lam_r
+    if not s.rank:
+        return Inverse(tt[:, s.coordinates].copy(), np.zeros((n, s.nv)), lam, tt)
+    lam_r = np.einsum("nji,nj->ni", motion.dependent_inverse, tt[:, s.dependent])
+    Jr = motion.jacobian[:, s.independent_rows, :]
+    jt = np.einsum("nji,nj->ni", Jr, lam_r)
+    tau = tt[:, s.coordinates] - jt[:, s.coordinates]
+    if len(s.redundant_rows):
+        for k in range(n):
+            lam[k] = np.linalg.lstsq(motion.jacobian[k].T, jt[k], rcond=None)[0]
+    else:
+        lam[:, s.independent_rows] = lam_r
     return Inverse(tau, jt, lam, tt)
 
 
