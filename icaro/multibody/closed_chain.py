@@ -368,7 +368,7 @@ class ClosedMotion(NamedTuple):
 
 def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c: np.ndarray, qd_c: np.ndarray,
                  qdd_c: np.ndarray, *, times: np.ndarray | None = None, guesses: np.ndarray | None = None,
-                 singular_condition: float = SINGULAR_CONDITION) -> ClosedMotion:
+                 singular_condition: float = SINGULAR_CONDITION, first: int = 0) -> ClosedMotion:
     r"""Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
     ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
 
@@ -379,6 +379,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     start is then of order h³ away from the solution. If Newton fails from there, it tries again from
     sample k itself. ``guesses`` (N, nv), if given, replaces continuation: Newton starts sample k
     from ``guesses[k]`` (a robot's own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused).
+    Error messages number the samples from ``first`` (a block of a longer motion).
 
     Raises:
         ClosureError: a sample that does not close, or whose condition number exceeds
@@ -393,20 +394,20 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     for k in range(n):
         where = "" if times is None else f" (t = {times[k]:.6g} s)"
         try:
-            q, jac[k], res[k] = close(tree, s, guess, q_c[k], index=k, where=where)
+            q, jac[k], res[k] = close(tree, s, guess, q_c[k], index=first + k, where=where)
         except ClosureError:
             if not k or guesses is not None:
                 raise
-            q, jac[k], res[k] = close(tree, s, Q[k - 1], q_c[k], index=k, where=where)
+            q, jac[k], res[k] = close(tree, s, Q[k - 1], q_c[k], index=first + k, where=where)
         Q[k] = q
         if k + 1 == n:
             break
         if guesses is not None:
             guess = guesses[k + 1]
             continue
-        b = _blocks(jac[k], s, k, where)
+        b = _blocks(jac[k], s, first + k, where)
         if not b.condition <= singular_condition:  # refused here, before continuing past a singularity
-            raise _near_singularity(k, where, b.condition, singular_condition)
+            raise _near_singularity(first + k, where, b.condition, singular_condition)
         step = q_c[k + 1] - q_c[k]
         guess = q + _velocity(b, s, step)
         if k:  # the curvature seen from sample k back to k-1, scaled to the step ahead
@@ -421,13 +422,13 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         inv = np.linalg.inv(Jd) if s.rank else np.zeros((n, 0, 0))
     except np.linalg.LinAlgError:
         k = next(k for k in range(n) if np.linalg.matrix_rank(Jd[k]) < s.rank)
-        raise ClosureError(f"sample {k}{'' if times is None else f' (t = {times[k]:.6g} s)'}: the closure is "
+        raise ClosureError(f"sample {first + k}{'' if times is None else f' (t = {times[k]:.6g} s)'}: the closure is "
                            "singular here") from None
     cond = (np.abs(Jd).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)) if s.rank else np.ones(n)
     bad = np.flatnonzero(~(cond <= singular_condition))
     if bad.size:
         k = int(bad[0])
-        raise _near_singularity(k, "" if times is None else f" (t = {times[k]:.6g} s)", cond[k], singular_condition)
+        raise _near_singularity(first + k, "" if times is None else f" (t = {times[k]:.6g} s)", cond[k], singular_condition)
     V, A = np.empty((n, s.nv)), np.empty((n, s.nv))
     V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
     if s.rank:

@@ -70,24 +70,26 @@ def _limits(params: Params, joint: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array([j.lower for j in js]), np.array([j.upper for j in js])
 
 
-def check_workspace(params: Params, qa: np.ndarray) -> None:
-    """ReachError unless every q_a (N, 3) lies within the sliders' limits (the workspace cube)."""
+def check_workspace(params: Params, qa: np.ndarray, first: int = 0) -> None:
+    """ReachError unless every q_a (N, 3) lies within the sliders' limits (the workspace cube);
+    samples are numbered from ``first``."""
     lo, hi = _limits(params, 0)
     bad = np.argwhere((qa < lo - _SLACK) | (qa > hi + _SLACK))
     if bad.size:
         k, i = bad[0]
-        raise ReachError(f"sample {k}: slider {i + 1} at {qa[k, i]:.6g} m is outside the workspace cube "
+        raise ReachError(f"sample {k + first}: slider {i + 1} at {qa[k, i]:.6g} m is outside the workspace cube "
                          f"[{lo[i]:.6g}, {hi[i]:.6g}] m")
 
 
-def check_stroke(params: Params, q: np.ndarray) -> None:
-    """ReachError unless every leg's q_3 (of q, (N, 15)) lies within its stroke (reach, singularity margin)."""
+def check_stroke(params: Params, q: np.ndarray, first: int = 0) -> None:
+    """ReachError unless every leg's q_3 (of q, (N, 15)) lies within its stroke (reach, singularity
+    margin); samples are numbered from ``first``."""
     lo, hi = _limits(params, 2)
     q3 = q[:, _joints(params)[:, 2]]
     bad = np.argwhere((q3 < lo - _SLACK) | (q3 > hi + _SLACK))
     if bad.size:
         k, leg = bad[0]
-        raise ReachError(f"sample {k}: leg {leg + 1} needs q3 = {q3[k, leg]:.6g} m, outside its stroke "
+        raise ReachError(f"sample {k + first}: leg {leg + 1} needs q3 = {q3[k, leg]:.6g} m, outside its stroke "
                          f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m (reach or singularity margin)")
 
 
@@ -108,25 +110,38 @@ def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structur
     return tree, analyse(J, d.motor_indices, nv=d.nv)
 
 
-def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray) -> ClosedMotion:
-    """Every sample of a slider motion (N, 3 each) closed in engine ``engine`` from the geometric guess.
+def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *,
+                  first: int = 0) -> ClosedMotion:
+    """Every sample of a slider motion (N, 3 each) closed in engine ``engine`` from the geometric guess
+    (error messages number the samples from ``first``).
 
     Raises:
         ReachError: a slider outside the workspace cube, a leg's q_3 outside its stroke.
         ClosureError: a sample that does not close or is singular (naming its index).
     """
-    check_workspace(params, qa)
+    check_workspace(params, qa, first)
     tree, s = tree_and_structure(params, engine)
-    motion = close_motion(tree, s, np.zeros(0), qa, qda, qdda, guesses=geometric_guess(params, qa))
-    check_stroke(params, motion.q)
+    motion = close_motion(tree, s, np.zeros(0), qa, qda, qdda, guesses=geometric_guess(params, qa), first=first)
+    check_stroke(params, motion.q, first)
     return motion
+
+
+CHUNK = 4096
+"""Samples closed and solved together: the per-sample J_c and J_d⁻¹ of a block (about 2.5 kB a
+sample) stay within some 10 MB however long the motion."""
 
 
 def inverse_dynamics(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray) -> np.ndarray:
     r"""τ_a (N, 3), N: :math:`\tau_c = N^\top \tau_{tree}` (:func:`.closed_chain.inverse_dynamics`)
-    with engine ``engine``'s tree, along samples closed by :func:`closed_motion`."""
+    with engine ``engine``'s tree, along samples closed by :func:`closed_motion`, in blocks of
+    :data:`CHUNK` samples (error messages name the sample's index in the whole motion)."""
     tree, s = tree_and_structure(params, engine)
-    return _inverse_dynamics(tree, s, closed_motion(engine, params, qa, qda, qdda)).tau
+    out = np.empty((qa.shape[0], 3))
+    for start in range(0, qa.shape[0], CHUNK):
+        sl = slice(start, start + CHUNK)
+        motion = closed_motion(engine, params, qa[sl], qda[sl], qdda[sl], first=start)
+        out[sl] = _inverse_dynamics(tree, s, motion).tau
+    return out
 
 
 __all__ = ["check_stroke", "check_workspace", "closed_motion", "description", "geometric_guess",
