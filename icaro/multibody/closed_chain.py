@@ -231,7 +231,7 @@ def _levenberg_marquardt(tree: TreeModel, q: np.ndarray, free: np.ndarray, lo: n
     cost = float(r @ r)
     mu = 1e-3
     for _ in range(MAX_LM):
-        err = float(np.max(np.abs(r))) if r.size else 0.0
+        err = float(np.abs(r).max()) if r.size else 0.0
         if err < tolerance:
             return q, err
         Jf = J[:, free]
@@ -274,7 +274,7 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
     err, last_step = math.inf, math.inf
     for _ in range(MAX_NEWTON):
         r, J = tree.closure(q)
-        err = float(np.max(np.abs(r))) if r.size else 0.0
+        err = float(np.abs(r).max()) if r.size else 0.0
         if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and last_step < 1e-13 * (1 + np.max(np.abs(q)))):
             return q, J, err
         if not dep.size:
