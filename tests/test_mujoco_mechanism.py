@@ -51,7 +51,8 @@ FOUR_BAR_URDF = f"""<?xml version="1.0"?>
   <link name="crank">{_inertial(0.5, 0.01, 0.012, 0.015, f"{A / 2} 0 0")}</link>
   <link name="rocker">{_inertial(0.8, 0.02, 0.03, 0.035, f"{C / 2} 0.01 0")}</link>
   <link name="coupler">{_inertial(1.2, 0.05, 0.09, 0.1, f"{B / 2} 0 0.02")}</link>
-  <link name="coupler_end"><inertial><mass value="0.003"/><inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="coupler_end"><inertial><mass value="0.003"/>
+    <inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <link name="rocker_end"/>
   {_joint("crank_joint", "ground", "crank", "0 0 0")}
   {_joint("rocker_joint", "ground", "rocker", f"{D} 0 0")}
@@ -247,6 +248,22 @@ def test_drift_is_the_derivative_of_the_jacobian_along_v(robots, name):
     assert np.max(np.abs(fd - g)) < 1e-7 * max(1.0, np.max(np.abs(g)))
 
 
+def test_without_mj_comvel_jacdot_and_rne_would_be_silently_wrong(robots):
+    """Why drift and inverse_dynamics run mj_comVel first: skipped, MuJoCo returns other numbers."""
+    description, q = robots["icaro"]
+    tree = mechanism.load_tree(description)
+    v, a = np.full(description.nv, 0.5), np.ones(description.nv)
+    good_drift, good_tau = tree.drift(q, v), tree.inverse_dynamics(q, v, a)
+    tree.inverse_dynamics(q, np.zeros(description.nv), a)  # cvel, cdof_dot of v = 0 left behind
+    tree._qvel[tree.dof] = v
+    mujoco.mj_kinematics(tree.model, tree.data)
+    mujoco.mj_comPos(tree.model, tree.data)
+    stale_drift = tree._ws.closure_bias()
+    out = np.empty(description.nv)
+    mujoco.mj_rne(tree.model, tree.data, 1, out)
+    assert _rel(stale_drift, good_drift) > 1e-3 and _rel(out[tree.dof], good_tau) > 1e-6
+
+
 @pytest.mark.parametrize("name", ["four_bar", "icaro"])
 def test_rne_is_mass_matrix_times_a_plus_bias_and_gravity_is_the_gradient_of_the_potential(robots, name):
     description, q = robots[name]
@@ -351,6 +368,29 @@ def test_native_forward_keeps_the_loops_closed_under_gravity(robots, name):
     assert np.max(np.abs(run.q[-1] - q0)) > 1e-4  # it falls
     worst = max(np.max(np.abs(tree.closure(q)[0][_position_rows(description)])) for q in run.q)
     assert worst < 1e-4  # m: soft but stiff constraints
+
+
+def test_native_forward_on_icaro_is_the_icaro_engines_simulation(params, icaro_robot):
+    """The same MuJoCo stepping, welds and inertia transfer: the same trajectory under the same forces."""
+    import icaro.multibody.mujoco as icaro_engine
+    from icaro.multibody import icaro_robot as robot
+
+    qa0, qda0 = params.workspace_center + params.c, np.array([0.2, -0.1, 0.3])
+    start = robot.closed_motion("mujoco", params, qa0[None], qda0[None], np.zeros((1, 3)))
+    motors = icaro_robot.motor_indices
+
+    def force(t):
+        return np.array([240.0, 230.0 + 40 * np.sin(20 * t), 250.0])
+
+    def tau(t):
+        out = np.zeros(icaro_robot.nv)
+        out[motors] = force(t)
+        return out
+
+    run = mechanism.native_forward(mechanism.load_tree(icaro_robot), start.q[0], start.v[0], tau, 1e-3, 0.05)
+    old = icaro_engine.simulate(params, qa0, qda0, lambda t, q, v: force(t), 1e-3, 0.05)
+    assert np.max(np.abs(run.q - old.q)) < 1e-12 and np.max(np.abs(run.v - old.v)) < 1e-10
+    assert np.max(np.abs(run.q[-1] - run.q[0])) > 1e-3
 
 
 def test_the_plant_gives_massless_welded_leaves_a_share_of_the_platform(icaro_robot):

@@ -18,7 +18,7 @@ import pinocchio as pin
 import pytest
 
 import icaro.multibody.pinocchio as pm
-from icaro.errors import ClosureError, DescriptionError
+from icaro.errors import ClosureError, DescriptionError, InputError
 from icaro.multibody.description import describe, load_description
 from icaro.multibody.pinocchio import mechanism as mm
 from icaro.multibody.tree import EngineFacts, NativeRun, TreeModel
@@ -315,6 +315,13 @@ def test_regressor_reproduces_rnea(fourbar, icaro_tree, icaro_states):
         tau = tree.inverse_dynamics(q, v, a)
         np.testing.assert_allclose(Y @ tree.dynamic_parameters(), tau, atol=1e-12 * np.max(np.abs(tau)))
     assert mm.regressor_bodies(fourbar) == ("rocker", "crank", "coupler")
+    assert mm.body_links(fourbar) == (("rocker", "rocker_tip"), ("crank",), ("coupler", "coupler_tip"))
+    for tree in (fourbar, icaro_tree):  # the links named are those Pinocchio merged: their masses add up
+        masses = tree.dynamic_parameters()[::10]
+        want = [sum(tree.description.link_masses[ln] for ln in links) for links in mm.body_links(tree)]
+        np.testing.assert_allclose(masses, want, rtol=1e-14)
+    links = dict(zip(mm.regressor_bodies(icaro_tree), mm.body_links(icaro_tree)))
+    assert links["leg1_D"] == ("leg1_D", "platform", "platform_D2", "platform_D3") and links["leg2_D"] == ("leg2_D",)
     assert len(mm.REGRESSOR_PARAMETERS) == 10
 
 
@@ -419,8 +426,10 @@ def test_native_forward_holds_the_fourbar_closed_and_keeps_energy(fourbar):
 
 def test_native_forward_refuses_a_wrong_force(fourbar):
     q0, v0 = _fourbar_state(fourbar)
-    with pytest.raises(ClosureError, match="step 0: expected 3 generalised forces"):
+    with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): expected 3 finite generalised forces, got 2"):
         mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
+    with pytest.raises(InputError, match=r"step 1 \(t = 0.002 s\).* not all finite"):
+        mm.native_forward(fourbar, q0, v0, lambda t: np.array([0.0, np.nan if t > 1.5e-3 else 0.0, 0.0]), 1e-3, 0.01)
 
 
 # --- with the shared closed-chain algebra ----------------------------------------------------------
@@ -461,3 +470,80 @@ def test_fourbar_as_a_mechanism_and_its_forward_dynamics_two_ways():
     tau[s.coordinates] = 0.3
     native = mm.native_acceleration(tree, mech.home, v, tau)
     np.testing.assert_allclose(native[s.coordinates], qdd_c, rtol=1e-10)
+
+
+def test_a_tree_robot_has_no_rows_and_plain_forward_dynamics():
+    """No sidecar: no constraint rows, and Pinocchio's forward path is M⁻¹(τ − b)."""
+    tree = mm.load_tree(describe(fourbar_urdf()))
+    q, v, tau = np.array([0.1, 0.2, 0.3]), np.ones(3), np.array([0.2, -0.1, 0.05])
+    r, J = tree.closure(q)
+    assert r.shape == (0,) and J.shape == (0, 3) and tree.drift(q, v).shape == (0,)
+    ref = np.linalg.solve(tree.mass_matrix(q), tau - tree.bias(q, v))
+    np.testing.assert_allclose(mm.native_acceleration(tree, q, v, tau), ref, rtol=1e-11, atol=1e-12)
+    assert mm.native_forward(tree, q, v, lambda t: tau, 1e-3, 0.01).q.shape == (11, 3)
+
+
+# --- the test robots of robots/ --------------------------------------------------------------------
+
+ROBOT_NAMES = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg")
+
+
+@pytest.fixture(scope="module", params=ROBOT_NAMES)
+def robot(request):
+    from pathlib import Path
+
+    from icaro.multibody.mechanism import load_mechanism
+
+    m = load_mechanism(Path(__file__).resolve().parents[1] / "robots" / f"{request.param}.urdf")
+    return m, mm.load_tree(m.description)
+
+
+def test_every_test_robot_rows_and_drift_against_finite_differences(robot):
+    """At each robot's assembled home: every row of J_c (3d and 6d closures, redundant rows, names with
+    '/' and '.', joints out of depth-first order) is dr/dq, and γ is J̇_c v."""
+    m, tree = robot
+    q = m.home
+    r, J = tree.closure(q)
+    assert np.max(np.abs(r)) < 1e-12
+    np.testing.assert_allclose(J, _fd_jacobian(lambda x: tree.closure(x)[0], q), atol=FD_ATOL, rtol=0)
+    v = np.random.default_rng(1).normal(size=m.nv)
+    fd = (tree.closure(q + H * v)[1] - tree.closure(q - H * v)[1]) @ v / (2 * H)
+    np.testing.assert_allclose(tree.drift(q, v), fd, atol=FD_ATOL, rtol=0)
+
+
+def test_every_test_robot_native_acceleration_is_the_kkt_one(robot):
+    """pin.constraintDynamics against a plain KKT solve at home, within 100 eps cond(K) (both solves are
+    backward stable; cond(K) on its rank is 1e2 on the five-bar, 8e7 on the Delta robot, whose 2 g
+    rods hang beside 0.35 kg arms)."""
+    from icaro.multibody import closed_chain as cc
+
+    m, tree = robot
+    q = m.home
+    _, J = tree.closure(q)
+    rng = np.random.default_rng(2)
+    v = cc.complete_velocity(J, m.structure, rng.normal(size=m.mobility))
+    M = tree.mass_matrix(q)
+    K = np.block([[M, J.T], [J, np.zeros((J.shape[0], J.shape[0]))]])
+    sv = np.linalg.svd(K, compute_uv=False)
+    cond = sv[0] / sv[m.nv + m.structure.rank - 1]
+    for _ in range(3):
+        tau = rng.normal(size=m.nv)
+        ref = _kkt_acceleration(tree, q, v, tau)
+        err = np.max(np.abs(mm.native_acceleration(tree, q, v, tau) - ref)) / np.max(np.abs(ref))
+        assert err < 100 * np.finfo(float).eps * cond
+
+
+def test_closed_chain_regressor_gives_the_motor_forces(params):
+    """Nᵀ Y π = τ_c: the tree's regressor through the closure's null basis gives I.Ca.Ro.'s motor
+    forces (what identification builds on)."""
+    from icaro.multibody import closed_chain as cc, icaro_robot
+
+    qa, qd, qdd = random_states(params, 5, seed=9, accel=4.0)
+    tree, s = icaro_robot.tree_and_structure(params, "pinocchio")
+    motion = icaro_robot.closed_motion("pinocchio", params, qa, qd, qdd)
+    tau = icaro_robot.inverse_dynamics("pinocchio", params, qa, qd, qdd)
+    pi = tree.dynamic_parameters()
+    for k in range(len(qa)):
+        N = cc.null_basis(motion.jacobian[k], s)
+        Y = mm.joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k])
+        np.testing.assert_allclose(N.T @ Y @ pi, tau[k], atol=1e-10 * np.max(np.abs(tau)))

@@ -23,7 +23,9 @@ origin and the angular acceleration, at zero joint accelerations, so that
 Pinocchio's own closed-loop paths (the ``native_*`` functions, findings beside icaro's closed-chain
 algebra): :func:`native_forward` integrates ``pin.constraintDynamics`` with one
 ``RigidConstraintModel`` per closure (``CONTACT_6D`` for a weld, ``CONTACT_3D`` for a point contact,
-placed at the two frames, LOCAL), Baumgarte stabilisation and RK4; :func:`native_inverse_dynamics` is
+placed at the two frames, LOCAL), Baumgarte stabilisation and RK4 (where a joint's subtree is
+massless, on a copy of the model whose welded bodies share their inertia, an exact remedy; the
+:class:`PinocchioTree` itself always keeps the URDF's inertias); :func:`native_inverse_dynamics` is
 what Pinocchio's API gives a user who ignores the loops, ``pin.rnea`` on the tree.
 
 A :class:`PinocchioTree` owns one ``pin.Data`` (working buffers) that every call reuses: a tree is not
@@ -38,7 +40,7 @@ from typing import Sequence
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ClosureError, DescriptionError
+from ...errors import ClosureError, DescriptionError, InputError
 from ..description import RobotDescription
 from ..tree import EngineFacts, GeneralisedForce, NativeRun
 from .loader import BAUMGARTE_OMEGA
@@ -49,14 +51,15 @@ _placement, _jacobian = pin.updateFramePlacement, pin.getFrameJacobian
 _classical_acceleration = pin.getFrameClassicalAcceleration
 
 PROXIMAL_ACCURACY = 1e-12
-"""Absolute accuracy of the proximal iterations of ``pin.constraintDynamics`` on the constraint
-acceleration residual (m/s² and rad/s²)."""
+"""The accuracy handed to ``pin.ProximalSettings`` (Pinocchio's stopping test on its proximal
+iterates). What the tests hold is the result: the accelerations against a plain KKT solve."""
 
 PROXIMAL_MU = 1e-8
 """The proximal regularisation μ of ``pin.constraintDynamics`` (its KKT matrix is
 [[M, J_cᵀ], [J_c, −μ I]]). μ > 0 because redundant rows are normal in a closed chain (a planar loop
 closed by a 3d contact or a weld, welds that repeat each other): with μ = 0 the KKT matrix is
-singular there and the solve returns NaN. The proximal iterations converge to the exact constrained
+singular there and the solve returns NaN or, where round-off leaves a tiny pivot, finite and wrong
+accelerations (a tilted planar four-bar: 20 times too large; see the tests). The proximal iterations converge to the exact constrained
 acceleration (λ_{k+1} solves the regularised system about λ_k; only the least-norm split of λ among
 redundant rows is left unresolved, which the motion does not see) at the rate μ / (σ + μ), σ the
 smallest non-zero eigenvalue of J_c M⁻¹ J_cᵀ; 1e-8 keeps that a few iterations on the robots tested
@@ -81,10 +84,10 @@ FACTS = EngineFacts(
     native_inverse=("pin.rnea on the spanning tree: the generalised forces that move the tree along (q, v, a) "
                     "with the loops cut, i.e. without the closure forces J_c^T lambda; Pinocchio has no "
                     "closed-chain inverse dynamics of its own, so on a closed chain these are not the motor forces"),
-    native_forward_gated=(True, "an exact KKT solve (proximal iterations to an accuracy of "
-                                f"{PROXIMAL_ACCURACY:g}); the Baumgarte terms vanish on a closed state, so the "
-                                "run differs from the closed-chain motion by the integration error and "
-                                "a residual that stabilisation keeps small"),
+    native_forward_gated=(True, "an exact KKT solve (the proximal iterations converge to the constrained "
+                                "acceleration: within 1e-11 relative of a plain KKT solve in the tests); the "
+                                "Baumgarte terms vanish on a closed state, so the run differs from the "
+                                "closed-chain motion by RK4's error and a residual the stabilisation keeps small"),
 )
 
 
@@ -252,6 +255,24 @@ def regressor_bodies(tree: PinocchioTree) -> tuple[str, ...]:
     return tuple(j.child for j in tree.description.joints)
 
 
+def body_links(tree: PinocchioTree) -> tuple[tuple[str, ...], ...]:
+    """Per block of ten regressor columns (:func:`regressor_bodies`' order), every link whose inertia
+    that body carries: the joint's child link first, then the links fixed to it (through fixed joints,
+    recursively), URDF order. A link fixed to the root belongs to no body (it does not move)."""
+    fixed_children: dict[str, list[str]] = {}
+    for j in tree.description.fixed_joints:
+        fixed_children.setdefault(j.parent, []).append(j.child)
+    out = []
+    for j in tree.description.joints:
+        links, stack = [], [j.child]
+        while stack:
+            link = stack.pop(0)
+            links.append(link)
+            stack.extend(fixed_children.get(link, []))
+        out.append(tuple(links))
+    return tuple(out)
+
+
 def native_inverse_dynamics(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
     """What Pinocchio's API gives a user who ignores the loops: ``pin.rnea`` on the tree, (nv,).
 
@@ -395,14 +416,16 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
     Raises:
         ClosureError: a non-finite acceleration (names the step), or a tree Pinocchio cannot factorise.
+        InputError: ``tau_of_t`` gave the wrong number of forces or a non-finite one (names the step).
     """
     solve = _ConstraintDynamics(tree)
     to_pin, nv = tree.to_pinocchio, tree.model.nv
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
         tau = np.asarray(tau_of_t(t), dtype=float).reshape(-1)
-        if tau.shape != (nv,):
-            raise ClosureError(f"tau_of_t at step {k}: expected {nv} generalised forces, got shape {tau.shape}")
+        if tau.shape != (nv,) or not np.all(np.isfinite(tau)):
+            raise InputError(f"tau_of_t at step {k} (t = {t:.6g} s): expected {nv} finite generalised forces, "
+                             f"got {tau.size} values" + ("" if tau.shape != (nv,) else " not all finite"))
         return solve(q, v, to_pin(tau), f"step {k}")
 
     steps = int(round(duration / dt))
@@ -428,5 +451,5 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
 
 __all__ = ["FACTS", "PROXIMAL_ACCURACY", "PROXIMAL_MAX_ITER", "PROXIMAL_MU", "PinocchioTree",
-           "REGRESSOR_PARAMETERS", "joint_torque_regressor", "load_tree", "native_acceleration",
+           "REGRESSOR_PARAMETERS", "body_links", "joint_torque_regressor", "load_tree", "native_acceleration",
            "native_forward", "native_inverse_dynamics", "regressor_bodies"]
