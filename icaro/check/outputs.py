@@ -63,6 +63,7 @@ def summary(result: CheckResult) -> dict:
                    "t_end": float(motion.t[-1])},
         "reference": result.reference,
         "engines": engines,
+        "engine_failures": dict(result.failures),
         "engine_agreement": {k: _num(v) for k, v in result.agreement.items()},
         "engine_agreement_worst": None if not result.agreement else
         max(result.agreement.items(), key=lambda kv: kv[1] if math.isfinite(kv[1]) else math.inf)[0],

@@ -58,6 +58,7 @@ def engine_rows(result: CheckResult) -> list[list[str]]:
                      _g(float(np.max(r.motion.residual)), ".1e"), _g(r.energy_residual, ".2e"),
                      "-" if r.native_forward_deviation_m is None else f"{r.native_forward_deviation_m * 1e6:.3g}",
                      _g(r.native_max_error, ".3g"), f"{r.us_per_sample:.0f}"])
+    rows += [[name, "failed"] + ["-"] * (len(ENGINE_HEADER) - 2) for name in result.failures]
     return rows
 
 

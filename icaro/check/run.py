@@ -19,7 +19,9 @@ the loops with its own primitives from the reference engine's assembled home):
 
 Agreement (the gate): eq. 48 per coordinate of each engine against the reference, every pair
 (:func:`coordinate_error`); the gate passes when every pair, the round trips and a ``--model``
-agree within ``tolerance`` (:data:`DEFAULT_TOLERANCE`).
+agree within ``tolerance`` (:data:`DEFAULT_TOLERANCE`) and no engine failed along the motion (an
+engine other than the reference that raises is recorded, named, and fails the gate; the
+reference's errors, such as a sample near a singularity, are the run's: exit 2).
 """
 
 from __future__ import annotations
@@ -86,6 +88,8 @@ class CheckResult(NamedTuple):
             reference, or None.
         tolerance, passed: the gate.
         notes: skipped engines and other remarks, one line each.
+        failures: engine -> why it failed along the motion (an exception other than bad input in an
+            engine other than the reference): the gate fails.
     """
 
     mechanism: Mechanism
@@ -100,6 +104,7 @@ class CheckResult(NamedTuple):
     tolerance: float
     passed: bool
     notes: tuple[str, ...]
+    failures: dict[str, str]
 
     @property
     def reference_result(self) -> EngineResult:
@@ -307,12 +312,19 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
             raise InputError(f"--perturb-engine: engine {e!r} is not among the engines run ({', '.join(run)})")
         descriptions[e] = perturbed(mechanism.description, link, factor)
         notes.append(f"test aid: {e} models link {link!r} with its inertia times {factor:g}")
-    results = {}
+    results, failures = {}, {}
     for e in run:
         if progress:
             progress(f"{e}: {len(motion.t)} samples")
-        results[e] = run_engine(e, mechanism, motion, description=descriptions[e], native_duration=native_duration,
-                                check_joint_limits=e == reference)
+        try:
+            results[e] = run_engine(e, mechanism, motion, description=descriptions[e],
+                                    native_duration=native_duration, check_joint_limits=e == reference)
+        except Exception as exc:  # the reference's errors are the run's; another engine's fail the gate
+            if e == reference:
+                raise
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+            failures[e] = f"{type(exc).__name__}: {first}"
+            notes.append(f"{e}: failed along the motion ({failures[e]})")
     ref_tau = results[reference].inverse.tau
     errors = {e: coordinate_error(mechanism, ref_tau, r.inverse.tau) for e, r in results.items() if e != reference}
     agreement = {f"{a}/{b}": float(np.max(coordinate_error(mechanism, results[a].inverse.tau,
@@ -328,9 +340,9 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
     checks = list(agreement.values()) + [r.round_trip for r in results.values()]
     if model_error is not None:
         checks.append(float(np.max(model_error)))
-    passed = bool(all(np.isfinite(c) and c <= tolerance for c in checks))
+    passed = not failures and bool(all(np.isfinite(c) and c <= tolerance for c in checks))
     return CheckResult(mechanism, motion, reference, results, errors, agreement, model, model_tau, model_error,
-                       tolerance, passed, tuple(notes))
+                       tolerance, passed, tuple(notes), failures)
 
 
 __all__ = ["CheckResult", "DEFAULT_TOLERANCE", "EngineResult", "NATIVE_DURATION", "ModelFunction", "adapter_missing",
