@@ -429,8 +429,14 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     _progress("[bench] control loop: every controller's call, one plant period")
     result["control"] = loop_costs(params.without("cross"), params, repeats=max(2, args.repeats // 2))
+    from .check.bench import closed_chain_costs, format_rows as closed_chain_rows
+
+    result["closed_chain"] = closed_chain_costs(engines, samples=max(2, min(args.pinocchio_samples, 201)),
+                                                repeats=max(2, args.repeats // 2),
+                                                progress=lambda s: _progress(f"[bench] {s}"))
     print(bench.format_table(result))
     print("\n".join(format_rows(result["control"])))
+    print("\n".join(closed_chain_rows(result["closed_chain"])))
     if args.json is not None:
         write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
                           signature=bench.JSON_SIGNATURE, flag="--json")

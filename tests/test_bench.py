@@ -27,7 +27,12 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert set(ctl["controllers"]) == set(CONTROLLERS) and ctl["plant_step_us"] > 0
     assert all(c["us_per_call"] > 0 and c["share_of_period"] == c["us_per_call"] / 1000.0
                for c in ctl["controllers"].values())
+    cc = data["closed_chain"]  # issue 19's closed-chain figures, any robot
+    assert (cc["icaro_joints"], cc["icaro_rows"], cc["chain30_joints"], cc["chain30_rows"]) == (15, 12, 30, 36)
+    assert cc["big_joints"] == 78 and cc["big_loops"] == 26 and cc["big_residual"] < 1e-12
+    assert all(cc[f"{label}_{e}_us"] > 0 for label in ("icaro", "chain30") for e in cc["engines"])
     printed = capsys.readouterr().out
+    assert "| closed chain, structure and assembly of 78 joints, 26 loops" in printed
     assert "| ratio Pinocchio / paper model, batch |" in printed
     assert "| controller computed_torque_full, one call of the 1000 Hz loop" in printed
 

@@ -1,0 +1,98 @@
+"""Closed-chain costs for ``icaro bench`` (issue 19's speed figures), measured, not judged.
+
+- ``<robot>_<engine>_us``: µs per sample along the harmonic motion of :mod:`.motions` (closing the
+  loops by continuation, then the constrained inverse dynamics: what ``icaro check`` times), for
+  I.Ca.Ro. (``urdf/icaro.urdf`` with its parameter set's gravity, 15 joints, 12 rows) and
+  :func:`~icaro.multibody.synthetic.five_bar_chain` (6) (30 joints, 36 rows);
+- ``big_structure_s``: loading, assembling and analysing
+  :func:`~icaro.multibody.synthetic.four_bar_ladder` (26) (78 joints, 26 loops) with the reference
+  engine, from a start 0.05 rad off its assembled shape on every joint (the design pose itself
+  would need no iteration).
+
+Every figure is the median of ``repeats`` runs, with min and max.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+from typing import Callable, Sequence
+
+from .. import multibody
+from ..multibody import closed_chain as cc
+from ..multibody.description import describe
+from ..multibody.mechanism import build_mechanism, tree_model
+from ..multibody.synthetic import five_bar_chain, four_bar_ladder
+from . import motions
+from .run import adapter_missing
+
+
+def _median(runs: list[float]) -> dict[str, float]:
+    return {"median": statistics.median(runs), "min": min(runs), "max": max(runs)}
+
+
+def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 101, repeats: int = 3,
+                       progress: Callable[[str], None] = lambda s: None) -> dict:
+    """The figures of the module docstring, as a dict (keys as there; ``*_range`` = [min, max])."""
+    from ..multibody.urdf import urdf_text, yaml_text
+    from ..params import load_params
+
+    params = load_params()
+    names = [e for e in (engines or multibody.ENGINES) if adapter_missing(e) is None]
+    reference = multibody.REFERENCE_ENGINE if multibody.REFERENCE_ENGINE in names else names[0]
+    chain = five_bar_chain(6)
+    robots = {"icaro": describe(urdf_text(params), yaml_text(params), gravity=params.gravity),
+              "chain30": describe(chain.urdf(), chain.sidecar())}
+    out: dict = {"engines": names, "samples": samples, "repeats": repeats}
+    for label, desc in robots.items():
+        m = build_mechanism(desc, engine=reference)
+        motion = motions.harmonic(m, samples=samples, duration=2.0)
+        out[f"{label}_joints"], out[f"{label}_rows"] = m.nv, m.structure.rows
+        for e in names:
+            progress(f"closed chain: {label} ({m.nv} joints, {m.structure.rows} rows), {e}, {samples} samples")
+            tree = tree_model(m, e)
+            runs = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                closed = cc.close_motion(tree, m.structure, m.home, motion.q_c, motion.qd_c, motion.qdd_c)
+                cc.inverse_dynamics(tree, m.structure, closed)
+                runs.append(1e6 * (time.perf_counter() - t0) / samples)
+            s = _median(runs)
+            out[f"{label}_{e}_us"], out[f"{label}_{e}_us_range"] = s["median"], [s["min"], s["max"]]
+    ladder = four_bar_ladder(26)
+    desc = describe(ladder.urdf(), ladder.sidecar())
+    working = ladder.working()
+    start = {j.name: working[j.name] + 0.05 * math.sin(3.0 * k) for k, j in enumerate(desc.joints)}
+    progress(f"closed chain: structure and assembly of {desc.nv} joints, {len(desc.closures)} loops ({reference})")
+    runs, residual = [], math.nan
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        m = build_mechanism(describe(ladder.urdf(), ladder.sidecar()), home=start, engine=reference)
+        runs.append(time.perf_counter() - t0)
+        residual = m.home_residual
+    s = _median(runs)
+    out.update(big_joints=desc.nv, big_loops=len(desc.closures), big_structure_s=s["median"],
+               big_structure_s_range=[s["min"], s["max"]], big_residual=float(residual),
+               big_mobility=int(m.mobility))
+    return out
+
+
+def format_rows(r: dict) -> list[str]:
+    """Markdown rows (``| measurement | median | min – max |``) of :func:`closed_chain_costs`."""
+    def rng(key: str) -> str:
+        lo, hi = r[key + "_range"]
+        return f"{lo:.3g} – {hi:.3g}"
+
+    lines = []
+    for label, what in (("icaro", "I.Ca.Ro."), ("chain30", "five-bar chain")):
+        for e in r["engines"]:
+            k = f"{label}_{e}_us"
+            lines.append(f"| closed chain, {what} ({r[label + '_joints']} joints, {r[label + '_rows']} rows), {e}, "
+                         f"close + inverse dynamics (µs/sample) | {r[k]:.4g} | {rng(k)} |")
+    lines.append(f"| closed chain, structure and assembly of {r['big_joints']} joints, {r['big_loops']} loops (s; "
+                 f"residual {r['big_residual']:.1e}) | {r['big_structure_s']:.3g} | {rng('big_structure_s')} |")
+    return lines
+
+
+__all__ = ["closed_chain_costs", "format_rows"]
