@@ -332,6 +332,9 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                         "order: gated against the reference engine (I.Ca.Ro.: icaro.check.paper:forces)")
     p.add_argument("--gate", type=_number(0, strict=True), default=None, metavar="TOL",
                    help="relative tolerance of the agreement (eq. 48), round trips and model (default 1e-9)")
+    p.add_argument("--max-condition", type=_number(1, strict=False), default=None, metavar="K",
+                   help="condition number of the closure past which a sample counts as near a singularity and is "
+                        "refused (default 1e8)")
     p.add_argument("--native-duration", type=_number(0, strict=False), default=None, metavar="S",
                    help="span of the engines' native forward paths from the start (default 0.5; 0 skips them)")
     p.add_argument("--perturb-engine", type=_perturbation, default=None, metavar="ENGINE:LINK:FACTOR",

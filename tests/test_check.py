@@ -225,3 +225,15 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, monkeypatch, args, ma
     err = capsys.readouterr().err.strip()
     assert match in err and "\n" not in err and "Traceback" not in err
     assert not out.exists()
+
+
+def test_a_sample_near_a_singularity_is_refused(tmp_path, capsys):
+    """five_bar_6d's condition number is about 20 at home and 22 along the default motion: a bound
+    of 20.5 is passed on the way, and the sample is named with its time and the number."""
+    rc = main(["check", str(ROBOTS / "five_bar_6d.urdf"), "--samples", "41", "--native-duration", "0",
+               "--max-condition", "20.5", "--no-reports", "--out", str(tmp_path / "out")])
+    assert rc == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert "near a singularity (condition number" in err and "> 20.5); try a smaller amplitude" in err
+    assert err.startswith("icaro: error: sample ") and "(t = " in err
+    assert not (tmp_path / "out").exists()

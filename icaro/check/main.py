@@ -14,6 +14,7 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
     """Run ``icaro check`` with the parsed ``args`` (see ``icaro check --help``)."""
     from .._output import check_output_directory, output_directory
     from ..multibody import ENGINES
+    from ..multibody.closed_chain import SINGULAR_CONDITION
     from ..multibody.description import load_description
     from ..multibody.mechanism import build_mechanism
     from ..validation.engines import parse_engine_list
@@ -62,6 +63,7 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
     result = run_check(mechanism, motion, engines=names, tolerance=DEFAULT_TOLERANCE if args.gate is None else args.gate,
                        model=args.model, perturb=args.perturb_engine,
                        native_duration=NATIVE_DURATION if args.native_duration is None else args.native_duration,
+                       max_condition=SINGULAR_CONDITION if args.max_condition is None else args.max_condition,
                        progress=progress)
     with output_directory(args.out, command="check") as folder:
         write_summary(result, folder / "summary.json")

@@ -233,15 +233,18 @@ def _native_forward(module, tree, mechanism: Mechanism, motion: Motion, closed: 
 
 
 def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description: RobotDescription | None = None,
-               native_duration: float = NATIVE_DURATION, check_joint_limits: bool = False) -> EngineResult:
+               native_duration: float = NATIVE_DURATION, check_joint_limits: bool = False,
+               max_condition: float = cc.SINGULAR_CONDITION) -> EngineResult:
     """One engine along ``motion`` (module docstring, steps 1-6). ``description``: the robot this
-    engine models (default the mechanism's; :func:`perturbed` for the test aid)."""
+    engine models (default the mechanism's; :func:`perturbed` for the test aid); ``max_condition``:
+    a sample whose closure's condition number exceeds it is refused (ClosureError naming it)."""
     module = importlib.import_module(f"icaro.multibody.{engine}.mechanism")
     tree = tree_model(description or mechanism.description, engine)
     s = mechanism.structure
     notes = []
     t0 = time.perf_counter()
-    closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t)
+    closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t,
+                             singular_condition=max_condition)
     inverse = cc.inverse_dynamics(tree, s, closed)
     seconds = time.perf_counter() - t0
     if check_joint_limits:
@@ -290,6 +293,7 @@ def load_model(spec: str) -> ModelFunction:
 def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | None = None,
               tolerance: float = DEFAULT_TOLERANCE, model: str | None = None,
               perturb: tuple[str, str, float] | None = None, native_duration: float = NATIVE_DURATION,
+              max_condition: float = cc.SINGULAR_CONDITION,
               progress: Callable[[str], None] | None = None) -> CheckResult:
     """Run ``motion`` in every engine and a ``--model`` and gate their agreement (module docstring).
 
@@ -297,6 +301,8 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
         engines: engine names (default all); ones that cannot run are skipped with a note.
         perturb: (engine, link, factor): that engine models the robot with the link's inertia
             scaled (a test aid: the gate must fail).
+        max_condition: the condition number past which a sample counts as near a singularity and is
+            refused (default :data:`~icaro.multibody.closed_chain.SINGULAR_CONDITION`).
 
     Raises:
         IcaroError: bad input (a model that is not importable, a perturbation naming an unknown
@@ -318,7 +324,8 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
             progress(f"{e}: {len(motion.t)} samples")
         try:
             results[e] = run_engine(e, mechanism, motion, description=descriptions[e],
-                                    native_duration=native_duration, check_joint_limits=e == reference)
+                                    native_duration=native_duration, check_joint_limits=e == reference,
+                                    max_condition=max_condition)
         except Exception as exc:  # the reference's errors are the run's; another engine's fail the gate
             if e == reference:
                 raise
