@@ -237,3 +237,9 @@ def test_a_sample_near_a_singularity_is_refused(tmp_path, capsys):
     assert "near a singularity (condition number" in err and "> 20.5); try a smaller amplitude" in err
     assert err.startswith("icaro: error: sample ") and "(t = " in err
     assert not (tmp_path / "out").exists()
+
+
+def test_named_idle_coordinates():
+    spins = tuple(f"arm{i}/elbow.{s}/r3" for i in (1, 2, 3) for s in ("a", "b"))
+    m = build_mechanism(load_description(ROBOTS / "delta.urdf"), idle=list(spins), engine=REFERENCE)
+    assert m.idle_names == spins and m.coordinate_names == m.motor_names + spins
