@@ -5,6 +5,8 @@ lists its joints out of depth-first order; and MuJoCo's own closed-loop paths.""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -49,7 +51,8 @@ FOUR_BAR_URDF = f"""<?xml version="1.0"?>
   <link name="crank">{_inertial(0.5, 0.01, 0.012, 0.015, f"{A / 2} 0 0")}</link>
   <link name="rocker">{_inertial(0.8, 0.02, 0.03, 0.035, f"{C / 2} 0.01 0")}</link>
   <link name="coupler">{_inertial(1.2, 0.05, 0.09, 0.1, f"{B / 2} 0 0.02")}</link>
-  <link name="coupler_end"><inertial><mass value="0.003"/><inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="coupler_end"><inertial><mass value="0.003"/>
+    <inertia ixx="1e-7" iyy="1e-7" izz="1e-7" ixy="0" ixz="0" iyz="0"/></inertial></link>
   <link name="rocker_end"/>
   {_joint("crank_joint", "ground", "crank", "0 0 0")}
   {_joint("rocker_joint", "ground", "rocker", f"{D} 0 0")}
@@ -111,7 +114,7 @@ class PinocchioTree:
         return out
 
     def _fid(self, name):
-        return self.model.getFrameId(name)
+        return self.model.getFrameId(name, pin.BODY)
 
     def closure(self, q):
         pin.computeJointJacobians(self.model, self.data, self._q(q))
@@ -302,11 +305,38 @@ def test_a_wrong_gravity_or_joint_map_would_be_caught(four_bar):
 
 # --- MuJoCo's own closed-loop paths ----------------------------------------------------------------------
 
-def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_finding(icaro_robot, icaro_state):
-    tree = mechanism.load_tree(icaro_robot)
+def test_without_the_write_back_the_placeholder_would_show_against_pinocchio(icaro_robot, icaro_state, monkeypatch):
     q, v, a = icaro_state
+    ref = PinocchioTree(icaro_robot).inverse_dynamics(q, v, a)
+    monkeypatch.setattr(mechanism, "_write_back", lambda model, changed: None)
+    broken = mechanism.MujocoTree(icaro_robot)  # not the cached one
+    assert _rel(broken.inverse_dynamics(q, v, a), ref) > 1e-6
+
+
+def test_closed_chain_inverse_dynamics_with_this_tree_is_the_icaro_engines(params):
+    from icaro.multibody import icaro_robot
+    from icaro.multibody.mujoco import inverse_dynamics as icaro_engine
+    from icaro.validation.cases import load_cases
+
+    tr = load_cases(["harmonic"])[0].trajectory(params)
+    qa, qda, qdda = tr.qa[::40], tr.qda[::40], tr.qdda[::40]
+    tau = icaro_robot.inverse_dynamics("mujoco", params, qa, qda, qdda)
+    assert mechanism.load_tree(icaro_robot.description(params)) is icaro_robot.tree_and_structure(params, "mujoco")[0]
+    assert _rel(tau, icaro_engine(params, qa, qda, qdda)) < RELATIVE
+
+
+def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_finding(params, icaro_robot):
+    from icaro.multibody import icaro_robot as robot
+
+    qa, qda, qdda = (np.array(x)[None] for x in ((0.05, -0.03, 0.08), (0.3, -0.4, 0.2), (2.0, 1.0, -3.0)))
+    qa = qa + params.workspace_center + params.c
+    motion = robot.closed_motion("mujoco", params, qa, qda, qdda)
+    closed = robot.inverse_dynamics("mujoco", params, qa, qda, qdda)[0]
+    tree = mechanism.load_tree(icaro_robot)
+    q, v, a = motion.q[0], motion.v[0], motion.a[0]
     native = mechanism.native_inverse_dynamics(tree, q, v, a)
     assert native.shape == (icaro_robot.nv,) and np.all(np.isfinite(native))
+    assert _rel(native[icaro_robot.motor_indices], closed) > 0.3  # mj_inverse misses the closure's load
     with pytest.raises(InputError, match="q: expected 15"):
         mechanism.native_inverse_dynamics(tree, q[:3], v, a)
 
@@ -324,6 +354,29 @@ def test_native_forward_keeps_the_loops_closed_under_gravity(robots, name):
     assert worst < 1e-4  # m: soft but stiff constraints
 
 
+def test_native_forward_on_icaro_is_the_icaro_engines_simulation(params, icaro_robot):
+    """The same MuJoCo stepping, welds and inertia transfer: the same trajectory under the same forces."""
+    import icaro.multibody.mujoco as icaro_engine
+    from icaro.multibody import icaro_robot as robot
+
+    qa0, qda0 = params.workspace_center + params.c, np.array([0.2, -0.1, 0.3])
+    start = robot.closed_motion("mujoco", params, qa0[None], qda0[None], np.zeros((1, 3)))
+    motors = icaro_robot.motor_indices
+
+    def force(t):
+        return np.array([240.0, 230.0 + 40 * np.sin(20 * t), 250.0])
+
+    def tau(t):
+        out = np.zeros(icaro_robot.nv)
+        out[motors] = force(t)
+        return out
+
+    run = mechanism.native_forward(mechanism.load_tree(icaro_robot), start.q[0], start.v[0], tau, 1e-3, 0.05)
+    old = icaro_engine.simulate(params, qa0, qda0, lambda t, q, v: force(t), 1e-3, 0.05)
+    assert np.max(np.abs(run.q - old.q)) < 1e-12 and np.max(np.abs(run.v - old.v)) < 1e-10
+    assert np.max(np.abs(run.q[-1] - run.q[0])) > 1e-3
+
+
 def test_the_plant_gives_massless_welded_leaves_a_share_of_the_platform(icaro_robot):
     plant = mechanism.load_tree(icaro_robot).plant()
     masses = {n: plant.body_mass[mujoco.mj_name2id(plant, mujoco.mjtObj.mjOBJ_BODY, n)]
@@ -337,3 +390,34 @@ def test_a_urdf_mujoco_cannot_compile_is_a_description_error():
         'ixx="0.01" iyy="0.012" izz="0.015"', 'ixx="0.01" iyy="0.012" izz="0.5"')  # violates A + B >= C
     with pytest.raises(DescriptionError, match="MuJoCo cannot compile"):
         mechanism.load_tree(describe(bad, FOUR_BAR_SIDECAR))
+
+
+# --- the project's test robots (robots/): 3d and 6d closures, redundant rows, gram masses, idle spins ----
+
+ROBOTS = Path(__file__).resolve().parents[1] / "robots"
+
+
+@pytest.mark.parametrize("name", ["four_bar", "five_bar_3d", "five_bar_6d", "leg", "delta"])
+def test_every_primitive_agrees_with_pinocchio_on_the_test_robots(name):
+    from icaro.multibody.description import load_description
+    from icaro.multibody.mechanism import start_configuration
+
+    d = load_description(ROBOTS / f"{name}.urdf", gravity=(0.5, -1.0, -9.81))
+    tree, ref = mechanism.load_tree(d), PinocchioTree(d)
+    q = start_configuration(d)  # the middle of the limits: the assembled design pose
+    rng = np.random.default_rng(6)
+    v, a = rng.uniform(-1, 1, d.nv), rng.uniform(-3, 3, d.nv)
+    r, J = tree.closure(q)
+    r_ref, J_ref = ref.closure(q)
+    assert np.max(np.abs(r)) < 1e-12 and np.max(np.abs(r - r_ref)) < 1e-12
+    assert _rel(J, J_ref) < RELATIVE
+    assert _rel(tree.drift(q, v), ref.drift(q, v)) < RELATIVE
+    assert _rel(tree.inverse_dynamics(q, v, a), ref.inverse_dynamics(q, v, a)) < RELATIVE
+    assert _rel(tree.mass_matrix(q), ref.mass_matrix(q)) < RELATIVE
+    assert _rel(tree.bias(q, v), ref.bias(q, v)) < RELATIVE
+    q2 = q + rng.uniform(-0.5, 0.5, d.nv)
+    r, J = tree.closure(q2)
+    r_ref, J_ref = ref.closure(q2)
+    assert _rel(r, r_ref) < RELATIVE and _rel(J, J_ref) < RELATIVE
+    run = mechanism.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 5e-4, 0.02)
+    assert max(np.max(np.abs(tree.closure(x)[0][_position_rows(d)])) for x in run.q) < 1e-5  # m

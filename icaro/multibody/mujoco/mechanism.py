@@ -7,9 +7,10 @@ every URDF link a body of its own, ``fusestatic="false"``; the URDF's inertias u
 closure frame. Every quantity then comes from MuJoCo's own functions, in MuJoCo's dof order, and is
 mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
 
-- closure residual and J_c: the sites' poses (``mj_kinematics``: ``site_xpos``, ``site_xmat``) and
-  Jacobians (``mj_jacSite``, world frame, after ``mj_comPos``), in the rows of :mod:`.tree`:
-  :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]` (``mju_subQuat``), :math:`J_c = J_b - J_a`;
+- closure residual and J_c: the closure frames' poses (``mj_kinematics``: ``xpos``, ``xquat`` of
+  their bodies, where their sites sit) and the sites' Jacobians (``mj_jacSite``, world frame, after
+  ``mj_comPos``), in the rows of :mod:`.tree`: :math:`r = [p_b - p_a;\ R_a \log_3(R_a^\top R_b)]`
+  (``mju_subQuat``, ``mju_rotVecQuat``), :math:`J_c = J_b - J_a`;
 - drift :math:`\gamma = \dot J_c v`: ``mj_jacDot`` at the sites (after ``mj_comPos`` and
   ``mj_comVel``: skipped, it is silently wrong);
 - :math:`\tau = M a + b`: ``mj_rne`` with ``flg_acc=1`` (after ``mj_comPos``, ``mj_comVel``);
@@ -18,15 +19,17 @@ mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
   (a URDF has none; ``mj_rne`` would leave it out, ``mj_makeM`` would not).
 
 Massless moving bodies (:data:`PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
-subtree has a mass or a principal moment of inertia below mjMINVAL (1e-15): "mass and inertia of
-moving bodies must be larger than mjMINVAL" (a body with a massive child compiles; a massless
-leaf, or a point mass with zero inertia, does not). CAD leaf links and I.Ca.Ro.'s ``leg2_D``,
-``leg3_D`` are such bodies. The tree model gives every body with a mass or a principal moment
-below mjMINVAL a placeholder inertia for the compiler only, then writes the URDF's exact values back
-into the compiled ``MjModel`` (``body_mass``, ``body_inertia``, ``body_iquat``, and
+subtree has no mass, or a point mass with no inertia and no massive descendant: "mass and inertia
+of moving bodies must be larger than mjMINVAL" (1e-15; a massless body with a massive child
+compiles). CAD leaf links and I.Ca.Ro.'s ``leg2_D``, ``leg3_D`` are such bodies. The tree model
+compiles them with a placeholder inertia added, then writes the URDF's exact values back into the
+compiled ``MjModel`` (``body_mass``, ``body_ipos``, ``body_inertia``, ``body_iquat``, and
 ``body_subtreemass``, the one derived constant the smooth dynamics read; ``mj_setConst`` would
-also recompute the constraint solver's weights and warn about the singular M): MuJoCo's runtime functions compute with the URDF's exact
-inertias (a massless leaf gives M a zero row, as in Pinocchio). Gram masses compile as they are.
+also recompute the constraint solver's weights and warn about the singular M). MuJoCo's runtime
+functions then compute with the URDF's exact inertias (a massless leaf gives M a zero row, as in
+Pinocchio): nothing of the placeholder remains. Kept instead, it would show: measured on I.Ca.Ro.
+along the harmonic case, the closed-chain τ moves by 4.5e-5 relative per 1e-3 kg (linearly; 4.5e-11
+at 1e-9 kg). Gram masses compile as they are.
 
 MuJoCo's own closed-loop paths (:func:`native_forward`, :func:`native_inverse_dynamics`) run on a
 second model, the *plant*: the same tree with MuJoCo's equality constraints between the sites
@@ -53,7 +56,7 @@ from ..description import RobotDescription
 from ..tree import EngineFacts, GeneralisedForce, NativeRun
 from .closure import Workspace
 from .model import (SITE_PREFIX, add_closure_constraints, inertia_of, move_inertia_across_welds, set_inertia,
-                    tree_spec)
+                    subtree_mass, tree_spec)
 
 MINVAL = 1e-15
 """MuJoCo's mjMINVAL: the smallest mass and principal moment of inertia of a moving body it compiles."""
@@ -73,7 +76,8 @@ FACTS = EngineFacts(
                     "in this plant only."),
     native_inverse=("mj_inverse with the equality constraints on, at the exact closed-chain state: its soft "
                     "constraints carry (almost) no force when the motion already satisfies them, so qfrc_inverse "
-                    "is the tree's own M a + b, not the closed chain's actuator forces."),
+                    "is the tree's own M a + b, not the closed chain's actuator forces (on I.Ca.Ro. at the start of "
+                    "the harmonic case: 104 N per slider instead of 239 N, 0.56 relative)."),
     native_forward_gated=(False, "MuJoCo's equality constraints are soft (a stiff spring-damper with a "
                                  "0.5 ms time constant): the loops open by micrometres, so its trajectory is "
                                  "reported, not gated."),
@@ -81,15 +85,17 @@ FACTS = EngineFacts(
 
 
 def _placeholder_inertias(spec: mujoco.MjSpec) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
-    """Give every moving body below :data:`MINVAL` (mass or a principal moment) :data:`PLACEHOLDER` on top
-    of what it has; return (name, mass kg, com m, inertia about the com kg m^2, body frame) of each
-    as the URDF gives it."""
+    """Give every moving body MuJoCo would refuse :data:`PLACEHOLDER` on top of what it has: the
+    mass of its subtree below :data:`MINVAL`, or no massive descendant and a principal moment below
+    it. Returns (name, mass kg, com m, inertia about the com kg m^2, body frame) of each as the
+    URDF gives it."""
     changed = []
     for body in spec.bodies[1:]:  # [0] is the world; bodies without a joint are not checked
         if not body.joints:
             continue
         mass, com, inertia = inertia_of(body)
-        if mass >= MINVAL and np.linalg.eigvalsh(inertia)[0] >= MINVAL:
+        subtree = subtree_mass(body)
+        if subtree >= MINVAL and (subtree > mass or np.linalg.eigvalsh(inertia)[0] >= MINVAL):
             continue
         changed.append((body.name, mass, com, inertia))
         set_inertia(body, mass + PLACEHOLDER[0], com, inertia + PLACEHOLDER[1] * np.eye(3))
@@ -160,13 +166,22 @@ class MujocoTree:
         self.closure_sites = tuple((mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_a),
                                     mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_b))
                                    for c in description.closures)
-        self._ws = Workspace(self)  # site Jacobians and jacDot, 6 rows per closure
-        self._ws.data = self.data
+        self._ws = Workspace(self, model, self.data)  # site Jacobians and jacDot, 6 rows per closure
         self._rows = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
                                     + [np.zeros(0, dtype=int)])
         self._all_rows = len(self._rows) == 6 * len(description.closures)
-        self._quat = np.empty((2, 4))
-        self._log = np.empty(3)
+        d = self.data
+        self._qpos, self._qvel, self._qacc, self._xpos = d.qpos, d.qvel, d.qacc, d.xpos  # views, bound once
+        body = mujoco.mjtObj.mjOBJ_BODY
+        self._frame_a = np.array([mujoco.mj_name2id(model, body, c.frame_a) for c in description.closures], dtype=int)
+        self._frame_b = np.array([mujoco.mj_name2id(model, body, c.frame_b) for c in description.closures], dtype=int)
+        self._r = np.zeros((len(description.closures), 6))
+        self._log = np.zeros((len(description.closures), 3))
+        self._position_args = [(self._r[k, :3], d.xpos[b], d.xpos[a])
+                               for k, (a, b) in enumerate(zip(self._frame_a, self._frame_b))]
+        self._rotation_args = [(self._r[k, 3:], self._log[k], d.xquat[a], d.xquat[b])
+                               for k, (a, b, c) in enumerate(zip(self._frame_a, self._frame_b, description.closures))
+                               if c.kind == "6d"]
         self._out = np.empty(model.nv)
         self._M = np.empty((model.nv, model.nv))
         self._bodies: dict[tuple[str, ...], np.ndarray] = {}
@@ -174,23 +189,23 @@ class MujocoTree:
 
     # --- state in MuJoCo's order -------------------------------------------------------------
     def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None) -> None:
-        d = self.data
         if self._ordered:
-            d.qpos[:] = q
+            self._qpos[:] = q
             if v is not None:
-                d.qvel[:] = v
+                self._qvel[:] = v
             if a is not None:
-                d.qacc[:] = a
+                self._qacc[:] = a
         else:
-            d.qpos[self.dof] = q
+            self._qpos[self.dof] = q
             if v is not None:
-                d.qvel[self.dof] = v
+                self._qvel[self.dof] = v
             if a is not None:
-                d.qacc[self.dof] = a
-        mujoco.mj_kinematics(self.model, d)
-        mujoco.mj_comPos(self.model, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
+                self._qacc[self.dof] = a
+        m, d = self.model, self.data
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
         if v is not None:
-            mujoco.mj_comVel(self.model, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need
+            mujoco.mj_comVel(m, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need
 
     def _vector(self, x: np.ndarray) -> np.ndarray:
         return x.copy() if self._ordered else x[self.dof]
@@ -201,19 +216,17 @@ class MujocoTree:
 
     # --- the TreeModel ----------------------------------------------------------------------
     def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's sites."""
+        """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's poses of
+        the closure frames (bodies, their sites at the origin) and ``mj_jacSite``."""
         self._set(q)
-        d, quat, log = self.data, self._quat, self._log
-        r = np.empty((len(self.closure_sites), 6))
-        for k, (a, b) in enumerate(self.closure_sites):
-            r[k, :3] = d.site_xpos[b] - d.site_xpos[a]
-            mujoco.mju_mat2Quat(quat[0], d.site_xmat[a])
-            mujoco.mju_mat2Quat(quat[1], d.site_xmat[b])
-            mujoco.mju_subQuat(log, quat[1], quat[0])  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b) in frame a
-            r[k, 3:] = d.site_xmat[a].reshape(3, 3) @ log
-        r = r.reshape(-1)
+        for gap, pb, pa in self._position_args:  # views into r and d.xpos, made once
+            mujoco.mju_sub3(gap, pb, pa)  # p_b - p_a, world frame
+        for rot, log, qa, qb in self._rotation_args:  # views into r and d.xquat
+            mujoco.mju_subQuat(log, qb, qa)  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b), in frame a
+            mujoco.mju_rotVecQuat(rot, log, qa)  # R_a log3(R_a^T R_b), world frame
         J = self._ws.closure_jacobian()
-        return (r if self._all_rows else r[self._rows]), self._rows_of(J)
+        flat = self._r.reshape(-1)
+        return (flat.copy() if self._all_rows else flat[self._rows]), self._rows_of(J)
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,) at (q, v): ``mj_jacDot`` at the closure sites."""
@@ -243,7 +256,7 @@ class MujocoTree:
     def potential_energy(self, q: np.ndarray) -> float:
         """U(q) = -Σ m_i gᵀ c_i, J: ``mj_energyPos``."""
         d = self.data
-        d.qpos[self.dof] = q
+        self._qpos[self.dof] = q
         mujoco.mj_kinematics(self.model, d)
         mujoco.mj_energyPos(self.model, d)
         return float(d.energy[0])
@@ -255,10 +268,9 @@ class MujocoTree:
         if ids is None:
             ids = np.array([self._body(f) for f in key], dtype=int)
             self._bodies[key] = ids
-        d = self.data
-        d.qpos[self.dof] = q
-        mujoco.mj_kinematics(self.model, d)
-        return d.xpos[ids].copy()
+        self._qpos[self.dof] = q
+        mujoco.mj_kinematics(self.model, self.data)
+        return self._xpos[ids]
 
     def _body(self, name: str) -> int:
         k = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)

@@ -39,6 +39,11 @@ internal weld wrenches split: of the platform's mass m_p, inertia I_p (about its
 .. math:: c' = R\,c_p + t, \qquad I' = R\,I_p\,R^\top, \qquad (R, t) = {}^{D_i}T_{1} = ({}^{1}T_{D_i})^{-1}
 
 and the leaf's own inertia (zero here) added by the parallel-axis theorem.
+
+:func:`move_inertia_across_welds` does the same for any robot (:mod:`.mechanism`'s plant): each
+moving body too light for MuJoCo that a weld joins to a massive rigid body takes its share.
+:func:`tree_spec` (the URDF's tree) and :func:`add_closure_constraints` (weld or connect between
+sites) are the steps every MuJoCo model here is built from.
 """
 
 from __future__ import annotations
@@ -209,8 +214,8 @@ def _pose_in_root(body: mujoco._specs.MjsBody, root: mujoco._specs.MjsBody) -> t
     return R, t
 
 
-def _subtree_mass(body: mujoco._specs.MjsBody) -> float:
-    return inertia_of(body)[0] + sum(_subtree_mass(child) for child in body.bodies)
+def subtree_mass(body: mujoco._specs.MjsBody) -> float:
+    return inertia_of(body)[0] + sum(subtree_mass(child) for child in body.bodies)
 
 
 def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str]] | list[tuple[str, str, str]], *,
@@ -236,7 +241,7 @@ def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str
                 raise ParamsError(f"{source}: closure frame {closure[k]!r} is not a body of the URDF (fused?)")
         for x_frame, y_frame in (frames, frames[::-1]):
             X, Y = _moving_root(x_frame), _moving_root(y_frame)
-            if (not X.joints or not Y.joints or _subtree_mass(X) > minimum
+            if (not X.joints or not Y.joints or subtree_mass(X) > minimum
                     or sum(inertia_of(z)[0] for z in _rigid_members(Y)) <= minimum
                     or any(X.name == x.name for x, _, _ in receivers.get(Y.name, []))):
                 continue
@@ -301,7 +306,8 @@ def add_closure_constraints(spec: mujoco.MjSpec, closures: list[tuple[str, str, 
                 raise error(f"{source}: closure frame {name!r} is not a body of the URDF")
             if site_welds and spec.site(SITE_PREFIX + name) is None:
                 body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
-        eq = spec.add_equality(name=f"{a}={b}", type=mujoco.mjtEq.mjEQ_WELD if kind == "6d" else mujoco.mjtEq.mjEQ_CONNECT)
+        kind_of = mujoco.mjtEq.mjEQ_WELD if kind == "6d" else mujoco.mjtEq.mjEQ_CONNECT
+        eq = spec.add_equality(name=f"{a}={b}", type=kind_of)
         if site_welds:
             eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + a, SITE_PREFIX + b
         else:
