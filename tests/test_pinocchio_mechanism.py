@@ -18,7 +18,7 @@ import pinocchio as pin
 import pytest
 
 import icaro.multibody.pinocchio as pm
-from icaro.errors import ClosureError, DescriptionError
+from icaro.errors import ClosureError, DescriptionError, InputError
 from icaro.multibody.description import describe, load_description
 from icaro.multibody.pinocchio import mechanism as mm
 from icaro.multibody.tree import EngineFacts, NativeRun, TreeModel
@@ -426,8 +426,10 @@ def test_native_forward_holds_the_fourbar_closed_and_keeps_energy(fourbar):
 
 def test_native_forward_refuses_a_wrong_force(fourbar):
     q0, v0 = _fourbar_state(fourbar)
-    with pytest.raises(ClosureError, match="step 0: expected 3 generalised forces"):
+    with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): expected 3 finite generalised forces, got 2"):
         mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
+    with pytest.raises(InputError, match=r"step 1 \(t = 0.002 s\).* not all finite"):
+        mm.native_forward(fourbar, q0, v0, lambda t: np.array([0.0, np.nan if t > 1.5e-3 else 0.0, 0.0]), 1e-3, 0.01)
 
 
 # --- with the shared closed-chain algebra ----------------------------------------------------------
@@ -529,3 +531,19 @@ def test_every_test_robot_native_acceleration_is_the_kkt_one(robot):
         ref = _kkt_acceleration(tree, q, v, tau)
         err = np.max(np.abs(mm.native_acceleration(tree, q, v, tau) - ref)) / np.max(np.abs(ref))
         assert err < 100 * np.finfo(float).eps * cond
+
+
+def test_closed_chain_regressor_gives_the_motor_forces(params):
+    """Nᵀ Y π = τ_c: the tree's regressor through the closure's null basis gives I.Ca.Ro.'s motor
+    forces (what identification builds on)."""
+    from icaro.multibody import closed_chain as cc, icaro_robot
+
+    qa, qd, qdd = random_states(params, 5, seed=9, accel=4.0)
+    tree, s = icaro_robot.tree_and_structure(params, "pinocchio")
+    motion = icaro_robot.closed_motion("pinocchio", params, qa, qd, qdd)
+    tau = icaro_robot.inverse_dynamics("pinocchio", params, qa, qd, qdd)
+    pi = tree.dynamic_parameters()
+    for k in range(len(qa)):
+        N = cc.null_basis(motion.jacobian[k], s)
+        Y = mm.joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k])
+        np.testing.assert_allclose(N.T @ Y @ pi, tau[k], atol=1e-10 * np.max(np.abs(tau)))
