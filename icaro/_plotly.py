@@ -91,3 +91,53 @@ def lines_html(x: np.ndarray, series: Mapping[str, np.ndarray], *, title: str, x
                         "exponentformat": "power" if log_y else "none"},
               "shapes": shapes, "annotations": notes}
     return plot_div(data, layout, height_px=height_px)
+
+
+def stacked_html(x: np.ndarray, rows: Sequence[Mapping[str, np.ndarray]], *, title: str, xlabel: str,
+                 ylabels: Sequence[str], log_y: bool | Sequence[bool] = False,
+                 hlines: Sequence[tuple[float, str]] = (), dash: Mapping[str, str] | None = None,
+                 color: Mapping[str, str] | None = None, height_px: int | None = None,
+                 columns: int = 1) -> str:
+    """Subplots stacked on a shared x axis (one per motor, say), ``columns`` side by side.
+
+    ``rows[k]`` maps series names to y (same length as ``x``) for subplot k (filled row by row);
+    a name keeps its colour in every subplot and one legend entry toggles it everywhere.
+    ``ylabels[k]`` carries the unit; ``log_y`` per subplot or for all; ``hlines`` (y, label) in every
+    subplot (a gate, a limit).
+    """
+    n = len(rows)
+    nrow = -(-n // columns)
+    logs = [log_y] * n if isinstance(log_y, bool) else list(log_y)
+    names: list[str] = []
+    for r in rows:
+        names += [k for k in r if k not in names]
+    colours = {nm: (color or {}).get(nm, PALETTE[k % len(PALETTE)]) for k, nm in enumerate(names)}
+    data, layout, shapes = [], {}, []
+    gap = 0.06 if nrow > 1 else 0.0
+    hgap = 0.08 if columns > 1 else 0.0
+    h = (1.0 - gap * (nrow - 1)) / nrow
+    w = (1.0 - hgap * (columns - 1)) / columns
+    seen: set[str] = set()
+    for k, series in enumerate(rows):
+        r, c = divmod(k, columns)
+        ax = "" if k == 0 else str(k + 1)
+        top = 1.0 - r * (h + gap)
+        layout[f"yaxis{ax}"] = {"domain": [top - h, top], "title": {"text": ylabels[k], "font": {"size": 12}},
+                                "type": "log" if logs[k] else "linear", "anchor": f"x{ax}",
+                                "exponentformat": "power" if logs[k] else "none"}
+        layout[f"xaxis{ax}"] = {"domain": [c * (w + hgap), c * (w + hgap) + w], "anchor": f"y{ax}",
+                                **({} if k == 0 else {"matches": "x"}),
+                                "showticklabels": r == nrow - 1 or k + columns >= n,
+                                **({"title": {"text": xlabel}} if (r == nrow - 1 or k + columns >= n) else {})}
+        for tr in line_traces(x, series, dash=dash, color=colours, xaxis=f"x{ax}", yaxis=f"y{ax}",
+                              legendgroup={nm: nm for nm in series}):
+            tr["showlegend"] = tr["name"] not in seen
+            seen.add(tr["name"])
+            data.append(tr)
+        for y, label in hlines:
+            shapes.append({"type": "line", "xref": f"x{ax} domain", "yref": f"y{ax}", "x0": 0, "x1": 1,
+                           "y0": y, "y1": y, "line": {"dash": "dot", "color": "#c00", "width": 1}})
+    layout.update({"title": {"text": title, "font": {"size": 14}}, "shapes": shapes,
+                   "legend": {"orientation": "h", "y": 1.0, "yanchor": "bottom", "x": 0, "font": {"size": 12}},
+                   "margin": {"l": 70, "r": 20, "t": 80, "b": 45}})
+    return plot_div(data, layout, height_px=height_px or 170 * nrow + 120)

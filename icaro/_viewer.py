@@ -155,7 +155,7 @@ def robot_view_html(times: np.ndarray, points: Mapping[str, np.ndarray], segment
                                       "args": [[None], {"frame": {"duration": 0, "redraw": False},
                                                         "mode": "immediate", "transition": {"duration": 0}}]}]}],
         "sliders": [{"active": 0, "x": 0.18, "y": 0.0, "len": 0.8, "xanchor": "left", "yanchor": "top",
-                     "pad": {"t": 10}, "ticklen": 0, "font": {"color": "rgba(0,0,0,0)"}, "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12}},
+                     "pad": {"t": 10}, "ticklen": 0, "minorticklen": 0, "tickwidth": 0, "font": {"color": "rgba(0,0,0,0)"}, "currentvalue": {"prefix": "t = ", "suffix": " s", "font": {"size": 12}},
                      "steps": [{"label": f["name"], "method": "animate",
                                 "args": [[f["name"]], {"frame": {"duration": 0, "redraw": True},
                                                        "mode": "immediate", "transition": {"duration": 0}}]}

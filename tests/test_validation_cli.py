@@ -60,12 +60,17 @@ def test_validate_passes_and_writes_everything(small_run):
     assert sum(1 for line in proc.stderr.splitlines() if line.startswith("[")) == 2
     assert "fast_circle" in proc.stdout and "PASSED" in proc.stdout
     for name in ("summary.json", "report.html", "report.pdf", "fast_circle.csv", "line.csv",
-                 "fast_circle_eq51.csv", "figures/line_error.png", "figures/line_sketch.png"):
+                 "fast_circle_eq51.csv", "figures/line_error.png", "figures/line_robot.png",
+                 "figures/line_motion.png", "figures/line_engines.png"):
         assert (out / name).is_file(), name
     assert (out / "report.pdf").read_bytes()[:5] == b"%PDF-"
     html = (out / "report.html").read_text()
-    assert "data:image/png;base64," in html
-    assert not re.search(r"""(src|href)=['"]https?:""", html)  # self-contained
+    assert "Plotly.newPlot" in html and html.count("class='robot-view'") == 2  # one 3D view a case
+    # self-contained: no tag outside the inline scripts loads anything (plotly.js itself is inline;
+    # tests/test_reports_browser.py checks in a browser that nothing is fetched)
+    markup = re.sub(r"<script[^>]*>.*?</script>", "", html, flags=re.S)
+    assert not re.search(r"""(src|href)=['"]?(https?:|//)""", markup)
+    assert "<script src" not in html
     assert "the paper's finding" in html and "gravity prevails" not in html  # only the two cases run
     # No temporary folder left beside the output.
     assert [p.name for p in out.parent.iterdir()] == ["out"]

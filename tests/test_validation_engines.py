@@ -14,7 +14,8 @@ from icaro.cli import main
 from icaro.validation import forward
 from icaro.validation.cases import load_cases
 from icaro.validation.engines import AGREEMENT_TOLERANCE, resolve_engines
-from icaro.validation.engines_report import agreement_matrix, engines_html, engines_pages, native_findings
+from icaro._document import Document, Heading, Table, render_html
+from icaro.validation.engines_report import agreement_matrix, engines_blocks, native_findings
 
 ENGINES = multibody.available_engines()
 
@@ -75,10 +76,11 @@ def test_reports_engines_section(line_run):
     for name, sentence in zip(natives, found):
         worst = max(s["cases"]["line"]["engines"][name]["native_max_error"])
         assert sentence.startswith(name) and f"{100 * worst:.1f} %" in sentence
-    page = engines_html(s)
+    blocks = engines_blocks(s)
+    page = render_html(Document("engines", blocks=blocks))
     for text in ("Pairwise agreement", "Forward dynamics", "time per sample", *ENGINES):
         assert text in page
-    assert len(engines_pages(s)) == 2
+    assert sum(isinstance(b, Heading) for b in blocks) == 5 and sum(isinstance(b, Table) for b in blocks) == 3
 
 
 def test_engines_option(tmp_path, capsys):
@@ -156,7 +158,7 @@ def test_reports_carry_the_engines_section(tmp_path):
     out = tmp_path / "r"
     assert main(["validate", "line", "--samples", "100", "--no-forward", "--out", str(out)]) == 0
     page = (out / "report.html").read_text()
-    assert "<h2 id='engines'>Multibody engines</h2>" in page and "Pairwise agreement" in page
+    assert "<h2 id='engines'>2 Multibody engines</h2>" in page and "Pairwise agreement" in page
     natives = [n for n in ENGINES if n != "pinocchio"]  # Pinocchio has none (test_engines.py)
     assert (out / "figures" / "line_native.png").exists() == bool(natives)
     assert ("native closed-chain inverse dynamics" in page) == bool(natives)

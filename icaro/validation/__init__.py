@@ -14,8 +14,9 @@ Modules, imports pointing one way (run -> report -> figures -> results -> metric
 - :mod:`.forward`: the forward-dynamics cross-validation (each model's forces drive the other's
   simulation).
 - :mod:`.run`: run one case or a list of them; write the outputs atomically.
-- :mod:`.figures`: the per-case figures (like the paper's Figs 8-13), the native-API figure and the
-  3D sketch.
+- :mod:`.figures`: the per-case figures (like the paper's Figs 8-13), the sliders' motion, each
+  engine over time, the native-API figure and the robot from the engine's frames (PDF, PNG);
+  :mod:`.interactive` their interactive counterparts and the 3D robot view (HTML).
 - :mod:`.report`: report.html (self-contained) and report.pdf; :mod:`.engines_report` their
   engines section.
 - :mod:`.bench`: the benchmark behind ``icaro bench``.

@@ -6,19 +6,15 @@
 - the forward-dynamics cross-validation table (:mod:`.forward`);
 - each engine's time per sample of inverse dynamics along every case.
 
-:func:`engines_html` gives the HTML section, :func:`engines_pages` the PDF pages (text pages of
-:mod:`icaro._report`).
+:func:`engines_blocks` gives the section as :mod:`icaro._document` blocks (the same in the HTML
+and the PDF).
 """
 
 from __future__ import annotations
 
-import html
 import math
 from typing import Any
 
-from matplotlib.figure import Figure
-
-from .._report import html_table, text_page, text_table
 from .engines import AGREEMENT_TOLERANCE
 from .findings import fmt_num
 
@@ -87,8 +83,9 @@ def native_findings(summary: dict[str, Any]) -> list[str]:
     return out
 
 
-FORWARD_HEADER = ("case", "engine", "gated", "paper->engine dev [um]", "closure residual",
-                  "energy bal. (rel)", "engine->paper dev [um]", "energy bal. (rel)", "result")
+FORWARD_HEADER = ("case", "engine", "gated", "paper->engine max deviation [um]", "closure residual (m, rad)",
+                  "energy balance (relative)", "engine->paper max deviation [um]", "energy balance (relative)",
+                  "result")
 
 
 def forward_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
@@ -117,7 +114,7 @@ def timing_rows(summary: dict[str, Any]) -> tuple[list[str], list[tuple[str, ...
     for case, c in summary["cases"].items():
         rows.append((case, str(c["samples"])) + tuple(
             fmt_num(c["engines"][n]["us_per_sample"]) if n in c.get("engines", {}) else "-" for n in names))
-    return ["case", "samples"] + [f"{n} [us/sample]" for n in names], rows
+    return ["case", "samples"] + [f"{n} (µs/sample)" for n in names], rows
 
 
 def _fmt_cell(x: float | None) -> str:
@@ -146,54 +143,42 @@ def forward_note(summary: dict[str, Any]) -> str:
                                   + ": reported, not gated." if ungated else ""))
 
 
-def engines_html(summary: dict[str, Any]) -> str:
-    """The engines section of report.html (markup)."""
-    e = html.escape
+def engines_blocks(summary: dict[str, Any], native: Any = None) -> list[Any]:
+    """The engines section of both reports, as :mod:`icaro._document` blocks: the agreement
+    matrix, the native APIs' findings (and ``native``, a :class:`~icaro._document.Plot` of them),
+    the forward-dynamics table, the time per sample."""
+    from .._document import Heading, Para, Table, esc, typeset
+
     labels, m = agreement_matrix(summary)
-    out = ["<h2 id='engines'>Multibody engines</h2>",
-           f"<p>Engines run: {e(', '.join(_engines(summary)))}; the reference of the 1 % gate and of the "
-           f"tau_multibody columns: {e(str(summary.get('reference_engine', '')))}. Each solves the closed chain with its "
-           "own kinematics and dynamics from the same URDF and closure sidecar.</p>",
-           "<h3>Pairwise agreement (eq. 48, worst over the cases)</h3>",
-           "<table><tr><th></th>" + "".join(f"<th>{e(x)}</th>" for x in labels) + "</tr>"]
-    for lab, row in zip(labels, m):
-        out.append(f"<tr><th>{e(lab)}</th>" + "".join(f"<td>{_fmt_cell(x)}</td>" for x in row) + "</tr>")
     worst = max((x if math.isfinite(x) else math.inf for row in m for x in row if x is not None), default=None)
     held = "" if worst is None else (
-        f" Worst entry {worst:.2g}: {'within' if worst < AGREEMENT_TOLERANCE else 'BEYOND'} the "
+        f" Worst entry {worst:.2g}: {'within' if worst < AGREEMENT_TOLERANCE else '<b>beyond</b>'} the "
         f"{AGREEMENT_TOLERANCE:g} the tests hold every pair to.")
-    out.append("</table><p><small>Paper model column: the cases on which both models carry the same "
-               f"parameters.{held}</small></p>")
+    out: list[Any] = [
+        Heading("Multibody engines", 1, anchor="engines"),
+        Para(f"Engines run: {esc(', '.join(_engines(summary)))}; the reference of the 1 % gate and of the "
+             f"τ<sub>r</sub> columns: {esc(str(summary.get('reference_engine', '')))}. Each solves the closed chain "
+             "with its own kinematics and dynamics from the same URDF and closure sidecar."),
+        Heading("Pairwise agreement", 2),
+        Table([""] + [esc(x) for x in labels], [[f"<b>{esc(lab)}</b>"] + [_fmt_cell(x) for x in row]
+                                                 for lab, row in zip(labels, m)],
+              caption="Worst eq. 48 over the cases (dimensionless) of the column's model against the row's; the "
+                      f"paper model column: the cases on which both models carry the same parameters.{held}"),
+        Heading("The engines' native closed-chain APIs (a finding, not gated)", 2),
+    ]
     found = native_findings(summary)
-    out.append("<h3>The engines' native closed-chain APIs (a finding, not gated)</h3>")
-    if found:
-        out.append("<ul>" + "".join(f"<li>{e(s)}</li>" for s in found) + "</ul>")
-    else:
-        out.append("<p>No engine with a native closed-chain API ran.</p>")
-    out.append("<h3>Forward dynamics, cross-validated</h3>")
-    out.append(f"<p>{e(forward_note(summary))}</p>")
+    out += [Para(typeset(x)) for x in found] or [Para("No engine with a native closed-chain API ran.")]
+    if native is not None:
+        out.append(native)
+    out += [Heading("Forward dynamics, cross-validated", 2), Para(typeset(forward_note(summary)))]
     rows = forward_rows(summary)
     if rows:
-        out.append(html_table(FORWARD_HEADER, rows, cell_class=lambda r, k: (
-            None if k != len(r) - 1 else "pass" if r[-1] == "pass" else "fail" if r[-1] == "FAIL" else "ungated")))
+        out.append(Table([typeset(h) for h in FORWARD_HEADER], [[esc(v) for v in r] for r in rows],
+                         cell_class=lambda r, k: None if k != len(rows[r]) - 1 else
+                         "pass" if rows[r][-1] == "pass" else "fail" if rows[r][-1] == "FAIL" else "ungated"))
     else:
-        out.append("<p>Not run (--no-forward).</p>")
+        out.append(Para("Not run (--no-forward)."))
     head, trows = timing_rows(summary)
-    out.append("<h3>Inverse dynamics, time per sample</h3>" + html_table(head, trows))
-    return "\n".join(out)
-
-
-def engines_pages(summary: dict[str, Any]) -> list[Figure]:
-    """The engines section of report.pdf: two text pages (tables as monospace text)."""
-    labels, m = agreement_matrix(summary)
-    matrix = text_table([""] + labels, [[lab] + [_fmt_cell(x) for x in row] for lab, row in zip(labels, m)])
-    head, trows = timing_rows(summary)
-    first = [
-        ("Pairwise agreement (eq. 48, worst over the cases; paper model: cases with identical parameters)", matrix),
-        ("Native closed-chain APIs (a finding, not gated)", native_findings(summary) or ["none ran"]),
-        ("Inverse dynamics, time per sample", text_table(head, trows)),
-    ]
-    rows = forward_rows(summary)
-    second = [("Forward dynamics, cross-validated", [forward_note(summary)]
-               + (text_table(FORWARD_HEADER, rows) if rows else ["not run (--no-forward)"]))]
-    return [text_page("Multibody engines", first), text_page("Multibody engines: forward dynamics", second)]
+    out += [Heading("Inverse dynamics, time per sample", 2),
+            Table([typeset(h) for h in head], [[esc(v) for v in r] for r in trows])]
+    return out

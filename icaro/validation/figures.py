@@ -1,4 +1,5 @@
-"""Figures of a validation case, from arrays (like the paper's Figs 8-13), plus a 3D sketch.
+"""Figures of a validation case, from arrays (like the paper's Figs 8-13), the sliders' motion,
+each engine over time, and the robot in 3D from the Pinocchio engine's frames.
 
 Each function returns a :class:`matplotlib.figure.Figure` built without pyplot (no global state,
 Agg-compatible); the caller saves and discards it. Forces are in N, time in s, errors in %.
@@ -19,11 +20,13 @@ if TYPE_CHECKING:  # pragma: no cover
 AXIS_COLORS = ("tab:blue", "tab:orange", "tab:green")
 PART_STYLE = {
     "total": dict(color="black", lw=1.8, label="τ total"),
-    "inertia": dict(color="tab:blue", lw=1.2, label="τ_M inertia"),
-    "coriolis": dict(color="tab:green", lw=1.2, label="τ_V Coriolis/centripetal"),
-    "gravity": dict(color="tab:red", lw=1.2, label="τ_G gravity"),
+    "inertia": dict(color="tab:blue", lw=1.2, label="τ$_M$ inertia"),
+    "coriolis": dict(color="tab:green", lw=1.2, label="τ$_V$ Coriolis/centripetal"),
+    "gravity": dict(color="tab:red", lw=1.2, label="τ$_G$ gravity"),
 }
-FIGSIZE = (10.0, 7.0)
+FIGSIZE = (8.0, 5.8)
+"""Inches: at the PDF's text width (174 mm) a figure keeps 0.85 of its size, its legends about 7 pt."""
+LEGEND_PT = 8.5
 _SUB = ("₁", "₂", "₃")
 
 
@@ -34,6 +37,16 @@ def _finish(fig: Figure, title: str, *, right: float = 0.98, wspace: float = 0.2
     return fig
 
 
+def error_scale(pct: np.ndarray, gate: float | None) -> tuple[bool, float]:
+    """(log, floor): a log scale when the errors (%) span decades or sit far below the gate, and
+    the floor of its axis (a third of the smallest positive error, at least 1e-14 %)."""
+    positive = pct[np.isfinite(pct) & (pct > 0)]
+    floor = max(float(positive.min()) if positive.size else 1e-14, 1e-14) / 3
+    log = positive.size > 0 and (floor * 3 < 1e-3 * float(positive.max()) or
+                                 (gate is not None and float(positive.max()) < 1e-3 * 100 * gate))
+    return bool(log), floor
+
+
 def error_figure(t: np.ndarray, tau_ref: np.ndarray, tau_paper: np.ndarray, eps: np.ndarray, *,
                  gate: float | None, title: str) -> Figure:
     """Left: τ_r (multibody) and τ_m (paper's model) per motor. Right: eq. 48, ε_i(t) in %, with
@@ -41,16 +54,12 @@ def error_figure(t: np.ndarray, tau_ref: np.ndarray, tau_paper: np.ndarray, eps:
     fig = Figure(figsize=FIGSIZE)
     axes = fig.subplots(3, 2, sharex=True)
     pct = 100 * np.asarray(eps, dtype=float)
-    positive = pct[np.isfinite(pct) & (pct > 0)]
-    floor = max(float(positive.min()) if positive.size else 1e-14, 1e-14) / 3
-    # A log scale when the errors span decades (or sit far below the gate), linear otherwise.
-    log = positive.size > 0 and (floor * 3 < 1e-3 * float(positive.max()) or
-                                 (gate is not None and float(positive.max()) < 1e-3 * 100 * gate))
+    log, floor = error_scale(pct, gate)
     for i in range(3):
         a, b = axes[i, 0], axes[i, 1]
-        a.plot(t, tau_ref[:, i], color=AXIS_COLORS[i], lw=1.8, label="τ_r multibody")
-        a.plot(t, tau_paper[:, i], color="black", lw=1.0, ls="--", label="τ_m paper's model")
-        a.set_ylabel(f"motor {i + 1} force [N]")
+        a.plot(t, tau_ref[:, i], color=AXIS_COLORS[i], lw=1.8, label="τ$_r$ multibody")
+        a.plot(t, tau_paper[:, i], color="black", lw=1.0, ls="--", label="τ$_m$ paper's model")
+        a.set_ylabel(f"motor {i + 1} force (N)")
         a.grid(alpha=0.3)
         top = max(float(np.nanmax(pct[:, i])) if np.any(np.isfinite(pct[:, i])) else 1.0,
                   100 * gate if gate is not None else 0.0)
@@ -65,13 +74,13 @@ def error_figure(t: np.ndarray, tau_ref: np.ndarray, tau_paper: np.ndarray, eps:
             b.set_ylim(0, top * 1.15)
         if gate is not None:
             b.axhline(100 * gate, color="red", ls=":", lw=1.2, label=f"gate {100 * gate:g} %")
-        b.set_ylabel(f"ε{_SUB[i]} [%]")
+        b.set_ylabel(f"ε{_SUB[i]} (%)")
         b.grid(alpha=0.3)
         if i == 0:  # the same curves on every row: one legend, above the first
-            a.legend(fontsize=7, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2, frameon=False)
-            b.legend(fontsize=7, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2, frameon=False)
-    axes[2, 0].set_xlabel("time t [s]")
-    axes[2, 1].set_xlabel("time t [s]")
+            a.legend(fontsize=LEGEND_PT, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2, frameon=False)
+            b.legend(fontsize=LEGEND_PT, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2, frameon=False)
+    axes[2, 0].set_xlabel("time t (s)")
+    axes[2, 1].set_xlabel("time t (s)")
     return _finish(fig, title)
 
 
@@ -90,10 +99,10 @@ def contributions_figure(t: np.ndarray, total: np.ndarray, inertia: np.ndarray, 
             for s in (1, -1):
                 ax.axhline(s * max_force, color="grey", ls="--", lw=1.0,
                            label=f"motor limit ±{max_force:g} N" if s == 1 else None)
-        ax.set_ylabel(f"motor {i + 1} force [N]")
+        ax.set_ylabel(f"motor {i + 1} force (N)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
-    axes[-1].set_xlabel("time t [s]")
+        ax.legend(fontsize=LEGEND_PT, loc="center left", bbox_to_anchor=(1.0, 0.5))
+    axes[-1].set_xlabel("time t (s)")
     return _finish(fig, title, right=0.76)
 
 
@@ -104,76 +113,29 @@ def diagonal_mass_figure(t: np.ndarray, tau_M: np.ndarray, tau_M_diag: np.ndarra
     axes = fig.subplots(3, 2, sharex=True)
     for i in range(3):
         a, b = axes[i, 0], axes[i, 1]
-        a.plot(t, tau_M[:, i], color=AXIS_COLORS[i], lw=1.6, label="τ_M = M q̈_a")
-        a.plot(t, tau_M_diag[:, i], color="black", lw=1.0, ls="--", label="τ_M' = M' q̈_a")
-        a.set_ylabel(f"motor {i + 1} [N]")
+        a.plot(t, tau_M[:, i], color=AXIS_COLORS[i], lw=1.6, label="τ$_M$ = M q̈$_a$")
+        a.plot(t, tau_M_diag[:, i], color="black", lw=1.0, ls="--", label="τ$_{M'}$ = M' q̈$_a$")
+        a.set_ylabel(f"motor {i + 1} (N)")
         a.grid(alpha=0.3)
         if i == 0:
-            a.legend(fontsize=7, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2, frameon=False)
+            a.legend(fontsize=LEGEND_PT, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=2, frameon=False)
         b.plot(t, 100 * eps51[:, i], color=AXIS_COLORS[i], lw=1.2, label=f"ε'{_SUB[i]} (eq. 51)")
-        b.set_ylabel(f"ε'{_SUB[i]} [%]")
+        b.set_ylabel(f"ε'{_SUB[i]} (%)")
         b.grid(alpha=0.3)
-    axes[2, 0].set_xlabel("time t [s]")
-    axes[2, 1].set_xlabel("time t [s]")
+    axes[2, 0].set_xlabel("time t (s)")
+    axes[2, 1].set_xlabel("time t (s)")
     return _finish(fig, title)
 
 
-def robot_sketch(params: "Params", qa: np.ndarray, *, t: np.ndarray | None = None, title: str,
-                 instants: int = 3) -> Figure:
-    """A 3D sketch of the robot at a few instants along the motion, with the platform's path and
-    the workspace cube, in {0} (m). Uses :func:`icaro.paper.kinematics.joint_origins`."""
-    from ..paper import kinematics
-
-    qa = np.asarray(qa, dtype=float)
-    p_path = kinematics.platform_position(params, qa)
-    # Fractions of the run that do not fall on whole turns of the periodic cases.
-    idx = np.unique((np.linspace(0.0, 0.8, instants) * (len(qa) - 1)).round().astype(int))
-    pts = kinematics.joint_origins(params, qa[idx])
-    fig = Figure(figsize=(7.5, 7.0))
-    ax = fig.add_subplot(projection="3d")
-    lo, hi = params.workspace_bounds
-    # Workspace cube (the 12 edges).
-    corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
-    for a in range(8):
-        for b in range(a + 1, 8):
-            if np.sum(corners[a] != corners[b]) == 1:
-                ax.plot(*corners[[a, b]].T, color="lightgrey", lw=0.8)
-    reach = float(np.max(np.concatenate([pts["S"].ravel(), hi]))) * 1.1
-    for i in range(3):  # the actuated axes a_i through the origin of {0}
-        end = np.zeros(3)
-        end[i] = reach
-        ax.plot(*np.stack([np.zeros(3), end]).T, color=AXIS_COLORS[i], lw=2.5, alpha=0.5)
-        ax.text(*end, f"a{_SUB[i]}", color=AXIS_COLORS[i])
-    ax.plot(*p_path.T, color="black", lw=1.5, label="platform path p(t)")
-    shades = np.linspace(0.35, 1.0, len(idx))
-    for k, alpha in enumerate(shades):
-        S, A, D, p = pts["S"][k], pts["A"][k], pts["D"][k], pts["p"][k]
-        for i in range(3):
-            ax.plot(*np.stack([S[i], A[i], D[i]]).T, color=AXIS_COLORS[i], lw=2.0, alpha=alpha,
-                    marker="o", ms=3, label=f"leg {i + 1}" if k == len(idx) - 1 else None)
-        tri = np.vstack([D, D[:1]])
-        ax.plot(*tri.T, color="dimgrey", lw=1.5, alpha=alpha)
-        ax.scatter(*p, color="black", s=12, alpha=alpha)
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-    ax.set_xlim(0, reach)
-    ax.set_ylim(0, reach)
-    ax.set_zlim(0, reach)
-    ax.set_box_aspect((1, 1, 1))
-    ax.view_init(elev=22, azim=35)
-    ax.legend(fontsize=7, loc="upper left")
-    when = ", ".join(f"{t[k]:.2f}" for k in idx) + " s" if t is not None else f"samples {idx.tolist()}"
-    ax.set_title(f"{title}\nrobot drawn at t = {when} (faint to dark); grey: workspace cube", fontsize=9)
-    return fig
-
-
-def case_figures(result: "CaseResult") -> dict[str, Figure]:
-    """The four figures of a case: "error" (eq. 48), "contributions", "diagonal_mass" (eq. 51),
-    "sketch"."""
+def case_figures(result: "CaseResult", stick: "object | None" = None) -> dict[str, Figure]:
+    """The figures of a case: "robot" (from the engine's frames), "motion", "error" (eq. 48),
+    "contributions", "diagonal_mass" (eq. 51) and "engines" (each engine over time, when any ran).
+    ``stick``: the (t, points, segments) of :func:`robot_frames`, if already computed."""
     c, tr = result.case, result.trajectory
     name = f"{c.name}: {c.title}"
-    return {
+    figs = {
+        "robot": robot_figure(result, stick),
+        "motion": motion_figure(result),
         "error": error_figure(tr.t, result.tau_multibody, result.tau_paper, result.eps,
                               gate=result.gate,  # drawn for ungated cases too, for scale
                               title=f"{name}\nactuator forces and eq. 48 error"),
@@ -182,33 +144,101 @@ def case_figures(result: "CaseResult") -> dict[str, Figure]:
                                               title=f"{name}\ncontributions to the actuator forces (eq. 47, paper's model)"),
         "diagonal_mass": diagonal_mass_figure(tr.t, result.tau_M, result.tau_M_diag, result.eps51,
                                               title=f"{name}\ninertia term with M and with M' = diag M (eqs 49-51)"),
-        "sketch": robot_sketch(result.params_paper, tr.qa, t=tr.t, title=name),
     }
+    eng = engines_figure(result)
+    if eng is not None:
+        figs["engines"] = eng
+    return figs
 
 
 def native_figure(result: "CaseResult") -> Figure | None:
     """The engines' native closed-chain answers against the right one, along one case: per motor,
-    the paper model's τ, each engine's projected τ (through its welds) and its native τ (e.g.
-    MuJoCo's ``mj_inverse`` at the sliders, Drake's ``CalcInverseDynamics``), N. None when no
-    engine of the run has a native answer."""
+    the paper model's τ and each engine's native τ (MuJoCo's ``mj_inverse`` at the sliders, Drake's
+    ``CalcInverseDynamics``), N. The engines' projected answers are not drawn: they lie on the paper
+    model's curve to round-off (the caption gives the figure). None when no engine has a native answer."""
     natives = {n: r for n, r in result.engines.items() if r.native is not None}
     if not natives:
         return None
     t = result.trajectory.t
-    fig = Figure(figsize=(10.0, 6.0))
+    fig = Figure(figsize=(8.0, 5.0))
     axes = fig.subplots(3, 1, sharex=True)
-    styles = ("--", ":", "-.")
+    styles = ("--", "-.", ":")
     for i, ax in enumerate(axes):
-        ax.plot(t, result.tau_paper[:, i], color="black", lw=2.2, label="paper model")
-        for k, (name, run) in enumerate(result.engines.items()):
-            ax.plot(t, run.tau[:, i], lw=1.0, ls=styles[k % 3], label=f"{name}, projected")
+        ax.plot(t, result.tau_paper[:, i], color="black", lw=2.0, label="paper model (= every engine, projected)")
         for k, (name, run) in enumerate(natives.items()):
             ax.plot(t, run.native[:, i], lw=1.4, color=("tab:red", "tab:purple", "tab:brown")[k % 3],
                     ls=styles[k % 3], label=f"{name}, native")
-        ax.set_ylabel(f"motor {i + 1} [N]")
+        ax.set_ylabel(f"τ{_SUB[i]} (N)")
         ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("t [s]")
+    axes[-1].set_xlabel("time t (s)")
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, fontsize=7, ncol=6, loc="upper center", bbox_to_anchor=(0.5, 0.925))
-    return _finish(fig, f"{result.case.name}: the engines' native closed-chain inverse dynamics against the "
-                        "projected one and the paper model")
+    fig.legend(handles, labels, fontsize=LEGEND_PT, ncol=3, loc="upper center", bbox_to_anchor=(0.5, 0.915),
+               frameon=False)
+    return _finish(fig, f"{result.case.name}: the engines' native closed-chain inverse dynamics")
+
+
+def motion_figure(result: "CaseResult") -> Figure:
+    """The sliders' motion q_a,i(t) (mm, about the first sample), velocity (m/s) and acceleration (m/s²)."""
+    tr = result.trajectory
+    fig = Figure(figsize=(8.0, 4.6))
+    axes = fig.subplots(1, 3, sharex=True)
+    for i in range(3):
+        axes[0].plot(tr.t, 1e3 * (tr.qa[:, i] - tr.qa[0, i]), color=AXIS_COLORS[i], lw=1.4, label=f"slider {i + 1}")
+        axes[1].plot(tr.t, tr.qda[:, i], color=AXIS_COLORS[i], lw=1.4)
+        axes[2].plot(tr.t, tr.qdda[:, i], color=AXIS_COLORS[i], lw=1.4)
+    for ax, lab in zip(axes, ("q$_{a,i}$ − q$_{a,i}$(0) (mm)", "q̇$_{a,i}$ (m/s)", "q̈$_{a,i}$ (m/s²)")):
+        ax.set_ylabel(lab)
+        ax.set_xlabel("time t (s)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=LEGEND_PT, loc="lower left", bbox_to_anchor=(0, 1.0), ncol=3, frameon=False)
+    fig.suptitle(f"{result.case.name}: the sliders' motion (the input of both models)", fontsize=11)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.13, top=0.80, wspace=0.42)
+    return fig
+
+
+def engines_figure(result: "CaseResult") -> Figure | None:
+    """Every engine against the paper model over time: eq. 48 with the engine's closed-chain τ as
+    τ_r, per motor, on a log scale (round-off sits near 1e-14 %). None with fewer than one engine."""
+    if not result.engines:
+        return None
+    t = result.trajectory.t
+    fig = Figure(figsize=(8.0, 4.6))
+    axes = fig.subplots(1, 3, sharex=True, sharey=True)
+    styles = ("-", "--", ":")
+    for i, ax in enumerate(axes):
+        for k, (name, run) in enumerate(result.engines.items()):
+            pct = 100 * np.asarray(run.eps[:, i], dtype=float)
+            ax.semilogy(t, np.where(pct > 0, pct, np.nan), lw=1.1, ls=styles[k % 3], label=name)
+        ax.set_title(f"motor {i + 1}", fontsize=9)
+        ax.set_xlabel("time t (s)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("ε$_i$ (eq. 48) of the engine's τ (%)")
+    axes[0].legend(fontsize=LEGEND_PT, loc="lower left", bbox_to_anchor=(0, 1.08), ncol=3, frameon=False)
+    fig.suptitle(f"{result.case.name}: each engine against the paper model over time", fontsize=11)
+    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.13, top=0.78, wspace=0.12)
+    return fig
+
+
+def robot_figure(result: "CaseResult", stick: "object | None" = None) -> Figure:
+    """The robot at four instants and the platform's path, from the Pinocchio engine's own frames
+    (:func:`icaro.multibody.pinocchio.frames.robot_stick_figure`), not the paper's kinematics."""
+    from .._viewer import robot_view_figure
+
+    t, pts, segs = stick if stick is not None else robot_frames(result)
+    return robot_view_figure(t, pts, segs, path=pts.get("platform"), title=f"{result.case.name}: the robot "
+                             "(Pinocchio's frames) and the platform's path", instants=4, size=(6.4, 5.4))
+
+
+ROBOT_SAMPLES = 240
+"""Samples of a case at which the robot's frames are evaluated for its 3D view (evenly spaced)."""
+
+
+def robot_frames(result: "CaseResult", samples: int = ROBOT_SAMPLES) -> tuple[np.ndarray, dict[str, np.ndarray], list]:
+    """(t, points, segments) of the robot along the case: Pinocchio's joint and link frames at the
+    assembled configurations of ``samples`` evenly spaced instants (m, frame {0})."""
+    from ..multibody.pinocchio.frames import robot_stick_figure
+
+    tr = result.trajectory
+    idx = np.unique(np.linspace(0, tr.t.size - 1, min(samples, tr.t.size)).round().astype(int))
+    sf = robot_stick_figure(result.params_multibody, tr.qa[idx])
+    return tr.t[idx], sf.points, sf.segments

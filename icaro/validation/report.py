@@ -1,23 +1,31 @@
-"""The validation reports: report.html (self-contained: figures embedded as base64 PNG, no network)
-and report.pdf (a summary page with the table, the findings beside the paper's, the engines' pages
-of :mod:`.engines_report`, then the figures).
+"""The validation reports, report.html and report.pdf, from one list of blocks (:mod:`icaro._document`):
+
+1. results first: the verdicts (the eq. 48 gate, the forward-dynamics gate, the engines' agreement)
+   and the table of the cases, then the contents;
+2. the paper's findings beside ours, case by case;
+3. the multibody engines (:mod:`.engines_report`);
+4. one section per case: the robot moving in 3D (from the Pinocchio engine's frames), the sliders'
+   motion, the forces and eq. 48, the contributions of eq. 47, M against M' (eqs 49-51), each
+   engine over time;
+5. the method and the notation.
+
+The HTML is self-contained (plotly.js inline once, no network at view time) with interactive
+plots (:mod:`.interactive`); the PDF is A4, typeset, with the matplotlib figures of :mod:`.figures`.
 """
 
 from __future__ import annotations
 
-import html
 from pathlib import Path
 from typing import Any, Sequence
 
 from .._terminal import fit_terminal
-from .._report import CELL_COLORS, html_page, html_table, img_figure, png_bytes, text_page, text_table  # first: selects the Agg backend
+from .._report import png_bytes, text_table  # first: selects the Agg backend
+from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset, verdict
 
-from matplotlib.backends.backend_pdf import PdfPages
-from matplotlib.figure import Figure
-
-from .figures import case_figures, native_figure
+from .figures import case_figures, native_figure, robot_frames
 from .findings import fmt_num, fmt_pct
-from .engines_report import engines_html, engines_pages
+from .engines_report import engines_blocks
+from . import interactive
 
 FIGURE_CAPTIONS = {
     "error": "Actuator forces of the multibody model (reference) and of the paper's model, and their "
@@ -27,18 +35,29 @@ FIGURE_CAPTIONS = {
                      "gravity (paper's model).",
     "diagonal_mass": "Inertia term with the full mass matrix M and with its diagonal M' (eqs 49, 50), and the "
                      "eq. 51 error.",
-    "sketch": "The robot at a few instants, the platform's path and the workspace cube (frame {0}).",
+    "robot": "The robot at four instants (light to dark) and the platform's path, in frame {0}, from the "
+             "Pinocchio engine's joint and link frames at its closed configurations.",
+    "motion": "The sliders' motion, the input both models share: positions about the first sample, "
+              "velocities, accelerations.",
+    "engines": "Each engine's closed-chain inverse dynamics against the paper model over time (eq. 48 with the "
+               "engine's forces as the reference), per motor; round-off sits near 1e-14 %.",
 }
 
 
 NATIVE_CAPTION = ("The engines' own closed-chain inverse dynamics (native: MuJoCo's mj_inverse at the sliders, "
-                  "Drake's CalcInverseDynamics), each engine's answer projected through its welds, and the paper "
-                  "model, along the first case with a native answer; how far each lies from the paper model: the "
-                  "engines section.")
+                  "Drake's CalcInverseDynamics) against the paper model, along the first case with a native answer. "
+                  "Each engine's answer projected through its welds is not drawn apart: it lies on the paper "
+                  "model's curve (the agreement matrix gives how closely).")
 
 
-TABLE_HEADER = ("case", "gated", "samples", "max eq.48 [%] (1/2/3)", "mean eq.48 [%]", "result",
-                "max eq.51 [%]", "share M/V/G [%] (max over motors)", "peak |tau| [N]", "limits")
+TABLE_HEADER = ("case", "gated", "samples", "max eq.48 (%) 1/2/3", "mean eq.48 (%)", "result",
+                "max eq.51 (%)", "share M/V/G (%)", "peak |tau| (N)", "limits")
+"""The columns of the case table (terminal spelling; :data:`REPORT_HEADER` is the reports')."""
+
+REPORT_HEADER = ("case", "gated", "samples", "max<sub>t</sub> ε<sub>i</sub> (%), i = 1 / 2 / 3",
+                 "mean<sub>t</sub> ε<sub>i</sub> (%)", "result (gate on max ε)", "max ε'<sub>i</sub> (%) (eq. 51)",
+                 "share<sub>M</sub> / share<sub>V</sub> / share<sub>G</sub> (%), max over i",
+                 "peak |τ<sub>i</sub>| (N)", "motor limits")
 
 
 def forward_gate_line(summary: dict[str, Any], micro: str = "um") -> str | None:
@@ -77,7 +96,7 @@ def _result_class(row: Sequence[str]) -> str:
     return "pass" if row[5] == "pass" else "ungated" if row[1] == "no" else "fail"
 
 
-TERMINAL_COLUMNS = (0, 1, 2, 3, 5, 8, 9)
+TERMINAL_COLUMNS = (0, 1, 3, 5, 8, 9)
 """The columns of :data:`TABLE_HEADER` the terminal shows (within 100 columns; the reports have all)."""
 
 
@@ -98,118 +117,131 @@ def format_table(summary: dict[str, Any]) -> str:
     return fit_terminal(lines)
 
 
-# ----------------------------------------------------------------------------------------------
 
 
-def _summary_page(summary: dict[str, Any]) -> Figure:
-    fig = Figure(figsize=(11.69, 8.27))
-    verdict = "PASSED" if summary.get("gate_eq48_passed", summary["passed"]) else "FAILED"
-    fig.text(0.04, 0.95, "I.Ca.Ro. validation: the paper's model against the multibody model (eq. 48)",
-             fontsize=14, weight="bold", va="top")
-    info = [
-        f"gate: max eq. 48 error < {100 * summary['gate']:g} % on every axis of every gated case: {verdict}",
-        f"paper's model parameters: {summary.get('params')}",
-        f"multibody parameters: {summary.get('multibody_params')}",
-        f"shares: {summary['share_definition']}",
-        f"created {summary.get('created', '')}; models computed in {summary['timing_s']['models']:.2f} s",
-    ]
-    fwd = forward_gate_line(summary)
-    if fwd is not None:
-        info.insert(1, f"{fwd}: {'PASSED' if summary['forward_gate']['passed'] else 'FAILED'}")
-    if summary.get("engines"):
-        info.insert(2, f"engines: {', '.join(summary['engines'])} (reference: {summary.get('reference_engine')})")
-    for k, line in enumerate(info):
-        fig.text(0.04, 0.89 - 0.03 * k, line, fontsize=8.5, va="top")
-    ax = fig.add_axes((0.02, 0.05, 0.96, 0.65))
-    ax.axis("off")
-    rows = table_rows(summary)
-    labels = [h.replace(" (", "\n(") for h in TABLE_HEADER]
-    chars = [max([len(r[k]) for r in rows] + [max(len(x) for x in labels[k].split("\n"))]) + 2
-             for k in range(len(labels))]
-    tab = ax.table(cellText=rows, colLabels=labels, loc="upper center", cellLoc="center",
-                   colWidths=[w / sum(chars) for w in chars])
-    tab.auto_set_font_size(False)
-    tab.set_fontsize(7.5)
-    tab.scale(1.0, 2.2)
-    for (r, col), cell in tab.get_celld().items():
-        if r == 0:
-            cell.set_facecolor(CELL_COLORS["head"])
-            cell.set_height(cell.get_height() * 1.4)
-        elif col == 5:
-            cell.set_facecolor(CELL_COLORS[_result_class(rows[r - 1])])
-    return fig
+# -- the report -----------------------------------------------------------------------------------
 
 
-def _html(summary: dict[str, Any], pngs: dict[str, dict[str, bytes]], native_png: bytes | None = None) -> str:
-    e = html.escape
+def _verdicts(summary: dict[str, Any]) -> Verdicts:
     ok = summary.get("gate_eq48_passed", summary["passed"])
-    fwd = forward_gate_line(summary, micro="\u00b5m")
-    fwd_line = ""
+    gated = [n for n, c in summary["cases"].items() if c["gated"]]
+    worst = max((max(c["max_error"]) for n, c in summary["cases"].items() if c["gated"]), default=float("nan"))
+    which = "the gated case" if len(gated) == 1 else f"the {len(gated)} gated cases"
+    lines = [f"Gate, eq. 48: max<sub>t</sub> ε<sub>i</sub> &lt; {100 * summary['gate']:g} % on every axis of "
+             f"{which} (worst {fmt_num(100 * worst)} %): {verdict(ok)}"]
+    fwd = forward_gate_line(summary, micro="µm")
     if fwd is not None:
-        fok = summary["forward_gate"]["passed"]
-        fwd_line = (f"<p>{e(fwd[0].upper() + fwd[1:])}: "
-                    f"<span class='verdict-{'pass' if fok else 'fail'}'>{'PASSED' if fok else 'FAILED'}</span> "
-                    "(<a href='#engines'>engines section</a>)</p>")
-    out = ["<h1>I.Ca.Ro. validation: the paper's model against the multibody model</h1>",
-           f"<p>Gate: max<sub>t</sub> &epsilon;<sub>i</sub> (eq. 48) &lt; {100 * summary['gate']:g} % on every axis "
-           f"of every gated case: <span class='verdict-{'pass' if ok else 'fail'}'>{'PASSED' if ok else 'FAILED'}"
-           "</span></p>", fwd_line,
-           f"<p>Paper's model parameters: <code>{e(str(summary.get('params')))}</code><br>"
-           f"Multibody parameters: <code>{e(str(summary.get('multibody_params')))}</code><br>"
-           f"Created {e(summary.get('created', ''))}; models computed in {summary['timing_s']['models']:.2f} s.</p>",
-           "<p>&epsilon;<sub>i</sub>(t) = |&tau;<sub>r,i</sub> &minus; &tau;<sub>m,i</sub>| / max<sub>t</sub>"
-           "|&tau;<sub>r,i</sub>| (eq. 48), &tau;<sub>r</sub> the multibody reference, &tau;<sub>m</sub> the paper's "
-           "model; &epsilon;'<sub>i</sub> = |&tau;<sub>M,i</sub> &minus; &tau;<sub>M',i</sub>| / max<sub>t</sub>"
-           f"|&tau;<sub>M,i</sub>| (eq. 51). Shares: {e(summary['share_definition'])}.</p>",
-           html_table(TABLE_HEADER, table_rows(summary), cell_class=lambda r, k: _result_class(r) if k == 5 else None)]
-    out.append(engines_html(summary))
-    if native_png is not None:
-        out.append(img_figure(native_png, NATIVE_CAPTION, alt="native closed-chain inverse dynamics"))
+        lines.append(f"Gate, {esc(fwd)}: {verdict(summary['forward_gate']['passed'])}")
+    agreement = summary.get("engine_agreement", {})
+    if agreement:
+        from .engines import AGREEMENT_TOLERANCE
+
+        w = max(agreement.values())
+        lines.append("Engines against each other (worst eq. 48 over the cases): "
+                     + ", ".join(f"{esc(pair)} {e:.2g}" for pair, e in agreement.items())
+                     + f": {verdict(bool(w < AGREEMENT_TOLERANCE), f'within {AGREEMENT_TOLERANCE:g}' if w < AGREEMENT_TOLERANCE else f'beyond {AGREEMENT_TOLERANCE:g}')}"
+                     " (not gated)")
+    return Verdicts(lines)
+
+
+def _case_table(summary: dict[str, Any]) -> Table:
+    rows = table_rows(summary)
+    classes = [_result_class(r) for r in rows]
+    names = list(summary["cases"])
+    cells = [[f"<a href='#case-{esc(r[0])}'>{esc(r[0])}</a>"] + [esc(v) for v in r[1:]] for r in rows]
+    return Table(REPORT_HEADER, cells, cell_class=lambda r, k: classes[r] if k == 5 else None,
+                 caption=f"One row per case ({', '.join(esc(n) for n in names)}); the link opens the case's "
+                         "section. ε<sub>i</sub>: eq. 48, the paper's model against the reference engine; "
+                         "ungated cases are reported against the gate, not held to it.",
+                 col_widths=(13.5, 6.5, 8, 16, 15, 10, 7, 12, 6, 7.5))
+
+
+def _method(summary: dict[str, Any]) -> list[Any]:
+    fwd = forward_gate_line(summary, micro="µm")
+    return [
+        Heading("Method and notation", 1, anchor="method"),
+        Para("Both models are driven by the same actuated-joint motion q<sub>a</sub>(t) of each case (its TOML "
+             "file); the paper's model (screw theory and virtual work, eq. 47) and the multibody engines (a tree "
+             "URDF closed by loop constraints, each engine with its own kinematics and dynamics) compute the "
+             "motor forces τ<sub>i</sub>, the force motor i exerts on slider i along a<sub>i</sub>, in N."),
+        Para("ε<sub>i</sub>(t) = |τ<sub>r,i</sub> − τ<sub>m,i</sub>| / max<sub>t</sub>|τ<sub>r,i</sub>| (eq. 48), "
+             "τ<sub>r</sub> the reference engine's forces, τ<sub>m</sub> the paper model's; "
+             "ε'<sub>i</sub>(t) = |τ<sub>M,i</sub> − τ<sub>M',i</sub>| / max<sub>t</sub>|τ<sub>M,i</sub>| (eq. 51), "
+             "τ<sub>M</sub> = M q̈<sub>a</sub> and τ<sub>M'</sub> = M' q̈<sub>a</sub> with M' = diag M (eqs 49, 50); "
+             "share<sub>X,i</sub> = max<sub>t</sub>|τ<sub>X,i</sub>| / max<sub>t</sub>|τ<sub>i</sub>| for X = M "
+             "(inertia), V (Coriolis/centripetal), G (gravity) (the paper's |τ<sub>M,i</sub>|<sub>max</sub> / "
+             "|τ<sub>i</sub>|<sub>max</sub>, Fig. 11)."),
+        Para(f"The gate: max<sub>t</sub> ε<sub>i</sub> &lt; {100 * summary['gate']:g} % on every axis of every gated "
+             "case" + (f"; and {esc(fwd)}." if fwd else ".")),
+        Para(f"Parameters of the paper's model: <code>{esc(summary.get('params'))}</code>; of the multibody "
+             f"model: <code>{esc(summary.get('multibody_params'))}</code>. Engines: "
+             f"{esc(', '.join(summary.get('engines', [])))} (reference: {esc(summary.get('reference_engine', ''))})."),
+        Para(f"Created {esc(summary.get('created', ''))}; the models computed in "
+             f"{summary['timing_s']['models']:.1f} s, the run took {summary['timing_s'].get('total', float('nan')):.1f} s "
+             "before the reports.", small=True),
+    ]
+
+
+def build_document(summary: dict[str, Any], results: Sequence[Any], *, interactive_plots: bool = True) -> Document:
+    """The report's blocks (module docstring); figures are matplotlib Figures, the HTML's
+    interactive fragments beside them."""
+    doc = Document("I.Ca.Ro. validation: the paper's model against the multibody engines",
+                   subtitle=f"icaro validate, {esc(summary.get('created', ''))}; "
+                            f"{len(summary['cases'])} cases; engines {esc(', '.join(summary.get('engines', [])))}")
+    doc.add(_verdicts(summary), _case_table(summary))
+
+    doc.add(Heading("The paper's findings and ours", 1, anchor="findings"))
+    find_rows = []
     for name, c in summary["cases"].items():
-        out.append(f"<h2 id='{e(name)}'>{e(name)}: {e(c['title'])}</h2>")
+        figs = f" ({esc(c['paper_figures'])})" if c.get("paper_figures") else ""
+        find_rows.append([f"<b>{esc(name)}</b>{figs}", typeset(c["paper_finding"]), typeset(c["our_finding"])])
+    doc.add(Table(["case", "the paper's finding", "ours (computed from this run)"], find_rows, align_left=(1, 2),
+                  col_widths=(14, 38, 48)))
+
+    shown = next((r for r in results if any(e.native is not None for e in r.engines.values())), None)
+    native = None
+    if shown is not None:
+        native = Plot(native_figure(shown), esc(NATIVE_CAPTION),
+                      html=interactive.native_plot(shown) if interactive_plots else None,
+                      png_name=f"{shown.case.name}_native")
+    doc.add(*engines_blocks(summary, native))
+
+    for r in results:
+        c = summary["cases"][r.case.name]
+        doc.add(Heading(f"Case {esc(r.case.name)}: {typeset(c['title'])}", 1, anchor=f"case-{r.case.name}"))
         if c.get("description"):
-            out.append(f"<p>{e(c['description'])}</p>")
+            doc.add(Para(typeset(c["description"])))
         if not c["gated"]:
-            out.append(f"<p><b>Ungated:</b> {e(c['gated_note'])}</p>")
-        out.append(f"<p><small>Numbers from: {e(c.get('source', ''))} &mdash; case file <code>{e(c['file'])}</code>; "
-                   f"{c['samples']} samples over {c['duration_s']:.3g} s.</small></p>")
-        figs = f" ({e(c['paper_figures'])})" if c.get("paper_figures") else ""
-        out.append("<table class='find'><tr><th>the paper's finding" + figs + "</th><th>ours</th></tr>"
-                   f"<tr><td>{e(c['paper_finding'])}</td><td>{e(c['our_finding'])}</td></tr></table>")
-        for key, data in pngs.get(name, {}).items():
-            out.append(img_figure(data, FIGURE_CAPTIONS[key], alt=f"{name} {key}"))
-    return html_page("I.Ca.Ro. validation report", "\n".join(out))
+            doc.add(Para(f"<b>Ungated:</b> {typeset(c['gated_note'])}"))
+        doc.add(Para(f"{c['samples']} samples over {c['duration_s']:.3g} s; numbers from: {typeset(c.get('source', ''))}; "
+                     f"case file <code>{esc(c['file'])}</code>.", small=True))
+        stick = robot_frames(r)
+        figs = case_figures(r, stick)
+        html_of = {}
+        if interactive_plots:
+            html_of = {"robot": interactive.robot_view(r, stick), "motion": interactive.motion_plot(r),
+                       "error": interactive.forces_plot(r) + interactive.error_plot(r),
+                       "contributions": interactive.contributions_plot(r),
+                       "diagonal_mass": interactive.diagonal_mass_plot(r), "engines": interactive.engines_plot(r)}
+        titles = {"robot": "The robot in 3D", "motion": "The sliders' motion", "error": "Forces and eq. 48",
+                  "contributions": "Contributions of eq. 47", "diagonal_mass": "M against M' (eqs 49-51)",
+                  "engines": "Each engine over time"}
+        for key, fig in figs.items():
+            doc.add(Heading(titles[key], 3),
+                    Plot(fig, esc(FIGURE_CAPTIONS[key]) + (" In the HTML: drag to rotate, play or scrub the time."
+                                                            if key == "robot" else ""),
+                         html=html_of.get(key), png_name=f"{r.case.name}_{key}"))
+    doc.add(*_method(summary))
+    return doc
 
 
 def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence[Any]) -> None:
     """Write ``figures/<case>_<figure>.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
     folder = Path(folder)
     (folder / "figures").mkdir(exist_ok=True)
-    pngs: dict[str, dict[str, bytes]] = {}
-    with PdfPages(folder / "report.pdf") as pdf:
-        pdf.savefig(_summary_page(summary))
-        blocks = []
-        for name, c in summary["cases"].items():
-            blocks.append((f"{name}: {c['title']}", [
-                f"PAPER ({c.get('paper_figures', '')}): {c['paper_finding']}",
-                f"OURS: {c['our_finding']}"] + ([] if c["gated"] else [f"UNGATED: {c['gated_note']}"])))
-        pdf.savefig(text_page("The paper's findings (docs/model.md section 6) and ours", blocks))
-        for page in engines_pages(summary):
-            pdf.savefig(page)
-        native_png = None
-        shown = next((r for r in results if any(e.native is not None for e in r.engines.values())), None)
-        if shown is not None:
-            fig = native_figure(shown)
-            native_png = png_bytes(fig)
-            (folder / "figures" / f"{shown.case.name}_native.png").write_bytes(native_png)
-            pdf.savefig(fig)
-        for r in results:
-            pngs[r.case.name] = {}
-            for key, fig in case_figures(r).items():
-                data = png_bytes(fig)
-                (folder / "figures" / f"{r.case.name}_{key}.png").write_bytes(data)
-                pngs[r.case.name][key] = data
-                pdf.savefig(fig)
-        info = pdf.infodict()
-        info["Title"] = "I.Ca.Ro. validation report"
-    (folder / "report.html").write_text(_html(summary, pngs, native_png), encoding="utf-8")
+    doc = build_document(summary, results)
+    for b in doc.blocks:
+        if isinstance(b, Plot) and b.png_name and b.figure is not None:
+            (folder / "figures" / f"{b.png_name}.png").write_bytes(png_bytes(b.figure))
+    render_pdf(doc, folder / "report.pdf")
+    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")

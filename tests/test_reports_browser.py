@@ -1,0 +1,116 @@
+"""The reports as a reader gets them: report.html opened in headless Chromium (no console error,
+nothing fetched from the network, the 3D robot view draws and playing it changes the picture),
+report.pdf rendered page by page (A4 throughout, the page count the content needs).
+
+Chromium is Debian's ``chromium`` package driven by Playwright (never a browser download);
+``make browser`` installs it where the machine allows. Without it, or without poppler's
+``pdftoppm``, the tests that need them are skipped, saying why.
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+ICARO = Path(sys.executable).with_name("icaro")
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+A4_PT = (595.276, 841.89)
+
+
+@pytest.fixture(scope="module")
+def validation_report(tmp_path_factory):
+    """One real run of two cases (one gated, one not), few samples, with its reports."""
+    out = tmp_path_factory.mktemp("reports") / "out"
+    proc = subprocess.run([str(ICARO), "validate", "line", "paper_fidelity", "--samples", "120", "--engines",
+                           "pinocchio", "--out", str(out)], capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
+def _browser(tmp_path):
+    if CHROMIUM is None:
+        pytest.skip("no chromium on PATH (make browser, or apt-get install chromium, installs it)")
+    sync_api = pytest.importorskip("playwright.sync_api", reason="the playwright package is not installed")
+    return sync_api, tmp_path / "profile"
+
+
+def _canvas_signature(canvas) -> tuple[int, str]:
+    """(number of pixels unlike the background, a digest of the pixels) of a WebGL canvas, read
+    back through a screenshot of the element (WebGL buffers are not kept for toDataURL)."""
+    import hashlib
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    im = np.asarray(Image.open(io.BytesIO(canvas.screenshot())).convert("RGB"), dtype=int)
+    bg = im[2, 2]
+    drawn = int((np.abs(im - bg).sum(axis=2) > 60).sum())
+    return drawn, hashlib.sha256(im.tobytes()).hexdigest()
+
+
+def test_validation_html_loads_offline_and_the_robot_moves(validation_report, tmp_path):
+    sync_api, profile = _browser(tmp_path)
+    html = validation_report / "report.html"
+    with sync_api.sync_playwright() as pw:
+        ctx = pw.chromium.launch_persistent_context(str(profile), executable_path=CHROMIUM, headless=True,
+                                                    args=CHROMIUM_ARGS, viewport={"width": 1200, "height": 900})
+        try:
+            page = ctx.new_page()
+            errors, fetched = [], []
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on("request", lambda r: fetched.append(r.url) if not r.url.startswith(("file:", "data:", "blob:")) else None)
+            page.goto(html.as_uri(), wait_until="load")
+            page.wait_for_function("document.querySelectorAll('.robot-view .main-svg').length > 0", timeout=60_000)
+            assert errors == [], errors
+            assert fetched == [], fetched
+            views = page.locator(".robot-view")
+            assert views.count() == 2  # one a case
+            assert page.locator(".plot .main-svg").count() >= 10  # the interactive plots drew
+            first = page.locator(".robot-view").first
+            first.scroll_into_view_if_needed()
+            page.wait_for_timeout(500)
+            canvas = first.locator("canvas").first  # the WebGL scene only, not the slider
+            drawn0, sig0 = _canvas_signature(canvas)
+            assert drawn0 > 500, "the 3D view is blank"
+            # play: the frames advance, the figure moves
+            first.locator("g.updatemenu-button").first.click()
+            page.wait_for_timeout(2500)
+            drawn1, sig1 = _canvas_signature(canvas)
+            assert drawn1 > 500 and sig1 != sig0, "playing the animation did not change the view"
+            assert errors == [], errors
+        finally:
+            ctx.close()
+
+
+def test_validation_pdf_is_a4_throughout(validation_report, tmp_path):
+    pypdf = pytest.importorskip("pypdf")
+    reader = pypdf.PdfReader(str(validation_report / "report.pdf"))
+    sizes = {(round(float(p.mediabox.width), 1), round(float(p.mediabox.height), 1)) for p in reader.pages}
+    assert sizes == {(round(A4_PT[0], 1), round(A4_PT[1], 1))}
+    # the title page, the findings, the engines, two cases of six figures (two a page), the method
+    assert 8 <= len(reader.pages) <= 14, len(reader.pages)
+    first = reader.pages[0].extract_text()
+    assert "PASSED" in first and "Contents" in first
+    text = "".join(p.extract_text() for p in reader.pages)
+    for heading in ("Multibody engines", "Case line", "Case paper_fidelity", "Method and notation"):
+        assert heading in text, heading
+    assert "tau_" not in text and "[um]" not in text  # one notation, typeset
+    if shutil.which("pdftoppm") is None:
+        pytest.skip("no pdftoppm (apt-get install poppler-utils) to render the pages")
+    subprocess.run(["pdftoppm", "-r", "20", "-png", str(validation_report / "report.pdf"), str(tmp_path / "p")],
+                   check=True, timeout=120)
+    pages = sorted(tmp_path.glob("p-*.png"))
+    assert len(pages) == len(reader.pages)
+    from PIL import Image
+
+    for png in pages:
+        w, h = Image.open(png).size
+        assert abs(h / w - A4_PT[1] / A4_PT[0]) < 0.01, png.name
