@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.icaro-installed
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
-.PHONY: test validate bench control identify install clean browser
+.PHONY: test validate bench control identify install clean browser readme
 
 $(BIN)/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: the interpreter '$(PYTHON)' is not found; name one (3.11 or newer): make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
@@ -47,6 +47,11 @@ control: $(STAMP)
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)
 	$(BIN)/icaro identify --out reports/identify
+
+## make readme: the README's result tables rendered from the latest summaries (make validate, identify,
+## control and bench write them); tests/test_readme_figures.py fails when the README and a run disagree.
+readme: $(STAMP)
+	$(BIN)/python tools/readme.py
 
 ## make browser: headless Chromium and poppler for the tests that open the reports (installed with
 ## apt-get when running as root and missing; otherwise those tests are skipped, saying why).

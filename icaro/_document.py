@@ -15,7 +15,7 @@ The same blocks make both files, so the HTML and the PDF say the same things in 
 Why reportlab for the PDF: its platypus layer flows paragraphs, real tables (with coloured cells,
 repeated headers, page breaks) and images over A4 pages with a table of contents and bookmarks,
 which matplotlib's PdfPages (one drawn figure per page) cannot do; it is a long-lived, widely used
-toolkit (BSD) with no system dependency. Figures go into the PDF as 150 dpi PNG, scaled to the text
+toolkit (BSD) with no system dependency. Figures go into the PDF as 120 dpi PNG, scaled to the text
 width and to at most half a page, so two share a page where they fit.
 """
 
@@ -34,8 +34,8 @@ from ._plotly import plotly_script
 from matplotlib import get_data_path
 from matplotlib.figure import Figure
 
-PDF_DPI = 150
-HTML_DPI = 90
+FIGURE_DPI = 120
+"""Resolution of a figure's one raster (the PDF's image, the PNG file, the HTML's fallback image)."""
 
 VERDICT_COLORS = {"pass": "#1a7f1a", "fail": "#b00000", "ungated": "#9a6a00"}
 
@@ -100,6 +100,13 @@ class Plot:
     caption: str  # markup
     html: str | None = None  # the interactive fragment in place of the PNG
     png_name: str | None = None  # also written as figures/<png_name>.png
+    _png: bytes | None = field(default=None, repr=False)
+
+    def png(self) -> bytes:
+        """The figure rasterised once, at :data:`FIGURE_DPI`."""
+        if self._png is None:
+            self._png = png_bytes(self.figure, FIGURE_DPI)
+        return self._png
 
 
 @dataclass
@@ -195,7 +202,7 @@ def render_html(doc: Document, *, write_png: Callable[[str, bytes], None] | None
             else:
                 import base64
 
-                png = png_bytes(b.figure, HTML_DPI)
+                png = b.png()
                 inner = f"<img alt='{esc(re.sub('<[^>]+>', '', b.caption))}' src='data:image/png;base64," \
                         f"{base64.b64encode(png).decode('ascii')}'>"
             body.append(f"<figure>{inner}<figcaption>{b.caption}</figcaption></figure>")
@@ -285,6 +292,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
     """The A4 PDF: a title page with the verdicts and the contents, then the blocks (tables as
     tables, figures two a page where they fit), page numbers in the footer."""
     _fonts()
+    from reportlab import rl_config
     from reportlab.lib import colors
     from reportlab.lib.enums import TA_CENTER
     from reportlab.lib.pagesizes import A4
@@ -334,6 +342,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
         canvas.drawRightString(width - margin, 10 * mm, f"page {d.page}")
         canvas.restoreState()
 
+    rl_config.useA85 = 0  # binary image streams: ASCII85 would cost seconds a figure and a quarter more bytes
     pdf = _Doc(str(path), pagesize=A4, leftMargin=margin, rightMargin=margin, topMargin=margin,
                bottomMargin=margin, title=doc.title, author="icaro")
     frame = Frame(margin, margin + 4 * mm, text_w, text_h, id="body", leftPadding=0, rightPadding=0,
@@ -408,7 +417,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
             else:
                 story.append(Spacer(1, 8))
         elif isinstance(b, Plot) and b.figure is not None:
-            png = png_bytes(b.figure, PDF_DPI)
+            png = b.png()
             w_in, h_in = b.figure.get_size_inches()
             w = text_w
             hh = w * h_in / w_in

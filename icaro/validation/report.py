@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any, Sequence
 
 from .._terminal import fit_terminal
-from .._report import png_bytes, text_table  # first: selects the Agg backend
+from .._report import text_table  # first: selects the Agg backend
 from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset, verdict
 
 from .figures import case_figures, native_figure, robot_frames
@@ -242,6 +242,6 @@ def write_reports(folder: str | Path, summary: dict[str, Any], results: Sequence
     doc = build_document(summary, results)
     for b in doc.blocks:
         if isinstance(b, Plot) and b.png_name and b.figure is not None:
-            (folder / "figures" / f"{b.png_name}.png").write_bytes(png_bytes(b.figure))
+            (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
     render_pdf(doc, folder / "report.pdf")
     (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
