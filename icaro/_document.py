@@ -61,6 +61,12 @@ def typeset(text: object) -> str:
     s = re.sub(r"\b([A-Za-z])_([a-z])\^T\b", r"\1<sub>\2</sub>ᵀ", s)
     s = re.sub(r"\^T\b", "ᵀ", s)
     s = re.sub(r"(?<=\d) um\b", " µm", s).replace("[um]", "(µm)").replace(" um ", " µm ")
+    s = re.sub(r"\bomega_n\b", "ω<sub>n</sub>", s)
+    s = re.sub(r"\bzeta\b", "ζ", s)
+    s = re.sub(r"\bK([pd])_i\b", r"K<sub>\1,i</sub>", s)
+    s = re.sub(r"\bM_ii\b", "M<sub>ii</sub>", s)
+    s = re.sub(r"\bqdd\b", "q̈", s)
+    s = s.replace("^-1", "⁻¹").replace("s^2", "s²").replace("^2", "²")
     s = s.replace("m/s^2", "m/s²").replace("kg m^2", "kg m²").replace("-&gt;", "→").replace("max_t", "max<sub>t</sub>")
     return s
 

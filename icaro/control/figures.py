@@ -22,7 +22,7 @@ CONTROLLER_STYLE: Mapping[str, dict[str, Any]] = {
     "computed_torque_no_coriolis": dict(color="tab:green", lw=1.1, label="computed torque, no Coriolis"),
     "computed_torque_diagonal_mass": dict(color="tab:blue", lw=1.1, label="computed torque, diagonal M'"),
 }
-FIGSIZE = (10.0, 7.0)
+FIGSIZE = (8.0, 5.8)
 MAX_POINTS = 1500
 """Points drawn per curve (every k-th sample, keeping each stride's largest |value| for the error
 plots so no peak is lost)."""
@@ -62,7 +62,7 @@ def _decimate(t: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:
     return (t[::stride],) + tuple(y[::stride] for y in ys)
 
 
-def _finish(fig: Figure, title: str, *, right: float = 0.76) -> Figure:
+def _finish(fig: Figure, title: str, *, right: float = 0.70) -> Figure:
     fig.suptitle(title, fontsize=11)
     fig.subplots_adjust(left=0.09, right=right, bottom=0.08, top=0.88, hspace=0.15)
     return fig
@@ -85,55 +85,58 @@ def error_figure(runs: Mapping[str, LoopResult], *, title: str) -> Figure:
             ax.semilogy(tt, np.where(yy > 0, yy, np.nan), **(_style(name, k) if i == 0 else
                                                               {**_style(name, k), "label": None}))
     for i, ax in enumerate(axes):
-        ax.set_ylabel(f"|e{i + 1}| [µm]")
+        ax.set_ylabel(f"|e{i + 1}| (µm)")
         ax.grid(alpha=0.3, which="both")
         if np.isfinite(floor) and top > 0:
             ax.set_ylim(max(floor / 3, top * 1e-6), top * 2)
         ax.yaxis.set_major_locator(LogLocator(numticks=6))
         ax.yaxis.set_minor_locator(NullLocator())
         ax.yaxis.set_major_formatter(PLAIN)
-    axes[0].legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    axes[-1].set_xlabel("time t [s]")
+    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    axes[-1].set_xlabel("time t (s)")
     return _finish(fig, title)
 
 
 def force_figure(runs: Mapping[str, LoopResult], *, title: str) -> Figure:
-    """Applied force τ_i per controller against the motors' limit ±max_force; the command, where it
-    was clipped, as dots."""
+    """Applied force τ_i per controller (N); the motors' limit ±max_force drawn when a force comes
+    within 80 % of it; samples clipped at the limit marked (at the applied force, the limit: the
+    clipped command itself never reached the robot)."""
     fig = Figure(figsize=FIGSIZE)
     axes = fig.subplots(3, 1, sharex=True)
     limit = None
+    peak = 0.0
     for k, (name, r) in enumerate(runs.items()):
         limit = r.max_force
         st = _style(name, k)
         tt, tau = _decimate(r.t, r.tau)
+        peak = max(peak, float(np.max(np.abs(r.tau))) if r.tau.size else 0.0)
         for i, ax in enumerate(axes):
             ax.plot(tt, tau[:, i], **st)
             sat = r.saturated[:, i]
             if np.any(sat):
-                ax.plot(r.t[sat], r.tau_cmd[sat, i], ls="none", marker=".", ms=2.5, color=st["color"],
-                        label=f"{st['label']}: command, clipped")
+                ax.plot(r.t[sat], r.tau[sat, i], ls="none", marker="x", ms=3.5, color=st["color"],
+                        label=f"{st['label']}: clipped at the limit")
     for i, ax in enumerate(axes):
-        if limit is not None:
+        if limit is not None and peak > 0.8 * limit:
             for s in (1, -1):
                 ax.axhline(s * limit, color="red", ls="--", lw=1.0, label=f"motor limit ±{limit:g} N")
-        ax.set_ylabel(f"motor {i + 1} [N]")
+        ax.set_ylabel(f"τ{i + 1} (N)")
         ax.grid(alpha=0.3)
     # One legend for the three axes (a label drawn on several axes once).
     seen: dict[str, Any] = {}
     for ax in axes:
         for handle, label in zip(*ax.get_legend_handles_labels()):
             seen.setdefault(label, handle)
-    fig.legend(list(seen.values()), list(seen), fontsize=7, loc="center left", bbox_to_anchor=(0.77, 0.5))
-    axes[-1].set_xlabel("time t [s]")
-    return _finish(fig, title)
+    fig.legend(list(seen.values()), list(seen), fontsize=8, loc="center left", bbox_to_anchor=(0.70, 0.5))
+    axes[-1].set_xlabel("time t (s)")
+    return _finish(fig, title, right=0.69)
 
 
 def rms_bar_figure(summary: Mapping[str, Any], *, title: str) -> Figure:
     """RMS tracking error norm (µm, log scale) per controller, grouped by case."""
     cases = list(summary["cases"])
     controllers: Sequence[str] = summary["controllers"]
-    fig = Figure(figsize=(10.0, 5.5))
+    fig = Figure(figsize=(8.0, 4.6))
     ax = fig.add_subplot()
     width = 0.8 / max(len(controllers), 1)
     x = np.arange(len(cases))
@@ -151,11 +154,11 @@ def rms_bar_figure(summary: Mapping[str, Any], *, title: str) -> Figure:
     ax.yaxis.set_minor_locator(NullLocator())
     ax.set_xticks(x)
     ax.set_xticklabels(cases)
-    ax.set_ylabel("RMS tracking error |e| [µm]")
+    ax.set_ylabel("RMS tracking error |e| (µm)")
     ax.grid(alpha=0.3, axis="y", which="both")
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.01, 0.5))
     fig.suptitle(title, fontsize=11)
-    fig.subplots_adjust(left=0.08, right=0.76, bottom=0.1, top=0.9)
+    fig.subplots_adjust(left=0.08, right=0.70, bottom=0.1, top=0.9)
     return fig
 
 

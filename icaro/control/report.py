@@ -1,17 +1,22 @@
-"""The control study's reports: report.html (self-contained: figures embedded as base64 PNG, no
-network) and report.pdf (the tables and the claims, then the figures), and the terminal table."""
+"""The control study's reports, report.html and report.pdf, from one list of blocks
+(:mod:`icaro._document`), and the terminal table.
+
+Results first: the paper's three claims with our verdicts and the RMS table open both reports,
+then the contents, the claims in full, one section per case (the robot moving in 3D from the
+Pinocchio engine's frames along the plant's motion; the tracking error and the applied forces,
+interactive in the HTML; the per-controller table), and the set-up and method last. The HTML is
+self-contained (plotly.js inline once); the PDF is A4, typeset.
+"""
 
 from __future__ import annotations
 
-import html
-import textwrap
 from pathlib import Path
 from typing import Any, Sequence
 
 from .._terminal import fit_terminal
-from .._report import CELL_COLORS, html_page, html_table, img_figure, png_bytes, text_page, text_table  # first: selects the Agg backend
+from .._report import text_table  # first: selects the Agg backend
+from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset
 
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from .figures import CONTROLLER_STYLE, error_figure, force_figure, rms_bar_figure  # noqa: E402
@@ -176,60 +181,9 @@ LEGEND = "; ".join(f"{v} = {k}" for k, v in SHORT.items())
 CAPTIONS = {
     "rms": "RMS tracking error norm per controller and case (log scale).",
     "error": "Tracking error |e_i(t)| = |q_ref,i - q_a,i| of each slider, per controller (log scale).",
-    "forces": "Applied motor forces per controller against the motors' limit (dashed); dots: commands that "
-              "were clipped.",
+    "forces": "Applied motor forces per controller (the motors' limit dashed when a force comes within 80 % of "
+              "it); crosses: samples clipped at the limit.",
 }
-
-
-def _table_page(title: str, header: list[str], rows: list[list[str]], notes: Sequence[str] = (),
-                *, wrap: int = 40) -> Figure:
-    fig = Figure(figsize=(11.69, 8.27))
-    fig.text(0.04, 0.95, title, fontsize=13, weight="bold", va="top")
-    for k, line in enumerate(notes):
-        fig.text(0.04, 0.90 - 0.025 * k, line, fontsize=8, va="top")
-    ax = fig.add_axes((0.02, 0.03, 0.96, 0.82 - 0.025 * len(notes)))
-    ax.axis("off")
-    cells = [["\n".join(textwrap.wrap(v, wrap)) or v for v in r] for r in rows]
-    tab = ax.table(cellText=cells, colLabels=header, loc="upper center", cellLoc="center")
-    tab.auto_set_font_size(False)
-    tab.set_fontsize(7)
-    lines = [max(v.count("\n") + 1 for v in r) for r in cells]
-    for (r, _col), cell in tab.get_celld().items():
-        cell.set_height(0.045 * (lines[r - 1] if r else 1.3))
-        if r == 0:
-            cell.set_facecolor(CELL_COLORS["head"])
-    tab.auto_set_column_width(list(range(len(header))))
-    return fig
-
-
-_EXTRA_CSS = "table.claims td{text-align:left;vertical-align:top}.stopped{color:#b00}"
-
-
-def _html(summary: dict[str, Any], pngs: dict[str, bytes]) -> str:
-    e = html.escape
-    out = [f"<style>{_EXTRA_CSS}</style>",
-           "<h1>I.Ca.Ro. control study: the paper's model in the controller, the multibody model as the robot</h1>"]
-    out += [f"<p>{e(line)}</p>" for line in setup_lines(summary)]
-    out.append("<h2>The paper's claims and our measured answers</h2>")
-    out.append(html_table(*claim_rows(summary), cls="claims"))
-    out.append("<h2>RMS tracking error |e| [µm]</h2>")
-    out.append(html_table(*rms_rows(summary)))
-    out.append(f"<p><small>{e(LEGEND)}. e = q_ref &minus; q_a, the plant's slider positions; the RMS of the "
-               "Euclidean norm over the run.</small></p>")
-    if "rms" in pngs:
-        out.append(img_figure(pngs["rms"], CAPTIONS["rms"], "RMS bars"))
-    for case, info in summary["case_info"].items():
-        out.append(f"<h2 id='{e(case)}'>{e(case)}: {e(info['title'])}</h2>")
-        out.append(f"<p><small>case file <code>{e(info['file'])}</code>; {info['samples']} controller samples over "
-                   f"{info['duration_s']:.4g} s{' (capped)' if info['capped'] else ''}, effective rate "
-                   f"{info['effective_rate_hz']:.6g} Hz.</small></p>")
-        out.append(html_table(*detail_rows(summary, case)))
-        stopped = [f"{c}: {m['failure']}" for c, m in summary["cases"][case].items() if not m.get("completed")]
-        out += [f"<p class='stopped'>Stopped early: {e(s)}</p>" for s in stopped]
-        for key in ("error", "forces"):
-            if f"{case}_{key}" in pngs:
-                out.append(img_figure(pngs[f"{case}_{key}"], CAPTIONS[key], f"{case} {key}"))
-    return html_page("I.Ca.Ro. control study", "\n".join(out))
 
 
 def case_figures(summary: dict[str, Any], outputs: Sequence[Any]) -> dict[str, Figure]:
@@ -245,26 +199,137 @@ def case_figures(summary: dict[str, Any], outputs: Sequence[Any]) -> dict[str, F
     return figs
 
 
+def _claim_class(verdict: str) -> str:
+    return "pass" if verdict.startswith("holds") else "ungated" if verdict.startswith("not measured") else "fail"
+
+
+def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
+    """(t, points, segments) of the robot along the plant's motion of one case, from the Pinocchio
+    engine's frames, or None when the plant's parameter file is not at hand."""
+    import numpy as np
+
+    from ..errors import IcaroError
+    from ..multibody.pinocchio.frames import robot_stick_figure
+    from ..params import load_params
+
+    path = Path(str(summary.get("plant_params", "")))
+    if not path.is_file() or not runs:
+        return None
+    try:
+        params = load_params(path)
+    except IcaroError:
+        return None
+    r = runs.get("computed_torque_full") or next(iter(runs.values()))
+    idx = np.unique(np.linspace(0, r.t.size - 1, min(240, r.t.size)).round().astype(int))
+    try:
+        sf = robot_stick_figure(params, r.qa[idx])
+    except IcaroError:
+        return None
+    return r.t[idx], sf.points, sf.segments
+
+
+def _interactive(case: str, runs: dict[str, Any]) -> tuple[str, str]:
+    import numpy as np
+
+    from .._plotly import stacked_html
+
+    colours = {CONTROLLER_STYLE[c]["label"]: _hex(CONTROLLER_STYLE[c]["color"]) for c in runs if c in CONTROLLER_STYLE}
+    label = {c: CONTROLLER_STYLE.get(c, {"label": c})["label"] for c in runs}
+    err_rows = [{label[c]: np.where(np.abs(r.error[:, i]) > 0, 1e6 * np.abs(r.error[:, i]), np.nan)
+                 for c, r in runs.items()} for i in range(3)]
+    err = stacked_html(next(iter(runs.values())).t, err_rows, title=f"{case}: tracking error |e<sub>i</sub>| of each slider",
+                       xlabel="time t (s)", ylabels=[f"|e<sub>{i + 1}</sub>| (µm)" for i in range(3)], log_y=True,
+                       color=colours, height_px=520)
+    limit = next(iter(runs.values())).max_force
+    f_rows = [{label[c]: r.tau[:, i] for c, r in runs.items()} for i in range(3)]
+    peak = max(float(np.max(np.abs(r.tau))) for r in runs.values())
+    forces = stacked_html(next(iter(runs.values())).t, f_rows, title=f"{case}: applied motor forces",
+                          xlabel="time t (s)", ylabels=[f"τ<sub>{i + 1}</sub> (N)" for i in range(3)], color=colours,
+                          hlines=[(limit, "limit"), (-limit, "limit")] if peak > 0.8 * limit else (), height_px=520)
+    return err, forces
+
+
+def _hex(colour: str) -> str:
+    from matplotlib.colors import to_hex
+
+    return to_hex(colour)
+
+
+def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interactive_plots: bool = True) -> Document:
+    """The report's blocks (module docstring)."""
+    doc = Document("I.Ca.Ro. control study: the paper's model in the controller, the multibody model as the robot",
+                   subtitle=f"icaro control, {esc(summary.get('created', ''))}; {len(summary['cases'])} cases × "
+                            f"{len(summary['controllers'])} controllers at {summary['rate_hz']:g} Hz")
+    claims = summary.get("claims", [])
+    doc.add(Verdicts([f"{esc(c['claim'])}: <span class='{_claim_class(c['verdict'])}'><b>"
+                      f"{esc(c['verdict'].split(':')[0])}</b></span>" for c in claims]))
+    head, rows = rms_rows(summary)
+    names = {v: k for k, v in SHORT.items()}
+    doc.add(Table([esc(h) if k == 0 else f"{esc(h)} (µm)" for k, h in enumerate(head)],
+                  [[f"<a href='#case-{esc(r[0])}'>{esc(r[0])}</a>"] + [esc(v) for v in r[1:]] for r in rows],
+                  caption="RMS tracking error |e| of the sliders, µm (e = q<sub>ref</sub> − q<sub>a</sub> of the plant, "
+                          "the RMS of its Euclidean norm over the run). " + esc(LEGEND) + "."))
+    ch, crows = claim_rows(summary)
+    doc.add(Heading("The paper's claims and our measured answers", 1, anchor="claims"),
+            Table([esc(h) for h in ch], [[typeset(r[0]), typeset(r[1]), esc(r[2]), esc(r[3]), typeset(r[4])] for r in crows],
+                  cell_class=lambda r, k: _claim_class(crows[r][4]) if k == 4 else None, align_left=(0, 1, 4),
+                  col_widths=(24, 20, 8, 10, 38)))
+    figs = case_figures(summary, outputs)
+    doc.add(Plot(figs["rms"], esc(CAPTIONS["rms"]), png_name="rms"))
+    for case, info in summary["case_info"].items():
+        doc.add(Heading(f"Case {esc(case)}: {typeset(info['title'])}", 1, anchor=f"case-{case}"))
+        same = info.get("same_runs_as")
+        doc.add(Para(f"Case file <code>{esc(info['file'])}</code>; {info['samples']} controller samples over "
+                     f"{info['duration_s']:.4g} s{' (capped)' if info['capped'] else ''}, effective rate "
+                     f"{info['effective_rate_hz']:.6g} Hz.", small=True))
+        if same:
+            doc.add(Para(f"The same motion and the same parameter sets as <a href='#case-{esc(same)}'>{esc(same)}</a>: "
+                         f"its runs are {esc(same)}'s, computed once; the figures are in {esc(same)}'s section."))
+        dh, drows = detail_rows(summary, case)
+        doc.add(Table([typeset(h).replace("[", "(").replace("]", ")") for h in dh], [[esc(v) for v in r] for r in drows],
+                      caption="Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
+                              "platform's largest position error, the peak applied force per motor, the share of samples "
+                              "saturated per motor, the controller's median cost per step, the change of the errors with "
+                              "half the plant step, the largest weld residual (m, rad)."))
+        stopped = [f"{c}: {m['failure']}" for c, m in summary["cases"][case].items() if not m.get("completed")]
+        doc.add(*[Para(f"<span class='fail'>Stopped early</span>: {esc(x)}") for x in stopped])
+        if same:
+            continue
+        runs = {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+        stick = _robot_points(summary, runs) if interactive_plots else None
+        if stick is not None:
+            from .._viewer import robot_view_figure, robot_view_html
+
+            t, pts, segs = stick
+            doc.add(Heading("The robot in 3D", 3),
+                    Plot(robot_view_figure(t, pts, segs, path=pts.get("platform"), title=f"{case}: the robot "
+                                           "(Pinocchio's frames) along the plant's motion", size=(6.4, 5.4)),
+                         "The robot at four instants (light to dark) and the platform's path, in frame {0}, from the "
+                         "Pinocchio engine's frames along the plant's motion under computed torque. In the HTML: drag "
+                         "to rotate, play or scrub the time.",
+                         html=robot_view_html(t, pts, segs, path=pts.get("platform"),
+                                              title=f"{case}: the robot along the plant's motion (drag to rotate)"),
+                         png_name=f"{case}_robot"))
+        err_html, force_html = _interactive(case, runs) if (interactive_plots and runs) else (None, None)
+        for key, title, html_frag in (("error", "Tracking error", err_html), ("forces", "Applied forces", force_html)):
+            if f"{case}_{key}" in figs:
+                doc.add(Heading(title, 3), Plot(figs[f"{case}_{key}"], esc(CAPTIONS[key]), html=html_frag,
+                                                png_name=f"{case}_{key}"))
+    doc.add(Heading("Set-up and method", 1, anchor="setup"), *[Para(typeset(x)) for x in setup_lines(summary)],
+            Para(esc(LEGEND) + ".", small=True))
+    return doc
+
+
 def write_reports(folder: str | Path, summary: dict[str, Any], outputs: Sequence[Any]) -> None:
     """Write ``figures/*.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
     folder = Path(folder)
     (folder / "figures").mkdir(exist_ok=True)
-    pngs: dict[str, bytes] = {}
-    with PdfPages(folder / "report.pdf") as pdf:
-        pdf.savefig(text_page("I.Ca.Ro. control study: set-up", [("Set-up", setup_lines(summary)),
-                                                                  ("Controllers", [LEGEND])]))
-        pdf.savefig(_table_page("The paper's claims and our measured answers", *claim_rows(summary)))
-        pdf.savefig(_table_page("RMS tracking error |e| [µm]", *rms_rows(summary), [LEGEND], wrap=30))
-        for case in summary["case_info"]:
-            pdf.savefig(_table_page(f"{case}: per controller", *detail_rows(summary, case), wrap=30))
-        for key, fig in case_figures(summary, outputs).items():
-            data = png_bytes(fig)
-            (folder / "figures" / f"{key}.png").write_bytes(data)
-            pngs[key] = data
-            pdf.savefig(fig)
-        info = pdf.infodict()
-        info["Title"] = "I.Ca.Ro. control study"
-    (folder / "report.html").write_text(_html(summary, pngs), encoding="utf-8")
+    doc = build_document(summary, outputs)
+    for b in doc.blocks:
+        if isinstance(b, Plot) and b.png_name and b.figure is not None:
+            (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
+    render_pdf(doc, folder / "report.pdf")
+    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
 
 
 __all__ = ["CONTROLLER_STYLE", "claim_rows", "detail_rows", "format_table", "rms_rows", "setup_lines",
