@@ -293,7 +293,10 @@ def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):
     import re
 
     assert "data:image/png;base64," in html
-    assert "http" not in re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)  # self-contained
+    # self-contained: no markup outside the inline scripts (plotly.js) names a URL, no script is fetched
+    markup = re.sub(r"<script[^>]*>.*?</script>", "", re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html),
+                    flags=re.S)
+    assert "http" not in markup and "<script src" not in html
     assert "m_slider_R" in format_table(summary)
 
 

@@ -1,5 +1,8 @@
-"""Figures and reports of the identification study: report.html (self-contained, base64 PNGs) and
-report.pdf (a summary page, the tables as text, then the figures), in the validation reports' style.
+"""Figures and reports of the identification study, report.html and report.pdf, from one list of
+blocks (:mod:`icaro._document`), in the validation reports' style: the verdicts and the base
+parameters (with their units) first, then the contents, the cross-check, the paper's
+simplification, the robot along the exciting motion in 3D (the Pinocchio engine's frames), the
+figures (interactive in the HTML), and the experiment's set-up last.
 """
 
 from __future__ import annotations
@@ -10,25 +13,26 @@ from typing import Any
 
 import numpy as np
 
-from .._report import html_page, html_table, img_figure, png_bytes, text_page
+from .._report import png_bytes  # noqa: F401  (first: selects the Agg backend)
+from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset, verdict
 
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402  (after _report selected Agg)
 from matplotlib.figure import Figure  # noqa: E402
 
 CAPTIONS = {
     "forces": "One period of the exciting motion: measured motor forces (dots, every 20th sample), the plant's "
               "noise-free forces and the identified model's prediction from the estimated states.",
-    "parameters": "Base parameters: error of the identified values and of the reference set's, relative to the "
-                  "true (plant) values; error bars are 3 sigma.",
+    "parameters": "Base parameters. Left: the identified value's error in units of its σ (the band: ±3σ). Right: "
+                  "the identified values' and the reference set's errors relative to the true (plant) values, %, "
+                  "on a log scale (a parameter whose true value is 0 is relative to its σ instead).",
     "cross_check": "Circle case (not used by the identification): the plant's forces, the reference set's model "
-                   "and the identified model, with their eq. 48 errors.",
+                   "and the identified model, with their eq. 48 errors in % (dotted: 1 %).",
     "excitation": "The exciting motion: slider positions and speeds over one period, with the workspace and "
                   "speed limits.",
 }
 
 
 def forces_figure(tr: dict[str, Any]) -> Figure:
-    fig = Figure(figsize=(11, 6.5), layout="constrained")
+    fig = Figure(figsize=(8.0, 5.6), layout="constrained")
     axes = fig.subplots(3, 1, sharex=True)
     t = tr["t"] - tr["t"][0]
     for i, ax in enumerate(axes):
@@ -38,35 +42,46 @@ def forces_figure(tr: dict[str, Any]) -> Figure:
         ax.set_ylabel(f"τ{i + 1} (N)")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right", fontsize=8, ncol=3)
-    axes[-1].set_xlabel("t (s)")
+    axes[-1].set_xlabel("time t (s)")
     fig.suptitle("Measured and predicted motor forces on the exciting motion")
     return fig
 
 
 def parameters_figure(summary: dict[str, Any]) -> Figure:
+    """Left: (identified − true)/σ per base parameter, the ±3σ band. Right: |error| relative to the
+    true value, %, identified and reference set, log scale."""
     rows = summary["base_parameters"]
-    fig = Figure(figsize=(11, 4.8), layout="constrained")
-    ax = fig.subplots()
+    fig = Figure(figsize=(8.0, 4.2), layout="constrained")
+    ax, ax2 = fig.subplots(1, 2, width_ratios=(1, 1.2))
     x = np.arange(len(rows))
-    true = np.array([r["true"] for r in rows])
-    scale = np.where(np.abs(true) > 0, np.abs(true), 1.0)
-    err = (np.array([r["identified"] for r in rows]) - true) / scale * 100
-    bars = 3 * np.array([r["sigma"] for r in rows]) / scale * 100
-    ref = (np.array([r["reference"] for r in rows]) - true) / scale * 100
-    ax.errorbar(x - 0.1, err, yerr=bars, fmt="o", color="tab:red", capsize=4, label="identified ± 3σ")
-    ax.plot(x + 0.1, ref, "s", color="tab:blue", label="reference set (before)")
+    z = np.array([r["error_over_sigma"] for r in rows])
+    ax.axhspan(-3, 3, color="0.92")
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.set_xticks(x, [r["name"] for r in rows], rotation=15)
-    ax.set_ylabel("error, % of the true value")
-    ax.set_yscale("symlog", linthresh=1.0)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title("Base parameters: identified and reference against the plant's")
+    ax.plot(x, z, "o", color="tab:red", label="identified")
+    top = max(3.5, float(np.max(np.abs(z))) * 1.15)
+    ax.set_ylim(-top, top)
+    ax.set_xticks(x, [r["name"] for r in rows], rotation=35, ha="right", fontsize=8)
+    ax.set_ylabel("(identified − true) / σ")
+    ax.grid(alpha=0.3, axis="y")
+    true = np.array([r["true"] for r in rows])
+    sig = np.array([r["sigma"] for r in rows])
+    scale = np.where(np.abs(true) > 0, np.abs(true), sig)
+    ident = np.abs(np.array([r["identified"] for r in rows]) - true) / scale * 100
+    ref = np.abs(np.array([r["reference"] for r in rows]) - true) / scale * 100
+    w = 0.38
+    ax2.bar(x - w / 2, np.maximum(ident, 1e-6), w, color="tab:red", label="identified")
+    ax2.bar(x + w / 2, np.maximum(ref, 1e-6), w, color="tab:blue", label="reference set (before)")
+    ax2.set_yscale("log")
+    ax2.set_xticks(x, [r["name"] for r in rows], rotation=35, ha="right", fontsize=8)
+    ax2.set_ylabel("|error| (% of the true value)")
+    ax2.grid(alpha=0.3, axis="y", which="major")
+    ax2.legend(fontsize=8)
+    fig.suptitle("Base parameters: identified and reference against the plant's", fontsize=11)
     return fig
 
 
 def cross_check_figure(tr: dict[str, Any]) -> Figure:
-    fig = Figure(figsize=(11, 7), layout="constrained")
+    fig = Figure(figsize=(8.0, 5.8), layout="constrained")
     axes = fig.subplots(3, 2, sharex=True)
     t = tr["t"]
     scale = np.max(np.abs(tr["plant"]), axis=0)
@@ -79,19 +94,19 @@ def cross_check_figure(tr: dict[str, Any]) -> Figure:
         ax.grid(alpha=0.3)
         ax = axes[i, 1]
         for key, style, color in (("before", "--", "tab:blue"), ("after", ":", "tab:red")):
-            ax.semilogy(t, np.abs(tr[key][:, i] - tr["plant"][:, i]) / scale[i] + 1e-12, style, color=color)
-        ax.axhline(0.01, color="k", ls=":", lw=0.8)
-        ax.set_ylabel(f"ε{i + 1} (eq. 48)")
+            ax.semilogy(t, 100 * np.abs(tr[key][:, i] - tr["plant"][:, i]) / scale[i] + 1e-10, style, color=color)
+        ax.axhline(1.0, color="k", ls=":", lw=0.8)
+        ax.set_ylabel(f"ε{i + 1} (eq. 48, %)")
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=8)
-    axes[-1, 0].set_xlabel("t (s)")
-    axes[-1, 1].set_xlabel("t (s)")
+    axes[-1, 0].set_xlabel("time t (s)")
+    axes[-1, 1].set_xlabel("time t (s)")
     fig.suptitle("Cross-check on the circle case")
     return fig
 
 
 def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Figure:
-    fig = Figure(figsize=(11, 5), layout="constrained")
+    fig = Figure(figsize=(8.0, 4.2), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
     t = tr["t"] - tr["t"][0]
     q, v = tr["qa"], tr["qda"]
@@ -106,7 +121,7 @@ def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Fi
     ax1.set_ylabel("platform position (m)")
     ax2.set_ylabel("slider speed (m/s)")
     for ax in (ax1, ax2):
-        ax.set_xlabel("t (s)")
+        ax.set_xlabel("time t (s)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     e = summary["excitation"]
@@ -115,124 +130,180 @@ def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Fi
     return fig
 
 
-def _fmt(x: float) -> str:
-    return f"{x:.6g}"
+UNITS = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m", "I": "kg m²"}
 
 
-def parameter_lines(summary: dict[str, Any]) -> list[str]:
-    out = [f"{'name':<13} {'true':>11} {'identified':>11} {'sigma':>9} {'err/sigma':>9} {'reference':>11}  combination"]
+def unit(name: str) -> str:
+    """The SI unit of a base parameter from its name: a mass (kg), a first moment (kg m), an inertia (kg m²)."""
+    if name.startswith("I"):
+        return "kg m²"
+    return UNITS.get(name.split("_")[0], "")
+
+
+def _num(x: float) -> str:
+    return f"{x:.6g}".replace("-", "−")
+
+
+def _yes(flag: bool) -> str:
+    return "yes" if flag else "no"
+
+
+def parameter_rows(summary: dict[str, Any]) -> list[list[str]]:
+    """The base-parameter table (markup): name, unit, combination, true, identified ± σ, error/σ, reference."""
+    rows = []
     for r in summary["base_parameters"]:
-        out.append(f"{r['name']:<13} {r['true']:>11.6g} {r['identified']:>11.6g} {r['sigma']:>9.2g} "
-                   f"{r['error_over_sigma']:>9.2f} {r['reference']:>11.6g}  {r['combination']}")
-    return out
+        rows.append([f"<b>{esc(r['name'])}</b>", unit(r["name"]), esc(r["combination"]), _num(r["true"]),
+                     f"{_num(r['identified'])} ± {r['sigma']:.2g}", f"{r['error_over_sigma']:+.2f}".replace("-", "−"),
+                     _num(r["reference"])])
+    return rows
 
 
-def cross_check_lines(summary: dict[str, Any]) -> list[str]:
-    out = [f"{'case':<12} {'eq. 48 before (reference set), %':<34} {'after (identified), %':<26} "
-           "paper's model (no crosses), %"]
-    for name, c in summary["cross_check"].items():
-        def pct(v):
-            return " ".join(f"{100 * x:.3g}" for x in v)
-
-        out.append(f"{name:<12} {pct(c['eq48_before']):<34} {pct(c['eq48_after']):<26} {pct(c['eq48_paper_no_crosses'])}")
-    return out
-
-
-def sections(summary: dict[str, Any]) -> list[tuple[str, list[str], list[str]]]:
-    """(heading, prose lines, fixed-width table lines) of each section of the report."""
-    s = summary
-    cr = s["crosses"]
-    mb = cr["mass_bound"]
-    ch = ", ".join(f"{k} by {v:+.4g} ({100 * cr['relative'][k]:+.3g} %)" for k, v in cr["changed"].items()) or "nothing"
+def _verdicts(s: dict[str, Any]) -> Verdicts:
+    worst = max(abs(r["error_over_sigma"]) for r in s["base_parameters"])
     eng = s["engine_check"]
-    ex = s["excited_by"]
-    return [
-        ("Base parameters", [
-            f"rank {s['rank']} of {s['standard_parameters']} standard parameters (pivoted QR on the column-normalised "
-            f"stacked regressor; tolerance {s['rank_tolerance']:g}; last kept / first dropped |R_kk|/|R_11| = "
-            f"{s['rank_gap'][0]:.3g} / {s['rank_gap'][1]:.3g}).",
-            f"Pinocchio's joint-torque regressor projected through the closure: rank {eng['rank']}, same "
-            f"combinations: {eng['same_combinations']}, max base-value difference {eng['max_base_value_difference']:.3g}, "
-            f"max column difference {eng['max_column_difference_relative']:.3g} (relative).",
-            f"gravity alone excites {', '.join(ex['gravity'])}; velocity alone {', '.join(ex['velocity'])}; "
-            f"acceleration alone {', '.join(ex['acceleration'])}.",
-        ], parameter_lines(s)),
-        ("Experiment", [
-            f"plant: {s['plant_params']}",
-            f"excitation: Fourier series, period {s['excitation']['period_s']:g} s, {s['excitation']['harmonics']} "
-            f"harmonics, {s['excitation']['periods_recorded']} periods at {s['excitation']['sample_rate_hz']:g} Hz; "
-            f"condition number {s['condition_number']['excitation']:.4g} (harmonic case: {s['condition_number']['harmonic']:.4g}).",
-            f"noise: {s['noise']['force_N']:g} N on forces, {1e6 * s['noise']['position_m']:g} um on positions; "
-            f"derivatives: {s['filter']['kind']} window {s['filter']['window_samples']} samples, order "
-            f"{s['filter']['order']}; residual rms {', '.join(f'{x:.3g}' for x in s['estimate']['residual_rms_N'])} N.",
-            f"physical consistency: {s['estimate']['enforced']}: {s['estimate']['consistency']}.",
-        ], []),
-        ("Cross-check on the circle cases (max over time per axis)", [
-            "eq. 48 against the plant of the reference set's model (before), of the identified model (after) and of "
-            "the paper's model, which neglects the crosses, on motions the identification did not use."],
-         cross_check_lines(s)),
-        ("The paper's simplification (U-joint crosses neglected)", [
-            f"neglecting the crosses changes {ch}; unchanged: {', '.join(cr['unchanged'])}.",
-            f"the paper's '< 1 %' on its harmonic case holds up to crosses of {mb['mass_kg']:.4g} kg each "
-            f"(bisection on the cross mass; the engine gives eq. 48 = {100 * mb['eq48_at_bound_engine']:.4f} % there); "
-            f"the reference set's {mb['reference_mass_kg']:g} kg crosses give {100 * mb['eq48_at_reference_mass']:.3g} %.",
-        ], []),
-    ]
+    after = {n: max(c["eq48_after"]) for n, c in s["cross_check"].items()}
+    lines = [f"Every identified base parameter within {worst:.2g} σ of the true one: "
+             f"{verdict(worst < 3, 'within 3 σ' if worst < 3 else 'beyond 3 σ')}",
+             f"Rank {s['rank']} of {s['standard_parameters']}; Pinocchio's own regressor through the closure gives rank "
+             f"{eng['rank']} and {'the same' if eng['same_combinations'] else '<b>other</b>'} combinations: "
+             f"{verdict(bool(eng['rank'] == s['rank'] and eng['same_combinations']), 'agree' if eng['same_combinations'] and eng['rank'] == s['rank'] else 'disagree')}",
+             "Cross-check on motions the identification never saw, eq. 48 after identification: "
+             + ", ".join(f"{esc(n)} {100 * v:.2g} %" for n, v in after.items())
+             + f": {verdict(all(v < 0.01 for v in after.values()), 'under 1 %' if all(v < 0.01 for v in after.values()) else 'over 1 %')}"]
+    return Verdicts(lines)
 
 
-def text_blocks(summary: dict[str, Any]) -> list[tuple[str, list[str]]]:
-    """The sections as (heading, lines) blocks for a PDF text page."""
-    return [(head, prose + table) for head, prose, table in sections(summary)]
+def build_document(summary: dict[str, Any], arrays: dict[str, Any] | None, params: Any,
+                   *, interactive_plots: bool = True) -> Document:
+    """The report's blocks (module docstring); ``arrays`` None: the tables and sentences only."""
+    s = summary
+    doc = Document("I.Ca.Ro. identification: the paper's model as regressor, the Pinocchio engine as the robot",
+                   subtitle=f"icaro identify; the run took {s['timing_s']['total']:.1f} s")
+    doc.add(_verdicts(s),
+            Table(["base parameter", "unit", "combination", "true", "identified ± σ", "(identified − true) / σ",
+                   "reference set"], parameter_rows(s), align_left=(2,), col_widths=(13, 6, 30, 10, 17, 10, 10),
+                  caption="The base parameters, in SI units; true: the plant's (the robot stand-in's) values; "
+                          "reference set: the values of the parameter set before identification."))
+    cr, mb, eng, ex = s["crosses"], s["crosses"]["mass_bound"], s["engine_check"], s["excited_by"]
+    doc.add(Heading("Cross-check on the circle cases", 1, anchor="cross-check"),
+            Para("eq. 48 against the plant, max over time per axis, of the reference set's model (before), of the "
+                 "identified model (after) and of the paper's model, which neglects the crosses, on motions the "
+                 "identification did not use."),
+            Table(["case", "before: reference set (%)", "after: identified (%)", "paper's model, no crosses (%)"],
+                  [[esc(name)] + [" / ".join(f"{100 * x:.3g}" for x in c[k]) for k in
+                                  ("eq48_before", "eq48_after", "eq48_paper_no_crosses")]
+                   for name, c in s["cross_check"].items()],
+                  cell_class=lambda r, k: ("pass" if max(list(s["cross_check"].values())[r]["eq48_after"]) < 0.01
+                                           else "fail") if k == 2 else None))
+    changed = "; ".join(f"{esc(k)} by {v:+.4g} {unit(k)} ({100 * cr['relative'][k]:+.3g} %)".replace("-", "−")
+                        for k, v in cr["changed"].items()) or "nothing"
+    doc.add(Heading("The paper's simplification (the U-joint crosses neglected)", 1, anchor="crosses"),
+            Para(f"Neglecting the crosses changes {changed}; it leaves {esc(', '.join(cr['unchanged']))} as they are."),
+            Para(f"The paper's ε &lt; 1 % on its harmonic case holds up to crosses of {mb['mass_kg']:.4g} kg each "
+                 f"(bisection on the cross mass; the engine gives eq. 48 = {100 * mb['eq48_at_bound_engine']:.4f} % "
+                 f"there); the reference set's {mb['reference_mass_kg']:g} kg crosses give "
+                 f"{100 * mb['eq48_at_reference_mass']:.3g} %."))
+    doc.add(Heading("Base parameters: how they were found", 1, anchor="base"),
+            Para(f"Rank {s['rank']} of {s['standard_parameters']} standard parameters: pivoted QR on the column-normalised "
+                 f"stacked regressor, tolerance {s['rank_tolerance']:g}; the last kept |R<sub>kk</sub>|/|R<sub>11</sub>| "
+                 f"is {s['rank_gap'][0]:.3g}, the first dropped {s['rank_gap'][1]:.2g}."),
+            Para(f"The independent count: Pinocchio's joint-torque regressor projected through the closure gives rank "
+                 f"{eng['rank']}, {'the same' if eng['same_combinations'] else 'other'} combinations, base values that "
+                 f"differ by at most {eng['max_base_value_difference']:.3g}, and columns equal to the paper model's "
+                 f"to {eng['max_column_difference_relative']:.2g} (relative)."),
+            Para(f"Gravity excites {esc(', '.join(ex['gravity']))}; velocity {esc(', '.join(ex['velocity']))}; "
+                 f"acceleration {esc(', '.join(ex['acceleration']))}."))
+    if arrays is not None:
+        tr = arrays["traces"]
+        doc.add(Heading("Figures", 1, anchor="figures"))
+        ex_tr = tr["excitation"]
+        stick = _robot(params, ex_tr) if interactive_plots else None
+        if stick is not None:
+            from .._viewer import robot_view_figure, robot_view_html
+
+            t, pts, segs = stick
+            doc.add(Heading("The robot along the exciting motion", 2),
+                    Plot(robot_view_figure(t, pts, segs, path=pts.get("platform"), title="The robot (Pinocchio's "
+                                           "frames) along one period of the exciting motion", size=(6.4, 5.4)),
+                         "The robot at four instants (light to dark) and the platform's path over one period of the "
+                         "exciting motion, in frame {0}, from the Pinocchio engine's frames. In the HTML: drag to "
+                         "rotate, play or scrub the time.",
+                         html=robot_view_html(t, pts, segs, path=pts.get("platform"),
+                                              title="the robot along the exciting motion (drag to rotate)"),
+                         png_name="robot"))
+        html = _interactive(tr) if interactive_plots else {}
+        for key, title, fig in (("parameters", "Base parameters", parameters_figure(s)),
+                                ("forces", "Measured and predicted forces", forces_figure(ex_tr)),
+                                ("cross_check", "Cross-check on the circle case", cross_check_figure(tr["circle"])),
+                                ("excitation", "The exciting motion", excitation_figure(ex_tr, s, params))):
+            doc.add(Heading(title, 2), Plot(fig, esc(CAPTIONS[key]), html=html.get(key), png_name=key))
+    cons = "; ".join(f"{esc(k)}: {'holds' if v else '<b>fails</b>'}" for k, v in s["estimate"]["consistency"].items())
+    e = s["excitation"]
+    doc.add(Heading("The experiment", 1, anchor="experiment"),
+            Para(f"Plant: {typeset(s['plant_params'])}. Model: <code>{esc(s['model_params'])}</code>."),
+            Para(f"Excitation: a Fourier series per slider, period {e['period_s']:g} s, {e['harmonics']} harmonics, "
+                 f"{e['periods_recorded']} periods recorded at {e['sample_rate_hz']:g} Hz; condition number of the base "
+                 f"regressor {s['condition_number']['excitation']:.3g} (the paper's harmonic case: "
+                 f"{s['condition_number']['harmonic']:.3g})."),
+            Para(f"Noise: {s['noise']['force_N']:g} N on the forces, {1e6 * s['noise']['position_m']:g} µm on the "
+                 f"positions; velocities and accelerations by a {esc(s['filter']['kind'])} filter, "
+                 f"{s['filter']['window_samples']} samples, order {s['filter']['order']}; residual RMS "
+                 + " / ".join(f"{x:.3g}" for x in s["estimate"]["residual_rms_N"]) + " N per motor."),
+            Para(f"Physical consistency: {esc(s['estimate']['enforced'])}; {cons}."))
+    return doc
 
 
-def _html(summary: dict[str, Any], pngs: dict[str, bytes]) -> str:
-    e = html.escape
-    body = ["<h1>I.Ca.Ro. identification: the paper's model as regressor, the Pinocchio engine as the robot</h1>",
-            f"<p>Model parameters: <code>{e(str(summary['model_params']))}</code><br>"
-            f"Plant: <code>{e(str(summary['plant_params']))}</code><br>"
-            f"Run time {summary['timing_s']['total']:.1f} s.</p>"]
-    for head, prose, _table in sections(summary):
-        body.append(f"<h2>{e(head)}</h2>")
-        body.extend(f"<p>{e(x)}</p>" for x in prose)
-        if head == "Base parameters":
-            body.append(html_table(
-                ["name", "combination", "true", "identified", "σ", "(id. − true)/σ", "reference"],
-                [[r["name"], r["combination"], _fmt(r["true"]), _fmt(r["identified"]), f"{r['sigma']:.2g}",
-                  f"{r['error_over_sigma']:.2f}", _fmt(r["reference"])] for r in summary["base_parameters"]]))
-        if head.startswith("Cross-check"):
-            body.append(html_table(
-                ["case", "eq. 48 before (reference set), %", "after (identified), %", "paper's model (no crosses), %"],
-                [[name] + [" ".join(f"{100 * x:.3g}" for x in c[k]) for k in ("eq48_before", "eq48_after",
-                                                                             "eq48_paper_no_crosses")]
-                 for name, c in summary["cross_check"].items()]))
-    for key, data in pngs.items():
-        body.append(img_figure(data, CAPTIONS[key], alt=key))
-    return html_page("I.Ca.Ro. identification report", "\n".join(body))
+def _robot(params: Any, ex_tr: dict[str, Any]):
+    """(t, points, segments) along one period of the exciting motion, from Pinocchio's frames."""
+    from ..errors import IcaroError
+    from ..multibody.pinocchio.frames import robot_stick_figure
+
+    t = ex_tr["t"] - ex_tr["t"][0]
+    idx = np.unique(np.linspace(0, t.size - 1, min(240, t.size)).round().astype(int))
+    try:
+        sf = robot_stick_figure(params, ex_tr["qa"][idx])
+    except IcaroError:
+        return None
+    return t[idx], sf.points, sf.segments
+
+
+def _interactive(tr: dict[str, Any]) -> dict[str, str]:
+    from .._plotly import stacked_html
+
+    ex = tr["excitation"]
+    t = ex["t"] - ex["t"][0]
+    out = {"forces": stacked_html(t, [{"measured": ex["measured"][:, i], "plant (noise-free)": ex["plant"][:, i],
+                                       "identified model": ex["fit"][:, i]} for i in range(3)],
+                                  title="Measured and predicted motor forces, one period", xlabel="time t (s)",
+                                  ylabels=[f"τ<sub>{i + 1}</sub> (N)" for i in range(3)],
+                                  color={"measured": "#aaaaaa", "plant (noise-free)": "#000000",
+                                         "identified model": "#d62728"}, dash={"identified model": "dash"})}
+    c = tr["circle"]
+    scale = np.max(np.abs(c["plant"]), axis=0)
+    rows = []
+    for i in range(3):
+        rows.append({"plant": c["plant"][:, i], "reference set": c["before"][:, i], "identified": c["after"][:, i]})
+        rows.append({"reference set": 100 * np.abs(c["before"][:, i] - c["plant"][:, i]) / scale[i],
+                     "identified": 100 * np.abs(c["after"][:, i] - c["plant"][:, i]) / scale[i]})
+    labels = []
+    for i in range(3):
+        labels += [f"τ<sub>{i + 1}</sub> (N)", f"ε<sub>{i + 1}</sub> (%)"]
+    out["cross_check"] = stacked_html(c["t"], rows, title="Cross-check on the circle case", xlabel="time t (s)",
+                                      ylabels=labels, columns=2, log_y=[False, True] * 3, hlines=[],
+                                      color={"plant": "#000000", "reference set": "#1f77b4", "identified": "#d62728"})
+    return out
 
 
 def write_reports(folder: str | Path, summary: dict[str, Any], arrays: dict[str, Any], params) -> None:
     """Write ``figures/*.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
     folder = Path(folder)
     (folder / "figures").mkdir(exist_ok=True)
-    tr = arrays["traces"]
-    figures = {
-        "forces": forces_figure(tr["excitation"]),
-        "parameters": parameters_figure(summary),
-        "cross_check": cross_check_figure(tr["circle"]),
-        "excitation": excitation_figure(tr["excitation"], summary, params),
-    }
-    pngs = {}
-    with PdfPages(folder / "report.pdf") as pdf:
-        blocks = text_blocks(summary)
-        pdf.savefig(text_page("I.Ca.Ro. identification: base parameters", blocks[:1]))
-        pdf.savefig(text_page("I.Ca.Ro. identification: experiment, cross-check, the paper's simplification", blocks[1:]))
-        for key, fig in figures.items():
-            data = png_bytes(fig)
-            (folder / "figures" / f"{key}.png").write_bytes(data)
-            pngs[key] = data
-            pdf.savefig(fig)
-        pdf.infodict()["Title"] = "I.Ca.Ro. identification report"
-    (folder / "report.html").write_text(_html(summary, pngs), encoding="utf-8")
+    doc = build_document(summary, arrays, params)
+    for b in doc.blocks:
+        if isinstance(b, Plot) and b.png_name and b.figure is not None:
+            (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
+    render_pdf(doc, folder / "report.pdf")
+    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
 
 
-__all__ = ["cross_check_lines", "parameter_lines", "sections", "text_blocks", "write_reports"]
+__all__ = ["build_document", "parameter_rows", "unit", "write_reports"]
