@@ -88,11 +88,7 @@ def test_native_paths_are_reported(mechanisms):
         assert r.us_per_sample > 0
 
 
-DRAKE_TREE_BUG = pytest.mark.xfail(strict=True, reason="icaro.multibody.drake.mechanism.DrakeTree.closure on a robot "
-                                    "without closures: np.vstack of no Jacobian (reported to the integrator)")
-
-
-@pytest.mark.parametrize("engine", [pytest.param(e, marks=DRAKE_TREE_BUG) if e == "drake" else e for e in RUN])
+@pytest.mark.parametrize("engine", RUN)
 def test_tree_robot_equals_the_plain_rnea(engine):
     pin = pytest.importorskip("pinocchio")
     erd = pytest.importorskip("example_robot_data")
