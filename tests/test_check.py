@@ -159,8 +159,14 @@ def test_check_writes_its_outputs(tmp_path, capsys):
         [f"{k}_{c}" for k in ("qd", "qdd", "tau") for c in s["coordinates"]] + ["closure_residual"]
     assert len(frame) == 26 and frame["closure_residual"].max() < 1e-9
     html = (out / "report.html").read_text()
-    assert "Plotly.newPlot" in html and "http" not in html.split("<script")[0]
-    assert "gate passed" in capsys.readouterr().out.lower() or True
+    assert "Plotly.newPlot" in html and "gate passed" in html
+    for heading in ("Structure", "Engines", "Agreement per pair", "Forces along the motion",
+                    "Conditioning along the motion", "The robot"):
+        assert heading in html, heading
+    pypdf = pytest.importorskip("pypdf")
+    text = " ".join(page.extract_text() for page in pypdf.PdfReader(out / "report.pdf").pages)
+    assert "knee/ball/r3" in text and "Agreement per pair" in text
+    assert "gate (tolerance 1e-09): passed" in capsys.readouterr().out
 
 
 def test_a_heavier_link_in_one_engine_fails_the_gate(tmp_path, capsys):

@@ -1,6 +1,7 @@
 """``icaro check``'s human-readable outputs: the structure table (``--structure``), the terminal
-summary, report.html (self-contained: plotly.js inline, interactive plots and a 3D stick figure)
-and report.pdf (the same tables and figures as pages).
+summary, and one document (:mod:`icaro._document`) rendered as report.html (self-contained:
+plotly.js inline, interactive plots and a 3D stick figure) and report.pdf (typeset A4, the same
+tables and figures).
 
 The report shows the structure table, the forces on the coordinates along the motion, the
 agreement of every engine pair (eq. 48 per coordinate), the conditioning and the closure residual
@@ -10,16 +11,13 @@ every joint's parent → child, and the closure pairs) at home and along the mot
 
 from __future__ import annotations
 
-import html
 from pathlib import Path
 
 import numpy as np
 
-from .._report import Figure, html_page, html_table, img_figure, png_bytes, text_page, text_table
+from .._report import Figure, text_table
 from ..multibody.mechanism import Mechanism, tree_model
 from .run import CheckResult
-
-from matplotlib.backends.backend_pdf import PdfPages  # noqa: E402  (after _report selected Agg)
 
 
 def _g(x: float | None, fmt: str = ".3g") -> str:
@@ -118,49 +116,105 @@ def _forces_figure(result: CheckResult) -> Figure:
 
 
 def _errors_figure(result: CheckResult) -> Figure:
-    fig = Figure(figsize=(10, 5.5))
-    ax1, ax2 = fig.subplots(1, 2)
+    fig = Figure(figsize=(10, 4.8))
+    ax = fig.add_subplot()
     t = result.motion.t
     for name, err in result.errors.items():
-        ax1.semilogy(t, np.maximum(np.max(err, axis=1), 1e-18), label=f"{name} vs {result.reference}")
+        ax.semilogy(t, np.maximum(np.max(err, axis=1), 1e-18), label=f"{name} vs {result.reference}")
     if result.model_error is not None:
-        ax1.semilogy(t, np.maximum(np.max(result.model_error, axis=1), 1e-18), label="model vs " + result.reference)
-    ax1.axhline(result.tolerance, ls=":", color="k", label=f"gate {result.tolerance:g}")
-    ax1.set_xlabel("t (s)")
-    ax1.set_ylabel("eq. 48, worst coordinate")
-    ax1.set_title("Agreement")
-    ax1.legend(fontsize=7)
-    for name, r in result.engines.items():
-        ax2.semilogy(t, r.motion.condition, label=f"condition ({name})")
-    ax2.set_xlabel("t (s)")
-    ax2.set_title("Conditioning of the closure along the motion")
-    ax2.legend(fontsize=7)
+        ax.semilogy(t, np.maximum(np.max(result.model_error, axis=1), 1e-18), label="model vs " + result.reference)
+    ax.axhline(result.tolerance, ls=":", color="k", label=f"gate {result.tolerance:g}")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("eq. 48, worst coordinate")
+    ax.set_title("Agreement along the motion")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
     return fig
 
 
-def _tables_page(result: CheckResult) -> Figure:
-    blocks = [("Structure", text_table(("quantity", "value"), structure_rows(result.mechanism))),
-              ("Engines", text_table(ENGINE_HEADER, engine_rows(result), right_from=1)),
-              ("Agreement and gate", [f"{p}: {v:.2e}" for p, v in result.agreement.items()]
-               + ([f"model {result.model_name}: {float(np.max(result.model_error)):.2e}"] if result.model_name else [])
-               + [f"gate (tolerance {result.tolerance:g}): {'passed' if result.passed else 'FAILED'}"]
-               + [f"note: {n}" for n in result.notes])]
-    return text_page(f"icaro check: {result.mechanism.name}", blocks)
+def _conditioning_figure(result: CheckResult) -> Figure:
+    fig = Figure(figsize=(10, 4.8))
+    ax1, ax2 = fig.subplots(1, 2)
+    t = result.motion.t
+    for name, r in result.engines.items():
+        ax1.semilogy(t, r.motion.condition, label=name)
+        ax2.semilogy(t, np.maximum(r.motion.residual, 1e-18), label=name)
+    ax1.set_title("condition number of the closure")
+    ax2.set_title("closure residual max |r| (m, rad)")
+    for ax in (ax1, ax2):
+        ax.set_xlabel("t (s)")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    return fig
 
 
-# -- the documents ----------------------------------------------------------------------------
+COLUMNS = ("eq. 48: per coordinate, |τ<sub>ref</sub> − τ| / max<sub>t</sub> |τ<sub>ref</sub>| (idle coordinates over "
+           "the largest motor force), worst coordinate and sample; round trip: the forward dynamics of the computed "
+           "forces against q̈<sub>c</sub>, max |Δq̈<sub>c</sub>| / max |q̈<sub>c</sub>|; closure |r|: the largest "
+           "residual along the motion (m, rad); energy: |∫τ·v dt − Δ(T+U)| / ∫|τ·v| dt (trapezoid rule, of order "
+           "dt²; reported); native fwd: the engine's own closed-loop simulation driven by the same forces, the "
+           "largest link-origin deviation from the motion (µm; reported); native inv: the engine's own inverse "
+           "dynamics against the closed chain's forces, eq. 48 (a finding); µs/sample: closing plus inverse dynamics.")
+"""The caption of the engines' table (markup)."""
 
 
-def write_reports(result: CheckResult, folder: Path) -> list[str]:
-    """report.html and report.pdf in ``folder``; the file names."""
-    from .._plotly import lines_html, plotly_script
+# -- the document -----------------------------------------------------------------------------
+
+
+def build_document(result: CheckResult):
+    """The report's blocks (module docstring): an :class:`icaro._document.Document`."""
+    from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, verdict
+    from .._plotly import lines_html
     from .._viewer import robot_view_figure, robot_view_html
 
     m = result.mechanism
     t = result.motion.t
-    times, points, segments = stick_figure(result)
-    home_points = {k: v[:1] for k, v in points.items()}
-    verdict = ("<p class='verdict-pass'>gate passed</p>" if result.passed else "<p class='verdict-fail'>gate FAILED</p>")
+    tol = result.tolerance
+    doc = Document(f"icaro check: {esc(m.name)}",
+                   subtitle=f"{esc(m.description.source)}; {esc(result.motion.kind)} motion, {len(t)} samples over "
+                            f"{t[-1] - t[0]:.3g} s; reference engine {esc(result.reference)}")
+    worst = max(result.agreement.values()) if result.agreement else None
+    lines = [verdict(result.passed, "gate passed" if result.passed else "gate FAILED")
+             + esc(f": every engine pair, every round trip{' and the model' if result.model_name else ''} within "
+                   f"{tol:g} (eq. 48)")]
+    if worst is not None:
+        lines.append(verdict(worst <= tol, f"{worst:.2e}") + esc(" worst engine pair"))
+    if result.model_name:
+        me = float(np.max(result.model_error))
+        lines.append(verdict(me <= tol, f"{me:.2e}") + esc(f" model {result.model_name} against {result.reference}"))
+    lines += [verdict(False, "failed") + esc(f" {e}: {why}") for e, why in result.failures.items()]
+    doc.add(Verdicts(lines))
+    doc.add(Heading("Structure", 1), Table(["quantity", "value"], [[esc(a), esc(b)] for a, b in structure_rows(m)],
+                                           align_left=(0, 1), col_widths=(25, 75)))
+    rows = engine_rows(result)
+
+    def engine_class(r: int, k: int) -> str | None:
+        if rows[r][1] == "failed":
+            return "fail"
+        if k not in (1, 2) or rows[r][k] in ("reference", "-"):
+            return None
+        return "pass" if float(rows[r][k]) <= tol else "fail"
+
+    doc.add(Heading("Engines", 1), Table([esc(h) for h in ENGINE_HEADER], [[esc(v) for v in r] for r in rows],
+                                         cell_class=engine_class, caption=COLUMNS))
+    pairs = list(result.agreement.items())
+    doc.add(Heading("Agreement per pair", 1),
+            Table(["pair", "max eq. 48", "within the gate"],
+                  [[esc(p), f"{v:.2e}", "yes" if v <= tol else "no"] for p, v in pairs],
+                  cell_class=lambda r, k: ("pass" if pairs[r][1] <= tol else "fail") if k == 1 else None))
+    if result.errors:
+        doc.add(Table(["engine"] + [esc(c) for c in m.coordinate_names],
+                      [[esc(e)] + [f"{x:.2e}" for x in np.max(err, axis=0)] for e, err in result.errors.items()],
+                      caption=f"max<sub>t</sub> eq. 48 per coordinate against {esc(result.reference)}."))
+    if result.model_name:
+        doc.add(Table(["model"] + [esc(c) for c in m.coordinate_names],
+                      [[esc(result.model_name)] + [f"{x:.2e}" for x in np.max(result.model_error, axis=0)]],
+                      caption=f"max<sub>t</sub> eq. 48 per coordinate of the model against {esc(result.reference)}."))
+    if m.idle_names:
+        doc.add(Para(esc(f"Idle coordinates ({', '.join(m.idle_names)}) held still: the largest force they need is "
+                         f"{result.idle_force_max():.3g}, against {result.motor_force_max():.3g} on the motors "
+                         "(N or N m).")))
+    doc.add(*[Para(esc(f"Note: {n}"), small=True) for n in result.notes])
     tau = result.reference_result.inverse.tau
     series = {f"{n} ({result.reference})": tau[:, k] for k, n in enumerate(m.coordinate_names)}
     dash = {}
@@ -168,57 +222,47 @@ def write_reports(result: CheckResult, folder: Path) -> list[str]:
         for k, n in enumerate(m.coordinate_names):
             series[f"{n} (model)"] = result.model_tau[:, k]
             dash[f"{n} (model)"] = "dash"
+    doc.add(Heading("Forces along the motion", 1),
+            Plot(_forces_figure(result), esc(f"The forces on the independent coordinates (N or N m), "
+                                             f"{result.reference}" + (", the model dashed" if dash else "") + "."),
+                 html=lines_html(t, series, title="Forces on the independent coordinates", xlabel="t (s)",
+                                 ylabel="N or N m", dash=dash)))
     errors = {f"{e} vs {result.reference}": np.maximum(np.max(err, axis=1), 1e-18) for e, err in result.errors.items()}
     if result.model_error is not None:
         errors[f"model vs {result.reference}"] = np.maximum(np.max(result.model_error, axis=1), 1e-18)
-    pair_rows = [[p, f"{v:.2e}", "yes" if v <= result.tolerance else "no"] for p, v in result.agreement.items()]
-    per_coord = [[e] + [f"{x:.2e}" for x in np.max(err, axis=0)] for e, err in result.errors.items()]
-    e = html.escape
-    body = [f"<h1>icaro check: {e(m.name)}</h1>", verdict,
-            f"<p>Motion: {e(result.motion.kind)}, {len(t)} samples over {t[-1] - t[0]:.3g} s; reference engine "
-            f"{e(result.reference)}; gate: every pair of engines, every round trip"
-            f"{' and the model' if result.model_name else ''} within {result.tolerance:g} (eq. 48).</p>",
-            "<h2>Structure</h2>", html_table(("quantity", "value"), structure_rows(m)),
-            "<h2>Engines</h2>", html_table(ENGINE_HEADER, engine_rows(result)),
-            "<p>eq. 48: per coordinate, |τ_ref − τ| / max_t |τ_ref| (idle coordinates over the largest motor "
-            "force); round trip: forward dynamics of the inverse-dynamics forces against q̈_c; energy: "
-            "|∫τ·v dt − Δ(T+U)| / ∫|τ·v| dt (trapezoid rule, of order dt²); native forward: the engine's own "
-            "closed-loop simulation driven by the same forces, largest link-origin deviation; native inverse: "
-            "the engine's own inverse dynamics, eq. 48 against the closed chain's forces (a finding).</p>",
-            "<h2>Agreement per pair</h2>", html_table(("pair", "max eq. 48", "within gate"), pair_rows)]
-    if per_coord:
-        body.append(html_table(("engine",) + m.coordinate_names, per_coord))
-    if result.model_name:
-        body.append(html_table(("model",) + m.coordinate_names,
-                               [[result.model_name] + [f"{x:.2e}" for x in np.max(result.model_error, axis=0)]]))
-    if m.idle_names:
-        body.append(f"<p>Idle coordinates ({e(', '.join(m.idle_names))}) held still: the largest force they need "
-                    f"is {result.idle_force_max():.3g} against {result.motor_force_max():.3g} on the motors.</p>")
-    body += [f"<p>Note: {e(n)}</p>" for n in result.notes]
-    body += ["<h2>Forces along the motion</h2>",
-             lines_html(t, series, title="Forces on the independent coordinates", xlabel="t (s)",
-                        ylabel="N or N m", dash=dash),
-             "<h2>Agreement along the motion</h2>",
-             lines_html(t, errors, title="eq. 48, worst coordinate", xlabel="t (s)", ylabel="eq. 48", log_y=True,
-                        hlines=[(result.tolerance, "gate")]) if errors else "<p>One engine only.</p>",
-             "<h2>Conditioning along the motion</h2>",
-             lines_html(t, {e_: r.motion.condition for e_, r in result.engines.items()},
-                        title="condition number of the closure", xlabel="t (s)", ylabel="1-norm condition",
-                        log_y=True),
-             lines_html(t, {e_: np.maximum(r.motion.residual, 1e-18) for e_, r in result.engines.items()},
-                        title="closure residual", xlabel="t (s)", ylabel="max |r| (m, rad)", log_y=True),
-             "<h2>The robot</h2>",
-             robot_view_html(times, points, segments, title=f"{m.name} along the motion ({result.reference})"),
-             img_figure(png_bytes(robot_view_figure(times[:1], home_points, segments, title=f"{m.name} at home",
-                                                    instants=1)), "the robot at home (link origins)")]
-    page = html_page(f"icaro check: {m.name}", plotly_script() + "\n" + "\n".join(body))
-    (folder / "report.html").write_text(page, encoding="utf-8")
-    with PdfPages(folder / "report.pdf") as pdf:
-        for fig in (_tables_page(result), _forces_figure(result), _errors_figure(result),
-                    robot_view_figure(times, points, segments, title=f"{m.name} along the motion")):
-            pdf.savefig(fig)
+    if errors:
+        doc.add(Heading("Agreement along the motion", 1),
+                Plot(_errors_figure(result), esc("eq. 48, worst coordinate, per sample; the dotted line is the gate."),
+                     html=lines_html(t, errors, title="eq. 48, worst coordinate", xlabel="t (s)", ylabel="eq. 48",
+                                     log_y=True, hlines=[(tol, "gate")])))
+    doc.add(Heading("Conditioning along the motion", 1),
+            Plot(_conditioning_figure(result), esc("The 1-norm condition number of the closure's dependent block and "
+                                                   "the closure residual, per sample and engine."),
+                 html=lines_html(t, {e: r.motion.condition for e, r in result.engines.items()},
+                                 title="condition number of the closure", xlabel="t (s)", ylabel="1-norm condition",
+                                 log_y=True)))
+    times, points, segments = stick_figure(result)
+    home = {k: v[:1] for k, v in points.items()}
+    doc.add(Heading("The robot", 1),
+            Plot(robot_view_figure(times[:1], home, segments, title=f"{m.name} at home", instants=1),
+                 esc(f"The robot at home: the link origins ({result.reference}), every joint's parent to child and "
+                     "the closure pairs.")),
+            Plot(robot_view_figure(times, points, segments, title=f"{m.name} along the motion"),
+                 esc("The robot at four instants along the motion (light to dark). In the HTML: drag to rotate, play "
+                     "or scrub the time."),
+                 html=robot_view_html(times, points, segments, title=f"{m.name} along the motion (drag to rotate)")))
+    return doc
+
+
+def write_reports(result: CheckResult, folder: Path) -> list[str]:
+    """report.html and report.pdf in ``folder`` (one document, :mod:`icaro._document`); the file names."""
+    from .._document import render_html, render_pdf
+
+    doc = build_document(result)
+    render_pdf(doc, folder / "report.pdf")
+    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
     return ["report.html", "report.pdf"]
 
 
-__all__ = ["ENGINE_HEADER", "engine_rows", "format_result", "format_structure", "stick_figure", "structure_rows",
+__all__ = ["COLUMNS", "ENGINE_HEADER", "build_document", "engine_rows", "format_result", "format_structure", "stick_figure", "structure_rows",
            "write_reports"]
