@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.icaro-installed
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
-.PHONY: test validate bench control identify install clean browser readme
+.PHONY: test validate bench control identify install clean browser readme robots
 
 $(BIN)/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: the interpreter '$(PYTHON)' is not found; name one (3.11 or newer): make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
@@ -43,6 +43,14 @@ bench: $(STAMP)
 ## controllers, the Pinocchio model as the robot) and its reports in reports/control.
 control: $(STAMP)
 	$(BIN)/icaro control --out reports/control
+
+## make robots: icaro check on every test robot of robots/ and on I.Ca.Ro. (its gravity, the paper's model as
+## --model), all three engines; reports in reports/robots/<robot>.
+ROBOTS := five_bar_3d five_bar_6d four_bar delta leg
+robots: $(STAMP)
+	for r in $(ROBOTS); do $(BIN)/icaro check robots/$$r.urdf --out reports/robots/$$r || exit $$?; done
+	$(BIN)/icaro check urdf/icaro.urdf --gravity=-5.663806141,-5.663806141,-5.663806141 \
+		--model icaro.check.paper:forces --out reports/robots/icaro
 
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)

@@ -152,7 +152,7 @@ def test_check_writes_its_outputs(tmp_path, capsys):
         assert set(s["engines"][e]) >= {"max_error", "closure_residual", "native_forward_deviation_m",
                                         "energy_residual", "native_max_error", "us_per_sample"}
     assert s["gate"] == {**s["gate"], "tolerance": 1e-9, "passed": True} and s["model"] is None
-    assert s["idle_force_max"] >= 0
+    assert s["idle_force_max"] == s["idle_forces"]["knee/ball/r3"] < 1e-4 * s["motor_force_max"]
     frame = pd.read_csv(out / f"{REFERENCE}.csv")
     joints = s["robot"]["joints"]
     assert list(frame.columns) == ["t"] + [f"q_{j}" for j in joints] + \

@@ -68,6 +68,8 @@ def summary(result: CheckResult) -> dict:
         "engine_agreement_worst": None if not result.agreement else
         max(result.agreement.items(), key=lambda kv: kv[1] if math.isfinite(kv[1]) else math.inf)[0],
         "idle_force_max": _num(result.idle_force_max()),
+        "idle_forces": {name: _num(float(np.max(np.abs(result.reference_result.inverse.tau[:, k]))))
+                        for k, name in enumerate(m.coordinate_names) if k >= len(m.motor_names)},
         "idle_force_relative": _num(result.idle_force_max() / result.motor_force_max())
         if result.motor_force_max() > 0 else None,
         "motor_force_max": _num(result.motor_force_max()),
