@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 from typing import Callable
 
 from ..errors import InputError
@@ -37,8 +38,6 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
         perturbed(description, link, factor)
     motion_kind = args.motion
     if motion_kind not in ("harmonic", "random"):
-        from pathlib import Path
-
         if not Path(motion_kind).is_file():
             raise InputError(f"--motion: expected harmonic, random or a CSV file, got {motion_kind!r} (not a file)")
     mechanism = build_mechanism(description, home=args.home, idle=args.idle, engine=reference)
