@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 from typing import Callable
 
 from ..errors import InputError
@@ -14,6 +15,7 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
     """Run ``icaro check`` with the parsed ``args`` (see ``icaro check --help``)."""
     from .._output import check_output_directory, output_directory
     from ..multibody import ENGINES
+    from ..multibody.closed_chain import SINGULAR_CONDITION
     from ..multibody.description import load_description
     from ..multibody.mechanism import build_mechanism
     from ..validation.engines import parse_engine_list
@@ -36,8 +38,6 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
         perturbed(description, link, factor)
     motion_kind = args.motion
     if motion_kind not in ("harmonic", "random"):
-        from pathlib import Path
-
         if not Path(motion_kind).is_file():
             raise InputError(f"--motion: expected harmonic, random or a CSV file, got {motion_kind!r} (not a file)")
     mechanism = build_mechanism(description, home=args.home, idle=args.idle, engine=reference)
@@ -62,6 +62,7 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
     result = run_check(mechanism, motion, engines=names, tolerance=DEFAULT_TOLERANCE if args.gate is None else args.gate,
                        model=args.model, perturb=args.perturb_engine,
                        native_duration=NATIVE_DURATION if args.native_duration is None else args.native_duration,
+                       max_condition=SINGULAR_CONDITION if args.max_condition is None else args.max_condition,
                        progress=progress)
     with output_directory(args.out, command="check") as folder:
         write_summary(result, folder / "summary.json")
