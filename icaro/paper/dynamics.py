@@ -42,6 +42,7 @@ from .._arrays import as_motion, as_states, same_shape
 from ..errors import InputError
 from .kinematics import check_reach
 from ..params import Params
+from .regressor import standard_parameters
 from .screws import body_kinematics, body_masses
 
 Variant = Literal["full", "no_coriolis", "diagonal_mass"]
@@ -74,20 +75,54 @@ class Forces(NamedTuple):
 
 
 class _LegConstants(NamedTuple):
-    """Constants of the closed form of one leg's joint forces, from the parameter set (SI units)."""
+    """Constants of the closed form of one leg's joint forces, from the parameter set (SI units).
+
+    The eight inertial ones are linear in the standard inertial parameters π (:func:`inertial_constants`),
+    so that τ, written with them, is linear in π: the identification regressor is its derivative."""
 
     m_a: float   # slider + link 1 + link 2: every body of the leg moves with q̇_1 along a_i
     m2: float    # link 2
-    c2y: float   # link 2's centre of mass in {A}: (c2x - c, c2y, c2z - q3)
-    c2z: float
-    K0: float    # moment of inertia about the axis a_i but for link 2's q_3-dependent part
-    mc_y: float  # first moments m1 r1y + m2 r2y and m1 r1z about the axis, constant parts
+    m2c2y: float  # link 2's first moments m_2 c_{2y}, m_2 c_{2z} in {B} (c_2: its centre of mass)
+    m2c2z: float
+    J: float     # I_xx of links 1 and 2 about the origins of {A} and {B}: K(q_3) = J - 2 m_2 c_{2z} q_3 + m_2 q_3²
+    mc_y: float  # first moments m1 r1y + m2 c2y and m1 r1z of the links about the axis
     mc_z: float
     m_T: float   # platform + 3 crosses: they only translate with p
     e_r: float   # e / √2: D_i = p + e_i in leg coordinates is p_leg - e_r (0, 1, 1)
     c: float
     q3_lo: float
     q3_hi: float
+
+
+INERTIAL_CONSTANTS: tuple[str, ...] = ("m_a", "m2", "m2c2y", "m2c2z", "J", "mc_y", "mc_z", "m_T")
+"""The fields of the leg constants that carry the bodies' inertia, each linear in π (:func:`inertial_constants`)."""
+
+
+def inertial_constants(pi: Any) -> dict[str, Any]:
+    r"""The inertial constants of the closed form, linear in the standard parameters π.
+
+    ``pi`` is indexable by the 50 entries of :data:`icaro.paper.regressor.STANDARD_NAMES` (five
+    bodies of ten, (m, m c, I_O) each, in :data:`icaro.params.BODY_NAMES` order): floats, or the
+    symbols of a trace (:mod:`icaro.codegen.trace`), which is why it does plain arithmetic only.
+
+    - m_a = m_slider + m_1 + m_2, m_2, (m_2 c_{2y}, m_2 c_{2z}) of link 2 in {B};
+    - J = I_{O,xx} of link 1 + I_{O,xx} of link 2 (about the origins of {A} and {B}, along a_i), so
+      that link 2's parallel-axis term about a_i at the stroke q_3 is in K = J - 2 m_2 c_{2z} q_3 + m_2 q_3²;
+    - mc_y = m_1 c_{1y} + m_2 c_{2y}, mc_z = m_1 c_{1z};
+    - m_T = m_platform + 3 m_cross (the mass that only translates with p).
+    """
+    slider, link1, link2, cross, platform = (10 * k for k in range(5))
+    # within a body: 0 m, 1-3 m c, 4 I_xx (body_parameters' order)
+    return {
+        "m_a": pi[slider] + pi[link1] + pi[link2],
+        "m2": pi[link2],
+        "m2c2y": pi[link2 + 2],
+        "m2c2z": pi[link2 + 3],
+        "J": pi[link1 + 4] + pi[link2 + 4],
+        "mc_y": pi[link1 + 2] + pi[link2 + 2],
+        "mc_z": pi[link1 + 3],
+        "m_T": pi[platform] + 3.0 * pi[cross],
+    }
 
 
 _CONSTANTS: "weakref.WeakKeyDictionary[Params, tuple[_LegConstants, tuple[float, float, float]]]" = (
@@ -104,21 +139,13 @@ def _constants(params: Params) -> tuple[_LegConstants, tuple[float, float, float
         return out
 
 
-def _leg_constants(params: Params) -> _LegConstants:
-    b = params.bodies
-    s, l1, l2 = b["slider"], b["link1"], b["link2"]
-    r1 = l1.com
-    c2y, c2z = float(l2.com[1]), float(l2.com[2])
-    K0 = l1.inertia[0, 0] + l1.mass * (r1[1] ** 2 + r1[2] ** 2) + l2.inertia[0, 0] + l2.mass * c2y**2
+def _leg_constants(params: Params, inertial: dict[str, Any] | None = None) -> _LegConstants:
+    """The leg constants of a parameter set; ``inertial`` replaces those of :func:`inertial_constants`
+    (a trace passes symbols there)."""
+    if inertial is None:
+        inertial = {name: float(x) for name, x in inertial_constants(standard_parameters(params)).items()}
     return _LegConstants(
-        m_a=s.mass + l1.mass + l2.mass,
-        m2=l2.mass,
-        c2y=c2y,
-        c2z=c2z,
-        K0=float(K0),
-        mc_y=float(l1.mass * r1[1] + l2.mass * c2y),
-        mc_z=float(l1.mass * r1[2]),
-        m_T=b["platform"].mass + 3 * b["cross"].mass,
+        **inertial,
         e_r=params.e / math.sqrt(2.0),
         c=params.c,
         q3_lo=params.q3_range[0],
@@ -139,26 +166,31 @@ def _leg_forces(k: _LegConstants, p_leg, v_leg, a_leg, g_leg, mass: bool = True)
     kinetic energy is
 
     .. math:: T = \tfrac12 m_a \dot q_1^2 + \tfrac12 K(q_3) \dot q_2^2 - m_2 c_{2y} \dot q_2 \dot q_3
-              + \tfrac12 m_2 \dot q_3^2, \quad K = K_0 + m_2 (c_{2z} - q_3)^2
+              + \tfrac12 m_2 \dot q_3^2, \quad K = J - 2 m_2 c_{2z} q_3 + m_2 q_3^2
 
-    (K: moment of inertia of links 1 and 2 about a_i; c_2 link 2's centre of mass in {B}). The
+    (K: moment of inertia of links 1 and 2 about a_i, J their I_xx about the origins of {A} and {B};
+    c_2 link 2's centre of mass in {B}, r_2 = c_2 - q_3 e_z its offset from {A}'s origin). The
     joint forces -Σ_j J^{leg}_jᵀ F_j of the wrenches of eq. (40) are then
 
     - Q_1 = m_a q̈_1 - m_a g_x
     - Q_2 = K q̈_2 - m_2 c_{2y} q̈_3 + K' q̇_2 q̇_3 + (m_1 r_{1y} + m_2 c_{2y}) g·s_3
       + (m_1 r_{1z} + m_2 (c_{2z} - q_3)) g·(a × s_3)
-    - Q_3 = m_2 q̈_3 - m_2 c_{2y} q̈_2 - ½ K' q̇_2² - m_2 g·s_3,   K' = 2 m_2 (q_3 - c_{2z}),
+    - Q_3 = m_2 q̈_3 - m_2 c_{2y} q̈_2 - ½ K' q̇_2² - m_2 g·s_3,   K' = 2 (m_2 q_3 - m_2 c_{2z}),
 
-    and the leg adds T_iᵀ Q_i = a Q_1 + (a × s_3) Q_2 / q_3 + s_3 Q_3 to τ (eq. 46).
+    and the leg adds T_iᵀ Q_i = a Q_1 + (a × s_3) Q_2 / q_3 + s_3 Q_3 to τ (eq. 46). Every term
+    carries exactly one inertial constant of :func:`inertial_constants`: τ is linear in π.
     Only I_xx of links 1 and 2 enters: ω = q̇_2 a_i, and the rest of ω × Iω is a moment across a_i
     that the joints carry.
+
+    Plain arithmetic and ``** 0.5`` only (no branch, no numpy call): the same code runs on floats,
+    on arrays and on the symbols of :mod:`icaro.codegen.trace`, which turns it into C.
 
     Returns:
         (τ_M, τ_V, τ_G, q_3, (M_yy, M_zz, M_yz)): the first three as (x, y, z) tuples in leg
         coordinates; q_3 for the reach check; and the leg's share of the mass matrix in leg
         coordinates (its xx entry is m_a, the others zero), or None when ``mass`` is false.
     """
-    m_a, m2, c2y, c2z, K0, mc_y, mc_z, _m_T, e_r, _c, _q3_lo, _q3_hi = k
+    m_a, m2, m2c, m2cz, J, mc_y, mc_z, _m_T, e_r, _c, _q3_lo, _q3_hi = k
     p_x, p_y, p_z = p_leg
     Dy, Dz = p_y - e_r, p_z - e_r
     q3 = (Dy * Dy + Dz * Dz) ** 0.5
@@ -174,10 +206,9 @@ def _leg_forces(k: _LegConstants, p_leg, v_leg, a_leg, g_leg, mass: bool = True)
     b2 = -2.0 * q3d * q2d * inv_q3              # the velocity products (J̇ q̇)
     b3 = q3 * q2d * q2d
 
-    r2z = c2z - q3
-    K = K0 + m2 * r2z * r2z
-    dK = -2.0 * m2 * r2z
-    m2c = m2 * c2y
+    m2r2z = m2cz - m2 * q3                      # m_2 (c_2z - q_3): link 2's first moment along -s_3 in {A}
+    K = J - (m2cz + m2r2z) * q3                 # J - 2 m_2 c_2z q_3 + m_2 q_3²
+    dK = -2.0 * m2r2z
 
     g_x, g_y, g_z = g_leg
     g_s = sy * g_y + sz * g_z                   # g·s_3
@@ -191,7 +222,7 @@ def _leg_forces(k: _LegConstants, p_leg, v_leg, a_leg, g_leg, mass: bool = True)
     Q2 = (K * b2 - m2c * b3 + dK * q2d * q3d) * inv_q3
     Q3 = m2 * b3 - m2c * b2 - 0.5 * dK * q2d * q2d
     tau_V = (0.0, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
-    Q2 = (mc_y * g_s + (mc_z + m2 * r2z) * g_w) * inv_q3
+    Q2 = (mc_y * g_s + (mc_z + m2r2z) * g_w) * inv_q3
     Q3 = -m2 * g_s
     tau_G = (-m_a * g_x, sy * Q3 - sz * Q2, sz * Q3 + sy * Q2)
     if not mass:
@@ -300,7 +331,7 @@ def _inverse_dynamics_block(params, k, gravity, qa, qda, qdda, variant, offset) 
 
 
 def _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant) -> Forces:
-    """The scalar path for one state (a control loop's call): the arithmetic of :func:`_leg_forces` on floats."""
+    """The scalar path for one state (a control loop's call): :func:`one_state_forces` on floats."""
     try:
         q, v, acc = (x.tolist() if type(x) is np.ndarray else [float(y) for y in x] for x in (qa, qda, qdda))
         ok = len(v) == len(acc) == 3 and math.isfinite(sum(q) + sum(v) + sum(acc))
@@ -308,19 +339,34 @@ def _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant) -> Forces:
         ok = False
     if not ok:
         as_motion(qa, qda, qdda)  # raises the error the batch path gives
+    try:
+        M, V, G, q3 = one_state_forces(k, gravity, q, v, acc, variant)
+    except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
+        q3 = (0.0, 0.0, 0.0)
+    if not all(k.q3_lo <= x <= k.q3_hi for x in q3):
+        check_reach(params, np.array(q))
+    out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2], *M, *V, *G])
+    return Forces(out[0:3], out[3:6], out[6:9], out[9:12])
+
+
+def one_state_forces(k: _LegConstants, gravity, q, v, acc, variant: Variant = "full") -> tuple[list, list, list, tuple]:
+    """τ_M, τ_V, τ_G of one state (eq. 47) and the three legs' q_3, unchecked: :func:`_leg_forces` per leg.
+
+    ``q``, ``v``, ``acc`` (m, m/s, m/s²) and ``gravity`` (m/s²) are sequences of three scalars in {0}:
+    floats (the single-sample path), or the symbols of :mod:`icaro.codegen.trace`. Returns three
+    lists of three (N, in {0}) and the tuple (q_{3,1}, q_{3,2}, q_{3,3}) (m) for the caller's reach
+    check (:func:`icaro.paper.kinematics.check_reach`); plain arithmetic only, no branch on the state.
+    """
     diagonal = variant == "diagonal_mass"
     c = k.c
     M, V, G = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+    q3s = []
     for i0, i1, i2 in _PERM_TUPLES:
         a_leg = (acc[i0], acc[i1], acc[i2])
-        try:
-            tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(
-                k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), a_leg, (gravity[i0], gravity[i1], gravity[i2]),
-                mass=diagonal)
-        except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
-            q3 = 0.0
-        if not k.q3_lo <= q3 <= k.q3_hi:
-            check_reach(params, np.array(q))
+        tau_M, tau_V, tau_G, q3, M_leg = _leg_forces(
+            k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), a_leg, (gravity[i0], gravity[i1], gravity[i2]),
+            mass=diagonal)
+        q3s.append(q3)
         if diagonal:
             tau_M = (k.m_a * a_leg[0], M_leg[0] * a_leg[1], M_leg[1] * a_leg[2])
         # Back to {0}: component j of leg coordinates is component perm[j] of {0}.
@@ -332,8 +378,7 @@ def _inverse_dynamics_one(params, k, gravity, qa, qda, qdda, variant) -> Forces:
     if variant == "no_coriolis":
         V = [0.0, 0.0, 0.0]
     G = [G[0] - m_T * gravity[0], G[1] - m_T * gravity[1], G[2] - m_T * gravity[2]]
-    out = np.array([M[0] + V[0] + G[0], M[1] + V[1] + G[1], M[2] + V[2] + G[2]] + M + V + G)
-    return Forces(out[0:3], out[3:6], out[6:9], out[9:12])
+    return M, V, G, tuple(q3s)
 
 
 _PERM_TUPLES = tuple(tuple(int(x) for x in row) for row in _PERM)

@@ -68,23 +68,33 @@ def _accelerations(params: Params, qa: np.ndarray, qda: np.ndarray, tau: np.ndar
 
 def _accelerations_one(params: Params, q: list[float], v: list[float], f: list[float],
                        variant: Variant) -> list[float]:
-    """q̈_a of one checked state (lists of 3 floats): the scalar arithmetic of the paper model's
-    single-sample path (:func:`.dynamics._leg_forces` per leg at q̈_a = 0, with the leg's mass
-    matrix), then a 3 x 3 solve by cofactors (a control loop's or an RK4 stage's call)."""
+    """q̈_a of one checked state (lists of 3 floats): :func:`one_state_accelerations` on floats,
+    then the reach check (a control loop's or an RK4 stage's call)."""
     k, g = _constants(params)
+    try:
+        qdda, q3 = one_state_accelerations(k, g, q, v, f, variant)
+    except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
+        qdda, q3 = [math.nan] * 3, (math.nan,) * 3
+    if not all(k.q3_lo <= x <= k.q3_hi for x in q3):
+        check_reach(params, np.array(q))
+    return qdda
+
+
+def one_state_bias_and_mass(k, g, q, v, variant: Variant = "full") -> tuple[list, list, tuple]:
+    """(V + G, M, q_3 of the legs) of one state, unchecked: the scalar arithmetic of the paper
+    model's single-sample path (:func:`.dynamics._leg_forces` per leg at q̈_a = 0, with the leg's
+    mass matrix). V is dropped for ``"no_coriolis"``; M (3 lists of 3, kg) is the full matrix.
+    Floats, or the symbols of :mod:`icaro.codegen.trace`: plain arithmetic, no branch on the state."""
     c = k.c
     bias = [-k.m_T * g[0], -k.m_T * g[1], -k.m_T * g[2]]  # the translating mass's gravity
     M = [[k.m_T, 0.0, 0.0], [0.0, k.m_T, 0.0], [0.0, 0.0, k.m_T]]
+    q3s = []
     for perm in _PERM_TUPLES:  # leg i's coordinates of x are x[perm] (R_iᵀ x, eq. 5)
         i0, i1, i2 = perm
-        try:
-            _, tau_V, tau_G, q3, (M_yy, M_zz, M_yz) = _leg_forces(
-                k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), (0.0, 0.0, 0.0),
-                (g[i0], g[i1], g[i2]), mass=True)
-        except ZeroDivisionError:  # q_3 = 0: D_i on the leg's axis
-            q3 = math.nan
-        if not k.q3_lo <= q3 <= k.q3_hi:
-            check_reach(params, np.array(q))
+        _, tau_V, tau_G, q3, (M_yy, M_zz, M_yz) = _leg_forces(
+            k, (q[i0] - c, q[i1] - c, q[i2] - c), (v[i0], v[i1], v[i2]), (0.0, 0.0, 0.0),
+            (g[i0], g[i1], g[i2]), mass=True)
+        q3s.append(q3)
         # Leg coordinate j is component perm[j] of {0}; the leg's mass matrix is
         # [[m_a, 0, 0], [0, M_yy, M_yz], [0, M_yz, M_zz]] in leg coordinates.
         for j in range(3):
@@ -94,16 +104,23 @@ def _accelerations_one(params: Params, q: list[float], v: list[float], f: list[f
         M[i2][i2] += M_zz
         M[i1][i2] += M_yz
         M[i2][i1] += M_yz
+    return bias, M, tuple(q3s)
+
+
+def one_state_accelerations(k, g, q, v, f, variant: Variant = "full") -> tuple[list, tuple]:
+    """q̈_a = M⁻¹ (τ − V − G) of one state (eq. 47), unchecked, and the legs' q_3: the 3 x 3 solve
+    by cofactors (M' = diag M for ``"diagonal_mass"``). Floats or symbols, as :func:`one_state_bias_and_mass`."""
+    bias, M, q3s = one_state_bias_and_mass(k, g, q, v, variant)
     b = [f[0] - bias[0], f[1] - bias[1], f[2] - bias[2]]
     if variant == "diagonal_mass":
-        return [b[0] / M[0][0], b[1] / M[1][1], b[2] / M[2][2]]
+        return [b[0] / M[0][0], b[1] / M[1][1], b[2] / M[2][2]], q3s
     (a, bb, cc), (d, e, ff), (gg, h, i) = M
     A, B, C = e * i - ff * h, ff * gg - d * i, d * h - e * gg  # cofactors of the first row
     det = a * A + bb * B + cc * C
     inv = [[A, cc * h - bb * i, bb * ff - cc * e],
            [B, a * i - cc * gg, cc * d - a * ff],
            [C, bb * gg - a * h, a * e - bb * d]]
-    return [(inv[r][0] * b[0] + inv[r][1] * b[1] + inv[r][2] * b[2]) / det for r in range(3)]
+    return [(inv[r][0] * b[0] + inv[r][1] * b[1] + inv[r][2] * b[2]) / det for r in range(3)], q3s
 
 
 def forward_dynamics(params: Params, qa: object, qda: object, tau: object, *,
