@@ -1,0 +1,259 @@
+r"""C99 emission of the traced model: a header and a source that need nothing beyond libm.
+
+Each traced graph (:mod:`icaro.codegen.trace`) is walked in CasADi's evaluation order, one
+instruction at a time, and written as one ``const double`` per value (static single assignment:
+every intermediate result named once, constants inlined as the shortest decimal that reads back
+to the same double, ``repr``), so the C performs the operations the traced Python code performs,
+in the same order, on the same constants; the generated functions agree with the numpy model to
+round-off (reassociation by the compiler is off without ``-ffast-math``).
+
+Every public function checks its inputs are finite, evaluates, checks the three legs' q_3 against
+the stroke ``q3_range`` (below: the singularity margin; above: beyond the reach) and only then
+writes its output; the return code says which (:data:`RETURN_CODES`). A batch entry point runs the
+same static function over n samples and stops at the first failing one, telling its index.
+
+The text depends on the parameter set, the prefix and the versions of icaro and CasADi only:
+generating twice gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from typing import NamedTuple
+
+import casadi as ca
+
+from .. import __version__
+from ..errors import InputError
+from ..params import Params
+from .trace import ARGUMENTS, Traced, trace
+
+RETURN_CODES: tuple[tuple[str, int, str], ...] = (
+    ("OK", 0, "success: the output is written"),
+    ("NOT_FINITE", 1, "an input is NaN or infinite; the output is not written"),
+    ("SINGULAR", 2, "a leg's q_3 is below q3_range[0], within the singularity margin; the output is not written"),
+    ("OUT_OF_REACH", 3, "a leg's q_3 is above q3_range[1], beyond the leg's reach; the output is not written"),
+)
+"""(suffix, value, meaning) of the return codes; the macros are ``<PREFIX>_<suffix>``."""
+
+# Operation code -> (C format, whether it counts as a floating-point operation).
+_OPS: dict[int, tuple[str, str]] = {
+    ca.OP_ADD: ("{0} + {1}", "add"),
+    ca.OP_SUB: ("{0} - {1}", "add"),
+    ca.OP_MUL: ("{0} * {1}", "mul"),
+    ca.OP_DIV: ("{0} / {1}", "div"),
+    ca.OP_NEG: ("-{0}", "neg"),
+    ca.OP_SQ: ("{0} * {0}", "mul"),
+    ca.OP_TWICE: ("2.0 * {0}", "mul"),
+    ca.OP_INV: ("1.0 / {0}", "div"),
+    ca.OP_SQRT: ("sqrt({0})", "sqrt"),
+    ca.OP_ASSIGN: ("{0}", ""),
+}
+
+FLOP_KINDS: tuple[str, ...] = ("add", "mul", "div", "sqrt", "neg")
+"""Kinds of operations counted (add: + and -; mul: *, squares, doubling; div: / and reciprocals)."""
+
+
+class Library(NamedTuple):
+    """A generated library: its two files' names and texts, and the operation count of each function."""
+
+    header_name: str
+    header: str
+    source_name: str
+    source: str
+    flops: dict[str, dict[str, int]]
+    fingerprint: str
+    prefix: str
+
+
+def fingerprint(params: Params) -> str:
+    """A digest of everything of ``params`` the generated code depends on (hex, 16 digits)."""
+    from ..paper.regressor import standard_parameters
+
+    text = repr((standard_parameters(params).tolist(), params.c, params.e, tuple(params.q3_range),
+                 [float(x) for x in params.gravity]))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _literal(x: float) -> str:
+    if not math.isfinite(x):
+        raise InputError(f"codegen: a constant of the model is not finite ({x!r})")
+    text = repr(float(x))
+    return f"({text})" if text.startswith("-") else text
+
+
+def _body(t: Traced) -> tuple[list[str], list[str], list[str], dict[str, int]]:
+    """(statements computing every value, assignments of the q_3, of the outputs; operation counts)."""
+    f = t.function
+    names: dict[int, str] = {}
+    lines: list[str] = []
+    outputs: dict[tuple[int, int], str] = {}
+    counts = dict.fromkeys(FLOP_KINDS, 0)
+    for k in range(f.n_instructions()):
+        op = f.instruction_id(k)
+        ins, outs = f.instruction_input(k), f.instruction_output(k)
+        if op == ca.OP_INPUT:
+            names[outs[0]] = f"{t.inputs[ins[0]]}[{ins[1]}]"
+        elif op == ca.OP_CONST:
+            names[outs[0]] = _literal(f.instruction_constant(k))
+        elif op == ca.OP_OUTPUT:
+            outputs[(outs[0], outs[1])] = names[ins[0]]
+        elif op in _OPS:
+            fmt, kind = _OPS[op]
+            name = f"t{len(lines)}"
+            lines.append(f"    const double {name} = {fmt.format(*(names[i] for i in ins))};")
+            names[outs[0]] = name
+            if kind:
+                counts[kind] += 1
+        else:
+            raise InputError(f"codegen: operation {op} of the traced {t.name} has no C form here")
+    out_lines = [f"    {t.output}[{j}] = {outputs.get((0, j), '0.0')};" for j in range(t.size)]
+    q3_lines = [f"    q3[{j}] = {outputs.get((1, j), '0.0')};" for j in range(3)]
+    return lines, q3_lines, out_lines, counts
+
+
+def _signature(prefix: str, t: Traced, *, static: bool = False) -> str:
+    args = ", ".join(f"const double {a}[3]" for a in t.inputs)
+    name = f"{prefix}_{t.name}_eval" if static else f"{prefix}_{t.name}"
+    return f"{'static ' if static else ''}int {name}({args}, double {t.output}[{t.size}])"
+
+
+def _batch_signature(prefix: str, t: Traced) -> str:
+    args = ", ".join(f"const double *{a}" for a in t.inputs)
+    return f"int {prefix}_{t.name}_batch(size_t n, {args}, double *{t.output}, size_t *failed)"
+
+
+def generate(params: Params, *, prefix: str = "icaro", header_name: str | None = None) -> Library:
+    """The C library of the paper's model for ``params``: header and source texts (module docstring).
+
+    Args:
+        params: the parameter set (its numbers become the code's constants).
+        prefix: the C identifier every public name starts with (functions ``<prefix>_...``, macros
+            ``<PREFIX>_...``), so that two parameter sets can live in one program.
+        header_name: the header's file name (default ``<prefix>_model.h``).
+    """
+    if not prefix.isidentifier() or not prefix.isascii():
+        raise InputError(f"argument 'prefix': expected a C identifier, got {prefix!r}")
+    header_name = header_name or f"{prefix}_model.h"
+    source_name = header_name[:-2] + ".c" if header_name.endswith(".h") else header_name + ".c"
+    P = prefix.upper()
+    traced = trace(params)
+    digest = fingerprint(params)
+    lo, hi = (float(x) for x in params.q3_range)
+    source_of = params.source.replace("\\", "/").rsplit("/", 1)[-1]
+    stamp = (f"generated by icaro {__version__} (`icaro codegen`, CasADi {ca.__version__}) from the paper model's\n"
+             f"   own code (icaro.paper) for the parameter set {source_of!s} (fingerprint {digest}); do not edit.")
+
+    codes = "\n".join(f"#define {P}_{name} {value}  /* {meaning} */" for name, value, meaning in RETURN_CODES)
+    args_doc = "\n".join(f"     {a:5s} {what}, length {n}" for a, (what, n) in ARGUMENTS.items())
+    decls = []
+    for t in traced:
+        decls.append(f"/* {t.doc}.\n   Output {t.layout}. */\n{_signature(prefix, t)};")
+        decls.append(f"/* The same on n samples: every array n times the single-sample one, sample after sample\n"
+                     f"   (C order, (n, 3) and (n, {t.size})); stops at the first failing sample, returns its code and,\n"
+                     f"   when failed is not NULL, stores its index there. */\n{_batch_signature(prefix, t)};")
+    header = f"""/* {header_name}: the dynamic model of I.Ca.Ro. (Carbonari, Battistelli, Callegari, Palpacelli,
+   "Dynamic modelling of a 3-CPU parallel robot via screw theory", Mech. Sci. 4, 2013), C99,
+   {stamp}
+
+   Units SI: m, m/s, m/s^2, N, kg; every vector is in the base frame {{0}}, component i along the
+   axis a_i of motor i (a_1, a_2, a_3 = x, y, z). tau_i is the force motor i exerts on slider i along
+   +a_i: tau = M(q_a) q''_a + V(q_a, q'_a) + G(q_a) (eq. 47). Arguments, each an array of doubles:
+{args_doc}
+   Matrices are row-major. One sample per call; thread-safe (no state); no allocation.
+
+   Every function returns {P}_OK or an error code, never crashes on a state out of reach:
+   its inputs are checked finite, the three legs' q_3 against the stroke [{lo!r}, {hi!r}] m. */
+#ifndef {P}_MODEL_H
+#define {P}_MODEL_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {{
+#endif
+
+{codes}
+
+/* The fingerprint of the parameter set this code was generated for (16 hex digits). */
+const char *{prefix}_fingerprint(void);
+
+{chr(10).join(chr(10).join([d, '']) for d in decls).rstrip()}
+
+#ifdef __cplusplus
+}}
+#endif
+
+#endif /* {P}_MODEL_H */
+"""
+
+    flops: dict[str, dict[str, int]] = {}
+    parts = [f"""/* {source_name}: the dynamic model of I.Ca.Ro., C99 (see {header_name}),
+   {stamp} */
+
+#include "{header_name}"
+
+#include <math.h>
+
+const char *{prefix}_fingerprint(void)
+{{
+    return "{digest}";
+}}
+
+static int {prefix}_finite3(const double x[3])
+{{
+    return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
+}}
+
+/* The legs' q_3 against the stroke q3_range: within the singularity margin or beyond the reach. */
+static int {prefix}_reach(const double q3[3])
+{{
+    int i;
+    for (i = 0; i < 3; ++i) {{
+        if (!(q3[i] >= {_literal(lo)})) return q3[i] < {_literal(lo)} ? {P}_SINGULAR : {P}_NOT_FINITE;
+        if (!(q3[i] <= {_literal(hi)})) return {P}_OUT_OF_REACH;
+    }}
+    return {P}_OK;
+}}
+"""]
+    for t in traced:
+        lines, q3_lines, out_lines, counts = _body(t)
+        flops[t.name] = {**counts, "total": sum(counts.values())}
+        finite = " && ".join(f"{prefix}_finite3({a})" for a in t.inputs)
+        call = ", ".join(t.inputs)
+        step = ", ".join(f"{a} + 3 * k" for a in t.inputs)
+        parts.append(f"""
+/* {t.doc}: {flops[t.name]['total']} operations. */
+{_signature(prefix, t, static=True)}
+{{
+    double q3[3];
+    int code;
+    if (!({finite})) return {P}_NOT_FINITE;
+{chr(10).join(lines)}
+{chr(10).join(q3_lines)}
+    code = {prefix}_reach(q3);
+    if (code != {P}_OK) return code;
+{chr(10).join(out_lines)}
+    return {P}_OK;
+}}
+
+{_signature(prefix, t)}
+{{
+    return {prefix}_{t.name}_eval({call}, {t.output});
+}}
+
+{_batch_signature(prefix, t)}
+{{
+    size_t k;
+    for (k = 0; k < n; ++k) {{
+        const int code = {prefix}_{t.name}_eval({step}, {t.output} + {t.size} * k);
+        if (code != {P}_OK) {{
+            if (failed) *failed = k;
+            return code;
+        }}
+    }}
+    return {P}_OK;
+}}
+""")
+    return Library(header_name, header, source_name, "".join(parts), flops, digest, prefix)
