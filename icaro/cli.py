@@ -6,6 +6,7 @@
     icaro bench                 time the paper's model against the multibody engines
     icaro identify              identify the inertial parameters from (simulated) measurements
     icaro control [CASE ...]    the control study: the paper's model in the controllers, the engine as the robot
+    icaro codegen --out DIR     write the paper's model of a parameter set as a C99 library
 
 ``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
 the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
@@ -249,12 +250,30 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_control)
 
 
+def _add_codegen(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("codegen", help="write the paper's model of a parameter set as a C99 library",
+                       description="Generate the paper's model of a parameter set as a self-contained C99 library "
+                                   "(a header and a source, libm only), traced from the model's own code: inverse "
+                                   "dynamics and its parts in the three variants, mass matrix, V + G, G, forward "
+                                   "dynamics, the identification regressor; one sample per call and batch entry "
+                                   "points; states out of reach reported by return codes. Needs the extra codegen.")
+    p.add_argument("--params", type=_path, default=None, metavar="FILE",
+                   help="parameter set (TOML); default: the bundled reference set")
+    p.add_argument("--out", type=_path, required=True, metavar="DIR",
+                   help="output folder, new, empty or written by icaro before")
+    p.add_argument("--prefix", default="icaro", metavar="NAME",
+                   help="C prefix of every public name (default icaro: icaro_inverse_dynamics, ICARO_OK, ...)")
+    p.add_argument("--build", action="store_true",
+                   help="also compile the shared library lib<prefix>_model.so with the C compiler ($CC, else cc)")
+    p.set_defaults(func=cmd_codegen)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
     parser = _Parser(prog="icaro", description="Dynamic model of the I.Ca.Ro. parallel robot.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control):
+    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control, _add_codegen):
         add(sub)
     return parser
 
@@ -406,12 +425,35 @@ def cmd_control(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_codegen(args: argparse.Namespace) -> int:
+    from ._output import check_output_directory, output_directory
+    from .params import load_params
+
+    check_output_directory(args.out)
+    params = load_params(args.params)
+
+    from .codegen.build import compile_shared, write_sources
+    from .codegen.emit import generate
+
+    lib = generate(params, prefix=args.prefix)
+    with output_directory(args.out, command="codegen") as tmp:
+        files = write_sources(tmp, lib)
+        if args.build:
+            so = tmp / f"lib{lib.source_name[:-2]}.so"
+            compile_shared(files[1], so)
+            files.append(so)
+    ops = lib.flops["inverse_dynamics"]["total"]
+    print(f"wrote {', '.join(f.name for f in files)} in {args.out} "
+          f"(parameter set {lib.fingerprint}; inverse dynamics: {ops} floating-point operations)")
+    return 0
+
+
 # -- entry point ------------------------------------------------------------------------------
 
 
 # A package the numpy-only install lacks -> the extra that brings it.
 _EXTRAS = {"pinocchio": "validation", "pandas": "validation", "matplotlib": "validation", "yaml": "validation",
-           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake"}
+           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake", "casadi": "codegen"}
 
 
 class Terminated(BaseException):

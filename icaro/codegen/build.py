@@ -1,4 +1,4 @@
-r"""Compiling the generated library and calling it from Python (ctypes).
+r"""Compiling the generated library and calling it from Python (cffi, ABI mode: no extension to build).
 
 :func:`load` generates the C of a parameter set (:func:`icaro.codegen.emit.generate`), compiles
 it with the machine's C compiler (``$CC``, else ``cc``; :data:`CFLAGS`) into a cache folder that
@@ -16,7 +16,6 @@ renamed into place, so a crash or a second process at the same time never leaves
 
 from __future__ import annotations
 
-import ctypes
 import hashlib
 import json
 import os
@@ -27,6 +26,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
+import cffi
 import numpy as np
 
 from .._arrays import as_motion, as_states, same_shape
@@ -37,10 +37,11 @@ from ..paper.regressor import N_STANDARD
 from ..params import Params
 from .emit import RETURN_CODES, Library, generate
 
-CFLAGS: tuple[str, ...] = ("-O2", "-std=c99", "-fPIC", "-fno-math-errno", "-Wall", "-Wextra")
+CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-Wall", "-Wextra")
 """Compiler flags of the shared library: no ``-ffast-math`` (the compiler keeps the order of the
-operations, so the C gives the numpy model's numbers to round-off); ``-fno-math-errno`` only lets
-``sqrt`` compile to the instruction (it sets no errno, which nothing reads)."""
+operations, so the C gives the numpy model's numbers to round-off); ``-O3`` lets it vectorise the
+batch kernels across samples (the same operations per lane: the same numbers); ``-fno-math-errno``
+only lets ``sqrt`` compile to the instruction (it sets no errno, which nothing reads)."""
 
 MARKER = ".icaro-codegen"
 """The marker file of a cache folder icaro built (JSON: written_by, key, files)."""
@@ -155,10 +156,11 @@ def write_sources(folder: Path, lib: Library) -> list[Path]:
 
 
 class CModel:
-    """The generated C library of one parameter set, bound with ctypes (see :func:`load`).
+    """The generated C library of one parameter set, bound with cffi (see :func:`load`).
 
     Every method takes one state, shape (3,), or N states, shape (N, 3), like :mod:`icaro.paper`;
-    one state is one C call, N states one call of the batch entry point.
+    one state is one C call, N states one call of the batch entry point. Not thread-safe: the
+    single-state call writes its arguments to buffers the object owns.
 
     Attributes:
         params: the parameter set; path: the shared library; flops: operations of each function;
@@ -169,60 +171,51 @@ class CModel:
         self.params = params
         self.path = path
         self.flops = library.flops
-        self._lib = ctypes.CDLL(str(path))
         self._prefix = library.prefix
-        fp = getattr(self._lib, f"{self._prefix}_fingerprint")
-        fp.restype = ctypes.c_char_p
-        self.fingerprint = fp().decode()
+        self._ffi = ffi = cffi.FFI()
+        ffi.cdef(library.declarations)
+        try:
+            self._lib = ffi.dlopen(str(path))
+        except OSError as exc:
+            raise BuildError(f"codegen: cannot load {path} ({exc})") from None
+        self.fingerprint = ffi.string(getattr(self._lib, f"{self._prefix}_fingerprint")()).decode()
         if self.fingerprint != library.fingerprint:
             raise BuildError(f"codegen: {path} was built for another parameter set")
-        self._fns: dict[str, Any] = {}
-        # The single-state inverse dynamics, the controller's call: fixed buffers, no allocation but
-        # the result's copy, the C functions called with ready pointers (argtypes None: no conversion).
-        self._in = np.zeros(9)
-        self._out = np.zeros(3)
-        self._views = (self._in[0:3], self._in[3:6], self._in[6:9])
-        base = self._in.ctypes.data
-        self._ptrs = tuple(ctypes.c_void_p(base + 8 * j) for j in (0, 3, 6)) + (ctypes.c_void_p(self._out.ctypes.data),)
-        self._single = {}
-        for v in VARIANTS:
-            f = getattr(self._lib, f"{self._prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}")
-            f.restype = ctypes.c_int
-            self._single[v] = f
-
-    def _fn(self, name: str, n_args: int, batch: bool = False):
-        key = name + ("_batch" if batch else "")
-        if key not in self._fns:
-            f = getattr(self._lib, f"{self._prefix}_{key}")
-            f.restype = ctypes.c_int
-            f.argtypes = ([ctypes.c_size_t] if batch else []) + [ctypes.c_void_p] * n_args + (
-                [ctypes.POINTER(ctypes.c_size_t)] if batch else [])
-            self._fns[key] = f
-        return self._fns[key]
+        # The single-state inverse dynamics, the controller's call: fixed C buffers seen by numpy,
+        # pointers made once; no allocation but the result's copy.
+        self._buf = ffi.new("double[12]")
+        view = np.frombuffer(ffi.buffer(self._buf), dtype=np.float64)
+        self._views = (view[0:3], view[3:6], view[6:9])
+        self._out = view[9:12]
+        self._ptrs = (self._buf, self._buf + 3, self._buf + 6, self._buf + 9)
+        self._single = {v: getattr(self._lib, f"{self._prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}")
+                        for v in VARIANTS}
+        self._failed = ffi.new("size_t *")
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
         where = "" if sample is None else f"sample {sample}: "
         if code == 1:
             raise InputError(f"{where}an input is not finite (NaN or infinite)")
         if code in (2, 3):
-            check_reach(self.params, qa)  # the numpy model's message, naming the sample and the leg
+            check_reach(self.params, qa, first_sample=sample or 0)  # the numpy model's message: sample, leg
             raise ReachError(f"{where}a leg's q_3 is {'within the singularity margin' if code == 2 else 'beyond its reach'}")
         raise IcaroError(f"codegen: {self.path} returned the unknown code {code}")
 
     def _call(self, name: str, arrays: list[np.ndarray], size: int, single: bool) -> np.ndarray:
+        ffi = self._ffi
         n = arrays[0].shape[0]
         out = np.empty((n, size))
-        ins = [np.ascontiguousarray(a, dtype=float) for a in arrays]
+        ins = [np.ascontiguousarray(a, dtype=np.float64) for a in arrays]
+        ptrs = [ffi.from_buffer("double[]", a) for a in ins]
+        optr = ffi.from_buffer("double[]", out)
         if single:
-            code = self._fn(name, len(ins) + 1)(*(a.ctypes.data for a in ins), out.ctypes.data)
+            code = getattr(self._lib, f"{self._prefix}_{name}")(*ptrs, optr)
             if code:
                 self._raise(code, ins[0], None)
             return out[0]
-        failed = ctypes.c_size_t(0)
-        code = self._fn(name, len(ins) + 1, batch=True)(n, *(a.ctypes.data for a in ins), out.ctypes.data,
-                                                         ctypes.byref(failed))
+        code = getattr(self._lib, f"{self._prefix}_{name}_batch")(n, *ptrs, optr, self._failed)
         if code:
-            k = int(failed.value)
+            k = int(self._failed[0])
             self._raise(code, ins[0][k:k + 1], k)
         return out
 

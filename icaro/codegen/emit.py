@@ -65,6 +65,8 @@ class Library(NamedTuple):
     flops: dict[str, dict[str, int]]
     fingerprint: str
     prefix: str
+    declarations: str
+    """The public prototypes alone, no comment or macro (what a foreign-function binding parses)."""
 
 
 def fingerprint(params: Params) -> str:
@@ -83,33 +85,56 @@ def _literal(x: float) -> str:
     return f"({text})" if text.startswith("-") else text
 
 
-def _body(t: Traced) -> tuple[list[str], list[str], list[str], dict[str, int]]:
-    """(statements computing every value, assignments of the q_3, of the outputs; operation counts)."""
+def _body(t: Traced, *, batch: bool = False, indent: str = "    "
+          ) -> tuple[list[str], list[str], list[str], dict[str, int]]:
+    """(statements computing every value, assignments of the q_3, of the outputs; operation counts).
+
+    ``batch``: the statements of sample k of arrays of samples (``qa[3 * k + j]``, ...), the body
+    of the batch kernel's loop."""
+    def at(j: int, size: int) -> str:
+        return f"[{size} * k + {j}]" if batch else f"[{j}]"
+
     f = t.function
     names: dict[int, str] = {}
     lines: list[str] = []
     outputs: dict[tuple[int, int], str] = {}
     counts = dict.fromkeys(FLOP_KINDS, 0)
+    # Divisions by a shared denominator (each leg's q_3): one reciprocal, then products, as the
+    # model's code writes them (inv_q3); CasADi's graph had turned x * (1 / q_3) back into x / q_3.
+    denominators: dict[int, int] = {}
+    for k in range(f.n_instructions()):
+        if f.instruction_id(k) == ca.OP_DIV:
+            d = f.instruction_input(k)[1]
+            denominators[d] = denominators.get(d, 0) + 1
+    reciprocals: dict[int, str] = {}
+
+    def emit(expression: str, kind: str) -> str:
+        name = f"t{len(lines)}"
+        lines.append(f"{indent}const double {name} = {expression};")
+        if kind:
+            counts[kind] += 1
+        return name
+
     for k in range(f.n_instructions()):
         op = f.instruction_id(k)
         ins, outs = f.instruction_input(k), f.instruction_output(k)
         if op == ca.OP_INPUT:
-            names[outs[0]] = f"{t.inputs[ins[0]]}[{ins[1]}]"
+            names[outs[0]] = f"{t.inputs[ins[0]]}{at(ins[1], 3)}"
         elif op == ca.OP_CONST:
             names[outs[0]] = _literal(f.instruction_constant(k))
         elif op == ca.OP_OUTPUT:
             outputs[(outs[0], outs[1])] = names[ins[0]]
+        elif op == ca.OP_DIV and denominators[ins[1]] > 1:
+            if ins[1] not in reciprocals:
+                reciprocals[ins[1]] = emit(f"1.0 / {names[ins[1]]}", "div")
+            names[outs[0]] = emit(f"{names[ins[0]]} * {reciprocals[ins[1]]}", "mul")
         elif op in _OPS:
             fmt, kind = _OPS[op]
-            name = f"t{len(lines)}"
-            lines.append(f"    const double {name} = {fmt.format(*(names[i] for i in ins))};")
-            names[outs[0]] = name
-            if kind:
-                counts[kind] += 1
+            names[outs[0]] = emit(fmt.format(*(names[i] for i in ins)), kind)
         else:
             raise InputError(f"codegen: operation {op} of the traced {t.name} has no C form here")
-    out_lines = [f"    {t.output}[{j}] = {outputs.get((0, j), '0.0')};" for j in range(t.size)]
-    q3_lines = [f"    q3[{j}] = {outputs.get((1, j), '0.0')};" for j in range(3)]
+    out_lines = [f"{indent}{t.output}{at(j, t.size)} = {outputs.get((0, j), '0.0')};" for j in range(t.size)]
+    q3_lines = [f"{indent}q3{at(j, 3)} = {outputs.get((1, j), '0.0')};" for j in range(3)]
     return lines, q3_lines, out_lines, counts
 
 
@@ -151,8 +176,9 @@ def generate(params: Params, *, prefix: str = "icaro", header_name: str | None =
     for t in traced:
         decls.append(f"/* {t.doc}.\n   Output {t.layout}. */\n{_signature(prefix, t)};")
         decls.append(f"/* The same on n samples: every array n times the single-sample one, sample after sample\n"
-                     f"   (C order, (n, 3) and (n, {t.size})); stops at the first failing sample, returns its code and,\n"
-                     f"   when failed is not NULL, stores its index there. */\n{_batch_signature(prefix, t)};")
+                     f"   (C order, (n, 3) and (n, {t.size})); the output must not overlap the inputs. Returns the code\n"
+                     f"   of the first failing sample and, when failed is not NULL, stores its index there; the\n"
+                     f"   outputs of the samples before it are written, the others unspecified. */\n{_batch_signature(prefix, t)};")
     header = f"""/* {header_name}: the dynamic model of I.Ca.Ro. (Carbonari, Battistelli, Callegari, Palpacelli,
    "Dynamic modelling of a 3-CPU parallel robot via screw theory", Mech. Sci. 4, 2013), C99,
    {stamp}
@@ -201,6 +227,8 @@ const char *{prefix}_fingerprint(void)
     return "{digest}";
 }}
 
+#define {P}_BLOCK 64  /* samples per block of a batch: the kernel's run between two checks */
+
 static int {prefix}_finite3(const double x[3])
 {{
     return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
@@ -219,10 +247,13 @@ static int {prefix}_reach(const double q3[3])
 """]
     for t in traced:
         lines, q3_lines, out_lines, counts = _body(t)
+        k_lines, k_q3, k_out, _ = _body(t, batch=True, indent="        ")
+        kernel_args = ", ".join(f"const double *restrict {a}" for a in t.inputs)
+        block_args = ", ".join(f"{a} + 3 * start" for a in t.inputs)
+        finite_k = " && ".join(f"{prefix}_finite3({a} + 3 * i)" for a in t.inputs)
         flops[t.name] = {**counts, "total": sum(counts.values())}
         finite = " && ".join(f"{prefix}_finite3({a})" for a in t.inputs)
         call = ", ".join(t.inputs)
-        step = ", ".join(f"{a} + 3 * k" for a in t.inputs)
         parts.append(f"""
 /* {t.doc}: {flops[t.name]['total']} operations. */
 {_signature(prefix, t, static=True)}
@@ -243,17 +274,39 @@ static int {prefix}_reach(const double q3[3])
     return {prefix}_{t.name}_eval({call}, {t.output});
 }}
 
-{_batch_signature(prefix, t)}
+/* The batch kernel: the same statements, sample after sample, without a branch (the compiler may
+   evaluate several samples at once in vector registers); the checks follow, block by block. */
+static void {prefix}_{t.name}_kernel(size_t n, {kernel_args}, double *restrict {t.output}, double *restrict q3)
 {{
     size_t k;
+    {" ".join(f"(void){a};" for a in t.inputs)}
     for (k = 0; k < n; ++k) {{
-        const int code = {prefix}_{t.name}_eval({step}, {t.output} + {t.size} * k);
-        if (code != {P}_OK) {{
-            if (failed) *failed = k;
-            return code;
+{chr(10).join(k_lines)}
+{chr(10).join(k_q3)}
+{chr(10).join(k_out)}
+    }}
+}}
+
+{_batch_signature(prefix, t)}
+{{
+    double q3[3 * {P}_BLOCK];
+    size_t start, k;
+    for (start = 0; start < n; start += {P}_BLOCK) {{
+        const size_t m = n - start < {P}_BLOCK ? n - start : {P}_BLOCK;
+        {prefix}_{t.name}_kernel(m, {block_args}, {t.output} + {t.size} * start, q3);
+        for (k = 0; k < m; ++k) {{
+            const size_t i = start + k;
+            int code = ({finite_k}) ? {prefix}_reach(q3 + 3 * k) : {P}_NOT_FINITE;
+            if (code != {P}_OK) {{
+                if (failed) *failed = i;
+                return code;
+            }}
         }}
     }}
     return {P}_OK;
 }}
 """)
-    return Library(header_name, header, source_name, "".join(parts), flops, digest, prefix)
+    protos = [f"const char *{prefix}_fingerprint(void);"]
+    for t in traced:
+        protos += [f"{_signature(prefix, t)};", f"{_batch_signature(prefix, t)};"]
+    return Library(header_name, header, source_name, "".join(parts), flops, digest, prefix, "\n".join(protos))
