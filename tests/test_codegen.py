@@ -1,0 +1,272 @@
+"""icaro.codegen: the generated C equals the numpy model, reports states out of reach by its return
+codes, compiles without warnings, and is the same bytes when generated again."""
+
+from __future__ import annotations
+
+import dataclasses
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("casadi")
+
+import icaro  # noqa: E402
+from icaro import paper  # noqa: E402
+from icaro.codegen import BuildError, build, generate, load  # noqa: E402
+from icaro.codegen.build import CFLAGS, MARKER, compiler  # noqa: E402
+from icaro.paper.regressor import regressor_total, standard_parameters  # noqa: E402
+from tests.helpers import random_states  # noqa: E402
+
+TOL = 1e-12
+"""Relative agreement of the C with the numpy model: the C performs the model's operations in the
+model's order (the shared reciprocals of the legs' q_3 included), so round-off is all that differs
+(measured: about 1e-15 of each output's largest entry)."""
+
+
+@pytest.fixture(scope="module")
+def cache(tmp_path_factory) -> Path:
+    return tmp_path_factory.mktemp("codegen-cache")
+
+
+@pytest.fixture(scope="module")
+def other() -> icaro.Params:
+    """Another robot of the family: the identification's "true" bodies (heavier crosses, a payload,
+    links changed), another geometry and a gravity along -z."""
+    from icaro.identification.experiment import plant_params
+
+    return dataclasses.replace(plant_params(icaro.load_params()), c=0.04, e=0.12, gravity=np.array([0.0, 0.0, -9.81]),
+                               source="tests: another parameter set")
+
+
+_PER_SAMPLE = True
+
+
+def _rel(c: np.ndarray, n: np.ndarray, scale: np.ndarray) -> float:
+    """max over samples of |c - n| / scale, the scale per sample (random states) or, along a motion
+    that starts at rest, the largest over the motion (eq. 48's normalisation)."""
+    err = np.abs(c - n).reshape(n.shape[0], -1).max(axis=1)
+    return float(np.max(err / (scale if _PER_SAMPLE else scale.max())))
+
+
+def _check_all(model, params: icaro.Params, qa, qda, qdda, *, regressor_samples: int) -> None:
+    """Every generated function against the numpy model on the states given (N, 3), each sample's
+    error relative to the largest entry of that output (of τ for τ's parts)."""
+    for variant in paper.VARIANTS:
+        f = paper.inverse_dynamics(params, qa, qda, qdda, variant=variant)
+        scale = np.abs(f.total).max(axis=1)
+        assert _rel(model.inverse_dynamics(qa, qda, qdda, variant=variant), f.total, scale) < TOL
+        for c, n in zip(model.inverse_dynamics_parts(qa, qda, qdda, variant=variant), f):
+            assert _rel(c, n, scale) < TOL, variant
+        acc = paper.forward_dynamics(params, qa, qda, f.total, variant=variant)
+        assert _rel(model.forward_dynamics(qa, qda, f.total, variant=variant), acc, np.abs(acc).max(axis=1)) < TOL
+    M = paper.mass_matrix(params, qa)
+    assert _rel(model.mass_matrix(qa), M, np.abs(M).max(axis=(1, 2))) < TOL
+    zero = np.zeros_like(qa)
+    f = paper.inverse_dynamics(params, qa, qda, zero)
+    assert _rel(model.bias(qa, qda), f.coriolis + f.gravity, np.abs(f.gravity).max(axis=1)) < TOL
+    assert _rel(model.gravity(qa), f.gravity, np.abs(f.gravity).max(axis=1)) < TOL
+    k = slice(0, regressor_samples)
+    Y = regressor_total(params, qa[k], qda[k], qdda[k])  # eq. 46 body by body: independent of the trace
+    assert _rel(model.regressor(qa[k], qda[k], qdda[k]), Y, np.abs(Y).max(axis=(1, 2))) < TOL
+
+
+@pytest.mark.parametrize("which", ["reference", "other"])
+def test_equal_to_numpy_on_random_states(which, cache, other):
+    params = icaro.load_params() if which == "reference" else other
+    model = load(params, cache_dir=cache)
+    qa, qda, qdda = random_states(params, 10_000, seed=17, speed=0.6, accel=4.0)
+    _check_all(model, params, qa, qda, qdda, regressor_samples=2000)
+    # one state per call, the controller's path, and the regressor's Y pi of the numpy model
+    for j in range(0, 10_000, 997):
+        tau = paper.inverse_dynamics(params, qa[j], qda[j], qdda[j]).total
+        assert np.max(np.abs(model.inverse_dynamics(qa[j], qda[j], qdda[j]) - tau)) < TOL * np.abs(tau).max()
+    Y = model.regressor(qa[0], qda[0], qdda[0])
+    tau = paper.inverse_dynamics(params, qa[0], qda[0], qdda[0]).total
+    assert np.allclose(Y @ standard_parameters(params), tau, rtol=0, atol=TOL * np.abs(tau).max())
+
+
+def test_equal_to_numpy_on_every_validation_case(cache, other, monkeypatch):
+    from icaro.validation.cases import load_cases
+
+    monkeypatch.setattr(sys.modules[__name__], "_PER_SAMPLE", False)  # the motions start at rest
+
+    for params in (icaro.load_params(), other):
+        model = load(params, cache_dir=cache)
+        for case in load_cases(None):
+            tr = case.trajectory(params)
+            _check_all(model, params, tr.qa, tr.qda, tr.qdda, regressor_samples=300)
+
+
+def test_comparison_fails_on_another_parameter_set(cache, other):
+    """The agreement above is not vacuous: the C of another set is far from the reference's model."""
+    params = icaro.load_params()
+    qa, qda, qdda = random_states(params, 100, seed=3)
+    tau = paper.inverse_dynamics(params, qa, qda, qdda).total
+    wrong = load(other, cache_dir=cache).inverse_dynamics(qa, qda, qdda)
+    assert _rel(wrong, tau, np.abs(tau).max(axis=1)) > 1e-3
+
+
+def test_out_of_reach_raises_the_numpy_models_error(cache):
+    params = icaro.load_params()
+    model = load(params, cache_dir=cache)
+    far, v = np.array([5.0, 0.55, 0.55]), np.zeros(3)
+    with pytest.raises(icaro.ReachError) as numpy_error:
+        paper.inverse_dynamics(params, far, v, v)
+    with pytest.raises(icaro.ReachError) as c_error:
+        model.inverse_dynamics(far, v, v)
+    assert str(c_error.value) == str(numpy_error.value)
+    qa, qda, qdda = random_states(params, 200, seed=5)
+    qa[137] = far
+    with pytest.raises(icaro.ReachError, match="sample 137, leg"):
+        model.inverse_dynamics(qa, qda, qdda)
+    with pytest.raises(icaro.ReachError, match="sample 137"):
+        model.regressor(qa, qda, qdda)
+    with pytest.raises(icaro.InputError, match="non-finite"):  # as the numpy model says it
+        model.mass_matrix(np.array([np.nan, 0.55, 0.55]))
+    with pytest.raises(icaro.InputError):
+        model.inverse_dynamics([0.55, 0.55], v, v)
+    with pytest.raises(icaro.InputError, match="variant"):
+        model.inverse_dynamics(qa[0], qda[0], qdda[0], variant="fast")
+    home = params.workspace_center + params.c  # lists are accepted, as by the numpy model
+    assert np.allclose(model.inverse_dynamics(home.tolist(), [0, 0, 0], [0, 0, 0]),
+                       paper.inverse_dynamics(params, home, v, v).total, rtol=1e-14)
+
+
+_C_TEST = r"""
+#include <math.h>
+#include <stdio.h>
+#include "icaro_model.h"
+int main(void)
+{
+    const double home[3] = {0.55, 0.55, 0.55}, zero[3] = {0.0, 0.0, 0.0};
+    const double far[3] = {5.0, 0.55, 0.55}, axis[3] = {0.55, 0.05 + 0.07071067811865475, 0.05 + 0.07071067811865475};
+    double nan_q[3] = {0.55, 0.55, 0.55}, tau[3] = {-1.0, -1.0, -1.0}, qa[12], q0[12], Y[150];
+    size_t failed = 99;
+    int k;
+    nan_q[1] = NAN;
+    for (k = 0; k < 12; ++k) { qa[k] = 0.55; q0[k] = 0.0; }
+    qa[7] = 5.0;
+    printf("%d ", icaro_inverse_dynamics(home, zero, zero, tau));
+    printf("%d ", icaro_inverse_dynamics(far, zero, zero, tau));
+    printf("%d ", icaro_mass_matrix(axis, Y));
+    printf("%d ", icaro_regressor(nan_q, zero, zero, Y));
+    printf("%d ", icaro_inverse_dynamics_batch(4, qa, q0, q0, Y, &failed));
+    printf("%d %.17g %.17g %.17g\n", (int)failed, tau[0], tau[1], tau[2]);
+    return 0;
+}
+"""
+
+
+def test_c_return_codes_and_no_warnings(tmp_path):
+    """The library and a C program using it compile without a warning (-Wall -Wextra -std=c99
+    -pedantic), and the return codes are those of the header: 0 ok, 3 beyond the reach, 2 within
+    the singularity margin (D_i on the leg's axis: q_3 = 0, no crash), 1 a NaN input; the batch
+    names its failing sample."""
+    params = icaro.load_params()
+    lib = generate(params)
+    (tmp_path / lib.header_name).write_text(lib.header)
+    (tmp_path / lib.source_name).write_text(lib.source)
+    (tmp_path / "main.c").write_text(_C_TEST)
+    flags = ["-Wall", "-Wextra", "-std=c99", "-pedantic"]
+    for opt in ("-O0", "-O3"):
+        proc = subprocess.run([*compiler(), opt, *flags, "-o", str(tmp_path / "t"), str(tmp_path / "main.c"),
+                               str(tmp_path / lib.source_name), "-lm"], capture_output=True, text=True)
+        assert proc.returncode == 0 and proc.stderr == "", proc.stderr
+    out = subprocess.run([str(tmp_path / "t")], capture_output=True, text=True, check=True).stdout.split()
+    assert out[:6] == ["0", "3", "2", "1", "3", "2"]
+    home = np.full(3, 0.55)
+    tau = paper.inverse_dynamics(params, home, np.zeros(3), np.zeros(3)).total
+    assert np.allclose([float(x) for x in out[6:]], tau, rtol=1e-14, atol=0)
+
+
+def test_same_bytes_when_generated_again(tmp_path):
+    """Two runs of `icaro codegen` in fresh processes (different hash seeds) write the same files."""
+    outs = []
+    for seed in ("1", "2"):
+        out = tmp_path / f"out{seed}"
+        env = {**os.environ, "PYTHONHASHSEED": seed}
+        proc = subprocess.run([sys.executable, "-m", "icaro.cli", "codegen", "--out", str(out)],
+                              capture_output=True, text=True, env=env)
+        assert proc.returncode == 0, proc.stderr
+        outs.append({p.name: p.read_bytes() for p in out.iterdir() if p.name != ".icaro-output"})
+    assert outs[0] == outs[1] and set(outs[0]) == {"icaro_model.h", "icaro_model.c"}
+    lib = generate(icaro.load_params())
+    assert outs[0]["icaro_model.c"] == lib.source.encode()
+
+
+def test_header_documents_units_layouts_and_codes():
+    lib = generate(icaro.load_params(), prefix="robot_a")
+    h = lib.header
+    for text in ("m/s^2", "row-major", "ROBOT_A_OK 0", "ROBOT_A_OUT_OF_REACH 3", "ROBOT_A_SINGULAR 2",
+                 "int robot_a_inverse_dynamics(const double qa[3], const double qda[3], const double qdda[3], double tau[3]);",
+                 "int robot_a_forward_dynamics_batch(size_t n,", "robot_a_regressor", "robot_a_mass_matrix"):
+        assert text in h, text
+    assert lib.flops["inverse_dynamics"]["total"] > 100
+
+
+def test_cli_codegen(tmp_path):
+    from icaro.cli import main
+
+    out = tmp_path / "lib"
+    assert main(["codegen", "--out", str(out), "--build"]) == 0
+    assert sorted(p.name for p in out.iterdir()) == [".icaro-output", "icaro_model.c", "icaro_model.h", "libicaro_model.so"]
+    assert main(["codegen", "--out", str(out)]) == 0  # its own folder: replaced
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.c").write_text("int x;")
+    assert main(["codegen", "--out", str(mine)]) == 2  # a user's folder: refused, untouched
+    assert (mine / "notes.c").read_text() == "int x;"
+    assert main(["codegen", "--out", str(tmp_path / "p"), "--prefix", "not-c"]) == 2
+    assert main(["codegen", "--out", str(tmp_path / "q"), "--params", str(tmp_path / "missing.toml")]) == 2
+    assert not (tmp_path / "p").exists() and not (tmp_path / "q").exists()
+
+
+def test_cache_never_touches_a_folder_icaro_did_not_make(tmp_path):
+    params = icaro.load_params()
+    path, lib = build(params, cache_dir=tmp_path)
+    assert path.exists() and (path.parent / MARKER).exists()
+    assert build(params, cache_dir=tmp_path)[0] == path  # built once
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    # a folder of the cache's name that a user made is refused
+    (foreign / path.parent.name).mkdir()
+    (foreign / path.parent.name / "mine.txt").write_text("mine")
+    with pytest.raises(icaro.OutputError, match="not made by icaro"):
+        build(params, cache_dir=foreign)
+    assert (foreign / path.parent.name / "mine.txt").read_text() == "mine"
+
+
+def test_missing_compiler_is_a_clear_error(tmp_path, monkeypatch):
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    with pytest.raises(BuildError, match="cannot run the C compiler"):
+        build(icaro.load_params(), cache_dir=tmp_path)
+
+
+def test_trace_checks_the_linearity_in_the_parameters(monkeypatch):
+    """The regressor is ∂τ/∂π; a model whose constants were not linear in π is refused."""
+    from icaro.codegen import trace
+    from icaro.paper import dynamics
+
+    real = dynamics.inertial_constants
+
+    def squared(pi):
+        out = real(pi)
+        out["m2"] = out["m2"] * out["m2"]
+        return out
+
+    monkeypatch.setattr(trace, "inertial_constants", squared)
+    with pytest.raises(icaro.IcaroError, match="not linear"):
+        trace.trace(icaro.load_params())
+
+
+def test_paper_model_does_not_import_the_code_generator():
+    code = "import sys, icaro, icaro.paper; assert not {'casadi', 'cffi', 'icaro.codegen'} & set(sys.modules)"
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_flags_keep_the_models_arithmetic():
+    assert not any("fast-math" in f or f.startswith("-Ofast") for f in CFLAGS)
