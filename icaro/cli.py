@@ -350,12 +350,34 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     _progress("[bench] control loop: every controller's call, one plant period")
     result["control"] = loop_costs(params.without("cross"), params, repeats=max(2, args.repeats // 2))
+    codegen_rows = _bench_codegen(params, result, args)
     print(bench.format_table(result))
     print("\n".join(format_rows(result["control"])))
+    print("\n".join(codegen_rows))
     if args.json is not None:
         write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
                           signature=bench.JSON_SIGNATURE, flag="--json")
     return 0
+
+
+def _bench_codegen(params, result: dict, args: argparse.Namespace) -> list[str]:
+    """The generated C's figures (icaro.codegen.bench) added to ``result``; its table rows. Skipped,
+    and said so, without the extra codegen or a C compiler."""
+    try:
+        from .codegen import bench as codegen_bench
+        from .codegen.build import BuildError
+    except ModuleNotFoundError as exc:
+        result["codegen_skipped"] = f"needs the package {exc.name!r}: pip install 'icaro[codegen]'"
+        return [f"| generated C | skipped: {result['codegen_skipped']} | |"]
+    from .validation.bench import harmonic_trajectory
+
+    _progress("[bench] generated C: the C timing harness, then the Python binding")
+    traj = harmonic_trajectory(params, args.samples)
+    try:
+        result.update(codegen_bench.run(params, traj.qa, traj.qda, traj.qdda, repeats=args.repeats))
+    except BuildError as exc:
+        result["codegen_skipped"] = str(exc)
+    return codegen_bench.format_rows(result)
 
 
 def cmd_identify(args: argparse.Namespace) -> int:

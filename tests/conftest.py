@@ -17,3 +17,11 @@ def params() -> icaro.Params:
 @pytest.fixture(scope="session")
 def states(params):
     return random_states(params, 200, seed=1)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _codegen_cache(tmp_path_factory):
+    """The generated C libraries the tests compile go to a temporary cache, not the user's."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("ICARO_CACHE_DIR", str(tmp_path_factory.mktemp("icaro-cache")))
+        yield

@@ -27,7 +27,10 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert set(ctl["controllers"]) == set(CONTROLLERS) and ctl["plant_step_us"] > 0
     assert all(c["us_per_call"] > 0 and c["share_of_period"] == c["us_per_call"] / 1000.0
                for c in ctl["controllers"].values())
+    for key in ("codegen_single_us", "codegen_batch_us", "codegen_binding_single_us", "codegen_flops"):
+        assert data[key] > 0, key  # the generated C, in the same run
     printed = capsys.readouterr().out
+    assert "| generated C, batch entry point (µs/sample) |" in printed
     assert "| ratio Pinocchio / paper model, batch |" in printed
     assert "| controller computed_torque_full, one call of the 1000 Hz loop" in printed
 
