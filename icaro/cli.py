@@ -247,6 +247,9 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
                         "the step is fine enough (default: pd,computed_torque_full, the largest and the "
                         "smallest errors; all: every run, about 1.5 times the work)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
+    p.add_argument("--controller-backend", choices=("numpy", "c"), default="numpy",
+                   help="how the model-based controllers evaluate the paper's model: numpy (icaro.paper, default) "
+                        "or c, its generated C (icaro.codegen; needs the extra codegen and a C compiler)")
     p.set_defaults(func=cmd_control)
 
 
@@ -431,7 +434,8 @@ def cmd_control(args: argparse.Namespace) -> int:
                          sensor=Sensor(position_resolution_m=args.encoder_resolution,
                                        position_noise_m=args.position_noise,
                                        velocity_noise_m_s=args.velocity_noise, seed=args.seed),
-                         duration_cap_s=args.duration_cap, step_check=step_check)
+                         duration_cap_s=args.duration_cap, step_check=step_check,
+                         controller_backend=args.controller_backend)
 
     from .control.report import format_table
     from .control.study import run_study, write_outputs

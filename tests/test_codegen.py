@@ -270,3 +270,41 @@ def test_paper_model_does_not_import_the_code_generator():
 
 def test_flags_keep_the_models_arithmetic():
     assert not any("fast-math" in f or f.startswith("-Ofast") for f in CFLAGS)
+
+
+def test_controllers_on_the_c_backend_command_the_numpy_forces():
+    from icaro.control.controllers import CONTROLLERS, make_controller
+    from icaro.control.interface import Reference
+
+    params = icaro.load_params().without("cross")
+    qa, qda, qdda = random_states(params, 20, seed=8)
+    for name in CONTROLLERS:
+        a, c = make_controller(name, params), make_controller(name, params, backend="c")
+        for k in range(1, 20):
+            ref = Reference(qa[k], qda[k], qdda[k])
+            ta, tc = a(0.0, qa[k - 1], qda[k - 1], ref), c(0.0, qa[k - 1], qda[k - 1], ref)
+            assert np.max(np.abs(ta - tc)) <= TOL * np.abs(ta).max(), name
+    with pytest.raises(icaro.InputError, match="backend"):
+        make_controller("pd", params, backend="fortran")
+
+
+def test_control_study_with_the_c_backend(tmp_path, capsys):
+    """`icaro control --controller-backend c`: the same tracking as numpy's run, to round-off, and
+    the report gives the C's cost per step."""
+    import json
+
+    from icaro.cli import main
+
+    common = ["control", "line", "--controllers", "pd_gravity,computed_torque_full", "--duration-cap", "0.1",
+              "--step-check", "none", "--jobs", "1"]
+    assert main(common + ["--no-reports", "--out", str(tmp_path / "numpy")]) == 0
+    assert main(common + ["--controller-backend", "c", "--out", str(tmp_path / "c")]) == 0
+    a, c = (json.loads((tmp_path / d / "summary.json").read_text()) for d in ("numpy", "c"))
+    assert a["controller_backend"] == "numpy" and c["controller_backend"] == "c"
+    for ctrl in ("pd_gravity", "computed_torque_full"):
+        ra, rc = a["cases"]["line"][ctrl]["rms_error_m"], c["cases"]["line"][ctrl]["rms_error_m"]
+        assert np.allclose(ra, rc, rtol=1e-9, atol=0), ctrl
+        assert c["controller_cost_us"][ctrl] > 0
+    html = (tmp_path / "c" / "report.html").read_text()
+    assert "its generated C (icaro.codegen, --controller-backend c)" in html
+    assert main(common + ["--controller-backend", "fortran", "--out", str(tmp_path / "x")]) == 2

@@ -25,6 +25,10 @@ With e = q_ref − q_a and ė = q̇_ref − q̇_a (m, m/s):
   M̂ = M' = diag M). One call of the paper's inverse dynamics at (q_a, q̇_a, q̈_cmd) gives exactly
   this sum.
 
+Backends (:data:`BACKENDS`): the model-based controllers evaluate the paper's model with numpy
+(``"numpy"``, :mod:`icaro.paper`) or through its generated C (``"c"``, :func:`icaro.codegen.load`:
+the same numbers to round-off, a fraction of the cost per call).
+
 The hats mark the paper's model on the *model* parameter set (by default the reference set without
 the U-joint crosses, as the paper has it), which is all a controller ever sees.
 
@@ -59,6 +63,41 @@ CONTROLLERS: tuple[str, ...] = (
     "computed_torque_diagonal_mass",
 )
 """Names of the built-in controllers, in the order of the reports."""
+
+BACKENDS: tuple[str, ...] = ("numpy", "c")
+"""How a model-based controller evaluates the paper's model: numpy (icaro.paper) or the generated C (icaro.codegen)."""
+
+
+def check_backend(backend: object) -> str:
+    """``backend`` if it is one of :data:`BACKENDS`; :class:`InputError` otherwise."""
+    if not isinstance(backend, str) or backend not in BACKENDS:
+        raise InputError(f"controller backend: expected one of {', '.join(BACKENDS)}, got {backend!r}")
+    return backend
+
+
+class _Model:
+    """The paper's model of a parameter set through one backend: ``total(qa, qda, qdda, variant)``
+    (τ of eq. 47, N) and ``gravity(qa)`` (G, N), one state (3,) per call."""
+
+    def __init__(self, model_params: Params, backend: str) -> None:
+        self.backend = check_backend(backend)
+        self.params = model_params
+        self._c = None
+        if backend == "c":
+            from ..codegen import load  # the extra codegen and a C compiler
+
+            self._c = load(model_params)
+
+    def total(self, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, variant: str = "full") -> np.ndarray:
+        if self._c is not None:
+            return self._c.inverse_dynamics(qa, qda, qdda, variant=variant)
+        return inverse_dynamics(self.params, qa, qda, qdda, variant=variant).total
+
+    def gravity(self, qa: np.ndarray) -> np.ndarray:
+        if self._c is not None:
+            return self._c.gravity(qa)
+        zero = np.zeros(3)
+        return inverse_dynamics(self.params, qa, zero, zero).gravity
 
 DEFAULT_NATURAL_FREQUENCY_HZ = 10.0
 """f_n = ω_n / 2π, Hz: fifty times below the 1 kHz loop's Nyquist frequency (ω_n T = 0.063, so the
@@ -111,10 +150,11 @@ class PD:
 
     name = "pd"
 
-    def __init__(self, model_params: Params, gains: Gains) -> None:
+    def __init__(self, model_params: Params, gains: Gains, backend: str = "numpy") -> None:
         self.model_params = model_params
         self.gains = gains
         self.kp, self.kd = gains.decentralised(model_params)
+        self.backend = check_backend(backend)  # PD itself never calls the model
 
     def feedback(self, qa: np.ndarray, qda: np.ndarray, ref: Reference) -> np.ndarray:
         """K_p (q_ref − q_a) + K_d (q̇_ref − q̇_a), N."""
@@ -130,9 +170,12 @@ class PDGravity(PD):
 
     name = "pd_gravity"
 
+    def __init__(self, model_params: Params, gains: Gains, backend: str = "numpy") -> None:
+        super().__init__(model_params, gains, backend)
+        self.model = _Model(model_params, backend)
+
     def __call__(self, t: float, qa: np.ndarray, qda: np.ndarray, ref: Reference) -> np.ndarray:
-        zero = np.zeros(3)
-        return self.feedback(qa, qda, ref) + inverse_dynamics(self.model_params, qa, zero, zero).gravity
+        return self.feedback(qa, qda, ref) + self.model.gravity(qa)
 
 
 class Feedforward(PD):
@@ -141,8 +184,12 @@ class Feedforward(PD):
 
     name = "feedforward"
 
+    def __init__(self, model_params: Params, gains: Gains, backend: str = "numpy") -> None:
+        super().__init__(model_params, gains, backend)
+        self.model = _Model(model_params, backend)
+
     def __call__(self, t: float, qa: np.ndarray, qda: np.ndarray, ref: Reference) -> np.ndarray:
-        return self.feedback(qa, qda, ref) + inverse_dynamics(self.model_params, ref.qa, ref.qda, ref.qdda).total
+        return self.feedback(qa, qda, ref) + self.model.total(ref.qa, ref.qda, ref.qdda)
 
 
 class ComputedTorque:
@@ -151,9 +198,10 @@ class ComputedTorque:
     Args:
         variant: "full" (eq. 47), "no_coriolis" (V̂ = 0: τ ≈ M q̈ + G, after eq. 47), "diagonal_mass" (eq. 50:
             M̂ = M' = diag M, V̂ and Ĝ kept).
+        backend: "numpy" or "c" (:data:`BACKENDS`).
     """
 
-    def __init__(self, model_params: Params, gains: Gains, variant: str = "full") -> None:
+    def __init__(self, model_params: Params, gains: Gains, variant: str = "full", backend: str = "numpy") -> None:
         if not isinstance(variant, str) or variant not in VARIANTS:
             raise InputError(f"argument 'variant': expected one of {', '.join(VARIANTS)}, got {variant!r}")
         self.model_params = model_params
@@ -161,19 +209,20 @@ class ComputedTorque:
         self.variant = variant
         self.name = f"computed_torque_{variant}"
         self.kp, self.kd = gains.kp, gains.kd
+        self.model = _Model(model_params, backend)
 
     def __call__(self, t: float, qa: np.ndarray, qda: np.ndarray, ref: Reference) -> np.ndarray:
         qdda_cmd = ref.qdda + self.kd * (ref.qda - qda) + self.kp * (ref.qa - qa)
-        return inverse_dynamics(self.model_params, qa, qda, qdda_cmd, variant=self.variant).total
+        return self.model.total(qa, qda, qdda_cmd, self.variant)
 
 
-_FACTORIES: dict[str, Callable[[Params, Gains], Controller]] = {
+_FACTORIES: dict[str, Callable[[Params, Gains, str], Controller]] = {
     "pd": PD,
     "pd_gravity": PDGravity,
     "feedforward": Feedforward,
-    "computed_torque_full": lambda p, g: ComputedTorque(p, g, "full"),
-    "computed_torque_no_coriolis": lambda p, g: ComputedTorque(p, g, "no_coriolis"),
-    "computed_torque_diagonal_mass": lambda p, g: ComputedTorque(p, g, "diagonal_mass"),
+    "computed_torque_full": lambda p, g, b: ComputedTorque(p, g, "full", b),
+    "computed_torque_no_coriolis": lambda p, g, b: ComputedTorque(p, g, "no_coriolis", b),
+    "computed_torque_diagonal_mass": lambda p, g, b: ComputedTorque(p, g, "diagonal_mass", b),
 }
 
 
@@ -189,14 +238,16 @@ def check_names(names: list[str] | tuple[str, ...]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(names))
 
 
-def make_controller(name: str, model_params: Params, gains: Gains | None = None) -> Controller:
+def make_controller(name: str, model_params: Params, gains: Gains | None = None, backend: str = "numpy") -> Controller:
     """The built-in controller ``name`` (one of :data:`CONTROLLERS`) on the paper's model of
-    ``model_params``, with the gains of :class:`Gains` (default ω_n = 2π 10 rad/s, ζ = 1)."""
+    ``model_params``, with the gains of :class:`Gains` (default ω_n = 2π 10 rad/s, ζ = 1), the
+    model evaluated by ``backend`` (:data:`BACKENDS`)."""
     (name,) = check_names([name])
-    return _FACTORIES[name](model_params, gains or Gains())
+    return _FACTORIES[name](model_params, gains or Gains(), check_backend(backend))
 
 
 __all__ = [
+    "BACKENDS",
     "CONTROLLERS",
     "ComputedTorque",
     "Controller",

@@ -162,14 +162,17 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
            "relative)." if halving is not None else "no run was repeated with h/2 (--step-check none)."),
         "Durations: " + ("every case's whole motion." if not caps else
                          f"capped at {cap:g} s: " + ", ".join(caps) + "."),
-        "Cost of a controller step (median, µs): " + ", ".join(f"{_short(k)} {v:.1f}" for k, v in costs.items())
-        + (f"; the paper's model in the loop (computed torque, full) takes {ct:.1f} µs = "
+        f"Cost of a controller step, the model through {_BACKEND_NAMES.get(summary.get('controller_backend', 'numpy'))} "
+        "(median, µs): " + ", ".join(f"{_short(k)} {v:.2g}" for k, v in costs.items())
+        + (f"; the paper's model in the loop (computed torque, full) takes {ct:.2g} µs = "
            f"{100 * ct_share:.2g} % of the period." if ct is not None else "."),
         f"Wall time: simulations {summary['timing_s']['simulations']:.1f} s on {summary['timing_s']['jobs']} "
         f"process(es); created {summary.get('created', '')}.",
     ]
     return lines
 
+
+_BACKEND_NAMES = {"numpy": "numpy (icaro.paper)", "c": "its generated C (icaro.codegen, --controller-backend c)"}
 
 LEGEND = "; ".join(f"{v} = {k}" for k, v in SHORT.items())
 CAPTIONS = {

@@ -46,7 +46,7 @@ from ..errors import InputError
 from ..params import Params
 from ..paper.dynamics import inverse_dynamics, mass_matrix
 from ..validation.trajectories import MIN_SAMPLES
-from .controllers import CONTROLLERS, Gains, check_names, make_controller
+from .controllers import CONTROLLERS, Gains, check_backend, check_names, make_controller
 from .plant import LoopResult, PinocchioPlant, Sensor, closed_loop
 
 DEFAULT_RATE_HZ = 1000.0
@@ -74,6 +74,8 @@ class StudyConfig:
             torque, are the largest and the smallest tracking errors, so the largest forces and
             the largest relative sensitivity to the plant's own error.
         duration_cap_s: stop every case at this time, s (None: the whole motion).
+        controller_backend: how the model-based controllers evaluate the paper's model, "numpy"
+            or "c" (the generated C, :mod:`icaro.codegen`; :data:`~.controllers.BACKENDS`).
     """
 
     rate_hz: float = DEFAULT_RATE_HZ
@@ -82,6 +84,7 @@ class StudyConfig:
     max_plant_step_s: float = MAX_PLANT_STEP_S
     step_check: tuple[str, ...] | str = DEFAULT_STEP_CHECK
     duration_cap_s: float | None = None
+    controller_backend: str = "numpy"
 
     def __post_init__(self) -> None:
         def positive(name: str, value: Any) -> None:
@@ -94,6 +97,7 @@ class StudyConfig:
             positive("duration cap", self.duration_cap_s)
         if self.step_check != "all":
             check_names(list(self.step_check))
+        check_backend(self.controller_backend)
 
     def checks_step(self, controller: str) -> bool:
         """Whether ``controller``'s runs are repeated at half the plant step."""
@@ -269,7 +273,7 @@ def _run_one(task: tuple[CaseReference, str, StudyConfig, Path | None]) -> RunOu
     ref, name, config, folder = task
     plant_params, model_params = ref.plant_params, ref.model_params
     start = time.perf_counter()
-    controller = make_controller(name, model_params, config.gains)
+    controller = make_controller(name, model_params, config.gains, config.controller_backend)
     plant = PinocchioPlant(plant_params)
     period = float(ref.t[1] - ref.t[0])
     n = config.substeps(period)
@@ -281,7 +285,7 @@ def _run_one(task: tuple[CaseReference, str, StudyConfig, Path | None]) -> RunOu
     m = run_metrics(result)
     m["effective_rate_hz"] = 1.0 / period
     if config.checks_step(name):
-        fine = closed_loop(plant, make_controller(name, model_params, config.gains), *args, substeps=2 * n,
+        fine = closed_loop(plant, make_controller(name, model_params, config.gains, config.controller_backend), *args, substeps=2 * n,
                            sensor=config.sensor, noise_key=noise_key, observe=False)
         mf = run_metrics(fine)
         check: dict[str, Any] = {"plant_step_s": fine.plant_step_s, "completed": mf["completed"]}
@@ -488,6 +492,7 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
         "step_halving_controllers": (list(controllers) if config.step_check == "all" else
                                      [c for c in controllers if c in config.step_check]),
         "duration_cap_s": config.duration_cap_s,
+        "controller_backend": config.controller_backend,
         "controller_cost_us": costs,
         "controller_cost_fraction_of_period": {k: v / period_us for k, v in costs.items()},
         "case_info": case_info,
@@ -564,6 +569,10 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"--jobs: expected an integer >= 1, got {jobs!r}")
     start = time.perf_counter()
+    if config.controller_backend == "c":  # generated and compiled once, here, before any run (bad input fails now)
+        from ..codegen import load
+
+        load(model_params)
     durations = [case_duration(c, model_params) for c in cases]
     _check_memory(durations, config, len(names))
     refs = [case_reference(c, plant_params, model_params, config, duration=d)  # every motion first
