@@ -48,6 +48,7 @@ API = {
 OPTIONAL = {
     "icaro.multibody.mujoco": ("mujoco", ["build_model", "geometric_guess", "inverse_dynamics", "native_inverse_dynamics"]),
     "icaro.multibody.drake": ("pydrake", ["build_robot", "build_discrete_plant", "inverse_dynamics"]),
+    "icaro.codegen": ("casadi", ["load", "CModel", "generate", "build", "Library", "RETURN_CODES", "BuildError"]),
 }
 
 
