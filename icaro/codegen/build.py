@@ -130,13 +130,18 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         write_sources(tmp, lib)
         compile_shared(tmp / lib.source_name, tmp / so_name)
         (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "files": files}), encoding="utf-8")
-        if folder.exists():  # icaro's, stale or incomplete: replace it (only icaro's files are in it)
-            shutil.rmtree(folder)
-        try:
-            os.rename(tmp, folder)
-        except OSError:
-            if _ours(folder, key, files) is not True:  # not another process's identical build
-                raise
+        state = _ours(folder, key, files) if folder.exists() else False
+        if state is None:
+            raise OutputError(f"codegen cache {folder}: appeared during the build and was not made by icaro")
+        if state is False:
+            if folder.exists():  # icaro's, incomplete: replace it (only icaro's files are in it)
+                shutil.rmtree(folder)
+            try:
+                os.rename(tmp, folder)
+            except OSError:
+                if _ours(folder, key, files) is not True:  # not another process's identical build
+                    raise
+        # state True: another process finished the same build meanwhile; it is used, ours dropped
     except OSError as exc:
         raise OutputError(f"codegen cache {folder}: writing failed ({exc.strerror})") from None
     finally:

@@ -24,6 +24,11 @@ Figures (keys of the JSON file; times in microseconds per sample unless said oth
   and ``<engine>_round_trip_max_abs`` of every engine);
 - ``validate_seconds``: wall time of ``icaro validate`` on every case, run as a separate process
   (``--no-validate`` skips it).
+
+``icaro bench`` adds, in the same run, the control loop's cost (``control``, :mod:`icaro.control.bench`)
+and the generated C's figures (``codegen_single_us``, ``codegen_batch_us``,
+``codegen_binding_single_us``, ``codegen_flops``, ...: :mod:`icaro.codegen.bench`; or
+``codegen_skipped`` with the reason, without the extra codegen or a C compiler).
 """
 
 from __future__ import annotations
