@@ -188,6 +188,8 @@ def generate(params: Params, *, prefix: str = "icaro", header_name: str | None =
    +a_i: tau = M(q_a) q''_a + V(q_a, q'_a) + G(q_a) (eq. 47). Arguments, each an array of doubles:
 {args_doc}
    Matrices are row-major. One sample per call; thread-safe (no state); no allocation.
+   Build: cc -O3 -std=c99 -c {source_name} (libm: -lm). -O3 lets the compiler vectorise the batch
+   kernels across samples; -ffast-math is not needed and changes the rounding of the model.
 
    Every function returns {P}_OK or an error code, never crashes on a state out of reach:
    its inputs are checked finite, the three legs' q_3 against the stroke [{lo!r}, {hi!r}] m. */
