@@ -9,7 +9,8 @@ Figures (keys of ``icaro bench --json``, beside the numpy model's; µs per sampl
   output (``qdda + 0 * tau``, which the compiler must keep), the time of one call start to finish;
 - ``codegen_batch_us``: ``icaro_inverse_dynamics_batch`` over all the samples;
 - ``codegen_binding_single_us``: :meth:`icaro.codegen.CModel.inverse_dynamics` from Python on one
-  state per call (ndarrays of shape (3,), the control loop's call);
+  state per call (ndarrays of shape (3,), the control loop's call); ``codegen_numpy_single_us``
+  the numpy model's single call timed the same way, ``codegen_binding_speedup`` their ratio;
 - ``codegen_flops``: the floating-point operations of ``icaro_inverse_dynamics`` as generated
   (:mod:`icaro.codegen.emit`; ``codegen_flops_by_kind`` splits them);
 - ``codegen_compute_limit_us``: those operations at two per clock cycle (two scalar
@@ -17,11 +18,16 @@ Figures (keys of ``icaro bench --json``, beside the numpy model's; µs per sampl
   several cycles: a bound no code can beat), the clock from ``/proc/cpuinfo``;
   ``codegen_ratio_to_limit``: ``codegen_single_us`` over it.
 
-The harness reads the states from a binary file, runs ``repeats`` timed passes per figure
-(``clock_gettime(CLOCK_MONOTONIC)``) after one untimed pass, and prints the median, min and max
-per sample as JSON, and a checksum of the forces (so no call can be optimised away). It is
+The harness reads the states from a binary file and, after one untimed pass, runs ``repeats``
+passes over them, each timed block by block (:data:`C_BLOCK` samples a block,
+``clock_gettime(CLOCK_MONOTONIC)``); it prints the median, min and max over all blocks of the
+time per sample as JSON, and a checksum of the forces (so no call can be optimised away). It is
 compiled with the library's flags (:data:`icaro.codegen.build.CFLAGS`, without ``-fPIC``) into
-a temporary folder. Nothing here asserts a time.
+a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
+the numpy model's single call beside it (``codegen_numpy_single_us``), for a like-for-like ratio
+(``codegen_binding_speedup``). Short blocks keep the median what the processor does when it is
+running this code: on a machine shared with other work, a pass of 100 000 calls is preempted
+many times, a block of 1000 seldom. Nothing here asserts a time.
 """
 
 from __future__ import annotations
@@ -36,6 +42,7 @@ from typing import Any
 
 import numpy as np
 
+from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
 from .build import CFLAGS, BuildError, compiler, load, write_sources
 from .emit import generate
@@ -68,53 +75,85 @@ static void stats(const char *name, double *t, int r, int last)
 
 int main(int argc, char **argv)
 {
-    size_t n, k;
-    int r, repeats, code = 0;
+    size_t n, k, b, block, nb, m;
+    int r, passes, code = 0;
     double *x, *tau, *t, sum = 0.0;
     FILE *f;
-    if (argc != 4) return 2;
+    if (argc != 5) return 2;
     n = (size_t)atol(argv[2]);
-    repeats = atoi(argv[3]);
+    passes = atoi(argv[3]);
+    block = (size_t)atol(argv[4]);
+    nb = n / block;                    /* timed blocks per pass */
     x = malloc(9 * n * sizeof(double));
     tau = malloc(3 * n * sizeof(double));
-    t = malloc((size_t)repeats * sizeof(double));
+    t = malloc((size_t)passes * nb * sizeof(double));
     f = fopen(argv[1], "rb");
-    if (!x || !tau || !t || !f || fread(x, sizeof(double), 9 * n, f) != 9 * n) return 2;
+    if (!x || !tau || !t || !f || nb == 0 || fread(x, sizeof(double), 9 * n, f) != 9 * n) return 2;
     fclose(f);
     const double *qa = x, *qda = x + 3 * n, *qdda = x + 6 * n;
     printf("{");
-    for (r = -1; r < repeats; ++r) {   /* independent calls, one per sample */
-        const double t0 = now();
-        for (k = 0; k < n; ++k) code |= icaro_inverse_dynamics(qa + 3 * k, qda + 3 * k, qdda + 3 * k, tau + 3 * k);
-        if (r >= 0) t[r] = (now() - t0) / (double)n * 1e6;
-    }
-    stats("single_us", t, repeats, 0);
-    for (r = -1; r < repeats; ++r) {   /* each call waits for the previous one's forces */
-        double prev = 0.0;
-        const double t0 = now();
-        for (k = 0; k < n; ++k) {
-            double acc[3];
-            acc[0] = qdda[3 * k] + 0.0 * prev;
-            acc[1] = qdda[3 * k + 1];
-            acc[2] = qdda[3 * k + 2];
-            code |= icaro_inverse_dynamics(qa + 3 * k, qda + 3 * k, acc, tau + 3 * k);
-            prev = tau[3 * k + 2];
+    m = 0;
+    for (r = -1; r < passes; ++r)      /* independent calls, one per sample */
+        for (b = 0; b < nb; ++b) {
+            const double t0 = now();
+            for (k = b * block; k < (b + 1) * block; ++k)
+                code |= icaro_inverse_dynamics(qa + 3 * k, qda + 3 * k, qdda + 3 * k, tau + 3 * k);
+            if (r >= 0) t[m++] = (now() - t0) / (double)block * 1e6;
         }
-        if (r >= 0) t[r] = (now() - t0) / (double)n * 1e6;
-    }
-    stats("single_latency_us", t, repeats, 0);
-    for (r = -1; r < repeats; ++r) {
-        const double t0 = now();
-        code |= icaro_inverse_dynamics_batch(n, qa, qda, qdda, tau, NULL);
-        if (r >= 0) t[r] = (now() - t0) / (double)n * 1e6;
-    }
-    stats("batch_us", t, repeats, 0);
+    stats("single_us", t, (int)m, 0);
+    m = 0;
+    for (r = -1; r < passes; ++r)      /* each call waits for the previous one's forces */
+        for (b = 0; b < nb; ++b) {
+            double prev = 0.0;
+            const double t0 = now();
+            for (k = b * block; k < (b + 1) * block; ++k) {
+                double acc[3];
+                acc[0] = qdda[3 * k] + 0.0 * prev;
+                acc[1] = qdda[3 * k + 1];
+                acc[2] = qdda[3 * k + 2];
+                code |= icaro_inverse_dynamics(qa + 3 * k, qda + 3 * k, acc, tau + 3 * k);
+                prev = tau[3 * k + 2];
+            }
+            if (r >= 0) t[m++] = (now() - t0) / (double)block * 1e6;
+        }
+    stats("single_latency_us", t, (int)m, 0);
+    m = 0;
+    for (r = -1; r < passes; ++r)      /* the batch entry point, one call per block */
+        for (b = 0; b < nb; ++b) {
+            const double t0 = now();
+            code |= icaro_inverse_dynamics_batch(block, qa + 3 * b * block, qda + 3 * b * block,
+                                                 qdda + 3 * b * block, tau + 3 * b * block, NULL);
+            if (r >= 0) t[m++] = (now() - t0) / (double)block * 1e6;
+        }
+    stats("batch_us", t, (int)m, 0);
     for (k = 0; k < 3 * n; ++k) sum += tau[k];
     printf("\"checksum\": %.17g, \"code\": %d}\n", sum, code);
     free(x); free(tau); free(t);
     return 0;
 }
 """
+
+
+C_BLOCK = 1000
+"""Samples per timed block of the C harness (some 0.1 ms of work)."""
+
+PY_BLOCK = 50
+"""Calls per timed block of the Python binding and of the numpy model (some 0.1-0.5 ms)."""
+
+
+def _blocks(fn, rows: list, repeats: int) -> dict[str, float]:
+    """Median, min, max over blocks of :data:`PY_BLOCK` calls of ``fn(*row)`` of µs per call."""
+    for row in rows[:PY_BLOCK]:
+        fn(*row)  # warm-up
+    times = []
+    for _ in range(repeats):
+        for start in range(0, len(rows) - PY_BLOCK + 1, PY_BLOCK):
+            block = rows[start:start + PY_BLOCK]
+            t0 = time.perf_counter()
+            for row in block:
+                fn(*row)
+            times.append((time.perf_counter() - t0) / PY_BLOCK * 1e6)
+    return {"median": statistics.median(times), "min": min(times), "max": max(times)}
 
 
 def clock_hz() -> float | None:
@@ -150,7 +189,7 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
             raise BuildError(f"codegen bench: {' '.join(cmd)} failed: {proc.stderr.strip()}")
         states = np.ascontiguousarray(np.concatenate([qa, qda, qdda]), dtype="<f8")
         states.tofile(folder / "states.bin")
-        proc = subprocess.run([str(exe), str(folder / "states.bin"), str(n), str(repeats)],
+        proc = subprocess.run([str(exe), str(folder / "states.bin"), str(n), str(repeats), str(min(C_BLOCK, n))],
                               capture_output=True, text=True)
         if proc.returncode != 0:
             raise BuildError(f"codegen bench: the harness failed (exit {proc.returncode}): {proc.stderr.strip()}")
@@ -164,17 +203,15 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
     out["codegen_samples"] = n
 
     model = load(params)
-    k = min(single_calls, n)
-    rows = [(qa[j].copy(), qda[j].copy(), qdda[j].copy()) for j in range(k)]
-    model.inverse_dynamics(*rows[0])
-    runs = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        for a, ad, add in rows:
-            model.inverse_dynamics(a, ad, add)
-        runs.append((time.perf_counter() - t0) / k * 1e6)
-    out["codegen_binding_single_us"] = statistics.median(runs)
-    out["codegen_binding_single_us_range"] = [min(runs), max(runs)]
+    k = max(min(single_calls, n), PY_BLOCK)
+    rows = [(qa[j % n].copy(), qda[j % n].copy(), qdda[j % n].copy()) for j in range(k)]
+    s = _blocks(model.inverse_dynamics, rows, repeats)
+    out["codegen_binding_single_us"] = s["median"]
+    out["codegen_binding_single_us_range"] = [s["min"], s["max"]]
+    s = _blocks(lambda a, ad, add: paper_inverse_dynamics(params, a, ad, add), rows, repeats)
+    out["codegen_numpy_single_us"] = s["median"]
+    out["codegen_numpy_single_us_range"] = [s["min"], s["max"]]
+    out["codegen_binding_speedup"] = out["codegen_numpy_single_us"] / out["codegen_binding_single_us"]
 
     ops = lib.flops["inverse_dynamics"]
     out["codegen_flops"] = ops["total"]
@@ -204,6 +241,8 @@ def format_rows(r: dict[str, Any]) -> list[str]:
         f"| generated C, batch entry point (µs/sample) | {r['codegen_batch_us']:.3g} | {rng('codegen_batch_us')} |",
         f"| generated C through the Python binding, one state per call (µs/call) | "
         f"{r['codegen_binding_single_us']:.3g} | {rng('codegen_binding_single_us')} |",
+        f"| numpy model, one state per call, timed as the binding (µs/call); binding speed-up | "
+        f"{r['codegen_numpy_single_us']:.3g}; {r['codegen_binding_speedup']:.1f} | {rng('codegen_numpy_single_us')} |",
     ]
     kinds = ", ".join(f"{v} {k}" for k, v in r["codegen_flops_by_kind"].items() if v)
     rows.append(f"| floating-point operations of the generated inverse dynamics ({kinds}) | {r['codegen_flops']} | |")
