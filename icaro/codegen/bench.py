@@ -13,10 +13,11 @@ Figures (keys of ``icaro bench --json``, beside the numpy model's; µs per sampl
   the numpy model's single call timed the same way, ``codegen_binding_speedup`` their ratio;
 - ``codegen_flops``: the floating-point operations of ``icaro_inverse_dynamics`` as generated
   (:mod:`icaro.codegen.emit`; ``codegen_flops_by_kind`` splits them);
-- ``codegen_compute_limit_us``: those operations at two per clock cycle (two scalar
-  floating-point pipes, every operation counted alike, though a division or a square root takes
-  several cycles: a bound no code can beat), the clock from ``/proc/cpuinfo``;
-  ``codegen_ratio_to_limit``: ``codegen_single_us`` over it.
+- ``codegen_compute_limit_us``: the time of those operations at two per clock cycle, every
+  operation counted alike, at the clock ``/proc/cpuinfo`` reports: the speed of the arithmetic
+  alone, no memory, no call, no dependency (a reference rate, not a hard bound: a core with four
+  floating-point pipes or a boost clock can beat it); ``codegen_ratio_to_limit``:
+  ``codegen_single_us`` over it.
 
 The harness reads the states from a binary file and, after one untimed pass, runs ``repeats``
 passes over them, each timed block by block (:data:`C_BLOCK` samples a block,
@@ -247,6 +248,6 @@ def format_rows(r: dict[str, Any]) -> list[str]:
     kinds = ", ".join(f"{v} {k}" for k, v in r["codegen_flops_by_kind"].items() if v)
     rows.append(f"| floating-point operations of the generated inverse dynamics ({kinds}) | {r['codegen_flops']} | |")
     if r.get("codegen_compute_limit_us"):
-        rows.append(f"| compute limit: those at 2 per cycle, {r['codegen_clock_hz'] / 1e9:.3g} GHz (µs); "
-                    f"one call over it | {r['codegen_compute_limit_us']:.3g}; {r['codegen_ratio_to_limit']:.1f} | |")
+        rows.append(f"| compute limit: those operations at 2 per cycle, {r['codegen_clock_hz'] / 1e9:.3g} GHz (µs); "
+                    f"one call over it | {r['codegen_compute_limit_us']:.3g}; {r['codegen_ratio_to_limit']:.2g} | |")
     return rows

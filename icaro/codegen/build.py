@@ -233,16 +233,16 @@ class CModel:
     def inverse_dynamics(self, qa: object, qda: object, qdda: object, *, variant: str = "full") -> np.ndarray:
         """τ = M q̈_a + V + G (eq. 47; ``variant`` as :func:`icaro.paper.inverse_dynamics`), N:
         the ``total`` of the numpy model's :class:`~icaro.paper.Forces`, shape of ``qa``."""
-        try:  # the fast path: one state of three ndarrays (shape (3,)), a known variant
-            if qa.shape == qda.shape == qdda.shape == (3,):  # type: ignore[attr-defined]
+        try:  # the fast path: one state of three sequences of 3 numbers, a known variant
+            if len(qa) == len(qda) == len(qdda) == 3:  # type: ignore[arg-type]
                 va, vv, vacc = self._views
-                va[...] = qa
+                va[...] = qa  # raises unless it is one (3,) state: a (1, 3) one has length 1
                 vv[...] = qda
                 vacc[...] = qdda
                 if self._single[variant](*self._ptrs) == 0:
                     return self._out.copy()
-        except (AttributeError, KeyError, TypeError, ValueError):
-            pass  # a list, an unknown variant, a value numpy cannot take: the checked path says what
+        except (KeyError, TypeError, ValueError):
+            pass  # not one state, an unknown variant, a value numpy cannot take: the checked path says what
         a, ad, add, single = as_motion(qa, qda, qdda)
         return self._call(f"inverse_dynamics{self._variant(variant)}", [a, ad, add], 3, single)
 
