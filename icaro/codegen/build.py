@@ -195,6 +195,7 @@ class CModel:
         self._ptrs = (self._buf, self._buf + 3, self._buf + 6, self._buf + 9)
         self._single = {v: getattr(self._lib, f"{self._prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}")
                         for v in VARIANTS}
+        self._gravity_one = getattr(self._lib, f"{self._prefix}_gravity")
         self._failed = ffi.new("size_t *")
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
@@ -266,6 +267,13 @@ class CModel:
 
     def gravity(self, qa: object) -> np.ndarray:
         """G of eq. 47, N, the shape of ``qa``."""
+        try:  # the fast path of one state, as in inverse_dynamics (PD + gravity's call)
+            if len(qa) == 3:  # type: ignore[arg-type]
+                self._views[0][...] = qa
+                if self._gravity_one(self._ptrs[0], self._ptrs[3]) == 0:
+                    return self._out.copy()
+        except (TypeError, ValueError):
+            pass
         a, single = as_states("qa", qa)
         return self._call("gravity", [a], 3, single)
 
