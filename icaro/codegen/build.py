@@ -24,7 +24,6 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
-from typing import Any
 
 import cffi
 import numpy as np
@@ -47,6 +46,7 @@ MARKER = ".icaro-codegen"
 """The marker file of a cache folder icaro built (JSON: written_by, key, files)."""
 
 _CODES = {value: name for name, value, _ in RETURN_CODES}
+"""Return code -> its name (the suffix of the C macro)."""
 
 
 class BuildError(IcaroError):
@@ -200,11 +200,13 @@ class CModel:
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
         where = "" if sample is None else f"sample {sample}: "
-        if code == 1:
+        name = _CODES.get(code)
+        if name == "NOT_FINITE":
             raise InputError(f"{where}an input is not finite (NaN or infinite)")
-        if code in (2, 3):
+        if name in ("SINGULAR", "OUT_OF_REACH"):
             check_reach(self.params, qa, first_sample=sample or 0)  # the numpy model's message: sample, leg
-            raise ReachError(f"{where}a leg's q_3 is {'within the singularity margin' if code == 2 else 'beyond its reach'}")
+            raise ReachError(f"{where}a leg's q_3 is "
+                             f"{'within the singularity margin' if name == 'SINGULAR' else 'beyond its reach'}")
         raise IcaroError(f"codegen: {self.path} returned the unknown code {code}")
 
     def _call(self, name: str, arrays: list[np.ndarray], size: int, single: bool) -> np.ndarray:

@@ -5,7 +5,10 @@ instruction at a time, and written as one ``const double`` per value (static sin
 every intermediate result named once, constants inlined as the shortest decimal that reads back
 to the same double, ``repr``), so the C performs the operations the traced Python code performs,
 in the same order, on the same constants; the generated functions agree with the numpy model to
-round-off (reassociation by the compiler is off without ``-ffast-math``).
+round-off (reassociation by the compiler is off without ``-ffast-math``). One rewrite: CasADi's
+graph turns the model's ``x * inv_q3`` into ``x / q_3``; a denominator shared by several
+divisions is emitted as the model has it, one reciprocal and products (3 divisions instead of 24
+in the inverse dynamics).
 
 Every public function checks its inputs are finite, evaluates, checks the three legs' q_3 against
 the stroke ``q3_range`` (below: the singularity margin; above: beyond the reach) and only then
