@@ -24,7 +24,7 @@ from tests.helpers import random_states  # noqa: E402
 TOL = 1e-12
 """Relative agreement of the C with the numpy model: the C performs the model's operations in the
 model's order (the shared reciprocals of the legs' q_3 included), so round-off is all that differs
-(measured: about 1e-15 of each output's largest entry)."""
+(measured: at most 3e-15 of each output's largest entry, 1.2e-14 for the forward dynamics)."""
 
 
 @pytest.fixture(scope="module")
