@@ -7,6 +7,7 @@
     icaro identify              identify the inertial parameters from (simulated) measurements
     icaro control [CASE ...]    the control study: the paper's model in the controllers, the engine as the robot
     icaro check ROBOT.urdf      any closed-chain robot (URDF + closure sidecar) in every engine, agreement gated
+    icaro codegen --out DIR     write the paper's model of a parameter set as a C99 library
 
 ``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
 the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
@@ -254,6 +255,9 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
                    help="engine of the robot stand-in (default pinocchio: its own constrained forward dynamics; "
                         "mujoco, drake: the engine's tree through icaro's closed-chain algebra)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
+    p.add_argument("--controller-backend", choices=("numpy", "c"), default="numpy",
+                   help="how the model-based controllers evaluate the paper's model: numpy (icaro.paper, default) "
+                        "or c, its generated C (icaro.codegen; needs the extra codegen and a C compiler)")
     p.set_defaults(func=cmd_control)
 
 
@@ -343,6 +347,22 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                    help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_CHECK_OUT})")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
     p.set_defaults(func=cmd_check)
+def _add_codegen(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("codegen", help="write the paper's model of a parameter set as a C99 library",
+                       description="Generate the paper's model of a parameter set as a self-contained C99 library "
+                                   "(a header and a source, libm only), traced from the model's own code: inverse "
+                                   "dynamics and its parts in the three variants, mass matrix, V + G, G, forward "
+                                   "dynamics, the identification regressor; one sample per call and batch entry "
+                                   "points; states out of reach reported by return codes. Needs the extra codegen.")
+    p.add_argument("--params", type=_path, default=None, metavar="FILE",
+                   help="parameter set (TOML); default: the bundled reference set")
+    p.add_argument("--out", type=_path, required=True, metavar="DIR",
+                   help="output folder, new, empty or written by icaro before")
+    p.add_argument("--prefix", default="icaro", metavar="NAME",
+                   help="C prefix of every public name (default icaro: icaro_inverse_dynamics, ICARO_OK, ...)")
+    p.add_argument("--build", action="store_true",
+                   help="also compile the shared library lib<prefix>_model.so with the C compiler ($CC, else cc)")
+    p.set_defaults(func=cmd_codegen)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -355,7 +375,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"icaro {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser, title="commands")
     sub.required = False  # a bare `icaro` prints the usage and the commands (main)
-    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control, _add_check):
+    for add in (_add_validate, _add_cases, _add_urdf, _add_bench, _add_identify, _add_control, _add_check,
+                _add_codegen):
         add(sub)
     return parser
 
@@ -437,13 +458,35 @@ def cmd_bench(args: argparse.Namespace) -> int:
     result["closed_chain"] = closed_chain_costs(engines, samples=max(2, min(args.pinocchio_samples, 201)),
                                                 repeats=max(2, args.repeats // 2),
                                                 progress=lambda s: _progress(f"[bench] {s}"))
+    codegen_rows = _bench_codegen(params, result, args)
     print(bench.format_table(result))
     print("\n".join(format_rows(result["control"])))
     print("\n".join(closed_chain_rows(result["closed_chain"])))
+    print("\n".join(codegen_rows))
     if args.json is not None:
         write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
                           signature=bench.JSON_SIGNATURE, flag="--json")
     return 0
+
+
+def _bench_codegen(params, result: dict, args: argparse.Namespace) -> list[str]:
+    """The generated C's figures (icaro.codegen.bench) added to ``result``; its table rows. Skipped,
+    and said so, without the extra codegen or a C compiler."""
+    try:
+        from .codegen import bench as codegen_bench
+        from .codegen.build import BuildError
+    except ModuleNotFoundError as exc:
+        result["codegen_skipped"] = f"needs the package {exc.name!r}: pip install 'icaro[codegen]'"
+        return [f"| generated C | skipped: {result['codegen_skipped']} | |"]
+    from .validation.bench import harmonic_trajectory
+
+    _progress("[bench] generated C: the C timing harness, then the Python binding")
+    traj = harmonic_trajectory(params, args.samples)
+    try:
+        result.update(codegen_bench.run(params, traj.qa, traj.qda, traj.qdda, repeats=args.repeats))
+    except BuildError as exc:
+        result["codegen_skipped"] = str(exc)
+    return codegen_bench.format_rows(result)
 
 
 def cmd_identify(args: argparse.Namespace) -> int:
@@ -499,7 +542,8 @@ def cmd_control(args: argparse.Namespace) -> int:
                          sensor=Sensor(position_resolution_m=args.encoder_resolution,
                                        position_noise_m=args.position_noise,
                                        velocity_noise_m_s=args.velocity_noise, seed=args.seed),
-                         duration_cap_s=args.duration_cap, step_check=step_check, plant_engine=args.plant_engine)
+                         duration_cap_s=args.duration_cap, step_check=step_check, plant_engine=args.plant_engine,
+                         controller_backend=args.controller_backend)
 
     from .control.report import format_table
     from .control.study import run_study, write_outputs
@@ -519,6 +563,27 @@ def cmd_check(args: argparse.Namespace) -> int:
     from .check.main import check_command
 
     return check_command(args, progress=_progress)
+def cmd_codegen(args: argparse.Namespace) -> int:
+    from ._output import check_output_directory, output_directory
+    from .params import load_params
+
+    check_output_directory(args.out)
+    params = load_params(args.params)
+
+    from .codegen.build import compile_shared, write_sources
+    from .codegen.emit import generate
+
+    lib = generate(params, prefix=args.prefix)
+    with output_directory(args.out, command="codegen") as tmp:
+        files = write_sources(tmp, lib)
+        if args.build:
+            so = tmp / f"lib{lib.source_name[:-2]}.so"
+            compile_shared(files[1], so)
+            files.append(so)
+    ops = lib.flops["inverse_dynamics"]["total"]
+    print(f"wrote {', '.join(f.name for f in files)} in {args.out} "
+          f"(parameter set {lib.fingerprint}; inverse dynamics: {ops} floating-point operations)")
+    return 0
 
 
 # -- entry point ------------------------------------------------------------------------------
@@ -526,7 +591,7 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 # A package the numpy-only install lacks -> the extra that brings it.
 _EXTRAS = {"pinocchio": "validation", "pandas": "validation", "matplotlib": "validation", "yaml": "validation",
-           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake"}
+           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake", "casadi": "codegen"}
 
 
 class Terminated(BaseException):

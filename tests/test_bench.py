@@ -31,8 +31,11 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert (cc["icaro_joints"], cc["icaro_rows"], cc["chain30_joints"], cc["chain30_rows"]) == (15, 12, 30, 36)
     assert cc["big_joints"] == 78 and cc["big_loops"] == 26 and cc["big_residual"] < 1e-12
     assert all(cc[f"{label}_{e}_us"] > 0 for label in ("icaro", "chain30") for e in cc["engines"])
+    for key in ("codegen_single_us", "codegen_batch_us", "codegen_binding_single_us", "codegen_flops"):
+        assert data[key] > 0, key  # the generated C, in the same run
     printed = capsys.readouterr().out
     assert "| closed chain, structure and assembly of 78 joints, 26 loops" in printed
+    assert "| generated C, batch entry point (µs/sample) |" in printed
     assert "| ratio Pinocchio / paper model, batch |" in printed
     assert "| controller computed_torque_full, one call of the 1000 Hz loop" in printed
 

@@ -50,6 +50,7 @@ OPTIONAL = {
     "icaro.multibody.drake": ("pydrake", ["build_robot", "build_discrete_plant", "inverse_dynamics"]),
     "icaro.multibody.drake.mechanism": ("pydrake", ["load_tree", "DrakeTree", "native_forward",
                                                     "native_inverse_dynamics", "FACTS"]),
+    "icaro.codegen": ("casadi", ["load", "CModel", "generate", "build", "Library", "RETURN_CODES", "BuildError"]),
 }
 
 
