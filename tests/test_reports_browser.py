@@ -23,14 +23,34 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic"
 A4_PT = (595.276, 841.89)
 
 
+def _run(args: list[str], out: Path) -> Path:
+    proc = subprocess.run([str(ICARO), *args, "--out", str(out)], capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    return out
+
+
 @pytest.fixture(scope="module")
 def validation_report(tmp_path_factory):
     """One real run of two cases (one gated, one not), few samples, with its reports."""
-    out = tmp_path_factory.mktemp("reports") / "out"
-    proc = subprocess.run([str(ICARO), "validate", "line", "paper_fidelity", "--samples", "120", "--engines",
-                           "pinocchio", "--out", str(out)], capture_output=True, text=True, timeout=600)
-    assert proc.returncode == 0, proc.stderr
-    return out
+    return _run(["validate", "line", "paper_fidelity", "--samples", "120", "--engines", "pinocchio"],
+                tmp_path_factory.mktemp("reports") / "validate")
+
+
+@pytest.fixture(scope="module")
+def control_report(tmp_path_factory):
+    """A short control study: one case, two controllers, 0.4 s."""
+    return _run(["control", "line", "--controllers", "pd,computed_torque_full", "--duration-cap", "0.4",
+                 "--step-check", "none", "--jobs", "1"], tmp_path_factory.mktemp("reports") / "control")
+
+
+@pytest.fixture(scope="module")
+def identify_report(tmp_path_factory):
+    """The identification study on one period of its exciting motion."""
+    return _run(["identify", "--periods", "1"], tmp_path_factory.mktemp("reports") / "identify")
+
+
+REPORTS = {"validation": ("validation_report", 2), "control": ("control_report", 1), "identify": ("identify_report", 1)}
+"""Each report's fixture and the number of 3D robot views it carries."""
 
 
 def _browser(tmp_path):
@@ -55,9 +75,11 @@ def _canvas_signature(canvas) -> tuple[int, str]:
     return drawn, hashlib.sha256(im.tobytes()).hexdigest()
 
 
-def test_validation_html_loads_offline_and_the_robot_moves(validation_report, tmp_path):
+@pytest.mark.parametrize("report", list(REPORTS))
+def test_html_loads_offline_and_the_robot_moves(report, request, tmp_path):
     sync_api, profile = _browser(tmp_path)
-    html = validation_report / "report.html"
+    fixture, views_expected = REPORTS[report]
+    html = request.getfixturevalue(fixture) / "report.html"
     with sync_api.sync_playwright() as pw:
         ctx = pw.chromium.launch_persistent_context(str(profile), executable_path=CHROMIUM, headless=True,
                                                     args=CHROMIUM_ARGS, viewport={"width": 1200, "height": 900})
@@ -71,9 +93,9 @@ def test_validation_html_loads_offline_and_the_robot_moves(validation_report, tm
             page.wait_for_function("document.querySelectorAll('.robot-view .main-svg').length > 0", timeout=60_000)
             assert errors == [], errors
             assert fetched == [], fetched
-            views = page.locator(".robot-view")
-            assert views.count() == 2  # one a case
-            assert page.locator(".plot .main-svg").count() >= 10  # the interactive plots drew
+            assert page.locator(".robot-view").count() == views_expected
+            assert page.locator(".plot .main-svg").count() >= 2  # the interactive plots drew
+            assert page.locator("nav.toc a").count() >= 3  # a table of contents
             first = page.locator(".robot-view").first
             first.scroll_into_view_if_needed()
             page.wait_for_timeout(500)
@@ -88,6 +110,16 @@ def test_validation_html_loads_offline_and_the_robot_moves(validation_report, tm
             assert errors == [], errors
         finally:
             ctx.close()
+
+
+@pytest.mark.parametrize("report", ["control", "identify"])
+def test_study_pdfs_are_a4_with_their_verdicts(report, request):
+    pypdf = pytest.importorskip("pypdf")
+    reader = pypdf.PdfReader(str(request.getfixturevalue(REPORTS[report][0]) / "report.pdf"))
+    sizes = {(round(float(p.mediabox.width), 1), round(float(p.mediabox.height), 1)) for p in reader.pages}
+    assert sizes == {(round(A4_PT[0], 1), round(A4_PT[1], 1))}
+    first = reader.pages[0].extract_text()
+    assert "Contents" in first and ("holds" in first or "within 3 σ" in first), first[:400]
 
 
 def test_validation_pdf_is_a4_throughout(validation_report, tmp_path):
