@@ -368,6 +368,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
     def place_toc():
         story.extend([Spacer(1, 8), Paragraph("<b>Contents</b>", base), toc, PageBreak()])
 
+    pending_heading: int | None = None
     for k, b in enumerate(doc.blocks):
         if k == first_heading and not toc_placed:
             place_toc()
@@ -379,6 +380,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
             if b.level <= 2:
                 p._toc_level, p._toc_key = b.level, anchors[k]
             story.append(p)
+            pending_heading = len(story) - 1  # a figure right after it keeps it on its page
         elif isinstance(b, Para):
             story.append(Paragraph(_pdf_markup(b.markup), small if b.small else base))
         elif isinstance(b, Verdicts):
@@ -431,7 +433,10 @@ def render_pdf(doc: Document, path: str | Path) -> None:
             if hh > limit:
                 w, hh = w * limit / hh, limit
             img = Image(io.BytesIO(png), width=w, height=hh)
-            story.append(KeepTogether([img, Paragraph(_pdf_markup(b.caption), caption)]))
+            group = [img, Paragraph(_pdf_markup(b.caption), caption)]
+            if pending_heading is not None and pending_heading == len(story) - 1:
+                group.insert(0, story.pop())
+            story.append(KeepTogether(group))
     if not toc_placed:
         place_toc()
     pdf.multiBuild(story)

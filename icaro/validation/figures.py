@@ -204,11 +204,11 @@ def engines_figure(result: "CaseResult") -> Figure | None:
     t = result.trajectory.t
     fig = Figure(figsize=(8.0, 4.6))
     axes = fig.subplots(1, 3, sharex=True, sharey=True)
-    styles = ("-", "--", ":")
     for i, ax in enumerate(axes):
         for k, (name, run) in enumerate(result.engines.items()):
             pct = 100 * np.asarray(run.eps[:, i], dtype=float)
-            ax.semilogy(t, np.where(pct > 0, pct, np.nan), lw=1.1, ls=styles[k % 3], label=name)
+            ax.semilogy(t, np.where(pct > 0, pct, np.nan), ls="none", marker=(".", "x", "+")[k % 3], ms=2.5,
+                        alpha=0.7, label=name)  # dots: round-off has no curve to follow
         ax.set_title(f"motor {i + 1}", fontsize=9)
         ax.set_xlabel("time t (s)")
         ax.grid(alpha=0.3)
