@@ -56,7 +56,7 @@ def typeset(text: object) -> str:
     s = esc(text)
     s = _SUBSCRIPTED.sub(lambda m: f"{_GREEK[m.group(1)]}<sub>{m.group(2).strip('{}')}</sub>", s)
     s = re.sub(r"\btau\b", "τ", s)
-    s = re.sub(r"\b([a-zA-Z])_(max|min|a|t|r|m|i)\b", r"\1<sub>\2</sub>", s)
+    s = re.sub(r"\b([a-zA-Z])_(max|min|ref|a|t|r|m|i)\b", r"\1<sub>\2</sub>", s)
     s = re.sub(r"\blambda\b", "λ", s)
     s = re.sub(r"\b([A-Za-z])_([a-z])\^T\b", r"\1<sub>\2</sub>ᵀ", s)
     s = re.sub(r"\^T\b", "ᵀ", s)

@@ -64,7 +64,7 @@ def rms_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
 
 def format_table(summary: dict[str, Any]) -> str:
     """The RMS table as plain text (the terminal), then the claims, one line each."""
-    lines = ["RMS tracking error |e| [µm] (e = q_ref - q_a of the plant)"]
+    lines = ["RMS tracking error |e| (µm) (e = q_ref - q_a of the plant)"]
     lines += text_table(*rms_rows(summary), right_from=1)
     for k, c in enumerate(summary.get("claims", []), 1):
         lines.append(f"claim {k}: {c['claim']}: {c['verdict']}")
@@ -80,8 +80,8 @@ def format_table(summary: dict[str, Any]) -> str:
 
 def detail_rows(summary: dict[str, Any], case: str) -> tuple[list[str], list[list[str]]]:
     """(header, rows) of one case's table: one row per controller."""
-    header = ["controller", "RMS e1/e2/e3 [µm]", "max |e| [µm]", "max |p - p_ref| [µm]", "peak |τ| [N]",
-              "saturated [%]", "cost [µs/step]", "h/2 change [%]", "weld residual"]
+    header = ["controller", "RMS e1/e2/e3 (µm)", "max |e| (µm)", "max |p - p_ref| (µm)", "peak |τ| (N)",
+              "saturated (%)", "cost (µs/step)", "h/2 change (%)", "weld residual (m, rad)"]
     rows = []
     for ctrl, m in summary["cases"][case].items():
         if "rms_error_m" not in m:
@@ -286,7 +286,7 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
             doc.add(Para(f"The same motion and the same parameter sets as <a href='#case-{esc(same)}'>{esc(same)}</a>: "
                          f"its runs are {esc(same)}'s, computed once; the figures are in {esc(same)}'s section."))
         dh, drows = detail_rows(summary, case)
-        doc.add(Table([typeset(h).replace("[", "(").replace("]", ")") for h in dh], [[esc(v) for v in r] for r in drows],
+        doc.add(Table([typeset(h) for h in dh], [[esc(v) for v in r] for r in drows],
                       caption="Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
                               "platform's largest position error, the peak applied force per motor, the share of samples "
                               "saturated per motor, the controller's median cost per step, the change of the errors with "
