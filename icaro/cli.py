@@ -339,8 +339,10 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     _progress("[bench] control loop: every controller's call, one plant period")
     result["control"] = loop_costs(params.without("cross"), params, repeats=max(2, args.repeats // 2))
-    print(bench.format_table(result))
-    print("\n".join(format_rows(result["control"])))
+    from ._terminal import fit_terminal
+
+    # within 100 columns (rows wrapped); the README's Markdown table is rendered from --json (make readme)
+    print(fit_terminal(bench.format_table(result).splitlines() + format_rows(result["control"])))
     if args.json is not None:
         write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
                           signature=bench.JSON_SIGNATURE, flag="--json")
