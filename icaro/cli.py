@@ -423,7 +423,8 @@ def cmd_control(args: argparse.Namespace) -> int:
 
 # A package the numpy-only install lacks -> the extra that brings it.
 _EXTRAS = {"pinocchio": "validation", "pandas": "validation", "matplotlib": "validation", "yaml": "validation",
-           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake"}
+           "scipy": "validation", "plotly": "validation", "reportlab": "validation", "mujoco": "mujoco",
+           "pydrake": "drake"}
 
 
 class Terminated(BaseException):
