@@ -27,9 +27,25 @@ def plotly_js() -> str:
     return get_plotlyjs()
 
 
+LAZY_JS = ("window.icaroLazy=function(id,draw){var el=document.getElementById(id);"
+           "if(!el||!('IntersectionObserver' in window)){draw();return;}"
+           "var o=new IntersectionObserver(function(es){es.forEach(function(e){if(e.isIntersecting){"
+           "o.disconnect();draw();}});},{rootMargin:'800px 0px'});o.observe(el);};")
+"""Draws a plot when it comes within 800 px of the viewport: a page of thirty plots and five 3D
+views opens at once, each drawn as the reader scrolls to it."""
+
+
 def plotly_script() -> str:
-    """``<script>`` with plotly.js inline: put it once in a page, before any plot fragment."""
-    return "<script type='text/javascript'>" + plotly_js().replace("</script", "<\\/script") + "</script>"
+    """``<script>`` with plotly.js inline and :data:`LAZY_JS`: put it once in a page, before any
+    plot fragment."""
+    return ("<script type='text/javascript'>" + plotly_js().replace("</script", "<\\/script") + "</script>"
+            f"<script type='text/javascript'>{LAZY_JS}</script>")
+
+
+def lazy_call(div: str, body: str) -> str:
+    """JavaScript running ``body`` (which draws into ``div``) when the div nears the viewport
+    (:data:`LAZY_JS`), or at once on a page without it."""
+    return f"(window.icaroLazy||function(i,f){{f();}})('{div}',function(){{{body}}});"
 
 
 def _clean(y: np.ndarray, digits: int = 7) -> list:
@@ -44,9 +60,9 @@ def plot_div(data: list[dict], layout: dict, *, height_px: int = 360, div_id: st
     lay = {"height": height_px, "margin": {"l": 60, "r": 20, "t": 40, "b": 45},
            "legend": {"font": {"size": 12}}, "hovermode": "x unified", **layout}
     payload = json.dumps({"data": data, "layout": lay}, separators=(",", ":")).replace("</", "<\\/")
+    draw = "var f=" + payload + f";Plotly.newPlot('{div}',f.data,f.layout,{{responsive:true,displaylogo:false}});"
     return (f"<div id='{div}' class='plot' style='width:100%;height:{int(height_px)}px'></div>\n"
-            "<script>(function(){var f=" + payload + ";"
-            f"Plotly.newPlot('{div}',f.data,f.layout,{{responsive:true,displaylogo:false}});}})();</script>")
+            f"<script>{lazy_call(div, draw)}</script>")
 
 
 def line_traces(x: np.ndarray, series: Mapping[str, np.ndarray], *, dash: Mapping[str, str] | None = None,

@@ -29,6 +29,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
+from ._plotly import lazy_call
 from ._report import Figure  # Agg backend selected there
 
 MAX_FRAMES = 120
@@ -102,7 +103,8 @@ def robot_view_html(times: np.ndarray, points: Mapping[str, np.ndarray], segment
 
     Returns:
         ``<div>`` + ``<script>`` calling ``Plotly.newPlot`` with the figure, its frames, a play /
-        pause button and a time slider; the axes are fixed over the motion and equal in scale.
+        pause button and a time slider; the axes are fixed over the motion and equal in scale. On a
+        page with :func:`icaro._plotly.plotly_script` it is drawn when scrolled near; elsewhere at once.
 
     Raises:
         ValueError: a point not of shape (K, 3), a segment naming an unknown point, a bad path.
@@ -164,10 +166,10 @@ def robot_view_html(times: np.ndarray, points: Mapping[str, np.ndarray], segment
     div = div_id or f"robot-{uuid.uuid4().hex[:12]}"
     payload = json.dumps({"data": data, "layout": layout, "frames": frames}, separators=(",", ":"))
     payload = payload.replace("</", "<\\/")  # never close the script early
+    draw = ("var f=" + payload + f";Plotly.newPlot('{div}',f.data,f.layout,{{responsive:true,displaylogo:false}})"
+            f".then(function(){{Plotly.addFrames('{div}',f.frames);}});")
     return (f"<div id='{html.escape(div)}' class='robot-view' style='width:100%;height:{int(height_px)}px'></div>\n"
-            "<script>(function(){var f=" + payload + ";"
-            f"Plotly.newPlot('{div}',f.data,f.layout,{{responsive:true,displaylogo:false}})"
-            f".then(function(){{Plotly.addFrames('{div}',f.frames);}});}})();</script>")
+            f"<script>{lazy_call(div, draw)}</script>")
 
 
 def robot_view_figure(times: np.ndarray, points: Mapping[str, np.ndarray], segments: Sequence[tuple[str, str]], *,

@@ -89,13 +89,21 @@ def test_html_loads_offline_and_the_robot_moves(report, request, tmp_path):
             page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
             page.on("pageerror", lambda e: errors.append(str(e)))
             page.on("request", lambda r: fetched.append(r.url) if not r.url.startswith(("file:", "data:", "blob:")) else None)
-            page.goto(html.as_uri(), wait_until="load")
-            page.wait_for_function("document.querySelectorAll('.robot-view .main-svg').length > 0", timeout=60_000)
+            page.goto(html.as_uri(), wait_until="load", timeout=120_000)
+            assert page.locator(".robot-view").count() == views_expected
+            assert page.locator("nav.toc a").count() >= 3  # a table of contents
+            # the plots are drawn as the reader scrolls to them: scroll through, every one draws
+            n_plots = page.locator(".plot").count()
+            assert n_plots >= 2
+            height = page.evaluate("document.body.scrollHeight")
+            for y in range(0, height + 800, 800):
+                page.evaluate(f"window.scrollTo(0, {y})")
+                page.wait_for_timeout(60)
+            drawn = "Array.from(document.querySelectorAll('{}')).filter(d => d.querySelector('.main-svg')).length"
+            page.wait_for_function(f"{drawn.format('.plot')} >= {n_plots}", timeout=120_000)
+            page.wait_for_function(f"{drawn.format('.robot-view')} >= {views_expected}", timeout=60_000)
             assert errors == [], errors
             assert fetched == [], fetched
-            assert page.locator(".robot-view").count() == views_expected
-            assert page.locator(".plot .main-svg").count() >= 2  # the interactive plots drew
-            assert page.locator("nav.toc a").count() >= 3  # a table of contents
             first = page.locator(".robot-view").first
             first.scroll_into_view_if_needed()
             page.wait_for_timeout(500)
