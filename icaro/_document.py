@@ -56,7 +56,7 @@ def typeset(text: object) -> str:
     s = esc(text)
     s = _SUBSCRIPTED.sub(lambda m: f"{_GREEK[m.group(1)]}<sub>{m.group(2).strip('{}')}</sub>", s)
     s = re.sub(r"\btau\b", "τ", s)
-    s = re.sub(r"\b([a-zA-Z])_(max|min|a|t|r|m|i)\b", r"\1<sub>\2</sub>", s)
+    s = re.sub(r"\b([a-zA-Z])_(max|min|ref|a|t|r|m|i)\b", r"\1<sub>\2</sub>", s)
     s = re.sub(r"\blambda\b", "λ", s)
     s = re.sub(r"\b([A-Za-z])_([a-z])\^T\b", r"\1<sub>\2</sub>ᵀ", s)
     s = re.sub(r"\^T\b", "ᵀ", s)
@@ -368,6 +368,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
     def place_toc():
         story.extend([Spacer(1, 8), Paragraph("<b>Contents</b>", base), toc, PageBreak()])
 
+    pending_heading: int | None = None
     for k, b in enumerate(doc.blocks):
         if k == first_heading and not toc_placed:
             place_toc()
@@ -379,6 +380,7 @@ def render_pdf(doc: Document, path: str | Path) -> None:
             if b.level <= 2:
                 p._toc_level, p._toc_key = b.level, anchors[k]
             story.append(p)
+            pending_heading = len(story) - 1  # a figure right after it keeps it on its page
         elif isinstance(b, Para):
             story.append(Paragraph(_pdf_markup(b.markup), small if b.small else base))
         elif isinstance(b, Verdicts):
@@ -431,7 +433,10 @@ def render_pdf(doc: Document, path: str | Path) -> None:
             if hh > limit:
                 w, hh = w * limit / hh, limit
             img = Image(io.BytesIO(png), width=w, height=hh)
-            story.append(KeepTogether([img, Paragraph(_pdf_markup(b.caption), caption)]))
+            group = [img, Paragraph(_pdf_markup(b.caption), caption)]
+            if pending_heading is not None and pending_heading == len(story) - 1:
+                group.insert(0, story.pop())
+            story.append(KeepTogether(group))
     if not toc_placed:
         place_toc()
     pdf.multiBuild(story)

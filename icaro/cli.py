@@ -459,10 +459,11 @@ def cmd_bench(args: argparse.Namespace) -> int:
                                                 repeats=max(2, args.repeats // 2),
                                                 progress=lambda s: _progress(f"[bench] {s}"))
     codegen_rows = _bench_codegen(params, result, args)
-    print(bench.format_table(result))
-    print("\n".join(format_rows(result["control"])))
-    print("\n".join(closed_chain_rows(result["closed_chain"])))
-    print("\n".join(codegen_rows))
+    from ._terminal import fit_terminal
+
+    # within 100 columns (rows wrapped); the README's Markdown table is rendered from --json (make readme)
+    print(fit_terminal(bench.format_table(result).splitlines() + format_rows(result["control"])
+                       + closed_chain_rows(result["closed_chain"]) + codegen_rows))
     if args.json is not None:
         write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
                           signature=bench.JSON_SIGNATURE, flag="--json")
@@ -591,7 +592,8 @@ def cmd_codegen(args: argparse.Namespace) -> int:
 
 # A package the numpy-only install lacks -> the extra that brings it.
 _EXTRAS = {"pinocchio": "validation", "pandas": "validation", "matplotlib": "validation", "yaml": "validation",
-           "scipy": "validation", "mujoco": "mujoco", "pydrake": "drake", "casadi": "codegen"}
+           "scipy": "validation", "plotly": "validation", "reportlab": "validation", "mujoco": "mujoco",
+           "pydrake": "drake", "casadi": "codegen"}
 
 
 class Terminated(BaseException):
