@@ -199,6 +199,11 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--periods", type=_int_at_least(1), default=3, metavar="N",
                    help="periods of the exciting motion recorded (default 3, 18 s at 1 kHz)")
     p.add_argument("--seed", type=_int_at_least(0), default=0, metavar="N", help="random seed (default 0)")
+    p.add_argument("--trials", type=_int_at_least(1), default=4, metavar="N",
+                   help="Monte-Carlo trials: the experiment repeated over N noise draws (default 4; the README's "
+                        "figures use 100)")
+    p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
+                   help="worker processes for the Monte-Carlo trials (default 2)")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
     p.set_defaults(func=cmd_identify)
 
@@ -351,8 +356,8 @@ def cmd_identify(args: argparse.Namespace) -> int:
 
     plant = load_params(args.plant_params) if args.plant_params is not None else plant_params(model_params)
     start = time.perf_counter()
-    summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed,
-                                progress=lambda s: _progress(f"[identify] {s}"))
+    summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed, trials=args.trials,
+                                jobs=args.jobs, progress=lambda s: _progress(f"[identify] {s}"))
     with output_directory(args.out, command="identify") as tmp:
         write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
     print(format_table(summary))

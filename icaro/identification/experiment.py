@@ -15,9 +15,10 @@ Estimator: weighted least squares on the base regressor, τ = W_b β + ε, weigh
 σ̂_i also carries the regressor's error from the estimated velocities and accelerations). σ of
 each base parameter is the square root of the diagonal of the covariance.
 
-Physical consistency is not enforced: the base parameters are combinations whose physical
-realisability has no simple closed form here. Two necessary conditions are checked and reported:
-the translating mass β(m_slider_R) > 0 and the axial moment of inertia β(Ixx_link1_R) > 0.
+The ordinary least squares beside it (:func:`ordinary_least_squares`) weights every motor alike.
+Neither enforces physical consistency; :mod:`.consistent` does (every body's pseudo-inertia ⪰ 0),
+and :mod:`.estimators` sets the three side by side. Two necessary conditions are also checked here
+(:func:`consistency`): the translating mass β(m_slider_R) > 0 and β(Ixx_link1_R) > 0.
 """
 
 from __future__ import annotations
@@ -177,9 +178,24 @@ def record(plant_inverse_dynamics, plant: Params, motion: FourierMotion, *, peri
     tau1 = np.asarray(plant_inverse_dynamics(plant, q1, qd1, qdd1))
     t = np.arange(n1 * periods) / rate
     q, qd, qdd, tau = (np.tile(x, (periods, 1)) for x in (q1, qd1, qdd1, tau1))
+    exact = Record(t, q, tau)
+    return Experiment(measure(exact, noise, seed), exact, qd, qdd)
+
+
+def measure(exact: Record, noise: Noise = Noise(), seed: int = 0) -> Record:
+    """The measurements of an exact record: white Gaussian noise of ``noise`` on every position
+    and force sample, drawn from ``seed`` (positions first, then forces)."""
     rng = np.random.default_rng(seed)
-    measured = Record(t, q + rng.normal(0.0, noise.position, q.shape), tau + rng.normal(0.0, noise.force, tau.shape))
-    return Experiment(measured, Record(t, q, tau), qd, qdd)
+    q, tau = exact.qa, exact.tau
+    return Record(exact.t, q + rng.normal(0.0, noise.position, q.shape), tau + rng.normal(0.0, noise.force, tau.shape))
+
+
+def record_trajectory(plant_inverse_dynamics, plant: Params, t: np.ndarray, qa: np.ndarray, qda: np.ndarray,
+                      qdda: np.ndarray, *, noise: Noise = Noise(), seed: int = 0) -> Experiment:
+    """:func:`record` for any sampled motion (a validation case sampled at :data:`SAMPLE_RATE`)."""
+    qa, qda, qdda = (np.asarray(x, dtype=float) for x in (qa, qda, qdda))
+    exact = Record(np.asarray(t, dtype=float), qa, np.asarray(plant_inverse_dynamics(plant, qa, qda, qdda)))
+    return Experiment(measure(exact, noise, seed), exact, qda, qdda)
 
 
 def estimate_states(t: np.ndarray, qa: np.ndarray, filt: Filter = Filter()
@@ -244,14 +260,33 @@ def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
                     np.ones(N, dtype=bool))
 
 
-def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: Filter = Filter(),
-             states: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> Estimate:
-    """Identify the base parameters from a record.
+def ordinary_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
+    r"""Ordinary least squares, every motor weighted alike; W_b (N, 3, r), tau (N, 3).
 
-    Args:
-        model_params: the identification's parameter set; only its geometry and gravity are used.
-        data: positions and forces.
-        states: exact (qa, qda, qdda) to use instead of the filter's estimates (the noise-free check).
+    .. math:: \hat\beta = (W_b^\top W_b)^{-1} W_b^\top \tau, \qquad
+              \mathrm{cov}\,\hat\beta = s^2 (W_b^\top W_b)^{-1},\quad s^2 = \frac{\|\tau - W_b\hat\beta\|^2}{3N - r},
+
+    s² the pooled residual variance (one noise level for the three motors).
+    """
+    N, _, r = W_b.shape
+    A = W_b.reshape(-1, r)
+    y = tau.reshape(-1)
+    beta = np.linalg.lstsq(A, y, rcond=None)[0]
+    fitted = (A @ beta).reshape(N, 3)
+    res = tau - fitted
+    s2 = max(float(np.sum(res**2)) / (A.shape[0] - r), (1e-12 * max(float(np.max(np.abs(tau))), 1.0)) ** 2)
+    cov = s2 * np.linalg.inv(A.T @ A)
+    return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N, fitted,
+                    np.ones(N, dtype=bool))
+
+
+def base_regressor(model_params: Params, base: BaseParameters, data: Record, *, filt: Filter = Filter(),
+                   states: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The base regressor on the estimated states and the forces it must explain.
+
+    Returns:
+        (W_b, tau, keep): (M, 3, r) on the kept samples, (M, 3) N, and the mask of kept samples (N,).
     """
     if states is None:
         q, qd, qdd, keep = estimate_states(data.t, data.qa, filt)
@@ -259,7 +294,20 @@ def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: 
         q, qd, qdd = states
         keep = np.ones(q.shape[0], dtype=bool)
     Y = regressor_total(model_params, q[keep], qd[keep], qdd[keep])
-    return weighted_least_squares(base.columns(Y), data.tau[keep])._replace(used=keep)
+    return base.columns(Y), data.tau[keep], keep
+
+
+def identify(model_params: Params, base: BaseParameters, data: Record, *, filt: Filter = Filter(),
+             states: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> Estimate:
+    """Identify the base parameters from a record (weighted least squares).
+
+    Args:
+        model_params: the identification's parameter set; only its geometry and gravity are used.
+        data: positions and forces.
+        states: exact (qa, qda, qdda) to use instead of the filter's estimates (the noise-free check).
+    """
+    W_b, tau, keep = base_regressor(model_params, base, data, filt=filt, states=states)
+    return weighted_least_squares(W_b, tau)._replace(used=keep)
 
 
 def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
@@ -271,5 +319,6 @@ def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
     return out
 
 
-__all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "consistency",
-           "estimate_states", "identify", "plant_params", "record", "weighted_least_squares", "with_cross_mass"]
+__all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "base_regressor", "consistency",
+           "estimate_states", "identify", "measure", "ordinary_least_squares", "plant_params", "record",
+           "record_trajectory", "weighted_least_squares", "with_cross_mass"]

@@ -31,7 +31,8 @@ from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
 from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitation
-from .experiment import SAMPLE_RATE, check_length, Filter, Noise, consistency, identify, record, with_cross_mass
+from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, base_regressor, consistency, record,
+                         weighted_least_squares, with_cross_mass)
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")
 """The validation motions of the cross-check (the identification never sees them)."""
@@ -42,6 +43,8 @@ PERIODS = 3
 """Periods of the exciting motion recorded by default (18 s at 1 kHz)."""
 BASE_STATES = 300
 """Random states of the stacked regressor that fixes the base parameters."""
+TRIALS = 4
+"""Monte-Carlo trials of ``icaro identify`` by default (``--trials``; the study's figures use 100)."""
 ENGINE_STATES = 60
 """Random states of the engine's projected regressor (the independent rank count)."""
 _DRAW_ROUNDS = 50
@@ -147,8 +150,35 @@ def _eq48_max(ref: np.ndarray, model: np.ndarray) -> list[float]:
     return np.max(eq48_error(ref, model), axis=0).tolist()
 
 
+def paper_bodies() -> list[tuple[str, slice]]:
+    """(name, slice of π) of the parameter set's bodies (:data:`STANDARD_NAMES`' order)."""
+    from ..params import BODY_NAMES
+
+    return [(name, slice(10 * k, 10 * k + 10)) for k, name in enumerate(BODY_NAMES)]
+
+
+def solver_comparison(base: BaseParameters, wls, bodies, prior: np.ndarray, beta_true: np.ndarray
+                      ) -> dict[str, Any]:
+    """Clarabel against SCS on this experiment: the consistent estimate and the standard set of the
+    weighted estimate by each, the solver's time, and how far each lands from the other and from
+    the exact answers (the consistent estimate equals β̂_wls when no constraint is active; the
+    standard set reproduces β exactly)."""
+    from .consistent import consistent_estimate, standard_from_base
+
+    info = np.linalg.inv(wls.covariance)
+    out: dict[str, Any] = {}
+    for solver in ("CLARABEL", "SCS"):
+        pc = consistent_estimate(base.K, info, wls.beta, bodies, prior, solver=solver)
+        st = standard_from_base(base.K, wls.beta, bodies, prior, solver=solver)
+        out[solver.lower()] = {"pc_wls_solve_s": pc.solve_s, "standard_set_solve_s": st.solve_s,
+                               "pc_wls_minus_wls_max_over_sigma": float(np.max(np.abs(pc.beta - wls.beta) / wls.sigma)),
+                               "standard_set_base_residual": st.base_residual}
+    return out
+
+
 def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
               filt: Filter = Filter(), seed: int = 0, motion: FourierMotion | None = None,
+              trials: int = TRIALS, jobs: int = 2, validation_motion: FourierMotion | None = None,
               progress: Callable[[str], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run the study; returns (summary, arrays for the figures).
 
@@ -158,10 +188,18 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         plant: the robot stand-in's true set (Pinocchio engine); only its forces are observed.
         motion: an exciting motion to use instead of optimising one (its condition number is
             still computed and reported).
+        trials: Monte-Carlo trials (:mod:`.monte_carlo`); jobs: their worker processes.
+        validation_motion: the second exciting motion, instead of optimising one (:mod:`.holdout`).
     """
     from ..multibody import engine
+    from .consistent import determined_by_data
+    from .estimators import estimate_all, summary_rows
+    from .holdout import validate, validation_motions
+    from .monte_carlo import length_study, monte_carlo_summary, run_trials
 
     check_length(periods, motion.period if motion is not None else PERIOD)  # before any work
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise IcaroError(f"argument 'trials': expected an integer >= 1, got {trials!r}")
     plant_inverse_dynamics = engine("pinocchio").inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
@@ -188,11 +226,44 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
 
     t2 = time.perf_counter()
     exp = record(plant_inverse_dynamics, plant, motion, periods=periods, noise=noise, seed=seed + 7)
-    est = identify(model_params, base, exp.measured, filt=filt)
+    W_b, tau_used, keep = base_regressor(model_params, base, exp.measured, filt=filt)
+    est = weighted_least_squares(W_b, tau_used)._replace(used=keep)  # = identify(...)
     timing["experiment"] = time.perf_counter() - t2
     beta_true = base.values(standard_parameters(plant))
     beta_ref = base.values(standard_parameters(model_params))
     say(f"identified {base.rank} base parameters from {est.samples} samples")
+
+    # The estimators side by side, their standard sets, and the solvers compared.
+    t4 = time.perf_counter()
+    bodies = paper_bodies()
+    prior = standard_parameters(model_params)
+    results = estimate_all(W_b, tau_used, base, bodies, prior)
+    estimators = summary_rows(base, results, STANDARD_NAMES, prior)
+    for name, r in results.items():
+        z = (r.beta - beta_true) / r.sigma
+        estimators[name]["error_over_sigma"] = z.tolist()
+        estimators[name]["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
+    solvers = solver_comparison(base, results["wls"], bodies, prior, beta_true)
+    timing["estimators"] = time.perf_counter() - t4
+    say("estimators: " + ", ".join(f"{n} realisable {estimators[n]['all_bodies_realisable']}" for n in results))
+
+    # Validation on motions never used for fitting.
+    t5 = time.perf_counter()
+    motions = validation_motions(model_params, base, seed=seed + 1, motion=validation_motion)
+    validation, val_traces = validate(model_params, base, plant_inverse_dynamics, plant, motions,
+                                      {n: r.beta for n, r in results.items()}, beta_ref, noise=noise, filt=filt,
+                                      seed=seed + 11)
+    timing["validation"] = time.perf_counter() - t5
+    say("validation: " + ", ".join(f"{m} wls rms {max(v['wls']['rms_n']):.3g} N" for m, v in validation.items()))
+
+    # Monte-Carlo over noise draws, and sigma against the experiment's length.
+    t6 = time.perf_counter()
+    runs = run_trials(model_params, base, exp, trials=trials, seed=seed + 1000, noise=noise, filt=filt, jobs=jobs)
+    monte_carlo = monte_carlo_summary(base, beta_true, runs)
+    say(f"monte carlo: {trials} trials in {runs['wall_s']:.1f} s ({runs['jobs']} processes)")
+    lengths = length_study(model_params, base, plant_inverse_dynamics, plant, motion, noise=noise, filt=filt,
+                           seed=seed + 20, known={periods: est})  # the identification's own length reused
+    timing["monte_carlo"] = time.perf_counter() - t6
 
     t3 = time.perf_counter()
     cross_check: dict[str, Any] = {}
@@ -256,11 +327,46 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
                      "enforced": "nothing (unconstrained weighted least squares); necessary conditions checked"},
         "cross_check": cross_check,
         "crosses": crosses,
+        "estimators": estimators,
+        "standard_parameters_determined": determined_by_data(base.K, STANDARD_NAMES),
+        "standard_parameters_prior": dict(zip(STANDARD_NAMES, map(float, prior))),
+        "standard_parameters_true": dict(zip(STANDARD_NAMES, map(float, standard_parameters(plant)))),
+        "solver": {"name": "CLARABEL", "comparison": solvers},
+        "validation": validation,
+        "monte_carlo": monte_carlo,
+        "length_study": lengths,
+        "checks": done_checks(estimators, validation, monte_carlo),
+        "units": {"base_parameters": dict(zip(base.names, base_units(base))), "rms_n": "N", "max_n": "N",
+                  "eq48_max": "fraction (eq. 48)", "rel_sigma": "fraction (sigma / |value|)",
+                  "min_eigenvalue": "SI (pseudo-inertia entries kg, kg m, kg m^2)", "solve_s": "s"},
         "timing_s": {**timing, "total": time.perf_counter() - t0},
     }
     arrays = {"traces": traces, "base": base, "estimate": est, "beta_true": beta_true, "beta_ref": beta_ref,
-              "motion": motion}
+              "motion": motion, "validation_traces": val_traces, "results": results,
+              "monte_carlo_runs": runs}
     return summary, arrays
+
+
+def base_units(base: BaseParameters) -> list[str]:
+    """The unit of each base parameter, from its leading standard parameter's kind."""
+    kinds = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
+    return [kinds.get(base.standard_names[j].split("_")[0], "kg m^2") for j in base.independent]
+
+
+def done_checks(estimators: dict[str, Any], validation: dict[str, Any], monte_carlo: dict[str, Any]
+                ) -> dict[str, Any]:
+    """The issue's "done when" on this run, as measured (not a gate: the Monte-Carlo bounds mean
+    something at 100 trials only). The consistent estimate predicts "no worse" than the weighted one
+    when its RMS is at most the weighted one's plus 1e-6 relative (the solver's tolerance)."""
+    pc, wls = estimators["pc_wls"], estimators["wls"]
+    no_worse = {m: all(a <= b * (1 + 1e-6) for a, b in zip(v["pc_wls"]["rms_n"], v["wls"]["rms_n"]))
+                for m, v in validation.items()}
+    z2 = [r["mean_z2"] for r in monte_carlo["parameters"]]
+    return {"pc_wls_realisable_every_body": pc["all_bodies_realisable"],
+            "pc_wls_within_3sigma_of_true": pc["within_3sigma_of_true"],
+            "pc_wls_validation_rms_no_worse_than_wls": no_worse,
+            "monte_carlo_mean_z2_range": [min(z2), max(z2)], "monte_carlo_trials": monte_carlo["trials"],
+            "monte_carlo_mean_z2_within_0.7_1.4": bool(min(z2) >= 0.7 and max(z2) <= 1.4)}
 
 
 def format_table(summary: dict[str, Any]) -> str:
@@ -280,7 +386,29 @@ def format_table(summary: dict[str, Any]) -> str:
     changed = ", ".join(f"{k} {v:+.4g}" for k, v in summary["crosses"]["changed"].items()) or "nothing"
     lines.append(f"crosses: change {changed}; "
                  f"the paper's < 1 % holds up to {mb['mass_kg']:.4g} kg per cross")
+    lines.extend(estimator_lines(summary))
     return "\n".join(lines)
+
+
+def estimator_lines(summary: dict[str, Any]) -> list[str]:
+    """The estimators, the validation and the Monte-Carlo study in a few terminal lines."""
+    est = summary.get("estimators")
+    if not est:
+        return []
+    lines = [f"{'estimator':<10} {'max |err|/sigma':>15} {'realisable':>10} {'solve (ms)':>10}  "
+             "validation RMS, max over motors (N): " + ", ".join(summary["validation"])]
+    for name, e in est.items():
+        val = " ".join(f"{max(v[name]['rms_n']):.4g}" for v in summary["validation"].values())
+        lines.append(f"{name:<10} {max(abs(z) for z in e['error_over_sigma']):>15.2f} "
+                     f"{str(e['all_bodies_realisable']):>10} {1e3 * e['solve_s']:>10.3g}  {val}")
+    val = " ".join(f"{max(v['prior']['rms_n']):.4g}" for v in summary["validation"].values())
+    lines.append(f"{'prior':<10} {'':>15} {'':>10} {'':>10}  {val}")
+    mc = summary["monte_carlo"]
+    z2 = [r["mean_z2"] for r in mc["parameters"]]
+    inside = [r["within_3sigma"] for r in mc["parameters"]]
+    lines.append(f"monte carlo (wls, {mc['trials']} trials, {mc['wall_s']:.1f} s on {mc['jobs']} processes): mean z^2 "
+                 f"{min(z2):.3g} to {max(z2):.3g}, within 3 sigma {100 * min(inside):.0f} % or more")
+    return lines
 
 
 def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
@@ -303,5 +431,6 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
         write_reports(folder, summary, arrays, model_params)
 
 
-__all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "format_table",
-           "random_states", "run_study", "write_study"]
+__all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
+           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "run_study",
+           "solver_comparison", "write_study"]
