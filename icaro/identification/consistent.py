@@ -15,15 +15,23 @@ programmes below take the J_b as the variables (4×4 symmetric, ⪰ 0) and π as
 Programmes (cvxpy, solved by :data:`SOLVER`):
 
 - :func:`consistent_estimate`, the physically consistent weighted least squares: minimise the
-  weighted residual ‖Σ^{-1/2}(τ - W_b K π)‖² over π subject to every J_b(π) ⪰ 0 (optionally
+  weighted residual ‖Σ^{-1/2}(τ - W_b K π)‖² over π subject to every J_b(π) ⪰ 0 (imposed as
+  J_b ⪰ tol 1, tol the realisability tolerance, :func:`realisable_tolerance`; optionally
   ‖J_b - J_b^prior‖_F ≤ ρ ‖J_b^prior‖_F). The weighted residual equals
   ‖R (K π - β̂_wls)‖² + its minimum, R the Cholesky factor of W_bᵀ Σ^{-1} W_b, so the programme
   needs only the 6×6 (r×r) information matrix, not the samples. When β̂_wls is realisable the
   constraint is inactive and the estimate is β̂_wls (to solver tolerance).
 - :func:`standard_from_base`: the standard parameters that reproduce a base vector exactly,
-  K π = β, with every J_b ⪰ 0, closest to the prior (min Σ_b ‖J_b - J_b^prior‖_F², SI units). When
+  K π = β, with every J_b ⪰ 0, closest to the prior (min Σ_b ‖J_b - J_b^prior‖_F², SI units: the
+  distance in second moments Σ = ∫ r rᵀ dm, first moments and masses). Without the cones this
+  is a least-norm problem solved in closed form; the programme runs only when that answer has a
+  J_b that is not ⪰ 0. When
   β is not realisable, the least total eigenvalue shift Σ_b t_b with J_b + t_b 1 ⪰ 0 is found first
-  (:func:`realisability`), and the closest set under those shifts is returned.
+  (:func:`realisability`), and the closest set under those shifts is returned. The cone may be loosened
+  by the realisability tolerance (J_b + (t_b + tol) 1 ⪰ 0), so that a β on the boundary of the
+  realisable set leaves the programme more than one point: the set's λ_min may then be -tol (only
+  when the strict programme's answer does not check: K π = β to 1e-8 relative, every λ_min(J_b)
+  ≥ -(t_b + 2 tol)).
 
 The solver: Clarabel (interior point, open source), not SCS (first-order): Clarabel solves these
 programmes to about 1e-9 relative, SCS to about 1e-4 at its default tolerances, which would move
@@ -34,6 +42,7 @@ a base parameter by a noticeable fraction of its σ (``icaro identify`` measures
 from __future__ import annotations
 
 import time
+import warnings
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -149,7 +158,9 @@ def _solve(problem, solver: str) -> float:
 
     t0 = time.perf_counter()
     try:
-        problem.solve(solver=solver)
+        with warnings.catch_warnings():  # "optimal_inaccurate" is in the status, and checked by the callers
+            warnings.simplefilter("ignore", UserWarning)
+            problem.solve(solver=solver)
     except cp.error.SolverError as exc:
         raise SolverError(f"solver {solver}: {exc}") from None
     if problem.status not in ("optimal", "optimal_inaccurate"):
@@ -208,13 +219,18 @@ def consistent_estimate(K: object, information: object, beta_wls: object, bodies
     _check(K, bodies, prior)
     R = np.linalg.cholesky(0.5 * (F + F.T)).T  # F = Rᵀ R
     Js, pi = _problem_parts(K, bodies)
-    cons = [J >> 0 for J in Js]
+    # J_b ⪰ tol 1, tol the realisability tolerance: an active constraint then leaves the estimate
+    # realisable by a margin the solvers resolve (it moves β by about tol, far below any σ).
+    margin = realisable_tolerance(prior, bodies)
+    cons = [J >> margin * np.eye(4) for J in Js]
     if prior_bound is not None:
         for (name, s), J in zip(bodies, Js):
             J0 = pseudo_inertia(prior[s])
             cons.append(cp.norm(J - J0, "fro") <= prior_bound * np.linalg.norm(J0))
     resid = R @ (K @ pi - b)
-    prob = cp.Problem(cp.Minimize(cp.sum_squares(resid)), cons)
+    # The norm, not its square: the same minimiser, and a solver's tolerance on the objective is
+    # then one on the parameters (on the square it would be on their square: √1e-8 = 1e-4).
+    prob = cp.Problem(cp.Minimize(cp.norm(resid, 2)), cons)
     dt = _solve(prob, solver)
     pi_hat = np.asarray(pi.value, dtype=float).reshape(-1)
     beta = K @ pi_hat
@@ -278,6 +294,21 @@ class StandardSet(NamedTuple):
     solve_s: float
 
 
+def _least_norm_standard(K: np.ndarray, beta: np.ndarray, bodies: Sequence[tuple[str, slice]],
+                         prior: np.ndarray) -> np.ndarray:
+    r"""π = π_0 + Δπ minimising Σ_b ‖J_b(Δπ_b)‖_F² subject to K π = β, no cone:
+    ‖J_b(Δπ_b)‖_F² = Δπ_bᵀ G Δπ_b with G = AᵀA (vec J_b = A π_b), so Δπ = G⁻¹Kᵀ (K G⁻¹Kᵀ)⁻¹ (β - K π_0)
+    (G = 1 on parameters of no body)."""
+    n = K.shape[1]
+    G_inv = np.eye(n)
+    G_b_inv = np.linalg.inv(_J_FROM_PI.T @ _J_FROM_PI)
+    for _, s in bodies:
+        idx = np.arange(n)[s]
+        G_inv[np.ix_(idx, idx)] = G_b_inv
+    KG = K @ G_inv
+    return prior + KG.T @ np.linalg.solve(KG @ K.T, beta - K @ prior)
+
+
 def standard_from_base(K: object, beta: object, bodies: Sequence[tuple[str, slice]], prior: object, *,
                        solver: str = SOLVER) -> StandardSet:
     """The standard set of the module docstring: K π = β, J_b + t_b 1 ⪰ 0 with t_b of
@@ -289,18 +320,40 @@ def standard_from_base(K: object, beta: object, bodies: Sequence[tuple[str, slic
     beta = np.asarray(beta, dtype=float)
     prior = np.asarray(prior, dtype=float)
     real = realisability(K, beta, bodies, prior, solver=solver)
-    Js, pi = _problem_parts(K, bodies)
-    cons = [K @ pi == beta]
-    for (name, s), J in zip(bodies, Js):
-        # The shift is loosened by the tolerance: the equality and the cone then meet in more than a point.
-        shift = real.shift[name] + real.tolerance if real.shift[name] > real.tolerance else 0.0
-        cons.append(J + shift * np.eye(4) >> 0)
-    cost = cp.sum([cp.sum_squares(J - pseudo_inertia(prior[s])) for (name, s), J in zip(bodies, Js)])
-    prob = cp.Problem(cp.Minimize(cost), cons)
-    _solve(prob, solver)
-    pi_hat = np.asarray(pi.value, dtype=float).reshape(-1)
-    return StandardSet(pi_hat, float(np.max(np.abs(K @ pi_hat - beta))), min_eigenvalues(pi_hat, bodies), real,
-                       time.perf_counter() - t0)
+    scale = max(float(np.max(np.abs(beta))), 1.0)
+    # Without the cones the closest set is a least-norm problem with a closed form; when its every
+    # J_b ⪰ 0 it is the answer, exactly (a solver would leave the directions K does not see only to
+    # √tol: the objective is flat to second order about its minimiser there).
+    pi_ln = _least_norm_standard(K, beta, bodies, prior)
+    lam = min_eigenvalues(pi_ln, bodies)
+    if all(v >= 0.0 for v in lam.values()):
+        return StandardSet(pi_ln, float(np.max(np.abs(K @ pi_ln - beta))), lam, real, time.perf_counter() - t0)
+    for loosen in (0.0, real.tolerance):
+        # A realisable body's cone is J ⪰ 0 first; loosened by the tolerance when the solver does not
+        # reach an accurate optimum: for a β on the boundary of the realisable set (a consistent
+        # estimate whose constraint is active) the equality and the cone meet in a single point.
+        Js, pi = _problem_parts(K, bodies)
+        cons = [K @ pi == beta]
+        for (name, s), J in zip(bodies, Js):
+            shift = real.shift[name] + real.tolerance if real.shift[name] > real.tolerance else loosen
+            cons.append(J + shift * np.eye(4) >> 0)
+        # The norm of the stacked differences, not its square (see consistent_estimate).
+        cost = cp.norm(cp.hstack([cp.vec(J - pseudo_inertia(prior[s]), order="C")
+                                  for (name, s), J in zip(bodies, Js)]), 2)
+        prob = cp.Problem(cp.Minimize(cost), cons)
+        try:
+            _solve(prob, solver)
+        except SolverError:
+            if loosen:
+                raise
+            continue
+        pi_hat = np.asarray(pi.value, dtype=float).reshape(-1)
+        residual = float(np.max(np.abs(K @ pi_hat - beta)))
+        # Accepted on what it is, whatever the status says: K π = β and every cone within the tolerance.
+        lam = min_eigenvalues(pi_hat, bodies)
+        if residual <= 1e-8 * scale and all(lam[n] >= -(real.shift[n] + 2 * real.tolerance) for n in lam):
+            break
+    return StandardSet(pi_hat, residual, min_eigenvalues(pi_hat, bodies), real, time.perf_counter() - t0)
 
 
 def determined_by_data(K: object, standard_names: Sequence[str], *, tol: float = 1e-9) -> dict[str, list[str]]:

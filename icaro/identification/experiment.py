@@ -120,6 +120,32 @@ def plant_params(reference: Params) -> Params:
                                 "+5 % slider, +3 %/-2 % links with moved centres, 0.40 kg crosses, 2.0 kg payload")
 
 
+def boundary_plant(reference: Params) -> Params:
+    r"""A robot at the edge of physical consistency, to show what the consistent estimator repairs.
+
+    On I.Ca.Ro. the base parameters β = (M, h_1y, h_1z, I_R, h_2y, h_2z) (``m_slider_R``, ``my_link1``,
+    ``mz_link1``, ``Ixx_link1_R``, ``my_link2``, ``mz_link2``) are realisable exactly when M > 0 and
+
+    .. math:: I_R \ge (|h_1| + \sqrt 3\,|h_2|)^2 / M
+
+    (h_b = (h_y, h_z) of link b; each link needs I_xx ≥ |h_b|²/m_b, the slider, crosses and platform
+    only take mass, and the bound is least with all of M in the links, split as m_2/m_1 = |h_2|/(√3|h_1|)).
+    Equality holds for point-mass links with |c_1| = |c_2|/√3 and massless other bodies. This plant
+    is that, but for 10 g on the slider and 1 g on each cross and the platform (the engine needs
+    mass there): links 1 and 2 point masses of the reference set's masses, link 2's centre of mass
+    the reference one's, link 1's at (0.01, c_2y, c_2z)/√3 m. Its β lies about 1.4e-3 kg m² of I_R
+    inside the boundary; a short noisy experiment often lands outside.
+    """
+    out = reference.with_body("slider", mass=0.01, com=np.zeros(3), inertia=np.zeros((3, 3)))
+    for name in ("cross", "platform"):
+        out = out.with_body(name, mass=0.001, com=np.zeros(3), inertia=np.zeros((3, 3)))
+    c2 = reference.body("link2").com
+    out = out.with_body("link2", inertia=np.zeros((3, 3)))
+    out = out.with_body("link1", com=np.array([0.01, c2[1], c2[2]]) / np.sqrt(3.0), inertia=np.zeros((3, 3)))
+    return replace(out, source=f"{reference.source} at the edge of physical consistency "
+                               "(identification.experiment.boundary_plant)")
+
+
 class Record(NamedTuple):
     """Sampled data of one experiment: t (N,) s; qa (N, 3) m; tau (N, 3) N."""
 
@@ -319,6 +345,7 @@ def consistency(base: BaseParameters, beta: np.ndarray) -> dict[str, bool]:
     return out
 
 
-__all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "base_regressor", "consistency",
+__all__ = ["Estimate", "Experiment", "Filter", "Noise", "Record", "SAMPLE_RATE", "base_regressor", "boundary_plant",
+           "consistency",
            "estimate_states", "identify", "measure", "ordinary_least_squares", "plant_params", "record",
            "record_trajectory", "weighted_least_squares", "with_cross_mass"]

@@ -35,9 +35,15 @@ SECOND_MOTION = "excitation_2"
 """Name of the second exciting motion."""
 
 
+SECOND_MOTION_ITERATIONS = 15
+"""SLSQP iterations of the second motion: a validation motion needs to be exciting and within the
+limits, not optimal (15 iterations give a condition number near 7.7, against 6.7 for the
+identification's; each iteration costs about 0.18 s of CPU)."""
+
+
 def second_motion(model_params: Params, base: BaseParameters, *, seed: int) -> FourierMotion:
-    """Another exciting motion: the optimiser from seed ``seed`` (one start)."""
-    return optimise_excitation(model_params, base, seed=seed, starts=1)[0]
+    """Another exciting motion: the optimiser from seed ``seed`` (one start, :data:`SECOND_MOTION_ITERATIONS`)."""
+    return optimise_excitation(model_params, base, seed=seed, starts=1, max_iterations=SECOND_MOTION_ITERATIONS)[0]
 
 
 def validation_motions(model_params: Params, base: BaseParameters, *, seed: int, rate: float = SAMPLE_RATE,

@@ -17,7 +17,7 @@ std ≈ mean σ, bias ≪ σ and 99.7 % within 3σ.
 Trials run in ``jobs`` worker processes (multiprocessing's Pool, fork where the system has it): the
 results do not depend on how many, each trial's noise coming from its own seed.
 
-:func:`length_study`: σ of the weighted least squares for three experiment lengths (1, 3 and 9
+:func:`length_study`: σ of the weighted least squares for three experiment lengths (1, 2 and 3
 periods by default); with white noise σ scales as 1/√(length).
 """
 
@@ -37,8 +37,9 @@ from .base import BaseParameters
 from .experiment import (Experiment, Filter, Noise, base_regressor, measure, ordinary_least_squares,
                          weighted_least_squares)
 
-LENGTHS = (1, 3, 9)
-"""Periods of the exciting motion in the length study."""
+LENGTHS = (1, 2, 3)
+"""Periods of the exciting motion in the length study (3, the identification's own, is reused; each
+further period costs about 0.3 s of CPU for the regressor)."""
 MC_ESTIMATORS = ("ols", "wls")
 """The estimators repeated in every trial (pc_wls equals wls whenever no constraint is active)."""
 

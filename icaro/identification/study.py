@@ -176,6 +176,74 @@ def solver_comparison(base: BaseParameters, wls, bodies, prior: np.ndarray, beta
     return out
 
 
+REPAIR_NOISE = Noise(force=10.0)
+"""The short noisy experiment of the repair demonstration: 10 N on the forces, one period."""
+REPAIR_DRAWS = 8
+"""Noise draws tried, in seed order, for one whose least-squares estimate is not realisable."""
+
+
+def repair_demonstration(model_params: Params, base: BaseParameters, plant_inverse_dynamics, motion: FourierMotion,
+                         *, seed: int, filt: Filter = Filter()) -> dict[str, Any]:
+    """What the consistent estimator repairs: :func:`.experiment.boundary_plant` over one period of
+    the exciting motion with :data:`REPAIR_NOISE`; the first of :data:`REPAIR_DRAWS` noise draws
+    (seeds ``seed``, ``seed + 1``, ...) whose weighted estimate is not realisable, the three
+    estimators on it, their distance to the truth in the weighted norm (β̂ - β)ᵀ F (β̂ - β) (F the
+    information matrix; the consistent estimate's is never larger, the realisable set being convex
+    and holding the truth), and the two solvers on its programme."""
+    from .consistent import consistent_estimate, realisability, standard_from_base
+    from .estimators import estimate_all
+    from .experiment import boundary_plant, measure
+
+    plant = boundary_plant(model_params)
+    bodies = paper_bodies()
+    prior = standard_parameters(model_params)
+    true = base.values(standard_parameters(plant))
+    exp = record(plant_inverse_dynamics, plant, motion, periods=1, noise=REPAIR_NOISE, seed=seed)
+    out: dict[str, Any] = {"plant_params": plant.source, "noise_force_N": REPAIR_NOISE.force, "periods": 1,
+                           "true": true.tolist(),
+                           "true_realisable": realisability(base.K, true, bodies, prior).all}
+    tried = []
+    for k in range(REPAIR_DRAWS):
+        data = exp.measured if k == 0 else measure(exp.exact, REPAIR_NOISE, seed + k)
+        W_b, tau, _ = base_regressor(model_params, base, data, filt=filt)
+        wls = weighted_least_squares(W_b, tau)
+        real = realisability(base.K, wls.beta, bodies, prior)
+        tried.append(seed + k)
+        if not real.all:
+            break
+    out["draws_tried"] = tried
+    out["found"] = not real.all
+    if not out["found"]:
+        return out
+    results = estimate_all(W_b, tau, base, bodies, prior)
+    F = np.linalg.inv(results["wls"].covariance)
+    est = {}
+    for name, r in results.items():
+        d = r.beta - true
+        est[name] = {"beta": r.beta.tolist(), "error_over_sigma": (d / r.sigma).tolist(),
+                     "within_3sigma_of_true": bool(np.all(np.abs(d / r.sigma) <= 3.0)),
+                     "weighted_distance_to_true": float(d @ F @ d),
+                     "physically_consistent": dict(r.standard.realisability.realisable),
+                     "all_bodies_realisable": r.standard.realisability.all,
+                     "eigenvalue_shift": dict(r.standard.realisability.shift),
+                     "min_eigenvalue": dict(r.standard.min_eigenvalues), "solve_s": r.solve_s,
+                     "chi2_increase": r.chi2_increase}
+    out["estimators"] = est
+    solvers = {}
+    for solver in ("CLARABEL", "SCS"):
+        pc = consistent_estimate(base.K, F, results["wls"].beta, bodies, prior, solver=solver)
+        st = standard_from_base(base.K, pc.beta, bodies, prior, solver=solver)
+        solvers[solver.lower()] = {"pc_wls_solve_s": pc.solve_s, "status": pc.status,
+                                   "min_eigenvalue_of_estimate": min(pc.min_eigenvalues.values()),
+                                   "standard_set_min_eigenvalue": min(st.min_eigenvalues.values()),
+                                   "standard_set_base_residual": st.base_residual,
+                                   "pc_wls_beta": pc.beta.tolist()}
+    out["solvers"] = solvers
+    out["clarabel_minus_scs_max_over_sigma"] = float(np.max(np.abs(
+        np.subtract(solvers["clarabel"]["pc_wls_beta"], solvers["scs"]["pc_wls_beta"])) / results["wls"].sigma))
+    return out
+
+
 def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
               filt: Filter = Filter(), seed: int = 0, motion: FourierMotion | None = None,
               trials: int = TRIALS, jobs: int = 2, validation_motion: FourierMotion | None = None,
@@ -264,6 +332,10 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     lengths = length_study(model_params, base, plant_inverse_dynamics, plant, motion, noise=noise, filt=filt,
                            seed=seed + 20, known={periods: est})  # the identification's own length reused
     timing["monte_carlo"] = time.perf_counter() - t6
+    t7 = time.perf_counter()
+    repair = repair_demonstration(model_params, base, plant_inverse_dynamics, motion, seed=seed + 50, filt=filt)
+    timing["repair"] = time.perf_counter() - t7
+    say(f"repair demonstration: least squares not realisable on draw {repair['draws_tried'][-1]}: {repair['found']}")
 
     t3 = time.perf_counter()
     cross_check: dict[str, Any] = {}
@@ -335,6 +407,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         "validation": validation,
         "monte_carlo": monte_carlo,
         "length_study": lengths,
+        "repair": repair,
         "checks": done_checks(estimators, validation, monte_carlo),
         "units": {"base_parameters": dict(zip(base.names, base_units(base))), "rms_n": "N", "max_n": "N",
                   "eq48_max": "fraction (eq. 48)", "rel_sigma": "fraction (sigma / |value|)",
