@@ -244,6 +244,8 @@ def test_identify_cli_bad_input(tmp_path, capsys):
     assert "missing.toml" in err and "\n" == err[-1] and err.count("\n") == 1
     assert main(["identify", "--periods", "0"]) == 2
     capsys.readouterr()
+    assert main(["identify", "--trials", "0", "--out", str(tmp_path / "o")]) == 2
+    assert "--trials" in capsys.readouterr().err
     # more samples than the memory holds: refused from the count, before any work, one line
     assert main(["identify", "--periods", "1000000000", "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
@@ -267,12 +269,13 @@ def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):
     from icaro._output import output_directory
     from icaro.identification.study import format_table, run_study, write_study
 
-    summary, arrays = run_study(params, plant, periods=1, motion=motion[0])
+    summary, arrays = run_study(params, plant, periods=1, motion=motion[0], validation_motion=motion[0], trials=2)
     out = tmp_path / "identify"
     with output_directory(out, command="identify") as tmp:
         write_study(tmp, summary, arrays, params)
     for name in ("summary.json", "base_parameters.csv", "report.html", "report.pdf", "figures/forces.png",
-                 "figures/parameters.png", "figures/cross_check.png"):
+                 "figures/parameters.png", "figures/cross_check.png", "figures/validation.png",
+                 "figures/monte_carlo.png"):
         assert (out / name).is_file(), name
     import json
 
@@ -295,6 +298,25 @@ def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):
     assert "data:image/png;base64," in html
     assert "http" not in re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html)  # self-contained
     assert "m_slider_R" in format_table(summary)
+    # The estimators side by side, the validation, the Monte-Carlo study (issue 18's summary keys).
+    assert list(s["estimators"]) == ["ols", "wls", "pc_wls"]
+    for name, e in s["estimators"].items():
+        assert [b["name"] for b in e["base_parameters"]] == [r["name"] for r in s["base_parameters"]]
+        assert set(e["base_parameters"][0]) >= {"name", "value", "sigma", "rel_sigma"}
+        assert set(e["physically_consistent"]) == {"slider", "link1", "link2", "cross", "platform"}
+    wls = [b["value"] for b in s["estimators"]["wls"]["base_parameters"]]
+    assert wls == [r["identified"] for r in s["base_parameters"]]  # the existing estimate, unchanged
+    assert s["checks"]["pc_wls_realisable_every_body"] and s["checks"]["pc_wls_within_3sigma_of_true"]
+    assert set(s["validation"]) == {"excitation_2", "circle", "fast_circle"}
+    for v in s["validation"].values():
+        assert set(v) >= {"prior", "ols", "wls", "pc_wls"} and len(v["wls"]["rms_n"]) == len(v["wls"]["max_n"]) == 3
+        assert max(v["wls"]["rms_n"]) < 0.5 * min(v["prior"]["rms_n"])
+    mc = s["monte_carlo"]
+    assert mc["trials"] == 2 and len(mc["parameters"]) == s["rank"]
+    assert set(mc["parameters"][0]) >= {"name", "bias", "std", "mean_sigma", "mean_z2", "within_3sigma"}
+    assert [r["periods"] for r in s["length_study"]] == [1, 2, 3]
+    assert s["repair"]["true_realisable"]
+    assert "pc_wls" in html and "Monte-Carlo" in html
 
 
 def test_weighted_least_squares_with_a_residual_exactly_zero():

@@ -153,14 +153,14 @@ def _problem_parts(K: np.ndarray, bodies: Sequence[tuple[str, slice]]):
     return Js, sum(parts[1:], parts[0])
 
 
-def _solve(problem, solver: str) -> float:
+def _solve(problem, solver: str, options: dict | None = None) -> float:
     import cvxpy as cp
 
     t0 = time.perf_counter()
     try:
         with warnings.catch_warnings():  # "optimal_inaccurate" is in the status, and checked by the callers
             warnings.simplefilter("ignore", UserWarning)
-            problem.solve(solver=solver)
+            problem.solve(solver=solver, **(options or {}))
     except cp.error.SolverError as exc:
         raise SolverError(f"solver {solver}: {exc}") from None
     if problem.status not in ("optimal", "optimal_inaccurate"):
@@ -192,7 +192,7 @@ class ConsistentEstimate(NamedTuple):
 
 def consistent_estimate(K: object, information: object, beta_wls: object, bodies: Sequence[tuple[str, slice]],
                         prior: object, *, prior_bound: float | None = None,
-                        solver: str = SOLVER) -> ConsistentEstimate:
+                        solver: str = SOLVER, solver_options: dict | None = None) -> ConsistentEstimate:
     r"""The physically consistent weighted least squares of the module docstring.
 
     Args:
@@ -202,6 +202,7 @@ def consistent_estimate(K: object, information: object, beta_wls: object, bodies
         bodies: (name, slice of π) of every body.
         prior: the prior's (the model's CAD) standard parameters, (n,); used by ``prior_bound`` only.
         prior_bound: ρ, when given: every ‖J_b - J_b^prior‖_F ≤ ρ ‖J_b^prior‖_F.
+        solver_options: passed to the solver (e.g. SCS's ``max_iters``).
 
     Raises:
         InputError: shapes that do not match; SolverError: no optimal solution (e.g. a prior bound
@@ -231,7 +232,7 @@ def consistent_estimate(K: object, information: object, beta_wls: object, bodies
     # The norm, not its square: the same minimiser, and a solver's tolerance on the objective is
     # then one on the parameters (on the square it would be on their square: √1e-8 = 1e-4).
     prob = cp.Problem(cp.Minimize(cp.norm(resid, 2)), cons)
-    dt = _solve(prob, solver)
+    dt = _solve(prob, solver, solver_options)
     pi_hat = np.asarray(pi.value, dtype=float).reshape(-1)
     beta = K @ pi_hat
     d = R @ (beta - b)

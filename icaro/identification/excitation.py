@@ -129,6 +129,20 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
     Raises:
         ExcitationError: no start led to a motion within every limit.
     """
+    return optimise_excitations(model_params, base, period=period, harmonics=harmonics, starts=starts, seed=seed,
+                                max_iterations=max_iterations)[0]
+
+
+def optimise_excitations(model_params: Params, base: BaseParameters, *, period: float = PERIOD,
+                         harmonics: int = HARMONICS, starts: int = STARTS, seed: int = 0,
+                         max_iterations: int = 60) -> list[tuple[FourierMotion, float]]:
+    """Every start's exciting motion within the limits, best (:func:`optimise_excitation`'s) first:
+    the others are exciting motions too, different ones (the validation's second motion).
+
+    Raises:
+        ExcitationError: the best start's motion is not within every limit (the others are left out
+            when they are not).
+    """
     pi = standard_parameters(model_params)
     t = np.arange(GRID) * (period / GRID)
     home = model_params.workspace_center + model_params.c
@@ -166,7 +180,7 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
             return -np.ones(18 * GRID)
         return limits_margin(model_params, q, qd, tau).ravel()
 
-    best: tuple[float, np.ndarray] | None = None
+    feasible: list[tuple[float, np.ndarray]] = []
     for _ in range(starts):
         # A start well inside the limits: small amplitudes (m/s) about home.
         x0 = np.concatenate([home, rng.normal(0.0, 0.06, 6 * H) / np.tile(np.arange(1, H + 1), 6)])
@@ -176,15 +190,26 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
         x = res.x
         if np.min(constraints(x)) < -(1 - MARGIN):  # beyond a limit itself (not just its margin)
             continue
-        f = objective(x)
-        if best is None or f < best[0]:
-            best = (f, x)
-    if best is None:
+        feasible.append((objective(x), x))
+    if not feasible:
         raise ExcitationError("no exciting motion within the workspace, stroke, speed and force limits was found")
-    motion = FourierMotion.from_vector(best[1], H, period)
-    # The limits between the optimiser's grid samples: on a grid ten times finer, at the full limits.
-    # Where the optimum overshoots there, its oscillating part shrinks by 0.5 % steps (the cube is
-    # convex about q0, and speeds and inertial forces scale with it).
+    feasible.sort(key=lambda fx: fx[0])  # stable: among equal objectives the earlier start leads
+    out = []
+    for k, (_, x) in enumerate(feasible):
+        checked = _within_fine_grid(model_params, base, FourierMotion.from_vector(x, H, period), pi)
+        if checked is None and k == 0:
+            raise ExcitationError("the exciting motion breaks a limit between the optimiser's grid samples")
+        if checked is not None:
+            out.append(checked)
+    return out
+
+
+def _within_fine_grid(model_params: Params, base: BaseParameters, motion: FourierMotion, pi: np.ndarray
+                      ) -> tuple[FourierMotion, float] | None:
+    """The limits between the optimiser's grid samples: on a grid ten times finer, at the full limits.
+    Where the optimum overshoots there, its oscillating part shrinks by 0.5 % steps (the cube is
+    convex about q0, and speeds and inertial forces scale with it); None after 60 steps."""
+    period = motion.period
     fine = fine_grid(period)
     for _ in range(60):
         q, qd, qdd = motion(fine)
@@ -195,8 +220,8 @@ def optimise_excitation(model_params: Params, base: BaseParameters, *, period: f
             if np.min(g) >= -(1 - MARGIN):
                 return motion, condition_number(base, Y)
         motion = FourierMotion(motion.q0, 0.995 * motion.a, 0.995 * motion.b, period)
-    raise ExcitationError("the exciting motion breaks a limit between the optimiser's grid samples")
+    return None
 
 
 __all__ = ["ExcitationError", "FourierMotion", "HARMONICS", "PERIOD", "condition_number", "fine_grid",
-           "limits_margin", "optimise_excitation"]
+           "limits_margin", "optimise_excitation", "optimise_excitations"]

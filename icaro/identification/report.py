@@ -314,6 +314,21 @@ def standard_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]
     return header, rows
 
 
+def repair_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
+    """The repair demonstration per estimator: realisable bodies, λ_min, distance to the truth."""
+    rp = summary["repair"]
+    header = ["estimator", "realisable", "not realisable", "smallest λmin(J) (SI)", "max |value − true|/σ",
+              "(β̂−β)ᵀF(β̂−β) (1)", "χ² increase (1)"]
+    if not rp.get("found"):
+        return header, []
+    rows = [[name, "all" if e["all_bodies_realisable"] else "no",
+             ", ".join(b for b, ok in e["physically_consistent"].items() if not ok) or "-",
+             f"{min(e['min_eigenvalue'].values()):.2g}", f"{max(abs(z) for z in e['error_over_sigma']):.2f}",
+             f"{e['weighted_distance_to_true']:.4g}", f"{e['chi2_increase']:.4g}"]
+            for name, e in rp["estimators"].items()]
+    return header, rows
+
+
 def validation_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Per validation motion and model: RMS and max of the prediction error per motor (N), eq. 48 (%)."""
     header = ["motion", "model", "RMS τ1 (N)", "RMS τ2 (N)", "RMS τ3 (N)", "max τ1 (N)", "max τ2 (N)", "max τ3 (N)",
@@ -361,16 +376,18 @@ def new_sections(summary: dict[str, Any]) -> list[tuple[str, list[str], list[str
     sc = s["solver"]["comparison"]
     mc = s["monte_carlo"]
     ck = s["checks"]
-    solver = ("; ".join(f"{k}: consistent estimate in {1e3 * v['pc_wls_solve_s']:.3g} ms, "
-                        f"{v['pc_wls_minus_wls_max_over_sigma']:.2g} σ from wls; standard set in "
-                        f"{1e3 * v['standard_set_solve_s']:.3g} ms, base residual {v['standard_set_base_residual']:.2g}"
+    rp = s["repair"]
+    solver = ("; ".join(f"{k} {v['options'] or '(defaults)'}: {1e3 * v['pc_wls_solve_s']:.3g} ms, status {v['status']}, smallest λmin(J) "
+                        f"{v['min_eigenvalue_of_estimate']:.2g}, χ² increase {v['chi2_increase']:.4g}"
                         for k, v in sc.items()))
+    if "clarabel_minus_scs_max_over_sigma" in rp:
+        solver += f"; the two estimates differ by up to {rp['clarabel_minus_scs_max_over_sigma']:.2g} σ"
     return [
         ("Estimators side by side (same experiment)", [
             "ols: ordinary least squares (pooled σ); wls: weighted least squares (σ̂ per motor); pc_wls: the weighted "
             "residual minimised over the standard parameters with every body's pseudo-inertia ≥ 0 (semi-definite) (cvxpy, "
             f"{s['solver']['name']}); its σ is the weighted fit's. %σ = 100 σ/|value|.",
-            f"solvers compared on this experiment: {solver}.",
+            f"solvers compared on the repair demonstration's consistent estimate (a constraint active): {solver}.",
         ], *estimator_table(s)),
         ("Physical consistency per body", [
             "For each estimate, the standard parameters closest to the prior (min Σ‖J_b − J_b,prior‖_F) that reproduce "
@@ -384,6 +401,12 @@ def new_sections(summary: dict[str, Any]) -> list[tuple[str, list[str], list[str
             f"other {len(det['prior_only'])} come from the prior alone (they never move the motors).",
             f"pc_wls standard set: base residual {s['estimators']['pc_wls']['standard_parameters']['base_residual']:.2g}.",
         ], *standard_table(s)),
+        ("What the consistent estimator repairs: a plant at the edge of physical consistency", [
+            f"plant: point-mass links placed so that the true base parameters lie just inside the realisable set "
+            f"(experiment.boundary_plant); one period, {rp['noise_force_N']:g} N force noise; noise draws tried "
+            f"{rp['draws_tried']}, least squares not realisable on the last: {rp['found']}. Distance to the truth "
+            "in the weighted norm (β̂ − β)ᵀF(β̂ − β), F the information matrix.",
+        ], *repair_table(s)),
         ("Validation on motions never used for fitting", [
             "Each motion run on the plant and measured like the experiment (same noise and filter); every model predicts "
             "the measured forces from the estimated states. RMS and max of measured − predicted per motor; eq. 48 on the "
@@ -480,5 +503,5 @@ def monte_carlo_figure(summary: dict[str, Any], runs: dict[str, Any], beta_true:
     return fig
 
 
-__all__ += ["consistency_table", "estimator_table", "length_table", "monte_carlo_figure", "monte_carlo_table",
+__all__ += ["consistency_table", "estimator_table", "repair_table", "length_table", "monte_carlo_figure", "monte_carlo_table",
             "new_sections", "new_text_blocks", "standard_table", "validation_figure", "validation_table"]

@@ -30,7 +30,7 @@ from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
-from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitation
+from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitations
 from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, base_regressor, consistency, record,
                          weighted_least_squares, with_cross_mass)
 
@@ -157,27 +157,11 @@ def paper_bodies() -> list[tuple[str, slice]]:
     return [(name, slice(10 * k, 10 * k + 10)) for k, name in enumerate(BODY_NAMES)]
 
 
-def solver_comparison(base: BaseParameters, wls, bodies, prior: np.ndarray, beta_true: np.ndarray
-                      ) -> dict[str, Any]:
-    """Clarabel against SCS on this experiment: the consistent estimate and the standard set of the
-    weighted estimate by each, the solver's time, and how far each lands from the other and from
-    the exact answers (the consistent estimate equals β̂_wls when no constraint is active; the
-    standard set reproduces β exactly)."""
-    from .consistent import consistent_estimate, standard_from_base
-
-    info = np.linalg.inv(wls.covariance)
-    out: dict[str, Any] = {}
-    for solver in ("CLARABEL", "SCS"):
-        pc = consistent_estimate(base.K, info, wls.beta, bodies, prior, solver=solver)
-        st = standard_from_base(base.K, wls.beta, bodies, prior, solver=solver)
-        out[solver.lower()] = {"pc_wls_solve_s": pc.solve_s, "standard_set_solve_s": st.solve_s,
-                               "pc_wls_minus_wls_max_over_sigma": float(np.max(np.abs(pc.beta - wls.beta) / wls.sigma)),
-                               "standard_set_base_residual": st.base_residual}
-    return out
-
-
 REPAIR_NOISE = Noise(force=10.0)
 """The short noisy experiment of the repair demonstration: 10 N on the forces, one period."""
+SCS_MAX_ITERS = 20000
+"""SCS's iterations in the solver comparison (its default, 100000, took up to 3 s of CPU here on a
+programme Clarabel solves in 0.1 s, without reaching its tolerance)."""
 REPAIR_DRAWS = 8
 """Noise draws tried, in seed order, for one whose least-squares estimate is not realisable."""
 
@@ -190,7 +174,7 @@ def repair_demonstration(model_params: Params, base: BaseParameters, plant_inver
     estimators on it, their distance to the truth in the weighted norm (β̂ - β)ᵀ F (β̂ - β) (F the
     information matrix; the consistent estimate's is never larger, the realisable set being convex
     and holding the truth), and the two solvers on its programme."""
-    from .consistent import consistent_estimate, realisability, standard_from_base
+    from .consistent import consistent_estimate, realisability
     from .estimators import estimate_all
     from .experiment import boundary_plant, measure
 
@@ -230,14 +214,13 @@ def repair_demonstration(model_params: Params, base: BaseParameters, plant_inver
                      "chi2_increase": r.chi2_increase}
     out["estimators"] = est
     solvers = {}
-    for solver in ("CLARABEL", "SCS"):
-        pc = consistent_estimate(base.K, F, results["wls"].beta, bodies, prior, solver=solver)
-        st = standard_from_base(base.K, pc.beta, bodies, prior, solver=solver)
-        solvers[solver.lower()] = {"pc_wls_solve_s": pc.solve_s, "status": pc.status,
-                                   "min_eigenvalue_of_estimate": min(pc.min_eigenvalues.values()),
-                                   "standard_set_min_eigenvalue": min(st.min_eigenvalues.values()),
-                                   "standard_set_base_residual": st.base_residual,
-                                   "pc_wls_beta": pc.beta.tolist()}
+    for solver, options in (("CLARABEL", {}), ("SCS", {"max_iters": SCS_MAX_ITERS})):
+        est_s = consistent_estimate(base.K, F, results["wls"].beta, bodies, prior, solver=solver,
+                                    solver_options=options)
+        solvers[solver.lower()] = {"pc_wls_solve_s": est_s.solve_s, "status": est_s.status,
+                                   "min_eigenvalue_of_estimate": min(est_s.min_eigenvalues.values()),
+                                   "chi2_increase": est_s.chi2_increase, "pc_wls_beta": est_s.beta.tolist(),
+                                   "options": options}
     out["solvers"] = solvers
     out["clarabel_minus_scs_max_over_sigma"] = float(np.max(np.abs(
         np.subtract(solvers["clarabel"]["pc_wls_beta"], solvers["scs"]["pc_wls_beta"])) / results["wls"].sigma))
@@ -283,7 +266,10 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
 
     t1 = time.perf_counter()
     if motion is None:
-        motion, cond_exc = optimise_excitation(model_params, base, seed=seed)
+        found = optimise_excitations(model_params, base, seed=seed)
+        motion, cond_exc = found[0]
+        if validation_motion is None and len(found) > 1:
+            validation_motion = found[1][0]  # the optimiser's other start: another exciting motion
     else:
         cond_exc = condition_number(base, regressor_total(model_params, *motion(fine_grid(motion.period))))
     harm = _case_trajectory(HARMONIC_CASE, model_params)
@@ -311,7 +297,6 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         z = (r.beta - beta_true) / r.sigma
         estimators[name]["error_over_sigma"] = z.tolist()
         estimators[name]["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
-    solvers = solver_comparison(base, results["wls"], bodies, prior, beta_true)
     timing["estimators"] = time.perf_counter() - t4
     say("estimators: " + ", ".join(f"{n} realisable {estimators[n]['all_bodies_realisable']}" for n in results))
 
@@ -403,7 +388,8 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         "standard_parameters_determined": determined_by_data(base.K, STANDARD_NAMES),
         "standard_parameters_prior": dict(zip(STANDARD_NAMES, map(float, prior))),
         "standard_parameters_true": dict(zip(STANDARD_NAMES, map(float, standard_parameters(plant)))),
-        "solver": {"name": "CLARABEL", "comparison": solvers},
+        "solver": {"name": "CLARABEL", "comparison": repair.get("solvers", {}),
+                   "comparison_on": "the repair demonstration's consistent estimate (a constraint active)"},
         "validation": validation,
         "monte_carlo": monte_carlo,
         "length_study": lengths,
@@ -505,5 +491,5 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
 
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
-           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "run_study",
-           "solver_comparison", "write_study"]
+           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
+           "run_study", "write_study"]
