@@ -33,10 +33,11 @@ Programmes (cvxpy, solved by :data:`SOLVER`):
   when the strict programme's answer does not check: K π = β to 1e-8 relative, every λ_min(J_b)
   ≥ -(t_b + 2 tol)).
 
-The solver: Clarabel (interior point, open source), not SCS (first-order): Clarabel solves these
-programmes to about 1e-9 relative, SCS to about 1e-4 at its default tolerances, which would move
-a base parameter by a noticeable fraction of its σ (``icaro identify`` measures both, in
-``summary.json``'s ``solver_comparison``).
+The solver: Clarabel (interior point, open source), not SCS (first-order, also installed):
+Clarabel's tolerances are 1e-8, SCS's 1e-4 by default, and on an active-constraint programme
+SCS needed about ten times Clarabel's time to agree with it (``icaro identify`` measures both on
+its repair demonstration: ``summary.json``'s ``solver.comparison``). Objectives are norms, not
+their squares: a solver's tolerance on the objective is then one on the parameters.
 """
 
 from __future__ import annotations

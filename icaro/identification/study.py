@@ -11,7 +11,13 @@ Steps (each documented in its module):
 5. the cross-check on the circle cases: eq. 48 of the reference set's model and of the identified
    model against the plant;
 6. the paper's simplification: what neglecting the U-joint crosses changes in the base parameters,
-   and the cross mass at which the paper's "< 1 %" on its harmonic case stops holding.
+   and the cross mass at which the paper's "< 1 %" on its harmonic case stops holding;
+7. the estimators side by side, ols, wls and the physically consistent pc_wls (:mod:`.estimators`,
+   :mod:`.consistent`), with each estimate's closest-to-prior standard set and per-body realisability;
+8. validation on motions never used for fitting (:mod:`.holdout`);
+9. the Monte-Carlo study over noise draws and σ against the experiment's length (:mod:`.monte_carlo`);
+10. what the consistent estimator repairs: a plant at the edge of physical consistency
+    (:func:`repair_demonstration`), where the two solvers are also compared.
 """
 
 from __future__ import annotations
@@ -160,8 +166,8 @@ def paper_bodies() -> list[tuple[str, slice]]:
 REPAIR_NOISE = Noise(force=10.0)
 """The short noisy experiment of the repair demonstration: 10 N on the forces, one period."""
 SCS_MAX_ITERS = 20000
-"""SCS's iterations in the solver comparison (its default, 100000, took up to 3 s of CPU here on a
-programme Clarabel solves in 0.1 s, without reaching its tolerance)."""
+"""SCS's iterations in the solver comparison: a cap on its time (on one draw its default, 100000,
+ran about 2 s of CPU and stopped "optimal_inaccurate", on a programme Clarabel solves in 0.1 s)."""
 REPAIR_DRAWS = 8
 """Noise draws tried, in seed order, for one whose least-squares estimate is not realisable."""
 
