@@ -42,12 +42,13 @@ import numpy as np
 
 from .._files import to_json
 from .._resources import available_memory, fmt_bytes
+from .._terminal import fit_terminal, span
 from ..errors import InputError
 from ..params import Params
 from ..paper.dynamics import inverse_dynamics, mass_matrix
 from ..validation.trajectories import MIN_SAMPLES
 from .controllers import CONTROLLERS, Gains, check_names, make_controller
-from .plant import LoopResult, PinocchioPlant, Sensor, closed_loop
+from .plant import PLANT_ENGINES, LoopResult, Sensor, closed_loop, make_plant
 
 DEFAULT_RATE_HZ = 1000.0
 MAX_PLANT_STEP_S = 1e-3
@@ -74,6 +75,7 @@ class StudyConfig:
             torque, are the largest and the smallest tracking errors, so the largest forces and
             the largest relative sensitivity to the plant's own error.
         duration_cap_s: stop every case at this time, s (None: the whole motion).
+        plant_engine: the engine of the robot stand-in (:func:`~.plant.make_plant`).
     """
 
     rate_hz: float = DEFAULT_RATE_HZ
@@ -82,6 +84,7 @@ class StudyConfig:
     max_plant_step_s: float = MAX_PLANT_STEP_S
     step_check: tuple[str, ...] | str = DEFAULT_STEP_CHECK
     duration_cap_s: float | None = None
+    plant_engine: str = "pinocchio"
 
     def __post_init__(self) -> None:
         def positive(name: str, value: Any) -> None:
@@ -94,6 +97,8 @@ class StudyConfig:
             positive("duration cap", self.duration_cap_s)
         if self.step_check != "all":
             check_names(list(self.step_check))
+        if self.plant_engine not in PLANT_ENGINES:
+            raise InputError(f"plant engine {self.plant_engine!r}: expected one of {', '.join(PLANT_ENGINES)}")
 
     def checks_step(self, controller: str) -> bool:
         """Whether ``controller``'s runs are repeated at half the plant step."""
@@ -270,7 +275,7 @@ def _run_one(task: tuple[CaseReference, str, StudyConfig, Path | None]) -> RunOu
     plant_params, model_params = ref.plant_params, ref.model_params
     start = time.perf_counter()
     controller = make_controller(name, model_params, config.gains)
-    plant = PinocchioPlant(plant_params)
+    plant = make_plant(plant_params, config.plant_engine)
     period = float(ref.t[1] - ref.t[0])
     n = config.substeps(period)
     args = (ref.t, ref.qa, ref.qda, ref.qdda, ref.p)
@@ -379,7 +384,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
     def v1(r: float, known: list[float]) -> str:
         if max(known) < 1:
             text = (f"holds: computed torque's RMS error is {1 / r:.3g}x smaller than PD's on {case}, "
-                    f"{1 / max(known):.3g}x to {1 / min(known):.3g}x over the cases")
+                    f"{span(1 / max(known), 1 / min(known), unit='x')} over the cases")
         else:
             text = f"does not hold on every case: ratio up to {max(known):.3g}"
         g = ratio(case, "computed_torque_full", "pd_gravity")
@@ -400,7 +405,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
         vs_pd = ("" if pd is None else f", {1 / pd:.3g}x below PD's there" if pd < 1 else
                  f", {pd:.3g}x PD's there")
         return (f"not for tracking: dropping V multiplies the RMS error by {r:.3g} on {case} "
-                f"({min(known):.3g} to {max(known):.3g} over the cases){vs_pd}" + size)
+                f"({span(min(known), max(known))} over the cases){vs_pd}" + size)
 
     def v3(r: float, known: list[float]) -> str:
         excess, change = term("diagonal_mass_excess_max_n"), term("diagonal_mass_change_max_n")
@@ -412,7 +417,7 @@ def claims(summary_cases: dict[str, dict[str, Any]],
         else:
             head = "does not hold: |M' qdd| never exceeds |M qdd| along the reference"
         return (head + f"; in the loop M' multiplies the RMS error by {r:.3g} on {case} "
-                f"({min(known):.3g} to {max(known):.3g} over the cases)")
+                f"({span(min(known), max(known))} over the cases)")
 
     out = [
         row("A control based on the dynamic model improves the performance",
@@ -468,8 +473,11 @@ def summary_dict(outputs: Sequence[RunOutput], refs: Sequence[CaseReference], ca
     return {
         "plant_params": plant_params.source,
         "model_params": model_params.source,
-        "plant": "icaro.multibody.pinocchio: constrained forward dynamics (pin.constraintDynamics, 6D welds, "
-                 "Baumgarte), RK4 on the tree's (q, v)",
+        "plant": ("icaro.multibody.pinocchio: constrained forward dynamics (pin.constraintDynamics, 6D welds, "
+                  "Baumgarte), RK4 on the tree's (q, v)" if config.plant_engine == "pinocchio" else
+                  f"icaro.multibody.{config.plant_engine}: the engine's tree through the shared closed-chain "
+                  "algebra (forward dynamics N^T M N), RK4 on the sliders, passive joints closed at every stage"),
+        "plant_engine": config.plant_engine,
         "controllers": list(controllers),
         "rate_hz": config.rate_hz,
         "gains": {"omega_n_rad_s": config.gains.omega_n, "natural_frequency_hz": config.gains.omega_n / (2 * math.pi),
@@ -582,15 +590,20 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     tasks.sort(key=lambda task: -task[0].t.size)  # longest first: the pool ends together
 
     outputs: list[RunOutput] = []
+    # Simulations, the repetitions at half the plant step included, so the counts add up.
+    n_sims = sum(1 + bool(config.checks_step(task[1])) for task in tasks)
+    sims = [0]
 
     def done(o: RunOutput) -> None:
         outputs.append(o)
         m = o.metrics
+        sims[0] += 1 + ("step_halving" in m)
         state = "" if m["completed"] else f"  STOPPED: {m['failure']}"
         rms = m.get("rms_error_norm_m")
-        say(f"[{len(outputs)}/{len(tasks)}] {o.case} {o.controller}: RMS error "
-            f"{'n/a' if rms is None else f'{rms * 1e6:.4g} um'}, saturated "
-            f"{m.get('saturated_samples', 0)} samples ({o.wall_s:.1f} s){state}")
+        again = " + h/2" if "step_halving" in m else ""
+        say(fit_terminal([f"[{len(outputs)}/{len(tasks)} runs, {sims[0]}/{n_sims} simulations] {o.case} "
+                          f"{o.controller}{again}: RMS {'n/a' if rms is None else f'{rms * 1e6:.4g} µm'}, "
+                          f"{m.get('saturated_samples', 0)} saturated ({o.wall_s:.1f} s){state}"]))
 
     if jobs == 1 or len(tasks) == 1:
         for task in tasks:
