@@ -209,6 +209,12 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                         "figures use 100)")
     p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
                    help="worker processes for the Monte-Carlo trials (default 2)")
+    p.add_argument("--robot", type=_path, default=None, metavar="ROBOT.urdf",
+                   help="identify this closed chain (or tree robot) instead of I.Ca.Ro.: the regressor through "
+                        "its closure, loaded by load_mechanism (sidecar: --closures, default the .yaml beside it); "
+                        "writes summary.json and base_parameters.csv")
+    p.add_argument("--closures", type=_path, default=None, metavar="FILE.yaml",
+                   help="the loop-closure sidecar of --robot (default: ROBOT.yaml beside it; none: a tree robot)")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
     p.set_defaults(func=cmd_identify)
 
@@ -447,6 +453,8 @@ def cmd_identify(args: argparse.Namespace) -> int:
     from .params import load_params
 
     check_output_directory(args.out)
+    if args.robot is not None:
+        return _identify_robot(args)
     model_params = load_params(args.model_params)
 
     from .identification.experiment import plant_params
@@ -461,6 +469,24 @@ def cmd_identify(args: argparse.Namespace) -> int:
     from ._terminal import fit_terminal
 
     print(fit_terminal(format_table(summary).splitlines()))
+    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+def _identify_robot(args: argparse.Namespace) -> int:
+    """``icaro identify --robot``: any closed chain (icaro.identification.mechanism_study)."""
+    from ._output import output_directory
+    from .identification.mechanism_study import format_robot_table, run_mechanism_study, write_robot_study
+
+    for flag, value in (("--plant-params", args.plant_params), ("--model-params", args.model_params)):
+        if value is not None:
+            raise IcaroError(f"{flag}: applies to I.Ca.Ro. only, not with --robot")
+    start = time.perf_counter()
+    summary = run_mechanism_study(args.robot, args.closures, seed=args.seed, periods=args.periods, trials=args.trials,
+                                  progress=lambda s: _progress(f"[identify] {s}"))
+    with output_directory(args.out, command="identify") as tmp:
+        write_robot_study(tmp, summary)
+    print(format_robot_table(summary))
     print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
     return 0
 

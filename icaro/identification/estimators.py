@@ -72,7 +72,7 @@ def estimate_all(W_b: np.ndarray, tau: np.ndarray, base: BaseParameters, bodies:
     wls = out["wls"]
     pc = consistent_estimate(base.K, np.linalg.inv(wls.covariance), wls.beta, bodies, prior,
                              prior_bound=prior_bound, solver=solver)
-    res = (y - A @ pc.beta).reshape(-1, 3)
+    res = (y - A @ pc.beta).reshape(tau.shape)
     out["pc_wls"] = EstimatorResult(pc.beta, wls.sigma, wls.covariance, np.sqrt(np.mean(res**2, axis=0)),
                                     pc.solve_s, None, pc.chi2_increase)
     if standard:

@@ -266,13 +266,13 @@ class Estimate(NamedTuple):
 
 
 def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
-    """The estimator of the module docstring; W_b (N, 3, r), tau (N, 3)."""
-    N, _, r = W_b.shape
+    """The estimator of the module docstring; W_b (N, m, r), tau (N, m) for m motors (3 here)."""
+    N, m, r = W_b.shape
     A = W_b.reshape(-1, r)
     y = tau.reshape(-1)
     beta0 = np.linalg.lstsq(A, y, rcond=None)[0]
-    res = (y - A @ beta0).reshape(N, 3)
-    sig = np.sqrt(np.sum(res**2, axis=0) / (N - r / 3.0))
+    res = (y - A @ beta0).reshape(N, m)
+    sig = np.sqrt(np.sum(res**2, axis=0) / (N - r / m))
     # Noise-free data fit to round-off: a floor far below any real noise keeps the weights finite
     # (they then fall back to equal ones, which is what such data call for).
     sig = np.maximum(sig, 1e-12 * max(float(np.max(np.abs(tau))), 1.0))
@@ -280,7 +280,7 @@ def weighted_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
     Aw, yw = A * w[:, None], y * w
     beta = np.linalg.lstsq(Aw, yw, rcond=None)[0]
     cov = np.linalg.inv(Aw.T @ Aw)
-    fitted = (A @ beta).reshape(N, 3)
+    fitted = (A @ beta).reshape(N, m)
     res = tau - fitted
     return Estimate(beta, np.sqrt(np.diag(cov)), cov, np.sqrt(np.mean(res**2, axis=0)), N, fitted,
                     np.ones(N, dtype=bool))
@@ -294,11 +294,11 @@ def ordinary_least_squares(W_b: np.ndarray, tau: np.ndarray) -> Estimate:
 
     s² the pooled residual variance (one noise level for the three motors).
     """
-    N, _, r = W_b.shape
+    N, m, r = W_b.shape
     A = W_b.reshape(-1, r)
     y = tau.reshape(-1)
     beta = np.linalg.lstsq(A, y, rcond=None)[0]
-    fitted = (A @ beta).reshape(N, 3)
+    fitted = (A @ beta).reshape(N, m)
     res = tau - fitted
     s2 = max(float(np.sum(res**2)) / (A.shape[0] - r), (1e-12 * max(float(np.max(np.abs(tau))), 1.0)) ** 2)
     cov = s2 * np.linalg.inv(A.T @ A)
