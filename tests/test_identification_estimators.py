@@ -211,7 +211,9 @@ def test_validation_predicts_within_the_noise_with_the_true_parameters(params, b
     true = base.values(standard_parameters(plant))
     motions = validation_motions(params, base, seed=1, motion=motion)
     assert list(motions) == [SECOND_MOTION, *CASES]
-    assert all(np.allclose(np.diff(m[0]), 1e-3) for m in motions.values())  # sampled at 1 kHz
+    # Sampled at 1 kHz: a case's duration is not a whole number of milliseconds, so its step is
+    # duration / round(1000 duration), within half a sample over the duration (< 1e-3 relative).
+    assert all(np.allclose(np.diff(m[0]), 1e-3, rtol=1e-3, atol=0) for m in motions.values())
     motions = {k: motions[k] for k in (SECOND_MOTION, "fast_circle")}  # the (long) circle left to the study
     wrong = true * np.array([1.0, 1.0, 1.0, 1.01, 1.0, 1.0])  # 1 % on Ixx_link1_R
     summary, traces = validate(params, base, engine_inverse_dynamics, plant, motions, {"true": true, "wrong": wrong},
