@@ -11,7 +11,13 @@ Steps (each documented in its module):
 5. the cross-check on the circle cases: eq. 48 of the reference set's model and of the identified
    model against the plant;
 6. the paper's simplification: what neglecting the U-joint crosses changes in the base parameters,
-   and the cross mass at which the paper's "< 1 %" on its harmonic case stops holding.
+   and the cross mass at which the paper's "< 1 %" on its harmonic case stops holding;
+7. the estimators side by side, ols, wls and the physically consistent pc_wls (:mod:`.estimators`,
+   :mod:`.consistent`), with each estimate's closest-to-prior standard set and per-body realisability;
+8. validation on motions never used for fitting (:mod:`.holdout`);
+9. the Monte-Carlo study over noise draws and σ against the experiment's length (:mod:`.monte_carlo`);
+10. what the consistent estimator repairs: a plant at the edge of physical consistency
+    (:func:`repair_demonstration`), where the two solvers are also compared.
 """
 
 from __future__ import annotations
@@ -30,8 +36,9 @@ from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
-from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitation
-from .experiment import SAMPLE_RATE, check_length, Filter, Noise, consistency, identify, record, with_cross_mass
+from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitations
+from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, base_regressor, consistency, record,
+                         weighted_least_squares, with_cross_mass)
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")
 """The validation motions of the cross-check (the identification never sees them)."""
@@ -42,6 +49,8 @@ PERIODS = 3
 """Periods of the exciting motion recorded by default (18 s at 1 kHz)."""
 BASE_STATES = 300
 """Random states of the stacked regressor that fixes the base parameters."""
+TRIALS = 4
+"""Monte-Carlo trials of ``icaro identify`` by default (``--trials``; the study's figures use 100)."""
 ENGINE_STATES = 60
 """Random states of the engine's projected regressor (the independent rank count)."""
 _DRAW_ROUNDS = 50
@@ -147,8 +156,86 @@ def _eq48_max(ref: np.ndarray, model: np.ndarray) -> list[float]:
     return np.max(eq48_error(ref, model), axis=0).tolist()
 
 
+def paper_bodies() -> list[tuple[str, slice]]:
+    """(name, slice of π) of the parameter set's bodies (:data:`STANDARD_NAMES`' order)."""
+    from ..params import BODY_NAMES
+
+    return [(name, slice(10 * k, 10 * k + 10)) for k, name in enumerate(BODY_NAMES)]
+
+
+REPAIR_NOISE = Noise(force=10.0)
+"""The short noisy experiment of the repair demonstration: 10 N on the forces, one period."""
+SCS_MAX_ITERS = 20000
+"""SCS's iterations in the solver comparison: a cap on its time (on one draw its default, 100000,
+ran about 2 s of CPU and stopped "optimal_inaccurate", on a programme Clarabel solves in 0.1 s)."""
+REPAIR_DRAWS = 8
+"""Noise draws tried, in seed order, for one whose least-squares estimate is not realisable."""
+
+
+def repair_demonstration(model_params: Params, base: BaseParameters, plant_inverse_dynamics, motion: FourierMotion,
+                         *, seed: int, filt: Filter = Filter()) -> dict[str, Any]:
+    """What the consistent estimator repairs: :func:`.experiment.boundary_plant` over one period of
+    the exciting motion with :data:`REPAIR_NOISE`; the first of :data:`REPAIR_DRAWS` noise draws
+    (seeds ``seed``, ``seed + 1``, ...) whose weighted estimate is not realisable, the three
+    estimators on it, their distance to the truth in the weighted norm (β̂ - β)ᵀ F (β̂ - β) (F the
+    information matrix; the consistent estimate's is never larger, the realisable set being convex
+    and holding the truth), and the two solvers on its programme."""
+    from .consistent import consistent_estimate, realisability
+    from .estimators import estimate_all
+    from .experiment import boundary_plant, measure
+
+    plant = boundary_plant(model_params)
+    bodies = paper_bodies()
+    prior = standard_parameters(model_params)
+    true = base.values(standard_parameters(plant))
+    exp = record(plant_inverse_dynamics, plant, motion, periods=1, noise=REPAIR_NOISE, seed=seed)
+    out: dict[str, Any] = {"plant_params": plant.source, "noise_force_N": REPAIR_NOISE.force, "periods": 1,
+                           "true": true.tolist(),
+                           "true_realisable": realisability(base.K, true, bodies, prior).all}
+    tried = []
+    for k in range(REPAIR_DRAWS):
+        data = exp.measured if k == 0 else measure(exp.exact, REPAIR_NOISE, seed + k)
+        W_b, tau, _ = base_regressor(model_params, base, data, filt=filt)
+        wls = weighted_least_squares(W_b, tau)
+        real = realisability(base.K, wls.beta, bodies, prior)
+        tried.append(seed + k)
+        if not real.all:
+            break
+    out["draws_tried"] = tried
+    out["found"] = not real.all
+    if not out["found"]:
+        return out
+    results = estimate_all(W_b, tau, base, bodies, prior)
+    F = np.linalg.inv(results["wls"].covariance)
+    est = {}
+    for name, r in results.items():
+        d = r.beta - true
+        est[name] = {"beta": r.beta.tolist(), "error_over_sigma": (d / r.sigma).tolist(),
+                     "within_3sigma_of_true": bool(np.all(np.abs(d / r.sigma) <= 3.0)),
+                     "weighted_distance_to_true": float(d @ F @ d),
+                     "physically_consistent": dict(r.standard.realisability.realisable),
+                     "all_bodies_realisable": r.standard.realisability.all,
+                     "eigenvalue_shift": dict(r.standard.realisability.shift),
+                     "min_eigenvalue": dict(r.standard.min_eigenvalues), "solve_s": r.solve_s,
+                     "chi2_increase": r.chi2_increase}
+    out["estimators"] = est
+    solvers = {}
+    for solver, options in (("CLARABEL", {}), ("SCS", {"max_iters": SCS_MAX_ITERS})):
+        est_s = consistent_estimate(base.K, F, results["wls"].beta, bodies, prior, solver=solver,
+                                    solver_options=options)
+        solvers[solver.lower()] = {"pc_wls_solve_s": est_s.solve_s, "status": est_s.status,
+                                   "min_eigenvalue_of_estimate": min(est_s.min_eigenvalues.values()),
+                                   "chi2_increase": est_s.chi2_increase, "pc_wls_beta": est_s.beta.tolist(),
+                                   "options": options}
+    out["solvers"] = solvers
+    out["clarabel_minus_scs_max_over_sigma"] = float(np.max(np.abs(
+        np.subtract(solvers["clarabel"]["pc_wls_beta"], solvers["scs"]["pc_wls_beta"])) / results["wls"].sigma))
+    return out
+
+
 def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
               filt: Filter = Filter(), seed: int = 0, motion: FourierMotion | None = None,
+              trials: int = TRIALS, jobs: int = 2, validation_motion: FourierMotion | None = None,
               progress: Callable[[str], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
     """Run the study; returns (summary, arrays for the figures).
 
@@ -158,10 +245,18 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         plant: the robot stand-in's true set (Pinocchio engine); only its forces are observed.
         motion: an exciting motion to use instead of optimising one (its condition number is
             still computed and reported).
+        trials: Monte-Carlo trials (:mod:`.monte_carlo`); jobs: their worker processes.
+        validation_motion: the second exciting motion, instead of optimising one (:mod:`.holdout`).
     """
     from ..multibody import engine
+    from .consistent import determined_by_data
+    from .estimators import estimate_all, summary_rows
+    from .holdout import validate, validation_motions
+    from .monte_carlo import length_study, monte_carlo_summary, run_trials
 
     check_length(periods, motion.period if motion is not None else PERIOD)  # before any work
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
+        raise IcaroError(f"argument 'trials': expected an integer >= 1, got {trials!r}")
     plant_inverse_dynamics = engine("pinocchio").inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
@@ -177,7 +272,10 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
 
     t1 = time.perf_counter()
     if motion is None:
-        motion, cond_exc = optimise_excitation(model_params, base, seed=seed)
+        found = optimise_excitations(model_params, base, seed=seed)
+        motion, cond_exc = found[0]
+        if validation_motion is None and len(found) > 1:
+            validation_motion = found[1][0]  # the optimiser's other start: another exciting motion
     else:
         cond_exc = condition_number(base, regressor_total(model_params, *motion(fine_grid(motion.period))))
     harm = _case_trajectory(HARMONIC_CASE, model_params)
@@ -188,11 +286,47 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
 
     t2 = time.perf_counter()
     exp = record(plant_inverse_dynamics, plant, motion, periods=periods, noise=noise, seed=seed + 7)
-    est = identify(model_params, base, exp.measured, filt=filt)
+    W_b, tau_used, keep = base_regressor(model_params, base, exp.measured, filt=filt)
+    est = weighted_least_squares(W_b, tau_used)._replace(used=keep)  # = identify(...)
     timing["experiment"] = time.perf_counter() - t2
     beta_true = base.values(standard_parameters(plant))
     beta_ref = base.values(standard_parameters(model_params))
     say(f"identified {base.rank} base parameters from {est.samples} samples")
+
+    # The estimators side by side, their standard sets, and the solvers compared.
+    t4 = time.perf_counter()
+    bodies = paper_bodies()
+    prior = standard_parameters(model_params)
+    results = estimate_all(W_b, tau_used, base, bodies, prior)
+    estimators = summary_rows(base, results, STANDARD_NAMES, prior)
+    for name, r in results.items():
+        z = (r.beta - beta_true) / r.sigma
+        estimators[name]["error_over_sigma"] = z.tolist()
+        estimators[name]["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
+    timing["estimators"] = time.perf_counter() - t4
+    say("estimators: " + ", ".join(f"{n} realisable {estimators[n]['all_bodies_realisable']}" for n in results))
+
+    # Validation on motions never used for fitting.
+    t5 = time.perf_counter()
+    motions = validation_motions(model_params, base, seed=seed + 1, motion=validation_motion)
+    validation, val_traces = validate(model_params, base, plant_inverse_dynamics, plant, motions,
+                                      {n: r.beta for n, r in results.items()}, beta_ref, noise=noise, filt=filt,
+                                      seed=seed + 11)
+    timing["validation"] = time.perf_counter() - t5
+    say("validation: " + ", ".join(f"{m} wls rms {max(v['wls']['rms_n']):.3g} N" for m, v in validation.items()))
+
+    # Monte-Carlo over noise draws, and sigma against the experiment's length.
+    t6 = time.perf_counter()
+    runs = run_trials(model_params, base, exp, trials=trials, seed=seed + 1000, noise=noise, filt=filt, jobs=jobs)
+    monte_carlo = monte_carlo_summary(base, beta_true, runs)
+    say(f"monte carlo: {trials} trials in {runs['wall_s']:.1f} s ({runs['jobs']} processes)")
+    lengths = length_study(model_params, base, plant_inverse_dynamics, plant, motion, noise=noise, filt=filt,
+                           seed=seed + 20, known={periods: est})  # the identification's own length reused
+    timing["monte_carlo"] = time.perf_counter() - t6
+    t7 = time.perf_counter()
+    repair = repair_demonstration(model_params, base, plant_inverse_dynamics, motion, seed=seed + 50, filt=filt)
+    timing["repair"] = time.perf_counter() - t7
+    say(f"repair demonstration: least squares not realisable on draw {repair['draws_tried'][-1]}: {repair['found']}")
 
     t3 = time.perf_counter()
     cross_check: dict[str, Any] = {}
@@ -256,11 +390,48 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
                      "enforced": "nothing (unconstrained weighted least squares); necessary conditions checked"},
         "cross_check": cross_check,
         "crosses": crosses,
+        "estimators": estimators,
+        "standard_parameters_determined": determined_by_data(base.K, STANDARD_NAMES),
+        "standard_parameters_prior": dict(zip(STANDARD_NAMES, map(float, prior))),
+        "standard_parameters_true": dict(zip(STANDARD_NAMES, map(float, standard_parameters(plant)))),
+        "solver": {"name": "CLARABEL", "comparison": repair.get("solvers", {}),
+                   "comparison_on": "the repair demonstration's consistent estimate (a constraint active)"},
+        "validation": validation,
+        "monte_carlo": monte_carlo,
+        "length_study": lengths,
+        "repair": repair,
+        "checks": done_checks(estimators, validation, monte_carlo),
+        "units": {"base_parameters": dict(zip(base.names, base_units(base))), "rms_n": "N", "max_n": "N",
+                  "eq48_max": "fraction (eq. 48)", "rel_sigma": "fraction (sigma / |value|)",
+                  "min_eigenvalue": "SI (pseudo-inertia entries kg, kg m, kg m^2)", "solve_s": "s"},
         "timing_s": {**timing, "total": time.perf_counter() - t0},
     }
     arrays = {"traces": traces, "base": base, "estimate": est, "beta_true": beta_true, "beta_ref": beta_ref,
-              "motion": motion}
+              "motion": motion, "validation_traces": val_traces, "results": results,
+              "monte_carlo_runs": runs}
     return summary, arrays
+
+
+def base_units(base: BaseParameters) -> list[str]:
+    """The unit of each base parameter, from its leading standard parameter's kind."""
+    kinds = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
+    return [kinds.get(base.standard_names[j].split("_")[0], "kg m^2") for j in base.independent]
+
+
+def done_checks(estimators: dict[str, Any], validation: dict[str, Any], monte_carlo: dict[str, Any]
+                ) -> dict[str, Any]:
+    """The issue's "done when" on this run, as measured (not a gate: the Monte-Carlo bounds mean
+    something at 100 trials only). The consistent estimate predicts "no worse" than the weighted one
+    when its RMS is at most the weighted one's plus 1e-6 relative (the solver's tolerance)."""
+    pc, wls = estimators["pc_wls"], estimators["wls"]
+    no_worse = {m: all(a <= b * (1 + 1e-6) for a, b in zip(v["pc_wls"]["rms_n"], v["wls"]["rms_n"]))
+                for m, v in validation.items()}
+    z2 = [r["mean_z2"] for r in monte_carlo["parameters"]]
+    return {"pc_wls_realisable_every_body": pc["all_bodies_realisable"],
+            "pc_wls_within_3sigma_of_true": pc["within_3sigma_of_true"],
+            "pc_wls_validation_rms_no_worse_than_wls": no_worse,
+            "monte_carlo_mean_z2_range": [min(z2), max(z2)], "monte_carlo_trials": monte_carlo["trials"],
+            "monte_carlo_mean_z2_within_0.7_1.4": bool(min(z2) >= 0.7 and max(z2) <= 1.4)}
 
 
 def format_table(summary: dict[str, Any]) -> str:
@@ -280,7 +451,29 @@ def format_table(summary: dict[str, Any]) -> str:
     changed = ", ".join(f"{k} {v:+.4g}" for k, v in summary["crosses"]["changed"].items()) or "nothing"
     lines.append(f"crosses: change {changed}; "
                  f"the paper's < 1 % holds up to {mb['mass_kg']:.4g} kg per cross")
+    lines.extend(estimator_lines(summary))
     return "\n".join(lines)
+
+
+def estimator_lines(summary: dict[str, Any]) -> list[str]:
+    """The estimators, the validation and the Monte-Carlo study in a few terminal lines."""
+    est = summary.get("estimators")
+    if not est:
+        return []
+    lines = [f"{'estimator':<10} {'max |err|/sigma':>15} {'realisable':>10} {'solve (ms)':>10}  "
+             "validation RMS, max over motors (N): " + ", ".join(summary["validation"])]
+    for name, e in est.items():
+        val = " ".join(f"{max(v[name]['rms_n']):.4g}" for v in summary["validation"].values())
+        lines.append(f"{name:<10} {max(abs(z) for z in e['error_over_sigma']):>15.2f} "
+                     f"{str(e['all_bodies_realisable']):>10} {1e3 * e['solve_s']:>10.3g}  {val}")
+    val = " ".join(f"{max(v['prior']['rms_n']):.4g}" for v in summary["validation"].values())
+    lines.append(f"{'prior':<10} {'':>15} {'':>10} {'':>10}  {val}")
+    mc = summary["monte_carlo"]
+    z2 = [r["mean_z2"] for r in mc["parameters"]]
+    inside = [r["within_3sigma"] for r in mc["parameters"]]
+    lines.append(f"monte carlo (wls, {mc['trials']} trials, {mc['wall_s']:.1f} s on {mc['jobs']} processes): mean z^2 "
+                 f"{min(z2):.3g} to {max(z2):.3g}, within 3 sigma {100 * min(inside):.0f} % or more")
+    return lines
 
 
 def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
@@ -303,5 +496,6 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
         write_reports(folder, summary, arrays, model_params)
 
 
-__all__ = ["CROSS_CHECK_CASES", "PERIODS", "cross_mass_bound", "engine_check", "find_base", "format_table",
-           "random_states", "run_study", "write_study"]
+__all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
+           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
+           "run_study", "write_study"]
