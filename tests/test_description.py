@@ -172,3 +172,23 @@ def test_a_folder_or_a_fifo_as_the_urdf_is_refused(tmp_path):
 
 def test_a_missing_sidecar_given_is_refused(tmp_path):
     _refused(ROBOTS / "leg.urdf", "not found; expected a closure sidecar", closures=tmp_path / "nope.yaml")
+
+
+_LAUGHS = ('<?xml version="1.0"?>\n<!DOCTYPE robot [\n <!ENTITY a "ha">\n'
+           + "".join(f' <!ENTITY {chr(98 + k)} "{("&" + chr(97 + k) + ";") * 10}">\n' for k in range(8))
+           + ']>\n<robot name="&i;">')
+
+
+@pytest.mark.parametrize("declaration", ["doctype", "entity only"])
+def test_entity_declarations_are_refused_before_parsing(tmp_path, declaration):
+    """A billion-laughs URDF (10^8 'ha' from nine entities) is refused by the check before expat."""
+    head = _LAUGHS if declaration == "doctype" else _LAUGHS.replace("<!DOCTYPE robot [", "").replace("]>", "")
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: head + s.split('<robot name="four_bar">', 1)[1])
+    assert head in path.read_text() and path.read_text().count("<robot") == 1
+    kind = "DOCTYPE" if declaration == "doctype" else "ENTITY"
+    assert str(path) in _refused(path, f"a <!{kind} ...> declaration; a URDF needs none")
+
+
+def test_a_doctype_inside_a_comment_is_harmless(tmp_path):
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace("</robot>", "<!-- <!DOCTYPE x> --></robot>"))
+    assert load_description(path).nv == 4

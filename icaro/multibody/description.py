@@ -22,6 +22,7 @@ closed chain is :mod:`.closed_chain`.
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -43,6 +44,9 @@ MAX_FILE_BYTES = 64 * 2**20
 
 MOVABLE_TYPES = ("revolute", "continuous", "prismatic")
 """Joint types of the tree's coordinates, one each (nq == nv). ``fixed`` joints make frames."""
+
+_DECLARATION = re.compile(r"<!\s*(DOCTYPE|ENTITY)\b", re.IGNORECASE)
+_COMMENT = re.compile(r"<!--.*?-->", re.DOTALL)
 
 _UNSUPPORTED = {"floating": "a floating joint (6 dof)", "planar": "a planar joint (3 dof)"}
 
@@ -179,6 +183,12 @@ def _limit(el: ET.Element | None, key: str, where: str) -> float | None:
 
 def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], list[str], dict[str, float],
                                                   list[str], ET.Element]:
+    # A URDF has no use for a document type: refusing DOCTYPE and ENTITY declarations before expat
+    # sees them closes entity expansion ("billion laughs", external entities) on untrusted files.
+    found = _DECLARATION.search(_COMMENT.sub("", text))
+    if found:
+        raise DescriptionError(f"{source}: a <!{found.group(1).upper()} ...> declaration; a URDF needs none "
+                               "(entities are refused: they can expand without bound)")
     try:
         robot = ET.fromstring(text)
     except ET.ParseError as exc:
