@@ -192,3 +192,26 @@ def test_entity_declarations_are_refused_before_parsing(tmp_path, declaration):
 def test_a_doctype_inside_a_comment_is_harmless(tmp_path):
     path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace("</robot>", "<!-- <!DOCTYPE x> --></robot>"))
     assert load_description(path).nv == 4
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda s: s.replace('<origin xyz="0.3 0 0"', '<origin xyz="${ground} 0 0"', 1), r"joint '\w+' <origin xyz>: expected 3"),
+    (lambda s: s.replace('rpy="0 0 0"', 'rpy="0 0"', 1), r"<origin rpy>: expected 3 finite numbers"),
+    (lambda s: s.replace('ixx="', 'ixx="x', 1), r"link '\w+' <inertia ixx>: expected 1 number"),
+    (lambda s: s.replace("<mass value=", "<mass kg=", 1), r"link '\w+' <mass>: expected a value attribute"),
+    (lambda s: s.replace("</robot>", '<xacro:macro xmlns:xacro="http://www.ros.org/wiki/xacro" name="m"/></robot>'),
+     r"<xacro:macro> element; this is an unexpanded xacro file"),
+])
+def test_xacro_leftovers_and_bad_numbers_are_refused_naming_the_key(tmp_path, edit, match):
+    """Before an engine sees them (Drake raised a bare ValueError on '${ground} 0 0', <mass> without a
+    value an IndexError)."""
+    path = _copy(tmp_path, "four_bar", urdf_edit=edit)
+    assert path.read_text() != (ROBOTS / "four_bar.urdf").read_text()
+    assert str(path) in _refused(path, match)
+
+
+def test_elements_of_other_namespaces_are_left_out_of_the_tree(tmp_path):
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace(
+        '<robot name="four_bar">', '<robot name="four_bar" xmlns:x="urn:x"><x:note x:v="1"/>'))
+    tree = load_description(path).tree_urdf
+    assert "urn:x" not in tree and "note" not in tree and load_description(path).nv == 4

@@ -175,6 +175,17 @@ def _floats(text: str | None, n: int, default: tuple[float, ...], where: str) ->
     return vals
 
 
+_INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
+def _origin(el: ET.Element | None, where: str) -> None:
+    """Check an ``<origin xyz rpy>`` (the engines read it; a xacro leftover such as ``${l}`` would
+    otherwise reach each engine's parser and come back as its own message, or a traceback)."""
+    if el is not None:
+        for key in ("xyz", "rpy"):
+            _floats(el.get(key), 3, (0.0, 0.0, 0.0), f"{where} <origin {key}>")
+
+
 def _limit(el: ET.Element | None, key: str, where: str) -> float | None:
     if el is None or el.get(key) is None:
         return None
@@ -195,6 +206,10 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
         raise DescriptionError(f"{source}: not valid XML ({exc})") from None
     if robot.tag != "robot":
         raise DescriptionError(f"{source}: expected a <robot> root element, got <{robot.tag}>")
+    for el in robot.iter():
+        if isinstance(el.tag, str) and el.tag.startswith("{") and "xacro" in el.tag:
+            raise DescriptionError(f"{source}: a <xacro:{el.tag.split('}')[1]}> element; this is an unexpanded "
+                                   "xacro file (expand it first: xacro robot.urdf.xacro > robot.urdf)")
     links, masses = [], {}
     for el in robot.findall("link"):
         name = el.get("name")
@@ -202,8 +217,15 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
             raise DescriptionError(f"{source}: a <link> without a name")
         if name in masses:
             raise DescriptionError(f"{source}: link {name!r} is defined twice")
+        where = f"{source}: link {name!r}"
+        _origin(el.find("inertial/origin"), f"{where} <inertial>")
+        inertia = el.find("inertial/inertia")
+        for key in _INERTIA_KEYS if inertia is not None else ():
+            _floats(inertia.get(key), 1, (0.0,), f"{where} <inertia {key}>")
         mass_el = el.find("inertial/mass")
-        mass = 0.0 if mass_el is None else _floats(mass_el.get("value"), 1, (), f"{source}: link {name!r} <mass>")[0]
+        if mass_el is not None and mass_el.get("value") is None:
+            raise DescriptionError(f"{where} <mass>: expected a value attribute (kg)")
+        mass = 0.0 if mass_el is None else _floats(mass_el.get("value"), 1, (), f"{where} <mass value>")[0]
         if mass < 0:
             raise DescriptionError(f"{source}: link {name!r} has a negative mass {mass}; expected >= 0")
         links.append(name)
@@ -229,6 +251,7 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
         for end in (parent.get("link"), child.get("link")):
             if end not in masses:
                 raise DescriptionError(f"{where}: link {end!r} is not defined in the URDF")
+        _origin(el.find("origin"), where)
         axis = _floats(el.find("axis").get("xyz") if el.find("axis") is not None else None, 3, (1.0, 0.0, 0.0),
                        f"{where} <axis xyz>")
         norm = math.sqrt(sum(a * a for a in axis))
@@ -268,6 +291,10 @@ def _tree_urdf(robot: ET.Element) -> str:
     for tag in ("material", "transmission", "gazebo"):
         for el in robot.findall(tag):
             robot.remove(el)
+    for parent in list(robot.iter()):  # elements of other XML namespaces: no engine reads them
+        for el in list(parent):
+            if isinstance(el.tag, str) and el.tag.startswith("{"):
+                parent.remove(el)
     for j in robot.findall("joint"):
         jtype = j.get("type")
         if jtype not in MOVABLE_TYPES:
