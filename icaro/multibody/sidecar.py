@@ -8,11 +8,23 @@ coordinates). Lists may be inline or in block form, names quoted or not.
 
 from __future__ import annotations
 
+import reprlib
+
 import yaml
 
 from ..errors import DescriptionError, ParamsError
 
 CLOSURE_KINDS = ("6d", "3d")
+
+
+_SHOWN = reprlib.Repr()
+_SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxstring, _SHOWN.maxother = 2, 4, 60, 60
+
+
+def _shown(value: object) -> str:
+    """A bounded repr for a message: YAML aliases nest lists without bound in the document's size
+    (nine aliases of nine give 9^9 items), and a full repr of them would fill the memory."""
+    return _SHOWN.repr(value)
 
 
 def _names(value: object) -> bool:
@@ -47,12 +59,12 @@ def read_sidecar(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, 
                                "expected one type per pair")
     for k, p in enumerate(loops):
         if not isinstance(p, list) or len(p) != 2 or not all(_names(x) for x in p):
-            raise DescriptionError(f"{source}: closed_loop[{k}]: expected a pair of frame names, got {p!r}")
+            raise DescriptionError(f"{source}: closed_loop[{k}]: expected a pair of frame names, got {_shown(p)}")
     kinds = []
     for k, t in enumerate(types):
         kind = str(t).lower() if isinstance(t, str) else None
         if kind not in CLOSURE_KINDS:
-            raise DescriptionError(f"{source}: type[{k}]: expected 6d or 3d, got {t!r}")
+            raise DescriptionError(f"{source}: type[{k}]: expected 6d or 3d, got {_shown(t)}")
         kinds.append(kind)
     if not isinstance(motors, list) or not all(_names(m) for m in motors):
         raise DescriptionError(f"{source}: name_mot: expected a list of joint names")
