@@ -114,14 +114,17 @@ def _indices(d: RobotDescription, names: object, what: str) -> np.ndarray:
 
 
 def start_configuration(d: RobotDescription, home: Mapping[str, float] | np.ndarray | None = None) -> np.ndarray:
-    """Where assembly starts: the middle of each joint's limits (0 without limits), with the joints
+    """Where assembly starts: the middle of each joint's limits (0 without limits, 0 moved inside a
+    limit given on one side only), with the joints
     named in ``home`` (a mapping name -> value, or a full vector in joint order) set as given.
 
     Raises:
         DescriptionError: an unknown joint name, a vector of the wrong length or a non-finite value.
     """
     lo, hi = _limits(d)
-    q = np.where(np.isnan(lo) | np.isnan(hi), 0.0, 0.5 * (np.nan_to_num(lo) + np.nan_to_num(hi)))
+    # both limits: their middle; one (a <limit> with lower or upper only): 0 moved inside it; none: 0
+    q = np.where(np.isnan(lo) | np.isnan(hi), np.clip(0.0, np.nan_to_num(lo, nan=-np.inf), np.nan_to_num(hi, nan=np.inf)),
+                 0.5 * (lo + hi))
     if home is None:
         return q
     if isinstance(home, Mapping):
