@@ -120,3 +120,14 @@ def test_a_limit_on_one_side_only_starts_inside_it():
     m = build_mechanism(describe(_ARM))
     np.testing.assert_array_equal(m.home, [-0.5, 0.2])
     assert not outside_limits(m.description, m.home) and m.mobility == 2
+
+
+@pytest.mark.parametrize("home, match", [({"j1": "abc"}, "home: joint 'j1': expected a number"),
+                                         ({"j1": None}, "home: joint 'j1': expected a number"),
+                                         (["a", "b"], "home: expected 2 joint positions"),
+                                         ([0.0, 0.2, 0.1], "home: expected 2 joint positions"),
+                                         ([np.nan, 0.2], "home: expected finite")])
+def test_a_bad_home_is_a_description_error(home, match):
+    """Not a ValueError or TypeError from float() (a traceback, not exit 2)."""
+    with pytest.raises(DescriptionError, match=match):
+        build_mechanism(describe(_ARM), home=home)

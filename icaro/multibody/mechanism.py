@@ -130,9 +130,15 @@ def start_configuration(d: RobotDescription, home: Mapping[str, float] | np.ndar
     if isinstance(home, Mapping):
         for name, value in home.items():
             (k,) = _indices(d, [name], "home")
-            q[k] = float(value)
+            try:
+                q[k] = float(value)
+            except (TypeError, ValueError):
+                raise DescriptionError(f"home: joint {name!r}: expected a number (rad or m), got {value!r:.60}") from None
     else:
-        h = np.asarray(home, dtype=float).reshape(-1)
+        try:
+            h = np.asarray(home, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise DescriptionError(f"home: expected {d.nv} joint positions (numbers, rad or m)") from None
         if h.shape != (d.nv,):
             raise DescriptionError(f"home: expected {d.nv} joint positions ({', '.join(d.joint_names[:4])}...), "
                                    f"got {h.size}")
