@@ -153,3 +153,19 @@ def test_a_closure_that_cannot_close_is_refused():
     s = cc.analyse(t.A, np.array([0, 1]), nv=6)
     with pytest.raises(ClosureError, match="sample 0"):
         cc.close(t, s, q, q[s.coordinates])
+
+
+def test_newton_names_a_non_finite_engine_answer_and_a_residual_no_joint_moves():
+    """Both said 'Newton did not close the loops in 30 steps', after none or one step."""
+    t = _tree()
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    nan = LinearTree(t.A, t.c * np.nan, t.M, t.K, t.g)
+    with pytest.raises(ClosureError, match=r"^sample 4 \(t = 1 s\): linear returned a non-finite closure residual"):
+        cc.close(nan, s, np.zeros(6), np.zeros(3), index=4, where=" (t = 1 s)")
+    rigid = LinearTree(np.zeros((3, 6)), np.ones(3), t.M, t.K, t.g)  # two frames of one body, 1 m apart
+    s0 = cc.analyse(rigid.A, np.array([0, 1]), nv=6)
+    assert s0.rank == 0 and s0.idle.tolist() == [2, 3, 4, 5]
+    with pytest.raises(ClosureError, match=r"^sample 0: residual 1 and no dependent joint to close it"):
+        cc.close(rigid, s0, np.zeros(6), np.zeros(6))
+    rigid.c = np.zeros(3)  # the same frames coinciding: closed, nothing to do
+    assert cc.close(rigid, s0, np.zeros(6), np.arange(6.0))[2] == 0.0

@@ -277,16 +277,18 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
         err = float(np.abs(r).max()) if r.size else 0.0
         if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and last_step < 1e-13 * (1 + np.max(np.abs(q)))):
             return q, J, err
+        if not math.isfinite(err) or not np.all(np.isfinite(J)):
+            raise ClosureError(f"sample {index}{where}: {tree.engine} returned a non-finite closure residual or "
+                               "Jacobian (NaN or inf)")
         if not dep.size:
-            break
+            raise ClosureError(f"sample {index}{where}: residual {err:.3g} and no dependent joint to close it "
+                               "(the closure rows do not depend on the joints here)")
         try:
             step = np.linalg.solve(structure.dependent_block(J), r[rows])
         except np.linalg.LinAlgError:
             raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})") from None
         q[dep] -= step
         last_step = float(np.max(np.abs(step)))
-        if not np.all(np.isfinite(q)):
-            break
     raise ClosureError(f"sample {index}{where}: Newton did not close the loops in {MAX_NEWTON} steps "
                        f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
 
