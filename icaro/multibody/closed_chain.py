@@ -169,6 +169,9 @@ def analyse(J_c: np.ndarray, motors: np.ndarray, *, nv: int, idle: np.ndarray | 
     passive = np.array([j for j in range(nv) if j not in set(motors.tolist())], dtype=int)
     if idle is not None:
         idle = np.sort(np.asarray(idle, dtype=int))
+        if len(set(idle.tolist())) != len(idle) or not set(idle.tolist()) <= set(passive.tolist()):
+            raise ClosureError(f"idle coordinates {idle.tolist()}: expected distinct passive joints (not motors), "
+                               f"among {passive.tolist()}")
         dependent = np.array([j for j in passive if j not in set(idle.tolist())], dtype=int)
         if len(dependent) != rank:
             raise ClosureError(f"{len(idle)} idle coordinates named; the closures leave {len(passive) - rank} "
