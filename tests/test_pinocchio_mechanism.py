@@ -11,6 +11,8 @@ wrong column or sign (errors of order 0.1).
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 
 import numpy as np
@@ -336,9 +338,16 @@ def test_native_inverse_dynamics_is_the_tree_s_and_not_the_motor_forces(params, 
 
 
 def test_pinocchio_parse_failure_is_a_description_error():
+    """describe() now refuses a bad <origin> itself (naming the key); a tree text Pinocchio refuses
+    all the same is still a DescriptionError."""
     bad = fourbar_urdf().replace('xyz="0.1 0 0"', 'xyz="0.1 zero 0"')
+    with pytest.raises(DescriptionError, match=r"<origin xyz>: expected 3 numbers"):
+        describe(bad, FOURBAR_SIDECAR)
+    good = describe(fourbar_urdf(), FOURBAR_SIDECAR)
+    assert 'xyz="0.1 0 0"' in good.tree_urdf
+    broken = dataclasses.replace(good, tree_urdf=good.tree_urdf.replace('xyz="0.1 0 0"', 'xyz="0.1 zero 0"'))
     with pytest.raises(DescriptionError, match="Pinocchio cannot build"):
-        mm.load_tree(describe(bad, FOURBAR_SIDECAR))
+        mm.load_tree(broken)
 
 
 # --- Pinocchio's closed-loop forward path ----------------------------------------------------------
