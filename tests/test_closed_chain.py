@@ -97,6 +97,9 @@ def test_inverse_dynamics_is_the_least_squares_solution_of_the_full_system():
         # least norm: λ has no component in the null space of J_cᵀ (the redundant combination)
         null = np.linalg.svd(t.A.T)[2][-1]
         assert abs(null @ inv.lam[k]) < 1e-12 * np.max(np.abs(inv.lam[k]))
+        # the batched pseudo-inverse is numpy's least-squares solution sample by sample
+        lam_k = np.linalg.lstsq(motion.jacobian[k].T, inv.jt_lambda[k], rcond=None)[0]
+        np.testing.assert_allclose(inv.lam[k], lam_k, rtol=0, atol=1e-13 * np.max(np.abs(lam_k)))
 
 
 def test_forward_dynamics_inverts_inverse_dynamics():

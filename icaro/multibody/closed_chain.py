@@ -478,9 +478,9 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
     Jr = motion.jacobian[:, s.independent_rows, :]
     jt = np.einsum("nji,nj->ni", Jr, lam_r)
     tau = tt[:, s.coordinates] - jt[:, s.coordinates]
-    if len(s.redundant_rows):
-        for k in range(n):
-            lam[k] = np.linalg.lstsq(motion.jacobian[k].T, jt[k], rcond=None)[0]
+    if len(s.redundant_rows):  # (J_cᵀ)⁺ J_cᵀλ over every sample at once, lstsq's cutoff (eps max(m, nv))
+        pinv = np.linalg.pinv(motion.jacobian.transpose(0, 2, 1), rcond=np.finfo(float).eps * max(s.rows, s.nv))
+        lam = np.einsum("nij,nj->ni", pinv, jt)
     else:
         lam[:, s.independent_rows] = lam_r
     return Inverse(tau, jt, lam, tt)
