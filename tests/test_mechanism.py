@@ -131,3 +131,22 @@ def test_a_bad_home_is_a_description_error(home, match):
     """Not a ValueError or TypeError from float() (a traceback, not exit 2)."""
     with pytest.raises(DescriptionError, match=match):
         build_mechanism(describe(_ARM), home=home)
+
+
+def test_a_non_finite_closure_from_the_engine_is_named(monkeypatch):
+    """It was 'residual inf reached' after 13 Levenberg–Marquardt runs on NaN."""
+    import icaro.multibody.mechanism as mech
+
+    real = tree_model(load_description(ROBOTS / "four_bar.urdf"))
+
+    class NanTree:
+        engine, description = "pinocchio", real.description
+
+        def closure(self, q):
+            r, J = real.closure(q)
+            return r * np.nan, J
+
+    monkeypatch.setattr(mech, "tree_model", lambda d, engine: NanTree())
+    with pytest.raises(ClosureError, match=r"four_bar.urdf: pinocchio returned a non-finite closure residual or "
+                                           r"Jacobian at the middle of the joint limits"):
+        build_mechanism(real.description)

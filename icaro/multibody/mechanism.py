@@ -173,6 +173,10 @@ def build_mechanism(description: RobotDescription, *, home: Mapping[str, float] 
     lo, hi = _limits(d)
     start = "the given home" if home is not None else "the middle of the joint limits"
     if d.closures:
+        r0, J0 = tree.closure(np.clip(q0, np.nan_to_num(lo, nan=-np.inf), np.nan_to_num(hi, nan=np.inf)))
+        if not (np.all(np.isfinite(r0)) and np.all(np.isfinite(J0))):
+            raise ClosureError(f"{d.source}: {engine} returned a non-finite closure residual or Jacobian at "
+                               f"{start} (NaN or inf); nothing to assemble from")
         q, err = assemble(tree, q0, lower=lo, upper=hi)
         if not err < ASSEMBLY_TOLERANCE:
             raise ClosureError(f"{d.source}: the closures cannot be assembled from {start} within the joint limits: "
