@@ -150,3 +150,16 @@ def test_a_non_finite_closure_from_the_engine_is_named(monkeypatch):
     with pytest.raises(ClosureError, match=r"four_bar.urdf: pinocchio returned a non-finite closure residual or "
                                            r"Jacobian at the middle of the joint limits"):
         build_mechanism(real.description)
+
+
+def test_a_cad_exporter_s_zero_zero_limit_is_no_limit():
+    """SolidWorks' URDF exporter writes <limit lower="0" upper="0"> on joints whose limits were not
+    set: read as limits, the four-bar's rocker was locked at 0 and the robot could not be assembled."""
+    text = (ROBOTS / "four_bar.urdf").read_text()
+    zero = text.replace('<limit lower="-0.6" upper="1.7999999999999998"', '<limit lower="0" upper="0"')
+    assert zero != text
+    d = describe(zero, (ROBOTS / "four_bar.yaml").read_text())
+    rocker = d.joints[d.joint_names.index("rocker")]
+    assert (rocker.lower, rocker.upper) == (None, None)
+    m = build_mechanism(d)
+    assert m.home_residual < cc.ASSEMBLY_TOLERANCE and m.mobility == 1

@@ -60,7 +60,9 @@ class JointDescription:
         parent, child: link names.
         axis: unit axis in the joint frame (the URDF's ``<axis>``, default x), shape (3,).
         lower, upper: position limits (rad or m), None where the URDF gives none (continuous
-            joints, or a missing ``<limit>``).
+            joints, a missing ``<limit>``, a ``<limit>`` without ``lower`` or ``upper``, or
+            ``lower="0" upper="0"``, which CAD exporters such as SolidWorks' write when no limit
+            was set; the URDF specification's default of 0 for a missing one would lock the joint).
     """
 
     name: str
@@ -264,6 +266,8 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
             lower, upper = _limit(lim, "lower", where), _limit(lim, "upper", where)
             if lower is not None and upper is not None and not lower <= upper:
                 raise DescriptionError(f"{where}: <limit lower={lower} upper={upper}>; expected lower <= upper")
+            if lower == upper == 0.0:  # what CAD exporters write for "no limit set": a joint, not a weld
+                lower = upper = None
         joints.append(JointDescription(name, jtype, parent.get("link"), child.get("link"), axis, lower, upper))
     names = [j.name for j in joints]
     dup = {n for n in names if names.count(n) > 1}
