@@ -180,3 +180,21 @@ def test_named_idle_coordinates_must_be_distinct_passive_joints():
     for idle in ([5, 5], [1], [6]):
         with pytest.raises(ClosureError, match=r"expected distinct passive joints \(not motors\), among \[2, 3, 4, 5\]"):
             cc.analyse(t.A, np.array([0, 1]), nv=6, idle=np.array(idle))
+
+
+def test_simulate_refuses_a_bad_step_and_bad_forces():
+    """dt = 0 was a ZeroDivisionError, dt < 0 a numpy ValueError, a NaN force a NaN trajectory, a
+    force of the wrong length a broadcasting error."""
+    from icaro.errors import InputError
+
+    t = _tree(2)
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    for dt, duration in ((0.0, 1.0), (-0.01, 1.0), (np.nan, 1.0), (0.01, np.inf)):
+        with pytest.raises(InputError, match="simulate: expected a step dt > 0"):
+            cc.simulate(t, s, q, np.zeros(3), lambda *_: np.zeros(3), dt, duration)
+    # step 1 meets t > 0.015 first, at its last RK4 stage (t = 0.02 s)
+    with pytest.raises(InputError, match=r"step 1 \(t = 0.02 s\): tau_of_t returned \(3,\) non-finite"):
+        cc.simulate(t, s, q, np.zeros(3), lambda time, *_: np.full(3, np.nan if time > 0.015 else 0.0), 0.01, 0.1)
+    with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): tau_of_t returned \(2,\) finite values; expected 3"):
+        cc.simulate(t, s, q, np.zeros(3), lambda *_: np.zeros(2), 0.01, 0.1)

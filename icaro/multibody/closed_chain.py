@@ -52,7 +52,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 import scipy.linalg
 
-from ..errors import ClosureError
+from ..errors import ClosureError, InputError
 from .tree import TreeModel
 
 ASSEMBLY_TOLERANCE = 1e-12
@@ -545,6 +545,9 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
     closed by :func:`close` at every stage (so the loops never drift open), from the assembled q0.
     """
     s = structure
+    if not (math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
+        raise InputError(f"simulate: expected a step dt > 0 and a duration >= 0 (s), got dt = {dt!r}, "
+                         f"duration = {duration!r}")
     steps = int(round(duration / dt))
     K = steps + 1
     T, Q, V = np.arange(K) * dt, np.empty((K, s.nv)), np.empty((K, s.nv))
@@ -558,6 +561,10 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
         b = _blocks(J, s, k)
         v = _velocity(b, s, xd)
         f = np.asarray(tau_of_t(t, x.copy(), xd.copy()), dtype=float)
+        if f.shape != (s.mobility,) or not np.all(np.isfinite(f)):
+            raise InputError(f"simulate: step {k} (t = {t:.6g} s): tau_of_t returned {f.shape} "
+                             f"{'finite' if np.all(np.isfinite(f)) else 'non-finite'} values; expected "
+                             f"{s.mobility} finite forces on the coordinates")
         return _forward_one(tree, s, q, v, f, k, J), f, v, res
 
     x, xd = np.asarray(q0, float)[c].copy(), np.asarray(qd_c0, float).copy()
