@@ -198,3 +198,23 @@ def test_simulate_refuses_a_bad_step_and_bad_forces():
         cc.simulate(t, s, q, np.zeros(3), lambda time, *_: np.full(3, np.nan if time > 0.015 else 0.0), 0.01, 0.1)
     with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): tau_of_t returned \(2,\) finite values; expected 3"):
         cc.simulate(t, s, q, np.zeros(3), lambda *_: np.zeros(2), 0.01, 0.1)
+
+
+def test_close_motion_refuses_arrays_of_the_wrong_shape():
+    """A 1-d q_c of N samples for a 3-coordinate robot became one sample of N coordinates (a numpy
+    broadcasting error); times or guesses of another length an IndexError further on."""
+    from icaro.errors import InputError
+
+    t = _tree()
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    good = np.tile(q[s.coordinates], (4, 1))
+    with pytest.raises(InputError, match=r"q_c has shape \(1, 4\); expected \(1, 3\)"):
+        cc.close_motion(t, s, q, good[:, 0], good[:, 0], good[:, 0])
+    with pytest.raises(InputError, match=r"qdd_c has shape \(4, 3\); expected \(4, 3\) finite"):
+        cc.close_motion(t, s, q, good, 0 * good, good * np.nan)
+    with pytest.raises(InputError, match=r"times has shape \(3,\); expected \(4,\)"):
+        cc.close_motion(t, s, q, good, 0 * good, 0 * good, times=np.arange(3.0))
+    with pytest.raises(InputError, match=r"guesses has shape \(4, 5\); expected \(4, 6\)"):
+        cc.close_motion(t, s, q, good, 0 * good, 0 * good, guesses=np.zeros((4, 5)))
+    assert cc.close_motion(t, s, q, good, 0 * good, 0 * good, times=np.arange(4.0)).q.shape == (4, 6)

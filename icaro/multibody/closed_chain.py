@@ -393,6 +393,13 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     s = structure
     q_c, qd_c, qdd_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_c, qd_c, qdd_c))
     n = q_c.shape[0]
+    for name, x in (("q_c", q_c), ("qd_c", qd_c), ("qdd_c", qdd_c)):
+        if x.shape != (n, s.mobility) or not np.all(np.isfinite(x)):
+            raise InputError(f"close_motion: {name} has shape {x.shape}; expected ({n}, {s.mobility}) finite values "
+                             "(samples, independent coordinates)")
+    for name, x, shape in (("times", times, (n,)), ("guesses", guesses, (n, s.nv))):
+        if x is not None and np.shape(x) != shape:
+            raise InputError(f"close_motion: {name} has shape {np.shape(x)}; expected {shape}")
     Q, res, jac = np.empty((n, s.nv)), np.empty(n), np.empty((n, s.rows, s.nv))
     # Positions, sample by sample (Newton; continuation needs the previous sample).
     guess = np.asarray(q_start if guesses is None else guesses[0], dtype=float).copy()
