@@ -215,3 +215,16 @@ def test_elements_of_other_namespaces_are_left_out_of_the_tree(tmp_path):
         '<robot name="four_bar">', '<robot name="four_bar" xmlns:x="urn:x"><x:note x:v="1"/>'))
     tree = load_description(path).tree_urdf
     assert "urn:x" not in tree and "note" not in tree and load_description(path).nv == 4
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda s: re.sub(r"<inertia [^>]*/>", "", s, count=1), r"<inertial>: expected an <inertia ixx ixy ixz iyy iyz izz>"),
+    (lambda s: re.sub(r' iyz="[^"]*"', "", s, count=1), r"<inertia>: attribute iyz missing"),
+    (lambda s: re.sub(r"<mass [^>]*/>", "", s, count=1), r"<inertial>: expected a <mass value=...> element"),
+])
+def test_an_inertial_the_engines_would_not_share_is_refused(tmp_path, edit, match):
+    """Pinocchio took an <inertial> without <inertia> (or with one missing a moment) as zero moments
+    after printing an error, MuJoCo refused it: the engines would not share the tree."""
+    path = _copy(tmp_path, "four_bar", urdf_edit=edit)
+    assert path.read_text() != (ROBOTS / "four_bar.urdf").read_text()
+    assert str(path) in _refused(path, r"link '\w+' " + match)

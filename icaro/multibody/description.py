@@ -188,6 +188,23 @@ def _origin(el: ET.Element | None, where: str) -> None:
             _floats(el.get(key), 3, (0.0, 0.0, 0.0), f"{where} <origin {key}>")
 
 
+def _inertia(el: ET.Element | None, mass_el: ET.Element | None, where: str) -> None:
+    """Check an ``<inertial>``: a ``<mass>`` and all six ``<inertia>`` moments, finite (the URDF
+    specification requires both; Pinocchio's parser takes the missing ones as 0 after printing an
+    error, MuJoCo refuses them: the engines would not share the tree). A non-physical inertia
+    (A + B < C) is left to the engines: MuJoCo and Drake refuse it naming the link, Pinocchio takes it
+    (18 of example-robot-data's 77 URDFs have one, so icaro does not refuse them for every engine)."""
+    if mass_el is None:
+        raise DescriptionError(f"{where} <inertial>: expected a <mass value=...> element")
+    if el is None:
+        raise DescriptionError(f"{where} <inertial>: expected an <inertia ixx ixy ixz iyy iyz izz> element")
+    missing = [k for k in _INERTIA_KEYS if el.get(k) is None]
+    if missing:
+        raise DescriptionError(f"{where} <inertia>: attribute {missing[0]} missing; expected ixx ixy ixz iyy iyz izz")
+    for k in _INERTIA_KEYS:
+        _floats(el.get(k), 1, (), f"{where} <inertia {k}>")
+
+
 def _limit(el: ET.Element | None, key: str, where: str) -> float | None:
     if el is None or el.get(key) is None:
         return None
@@ -221,12 +238,11 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
             raise DescriptionError(f"{source}: link {name!r} is defined twice")
         where = f"{source}: link {name!r}"
         _origin(el.find("inertial/origin"), f"{where} <inertial>")
-        inertia = el.find("inertial/inertia")
-        for key in _INERTIA_KEYS if inertia is not None else ():
-            _floats(inertia.get(key), 1, (0.0,), f"{where} <inertia {key}>")
         mass_el = el.find("inertial/mass")
         if mass_el is not None and mass_el.get("value") is None:
             raise DescriptionError(f"{where} <mass>: expected a value attribute (kg)")
+        if el.find("inertial") is not None:
+            _inertia(el.find("inertial/inertia"), mass_el, where)
         mass = 0.0 if mass_el is None else _floats(mass_el.get("value"), 1, (), f"{where} <mass value>")[0]
         if mass < 0:
             raise DescriptionError(f"{source}: link {name!r} has a negative mass {mass}; expected >= 0")
