@@ -228,3 +228,10 @@ def test_an_inertial_the_engines_would_not_share_is_refused(tmp_path, edit, matc
     path = _copy(tmp_path, "four_bar", urdf_edit=edit)
     assert path.read_text() != (ROBOTS / "four_bar.urdf").read_text()
     assert str(path) in _refused(path, r"link '\w+' " + match)
+
+
+def test_an_empty_robot_is_not_called_a_cycle(tmp_path):
+    """example-robot-data's ur3.urdf is '<robot/>': 'found 0 root links (a cycle)' before."""
+    path = tmp_path / "empty.urdf"
+    path.write_text('<?xml version="1.0"?>\n<robot name="ur3"/>\n')
+    assert str(path) in _refused(path, "no <link>; expected the links and joints of a robot")

@@ -294,6 +294,8 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
     if twice:
         raise DescriptionError(f"{source}: link {sorted(twice)[0]!r} is the child of two joints; a URDF is a "
                                "tree (close loops in the sidecar)")
+    if not links:
+        raise DescriptionError(f"{source}: no <link>; expected the links and joints of a robot")
     roots = [ln for ln in links if ln not in children]
     if len(roots) != 1:
         raise DescriptionError(f"{source}: expected one root link (a tree), found {len(roots)}"
