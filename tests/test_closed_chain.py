@@ -154,7 +154,8 @@ def test_a_closure_that_cannot_close_is_refused():
     q, err = cc.assemble(t, np.zeros(6), restarts=1)
     assert err > 1e-3
     s = cc.analyse(t.A, np.array([0, 1]), nv=6)
-    with pytest.raises(ClosureError, match="sample 0"):
+    with pytest.raises(ClosureError, match="sample 0: the independent rows are closed .* but the redundant ones "
+                                           r"are not \(residual 0.\d+\): the closures' rank here is not home's"):
         cc.close(t, s, q, q[s.coordinates])
 
 

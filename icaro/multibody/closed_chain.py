@@ -292,6 +292,11 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
             raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})") from None
         q[dep] -= step
         last_step = float(np.max(np.abs(step)))
+    kept = float(np.abs(r[rows]).max())
+    if kept < ASSEMBLY_TOLERANCE:  # Newton closed the rows it solves; the others are not their consequence here
+        raise ClosureError(f"sample {index}{where}: the independent rows are closed (residual {kept:.3g}) but the "
+                           f"redundant ones are not (residual {err:.3g}): the closures' rank here is not home's "
+                           "(is home on a singularity?)")
     raise ClosureError(f"sample {index}{where}: Newton did not close the loops in {MAX_NEWTON} steps "
                        f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
 
