@@ -179,7 +179,8 @@ def test_named_idle_coordinates_must_be_distinct_passive_joints():
     """[5, 5] gave coordinates [0, 1, 5, 5] and nv 7; a motor named idle, a count mismatch message."""
     t = _tree()
     for idle in ([5, 5], [1], [6]):
-        with pytest.raises(ClosureError, match=r"expected distinct passive joints \(not motors\), among \[2, 3, 4, 5\]"):
+        with pytest.raises(ClosureError, match=r"expected distinct passive joints \(not motors\), "
+                                               r"among \[2, 3, 4, 5\]"):
             cc.analyse(t.A, np.array([0, 1]), nv=6, idle=np.array(idle))
 
 

@@ -195,7 +195,8 @@ def test_a_doctype_inside_a_comment_is_harmless(tmp_path):
 
 
 @pytest.mark.parametrize("edit, match", [
-    (lambda s: s.replace('<origin xyz="0.3 0 0"', '<origin xyz="${ground} 0 0"', 1), r"joint '\w+' <origin xyz>: expected 3"),
+    (lambda s: s.replace('<origin xyz="0.3 0 0"', '<origin xyz="${ground} 0 0"', 1),
+     r"joint '\w+' <origin xyz>: expected 3"),
     (lambda s: s.replace('rpy="0 0 0"', 'rpy="0 0"', 1), r"<origin rpy>: expected 3 finite numbers"),
     (lambda s: s.replace('ixx="', 'ixx="x', 1), r"link '\w+' <inertia ixx>: expected 1 number"),
     (lambda s: s.replace("<mass value=", "<mass kg=", 1), r"link '\w+' <mass>: expected a value attribute"),
@@ -218,7 +219,8 @@ def test_elements_of_other_namespaces_are_left_out_of_the_tree(tmp_path):
 
 
 @pytest.mark.parametrize("edit, match", [
-    (lambda s: re.sub(r"<inertia [^>]*/>", "", s, count=1), r"<inertial>: expected an <inertia ixx ixy ixz iyy iyz izz>"),
+    (lambda s: re.sub(r"<inertia [^>]*/>", "", s, count=1),
+     r"<inertial>: expected an <inertia ixx ixy ixz iyy iyz izz>"),
     (lambda s: re.sub(r' iyz="[^"]*"', "", s, count=1), r"<inertia>: attribute iyz missing"),
     (lambda s: re.sub(r"<mass [^>]*/>", "", s, count=1), r"<inertial>: expected a <mass value=...> element"),
 ])

@@ -107,11 +107,14 @@ def test_a_closure_that_cannot_be_assembled_is_refused_naming_the_residual():
 
 
 _ARM = """<robot name="arm"><link name="base"/>
-<link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-<link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
-<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><limit upper="-0.5" effort="1" velocity="1"/></joint>
-<joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/><limit lower="0.2" effort="1"
- velocity="1"/></joint></robot>"""
+<link name="l1"><inertial><mass value="1"/>
+ <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<link name="l2"><inertial><mass value="1"/>
+ <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+ <limit upper="-0.5" effort="1" velocity="1"/></joint>
+<joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/>
+ <limit lower="0.2" effort="1" velocity="1"/></joint></robot>"""
 
 
 def test_a_limit_on_one_side_only_starts_inside_it():

@@ -123,8 +123,8 @@ def start_configuration(d: RobotDescription, home: Mapping[str, float] | np.ndar
     """
     lo, hi = _limits(d)
     # both limits: their middle; one (a <limit> with lower or upper only): 0 moved inside it; none: 0
-    q = np.where(np.isnan(lo) | np.isnan(hi), np.clip(0.0, np.nan_to_num(lo, nan=-np.inf), np.nan_to_num(hi, nan=np.inf)),
-                 0.5 * (lo + hi))
+    one_sided = np.clip(0.0, np.nan_to_num(lo, nan=-np.inf), np.nan_to_num(hi, nan=np.inf))
+    q = np.where(np.isnan(lo) | np.isnan(hi), one_sided, 0.5 * (lo + hi))
     if home is None:
         return q
     if isinstance(home, Mapping):
@@ -133,7 +133,8 @@ def start_configuration(d: RobotDescription, home: Mapping[str, float] | np.ndar
             try:
                 q[k] = float(value)
             except (TypeError, ValueError):
-                raise DescriptionError(f"home: joint {name!r}: expected a number (rad or m), got {value!r:.60}") from None
+                raise DescriptionError(f"home: joint {name!r}: expected a number (rad or m), "
+                                       f"got {value!r:.60}") from None
     else:
         try:
             h = np.asarray(home, dtype=float).reshape(-1)
