@@ -97,6 +97,9 @@ def test_inverse_dynamics_is_the_least_squares_solution_of_the_full_system():
         # least norm: λ has no component in the null space of J_cᵀ (the redundant combination)
         null = np.linalg.svd(t.A.T)[2][-1]
         assert abs(null @ inv.lam[k]) < 1e-12 * np.max(np.abs(inv.lam[k]))
+        # the batched pseudo-inverse is numpy's least-squares solution sample by sample
+        lam_k = np.linalg.lstsq(motion.jacobian[k].T, inv.jt_lambda[k], rcond=None)[0]
+        np.testing.assert_allclose(inv.lam[k], lam_k, rtol=0, atol=1e-13 * np.max(np.abs(lam_k)))
 
 
 def test_forward_dynamics_inverts_inverse_dynamics():
@@ -151,5 +154,69 @@ def test_a_closure_that_cannot_close_is_refused():
     q, err = cc.assemble(t, np.zeros(6), restarts=1)
     assert err > 1e-3
     s = cc.analyse(t.A, np.array([0, 1]), nv=6)
-    with pytest.raises(ClosureError, match="sample 0"):
+    with pytest.raises(ClosureError, match="sample 0: the independent rows are closed .* but the redundant ones "
+                                           r"are not \(residual 0.\d+\): the closures' rank here is not home's"):
         cc.close(t, s, q, q[s.coordinates])
+
+
+def test_newton_names_a_non_finite_engine_answer_and_a_residual_no_joint_moves():
+    """Both said 'Newton did not close the loops in 30 steps', after none or one step."""
+    t = _tree()
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    nan = LinearTree(t.A, t.c * np.nan, t.M, t.K, t.g)
+    with pytest.raises(ClosureError, match=r"^sample 4 \(t = 1 s\): linear returned a non-finite closure residual"):
+        cc.close(nan, s, np.zeros(6), np.zeros(3), index=4, where=" (t = 1 s)")
+    rigid = LinearTree(np.zeros((3, 6)), np.ones(3), t.M, t.K, t.g)  # two frames of one body, 1 m apart
+    s0 = cc.analyse(rigid.A, np.array([0, 1]), nv=6)
+    assert s0.rank == 0 and s0.idle.tolist() == [2, 3, 4, 5]
+    with pytest.raises(ClosureError, match=r"^sample 0: residual 1 and no dependent joint to close it"):
+        cc.close(rigid, s0, np.zeros(6), np.zeros(6))
+    rigid.c = np.zeros(3)  # the same frames coinciding: closed, nothing to do
+    assert cc.close(rigid, s0, np.zeros(6), np.arange(6.0))[2] == 0.0
+
+
+def test_named_idle_coordinates_must_be_distinct_passive_joints():
+    """[5, 5] gave coordinates [0, 1, 5, 5] and nv 7; a motor named idle, a count mismatch message."""
+    t = _tree()
+    for idle in ([5, 5], [1], [6]):
+        with pytest.raises(ClosureError, match=r"expected distinct passive joints \(not motors\), "
+                                               r"among \[2, 3, 4, 5\]"):
+            cc.analyse(t.A, np.array([0, 1]), nv=6, idle=np.array(idle))
+
+
+def test_simulate_refuses_a_bad_step_and_bad_forces():
+    """dt = 0 was a ZeroDivisionError, dt < 0 a numpy ValueError, a NaN force a NaN trajectory, a
+    force of the wrong length a broadcasting error."""
+    from icaro.errors import InputError
+
+    t = _tree(2)
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    for dt, duration in ((0.0, 1.0), (-0.01, 1.0), (np.nan, 1.0), (0.01, np.inf)):
+        with pytest.raises(InputError, match="simulate: expected a step dt > 0"):
+            cc.simulate(t, s, q, np.zeros(3), lambda *_: np.zeros(3), dt, duration)
+    # step 1 meets t > 0.015 first, at its last RK4 stage (t = 0.02 s)
+    with pytest.raises(InputError, match=r"step 1 \(t = 0.02 s\): tau_of_t returned \(3,\) non-finite"):
+        cc.simulate(t, s, q, np.zeros(3), lambda time, *_: np.full(3, np.nan if time > 0.015 else 0.0), 0.01, 0.1)
+    with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): tau_of_t returned \(2,\) finite values; expected 3"):
+        cc.simulate(t, s, q, np.zeros(3), lambda *_: np.zeros(2), 0.01, 0.1)
+
+
+def test_close_motion_refuses_arrays_of_the_wrong_shape():
+    """A 1-d q_c of N samples for a 3-coordinate robot became one sample of N coordinates (a numpy
+    broadcasting error); times or guesses of another length an IndexError further on."""
+    from icaro.errors import InputError
+
+    t = _tree()
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    good = np.tile(q[s.coordinates], (4, 1))
+    with pytest.raises(InputError, match=r"q_c has shape \(1, 4\); expected \(1, 3\)"):
+        cc.close_motion(t, s, q, good[:, 0], good[:, 0], good[:, 0])
+    with pytest.raises(InputError, match=r"qdd_c has shape \(4, 3\); expected \(4, 3\) finite"):
+        cc.close_motion(t, s, q, good, 0 * good, good * np.nan)
+    with pytest.raises(InputError, match=r"times has shape \(3,\); expected \(4,\)"):
+        cc.close_motion(t, s, q, good, 0 * good, 0 * good, times=np.arange(3.0))
+    with pytest.raises(InputError, match=r"guesses has shape \(4, 5\); expected \(4, 6\)"):
+        cc.close_motion(t, s, q, good, 0 * good, 0 * good, guesses=np.zeros((4, 5)))
+    assert cc.close_motion(t, s, q, good, 0 * good, 0 * good, times=np.arange(4.0)).q.shape == (4, 6)

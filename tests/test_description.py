@@ -172,3 +172,68 @@ def test_a_folder_or_a_fifo_as_the_urdf_is_refused(tmp_path):
 
 def test_a_missing_sidecar_given_is_refused(tmp_path):
     _refused(ROBOTS / "leg.urdf", "not found; expected a closure sidecar", closures=tmp_path / "nope.yaml")
+
+
+_LAUGHS = ('<?xml version="1.0"?>\n<!DOCTYPE robot [\n <!ENTITY a "ha">\n'
+           + "".join(f' <!ENTITY {chr(98 + k)} "{("&" + chr(97 + k) + ";") * 10}">\n' for k in range(8))
+           + ']>\n<robot name="&i;">')
+
+
+@pytest.mark.parametrize("declaration", ["doctype", "entity only"])
+def test_entity_declarations_are_refused_before_parsing(tmp_path, declaration):
+    """A billion-laughs URDF (10^8 'ha' from nine entities) is refused by the check before expat."""
+    head = _LAUGHS if declaration == "doctype" else _LAUGHS.replace("<!DOCTYPE robot [", "").replace("]>", "")
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: head + s.split('<robot name="four_bar">', 1)[1])
+    assert head in path.read_text() and path.read_text().count("<robot") == 1
+    kind = "DOCTYPE" if declaration == "doctype" else "ENTITY"
+    assert str(path) in _refused(path, f"a <!{kind} ...> declaration; a URDF needs none")
+
+
+def test_a_doctype_inside_a_comment_is_harmless(tmp_path):
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace("</robot>", "<!-- <!DOCTYPE x> --></robot>"))
+    assert load_description(path).nv == 4
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda s: s.replace('<origin xyz="0.3 0 0"', '<origin xyz="${ground} 0 0"', 1),
+     r"joint '\w+' <origin xyz>: expected 3"),
+    (lambda s: s.replace('rpy="0 0 0"', 'rpy="0 0"', 1), r"<origin rpy>: expected 3 finite numbers"),
+    (lambda s: s.replace('ixx="', 'ixx="x', 1), r"link '\w+' <inertia ixx>: expected 1 number"),
+    (lambda s: s.replace("<mass value=", "<mass kg=", 1), r"link '\w+' <mass>: expected a value attribute"),
+    (lambda s: s.replace("</robot>", '<xacro:macro xmlns:xacro="http://www.ros.org/wiki/xacro" name="m"/></robot>'),
+     r"<xacro:macro> element; this is an unexpanded xacro file"),
+])
+def test_xacro_leftovers_and_bad_numbers_are_refused_naming_the_key(tmp_path, edit, match):
+    """Before an engine sees them (Drake raised a bare ValueError on '${ground} 0 0', <mass> without a
+    value an IndexError)."""
+    path = _copy(tmp_path, "four_bar", urdf_edit=edit)
+    assert path.read_text() != (ROBOTS / "four_bar.urdf").read_text()
+    assert str(path) in _refused(path, match)
+
+
+def test_elements_of_other_namespaces_are_left_out_of_the_tree(tmp_path):
+    path = _copy(tmp_path, "four_bar", urdf_edit=lambda s: s.replace(
+        '<robot name="four_bar">', '<robot name="four_bar" xmlns:x="urn:x"><x:note x:v="1"/>'))
+    tree = load_description(path).tree_urdf
+    assert "urn:x" not in tree and "note" not in tree and load_description(path).nv == 4
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda s: re.sub(r"<inertia [^>]*/>", "", s, count=1),
+     r"<inertial>: expected an <inertia ixx ixy ixz iyy iyz izz>"),
+    (lambda s: re.sub(r' iyz="[^"]*"', "", s, count=1), r"<inertia>: attribute iyz missing"),
+    (lambda s: re.sub(r"<mass [^>]*/>", "", s, count=1), r"<inertial>: expected a <mass value=...> element"),
+])
+def test_an_inertial_the_engines_would_not_share_is_refused(tmp_path, edit, match):
+    """Pinocchio took an <inertial> without <inertia> (or with one missing a moment) as zero moments
+    after printing an error, MuJoCo refused it: the engines would not share the tree."""
+    path = _copy(tmp_path, "four_bar", urdf_edit=edit)
+    assert path.read_text() != (ROBOTS / "four_bar.urdf").read_text()
+    assert str(path) in _refused(path, r"link '\w+' " + match)
+
+
+def test_an_empty_robot_is_not_called_a_cycle(tmp_path):
+    """example-robot-data's ur3.urdf is '<robot/>': 'found 0 root links (a cycle)' before."""
+    path = tmp_path / "empty.urdf"
+    path.write_text('<?xml version="1.0"?>\n<robot name="ur3"/>\n')
+    assert str(path) in _refused(path, "no <link>; expected the links and joints of a robot")

@@ -104,3 +104,65 @@ def test_a_closure_that_cannot_be_assembled_is_refused_naming_the_residual():
     doc["closed_loop"][0][1] = "far"
     with pytest.raises(ClosureError, match=r"cannot be assembled .* residual \S+ reached"):
         build_mechanism(describe(far, yaml.safe_dump(doc)))
+
+
+_ARM = """<robot name="arm"><link name="base"/>
+<link name="l1"><inertial><mass value="1"/>
+ <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<link name="l2"><inertial><mass value="1"/>
+ <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+ <limit upper="-0.5" effort="1" velocity="1"/></joint>
+<joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/><origin xyz="1 0 0"/>
+ <limit lower="0.2" effort="1" velocity="1"/></joint></robot>"""
+
+
+def test_a_limit_on_one_side_only_starts_inside_it():
+    """A tree robot has no assembly to move its start inside the limits: 0 outside a lower-only limit
+    was its home, refused as outside the limits."""
+    m = build_mechanism(describe(_ARM))
+    np.testing.assert_array_equal(m.home, [-0.5, 0.2])
+    assert not outside_limits(m.description, m.home) and m.mobility == 2
+
+
+@pytest.mark.parametrize("home, match", [({"j1": "abc"}, "home: joint 'j1': expected a number"),
+                                         ({"j1": None}, "home: joint 'j1': expected a number"),
+                                         (["a", "b"], "home: expected 2 joint positions"),
+                                         ([0.0, 0.2, 0.1], "home: expected 2 joint positions"),
+                                         ([np.nan, 0.2], "home: expected finite")])
+def test_a_bad_home_is_a_description_error(home, match):
+    """Not a ValueError or TypeError from float() (a traceback, not exit 2)."""
+    with pytest.raises(DescriptionError, match=match):
+        build_mechanism(describe(_ARM), home=home)
+
+
+def test_a_non_finite_closure_from_the_engine_is_named(monkeypatch):
+    """It was 'residual inf reached' after 13 Levenberg–Marquardt runs on NaN."""
+    import icaro.multibody.mechanism as mech
+
+    real = tree_model(load_description(ROBOTS / "four_bar.urdf"))
+
+    class NanTree:
+        engine, description = "pinocchio", real.description
+
+        def closure(self, q):
+            r, J = real.closure(q)
+            return r * np.nan, J
+
+    monkeypatch.setattr(mech, "tree_model", lambda d, engine: NanTree())
+    with pytest.raises(ClosureError, match=r"four_bar.urdf: pinocchio returned a non-finite closure residual or "
+                                           r"Jacobian at the middle of the joint limits"):
+        build_mechanism(real.description)
+
+
+def test_a_cad_exporter_s_zero_zero_limit_is_no_limit():
+    """SolidWorks' URDF exporter writes <limit lower="0" upper="0"> on joints whose limits were not
+    set: read as limits, the four-bar's rocker was locked at 0 and the robot could not be assembled."""
+    text = (ROBOTS / "four_bar.urdf").read_text()
+    zero = text.replace('<limit lower="-0.6" upper="1.7999999999999998"', '<limit lower="0" upper="0"')
+    assert zero != text
+    d = describe(zero, (ROBOTS / "four_bar.yaml").read_text())
+    rocker = d.joints[d.joint_names.index("rocker")]
+    assert (rocker.lower, rocker.upper) == (None, None)
+    m = build_mechanism(d)
+    assert m.home_residual < cc.ASSEMBLY_TOLERANCE and m.mobility == 1

@@ -52,7 +52,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 import scipy.linalg
 
-from ..errors import ClosureError
+from ..errors import ClosureError, InputError
 from .tree import TreeModel
 
 ASSEMBLY_TOLERANCE = 1e-12
@@ -169,6 +169,9 @@ def analyse(J_c: np.ndarray, motors: np.ndarray, *, nv: int, idle: np.ndarray | 
     passive = np.array([j for j in range(nv) if j not in set(motors.tolist())], dtype=int)
     if idle is not None:
         idle = np.sort(np.asarray(idle, dtype=int))
+        if len(set(idle.tolist())) != len(idle) or not set(idle.tolist()) <= set(passive.tolist()):
+            raise ClosureError(f"idle coordinates {idle.tolist()}: expected distinct passive joints (not motors), "
+                               f"among {passive.tolist()}")
         dependent = np.array([j for j in passive if j not in set(idle.tolist())], dtype=int)
         if len(dependent) != rank:
             raise ClosureError(f"{len(idle)} idle coordinates named; the closures leave {len(passive) - rank} "
@@ -277,16 +280,23 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
         err = float(np.abs(r).max()) if r.size else 0.0
         if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and last_step < 1e-13 * (1 + np.max(np.abs(q)))):
             return q, J, err
+        if not math.isfinite(err) or not np.all(np.isfinite(J)):
+            raise ClosureError(f"sample {index}{where}: {tree.engine} returned a non-finite closure residual or "
+                               "Jacobian (NaN or inf)")
         if not dep.size:
-            break
+            raise ClosureError(f"sample {index}{where}: residual {err:.3g} and no dependent joint to close it "
+                               "(the closure rows do not depend on the joints here)")
         try:
             step = np.linalg.solve(structure.dependent_block(J), r[rows])
         except np.linalg.LinAlgError:
             raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})") from None
         q[dep] -= step
         last_step = float(np.max(np.abs(step)))
-        if not np.all(np.isfinite(q)):
-            break
+    kept = float(np.abs(r[rows]).max())
+    if kept < ASSEMBLY_TOLERANCE:  # Newton closed the rows it solves; the others are not their consequence here
+        raise ClosureError(f"sample {index}{where}: the independent rows are closed (residual {kept:.3g}) but the "
+                           f"redundant ones are not (residual {err:.3g}): the closures' rank here is not home's "
+                           "(is home on a singularity?)")
     raise ClosureError(f"sample {index}{where}: Newton did not close the loops in {MAX_NEWTON} steps "
                        f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
 
@@ -388,6 +398,13 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     s = structure
     q_c, qd_c, qdd_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_c, qd_c, qdd_c))
     n = q_c.shape[0]
+    for name, x in (("q_c", q_c), ("qd_c", qd_c), ("qdd_c", qdd_c)):
+        if x.shape != (n, s.mobility) or not np.all(np.isfinite(x)):
+            raise InputError(f"close_motion: {name} has shape {x.shape}; expected ({n}, {s.mobility}) finite values "
+                             "(samples, independent coordinates)")
+    for name, x, shape in (("times", times, (n,)), ("guesses", guesses, (n, s.nv))):
+        if x is not None and np.shape(x) != shape:
+            raise InputError(f"close_motion: {name} has shape {np.shape(x)}; expected {shape}")
     Q, res, jac = np.empty((n, s.nv)), np.empty(n), np.empty((n, s.rows, s.nv))
     # Positions, sample by sample (Newton; continuation needs the previous sample).
     guess = np.asarray(q_start if guesses is None else guesses[0], dtype=float).copy()
@@ -473,9 +490,9 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
     Jr = motion.jacobian[:, s.independent_rows, :]
     jt = np.einsum("nji,nj->ni", Jr, lam_r)
     tau = tt[:, s.coordinates] - jt[:, s.coordinates]
-    if len(s.redundant_rows):
-        for k in range(n):
-            lam[k] = np.linalg.lstsq(motion.jacobian[k].T, jt[k], rcond=None)[0]
+    if len(s.redundant_rows):  # (J_cᵀ)⁺ J_cᵀλ over every sample at once, lstsq's cutoff (eps max(m, nv))
+        pinv = np.linalg.pinv(motion.jacobian.transpose(0, 2, 1), rcond=np.finfo(float).eps * max(s.rows, s.nv))
+        lam = np.einsum("nij,nj->ni", pinv, jt)
     else:
         lam[:, s.independent_rows] = lam_r
     return Inverse(tau, jt, lam, tt)
@@ -540,6 +557,9 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
     closed by :func:`close` at every stage (so the loops never drift open), from the assembled q0.
     """
     s = structure
+    if not (math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
+        raise InputError(f"simulate: expected a step dt > 0 and a duration >= 0 (s), got dt = {dt!r}, "
+                         f"duration = {duration!r}")
     steps = int(round(duration / dt))
     K = steps + 1
     T, Q, V = np.arange(K) * dt, np.empty((K, s.nv)), np.empty((K, s.nv))
@@ -553,6 +573,10 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
         b = _blocks(J, s, k)
         v = _velocity(b, s, xd)
         f = np.asarray(tau_of_t(t, x.copy(), xd.copy()), dtype=float)
+        if f.shape != (s.mobility,) or not np.all(np.isfinite(f)):
+            raise InputError(f"simulate: step {k} (t = {t:.6g} s): tau_of_t returned {f.shape} "
+                             f"{'finite' if np.all(np.isfinite(f)) else 'non-finite'} values; expected "
+                             f"{s.mobility} finite forces on the coordinates")
         return _forward_one(tree, s, q, v, f, k, J), f, v, res
 
     x, xd = np.asarray(q0, float)[c].copy(), np.asarray(qd_c0, float).copy()

@@ -22,6 +22,7 @@ closed chain is :mod:`.closed_chain`.
 from __future__ import annotations
 
 import math
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,6 +45,9 @@ MAX_FILE_BYTES = 64 * 2**20
 MOVABLE_TYPES = ("revolute", "continuous", "prismatic")
 """Joint types of the tree's coordinates, one each (nq == nv). ``fixed`` joints make frames."""
 
+_DECLARATION = re.compile(r"<!\s*(DOCTYPE|ENTITY)\b", re.IGNORECASE)
+_COMMENT = re.compile(r"<!--.*?-->", re.DOTALL)
+
 _UNSUPPORTED = {"floating": "a floating joint (6 dof)", "planar": "a planar joint (3 dof)"}
 
 
@@ -56,7 +60,9 @@ class JointDescription:
         parent, child: link names.
         axis: unit axis in the joint frame (the URDF's ``<axis>``, default x), shape (3,).
         lower, upper: position limits (rad or m), None where the URDF gives none (continuous
-            joints, or a missing ``<limit>``).
+            joints, a missing ``<limit>``, a ``<limit>`` without ``lower`` or ``upper``, or
+            ``lower="0" upper="0"``, which CAD exporters such as SolidWorks' write when no limit
+            was set; the URDF specification's default of 0 for a missing one would lock the joint).
     """
 
     name: str
@@ -171,6 +177,34 @@ def _floats(text: str | None, n: int, default: tuple[float, ...], where: str) ->
     return vals
 
 
+_INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+
+
+def _origin(el: ET.Element | None, where: str) -> None:
+    """Check an ``<origin xyz rpy>`` (the engines read it; a xacro leftover such as ``${l}`` would
+    otherwise reach each engine's parser and come back as its own message, or a traceback)."""
+    if el is not None:
+        for key in ("xyz", "rpy"):
+            _floats(el.get(key), 3, (0.0, 0.0, 0.0), f"{where} <origin {key}>")
+
+
+def _inertia(el: ET.Element | None, mass_el: ET.Element | None, where: str) -> None:
+    """Check an ``<inertial>``: a ``<mass>`` and all six ``<inertia>`` moments, finite (the URDF
+    specification requires both; Pinocchio's parser takes the missing ones as 0 after printing an
+    error, MuJoCo refuses them: the engines would not share the tree). A non-physical inertia
+    (A + B < C) is left to the engines: MuJoCo and Drake refuse it naming the link, Pinocchio takes it
+    (18 of example-robot-data's 77 URDFs have one, so icaro does not refuse them for every engine)."""
+    if mass_el is None:
+        raise DescriptionError(f"{where} <inertial>: expected a <mass value=...> element")
+    if el is None:
+        raise DescriptionError(f"{where} <inertial>: expected an <inertia ixx ixy ixz iyy iyz izz> element")
+    missing = [k for k in _INERTIA_KEYS if el.get(k) is None]
+    if missing:
+        raise DescriptionError(f"{where} <inertia>: attribute {missing[0]} missing; expected ixx ixy ixz iyy iyz izz")
+    for k in _INERTIA_KEYS:
+        _floats(el.get(k), 1, (), f"{where} <inertia {k}>")
+
+
 def _limit(el: ET.Element | None, key: str, where: str) -> float | None:
     if el is None or el.get(key) is None:
         return None
@@ -179,12 +213,22 @@ def _limit(el: ET.Element | None, key: str, where: str) -> float | None:
 
 def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], list[str], dict[str, float],
                                                   list[str], ET.Element]:
+    # A URDF has no use for a document type: refusing DOCTYPE and ENTITY declarations before expat
+    # sees them closes entity expansion ("billion laughs", external entities) on untrusted files.
+    found = _DECLARATION.search(_COMMENT.sub("", text))
+    if found:
+        raise DescriptionError(f"{source}: a <!{found.group(1).upper()} ...> declaration; a URDF needs none "
+                               "(entities are refused: they can expand without bound)")
     try:
         robot = ET.fromstring(text)
     except ET.ParseError as exc:
         raise DescriptionError(f"{source}: not valid XML ({exc})") from None
     if robot.tag != "robot":
         raise DescriptionError(f"{source}: expected a <robot> root element, got <{robot.tag}>")
+    for el in robot.iter():
+        if isinstance(el.tag, str) and el.tag.startswith("{") and "xacro" in el.tag:
+            raise DescriptionError(f"{source}: a <xacro:{el.tag.split('}')[1]}> element; this is an unexpanded "
+                                   "xacro file (expand it first: xacro robot.urdf.xacro > robot.urdf)")
     links, masses = [], {}
     for el in robot.findall("link"):
         name = el.get("name")
@@ -192,8 +236,14 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
             raise DescriptionError(f"{source}: a <link> without a name")
         if name in masses:
             raise DescriptionError(f"{source}: link {name!r} is defined twice")
+        where = f"{source}: link {name!r}"
+        _origin(el.find("inertial/origin"), f"{where} <inertial>")
         mass_el = el.find("inertial/mass")
-        mass = 0.0 if mass_el is None else _floats(mass_el.get("value"), 1, (), f"{source}: link {name!r} <mass>")[0]
+        if mass_el is not None and mass_el.get("value") is None:
+            raise DescriptionError(f"{where} <mass>: expected a value attribute (kg)")
+        if el.find("inertial") is not None:
+            _inertia(el.find("inertial/inertia"), mass_el, where)
+        mass = 0.0 if mass_el is None else _floats(mass_el.get("value"), 1, (), f"{where} <mass value>")[0]
         if mass < 0:
             raise DescriptionError(f"{source}: link {name!r} has a negative mass {mass}; expected >= 0")
         links.append(name)
@@ -219,6 +269,7 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
         for end in (parent.get("link"), child.get("link")):
             if end not in masses:
                 raise DescriptionError(f"{where}: link {end!r} is not defined in the URDF")
+        _origin(el.find("origin"), where)
         axis = _floats(el.find("axis").get("xyz") if el.find("axis") is not None else None, 3, (1.0, 0.0, 0.0),
                        f"{where} <axis xyz>")
         norm = math.sqrt(sum(a * a for a in axis))
@@ -231,6 +282,8 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
             lower, upper = _limit(lim, "lower", where), _limit(lim, "upper", where)
             if lower is not None and upper is not None and not lower <= upper:
                 raise DescriptionError(f"{where}: <limit lower={lower} upper={upper}>; expected lower <= upper")
+            if lower == upper == 0.0:  # what CAD exporters write for "no limit set": a joint, not a weld
+                lower = upper = None
         joints.append(JointDescription(name, jtype, parent.get("link"), child.get("link"), axis, lower, upper))
     names = [j.name for j in joints]
     dup = {n for n in names if names.count(n) > 1}
@@ -241,6 +294,8 @@ def _parse_urdf(text: str, source: str) -> tuple[str, list[JointDescription], li
     if twice:
         raise DescriptionError(f"{source}: link {sorted(twice)[0]!r} is the child of two joints; a URDF is a "
                                "tree (close loops in the sidecar)")
+    if not links:
+        raise DescriptionError(f"{source}: no <link>; expected the links and joints of a robot")
     roots = [ln for ln in links if ln not in children]
     if len(roots) != 1:
         raise DescriptionError(f"{source}: expected one root link (a tree), found {len(roots)}"
@@ -258,6 +313,10 @@ def _tree_urdf(robot: ET.Element) -> str:
     for tag in ("material", "transmission", "gazebo"):
         for el in robot.findall(tag):
             robot.remove(el)
+    for parent in list(robot.iter()):  # elements of other XML namespaces: no engine reads them
+        for el in list(parent):
+            if isinstance(el.tag, str) and el.tag.startswith("{"):
+                parent.remove(el)
     for j in robot.findall("joint"):
         jtype = j.get("type")
         if jtype not in MOVABLE_TYPES:

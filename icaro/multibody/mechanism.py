@@ -114,22 +114,32 @@ def _indices(d: RobotDescription, names: object, what: str) -> np.ndarray:
 
 
 def start_configuration(d: RobotDescription, home: Mapping[str, float] | np.ndarray | None = None) -> np.ndarray:
-    """Where assembly starts: the middle of each joint's limits (0 without limits), with the joints
+    """Where assembly starts: the middle of each joint's limits (0 without limits, 0 moved inside a
+    limit given on one side only), with the joints
     named in ``home`` (a mapping name -> value, or a full vector in joint order) set as given.
 
     Raises:
         DescriptionError: an unknown joint name, a vector of the wrong length or a non-finite value.
     """
     lo, hi = _limits(d)
-    q = np.where(np.isnan(lo) | np.isnan(hi), 0.0, 0.5 * (np.nan_to_num(lo) + np.nan_to_num(hi)))
+    # both limits: their middle; one (a <limit> with lower or upper only): 0 moved inside it; none: 0
+    one_sided = np.clip(0.0, np.nan_to_num(lo, nan=-np.inf), np.nan_to_num(hi, nan=np.inf))
+    q = np.where(np.isnan(lo) | np.isnan(hi), one_sided, 0.5 * (lo + hi))
     if home is None:
         return q
     if isinstance(home, Mapping):
         for name, value in home.items():
             (k,) = _indices(d, [name], "home")
-            q[k] = float(value)
+            try:
+                q[k] = float(value)
+            except (TypeError, ValueError):
+                raise DescriptionError(f"home: joint {name!r}: expected a number (rad or m), "
+                                       f"got {value!r:.60}") from None
     else:
-        h = np.asarray(home, dtype=float).reshape(-1)
+        try:
+            h = np.asarray(home, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            raise DescriptionError(f"home: expected {d.nv} joint positions (numbers, rad or m)") from None
         if h.shape != (d.nv,):
             raise DescriptionError(f"home: expected {d.nv} joint positions ({', '.join(d.joint_names[:4])}...), "
                                    f"got {h.size}")
@@ -164,6 +174,10 @@ def build_mechanism(description: RobotDescription, *, home: Mapping[str, float] 
     lo, hi = _limits(d)
     start = "the given home" if home is not None else "the middle of the joint limits"
     if d.closures:
+        r0, J0 = tree.closure(np.clip(q0, np.nan_to_num(lo, nan=-np.inf), np.nan_to_num(hi, nan=np.inf)))
+        if not (np.all(np.isfinite(r0)) and np.all(np.isfinite(J0))):
+            raise ClosureError(f"{d.source}: {engine} returned a non-finite closure residual or Jacobian at "
+                               f"{start} (NaN or inf); nothing to assemble from")
         q, err = assemble(tree, q0, lower=lo, upper=hi)
         if not err < ASSEMBLY_TOLERANCE:
             raise ClosureError(f"{d.source}: the closures cannot be assembled from {start} within the joint limits: "
