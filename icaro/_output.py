@@ -12,6 +12,15 @@ Every command that writes goes through here:
   file and ``os.replace`` (:func:`write_output_file`); an existing file is replaced only when it
   carries icaro's signature (the text icaro writes at its top).
 
+Ownership is decided by content: the marker records the SHA-256 of every file icaro wrote, and a
+file whose content does not match (or that is not a regular file, or a folder that cannot be read)
+is not icaro's, whatever its name. The swap at the end of a run (the previous folder moved aside,
+the new one renamed into place, the previous one removed) runs with SIGINT, SIGTERM and SIGHUP
+held back, so those signals land before or after it, never inside; a run killed inside it
+(SIGKILL, a power cut) leaves signed temporaries that the next run into the same folder finds
+under the lock: it restores the previous folder or finishes the swap, removes the temporaries that
+carry its signature, and says so in one line on stderr (:func:`recover`).
+
 Every refusal is an :class:`~icaro.errors.OutputError` naming the path, what is wrong and what to
 do, raised before any work starts where it can be (:func:`check_output_directory`).
 """
@@ -20,13 +29,18 @@ from __future__ import annotations
 
 import errno
 import fcntl
+import hashlib
 import json
 import os
 import shutil
+import signal
+import stat
+import sys
 import tempfile
+import threading
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator
 
 from ._files import make_ordinary
 from .errors import OutputError
@@ -34,6 +48,37 @@ from .errors import OutputError
 MARKER = ".icaro-output"
 """The marker file of a folder icaro wrote: JSON with the icaro version, the command, the files and
 the sub-folders."""
+
+_SWAP_FILE = ".icaro-swap"
+"""The signature file inside a folder ``.<out>.old-*`` that holds the previous outputs during a swap."""
+
+_HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+"""The signals held back during the swap (delivered right after it)."""
+
+_after_step: Callable[[str], None] | None = None
+"""Fault injection for the tests: called with the name of each step of the swap once it is done
+(:data:`SWAP_STEPS`)."""
+
+SWAP_STEPS = ("temporary-created", "marker-written", "old-created", "exchanged", "previous-moved", "new-moved",
+              "previous-checked", "old-removed")
+"""The steps of :func:`output_directory` (:func:`_swap`), in order; a run takes some of them:
+"exchanged" where the system swaps two folders atomically, "new-moved" where it does not or when
+there is no previous folder (which skips the steps from "old-created" on)."""
+
+swapped = False
+"""True once this process has renamed new outputs into place (the command line's message on a
+signal that arrives right after the swap says so)."""
+
+
+def notice(message: str) -> None:
+    """One line on stderr about a recovery (:func:`recover`)."""
+    print(f"icaro: {message}", file=sys.stderr, flush=True)
+
+
+def _step(name: str) -> None:
+    if _after_step is not None:
+        _after_step(name)
+
 
 _LOCK_SIGNATURE = b"icaro output lock\n"
 """The text of a lock file (:func:`_lock`): only a file holding it (or nothing yet) is ever removed."""
@@ -57,39 +102,76 @@ def _resolve(out: str | os.PathLike[str], flag: str) -> Path:
     return Path(os.path.realpath(os.path.abspath(text)))
 
 
-def _icaro_files(folder: Path) -> set[str] | None:
-    """The files icaro recorded in ``folder``'s marker, and its sub-folders with a trailing "/",
-    or None when it has no valid marker."""
+def _sha256(path: Path) -> str | None:
+    """The SHA-256 of the regular file ``path`` (not followed if a link), or None when it is not a
+    regular file or cannot be read (neither of which icaro wrote)."""
     try:
-        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-        files, folders = data["files"], data.get("folders", [])
-        if data.get("written_by") != "icaro" or not isinstance(files, list) or not isinstance(folders, list):
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+    except OSError:
+        return None
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
             return None
-        return {str(f) for f in files} | {f"{d}/" for d in folders}
-    except (OSError, ValueError, KeyError, TypeError):
+        h = hashlib.sha256()
+        while chunk := os.read(fd, 1 << 20):
+            h.update(chunk)
+        return h.hexdigest()
+    except OSError:
+        return None
+    finally:
+        os.close(fd)
+
+
+def _icaro_files(folder: Path) -> dict[str, str | None] | None:
+    """What icaro recorded in ``folder``'s marker: relative file path -> SHA-256, and every
+    sub-folder with a trailing "/" -> None; None when it has no valid marker (a marker of an older
+    icaro, without hashes, is not valid: its files cannot be told from a user's)."""
+    try:
+        if not stat.S_ISREG(os.lstat(folder / MARKER).st_mode):
+            return None
+        data = json.loads(Path(folder / MARKER).read_text(encoding="utf-8"))
+        files, folders = data["files"], data.get("folders", [])
+        if data.get("written_by") != "icaro" or not isinstance(files, dict) or not isinstance(folders, list):
+            return None
+        if not all(isinstance(k, str) and isinstance(v, str) for k, v in files.items()):
+            return None
+        return {**files, **{f"{d}/": None for d in folders if isinstance(d, str)}}
+    except (OSError, ValueError, KeyError, TypeError, AttributeError, RecursionError):
         return None
 
 
-def _foreign_entry(folder: Path, known: set[str]) -> str | None:
-    """The first entry of ``folder`` (relative path) that icaro did not record, or None: a file not
-    in ``known``, a symbolic link to a folder, or a folder that is neither recorded nor on the way
-    to a recorded file (an empty folder someone made is not icaro's either)."""
-    for root, dirs, files in os.walk(folder):
-        rel_root = Path(root).relative_to(folder)
-        for name in sorted(files):
-            rel = (rel_root / name).as_posix()
-            if rel != MARKER and rel not in known:
-                return rel
-        for name in sorted(dirs):
-            rel = (rel_root / name).as_posix()
-            if (Path(root) / name).is_symlink() or not any(k.startswith(rel + "/") for k in known):
-                return rel
+def _foreign_entry(folder: Path, known: dict[str, str | None]) -> str | None:
+    """The first entry of ``folder`` (relative path, with why) that icaro did not record, or None:
+    a file not in ``known`` or whose content is not the one recorded, anything that is not a
+    regular file or a folder, a symbolic link, a folder that cannot be read, or a folder that is
+    neither recorded nor on the way to a recorded file (an empty folder someone made is not
+    icaro's either)."""
+    pending = [Path(".")]
+    while pending:
+        rel_root = pending.pop()
+        try:
+            with os.scandir(folder / rel_root) as it:
+                entries = sorted(it, key=lambda e: e.name)
+        except OSError as exc:
+            return f"{rel_root.as_posix()!r}, which cannot be read ({_describe(exc)}), so icaro cannot tell it wrote"
+        for entry in entries:
+            rel = (rel_root / entry.name).as_posix()
+            if rel == MARKER:
+                continue
+            if entry.is_dir(follow_symlinks=False):
+                if not any(k.startswith(rel + "/") for k in known):
+                    return f"{rel!r}, which icaro did not write"
+                pending.append(rel_root / entry.name)
+            elif rel not in known or known[rel] is None:
+                return f"{rel!r}, which icaro did not write"
+            elif _sha256(Path(entry.path)) != known[rel]:
+                return f"{rel!r}, which icaro did not write (its content is not the one icaro recorded)"
     return None
 
 
 def _not_owned(folder: Path) -> str | None:
     """Why ``folder`` (an existing folder) may not be replaced, or None: it is empty, or it has
-    icaro's marker and nothing the marker does not list."""
+    icaro's marker and nothing but the files it lists, with the content it records."""
     if folder.is_symlink():
         return "is a symbolic link"
     if not folder.is_dir():
@@ -102,12 +184,12 @@ def _not_owned(folder: Path) -> str | None:
         return None
     known = _icaro_files(folder)
     if known is None:
-        return f"is not empty and was not written by icaro (no {MARKER} marker)"
+        return f"is not empty and was not written by icaro (no {MARKER} marker with the files' hashes)"
     foreign = _foreign_entry(folder, known)
-    return None if foreign is None else f"holds {foreign!r}, which icaro did not write"
+    return None if foreign is None else f"holds {foreign}"
 
 
-def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") -> Path:
+def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out", recovered: bool = False) -> Path:
     """Check that ``out`` may be written as a folder of outputs; returns its resolved path.
 
     Raises:
@@ -122,6 +204,9 @@ def check_output_directory(out: str | os.PathLike[str], *, flag: str = "--out") 
         raise OutputError(f"{flag} {shown}: is the current folder or contains it; pick a new or empty folder")
     if target.parent == target:
         raise OutputError(f"{flag} {shown}: is the root of the file system; pick a new or empty folder")
+    if not recovered and (_leftovers(target, "old") or _leftovers(target, "tmp")) and target.parent.is_dir():
+        with _lock(target, flag, shown):  # what a killed run left, before the checks
+            recover(target)
     if target.exists() and not target.is_dir():
         raise OutputError(f"{flag} {shown}: exists and is not a folder; pick a new or empty folder")
     if target.is_dir():
@@ -190,7 +275,12 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
                 fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
                 os.write(fd, _LOCK_SIGNATURE)
             except FileExistsError:
-                fd = os.open(path, os.O_RDWR | os.O_NOFOLLOW)
+                # Non-blocking and never a controlling terminal: a FIFO or a device there is refused below.
+                fd = os.open(path, os.O_RDWR | os.O_NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+                if not stat.S_ISREG(os.fstat(fd).st_mode):
+                    os.close(fd)
+                    raise OutputError(f"{flag} {shown}: {path} exists and is not a regular file, so not icaro's "
+                                      "lock file; move it away or pick another folder") from None
         except FileNotFoundError:
             continue  # the run holding it finished and removed it between the two opens
         except OSError as exc:
@@ -230,24 +320,173 @@ def _lock(target: Path, flag: str, shown: str) -> Iterator[None]:
         os.close(fd)
 
 
-def _write_marker(folder: Path, command: str) -> None:
-    entries = sorted(folder.rglob("*"))
-    files = [p.relative_to(folder).as_posix() for p in entries if p.is_file()]
-    folders = [p.relative_to(folder).as_posix() for p in entries if p.is_dir() and not p.is_symlink()]
-    data = {"written_by": "icaro", "version": _version(), "command": command, "files": files, "folders": folders}
+def _write_marker(folder: Path, command: str, state: str = "complete") -> None:
+    """The marker of ``folder``: every file with its SHA-256 and every sub-folder (``state``
+    "in progress" for a temporary folder that is still being written: no files yet)."""
+    files: dict[str, str] = {}
+    folders: list[str] = []
+    if state == "complete":
+        for root, dirs, names in os.walk(folder):
+            rel_root = Path(root).relative_to(folder)
+            folders += [(rel_root / d).as_posix() for d in dirs if not (Path(root) / d).is_symlink()]
+            for name in names:
+                rel = (rel_root / name).as_posix()
+                digest = _sha256(Path(root) / name)
+                if rel != MARKER and digest is not None:
+                    files[rel] = digest
+    data = {"written_by": "icaro", "version": _version(), "command": command, "state": state,
+            "files": dict(sorted(files.items())), "folders": sorted(folders)}
     (folder / MARKER).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+def write_marker(folder: str | os.PathLike[str], command: str) -> None:
+    """Record every file of ``folder`` (with its SHA-256) in its marker, as a run does at its end."""
+    _write_marker(Path(folder), command)
+
+
+def _signed_temporary(folder: Path) -> str | None:
+    """The state ("in progress" or "complete") of the marker an icaro run writes into its temporary
+    folder ``folder`` (``.<out>.tmp-*``) the moment it creates it, or None when there is none."""
+    try:
+        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
+        if isinstance(data, dict) and data.get("written_by") == "icaro" and data.get("state") in ("in progress",
+                                                                                                 "complete"):
+            return data["state"]
+    except (OSError, ValueError, RecursionError):
+        pass
+    return None
+
+
+def _swap_signature(target: Path) -> str:
+    return json.dumps({"written_by": "icaro", "swap_of": target.name}) + "\n"
+
+
+def _signed_old(folder: Path, target: Path) -> bool:
+    try:
+        return (folder / _SWAP_FILE).read_text(encoding="utf-8") == _swap_signature(target)
+    except (OSError, ValueError):
+        return False
+
+
+def _remove_tree(path: Path) -> bool:
+    """Remove ``path`` (a folder icaro owns), making read-only sub-folders writable on the way;
+    whether it is gone."""
+    def writable_then_retry(func: Callable, p: str, _exc: object) -> None:
+        try:
+            parent = os.path.dirname(p)
+            os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
+            if os.path.isdir(p) and not os.path.islink(p):
+                os.chmod(p, os.stat(p).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
+                shutil.rmtree(p, ignore_errors=True)
+            else:
+                func(p)
+        except OSError:
+            pass
+
+    shutil.rmtree(path, onerror=writable_then_retry)
+    return not os.path.lexists(path)
+
+
+def _leftovers(target: Path, kind: str) -> list[Path]:
+    try:
+        names = os.listdir(target.parent)
+    except OSError:
+        return []
+    prefix = f".{target.name}.{kind}-"
+    return sorted(target.parent / n for n in names if n.startswith(prefix))
+
+
+def recover(target: Path, *, say: Callable[[str], None] = notice) -> None:
+    """Finish what a killed run left at ``target`` (call with the lock held): a previous folder moved
+    aside (``.<out>.old-*`` signed with :data:`_SWAP_FILE`) is moved back when ``target`` is
+    missing, or removed when ``target`` holds the new outputs and the previous folder is icaro's
+    alone (by content); temporary folders signed by icaro are removed, and so are empty ones of
+    those names (which hold nothing). Anything else is left where it is, and said so."""
+    shown = os.fspath(target)
+    for old in _leftovers(target, "old"):
+        if old.is_symlink() or not old.is_dir():
+            continue
+        if not _signed_old(old, target):
+            try:
+                old.rmdir()  # empty: a run killed between creating it and signing it
+            except OSError:
+                pass
+            continue
+        previous = old / "previous"
+        if os.path.lexists(previous):
+            if not os.path.lexists(target):
+                os.rename(previous, target)
+                say(f"{shown}: restored the previous outputs, which a run killed during its swap had moved "
+                    f"aside to {old.name}")
+            else:
+                why = _not_owned(previous)
+                if why is not None:
+                    say(f"{shown}: a killed run left the previous outputs in {previous}; kept there, since it {why}")
+                    continue
+                if not _remove_tree(previous):
+                    say(f"{shown}: could not remove {previous}, the previous outputs a killed run left behind")
+                    continue
+                say(f"{shown}: finished the swap of a killed run (removed the previous outputs it had moved aside)")
+        try:
+            (old / _SWAP_FILE).unlink()
+            old.rmdir()
+        except OSError:
+            pass
+    removed = 0
+    for tmp in _leftovers(target, "tmp"):
+        if tmp.is_symlink() or not tmp.is_dir():
+            continue
+        state = _signed_temporary(tmp)
+        if state == "in progress" or (state == "complete" and _not_owned(tmp) is None):
+            removed += _remove_tree(tmp)
+        elif state == "complete":
+            say(f"{shown}: kept {tmp}, left by a killed run, since it {_not_owned(tmp)}")
+        else:
+            try:
+                tmp.rmdir()
+                removed += 1
+            except OSError:
+                pass
+    if removed:
+        say(f"{shown}: removed {removed} temporary folder(s) left by killed runs")
+
+
+@contextmanager
+def _signals_held() -> Iterator[None]:
+    """SIGINT, SIGTERM and SIGHUP held back for the block and delivered right after it, to the
+    handlers the process had. (Their Python handlers are swapped for one that only records them: a
+    signal mask would not do, since a process-directed signal goes to any thread that does not
+    block it, numpy's among them.) Outside the main thread nothing is held."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    pending: list[int] = []
+    previous = {}
+    for sig in _HELD_SIGNALS:
+        if signal.getsignal(sig) is not None:
+            previous[sig] = signal.signal(sig, lambda signum, _frame: pending.append(signum))
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        for sig in dict.fromkeys(pending):
+            os.kill(os.getpid(), sig)  # now, to the run's own handler (or the default action)
 
 
 @contextmanager
 def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "--out") -> Iterator[Path]:
     """A fresh temporary folder to write outputs into, renamed onto ``out`` when the block succeeds.
 
-    ``out`` is checked first (:func:`check_output_directory`) and locked against a second run.
+    ``out`` is checked first (:func:`check_output_directory`) and locked against a second run for
+    the whole block (what a killed run left there is recovered first, :func:`recover`).
     When the block raises (an error, KeyboardInterrupt, the SIGTERM the command line turns into
     an exception), the temporary folder is removed and ``out`` is left as it was. On success the
-    marker file is written, then the previous ``out`` (an icaro folder or an empty one) is
-    moved aside, checked once more (a file another program put there meanwhile keeps it: it is
-    moved back and the run refused) and removed.
+    marker file is written (every file's SHA-256), then, with SIGINT, SIGTERM and SIGHUP held
+    back, the previous ``out`` (an icaro folder or an empty one) is moved aside into a signed
+    ``.<out>.old-*`` folder, checked once more (a file another program put there meanwhile keeps
+    it: it is moved back and the run refused), the new folder renamed into place and the previous
+    one removed (:data:`SWAP_STEPS`).
 
     Args:
         out: the output folder (a symlink is written through, into its target).
@@ -257,49 +496,117 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
     Raises:
         OutputError: as :func:`check_output_directory`, or the file system refuses the writes.
     """
+    global swapped
+    swapped = False
     shown = os.fspath(out)
     target = check_output_directory(out, flag=flag)
     created = _make_parents(target.parent, flag, shown)
     try:
         with _lock(target, flag, shown):
+            recover(target)
+            target = check_output_directory(out, flag=flag, recovered=True)
+            tmp: Path | None = None
             try:
-                tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
-            except OSError as exc:
-                raise OutputError(f"{flag} {shown}: cannot write in {target.parent} ({_describe(exc)})") from None
-            try:
+                with _signals_held():  # created and signed at once, so that a signal cannot leave it unsigned
+                    try:
+                        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+                        _write_marker(tmp, command, state="in progress")
+                    except OSError as exc:
+                        raise OutputError(f"{flag} {shown}: cannot write in {target.parent} "
+                                          f"({_describe(exc)})") from None
+                _step("temporary-created")
                 make_ordinary(tmp, 0o777)
                 yield tmp
                 _write_marker(tmp, command)
-                check_output_directory(target, flag=flag)  # again: it may have changed meanwhile
-                old = None
-                if target.exists() or target.is_symlink():
-                    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
-                    os.rename(target, old / "previous")
-                    # Once more, now that no other program can reach it by its name: what is about
-                    # to be removed must still be icaro's alone.
-                    why = _not_owned(old / "previous")
-                    if why is not None:
-                        os.rename(old / "previous", target)
-                        os.rmdir(old)
-                        raise OutputError(f"{flag} {shown}: {why} (changed during the run); "
-                                          "it is kept; move it away or pick a new or empty folder")
-                try:
-                    os.rename(tmp, target)
-                except BaseException:
-                    if old is not None:
-                        os.rename(old / "previous", target)
-                    raise
-                if old is not None:
-                    shutil.rmtree(old, ignore_errors=True)
+                _step("marker-written")
+                check_output_directory(target, flag=flag, recovered=True)  # again: it may have changed meanwhile
+                with _signals_held():
+                    _swap(tmp, target, flag, shown)
             except OSError as exc:
                 raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); "
                                   "the previous contents, if any, are kept") from None
             finally:
-                if tmp.exists():
-                    shutil.rmtree(tmp, ignore_errors=True)
+                if tmp is not None and os.path.lexists(tmp):
+                    _remove_tree(tmp)
     except BaseException:
         _remove_created(created)
         raise
+
+
+_RENAME_EXCHANGE = 2
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap the paths ``a`` and ``b`` in one atomic step (Linux ``renameat2(RENAME_EXCHANGE)``);
+    False when this system or file system cannot (then nothing changed)."""
+    if not sys.platform.startswith("linux"):
+        return False
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        renameat2 = libc.renameat2
+    except (OSError, AttributeError):
+        return False
+    at_fdcwd = -100
+    if renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+        return True
+    err = ctypes.get_errno()
+    if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
+        return False
+    raise OSError(err, os.strerror(err), os.fspath(b))
+
+
+def _swap(tmp: Path, target: Path, flag: str, shown: str) -> None:
+    """Put ``tmp`` in the place of ``target`` and remove the previous ``target``.
+
+    With a previous folder: a signed ``.<out>.old-*`` folder is made, then the two folders are
+    exchanged in one atomic step where the system can (so ``target`` holds the previous outputs or
+    the new ones at every instant, whatever kills the run), else the previous one is renamed aside
+    and the new one into place (two steps: :func:`recover` mends a kill between them). The previous
+    folder, in the old folder, is checked once more (now that no other program reaches it by its
+    name: a file put there during the run puts it back and refuses the run), then removed.
+    """
+    global swapped
+    if not os.path.lexists(target):
+        os.rename(tmp, target)
+        swapped = True
+        _step("new-moved")
+        return
+    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
+    (old / _SWAP_FILE).write_text(_swap_signature(target), encoding="utf-8")
+    _step("old-created")
+    previous = old / "previous"
+    if _exchange(tmp, target):
+        _step("exchanged")
+        os.rename(tmp, previous)
+        _step("previous-moved")
+    else:
+        os.rename(target, previous)
+        _step("previous-moved")
+        try:
+            os.rename(tmp, target)
+        except BaseException:
+            os.rename(previous, target)
+            raise
+        _step("new-moved")
+    why = _not_owned(previous)
+    if why is not None:  # put it back, and the new outputs away
+        if not _exchange(previous, target):
+            os.rename(target, tmp)
+            os.rename(previous, target)
+            previous = tmp
+        _remove_tree(previous)
+        (old / _SWAP_FILE).unlink()
+        os.rmdir(old)
+        raise OutputError(f"{flag} {shown}: {why} (changed during the run); "
+                          "it is kept; move it away or pick a new or empty folder")
+    swapped = True
+    _step("previous-checked")
+    if _remove_tree(old):
+        _step("old-removed")
+    else:
+        notice(f"{shown}: the new outputs are in place, but the previous ones could not be removed from {old}")
 
 
 def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str, suffix: str | None = None) -> Path:
@@ -315,16 +622,33 @@ def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str
         raise OutputError(f"{flag} {shown}: is a folder; expected a file path")
     if suffix is not None and target.suffix != suffix:
         raise OutputError(f"{flag} {shown}: expected a file name ending in {suffix}")
+    _refuse_special(path, target, flag, shown)
     if target.exists():
         try:
-            with open(target, "rb") as f:
-                head = f.read(4096).decode("utf-8", errors="replace")
+            fd = os.open(target, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+            try:
+                head = os.read(fd, 4096).decode("utf-8", errors="replace")
+            finally:
+                os.close(fd)
         except OSError as exc:
             raise OutputError(f"{flag} {shown}: exists and cannot be read ({_describe(exc)})") from None
         if signature not in head:
             raise OutputError(f"{flag} {shown}: exists and was not written by icaro; pick a new path")
     _check_parent(target, flag, shown)
     return target
+
+
+def _refuse_special(path: str | os.PathLike[str], target: Path, flag: str, shown: str) -> None:
+    """OutputError when ``path`` (followed through its links) or ``target`` exists and is not a
+    regular file: a FIFO would block, a device or a terminal (``/dev/stdout``) is not a file to replace."""
+    for p in (os.fspath(path), os.fspath(target)):
+        try:
+            mode = os.stat(p).st_mode
+        except OSError:
+            continue
+        if not (stat.S_ISREG(mode) or stat.S_ISDIR(mode)):
+            raise OutputError(f"{flag} {shown}: exists and is not a regular file (a FIFO, device, terminal or "
+                              "socket); expected a file path")
 
 
 def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str, flag: str) -> Path:

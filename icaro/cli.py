@@ -422,9 +422,19 @@ def _on_sigterm(signum: int, frame: object) -> None:
     raise Terminated()
 
 
+def _kept() -> str:
+    """What an interrupted run left at its output: the signal lands before or after the swap
+    (:mod:`icaro._output` holds it back during the swap), never inside it."""
+    output = sys.modules.get("icaro._output")
+    if output is not None and getattr(output, "swapped", False):
+        return "the new outputs were already in place"
+    return "previous outputs are kept"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    previous_hup = signal.signal(signal.SIGHUP, _on_sigterm)  # a closed terminal: as SIGTERM
     try:
         try:
             args = build_parser().parse_args(list(sys.argv[1:] if argv is None else argv))
@@ -442,15 +452,16 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"pip install 'icaro[{extra}]'", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("icaro: interrupted; previous outputs are kept", file=sys.stderr)
+        print(f"icaro: interrupted; {_kept()}", file=sys.stderr)
         return 130
     except Terminated:
-        print("icaro: terminated; previous outputs are kept", file=sys.stderr)
+        print(f"icaro: terminated; {_kept()}", file=sys.stderr)
         return 143
     except BrokenPipeError:
         return 0
     finally:
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGHUP, previous_hup)
 
 
 if __name__ == "__main__":  # pragma: no cover

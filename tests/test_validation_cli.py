@@ -13,7 +13,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from icaro._output import MARKER
+from icaro._output import MARKER, write_marker
 from icaro.cli import main
 from icaro.validation.results import CSV_COLUMNS
 
@@ -181,7 +181,7 @@ def test_outputs_are_atomic(tmp_path, capsys, monkeypatch):
     out = tmp_path / "out"
     out.mkdir()  # a previous report, as icaro marks it
     (out / "summary.json").write_text('{"previous": true}')
-    (out / MARKER).write_text(json.dumps({"written_by": "icaro", "files": ["summary.json"]}))
+    write_marker(out, "validate")
     code, _, err = run_cli(["validate", "--cases-dir", str(cases), "--samples", "100", "--no-reports",
                             "--out", str(out)], capsys)
     # Every motion is generated before any case runs: no progress line, one error line.

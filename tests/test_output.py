@@ -1,0 +1,233 @@
+"""icaro._output under fault injection: a run killed at every step of its swap, by every signal.
+
+Each run (a subprocess) writes new outputs over previous ones and sends itself a signal right after
+one step of :data:`icaro._output.SWAP_STEPS`; then the test looks at ``--out`` (previous outputs,
+new ones, missing, or a mix), lets the next run recover (:func:`icaro._output.recover`, under the
+lock) and looks again. ``.venv/bin/python tests/test_output.py`` prints the table.
+
+Also: ownership by content (a file whose bytes are not the ones recorded is not icaro's), an
+unreadable sub-folder (checked without root's override capabilities), a read-only previous folder
+removed without leftovers, FIFOs where a lock or an output file is expected.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+from icaro import _output
+from icaro.errors import OutputError
+
+SIGNALS = ("SIGTERM", "SIGINT", "SIGHUP", "SIGKILL")
+PREVIOUS = {"a.txt": "previous a\n", "figures/b.txt": "previous b\n"}
+NEW = {"a.txt": "new a\n", "figures/b.txt": "new b\n", "c.txt": "new c\n"}
+
+_SCRIPT = r"""
+import os, signal, sys
+from pathlib import Path
+from icaro import _output, cli
+
+out, step, sig, mode = Path(sys.argv[1]), sys.argv[2], getattr(signal, sys.argv[3]), sys.argv[4]
+if mode == "rename":  # a system without an atomic exchange of two folders
+    _output._exchange = lambda a, b: False
+_output._after_step = lambda s: os.kill(os.getpid(), sig) if s == step else None
+signal.signal(signal.SIGTERM, cli._on_sigterm)
+signal.signal(signal.SIGHUP, cli._on_sigterm)
+try:
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "figures").mkdir()
+        for name, text in {"a.txt": "new a\n", "figures/b.txt": "new b\n", "c.txt": "new c\n"}.items():
+            (tmp / name).write_text(text)
+except (cli.Terminated, KeyboardInterrupt):
+    print(cli._kept(), file=sys.stderr)
+    sys.exit(143)
+"""
+
+
+def _write(folder: Path, files: dict[str, str]) -> None:
+    with _output.output_directory(folder, command="test") as tmp:
+        for name, text in files.items():
+            (tmp / name).parent.mkdir(parents=True, exist_ok=True)
+            (tmp / name).write_text(text)
+
+
+def _state(out: Path) -> str:
+    if not out.exists():
+        return "missing"
+    got = {p.relative_to(out).as_posix(): p.read_text() for p in out.rglob("*") if p.is_file()
+           and p.name != _output.MARKER}
+    return "previous" if got == PREVIOUS else "new" if got == NEW else "mixed"
+
+
+def _leftovers(parent: Path) -> list[str]:
+    return sorted(p.name for p in parent.iterdir() if p.name != "out")
+
+
+def kill_at(step: str, sig: str, mode: str = "exchange") -> dict[str, object]:
+    """One run killed by ``sig`` right after ``step``: what --out holds then, and after the next run's recovery."""
+    parent = Path(tempfile.mkdtemp())
+    try:
+        out = parent / "out"
+        _write(out, PREVIOUS)
+        proc = subprocess.run([sys.executable, "-c", _SCRIPT, str(out), step, sig, mode],
+                              capture_output=True, text=True, timeout=60)
+        right_after, left = _state(out), _leftovers(parent)
+        lines: list[str] = []
+        if left:  # the next run's first step, under its lock
+            with _output._lock(out, "--out", str(out)):
+                _output.recover(out, say=lines.append)
+        return {"step": step, "signal": sig, "mode": mode, "code": proc.returncode, "stderr": proc.stderr,
+                "right_after": right_after, "leftovers": left, "recovered": _state(out),
+                "recovery_lines": lines, "leftovers_after": _leftovers(parent)}
+    finally:
+        shutil.rmtree(parent, ignore_errors=True)
+
+
+def _table(rows: list[dict[str, object]]) -> str:
+    head = f"{'signal':8} {'mode':8} {'after step':18} {'exit':>5}  {'--out after the kill':22} {'leftovers':9}  next run"
+    out = [head, "-" * len(head)]
+    for r in rows:
+        out.append(f"{r['signal']:8} {r['mode']:8} {r['step']:18} {r['code']:>5}  {r['right_after']:22} "
+                   f"{len(r['leftovers']):9}  {r['recovered']}" + (f" ({r['recovery_lines'][0]})"
+                                                                    if r["recovery_lines"] else ""))
+    return "\n".join(out)
+
+
+def all_rows() -> list[dict[str, object]]:
+    rows = [kill_at(step, sig) for sig in SIGNALS for step in _output.SWAP_STEPS if step != "new-moved"]
+    rows += [kill_at(step, "SIGKILL", "rename") for step in _output.SWAP_STEPS if step != "exchanged"]
+    return rows
+
+
+def test_every_signal_at_every_step_of_the_swap_leaves_complete_outputs():
+    rows = all_rows()
+    print("\n" + _table(rows))
+    for r in rows:
+        where = f"{r['signal']} after {r['step']} ({r['mode']}): {r['stderr']}"
+        assert "Traceback" not in r["stderr"], where
+        # Before the old folder is made the previous outputs stand; once the new ones are in place they stay.
+        if r["signal"] != "SIGKILL":  # held during the swap: the run ends with --out complete, nothing left
+            assert r["right_after"] in ("previous", "new") and r["leftovers"] == [], where
+            assert r["code"] == 143, where
+            said_new = "new outputs were already in place" in r["stderr"]
+            assert said_new == (r["right_after"] == "new"), where
+        elif r["mode"] == "exchange":  # the swap is one atomic step: --out is complete at every instant
+            assert r["right_after"] in ("previous", "new"), where
+        assert r["recovered"] in ("previous", "new") and r["leftovers_after"] == [], where
+        if any(".tmp-" in n or ".old-" in n for n in r["leftovers"]):  # (a killed run's lock file is reused)
+            assert len(r["recovery_lines"]) >= 1, where
+    by = {(r["signal"], r["step"], r["mode"]): r["recovered"] for r in rows}
+    assert by[("SIGKILL", "temporary-created", "exchange")] == "previous"
+    assert by[("SIGKILL", "exchanged", "exchange")] == "new"
+    assert by[("SIGKILL", "previous-moved", "rename")] == "previous"  # --out was missing: restored
+    assert by[("SIGTERM", "old-created", "exchange")] == "new"  # held back until the swap was done
+
+
+def test_a_file_with_a_recorded_name_but_other_content_is_not_icaros(tmp_path):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+    (out / "a.txt").write_text("my own edits\n")
+    with pytest.raises(OutputError, match="a.txt.*content is not the one icaro recorded"):
+        _write(out, NEW)
+    assert (out / "a.txt").read_text() == "my own edits\n"
+    # A marker of old (a list of names, no hashes) proves nothing either.
+    (out / "a.txt").write_text("previous a\n")
+    marker = json.loads((out / _output.MARKER).read_text())
+    marker["files"] = sorted(marker["files"])
+    (out / _output.MARKER).write_text(json.dumps(marker))
+    with pytest.raises(OutputError, match="hashes"):
+        _write(out, NEW)
+
+
+def test_a_fifo_or_a_symlink_inside_an_icaro_folder_is_not_icaros(tmp_path):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+    os.mkfifo(out / "pipe")
+    with pytest.raises(OutputError, match="pipe"):
+        _write(out, NEW)
+    (out / "pipe").unlink()
+    (out / "a.txt").unlink()
+    (out / "a.txt").symlink_to(tmp_path / "elsewhere")
+    with pytest.raises(OutputError, match="a.txt"):
+        _write(out, NEW)
+
+
+def _without_override(code: str, cwd: Path) -> subprocess.CompletedProcess:
+    """Run ``code`` in Python without the capabilities that let root read and write anything."""
+    if os.geteuid() != 0:
+        argv = [sys.executable, "-c", code]
+    elif shutil.which("setpriv"):
+        caps = "-dac_override,-dac_read_search,-fowner"
+        argv = ["setpriv", f"--inh-caps={caps}", f"--bounding-set={caps}", sys.executable, "-c", code]
+    else:
+        pytest.skip("running as root without setpriv: permissions cannot be tested")
+    return subprocess.run(argv, capture_output=True, text=True, cwd=cwd, timeout=60)
+
+
+def test_an_unreadable_sub_folder_is_not_replaced(tmp_path):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+    (out / "figures" / "mine.txt").write_text("a user's file\n")
+    os.chmod(out / "figures", 0o000)
+    try:
+        proc = _without_override(
+            "from icaro import _output\n"
+            "with _output.output_directory('out', command='test') as t: (t / 'a.txt').write_text('x')\n", tmp_path)
+        assert proc.returncode != 0 and "cannot be read" in proc.stderr, proc.stderr
+    finally:
+        os.chmod(out / "figures", 0o755)
+    assert (out / "figures" / "mine.txt").read_text() == "a user's file\n"
+    assert _leftovers(tmp_path) == []
+
+
+def test_a_read_only_previous_folder_is_removed_without_leftovers(tmp_path):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+    os.chmod(out / "figures", 0o555)
+    proc = _without_override(
+        "from icaro import _output\n"
+        "with _output.output_directory('out', command='test') as t: (t / 'a.txt').write_text('x')\n", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert (out / "a.txt").read_text() == "x" and _leftovers(tmp_path) == []
+
+
+def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
+    os.mkfifo(tmp_path / ".out.icaro-lock")
+    with pytest.raises(OutputError, match="not a regular file"):
+        _write(tmp_path / "out", NEW)
+    os.mkfifo(tmp_path / "x.urdf")
+    with pytest.raises(OutputError, match="not a regular file"):
+        _output.check_output_file(tmp_path / "x.urdf", signature="icaro", flag="--out", suffix=".urdf")
+    with pytest.raises(OutputError, match="not a regular file"):
+        _output.check_output_file("/dev/null", signature="icaro", flag="--json")
+
+
+def test_temporaries_of_killed_runs_are_removed_and_foreign_ones_kept(tmp_path, capsys):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+    for k in range(3):  # what SIGKILL left of three runs: signed temporaries
+        tmp = tmp_path / f".out.tmp-{k}"
+        tmp.mkdir()
+        _output._write_marker(tmp, "test", state="in progress")
+        (tmp / "half.csv").write_text("1,2\n")
+    (tmp_path / ".out.tmp-empty").mkdir()
+    mine = tmp_path / ".out.tmp-mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("not icaro's\n")
+    _write(out, NEW)
+    err = capsys.readouterr().err
+    assert "removed 4 temporary folder(s) left by killed runs" in err and len(err.strip().splitlines()) == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".out.tmp-mine", "out"]
+    assert (mine / "notes.txt").read_text() == "not icaro's\n"
+
+
+if __name__ == "__main__":  # the table of signals x swap steps
+    print(_table(all_rows()))
