@@ -97,3 +97,69 @@ def as_partial_motion(qa: object, qda: object | None = None, qdda: object | None
     same_shape(tuple(arrays), tuple(a for a, _ in arrays.values()))
     get = {k: a for k, (a, _) in arrays.items()}
     return get["qa"], get.get("qda"), get.get("qdda"), arrays["qa"][1]
+
+
+MAX_MAGNITUDE = 1e9
+"""The largest magnitude of a number read from an input file (SI units): a robot of this family
+has metres, kilograms, seconds and newtons of order 1; bounding every input at 1e9 keeps every
+derived quantity (forces, norms, gains, sample counts) far from overflow."""
+
+
+def real_number(value: object, *, limit: float = MAX_MAGNITUDE) -> float:
+    """``value`` as a float: an int or a float (not a bool, a string, a date), finite, of magnitude
+    at most ``limit``.
+
+    Raises:
+        ValueError: saying what is wrong (the caller names the key).
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"expected a number, got {_shown(value)}")
+    try:
+        x = float(value)
+    except OverflowError:
+        raise ValueError(f"expected a number of magnitude at most {limit:g}, got an integer of "
+                         f"{len(str(abs(int(value))))} digits") from None
+    if not math.isfinite(x):
+        raise ValueError(f"expected a finite number, got {value!r}")
+    if abs(x) > limit:
+        raise ValueError(f"expected a number of magnitude at most {limit:g}, got {x:g}")
+    return x
+
+
+def real_array(value: object, shape: tuple[int, ...], *, limit: float = MAX_MAGNITUDE) -> np.ndarray:
+    """``value`` (nested lists, or a numeric array) as a float array of ``shape``, every entry as
+    :func:`real_number` wants it.
+
+    Raises:
+        ValueError: saying what is wrong.
+    """
+    want = "x".join(map(str, shape))
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind not in "iuf":
+            raise ValueError(f"expected a {want} array of numbers, got an array of {value.dtype}")
+        value = value.tolist()
+
+    def walk(x: object, depth: int) -> object:
+        if depth == len(shape):
+            if isinstance(x, (float, np.floating)) and not math.isfinite(x):
+                raise ValueError(f"expected finite numbers, got {_shown(value)}")
+            return real_number(x, limit=limit)
+        if not isinstance(x, (list, tuple)) or len(x) != shape[depth]:
+            raise ValueError(f"expected shape {want}, got {_shape_of(value, len(shape))}")
+        return [walk(v, depth + 1) for v in x]
+
+    return np.array(walk(value, 0), dtype=float).reshape(shape)
+
+
+def _shape_of(value: object, depth: int) -> str:
+    """The shape of nested lists as far as ``depth`` levels (the first element's at each level)."""
+    dims = []
+    while isinstance(value, (list, tuple)) and len(dims) < depth + 1:
+        dims.append(len(value))
+        value = value[0] if value else None
+    return "x".join(map(str, dims)) if dims else "a scalar"
+
+
+def _shown(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else text[:77] + "..."

@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -16,18 +17,59 @@ import numpy as np
 from .errors import IcaroError
 
 
+MAX_INPUT_BYTES = 4 * 2**20
+"""The largest input file icaro reads (a parameter, case or sidecar file is a few KiB): 4 MiB."""
+
+
+def read_input_bytes(path: str | Path, what: str, error: type[IcaroError]) -> bytes:
+    """The bytes of the input file ``path``: a regular file of at most :data:`MAX_INPUT_BYTES`.
+
+    A FIFO, device, terminal or socket is refused before it is opened (then checked again on the
+    open descriptor, opened without blocking), so that ``/dev/zero`` or a FIFO never hangs a run.
+
+    Raises:
+        ``error`` naming the file: missing, a folder, not a regular file, too large, unreadable.
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as exc:
+        raise error(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    if stat.S_ISDIR(mode):
+        raise error(f"{path}: is a folder; expected a {what} (TOML)")
+    if not stat.S_ISREG(mode):
+        raise error(f"{path}: is not a regular file (a FIFO, device or socket); expected a {what}")
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+    except OSError as exc:
+        raise error(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            raise error(f"{path}: is not a regular file (a FIFO, device or socket); expected a {what}")
+        if st.st_size > MAX_INPUT_BYTES:
+            raise error(f"{path}: the {what} is {st.st_size} bytes; expected at most {MAX_INPUT_BYTES} "
+                        f"({MAX_INPUT_BYTES // 2**20} MiB)")
+        chunks, size = [], 0
+        while size <= MAX_INPUT_BYTES and (chunk := os.read(fd, 1 << 16)):
+            chunks.append(chunk)
+            size += len(chunk)
+        if size > MAX_INPUT_BYTES:
+            raise error(f"{path}: the {what} is larger than {MAX_INPUT_BYTES} bytes; expected at most "
+                        f"{MAX_INPUT_BYTES // 2**20} MiB")
+        return b"".join(chunks)
+    except OSError as exc:
+        raise error(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    finally:
+        os.close(fd)
+
+
 def read_toml(path: str | Path, what: str, error: type[IcaroError]) -> dict[str, Any]:
     """The tables of the TOML file ``path``; ``error`` names the file when it cannot be read or parsed.
 
     Args:
         what: what the file is, for the message ("parameter file", "case file").
     """
-    try:
-        data = Path(path).read_bytes()
-    except IsADirectoryError:
-        raise error(f"{path}: is a folder; expected a {what} (TOML)") from None
-    except OSError as exc:
-        raise error(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    data = read_input_bytes(path, what, error)
     return parse_toml(decode_text(data, str(path), what, error), str(path), error)
 
 
@@ -46,6 +88,8 @@ def parse_toml(text: str, source: str, error: type[IcaroError]) -> dict[str, Any
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise error(f"{source}: not valid TOML ({exc})") from None
+    except RecursionError:
+        raise error(f"{source}: not valid TOML for icaro (arrays or tables nested too deeply)") from None
 
 
 def make_ordinary(path: str | Path, mode: int) -> None:

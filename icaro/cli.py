@@ -63,6 +63,11 @@ def _int_at_least(low: int) -> Callable[[str], int]:
     return parse
 
 
+_MAX_NUMBER = 1e9
+"""The largest number an option takes (SI units; icaro._arrays.MAX_MAGNITUDE, not imported here so
+that ``icaro --help`` stays numpy-free)."""
+
+
 def _number(low: float, *, strict: bool) -> Callable[[str], float]:
     """A finite float > low (``strict``) or >= low."""
     def parse(text: str) -> float:
@@ -72,6 +77,8 @@ def _number(low: float, *, strict: bool) -> Callable[[str], float]:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
         if not math.isfinite(value) or (value <= low if strict else value < low):
             raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} {low:g}, got {text!r}")
+        if value > _MAX_NUMBER:  # every gain, rate and count derived from it then stays finite
+            raise argparse.ArgumentTypeError(f"expected a number of at most {_MAX_NUMBER:g}, got {text!r}")
         return value
 
     parse.__name__ = f"number {'>' if strict else '>='} {low:g}"

@@ -30,6 +30,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from ._arrays import real_array, real_number
 from ._files import parse_toml, read_toml
 from .errors import ParamsError
 
@@ -258,25 +259,17 @@ def _check_keys(raw: Mapping[str, Any], expected: Any, prefix: str, source: str)
 
 
 def _number(value: Any, key: str, source: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ParamsError(f"{source}: key '{key}': expected a number, got {value!r}")
-    if not math.isfinite(value):
-        raise ParamsError(f"{source}: key '{key}': expected a finite number, got {value!r}")
-    return float(value)
+    try:
+        return real_number(value)
+    except ValueError as exc:
+        raise ParamsError(f"{source}: key '{key}': {exc}") from None
 
 
 def _array(value: Any, shape: tuple[int, ...], key: str, source: str) -> np.ndarray:
-    want = "x".join(map(str, shape))
     try:
-        a = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParamsError(f"{source}: key '{key}': expected a {want} array of numbers, got {value!r}") from None
-    if a.shape != shape:
-        got = "x".join(map(str, a.shape)) or "a scalar"
-        raise ParamsError(f"{source}: key '{key}': expected shape {want}, got {got}")
-    if not np.all(np.isfinite(a)):
-        raise ParamsError(f"{source}: key '{key}': expected finite numbers, got {value!r}")
-    return a
+        return real_array(value, shape)
+    except ValueError as exc:
+        raise ParamsError(f"{source}: key '{key}': {exc}") from None
 
 
 def _check(p: Params) -> None:
@@ -301,6 +294,13 @@ def _check(p: Params) -> None:
         if b.com.shape != (3,) or not np.all(np.isfinite(b.com)):
             raise ParamsError(f"{p.source}: key '{key}.com': expected 3 finite numbers")
         _check_inertia(b.inertia, f"{key}.inertia", p.source)
+    g_norm = math.hypot(*(float(x) for x in p.gravity)) if p.gravity.shape == (3,) else math.nan
+    if not math.isfinite(g_norm):
+        raise ParamsError(f"{p.source}: key 'gravity.vector': expected 3 finite numbers whose norm is finite")
+    for name, b in p.bodies.items():
+        if b.mass == 0 and np.any(b.inertia != 0):
+            raise ParamsError(f"{p.source}: key 'bodies.{name}.inertia': a massless body has no inertia; "
+                              "expected zeros with mass = 0")
     # The sliders and the platform translate with q_a, so each adds its mass times the identity to
     # M(q_a) (eq. 47); with both massless M can be singular and the forward dynamics undefined.
     if not p.bodies["slider"].mass + p.bodies["platform"].mass > 0:

@@ -45,6 +45,7 @@ from typing import Callable
 
 import numpy as np
 
+from .._arrays import MAX_MAGNITUDE, real_number
 from ..errors import InputError
 from ..paper.dynamics import VARIANTS, inverse_dynamics, mass_matrix
 from ..params import Params
@@ -84,8 +85,12 @@ class Gains:
     def __post_init__(self) -> None:
         for name in ("omega_n", "zeta"):
             value = getattr(self, name)
-            if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise InputError(f"gains: '{name}' expected a positive finite number, got {value!r}")
+            try:
+                ok = real_number(value) > 0  # at most MAX_MAGNITUDE: k_p = omega_n^2 and M omega_n^2 stay finite
+            except ValueError:
+                ok = False
+            if not ok:
+                raise InputError(f"gains: '{name}' expected a positive number of at most {MAX_MAGNITUDE:g}, got {value!r}")
 
     @property
     def kp(self) -> float:

@@ -41,6 +41,7 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
+from .._arrays import MAX_MAGNITUDE
 from ..errors import IcaroError, InputError
 from ..params import Params
 from ..multibody.pinocchio import build_model, joint_state
@@ -49,6 +50,12 @@ from .interface import Controller, Reference
 
 LIMIT_SLACK = 1e-9
 """m / rad: rounding slack on the joint limits."""
+
+
+MIN_RESOLUTION_M = 1e-12
+"""m, the finest encoder resolution a :class:`Sensor` takes (0 aside, which means exact): float64
+positions of order 1 m resolve 2e-16 m, so a finer count is no quantisation, and q / r must stay a
+finite count (1e-320 made it infinite)."""
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,10 @@ class Sensor:
             value = getattr(self, name)
             if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InputError(f"sensor: '{name}' expected a non-negative finite number, got {value!r}")
+        r = self.position_resolution_m
+        if r != 0 and not MIN_RESOLUTION_M <= r <= MAX_MAGNITUDE:  # q / r must be a finite count
+            raise InputError(f"sensor: 'position_resolution_m' (--encoder-resolution) expected 0 or a resolution in "
+                             f"[{MIN_RESOLUTION_M:g}, {MAX_MAGNITUDE:g}] m, got {r!r}")
         if isinstance(self.seed, bool) or not isinstance(self.seed, int) or self.seed < 0:
             raise InputError(f"sensor: 'seed' expected a non-negative integer, got {self.seed!r}")
 

@@ -171,7 +171,7 @@ def _check_memory(durations: Sequence[float], config: StudyConfig, controllers: 
 
 def _model_set(case: Any, model_params: Params) -> Params:
     """The model set without the case's ``paper_model_neglects`` (as ``icaro validate`` applies them)."""
-    return model_params.without(*case.paper_model_neglects) if case.paper_model_neglects else model_params
+    return case.paper_model_params(model_params)
 
 
 def case_duration(case: Any, model_params: Params) -> float:
@@ -180,7 +180,7 @@ def case_duration(case: Any, model_params: Params) -> float:
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
     """
-    return float(case.trajectory(_model_set(case, model_params)).t[-1])
+    return float(case.trajectory(_model_set(case, model_params), samples=MIN_SAMPLES).t[-1])  # the same last instant
 
 
 def case_reference(case: Any, plant_params: Params, model_params: Params, config: StudyConfig, *,
@@ -199,7 +199,7 @@ def case_reference(case: Any, plant_params: Params, model_params: Params, config
     Raises:
         ReachError: the motion leaves the workspace or the legs' reach.
     """
-    plant_c = plant_params.without(*case.multibody_neglects) if case.multibody_neglects else plant_params
+    plant_c = case.multibody_params(plant_params)
     model_c = _model_set(case, model_params)
     if duration is None:
         duration = case_duration(case, model_params)

@@ -27,6 +27,7 @@ name. Schema (SI units; points are platform positions p relative to home,
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Mapping
@@ -34,10 +35,17 @@ from typing import Any, Mapping
 import numpy as np
 
 from . import trajectories
+from .._arrays import MAX_MAGNITUDE, real_number
 from .._files import read_toml
 from ..errors import CaseError, InputError, ReachError
+from ..errors import ParamsError
 from ..params import BODY_NAMES, Params
 from .trajectories import Trajectory
+
+MIN_POSITIVE = 1e-9
+"""The smallest positive number a case file may hold (SI units: a nanometre, a nanosecond): a
+subnormal diameter or lap count would make the motion's arithmetic underflow (numbers are at most
+:data:`icaro._arrays.MAX_MAGNITUDE`)."""
 
 # key -> (kind of value, required)
 _Spec = Mapping[str, tuple[str, bool]]
@@ -119,6 +127,25 @@ class Case:
     paper_model_neglects: tuple[str, ...] = ()
     multibody_neglects: tuple[str, ...] = ()
 
+    def paper_model_params(self, params: Params) -> Params:
+        """``params`` without the bodies of ``paper_model_neglects`` (CaseError naming the key when
+        the set that leaves is not one the models can use)."""
+        return self._without(params, self.paper_model_neglects, "models.paper_model_neglects")
+
+    def multibody_params(self, params: Params) -> Params:
+        """``params`` without the bodies of ``multibody_neglects`` (as :meth:`paper_model_params`)."""
+        return self._without(params, self.multibody_neglects, "models.multibody_neglects")
+
+    def _without(self, params: Params, names: tuple[str, ...], key: str) -> Params:
+        if not names:
+            return params
+        try:
+            return params.without(*names)
+        except ParamsError as exc:
+            reason = str(exc).split(": ", 1)[-1] if str(exc).startswith(params.source) else str(exc)
+            raise CaseError(f"{self.path}: key '{key}' = {list(names)}: without them {params.source} is not a "
+                            f"set the models can use ({reason})") from None
+
     @property
     def kind(self) -> str:
         return str(self.motion["kind"])
@@ -138,9 +165,13 @@ class Case:
                 case's name and file.
         """
         try:
-            return self._trajectory(params, samples=samples, max_samples=max_samples)
+            with np.errstate(over="raise", invalid="raise", divide="raise"):
+                return self._trajectory(params, samples=samples, max_samples=max_samples)
         except (ReachError, InputError) as exc:
             raise type(exc)(f"case {self.name!r} ({self.path}): {exc}") from None
+        except (ArithmeticError, FloatingPointError) as exc:  # overflow, division by zero, invalid in a derived quantity
+            raise InputError(f"case {self.name!r} ({self.path}): the motion cannot be computed in floating point "
+                             f"({exc}); use values of ordinary size") from None
 
     def _trajectory(self, params: Params, *, samples: int | None, max_samples: int | None) -> Trajectory:
         m = dict(self.motion)
@@ -175,10 +206,15 @@ class Case:
 
 def _check_value(value: Any, kind: str, key: str, where: str) -> Any:
     def bad(expected: str) -> CaseError:
-        return CaseError(f"{where}: key '{key}': expected {expected}, got {value!r}")
+        shown = repr(value) if len(repr(value)) <= 80 else repr(value)[:77] + "..."
+        return CaseError(f"{where}: key '{key}': expected {expected}, got {shown}")
 
-    def is_num(x: Any) -> bool:
-        return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+    def is_num(x: Any) -> bool:  # a real finite int or float of magnitude <= MAX_MAGNITUDE, not a bool
+        try:
+            real_number(x)
+            return True
+        except ValueError:
+            return False
 
     if kind == "str":
         if not isinstance(value, str) or not value.strip():
@@ -194,22 +230,23 @@ def _check_value(value: Any, kind: str, key: str, where: str) -> Any:
         return value
     if kind == "number":
         if not is_num(value):
-            raise bad("a finite number")
+            raise bad(f"a finite number of magnitude at most {MAX_MAGNITUDE:g}")
         return float(value)
     if kind == "positive":
-        if not is_num(value) or value <= 0:
-            raise bad("a positive number")
+        if not is_num(value) or not MIN_POSITIVE <= value:
+            raise bad(f"a positive number in [{MIN_POSITIVE:g}, {MAX_MAGNITUDE:g}]")
         return float(value)
     if kind in ("vec3", "positive3"):
-        expected = "a positive number or 3 positive numbers" if kind == "positive3" else "a number or 3 numbers"
+        expected = ("a positive number or 3 positive numbers" if kind == "positive3"
+                    else f"a number or 3 numbers of magnitude at most {MAX_MAGNITUDE:g}")
         if is_num(value):
             arr = [float(value)] * 3
         elif isinstance(value, list) and len(value) == 3 and all(is_num(x) for x in value):
             arr = [float(x) for x in value]
         else:
             raise bad(expected)
-        if kind == "positive3" and min(arr) <= 0:
-            raise bad(expected)
+        if kind == "positive3" and min(arr) < MIN_POSITIVE:
+            raise bad(expected + f" in [{MIN_POSITIVE:g}, {MAX_MAGNITUDE:g}]")
         return arr
     if kind == "bodies":
         if not isinstance(value, list) or not all(isinstance(x, str) and x in BODY_NAMES for x in value):
@@ -231,6 +268,18 @@ def _check_table(raw: Mapping[str, Any], spec: _Spec, prefix: str, where: str) -
     return out
 
 
+def _check_name(path: Path) -> None:
+    """A case's name (its file's stem) names its output files and its figures: it must be
+    printable UTF-8 text."""
+    name = path.stem
+    try:
+        name.encode("utf-8")
+    except UnicodeEncodeError:
+        raise CaseError(f"{os.fsencode(path)!r}: the case file's name is not valid UTF-8; rename it") from None
+    if not name or not name.isprintable():
+        raise CaseError(f"{path!r}: the case file's name must be printable text; rename it")
+
+
 def load_case(path: str | Path) -> Case:
     """Read and validate one case file.
 
@@ -239,6 +288,7 @@ def load_case(path: str | Path) -> Case:
     """
     path = Path(path)
     where = str(path)
+    _check_name(path)
     raw = read_toml(path, "case file", CaseError)
     top = _check_table(raw, _TOP_KEYS, "", where)
     motion_raw = top["motion"]
@@ -253,6 +303,10 @@ def load_case(path: str | Path) -> Case:
     if kind == "line" and not any(motion["direction"]):
         raise CaseError(f"{where}: key 'motion.direction': expected a non-zero vector")
     models = _check_table(top.get("models", {}), _MODELS_KEYS, "models.", where)
+    for key, names in models.items():  # the sliders and the platform carry M(q_a)'s identity part (eq. 47)
+        if {"slider", "platform"} <= set(names):
+            raise CaseError(f"{where}: key 'models.{key}': expected not both 'slider' and 'platform' (without "
+                            f"either the mass matrix can be singular), got {list(names)}")
     gated = top.get("gated", True)
     if not gated and "gated_note" not in top:
         raise CaseError(f"{where}: key 'gated_note': required when gated = false (say why the gate does not apply)")
@@ -286,7 +340,8 @@ def load_cases(names: list[str] | tuple[str, ...] | None = None, *,
     folder = Path(cases_dir) if cases_dir is not None else default_cases_dir()
     if not folder.is_dir():
         raise CaseError(f"{folder}: no such folder of validation cases (give one with --cases-dir)")
-    available = {p.stem: p for p in folder.glob("*.toml")}
+    # A folder named *.toml (an --out put there) is not a case file; a FIFO or device is, and is refused.
+    available = {p.stem: p for p in folder.glob("*.toml") if not p.is_dir()}
     if names:
         unknown = [n for n in names if n not in available]
         if unknown:

@@ -39,6 +39,33 @@ PROGRESS_BLOCK = 20_000
 """Samples per block of the multibody engine's loop; a longer case reports its progress per block."""
 
 
+FIGURE_KEYS = ("error", "contributions", "diagonal_mass", "sketch", "native")
+"""The figures a case may have in ``figures/<case>_<key>.png`` (:mod:`.report`)."""
+
+CASE_FILES = ("{case}.csv", "{case}_eq51.csv", "{case}_engines.csv",
+              *(f"figures/{{case}}_{key}.png" for key in FIGURE_KEYS))
+"""Every file a case writes, as a pattern of its name (the module docstring's layout)."""
+
+
+def check_output_names(cases: Sequence[Case]) -> None:
+    """Refuse, before any work, cases whose output files would collide (``harmonic`` and
+    ``harmonic_eq51`` would both write ``harmonic_eq51.csv``): every name is unique by construction.
+
+    Raises:
+        CaseError: naming both case files and the file they would share.
+    """
+    from ..errors import CaseError
+
+    owner: dict[str, Case] = {}
+    for case in cases:
+        for pattern in CASE_FILES:
+            name = pattern.format(case=case.name)
+            first = owner.setdefault(name, case)
+            if first.name != case.name:
+                raise CaseError(f"cases {first.name!r} ({first.path}) and {case.name!r} ({case.path}) would both "
+                                f"write {name}; rename one of the two case files")
+
+
 def sample_budget() -> int:
     """How many samples a run may hold in all on this machine (60 % of the memory available now)."""
     return int(0.6 * available_memory() / BYTES_PER_SAMPLE)
@@ -74,8 +101,8 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
 
     names = engines_mod.resolve_engines(engines)
 
-    pm = params.without(*case.paper_model_neglects)
-    pr = (multibody_params or params).without(*case.multibody_neglects)
+    pm = case.paper_model_params(params)
+    pr = case.multibody_params(multibody_params or params)
     t0 = time.perf_counter()
     traj = case.trajectory(params, samples=samples) if trajectory is None else trajectory
     t1 = time.perf_counter()
@@ -131,11 +158,13 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
 
     say = progress or (lambda _msg: None)
     start = time.perf_counter()
+    check_output_names(cases)
     # Every motion first: a refused one (out of reach, too coarse, or more samples than the memory
     # can hold, all cases together) fails the run before any model is evaluated.
     budget = sample_budget()
     motions = []
     for case in cases:
+        case.paper_model_params(params), case.multibody_params(multibody_params or params)  # CaseError now, not later
         motions.append(case.trajectory(params, samples=samples, max_samples=budget))
         budget -= motions[-1].t.size
     names = resolve_engines(engines)
@@ -158,9 +187,10 @@ def run_validation(cases: Sequence[Case], params: Params, multibody_params: Para
             say(f"[{k}/{len(cases)}] {case.name}: {r.trajectory.t.size} samples, max eq.48 error "
                 + "/".join(f"{100 * v:.3g}" for v in e["max"]) + f" %  {tag}{fwd}  "
                 f"(engines {r.timing['multibody'] + r.timing['engines']:.2f} s, forward {r.timing['forward']:.2f} s)")
-            results_frame(r).to_csv(tmp / f"{case.name}.csv", index=False, float_format="%.10g")
-            eq51_frame(r).to_csv(tmp / f"{case.name}_eq51.csv", index=False, float_format="%.10g")
-            engines_frame(r).to_csv(tmp / f"{case.name}_engines.csv", index=False, float_format="%.12g")
+            csv, eq51, engines_csv = (pattern.format(case=case.name) for pattern in CASE_FILES[:3])
+            results_frame(r).to_csv(tmp / csv, index=False, float_format="%.10g")
+            eq51_frame(r).to_csv(tmp / eq51, index=False, float_format="%.10g")
+            engines_frame(r).to_csv(tmp / engines_csv, index=False, float_format="%.12g")
         meta = {
             "params": params.source,
             "multibody_params": (multibody_params or params).source,

@@ -150,7 +150,13 @@ def scurve(length: float, *, v_max: float, a_max: float, j_max: float) -> Scurve
     tv = (length - v * (v / a + a / j)) / v  # cruise time
     durations = np.array([tj, max(ta, 0.0), tj, max(tv, 0.0), tj, max(ta, 0.0), tj])
     jerks = np.array([j, 0.0, -j, 0.0, -j, 0.0, j])
+    if not (np.all(np.isfinite(durations)) and math.isfinite(v) and math.isfinite(a)):
+        raise InputError(f"scurve: the move over {length:g} m with v_max = {v_max:g}, a_max = {a_max:g}, "
+                         f"j_max = {j_max:g} cannot be computed in floating point (overflow)")
     keep = durations > 1e-12
+    if not np.any(keep):
+        raise InputError(f"scurve: the move over {length:g} m with v_max = {v_max:g}, a_max = {a_max:g}, "
+                         f"j_max = {j_max:g} lasts {float(np.sum(durations)):.3g} s, too short to sample")
     return ScurveProfile(durations[keep], jerks[keep], float(length), v, a)
 
 
@@ -272,12 +278,16 @@ def _times(duration: float, dt: float | None, samples: int | None, max_samples: 
         what = f"samples = {n}:"
     else:
         dt = _positive(dt, "dt")
-        n_float = duration / dt
+        n_float = duration / dt  # may be inf (a tiny dt): then the count is "more than 1.8e308"
         if n_float + 1 < MIN_SAMPLES:
             raise InputError(f"dt = {dt:g} s gives {int(n_float) + 1} samples over {duration:.4g} s; expected at least "
                              f"{MIN_SAMPLES} (dt <= {duration / (MIN_SAMPLES - 1):.3g} s)")
-        n = max(int(math.ceil(n_float - 1e-9)), 1) + 1 if n_float < 1e15 else int(1e15)
-        what = f"dt = {dt:g} s gives {n:.3g} samples over {duration:.4g} s;"
+        count = f"{n_float + 1:.3g}" if math.isfinite(n_float) else "more than 1.8e308"
+        n = max(int(math.ceil(n_float - 1e-9)), 1) + 1 if n_float < 1e15 else None
+        what = f"dt = {dt:g} s gives {count} samples over {duration:.4g} s;"
+        if n is None:
+            raise InputError(f"{what} at most {max_samples if max_samples is not None else 1e15:.3g} fit in this "
+                             "machine's memory; use a larger dt or fewer samples")
     if max_samples is not None and n > max_samples:
         raise InputError(f"{what} at most {max_samples:.3g} fit in this machine's memory; "
                          "use a larger dt or fewer samples")
@@ -293,6 +303,8 @@ def sample_motion(params: Params, motion: _Motion, *, dt: float | None = None,
 
     if max_samples is None:  # at the very least, the trajectory's own ten columns must fit
         max_samples = int(0.5 * available_memory() / (10 * 8))
+    if not (math.isfinite(motion.duration) and motion.duration > 0):
+        raise InputError(f"the motion lasts {motion.duration!r} s; expected a positive finite duration")
     t = _times(motion.duration, dt, samples, max_samples)
     p, pd, pdd = motion(t)
     lo, hi = params.workspace_bounds

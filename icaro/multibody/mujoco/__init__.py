@@ -20,10 +20,17 @@ Public surface (the engine protocol)::
 
 from __future__ import annotations
 
-from ..interface import JointState, Simulation
-from .closure import geometric_guess, joint_state
-from .dynamics import forward_dynamics, inverse_dynamics, native_inverse_dynamics, simulate
-from .model import MujocoRobot, build_model, robot_from_text
+import os
+
+# The engine never renders: without this, ``import mujoco`` loads its GLFW backend, whose import
+# starts a child Python process (a library version check) that a Ctrl-C in the first second of a
+# run kills with a "Fatal Python error" on the terminal. A user's own MUJOCO_GL is kept.
+os.environ.setdefault("MUJOCO_GL", "disable")
+
+from ..interface import JointState, Simulation  # noqa: E402
+from .closure import geometric_guess, joint_state  # noqa: E402
+from .dynamics import forward_dynamics, inverse_dynamics, native_inverse_dynamics, simulate  # noqa: E402
+from .model import MujocoRobot, build_model, robot_from_text  # noqa: E402
 
 NAME = "mujoco"
 

@@ -155,10 +155,11 @@ def load_model(urdf_path: str | Path, yaml_path: str | Path | None = None, *,
     """
     urdf_path = Path(urdf_path)
     yaml_path = sidecar_path(urdf_path) if yaml_path is None else Path(yaml_path)
-    try:
-        urdf, side = urdf_path.read_text(encoding="utf-8"), yaml_path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ParamsError(f"cannot read the robot files ({exc})") from None
+    from ..._files import decode_text, read_input_bytes
+
+    urdf = decode_text(read_input_bytes(urdf_path, "URDF", ParamsError), str(urdf_path), "URDF", ParamsError)
+    side = decode_text(read_input_bytes(yaml_path, "closure sidecar", ParamsError), str(yaml_path),
+                       "closure sidecar", ParamsError)
     return model_from_text(urdf, side, gravity, source=str(urdf_path))
 
 
