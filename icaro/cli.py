@@ -358,9 +358,10 @@ def cmd_identify(args: argparse.Namespace) -> int:
 
     plant = load_params(args.plant_params) if args.plant_params is not None else plant_params(model_params)
     start = time.perf_counter()
-    summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed,
-                                progress=lambda s: _progress(f"[identify] {s}"))
+    # The lock is held for the whole study: a second run into the same --out is refused at once.
     with output_directory(args.out, command="identify") as tmp:
+        summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed,
+                                    progress=lambda s: _progress(f"[identify] {s}"))
         write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
     print(format_table(summary))
     print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")

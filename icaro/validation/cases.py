@@ -151,12 +151,13 @@ class Case:
         return str(self.motion["kind"])
 
     def trajectory(self, params: Params, *, samples: int | None = None,
-                   max_samples: int | None = None) -> Trajectory:
+                   max_samples: int | None = None, first: int | None = None) -> Trajectory:
         """The case's motion for ``params`` (home = ``params.workspace_center``), sampled at the
         case's ``dt`` or, when given, at ``samples`` instants over the same duration.
 
         Args:
             max_samples: refuse a sampling finer than this (the memory a run can hold).
+            first: keep only the first instants of the sampling (a window; it alone is computed).
 
         Raises:
             ReachError: the motion leaves the workspace cube or the legs' reach; InputError: the
@@ -166,18 +167,20 @@ class Case:
         """
         try:
             with np.errstate(over="raise", invalid="raise", divide="raise"):
-                return self._trajectory(params, samples=samples, max_samples=max_samples)
+                return self._trajectory(params, samples=samples, max_samples=max_samples, first=first)
         except (ReachError, InputError) as exc:
             raise type(exc)(f"case {self.name!r} ({self.path}): {exc}") from None
         except (ArithmeticError, FloatingPointError) as exc:  # overflow, division by zero, invalid in a derived quantity
             raise InputError(f"case {self.name!r} ({self.path}): the motion cannot be computed in floating point "
                              f"({exc}); use values of ordinary size") from None
 
-    def _trajectory(self, params: Params, *, samples: int | None, max_samples: int | None) -> Trajectory:
+    def _trajectory(self, params: Params, *, samples: int | None, max_samples: int | None,
+                    first: int | None = None) -> Trajectory:
         m = dict(self.motion)
         home = np.asarray(params.workspace_center, dtype=float)
         timing: dict[str, Any] = {"samples": samples} if samples is not None else {"dt": m["dt"]}
         timing["max_samples"] = max_samples
+        timing["first"] = first
         kind = m["kind"]
         if kind == "harmonic":
             return trajectories.harmonic(

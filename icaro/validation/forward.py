@@ -77,7 +77,7 @@ GATED_ENGINES = (REFERENCE_ENGINE,)
 @dataclass
 class Grid:
     """The prescribed motion on the RK4 stage grid: ``motion`` sampled at spacing ``step / 2``
-    over the whole case, of which the first ``2 * steps + 1`` samples cover the window."""
+    over the whole case, of which only the first ``2 * steps + 1`` samples (the window) are kept."""
 
     motion: Trajectory
     step: float
@@ -97,16 +97,19 @@ class Grid:
 
 
 def stage_grid(case: Case, params: Params, *, step: float = STEP_S, window: float = WINDOW_S) -> Grid:
-    """The case's motion resampled on a grid of spacing ≈ step / 2 that ends at its last instant.
+    """The case's motion resampled on a grid of spacing ≈ step / 2 that ends at its last instant,
+    of which the window alone is computed (about 2 window / step + 1 samples, whatever the case's length).
 
     The step is adjusted (by less than one part in 2 × duration / step) so that the grid covers the
     case exactly; the window is rounded to a whole number of steps.
     """
     duration = float(case.trajectory(params, samples=MIN_SAMPLES).t[-1])
     intervals = max(MIN_SAMPLES, 2 * int(round(duration / step)))
-    motion = case.trajectory(params, samples=intervals + 1)
     h = 2.0 * duration / intervals
     steps = max(1, min(intervals // 2, int(round(min(window, duration) / h))))
+    # Only the window's 2 steps + 1 instants of the grid are computed: a case of hours costs the
+    # window alone (its samples are those of the whole grid, np.linspace's values).
+    motion = case.trajectory(params, samples=intervals + 1, first=2 * steps + 1)
     return Grid(motion, h, steps)
 
 

@@ -15,6 +15,9 @@ SI units)::
     constant_speed_circle(params, *, radius, speed, laps=1, center=None, start_angle=0,
                           dt=None, samples=None)
 
+Every generator also takes ``max_samples`` (refuse a finer sampling) and ``first`` (keep only the
+first instants of the sampling: a window of a long motion, computed alone).
+
 ``center``, ``start`` and ``end`` are platform positions p in {0}; None means home
 (``params.workspace_center``). "Horizontal" is the plane perpendicular to gravity.
 
@@ -137,7 +140,15 @@ def scurve(length: float, *, v_max: float, a_max: float, j_max: float) -> Scurve
     for name, value in (("length", length), ("v_max", v_max), ("a_max", a_max), ("j_max", j_max)):
         if not (math.isfinite(value) and value > 0):
             raise InputError(f"scurve: {name} must be a positive finite number, got {value}")
-    v, a, j = float(v_max), float(a_max), float(j_max)
+    try:
+        return _scurve(float(length), float(v_max), float(a_max), float(j_max))
+    except ArithmeticError:  # a square or a quotient of the bounds overflows or divides by zero
+        raise InputError(f"scurve: the move over {length:g} m with v_max = {v_max:g}, a_max = {a_max:g}, "
+                         f"j_max = {j_max:g} cannot be computed in floating point (overflow)") from None
+
+
+def _scurve(length: float, v_max: float, a_max: float, j_max: float) -> ScurveProfile:
+    v, a, j = v_max, a_max, j_max
     if v * j < a * a:  # v_max is reached before a_max: triangular acceleration
         a = math.sqrt(v * j)
     if v * (v / a + a / j) > length:  # no cruise: lower the peak speed
@@ -268,7 +279,10 @@ MIN_SAMPLES = 100
 sampling misses (and a gate on two samples would say nothing)."""
 
 
-def _times(duration: float, dt: float | None, samples: int | None, max_samples: int | None = None) -> np.ndarray:
+def _times(duration: float, dt: float | None, samples: int | None, max_samples: int | None = None,
+           first: int | None = None) -> np.ndarray:
+    """The sampling instants over [0, duration]: n of them, or only the first ``first`` of those
+    n (the same values, never the others: a window of a long motion costs the window only)."""
     if (dt is None) == (samples is None):
         raise InputError("give exactly one of dt (s) or samples (count) to sample a motion")
     if samples is not None:
@@ -288,15 +302,18 @@ def _times(duration: float, dt: float | None, samples: int | None, max_samples: 
         if n is None:
             raise InputError(f"{what} at most {max_samples if max_samples is not None else 1e15:.3g} fit in this "
                              "machine's memory; use a larger dt or fewer samples")
-    if max_samples is not None and n > max_samples:
+    kept = n if first is None else max(1, min(int(first), n))
+    if max_samples is not None and kept > max_samples:
         raise InputError(f"{what} at most {max_samples:.3g} fit in this machine's memory; "
                          "use a larger dt or fewer samples")
+    if kept < n:  # np.linspace's own values: k * (duration / (n - 1))
+        return np.arange(kept) * (duration / (n - 1))
     return np.linspace(0.0, duration, n)
 
 
 def sample_motion(params: Params, motion: _Motion, *, dt: float | None = None,
                   samples: int | None = None,
-                  max_samples: int | None = None) -> Trajectory:
+                  max_samples: int | None = None, first: int | None = None) -> Trajectory:
     """Sample a platform motion, map it to the actuated joints, and refuse it when it leaves the
     workspace cube or the legs' reach (:class:`ReachError` naming the sample)."""
     from ..paper import kinematics  # the paper's kinematics, docs/model.md section 2
@@ -305,7 +322,7 @@ def sample_motion(params: Params, motion: _Motion, *, dt: float | None = None,
         max_samples = int(0.5 * available_memory() / (10 * 8))
     if not (math.isfinite(motion.duration) and motion.duration > 0):
         raise InputError(f"the motion lasts {motion.duration!r} s; expected a positive finite duration")
-    t = _times(motion.duration, dt, samples, max_samples)
+    t = _times(motion.duration, dt, samples, max_samples, first)
     p, pd, pdd = motion(t)
     lo, hi = params.workspace_bounds
     out = (p < lo - _BOUNDS_TOL) | (p > hi + _BOUNDS_TOL)
@@ -331,7 +348,7 @@ def harmonic(params: Params, amplitude: float | Sequence[float], *,
              peak_speed: float | Sequence[float] | None = None,
              phase: float | Sequence[float] = 0.0, center: Sequence[float] | None = None,
              duration: float, dt: float | None = None, samples: int | None = None,
-                  max_samples: int | None = None) -> Trajectory:
+                  max_samples: int | None = None, first: int | None = None) -> Trajectory:
     r"""Each slider harmonic at its own frequency (the paper's first simulation, Figs 8, 9):
 
     .. math:: p_i(t) = c_i + A_i \sin(\omega_i t + \varphi_i), \qquad \omega_i = 2\pi f_i
@@ -357,25 +374,26 @@ def harmonic(params: Params, amplitude: float | Sequence[float], *,
         arg = omega * t[:, None] + phi
         return c + A * np.sin(arg), A * omega * np.cos(arg), -A * omega**2 * np.sin(arg)
 
-    return sample_motion(params, _Motion(_positive(duration, "duration"), fn), dt=dt, samples=samples, max_samples=max_samples)
+    return sample_motion(params, _Motion(_positive(duration, "duration"), fn), dt=dt, samples=samples,
+                         max_samples=max_samples, first=first)
 
 
 def line(params: Params, end: Sequence[float], *, start: Sequence[float] | None = None,
          v_max: float, a_max: float, j_max: float, dt: float | None = None,
          samples: int | None = None,
-                  max_samples: int | None = None) -> Trajectory:
+                  max_samples: int | None = None, first: int | None = None) -> Trajectory:
     """A rest-to-rest straight line from ``start`` (default home) to ``end`` (m, {0}) with the
     trapezoidal-jerk profile of :func:`scurve`: |pd| <= v_max, |pdd| <= a_max, acceleration
     continuous (the paper's line, Fig 10)."""
     p0, p1 = _point(params, start, "start"), _point(params, end, "end")
     m = _line_motion(p0, p1, _positive(v_max, "v_max"), _positive(a_max, "a_max"), _positive(j_max, "j_max"))
-    return sample_motion(params, m, dt=dt, samples=samples, max_samples=max_samples)
+    return sample_motion(params, m, dt=dt, samples=samples, max_samples=max_samples, first=first)
 
 
 def circle(params: Params, *, radius: float, v_max: float, a_max: float, j_max: float | None = None,
            laps: float = 1.0, center: Sequence[float] | None = None, start_angle: float = 0.0,
            approach: bool = True, dt: float | None = None, samples: int | None = None,
-                  max_samples: int | None = None) -> Trajectory:
+                  max_samples: int | None = None, first: int | None = None) -> Trajectory:
     """Home to a point of a horizontal circle, then rest-to-rest along ``laps`` turns of it (the
     paper's circle, Fig 11).
 
@@ -394,16 +412,16 @@ def circle(params: Params, *, radius: float, v_max: float, a_max: float, j_max: 
     pieces = [arc]
     if approach:
         home = np.array(params.workspace_center, dtype=float)
-        first = c + r * (np.cos(start_angle) * u + np.sin(start_angle) * w)
-        if np.linalg.norm(first - home) > 1e-12:
-            pieces.insert(0, _line_motion(home, first, v, a, j))
-    return sample_motion(params, _sequence(pieces), dt=dt, samples=samples, max_samples=max_samples)
+        on_circle = c + r * (np.cos(start_angle) * u + np.sin(start_angle) * w)
+        if np.linalg.norm(on_circle - home) > 1e-12:
+            pieces.insert(0, _line_motion(home, on_circle, v, a, j))
+    return sample_motion(params, _sequence(pieces), dt=dt, samples=samples, max_samples=max_samples, first=first)
 
 
 def constant_speed_circle(params: Params, *, radius: float, speed: float, laps: float = 1.0,
                           center: Sequence[float] | None = None, start_angle: float = 0.0,
                           dt: float | None = None, samples: int | None = None,
-                  max_samples: int | None = None) -> Trajectory:
+                  max_samples: int | None = None, first: int | None = None) -> Trajectory:
     """A horizontal circle run at constant ``speed`` (m/s) from the first sample, no ramps (the
     paper's fast circle, Figs 12, 13): s(t) = speed t, normal acceleration speed^2 / radius."""
     r, v = _positive(radius, "radius"), _positive(speed, "speed")
@@ -415,4 +433,4 @@ def constant_speed_circle(params: Params, *, radius: float, speed: float, laps: 
         return v * t, np.full_like(t, v), np.zeros_like(t)
 
     return sample_motion(params, _arc_motion(c, r, u, w, float(start_angle), law, duration),
-                         dt=dt, samples=samples, max_samples=max_samples)
+                         dt=dt, samples=samples, max_samples=max_samples, first=first)
