@@ -41,5 +41,11 @@ control: $(STAMP)
 identify: $(STAMP)
 	$(BIN)/icaro identify --out reports/identify
 
+## make fuzz: the property-based fuzz suite's long profile (ICARO_FUZZ_EXAMPLES, default 10000, examples per
+## target: parameter files, case files, URDFs + sidecars, command lines); the counts close the output.
+.PHONY: fuzz
+fuzz: $(STAMP)
+	ICARO_FUZZ=long $(BIN)/python -m pytest -q -s -p no:cacheprovider tests/test_fuzz.py
+
 clean:
 	rm -rf $(VENV) reports/latest reports/gate reports/bench.json reports/control reports/identify

@@ -90,6 +90,8 @@ def parse_toml(text: str, source: str, error: type[IcaroError]) -> dict[str, Any
         raise error(f"{source}: not valid TOML ({exc})") from None
     except RecursionError:
         raise error(f"{source}: not valid TOML for icaro (arrays or tables nested too deeply)") from None
+    except ValueError as exc:  # an integer of more than 4300 digits (int's own limit)
+        raise error(f"{source}: not valid TOML for icaro ({str(exc).split(';')[0]})") from None
 
 
 def make_ordinary(path: str | Path, mode: int) -> None:
