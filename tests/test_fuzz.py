@@ -192,9 +192,12 @@ def mutated_toml(draw, base_text: str) -> bytes:
             # the same number (or a neighbour) at another scale: plausible files with extreme values
             factor = draw(st.sampled_from([10.0 ** k for k in (-320, -300, -30, -12, -9, -6, -3, -1, 1, 3, 6, 9, 12,
                                                                30, 300)] + [-1.0, 0.0, 2.0, 0.5]))
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                parent[path[-1]] = float(old) * factor if old else draw(FLOATS)
+            try:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    parent[path[-1]] = float(old) * factor if old else draw(FLOATS)
+            except OverflowError:  # an integer of hundreds of digits put there by an earlier mutation
+                parent[path[-1]] = draw(FLOATS)
         elif op in ("scale", "replace"):
             parent[path[-1]] = draw(VALUES)
         elif op == "deep":

@@ -290,3 +290,25 @@ def test_the_forward_stage_of_a_long_case_computes_its_window_only(tmp_path):
     n = g.motion.t.size
     for a, b in zip(g.motion, full):
         np.testing.assert_array_equal(a, b[:n])
+
+
+# --- found by the fuzz suite ----------------------------------------------------------------------------
+
+
+def test_an_integer_beyond_4300_digits_is_a_params_error(tmp_path):
+    path = tmp_path / "robot.toml"
+    path.write_text(_sub(REFERENCE, r"^max_force = .*$", "max_force = " + "9" * 5000))
+    with pytest.raises(icaro.ParamsError, match="not valid TOML for icaro"):
+        icaro.load_params(path)
+
+
+def test_a_yaml_alias_bomb_in_a_sidecar_is_refused_at_once():
+    from icaro.multibody.sidecar import read_sidecar
+
+    bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+        f"{chr(98 + k)}: &{chr(98 + k)} [" + ", ".join([f"*{chr(97 + k)}"] * 9) + "]\n" for k in range(8))
+    # The message shows the pair's size, never its repr (9^9 items: minutes and gigabytes).
+    with pytest.raises(icaro.errors.DescriptionError, match="a list of 2 items"):
+        read_sidecar(bomb + "closed_loop: [[*i, *i]]\ntype: [*i]\nname_mot: *i\n")
+    with pytest.raises(icaro.errors.DescriptionError, match="4300 digits"):
+        read_sidecar("closed_loop: [[a, b]]\ntype: [6d]\nname_mot: [" + "9" * 5000 + "]\n")
