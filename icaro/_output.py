@@ -403,6 +403,13 @@ def recover(target: Path, *, say: Callable[[str], None] = notice) -> None:
     alone (by content); temporary folders signed by icaro are removed, and so are empty ones of
     those names (which hold nothing). Anything else is left where it is, and said so."""
     shown = os.fspath(target)
+    try:
+        _recover(target, shown, say)
+    except OSError as exc:  # a read-only parent, say: the leftovers stay, and the run goes on
+        say(f"{shown}: could not recover what a killed run left beside it ({_describe(exc)})")
+
+
+def _recover(target: Path, shown: str, say: Callable[[str], None]) -> None:
     for old in _leftovers(target, "old"):
         if old.is_symlink() or not old.is_dir():
             continue
