@@ -312,3 +312,14 @@ def test_a_yaml_alias_bomb_in_a_sidecar_is_refused_at_once():
         read_sidecar(bomb + "closed_loop: [[*i, *i]]\ntype: [*i]\nname_mot: *i\n")
     with pytest.raises(icaro.errors.DescriptionError, match="4300 digits"):
         read_sidecar("closed_loop: [[a, b]]\ntype: [6d]\nname_mot: [" + "9" * 5000 + "]\n")
+
+
+def test_a_urdf_mass_without_a_value_is_a_description_error(tmp_path):
+    from icaro.multibody.description import load_description
+    from icaro.multibody.urdf import urdf_text
+
+    text = urdf_text(icaro.load_params()).replace('<mass value="2.62"/>', "<mass/>", 1)
+    assert "<mass/>" in text
+    (tmp_path / "r.urdf").write_text(text)
+    with pytest.raises(icaro.errors.DescriptionError, match="<mass>: expected 1 number, got none"):
+        load_description(tmp_path / "r.urdf")

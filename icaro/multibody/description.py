@@ -161,6 +161,8 @@ def _read_text(path: Path, what: str) -> str:
 
 def _floats(text: str | None, n: int, default: tuple[float, ...], where: str) -> tuple[float, ...]:
     if text is None:
+        if len(default) != n:  # a required attribute (<mass value>, a limit's bound): missing
+            raise DescriptionError(f"{where}: expected {n} number{'s' if n > 1 else ''}, got none")
         return default
     try:
         vals = tuple(float(x) for x in text.split())
