@@ -41,8 +41,8 @@ control: $(STAMP)
 identify: $(STAMP)
 	$(BIN)/icaro identify --out reports/identify
 
-## make fuzz: the property-based fuzz suite's long profile (ICARO_FUZZ_EXAMPLES, default 10000, examples per
-## target: parameter files, case files, URDFs + sidecars, command lines); the counts close the output.
+## make fuzz: the property-based fuzz suite's long profile (ICARO_FUZZ_EXAMPLES, default 10000, examples in all,
+## a quarter each for parameter files, case files, URDFs + sidecars, command lines); the counts close the output.
 .PHONY: fuzz
 fuzz: $(STAMP)
 	ICARO_FUZZ=long $(BIN)/python -m pytest -q -s -p no:cacheprovider tests/test_fuzz.py

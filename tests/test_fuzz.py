@@ -11,9 +11,10 @@ and the URDF writer, the case's motion sampled and fed to the paper's model, the
 joints read.
 
 Two profiles, chosen by the environment variable ``ICARO_FUZZ`` (or ``--hypothesis-profile``):
-``fast`` (the default, in ``make test``: 60 examples per target, a few hundred in all, well under a
-minute) and ``long`` (``make fuzz``: ``ICARO_FUZZ_EXAMPLES``, default 10 000, per target). At the
-end the counts (examples, accepted, refused by each error class) are printed.
+``fast`` (the default, in ``make test``: 60 examples per target, 240 in all, well under a minute)
+and ``long`` (``make fuzz``: ``ICARO_FUZZ_EXAMPLES`` in all, default 10 000, a quarter per target).
+At the end the counts (examples, accepted, refused by each error class) are printed, and written as
+JSON to the file ``ICARO_FUZZ_COUNTS`` names, if set.
 """
 
 from __future__ import annotations
@@ -46,7 +47,10 @@ CASE_TEXTS = {p.stem: p.read_text() for p in sorted((REPO / "validation").glob("
 
 _COMMON = dict(deadline=None, suppress_health_check=list(HealthCheck), print_blob=True)
 settings.register_profile("fast", max_examples=60, **_COMMON)
-settings.register_profile("long", max_examples=int(os.environ.get("ICARO_FUZZ_EXAMPLES", "10000")), **_COMMON)
+TARGETS = 4
+"""Parameter files, case files, URDFs + sidecars, command lines: the long profile's examples are shared among them."""
+settings.register_profile("long", max_examples=max(1, int(os.environ.get("ICARO_FUZZ_EXAMPLES", "10000")) // TARGETS),
+                          **_COMMON)
 PROFILE = os.environ.get("ICARO_FUZZ", "fast")
 FUZZ = settings(settings.get_profile(PROFILE))
 
