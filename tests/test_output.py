@@ -46,9 +46,12 @@ try:
         (tmp / "figures").mkdir()
         for name, text in {"a.txt": "new a\n", "figures/b.txt": "new b\n", "c.txt": "new c\n"}.items():
             (tmp / name).write_text(text)
-except (cli.Terminated, KeyboardInterrupt):
+except cli.Terminated:  # as icaro.cli.main ends
     print(cli._kept(), file=sys.stderr)
     sys.exit(143)
+except KeyboardInterrupt:
+    print(cli._kept(), file=sys.stderr)
+    sys.exit(130)
 """
 
 
@@ -92,7 +95,8 @@ def kill_at(step: str, sig: str, mode: str = "exchange") -> dict[str, object]:
 
 
 def _table(rows: list[dict[str, object]]) -> str:
-    head = f"{'signal':8} {'mode':8} {'after step':18} {'exit':>5}  {'--out after the kill':22} {'leftovers':9}  next run"
+    head = (f"{'signal':8} {'mode':8} {'after step':18} {'exit':>5}  {'--out after the kill':22} {'leftovers':9}  "
+            "next run (leftovers: temporaries and the lock file beside --out)")
     out = [head, "-" * len(head)]
     for r in rows:
         out.append(f"{r['signal']:8} {r['mode']:8} {r['step']:18} {r['code']:>5}  {r['right_after']:22} "
@@ -116,7 +120,7 @@ def test_every_signal_at_every_step_of_the_swap_leaves_complete_outputs():
         # Before the old folder is made the previous outputs stand; once the new ones are in place they stay.
         if r["signal"] != "SIGKILL":  # held during the swap: the run ends with --out complete, nothing left
             assert r["right_after"] in ("previous", "new") and r["leftovers"] == [], where
-            assert r["code"] == 143, where
+            assert r["code"] == (130 if r["signal"] == "SIGINT" else 143), where
             said_new = "new outputs were already in place" in r["stderr"]
             assert said_new == (r["right_after"] == "new"), where
         elif r["mode"] == "exchange":  # the swap is one atomic step: --out is complete at every instant
