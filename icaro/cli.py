@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import signal
 import sys
 import time
@@ -96,9 +97,21 @@ def _step_check(text: str) -> str | list[str]:
     return text if text in ("all", "none") else _names(text)
 
 
+_NAME_MAX, _PATH_MAX = 255, 4096
+"""Bytes in one file name and in a whole path (Linux's limits): a longer path is refused here, not
+by the first ``stat`` that meets it."""
+
+
 def _path(text: str) -> Path:
     if text.strip() == "":
         raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    if "\0" in text:
+        raise argparse.ArgumentTypeError("expected a path, got a string with a NUL character")
+    raw = os.fsencode(text)
+    longest = max(len(part) for part in raw.split(b"/"))
+    if longest > _NAME_MAX or len(raw) >= _PATH_MAX:
+        raise argparse.ArgumentTypeError(f"expected a path of names of at most {_NAME_MAX} bytes, "
+                                         f"{_PATH_MAX - 1} in all; got {len(raw)} bytes, a name of {longest}")
     return Path(text)
 
 
@@ -470,6 +483,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 143
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # the file system refused a path of the user's: bad input, one line
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"icaro: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     finally:
         signal.signal(signal.SIGTERM, previous)
         signal.signal(signal.SIGHUP, previous_hup)

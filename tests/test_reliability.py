@@ -323,3 +323,10 @@ def test_a_urdf_mass_without_a_value_is_a_description_error(tmp_path):
     (tmp_path / "r.urdf").write_text(text)
     with pytest.raises(icaro.errors.DescriptionError, match="<mass>: expected 1 number, got none"):
         load_description(tmp_path / "r.urdf")
+
+
+@pytest.mark.parametrize("path", ["9" * 400, "a/" + "b" * 256, "x\0y"])
+def test_a_path_too_long_or_with_a_nul_is_a_usage_error(capsys, path):
+    """Found by the fuzz suite: `icaro cases --cases-dir 999...` (400 digits) was an OSError traceback."""
+    code, _, err = _run(["cases", "--cases-dir", path], capsys)
+    _one_line(code, err, "--cases-dir", "expected a path")
