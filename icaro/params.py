@@ -297,15 +297,15 @@ def _check(p: Params) -> None:
     g_norm = math.hypot(*(float(x) for x in p.gravity)) if p.gravity.shape == (3,) else math.nan
     if not math.isfinite(g_norm):
         raise ParamsError(f"{p.source}: key 'gravity.vector': expected 3 finite numbers whose norm is finite")
-    for name, b in p.bodies.items():
-        if b.mass == 0 and np.any(b.inertia != 0):
-            raise ParamsError(f"{p.source}: key 'bodies.{name}.inertia': a massless body has no inertia; "
-                              "expected zeros with mass = 0")
     # The sliders and the platform translate with q_a, so each adds its mass times the identity to
     # M(q_a) (eq. 47); with both massless M can be singular and the forward dynamics undefined.
     if not p.bodies["slider"].mass + p.bodies["platform"].mass > 0:
         raise ParamsError(f"{p.source}: keys 'bodies.slider.mass', 'bodies.platform.mass': expected at least "
                           "one of them > 0 (else the mass matrix can be singular)")
+    for name, b in p.bodies.items():
+        if b.mass == 0 and np.any(b.inertia != 0):
+            raise ParamsError(f"{p.source}: key 'bodies.{name}.inertia': a massless body has no inertia; "
+                              "expected zeros with mass = 0")
 
 
 def _check_inertia(inertia: np.ndarray, key: str, source: str) -> None:

@@ -335,7 +335,7 @@ def test_bad_robot_files_are_a_clear_error(params):
     u, y, g = urdf_text(params), yaml_text(params), params.gravity
     with pytest.raises(ParamsError, match="no <robot> element"):
         mj.robot_from_text("<foo/>", y, g)
-    with pytest.raises(ParamsError, match="expected the keys closed_loop, type and name_mot"):
+    with pytest.raises(ParamsError, match="key 'type' is missing; expected closed_loop, type and name_mot"):
         mj.robot_from_text(u, "closed_loop: []\n", g)
     with pytest.raises(ParamsError, match="closure frame 'platform_D9'"):
         mj.robot_from_text(u, y.replace("platform_D3", "platform_D9"), g)
