@@ -71,5 +71,11 @@ browser:
 	  || echo "make: apt-get could not install chromium; the browser tests will be skipped"; \
 	else echo "make: no chromium (apt-get install chromium poppler-utils as root); the browser tests will be skipped"; fi
 
+## make fuzz: the property-based fuzz suite's long profile (ICARO_FUZZ_EXAMPLES, default 10000, examples in all,
+## a quarter each for parameter files, case files, URDFs + sidecars, command lines); the counts close the output.
+.PHONY: fuzz
+fuzz: $(STAMP)
+	ICARO_FUZZ=long $(BIN)/python -m pytest -q -s -p no:cacheprovider tests/test_fuzz.py
+
 clean:
 	rm -rf $(VENV) reports/latest reports/gate reports/bench.json reports/control reports/identify

@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import math
+import os
 import signal
 import sys
 import time
@@ -66,6 +67,11 @@ def _int_at_least(low: int) -> Callable[[str], int]:
     return parse
 
 
+_MAX_NUMBER = 1e9
+"""The largest number an option takes (SI units; icaro._arrays.MAX_MAGNITUDE, not imported here so
+that ``icaro --help`` stays numpy-free)."""
+
+
 def _number(low: float, *, strict: bool) -> Callable[[str], float]:
     """A finite float > low (``strict``) or >= low."""
     def parse(text: str) -> float:
@@ -75,6 +81,8 @@ def _number(low: float, *, strict: bool) -> Callable[[str], float]:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
         if not math.isfinite(value) or (value <= low if strict else value < low):
             raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} {low:g}, got {text!r}")
+        if value > _MAX_NUMBER:  # every gain, rate and count derived from it then stays finite
+            raise argparse.ArgumentTypeError(f"expected a number of at most {_MAX_NUMBER:g}, got {text!r}")
         return value
 
     parse.__name__ = f"number {'>' if strict else '>='} {low:g}"
@@ -92,9 +100,21 @@ def _step_check(text: str) -> str | list[str]:
     return text if text in ("all", "none") else _names(text)
 
 
+_NAME_MAX, _PATH_MAX = 255, 4096
+"""Bytes in one file name and in a whole path (Linux's limits): a longer path is refused here, not
+by the first ``stat`` that meets it."""
+
+
 def _path(text: str) -> Path:
     if text.strip() == "":
         raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    if "\0" in text:
+        raise argparse.ArgumentTypeError("expected a path, got a string with a NUL character")
+    raw = os.fsencode(text)
+    longest = max(len(part) for part in raw.split(b"/"))
+    if longest > _NAME_MAX or len(raw) >= _PATH_MAX:
+        raise argparse.ArgumentTypeError(f"expected a path of names of at most {_NAME_MAX} bytes, "
+                                         f"{_PATH_MAX - 1} in all; got {len(raw)} bytes, a name of {longest}")
     return Path(text)
 
 
@@ -515,9 +535,10 @@ def cmd_identify(args: argparse.Namespace) -> int:
 
     plant = load_params(args.plant_params) if args.plant_params is not None else plant_params(model_params)
     start = time.perf_counter()
-    summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed, trials=args.trials,
-                                jobs=args.jobs, progress=lambda s: _progress(f"[identify] {s}"))
+    # The lock is held for the whole study: a second run into the same --out is refused at once.
     with output_directory(args.out, command="identify") as tmp:
+        summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed, trials=args.trials,
+                                    jobs=args.jobs, progress=lambda s: _progress(f"[identify] {s}"))
         write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
     from ._terminal import fit_terminal
 
@@ -535,9 +556,9 @@ def _identify_robot(args: argparse.Namespace) -> int:
         if value is not None:
             raise IcaroError(f"{flag}: applies to I.Ca.Ro. only, not with --robot")
     start = time.perf_counter()
-    summary = run_mechanism_study(args.robot, args.closures, seed=args.seed, periods=args.periods, trials=args.trials,
-                                  progress=lambda s: _progress(f"[identify] {s}"))
-    with output_directory(args.out, command="identify") as tmp:
+    with output_directory(args.out, command="identify") as tmp:  # the lock held for the whole study
+        summary = run_mechanism_study(args.robot, args.closures, seed=args.seed, periods=args.periods,
+                                      trials=args.trials, progress=lambda s: _progress(f"[identify] {s}"))
         write_robot_study(tmp, summary)
     print(format_robot_table(summary))
     print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
@@ -635,9 +656,19 @@ def _on_sigterm(signum: int, frame: object) -> None:
     raise Terminated()
 
 
+def _kept() -> str:
+    """What an interrupted run left at its output: the signal lands before or after the swap
+    (:mod:`icaro._output` holds it back during the swap), never inside it."""
+    output = sys.modules.get("icaro._output")
+    if output is not None and getattr(output, "swapped", False):
+        return "the new outputs were already in place"
+    return "previous outputs are kept"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    previous_hup = signal.signal(signal.SIGHUP, _on_sigterm)  # a closed terminal: as SIGTERM
     try:
         try:
             parser = build_parser()
@@ -659,15 +690,20 @@ def main(argv: Sequence[str] | None = None) -> int:
               f"pip install 'icaro[{extra}]'", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("icaro: interrupted; previous outputs are kept", file=sys.stderr)
+        print(f"icaro: interrupted; {_kept()}", file=sys.stderr)
         return 130
     except Terminated:
-        print("icaro: terminated; previous outputs are kept", file=sys.stderr)
+        print(f"icaro: terminated; {_kept()}", file=sys.stderr)
         return 143
     except BrokenPipeError:
         return 0
+    except OSError as exc:  # the file system refused a path of the user's: bad input, one line
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"icaro: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
     finally:
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGHUP, previous_hup)
 
 
 if __name__ == "__main__":  # pragma: no cover

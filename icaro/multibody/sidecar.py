@@ -8,7 +8,6 @@ coordinates). Lists may be inline or in block form, names quoted or not.
 
 from __future__ import annotations
 
-import reprlib
 
 import yaml
 
@@ -17,14 +16,18 @@ from ..errors import DescriptionError, ParamsError
 CLOSURE_KINDS = ("6d", "3d")
 
 
-_SHOWN = reprlib.Repr()
-_SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxstring, _SHOWN.maxother = 2, 4, 60, 60
-
-
 def _shown(value: object) -> str:
-    """A bounded repr for a message: YAML aliases nest lists without bound in the document's size
-    (nine aliases of nine give 9^9 items), and a full repr of them would fill the memory."""
-    return _SHOWN.repr(value)
+    """``value`` for a message, never its whole repr: a YAML alias bomb (``&a [*a, *a, ...]`` nine
+    levels deep) would print billions of items."""
+    if isinstance(value, (str, float, bool)) or value is None:
+        text = repr(value)
+    elif isinstance(value, int):
+        text = repr(value) if value.bit_length() < 200 else f"an integer of {value.bit_length()} bits"
+    elif isinstance(value, (list, dict)):
+        text = f"a {'list' if isinstance(value, list) else 'mapping'} of {len(value)} items"
+    else:
+        text = type(value).__name__
+    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _names(value: object) -> bool:
@@ -41,9 +44,11 @@ def read_sidecar(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, 
     try:
         doc = yaml.safe_load(text)
     except yaml.YAMLError as exc:
-        raise DescriptionError(f"{source}: not valid YAML ({str(exc).splitlines()[0]})") from None
+        raise DescriptionError(f"{source}: not valid YAML ({(str(exc).splitlines() or ['?'])[0]})") from None
     except RecursionError:
         raise DescriptionError(f"{source}: nested too deeply to be a closure sidecar") from None
+    except ValueError as exc:  # an integer of more than 4300 digits (int's own limit)
+        raise DescriptionError(f"{source}: not valid YAML for icaro ({str(exc).split(';')[0]})") from None
     if not isinstance(doc, dict):
         raise DescriptionError(f"{source}: expected a mapping with the keys closed_loop, type and name_mot")
     missing = [k for k in ("closed_loop", "type", "name_mot") if k not in doc]
