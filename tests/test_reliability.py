@@ -321,7 +321,7 @@ def test_a_urdf_mass_without_a_value_is_a_description_error(tmp_path):
     text = urdf_text(icaro.load_params()).replace('<mass value="2.62"/>', "<mass/>", 1)
     assert "<mass/>" in text
     (tmp_path / "r.urdf").write_text(text)
-    with pytest.raises(icaro.errors.DescriptionError, match="<mass>: expected 1 number, got none"):
+    with pytest.raises(icaro.errors.DescriptionError, match="<mass>: expected a value attribute"):
         load_description(tmp_path / "r.urdf")
 
 

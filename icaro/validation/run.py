@@ -40,7 +40,7 @@ PROGRESS_BLOCK = 20_000
 """Samples per block of the multibody engine's loop; a longer case reports its progress per block."""
 
 
-FIGURE_KEYS = ("error", "contributions", "diagonal_mass", "sketch", "native")
+FIGURE_KEYS = ("error", "contributions", "diagonal_mass", "robot", "motion", "engines", "native")
 """The figures a case may have in ``figures/<case>_<key>.png`` (:mod:`.report`)."""
 
 CASE_FILES = ("{case}.csv", "{case}_eq51.csv", "{case}_engines.csv",
