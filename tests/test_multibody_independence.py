@@ -42,7 +42,7 @@ def _engine_of(path: Path) -> str | None:
 def test_no_module_of_the_multibody_side_imports_the_paper_model():
     modules = sorted(PACKAGE_DIR.rglob("*.py"))
     assert {p.relative_to(PACKAGE_DIR).as_posix() for p in modules} >= {
-        "__init__.py", "interface.py", "urdf.py", "pinocchio/loader.py", "pinocchio/closure.py", "pinocchio/dynamics.py"}
+        "__init__.py", "interface.py", "urdf.py", "pinocchio/loader.py", "pinocchio/dynamics.py"}
     for path in modules:
         own = _engine_of(path)
         for name in _imports(path):

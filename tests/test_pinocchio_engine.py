@@ -14,7 +14,7 @@ import icaro.multibody.pinocchio as pm
 from icaro.errors import ClosureError, InputError, ReachError
 from icaro.multibody.urdf import urdf_text
 from tests.helpers import random_states as _random_states, small_harmonic as harmonic
-from icaro.multibody.pinocchio import closure as closure_mod
+from icaro.multibody import closed_chain, icaro_robot
 
 
 def random_states(params, n, seed):
@@ -52,17 +52,17 @@ def test_closure_residual_and_kinematics(params):
 
 
 def test_newton_converges_from_a_poor_start(params):
-    """The geometric start is only a start: Newton on Pinocchio's residual finds the same root."""
-    robot = pm.build_model(params)
-    data, _ = robot.create_data()
+    """The geometric start is only a start: Newton (the shared closure) on Pinocchio's residual finds
+    the same root from a poor one."""
+    tree, s = icaro_robot.tree_and_structure(params, "pinocchio")
     qa = params.workspace_center + params.c + np.array([0.2, -0.1, 0.25])
-    exact = closure_mod.close_sample(robot, params, data, qa)
+    exact = pm.joint_state(params, qa)
     rng = np.random.default_rng(3)
     poor = exact.q.copy()
-    poor[robot.passive] += rng.uniform(-0.15, 0.15, robot.passive.shape)  # q_a stays given
-    q, err, _ = closure_mod._newton(robot, data, poor, index=0)
+    poor[s.dependent] += rng.uniform(-0.15, 0.15, s.dependent.shape)  # q_a stays given
+    q, _, err = closed_chain.close(tree, s, poor, qa)
     assert err < 1e-12
-    np.testing.assert_allclose(q[robot.passive], exact.q[robot.passive], atol=1e-11)
+    np.testing.assert_allclose(q[s.dependent], exact.q[s.dependent], atol=1e-11)
 
 
 def test_closure_along_a_trajectory(params):
@@ -76,34 +76,39 @@ def test_closure_along_a_trajectory(params):
 
 def test_the_geometric_guess_needs_no_newton_step(params, monkeypatch):
     """Why every sample starts from the geometric guess: it is this robot's closed form, so Newton's
-    first residual is already under the tolerance (one evaluation per sample, no step)."""
+    first residual is already under the tolerance (one closure evaluation per sample, no step)."""
+    tree, _ = icaro_robot.tree_and_structure(params, "pinocchio")
     calls = []
-    evaluate = closure_mod._evaluate
+    evaluate = tree.closure
 
-    def counted(*args):
+    def counted(q):
         calls.append(1)
-        return evaluate(*args)
+        return evaluate(q)
 
-    monkeypatch.setattr(closure_mod, "_evaluate", counted)
+    monkeypatch.setattr(tree, "closure", counted)
     qa, qd, qdd = random_states(params, 100, seed=8)
     st = pm.joint_state(params, qa, qd, qdd)
-    assert len(calls) == 100 and np.all(st.residual < closure_mod.TOLERANCE)
+    assert len(calls) == 100 and np.all(st.residual < closed_chain.ASSEMBLY_TOLERANCE)
 
 
 def test_velocity_and_acceleration_satisfy_the_constraint(params):
     qa, qd, qdd = random_states(params, 50, seed=2)
     robot = pm.build_model(params)
     data, _ = robot.create_data()
+    st = pm.joint_state(params, qa, qd, qdd)
     for k in range(len(qa)):
-        s = closure_mod.close_sample(robot, params, data, qa[k], qda=qd[k], qdda=qdd[k])
-        np.testing.assert_allclose(s.jacobian @ s.v, 0.0, atol=1e-12)
+        q, v, a = st.q[k], st.v[k], st.a[k]
+        Jc = np.vstack([pin.computeFrameJacobian(robot.model, data, q, fb, pin.ReferenceFrame.LOCAL)
+                        - pin.computeFrameJacobian(robot.model, data, q, fa, pin.ReferenceFrame.LOCAL)
+                        for fa, fb in robot.closure_frames])
+        np.testing.assert_allclose(Jc @ v, 0.0, atol=1e-12)
         # Second-order check of the drift, independent of it: the weld's relative velocity stays zero,
         # so d/dt (J_c v) = J_c a + gamma = 0; compare J_c(q + h v) v(t + h) by central differences.
         h = 1e-6
         vals = []
         for sign in (+1, -1):
-            qh = s.q + sign * h * s.v + 0.5 * h * h * s.a
-            vh = s.v + sign * h * s.a
+            qh = q + sign * h * v + 0.5 * h * h * a
+            vh = v + sign * h * a
             pin.computeJointJacobians(robot.model, data, qh)
             pin.updateFramePlacements(robot.model, data)
             Jh = np.vstack([pin.getFrameJacobian(robot.model, data, fb, pin.ReferenceFrame.LOCAL)
@@ -216,19 +221,21 @@ def test_near_a_singularity(params):
 
 def test_newton_failure_is_never_silent(params, monkeypatch):
     robot = pm.build_model(params)
-    poor = closure_mod.geometric_guess
+    tree, s = icaro_robot.tree_and_structure(params, "pinocchio")
+    poor = icaro_robot.geometric_guess
 
-    def bad_guess(robot_, params_, qa):
-        q = poor(robot_, params_, qa)
-        q[robot_.passive] += 0.2
+    def bad_guess(params_, qa):
+        q = poor(params_, qa)
+        q[:, s.dependent] += 0.2
         return q
 
-    monkeypatch.setattr(closure_mod, "geometric_guess", bad_guess)
-    monkeypatch.setattr(closure_mod, "MAX_ITERATIONS", 2)
+    monkeypatch.setattr(icaro_robot, "geometric_guess", bad_guess)
+    monkeypatch.setattr(closed_chain, "MAX_NEWTON", 2)
     q = params.workspace_center + params.c
     with pytest.raises(ClosureError, match=r"^sample 0: Newton did not close the loops"):
         pm.inverse_dynamics(params, q, np.zeros(3), np.zeros(3))
     assert robot is pm.build_model(params)  # cached per Params object
+    assert (tree, s) == icaro_robot.tree_and_structure(params, "pinocchio")
 
 
 # --- the inertia shared across the welds (loader) --------------------------------------------------
@@ -267,7 +274,9 @@ def test_the_share_changes_no_actuator_force(params):
     rdata, _ = robot.create_data()
     tau = np.empty((100, 3))
     for k in range(100):
-        Jc = closure_mod.close_sample(robot, params, rdata, qa[k]).jacobian
+        Jc = np.vstack([pin.computeFrameJacobian(robot.model, rdata, st.q[k], fb, pin.ReferenceFrame.LOCAL)
+                        - pin.computeFrameJacobian(robot.model, rdata, st.q[k], fa, pin.ReferenceFrame.LOCAL)
+                        for fa, fb in robot.closure_frames])
         system = np.zeros((15, 15))
         system[robot.actuated, np.arange(3)] = 1.0
         system[:, 3:] = Jc.T

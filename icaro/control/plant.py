@@ -122,7 +122,8 @@ class PinocchioPlant:
 
     def assemble(self, qa: np.ndarray, qda: np.ndarray) -> None:
         """Put the tree on the closed loops at slider positions ``qa`` (m) and velocities ``qda``
-        (m/s): the engine's Newton closure and J_c (``joint_state``)."""
+        (m/s): the shared closure on Pinocchio's tree (``joint_state``: Newton from I.Ca.Ro.'s
+        geometric guess, v from the null basis of J_c)."""
         st = joint_state(self.params, qa, qda)
         self.q, self.v = np.array(st.q, dtype=float), np.array(st.v, dtype=float)
 

@@ -18,13 +18,17 @@ Nothing here uses the paper model's kinematics or dynamics.
 from __future__ import annotations
 
 import functools
+import math
 
 import numpy as np
 
-from ..errors import ReachError
+from .._arrays import as_motion, as_partial_motion
+from ..errors import ClosureError, ReachError
 from ..params import Params
-from .closed_chain import ClosedMotion, Structure, analyse, close_motion, inverse_dynamics as _inverse_dynamics
+from .closed_chain import ClosedMotion, Structure, analyse, close_motion
+from .closed_chain import forward_dynamics as _forward_dynamics, inverse_dynamics as _inverse_dynamics
 from .description import RobotDescription, describe
+from .interface import JointState
 from .tree import TreeModel
 from .urdf import LEG_ROTATIONS, attachment_offset, urdf_text, yaml_text
 
@@ -70,31 +74,36 @@ def _limits(params: Params, joint: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array([j.lower for j in js]), np.array([j.upper for j in js])
 
 
-def check_workspace(params: Params, qa: np.ndarray) -> None:
-    """ReachError unless every q_a (N, 3) lies within the sliders' limits (the workspace cube)."""
+def check_workspace(params: Params, qa: np.ndarray, first: int = 0) -> None:
+    """ReachError unless every q_a (N, 3) lies within the sliders' limits (the workspace cube);
+    row k is named sample ``first + k``."""
     lo, hi = _limits(params, 0)
     bad = np.argwhere((qa < lo - _SLACK) | (qa > hi + _SLACK))
     if bad.size:
         k, i = bad[0]
-        raise ReachError(f"sample {k}: slider {i + 1} at {qa[k, i]:.6g} m is outside the workspace cube "
+        raise ReachError(f"sample {first + k}: slider {i + 1} at {qa[k, i]:.6g} m is outside the workspace cube "
                          f"[{lo[i]:.6g}, {hi[i]:.6g}] m")
 
 
-def check_stroke(params: Params, q: np.ndarray) -> None:
-    """ReachError unless every leg's q_3 (of q, (N, 15)) lies within its stroke (reach, singularity margin)."""
+def check_stroke(params: Params, q: np.ndarray, first: int = 0) -> None:
+    """ReachError unless every leg's q_3 (of q, (N, 15)) lies within its stroke (reach, singularity
+    margin); row k is named sample ``first + k``."""
     lo, hi = _limits(params, 2)
     q3 = q[:, _joints(params)[:, 2]]
     bad = np.argwhere((q3 < lo - _SLACK) | (q3 > hi + _SLACK))
     if bad.size:
         k, leg = bad[0]
-        raise ReachError(f"sample {k}: leg {leg + 1} needs q3 = {q3[k, leg]:.6g} m, outside its stroke "
+        raise ReachError(f"sample {first + k}: leg {leg + 1} needs q3 = {q3[k, leg]:.6g} m, outside its stroke "
                          f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m (reach or singularity margin)")
 
 
 @functools.lru_cache(maxsize=16)
 def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structure]:
-    """Engine ``engine``'s tree of I.Ca.Ro. and the structure at the workspace centre (where the
-    geometric guess closes the loops; the engine's Newton confirms it)."""
+    """Engine ``engine``'s tree of I.Ca.Ro. and the structure of its closures: the 12 weld rows
+    independent, the 12 passive joints dependent, no idle mobility (a fact of this robot, so a
+    parameter set whose workspace centre is singular is refused sample by sample, not here). The
+    structure is analysed at the workspace centre (where the geometric guess closes the loops; the
+    engine's Newton confirms it); if that configuration is singular, the condition number is inf."""
     from .closed_chain import close
     from .mechanism import tree_model
 
@@ -102,10 +111,17 @@ def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structur
     tree = tree_model(d, engine)
     centre = (params.workspace_center + params.c)[None]
     q = geometric_guess(params, centre)[0]
-    _, J = tree.closure(q)
-    rough = analyse(J, d.motor_indices, nv=d.nv)
-    q, J, _ = close(tree, rough, q, centre[0])
-    return tree, analyse(J, d.motor_indices, nv=d.nv)
+    none = np.zeros(0, dtype=int)
+    try:
+        _, J = tree.closure(q)
+        rough = analyse(J, d.motor_indices, nv=d.nv, idle=none)
+        q, J, _ = close(tree, rough, q, centre[0])
+        return tree, analyse(J, d.motor_indices, nv=d.nv, idle=none)
+    except ClosureError:
+        motors = np.asarray(d.motor_indices, dtype=int)
+        rows = np.arange(d.nv - len(motors))
+        passive = np.array([j for j in range(d.nv) if j not in set(motors.tolist())], dtype=int)
+        return tree, Structure(len(rows), len(rows), rows, none, motors, none, motors, passive, math.inf)
 
 
 def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray) -> ClosedMotion:
@@ -122,12 +138,54 @@ def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, 
     return motion
 
 
-def inverse_dynamics(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray) -> np.ndarray:
-    r"""τ_a (N, 3), N: :math:`\tau_c = N^\top \tau_{tree}` (:func:`.closed_chain.inverse_dynamics`)
-    with engine ``engine``'s tree, along samples closed by :func:`closed_motion`."""
+def inverse_dynamics(engine: str, params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
+    r"""τ_a, N, the shape of ``qa`` ((3,) or (N, 3)): :math:`\tau_c = N^\top \tau_{tree}`
+    (:func:`.closed_chain.inverse_dynamics`) with engine ``engine``'s tree, along samples closed by
+    :func:`closed_motion`. The ``inverse_dynamics`` of every engine subpackage.
+
+    Raises:
+        InputError: wrong shapes or non-finite values (before any work); ReachError, ClosureError.
+    """
+    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     tree, s = tree_and_structure(params, engine)
-    return _inverse_dynamics(tree, s, closed_motion(engine, params, qa, qda, qdda)).tau
+    tau = _inverse_dynamics(tree, s, closed_motion(engine, params, a_qa, a_qd, a_qdd)).tau
+    return tau[0] if single else tau
 
 
-__all__ = ["check_stroke", "check_workspace", "closed_motion", "description", "geometric_guess",
-           "inverse_dynamics", "tree_and_structure"]
+def forward_dynamics(engine: str, params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
+    r"""q̈_a, m/s², the shape of ``qa``: the mechanism's forward dynamics
+    :math:`(N^\top M N)\,\ddot q_a = \tau_a - N^\top(b + M \dot v_0)`
+    (:func:`.closed_chain.forward_dynamics`) with engine ``engine``'s tree, at the states
+    :func:`closed_motion` closes (q_a in m, q̇_a in m/s, τ_a in N). The ``forward_dynamics`` of every
+    engine subpackage.
+
+    Raises:
+        InputError; ReachError; ClosureError (a singular state or NᵀMN), naming the sample.
+    """
+    a_qa, a_qd, a_tau, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
+    tree, s = tree_and_structure(params, engine)
+    motion = closed_motion(engine, params, a_qa, a_qd, np.zeros_like(a_qa))
+    out = _forward_dynamics(tree, s, motion.q, motion.v, a_tau, jacobian=motion.jacobian)
+    return out[0] if single else out
+
+
+def joint_state(engine: str, params: Params, qa: object, qda: object | None = None,
+                qdda: object | None = None) -> JointState:
+    """The tree's 15 joints closed on the sliders (:func:`closed_motion`), joint order; v and a
+    only if ``qda`` (and ``qdda``) are given; residual the engine's max |r| (m, rad) per sample.
+    The ``joint_state`` of every engine subpackage.
+
+    Raises:
+        InputError, ReachError, ClosureError (naming the sample index).
+    """
+    a_qa, a_qd, a_qdd, single = as_partial_motion(qa, qda, qdda)
+    zero = np.zeros_like(a_qa)
+    m = closed_motion(engine, params, a_qa, zero if a_qd is None else a_qd, zero if a_qdd is None else a_qdd)
+    q, v, a = m.q, (None if qda is None else m.v), (None if qdda is None else m.a)
+    if single:
+        return JointState(q[0], None if v is None else v[0], None if a is None else a[0], m.residual[0])
+    return JointState(q, v, a, m.residual)
+
+
+__all__ = ["check_stroke", "check_workspace", "closed_motion", "description", "forward_dynamics", "geometric_guess",
+           "inverse_dynamics", "joint_state", "tree_and_structure"]

@@ -1,9 +1,18 @@
 """The Pinocchio engine: an independent multibody model of I.Ca.Ro. (needs ``pin``).
 
-It shares nothing with the paper's model (:mod:`icaro.paper`) but the parameter set: the robot is
-the URDF of its spanning tree (:mod:`icaro.multibody.urdf`), closed by Pinocchio 6D weld
-constraints (:mod:`.loader`), assembled by Newton on Pinocchio's residual and Jacobians
-(:mod:`.closure`), and driven by ``pin.rnea`` and ``pin.constraintDynamics`` (:mod:`.dynamics`).
+It shares nothing with the paper's model (:mod:`icaro.paper`) but the parameter set. The package is
+three things:
+
+- the generic adapter (:mod:`.mechanism`): Pinocchio's model of any robot's spanning tree (closure
+  rows, drift, ``rnea``, ``crba``, the regressor), on which the shared closed-chain algebra
+  (:mod:`icaro.multibody.closed_chain`, through :mod:`icaro.multibody.icaro_robot` for I.Ca.Ro.:
+  Newton from the robot's geometric guess, its workspace and stroke checks) gives the constrained
+  inverse dynamics, the mechanism's forward dynamics and the closed joint states;
+- Pinocchio's own closed-loop forward path for I.Ca.Ro. (:mod:`.dynamics`: ``pin.constraintDynamics``
+  with the welds of :mod:`.loader` under RK4), the engine's :func:`simulate`;
+- the facts about the engine (``mechanism.FACTS``), and what it serves beside: the identification
+  regressor (:mod:`.regressor`) and the stick figure (:mod:`.frames`).
+
 Units and sign convention are the paper model's: q_a in m, τ_i the force of motor i on slider i
 along +a_i, in N. The calls are those of :class:`icaro.multibody.interface.Engine`::
 
@@ -21,12 +30,38 @@ and, Pinocchio's own::
 
 from __future__ import annotations
 
+import numpy as np
+
+from .. import icaro_robot
 from ..interface import JointState, Simulation
-from .closure import joint_state, passive_joint_positions
-from .dynamics import forward_dynamics, inverse_dynamics, simulate
+from ...params import Params
+from .dynamics import NAME, simulate
 from .loader import RobotModel, build_model, load_model, model_from_text
 
-NAME = "pinocchio"
+
+def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
+    """τ_a (N), the shape of ``qa``: :func:`icaro.multibody.icaro_robot.inverse_dynamics` on Pinocchio's tree."""
+    return icaro_robot.inverse_dynamics(NAME, params, qa, qda, qdda)
+
+
+def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
+    """q̈_a (m/s²): :func:`icaro.multibody.icaro_robot.forward_dynamics` on Pinocchio's tree."""
+    return icaro_robot.forward_dynamics(NAME, params, qa, qda, tau)
+
+
+def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
+    """The 15 joints closed on the sliders: :func:`icaro.multibody.icaro_robot.joint_state` on Pinocchio's tree."""
+    return icaro_robot.joint_state(NAME, params, qa, qda, qdda)
+
+
+def passive_joint_positions(params: Params, qa: object) -> np.ndarray:
+    """Passive joints (q_{2,i}, q_{3,i}, q_{4,i}, q_{5,i}) of legs 1, 2, 3, shape (12,) or (N, 12).
+
+    Radians for joints 2, 4, 5, metres for joint 3; from :func:`joint_state` (the dependent joints
+    of the shared structure, in joint order).
+    """
+    _, s = icaro_robot.tree_and_structure(params, NAME)
+    return joint_state(params, qa).q[..., np.sort(s.dependent)]
 
 
 def native_inverse_dynamics(params: object, qa: object, qda: object, qdda: object) -> None:

@@ -4,9 +4,12 @@ Pinocchio gives the tree's regressor, τ_tree = Y_tree(q, v, \dot v) π_tree
 (``pin.computeJointTorqueRegressor``, gravity from ``model.gravity``), with π_tree the ten dynamic
 parameters of every joint's body in that joint's frame, Pinocchio's order
 (m, m c_x, m c_y, m c_z, I_xx, I_xy, I_yy, I_xz, I_yz, I_zz; I about the joint frame's origin).
-The actuator forces follow through the same loop-closure solve as :func:`.dynamics.inverse_dynamics`:
+The actuator forces follow through the same elimination of the closure forces as the engine's
+inverse dynamics (:func:`icaro.multibody.closed_chain.inverse_dynamics`, :math:`\tau_a = N^\top
+\tau_{tree}`), with N the null basis of the shared closure (:func:`icaro.multibody.closed_chain.null_basis`,
+v = N q̇_a) at each sample closed by :func:`icaro.multibody.icaro_robot.closed_motion`:
 
-.. math:: [S^\top\ J_c^\top]\,[Y_a;\ Y_\lambda] = Y_{tree}, \qquad \tau_a = Y_a\, \pi_{tree}.
+.. math:: Y_a = N^\top Y_{tree}, \qquad \tau_a = Y_a\, \pi_{tree}.
 
 To compare with a regressor on the parameter set's bodies, π_tree is written as a linear map of
 the bodies' parameters, π_tree = P π. The map follows how the loader builds the tree, read back
@@ -28,7 +31,9 @@ import pinocchio as pin
 from ..._arrays import as_motion
 from ...errors import ParamsError
 from ...params import BODY_NAMES, Params
-from .closure import close_sample
+from .. import icaro_robot
+from ..closed_chain import null_basis
+from .dynamics import NAME
 from .loader import build_model
 
 _LEG_BODIES = ("slider", "link1", "link2", "cross")  # joints leg{i}_q1 .. leg{i}_q4
@@ -106,22 +111,20 @@ def tree_parameters(params: Params) -> np.ndarray:
 def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
     r"""Y_a with τ_a = Y_a π_tree, shape (3, 10 n_joints) or (N, 3, 10 n_joints) (module docstring).
 
-    Per sample: the Newton closure (from its geometric guess) gives (q, v, \dot v), ``pin.computeJointTorqueRegressor``
-    gives Y_tree, and the 15 x 15 system [Sᵀ J_cᵀ] maps it to the actuators.
+    Per sample: the shared closure (Newton from I.Ca.Ro.'s geometric guess) gives (q, v, \dot v) and
+    J_c, ``pin.computeJointTorqueRegressor`` gives Y_tree (joint order: the loader's tree numbers its
+    joints as the description does, which :func:`tree_map` relies on too), and Nᵀ maps it to the actuators.
     """
     a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_model(params)
     model = robot.model
-    data, _ = robot.create_data()
-    n_act = len(robot.actuated)
-    system = np.zeros((model.nv, n_act + robot.n_constraints))
-    system[robot.actuated, np.arange(n_act)] = 1.0
-    out = np.empty((a_qa.shape[0], n_act, 10 * (model.njoints - 1)))
+    data = model.createData()
+    _, s = icaro_robot.tree_and_structure(params, NAME)
+    motion = icaro_robot.closed_motion(NAME, params, a_qa, a_qd, a_qdd)
+    out = np.empty((a_qa.shape[0], len(robot.actuated), 10 * (model.njoints - 1)))
     for k in range(a_qa.shape[0]):
-        s = close_sample(robot, params, data, a_qa[k], qda=a_qd[k], qdda=a_qdd[k], index=k)
-        Y_tree = pin.computeJointTorqueRegressor(model, data, s.q, s.v, s.a)
-        system[:, n_act:] = s.jacobian.T
-        out[k] = np.linalg.solve(system, Y_tree)[:n_act]
+        Y_tree = pin.computeJointTorqueRegressor(model, data, motion.q[k], motion.v[k], motion.a[k])
+        out[k] = null_basis(motion.jacobian[k], s).T @ Y_tree
     return out[0] if single else out
 
 
