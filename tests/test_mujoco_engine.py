@@ -16,7 +16,9 @@ import icaro.multibody as mb  # noqa: E402
 import icaro.multibody.mujoco as mj  # noqa: E402
 from icaro import paper  # noqa: E402
 from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
-from icaro.multibody.mujoco import closure as closure_mod  # noqa: E402
+from icaro.multibody import closed_chain, icaro_robot  # noqa: E402
+from icaro.multibody.mujoco import dynamics as dynamics_mod  # noqa: E402
+from icaro.multibody.mujoco import mechanism as mechanism_mod  # noqa: E402
 from icaro.multibody.mujoco import model as model_mod  # noqa: E402
 from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
 from icaro.validation.cases import load_cases  # noqa: E402
@@ -114,7 +116,7 @@ def test_joint_state_matches_pinocchio_joint_by_joint(params):
     a, b = mj.joint_state(params, qa, qd, qdd), pm.joint_state(params, qa, qd, qdd)
     for x, y in ((a.q, b.q), (a.v, b.v), (a.a, b.a)):
         np.testing.assert_allclose(x, y, rtol=0, atol=1e-10)
-    assert np.max(a.residual) < closure_mod.TOLERANCE
+    assert np.max(a.residual) < closed_chain.ASSEMBLY_TOLERANCE
     one = mj.joint_state(params, qa[0])
     assert one.q.shape == (15,) and one.v is None and one.a is None and one.residual.shape == ()
 
@@ -130,19 +132,19 @@ def test_a_one_percent_mass_change_is_detected(params, random_set):
 def test_newton_closes_the_loops_from_a_perturbed_guess(params, monkeypatch):
     qa, qd, qdd = random_states(params, 20, seed=3)
     exact = mj.joint_state(params, qa, qd, qdd)
-    guess = closure_mod.geometric_guess
+    guess = icaro_robot.geometric_guess
     rng = np.random.default_rng(0)
     passive = np.zeros(15)
     passive[mj.build_model(params).passive] = 1.0  # q_a stays where it is given
 
-    def perturbed(p, r, q):
-        return guess(p, r, q) + rng.uniform(-0.02, 0.02, (len(q), 15)) * passive
+    def perturbed(p, q):
+        return guess(p, q) + rng.uniform(-0.02, 0.02, (len(q), 15)) * passive
 
-    monkeypatch.setattr(closure_mod, "geometric_guess", perturbed)
+    monkeypatch.setattr(icaro_robot, "geometric_guess", perturbed)
     moved = mj.joint_state(params, qa, qd, qdd)
     np.testing.assert_allclose(moved.q, exact.q, rtol=0, atol=1e-11)
     np.testing.assert_allclose(moved.a, exact.a, rtol=0, atol=1e-9)
-    monkeypatch.setattr(closure_mod, "MAX_ITERATIONS", 1)
+    monkeypatch.setattr(closed_chain, "MAX_NEWTON", 1)
     with pytest.raises(ClosureError, match="sample 0: Newton did not close"):
         mj.joint_state(params, qa, qd, qdd)
 
@@ -157,12 +159,12 @@ def test_a_half_turn_at_a_weld_is_not_a_closed_loop(params):
     mujoco.mj_kinematics(robot.model, d)
     ids = [s for pair in robot.closure_sites for s in pair]
     xpos, xmat = d.site_xpos[ids][None].copy(), d.site_xmat[ids][None].copy()
-    assert closure_mod.weld_error(xpos, xmat)[0] < closure_mod.TOLERANCE
+    assert dynamics_mod.weld_error(xpos, xmat)[0] < 1e-12
     axis = np.array([1.0, 2.0, -0.5]) / np.linalg.norm([1.0, 2.0, -0.5])
     half_turn = 2.0 * np.outer(axis, axis) - np.eye(3)  # rotation by π about axis
     xmat[0, 1] = (half_turn @ xmat[0, 1].reshape(3, 3)).ravel()  # platform-side site of weld 0
-    assert np.max(np.abs(closure_mod.weld_residual(xpos, xmat))) < 1e-12
-    assert closure_mod.weld_error(xpos, xmat)[0] == pytest.approx(2.0)
+    assert np.max(np.abs(dynamics_mod.weld_residual(xpos, xmat))) < 1e-12
+    assert dynamics_mod.weld_error(xpos, xmat)[0] == pytest.approx(2.0)
 
 
 # --- forward dynamics and simulation -----------------------------------------------------------------
@@ -255,20 +257,15 @@ def test_trap_a_body_based_weld_takes_its_pose_from_qpos0(params):
 
 def test_trap_mj_rne_needs_the_com_stages(params):
     """(3) mj_rne (and mj_jacDot) on stale com-position / com-velocity stages return wrong numbers
-    without an error; the engine's closure pass runs mj_comPos and mj_comVel on each sample first."""
-    robot = mj.build_model(params)
-    m = robot.model
+    without an error; MuJoCo's tree (the engine's, :mod:`.mechanism`) runs mj_comPos and mj_comVel
+    on each state first."""
+    tree, _ = icaro_robot.tree_and_structure(params, "mujoco")
+    m = tree.model
     qa, qd, qdd = random_states(params, 2, seed=5)
-    ws = closure_mod.Workspace(robot)
-    engine = []
-
-    def rne_as_the_engine_calls_it(k, a):
-        ws.data.qacc[:] = a
-        out = np.empty(m.nv)
-        mujoco.mj_rne(m, ws.data, 1, out)
-        engine.append(out)
-
-    s = closure_mod.assemble(ws, params, qa, qd, qdd, visit=rne_as_the_engine_calls_it)
+    s = icaro_robot.closed_motion("mujoco", params, qa, qd, qdd)
+    assert np.array_equal(tree.dof, np.arange(m.nv))  # I.Ca.Ro.'s tree: MuJoCo's order is the URDF's
+    engine = [tree.inverse_dynamics(s.q[k], s.v[k], s.a[k]) for k in range(2)]
+    drift = tree.drift(s.q[1], s.v[1])
 
     def truth(k):  # MuJoCo's full pipeline on a fresh MjData: M a + qfrc_bias
         d = mujoco.MjData(m)
@@ -286,8 +283,7 @@ def test_trap_mj_rne_needs_the_com_stages(params):
     mujoco.mj_kinematics(m, d)
     stale = np.empty(m.nv)
     mujoco.mj_rne(m, d, 1, stale)
-    ws.data = d
-    stale_drift = ws.closure_bias()
+    stale_drift = mechanism_mod.Workspace(tree.closure_sites, m, d).closure_bias()
 
     scale = np.max(np.abs(truth(1)))
     err_engine = max(np.max(np.abs(engine[k] - truth(k))) for k in range(2)) / scale
@@ -295,7 +291,7 @@ def test_trap_mj_rne_needs_the_com_stages(params):
     print(f"\nmj_rne on stale stages: {err_stale:.2g} relative error; as the engine calls it: {err_engine:.2g}")
     assert err_engine < 1e-12
     assert err_stale > 1e-3
-    assert np.max(np.abs(stale_drift - s.drift[1])) > 1e-3 * np.max(np.abs(s.drift[1]))
+    assert np.max(np.abs(stale_drift - drift)) > 1e-3 * np.max(np.abs(drift))
 
 
 # --- the native answer: a finding --------------------------------------------------------------------

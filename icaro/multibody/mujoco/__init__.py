@@ -1,13 +1,21 @@
 """The MuJoCo engine: an independent multibody model of I.Ca.Ro. (needs ``mujoco``: ``pip install 'icaro[mujoco]'``).
 
-It shares nothing with the paper's model but the parameter set: the URDF + YAML sidecar the
-generator writes for it are compiled by ``mujoco.MjSpec`` with site-based welds (:mod:`.model`),
-the loops are closed by Newton on MuJoCo's site poses and Jacobians (:mod:`.closure`), and the
-dynamics come from MuJoCo's ``mj_rne``, ``mj_makeM``, ``mj_jacDot`` and its RK4 integrator
-(:mod:`.dynamics`), the calls of :class:`icaro.multibody.interface.Engine`. Units and sign convention are the paper model's: q_a in m, τ_i the force of
-motor i on slider i along +a_i, in N. Joint vectors of the tree are in the URDF's joint order.
+It shares nothing with the paper's model but the parameter set. The package is three things:
 
-Public surface (the engine protocol)::
+- the generic adapter (:mod:`.mechanism`): MuJoCo's model of any robot's spanning tree (site poses
+  and ``mj_jacSite``, ``mj_jacDot``, ``mj_rne``, ``mj_makeM``), on which the shared closed-chain
+  algebra (:mod:`icaro.multibody.closed_chain`, through :mod:`icaro.multibody.icaro_robot` for
+  I.Ca.Ro.: Newton from the robot's geometric guess, its workspace and stroke checks) gives the
+  constrained inverse dynamics, the mechanism's forward dynamics and the closed joint states;
+- MuJoCo's own closed-loop paths for I.Ca.Ro. (:mod:`.dynamics`: its RK4 on its soft, stiff site
+  welds, the engine's :func:`simulate`; ``mj_inverse`` at the sliders, a finding), on the robot
+  model of :mod:`.model`;
+- the facts about the engine (``mechanism.FACTS``).
+
+Units and sign convention are the paper model's: q_a in m, τ_i the force of motor i on slider i
+along +a_i, in N. Joint vectors of the tree are in the URDF's joint order.
+
+Public surface (the engine protocol, :class:`icaro.multibody.interface.Engine`)::
 
     NAME = "mujoco"
     inverse_dynamics(params, qa, qda, qdda) -> tau          # (3,) or (N, 3)
@@ -24,12 +32,29 @@ Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
 
 from __future__ import annotations
 
+import numpy as np
+
+from .. import icaro_robot
 from ..interface import JointState, Simulation
-from .closure import geometric_guess, joint_state
-from .dynamics import forward_dynamics, inverse_dynamics, native_inverse_dynamics, simulate
+from ...params import Params
+from .dynamics import NAME, native_inverse_dynamics, simulate
 from .model import MujocoRobot, build_model, robot_from_text
 
-NAME = "mujoco"
+
+def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
+    """τ_a (N), the shape of ``qa``: :func:`icaro.multibody.icaro_robot.inverse_dynamics` on MuJoCo's tree."""
+    return icaro_robot.inverse_dynamics(NAME, params, qa, qda, qdda)
+
+
+def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
+    """q̈_a (m/s²): :func:`icaro.multibody.icaro_robot.forward_dynamics` on MuJoCo's tree."""
+    return icaro_robot.forward_dynamics(NAME, params, qa, qda, tau)
+
+
+def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
+    """The 15 joints closed on the sliders: :func:`icaro.multibody.icaro_robot.joint_state` on MuJoCo's tree."""
+    return icaro_robot.joint_state(NAME, params, qa, qda, qdda)
+
 
 __all__ = [
     "NAME",
@@ -38,7 +63,6 @@ __all__ = [
     "Simulation",
     "build_model",
     "forward_dynamics",
-    "geometric_guess",
     "inverse_dynamics",
     "joint_state",
     "native_inverse_dynamics",

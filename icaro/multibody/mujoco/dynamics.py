@@ -1,24 +1,18 @@
-r"""Inverse and forward dynamics of the closed-loop robot from MuJoCo's quantities, and simulation.
+r"""MuJoCo's own closed-loop paths for I.Ca.Ro.: its simulation and its ``mj_inverse``.
 
-Equations of motion of the tree with the weld constraints (J_c, \dot J_c v from :mod:`.closure`):
+- :func:`simulate`: MuJoCo's own integrator (RK4, ``mj_forward`` + ``mj_RungeKutta``) with its own,
+  soft but stiff, site welds (:data:`.model.WELD_SOLREF`, :data:`.model.WELD_SOLIMP`) on the robot
+  model of :mod:`.model` (the platform's inertia moved across the welds, which MuJoCo needs to
+  compile), started from the state the shared closure assembles
+  (:func:`icaro.multibody.icaro_robot.joint_state` on MuJoCo's tree) and checked against the
+  workspace cube and the strokes by :mod:`icaro.multibody.icaro_robot`; its residual is the welds'
+  own error (:func:`weld_error`).
+- :func:`native_inverse_dynamics`: what ``mj_inverse`` says at the sliders at the exact closed-chain
+  state (a finding, not the engine's answer; see its docstring).
 
-.. math:: M(q)\,\dot v + b(q, v) = S^\top \tau_a + J_c^\top \lambda, \qquad J_c \dot v + \dot J_c v = 0,
-
-S selecting the three actuated sliders; τ_a,i is the force motor i exerts on slider i along +a_i,
-N, the convention of the paper model (docs/model.md section 4).
-
-- Inverse dynamics: the closure gives (q, v, \dot v); ``mj_rne`` (after ``mj_comPos`` and
-  ``mj_comVel``: without them it returns wrong numbers silently) gives τ_tree = M \dot v + b (plus armature · \dot v, which ``mj_rne`` leaves out;
-  zero here), and the square system [S^T  J_c^T] [τ_a; λ] = τ_tree gives τ_a. It is solved by
-  block elimination: the passive rows give λ = J_cP^{-T} τ_tree,P, the actuated rows
-  τ_a = τ_tree,A − J_cA^T λ = τ_tree,A + (∂q_P/∂q_a)^T τ_tree,P.
-- Forward dynamics: the exact KKT system of the welded tree from MuJoCo's own M (``mj_makeM``,
-  ``mj_fullM``), b (``mj_rne`` without acceleration) and J_c, \dot J_c v,
-  [M  J_c^T; J_c  0] [\dot v; −λ] = [S^T τ_a − b; −\dot J_c v]; not MuJoCo's soft-constraint solver.
-- Simulation: MuJoCo's own integrator (RK4, ``mj_forward`` + ``mj_RungeKutta``) with its own,
-  soft but stiff, weld constraints (:data:`.model.WELD_SOLREF`, :data:`.model.WELD_SOLIMP`).
-- :func:`native_inverse_dynamics`: what ``mj_inverse`` says at the sliders (a finding, not the
-  engine's answer; see its docstring).
+The constrained inverse and forward dynamics are not here: they are the shared algebra's
+(:mod:`icaro.multibody.icaro_robot` with MuJoCo's tree, :mod:`.mechanism`). τ_a,i is the force
+motor i exerts on slider i along +a_i, N, the convention of the paper model (docs/model.md section 4).
 """
 
 from __future__ import annotations
@@ -30,96 +24,17 @@ import numpy as np
 
 from ...params import Params
 from ..._arrays import as_force, as_initial_state, as_motion
+from .. import icaro_robot
 from ..interface import Simulation, TauFunction
-from .closure import Workspace, assemble, check_stroke, check_workspace, weld_error
 from .model import build_model
 
-
-def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
-    r"""Actuator forces τ_a for a motion of the sliders: ``mj_rne`` on the tree + the closure.
-
-    Solves :math:`[S^\top\ J_c^\top]\,[\tau_a;\ \lambda] = \mathrm{rne}(q, v, \dot v)` per sample
-    (block elimination, module docstring), ``mj_rne`` running in the closure's second pass, where
-    ``mj_comPos`` and ``mj_comVel`` have run on the sample (:func:`.closure.assemble`).
-
-    Args:
-        params: the parameter set (its URDF + YAML, and its gravity).
-        qa: slider positions q_{1,i}, m, shape (3,) or (N, 3).
-        qda: slider velocities, m/s, same shape.
-        qdda: slider accelerations, m/s^2, same shape.
-
-    Returns:
-        τ_a, N, the force motor i exerts on slider i along +a_i; the shape of ``qa``.
-
-    Raises:
-        InputError: wrong shapes or non-finite values.
-        ReachError / ClosureError: a sample the closure cannot reach (message names its index).
-    """
-    a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
-    robot = build_model(params)
-    ws = Workspace(robot)
-    m, d = ws.model, ws.data
-    T = np.empty((a_qa.shape[0], m.nv))
-    qacc, rne = d.qacc, mujoco.mj_rne
-
-    def tree_forces(k: int, a: np.ndarray | None) -> None:  # M a + c(q, v), gravity included
-        qacc[:] = a
-        rne(m, d, 1, T[k])
-
-    s = assemble(ws, params, a_qa, a_qd, a_qdd, visit=tree_forces)
-    T += m.dof_armature * s.a  # mj_rne leaves the armature out (zero in this URDF)
-    tau = T[:, robot.actuated_dof] + np.einsum("nij,ni->nj", s.sensitivity, T[:, robot.passive_dof])
-    return tau[0] if single else tau
-
-
-def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
-    r"""Slider accelerations under actuator forces: the exact KKT system from MuJoCo's M, b, J_c.
-
-    .. math:: \begin{bmatrix} M & J_c^\top \\ J_c & 0 \end{bmatrix}
-              \begin{bmatrix} \dot v \\ -\lambda \end{bmatrix} =
-              \begin{bmatrix} S^\top \tau_a - b \\ -\dot J_c v \end{bmatrix}
-
-    with M from ``mj_makeM``/``mj_fullM`` (armature included), b from ``mj_rne`` (no acceleration),
-    J_c from ``mj_jacSite`` and \dot J_c v from ``mj_jacDot``, at the state the closure assembles.
-
-    Args:
-        qa: m, qda: m/s, tau: N (force of motor i on slider i along +a_i); shape (3,) or (N, 3).
-
-    Returns:
-        q̈_a, m/s^2, the shape of ``qa``.
-
-    Raises:
-        InputError, ReachError, ClosureError (naming the sample index).
-    """
-    a_qa, a_qd, a_tau, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
-    robot = build_model(params)
-    ws = Workspace(robot)
-    m, d = ws.model, ws.data
-    n, nv, nc = a_qa.shape[0], m.nv, robot.n_constraints
-    K = np.zeros((n, nv + nc, nv + nc))
-    rhs = np.zeros((n, nv + nc))
-    bias, M = np.empty(nv), np.empty((nv, nv))
-
-    def mass_and_bias(k: int, a: None) -> None:
-        mujoco.mj_makeM(m, d)  # composite-rigid-body M + armature (needs mj_comPos)
-        mujoco.mj_fullM(m, d, M)
-        K[k, :nv, :nv] = M
-        mujoco.mj_rne(m, d, 0, bias)  # c(q, v): gravity, Coriolis, centrifugal
-        rhs[k, :nv] = -bias
-
-    s = assemble(ws, params, a_qa, a_qd, visit=mass_and_bias)
-    rhs[:, nv:] = -s.drift
-    K[:, :nv, nv:] = np.swapaxes(s.jacobian, 1, 2)
-    K[:, nv:, :nv] = s.jacobian
-    rhs[:, robot.actuated_dof] += a_tau
-    out = np.linalg.solve(K, rhs[..., None])[:, robot.actuated_dof, 0]
-    return out[0] if single else out
+NAME = "mujoco"
 
 
 def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
     r"""What MuJoCo's own ``mj_inverse`` returns at the sliders: a finding, not the right answer.
 
-    The state (q, v, \dot v) is the exact closed-chain one (closure, J_c, \dot J_c v), so the welds
+    The state (q, v, \dot v) is the exact closed-chain one (the shared closure on MuJoCo's tree), so the welds
     hold to round-off; MuJoCo's soft welds then carry (almost) no force in its inverse constraint
     model, and ``qfrc_inverse`` at the sliders is each leg's own tree dynamics (with the platform's
     inertia split as :mod:`.model` does), not the closed chain's: users of ``mj_inverse`` on a
@@ -129,16 +44,15 @@ def native_inverse_dynamics(params: Params, qa: object, qda: object, qdda: objec
     """
     a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
     robot = build_model(params)
-    ws = Workspace(robot)
-    m, d = ws.model, ws.data
+    m = robot.model
+    d = mujoco.MjData(m)
+    motion = icaro_robot.closed_motion(NAME, params, a_qa, a_qd, a_qdd)
+    idx = robot.qpos_index
     tau = np.empty_like(a_qa)
-
-    def mj_inverse(k: int, a: np.ndarray | None) -> None:
-        d.qacc[:] = a
+    for k in range(a_qa.shape[0]):
+        d.qpos[idx], d.qvel[idx], d.qacc[idx] = motion.q[k], motion.v[k], motion.a[k]
         mujoco.mj_inverse(m, d)
         tau[k] = d.qfrc_inverse[robot.actuated_dof]
-
-    assemble(ws, params, a_qa, a_qd, a_qdd, visit=mj_inverse)
     return tau[0] if single else tau
 
 
@@ -160,13 +74,13 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     reaches 7e-4 m/s, visible in qda (3e-4 m/s) and qdda (0.8 m/s^2).
 
     Args:
-        qa0: m, shape (3,); qda0: m/s, shape (3,) (the closure assembles the tree from them).
+        qa0: m, shape (3,); qda0: m/s, shape (3,) (the shared closure assembles the tree from them).
         dt: s, step; duration: s.
 
     Returns:
         :class:`~icaro.multibody.interface.Simulation`: tau[k] is the force held over the step from
         t[k] (sampled at t[k] + dt/2), qdda[k] MuJoCo's qacc at sample k under it, q and v in the
-        URDF's joint order, residual the site welds' error (m / rad, :func:`.closure.weld_error`): how
+        URDF's joint order, residual the site welds' error (m / rad, :func:`weld_error`): how
         far the soft welds give.
 
     Raises:
@@ -175,14 +89,14 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     """
     qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
     robot = build_model(params)
-    start = assemble(Workspace(robot), params, qa0[None], qda0[None])
+    start = icaro_robot.joint_state(NAME, params, qa0, qda0)
 
-    model = copy.copy(robot.model)  # the cached model stays untouched
-    model.opt.timestep = float(dt)
-    model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
-    ws = Workspace(robot, model)
-    m, d = ws.model, ws.data
-    d.qpos[:], d.qvel[:] = start.q[0], start.v[0]
+    m = copy.copy(robot.model)  # the cached model stays untouched
+    m.opt.timestep = float(dt)
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    d = mujoco.MjData(m)
+    idx = robot.qpos_index
+    d.qpos[idx], d.qvel[idx] = start.q, start.v
     A = robot.actuated_dof
     # the workspace cube and the strokes as one box on six joints: a cheap test per step, the
     # detailed checks (which name the joint) only when it fails
@@ -190,7 +104,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     box_lo = np.concatenate([robot.actuated_range[:, 0], robot.stroke_range[:, 0]])
     box_hi = np.concatenate([robot.actuated_range[:, 1], robot.stroke_range[:, 1]])
     mid, half = (box_lo + box_hi) / 2, (box_hi - box_lo) / 2 + 1e-9
-    sites = ws.site_ids
+    sites = np.array([s for pair in robot.closure_sites for s in pair], dtype=int)  # a_0, b_0, a_1, b_1
     steps = int(round(duration / dt))
     K = steps + 1
     out_q, out_v = np.empty((K, m.nq)), np.empty((K, m.nv))
@@ -207,14 +121,38 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         out_q[k], out_v[k], out_a[k], out_tau[k] = d.qpos, d.qvel, d.qacc[A], f
         xpos[k], xmat[k] = d.site_xpos[sites], d.site_xmat[sites]
         if (np.abs(out_q[k, box] - mid) > half).any():
-            check_workspace(robot, out_q[k:k + 1, A], k)
-            check_stroke(robot, out_q[k:k + 1], k)
+            icaro_robot.check_workspace(params, out_q[k:k + 1, A], k)
+            icaro_robot.check_stroke(params, out_q[k:k + 1, idx], k)
         if k == steps:
             break
         mujoco.mj_RungeKutta(m, d, 4)
     res = weld_error(xpos, xmat)
-    idx = robot.qpos_index
     return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q[:, idx], out_v[:, idx], res)
 
 
-__all__ = ["Simulation", "forward_dynamics", "inverse_dynamics", "native_inverse_dynamics", "simulate"]
+def _residual_and_gap(site_xpos: np.ndarray, site_xmat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(r (N, 12), 1 − cos θ per weld (N, welds)), W = R_b R_aᵀ, 1 − cos θ = (3 − tr W)/2."""
+    n = site_xpos.shape[0]
+    P = site_xpos.reshape(n, -1, 2, 3)
+    R = site_xmat.reshape(n, -1, 2, 3, 3)
+    W = R[:, :, 1] @ np.swapaxes(R[:, :, 0], -1, -2)
+    w = 0.5 * (W[..., [2, 0, 1], [1, 2, 0]] - W[..., [1, 2, 0], [2, 0, 1]])
+    gap = 0.5 * (3.0 - np.trace(W, axis1=-2, axis2=-1))
+    return np.concatenate([P[:, :, 1] - P[:, :, 0], w], axis=-1).reshape(n, -1), gap
+
+
+def weld_residual(site_xpos: np.ndarray, site_xmat: np.ndarray) -> np.ndarray:
+    """r (N, 12) from sites' positions (N, 4, 3) and rotation matrices (N, 4, 9), ordered a_0, b_0,
+    a_1, b_1: per weld [p_b − p_a; ½ vee(W − Wᵀ)], W = R_b R_aᵀ, in {0} .
+    Zero also for a half-turn (θ = π): judge a closure by :func:`weld_error`."""
+    return _residual_and_gap(site_xpos, site_xmat)[0]
+
+
+def weld_error(site_xpos: np.ndarray, site_xmat: np.ndarray) -> np.ndarray:
+    """max(|r|, 1 − cos θ_k) per sample (N,), m / rad: zero exactly when every weld's frames
+    coincide (:func:`weld_residual` alone is zero at θ = π too); arguments as there."""
+    r, gap = _residual_and_gap(site_xpos, site_xmat)
+    return np.maximum(np.max(np.abs(r), axis=1), np.max(gap, axis=1))
+
+
+__all__ = ["Simulation", "native_inverse_dynamics", "simulate", "weld_error", "weld_residual"]

@@ -54,7 +54,6 @@ import numpy as np
 from ...errors import DescriptionError, InputError
 from ..description import RobotDescription
 from ..tree import EngineFacts, GeneralisedForce, NativeRun
-from .closure import Workspace
 from .model import (SITE_PREFIX, add_closure_constraints, inertia_of, move_inertia_across_welds, set_inertia,
                     subtree_mass, tree_spec)
 
@@ -126,6 +125,44 @@ def _compile(spec: mujoco.MjSpec, source: str) -> mujoco.MjModel:
         raise DescriptionError(f"{source}: MuJoCo cannot compile the tree ({' '.join(str(exc).split())})") from None
 
 
+class Workspace:
+    """The closure sites' Jacobians and J̇ v of a model's ``MjData`` (buffers and views made once),
+    6 rows per closure (linear, then angular), world frame, MuJoCo's dof order."""
+
+    def __init__(self, closure_sites: tuple[tuple[int, int], ...], model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        m = self.model = model
+        self.data = data
+        sites = [s for pair in closure_sites for s in pair]  # a_0, b_0, a_1, b_1
+        self.site_ids = np.array(sites, dtype=int)
+        n = len(sites)
+        self.jac = np.zeros((n, 2, 3, m.nv))      # (site, linear/angular, xyz, dof), world frame
+        self.jac_dot = np.zeros((n, 2, 3, m.nv))
+        # views made once: mj_jacSite / mj_jacDot write into them
+        self._jac_args = [(self.jac[k, 0], self.jac[k, 1], s) for k, s in enumerate(sites)]
+        self._jac_dot_args = [(self.jac_dot[k, 0], self.jac_dot[k, 1], self.data.site_xpos[s], int(m.site_bodyid[s]))
+                              for k, s in enumerate(sites)]  # site_xpos rows: views, updated in place
+        self._qvel = self.data.qvel
+
+    def site_jacobians(self) -> np.ndarray:
+        """The sites' (linear, angular) Jacobians into ``self.jac`` (needs kinematics + ``mj_comPos``)."""
+        m, d = self.model, self.data
+        for jp, jr, s in self._jac_args:
+            mujoco.mj_jacSite(m, d, jp, jr, s)
+        return self.jac
+
+    def closure_jacobian(self) -> np.ndarray:
+        """J_c (6 per closure, nv), world frame: [J_b − J_a; J^ω_b − J^ω_a] per closure."""
+        jac = self.site_jacobians()
+        return (jac[1::2] - jac[0::2]).reshape(-1, self.model.nv)
+
+    def closure_bias(self) -> np.ndarray:
+        r"""\dot J_c v (6 per closure,), world frame (needs kinematics, comPos, qvel and ``mj_comVel``)."""
+        m, d, jd = self.model, self.data, self.jac_dot
+        for jp, jr, point, body in self._jac_dot_args:
+            mujoco.mj_jacDot(m, d, jp, jr, point, body)
+        return (jd[1::2] - jd[0::2]).reshape(-1, m.nv) @ self._qvel
+
+
 class MujocoTree:
     """MuJoCo's model of ``description``'s spanning tree (module docstring; a :class:`TreeModel`).
 
@@ -166,7 +203,7 @@ class MujocoTree:
         self.closure_sites = tuple((mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_a),
                                     mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_b))
                                    for c in description.closures)
-        self._ws = Workspace(self, model, self.data)  # site Jacobians and jacDot, 6 rows per closure
+        self._ws = Workspace(self.closure_sites, model, self.data)  # site Jacobians and jacDot, 6 rows per closure
         self._rows = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
                                     + [np.zeros(0, dtype=int)])
         self._all_rows = len(self._rows) == 6 * len(description.closures)
