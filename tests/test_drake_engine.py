@@ -24,7 +24,7 @@ import icaro.multibody as mb  # noqa: E402
 import icaro.multibody.drake as dk  # noqa: E402
 from icaro import paper  # noqa: E402
 from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
-from icaro.multibody.drake import closure as dclosure  # noqa: E402
+from icaro.multibody import closed_chain, icaro_robot  # noqa: E402
 from icaro.multibody.drake import dynamics as ddynamics  # noqa: E402
 from icaro.multibody.drake import plant as dplant  # noqa: E402
 from icaro.validation import trajectories  # noqa: E402
@@ -84,7 +84,7 @@ def _imports(path: Path) -> set[str]:
 
 def test_no_module_of_the_engine_imports_the_paper_model_or_another_engine():
     modules = sorted(PACKAGE_DIR.glob("*.py"))
-    assert {p.name for p in modules} >= {"__init__.py", "plant.py", "closure.py", "dynamics.py"}
+    assert {p.name for p in modules} >= {"__init__.py", "plant.py", "mechanism.py", "dynamics.py"}
     for path in modules:
         for name in _imports(path):
             assert not name.startswith(PAPER_MODULES), f"{path.name} imports the paper model ({name})"
@@ -136,13 +136,12 @@ def test_closure_residual_and_constraints(params):
     assert st.q.shape == st.v.shape == st.a.shape == (200, 15)
     assert np.max(st.residual) < 1e-12
     robot = dk.build_robot(params)
-    ctx = robot.new_context()
-    for k in range(0, 200, 20):  # the engine's own J_c and b, at the returned state
-        dclosure.set_positions(robot, ctx, st.q[k])
-        dclosure.set_velocities(robot, ctx, st.v[k])
-        Jc = dclosure.closure_jacobian(robot, ctx)
+    tree, _ = icaro_robot.tree_and_structure(params, "drake")
+    for k in range(0, 200, 20):  # Drake's own J_c and drift (its tree), at the returned state
+        r, Jc = tree.closure(st.q[k])
+        assert np.max(np.abs(r)) < 1e-12
         assert np.max(np.abs(Jc @ st.v[k])) < 1e-12
-        assert np.max(np.abs(Jc @ st.a[k] + dclosure.bias_accelerations(robot, ctx))) < 1e-11
+        assert np.max(np.abs(Jc @ st.a[k] + tree.drift(st.q[k], st.v[k]))) < 1e-11
     np.testing.assert_array_equal(st.q[:, robot.actuated], qa)
 
 
@@ -153,8 +152,8 @@ def test_tree_vectors_are_in_the_urdf_joint_order_by_name(params):
     qa, qd, _ = random_states(params, 1, seed=2)
     st = dk.joint_state(params, qa[0], qd[0])
     ctx = robot.new_context()
-    dclosure.set_positions(robot, ctx, st.q)
-    dclosure.set_velocities(robot, ctx, st.v)
+    ddynamics.set_positions(robot, ctx, st.q)
+    ddynamics.set_velocities(robot, ctx, st.v)
     for k, name in enumerate(names):
         joint = robot.plant.GetJointByName(name)
         assert joint.GetOnePosition(ctx) == st.q[k]
@@ -171,17 +170,16 @@ def test_agrees_with_the_pinocchio_closure(params):
 
 
 def test_newton_converges_from_a_poor_start(params):
-    """The geometric guess is only a start: Newton on Drake's (angular; linear) residual and
+    """The geometric guess is only a start: Newton (the shared closure) on Drake's residual and
     Jacobian rows finds the same root from far off (a mismatched row order would not converge)."""
-    robot = dk.build_robot(params)
-    ctx = robot.new_context()
+    tree, s = icaro_robot.tree_and_structure(params, "drake")
     qa = params.workspace_center + params.c + np.array([0.2, -0.1, 0.25])
-    exact = dclosure.close_sample(robot, params, ctx, qa)
+    exact = dk.joint_state(params, qa)
     poor = exact.q.copy()
-    poor[robot.passive] += np.random.default_rng(3).uniform(-0.15, 0.15, robot.passive.shape)
-    q, err = dclosure._newton(robot, ctx, poor, index=0)
+    poor[s.dependent] += np.random.default_rng(3).uniform(-0.15, 0.15, s.dependent.shape)
+    q, _, err = closed_chain.close(tree, s, poor, qa)
     assert err < 1e-12
-    np.testing.assert_allclose(q[robot.passive], exact.q[robot.passive], atol=1e-11)
+    np.testing.assert_allclose(q[s.dependent], exact.q[s.dependent], atol=1e-11)
 
 
 # --- inverse dynamics: agreement --------------------------------------------------------------------
@@ -340,18 +338,20 @@ def test_trap_inverse_dynamics_needs_the_force_elements_for_gravity(params):
     assert np.min(np.abs(tau)) > 10.0
     robot = dk.build_robot(params)
     ctx = robot.new_context()
-    s = dclosure.close_sample(robot, params, ctx, qa, qda=z, qdda=z)
-    empty = robot.plant.CalcInverseDynamics(ctx, s.a, MultibodyForces(robot.plant))
+    st = dk.joint_state(params, qa, z, z)
+    ddynamics.set_positions(robot, ctx, st.q)
+    ddynamics.set_velocities(robot, ctx, st.v)
+    empty = robot.plant.CalcInverseDynamics(ctx, st.a, MultibodyForces(robot.plant))
     assert np.max(np.abs(empty)) < 1e-12
 
 
-def test_trap_spatial_vectors_are_angular_then_linear(params, compared):
+def test_trap_spatial_vectors_are_angular_then_linear(params, compared, monkeypatch):
     """Drake's spatial vectors are (angular; linear) (Pinocchio's are the reverse). A slider moves
     its body along a_i: its Jacobian column is in the last three rows. Stacking the bias
-    accelerations the other way round breaks the agreement by far."""
+    accelerations the other way round from J_c's rows breaks the agreement by far."""
     robot = dk.build_robot(params)
     ctx = robot.new_context()
-    dclosure.close_sample(robot, params, ctx, params.workspace_center + params.c)
+    ddynamics.set_positions(robot, ctx, dk.joint_state(params, params.workspace_center + params.c).q)
     plant = robot.plant
     J = plant.CalcJacobianSpatialVelocity(ctx, JacobianWrtVariable.kV, plant.GetFrameByName("leg1_slider"),
                                           np.zeros(3), plant.world_frame(), plant.world_frame())
@@ -360,14 +360,16 @@ def test_trap_spatial_vectors_are_angular_then_linear(params, compared):
 
     qa, qd, qdd, tau, tau_paper = compared
     assert np.all(_relative(tau, tau_paper) < TOL)
-    right = dclosure.spatial_coefficients
-    try:
-        dclosure.spatial_coefficients = lambda v: np.concatenate([v.translational(), v.rotational()])
-        wrong = dk.inverse_dynamics(params, qa[:100], qd[:100], qdd[:100])
-    finally:
-        dclosure.spatial_coefficients = right
+    tree, _ = icaro_robot.tree_and_structure(params, "drake")
+    right = tree.drift
+
+    def swapped(q, v):  # per weld (angular; linear) where J_c's rows are (linear; angular)
+        return right(q, v).reshape(-1, 2, 3)[:, ::-1].reshape(-1)
+
+    monkeypatch.setattr(tree, "drift", swapped)
+    wrong = dk.inverse_dynamics(params, qa[:100], qd[:100], qdd[:100])
     eps = _relative(wrong, tau_paper[:100])
-    print(f"\n(linear; angular) bias rows: relative error {eps}")
+    print(f"\n(angular; linear) bias rows under (linear; angular) J_c rows: relative error {eps}")
     assert np.max(eps) > 1e-3
 
 
@@ -392,11 +394,14 @@ def test_the_share_changes_no_actuator_force(params, compared):
     qa, qd, qdd, tau, _ = compared
     robot = dk.build_robot(params)
     unshared = robot.plant.CreateDefaultContext()
+    _, structure = icaro_robot.tree_and_structure(params, "drake")
+    motion = icaro_robot.closed_motion("drake", params, qa[:50], qd[:50], qdd[:50])
     out = np.empty((50, 3))
     for k in range(50):
-        s = dclosure.close_sample(robot, params, unshared, qa[k], qda=qd[k], qdda=qdd[k])
-        tree = ddynamics.tree_inverse_dynamics(robot, unshared, s.a)
-        out[k] = tree[robot.actuated] + s.sensitivity.T @ tree[robot.passive]
+        ddynamics.set_positions(robot, unshared, motion.q[k])
+        ddynamics.set_velocities(robot, unshared, motion.v[k])
+        tree = ddynamics.tree_inverse_dynamics(robot, unshared, motion.a[k])
+        out[k] = closed_chain.null_basis(motion.jacobian[k], structure).T @ tree
     np.testing.assert_allclose(out, tau[:50], rtol=0, atol=1e-10)
 
 
@@ -427,15 +432,16 @@ def test_outside_the_workspace_names_the_sample(params):
 
 
 def test_newton_failure_is_never_silent(params, monkeypatch):
-    good = dclosure.geometric_guess
+    good = icaro_robot.geometric_guess
+    passive = dk.build_robot(params).passive
 
-    def poor_guess(robot, params_, qa):
-        q = good(robot, params_, qa)
-        q[robot.passive] += 0.2
+    def poor_guess(params_, qa):
+        q = good(params_, qa)
+        q[:, passive] += 0.2
         return q
 
-    monkeypatch.setattr(dclosure, "geometric_guess", poor_guess)
-    monkeypatch.setattr(dclosure, "MAX_ITERATIONS", 2)
+    monkeypatch.setattr(icaro_robot, "geometric_guess", poor_guess)
+    monkeypatch.setattr(closed_chain, "MAX_NEWTON", 2)
     with pytest.raises(ClosureError, match=r"^sample 0: Newton did not close the loops"):
         dk.inverse_dynamics(params, params.workspace_center + params.c, np.zeros(3), np.zeros(3))
 

@@ -1,11 +1,19 @@
 """The independent multibody model of I.Ca.Ro. in Drake (needs ``drake``: ``pip install 'icaro[drake]'``).
 
 It shares nothing with the paper's model nor with the other engines but the parameter set and the
-URDF + YAML the project generates from it: the robot is the URDF of its spanning tree in a Drake
-``MultibodyPlant`` (:mod:`.plant`: base welded to the world, gravity from the parameter set, the
-platform's inertia shared across the welds), assembled by Newton on Drake's own weld residual and
-Jacobians (:mod:`.closure`), and driven by Drake's ``CalcInverseDynamics``, ``CalcMassMatrix`` and
-friends, or simulated by Drake's discrete SAP plant with weld constraints (:mod:`.dynamics`).
+URDF + YAML the project generates from it. The package is three things:
+
+- the generic adapter (:mod:`.mechanism`): Drake's model of any robot's spanning tree (frame poses,
+  ``CalcJacobianSpatialVelocity``, ``CalcBiasSpatialAcceleration``, ``CalcInverseDynamics``,
+  ``CalcMassMatrix``), on which the shared closed-chain algebra (:mod:`icaro.multibody.closed_chain`,
+  through :mod:`icaro.multibody.icaro_robot` for I.Ca.Ro.: Newton from the robot's geometric guess,
+  its workspace and stroke checks) gives the constrained inverse dynamics, the mechanism's forward
+  dynamics and the closed joint states;
+- Drake's own closed-loop paths for I.Ca.Ro. (:mod:`.dynamics`): the discrete SAP plant with weld
+  constraints, the engine's :func:`simulate`, and the tree's ``CalcInverseDynamics`` at the sliders
+  (a finding), on the plants of :mod:`.plant` (the platform's inertia shared across the welds);
+- the facts about the engine (``mechanism.FACTS``).
+
 Units and sign convention are the paper model's: q_a in m, τ_i the force of motor i on slider i
 along +a_i, in N. Tree vectors (q, v) are in the URDF's order of its 15 joints.
 
@@ -23,12 +31,30 @@ Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
 ``native_inverse_dynamics``, ``FACTS``).
 """
 
+from __future__ import annotations
+
+import numpy as np
+
+from .. import icaro_robot
 from ..interface import JointState, Simulation
-from .closure import joint_state
-from .dynamics import forward_dynamics, inverse_dynamics, native_inverse_dynamics, simulate
+from ...params import Params
+from .dynamics import NAME, native_inverse_dynamics, simulate
 from .plant import DrakeRobot, build_discrete_plant, build_robot
 
-NAME = "drake"
+
+def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
+    """τ_a (N), the shape of ``qa``: :func:`icaro.multibody.icaro_robot.inverse_dynamics` on Drake's tree."""
+    return icaro_robot.inverse_dynamics(NAME, params, qa, qda, qdda)
+
+
+def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
+    """q̈_a (m/s²): :func:`icaro.multibody.icaro_robot.forward_dynamics` on Drake's tree."""
+    return icaro_robot.forward_dynamics(NAME, params, qa, qda, tau)
+
+
+def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
+    """The 15 joints closed on the sliders: :func:`icaro.multibody.icaro_robot.joint_state` on Drake's tree."""
+    return icaro_robot.joint_state(NAME, params, qa, qda, qdda)
 
 __all__ = [
     "NAME",

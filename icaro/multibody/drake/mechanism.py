@@ -51,7 +51,6 @@ from pydrake.systems.analysis import Simulator
 from ...errors import ClosureError, DescriptionError, InputError
 from ..description import RobotDescription
 from ..tree import EngineFacts, GeneralisedForce, NativeRun
-from .closure import log_so3
 from .plant import closed_loop_plant, new_plant, share_inertia_across_welds
 
 FACTS = EngineFacts(
@@ -71,6 +70,25 @@ FACTS = EngineFacts(
 
 _KV = JacobianWrtVariable.kV
 _ORIGIN = np.zeros(3)
+
+
+def log_so3(R: np.ndarray) -> np.ndarray:
+    """The rotation vector phi of R (R = exp([phi]x)), rad; |phi| <= pi."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    wx, wy, wz = 0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01)  # sin(theta) n
+    cos = min(1.0, max(-1.0, 0.5 * (r00 + r11 + r22 - 1.0)))
+    sin = math.sqrt(wx * wx + wy * wy + wz * wz)
+    theta = math.atan2(sin, cos)
+    if theta < 1e-8:
+        return np.array([wx, wy, wz])  # theta / sin(theta) = 1 to round-off
+    if sin > 1e-6:
+        f = theta / sin
+        return np.array([f * wx, f * wy, f * wz])
+    # theta near pi: the axis from the symmetric part (not met near a closure; kept for a poor start)
+    B = 0.5 * (R + R.T) - cos * np.eye(3)
+    n = B[int(np.argmax(np.diag(B)))]
+    n = n / np.linalg.norm(n)
+    return theta * n * (1.0 if n @ np.array([wx, wy, wz]) >= 0 else -1.0)
 
 
 def _one_line(exc: Exception, limit: int = 400) -> str:
