@@ -153,3 +153,25 @@ def test_a_closure_that_cannot_close_is_refused():
     s = cc.analyse(t.A, np.array([0, 1]), nv=6)
     with pytest.raises(ClosureError, match="sample 0"):
         cc.close(t, s, q, q[s.coordinates])
+
+
+class _Toy:
+    """r(q) = (q_1² − 2), one row, J = [0, 2 q_1]: joint 0 the motor, joint 1 closed by Newton."""
+
+    def closure(self, q):
+        return np.array([q[1] ** 2 - 2.0]), np.array([[0.0, 2.0 * q[1]]])
+
+
+def test_newton_converges_and_never_returns_unconverged(monkeypatch):
+    """close() on a toy residual converges to the root with the coordinates held; with too few steps
+    or a singular J_d it raises ClosureError naming the sample (what every engine's closure relied on
+    when it had its own Newton, now the shared one's)."""
+    toy = _Toy()
+    s = cc.analyse(toy.closure(np.array([1.0, 2 ** 0.5]))[1], np.array([0]), nv=2)
+    q, J, err = cc.close(toy, s, np.array([0.0, 1.0]), np.array([1.0]))
+    assert err < 1e-12 and abs(q[1] - 2 ** 0.5) < 1e-12 and q[0] == 1.0
+    with pytest.raises(ClosureError, match=r"^sample 3: the closure is singular"):
+        cc.close(toy, s, np.array([1.0, 0.0]), np.array([1.0]), index=3)
+    monkeypatch.setattr(cc, "MAX_NEWTON", 2)
+    with pytest.raises(ClosureError, match=r"^sample 7: Newton did not close the loops in 2 steps"):
+        cc.close(toy, s, np.array([1.0, 1.0]), np.array([1.0]), index=7)

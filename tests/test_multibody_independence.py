@@ -84,23 +84,3 @@ def test_an_unknown_or_missing_engine_is_a_clear_error(monkeypatch):
     with pytest.raises(mb.EngineError, match=r"pip install 'icaro\[drake\]'"):
         mb.engine("drake")
     assert "drake" not in mb.available_engines()
-
-
-def test_the_shared_newton_iteration_converges_and_never_returns_unconverged():
-    """close_by_newton on a toy residual r(q) = (q_1^2 - 2, q_0 - 1): it converges to the root, and
-    with too few iterations or a singular Jacobian it raises ClosureError naming the sample."""
-    import numpy as np
-
-    from icaro.errors import ClosureError
-    from icaro.multibody.newton import close_by_newton
-
-    def evaluate(q):
-        r = np.array([q[1] ** 2 - 2.0])
-        return r, float(abs(r[0])), lambda: np.array([[0.0, 2.0 * q[1]]])
-
-    q, err = close_by_newton(np.array([1.0, 1.0]), [1], evaluate, tolerance=1e-12, max_iterations=30, index=7)
-    assert err < 1e-12 and abs(q[1] - 2 ** 0.5) < 1e-12 and q[0] == 1.0
-    with pytest.raises(ClosureError, match=r"^sample 7: Newton did not close the loops in 2 iterations"):
-        close_by_newton(np.array([1.0, 1.0]), [1], evaluate, tolerance=1e-12, max_iterations=2, index=7)
-    with pytest.raises(ClosureError, match=r"^sample 3: the closure Jacobian is singular"):
-        close_by_newton(np.array([1.0, 0.0]), [1], evaluate, tolerance=1e-12, max_iterations=30, index=3)
