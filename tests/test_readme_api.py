@@ -30,6 +30,8 @@ API = {
     "icaro.multibody.pinocchio": ["NAME", "inverse_dynamics", "forward_dynamics", "simulate", "joint_state",
                                   "native_inverse_dynamics", "passive_joint_positions", "build_model", "load_model"],
     "icaro.multibody.pinocchio.regressor": ["actuator_regressor", "tree_map"],
+    "icaro.multibody.icaro_robot": ["inverse_dynamics", "forward_dynamics", "joint_state", "closed_motion",
+                                    "geometric_guess", "check_workspace", "check_stroke", "tree_and_structure"],
     "icaro.validation": ["load_cases", "load_case", "Case", "eq48_error", "eq51_error", "shares", "motor_limits"],
     "icaro.validation.trajectories": ["harmonic", "line", "circle", "constant_speed_circle"],
     "icaro.validation.engines": ["resolve_engines", "run_engines", "pairwise_agreement"],
@@ -46,7 +48,7 @@ API = {
     "icaro.identification.experiment": ["plant_params", "record", "identify"],
 }
 OPTIONAL = {
-    "icaro.multibody.mujoco": ("mujoco", ["build_model", "geometric_guess", "inverse_dynamics", "native_inverse_dynamics"]),
+    "icaro.multibody.mujoco": ("mujoco", ["build_model", "inverse_dynamics", "native_inverse_dynamics"]),
     "icaro.multibody.drake": ("pydrake", ["build_robot", "build_discrete_plant", "inverse_dynamics"]),
     "icaro.multibody.drake.mechanism": ("pydrake", ["load_tree", "DrakeTree", "native_forward",
                                                     "native_inverse_dynamics", "FACTS"]),
