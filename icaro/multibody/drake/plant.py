@@ -188,12 +188,6 @@ class DrakeRobot:
         to_drake_q, to_drake_v: for each tree index (URDF order), the Drake position / velocity slot.
         actuated: tree indices of the actuated sliders, in the order of qa (shape (3,)).
         passive: tree indices of the 12 passive joints.
-        legs: per leg (in the order of qa), the tree indices of its joints q1..q5, by name
-            (``leg{i}_q{j}``, the generator's names).
-        q3: tree indices of joint 3 of each leg (the strokes), legs 1, 2, 3.
-        lower, upper: position limits of the 15 joints, tree order (m, rad), from the URDF.
-        leg_rotations: R_i, the rotation of each actuated slider's joint frame in ``base`` (the
-            legs' frames, in the order of qa).
         gravity: m/s^2 in {0}, as set in the plant.
         urdf: the text the plant was built from (for the discrete plant).
     """
@@ -206,28 +200,8 @@ class DrakeRobot:
     to_drake_v: np.ndarray
     actuated: np.ndarray
     passive: np.ndarray
-    legs: tuple[tuple[int, ...], ...]
-    q3: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
-    leg_rotations: tuple[np.ndarray, ...]
     gravity: np.ndarray
     urdf: str
-
-    @functools.cached_property
-    def leg_rotations_t(self) -> np.ndarray:
-        """(9, 3): the R_i^T stacked (for the geometric guess)."""
-        return np.vstack([R.T for R in self.leg_rotations])
-
-    @functools.cached_property
-    def slider_limits(self) -> tuple[tuple[float, float], ...]:
-        """(lower, upper) limits of the sliders, m, in the order of qa (the workspace cube + c)."""
-        return tuple((float(self.lower[k]), float(self.upper[k])) for k in self.actuated)
-
-    @functools.cached_property
-    def strokes(self) -> tuple[tuple[int, float, float], ...]:
-        """(tree index, lower, upper) of joint 3 of each leg, m (the reach / singularity margin)."""
-        return tuple((int(k), float(self.lower[k]), float(self.upper[k])) for k in self.q3)
 
     @functools.cached_property
     def same_order(self) -> bool:
@@ -238,11 +212,6 @@ class DrakeRobot:
     def new_context(self) -> Context:
         """A fresh working context (a clone of the prepared one)."""
         return self.context.Clone()
-
-    @property
-    def n_constraints(self) -> int:
-        """Rows of the closure constraint (6 per weld)."""
-        return 6 * len(self.closures)
 
 
 def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> DrakeRobot:
@@ -276,21 +245,10 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     if len(passive) != 6 * len(closures):
         raise ParamsError(f"{source}: {len(passive)} passive joints for {6 * len(closures)} closure equations; "
                           "the closure would not determine them")
-    legs = []
-    for m in motors:  # "leg{i}_q1" -> the indices of "leg{i}_q1" .. "leg{i}_q5"
-        leg = [f"{m.rsplit('_', 1)[0]}_q{j}" for j in range(1, 6)]
-        missing = [n for n in leg if n not in names]
-        if missing:
-            raise ParamsError(f"{source}: joint {missing[0]!r} of the leg of {m!r} is not a movable joint of the URDF")
-        legs.append(tuple(names.index(n) for n in leg))
-    q3 = np.array([leg[2] for leg in legs], dtype=int)
-    lower = np.array([j.position_lower_limits()[0] for j in joints])
-    upper = np.array([j.position_upper_limits()[0] for j in joints])
-    rotations = tuple(joints[k].frame_on_parent().GetFixedPoseInBodyFrame().rotation().matrix() for k in actuated)
     context = plant.CreateDefaultContext()
     share_inertia_across_welds(plant, context, list(closures))
-    return DrakeRobot(plant, context, closures, names, to_q, to_v, actuated, passive, tuple(legs), q3, lower, upper,
-                      rotations, np.array(gravity, dtype=float), urdf)
+    return DrakeRobot(plant, context, closures, names, to_q, to_v, actuated, passive, np.array(gravity, dtype=float),
+                      urdf)
 
 
 @functools.lru_cache(maxsize=16)
