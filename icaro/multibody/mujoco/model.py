@@ -85,7 +85,7 @@ class MujocoRobot:
         qpos_index: MuJoCo's qpos (== dof) address of each joint of ``joint_names``, shape (15,).
         actuated: positions in ``joint_names`` of the sliders, in the order of qa (shape (3,)).
         passive: positions in ``joint_names`` of the 12 passive joints.
-        actuated_dof, passive_dof, stroke_dof: the same joints' MuJoCo qpos (== dof) addresses;
+        actuated_dof, stroke_dof: the same joints' MuJoCo qpos (== dof) addresses;
             every internal vector is in MuJoCo's order, the public ones in the URDF's.
         closure_sites: (leg-side site id, platform-side site id) per weld.
         actuated_range: (3, 2) the URDF's slider limits, m: the workspace cube in slider coordinates.
@@ -109,17 +109,8 @@ class MujocoRobot:
         return self.qpos_index[self.actuated]
 
     @property
-    def passive_dof(self) -> np.ndarray:
-        return self.qpos_index[self.passive]
-
-    @property
     def stroke_dof(self) -> np.ndarray:
         return self.qpos_index[self.stroke_index]
-
-    @property
-    def n_constraints(self) -> int:
-        """Rows of the closure constraint (6 per weld)."""
-        return 6 * len(self.closure_sites)
 
 
 def with_compiler_options(urdf: str, options: str = COMPILER_OPTIONS, *, source: str = "<text>") -> str:

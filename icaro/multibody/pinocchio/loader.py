@@ -69,11 +69,6 @@ class RobotModel:
             cdatas.append(cm.createData())
         return self.model.createData(), cdatas
 
-    @property
-    def n_constraints(self) -> int:
-        """Rows of the closure constraint (6 per weld)."""
-        return 6 * len(self.closure_frames)
-
 
 def _frame_id(model: pin.Model, name: str, source: str) -> int:
     if not model.existFrame(name):
