@@ -19,7 +19,9 @@ the loops with its own primitives from the reference engine's assembled home):
 
 Agreement (the gate): eq. 48 per coordinate of each engine against the reference, every pair
 (:func:`coordinate_error`); the gate passes when every pair, the round trips and a ``--model``
-agree within ``tolerance`` (:data:`DEFAULT_TOLERANCE`).
+agree within ``tolerance`` (:data:`DEFAULT_TOLERANCE`) and no engine failed along the motion (an
+engine other than the reference that raises is recorded, named, and fails the gate; the
+reference's errors, such as a sample near a singularity, are the run's: exit 2).
 """
 
 from __future__ import annotations
@@ -86,6 +88,8 @@ class CheckResult(NamedTuple):
             reference, or None.
         tolerance, passed: the gate.
         notes: skipped engines and other remarks, one line each.
+        failures: engine -> why it failed along the motion (an exception other than bad input in an
+            engine other than the reference): the gate fails.
     """
 
     mechanism: Mechanism
@@ -100,6 +104,7 @@ class CheckResult(NamedTuple):
     tolerance: float
     passed: bool
     notes: tuple[str, ...]
+    failures: dict[str, str]
 
     @property
     def reference_result(self) -> EngineResult:
@@ -228,15 +233,18 @@ def _native_forward(module, tree, mechanism: Mechanism, motion: Motion, closed: 
 
 
 def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description: RobotDescription | None = None,
-               native_duration: float = NATIVE_DURATION, check_joint_limits: bool = False) -> EngineResult:
+               native_duration: float = NATIVE_DURATION, check_joint_limits: bool = False,
+               max_condition: float = cc.SINGULAR_CONDITION) -> EngineResult:
     """One engine along ``motion`` (module docstring, steps 1-6). ``description``: the robot this
-    engine models (default the mechanism's; :func:`perturbed` for the test aid)."""
+    engine models (default the mechanism's; :func:`perturbed` for the test aid); ``max_condition``:
+    a sample whose closure's condition number exceeds it is refused (ClosureError naming it)."""
     module = importlib.import_module(f"icaro.multibody.{engine}.mechanism")
     tree = tree_model(description or mechanism.description, engine)
     s = mechanism.structure
     notes = []
     t0 = time.perf_counter()
-    closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t)
+    closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t,
+                             singular_condition=max_condition)
     inverse = cc.inverse_dynamics(tree, s, closed)
     seconds = time.perf_counter() - t0
     if check_joint_limits:
@@ -285,6 +293,7 @@ def load_model(spec: str) -> ModelFunction:
 def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | None = None,
               tolerance: float = DEFAULT_TOLERANCE, model: str | None = None,
               perturb: tuple[str, str, float] | None = None, native_duration: float = NATIVE_DURATION,
+              max_condition: float = cc.SINGULAR_CONDITION,
               progress: Callable[[str], None] | None = None) -> CheckResult:
     """Run ``motion`` in every engine and a ``--model`` and gate their agreement (module docstring).
 
@@ -292,6 +301,8 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
         engines: engine names (default all); ones that cannot run are skipped with a note.
         perturb: (engine, link, factor): that engine models the robot with the link's inertia
             scaled (a test aid: the gate must fail).
+        max_condition: the condition number past which a sample counts as near a singularity and is
+            refused (default :data:`~icaro.multibody.closed_chain.SINGULAR_CONDITION`).
 
     Raises:
         IcaroError: bad input (a model that is not importable, a perturbation naming an unknown
@@ -307,12 +318,20 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
             raise InputError(f"--perturb-engine: engine {e!r} is not among the engines run ({', '.join(run)})")
         descriptions[e] = perturbed(mechanism.description, link, factor)
         notes.append(f"test aid: {e} models link {link!r} with its inertia times {factor:g}")
-    results = {}
+    results, failures = {}, {}
     for e in run:
         if progress:
             progress(f"{e}: {len(motion.t)} samples")
-        results[e] = run_engine(e, mechanism, motion, description=descriptions[e], native_duration=native_duration,
-                                check_joint_limits=e == reference)
+        try:
+            results[e] = run_engine(e, mechanism, motion, description=descriptions[e],
+                                    native_duration=native_duration, check_joint_limits=e == reference,
+                                    max_condition=max_condition)
+        except Exception as exc:  # the reference's errors are the run's; another engine's fail the gate
+            if e == reference:
+                raise
+            first = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+            failures[e] = f"{type(exc).__name__}: {first}"
+            notes.append(f"{e}: failed along the motion ({failures[e]})")
     ref_tau = results[reference].inverse.tau
     errors = {e: coordinate_error(mechanism, ref_tau, r.inverse.tau) for e, r in results.items() if e != reference}
     agreement = {f"{a}/{b}": float(np.max(coordinate_error(mechanism, results[a].inverse.tau,
@@ -328,9 +347,9 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
     checks = list(agreement.values()) + [r.round_trip for r in results.values()]
     if model_error is not None:
         checks.append(float(np.max(model_error)))
-    passed = bool(all(np.isfinite(c) and c <= tolerance for c in checks))
+    passed = not failures and bool(all(np.isfinite(c) and c <= tolerance for c in checks))
     return CheckResult(mechanism, motion, reference, results, errors, agreement, model, model_tau, model_error,
-                       tolerance, passed, tuple(notes))
+                       tolerance, passed, tuple(notes), failures)
 
 
 __all__ = ["CheckResult", "DEFAULT_TOLERANCE", "EngineResult", "NATIVE_DURATION", "ModelFunction", "adapter_missing",
