@@ -41,6 +41,9 @@ if mode == "rename":  # a system without an atomic exchange of two folders
 _output._after_step = lambda s: os.kill(os.getpid(), sig) if s == step else None
 signal.signal(signal.SIGTERM, cli._on_sigterm)
 signal.signal(signal.SIGHUP, cli._on_sigterm)
+# Python's own SIGINT handler, whatever this process inherited: a shell's background job starts with
+# SIGINT ignored, and Python then keeps it ignored (no KeyboardInterrupt would ever come).
+signal.signal(signal.SIGINT, signal.default_int_handler)
 try:
     with _output.output_directory(out, command="test") as tmp:
         (tmp / "figures").mkdir()
