@@ -425,3 +425,30 @@ def test_sigterm_mid_study_leaves_no_outputs_and_no_workers(tmp_path):
     assert "terminated" in rest and "Traceback" not in rest
     time.sleep(0.5)  # a stray worker would write its CSV within a run's time
     assert os.listdir(tmp_path) == []
+
+
+@pytest.mark.parametrize("engine", ["mujoco", "drake"])
+def test_a_plant_in_another_engine_follows_the_pinocchio_plant(engine):
+    """--plant-engine: the same robot in MuJoCo or Drake through the engine interface (its tree and the
+    shared closed-chain algebra) moves as Pinocchio's own constrained dynamics does, under the same held
+    forces; both are exact, so they agree to the integrators' round-off."""
+    from icaro import multibody
+    from icaro.control.plant import EnginePlant, PinocchioPlant, make_plant
+
+    if not multibody.is_available(engine):
+        pytest.skip(f"{engine} is not installed")
+    params = icaro.load_params()
+    qa0, qd0 = params.workspace_center + params.c, np.array([0.1, -0.1, 0.05])
+    tau = icaro.paper.inverse_dynamics(params, qa0, qd0, np.zeros(3)).total + np.array([5.0, -3.0, 2.0])
+    a, b = PinocchioPlant(params), make_plant(params, engine)
+    assert isinstance(b, EnginePlant)
+    a.assemble(qa0, qd0)
+    b.assemble(qa0, qd0)
+    for _ in range(100):  # 0.1 s at 1 ms
+        a.integrate(tau, 1e-3, 1)
+        b.integrate(tau, 1e-3, 1)
+    moved = np.max(np.abs(a.qa - qa0))
+    assert moved > 1e-3  # the forces do move the robot
+    assert np.max(np.abs(a.qa - b.qa)) < 1e-9 * max(1.0, moved) and np.max(np.abs(a.qda - b.qda)) < 1e-8
+    assert b.observe()[1] < 1e-11 and b.limit_violation() is None
+    np.testing.assert_allclose(b.observe()[0], a.observe()[0], atol=1e-9)
