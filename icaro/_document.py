@@ -21,6 +21,8 @@ width and to at most half a page, so two share a page where they fit.
 
 from __future__ import annotations
 
+import os
+
 import html
 import io
 import re
@@ -113,6 +115,31 @@ class Plot:
         if self._png is None:
             self._png = png_bytes(self.figure, FIGURE_DPI)
         return self._png
+
+
+def _rasterise(fig: Figure) -> bytes:
+    return png_bytes(fig, FIGURE_DPI)
+
+
+def rasterise(doc: "Document", *, jobs: int | None = None) -> None:
+    """Rasterise every figure of ``doc`` once, the figures shared among ``jobs`` worker processes
+    (default: the machine's cores, at most 4; one process for fewer than 4 figures). Each worker
+    receives a pickled figure and returns its PNG bytes, so the result is the figure's own
+    :meth:`Plot.png`; with many figures (a validation report has some 30) this halves the wall time
+    on two cores."""
+    todo = [b for b in doc.blocks if isinstance(b, Plot) and b.figure is not None and b._png is None]
+    jobs = min(4, os.cpu_count() or 1) if jobs is None else jobs
+    if jobs < 2 or len(todo) < 4:
+        for b in todo:
+            b.png()
+        return
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    # spawn: a fresh interpreter per worker (no fork of a process holding the engines' threads)
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        for b, png in zip(todo, pool.map(_rasterise, [b.figure for b in todo])):
+            b._png = png
 
 
 @dataclass

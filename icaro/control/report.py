@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 from .._terminal import fit_terminal
 from .._report import text_table  # first: selects the Agg backend
-from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset
+from .._document import rasterise, Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset
 
 from matplotlib.figure import Figure  # noqa: E402
 
@@ -328,6 +328,7 @@ def write_reports(folder: str | Path, summary: dict[str, Any], outputs: Sequence
     folder = Path(folder)
     (folder / "figures").mkdir(exist_ok=True)
     doc = build_document(summary, outputs)
+    rasterise(doc)  # every figure once, on every core
     for b in doc.blocks:
         if isinstance(b, Plot) and b.png_name and b.figure is not None:
             (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())

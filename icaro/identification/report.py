@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from .._report import png_bytes  # noqa: F401  (first: selects the Agg backend)
-from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset, verdict
+from .._document import rasterise, Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset, verdict
 
 from matplotlib.figure import Figure  # noqa: E402
 
@@ -308,6 +308,7 @@ def write_reports(folder: str | Path, summary: dict[str, Any], arrays: dict[str,
     folder = Path(folder)
     (folder / "figures").mkdir(exist_ok=True)
     doc = build_document(summary, arrays, params)
+    rasterise(doc)  # every figure once, on every core
     for b in doc.blocks:
         if isinstance(b, Plot) and b.png_name and b.figure is not None:
             (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
