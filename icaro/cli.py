@@ -236,6 +236,9 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                         "writes summary.json and base_parameters.csv")
     p.add_argument("--closures", type=_path, default=None, metavar="FILE.yaml",
                    help="the loop-closure sidecar of --robot (default: ROBOT.yaml beside it; none: a tree robot)")
+    p.add_argument("--plant-engine", choices=("pinocchio", "mujoco", "drake"), default="pinocchio",
+                   help="engine whose constrained inverse dynamics gives the robot stand-in's forces (default "
+                        "pinocchio; any engine through the engine interface)")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
     p.set_defaults(func=cmd_identify)
 
@@ -538,7 +541,8 @@ def cmd_identify(args: argparse.Namespace) -> int:
     # The lock is held for the whole study: a second run into the same --out is refused at once.
     with output_directory(args.out, command="identify") as tmp:
         summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed, trials=args.trials,
-                                    jobs=args.jobs, progress=lambda s: _progress(f"[identify] {s}"))
+                                    jobs=args.jobs, progress=lambda s: _progress(f"[identify] {s}"),
+                                    plant_engine=args.plant_engine)
         write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
     from ._terminal import fit_terminal
 

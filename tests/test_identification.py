@@ -334,3 +334,25 @@ def test_weighted_least_squares_with_a_residual_exactly_zero():
     est = weighted_least_squares(W, tau)
     assert np.all(np.isfinite(est[0])) and np.all(np.isfinite(est[1]))
     np.testing.assert_allclose(est[0], beta, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("plant_engine", ["mujoco", "drake"])
+def test_the_plant_can_be_any_engine(plant_engine):
+    """--plant-engine: the plant's measured forces come from any engine through the engine interface;
+    the engines solve the same exact closed chain, so the recorded forces agree with Pinocchio's to
+    round-off, and the command line passes the name through."""
+    import numpy as np
+    from icaro import multibody
+    from icaro.cli import build_parser
+    from icaro.identification.excitation import FourierMotion
+    from icaro.identification.experiment import plant_params, record
+
+    if not multibody.is_available(plant_engine):
+        pytest.skip(f"{plant_engine} is not installed")
+    model = icaro.load_params()
+    plant = plant_params(model)
+    motion = FourierMotion(model.workspace_center + model.c, np.full((3, 2), 0.02), np.full((3, 2), -0.01), 6.0)
+    ref = record(multibody.engine("pinocchio").inverse_dynamics, plant, motion, periods=1, rate=50.0)
+    other = record(multibody.engine(plant_engine).inverse_dynamics, plant, motion, periods=1, rate=50.0)
+    assert np.max(np.abs(other.exact.tau - ref.exact.tau)) < 1e-9 * np.max(np.abs(ref.exact.tau))
+    assert build_parser().parse_args(["identify", "--plant-engine", plant_engine]).plant_engine == plant_engine

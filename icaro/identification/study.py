@@ -236,7 +236,8 @@ def repair_demonstration(model_params: Params, base: BaseParameters, plant_inver
 def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
               filt: Filter = Filter(), seed: int = 0, motion: FourierMotion | None = None,
               trials: int = TRIALS, jobs: int = 2, validation_motion: FourierMotion | None = None,
-              progress: Callable[[str], None] | None = None) -> tuple[dict[str, Any], dict[str, Any]]:
+              progress: Callable[[str], None] | None = None,
+              plant_engine: str = "pinocchio") -> tuple[dict[str, Any], dict[str, Any]]:
     """Run the study; returns (summary, arrays for the figures).
 
     Args:
@@ -246,6 +247,8 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         motion: an exciting motion to use instead of optimising one (its condition number is
             still computed and reported).
         trials: Monte-Carlo trials (:mod:`.monte_carlo`); jobs: their worker processes.
+        plant_engine: the engine whose constrained inverse dynamics measures the plant's forces,
+            through the engine interface (``icaro.multibody.engine(name).inverse_dynamics``).
         validation_motion: the second exciting motion, instead of optimising one (:mod:`.holdout`).
     """
     from ..multibody import engine
@@ -257,7 +260,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     check_length(periods, motion.period if motion is not None else PERIOD)  # before any work
     if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         raise IcaroError(f"argument 'trials': expected an integer >= 1, got {trials!r}")
-    plant_inverse_dynamics = engine("pinocchio").inverse_dynamics  # the robot stand-in
+    plant_inverse_dynamics = engine(plant_engine).inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
     timing: dict[str, float] = {}
@@ -372,6 +375,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     summary = {
         "model_params": model_params.source,
         "plant_params": plant.source,
+        "plant_engine": plant_engine,
         "rank": base.rank,
         "standard_parameters": len(STANDARD_NAMES),
         "rank_tolerance": RANK_TOL,
