@@ -133,6 +133,19 @@ def control_table(s: dict[str, Any]) -> str:
     return "\n".join(rows) + "\n"
 
 
+def control_claims(s: dict[str, Any]) -> str:
+    """The paper's three claims on control, measured: the ratio of two controllers' RMS errors on
+    the claim's case, its range over the cases, and the study's verdict (its own sentence)."""
+    rows = ["| the paper's claim | measured | our answer |", "|---|---|---|"]
+    for c in s["claims"]:
+        lo, hi = c["ratio_range"]
+        measured = (f"{_CTRL.get(c['numerator'], c['numerator'])} {_g(1e6 * c['rms_numerator_m'], 3)} µm against "
+                    f"{_CTRL.get(c['denominator'], c['denominator'])} {_g(1e6 * c['rms_denominator_m'], 3)} µm on "
+                    f"{c['case']}: ratio {_g(c['ratio'], 3)} ({_g(lo, 3)}–{_g(hi, 3)} over the cases)")
+        rows.append(f"| {c['paper']} | {measured} | {c['verdict'].replace('|', chr(92) + '|')} |")
+    return "\n".join(rows) + "\n"
+
+
 def bench_table(s: dict[str, Any]) -> str:
     sys.path.insert(0, str(ROOT))
     from icaro.control.bench import format_rows
@@ -149,6 +162,7 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "identify-table": (identify_table, "printed"),
     "identify-crosscheck": (identify_crosscheck, "printed"),
     "control-table": (control_table, "printed"),
+    "control-claims": (control_claims, "printed"),
     "bench-table": (bench_table, "timing"),
 }
 
