@@ -142,6 +142,20 @@ def rasterise(doc: "Document", *, jobs: int | None = None) -> None:
             b._png = png
 
 
+def write_document(doc: "Document", folder: str | Path) -> None:
+    """``folder``/report.pdf, report.html and, for every figure with a ``png_name``,
+    ``folder``/figures/<png_name>.png: each figure rasterised once (:func:`rasterise`)."""
+    folder = Path(folder)
+    rasterise(doc)
+    named = [b for b in doc.blocks if isinstance(b, Plot) and b.png_name and b.figure is not None]
+    if named:
+        (folder / "figures").mkdir(exist_ok=True)
+    for b in named:
+        (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
+    render_pdf(doc, folder / "report.pdf")
+    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
+
+
 @dataclass
 class Verdicts:
     lines: Sequence[str]  # markup, each a verdict sentence

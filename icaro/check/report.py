@@ -256,12 +256,9 @@ def build_document(result: CheckResult):
 
 def write_reports(result: CheckResult, folder: Path) -> list[str]:
     """report.html and report.pdf in ``folder`` (one document, :mod:`icaro._document`); the file names."""
-    from .._document import rasterise, render_html, render_pdf
+    from .._document import write_document
 
-    doc = build_document(result)
-    rasterise(doc)  # every figure once, on every core
-    render_pdf(doc, folder / "report.pdf")
-    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
+    write_document(build_document(result), folder)  # its figures carry no png_name: no figures/ folder
     return ["report.html", "report.pdf"]
 
 

@@ -15,7 +15,7 @@ from typing import Any, Sequence
 
 from .._terminal import fit_terminal
 from .._report import text_table  # first: selects the Agg backend
-from .._document import rasterise, Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset
+from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset
 
 from matplotlib.figure import Figure  # noqa: E402
 
@@ -325,15 +325,7 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
 
 def write_reports(folder: str | Path, summary: dict[str, Any], outputs: Sequence[Any]) -> None:
     """Write ``figures/*.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
-    folder = Path(folder)
-    (folder / "figures").mkdir(exist_ok=True)
-    doc = build_document(summary, outputs)
-    rasterise(doc)  # every figure once, on every core
-    for b in doc.blocks:
-        if isinstance(b, Plot) and b.png_name and b.figure is not None:
-            (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
-    render_pdf(doc, folder / "report.pdf")
-    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
+    write_document(build_document(summary, outputs), folder)
 
 
 __all__ = ["CONTROLLER_STYLE", "claim_rows", "detail_rows", "format_table", "rms_rows", "setup_lines",

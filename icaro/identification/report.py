@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from .._report import png_bytes  # noqa: F401  (first: selects the Agg backend)
-from .._document import rasterise, Document, Heading, Para, Plot, Table, Verdicts, esc, render_html, render_pdf, typeset, verdict
+from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
 
 from matplotlib.figure import Figure  # noqa: E402
 
@@ -305,15 +305,7 @@ def _interactive(tr: dict[str, Any]) -> dict[str, str]:
 
 def write_reports(folder: str | Path, summary: dict[str, Any], arrays: dict[str, Any], params) -> None:
     """Write ``figures/*.png``, ``report.pdf`` and ``report.html`` into ``folder``."""
-    folder = Path(folder)
-    (folder / "figures").mkdir(exist_ok=True)
-    doc = build_document(summary, arrays, params)
-    rasterise(doc)  # every figure once, on every core
-    for b in doc.blocks:
-        if isinstance(b, Plot) and b.png_name and b.figure is not None:
-            (folder / "figures" / f"{b.png_name}.png").write_bytes(b.png())
-    render_pdf(doc, folder / "report.pdf")
-    (folder / "report.html").write_text(render_html(doc), encoding="utf-8")
+    write_document(build_document(summary, arrays, params), folder)
 
 
 __all__ = ["build_document", "parameter_rows", "unit", "write_reports"]
