@@ -36,7 +36,7 @@ import math
 import time
 import zlib
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Callable, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -112,6 +112,20 @@ class Sensor:
         return q, qd
 
 
+def limit_violation(q: np.ndarray, v: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                    name: Callable[[int], str]) -> str | None:
+    """None when every joint of q lies within [lower, upper] (the limits less/plus
+    :data:`LIMIT_SLACK`) and (q, v) is finite; else which joint (``name(j)``), where, and its range."""
+    # NaN compares false: a non-finite q fails this test too; v is checked through its sum.
+    if (q >= lower).all() and (q <= upper).all() and math.isfinite(v.sum()):
+        return None
+    if not np.all(np.isfinite(q)) or not np.all(np.isfinite(v)):
+        return "the plant's state is not finite"
+    j = int(np.flatnonzero((q < lower) | (q > upper))[0])
+    return (f"joint {name(j)} at {q[j]:.6g} is outside its range "
+            f"[{lower[j] + LIMIT_SLACK:.6g}, {upper[j] - LIMIT_SLACK:.6g}] (workspace cube or stroke)")
+
+
 class PinocchioPlant:
     """The closed-loop tree of the Pinocchio model: state (q, v) of its 15 joints, RK4 integration
     under actuator forces held constant, and the observations of the loop (module docstring)."""
@@ -185,16 +199,8 @@ class PinocchioPlant:
 
     def limit_violation(self) -> str | None:
         """None when every joint lies within its limits, else which joint, where, and its range."""
-        q = self.q
-        # NaN compares false: a non-finite q fails this test too; v is checked through its sum.
-        if (q >= self.lower).all() and (q <= self.upper).all() and math.isfinite(self.v.sum()):
-            return None
-        if not np.all(np.isfinite(q)) or not np.all(np.isfinite(self.v)):
-            return "the plant's state is not finite"
-        j = int(np.flatnonzero((q < self.lower) | (q > self.upper))[0])
-        name = self.model.names[j + 1]  # every joint is one-dof: joint j + 1 holds q[j]
-        return (f"joint {name} at {q[j]:.6g} is outside its range "
-                f"[{self.lower[j] + LIMIT_SLACK:.6g}, {self.upper[j] - LIMIT_SLACK:.6g}] (workspace cube or stroke)")
+        # every joint is one-dof: joint j + 1 of the pin.Model holds q[j]
+        return limit_violation(self.q, self.v, self.lower, self.upper, lambda j: self.model.names[j + 1])
 
 
 class EnginePlant:
@@ -270,14 +276,7 @@ class EnginePlant:
 
     def limit_violation(self) -> str | None:
         """None when every joint lies within its limits, else which joint, where, and its range."""
-        q = self.q
-        if (q >= self.lower).all() and (q <= self.upper).all() and math.isfinite(self.v.sum()):
-            return None
-        if not np.all(np.isfinite(q)) or not np.all(np.isfinite(self.v)):
-            return "the plant's state is not finite"
-        j = int(np.flatnonzero((q < self.lower) | (q > self.upper))[0])
-        return (f"joint {self.names[j]} at {q[j]:.6g} is outside its range "
-                f"[{self.lower[j] + LIMIT_SLACK:.6g}, {self.upper[j] - LIMIT_SLACK:.6g}] (workspace cube or stroke)")
+        return limit_violation(self.q, self.v, self.lower, self.upper, lambda j: self.names[j])
 
 
 PLANT_ENGINES = ("pinocchio", "mujoco", "drake")
