@@ -32,24 +32,23 @@ from .plant import DrakeRobot, build_discrete_plant, build_robot
 NAME = "drake"
 
 
-def set_positions(robot: DrakeRobot, context: Context, q: np.ndarray) -> None:
-    """Write tree-order positions q into ``context`` (Drake's slots, by joint name)."""
+def _drake_order(robot: DrakeRobot, x: np.ndarray, slots: np.ndarray) -> np.ndarray:
+    """Tree-order x in Drake's slots (by joint name)."""
     if robot.same_order:
-        robot.plant.SetPositions(context, q)
-        return
-    x = np.empty(len(q))
-    x[robot.to_drake_q] = q
-    robot.plant.SetPositions(context, x)
+        return x
+    out = np.empty(len(x))
+    out[slots] = x
+    return out
+
+
+def set_positions(robot: DrakeRobot, context: Context, q: np.ndarray) -> None:
+    """Write tree-order positions q into ``context``."""
+    robot.plant.SetPositions(context, _drake_order(robot, q, robot.to_drake_q))
 
 
 def set_velocities(robot: DrakeRobot, context: Context, v: np.ndarray) -> None:
     """Write tree-order velocities v into ``context``."""
-    if robot.same_order:
-        robot.plant.SetVelocities(context, v)
-        return
-    x = np.empty(len(v))
-    x[robot.to_drake_v] = v
-    robot.plant.SetVelocities(context, x)
+    robot.plant.SetVelocities(context, _drake_order(robot, v, robot.to_drake_v))
 
 
 def weld_residual(closures: tuple[tuple[Frame, Frame], ...], context: Context) -> np.ndarray:
