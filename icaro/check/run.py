@@ -249,7 +249,7 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     seconds = time.perf_counter() - t0
     if check_joint_limits:
         check_limits(mechanism, motion, closed.q)
-    qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau)
+    qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau, jacobian=closed.jacobian)
     scale = float(np.max(np.abs(motion.qdd_c)))
     round_trip = float(np.max(np.abs(qdd_fd - motion.qdd_c)) / scale) if scale > 0 else float(
         np.max(np.abs(qdd_fd - motion.qdd_c)))
