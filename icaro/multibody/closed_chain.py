@@ -509,7 +509,7 @@ def forward_dynamics(tree: TreeModel, structure: Structure, q: np.ndarray, v: np
     """
     single = np.ndim(tau_c) == 1
     q, v, tau_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, v, tau_c))
-    J = None if jacobian is None else np.asarray(jacobian, dtype=float).reshape(q.shape[0], structure.rows, -1)
+    J = None if jacobian is None else np.asarray(jacobian, dtype=float).reshape(q.shape[0], structure.rows, q.shape[1])
     out = np.empty_like(tau_c)
     for k in range(q.shape[0]):
         out[k] = _forward_one(tree, structure, q[k], v[k], tau_c[k], k, None if J is None else J[k])
