@@ -55,7 +55,8 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
             runs = []
             for _ in range(repeats):
                 t0 = time.perf_counter()
-                closed = cc.close_motion(tree, m.structure, m.home, motion.q_c, motion.qd_c, motion.qdd_c)
+                closed = cc.close_motion(tree, m.structure, m.home, motion.q_c, motion.qd_c, motion.qdd_c,
+                                         tree_forces=True)
                 cc.inverse_dynamics(tree, m.structure, closed)
                 runs.append(1e6 * (time.perf_counter() - t0) / samples)
             s = _median(runs)

@@ -51,6 +51,7 @@ from typing import Callable, NamedTuple
 
 import numpy as np
 import scipy.linalg
+from scipy.linalg.lapack import dgesv as _dgesv, dgetrs as _dgetrs
 
 from ..errors import ClosureError, InputError
 from .tree import TreeModel
@@ -274,24 +275,37 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
     q = np.array(q_guess, dtype=float)
     q[structure.coordinates] = q_coordinates
     rows, dep = structure.independent_rows, structure.dependent
-    err, last_step = math.inf, math.inf
+    return _newton(tree, q, rows, dep, _block_index(rows, dep, q.shape[0]), index, where)
+
+
+def _max_abs(x: np.ndarray) -> float:
+    """max |x_i| (0 for an empty x)."""
+    return float(_MAXIMUM(_FABS(x))) if x.size else 0.0
+
+
+_MAXIMUM, _FABS = np.maximum.reduce, np.fabs
+
+
+def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray, index: int,
+            where: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """:func:`close`'s Newton on q (modified in place; coordinates already set), J_d = J_c.take(block)."""
+    step = None
     for _ in range(MAX_NEWTON):
         r, J = tree.closure(q)
-        err = float(np.abs(r).max()) if r.size else 0.0
-        if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and last_step < 1e-13 * (1 + np.max(np.abs(q)))):
+        err = _max_abs(r)
+        if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and step is not None
+                                        and _max_abs(step) < 1e-13 * (1 + _max_abs(q))):
             return q, J, err
-        if not math.isfinite(err) or not np.all(np.isfinite(J)):
-            raise ClosureError(f"sample {index}{where}: {tree.engine} returned a non-finite closure residual or "
-                               "Jacobian (NaN or inf)")
+        if not math.isfinite(err):  # also a NaN in J_c, through the NaN step it gave
+            raise _non_finite(tree, index, where)
         if not dep.size:
             raise ClosureError(f"sample {index}{where}: residual {err:.3g} and no dependent joint to close it "
                                "(the closure rows do not depend on the joints here)")
-        try:
-            step = np.linalg.solve(structure.dependent_block(J), r[rows])
-        except np.linalg.LinAlgError:
-            raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})") from None
+        # J_d δ = r_r by LAPACK's dgesv directly (numpy's solve wrapper costs more than the 12 x 12 solve)
+        step, info = _dgesv(J.take(block), r.take(rows))[2:]
+        if info:
+            raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})")
         q[dep] -= step
-        last_step = float(np.max(np.abs(step)))
     kept = float(np.abs(r[rows]).max())
     if kept < ASSEMBLY_TOLERANCE:  # Newton closed the rows it solves; the others are not their consequence here
         raise ClosureError(f"sample {index}{where}: the independent rows are closed (residual {kept:.3g}) but the "
@@ -299,6 +313,11 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
                            "(is home on a singularity?)")
     raise ClosureError(f"sample {index}{where}: Newton did not close the loops in {MAX_NEWTON} steps "
                        f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
+
+
+def _non_finite(tree: TreeModel, index: int, where: str) -> ClosureError:
+    return ClosureError(f"sample {index}{where}: {tree.engine} returned a non-finite closure residual or Jacobian "
+                        "(NaN or inf)")
 
 
 class _Blocks(NamedTuple):
@@ -365,7 +384,8 @@ class ClosedMotion(NamedTuple):
     """A motion of the closed chain, N samples: q, v, a (N, nv) in joint order; residual (N,)
     max |r| (m, rad); condition (N,) the condition number of J_d at each sample; jacobian
     (N, m, nv) J_c and dependent_inverse (N, rank, rank) J_d⁻¹ at each sample (kept for the
-    inverse dynamics, which needs them again)."""
+    inverse dynamics, which needs them again); tau_tree (N, nv) the tree's inverse dynamics
+    M v̇ + b at each sample if :func:`close_motion` was asked for it (``tree_forces``), else None."""
 
     q: np.ndarray
     v: np.ndarray
@@ -374,11 +394,13 @@ class ClosedMotion(NamedTuple):
     condition: np.ndarray
     jacobian: np.ndarray
     dependent_inverse: np.ndarray
+    tau_tree: np.ndarray | None = None
 
 
 def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c: np.ndarray, qd_c: np.ndarray,
                  qdd_c: np.ndarray, *, times: np.ndarray | None = None, guesses: np.ndarray | None = None,
-                 singular_condition: float = SINGULAR_CONDITION, first: int = 0) -> ClosedMotion:
+                 singular_condition: float = SINGULAR_CONDITION, first: int = 0,
+                 tree_forces: bool = False) -> ClosedMotion:
     r"""Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
     ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
 
@@ -391,9 +413,18 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     from ``guesses[k]`` (a robot's own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused).
     Error messages number the samples from ``first`` (a block of a longer motion).
 
+    Each sample is finished while the engine still holds its configuration: one LAPACK solve with
+    J_d gives v_d (:math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`) and the predictor's tangent together,
+    then the drift γ(q, v) (an engine that caches its kinematics per configuration, such as Drake,
+    computes them once a sample). J_d⁻¹, the condition numbers and
+    :math:`\dot v_d = -J_d^{-1}(J_{r,c}\,\ddot q_c + \gamma_r)` are computed over every sample at
+    once at the end; with ``tree_forces``, the tree's inverse dynamics at (q, v, v̇) of every sample
+    too (``tau_tree``, what :func:`inverse_dynamics` needs).
+
     Raises:
         ClosureError: a sample that does not close, or whose condition number exceeds
-            ``singular_condition`` (naming the sample, its time if ``times`` is given, the number).
+            ``singular_condition`` (naming the sample, its time if ``times`` is given, the number;
+            the first such sample is named, also when a later sample fails to close because of it).
     """
     s = structure
     q_c, qd_c, qdd_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q_c, qd_c, qdd_c))
@@ -405,55 +436,114 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     for name, x, shape in (("times", times, (n,)), ("guesses", guesses, (n, s.nv))):
         if x is not None and np.shape(x) != shape:
             raise InputError(f"close_motion: {name} has shape {np.shape(x)}; expected {shape}")
-    Q, res, jac = np.empty((n, s.nv)), np.empty(n), np.empty((n, s.rows, s.nv))
-    # Positions, sample by sample (Newton; continuation needs the previous sample).
-    guess = np.asarray(q_start if guesses is None else guesses[0], dtype=float).copy()
+    nv, rank, rows, dep = s.nv, s.rank, s.independent_rows, s.dependent
+    Q, V, A, res = np.empty((n, nv)), np.empty((n, nv)), np.empty((n, nv)), np.empty(n)
+    jac = np.empty((n, s.rows, nv))
+    V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
+    block_d, block_c = _block_index(rows, dep, nv), _block_index(rows, s.coordinates, nv)
+    continuation = guesses is None
+    # Right-hand sides (negated, so that J_d X = J_{r,c} rhs gives v_d itself) at sample k: q̇_c, and
+    # the predictor's coordinate step w_k = Δq_c − ρ_k Δ'_c (ρ_k = |Δq_c|² / |Δ'_c|²), whose tangent
+    # image completes the next guess.
+    ratio = np.zeros(n)
+    rhs = np.zeros((n, s.mobility, 2 if continuation else 1))
+    rhs[:, :, 0] = -qd_c
+    if continuation and n > 1:
+        step = np.diff(q_c, axis=0)
+        back2 = np.einsum("ij,ij->i", step[:-1], step[:-1])
+        ratio[1:n - 1] = np.divide(np.einsum("ij,ij->i", step[1:], step[1:]), back2, out=np.zeros(n - 2),
+                                   where=back2 > 0)
+        rhs[:n - 1, :, 1] = -step
+        rhs[1:n - 1, :, 1] -= ratio[1:n - 1, None] * step[:-1]
+    gamma = np.zeros((n, rank))
+    coords = s.coordinates
+    guess = np.array(q_start if guesses is None else guesses[0], dtype=float)
     for k in range(n):
         where = "" if times is None else f" (t = {times[k]:.6g} s)"
+        guess[coords] = q_c[k]
         try:
-            q, jac[k], res[k] = close(tree, s, guess, q_c[k], index=first + k, where=where)
-        except ClosureError:
-            if not k or guesses is not None:
-                raise
-            q, jac[k], res[k] = close(tree, s, Q[k - 1], q_c[k], index=first + k, where=where)
-        Q[k] = q
-        if k + 1 == n:
-            break
-        if guesses is not None:
-            guess = guesses[k + 1]
-            continue
-        b = _blocks(jac[k], s, first + k, where)
-        if not b.condition <= singular_condition:  # refused here, before continuing past a singularity
-            raise _near_singularity(first + k, where, b.condition, singular_condition)
-        step = q_c[k + 1] - q_c[k]
-        guess = q + _velocity(b, s, step)
-        if k:  # the curvature seen from sample k back to k-1, scaled to the step ahead
-            back = q_c[k - 1] - q_c[k]
-            nb = float(back @ back)
-            if nb > 0:
-                guess += (Q[k - 1] - q - _velocity(b, s, back)) * (float(step @ step) / nb)
-    # Velocities and accelerations: the linear algebra over every sample at once.
-    Jd = jac.reshape(n, -1).take(_block_index(s.independent_rows, s.dependent, s.nv), axis=1)
-    Jrc = jac.reshape(n, -1).take(_block_index(s.independent_rows, s.coordinates, s.nv), axis=1)
+            try:
+                q, J, res[k] = _newton(tree, guess, rows, dep, block_d, first + k, where)
+            except ClosureError:
+                if not k or not continuation:
+                    raise
+                guess = Q[k - 1].copy()
+                guess[coords] = q_c[k]
+                q, J, res[k] = _newton(tree, guess, rows, dep, block_d, first + k, where)
+        except ClosureError as exc:  # a singularity passed earlier is the cause to name
+            raise (_first_singular(jac[:k], s, singular_condition, first, times) or exc) from None
+        Q[k], jac[k] = q, J
+        if rank:
+            X, info = _dgesv(J.take(block_d), J.take(block_c) @ rhs[k])[2:]
+            if info:
+                raise ClosureError(f"sample {first + k}{where}: the closure is singular here")
+            V[k, dep] = X[:, 0]
+            gamma[k] = tree.drift(q, V[k]).take(rows)
+        if k + 1 < n:
+            if not continuation:
+                guess = np.array(guesses[k + 1], dtype=float)
+            elif ratio[k]:
+                guess = q + ratio[k] * (Q[k - 1] - q)
+            else:
+                guess = q.copy()
+            if continuation and rank:
+                guess[dep] += X[:, 1]
+    inv = _dependent_inverses(jac, s, first, times)
+    bad = _first_singular(jac, s, singular_condition, first, times, inv)
+    if bad is not None:
+        raise bad
+    if rank:  # v̇_d = −J_d⁻¹ (J_{r,c} q̈_c + γ_r), every sample at once
+        J_rc = jac.reshape(n, -1).take(block_c, axis=1)
+        A[:, dep] = -np.einsum("nij,nj->ni", inv, np.einsum("nij,nj->ni", J_rc, qdd_c) + gamma)
+    tau_tree = None
+    if tree_forces:
+        tau_tree = np.array([tree.inverse_dynamics(Q[k], V[k], A[k]) for k in range(n)]).reshape(n, nv)
+    return ClosedMotion(Q, V, A, res, _conditions(jac, s, inv), jac, inv, tau_tree)
+
+
+def _dependent_blocks(jac: np.ndarray, s: Structure) -> np.ndarray:
+    """J_d of every sample, (N, rank, rank)."""
+    return jac.reshape(jac.shape[0], -1).take(_block_index(s.independent_rows, s.dependent, s.nv), axis=1)
+
+
+def _dependent_inverses(jac: np.ndarray, s: Structure, first: int = 0,
+                        times: np.ndarray | None = None) -> np.ndarray:
+    """J_d⁻¹ of every sample, (N, rank, rank), in one batched call.
+
+    Raises:
+        ClosureError: naming the first sample whose J_d is exactly singular.
+    """
+    Jd = _dependent_blocks(jac, s)
     try:
-        inv = np.linalg.inv(Jd) if s.rank else np.zeros((n, 0, 0))
+        return np.linalg.inv(Jd) if s.rank else np.zeros((jac.shape[0], 0, 0))
     except np.linalg.LinAlgError:
-        k = next(k for k in range(n) if np.linalg.matrix_rank(Jd[k]) < s.rank)
-        raise ClosureError(f"sample {first + k}{'' if times is None else f' (t = {times[k]:.6g} s)'}: the closure is "
-                           "singular here") from None
-    cond = (np.abs(Jd).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)) if s.rank else np.ones(n)
-    bad = np.flatnonzero(~(cond <= singular_condition))
-    if bad.size:
-        k = int(bad[0])
-        raise _near_singularity(first + k, "" if times is None else f" (t = {times[k]:.6g} s)", cond[k], singular_condition)
-    V, A = np.empty((n, s.nv)), np.empty((n, s.nv))
-    V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
-    if s.rank:
-        V[:, s.dependent] = -np.einsum("nij,nj->ni", inv, np.einsum("nij,nj->ni", Jrc, qd_c))
-        gamma = np.array([tree.drift(Q[k], V[k]) for k in range(n)]).reshape(n, s.rows)
-        rhs = np.einsum("nij,nj->ni", Jrc, qdd_c) + gamma[:, s.independent_rows]
-        A[:, s.dependent] = -np.einsum("nij,nj->ni", inv, rhs)
-    return ClosedMotion(Q, V, A, res, cond, jac, inv)
+        k = next(k for k in range(len(Jd)) if np.linalg.matrix_rank(Jd[k]) < s.rank)
+        raise ClosureError(f"sample {first + k}{'' if times is None else f' (t = {times[k]:.6g} s)'}: the closure "
+                           "is singular here") from None
+
+
+def _conditions(jac: np.ndarray, s: Structure, inv: np.ndarray) -> np.ndarray:
+    """The 1-norm condition number ‖J_d‖₁‖J_d⁻¹‖₁ of every sample, (N,)."""
+    if not s.rank:
+        return np.ones(jac.shape[0])
+    return np.abs(_dependent_blocks(jac, s)).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
+
+
+def _first_singular(jac: np.ndarray, s: Structure, bound: float, first: int, times: np.ndarray | None,
+                    inv: np.ndarray | None = None) -> ClosureError | None:
+    """The refusal of the first sample whose condition number exceeds ``bound`` (or whose J_d is
+    singular), or None."""
+    if not jac.shape[0]:
+        return None
+    try:
+        cond = _conditions(jac, s, _dependent_inverses(jac, s, first, times) if inv is None else inv)
+    except ClosureError as exc:
+        return exc
+    bad = np.flatnonzero(~(cond <= bound))
+    if not bad.size:
+        return None
+    k = int(bad[0])
+    return _near_singularity(first + k, "" if times is None else f" (t = {times[k]:.6g} s)", cond[k], bound)
 
 
 def _near_singularity(k: int, where: str, condition: float, bound: float) -> ClosureError:
@@ -478,11 +568,21 @@ class Inverse(NamedTuple):
 
 
 def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion) -> Inverse:
-    """τ_c = Nᵀ τ_tree, J_cᵀλ = J_rᵀ λ_r with J_dᵀ λ_r = τ_tree,d, λ of least norm (module docstring):
-    the tree's inverse dynamics sample by sample (the engine), the elimination over every sample at once."""
+    r"""τ_c = Nᵀ τ_tree, J_cᵀλ = J_rᵀ λ_r with J_dᵀ λ_r = τ_tree,d, λ of least norm (module docstring):
+    the tree's inverse dynamics sample by sample (the engine; taken from ``motion.tau_tree`` when
+    :func:`close_motion` computed it), the elimination over every sample at once.
+
+    With redundant rows, :math:`J_c = T J_r` (T's independent rows the identity, its redundant ones
+    :math:`T_{red} = J_{red,d} J_d^{-1}`), so :math:`J_c^\top\lambda = J_r^\top\lambda_r` is
+    :math:`T^\top\lambda = \lambda_r` and its least-norm solution is
+    :math:`\lambda = T\,(I + T_{red}^\top T_{red})^{-1}\lambda_r` (a symmetric system whose
+    eigenvalues are all at least 1: no loss of accuracy, and no SVD per sample)."""
     s = structure
     n = motion.q.shape[0]
-    tt = np.array([tree.inverse_dynamics(motion.q[k], motion.v[k], motion.a[k]) for k in range(n)]).reshape(n, s.nv)
+    tt = motion.tau_tree
+    if tt is None:
+        tt = np.array([tree.inverse_dynamics(motion.q[k], motion.v[k], motion.a[k]) for k in range(n)]
+                      ).reshape(n, s.nv)
     lam = np.zeros((n, s.rows))
     if not s.rank:
         return Inverse(tt[:, s.coordinates].copy(), np.zeros((n, s.nv)), lam, tt)
@@ -490,9 +590,12 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
     Jr = motion.jacobian[:, s.independent_rows, :]
     jt = np.einsum("nji,nj->ni", Jr, lam_r)
     tau = tt[:, s.coordinates] - jt[:, s.coordinates]
-    if len(s.redundant_rows):  # (J_cᵀ)⁺ J_cᵀλ over every sample at once, lstsq's cutoff (eps max(m, nv))
-        pinv = np.linalg.pinv(motion.jacobian.transpose(0, 2, 1), rcond=np.finfo(float).eps * max(s.rows, s.nv))
-        lam = np.einsum("nij,nj->ni", pinv, jt)
+    if len(s.redundant_rows):
+        T_red = motion.jacobian[:, s.redundant_rows][:, :, s.dependent] @ motion.dependent_inverse
+        G = np.eye(s.rank) + np.einsum("nki,nkj->nij", T_red, T_red)
+        mu = np.linalg.solve(G, lam_r[:, :, None])[:, :, 0]
+        lam[:, s.independent_rows] = mu
+        lam[:, s.redundant_rows] = np.einsum("nki,ni->nk", T_red, mu)
     else:
         lam[:, s.independent_rows] = lam_r
     return Inverse(tau, jt, lam, tt)
