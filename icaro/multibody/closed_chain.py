@@ -413,13 +413,13 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     from ``guesses[k]`` (a robot's own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused).
     Error messages number the samples from ``first`` (a block of a longer motion).
 
-    Each sample is finished while the engine still holds its configuration: one LAPACK solve with
-    J_d gives v_d (:math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`) and the predictor's tangent together,
-    then the drift γ(q, v) (an engine that caches its kinematics per configuration, such as Drake,
-    computes them once a sample). J_d⁻¹, the condition numbers and
-    :math:`\dot v_d = -J_d^{-1}(J_{r,c}\,\ddot q_c + \gamma_r)` are computed over every sample at
-    once at the end; with ``tree_forces``, the tree's inverse dynamics at (q, v, v̇) of every sample
-    too (``tau_tree``, what :func:`inverse_dynamics` needs).
+    The positions are sequential (continuation; Newton by LAPACK's dgesv, one more solve a sample for
+    the predictor's tangent); J_d⁻¹, the condition numbers, :math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`
+    and :math:`\dot v_d = -J_d^{-1}(J_{r,c}\,\ddot q_c + \gamma_r)` are then computed over every
+    sample at once, the drift γ(q, v) and, with ``tree_forces``, the tree's inverse dynamics at
+    (q, v, v̇) sample by sample (``tau_tree``, what :func:`inverse_dynamics` needs). Batching the
+    linear algebra costs less than keeping each sample's kinematics warm in the engine, Drake's
+    included (measured).
 
     Raises:
         ClosureError: a sample that does not close, or whose condition number exceeds
@@ -442,20 +442,16 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
     block_d, block_c = _block_index(rows, dep, nv), _block_index(rows, s.coordinates, nv)
     continuation = guesses is None
-    # Right-hand sides (negated, so that J_d X = J_{r,c} rhs gives v_d itself) at sample k: q̇_c, and
-    # the predictor's coordinate step w_k = Δq_c − ρ_k Δ'_c (ρ_k = |Δq_c|² / |Δ'_c|²), whose tangent
-    # image completes the next guess.
-    ratio = np.zeros(n)
-    rhs = np.zeros((n, s.mobility, 2 if continuation else 1))
-    rhs[:, :, 0] = -qd_c
+    # The predictor's coordinate step w_k = Δq_c − ρ_k Δ'_c (ρ_k = |Δq_c|² / |Δ'_c|²), negated: the
+    # solve J_d x = J_{r,c} (−w_k) gives the dependent part of its tangent image N_k w_k.
+    ratio, minus_w = np.zeros(n), np.zeros((n, s.mobility))
     if continuation and n > 1:
         step = np.diff(q_c, axis=0)
         back2 = np.einsum("ij,ij->i", step[:-1], step[:-1])
         ratio[1:n - 1] = np.divide(np.einsum("ij,ij->i", step[1:], step[1:]), back2, out=np.zeros(n - 2),
                                    where=back2 > 0)
-        rhs[:n - 1, :, 1] = -step
-        rhs[1:n - 1, :, 1] -= ratio[1:n - 1, None] * step[:-1]
-    gamma = np.zeros((n, rank))
+        minus_w[:n - 1] = -step
+        minus_w[1:n - 1] -= ratio[1:n - 1, None] * step[:-1]
     coords = s.coordinates
     guess = np.array(q_start if guesses is None else guesses[0], dtype=float)
     for k in range(n):
@@ -473,27 +469,25 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         except ClosureError as exc:  # a singularity passed earlier is the cause to name
             raise (_first_singular(jac[:k], s, singular_condition, first, times) or exc) from None
         Q[k], jac[k] = q, J
+        if k + 1 == n:
+            break
+        if not continuation:
+            guess = np.array(guesses[k + 1], dtype=float)
+            continue
+        guess = q + ratio[k] * (Q[k - 1] - q) if ratio[k] else q.copy()
         if rank:
-            X, info = _dgesv(J.take(block_d), J.take(block_c) @ rhs[k])[2:]
+            x, info = _dgesv(J.take(block_d), J.take(block_c) @ minus_w[k])[2:]
             if info:
                 raise ClosureError(f"sample {first + k}{where}: the closure is singular here")
-            V[k, dep] = X[:, 0]
-            gamma[k] = tree.drift(q, V[k]).take(rows)
-        if k + 1 < n:
-            if not continuation:
-                guess = np.array(guesses[k + 1], dtype=float)
-            elif ratio[k]:
-                guess = q + ratio[k] * (Q[k - 1] - q)
-            else:
-                guess = q.copy()
-            if continuation and rank:
-                guess[dep] += X[:, 1]
+            guess[dep] += x
     inv = _dependent_inverses(jac, s, first, times)
     bad = _first_singular(jac, s, singular_condition, first, times, inv)
     if bad is not None:
         raise bad
-    if rank:  # v̇_d = −J_d⁻¹ (J_{r,c} q̈_c + γ_r), every sample at once
+    if rank:  # v_d = −J_d⁻¹ J_{r,c} q̇_c, the drift sample by sample, v̇_d = −J_d⁻¹ (J_{r,c} q̈_c + γ_r)
         J_rc = jac.reshape(n, -1).take(block_c, axis=1)
+        V[:, dep] = -np.einsum("nij,nj->ni", inv, np.einsum("nij,nj->ni", J_rc, qd_c))
+        gamma = np.array([tree.drift(Q[k], V[k]) for k in range(n)]).reshape(n, s.rows)[:, rows]
         A[:, dep] = -np.einsum("nij,nj->ni", inv, np.einsum("nij,nj->ni", J_rc, qdd_c) + gamma)
     tau_tree = None
     if tree_forces:

@@ -125,9 +125,10 @@ def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structur
 
 
 def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *,
-                  first: int = 0) -> ClosedMotion:
+                  first: int = 0, tree_forces: bool = False) -> ClosedMotion:
     """Every sample of a slider motion (N, 3 each) closed in engine ``engine`` from the geometric guess
-    (error messages number the samples from ``first``).
+    (error messages number the samples from ``first``; ``tree_forces``: with the tree's inverse
+    dynamics, as :func:`.closed_chain.close_motion`).
 
     Raises:
         ReachError: a slider outside the workspace cube, a leg's q_3 outside its stroke.
@@ -135,7 +136,8 @@ def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, 
     """
     check_workspace(params, qa, first)
     tree, s = tree_and_structure(params, engine)
-    motion = close_motion(tree, s, np.zeros(0), qa, qda, qdda, guesses=geometric_guess(params, qa), first=first)
+    motion = close_motion(tree, s, np.zeros(0), qa, qda, qdda, guesses=geometric_guess(params, qa), first=first,
+                          tree_forces=tree_forces)
     check_stroke(params, motion.q, first)
     return motion
 
@@ -159,7 +161,7 @@ def inverse_dynamics(engine: str, params: Params, qa: object, qda: object, qdda:
     out = np.empty((a_qa.shape[0], 3))
     for start in range(0, a_qa.shape[0], CHUNK):
         sl = slice(start, start + CHUNK)
-        motion = closed_motion(engine, params, a_qa[sl], a_qd[sl], a_qdd[sl], first=start)
+        motion = closed_motion(engine, params, a_qa[sl], a_qd[sl], a_qdd[sl], first=start, tree_forces=True)
         out[sl] = _inverse_dynamics(tree, s, motion).tau
     return out[0] if single else out
 

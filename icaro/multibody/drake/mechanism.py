@@ -94,6 +94,31 @@ def log_so3(R: np.ndarray) -> np.ndarray:
     return theta * n * (1.0 if n @ np.array([wx, wy, wz]) >= 0 else -1.0)
 
 
+def log_relative(Xa: list, Xb: list) -> tuple[float, float, float]:
+    """log_so3(R_b R_aᵀ) from the rows of two poses as nested lists ([[r00, r01, r02, p0], ...], what
+    ``RigidTransform.GetAsMatrix34().tolist()`` gives), rad: the entries of R_b R_aᵀ it needs, in
+    Python floats (a dozen numpy calls on 3 x 3 arrays cost more than the arithmetic)."""
+    (a00, a01, a02, _), (a10, a11, a12, _), (a20, a21, a22, _) = Xa
+    (b00, b01, b02, _), (b10, b11, b12, _), (b20, b21, b22, _) = Xb
+    # R_ij = b_i . a_j (rows of R_b and R_a)
+    r00 = b00 * a00 + b01 * a01 + b02 * a02
+    r11 = b10 * a10 + b11 * a11 + b12 * a12
+    r22 = b20 * a20 + b21 * a21 + b22 * a22
+    wx = 0.5 * ((b20 * a10 + b21 * a11 + b22 * a12) - (b10 * a20 + b11 * a21 + b12 * a22))
+    wy = 0.5 * ((b00 * a20 + b01 * a21 + b02 * a22) - (b20 * a00 + b21 * a01 + b22 * a02))
+    wz = 0.5 * ((b10 * a00 + b11 * a01 + b12 * a02) - (b00 * a10 + b01 * a11 + b02 * a12))
+    cos = min(1.0, max(-1.0, 0.5 * (r00 + r11 + r22 - 1.0)))
+    sin = math.sqrt(wx * wx + wy * wy + wz * wz)
+    theta = math.atan2(sin, cos)
+    if theta < 1e-8:
+        return wx, wy, wz
+    if sin > 1e-6:
+        f = theta / sin
+        return f * wx, f * wy, f * wz
+    Ra, Rb = np.array(Xa)[:, :3], np.array(Xb)[:, :3]
+    return tuple(log_so3(Rb @ Ra.T).tolist())
+
+
 def _one_line(exc: Exception, limit: int = 400) -> str:
     """Drake's explanation on one line (its messages span several), at most ``limit`` characters."""
     text = " ".join(str(exc).split()) or type(exc).__name__
@@ -158,6 +183,11 @@ class DrakeTree:
                         D[row + j, 6 * used.index(f) + col] = sign
             row += c.rows
         self._closure_frames = tuple(used)
+        poses: list[Frame] = []
+        for fa, fb, _ in self._closures:
+            poses += [f for f in (fa, fb) if f not in poses]
+        self._pose_frames = tuple(poses)  # every closure frame, for its pose (world-fixed ones too)
+        self._pose_pairs = tuple((poses.index(fa), poses.index(fb), six) for fa, fb, six in self._closures)
         self._closure_bodies = tuple(int(f.body().index()) for f in used)  # A_WB is listed by BodyIndex
         self._zero_v = np.zeros(nv)
         self._D = D
@@ -193,20 +223,20 @@ class DrakeTree:
 
     # -- TreeModel -----------------------------------------------------------------------------
     def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(r, J_c) at q: shapes (m,), (m, nv), rows world-aligned (linear; angular) (module docstring)."""
+        """(r, J_c) at q: shapes (m,), (m, nv), rows world-aligned (linear; angular) (module docstring).
+        The residual's arithmetic on Python floats (:func:`log_relative`), J_c = D [J_frames]."""
         self._set(q)
         plant, ctx, W = self.plant, self.context, self._world
-        parts = []
-        for fa, fb, six in self._closures:
-            Xa = fa.CalcPoseInWorld(ctx).GetAsMatrix34()
-            Xb = fb.CalcPoseInWorld(ctx).GetAsMatrix34()
-            parts.append(Xb[:, 3] - Xa[:, 3])
+        X = [f.CalcPoseInWorld(ctx).GetAsMatrix34().tolist() for f in self._pose_frames]
+        r: list[float] = []
+        for ia, ib, six in self._pose_pairs:
+            (a0, a1, a2), (b0, b1, b2) = X[ia], X[ib]
+            r += (b0[3] - a0[3], b1[3] - a1[3], b2[3] - a2[3])
             if six:  # R_a log(R_aᵀ R_b) = log(R_b R_aᵀ)
-                parts.append(log_so3(np.dot(Xb[:, :3], Xa[:, :3].T)))
+                r += log_relative(X[ia], X[ib])
         J = np.dot(self._D, np.concatenate([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
                                             for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
-        r = np.concatenate(parts) if parts else np.zeros(0)
-        return r, (J if self.same_order else J[:, self._to_description])
+        return np.array(r), (J if self.same_order else J[:, self._to_description])
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,): the paired bodies' spatial accelerations at v̇ = 0 (module docstring)."""
