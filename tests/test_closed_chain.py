@@ -242,3 +242,56 @@ def test_newton_converges_and_never_returns_unconverged(monkeypatch):
     monkeypatch.setattr(cc, "MAX_NEWTON", 2)
     with pytest.raises(ClosureError, match=r"^sample 7: Newton did not close the loops in 2 steps"):
         cc.close(toy, s, np.array([1.0, 1.0]), np.array([1.0]), index=7)
+
+
+class _Pinch:
+    """r(q) = (q_1 + q_2 − 1, q_1 + (1 + q_0) q_2 − 1): motor q_0, J_d = [[1, 1], [1, 1 + q_0]], singular at
+    q_0 = 0, its condition number growing as q_0 → 0 (the closed shape stays q_1 = 1, q_2 = 0)."""
+
+    engine = "pinch"
+
+    def closure(self, q):
+        r = np.array([q[1] + q[2] - 1.0, q[1] + (1.0 + q[0]) * q[2] - 1.0])
+        return r, np.array([[0.0, 1.0, 1.0], [q[2], 1.0, 1.0 + q[0]]])
+
+    def drift(self, q, v):
+        return np.array([0.0, 2.0 * v[0] * v[2]])
+
+    def inverse_dynamics(self, q, v, a):
+        return np.array([1.0, 2.0, 3.0]) * a + 9.81
+
+
+def test_a_motion_is_refused_at_its_first_sample_past_the_condition_bound():
+    """The bound is checked over every sample once the positions are closed; the sample named is the
+    first past it (with its time), not a later one that Newton may fail on."""
+    t = _Pinch()
+    s = cc.analyse(t.closure(np.array([1.0, 1.0, 0.0]))[1], np.array([0]), nv=3)
+    assert s.dependent.tolist() == [1, 2]
+    q0 = np.linspace(1.0, 1e-3, 40)[:, None]
+    times = np.linspace(0.0, 3.9, 40)
+    free = cc.close_motion(t, s, np.array([1.0, 1.0, 0.0]), q0, -np.ones_like(q0), 0 * q0, times=times,
+                           singular_condition=np.inf)
+    assert np.all(np.diff(free.condition) > 0) and free.residual.max() < cc.ASSEMBLY_TOLERANCE
+    k = 31
+    bound = 0.5 * (free.condition[k - 1] + free.condition[k])
+    with pytest.raises(ClosureError, match=rf"^sample {k} \(t = {times[k]:.6g} s\): the closure is near a "
+                                           rf"singularity \(condition number {free.condition[k]:.3g} > "
+                                           rf"{bound:.3g}\); try a smaller amplitude"):
+        cc.close_motion(t, s, np.array([1.0, 1.0, 0.0]), q0, -np.ones_like(q0), 0 * q0, times=times,
+                        singular_condition=bound)
+
+
+def test_the_tree_forces_close_motion_computes_are_those_inverse_dynamics_would():
+    t = _tree(3)
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    rng = np.random.default_rng(3)
+    q_c = q[s.coordinates] + np.cumsum(rng.normal(size=(6, 3)) * 0.05, axis=0)
+    qd_c, qdd_c = rng.normal(size=(6, 3)), rng.normal(size=(6, 3))
+    plain = cc.close_motion(t, s, q, q_c, qd_c, qdd_c)
+    with_forces = cc.close_motion(t, s, q, q_c, qd_c, qdd_c, tree_forces=True)
+    assert plain.tau_tree is None
+    np.testing.assert_array_equal(with_forces.q, plain.q)
+    a, b = cc.inverse_dynamics(t, s, plain), cc.inverse_dynamics(t, s, with_forces)
+    np.testing.assert_array_equal(a.tau, b.tau)
+    np.testing.assert_array_equal(a.lam, b.lam)
