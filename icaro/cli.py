@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Callable, Sequence
 
 from .errors import IcaroError
+from .multibody import ENGINES as ENGINE_NAMES
 
 DEFAULT_OUT = Path("reports/latest")
 DEFAULT_IDENTIFY_OUT = Path("reports/identify")
@@ -236,7 +237,7 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                         "writes summary.json and base_parameters.csv")
     p.add_argument("--closures", type=_path, default=None, metavar="FILE.yaml",
                    help="the loop-closure sidecar of --robot (default: ROBOT.yaml beside it; none: a tree robot)")
-    p.add_argument("--plant-engine", choices=("pinocchio", "mujoco", "drake"), default="pinocchio",
+    p.add_argument("--plant-engine", choices=ENGINE_NAMES, default="pinocchio",
                    help="engine whose constrained inverse dynamics gives the robot stand-in's forces (default "
                         "pinocchio; any engine through the engine interface)")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
@@ -285,7 +286,7 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
                    help="controllers whose runs are repeated at half the plant step, on every case, to show "
                         "the step is fine enough (default: pd,computed_torque_full, the largest and the "
                         "smallest errors; all: every run, about 1.5 times the work)")
-    p.add_argument("--plant-engine", choices=("pinocchio", "mujoco", "drake"), default="pinocchio",
+    p.add_argument("--plant-engine", choices=ENGINE_NAMES, default="pinocchio",
                    help="engine of the robot stand-in (default pinocchio: its own constrained forward dynamics; "
                         "mujoco, drake: the engine's tree through icaro's closed-chain algebra)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")

@@ -44,6 +44,7 @@ import pinocchio as pin
 from .._arrays import MAX_MAGNITUDE
 from ..errors import IcaroError, InputError
 from ..params import Params
+from ..multibody import ENGINES
 from ..multibody.pinocchio import build_model, joint_state
 from ..multibody.pinocchio.dynamics import PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU
 from .interface import Controller, Reference
@@ -279,7 +280,7 @@ class EnginePlant:
         return limit_violation(self.q, self.v, self.lower, self.upper, lambda j: self.names[j])
 
 
-PLANT_ENGINES = ("pinocchio", "mujoco", "drake")
+PLANT_ENGINES = ENGINES
 """Engines a plant can be built on: ``pinocchio`` is :class:`PinocchioPlant` (Pinocchio's own
 constrained forward dynamics, the study's default), the others :class:`EnginePlant`."""
 

@@ -11,9 +11,13 @@ from __future__ import annotations
 import importlib
 import importlib.util
 from types import ModuleType
+from typing import TYPE_CHECKING
 
 from ..errors import IcaroError
 from .interface import Engine, JointState, Simulation, TauFunction
+
+if TYPE_CHECKING:
+    from .tree import EngineFacts
 
 ENGINES: tuple[str, ...] = ("pinocchio", "mujoco", "drake")
 """Every engine icaro knows, in the order reports list them; the first is the reference."""
@@ -63,6 +67,24 @@ def engine(name: str) -> Engine:
     return module  # type: ignore[return-value]
 
 
+def facts(name: str) -> "EngineFacts":
+    """The facts engine ``name``'s subpackage keeps about it (``icaro.multibody.<name>.mechanism.FACTS``:
+    display name, native paths, what is gated and why; imports the engine).
+
+    Raises:
+        EngineError: as :func:`engine`.
+    """
+    engine(name)
+    return importlib.import_module(f"{__name__}.{name}.mechanism").FACTS
+
+
+def display_name(name: str) -> str:
+    """The name reports print for engine ``name`` (its :func:`facts`), or ``name`` itself where the
+    engine is not installed (a figure file written on another machine)."""
+    _check_name(name)
+    return facts(name).display if is_available(name) else name
+
+
 def __getattr__(name: str):
     # The mechanism loader (any closed-chain robot) needs scipy: imported on first use only.
     if name in ("load_mechanism", "Mechanism", "load_description", "RobotDescription"):
@@ -85,6 +107,8 @@ __all__ = [
     "Simulation",
     "TauFunction",
     "available_engines",
+    "display_name",
     "engine",
+    "facts",
     "is_available",
 ]

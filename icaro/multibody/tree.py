@@ -97,12 +97,19 @@ class EngineFacts(NamedTuple):
             calls, and what it gets wrong on a closed chain, in words.
         native_forward_gated: whether the native forward path is exact enough to gate (a compliant
             or regularised constraint solver is reported, not gated), and why, in words.
+        native_forward_brief: the native forward path's nature in a few words, for the lists of
+            engines a report runs but does not gate.
+        held_force: whether the engine's own simulation holds each step's generalised force
+            constant over the step (the motors' work over step k is then exactly τ_k · Δq_k), rather
+            than varying it within the step (RK4).
     """
 
     display: str
     native_forward: str
     native_inverse: str
     native_forward_gated: tuple[bool, str]
+    native_forward_brief: str
+    held_force: bool
 
 
 ENGINE_MODULE = """Every engine subpackage ``icaro.multibody.<name>`` provides, in its module ``mechanism``::

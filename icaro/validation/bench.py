@@ -51,9 +51,8 @@ from . import metrics, trajectories
 from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Params
+from ..multibody import display_name
 
-
-DISPLAY_NAMES = {"pinocchio": "Pinocchio", "mujoco": "MuJoCo", "drake": "Drake"}
 
 BYTES_PER_SAMPLE = 512
 """Memory a batch sample of the benchmark costs: its trajectory (10 floats) and the paper model's
@@ -218,7 +217,7 @@ def format_table(r: dict) -> str:
     lines.append(f"| paper model, full, one sample per call (µs/call) | {r['paper_full_single_us']:.3g} | "
                  f"{rng('paper_full_single_us')} |")
     for name in r.get("engines", ["pinocchio"]):
-        who = DISPLAY_NAMES.get(name, name)
+        who = display_name(name)
         lines.append(f"| {who} constrained inverse dynamics, {r['pinocchio_samples']} samples of the harmonic "
                      f"(µs/sample) | {r[name + '_us']:.4g} | {rng(name + '_us')} |")
         lines.append(f"| ratio {who} / paper model, batch | {r[name + '_ratio_batch']:.0f} | |")
@@ -227,10 +226,10 @@ def format_table(r: dict) -> str:
     lines.append(f"| peak memory of those {r['big_samples']} samples (MiB; inputs {r['input_mib_1e6']:.0f} MiB) | "
                  f"{r['peak_mib_1e6']:.0f} | |")
     for name in r.get("engines", ["pinocchio"]):
-        lines.append(f"| largest disagreement of {DISPLAY_NAMES.get(name, name)} with the paper model, {r['agreement_samples']} random "
+        lines.append(f"| largest disagreement of {display_name(name)} with the paper model, {r['agreement_samples']} random "
                      f"states (of max |τ|, axes 1/2/3) | "
                      f"{' / '.join(f'{x:.2g}' for x in r[name + '_agreement_max_rel'])} | |")
-        lines.append(f"| {DISPLAY_NAMES.get(name, name)} forward-dynamics round trip, max |q̈ error| (m/s²) | "
+        lines.append(f"| {display_name(name)} forward-dynamics round trip, max |q̈ error| (m/s²) | "
                      f"{r[name + '_round_trip_max_abs']:.2g} | |")
     if "validate_seconds" in r:
         lines.append(f"| `icaro validate`, every case, wall time (s; exit {r['validate_exit_code']}) | "

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from .. import multibody
 from .engines import AGREEMENT_TOLERANCE
 from .findings import fmt_num
 
@@ -121,8 +122,10 @@ def _fmt_cell(x: float | None) -> str:
     return "-" if x is None else f"{x:.2g}"
 
 
-UNGATED_WHY = {"mujoco": "stiff soft welds", "drake": "discrete SAP, compliant welds, first order"}
-"""Why an engine's forward dynamics is not held to the exact pair's tolerance (:mod:`.forward`)."""
+def _brief(engine: str) -> str:
+    """Why an engine's forward dynamics is not held to the exact pair's tolerance, in a few words
+    (its subpackage's facts; :mod:`.forward`)."""
+    return multibody.facts(engine).native_forward_brief if multibody.is_available(engine) else "not installed here"
 
 
 def forward_note(summary: dict[str, Any]) -> str:
@@ -139,7 +142,7 @@ def forward_note(summary: dict[str, Any]) -> str:
             f"the exact pair ({', '.join(g.get('engines', []))} and the paper model, both directions, gated cases): "
             f"{1e6 * g.get('tolerance_m', 0):g} um, from RK4's order and step (icaro/validation/forward.py): "
             f"{'PASSED' if g.get('passed') else 'FAILED'}. Energy balance: max |E - E0 - W| over the energy the "
-            "motors exchange." + (" " + ", ".join(f"{n} ({UNGATED_WHY[n]})" if n in UNGATED_WHY else n for n in ungated)
+            "motors exchange." + (" " + ", ".join(f"{n} ({_brief(n)})" for n in ungated)
                                   + ": reported, not gated." if ungated else ""))
 
 

@@ -123,12 +123,6 @@ def _forces_of_t(t_grid: np.ndarray, tau: np.ndarray) -> Callable[[float, np.nda
     return tau_of_t
 
 
-HELD_FORCE_ENGINES = ("mujoco", "drake")
-"""Engines whose ``simulate`` holds each step's force constant over the step (MuJoCo through
-``qfrc_applied``, Drake's discrete plant; their docstrings say so): the motors' work over step k is
-then exactly τ_k · (q_{k+1} − q_k). The others (and the paper model) vary τ within the step (RK4)."""
-
-
 def _energy_balance(params: Params, t: np.ndarray, qa: np.ndarray, qda: np.ndarray, tau: np.ndarray, *,
                     held: bool = False) -> tuple[float, float]:
     """(max_k |E_k − E_0 − W_k| in J, the same over the energy the motors exchange, ∫|τ·q̇_a| dt).
@@ -168,7 +162,7 @@ def engine_from_paper(name: str, grid: Grid, paper_params: Params, engine_params
     sim = eng.simulate(engine_params, win.qa[0], win.qda[0], _forces_of_t(win.t, tau), grid.step,
                        grid.steps * grid.step)
     seconds = time.perf_counter() - t0
-    miss, rel = _energy_balance(engine_params, sim.t, sim.qa, sim.qda, sim.tau, held=name in HELD_FORCE_ENGINES)
+    miss, rel = _energy_balance(engine_params, sim.t, sim.qa, sim.qda, sim.tau, held=multibody.facts(name).held_force)
     res = np.asarray(sim.residual, dtype=float)
     return {
         "max_deviation_m": _deviation(sim.qa, grid.at_steps.qa),

@@ -69,6 +69,8 @@ FACTS = EngineFacts(
     native_forward_gated=(False, "SAP's weld and ball constraints are compliant by construction (a stiff, near-rigid "
                                  "regularisation solved implicitly once per step): the loops yield a little and the "
                                  "answer is first order in dt; reported, not gated"),
+    native_forward_brief="discrete SAP, compliant welds, first order",
+    held_force=True,
 )
 
 _KV = JacobianWrtVariable.kV

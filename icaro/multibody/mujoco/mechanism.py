@@ -80,6 +80,8 @@ FACTS = EngineFacts(
     native_forward_gated=(False, "MuJoCo's equality constraints are soft (a stiff spring-damper with a "
                                  "0.5 ms time constant): the loops open by micrometres, so its trajectory is "
                                  "reported, not gated."),
+    native_forward_brief="stiff soft welds",
+    held_force=True,
 )
 
 

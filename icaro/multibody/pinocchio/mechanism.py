@@ -88,6 +88,8 @@ FACTS = EngineFacts(
                                 "acceleration: within 1e-11 relative of a plain KKT solve in the tests); the "
                                 "Baumgarte terms vanish on a closed state, so the run differs from the "
                                 "closed-chain motion by RK4's error and a residual the stabilisation keeps small"),
+    native_forward_brief="exact KKT solve, RK4",
+    held_force=False,
 )
 
 
