@@ -244,7 +244,7 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     notes = []
     t0 = time.perf_counter()
     closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t,
-                             singular_condition=max_condition)
+                             singular_condition=max_condition, tree_forces=True)
     inverse = cc.inverse_dynamics(tree, s, closed)
     seconds = time.perf_counter() - t0
     if check_joint_limits:
