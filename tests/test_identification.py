@@ -14,7 +14,7 @@ from icaro.errors import ParamsError
 from icaro.identification import experiment as ex
 from icaro.identification.base import base_parameters, excited_by
 from icaro.identification.excitation import condition_number, limits_margin, optimise_excitation
-from icaro.identification.study import cross_mass_bound, find_base
+from icaro.identification.study import cross_mass_bound, find_base, within_3sigma_phrase
 from icaro.paper.dynamics import inverse_dynamics
 from icaro.paper.regressor import (STANDARD_NAMES, params_from_standard, regressor, regressor_total,
                                    standard_parameters)
@@ -356,3 +356,11 @@ def test_the_plant_can_be_any_engine(plant_engine):
     other = record(multibody.engine(plant_engine).inverse_dynamics, plant, motion, periods=1, rate=50.0)
     assert np.max(np.abs(other.exact.tau - ref.exact.tau)) < 1e-9 * np.max(np.abs(ref.exact.tau))
     assert build_parser().parse_args(["identify", "--plant-engine", plant_engine]).plant_engine == plant_engine
+
+
+def test_within_3sigma_phrase_follows_the_numbers():
+    """The Monte-Carlo progress line's share within 3 σ, worded from the shares (never "100 % or more")."""
+    assert within_3sigma_phrase([1.0, 1.0]) == "within 3 sigma on every trial, every parameter"
+    assert within_3sigma_phrase([0.98, 1.0, 1.0]) == "within 3 sigma on 98 % to 100 % of the trials over the parameters"
+    assert within_3sigma_phrase([0.75, 0.75]) == "within 3 sigma on 75 % of the trials, every parameter"
+    assert "or more" not in within_3sigma_phrase([0.5, 1.0])

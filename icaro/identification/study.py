@@ -476,8 +476,20 @@ def estimator_lines(summary: dict[str, Any]) -> list[str]:
     z2 = [r["mean_z2"] for r in mc["parameters"]]
     inside = [r["within_3sigma"] for r in mc["parameters"]]
     lines.append(f"monte carlo (wls, {mc['trials']} trials, {mc['wall_s']:.1f} s on {mc['jobs']} processes): mean z^2 "
-                 f"{min(z2):.3g} to {max(z2):.3g}, within 3 sigma {100 * min(inside):.0f} % or more")
+                 f"{min(z2):.3g} to {max(z2):.3g}, {within_3sigma_phrase(inside)}")
     return lines
+
+
+def within_3sigma_phrase(shares: list[float]) -> str:
+    """The share of Monte-Carlo trials within 3 σ, over the parameters, in words from the numbers:
+    "within 3 sigma on every trial for every parameter" when all are 1, else the range in per cent
+    ("within 3 sigma 98 % to 100 % of the trials over the parameters"), or the one share when equal."""
+    lo, hi = 100 * min(shares), 100 * max(shares)
+    if lo == 100:
+        return "within 3 sigma on every trial, every parameter"
+    if f"{lo:.0f}" == f"{hi:.0f}":
+        return f"within 3 sigma on {lo:.0f} % of the trials, every parameter"
+    return f"within 3 sigma on {lo:.0f} % to {hi:.0f} % of the trials over the parameters"
 
 
 def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
@@ -502,4 +514,4 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
            "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
-           "run_study", "write_study"]
+           "run_study", "within_3sigma_phrase", "write_study"]
