@@ -21,6 +21,9 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert data["ratio_batch"] == data["pinocchio_us"] / data["paper_full_batch_us"]
     assert len(data["agreement_max_rel"]) == 3 and max(data["agreement_max_rel"]) < 1e-9
     assert data["round_trip_max_abs"] < 1e-8
+    m = data["machine"]  # what the README's Performance section states the times were measured on
+    assert m["cpus"] >= 1 and m["python"] and m["numpy"] and set(m["versions"]) == {"pinocchio"}
+    assert len(m["load_average"]) == 2
     from icaro.control.controllers import CONTROLLERS
 
     ctl = data["control"]  # the control loop's cost per step, in the same run

@@ -40,6 +40,7 @@ from typing import Any, Callable, NamedTuple, Sequence
 
 import numpy as np
 
+from .._machine import load_average, machine
 from .._files import to_json
 from .._resources import available_memory, fmt_bytes
 from .._terminal import fit_terminal, span
@@ -577,6 +578,7 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise InputError(f"--jobs: expected an integer >= 1, got {jobs!r}")
     start = time.perf_counter()
+    load_start = load_average()
     if config.controller_backend == "c":  # generated and compiled once, here, before any run (bad input fails now)
         from ..codegen import load
 
@@ -636,6 +638,9 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     meta = {"timing_s": {"simulations": sim_s, "jobs": jobs,
                          "run_wall_s": {f"{o.case}/{o.controller}": o.wall_s for o in outputs
                                         if o.case not in same_as}},
+            # the runs reported, those simulated (a case equal to another is not), and the repetitions at h/2
+            "runs": {"reported": len(refs) * len(names), "simulated": len(tasks), "step_halving": n_sims - len(tasks)},
+            "machine": machine((config.plant_engine,), load_start),
             "created": time.strftime("%Y-%m-%d %H:%M:%S %z")}
     summary = summary_dict(outputs, refs, cases, names, plant_params, model_params, config, meta, same_as)
     return summary, outputs, refs

@@ -28,6 +28,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .._files import to_json
+from .._machine import load_average, machine
 from ..errors import IcaroError, ParamsError
 from ..paper.kinematics import actuated_from_platform, leg_geometry
 from ..params import Params
@@ -191,7 +192,11 @@ def repair_demonstration(model_params: Params, base: BaseParameters, plant_inver
     exp = record(plant_inverse_dynamics, plant, motion, periods=1, noise=REPAIR_NOISE, seed=seed)
     out: dict[str, Any] = {"plant_params": plant.source, "noise_force_N": REPAIR_NOISE.force, "periods": 1,
                            "true": true.tolist(),
-                           "true_realisable": realisability(base.K, true, bodies, prior).all}
+                           "true_realisable": realisability(base.K, true, bodies, prior).all,
+                           # how far inside the boundary I_R >= (|h_1| + √3 |h_2|)²/M the truth lies (kg m²)
+                           "true_margin_kg_m2": float(true[3] - (np.linalg.norm(true[1:3])
+                                                                 + np.sqrt(3.0) * np.linalg.norm(true[4:6])) ** 2
+                                                      / true[0])}
     tried = []
     for k in range(REPAIR_DRAWS):
         data = exp.measured if k == 0 else measure(exp.exact, REPAIR_NOISE, seed + k)
@@ -263,6 +268,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     plant_inverse_dynamics = engine(plant_engine).inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
+    load_start = load_average()
     timing: dict[str, float] = {}
     base, Y_rand = find_base(model_params, seed=seed)
     excited = {"gravity": excited_by(Y_rand.gravity, base), "velocity": excited_by(Y_rand.coriolis, base),
@@ -409,6 +415,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
                   "eq48_max": "fraction (eq. 48)", "rel_sigma": "fraction (sigma / |value|)",
                   "min_eigenvalue": "SI (pseudo-inertia entries kg, kg m, kg m^2)", "solve_s": "s"},
         "timing_s": {**timing, "total": time.perf_counter() - t0},
+        "machine": machine((plant_engine,), load_start),
     }
     arrays = {"traces": traces, "base": base, "estimate": est, "beta_true": beta_true, "beta_ref": beta_ref,
               "motion": motion, "validation_traces": val_traces, "results": results,

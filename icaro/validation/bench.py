@@ -23,7 +23,11 @@ Figures (keys of the JSON file; times in microseconds per sample unless said oth
   the paper model's τ on the same states (both of the reference engine; ``<engine>_agreement_max_rel``
   and ``<engine>_round_trip_max_abs`` of every engine);
 - ``validate_seconds``: wall time of ``icaro validate`` on every case, run as a separate process
-  (``--no-validate`` skips it).
+  (``--no-validate`` skips it);
+- ``machine``: what the times were measured on (:func:`icaro._machine.machine`): ``cpus``, ``processor``,
+  ``cpu_model`` (``/proc/cpuinfo``'s model name, where there is one), ``python``, ``numpy``,
+  ``versions`` of the engines run, and ``load_average`` (the 1-minute load at the start and at
+  the end of these measurements: how shared the machine was).
 
 ``icaro bench`` adds, in the same run, the control loop's cost (``control``, :mod:`icaro.control.bench`)
 and the generated C's figures (``codegen_single_us``, ``codegen_batch_us``,
@@ -33,8 +37,6 @@ and the generated C's figures (``codegen_single_us``, ``codegen_batch_us``,
 
 from __future__ import annotations
 
-import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -48,6 +50,7 @@ import numpy as np
 
 from ..paper import dynamics as paper_dynamics
 from . import metrics, trajectories
+from .._machine import load_average, machine
 from .._resources import available_memory, fmt_bytes
 from ..errors import InputError
 from ..params import Params
@@ -112,6 +115,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
     traj = harmonic_trajectory(params, samples)
     qa, qda, qdda = traj.qa, traj.qda, traj.qdda
     out: dict = {"samples": samples, "repeats": repeats}
+    load_start = load_average()
     for variant in paper_dynamics.VARIANTS:
         progress(f"paper model, {variant}, batch of {samples}")
         s = _time_per_sample(lambda: paper_dynamics.inverse_dynamics(params, qa, qda, qdda, variant=variant),
@@ -193,12 +197,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
                                   capture_output=True, text=True)
             out["validate_seconds"] = time.perf_counter() - t0
             out["validate_exit_code"] = proc.returncode
-    out["machine"] = {
-        "cpus": os.cpu_count(),
-        "processor": platform.processor() or platform.machine(),
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-    }
+    out["machine"] = machine(names, load_start)
     return out
 
 

@@ -1,0 +1,62 @@
+"""What a measured time was measured on: the processor, the interpreter, the libraries, the load.
+
+A time on a shared machine means little without its context, so every command that records times
+(``icaro bench``, ``icaro control``, ``icaro identify``) records :func:`machine` beside them, and the
+README states it with the times it quotes (``tools/readme.py``).
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+from pathlib import Path
+from typing import Sequence
+
+_DISTRIBUTIONS = (("pinocchio", "pin"), ("mujoco", "mujoco"), ("drake", "drake"))
+
+
+def load_average() -> float | None:
+    """The 1-minute load average (None where the platform has none)."""
+    try:
+        return os.getloadavg()[0]
+    except (AttributeError, OSError):
+        return None
+
+
+def cpu_model() -> str | None:
+    """``/proc/cpuinfo``'s model name (None where there is none, e.g. not Linux)."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8", errors="replace").splitlines():
+            if line.lower().startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return None
+
+
+def machine(engines: Sequence[str] = (), load_start: float | None = None) -> dict:
+    """What a run was measured on: ``cpus``, ``processor``, ``cpu_model``, ``python``, ``numpy``,
+    ``versions`` of the engines named, and ``load_average`` ([at the run's start, now], 1-minute)."""
+    from importlib import metadata
+
+    import numpy as np
+
+    versions = {}
+    for name, dist in _DISTRIBUTIONS:
+        if name in engines:
+            try:
+                versions[name] = metadata.version(dist)
+            except metadata.PackageNotFoundError:
+                versions[name] = None
+    return {
+        "cpus": os.cpu_count(),
+        "processor": platform.processor() or platform.machine(),
+        "cpu_model": cpu_model(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "versions": versions,
+        "load_average": [load_start, load_average()],
+    }
+
+
+__all__ = ["cpu_model", "load_average", "machine"]
