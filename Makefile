@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.icaro-installed
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
-.PHONY: test validate bench control identify install clean browser readme robots
+.PHONY: test validate bench control identify install clean browser readme robots identify-mc
 
 $(BIN)/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: the interpreter '$(PYTHON)' is not found; name one (3.11 or newer): make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
@@ -55,6 +55,11 @@ robots: $(STAMP)
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)
 	$(BIN)/icaro identify --out reports/identify
+
+## make identify-mc: the identification's Monte-Carlo study at 100 noise draws (the README's Monte-Carlo
+## table; some minutes on 2 cores); summary in reports/identify-mc.
+identify-mc: $(STAMP)
+	$(BIN)/icaro identify --trials 100 --no-reports --out reports/identify-mc
 
 ## make readme: the README's result tables rendered from the latest summaries (make validate, identify,
 ## control and bench write them); tests/test_readme_figures.py fails when the README and a run disagree.

@@ -22,13 +22,16 @@ spec.loader.exec_module(readme)
 
 TEXT = (ROOT / "README.md").read_text(encoding="utf-8")
 BLOCKS = {m.group("name"): m for m in readme.blocks(TEXT)}
+ALL = [(doc, m) for doc in readme.DOCUMENTS for m in readme.blocks((ROOT / doc).read_text(encoding="utf-8"))]
+"""Every block of every document tools/readme.py renders: (document, match)."""
+VALIDATION = "reports/latest/summary.json"
 
 
 def test_every_block_has_a_renderer_and_a_body():
-    assert set(BLOCKS) <= set(readme.BLOCKS)
+    assert {m.group("name") for _, m in ALL} <= set(readme.BLOCKS)
     assert {"validation-table", "engine-agreement", "forward-table"} <= set(BLOCKS)
-    for name, m in BLOCKS.items():
-        assert readme.numbers(m.group("body")), f"README block {name} is empty: run make readme"
+    for doc, m in ALL:
+        assert readme.numbers(m.group("body")), f"{doc} block {m.group('name')} is empty: run make readme"
 
 
 @pytest.fixture(scope="module")
@@ -49,27 +52,35 @@ def validation_summary(tmp_path_factory) -> dict:
     return json.loads((out / "summary.json").read_text(encoding="utf-8"))
 
 
-@pytest.mark.parametrize("name", ["validation-table", "engine-agreement", "forward-table"])
-def test_validation_figures_match_the_run(name, validation_summary):
-    render, noise = readme.BLOCKS[name]
-    diffs = readme.compare(BLOCKS[name].group("body"), render(validation_summary), noise)
-    assert not diffs, f"README block {name} is stale (make validate && make readme): {diffs}"
+def _id(item) -> str:
+    return f"{item[0]}:{item[1].group('name')}"
 
 
-@pytest.mark.parametrize("name", ["identify-table", "identify-crosscheck", "control-table", "bench-table"])
-def test_study_figures_match_their_latest_summary(name):
-    if name not in BLOCKS:
-        pytest.skip(f"the README has no block {name}")
-    f = ROOT / BLOCKS[name].group("file")
-    if not f.is_file():
-        pytest.skip(f"{f.relative_to(ROOT)} not written on this machine (its make target writes it)")
-    render, noise = readme.BLOCKS[name]
+@pytest.mark.parametrize("item", [x for x in ALL if x[1].group("file") == VALIDATION], ids=_id)
+def test_validation_figures_match_the_run(item, validation_summary):
+    doc, m = item
+    render, noise = readme.BLOCKS[m.group("name")]
+    diffs = readme.compare(m.group("body"), render(validation_summary), noise)
+    assert not diffs, f"{doc} block {m.group('name')} is stale (make validate && make readme): {diffs}"
+
+
+@pytest.mark.parametrize("item", [x for x in ALL if x[1].group("file") != VALIDATION], ids=_id)
+def test_study_figures_match_their_latest_summary(item):
+    """Every other block against the latest summary of its command (identify, identify-mc, control,
+    bench, robots), when that command has run on this machine. Noise: tools/readme.py's NOISE."""
+    doc, m = item
+    f = ROOT / m.group("file")
+    data = readme.load_source(f)
+    if data is None:
+        pytest.skip(f"{m.group('file')} not written on this machine (its make target writes it)")
+    render, noise = readme.BLOCKS[m.group("name")]
     try:
-        rendered = render(json.loads(f.read_text(encoding="utf-8")))
+        rendered = render(data)
     except KeyError as exc:
-        pytest.fail(f"{f.relative_to(ROOT)} lacks {exc}: the summary's layout changed, update tools/readme.py")
-    diffs = readme.compare(BLOCKS[name].group("body"), rendered, noise)
-    assert not diffs, f"README block {name} disagrees with {f.relative_to(ROOT)} (make readme): {diffs}"
+        pytest.fail(f"{m.group('file')} lacks {exc}: the summary's layout changed (rerun its command, or update "
+                    "tools/readme.py)")
+    diffs = readme.compare(m.group("body"), rendered, noise)
+    assert not diffs, f"{doc} block {m.group('name')} disagrees with {m.group('file')} (make readme): {diffs}"
 
 
 def test_the_comparison_catches_a_moved_figure():
@@ -82,3 +93,57 @@ def test_the_comparison_catches_a_moved_figure():
     assert readme.compare(body, "| harmonic | 1.90 |", "printed")[0].startswith("5 numbers in the README")
     assert readme.compare("6.75", "6.70", "printed")  # the README's old condition number
     assert readme.compare("8.5e-16", "8.2e-16", "roundoff") == []
+
+
+def _summaries(root: Path) -> None:
+    """Small summaries of the layout the commands write, for the tests that need none of theirs."""
+    case = {"forward": {e: {"closure_residual_max": r, "energy_balance_rel": en, "max_deviation_m": [d, d, d],
+                            "window_s": 0.5}
+                        for e, r, en, d in (("pinocchio", 7.4e-12, 2.3e-6, 3e-12), ("mujoco", 2.5e-7, 4.2e-4, 1e-6),
+                                            ("drake", 7.1e-6, 0.46, 1.1e-3))}}
+    slow = {"forward": {e: {**f, "energy_balance_rel": f["energy_balance_rel"] / 100}
+                        for e, f in case["forward"].items()}}
+    (root / "reports" / "latest").mkdir(parents=True)
+    (root / "reports" / "latest" / "summary.json").write_text(json.dumps(
+        {"reference_engine": "pinocchio", "cases": {"line": slow, "fast_circle": case}}))
+    (root / "reports" / "control").mkdir(parents=True)
+    (root / "reports" / "control" / "summary.json").write_text(json.dumps(
+        {"gains": {"natural_frequency_hz": 10.0, "omega_n_rad_s": 62.83185307179586, "zeta": 1.0,
+                   "decentralised_kp_n_m": [135365.9952526652] * 3}}))
+
+
+def test_a_doctored_prose_figure_is_caught(tmp_path):
+    """The prose blocks: rendered from a summary, inside a list item too (indented), and a figure
+    typed over by hand (the closure residual, the mass at home) found by the comparison."""
+    _summaries(tmp_path)
+    doc = ("# x\n\n<!-- icaro:engines-forward from reports/latest/summary.json -->\nold\n"
+           "<!-- /icaro:engines-forward -->\n\n- a list\n  <!-- icaro:control-gains from reports/control/summary.json -->\n"
+           "  old\n  <!-- /icaro:control-gains -->\n<!-- icaro:bench-table from reports/bench.json -->\n1\n"
+           "<!-- /icaro:bench-table -->\n")
+    text, missing = readme.render(doc, tmp_path)
+    assert missing == ["bench-table: reports/bench.json not found"]  # kept as it was, and said so
+    found = {m.group("name"): m for m in readme.blocks(text)}
+    body = found["engines-forward"].group("body")
+    assert "under 7.4e-12 m" in body and "0.46 % on the other cases and 46 % on fast_circle" in body
+    assert "1.1 mm" in body and "(energy balance within 0.46)" not in body  # the worst engine's energy said once
+    gains = found["control-gains"].group("body")
+    assert gains.startswith("  - One gain rule") and "(34.3 kg)" in gains and "  <!-- /icaro:control-gains" in text
+    assert readme.render(text, tmp_path)[0] == text  # rendering is idempotent
+    for name, old, new in (("engines-forward", "7.1e-06 m", "9.1e-06 m"), ("engines-forward", "and 46 %", "and 40 %"),
+                           ("control-gains", "34.3 kg", "34.8 kg")):
+        noise = readme.BLOCKS[name][1]
+        b = found[name].group("body")
+        assert readme.compare(b, b, noise) == []
+        assert readme.compare(b.replace(old, new), b, noise), (name, old, new)
+    # the residual at round-off moves within a factor 3 and is not a disagreement
+    b = found["engines-forward"].group("body")
+    assert readme.compare(b.replace("7.4e-12", "3.0e-12"), b, "roundoff-below-1e-9") == []
+
+
+def test_a_folder_source_gives_every_robot(tmp_path):
+    for r in ("four_bar", "leg"):
+        (tmp_path / r).mkdir()
+        (tmp_path / r / "summary.json").write_text(json.dumps({"robot": {"name": r}}))
+    (tmp_path / "notes").mkdir()  # no summary.json: not a robot
+    assert readme.load_source(tmp_path) == {"four_bar": {"robot": {"name": "four_bar"}}, "leg": {"robot": {"name": "leg"}}}
+    assert readme.load_source(tmp_path / "absent") is None

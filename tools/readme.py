@@ -25,6 +25,8 @@ from typing import Any, Callable
 
 ROOT = Path(__file__).resolve().parent.parent
 README = ROOT / "README.md"
+DOCUMENTS = ("README.md", "docs/model.md", "robots/README.md")
+"""The documents whose blocks are rendered (paths from the repository's root)."""
 BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- /icaro:(?P=name) -->)", re.S)
 
 
@@ -92,7 +94,8 @@ def forward_table(s: dict[str, Any]) -> str:
 
 
 def _minus(text: str) -> str:
-    return text.replace("-", "−") if text.startswith("-") else text
+    """A leading minus typeset (−), an exponent's left as it is."""
+    return "−" + text[1:] if text.startswith("-") else text
 
 
 def identify_table(s: dict[str, Any]) -> str:
@@ -148,10 +151,441 @@ def control_claims(s: dict[str, Any]) -> str:
 
 def bench_table(s: dict[str, Any]) -> str:
     sys.path.insert(0, str(ROOT))
+    from icaro.check.bench import format_rows as closed_chain_rows
     from icaro.control.bench import format_rows
     from icaro.validation import bench
 
-    return bench.format_table(s) + "\n" + ("\n".join(format_rows(s["control"])) + "\n" if "control" in s else "")
+    rows = format_rows(s["control"]) if "control" in s else []
+    rows += closed_chain_rows(s["closed_chain"]) if "closed_chain" in s else []
+    return bench.format_table(s) + "\n" + ("\n".join(rows) + "\n" if rows else "")
+
+
+# -- the prose figures: sentences computed from the summaries -------------------------------------
+
+
+def _names(xs: list[str]) -> str:
+    """a, b and c."""
+    xs = list(xs)
+    return xs[0] if len(xs) == 1 else ", ".join(xs[:-1]) + " and " + xs[-1]
+
+
+def _load(m: dict[str, Any] | None) -> str:
+    """The machine a run's times were measured on (``machine`` of its summary, icaro._machine)."""
+    if not m:
+        return "on a machine the summary does not describe"
+    cpu = m.get("cpu_model") or m.get("processor") or "processor"
+    load = [x for x in m.get("load_average", []) if x is not None]
+    text = f"on a {m.get('cpus', '?')}-core {cpu}"
+    if load:
+        a, b = _g(min(load)), _g(max(load))
+        text += f" at a load average of {a}" + ("" if a == b else f" to {b}")
+    return text
+
+
+def engines_forward(s: dict[str, Any]) -> str:
+    """Each engine's closure residual and energy balance along its own closed-loop simulation
+    (``cases.<c>.forward.<engine>``, every case), worst over the cases."""
+    ref = s.get("reference_engine", "pinocchio")
+    runs: dict[str, list[tuple[str, dict]]] = {}
+    for case, c in s["cases"].items():
+        for e, f in c.get("forward", {}).items():
+            runs.setdefault(e, []).append((case, f))
+    kind = {"mujoco": "soft welds", "drake": "compliant SAP welds"}
+    worst = max(((e, case, f) for e, fs in runs.items() if e != ref for case, f in fs),
+                key=lambda x: abs(x[2]["energy_balance_rel"]), default=None)
+    parts = []
+    for e, fs in runs.items():
+        res = max(f["closure_residual_max"] for _, f in fs)
+        en = max(abs(f["energy_balance_rel"]) for _, f in fs)
+        who = _ENGINE.get(e, e)
+        if e == ref:
+            parts.insert(0, f"{who}'s closure residual stays under {_g(res)} m and its energy balance within {_g(en)} "
+                            "of the energy the motors exchange")
+        else:
+            energy = "" if worst and e == worst[0] else f" (energy balance within {_g(en)})"
+            parts.append(f"{who}'s {kind.get(e, 'welds')} give up to {_g(res)} m{energy}")
+    text = "; ".join(parts) + "."
+    if worst:
+        e, case, f = worst
+        others = [abs(g["energy_balance_rel"]) for c, g in runs[e] if c != case]
+        text += (f" {_ENGINE.get(e, e)}'s is first order in the step: its energy balance misses by up to "
+                 f"{_g(100 * max(others))} % on the other cases and {_g(100 * abs(f['energy_balance_rel']))} % on "
+                 f"{case}, where its sliders leave the motion by {_g(1e3 * max(f['max_deviation_m']))} mm in "
+                 f"{_g(f['window_s'])} s.")
+    return text + "\n"
+
+
+def engines_native(s: dict[str, Any]) -> str:
+    """The engines' own closed-chain inverse dynamics (``native_max_error``) against the projected one."""
+    worst = [max(v["native_max_error"]) for c in s["cases"].values() for v in c["engines"].values()
+             if v.get("native_max_error")]
+    if not worst:
+        return "No engine's own closed-chain inverse dynamics ran in this run.\n"
+    return ("The engines' own closed-chain answers are a finding: MuJoCo's `mj_inverse` at the sliders and Drake's "
+            "`CalcInverseDynamics` both return the tree's forces without the welds' share, "
+            f"{_range(worst, 2)} % off (eq. 48 with their answer as τ_r, worst axis, over the cases); the projection "
+            "through the welds fixes both.\n")
+
+
+def bench_agreement(s: dict[str, Any]) -> str:
+    """The engines against the paper model on random states, from ``icaro bench``."""
+    engines = s.get("engines", ["pinocchio"])
+    worst = max(engines, key=lambda e: max(s[f"{e}_agreement_max_rel"]))
+    rt = max(engines, key=lambda e: s[f"{e}_round_trip_max_abs"])
+    return (f"With identical parameters the independent models agree to round-off: on {s['agreement_samples']} random "
+            "states over the workspace cube, the largest per-axis disagreement of an engine with the paper model is "
+            f"{_g(max(s[f'{worst}_agreement_max_rel']))} of max |τ| ({_ENGINE.get(worst, worst)}), and the paper model's "
+            "τ fed to each engine's constrained forward dynamics gives back q̈_a to "
+            f"{_g(s[f'{rt}_round_trip_max_abs'])} m/s² ({_ENGINE.get(rt, rt)}; `make bench`, the Performance table "
+            "below).\n")
+
+
+def bench_machine(s: dict[str, Any]) -> str:
+    """What the Performance table was measured on."""
+    m = s.get("machine", {})
+    v = m.get("versions", {})
+    libs = ", ".join([f"Python {m.get('python')}", f"numpy {m.get('numpy')}"]
+                     + [f"{_ENGINE.get(k, k)} {x}" for k, x in v.items() if x])
+    return (f"`make bench` (`icaro bench --engines {','.join(s.get('engines', []))} --json reports/bench.json`), "
+            f"one run {_load(m)} ({m.get('processor')}, {libs}; the load average at the start and at the end "
+            f"of its engine measurements), medians of {s['repeats']} runs with min and max; each engine's figure is "
+            f"on {s['pinocchio_samples']} samples spread over the harmonic trajectory; the control loop's rows time "
+            "each controller's call (the paper's model inside a 1 kHz loop) and one RK4 period of the Pinocchio "
+            "plant; the closed-chain rows, any robot's (`icaro.check.bench`):\n")
+
+
+def codegen_table(s: dict[str, Any]) -> str:
+    """The generated C's figures of ``icaro bench`` beside the numpy model's of the same run, and
+    the ratios within it."""
+    if "codegen_single_us" not in s:
+        return f"The generated C was not timed in this run ({s.get('codegen_skipped', 'no figures')}).\n"
+    sys.path.insert(0, str(ROOT))
+    from icaro.codegen.bench import format_rows
+
+    def rng(key: str) -> str:
+        lo, hi = s[key + "_range"]
+        return f"{lo:.3g} – {hi:.3g}"
+
+    rows = ["| measurement | median | min – max |", "|---|---|---|",
+            f"| paper model (numpy), full, batch of {s['samples']} (µs/sample) | {s['paper_full_batch_us']:.3g} | "
+            f"{rng('paper_full_batch_us')} |",
+            f"| paper model (numpy), full, one sample per call (µs/call) | {s['paper_full_single_us']:.3g} | "
+            f"{rng('paper_full_single_us')} |", *format_rows(s)]
+    single, batch = s["codegen_single_us"], s["codegen_batch_us"]
+    text = (f"One call of the generated inverse dynamics takes {_g(single)} µs")
+    if s.get("codegen_compute_limit_us"):
+        text += (f", {_g(s['codegen_ratio_to_limit'])} times the time of its {s['codegen_flops']} operations at two "
+                 "per cycle (the compute limit is a reference rate, not a bound; the core has more floating-point "
+                 "pipes)")
+    text += (f". That is {_g(s['paper_full_single_us'] / single)} times faster than the numpy single call of the same "
+             f"run, and {_g(s['paper_full_batch_us'] / single)} times faster than its batch per sample; the batch entry "
+             f"point, vectorised across samples, takes {_g(batch)} µs per sample. Through the binding one call costs "
+             f"{_g(s['codegen_binding_single_us'])} µs, {_g(s['codegen_binding_speedup'])} times less than the numpy "
+             f"single call timed the same way ({_g(s['codegen_numpy_single_us'])} µs); the rest is Python's (three "
+             "small array copies, the call, the result's copy).")
+    return "\n".join(rows) + "\n\n" + text + "\n"
+
+
+def _unit(name: str) -> str:
+    return "kg m²" if name.startswith("I") else "kg m" if name[:1] == "m" and name[1:2] in ("x", "y", "z") else "kg"
+
+
+def identify_rank(s: dict[str, Any]) -> str:
+    kept, dropped = s["rank_gap"]
+    return (f"the last kept |R_kk|/|R_11| is {_g(kept)} and the first dropped one {_g(dropped, 1)}. Rank "
+            f"**{s['rank']}** of {s['standard_parameters']}:\n")
+
+
+def identify_engine_check(s: dict[str, Any]) -> str:
+    e = s["engine_check"]
+    same = "the same combinations" if e["same_combinations"] else "other combinations"
+    values = ("the same base values" if e["max_base_value_difference"] == 0
+              else f"base values within {_g(e['max_base_value_difference'])}")
+    return (f"gives rank {e['rank']}, {same}, {values}, and columns equal to the paper model's to "
+            f"{_g(e['max_column_difference_relative'])} (relative, on {e['states']} states).\n")
+
+
+def identify_timing(s: dict[str, Any]) -> str:
+    t = s["timing_s"]
+    return (f"In the run of the tables below `icaro identify` took {_g(t['total'])} s inside the command "
+            f"({_g(t['excitation'])} s of it optimising the excitation) {_load(s.get('machine'))}.\n")
+
+
+def identify_bound(s: dict[str, Any]) -> str:
+    c, b = s["crosses"], s["crosses"]["mass_bound"]
+    changed = c["changed"]
+    if len(changed) == 1:
+        (name, d), = changed.items()
+        what = (f"changes one base parameter only, {name}, by {_g(d / b['reference_mass_kg'])} m_cross "
+                f"({_g(d, 3)} kg for the reference set's {_g(b['reference_mass_kg'], 3)} kg crosses, "
+                f"{_g(100 * c['relative'][name])} %)")
+    else:
+        what = "changes " + _names([f"{n} by {_g(d, 3)}" for n, d in changed.items()])
+    rest = (f"; the other {len(c['unchanged'])} do not depend on the crosses at all" if c["unchanged"] else "")
+    return (f"**The paper's simplification.** Neglecting the U-joint crosses {what}{rest}. On the paper's "
+            f"{b['case']} case, the paper's model (crosses neglected) stays within {_g(100 * b['gate'])} % (eq. 48) of "
+            f"the robot with crosses up to **{_g(b['mass_kg'], 3)} kg per cross** (bisection on the cross mass through "
+            f"the regressor; the engine gives {100 * b['eq48_at_bound_engine']:.4f} % at that mass). The reference "
+            f"set's {_g(b['reference_mass_kg'], 3)} kg crosses give {_g(100 * b['eq48_at_reference_mass'])} %.\n")
+
+
+_EST = ("ols", "wls", "pc_wls")
+
+
+def identify_estimators(s: dict[str, Any]) -> str:
+    est = s["estimators"]
+    rows = ["| base parameter | true | " + " | ".join(f"{n} ± σ (%σ)" for n in _EST) + " |", "|---" * 5 + "|"]
+    for k, p in enumerate(s["base_parameters"]):
+        cells = []
+        for n in _EST:
+            b = est[n]["base_parameters"][k]
+            value = _minus(f"{b['value']:.6g}")
+            cells.append(f"{value} ± {b['sigma']:.2g} ({_g(100 * b['rel_sigma'])} %)")
+        true = _minus(f"{p['true']:.6g}")
+        rows.append(f"| {p['name']} ({_unit(p['name'])}) | {true} | " + " | ".join(cells) + " |")
+    real = [n for n in _EST if est[n]["all_bodies_realisable"]]
+    shift = max(max(est[n]["eigenvalue_shift"].values()) for n in _EST)
+    tol = est["pc_wls"]["realisable_tolerance"]
+    worst = [max(abs(z) for z in est[n]["error_over_sigma"]) for n in _EST]
+    if len(real) == len(_EST):
+        head = (f"Every body is realisable for all three (the least eigenvalue shift a body's J needs is at most "
+                f"{_g(shift)} against the tolerance {_g(tol)}, SI), so the consistent estimate's constraints are "
+                "inactive")
+    else:
+        head = f"Realisable: {_names(real) if real else 'none'}; the consistent estimate's constraints are active"
+    sig = {n: [b["sigma"] for b in est[n]["base_parameters"]] for n in _EST}
+    gap = max(abs(a["value"] - b["value"]) / sg for a, b, sg in
+              zip(est["pc_wls"]["base_parameters"], est["wls"]["base_parameters"], sig["wls"]))
+    head += ("; it equals `wls` to the solver's accuracy (within 1e-6 σ)" if gap < 1e-6 else
+             f"; it differs from `wls` by up to {_g(gap)} σ")
+    same = len({f"{w:.3g}" for w in worst}) == 1
+    tail = (f"the largest |value − true|/σ is {worst[0]:.3g} for each" if same else
+            "the largest |value − true|/σ is " + ", ".join(f"{w:.3g} ({n})" for w, n in zip(worst, _EST)))
+    return "\n".join(rows) + "\n\n" + head + "; " + tail + ".\n"
+
+
+def identify_solvers(s: dict[str, Any]) -> str:
+    sv = s["repair"].get("solvers", {})
+    est = s["estimators"]
+    text = ""
+    if sv:
+        cl, scs = sv["clarabel"], sv["scs"]
+        text = (f"The solver is **{s['solver']['name'].capitalize()}** (interior point; SCS, first-order, is installed "
+                f"too): on the active-constraint programme of the repair below it took "
+                f"{_g(1e3 * cl['pc_wls_solve_s'])} ms against SCS's {_g(1e3 * scs['pc_wls_solve_s'])} ms (capped at "
+                f"{scs['options'].get('max_iters')} iterations, `study.SCS_MAX_ITERS`), and the two estimates agree to "
+                f"{_g(s['repair']['clarabel_minus_scs_max_over_sigma'])} σ. ")
+    text += ("Wall times of the three estimators " + _load(s.get("machine")) + ": "
+             + ", ".join(f"{_g(1e3 * est[n]['solve_s'])} ms ({n})" for n in _EST)
+             + "; on a shared machine they measure its load as much as the estimators.\n")
+    return text
+
+
+_ORDINAL = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
+
+
+def identify_repair(s: dict[str, Any]) -> str:
+    r = s["repair"]
+    n = len(r["draws_tried"])
+    which = _ORDINAL.get(n, f"{n}th")
+    head = (f"The true set lies {_g(r['true_margin_kg_m2'])} kg m² inside it; one period with "
+            f"{_g(r['noise_force_N'])} N force noise: ")
+    if not r.get("found"):
+        return head + f"every one of the {n} noise draws tried gives a realisable least-squares estimate.\n"
+    e = r["estimators"]
+    bad = [m for m in ("ols", "wls") if not e[m]["all_bodies_realisable"]]
+    bodies = sorted({b for m in bad for b, ok in e[m]["physically_consistent"].items() if not ok})
+    lam = min(min(e[m]["min_eigenvalue"][b] for b in bodies) for m in bad)
+    pc = e["pc_wls"]
+    state = "is" if pc["all_bodies_realisable"] else "is not"
+    bodies = [b.replace("link", "link ") if b[-1:].isdigit() else b for b in bodies]
+    pc_lam = _minus(_g(min(pc["min_eigenvalue"].values())))
+    return (head + f"on the {which} noise draw tried, {_names(bad)} {'is' if len(bad) == 1 else 'are'} not realisable "
+            f"({_names(bodies)}, its J's λ_min {_minus(_g(lam))}), pc_wls {state} (λ_min {pc_lam}), "
+            f"within {max(abs(z) for z in pc['error_over_sigma']):.3g} σ of the truth, and "
+            + ("closer to it" if pc["weighted_distance_to_true"] <= e["wls"]["weighted_distance_to_true"] else
+               "farther from it")
+            + f" in the weighted norm, (β̂ − β)ᵀ F (β̂ − β) = {pc['weighted_distance_to_true']:.3g} against "
+            f"{e['wls']['weighted_distance_to_true']:.4g} for wls (the projection onto a convex set that holds the "
+            "truth never moves away from it; the tests hold this on every draw).\n")
+
+
+def identify_standard(s: dict[str, Any]) -> str:
+    d = s["standard_parameters_determined"]
+    res = s["estimators"]["pc_wls"]["standard_parameters"]["base_residual"]
+    fit = "exactly" if res == 0 else f"to {_g(res)}"
+    return ("**Standard parameters from the base ones** (`consistent.standard_from_base`): the standard set "
+            "closest to the prior (min Σ_b ‖J_b − J_b,prior‖_F, SI) with K π = β exactly and every J_b ⪰ 0 "
+            f"(closed-form least norm when its cones hold, else the programme); for the estimate above, K π = β {fit}. "
+            f"The data determine {_names(d['determined'])} alone; they fix only combinations (the table of base "
+            f"parameters) of {_names(d['in_combination'])} (the split comes from the prior and the constraints); "
+            f"the other {len(d['prior_only'])} come from the prior alone.\n")
+
+
+def _three(xs: list[float], d: int) -> str:
+    return " / ".join(f"{x:#.{d}g}".rstrip(".") for x in xs)
+
+
+def identify_holdout(s: dict[str, Any]) -> str:
+    rows = ["| motion | model | RMS τ1 / τ2 / τ3 (N) | max τ1 / τ2 / τ3 (N) | eq. 48 max (%) |", "|---|---|---|---|---|"]
+    worst_gap, spread = 0.0, 0.0
+    for motion, v in s["validation"].items():
+        rows.append(f"| {motion} | prior (reference set) | {_three(v['prior']['rms_n'], 4)} | "
+                    f"{_three(v['prior']['max_n'], 3)} | {100 * max(v['prior']['eq48_max']):.3g} |")
+        cells: dict[str, list[str]] = {}
+        for n in _EST:
+            key = f"| {_three(v[n]['rms_n'], 4)} | {_three(v[n]['max_n'], 3)} | {100 * max(v[n]['eq48_max']):.2g} |"
+            cells.setdefault(key, []).append(n)
+            worst_gap = max(worst_gap, max(abs(a - b) for a, b in zip(v[n]["rms_n"], v["noise_rms_n"])))
+            spread = max(spread, max(abs(a - b) / b for a, b in zip(v[n]["rms_n"], v["wls"]["rms_n"])))
+        rows += [f"| {motion} | {', '.join(ns)} {key}" for key, ns in cells.items()]
+        rows.append(f"| {motion} | the noise drawn | {_three(v['noise_rms_n'], 4)} | | |")
+    no_worse = s["checks"]["pc_wls_validation_rms_no_worse_than_wls"]
+    digits = int(math.floor(-math.log10(spread))) if spread > 0 else 15
+    verdict = ("is no worse than wls on every motion (to 1e-6 relative)" if all(no_worse.values()) else
+               "is worse than wls on " + _names([m for m, ok in no_worse.items() if not ok]))
+    return ("\n".join(rows) + f"\n\nThe identified models predict to the noise (within {_g(worst_gap)} N RMS); pc_wls "
+            f"{verdict}. The three estimators' RMS agree to {digits} digits here.\n")
+
+
+def identify_mc_timing(s: dict[str, Any]) -> str:
+    mc = s["monte_carlo"]
+    return (f"**Monte-Carlo** (`icaro.identification.monte_carlo`, `make identify-mc`: `icaro identify --trials "
+            f"{mc['trials']}`): the same experiment, {mc['trials']} noise draws, weighted least squares; "
+            f"{mc['trials']} trials in {_g(mc['wall_s'])} s wall on {mc['jobs']} processes {_load(s.get('machine'))} "
+            "(`make identify` runs 4):\n")
+
+
+def identify_mc(s: dict[str, Any]) -> str:
+    mc = s["monte_carlo"]
+    units = s.get("units", {}).get("base_parameters", {})
+    rows = ["| base parameter | bias | std | mean σ | mean z² | within 3σ |", "|---|---|---|---|---|---|"]
+    for p in mc["parameters"]:
+        unit = units.get(p["name"], "").replace("^2", "²") or _unit(p["name"])
+        bias = _minus(f"{p['bias']:.2g}")
+        rows.append(f"| {p['name']} ({unit}) | {bias} | "
+                    f"{p['std']:.3g} | {p['mean_sigma']:.3g} | {p['mean_z2']:.3f} | {100 * p['within_3sigma']:.0f} % |")
+    z2 = [p["mean_z2"] for p in mc["parameters"]]
+    bias = max(abs(p["bias_over_sigma"]) for p in mc["parameters"])
+    spread = max(abs(p["std"] / p["mean_sigma"] - 1) for p in mc["parameters"])
+    text = (f"Mean z² lies in [{min(z2):.2f}, {max(z2):.2f}] (a calibrated σ gives 1 ± {math.sqrt(2 / mc['trials']):.2f} "
+            f"at {mc['trials']} trials), every bias is below {_g(math.ceil(100 * bias) / 100)} σ, and the spread "
+            f"matches the reported σ to {math.ceil(100 * spread):.0f} %.")
+    ls = s.get("length_study", [])
+    if len(ls) > 1:
+        per = [r["periods"] for r in ls]
+        a = [r["sigma"]["m_slider_R"] for r in ls]
+        b = [r["sigma"][s["base_parameters"][-1]["name"]] for r in ls]
+        last = s["base_parameters"][-1]["name"]
+        text += (f" σ against the length (one experiment each, {_names([str(p) for p in per])} periods): "
+                 f"σ(m_slider_R) {', '.join(f'{x:#.3g}' for x in a)} {_unit('m_slider_R')}, σ({last}) "
+                 f"{', '.join(f'{x:#.3g}' for x in b)} {_unit(last)}: ratios to one period "
+                 f"{', '.join(f'{x / a[0]:.3f}' for x in a[1:])} against 1/√length "
+                 f"{', '.join(f'{1 / math.sqrt(p / per[0]):.3f}' for p in per[1:])}.")
+    return "\n".join(rows) + "\n\n" + text + "\n"
+
+
+def control_plant(s: dict[str, Any]) -> str:
+    runs = [m for c in s["cases"].values() for m in c.values() if m.get("completed")]
+    res = max(m["closure_residual_max"] for m in runs)
+    h = s["plant_step_s"]
+    ctrl = [f"`{c}`" for c in s.get("step_halving_controllers", [])]
+    text = (f"- Plant: Pinocchio's constrained forward dynamics (`pin.constraintDynamics` on the tree with its two 6D "
+            f"welds, Baumgarte-stabilised), integrated by RK4 with a {_g(1e3 * h)} ms step. ")
+    if ctrl:
+        text += (f"The runs of {_names(ctrl)} are repeated on every case with a {_g(1e3 * h / 2)} ms step "
+                 f"(`--step-check all`: every run): their RMS and max tracking errors change by at most "
+                 f"{_g(s['step_halving_max_relative_change'])} (relative); ")
+    text += (f"the weld residual stays below {_g(res)} m over every run. `--plant-engine mujoco` or `drake` puts the "
+             "same robot in that engine instead, through the engine interface only "
+             "(`icaro.control.plant.EnginePlant`: the engine's tree and the shared closed-chain algebra, RK4 on the "
+             "sliders with the passive joints closed at every stage); the default, `pinocchio`, is the plant above.\n")
+    return text
+
+
+def control_gains(s: dict[str, Any]) -> str:
+    g = s["gains"]
+    m = g["decentralised_kp_n_m"][0] / g["omega_n_rad_s"] ** 2
+    return (f"- One gain rule for all: closed-loop natural frequency {_g(g['natural_frequency_hz'])} Hz "
+            f"(ω_n = {g['omega_n_rad_s']:.1f} rad/s), ζ = {_g(g['zeta'])}; computed torque k_p = ω_n², k_d = 2ζω_n; "
+            "the decentralised controllers K_p,i = M_ii ω_n², K_d,i = 2ζω_n M_ii with M the paper model's mass matrix "
+            f"at home ({m:.3g} kg).\n")
+
+
+def control_findings(s: dict[str, Any]) -> str:
+    same = {c: i["same_runs_as"] for c, i in s["case_info"].items() if i.get("same_runs_as")}
+    text = ""
+    for dup, orig in same.items():
+        text += (f"`{dup}` is the {orig} motion with the study's sets already that case's (the crosses in the robot, "
+                 f"not in the model), so its runs are the {orig}'s, computed once. ")
+    sat = [(case, ctrl, m) for case, runs in s["cases"].items() if case not in same for ctrl, m in runs.items()
+           if m.get("saturated_samples")]
+    if sat:
+        text += _names([f"{_CTRL.get(ctrl, ctrl)} saturates on {case} ({m['saturated_samples']} samples on motor"
+                        f"{'s' if sum(f > 0 for f in m['saturation_fraction']) > 1 else ''} "
+                        f"{_names([str(k + 1) for k, f in enumerate(m['saturation_fraction']) if f > 0])})"
+                        for case, ctrl, m in sat]) + "; no other run saturates. "
+    else:
+        text += "No run saturates. "
+    ct = [m for case, runs in s["cases"].items() if case not in same for c, m in runs.items()
+          if c == "computed_torque_full" and m.get("completed")]
+    gap = s["gravity_gap_at_home"]
+    if ct:
+        text += (f"Full computed torque's errors, {_range([m['rms_error_norm_m'] for m in ct], 2, 1e6)} µm over the "
+                 f"cases ({_range([x for m in ct for x in m['rms_error_m']], 2, 1e6)} µm per slider), are the crosses "
+                 f"the paper's model neglects: their weight, {_range(gap['force_n'], 2, 1)} N per motor, which computed "
+                 f"torque turns into a static error M⁻¹ ΔG / ω_n² of {_range(gap['static_error_m'], 2, 1e6)} µm per "
+                 "slider (M at home; `summary.json`, `gravity_gap_at_home`). With the plant's own parameters in the "
+                 "model, computed torque's error falls to the zero-order hold's share (`tests/test_control.py` derives "
+                 "the bound and holds the error under it).")
+    return text.strip() + "\n"
+
+
+def control_cost(s: dict[str, Any]) -> str:
+    t, runs = s["timing_s"], s.get("runs", {})
+    cost = s["controller_cost_us"].get("computed_torque_full")
+    period = 1.0 / s["rate_hz"]
+    text = ""
+    if cost is not None:
+        text += (f"Cost and time: in this run the paper's model in the loop (computed torque, full, one state per call, "
+                 f"{s['controller_backend']}) took {_g(cost)} µs per call (median), "
+                 f"{_g(100 * cost * 1e-6 / period)} % of the {_g(1e3 * period)} ms period, with the study's other runs "
+                 "beside it (`make bench` times the same call alone: the Performance table below). ")
+    if runs:
+        text += (f"The whole study ({runs['reported']} case × controller runs, {runs['simulated']} simulated, "
+                 f"{runs['step_halving']} of them again at half the step, CSVs, figures, report.html and report.pdf) "
+                 f"took {_g(t['total'])} s ({_g(t['simulations'])} s of simulations on {t['jobs']} processes) "
+                 f"{_load(t.get('machine') or s.get('machine'))}.")
+    return text.strip() + "\n"
+
+
+def robot_structure(s: dict[str, Any]) -> str:
+    r = s["leg"]["robot"]
+    idle = f" + {len(r['idle'])} idle ({', '.join(f'`{n}`' for n in r['idle'])})" if r["idle"] else ""
+    return (f"For the leg of `robots/` (`icaro check robots/leg.urdf --structure`; `make robots` writes its "
+            f"`summary.json`): {len(r['joints'])} joints, {r['constraint_rows']} rows of rank {r['constraint_rank']} "
+            f"({r['redundant_rows']} redundant), mobility {r['mobility']} = {len(r['motors'])} motors{idle}, "
+            f"condition {_g(r['condition_at_home'])}, residual {_g(r['home_residual'], 1)}.\n")
+
+
+def robots_check(s: dict[str, Any]) -> str:
+    order = [r for r in ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg", "icaro") if r in s]
+    order += [r for r in s if r not in order]
+    engines = ("pinocchio", "mujoco", "drake")
+    rows = ["| robot | worst pair, eq. 48 | worst round trip | idle force (motors) | native forward over 0.5 s, "
+            + " / ".join(_ENGINE[e] for e in engines) + " (µm) |", "|---|---|---|---|---|"]
+    for r in order:
+        x = s[r]
+        pair = x["engine_agreement"][x["engine_agreement_worst"]] if x.get("engine_agreement_worst") else None
+        worst = _g(pair) if pair is not None else "–"
+        if x.get("model"):
+            worst += f" (paper model: {_g(x['model']['max_error'])})"
+        rt = max(v["round_trip"] for v in x["engines"].values())
+        idle = (f"{_g(x['idle_force_max'])} N m ({_g(x['motor_force_max'], 3)})" if x["robot"]["idle"] else "–")
+        dev = {e: 1e6 * x["engines"][e]["native_forward_deviation_m"] for e in engines if e in x["engines"]}
+        native = " / ".join(_g(dev[e], 2 if dev[e] < 1e-3 else 3) if e in dev else "–" for e in engines)
+        rows.append(f"| {r} | {worst} | {_g(rt)} | {idle} | {native} |")
+    return "\n".join(rows) + "\n"
 
 
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
@@ -164,9 +598,32 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "control-table": (control_table, "printed"),
     "control-claims": (control_claims, "printed"),
     "bench-table": (bench_table, "timing"),
+    "engines-forward": (engines_forward, "roundoff-below-1e-9"),
+    "engines-native": (engines_native, "printed"),
+    "bench-agreement": (bench_agreement, "roundoff"),
+    "bench-machine": (bench_machine, "timing"),
+    "codegen-table": (codegen_table, "timing"),
+    "identify-rank": (identify_rank, "roundoff-below-1e-9"),
+    "identify-engine-check": (identify_engine_check, "roundoff-below-1e-9"),
+    "identify-timing": (identify_timing, "timing"),
+    "identify-bound": (identify_bound, "printed"),
+    "identify-estimators": (identify_estimators, "roundoff-below-1e-6"),
+    "identify-solvers": (identify_solvers, "timing"),
+    "identify-repair": (identify_repair, "roundoff-below-1e-6"),
+    "identify-standard": (identify_standard, "printed"),
+    "identify-holdout": (identify_holdout, "printed"),
+    "identify-mc-timing": (identify_mc_timing, "timing"),
+    "identify-mc": (identify_mc, "printed"),
+    "control-plant": (control_plant, "roundoff-below-1e-9"),
+    "control-gains": (control_gains, "printed"),
+    "control-findings": (control_findings, "printed"),
+    "control-cost": (control_cost, "timing"),
+    "robot-structure": (robot_structure, "roundoff-below-1e-9"),
+    "robots-check": (robots_check, "roundoff-below-1e-9"),
 }
 
-NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-3": 1e-3,
+NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
+         "roundoff-below-1e-3": 1e-3,
          "timing": math.inf}
 """Threshold per noise class, below which a figure sits at round-off. A figure of a deterministic
 run is held to its printed digits: within one unit of the README's last digit (6.75 against a
@@ -217,17 +674,59 @@ def blocks(text: str) -> list[re.Match]:
     return list(BLOCK.finditer(text))
 
 
+def load_source(path: Path) -> dict[str, Any] | None:
+    """A block's data: the JSON file, or for a folder ``{sub-folder: its summary.json}`` (``make
+    robots``' reports/robots/<robot>/summary.json); None when it does not exist."""
+    if path.is_file():
+        return json.loads(path.read_text(encoding="utf-8"))
+    if path.is_dir():
+        found = {d.name: json.loads((d / "summary.json").read_text(encoding="utf-8"))
+                 for d in sorted(path.iterdir()) if (d / "summary.json").is_file()}
+        return found or None
+    return None
+
+
+WIDTH = 100
+"""The documents' line length: a rendered paragraph is wrapped to it (tables are not)."""
+
+
+def wrap(body: str, width: int = WIDTH) -> str:
+    """A rendered body with its prose lines wrapped (a list item's continuation indented by two);
+    table rows and blank lines as they are."""
+    import textwrap
+
+    out = []
+    for line in body.split("\n"):
+        if len(line) <= width or line.lstrip().startswith("|"):
+            out.append(line)
+            continue
+        item = line.startswith("- ")
+        out.append(textwrap.fill(line, width, subsequent_indent="  " if item else "", break_long_words=False,
+                                 break_on_hyphens=False))
+    return "\n".join(out)
+
+
+def _indent(text: str, start: int) -> str:
+    """The white space before a block's opening mark on its line (a block inside a list item)."""
+    before = text[text.rfind("\n", 0, start) + 1:start]
+    return before if not before.strip() else ""
+
+
 def render(text: str, root: Path = ROOT) -> tuple[str, list[str]]:
-    """README text with every block whose file exists re-rendered; and the blocks left as they were."""
+    """A document's text with every block whose file exists re-rendered; and the blocks left as they were.
+    A block's opening mark indented (inside a list item) indents its body and its closing mark alike."""
     missing = []
 
     def sub(m: re.Match) -> str:
-        f = root / m.group("file")
-        if not f.is_file():
+        data = load_source(root / m.group("file"))
+        if data is None:
             missing.append(f"{m.group('name')}: {m.group('file')} not found")
             return m.group(0)
-        body = BLOCKS[m.group("name")][0](json.loads(f.read_text(encoding="utf-8")))
-        return m.group(1) + body + m.group(5)
+        body = wrap(BLOCKS[m.group("name")][0](data))
+        pad = _indent(text, m.start())
+        if pad:
+            body = "".join(pad + line if line.strip() else line for line in body.splitlines(keepends=True))
+        return m.group(1) + body + pad + m.group(5)
 
     return BLOCK.sub(sub, text), missing
 
@@ -236,20 +735,25 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="compare, do not write; exit 1 on a disagreement")
     args = ap.parse_args(argv)
-    text = README.read_text(encoding="utf-8")
-    new, missing = render(text)
-    for m in missing:
-        print(f"readme: kept as it was ({m}; run the command that writes it)", file=sys.stderr)
+    bad = rendered = total = 0
+    for doc in DOCUMENTS:
+        path = ROOT / doc
+        text = path.read_text(encoding="utf-8")
+        new, missing = render(text)
+        total += len(blocks(text))
+        rendered += len(blocks(text)) - len(missing)
+        for m in missing:
+            print(f"readme: {doc}: kept as it was ({m}; run the command that writes it)", file=sys.stderr)
+        if args.check:
+            for old, cur in zip(blocks(text), blocks(new)):
+                for d in compare(old.group("body"), cur.group("body"), BLOCKS[old.group("name")][1]):  # noqa
+                    print(f"readme: {doc}: {old.group('name')}: {d}", file=sys.stderr)
+                    bad += 1
+        elif new != text:
+            path.write_text(new, encoding="utf-8")
     if args.check:
-        bad = 0
-        for old, cur in zip(blocks(text), blocks(new)):
-            for d in compare(old.group("body"), cur.group("body"), BLOCKS[old.group("name")][1]):  # noqa
-                print(f"readme: {old.group('name')}: {d}", file=sys.stderr)
-                bad += 1
         return 1 if bad else 0
-    if new != text:
-        README.write_text(new, encoding="utf-8")
-    print(f"readme: {len(blocks(text)) - len(missing)} of {len(blocks(text))} blocks rendered from the latest run")
+    print(f"readme: {rendered} of {total} blocks of {', '.join(DOCUMENTS)} rendered from the latest runs")
     return 0
 
 
