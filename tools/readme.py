@@ -292,8 +292,8 @@ def _unit(name: str) -> str:
 
 def identify_rank(s: dict[str, Any]) -> str:
     kept, dropped = s["rank_gap"]
-    return (f"the last kept |R_kk|/|R_11| is {_g(kept)} and the first dropped one {_g(dropped, 1)}. Rank "
-            f"**{s['rank']}** of {s['standard_parameters']}:\n")
+    return (f"The last kept |R_kk|/|R_11| is {_g(kept)} and the first dropped one {_g(dropped, 1)}: rank "
+            f"**{s['rank']}** of {s['standard_parameters']}.\n")
 
 
 def identify_engine_check(s: dict[str, Any]) -> str:
@@ -301,8 +301,9 @@ def identify_engine_check(s: dict[str, Any]) -> str:
     same = "the same combinations" if e["same_combinations"] else "other combinations"
     values = ("the same base values" if e["max_base_value_difference"] == 0
               else f"base values within {_g(e['max_base_value_difference'])}")
-    return (f"gives rank {e['rank']}, {same}, {values}, and columns equal to the paper model's to "
-            f"{_g(e['max_column_difference_relative'])} (relative, on {e['states']} states).\n")
+    return (f"The projected tree regressor gives rank {e['rank']}, {same}, {values}, and columns equal to the paper "
+            "model's to "
+            f"{_g(e['max_column_difference_relative'])} (relative, on {e['states']} other random states).\n")
 
 
 def identify_timing(s: dict[str, Any]) -> str:
@@ -550,7 +551,7 @@ def control_cost(s: dict[str, Any]) -> str:
         text += (f"Cost and time: in this run the paper's model in the loop (computed torque, full, one state per call, "
                  f"{s['controller_backend']}) took {_g(cost)} µs per call (median), "
                  f"{_g(100 * cost * 1e-6 / period)} % of the {_g(1e3 * period)} ms period, with the study's other runs "
-                 "beside it (`make bench` times the same call alone: the Performance table below). ")
+                 "beside it (`make bench` times the same call alone: the README's Performance table). ")
     if runs:
         text += (f"The whole study ({runs['reported']} case × controller runs, {runs['simulated']} simulated, "
                  f"{runs['step_halving']} of them again at half the step, CSVs, figures, report.html and report.pdf) "
@@ -588,6 +589,112 @@ def robots_check(s: dict[str, Any]) -> str:
     return "\n".join(rows) + "\n"
 
 
+def engines_native_table(s: dict[str, Any]) -> str:
+    """Per case, each engine's own closed-chain inverse dynamics against the paper model (eq. 48,
+    worst motor) beside the projected answers', and the pairs' worst agreement."""
+    native = [e for e in s["engines"] if any(c["engines"].get(e, {}).get("native_max_error")
+                                             for c in s["cases"].values())]
+    api = {"mujoco": "MuJoCo `mj_inverse`", "drake": "Drake `CalcInverseDynamics`"}
+    rows = ["| case | " + " | ".join(api.get(e, _ENGINE.get(e, e)) for e in native)
+            + " | projected answers, any engine |", "|---" * (len(native) + 2) + "|"]
+    for case, c in s["cases"].items():
+        if not c["gated"]:
+            continue
+        cells = [f"{100 * max(c['engines'][e]['native_max_error']):.0f} %" for e in native]
+        proj = max(max(v["max_error"]) for v in c["engines"].values())
+        rows.append(f"| {case} | " + " | ".join(cells) + f" | ≤ {_g(proj)} |")
+    return "\n".join(rows) + "\n\n" + engine_agreement(s)
+
+
+def forward_table_all(s: dict[str, Any]) -> str:
+    """The forward table with the ungated cases too (docs/model.md section 10)."""
+    return forward_table({**s, "cases": {n: {**c, "gated": True} for n, c in s["cases"].items()}})
+
+
+def forward_exact(s: dict[str, Any]) -> str:
+    """How far the exact pair stays inside its gate, and the ungated case's deviation."""
+    ref = s.get("reference_engine", "pinocchio")
+    gate = s["forward_gate"]["tolerance_m"]
+    dev, ungated = [], []
+    for c in s["cases"].values():
+        f = c.get("forward", {}).get(ref)
+        if not f:
+            continue
+        both = max(max(f["max_deviation_m"]), max(f.get("paper_from_engine", {}).get("max_deviation_m", [0.0])))
+        (dev if c["gated"] else ungated).append(both)
+    worst = max(dev)
+    text = (f"The exact pair stays within {_g(1e6 * worst)} µm, {math.floor(math.log10(gate / worst))} orders of "
+            "magnitude inside the gate.")
+    if ungated:
+        text += (f" On the ungated case every simulation deviates by {_g(1e3 * min(ungated))} mm or more: the paper "
+                 "model's forces lack the crosses' weight and inertia that the engines' robot carries, and the other "
+                 "way round.")
+    return text + "\n"
+
+
+def control_step(s: dict[str, Any]) -> str:
+    runs = [m for c in s["cases"].values() for m in c.values() if m.get("completed")]
+    ctrl = _names([f"`{c}`" for c in s.get("step_halving_controllers", [])]) if s.get("step_halving_controllers") else ""
+    return (f"Halving the plant step changes the RMS and max errors of {ctrl or 'no run'} by at most "
+            f"{_g(s['step_halving_max_relative_change'])} (relative); the weld residual stays below "
+            f"{_g(max(m['closure_residual_max'] for m in runs))} m.\n")
+
+
+def identify_residual(s: dict[str, Any]) -> str:
+    e = s["estimate"]
+    held = [k for k, ok in e["consistency"].items() if ok]
+    failed = [k for k, ok in e["consistency"].items() if not ok]
+    text = (f"Measured (`make identify`): residual RMS {_three(e['residual_rms_N'], 3)} N on the motors against the "
+            f"force noise of {_g(s['noise']['force_N'])} N; ")
+    text += ("both consistency conditions hold" if not failed else
+             f"{_names(held) or 'none'} hold{'s' if len(held) == 1 else ''}, {_names(failed)} fail{'s' if len(failed) == 1 else ''}")
+    return text + ":\n"
+
+
+def validation_findings(s: dict[str, Any]) -> str:
+    """The paper's finding and ours per case, the sentences ``icaro validate`` writes
+    (``paper_finding``, ``our_finding``: icaro.validation.findings)."""
+    rows = ["| case | the paper's finding | ours |", "|---|---|---|"]
+    for name, c in s["cases"].items():
+        paper, ours = (c[k].replace("|", "\\|") for k in ("paper_finding", "our_finding"))
+        rows.append(f"| {name} | {paper} | {ours} |")
+    return "\n".join(rows) + "\n"
+
+
+def validation_reading(s: dict[str, Any]) -> str:
+    """What the findings table says, in figures of the run."""
+    cases = s["cases"]
+    gated = [x for c in cases.values() if c["gated"] for x in c["max_error"]]
+    out = [f"- The gated cases agree to {_g(max(gated))} of the peak force at most ({_g(100 * max(gated))} %), i.e. "
+           "to round-off: the two models are the same mechanics computed two independent ways (section 9)."]
+    facts = []
+    if "circle" in cases:
+        facts.append(f"τ_M reaches {_g(100 * max(cases['circle']['shares']['inertia']))} % of the force on the circle "
+                     "(paper ≈ 20 %)")
+    if "fast_circle" in cases:
+        fc = cases["fast_circle"]
+        facts.append(f"M' errs by {_g(max(fc['eq51_max_overestimate_N']))} N and {_g(100 * max(fc['eq51_max_error']))} % "
+                     "on the fast circle (paper 30 N and 18 %)")
+    if "harmonic" in cases:
+        facts.append(f"τ_V is {_range(cases['harmonic']['shares']['coriolis'], 1)} % on the harmonic motion, where the "
+                     "paper calls it negligible")
+    if facts:
+        out.append("- The paper's qualitative findings hold: gravity is the largest term in every motion, the inertia "
+                   "term grows to about half the force on the fast circle, and the diagonal mass matrix overestimates "
+                   "the inertia term. Our magnitudes differ where the paper's unprinted quantities enter (c, e, the "
+                   "gravity direction, the motion laws, sections 6 and 8): " + ", ".join(facts) + ".")
+    for name, c in cases.items():
+        if c["gated"] or not c.get("multibody_neglects") == [] or not c.get("paper_model_neglects"):
+            continue
+        left = _names([{"cross": "the U-joint crosses"}.get(b, b) for b in c["paper_model_neglects"]])
+        out.append(f"- {name}: the paper's model leaves out {left} (the three crosses translate with the platform, "
+                   "so each motor carries their weight divided by √3 plus their inertia), "
+                   f"against peak forces of {_range(c['motor_limits']['max_force'], 3, 1)} N; leaving them out of one "
+                   f"model costs {_range(c['max_error'], 2)} %. The paper's 1 % implies lighter joint members than our "
+                   "estimate (or a different CAD); the project reports the figure rather than tune the mass.")
+    return "\n".join(out) + "\n"
+
+
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     # name: (renderer, noise class of its figures, :data:`NOISE`)
     "validation-table": (validation_table, "roundoff-below-1e-9"),
@@ -620,6 +727,13 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "control-cost": (control_cost, "timing"),
     "robot-structure": (robot_structure, "roundoff-below-1e-9"),
     "robots-check": (robots_check, "roundoff-below-1e-9"),
+    "engines-native-table": (engines_native_table, "roundoff-below-1e-9"),
+    "forward-table-all": (forward_table_all, "roundoff-below-1e-3"),
+    "forward-exact": (forward_exact, "roundoff-below-1e-3"),
+    "control-step": (control_step, "roundoff-below-1e-9"),
+    "identify-residual": (identify_residual, "printed"),
+    "validation-findings": (validation_findings, "roundoff-below-1e-9"),
+    "validation-reading": (validation_reading, "roundoff-below-1e-9"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
