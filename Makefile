@@ -51,6 +51,7 @@ robots: $(STAMP)
 	for r in $(ROBOTS); do $(BIN)/icaro check robots/$$r.urdf --out reports/robots/$$r || exit $$?; done
 	$(BIN)/icaro check urdf/icaro.urdf --gravity=-5.663806141,-5.663806141,-5.663806141 \
 		--model icaro.check.paper:forces --out reports/robots/icaro
+	$(BIN)/python robots/check_robots.py --json reports/robot_facts.json
 
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)

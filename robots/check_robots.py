@@ -1,12 +1,15 @@
 """Check the robots of this folder with Pinocchio directly (not icaro's closed-chain code): closure
 residual at q = 0 and at the middle of the joint limits, a plain Levenberg-Marquardt assembly from
 the middle of the limits, then rank(J_c), redundant rows, mobility nv - rank, and the idle
-mobilities (pivoted QR on the passive columns). Prints one block per robot; the facts of
-README.md come from it: ``.venv/bin/python robots/check_robots.py``.
+mobilities (pivoted QR on the passive columns). Prints one block per robot and, with ``--json
+FILE``, writes the figures (one entry per robot, :func:`check`'s keys); the facts table of
+README.md is rendered from that file (``make robots`` writes ``reports/robot_facts.json``, ``make
+readme`` renders it): ``.venv/bin/python robots/check_robots.py [URDF ...] [--json FILE]``.
 """
 
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 
@@ -47,7 +50,8 @@ def columns(model, desc):
     return np.array([model.joints[model.getJointId(j.name)].idx_v for j in desc.joints])
 
 
-def check(path: Path) -> None:
+def check(path: Path) -> dict:
+    """The figures of one robot (also printed)."""
     desc = load_description(path)
     model = pin.buildModelFromXML(desc.tree_urdf)
     data = model.createData()
@@ -116,12 +120,28 @@ def check(path: Path) -> None:
           f"lightest {min(m for m in desc.link_masses.values() if m > 0) * 1e3:.3g} g, meshes {len(desc.meshes)}")
     print(f"    LM from middle + U(-0.1, 0.1): {it_p} iterations -> {np.linalg.norm(rp):.1e}; motors swept +-25 % of "
           f"their half-range: worst condition {worst_cond:.3g}, worst limit excess {worst_out:.3g} (<= 0: inside)")
+    kinds = [c.rows for c in desc.closures]
+    return {"joints": desc.nv, "fixed_joints": len(desc.fixed_joints),
+            "closures": {"6d": kinds.count(6), "3d": kinds.count(3)}, "rows": desc.constraint_rows, "rank": rank,
+            "redundant": desc.constraint_rows - rank, "mobility": desc.nv - rank, "motors": len(desc.motors),
+            "idle": [desc.joint_names[i] for i in idle], "residual_at_zero": float(np.linalg.norm(r0)),
+            "residual_at_middle": float(r_mid), "lm_iterations": it, "lm_residual": float(np.linalg.norm(r)),
+            "max_from_middle": float(np.max(np.abs(qd - middle))), "inside_limits": inside,
+            "condition_at_home": float(cond), "lm_perturbed_iterations": it_p,
+            "lm_perturbed_residual": float(np.linalg.norm(rp)), "sweep_worst_condition": float(worst_cond),
+            "sweep_worst_limit_excess": worst_out}
 
 
 def main(argv: list[str]) -> int:
-    paths = [Path(a) for a in argv] or sorted(HERE.glob("*.urdf"))
-    for p in paths:
-        check(p)
+    out = None
+    if "--json" in argv:
+        k = argv.index("--json")
+        out, argv = Path(argv[k + 1]), argv[:k] + argv[k + 2:]
+    paths = [Path(a) for a in argv] or [*sorted(HERE.glob("*.urdf")), HERE.parent / "urdf" / "icaro.urdf"]
+    facts = {p.stem: check(p) for p in paths}
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(json.dumps(facts, indent=1) + "\n", encoding="utf-8")
     return 0
 
 

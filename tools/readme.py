@@ -695,6 +695,59 @@ def validation_reading(s: dict[str, Any]) -> str:
     return "\n".join(out) + "\n"
 
 
+_ROBOTS = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg", "icaro")
+
+
+def _robot_order(s: dict[str, Any]) -> list[str]:
+    return [r for r in _ROBOTS if r in s] + [r for r in s if r not in _ROBOTS]
+
+
+def robots_facts(s: dict[str, Any]) -> str:
+    """robots/check_robots.py's figures (Pinocchio directly), per robot, and the sweep's conditions."""
+    rows = ["| robot | joints (fixed) | closures | rows | rank | redundant | mobility | motors | idle | \\|r\\| at q = 0 "
+            "| condition at home | LM from middle + 0.1 |", "|---" * 12 + "|"]
+    order = _robot_order(s)
+    for r in order:
+        x = s[r]
+        closures = " + ".join(f"{n} × {k}" for k, n in x["closures"].items() if n)
+        idle = f"{len(x['idle'])}" + (f" ({', '.join(f'`{n}`' for n in x['idle'])})" if 0 < len(x["idle"]) <= 2 else "")
+        rows.append(f"| {r} | {x['joints']} ({x['fixed_joints']}) | {closures} | {x['rows']} | {x['rank']} | "
+                    f"{x['redundant']} | {x['mobility']} | {x['motors']} | {idle} | {x['residual_at_zero']:.3g} | "
+                    f"{x['condition_at_home']:.3g} | {x['lm_perturbed_iterations']} it. → {x['lm_perturbed_residual']:.1e} |")
+    inside = all(s[r]["sweep_worst_limit_excess"] <= 0 for r in order)
+    sweep = {r: s[r]["sweep_worst_condition"] for r in order}
+    centred = [r for r in order if s[r]["lm_iterations"] == 0]
+    off = [r for r in order if s[r]["lm_iterations"] > 0]
+    text = (f"The condition number is that of the dependent columns of J_c (the rows kept). Along the ±25 % sweep of "
+            f"the motors {'every joint stays inside its limits' if inside else 'a joint leaves its limits'} and the "
+            f"worst condition is {_names([f'{sweep[r]:.3g}' for r in order])}.")
+    if centred:
+        res = [s[r]["residual_at_middle"] for r in centred]
+        text += (f" At the middle of the limits the residual of {_names(centred)} is {_g(min(res), 1)} to "
+                 f"{_g(max(res), 1)} (the design pose, written in full precision)")
+    for r in off:
+        x = s[r]
+        text += (f"; {r}'s limits are not centred on its home (residual {_g(x['residual_at_middle'], 1)} at their "
+                 f"middle, assembled by LM in {x['lm_iterations']} iterations, {_g(x['max_from_middle'])} rad or m "
+                 "from the middle)")
+    return "\n".join(rows) + "\n\n" + text + ".\n"
+
+
+def robots_delta(s: dict[str, Any]) -> str:
+    """The Delta robot's round trip against the others'."""
+    rt = {r: max(v["round_trip"] for v in x["engines"].values()) for r, x in s.items()}
+    others = [v for r, v in rt.items() if r != "delta"]
+    if "delta" not in rt or not others:
+        return "The Delta robot has not run.\n"
+    gate = s["delta"]["gate"]["tolerance"]
+    within = "still within" if rt["delta"] <= gate else "beyond"
+    return (f"The Delta's round trip ({_g(rt['delta'])}, against {_g(max(others))} at most on the other robots) is the "
+            "rods' spin: an axial inertia of 3.6e-8 kg m² beside 1e-2 on the motors makes the mechanism's mass matrix "
+            f"NᵀMN ill-conditioned (round-off in the idle coordinates' accelerations), {within} the {gate:.0e} gate. "
+            "The native forward paths are findings, not gated: MuJoCo's and Drake's closures are compliant (soft "
+            "equality constraints; SAP's regularised welds and balls), Pinocchio's is its constraint solver.\n")
+
+
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     # name: (renderer, noise class of its figures, :data:`NOISE`)
     "validation-table": (validation_table, "roundoff-below-1e-9"),
@@ -734,6 +787,8 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "identify-residual": (identify_residual, "printed"),
     "validation-findings": (validation_findings, "roundoff-below-1e-9"),
     "validation-reading": (validation_reading, "roundoff-below-1e-9"),
+    "robots-facts": (robots_facts, "roundoff-below-1e-9"),
+    "robots-delta": (robots_delta, "roundoff-below-1e-9"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
