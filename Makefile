@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.icaro-installed
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
-.PHONY: test validate bench control identify install clean browser readme robots identify-mc
+.PHONY: test validate bench control identify install clean browser readme robots identify-mc identify-robots
 
 $(BIN)/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: the interpreter '$(PYTHON)' is not found; name one (3.11 or newer): make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
@@ -61,6 +61,13 @@ identify: $(STAMP)
 ## table; some minutes on 2 cores); summary in reports/identify-mc.
 identify-mc: $(STAMP)
 	$(BIN)/icaro identify --trials 100 --no-reports --out reports/identify-mc
+
+## make identify-robots: icaro identify --robot on two test robots and on example-robot-data's UR5 (a tree);
+## the README's "Any closed chain" table; summaries in reports/identify-robots/<robot>.
+UR5 = $$($(BIN)/python -c 'import example_robot_data as e; print(e.getModelPath("ur_description/urdf/ur5_robot.urdf") + "/ur_description/urdf/ur5_robot.urdf")')
+identify-robots: $(STAMP)
+	for r in four_bar five_bar_3d; do $(BIN)/icaro identify --robot robots/$$r.urdf --no-reports --out reports/identify-robots/$$r || exit $$?; done
+	$(BIN)/icaro identify --robot "$(UR5)" --no-reports --out reports/identify-robots/ur5
 
 ## make readme: the README's result tables rendered from the latest summaries (make validate, identify,
 ## control and bench write them); tests/test_readme_figures.py fails when the README and a run disagree.

@@ -748,6 +748,34 @@ def robots_delta(s: dict[str, Any]) -> str:
             "equality constraints; SAP's regularised welds and balls), Pinocchio's is its constraint solver.\n")
 
 
+def identify_robots(s: dict[str, Any]) -> str:
+    """``icaro identify --robot`` on each robot of ``make identify-robots`` (reports/identify-robots/<robot>)."""
+    rows = ["| robot | closure rows (rank) | motors | rank of Y_c (of 10 nv) | Y_c π vs closed inverse dynamics | "
+            "max \\|wls − true\\|/σ | realisable (ols, wls, pc_wls) | validation RMS, prior → pc_wls |",
+            "|---" * 8 + "|"]
+    trees = []
+    for r in sorted(s, key=lambda r: (s[r]["closure_rows"] == 0, r)):
+        x = s[r]
+        est = x["estimators"]
+        tree = x["closure_rows"] == 0
+        closure = "0" if tree else f"{x['closure_rows']} ({x['closure_rank']})"
+        real = ", ".join("yes" if est[n]["all_bodies_realisable"] else "no" for n in _EST)
+        val = next(iter(x["validation"].values()))
+        # the worst motor's RMS (N for a prismatic motor, N m for a revolute one: the robots here have revolute motors)
+        rms = f"{_g(max(val['prior']['rms']), 3)} → {_g(max(val['pc_wls']['rms']), 3)} N m (noise {_g(x['noise']['force'], 3)})"
+        rows.append(f"| {r}{' (tree)' if tree else ''} | {closure} | {len(x['motors'])} | {x['rank']} of "
+                    f"{x['standard_parameters']} | {_g(x['regressor_check_relative'])} | "
+                    f"{max(abs(z) for z in est['wls']['error_over_sigma']):.3g} | {real} | {rms} |")
+        if x.get("tree_check"):
+            trees.append((r, x["tree_check"]))
+    text = ""
+    for r, t in trees:
+        same = "equals" if t["same_rank"] else "differs from"
+        text += (f"On {r}, a tree, the rank {same} that of Pinocchio's plain `computeJointTorqueRegressor` stacked over "
+                 f"{t['states']} random states of the URDF's model ({t['rank']}; `summary.json`'s `tree_check`). ")
+    return "\n".join(rows) + "\n" + ("\n" + text.strip() + "\n" if text else "")
+
+
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     # name: (renderer, noise class of its figures, :data:`NOISE`)
     "validation-table": (validation_table, "roundoff-below-1e-9"),
@@ -789,6 +817,7 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "validation-reading": (validation_reading, "roundoff-below-1e-9"),
     "robots-facts": (robots_facts, "roundoff-below-1e-9"),
     "robots-delta": (robots_delta, "roundoff-below-1e-9"),
+    "identify-robots": (identify_robots, "roundoff-below-1e-9"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
