@@ -22,7 +22,7 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert len(data["agreement_max_rel"]) == 3 and max(data["agreement_max_rel"]) < 1e-9
     assert data["round_trip_max_abs"] < 1e-8
     m = data["machine"]  # what the README's Performance section states the times were measured on
-    assert m["cpus"] >= 1 and m["python"] and m["numpy"] and set(m["versions"]) == {"pinocchio"}
+    assert m["cpus"] >= 1 and m["python"] and m["numpy"] and set(m["versions"]) == set(data["engines"])
     assert len(m["load_average"]) == 2
     from icaro.control.controllers import CONTROLLERS
 

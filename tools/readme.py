@@ -776,6 +776,15 @@ def identify_robots(s: dict[str, Any]) -> str:
     return "\n".join(rows) + "\n" + ("\n" + text.strip() + "\n" if text else "")
 
 
+def control_gains_default(s: dict[str, Any]) -> str:
+    g = s["gains"]
+    m = [kp / g["omega_n_rad_s"] ** 2 for kp in g["decentralised_kp_n_m"]]
+    same = len({f"{x:.3g}" for x in m}) == 1
+    return (f"With the default sets M̂_ii = {_g(m[0], 3) if same else ' / '.join(_g(x, 3) for x in m)} kg"
+            f"{' on each axis' if same else ''}, so K_p,i = {_three(g['decentralised_kp_n_m'][:1 if same else 3], 4)} N/m "
+            f"and K_d,i = {_three(g['decentralised_kd_n_s_m'][:1 if same else 3], 4)} N s/m (`summary.json`, `gains`).\n")
+
+
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     # name: (renderer, noise class of its figures, :data:`NOISE`)
     "validation-table": (validation_table, "roundoff-below-1e-9"),
@@ -818,6 +827,7 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "robots-facts": (robots_facts, "roundoff-below-1e-9"),
     "robots-delta": (robots_delta, "roundoff-below-1e-9"),
     "identify-robots": (identify_robots, "roundoff-below-1e-9"),
+    "control-gains-default": (control_gains_default, "printed"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
