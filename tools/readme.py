@@ -1,16 +1,22 @@
-"""The README's result tables, rendered from the files the commands write (``make readme``).
+"""The documents' measured figures, rendered from the files the commands write (``make readme``).
 
-Every block of README.md between ``<!-- icaro:NAME from FILE -->`` and ``<!-- /icaro:NAME -->``
-is the rendering of :data:`BLOCKS` [NAME] on FILE (a summary the commands write: ``make validate``
--> reports/latest/summary.json, ``make identify``, ``make control``, ``make bench``), so a figure the
-README quotes is the latest run's, never typed by hand::
+Every block of README.md, docs/model.md and robots/README.md (:data:`DOCUMENTS`) between
+``<!-- icaro:NAME from FILE -->`` and ``<!-- /icaro:NAME -->`` is the rendering of :data:`BLOCKS`
+[NAME] on FILE, a summary the commands write (``make validate`` -> reports/latest/summary.json,
+``make identify``, ``make identify-mc``, ``make identify-robots``, ``make control``, ``make bench``,
+``make robots``; a folder stands for the ``summary.json`` of each of its sub-folders), so a figure
+the documents quote, in a table or in a sentence, is the latest run's, never typed by hand; the
+sentences are computed from the numbers (their wording follows them), a paragraph is wrapped to
+:data:`WIDTH`, and a block opened inside a list item keeps its indentation::
 
     python tools/readme.py            # rewrite the blocks whose file exists; say which are missing
     python tools/readme.py --check    # exit 1 when a block differs from its file beyond the noise
 
 :func:`compare` is the noise rule ``tests/test_readme_figures.py`` applies too: the same numbers in
-the same order, each within the room of its noise class (:data:`NOISE`: round-off figures within
-a factor 3, timings within a factor 2, the rest to their printed digits).
+the same order, each within the room of its block's noise class (:data:`NOISE`: round-off figures
+within a factor 3, timings within a factor 2, the rest to their printed digits). A time is always
+rendered with the machine and the load it was measured on (the summaries' ``machine``,
+:mod:`icaro._machine`).
 """
 
 from __future__ import annotations
