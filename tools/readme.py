@@ -936,8 +936,8 @@ def render(text: str, root: Path = ROOT) -> tuple[str, list[str]]:
         if data is None:
             missing.append(f"{m.group('name')}: {m.group('file')} not found")
             return m.group(0)
-        body = wrap(BLOCKS[m.group("name")][0](data))
         pad = _indent(text, m.start())
+        body = wrap(BLOCKS[m.group("name")][0](data), WIDTH - len(pad))
         if pad:
             body = "".join(pad + line if line.strip() else line for line in body.splitlines(keepends=True))
         return m.group(1) + body + pad + m.group(5)
