@@ -1,7 +1,9 @@
-"""The README's result tables agree with the run (tools/readme.py, ``make readme``): the validation
-figures against a fresh run (or the gate run ``make test`` has just made), the studies' and the
-benchmark's against their latest summaries when present; and the comparison is shown to catch a
-figure that moved."""
+"""The measured figures of README.md, docs/model.md and robots/README.md (every block tools/readme.py
+renders, ``make readme``: tables and sentences) agree with the run: the validation figures against a
+fresh run (or the gate run ``make test`` has just made), the studies', the benchmark's and the
+robots' against their latest summaries when present (skipped, saying which command writes them,
+when absent); and the comparison is shown, on small summaries of the same layout, to catch a figure
+that moved, in a table or in a sentence."""
 
 from __future__ import annotations
 
