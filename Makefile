@@ -8,7 +8,7 @@ STAMP   := $(VENV)/.icaro-installed
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
-.PHONY: test validate bench control identify install clean browser readme robots
+.PHONY: test validate bench control identify install clean browser readme robots identify-mc identify-robots
 
 $(BIN)/python:
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: the interpreter '$(PYTHON)' is not found; name one (3.11 or newer): make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
@@ -51,13 +51,27 @@ robots: $(STAMP)
 	for r in $(ROBOTS); do $(BIN)/icaro check robots/$$r.urdf --out reports/robots/$$r || exit $$?; done
 	$(BIN)/icaro check urdf/icaro.urdf --gravity=-5.663806141,-5.663806141,-5.663806141 \
 		--model icaro.check.paper:forces --out reports/robots/icaro
+	$(BIN)/python robots/check_robots.py --json reports/robot_facts.json
 
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)
 	$(BIN)/icaro identify --out reports/identify
 
-## make readme: the README's result tables rendered from the latest summaries (make validate, identify,
-## control and bench write them); tests/test_readme_figures.py fails when the README and a run disagree.
+## make identify-mc: the identification's Monte-Carlo study at 100 noise draws (the README's Monte-Carlo
+## table; some minutes on 2 cores); summary in reports/identify-mc.
+identify-mc: $(STAMP)
+	$(BIN)/icaro identify --trials 100 --no-reports --out reports/identify-mc
+
+## make identify-robots: icaro identify --robot on two test robots and on example-robot-data's UR5 (a tree);
+## the README's "Any closed chain" table; summaries in reports/identify-robots/<robot>.
+UR5 = $$($(BIN)/python -c 'import example_robot_data as e; print(e.getModelPath("ur_description/urdf/ur5_robot.urdf") + "/ur_description/urdf/ur5_robot.urdf")')
+identify-robots: $(STAMP)
+	for r in four_bar five_bar_3d; do $(BIN)/icaro identify --robot robots/$$r.urdf --no-reports --out reports/identify-robots/$$r || exit $$?; done
+	$(BIN)/icaro identify --robot "$(UR5)" --no-reports --out reports/identify-robots/ur5
+
+## make readme: the measured figures of README.md, docs/model.md and robots/README.md rendered from the latest
+## summaries (make validate, identify, identify-mc, identify-robots, control, bench and robots write them);
+## tests/test_readme_figures.py fails when a document and a run disagree.
 readme: $(STAMP)
 	$(BIN)/python tools/readme.py
 

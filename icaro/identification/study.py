@@ -28,6 +28,7 @@ from typing import Any, Callable
 import numpy as np
 
 from .._files import to_json
+from .._machine import load_average, machine
 from ..errors import IcaroError, ParamsError
 from ..paper.kinematics import actuated_from_platform, leg_geometry
 from ..params import Params
@@ -191,7 +192,11 @@ def repair_demonstration(model_params: Params, base: BaseParameters, plant_inver
     exp = record(plant_inverse_dynamics, plant, motion, periods=1, noise=REPAIR_NOISE, seed=seed)
     out: dict[str, Any] = {"plant_params": plant.source, "noise_force_N": REPAIR_NOISE.force, "periods": 1,
                            "true": true.tolist(),
-                           "true_realisable": realisability(base.K, true, bodies, prior).all}
+                           "true_realisable": realisability(base.K, true, bodies, prior).all,
+                           # how far inside the boundary I_R >= (|h_1| + √3 |h_2|)²/M the truth lies (kg m²)
+                           "true_margin_kg_m2": float(true[3] - (np.linalg.norm(true[1:3])
+                                                                 + np.sqrt(3.0) * np.linalg.norm(true[4:6])) ** 2
+                                                      / true[0])}
     tried = []
     for k in range(REPAIR_DRAWS):
         data = exp.measured if k == 0 else measure(exp.exact, REPAIR_NOISE, seed + k)
@@ -263,6 +268,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     plant_inverse_dynamics = engine(plant_engine).inverse_dynamics  # the robot stand-in
     say = progress or (lambda _msg: None)
     t0 = time.perf_counter()
+    load_start = load_average()
     timing: dict[str, float] = {}
     base, Y_rand = find_base(model_params, seed=seed)
     excited = {"gravity": excited_by(Y_rand.gravity, base), "velocity": excited_by(Y_rand.coriolis, base),
@@ -409,6 +415,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
                   "eq48_max": "fraction (eq. 48)", "rel_sigma": "fraction (sigma / |value|)",
                   "min_eigenvalue": "SI (pseudo-inertia entries kg, kg m, kg m^2)", "solve_s": "s"},
         "timing_s": {**timing, "total": time.perf_counter() - t0},
+        "machine": machine((plant_engine,), load_start),
     }
     arrays = {"traces": traces, "base": base, "estimate": est, "beta_true": beta_true, "beta_ref": beta_ref,
               "motion": motion, "validation_traces": val_traces, "results": results,
@@ -476,8 +483,20 @@ def estimator_lines(summary: dict[str, Any]) -> list[str]:
     z2 = [r["mean_z2"] for r in mc["parameters"]]
     inside = [r["within_3sigma"] for r in mc["parameters"]]
     lines.append(f"monte carlo (wls, {mc['trials']} trials, {mc['wall_s']:.1f} s on {mc['jobs']} processes): mean z^2 "
-                 f"{min(z2):.3g} to {max(z2):.3g}, within 3 sigma {100 * min(inside):.0f} % or more")
+                 f"{min(z2):.3g} to {max(z2):.3g}, {within_3sigma_phrase(inside)}")
     return lines
+
+
+def within_3sigma_phrase(shares: list[float]) -> str:
+    """The share of Monte-Carlo trials within 3 σ, over the parameters, in words from the numbers:
+    "within 3 sigma on every trial for every parameter" when all are 1, else the range in per cent
+    ("within 3 sigma 98 % to 100 % of the trials over the parameters"), or the one share when equal."""
+    lo, hi = 100 * min(shares), 100 * max(shares)
+    if lo == 100:
+        return "within 3 sigma on every trial, every parameter"
+    if f"{lo:.0f}" == f"{hi:.0f}":
+        return f"within 3 sigma on {lo:.0f} % of the trials, every parameter"
+    return f"within 3 sigma on {lo:.0f} % to {hi:.0f} % of the trials over the parameters"
 
 
 def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
@@ -502,4 +521,4 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
            "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
-           "run_study", "write_study"]
+           "run_study", "within_3sigma_phrase", "write_study"]
