@@ -13,7 +13,12 @@ in the inverse dynamics).
 Every public function checks its inputs are finite, evaluates, checks the three legs' q_3 against
 the stroke ``q3_range`` (below: the singularity margin; above: beyond the reach) and only then
 writes its output; the return code says which (:data:`RETURN_CODES`). A batch entry point runs the
-same static function over n samples and stops at the first failing one, telling its index.
+same statements over n samples, block by block (:func:`_block` samples): the block's inputs
+transposed into one array per component (structure of arrays), a branch-free kernel over them
+that the compiler vectorises across samples with unit-stride loads and stores, the block's checks
+without a branch (0.0 for a sample that passes: the inputs' ``x - x``, zero only when finite, plus
+one for each bound a leg's q_3 misses), then the outputs written back sample by sample up to the
+first failing sample, whose code and index it returns (the exact checks of the single call).
 
 The text depends on the parameter set, the prefix and the versions of icaro and CasADi only:
 generating twice gives the same bytes.
@@ -92,10 +97,10 @@ def _body(t: Traced, *, batch: bool = False, indent: str = "    "
           ) -> tuple[list[str], list[str], list[str], dict[str, int]]:
     """(statements computing every value, assignments of the q_3, of the outputs; operation counts).
 
-    ``batch``: the statements of sample k of arrays of samples (``qa[3 * k + j]``, ...), the body
-    of the batch kernel's loop."""
+    ``batch``: the statements of sample k of a block of samples held component by component
+    (``qa[j][k]``, ...: structure of arrays), the body of the batch kernel's loop."""
     def at(j: int, size: int) -> str:
-        return f"[{size} * k + {j}]" if batch else f"[{j}]"
+        return f"[{j}][k]" if batch else f"[{j}]"
 
     f = t.function
     names: dict[int, str] = {}
@@ -139,6 +144,15 @@ def _body(t: Traced, *, batch: bool = False, indent: str = "    "
     out_lines = [f"{indent}{t.output}{at(j, t.size)} = {outputs.get((0, j), '0.0')};" for j in range(t.size)]
     q3_lines = [f"{indent}q3{at(j, 3)} = {outputs.get((1, j), '0.0')};" for j in range(3)]
     return lines, q3_lines, out_lines, counts
+
+
+def _block(size: int) -> int:
+    """Samples per block of a batch entry point: 64, fewer for a long output (the regressor's
+    150), so that a block's buffers stay within 16 KiB of stack."""
+    block = 64
+    while block > 4 and (9 + size + 3 + 1) * block * 8 > 16384:
+        block //= 2
+    return block
 
 
 def _signature(prefix: str, t: Traced, *, static: bool = False) -> str:
@@ -191,8 +205,11 @@ def generate(params: Params, *, prefix: str = "icaro", header_name: str | None =
    +a_i: tau = M(q_a) q''_a + V(q_a, q'_a) + G(q_a) (eq. 47). Arguments, each an array of doubles:
 {args_doc}
    Matrices are row-major. One sample per call; thread-safe (no state); no allocation.
-   Build: cc -O3 -std=c99 -c {source_name} (libm: -lm). -O3 lets the compiler vectorise the batch
-   kernels across samples; -ffast-math is not needed and changes the rounding of the model.
+   Build: cc -O3 -std=c99 -ffp-contract=off -c {source_name} (libm: -lm). -O3 lets the compiler
+   vectorise the batch kernels across samples; -march=native (a library for that machine alone)
+   lets it use the processor's widest vectors (AVX2: twice SSE2's samples per instruction);
+   -ffp-contract=off keeps every multiply and add rounded on its own, as the model's numbers are,
+   where the instruction set fuses them; -ffast-math is not needed and changes the rounding.
 
    Every function returns {P}_OK or an error code, never crashes on a state out of reach:
    its inputs are checked finite, the three legs' q_3 against the stroke [{lo!r}, {hi!r}] m. */
@@ -232,8 +249,6 @@ const char *{prefix}_fingerprint(void)
     return "{digest}";
 }}
 
-#define {P}_BLOCK 64  /* samples per block of a batch: the kernel's run between two checks */
-
 static int {prefix}_finite3(const double x[3])
 {{
     return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2]);
@@ -253,9 +268,9 @@ static int {prefix}_reach(const double q3[3])
     for t in traced:
         lines, q3_lines, out_lines, counts = _body(t)
         k_lines, k_q3, k_out, _ = _body(t, batch=True, indent="        ")
-        kernel_args = ", ".join(f"const double *restrict {a}" for a in t.inputs)
-        block_args = ", ".join(f"{a} + 3 * start" for a in t.inputs)
-        finite_k = " && ".join(f"{prefix}_finite3({a} + 3 * i)" for a in t.inputs)
+        block = _block(t.size)
+        kernel_args = ", ".join(f"const double (*restrict {a})[{block}]" for a in t.inputs)
+        finite_k = " && ".join(f"{prefix}_finite3({a} + 3 * (start + k))" for a in t.inputs)
         flops[t.name] = {**counts, "total": sum(counts.values())}
         finite = " && ".join(f"{prefix}_finite3({a})" for a in t.inputs)
         call = ", ".join(t.inputs)
@@ -279,13 +294,15 @@ static int {prefix}_reach(const double q3[3])
     return {prefix}_{t.name}_eval({call}, {t.output});
 }}
 
-/* The batch kernel: the same statements, sample after sample, without a branch (the compiler may
-   evaluate several samples at once in vector registers); the checks follow, block by block. */
-static void {prefix}_{t.name}_kernel(size_t n, {kernel_args}, double *restrict {t.output}, double *restrict q3)
+/* The batch kernel: a block of m <= {block} samples held component by component ({t.output}[j][k]:
+   component j of sample k), the same statements sample after sample without a branch, so that
+   the compiler evaluates several samples at once in vector registers (unit-stride loads and
+   stores, no shuffles). */
+static void {prefix}_{t.name}_kernel(size_t m, {kernel_args}, double (*restrict {t.output})[{block}], double (*restrict q3)[{block}])
 {{
     size_t k;
     {" ".join(f"(void){a};" for a in t.inputs)}
-    for (k = 0; k < n; ++k) {{
+    for (k = 0; k < m; ++k) {{
 {chr(10).join(k_lines)}
 {chr(10).join(k_q3)}
 {chr(10).join(k_out)}
@@ -294,18 +311,24 @@ static void {prefix}_{t.name}_kernel(size_t n, {kernel_args}, double *restrict {
 
 {_batch_signature(prefix, t)}
 {{
-    double q3[3 * {P}_BLOCK];
+    double {", ".join(f"x_{a}[3][{block}]" for a in t.inputs)}, y[{t.size}][{block}], q3[3][{block}], bad[{block}];
     size_t start, k;
-    for (start = 0; start < n; start += {P}_BLOCK) {{
-        const size_t m = n - start < {P}_BLOCK ? n - start : {P}_BLOCK;
-        {prefix}_{t.name}_kernel(m, {block_args}, {t.output} + {t.size} * start, q3);
-        for (k = 0; k < m; ++k) {{
-            const size_t i = start + k;
-            int code = ({finite_k}) ? {prefix}_reach(q3 + 3 * k) : {P}_NOT_FINITE;
-            if (code != {P}_OK) {{
-                if (failed) *failed = i;
-                return code;
+    int j;
+    for (start = 0; start < n; start += {block}) {{
+        const size_t m = n - start < {block} ? n - start : {block};
+        for (k = 0; k < m; ++k)  /* the block's inputs, transposed */
+            for (j = 0; j < 3; ++j) {{
+{chr(10).join(f"                x_{a}[j][k] = {a}[3 * (start + k) + j];" for a in t.inputs)}
             }}
+        {prefix}_{t.name}_kernel(m, {", ".join(f"(const double (*)[{block}])x_{a}" for a in t.inputs)}, y, q3);
+        for (k = 0; k < m; ++k)  /* every sample's checks without a branch: 0.0 when it passes */
+            bad[k] = {" + ".join(f"(x_{a}[{j}][k] - x_{a}[{j}][k])" for a in t.inputs for j in range(3))}{"".join(f"{chr(10)}                     + (q3[{j}][k] >= {_literal(lo)} ? 0.0 : 1.0) + (q3[{j}][k] <= {_literal(hi)} ? 0.0 : 1.0)" for j in range(3))};
+        for (k = 0; k < m && bad[k] == 0.0; ++k)
+            for (j = 0; j < {t.size}; ++j) {t.output}[{t.size} * (start + k) + j] = y[j][k];
+        if (k < m) {{  /* sample start + k failed: its code, the outputs before it written */
+            const double q[3] = {{q3[0][k], q3[1][k], q3[2][k]}};
+            if (failed) *failed = start + k;
+            return ({finite_k}) ? {prefix}_reach(q) : {P}_NOT_FINITE;
         }}
     }}
     return {P}_OK;
