@@ -9,7 +9,8 @@ Figures (keys of ``icaro bench --json``, beside the numpy model's; µs per sampl
   output (``qdda + 0 * tau``, which the compiler must keep), the time of one call start to finish;
 - ``codegen_batch_us``: ``icaro_inverse_dynamics_batch`` over all the samples;
 - ``codegen_binding_single_us``: :meth:`icaro.codegen.CModel.inverse_dynamics` from Python on one
-  state per call (ndarrays of shape (3,), the control loop's call); ``codegen_numpy_single_us``
+  state per call (ndarrays of shape (3,), the control loop's call; ``codegen_binding``: the cffi
+  mode it runs in, ``"api"`` with the binding module, else ``"abi"``); ``codegen_numpy_single_us``
   the numpy model's single call timed the same way, ``codegen_binding_speedup`` their ratio;
 - ``codegen_flops``: the floating-point operations of ``icaro_inverse_dynamics`` as generated
   (:mod:`icaro.codegen.emit`; ``codegen_flops_by_kind`` splits them);
@@ -23,8 +24,9 @@ The harness reads the states from a binary file and, after one untimed pass, run
 passes over them, each timed block by block (:data:`C_BLOCK` samples a block,
 ``clock_gettime(CLOCK_MONOTONIC)``); it prints the median, min and max over all blocks of the
 time per sample as JSON, and a checksum of the forces (so no call can be optimised away). It is
-compiled with the library's flags (:data:`icaro.codegen.build.CFLAGS`, without ``-fPIC``) into
-a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
+compiled with the flags of the library :func:`icaro.codegen.load` builds on this machine
+(:data:`icaro.codegen.build.CFLAGS` without ``-fPIC``, and ``-march=native`` where the compiler
+takes it: ``codegen_cflags``) into a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
 the numpy model's single call beside it (``codegen_numpy_single_us``), for a like-for-like ratio
 (``codegen_binding_speedup``). Short blocks keep the median what the processor does when it is
 running this code: on a machine shared with other work, a pass of 100 000 calls is preempted
@@ -45,7 +47,7 @@ import numpy as np
 
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
-from .build import CFLAGS, BuildError, compiler, load, write_sources
+from .build import CFLAGS, BuildError, compiler, load, native_flags, write_sources
 from .emit import generate
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
@@ -183,7 +185,7 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
         write_sources(folder, lib)
         (folder / "harness.c").write_text(HARNESS, encoding="utf-8")
         exe = folder / "harness"
-        flags = [f for f in CFLAGS if f != "-fPIC"]
+        flags = [f for f in (*CFLAGS, *native_flags(tuple(compiler()))[0]) if f != "-fPIC"]
         cmd = [*compiler(), *flags, "-o", str(exe), str(folder / "harness.c"), str(folder / lib.source_name), "-lm"]
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=folder)
         if proc.returncode != 0:
@@ -202,11 +204,13 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
         out[f"codegen_{key}"] = median
         out[f"codegen_{key}_range"] = [lo, hi]
     out["codegen_samples"] = n
+    out["codegen_cflags"] = " ".join(flags)
 
     model = load(params)
     k = max(min(single_calls, n), PY_BLOCK)
     rows = [(qa[j % n].copy(), qda[j % n].copy(), qdda[j % n].copy()) for j in range(k)]
     s = _blocks(model.inverse_dynamics, rows, repeats)
+    out["codegen_binding"] = "abi" if model.binding is None else "api"
     out["codegen_binding_single_us"] = s["median"]
     out["codegen_binding_single_us_range"] = [s["min"], s["max"]]
     s = _blocks(lambda a, ad, add: paper_inverse_dynamics(params, a, ad, add), rows, repeats)
@@ -240,11 +244,13 @@ def format_rows(r: dict[str, Any]) -> list[str]:
         f"| generated C, the same, each call waiting for the previous one's output (µs/call) | "
         f"{r['codegen_single_latency_us']:.3g} | {rng('codegen_single_latency_us')} |",
         f"| generated C, batch entry point (µs/sample) | {r['codegen_batch_us']:.3g} | {rng('codegen_batch_us')} |",
-        f"| generated C through the Python binding, one state per call (µs/call) | "
+        f"| generated C through the Python binding (cffi {r.get('codegen_binding', '?').upper()} mode), one state per call (µs/call) | "
         f"{r['codegen_binding_single_us']:.3g} | {rng('codegen_binding_single_us')} |",
         f"| numpy model, one state per call, timed as the binding (µs/call); binding speed-up | "
         f"{r['codegen_numpy_single_us']:.3g}; {r['codegen_binding_speedup']:.1f} | {rng('codegen_numpy_single_us')} |",
     ]
+    if r.get("codegen_cflags"):
+        rows.append(f"| the timed C compiled with | `{r['codegen_cflags']}` | |")
     kinds = ", ".join(f"{v} {k}" for k, v in r["codegen_flops_by_kind"].items() if v)
     rows.append(f"| floating-point operations of the generated inverse dynamics ({kinds}) | {r['codegen_flops']} | |")
     if r.get("codegen_compute_limit_us"):

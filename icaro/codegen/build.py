@@ -1,27 +1,45 @@
-r"""Compiling the generated library and calling it from Python (cffi, ABI mode: no extension to build).
+r"""Compiling the generated library and calling it from Python (cffi).
 
 :func:`load` generates the C of a parameter set (:func:`icaro.codegen.emit.generate`), compiles
-it with the machine's C compiler (``$CC``, else ``cc``; :data:`CFLAGS`) into a cache folder that
-icaro owns, and returns a :class:`CModel` whose methods mirror :mod:`icaro.paper`: the same
-arguments, units, shapes ((3,) or (N, 3)) and errors (:class:`~icaro.errors.ReachError` for a state
-out of reach, :class:`~icaro.errors.InputError` for a bad shape or a non-finite value).
+it with the machine's C compiler (``$CC``, else ``cc``; :data:`CFLAGS`, and ``-march=native`` where
+the compiler takes it: :func:`native_flags`) into a cache folder that icaro owns, and returns a
+:class:`CModel` whose methods mirror :mod:`icaro.paper`: the same arguments, units, shapes ((3,)
+or (N, 3)) and errors (:class:`~icaro.errors.ReachError` for a state out of reach,
+:class:`~icaro.errors.InputError` for a bad shape or a non-finite value).
+
+Two compiled forms of the same source, both in the cache: the shared library (what ``icaro codegen
+--build`` gives, loaded by cffi in ABI mode), and a cffi binding module (API mode: cffi's C
+wrappers of the library's functions compiled with the source into one Python extension, which
+needs Python's headers). The binding module calls a C function at some 0.15 µs where ABI mode's
+generic call (libffi) takes 0.4-0.6 µs, a third of a single-state call from Python; it also holds
+the packed single-state calls of :data:`PACKED`, one pointer argument instead of four. Where it
+cannot be built (no ``Python.h``), the library is loaded in ABI mode: the same C, the same numbers,
+a slower call.
 
 The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache/icaro``, or the
 ``cache_dir`` given; in it one folder per library, ``codegen-<key>`` (key: a digest of the source
-text, the compiler and its flags), holding the header, the source, the shared library and a marker
-file. A folder of that name that icaro did not make (no marker, or other files) is never written
+text, the compiler and its flags, the instruction set ``-march=native`` selects, the Python and
+cffi versions), holding the header, the source, the shared library, the binding module (and its
+C) and a marker file. A folder of that name that icaro did not make (no marker, or other files) is never written
 into: :class:`~icaro.errors.OutputError`. A library is built in a temporary folder beside it and
 renamed into place, so a crash or a second process at the same time never leaves half a library.
 """
 
 from __future__ import annotations
 
+import concurrent.futures
+import contextlib
+import functools
 import hashlib
+import importlib.util
+import io
 import json
 import os
 import shlex
 import shutil
 import subprocess
+import sys
+import sysconfig
 import tempfile
 from pathlib import Path
 
@@ -36,11 +54,24 @@ from ..paper.regressor import N_STANDARD
 from ..params import Params
 from .emit import RETURN_CODES, Library, generate
 
-CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-Wall", "-Wextra")
-"""Compiler flags of the shared library: no ``-ffast-math`` (the compiler keeps the order of the
-operations, so the C gives the numpy model's numbers to round-off); ``-O3`` lets it vectorise the
-batch kernels across samples (the same operations per lane: the same numbers); ``-fno-math-errno``
-only lets ``sqrt`` compile to the instruction (it sets no errno, which nothing reads)."""
+CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-ffp-contract=off", "-Wall", "-Wextra")
+"""Compiler flags of the shared library (portable: ``icaro codegen --build``): no ``-ffast-math``
+(the compiler keeps the order of the operations, so the C gives the numpy model's numbers to
+round-off); ``-O3`` lets it vectorise the batch kernels across samples (the same operations per
+lane: the same numbers); ``-fno-math-errno`` only lets ``sqrt`` compile to the instruction (it
+sets no errno, which nothing reads); ``-ffp-contract=off``: no multiply-add fused into one
+rounding, where the instruction set has it (``-march=native``), so every operation rounds as
+numpy's does."""
+
+NATIVE_FLAGS: tuple[str, ...] = ("-march=native",)
+"""Added to :data:`CFLAGS` by :func:`build` (the cache of :func:`load`, a library that stays on
+the machine that compiled it): the processor's widest vectors (AVX2: four samples per batch-kernel
+lane instead of SSE2's two; measured by ``icaro bench``, ``codegen_batch_us``). The generated source
+is the same; only the compiled library is this machine's."""
+
+PACKED: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
+"""The single-state functions the binding module also exposes packed, ``<prefix>_packed_<name>(double x[12])``:
+the inputs at x[0:3], x[3:6], x[6:9], the output at x[9:12] (the fast path of :class:`CModel`)."""
 
 MARKER = ".icaro-codegen"
 """The marker file of a cache folder icaro built (JSON: written_by, key, files)."""
@@ -83,14 +114,51 @@ def compile_shared(source: Path, library: Path, *, flags: tuple[str, ...] = CFLA
     return proc.stderr.strip()
 
 
-def _key(lib: Library) -> str:
-    text = "\n".join([lib.header, lib.source, " ".join(compiler()), " ".join(CFLAGS)])
+@functools.lru_cache(maxsize=None)
+def native_flags(cc: tuple[str, ...]) -> tuple[tuple[str, ...], str]:
+    """(:data:`NATIVE_FLAGS` if the compiler ``cc`` takes them, else nothing; the digest of the
+    macros the compiler predefines with them, which name the instruction set they select: a
+    library built for one processor is not taken for another's from a shared cache)."""
+    cmd = [*cc, *NATIVE_FLAGS, "-E", "-dM", "-x", "c", os.devnull]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+    except OSError:
+        return (), ""
+    if proc.returncode != 0:
+        return (), ""
+    macros = "\n".join(sorted(proc.stdout.splitlines()))
+    return NATIVE_FLAGS, hashlib.sha256(macros.encode()).hexdigest()[:16]
+
+
+def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
+    """(module name, cdef, C preamble) of the cffi binding module of ``lib`` (module docstring):
+    the library's prototypes and the packed single-state calls of :data:`PACKED`."""
+    packed_decls, packed_defs = [], []
+    for name in PACKED:
+        inputs = 1 if name == "gravity" else 3
+        call = ", ".join(f"x + {3 * j}" for j in range(inputs))
+        packed_decls.append(f"int {lib.prefix}_packed_{name}(double *x);")
+        packed_defs.append(f"static int {lib.prefix}_packed_{name}(double *x)\n"
+                           f"{{\n    return {lib.prefix}_{name}({call}, x + 9);\n}}\n")
+    preamble = f'#include "{lib.header_name}"\n\n' + "\n".join(packed_defs)
+    return f"_icaro_codegen_{key}", lib.declarations + "\n" + "\n".join(packed_decls), preamble
+
+
+def _binding_files(lib: Library, key: str) -> list[str]:
+    module = _binding_module(lib, key)[0]
+    return [f"{module}.c", module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")]
+
+
+def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
+    text = "\n".join([lib.header, lib.source, " ".join(compiler()), " ".join(flags), isa,
+                      sysconfig.get_config_var("EXT_SUFFIX") or "", cffi.__version__])
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def _ours(folder: Path, key: str, files: list[str]) -> bool | None:
+def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> bool | None:
     """True when ``folder`` is icaro's complete build of ``key``, False when it is icaro's but not
-    that (or incomplete), None when icaro did not make it."""
+    that (or incomplete), None when icaro did not make it. ``files``: every name it may hold
+    (the marker lists those it does), ``required``: those it must."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -100,23 +168,56 @@ def _ours(folder: Path, key: str, files: list[str]) -> bool | None:
     present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
-    return data.get("key") == key and present == sorted(files)
+    listed = data.get("files")
+    return (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
+            and set(required) <= set(present))
 
 
-def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro") -> tuple[Path, Library]:
+def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
+    """Build the binding module of ``lib`` in ``folder`` (beside the header and the source); its
+    file name, or None when it cannot be built here (no Python headers, or the compiler fails)."""
+    module, cdef, preamble = _binding_module(lib, key)
+    c_name, so_name = _binding_files(lib, key)
+    include = sysconfig.get_paths().get("include")
+    if not include or not (Path(include) / "Python.h").exists():
+        return None
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    ffi.set_source(module, preamble)
+    with contextlib.redirect_stdout(io.StringIO()):  # cffi says "generating ..."
+        ffi.emit_c_code(str(folder / c_name))
+    extra = ("-I", include, *(("-undefined", "dynamic_lookup") if sys.platform == "darwin" else ()))
+    try:
+        compile_shared(folder / c_name, folder / so_name, flags=flags, extra=(*extra, str(folder / lib.source_name)))
+    except BuildError:
+        for name in (c_name, so_name):
+            (folder / name).unlink(missing_ok=True)
+        return None
+    return so_name
+
+
+def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro",
+          native: bool = True) -> tuple[Path, Library]:
     """The compiled library of ``params`` in the cache (built on first use); (its path, the generated texts).
+
+    ``native``: compile with :func:`native_flags` (the default, for this machine's process); False:
+    :data:`CFLAGS` alone. The binding module, where it could be built, is beside the library
+    (:func:`binding_path`).
 
     Raises:
         OutputError: the cache folder for this library exists and is not icaro's.
         BuildError: the compiler is missing or fails.
     """
     lib = generate(params, prefix=prefix)
-    key = _key(lib)
+    extra, isa = native_flags(tuple(compiler())) if native else ((), "")
+    flags = (*CFLAGS, *extra)
+    key = _key(lib, flags, isa)
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
-    files = sorted([lib.header_name, lib.source_name, so_name])
-    state = _ours(folder, key, files) if folder.exists() else False
+    required = sorted([lib.header_name, lib.source_name, so_name])
+    files = sorted([*required, *_binding_files(lib, key)])
+    state = _ours(folder, key, files, required) if folder.exists() else False
     if state is True:
         return folder / so_name, lib
     if state is None:
@@ -128,9 +229,15 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         raise OutputError(f"codegen cache {root}: cannot write there ({exc.strerror}); pass another cache_dir") from None
     try:
         write_sources(tmp, lib)
-        compile_shared(tmp / lib.source_name, tmp / so_name)
-        (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "files": files}), encoding="utf-8")
-        state = _ours(folder, key, files) if folder.exists() else False
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:  # two compilers at once: half the wait
+            library = pool.submit(compile_shared, tmp / lib.source_name, tmp / so_name, flags=flags)
+            binding = pool.submit(_compile_binding, tmp, lib, key, flags)
+            library.result()
+            binding.result()
+        built = sorted(p.name for p in tmp.iterdir())
+        (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "files": built,
+                                              "flags": list(flags)}), encoding="utf-8")
+        state = _ours(folder, key, files, required) if folder.exists() else False
         if state is None:
             raise OutputError(f"codegen cache {folder}: appeared during the build and was not made by icaro")
         if state is False:
@@ -139,7 +246,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
             try:
                 os.rename(tmp, folder)
             except OSError:
-                if _ours(folder, key, files) is not True:  # not another process's identical build
+                if _ours(folder, key, files, required) is not True:  # not another process's identical build
                     raise
         # state True: another process finished the same build meanwhile; it is used, ours dropped
     except OSError as exc:
@@ -148,6 +255,17 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
     return folder / so_name, lib
+
+
+def binding_path(library: Path) -> Path | None:
+    """The binding module built beside the cached ``library`` (:func:`build`), or None if there is none."""
+    try:
+        data = json.loads((library.parent / MARKER).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
+    names = [n for n in data.get("files", []) if isinstance(n, str) and n.startswith("_icaro_codegen_") and n.endswith(suffix)]
+    return library.parent / names[0] if names else None
 
 
 def write_sources(folder: Path, lib: Library) -> list[Path]:
@@ -169,33 +287,49 @@ class CModel:
 
     Attributes:
         params: the parameter set; path: the shared library; flops: operations of each function;
-        fingerprint: of the parameter set, as the library reports it.
+        fingerprint: of the parameter set, as the library reports it; binding: the binding module
+        in use, or None (the library in cffi's ABI mode).
     """
 
-    def __init__(self, params: Params, path: Path, library: Library) -> None:
+    def __init__(self, params: Params, path: Path, library: Library, binding: Path | None = None) -> None:
         self.params = params
         self.path = path
         self.flops = library.flops
-        self._prefix = library.prefix
-        self._ffi = ffi = cffi.FFI()
-        ffi.cdef(library.declarations)
-        try:
-            self._lib = ffi.dlopen(str(path))
-        except OSError as exc:
-            raise BuildError(f"codegen: cannot load {path} ({exc})") from None
-        self.fingerprint = ffi.string(getattr(self._lib, f"{self._prefix}_fingerprint")()).decode()
+        self._prefix = prefix = library.prefix
+        self.binding = binding
+        if binding is not None:
+            spec = importlib.util.spec_from_file_location(binding.name.split(".")[0], binding)
+            try:
+                module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+                spec.loader.exec_module(module)  # type: ignore[union-attr]
+            except (ImportError, OSError) as exc:
+                raise BuildError(f"codegen: cannot load {binding} ({exc})") from None
+            self._ffi, self._lib = ffi, lib = module.ffi, module.lib
+        else:
+            self._ffi = ffi = cffi.FFI()
+            ffi.cdef(library.declarations)
+            try:
+                self._lib = lib = ffi.dlopen(str(path))
+            except OSError as exc:
+                raise BuildError(f"codegen: cannot load {path} ({exc})") from None
+        self.fingerprint = ffi.string(getattr(lib, f"{prefix}_fingerprint")()).decode()
         if self.fingerprint != library.fingerprint:
             raise BuildError(f"codegen: {path} was built for another parameter set")
-        # The single-state inverse dynamics, the controller's call: fixed C buffers seen by numpy,
-        # pointers made once; no allocation but the result's copy.
-        self._buf = ffi.new("double[12]")
-        view = np.frombuffer(ffi.buffer(self._buf), dtype=np.float64)
-        self._views = (view[0:3], view[3:6], view[6:9])
-        self._out = view[9:12]
-        self._ptrs = (self._buf, self._buf + 3, self._buf + 6, self._buf + 9)
-        self._single = {v: getattr(self._lib, f"{self._prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}")
-                        for v in VARIANTS}
-        self._gravity_one = getattr(self._lib, f"{self._prefix}_gravity")
+        # The single-state calls of PACKED, the controller's: one C buffer x[12] seen by numpy
+        # (inputs x[0:3], x[3:6], x[6:9], output x[9:12]), its pointers made once; no allocation
+        # but the result's copy. The binding module's packed functions take x alone.
+        self._buf = buf = ffi.new("double[12]")
+        view = np.frombuffer(ffi.buffer(buf), dtype=np.float64)
+        self._qa, self._qda, self._qdda, self._out = view[0:3], view[3:6], view[6:9], view[9:12]
+        self._mqa, self._mqda, self._mqdda = (memoryview(v) for v in (self._qa, self._qda, self._qdda))
+        calls = {}
+        for name in PACKED:
+            if binding is not None:
+                calls[name] = (getattr(lib, f"{prefix}_packed_{name}"), (buf,))
+            else:
+                calls[name] = (getattr(lib, f"{prefix}_{name}"), (buf, buf + 9) if name == "gravity" else (buf, buf + 3, buf + 6, buf + 9))
+        self._single = {v: calls["inverse_dynamics" + ("" if v == "full" else f"_{v}")] for v in VARIANTS}
+        self._gravity_one = calls["gravity"]
         self._failed = ffi.new("size_t *")
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
@@ -236,14 +370,20 @@ class CModel:
     def inverse_dynamics(self, qa: object, qda: object, qdda: object, *, variant: str = "full") -> np.ndarray:
         """τ = M q̈_a + V + G (eq. 47; ``variant`` as :func:`icaro.paper.inverse_dynamics`), N:
         the ``total`` of the numpy model's :class:`~icaro.paper.Forces`, shape of ``qa``."""
-        try:  # the fast path: one state of three sequences of 3 numbers, a known variant
-            if len(qa) == len(qda) == len(qdda) == 3:  # type: ignore[arg-type]
-                va, vv, vacc = self._views
-                va[...] = qa  # raises unless it is one (3,) state: a (1, 3) one has length 1
-                vv[...] = qda
-                vacc[...] = qdda
-                if self._single[variant](*self._ptrs) == 0:
-                    return self._out.copy()
+        try:  # the fast path: one state, a known variant
+            call, args = self._single[variant]
+            try:  # three float64 arrays of shape (3,): a memoryview takes nothing else (any strides)
+                self._mqa[:] = qa  # type: ignore[index]
+                self._mqda[:] = qda  # type: ignore[index]
+                self._mqdda[:] = qdda  # type: ignore[index]
+            except (TypeError, ValueError):  # three sequences of 3 numbers: numpy converts them
+                if not len(qa) == len(qda) == len(qdda) == 3:  # type: ignore[arg-type]
+                    raise ValueError from None  # a (1, 3) state is N states: the checked path
+                self._qa[...] = qa
+                self._qda[...] = qda
+                self._qdda[...] = qdda
+            if call(*args) == 0:
+                return self._out.copy()
         except (KeyError, TypeError, ValueError):
             pass  # not one state, an unknown variant, a value numpy cannot take: the checked path says what
         a, ad, add, single = as_motion(qa, qda, qdda)
@@ -270,10 +410,15 @@ class CModel:
     def gravity(self, qa: object) -> np.ndarray:
         """G of eq. 47, N, the shape of ``qa``."""
         try:  # the fast path of one state, as in inverse_dynamics (PD + gravity's call)
-            if len(qa) == 3:  # type: ignore[arg-type]
-                self._views[0][...] = qa
-                if self._gravity_one(self._ptrs[0], self._ptrs[3]) == 0:
-                    return self._out.copy()
+            call, args = self._gravity_one
+            try:
+                self._mqa[:] = qa  # type: ignore[index]
+            except (TypeError, ValueError):
+                if len(qa) != 3:  # type: ignore[arg-type]
+                    raise ValueError from None
+                self._qa[...] = qa
+            if call(*args) == 0:
+                return self._out.copy()
         except (TypeError, ValueError):
             pass
         a, single = as_states("qa", qa)
@@ -311,5 +456,5 @@ def load(params: Params | None = None, *, cache_dir: str | os.PathLike[str] | No
     key = (fingerprint(params), str(cache_dir))
     if key not in _LOADED:
         path, lib = build(params, cache_dir=cache_dir)
-        _LOADED[key] = CModel(params, path, lib)
+        _LOADED[key] = CModel(params, path, lib, binding_path(path))
     return _LOADED[key]
