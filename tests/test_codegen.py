@@ -124,7 +124,14 @@ def test_out_of_reach_raises_the_numpy_models_error(cache):
     with pytest.raises(icaro.ReachError, match="sample 137, leg"):
         model.inverse_dynamics(qa, qda, qdda)
     with pytest.raises(icaro.ReachError, match="sample 137"):
-        model.regressor(qa, qda, qdda)
+        model.regressor(qa, qda, qdda)  # blocks of 8 samples: the 18th block
+    qa[137] = qa[136]
+    for array, value in ((qda, np.inf), (qdda, np.nan), (qa, -np.inf)):
+        keep = array[150, 2]
+        array[150, 2] = value
+        with pytest.raises(icaro.InputError, match="sample 150: an input is not finite"):
+            model._call("inverse_dynamics", [qa, qda, qdda], 3, False)  # the C's batch check itself
+        array[150, 2] = keep
     with pytest.raises(icaro.InputError, match="non-finite"):  # as the numpy model says it
         model.mass_matrix(np.array([np.nan, 0.55, 0.55]))
     with pytest.raises(icaro.InputError):
@@ -154,8 +161,10 @@ int main(void)
     printf("%d ", icaro_inverse_dynamics(far, zero, zero, tau));
     printf("%d ", icaro_mass_matrix(axis, Y));
     printf("%d ", icaro_regressor(nan_q, zero, zero, Y));
+    Y[3] = Y[6] = -1.0;
     printf("%d ", icaro_inverse_dynamics_batch(4, qa, q0, q0, Y, &failed));
-    printf("%d %.17g %.17g %.17g\n", (int)failed, tau[0], tau[1], tau[2]);
+    printf("%d %.17g %.17g %.17g ", (int)failed, tau[0], tau[1], tau[2]);
+    printf("%d %d\n", Y[3] == tau[0] && Y[4] == tau[1] && Y[5] == tau[2], Y[6] == -1.0);
     return 0;
 }
 """
@@ -180,7 +189,8 @@ def test_c_return_codes_and_no_warnings(tmp_path):
     assert out[:6] == ["0", "3", "2", "1", "3", "2"]
     home = np.full(3, 0.55)
     tau = paper.inverse_dynamics(params, home, np.zeros(3), np.zeros(3)).total
-    assert np.allclose([float(x) for x in out[6:]], tau, rtol=1e-14, atol=0)
+    assert np.allclose([float(x) for x in out[6:9]], tau, rtol=1e-14, atol=0)
+    assert out[9:] == ["1", "1"]  # the batch wrote the samples before the failing one, not that one
 
 
 def test_same_bytes_when_generated_again(tmp_path):
@@ -270,6 +280,78 @@ def test_paper_model_does_not_import_the_code_generator():
 
 def test_flags_keep_the_models_arithmetic():
     assert not any("fast-math" in f or f.startswith("-Ofast") for f in CFLAGS)
+    assert "-ffp-contract=off" in CFLAGS  # no fused multiply-add where -march=native brings one
+
+
+def test_native_flags_only_where_the_compiler_takes_them():
+    """-march=native is probed, and the instruction set it selects is part of the cache key."""
+    from icaro.codegen.build import NATIVE_FLAGS, _key, native_flags
+
+    assert native_flags(("false",)) == ((), "")  # a compiler that refuses: the portable flags
+    flags, isa = native_flags(tuple(compiler()))
+    assert flags in ((), NATIVE_FLAGS) and (flags == ()) == (isa == "")
+    lib = generate(icaro.load_params())
+    assert _key(lib, CFLAGS, "a") != _key(lib, CFLAGS, "b") != _key(lib, (*CFLAGS, *NATIVE_FLAGS), "b")
+
+
+def test_binding_module_and_abi_mode_give_the_same_numbers(cache):
+    """The binding module (cffi API mode, the packed single calls) and the library in ABI mode are
+    the same C: equal bit for bit, one state or N, and the fast path takes what the checked one does."""
+    import sysconfig
+
+    from icaro.codegen import CModel
+
+    params = icaro.load_params()
+    model = load(params, cache_dir=cache)
+    if (Path(sysconfig.get_paths()["include"]) / "Python.h").exists():
+        assert model.binding == model.path
+    abi = CModel(params, model.path, generate(params), abi=True)
+    assert abi.binding is None
+    qa, qda, qdda = random_states(params, 300, seed=11)
+    for variant in paper.VARIANTS:
+        assert np.array_equal(model.inverse_dynamics(qa, qda, qdda, variant=variant),
+                              abi.inverse_dynamics(qa, qda, qdda, variant=variant))
+        for k in range(0, 300, 37):
+            one = model.inverse_dynamics(qa[k], qda[k], qdda[k], variant=variant)
+            assert one.shape == (3,) and np.array_equal(one, abi.inverse_dynamics(qa[k], qda[k], qdda[k], variant=variant))
+            assert np.array_equal(one, model.inverse_dynamics(qa[k:k + 1], qda[k:k + 1], qdda[k:k + 1], variant=variant)[0])
+    assert np.array_equal(model.gravity(qa[5]), abi.gravity(qa[5]))
+    assert np.array_equal(model.gravity(qa[5]), paper.inverse_dynamics(params, qa[5], 0 * qa[5], 0 * qa[5]).gravity)
+    tau = model.inverse_dynamics(qa[3], qda[3], qdda[3])
+    wide = np.zeros((3, 2))
+    wide[:, 0] = qa[3]
+    for args in ((qa[3].tolist(), qda[3].tolist(), qdda[3].tolist()),   # lists
+                 (qa[3].astype(np.float32).astype(np.float64), qda[3], qdda[3]),
+                 (wide[:, 0], qda[3], qdda[3])):                      # a strided view
+        assert np.array_equal(model.inverse_dynamics(*args), abi.inverse_dynamics(*args))
+    assert np.array_equal(model.inverse_dynamics(wide[:, 0], qda[3], qdda[3]), tau)
+    assert model.inverse_dynamics(qa[3:4], qda[3:4], qdda[3:4]).shape == (1, 3)  # N = 1 stays (1, 3)
+    bad = qda[3].copy()
+    bad[1] = np.inf
+    with pytest.raises(icaro.InputError, match="argument 'qda'"):
+        model.inverse_dynamics(qa[3], bad, qdda[3])
+    with pytest.raises(icaro.InputError, match="argument 'qdda'"):
+        model.inverse_dynamics(qa[3], qda[3], qdda[3][:2])
+    with pytest.raises(icaro.InputError, match="argument 'qa'"):
+        model.gravity(np.array([0.5, np.nan, 0.5]))
+
+
+def test_binding_falls_back_to_abi_mode_without_python_headers(tmp_path, monkeypatch):
+    import sysconfig
+
+    mod = sys.modules["icaro.codegen.build"]
+    paths = dict(sysconfig.get_paths(), include=str(tmp_path / "no-headers"))
+    monkeypatch.setattr(mod.sysconfig, "get_paths", lambda *a, **k: paths)
+    params = icaro.load_params()
+    path, lib = build(params, cache_dir=tmp_path / "cache")
+    assert path.name == "libicaro_model.so" and sorted(p.name for p in path.parent.iterdir()) == [
+        ".icaro-codegen", "icaro_model.c", "icaro_model.h", "libicaro_model.so"]
+    model = load(params, cache_dir=tmp_path / "cache")
+    assert model.binding is None
+    qa, qda, qdda = random_states(params, 50, seed=2)
+    tau = paper.inverse_dynamics(params, qa, qda, qdda).total
+    assert _rel(model.inverse_dynamics(qa, qda, qdda), tau, np.abs(tau).max(axis=1)) < TOL
+    assert _rel(np.array([model.inverse_dynamics(*s) for s in zip(qa, qda, qdda)]), tau, np.abs(tau).max(axis=1)) < TOL
 
 
 def test_controllers_on_the_c_backend_command_the_numpy_forces():

@@ -7,27 +7,26 @@ the compiler takes it: :func:`native_flags`) into a cache folder that icaro owns
 or (N, 3)) and errors (:class:`~icaro.errors.ReachError` for a state out of reach,
 :class:`~icaro.errors.InputError` for a bad shape or a non-finite value).
 
-Two compiled forms of the same source, both in the cache: the shared library (what ``icaro codegen
---build`` gives, loaded by cffi in ABI mode), and a cffi binding module (API mode: cffi's C
-wrappers of the library's functions compiled with the source into one Python extension, which
-needs Python's headers). The binding module calls a C function at some 0.15 µs where ABI mode's
-generic call (libffi) takes 0.4-0.6 µs, a third of a single-state call from Python; it also holds
-the packed single-state calls of :data:`PACKED`, one pointer argument instead of four. Where it
-cannot be built (no ``Python.h``), the library is loaded in ABI mode: the same C, the same numbers,
-a slower call.
+The compiled library, in the cache, is a cffi binding module where Python's headers are (API
+mode: cffi's C wrappers of the header's functions compiled with the generated source into one
+Python extension), else the plain shared library (what ``icaro codegen --build`` gives) loaded by
+cffi in ABI mode. The binding module calls a C function at some 0.15 µs where ABI mode's generic
+call (libffi) takes 0.4-0.6 µs, a third of a single-state call from Python; it also holds the
+packed single-state calls of :data:`PACKED`, one pointer argument instead of four. Both are the
+same C compiled with the same flags: the same numbers.
 
 The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache/icaro``, or the
 ``cache_dir`` given; in it one folder per library, ``codegen-<key>`` (key: a digest of the source
 text, the compiler and its flags, the instruction set ``-march=native`` selects, the Python and
-cffi versions), holding the header, the source, the shared library, the binding module (and its
-C) and a marker file. A folder of that name that icaro did not make (no marker, or other files) is never written
-into: :class:`~icaro.errors.OutputError`. A library is built in a temporary folder beside it and
+cffi versions), holding the header, the source, the compiled library (the binding module and its
+C, or the shared library) and a marker file naming it. A folder of that name that icaro did not
+make (no marker, or other files) is never written into: :class:`~icaro.errors.OutputError`. A
+library is built in a temporary folder beside it and
 renamed into place, so a crash or a second process at the same time never leaves half a library.
 """
 
 from __future__ import annotations
 
-import concurrent.futures
 import contextlib
 import functools
 import hashlib
@@ -63,11 +62,15 @@ sets no errno, which nothing reads); ``-ffp-contract=off``: no multiply-add fuse
 rounding, where the instruction set has it (``-march=native``), so every operation rounds as
 numpy's does."""
 
-NATIVE_FLAGS: tuple[str, ...] = ("-march=native",)
+NATIVE_FLAGS: tuple[str, ...] = ("-march=native", "-mno-fma")
 """Added to :data:`CFLAGS` by :func:`build` (the cache of :func:`load`, a library that stays on
-the machine that compiled it): the processor's widest vectors (AVX2: four samples per batch-kernel
-lane instead of SSE2's two; measured by ``icaro bench``, ``codegen_batch_us``). The generated source
-is the same; only the compiled library is this machine's."""
+the machine that compiled it): the processor's widest vectors (AVX2: four samples per vector
+instruction of the batch kernels instead of SSE2's two; ``icaro bench``, ``codegen_batch_us``).
+``-mno-fma``: no fused multiply-add instruction at all, since GCC 12's vectoriser fuses ``a * b ± c``
+pairs into ``vfmaddsub`` even under ``-ffp-contract=off`` (seen in the single-state functions: their
+results then differed from the batch's and numpy's in the last bit for one entry in ten). The
+generated source is the same; only the compiled library is this machine's. A compiler that takes
+neither (``-mno-fma`` is x86's) builds with :data:`CFLAGS` alone."""
 
 PACKED: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
 """The single-state functions the binding module also exposes packed, ``<prefix>_packed_<name>(double x[12])``:
@@ -155,10 +158,11 @@ def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> bool | None:
-    """True when ``folder`` is icaro's complete build of ``key``, False when it is icaro's but not
-    that (or incomplete), None when icaro did not make it. ``files``: every name it may hold
-    (the marker lists those it does), ``required``: those it must."""
+def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str | bool | None:
+    """The file name of the compiled library when ``folder`` is icaro's complete build of ``key``,
+    False when it is icaro's but not that (or incomplete), None when icaro did not make it.
+    ``files``: every name it may hold (the marker lists those it does), ``required``: those it must
+    (the marker's ``library`` too)."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -168,9 +172,10 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> bool
     present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
-    listed = data.get("files")
-    return (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
-            and set(required) <= set(present))
+    listed, library = data.get("files"), data.get("library")
+    complete = (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
+                and set(required) <= set(present) and library in present)
+    return str(library) if complete else False
 
 
 def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
@@ -197,12 +202,13 @@ def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...
 
 
 def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro",
-          native: bool = True) -> tuple[Path, Library]:
+          native: bool = True, binding: bool = True) -> tuple[Path, Library]:
     """The compiled library of ``params`` in the cache (built on first use); (its path, the generated texts).
 
+    The library is the binding module (module docstring) where it can be built and ``binding``,
+    else the shared library ``lib<prefix>_model.so``; either exports the C functions of the header.
     ``native``: compile with :func:`native_flags` (the default, for this machine's process); False:
-    :data:`CFLAGS` alone. The binding module, where it could be built, is beside the library
-    (:func:`binding_path`).
+    :data:`CFLAGS` alone.
 
     Raises:
         OutputError: the cache folder for this library exists and is not icaro's.
@@ -211,15 +217,15 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
     lib = generate(params, prefix=prefix)
     extra, isa = native_flags(tuple(compiler())) if native else ((), "")
     flags = (*CFLAGS, *extra)
-    key = _key(lib, flags, isa)
+    key = _key(lib, flags, isa + ("" if binding else " abi"))
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
-    required = sorted([lib.header_name, lib.source_name, so_name])
-    files = sorted([*required, *_binding_files(lib, key)])
+    required = sorted([lib.header_name, lib.source_name])
+    files = sorted([*required, so_name, *_binding_files(lib, key)])
     state = _ours(folder, key, files, required) if folder.exists() else False
-    if state is True:
-        return folder / so_name, lib
+    if state:
+        return folder / str(state), lib
     if state is None:
         raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
     try:
@@ -229,13 +235,12 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         raise OutputError(f"codegen cache {root}: cannot write there ({exc.strerror}); pass another cache_dir") from None
     try:
         write_sources(tmp, lib)
-        with concurrent.futures.ThreadPoolExecutor(2) as pool:  # two compilers at once: half the wait
-            library = pool.submit(compile_shared, tmp / lib.source_name, tmp / so_name, flags=flags)
-            binding = pool.submit(_compile_binding, tmp, lib, key, flags)
-            library.result()
-            binding.result()
-        built = sorted(p.name for p in tmp.iterdir())
-        (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "files": built,
+        library = _compile_binding(tmp, lib, key, flags) if binding else None
+        if library is None:  # no binding module here: the shared library, for cffi's ABI mode
+            compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
+            library = so_name
+        (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
+                                              "files": sorted(p.name for p in tmp.iterdir()),
                                               "flags": list(flags)}), encoding="utf-8")
         state = _ours(folder, key, files, required) if folder.exists() else False
         if state is None:
@@ -246,26 +251,23 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
             try:
                 os.rename(tmp, folder)
             except OSError:
-                if _ours(folder, key, files, required) is not True:  # not another process's identical build
+                state = _ours(folder, key, files, required)
+                if not state:  # not another process's finished build
                     raise
-        # state True: another process finished the same build meanwhile; it is used, ours dropped
+                library = state
+        else:  # another process finished the same build meanwhile; it is used, ours dropped
+            library = state
     except OSError as exc:
         raise OutputError(f"codegen cache {folder}: writing failed ({exc.strerror})") from None
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-    return folder / so_name, lib
+    return folder / library, lib
 
 
-def binding_path(library: Path) -> Path | None:
-    """The binding module built beside the cached ``library`` (:func:`build`), or None if there is none."""
-    try:
-        data = json.loads((library.parent / MARKER).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    suffix = sysconfig.get_config_var("EXT_SUFFIX") or ".so"
-    names = [n for n in data.get("files", []) if isinstance(n, str) and n.startswith("_icaro_codegen_") and n.endswith(suffix)]
-    return library.parent / names[0] if names else None
+def is_binding_module(path: Path) -> bool:
+    """Whether ``path`` (from :func:`build`) is a binding module rather than the plain shared library."""
+    return path.name.startswith("_icaro_codegen_")
 
 
 def write_sources(folder: Path, lib: Library) -> list[Path]:
@@ -285,18 +287,21 @@ class CModel:
     one state is one C call, N states one call of the batch entry point. Not thread-safe: the
     single-state call writes its arguments to buffers the object owns.
 
+    ``path``: the compiled library, a binding module (cffi API mode) or the plain shared library;
+    ``abi``: load either in cffi's ABI mode (the binding module exports the header's functions too).
+
     Attributes:
-        params: the parameter set; path: the shared library; flops: operations of each function;
+        params: the parameter set; path: the compiled library; flops: operations of each function;
         fingerprint: of the parameter set, as the library reports it; binding: the binding module
-        in use, or None (the library in cffi's ABI mode).
+        in use, or None (ABI mode).
     """
 
-    def __init__(self, params: Params, path: Path, library: Library, binding: Path | None = None) -> None:
+    def __init__(self, params: Params, path: Path, library: Library, *, abi: bool = False) -> None:
         self.params = params
         self.path = path
         self.flops = library.flops
         self._prefix = prefix = library.prefix
-        self.binding = binding
+        self.binding = binding = None if abi or not is_binding_module(path) else path
         if binding is not None:
             spec = importlib.util.spec_from_file_location(binding.name.split(".")[0], binding)
             try:
@@ -456,5 +461,11 @@ def load(params: Params | None = None, *, cache_dir: str | os.PathLike[str] | No
     key = (fingerprint(params), str(cache_dir))
     if key not in _LOADED:
         path, lib = build(params, cache_dir=cache_dir)
-        _LOADED[key] = CModel(params, path, lib, binding_path(path))
+        try:
+            _LOADED[key] = CModel(params, path, lib)
+        except BuildError:
+            if not is_binding_module(path):
+                raise
+            _LOADED[key] = CModel(params, path, lib, abi=True)  # it does not import here: its C in ABI mode
+
     return _LOADED[key]
