@@ -33,6 +33,7 @@ def test_bench_writes_its_figures(tmp_path, capsys):
     assert all(cc[f"{label}_{e}_us"] > 0 for label in ("icaro", "chain30") for e in cc["engines"])
     for key in ("codegen_single_us", "codegen_batch_us", "codegen_binding_single_us", "codegen_flops"):
         assert data[key] > 0, key  # the generated C, in the same run
+    assert data["codegen_binding"] in ("api", "abi") and "-ffp-contract=off" in data["codegen_cflags"]
     printed = capsys.readouterr().out
     assert "| closed chain, structure and assembly of 78 joints, 26 loops" in printed
     assert "| generated C, batch entry point (µs/sample) |" in printed
