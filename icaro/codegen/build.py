@@ -77,7 +77,7 @@ PACKED: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "
 the inputs at x[0:3], x[3:6], x[6:9], the output at x[9:12] (the fast path of :class:`CModel`)."""
 
 MARKER = ".icaro-codegen"
-"""The marker file of a cache folder icaro built (JSON: written_by, key, files)."""
+"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file, files, flags)."""
 
 _CODES = {value: name for name, value, _ in RETURN_CODES}
 """Return code -> its name (the suffix of the C macro)."""
