@@ -334,6 +334,17 @@ def test_binding_module_and_abi_mode_give_the_same_numbers(cache):
         model.inverse_dynamics(qa[3], qda[3], qdda[3][:2])
     with pytest.raises(icaro.InputError, match="argument 'qa'"):
         model.gravity(np.array([0.5, np.nan, 0.5]))
+    if model.binding is not None:  # the fast module: -1 for what it does not take, else the C's code
+        fast, out = model._fast["full"], np.empty(3)
+        assert fast(qa[3], qda[3], qdda[3], out) == 0 and np.array_equal(out, tau)
+        assert fast(qa[3], bad, qdda[3], out) == 1
+        assert fast(np.array([5.0, 0.55, 0.55]), qda[3], qdda[3], out) == 3
+        frozen = np.empty(3)
+        frozen.flags.writeable = False
+        for args in ((qa[3].tolist(), qda[3], qdda[3], out), (qa[3:4], qda[3], qdda[3], out),
+                     (qa[3].astype(np.float32), qda[3], qdda[3], out), (qa[3], qda[3], qdda[3], frozen),
+                     (qa[3], qda[3], qdda[3]), (qa[3], qda[3], qdda[3], np.empty(4))):
+            assert fast(*args) == -1
 
 
 def test_binding_falls_back_to_abi_mode_without_python_headers(tmp_path, monkeypatch):

@@ -11,9 +11,12 @@ The compiled library, in the cache, is a cffi binding module where Python's head
 mode: cffi's C wrappers of the header's functions compiled with the generated source into one
 Python extension), else the plain shared library (what ``icaro codegen --build`` gives) loaded by
 cffi in ABI mode. The binding module calls a C function at some 0.15 µs where ABI mode's generic
-call (libffi) takes 0.4-0.6 µs, a third of a single-state call from Python; it also holds the
-packed single-state calls of :data:`PACKED`, one pointer argument instead of four. Both are the
-same C compiled with the same flags: the same numbers.
+call (libffi) takes 0.4-0.6 µs. For the single-state calls of :data:`FAST` (the controller's), it
+also holds a second, plain CPython module, ``_icaro_fast_<key>`` (:data:`FAST_GLUE`): one C call
+that reads the three states through the buffer protocol (float64 vectors of 3, any strides),
+evaluates and writes the forces into the array it is given, where cffi would need three copies
+into its buffer, the call and a copy out (measured: 0.6 µs a call from Python instead of 1.05).
+Both are the same C compiled with the same flags: the same numbers.
 
 The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache/icaro``, or the
 ``cache_dir`` given; in it one folder per library, ``codegen-<key>`` (key: a digest of the source
@@ -72,9 +75,64 @@ results then differed from the batch's and numpy's in the last bit for one entry
 generated source is the same; only the compiled library is this machine's. A compiler that takes
 neither (``-mno-fma`` is x86's) builds with :data:`CFLAGS` alone."""
 
-PACKED: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
-"""The single-state functions the binding module also exposes packed, ``<prefix>_packed_<name>(double x[12])``:
-the inputs at x[0:3], x[3:6], x[6:9], the output at x[9:12] (the fast path of :class:`CModel`)."""
+FAST: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
+"""The single-state functions the binding module's fast module exposes (:data:`FAST_GLUE`)."""
+
+FAST_GLUE = r"""
+/* The fast module: single-state calls from Python without cffi's copies. Each function takes
+   the inputs and the output as objects with the buffer protocol and returns the C's return code,
+   or -1 when an argument is not a vector of 3 float64 (the caller then takes its general path). */
+#include <string.h>
+
+static int {prefix}_fast_vector(PyObject *o, double *x, int write)
+{{
+    Py_buffer v;
+    Py_ssize_t j;
+    int ok;
+    if (PyObject_GetBuffer(o, &v, (write ? PyBUF_STRIDED : PyBUF_STRIDED_RO) | PyBUF_FORMAT) != 0) {{
+        PyErr_Clear();
+        return 0;
+    }}
+    ok = v.ndim == 1 && v.shape[0] == 3 && v.itemsize == 8 && v.format != NULL && strcmp(v.format, "d") == 0;
+    for (j = 0; ok && j < 3; ++j) {{
+        char *at = (char *)v.buf + j * v.strides[0];
+        if (write) memcpy(at, x + j, sizeof(double));
+        else memcpy(x + j, at, sizeof(double));
+    }}
+    PyBuffer_Release(&v);
+    return ok;
+}}
+{functions}
+static PyMethodDef {prefix}_fast_methods[] = {{
+{methods}    {{NULL, NULL, 0, NULL}}
+}};
+
+static struct PyModuleDef {prefix}_fast_module = {{
+    PyModuleDef_HEAD_INIT, "{module}", NULL, -1, {prefix}_fast_methods, NULL, NULL, NULL, NULL
+}};
+
+PyMODINIT_FUNC PyInit_{module}(void)
+{{
+    return PyModule_Create(&{prefix}_fast_module);
+}}
+"""
+"""The C of the fast module (a template: prefix, module, functions, methods), in the binding
+module's source: CPython's API, no numpy's (the output array is made by the caller)."""
+
+_FAST_FUNCTION = """
+static PyObject *{prefix}_fast_{name}(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{{
+    double x[{size}], y[3];
+    int code;
+    (void)self;
+    if (nargs != {nargs} || {reads})
+        return PyLong_FromLong(-1);
+    code = {prefix}_{name}({inputs}, y);
+    if (code == 0 && !{prefix}_fast_vector(args[{n}], y, 1))
+        return PyLong_FromLong(-1);
+    return PyLong_FromLong(code);
+}}
+"""
 
 MARKER = ".icaro-codegen"
 """The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file, files, flags)."""
@@ -135,16 +193,18 @@ def native_flags(cc: tuple[str, ...]) -> tuple[tuple[str, ...], str]:
 
 def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
     """(module name, cdef, C preamble) of the cffi binding module of ``lib`` (module docstring):
-    the library's prototypes and the packed single-state calls of :data:`PACKED`."""
-    packed_decls, packed_defs = [], []
-    for name in PACKED:
-        inputs = 1 if name == "gravity" else 3
-        call = ", ".join(f"x + {3 * j}" for j in range(inputs))
-        packed_decls.append(f"int {lib.prefix}_packed_{name}(double *x);")
-        packed_defs.append(f"static int {lib.prefix}_packed_{name}(double *x)\n"
-                           f"{{\n    return {lib.prefix}_{name}({call}, x + 9);\n}}\n")
-    preamble = f'#include "{lib.header_name}"\n\n' + "\n".join(packed_defs)
-    return f"_icaro_codegen_{key}", lib.declarations + "\n" + "\n".join(packed_decls), preamble
+    the library's prototypes, and the fast module of :data:`FAST` in the preamble."""
+    functions, methods = [], []
+    for name in FAST:
+        n = 1 if name == "gravity" else 3
+        functions.append(_FAST_FUNCTION.format(
+            prefix=lib.prefix, name=name, size=3 * n, nargs=n + 1, n=n,
+            reads=" || ".join(f"!{lib.prefix}_fast_vector(args[{j}], x + {3 * j}, 0)" for j in range(n)),
+            inputs=", ".join(f"x + {3 * j}" for j in range(n))))
+        methods.append(f'    {{"{name}", (PyCFunction)(void (*)(void)){lib.prefix}_fast_{name}, METH_FASTCALL, NULL}},\n')
+    glue = FAST_GLUE.format(prefix=lib.prefix, module=f"_icaro_fast_{key}", functions="".join(functions),
+                            methods="".join(methods))
+    return f"_icaro_codegen_{key}", lib.declarations, f'#include "{lib.header_name}"\n' + glue
 
 
 def _binding_files(lib: Library, key: str) -> list[str]:
@@ -154,7 +214,7 @@ def _binding_files(lib: Library, key: str) -> list[str]:
 
 def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
     text = "\n".join([lib.header, lib.source, " ".join(compiler()), " ".join(flags), isa,
-                      sysconfig.get_config_var("EXT_SUFFIX") or "", cffi.__version__])
+                      sysconfig.get_config_var("EXT_SUFFIX") or "", cffi.__version__, FAST_GLUE, _FAST_FUNCTION])
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -191,7 +251,9 @@ def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...
     ffi.set_source(module, preamble)
     with contextlib.redirect_stdout(io.StringIO()):  # cffi says "generating ..."
         ffi.emit_c_code(str(folder / c_name))
-    extra = ("-I", include, *(("-undefined", "dynamic_lookup") if sys.platform == "darwin" else ()))
+    # the full C API, not cffi's default limited one: the fast module reads buffers, METH_FASTCALL
+    extra = ("-D_CFFI_NO_LIMITED_API", "-I", include,
+             *(("-undefined", "dynamic_lookup") if sys.platform == "darwin" else ()))
     try:
         compile_shared(folder / c_name, folder / so_name, flags=flags, extra=(*extra, str(folder / lib.source_name)))
     except BuildError:
@@ -265,6 +327,17 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
     return folder / library, lib
 
 
+def _import_extension(path: Path, name: str):  # noqa: ANN202 (a module)
+    """The extension module ``name`` of the file ``path`` (not put in ``sys.modules``)."""
+    spec = importlib.util.spec_from_file_location(name, path)
+    try:
+        module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+        spec.loader.exec_module(module)  # type: ignore[union-attr]
+    except (ImportError, OSError) as exc:
+        raise BuildError(f"codegen: cannot load {path} ({exc})") from None
+    return module
+
+
 def is_binding_module(path: Path) -> bool:
     """Whether ``path`` (from :func:`build`) is a binding module rather than the plain shared library."""
     return path.name.startswith("_icaro_codegen_")
@@ -302,14 +375,14 @@ class CModel:
         self.flops = library.flops
         self._prefix = prefix = library.prefix
         self.binding = binding = None if abi or not is_binding_module(path) else path
+        self._fast: dict[str, object] = {}  # the fast module's functions (binding module only)
+        self._fast_gravity: object = None
         if binding is not None:
-            spec = importlib.util.spec_from_file_location(binding.name.split(".")[0], binding)
-            try:
-                module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
-                spec.loader.exec_module(module)  # type: ignore[union-attr]
-            except (ImportError, OSError) as exc:
-                raise BuildError(f"codegen: cannot load {binding} ({exc})") from None
+            module, fast = (_import_extension(binding, name) for name in (
+                binding.name.split(".")[0], binding.name.split(".")[0].replace("_icaro_codegen_", "_icaro_fast_")))
             self._ffi, self._lib = ffi, lib = module.ffi, module.lib
+            self._fast = {v: getattr(fast, "inverse_dynamics" + ("" if v == "full" else f"_{v}")) for v in VARIANTS}
+            self._fast_gravity = fast.gravity
         else:
             self._ffi = ffi = cffi.FFI()
             ffi.cdef(library.declarations)
@@ -320,21 +393,16 @@ class CModel:
         self.fingerprint = ffi.string(getattr(lib, f"{prefix}_fingerprint")()).decode()
         if self.fingerprint != library.fingerprint:
             raise BuildError(f"codegen: {path} was built for another parameter set")
-        # The single-state calls of PACKED, the controller's: one C buffer x[12] seen by numpy
-        # (inputs x[0:3], x[3:6], x[6:9], output x[9:12]), its pointers made once; no allocation
-        # but the result's copy. The binding module's packed functions take x alone.
+        # The single-state calls through cffi (ABI mode, or inputs the fast module does not take):
+        # one C buffer x[12] seen by numpy (inputs x[0:3], x[3:6], x[6:9], output x[9:12]), its
+        # pointers made once; no allocation but the result's copy.
         self._buf = buf = ffi.new("double[12]")
         view = np.frombuffer(ffi.buffer(buf), dtype=np.float64)
         self._qa, self._qda, self._qdda, self._out = view[0:3], view[3:6], view[6:9], view[9:12]
         self._mqa, self._mqda, self._mqdda = (memoryview(v) for v in (self._qa, self._qda, self._qdda))
-        calls = {}
-        for name in PACKED:
-            if binding is not None:
-                calls[name] = (getattr(lib, f"{prefix}_packed_{name}"), (buf,))
-            else:
-                calls[name] = (getattr(lib, f"{prefix}_{name}"), (buf, buf + 9) if name == "gravity" else (buf, buf + 3, buf + 6, buf + 9))
-        self._single = {v: calls["inverse_dynamics" + ("" if v == "full" else f"_{v}")] for v in VARIANTS}
-        self._gravity_one = calls["gravity"]
+        self._single = {v: (getattr(lib, f"{prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}"),
+                            (buf, buf + 3, buf + 6, buf + 9)) for v in VARIANTS}
+        self._gravity_one = (getattr(lib, f"{prefix}_gravity"), (buf, buf + 9))
         self._failed = ffi.new("size_t *")
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
@@ -375,7 +443,12 @@ class CModel:
     def inverse_dynamics(self, qa: object, qda: object, qdda: object, *, variant: str = "full") -> np.ndarray:
         """τ = M q̈_a + V + G (eq. 47; ``variant`` as :func:`icaro.paper.inverse_dynamics`), N:
         the ``total`` of the numpy model's :class:`~icaro.paper.Forces`, shape of ``qa``."""
-        try:  # the fast path: one state, a known variant
+        fast = self._fast.get(variant) if type(variant) is str else None  # the fast module: float64 vectors of 3
+        if fast is not None:
+            out = np.empty(3)
+            if fast(qa, qda, qdda, out) == 0:  # type: ignore[operator]
+                return out
+        try:  # one state through cffi's buffer, a known variant
             call, args = self._single[variant]
             try:  # three float64 arrays of shape (3,): a memoryview takes nothing else (any strides)
                 self._mqa[:] = qa  # type: ignore[index]
@@ -414,7 +487,12 @@ class CModel:
 
     def gravity(self, qa: object) -> np.ndarray:
         """G of eq. 47, N, the shape of ``qa``."""
-        try:  # the fast path of one state, as in inverse_dynamics (PD + gravity's call)
+        fast = self._fast_gravity  # as in inverse_dynamics (PD + gravity's call)
+        if fast is not None:
+            out = np.empty(3)
+            if fast(qa, out) == 0:  # type: ignore[operator]
+                return out
+        try:
             call, args = self._gravity_one
             try:
                 self._mqa[:] = qa  # type: ignore[index]
