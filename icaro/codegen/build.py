@@ -10,13 +10,14 @@ or (N, 3)) and errors (:class:`~icaro.errors.ReachError` for a state out of reac
 The compiled library, in the cache, is a cffi binding module where Python's headers are (API
 mode: cffi's C wrappers of the header's functions compiled with the generated source into one
 Python extension), else the plain shared library (what ``icaro codegen --build`` gives) loaded by
-cffi in ABI mode. The binding module calls a C function at some 0.15 µs where ABI mode's generic
-call (libffi) takes 0.4-0.6 µs. For the single-state calls of :data:`FAST` (the controller's), it
-also holds a second, plain CPython module, ``_icaro_fast_<key>`` (:data:`FAST_GLUE`): one C call
-that reads the three states through the buffer protocol (float64 vectors of 3, any strides),
+cffi in ABI mode. The binding module's calls are direct C calls, several times cheaper than ABI
+mode's generic call through libffi. For the single-state calls of :data:`FAST` (the controller's),
+it also holds a second, plain CPython module, ``_icaro_fast_<key>`` (:data:`FAST_GLUE`): one C
+call that reads the three states through the buffer protocol (float64 vectors of 3, any strides),
 evaluates and writes the forces into the array it is given, where cffi would need three copies
-into its buffer, the call and a copy out (measured: 0.6 µs a call from Python instead of 1.05).
-Both are the same C compiled with the same flags: the same numbers.
+into its buffer, the call and a copy out (about half the time of the call from Python: ``icaro
+bench``, ``codegen_binding_single_us``). Both are the same C compiled with the same flags: the
+same numbers.
 
 The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache/icaro``, or the
 ``cache_dir`` given; in it one folder per library, ``codegen-<key>`` (key: a digest of the source
