@@ -287,8 +287,10 @@ def codegen_table(s: dict[str, Any]) -> str:
              f"run, and {_g(s['paper_full_batch_us'] / single)} times faster than its batch per sample; the batch entry "
              f"point, vectorised across samples, takes {_g(batch)} µs per sample. Through the binding one call costs "
              f"{_g(s['codegen_binding_single_us'])} µs, {_g(s['codegen_binding_speedup'])} times less than the numpy "
-             f"single call timed the same way ({_g(s['codegen_numpy_single_us'])} µs); the rest is Python's (three "
-             "small array copies, the call, the result's copy).")
+             f"single call timed the same way ({_g(s['codegen_numpy_single_us'])} µs); the rest is Python's ("
+             + ("the call through the extension's own entry point and the result's array"
+                if s.get("codegen_binding") == "api" else
+                "cffi's ABI mode: the arguments' copies, the call, the result's copy") + ").")
     return "\n".join(rows) + "\n\n" + text + "\n"
 
 

@@ -1,27 +1,48 @@
-r"""Compiling the generated library and calling it from Python (cffi, ABI mode: no extension to build).
+r"""Compiling the generated library and calling it from Python (cffi).
 
 :func:`load` generates the C of a parameter set (:func:`icaro.codegen.emit.generate`), compiles
-it with the machine's C compiler (``$CC``, else ``cc``; :data:`CFLAGS`) into a cache folder that
-icaro owns, and returns a :class:`CModel` whose methods mirror :mod:`icaro.paper`: the same
-arguments, units, shapes ((3,) or (N, 3)) and errors (:class:`~icaro.errors.ReachError` for a state
-out of reach, :class:`~icaro.errors.InputError` for a bad shape or a non-finite value).
+it with the machine's C compiler (``$CC``, else ``cc``; :data:`CFLAGS`, and ``-march=native`` where
+the compiler takes it: :func:`native_flags`) into a cache folder that icaro owns, and returns a
+:class:`CModel` whose methods mirror :mod:`icaro.paper`: the same arguments, units, shapes ((3,)
+or (N, 3)) and errors (:class:`~icaro.errors.ReachError` for a state out of reach,
+:class:`~icaro.errors.InputError` for a bad shape or a non-finite value).
+
+The compiled library, in the cache, is a cffi binding module where Python's headers are (API
+mode: cffi's C wrappers of the header's functions compiled with the generated source into one
+Python extension), else the plain shared library (what ``icaro codegen --build`` gives) loaded by
+cffi in ABI mode. The binding module's calls are direct C calls, several times cheaper than ABI
+mode's generic call through libffi. For the single-state calls of :data:`FAST` (the controller's),
+it also holds a second, plain CPython module, ``_icaro_fast_<key>`` (:data:`FAST_GLUE`): one C
+call that reads the three states through the buffer protocol (float64 vectors of 3, any strides),
+evaluates and writes the forces into the array it is given, where cffi would need three copies
+into its buffer, the call and a copy out (about half the time of the call from Python: ``icaro
+bench``, ``codegen_binding_single_us``). Both are the same C compiled with the same flags: the
+same numbers.
 
 The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache/icaro``, or the
 ``cache_dir`` given; in it one folder per library, ``codegen-<key>`` (key: a digest of the source
-text, the compiler and its flags), holding the header, the source, the shared library and a marker
-file. A folder of that name that icaro did not make (no marker, or other files) is never written
-into: :class:`~icaro.errors.OutputError`. A library is built in a temporary folder beside it and
+text, the compiler and its flags, the instruction set ``-march=native`` selects, the Python and
+cffi versions), holding the header, the source, the compiled library (the binding module and its
+C, or the shared library) and a marker file naming it. A folder of that name that icaro did not
+make (no marker, or other files) is never written into: :class:`~icaro.errors.OutputError`. A
+library is built in a temporary folder beside it and
 renamed into place, so a crash or a second process at the same time never leaves half a library.
 """
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import hashlib
+import importlib.util
+import io
 import json
 import os
 import shlex
 import shutil
 import subprocess
+import sys
+import sysconfig
 import tempfile
 from pathlib import Path
 
@@ -36,14 +57,86 @@ from ..paper.regressor import N_STANDARD
 from ..params import Params
 from .emit import RETURN_CODES, Library, generate
 
-CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-Wall", "-Wextra")
-"""Compiler flags of the shared library: no ``-ffast-math`` (the compiler keeps the order of the
-operations, so the C gives the numpy model's numbers to round-off); ``-O3`` lets it vectorise the
-batch kernels across samples (the same operations per lane: the same numbers); ``-fno-math-errno``
-only lets ``sqrt`` compile to the instruction (it sets no errno, which nothing reads)."""
+CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-ffp-contract=off", "-Wall", "-Wextra")
+"""Compiler flags of the shared library (portable: ``icaro codegen --build``): no ``-ffast-math``
+(the compiler keeps the order of the operations, so the C gives the numpy model's numbers to
+round-off); ``-O3`` lets it vectorise the batch kernels across samples (the same operations per
+lane: the same numbers); ``-fno-math-errno`` only lets ``sqrt`` compile to the instruction (it
+sets no errno, which nothing reads); ``-ffp-contract=off``: no multiply-add fused into one
+rounding, where the instruction set has it (``-march=native``), so every operation rounds as
+numpy's does."""
+
+NATIVE_FLAGS: tuple[str, ...] = ("-march=native", "-mno-fma")
+"""Added to :data:`CFLAGS` by :func:`build` (the cache of :func:`load`, a library that stays on
+the machine that compiled it): the processor's widest vectors (AVX2: four samples per vector
+instruction of the batch kernels instead of SSE2's two; ``icaro bench``, ``codegen_batch_us``).
+``-mno-fma``: no fused multiply-add instruction at all, since GCC 12's vectoriser fuses ``a * b ± c``
+pairs into ``vfmaddsub`` even under ``-ffp-contract=off`` (seen in the single-state functions: their
+results then differed from the batch's and numpy's in the last bit for one entry in ten). The
+generated source is the same; only the compiled library is this machine's. A compiler that takes
+neither (``-mno-fma`` is x86's) builds with :data:`CFLAGS` alone."""
+
+FAST: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
+"""The single-state functions the binding module's fast module exposes (:data:`FAST_GLUE`)."""
+
+FAST_GLUE = r"""
+/* The fast module: single-state calls from Python without cffi's copies. Each function takes
+   the inputs and the output as objects with the buffer protocol and returns the C's return code,
+   or -1 when an argument is not a vector of 3 float64 (the caller then takes its general path). */
+#include <string.h>
+
+static int {prefix}_fast_vector(PyObject *o, double *x, int write)
+{{
+    Py_buffer v;
+    Py_ssize_t j;
+    int ok;
+    if (PyObject_GetBuffer(o, &v, (write ? PyBUF_STRIDED : PyBUF_STRIDED_RO) | PyBUF_FORMAT) != 0) {{
+        PyErr_Clear();
+        return 0;
+    }}
+    ok = v.ndim == 1 && v.shape[0] == 3 && v.itemsize == 8 && v.format != NULL && strcmp(v.format, "d") == 0;
+    for (j = 0; ok && j < 3; ++j) {{
+        char *at = (char *)v.buf + j * v.strides[0];
+        if (write) memcpy(at, x + j, sizeof(double));
+        else memcpy(x + j, at, sizeof(double));
+    }}
+    PyBuffer_Release(&v);
+    return ok;
+}}
+{functions}
+static PyMethodDef {prefix}_fast_methods[] = {{
+{methods}    {{NULL, NULL, 0, NULL}}
+}};
+
+static struct PyModuleDef {prefix}_fast_module = {{
+    PyModuleDef_HEAD_INIT, "{module}", NULL, -1, {prefix}_fast_methods, NULL, NULL, NULL, NULL
+}};
+
+PyMODINIT_FUNC PyInit_{module}(void)
+{{
+    return PyModule_Create(&{prefix}_fast_module);
+}}
+"""
+"""The C of the fast module (a template: prefix, module, functions, methods), in the binding
+module's source: CPython's API, no numpy's (the output array is made by the caller)."""
+
+_FAST_FUNCTION = """
+static PyObject *{prefix}_fast_{name}(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{{
+    double x[{size}], y[3];
+    int code;
+    (void)self;
+    if (nargs != {nargs} || {reads})
+        return PyLong_FromLong(-1);
+    code = {prefix}_{name}({inputs}, y);
+    if (code == 0 && !{prefix}_fast_vector(args[{n}], y, 1))
+        return PyLong_FromLong(-1);
+    return PyLong_FromLong(code);
+}}
+"""
 
 MARKER = ".icaro-codegen"
-"""The marker file of a cache folder icaro built (JSON: written_by, key, files)."""
+"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file, files, flags)."""
 
 _CODES = {value: name for name, value, _ in RETURN_CODES}
 """Return code -> its name (the suffix of the C macro)."""
@@ -83,14 +176,54 @@ def compile_shared(source: Path, library: Path, *, flags: tuple[str, ...] = CFLA
     return proc.stderr.strip()
 
 
-def _key(lib: Library) -> str:
-    text = "\n".join([lib.header, lib.source, " ".join(compiler()), " ".join(CFLAGS)])
+@functools.lru_cache(maxsize=None)
+def native_flags(cc: tuple[str, ...]) -> tuple[tuple[str, ...], str]:
+    """(:data:`NATIVE_FLAGS` if the compiler ``cc`` takes them, else nothing; the digest of the
+    macros the compiler predefines with them, which name the instruction set they select: a
+    library built for one processor is not taken for another's from a shared cache)."""
+    cmd = [*cc, *NATIVE_FLAGS, "-E", "-dM", "-x", "c", os.devnull]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+    except OSError:
+        return (), ""
+    if proc.returncode != 0:
+        return (), ""
+    macros = "\n".join(sorted(proc.stdout.splitlines()))
+    return NATIVE_FLAGS, hashlib.sha256(macros.encode()).hexdigest()[:16]
+
+
+def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
+    """(module name, cdef, C preamble) of the cffi binding module of ``lib`` (module docstring):
+    the library's prototypes, and the fast module of :data:`FAST` in the preamble."""
+    functions, methods = [], []
+    for name in FAST:
+        n = 1 if name == "gravity" else 3
+        functions.append(_FAST_FUNCTION.format(
+            prefix=lib.prefix, name=name, size=3 * n, nargs=n + 1, n=n,
+            reads=" || ".join(f"!{lib.prefix}_fast_vector(args[{j}], x + {3 * j}, 0)" for j in range(n)),
+            inputs=", ".join(f"x + {3 * j}" for j in range(n))))
+        methods.append(f'    {{"{name}", (PyCFunction)(void (*)(void)){lib.prefix}_fast_{name}, METH_FASTCALL, NULL}},\n')
+    glue = FAST_GLUE.format(prefix=lib.prefix, module=f"_icaro_fast_{key}", functions="".join(functions),
+                            methods="".join(methods))
+    return f"_icaro_codegen_{key}", lib.declarations, f'#include "{lib.header_name}"\n' + glue
+
+
+def _binding_files(lib: Library, key: str) -> list[str]:
+    module = _binding_module(lib, key)[0]
+    return [f"{module}.c", module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")]
+
+
+def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
+    text = "\n".join([lib.header, lib.source, " ".join(compiler()), " ".join(flags), isa,
+                      sysconfig.get_config_var("EXT_SUFFIX") or "", cffi.__version__, FAST_GLUE, _FAST_FUNCTION])
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def _ours(folder: Path, key: str, files: list[str]) -> bool | None:
-    """True when ``folder`` is icaro's complete build of ``key``, False when it is icaro's but not
-    that (or incomplete), None when icaro did not make it."""
+def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str | bool | None:
+    """The file name of the compiled library when ``folder`` is icaro's complete build of ``key``,
+    False when it is icaro's but not that (or incomplete), None when icaro did not make it.
+    ``files``: every name it may hold (the marker lists those it does), ``required``: those it must
+    (the marker's ``library`` too)."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -100,25 +233,62 @@ def _ours(folder: Path, key: str, files: list[str]) -> bool | None:
     present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
-    return data.get("key") == key and present == sorted(files)
+    listed, library = data.get("files"), data.get("library")
+    complete = (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
+                and set(required) <= set(present) and library in present)
+    return str(library) if complete else False
 
 
-def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro") -> tuple[Path, Library]:
+def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
+    """Build the binding module of ``lib`` in ``folder`` (beside the header and the source); its
+    file name, or None when it cannot be built here (no Python headers, or the compiler fails)."""
+    module, cdef, preamble = _binding_module(lib, key)
+    c_name, so_name = _binding_files(lib, key)
+    include = sysconfig.get_paths().get("include")
+    if not include or not (Path(include) / "Python.h").exists():
+        return None
+    ffi = cffi.FFI()
+    ffi.cdef(cdef)
+    ffi.set_source(module, preamble)
+    with contextlib.redirect_stdout(io.StringIO()):  # cffi says "generating ..."
+        ffi.emit_c_code(str(folder / c_name))
+    # the full C API, not cffi's default limited one: the fast module reads buffers, METH_FASTCALL
+    extra = ("-D_CFFI_NO_LIMITED_API", "-I", include,
+             *(("-undefined", "dynamic_lookup") if sys.platform == "darwin" else ()))
+    try:
+        compile_shared(folder / c_name, folder / so_name, flags=flags, extra=(*extra, str(folder / lib.source_name)))
+    except BuildError:
+        for name in (c_name, so_name):
+            (folder / name).unlink(missing_ok=True)
+        return None
+    return so_name
+
+
+def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro",
+          native: bool = True, binding: bool = True) -> tuple[Path, Library]:
     """The compiled library of ``params`` in the cache (built on first use); (its path, the generated texts).
+
+    The library is the binding module (module docstring) where it can be built and ``binding``,
+    else the shared library ``lib<prefix>_model.so``; either exports the C functions of the header.
+    ``native``: compile with :func:`native_flags` (the default, for this machine's process); False:
+    :data:`CFLAGS` alone.
 
     Raises:
         OutputError: the cache folder for this library exists and is not icaro's.
         BuildError: the compiler is missing or fails.
     """
     lib = generate(params, prefix=prefix)
-    key = _key(lib)
+    extra, isa = native_flags(tuple(compiler())) if native else ((), "")
+    flags = (*CFLAGS, *extra)
+    key = _key(lib, flags, isa + ("" if binding else " abi"))
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
-    files = sorted([lib.header_name, lib.source_name, so_name])
-    state = _ours(folder, key, files) if folder.exists() else False
-    if state is True:
-        return folder / so_name, lib
+    required = sorted([lib.header_name, lib.source_name])
+    files = sorted([*required, so_name, *_binding_files(lib, key)])
+    state = _ours(folder, key, files, required) if folder.exists() else False
+    if state:
+        return folder / str(state), lib
     if state is None:
         raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
     try:
@@ -128,9 +298,14 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         raise OutputError(f"codegen cache {root}: cannot write there ({exc.strerror}); pass another cache_dir") from None
     try:
         write_sources(tmp, lib)
-        compile_shared(tmp / lib.source_name, tmp / so_name)
-        (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "files": files}), encoding="utf-8")
-        state = _ours(folder, key, files) if folder.exists() else False
+        library = _compile_binding(tmp, lib, key, flags) if binding else None
+        if library is None:  # no binding module here: the shared library, for cffi's ABI mode
+            compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
+            library = so_name
+        (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
+                                              "files": sorted(p.name for p in tmp.iterdir()),
+                                              "flags": list(flags)}), encoding="utf-8")
+        state = _ours(folder, key, files, required) if folder.exists() else False
         if state is None:
             raise OutputError(f"codegen cache {folder}: appeared during the build and was not made by icaro")
         if state is False:
@@ -139,15 +314,34 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
             try:
                 os.rename(tmp, folder)
             except OSError:
-                if _ours(folder, key, files) is not True:  # not another process's identical build
+                state = _ours(folder, key, files, required)
+                if not state:  # not another process's finished build
                     raise
-        # state True: another process finished the same build meanwhile; it is used, ours dropped
+                library = state
+        else:  # another process finished the same build meanwhile; it is used, ours dropped
+            library = state
     except OSError as exc:
         raise OutputError(f"codegen cache {folder}: writing failed ({exc.strerror})") from None
     finally:
         if tmp.exists():
             shutil.rmtree(tmp, ignore_errors=True)
-    return folder / so_name, lib
+    return folder / library, lib
+
+
+def _import_extension(path: Path, name: str):  # noqa: ANN202 (a module)
+    """The extension module ``name`` of the file ``path`` (not put in ``sys.modules``)."""
+    spec = importlib.util.spec_from_file_location(name, path)
+    try:
+        module = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
+        spec.loader.exec_module(module)  # type: ignore[union-attr]
+    except (ImportError, OSError) as exc:
+        raise BuildError(f"codegen: cannot load {path} ({exc})") from None
+    return module
+
+
+def is_binding_module(path: Path) -> bool:
+    """Whether ``path`` (from :func:`build`) is a binding module rather than the plain shared library."""
+    return path.name.startswith("_icaro_codegen_")
 
 
 def write_sources(folder: Path, lib: Library) -> list[Path]:
@@ -167,35 +361,49 @@ class CModel:
     one state is one C call, N states one call of the batch entry point. Not thread-safe: the
     single-state call writes its arguments to buffers the object owns.
 
+    ``path``: the compiled library, a binding module (cffi API mode) or the plain shared library;
+    ``abi``: load either in cffi's ABI mode (the binding module exports the header's functions too).
+
     Attributes:
-        params: the parameter set; path: the shared library; flops: operations of each function;
-        fingerprint: of the parameter set, as the library reports it.
+        params: the parameter set; path: the compiled library; flops: operations of each function;
+        fingerprint: of the parameter set, as the library reports it; binding: the binding module
+        in use, or None (ABI mode).
     """
 
-    def __init__(self, params: Params, path: Path, library: Library) -> None:
+    def __init__(self, params: Params, path: Path, library: Library, *, abi: bool = False) -> None:
         self.params = params
         self.path = path
         self.flops = library.flops
-        self._prefix = library.prefix
-        self._ffi = ffi = cffi.FFI()
-        ffi.cdef(library.declarations)
-        try:
-            self._lib = ffi.dlopen(str(path))
-        except OSError as exc:
-            raise BuildError(f"codegen: cannot load {path} ({exc})") from None
-        self.fingerprint = ffi.string(getattr(self._lib, f"{self._prefix}_fingerprint")()).decode()
+        self._prefix = prefix = library.prefix
+        self.binding = binding = None if abi or not is_binding_module(path) else path
+        self._fast: dict[str, object] = {}  # the fast module's functions (binding module only)
+        self._fast_gravity: object = None
+        if binding is not None:
+            module, fast = (_import_extension(binding, name) for name in (
+                binding.name.split(".")[0], binding.name.split(".")[0].replace("_icaro_codegen_", "_icaro_fast_")))
+            self._ffi, self._lib = ffi, lib = module.ffi, module.lib
+            self._fast = {v: getattr(fast, "inverse_dynamics" + ("" if v == "full" else f"_{v}")) for v in VARIANTS}
+            self._fast_gravity = fast.gravity
+        else:
+            self._ffi = ffi = cffi.FFI()
+            ffi.cdef(library.declarations)
+            try:
+                self._lib = lib = ffi.dlopen(str(path))
+            except OSError as exc:
+                raise BuildError(f"codegen: cannot load {path} ({exc})") from None
+        self.fingerprint = ffi.string(getattr(lib, f"{prefix}_fingerprint")()).decode()
         if self.fingerprint != library.fingerprint:
             raise BuildError(f"codegen: {path} was built for another parameter set")
-        # The single-state inverse dynamics, the controller's call: fixed C buffers seen by numpy,
+        # The single-state calls through cffi (ABI mode, or inputs the fast module does not take):
+        # one C buffer x[12] seen by numpy (inputs x[0:3], x[3:6], x[6:9], output x[9:12]), its
         # pointers made once; no allocation but the result's copy.
-        self._buf = ffi.new("double[12]")
-        view = np.frombuffer(ffi.buffer(self._buf), dtype=np.float64)
-        self._views = (view[0:3], view[3:6], view[6:9])
-        self._out = view[9:12]
-        self._ptrs = (self._buf, self._buf + 3, self._buf + 6, self._buf + 9)
-        self._single = {v: getattr(self._lib, f"{self._prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}")
-                        for v in VARIANTS}
-        self._gravity_one = getattr(self._lib, f"{self._prefix}_gravity")
+        self._buf = buf = ffi.new("double[12]")
+        view = np.frombuffer(ffi.buffer(buf), dtype=np.float64)
+        self._qa, self._qda, self._qdda, self._out = view[0:3], view[3:6], view[6:9], view[9:12]
+        self._mqa, self._mqda, self._mqdda = (memoryview(v) for v in (self._qa, self._qda, self._qdda))
+        self._single = {v: (getattr(lib, f"{prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}"),
+                            (buf, buf + 3, buf + 6, buf + 9)) for v in VARIANTS}
+        self._gravity_one = (getattr(lib, f"{prefix}_gravity"), (buf, buf + 9))
         self._failed = ffi.new("size_t *")
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
@@ -236,14 +444,25 @@ class CModel:
     def inverse_dynamics(self, qa: object, qda: object, qdda: object, *, variant: str = "full") -> np.ndarray:
         """τ = M q̈_a + V + G (eq. 47; ``variant`` as :func:`icaro.paper.inverse_dynamics`), N:
         the ``total`` of the numpy model's :class:`~icaro.paper.Forces`, shape of ``qa``."""
-        try:  # the fast path: one state of three sequences of 3 numbers, a known variant
-            if len(qa) == len(qda) == len(qdda) == 3:  # type: ignore[arg-type]
-                va, vv, vacc = self._views
-                va[...] = qa  # raises unless it is one (3,) state: a (1, 3) one has length 1
-                vv[...] = qda
-                vacc[...] = qdda
-                if self._single[variant](*self._ptrs) == 0:
-                    return self._out.copy()
+        fast = self._fast.get(variant) if type(variant) is str else None  # the fast module: float64 vectors of 3
+        if fast is not None:
+            out = np.empty(3)
+            if fast(qa, qda, qdda, out) == 0:  # type: ignore[operator]
+                return out
+        try:  # one state through cffi's buffer, a known variant
+            call, args = self._single[variant]
+            try:  # three float64 arrays of shape (3,): a memoryview takes nothing else (any strides)
+                self._mqa[:] = qa  # type: ignore[index]
+                self._mqda[:] = qda  # type: ignore[index]
+                self._mqdda[:] = qdda  # type: ignore[index]
+            except (TypeError, ValueError):  # three sequences of 3 numbers: numpy converts them
+                if not len(qa) == len(qda) == len(qdda) == 3:  # type: ignore[arg-type]
+                    raise ValueError from None  # a (1, 3) state is N states: the checked path
+                self._qa[...] = qa
+                self._qda[...] = qda
+                self._qdda[...] = qdda
+            if call(*args) == 0:
+                return self._out.copy()
         except (KeyError, TypeError, ValueError):
             pass  # not one state, an unknown variant, a value numpy cannot take: the checked path says what
         a, ad, add, single = as_motion(qa, qda, qdda)
@@ -269,11 +488,21 @@ class CModel:
 
     def gravity(self, qa: object) -> np.ndarray:
         """G of eq. 47, N, the shape of ``qa``."""
-        try:  # the fast path of one state, as in inverse_dynamics (PD + gravity's call)
-            if len(qa) == 3:  # type: ignore[arg-type]
-                self._views[0][...] = qa
-                if self._gravity_one(self._ptrs[0], self._ptrs[3]) == 0:
-                    return self._out.copy()
+        fast = self._fast_gravity  # as in inverse_dynamics (PD + gravity's call)
+        if fast is not None:
+            out = np.empty(3)
+            if fast(qa, out) == 0:  # type: ignore[operator]
+                return out
+        try:
+            call, args = self._gravity_one
+            try:
+                self._mqa[:] = qa  # type: ignore[index]
+            except (TypeError, ValueError):
+                if len(qa) != 3:  # type: ignore[arg-type]
+                    raise ValueError from None
+                self._qa[...] = qa
+            if call(*args) == 0:
+                return self._out.copy()
         except (TypeError, ValueError):
             pass
         a, single = as_states("qa", qa)
@@ -311,5 +540,11 @@ def load(params: Params | None = None, *, cache_dir: str | os.PathLike[str] | No
     key = (fingerprint(params), str(cache_dir))
     if key not in _LOADED:
         path, lib = build(params, cache_dir=cache_dir)
-        _LOADED[key] = CModel(params, path, lib)
+        try:
+            _LOADED[key] = CModel(params, path, lib)
+        except BuildError:
+            if not is_binding_module(path):
+                raise
+            _LOADED[key] = CModel(params, path, lib, abi=True)  # it does not import here: its C in ABI mode
+
     return _LOADED[key]
