@@ -142,6 +142,16 @@ def control_table(s: dict[str, Any]) -> str:
     return "\n".join(rows) + "\n"
 
 
+def _md(text: str) -> str:
+    """A sentence of a summary (the code's ASCII notation: tau_V, eps, qdd) in the documents' one
+    notation (the reports' :func:`icaro._document.typeset`: τ<sub>V</sub>, ε, q̈), for a Markdown
+    table cell (pipes escaped)."""
+    sys.path.insert(0, str(ROOT))
+    from icaro._document import typeset
+
+    return typeset(text).replace("|", "\\|")
+
+
 def control_claims(s: dict[str, Any]) -> str:
     """The paper's three claims on control, measured: the ratio of two controllers' RMS errors on
     the claim's case, its range over the cases, and the study's verdict (its own sentence)."""
@@ -151,7 +161,7 @@ def control_claims(s: dict[str, Any]) -> str:
         measured = (f"{_CTRL.get(c['numerator'], c['numerator'])} {_g(1e6 * c['rms_numerator_m'], 3)} µm against "
                     f"{_CTRL.get(c['denominator'], c['denominator'])} {_g(1e6 * c['rms_denominator_m'], 3)} µm on "
                     f"{c['case']}: ratio {_g(c['ratio'], 3)} ({_g(lo, 3)}–{_g(hi, 3)} over the cases)")
-        rows.append(f"| {c['paper']} | {measured} | {c['verdict'].replace('|', chr(92) + '|')} |")
+        rows.append(f"| {_md(c['paper'])} | {measured} | {_md(c['verdict'])} |")
     return "\n".join(rows) + "\n"
 
 
@@ -664,7 +674,7 @@ def validation_findings(s: dict[str, Any]) -> str:
     (``paper_finding``, ``our_finding``: icaro.validation.findings)."""
     rows = ["| case | the paper's finding | ours |", "|---|---|---|"]
     for name, c in s["cases"].items():
-        paper, ours = (c[k].replace("|", "\\|") for k in ("paper_finding", "our_finding"))
+        paper, ours = (_md(c[k]) for k in ("paper_finding", "our_finding"))
         rows.append(f"| {name} | {paper} | {ours} |")
     return "\n".join(rows) + "\n"
 
