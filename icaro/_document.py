@@ -54,7 +54,8 @@ _GREEK = {"tau": "τ", "eps": "ε", "lambda": "λ", "share": "share"}
 def typeset(text: object) -> str:
     """Plain text in the code's ASCII notation as markup in the reports' one notation: ``tau_M,i``
     -> τ<sub>M,i</sub>, ``eps_i`` -> ε<sub>i</sub>, ``lambda`` -> λ, ``S^T`` -> Sᵀ, ``um`` -> µm,
-    ``m/s^2`` -> m/s², ``->`` -> →, ``max|x|`` and ``max_t`` kept readable. Escapes first."""
+    ``m/s^2`` -> m/s², ``->`` -> →, ``eps'`` -> ε′, ``<=`` -> ≤, `` ~ `` -> ≈, ``max|x|`` and ``max_t``
+    kept readable. Escapes first."""
     s = esc(text)
     s = _SUBSCRIPTED.sub(lambda m: f"{_GREEK[m.group(1)]}<sub>{m.group(2).strip('{}')}</sub>", s)
     s = re.sub(r"\btau\b", "τ", s)
@@ -68,6 +69,9 @@ def typeset(text: object) -> str:
     s = re.sub(r"\bK([pd])_i\b", r"K<sub>\1,i</sub>", s)
     s = re.sub(r"\bM_ii\b", "M<sub>ii</sub>", s)
     s = re.sub(r"\bqdd\b", "q̈", s)
+    s = re.sub(r"\beps'", "ε′", s)
+    s = re.sub(r"\beps\b", "ε", s)
+    s = s.replace("&lt;=", "≤").replace("&gt;=", "≥").replace(" ~ ", " ≈ ")
     s = s.replace("^-1", "⁻¹").replace("s^2", "s²").replace("^2", "²")
     s = s.replace("m/s^2", "m/s²").replace("kg m^2", "kg m²").replace("-&gt;", "→").replace("max_t", "max<sub>t</sub>")
     return s

@@ -13,6 +13,7 @@ from icaro._report import Figure
 def test_typeset_turns_the_code_notation_into_one_typeset_notation():
     assert typeset("tau_V share") == "τ<sub>V</sub> share"
     assert typeset("max|tau_M,i|") == "max|τ<sub>M,i</sub>|"
+    assert typeset("eps < 1 %; eps' <= 18 %; tau ~ M qdd") == "ε &lt; 1 %; ε′ ≤ 18 %; τ ≈ M q̈"
     assert typeset("[S^T J_c^T][tau_a; lambda] = tau_tree") == "[Sᵀ J<sub>c</sub>ᵀ][τ<sub>a</sub>; λ] = τ<sub>tree</sub>"
     assert typeset("dev [um]; 3.4 um") == "dev (µm); 3.4 µm"
     assert typeset("a_max 1.4 m/s^2, omega_n") == "a<sub>max</sub> 1.4 m/s², ω<sub>n</sub>"
