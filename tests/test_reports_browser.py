@@ -49,7 +49,16 @@ def identify_report(tmp_path_factory):
     return _run(["identify", "--periods", "1"], tmp_path_factory.mktemp("reports") / "identify")
 
 
-REPORTS = {"validation": ("validation_report", 2), "control": ("control_report", 1), "identify": ("identify_report", 1)}
+@pytest.fixture(scope="module")
+def check_report(tmp_path_factory):
+    """``icaro check`` on a mechanism of robots/: the four-bar, one engine, a short motion."""
+    urdf = Path(__file__).resolve().parents[1] / "robots" / "four_bar.urdf"
+    return _run(["check", str(urdf), "--engines", "pinocchio", "--samples", "61", "--duration", "0.6"],
+                tmp_path_factory.mktemp("reports") / "check")
+
+
+REPORTS = {"validation": ("validation_report", 2), "control": ("control_report", 1), "identify": ("identify_report", 1),
+           "check": ("check_report", 1)}
 """Each report's fixture and the number of 3D robot views it carries."""
 
 
@@ -120,14 +129,14 @@ def test_html_loads_offline_and_the_robot_moves(report, request, tmp_path):
             ctx.close()
 
 
-@pytest.mark.parametrize("report", ["control", "identify"])
+@pytest.mark.parametrize("report", ["control", "identify", "check"])
 def test_study_pdfs_are_a4_with_their_verdicts(report, request):
     pypdf = pytest.importorskip("pypdf")
     reader = pypdf.PdfReader(str(request.getfixturevalue(REPORTS[report][0]) / "report.pdf"))
     sizes = {(round(float(p.mediabox.width), 1), round(float(p.mediabox.height), 1)) for p in reader.pages}
     assert sizes == {(round(A4_PT[0], 1), round(A4_PT[1], 1))}
     first = reader.pages[0].extract_text()
-    assert "Contents" in first and ("holds" in first or "within 3 σ" in first), first[:400]
+    assert "Contents" in first and ("holds" in first or "within 3 σ" in first or "passed" in first.lower()), first[:400]
 
 
 def test_validation_pdf_is_a4_throughout(validation_report, tmp_path):
