@@ -477,8 +477,9 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         guess = q + ratio[k] * (Q[k - 1] - q) if ratio[k] else q.copy()
         if rank:
             x, info = _dgesv(J.take(block_d), J.take(block_c) @ minus_w[k])[2:]
-            if info:
-                raise ClosureError(f"sample {first + k}{where}: the closure is singular here")
+            if info:  # exactly singular here: an earlier sample past the bound is the one to name
+                raise (_first_singular(jac[:k], s, singular_condition, first, times)
+                       or ClosureError(f"sample {first + k}{where}: the closure is singular here"))
             guess[dep] += x
     inv = _dependent_inverses(jac, s, first, times)
     bad = _first_singular(jac, s, singular_condition, first, times, inv)
