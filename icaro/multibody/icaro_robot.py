@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import functools
 import math
+from typing import Callable
 
 import numpy as np
 
@@ -201,5 +202,18 @@ def joint_state(engine: str, params: Params, qa: object, qda: object | None = No
     return JointState(q, v, a, m.residual)
 
 
-__all__ = ["CHUNK", "check_stroke", "check_workspace", "closed_motion", "description", "forward_dynamics", "geometric_guess",
+def engine_calls(engine: str) -> tuple[Callable[..., np.ndarray], Callable[..., np.ndarray], Callable[..., JointState]]:
+    """``inverse_dynamics(params, qa, qda, qdda)``, ``forward_dynamics(params, qa, qda, tau)`` and
+    ``joint_state(params, qa, qda=None, qdda=None)`` of :func:`inverse_dynamics`,
+    :func:`forward_dynamics` and :func:`joint_state` with ``engine`` bound: the three calls every
+    engine subpackage exports as its own (:class:`~icaro.multibody.interface.Engine`)."""
+    calls = []
+    for shared in (inverse_dynamics, forward_dynamics, joint_state):
+        call = functools.wraps(shared)(functools.partial(shared, engine))
+        call.__doc__ = f"{shared.__name__} of I.Ca.Ro. on {engine}'s tree: :func:`icaro.multibody.icaro_robot.{shared.__name__}`."
+        calls.append(call)
+    return tuple(calls)  # type: ignore[return-value]
+
+
+__all__ = ["CHUNK", "check_stroke", "engine_calls", "check_workspace", "closed_motion", "description", "forward_dynamics", "geometric_guess",
            "inverse_dynamics", "joint_state", "tree_and_structure"]

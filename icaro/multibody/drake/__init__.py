@@ -33,28 +33,13 @@ Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
 
 from __future__ import annotations
 
-import numpy as np
-
 from .. import icaro_robot
 from ..interface import JointState, Simulation
-from ...params import Params
 from .dynamics import NAME, native_inverse_dynamics, simulate
 from .plant import DrakeRobot, build_discrete_plant, build_robot
 
 
-def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
-    """τ_a (N), the shape of ``qa``: :func:`icaro.multibody.icaro_robot.inverse_dynamics` on Drake's tree."""
-    return icaro_robot.inverse_dynamics(NAME, params, qa, qda, qdda)
-
-
-def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
-    """q̈_a (m/s²): :func:`icaro.multibody.icaro_robot.forward_dynamics` on Drake's tree."""
-    return icaro_robot.forward_dynamics(NAME, params, qa, qda, tau)
-
-
-def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
-    """The 15 joints closed on the sliders: :func:`icaro.multibody.icaro_robot.joint_state` on Drake's tree."""
-    return icaro_robot.joint_state(NAME, params, qa, qda, qdda)
+inverse_dynamics, forward_dynamics, joint_state = icaro_robot.engine_calls(NAME)
 
 __all__ = [
     "NAME",

@@ -39,28 +39,14 @@ import os
 # run kills with a "Fatal Python error" on the terminal. A user's own MUJOCO_GL is kept.
 os.environ.setdefault("MUJOCO_GL", "disable")
 
-import numpy as np  # noqa: E402
 
 from .. import icaro_robot  # noqa: E402
 from ..interface import JointState, Simulation  # noqa: E402
-from ...params import Params  # noqa: E402
 from .dynamics import NAME, native_inverse_dynamics, simulate  # noqa: E402
 from .model import MujocoRobot, build_model, robot_from_text  # noqa: E402
 
 
-def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
-    """τ_a (N), the shape of ``qa``: :func:`icaro.multibody.icaro_robot.inverse_dynamics` on MuJoCo's tree."""
-    return icaro_robot.inverse_dynamics(NAME, params, qa, qda, qdda)
-
-
-def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
-    """q̈_a (m/s²): :func:`icaro.multibody.icaro_robot.forward_dynamics` on MuJoCo's tree."""
-    return icaro_robot.forward_dynamics(NAME, params, qa, qda, tau)
-
-
-def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
-    """The 15 joints closed on the sliders: :func:`icaro.multibody.icaro_robot.joint_state` on MuJoCo's tree."""
-    return icaro_robot.joint_state(NAME, params, qa, qda, qdda)
+inverse_dynamics, forward_dynamics, joint_state = icaro_robot.engine_calls(NAME)
 
 
 __all__ = [

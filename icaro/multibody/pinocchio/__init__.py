@@ -39,19 +39,7 @@ from .dynamics import NAME, simulate
 from .loader import RobotModel, build_model, load_model, model_from_text
 
 
-def inverse_dynamics(params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
-    """τ_a (N), the shape of ``qa``: :func:`icaro.multibody.icaro_robot.inverse_dynamics` on Pinocchio's tree."""
-    return icaro_robot.inverse_dynamics(NAME, params, qa, qda, qdda)
-
-
-def forward_dynamics(params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
-    """q̈_a (m/s²): :func:`icaro.multibody.icaro_robot.forward_dynamics` on Pinocchio's tree."""
-    return icaro_robot.forward_dynamics(NAME, params, qa, qda, tau)
-
-
-def joint_state(params: Params, qa: object, qda: object | None = None, qdda: object | None = None) -> JointState:
-    """The 15 joints closed on the sliders: :func:`icaro.multibody.icaro_robot.joint_state` on Pinocchio's tree."""
-    return icaro_robot.joint_state(NAME, params, qa, qda, qdda)
+inverse_dynamics, forward_dynamics, joint_state = icaro_robot.engine_calls(NAME)
 
 
 def passive_joint_positions(params: Params, qa: object) -> np.ndarray:
