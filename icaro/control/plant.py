@@ -228,17 +228,13 @@ class EnginePlant:
         self.q = np.zeros(d.nv)
         self.v = np.zeros(d.nv)
 
-    def _close(self, qa: np.ndarray, qda: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(q, v, J_c) closed at (qa, qda), Newton from the current q."""
-        from ..multibody.closed_chain import close, complete_velocity
-
-        q, J, _ = close(self.tree, self.structure, self.q, qa)
-        return q, complete_velocity(J, self.structure, qda), J
-
     def assemble(self, qa: np.ndarray, qda: np.ndarray) -> None:
         """The tree closed at ``qa`` (m), ``qda`` (m/s), Newton from I.Ca.Ro.'s geometric guess."""
-        self.q = self._robot.geometric_guess(self.params, np.asarray(qa, float)[None])[0]
-        self.q, self.v, self._J = self._close(np.asarray(qa, float), np.asarray(qda, float))
+        from ..multibody.closed_chain import close, complete_velocity
+
+        qa = np.asarray(qa, float)
+        q, J, _ = close(self.tree, self.structure, self._robot.geometric_guess(self.params, qa[None])[0], qa)
+        self.q, self.v = q, complete_velocity(J, self.structure, np.asarray(qda, float))
 
     @property
     def qa(self) -> np.ndarray:
@@ -248,27 +244,14 @@ class EnginePlant:
     def qda(self) -> np.ndarray:
         return self.v[self.structure.coordinates]
 
-    def _acceleration(self, q: np.ndarray, v: np.ndarray, J: np.ndarray, tau_a: np.ndarray) -> np.ndarray:
-        from ..multibody.closed_chain import forward_dynamics
-
-        return forward_dynamics(self.tree, self.structure, q, v, tau_a, jacobian=J)
-
-    def _stage(self, x: np.ndarray, xd: np.ndarray, tau_a: np.ndarray) -> np.ndarray:
-        q, v, J = self._close(x, xd)
-        return self._acceleration(q, v, J, tau_a)
-
     def integrate(self, tau_a: np.ndarray, h: float, steps: int) -> None:
-        """Advance by ``steps`` classic RK4 steps of ``h`` s on (q_a, q̇_a) under ``tau_a`` (N) held;
-        every stage closes the passive joints from the step's start (Newton)."""
-        x, xd = self.qa, self.qda
-        for _ in range(steps):
-            a1 = self._acceleration(self.q, self.v, self._J, tau_a)
-            a2 = self._stage(x + 0.5 * h * xd, xd + 0.5 * h * a1, tau_a)
-            a3 = self._stage(x + 0.5 * h * (xd + 0.5 * h * a1), xd + 0.5 * h * a2, tau_a)
-            a4 = self._stage(x + h * (xd + 0.5 * h * a2), xd + h * a3, tau_a)
-            x = x + h * (xd + h * (a1 + a2 + a3) / 6.0)
-            xd = xd + h * (a1 + 2.0 * (a2 + a3) + a4) / 6.0
-            self.q, self.v, self._J = self._close(x, xd)
+        """Advance by ``steps`` classic RK4 steps of ``h`` s on (q_a, q̇_a) under ``tau_a`` (N) held:
+        :func:`icaro.multibody.closed_chain.simulate`, which closes the passive joints at every stage."""
+        from ..multibody.closed_chain import simulate
+
+        tau = np.array(tau_a, dtype=float)
+        run = simulate(self.tree, self.structure, self.q, self.qda, lambda *_: tau, h, steps * h)
+        self.q, self.v = run.q[-1], run.v[-1]
 
     def observe(self) -> tuple[np.ndarray, float]:
         """(platform position p, m in {0}, the engine's ``platform`` frame; max |r| of the closures)."""
