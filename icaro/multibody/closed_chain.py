@@ -140,10 +140,13 @@ def _rank(pivots: np.ndarray) -> int:
     return int(np.count_nonzero(d > RANK_TOLERANCE * d[0]))
 
 
+def _one_norm_condition(Jd: np.ndarray, Jd_inv: np.ndarray) -> np.ndarray:
+    """‖J_d‖₁‖J_d⁻¹‖₁ (the largest column sum of each), of one block (r, r) or of a stack (N, r, r)."""
+    return np.abs(Jd).sum(axis=-2).max(axis=-1) * np.abs(Jd_inv).sum(axis=-2).max(axis=-1)
+
+
 def _condition(Jd: np.ndarray, Jd_inv: np.ndarray) -> float:
-    if Jd.size == 0:
-        return 1.0
-    return float(np.abs(Jd).sum(axis=0).max() * np.abs(Jd_inv).sum(axis=0).max())
+    return float(_one_norm_condition(Jd, Jd_inv)) if Jd.size else 1.0
 
 
 def analyse(J_c: np.ndarray, motors: np.ndarray, *, nv: int, idle: np.ndarray | None = None) -> Structure:
@@ -521,7 +524,7 @@ def _conditions(jac: np.ndarray, s: Structure, inv: np.ndarray) -> np.ndarray:
     """The 1-norm condition number ‖J_d‖₁‖J_d⁻¹‖₁ of every sample, (N,)."""
     if not s.rank:
         return np.ones(jac.shape[0])
-    return np.abs(_dependent_blocks(jac, s)).sum(axis=1).max(axis=1) * np.abs(inv).sum(axis=1).max(axis=1)
+    return _one_norm_condition(_dependent_blocks(jac, s), inv)
 
 
 def _first_singular(jac: np.ndarray, s: Structure, bound: float, first: int, times: np.ndarray | None,
