@@ -113,7 +113,7 @@ def real_number(value: object, *, limit: float = MAX_MAGNITUDE) -> float:
         ValueError: saying what is wrong (the caller names the key).
     """
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"expected a number, got {_shown(value)}")
+        raise ValueError(f"expected a number, got {shown(value)}")
     try:
         x = float(value)
     except OverflowError:
@@ -142,7 +142,7 @@ def real_array(value: object, shape: tuple[int, ...], *, limit: float = MAX_MAGN
     def walk(x: object, depth: int) -> object:
         if depth == len(shape):
             if isinstance(x, (float, np.floating)) and not math.isfinite(x):
-                raise ValueError(f"expected finite numbers, got {_shown(value)}")
+                raise ValueError(f"expected finite numbers, got {shown(value)}")
             return real_number(x, limit=limit)
         if not isinstance(x, (list, tuple)) or len(x) != shape[depth]:
             raise ValueError(f"expected shape {want}, got {_shape_of(value, len(shape))}")
@@ -160,6 +160,15 @@ def _shape_of(value: object, depth: int) -> str:
     return "x".join(map(str, dims)) if dims else "a scalar"
 
 
-def _shown(value: object) -> str:
-    text = repr(value)
+def shown(value: object) -> str:
+    """``value`` for a message, never its whole repr: a YAML alias bomb (``&a [*a, *a, ...]`` nine
+    levels deep) would print billions of items."""
+    if isinstance(value, (str, float, bool)) or value is None:
+        text = repr(value)
+    elif isinstance(value, int):
+        text = repr(value) if value.bit_length() < 200 else f"an integer of {value.bit_length()} bits"
+    elif isinstance(value, (list, dict)):
+        text = f"a {'list' if isinstance(value, list) else 'mapping'} of {len(value)} items"
+    else:
+        text = type(value).__name__
     return text if len(text) <= 80 else text[:77] + "..."

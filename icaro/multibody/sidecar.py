@@ -11,23 +11,10 @@ from __future__ import annotations
 
 import yaml
 
+from .._arrays import shown
 from ..errors import DescriptionError, ParamsError
 
 CLOSURE_KINDS = ("6d", "3d")
-
-
-def _shown(value: object) -> str:
-    """``value`` for a message, never its whole repr: a YAML alias bomb (``&a [*a, *a, ...]`` nine
-    levels deep) would print billions of items."""
-    if isinstance(value, (str, float, bool)) or value is None:
-        text = repr(value)
-    elif isinstance(value, int):
-        text = repr(value) if value.bit_length() < 200 else f"an integer of {value.bit_length()} bits"
-    elif isinstance(value, (list, dict)):
-        text = f"a {'list' if isinstance(value, list) else 'mapping'} of {len(value)} items"
-    else:
-        text = type(value).__name__
-    return text if len(text) <= 80 else text[:77] + "..."
 
 
 def _names(value: object) -> bool:
@@ -64,12 +51,12 @@ def read_sidecar(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, 
                                "expected one type per pair")
     for k, p in enumerate(loops):
         if not isinstance(p, list) or len(p) != 2 or not all(_names(x) for x in p):
-            raise DescriptionError(f"{source}: closed_loop[{k}]: expected a pair of frame names, got {_shown(p)}")
+            raise DescriptionError(f"{source}: closed_loop[{k}]: expected a pair of frame names, got {shown(p)}")
     kinds = []
     for k, t in enumerate(types):
         kind = str(t).lower() if isinstance(t, str) else None
         if kind not in CLOSURE_KINDS:
-            raise DescriptionError(f"{source}: type[{k}]: expected 6d or 3d, got {_shown(t)}")
+            raise DescriptionError(f"{source}: type[{k}]: expected 6d or 3d, got {shown(t)}")
         kinds.append(kind)
     if not isinstance(motors, list) or not all(_names(m) for m in motors):
         raise DescriptionError(f"{source}: name_mot: expected a list of joint names")
