@@ -5,6 +5,15 @@ mobilities (pivoted QR on the passive columns). Prints one block per robot and, 
 FILE``, writes the figures (one entry per robot, :func:`check`'s keys); the facts table of
 README.md is rendered from that file (``make robots`` writes ``reports/robot_facts.json``, ``make
 readme`` renders it): ``.venv/bin/python robots/check_robots.py [URDF ...] [--json FILE]``.
+
+Independent on purpose: the closure residual and Jacobian, the assembly, the rank, the idle
+mobilities and the condition number are written here again with Pinocchio's own calls, so that
+``tests/test_mechanism.py`` checks :mod:`icaro.multibody.closed_chain` and ``mechanism`` against
+figures they did not compute. Only the file reading is icaro's
+(:func:`~icaro.multibody.description.load_description`: the tree URDF, the joints and the closures).
+The condition number is that of the dependent columns of J_c over all its rows (a rows × rank
+block), not of the square block of independent rows that icaro's ``Structure.condition``
+takes: the two differ where rows are redundant.
 """
 
 from __future__ import annotations
@@ -50,6 +59,18 @@ def columns(model, desc):
     return np.array([model.joints[model.getJointId(j.name)].idx_v for j in desc.joints])
 
 
+def levenberg_marquardt(model, data, desc, cols, q, *, damping: float, tol: float, iterations: int):
+    """A plain Levenberg-Marquardt on every joint from ``q`` (fixed ``damping``), stopped when
+    |r| < ``tol``: (q, iterations taken, r and J_c at the q returned)."""
+    q = np.array(q, dtype=float)
+    for it in range(iterations + 1):
+        r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, q))
+        if np.linalg.norm(r) < tol or it == iterations:
+            return q, it, r, J
+        Jd = J[:, cols]
+        q = q - np.linalg.solve(Jd.T @ Jd + damping * np.eye(desc.nv), Jd.T @ r)
+
+
 def check(path: Path) -> dict:
     """The figures of one robot (also printed)."""
     desc = load_description(path)
@@ -58,18 +79,8 @@ def check(path: Path) -> dict:
     cols = columns(model, desc)
     middle = np.array([0.5 * (j.lower + j.upper) if j.has_limits else 0.0 for j in desc.joints])
     r0, _ = residual_and_jacobian(model, data, desc, to_pin(model, desc, np.zeros(desc.nv)))
-    qd = middle.copy()
-    r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, qd))
-    r_mid = np.linalg.norm(r)
-    lam, it = 1e-3, 0
-    for it in range(100):
-        r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, qd))
-        if np.linalg.norm(r) < 1e-13:
-            break
-        Jd = J[:, cols]
-        step = -np.linalg.solve(Jd.T @ Jd + lam * np.eye(desc.nv), Jd.T @ r)
-        qd = qd + step
-    r, J = residual_and_jacobian(model, data, desc, to_pin(model, desc, qd))
+    r_mid = np.linalg.norm(residual_and_jacobian(model, data, desc, to_pin(model, desc, middle))[0])
+    qd, it, r, J = levenberg_marquardt(model, data, desc, cols, middle, damping=1e-3, tol=1e-13, iterations=100)
     Jd = J[:, cols]
     s = np.linalg.svd(Jd, compute_uv=False)
     rank = int(np.sum(s > 1e-10 * s[0]))
@@ -87,15 +98,9 @@ def check(path: Path) -> dict:
     inside = bool(np.all(qd >= lo) and np.all(qd <= hi))
     # a plain LM from a start 0.1 off the middle on every joint (the basin of the assembly)
     rng = np.random.default_rng(0)
-    qp = middle + 0.1 * rng.uniform(-1, 1, desc.nv)
-    for it_p in range(200):
-        rp, Jp = residual_and_jacobian(model, data, desc, to_pin(model, desc, qp))
-        if np.linalg.norm(rp) < 1e-12:
-            break
-        Jpd = Jp[:, cols]
-        qp = qp - np.linalg.solve(Jpd.T @ Jpd + 1e-6 * np.eye(desc.nv), Jpd.T @ rp)
+    _, it_p, rp, _ = levenberg_marquardt(model, data, desc, cols, middle + 0.1 * rng.uniform(-1, 1, desc.nv),
+                                         damping=1e-6, tol=1e-12, iterations=200)
     # the motors swept by +-25 % of their half-range (idle held), dependent joints closed by Newton
-    held = np.concatenate([motors, idle])
     worst_cond, worst_out, q = cond, 0.0, qd.copy()
     for phase in np.linspace(0, 2 * np.pi, 41):
         target = qd[motors] + 0.25 * 0.5 * (hi[motors] - lo[motors]) * np.sin(phase)
@@ -109,7 +114,6 @@ def check(path: Path) -> dict:
         worst_cond = max(worst_cond, sv[0] / sv[rank - 1])
         worst_out = max(worst_out, float(np.max(np.maximum(lo - q, q - hi))))
         assert np.linalg.norm(rr) < 1e-12, (path, phase, np.linalg.norm(rr))
-    del held
     print(f"{path.name}: {desc.nv} joints ({len(desc.fixed_joints)} fixed), {len(desc.closures)} closures, "
           f"{desc.constraint_rows} rows, rank {rank}, redundant {desc.constraint_rows - rank}, "
           f"mobility {desc.nv - rank}, motors {len(desc.motors)}, idle {len(idle)}: "
