@@ -15,6 +15,7 @@ from icaro import multibody
 from icaro.check import motions
 from icaro.check.run import adapter_missing, choose_engines, run_check
 from icaro.cli import main
+from icaro.errors import InputError
 from icaro.multibody.description import load_description
 from icaro.multibody.mechanism import build_mechanism
 
@@ -124,6 +125,17 @@ def test_random_and_csv_motions(mechanisms, tmp_path):
     a = run_check(m, csv, engines=[REFERENCE], native_duration=0).reference_result.inverse.tau
     b = run_check(m, harm, engines=[REFERENCE], native_duration=0).reference_result.inverse.tau
     assert np.array_equal(a, b)
+
+
+def test_a_csv_motion_out_of_the_limits_is_refused_without_the_amplitude_hint(mechanisms, tmp_path):
+    m = mechanisms["four_bar"]
+    wide = motions.harmonic(m, samples=11, duration=0.5, amplitude=1.5)
+    with pytest.raises(InputError, match="leaves the joint limits: crank.*--amplitude"):
+        motions.check_limits(m, wide)
+    as_csv = wide._replace(kind="csv")
+    with pytest.raises(InputError, match="leaves the joint limits: crank") as exc:
+        motions.check_limits(m, as_csv)
+    assert "--amplitude" not in str(exc.value)
 
 
 # -- the command line ---------------------------------------------------------------------------

@@ -159,9 +159,9 @@ def check_limits(mechanism: Mechanism, motion: Motion, q_full: np.ndarray | None
     if out.any():
         k, j = (int(x) for x in np.argwhere(out)[0])
         what = "motion" if q_full is None else "closed motion"
+        hint = "" if motion.kind == "csv" else "; try a smaller --amplitude"
         raise InputError(f"the {what} leaves the joint limits: {names[idx[j]]} = {q[k, j]:.6g} at sample {k} "
-                         f"(t = {motion.t[k]:.6g} s), limits [{low[j]:.6g}, {high[j]:.6g}]; try a smaller "
-                         "--amplitude")
+                         f"(t = {motion.t[k]:.6g} s), limits [{low[j]:.6g}, {high[j]:.6g}]{hint}")
 
 
 __all__ = ["DEFAULT_AMPLITUDE", "DEFAULT_DURATION", "DEFAULT_FREQUENCY", "DEFAULT_SAMPLES", "Motion", "amplitudes",
