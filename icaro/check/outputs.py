@@ -10,12 +10,12 @@
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 import numpy as np
 
+from .._files import to_json
 from .run import CheckResult
 
 
@@ -85,7 +85,8 @@ def summary(result: CheckResult) -> dict:
 
 
 def write_summary(result: CheckResult, path: Path) -> None:
-    path.write_text(json.dumps(summary(result), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    """summary.json at ``path`` (in the folder :func:`icaro._output.output_directory` gives)."""
+    path.write_text(to_json(summary(result)), encoding="utf-8")
 
 
 def engine_frame(result: CheckResult, engine: str):
