@@ -14,7 +14,6 @@ from ..errors import InputError
 def check_command(args: argparse.Namespace, progress: Callable[[str], None] | None = None) -> int:
     """Run ``icaro check`` with the parsed ``args`` (see ``icaro check --help``)."""
     from .._output import check_output_directory, output_directory
-    from ..multibody import ENGINES
     from ..multibody.closed_chain import SINGULAR_CONDITION
     from ..multibody.description import load_description
     from ..multibody.mechanism import build_mechanism
@@ -33,7 +32,7 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
         load_model(args.model)
     if args.perturb_engine is not None:
         engine, link, factor = args.perturb_engine
-        if engine not in ENGINES or engine not in run:
+        if engine not in run:
             raise InputError(f"--perturb-engine: engine {engine!r} is not among the engines run ({', '.join(run)})")
         perturbed(description, link, factor)
     motion_kind = args.motion
