@@ -49,7 +49,10 @@ r"""Relative (eq. 48) tolerance of the engines' agreement, the round trips and a
 engines compute the same exact equations with different algorithms (each its own kinematics, RNEA,
 closure Jacobian and drift); their forces differ by round-off amplified by the condition number
 of the closure (below 1e3 on the test robots): some 1e-13 to 1e-11, so 1e-9 (issue 19's figure)
-leaves two orders of margin while a 1 % heavier link (1e-3 and more) fails it by far."""
+leaves two orders of margin while a 1 % heavier link (1e-3 and more) fails it by far. The round
+trips go through the mechanism's mass matrix NᵀMN as well and carry its condition number: on a
+robot with light rods spinning about their axes (the Delta of ``robots/``) the margin is smaller
+(robots/README.md gives the measured round trips)."""
 
 NATIVE_DURATION = 0.5
 """s: the native forward path runs over the first half second of the motion."""
@@ -251,8 +254,7 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
         check_limits(mechanism, motion, closed.q)
     qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau, jacobian=closed.jacobian)
     scale = float(np.max(np.abs(motion.qdd_c)))
-    round_trip = float(np.max(np.abs(qdd_fd - motion.qdd_c)) / scale) if scale > 0 else float(
-        np.max(np.abs(qdd_fd - motion.qdd_c)))
+    round_trip = float(np.max(np.abs(qdd_fd - motion.qdd_c))) / (scale if scale > 0 else 1.0)
     energy = None
     if motion.timed:
         full = np.zeros_like(closed.v)
