@@ -35,14 +35,14 @@ def _median(runs: list[float]) -> dict[str, float]:
 def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 101, repeats: int = 3,
                        progress: Callable[[str], None] = lambda s: None) -> dict:
     """The figures of the module docstring, as a dict (keys as there; ``*_range`` = [min, max])."""
-    from ..multibody.urdf import urdf_text, yaml_text
+    from ..multibody.icaro_robot import description as icaro_description
     from ..params import load_params
 
     params = load_params()
     names = [e for e in (engines or multibody.ENGINES) if adapter_missing(e) is None]
     reference = multibody.REFERENCE_ENGINE if multibody.REFERENCE_ENGINE in names else names[0]
     chain = five_bar_chain(6)
-    robots = {"icaro": describe(urdf_text(params), yaml_text(params), gravity=params.gravity),
+    robots = {"icaro": icaro_description(params),
               "chain30": describe(chain.urdf(), chain.sidecar())}
     out: dict = {"engines": names, "samples": samples, "repeats": repeats}
     for label, desc in robots.items():
