@@ -26,6 +26,17 @@ def test_a_closure_not_closed_at_the_design_pose_is_refused():
         d.close(a, b, "3d")
 
 
+def test_a_joint_refused_leaves_the_design_as_it_was():
+    d = Design("x", "base")
+    with pytest.raises(ValueError, match="'f': a fixed joint has no offset"):
+        d.joint("f", "fixed", "base", "a", (0, 0, 0), frame=np.eye(3), offset=0.1)
+    with pytest.raises(ValueError, match="'r': a revolute joint with a <limit> needs half_range"):
+        d.joint("r", "revolute", "base", "a", (0, 0, 0), (0, 1, 0))
+    assert list(d.links) == ["base"] and not d.joints
+    d.joint("r", "revolute", "base", "a", (0, 0, 0), (0, 1, 0), half_range=1.0)  # the name is still free
+    assert list(d.links) == ["base", "a"]
+
+
 def test_working_configuration_is_the_middle_of_the_limits():
     d = five_bar_chain(2)
     desc = describe(d.urdf(), d.sidecar())

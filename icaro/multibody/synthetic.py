@@ -149,12 +149,12 @@ class Design:
             R = frame_with_z(axis) @ _to_z(local_axis)
         else:
             R = np.asarray(frame, dtype=float)
-        self.links[child] = _Link(child, R, np.asarray(at, dtype=float))
         limits = None if half_range is None else (offset - half_range, offset + half_range)
         if type in ("revolute", "prismatic") and limits is None and limit_tag:
             raise ValueError(f"joint {name!r}: a {type} joint with a <limit> needs half_range")
-        if type in ("continuous", "fixed") and offset and type == "fixed":
-            raise ValueError("a fixed joint has no offset")
+        if type == "fixed" and offset:
+            raise ValueError(f"joint {name!r}: a fixed joint has no offset")
+        self.links[child] = _Link(child, R, np.asarray(at, dtype=float))
         self.joints.append(_Joint(name, type, parent, child, local_axis, offset, limits))
         if motor:
             self.motors.append(name)
