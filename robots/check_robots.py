@@ -11,9 +11,10 @@ mobilities and the condition number are written here again with Pinocchio's own 
 ``tests/test_mechanism.py`` checks :mod:`icaro.multibody.closed_chain` and ``mechanism`` against
 figures they did not compute. Only the file reading is icaro's
 (:func:`~icaro.multibody.description.load_description`: the tree URDF, the joints and the closures).
-The condition number is that of the dependent columns of J_c over all its rows (a rows × rank
-block), not of the square block of independent rows that icaro's ``Structure.condition``
-takes: the two differ where rows are redundant.
+The condition number is the 2-norm one (σ_max / σ_min by SVD) of the dependent columns of J_c
+over all its rows (a rows × rank block); icaro's ``Structure.condition`` (summary.json's
+``condition_at_home``) is another figure, the 1-norm condition of the square block of
+independent rows: the two are not expected to be equal.
 """
 
 from __future__ import annotations
