@@ -216,6 +216,12 @@ def _bad_csv(tmp_path):
     return p
 
 
+def _good_csv(tmp_path):
+    p = tmp_path / "good.csv"
+    p.write_text("t,q_crank,qd_crank,qdd_crank\n0,0.5,0,0\n0.1,0.5,0,0\n")
+    return p
+
+
 @pytest.mark.parametrize("args, match", [
     (["robots/nope.urdf"], "not found; expected a URDF"),
     (["robots"], "a folder; expected a URDF"),
@@ -230,10 +236,13 @@ def _bad_csv(tmp_path):
     (["robots/four_bar.urdf", "--idle", "nojoint"], "idle: joint 'nojoint' is not"),
     (["robots/four_bar.urdf", "--home", "crank=abc"], "JOINT=VALUE"),
     (["robots/four_bar.urdf", "--closures", "robots/leg.yaml"], "is not a link of"),
+    (["robots/four_bar.urdf", "--motion", "random"], "--duration: shapes the harmonic motion only"),
+    (["robots/four_bar.urdf", "--motion", "GOODCSV"], "--duration: shapes the harmonic and random motions only"),
 ])
 def test_bad_input_exits_2_with_one_line(tmp_path, capsys, monkeypatch, args, match):
     monkeypatch.chdir(ROOT)
-    args = [str(_bad_csv(tmp_path)) if a == "CSV" else a for a in args]
+    args = [str(_bad_csv(tmp_path)) if a == "CSV" else str(_good_csv(tmp_path)) if a == "GOODCSV" else a
+            for a in args]
     out = tmp_path / "out"
     assert main(["check", *args, *FAST, "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()

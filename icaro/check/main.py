@@ -56,6 +56,12 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
         motion = motions.random_states(mechanism, amplitude=amplitude, frequency=frequency, samples=samples)
     else:
         motion = motions.read_csv(motion_kind, mechanism)
+    # an option that would shape no motion is refused rather than ignored
+    unused = {"harmonic": (), "random": ("duration",)}.get(motion_kind, ("amplitude", "frequency", "duration", "samples"))
+    given = next((f"--{o}" for o in unused if getattr(args, o) is not None), None)
+    if given is not None:
+        raise InputError(f"{given}: shapes the harmonic motion only" if motion_kind == "random" else
+                         f"{given}: shapes the harmonic and random motions only; the CSV {motion_kind} is the motion")
     motions.check_limits(mechanism, motion)
     start = time.perf_counter()
     result = run_check(mechanism, motion, engines=names, tolerance=DEFAULT_TOLERANCE if args.gate is None else args.gate,
