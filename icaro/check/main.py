@@ -57,7 +57,8 @@ def check_command(args: argparse.Namespace, progress: Callable[[str], None] | No
     else:
         motion = motions.read_csv(motion_kind, mechanism)
     # an option that would shape no motion is refused rather than ignored
-    unused = {"harmonic": (), "random": ("duration",)}.get(motion_kind, ("amplitude", "frequency", "duration", "samples"))
+    unused = {"harmonic": (), "random": ("duration",)}.get(motion_kind,
+                                                           ("amplitude", "frequency", "duration", "samples"))
     given = next((f"--{o}" for o in unused if getattr(args, o) is not None), None)
     if given is not None:
         raise InputError(f"{given}: shapes the harmonic motion only" if motion_kind == "random" else
