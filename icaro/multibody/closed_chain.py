@@ -46,6 +46,7 @@ converges quadratically onto r = 0.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Callable, NamedTuple
 
@@ -290,8 +291,9 @@ _MAXIMUM, _FABS = np.maximum.reduce, np.fabs
 
 
 def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray, index: int,
-            where: str) -> tuple[np.ndarray, np.ndarray, float]:
-    """:func:`close`'s Newton on q (modified in place; coordinates already set), J_d = J_c.take(block)."""
+            at: str | Callable[[], str]) -> tuple[np.ndarray, np.ndarray, float]:
+    """:func:`close`'s Newton on q (modified in place; coordinates already set), J_d = J_c.take(block);
+    ``at``: what follows the sample's number in a message (or a function giving it, called only then)."""
     step = None
     for _ in range(MAX_NEWTON):
         r, J = tree.closure(q)
@@ -300,22 +302,31 @@ def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, b
                                         and _max_abs(step) < 1e-13 * (1 + _max_abs(q))):
             return q, J, err
         if not math.isfinite(err):  # also a NaN in J_c, through the NaN step it gave
-            raise _non_finite(tree, index, where)
+            raise _non_finite(tree, index, _text(at))
         if not dep.size:
-            raise ClosureError(f"sample {index}{where}: residual {err:.3g} and no dependent joint to close it "
+            raise ClosureError(f"sample {index}{_text(at)}: residual {err:.3g} and no dependent joint to close it "
                                "(the closure rows do not depend on the joints here)")
         # J_d δ = r_r by LAPACK's dgesv directly (numpy's solve wrapper costs more than the 12 x 12 solve)
         step, info = _dgesv(J.take(block), r.take(rows))[2:]
         if info:
-            raise ClosureError(f"sample {index}{where}: the closure is singular (residual {err:.3g})")
+            raise ClosureError(f"sample {index}{_text(at)}: the closure is singular (residual {err:.3g})")
         q[dep] -= step
     kept = float(np.abs(r[rows]).max())
     if kept < ASSEMBLY_TOLERANCE:  # Newton closed the rows it solves; the others are not their consequence here
-        raise ClosureError(f"sample {index}{where}: the independent rows are closed (residual {kept:.3g}) but the "
-                           f"redundant ones are not (residual {err:.3g}): the closures' rank here is not home's "
+        raise ClosureError(f"sample {index}{_text(at)}: the independent rows are closed (residual {kept:.3g}) but "
+                           f"the redundant ones are not (residual {err:.3g}): the closures' rank here is not home's "
                            "(is home on a singularity?)")
-    raise ClosureError(f"sample {index}{where}: Newton did not close the loops in {MAX_NEWTON} steps "
+    raise ClosureError(f"sample {index}{_text(at)}: Newton did not close the loops in {MAX_NEWTON} steps "
                        f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
+
+
+def _text(at: str | Callable[[], str]) -> str:
+    return at() if callable(at) else at
+
+
+def _at(times: np.ndarray | None, k: int) -> str:
+    """What follows sample k's number in a message: its time, if the motion has times."""
+    return "" if times is None else f" (t = {times[k]:.6g} s)"
 
 
 def _non_finite(tree: TreeModel, index: int, where: str) -> ClosureError:
@@ -458,7 +469,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     coords = s.coordinates
     guess = np.array(q_start if guesses is None else guesses[0], dtype=float)
     for k in range(n):
-        where = "" if times is None else f" (t = {times[k]:.6g} s)"
+        where = functools.partial(_at, times, k)  # formatted only in a message
         guess[coords] = q_c[k]
         try:
             try:
@@ -482,7 +493,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
             x, info = _dgesv(J.take(block_d), J.take(block_c) @ minus_w[k])[2:]
             if info:  # exactly singular here: an earlier sample past the bound is the one to name
                 raise (_first_singular(jac[:k], s, singular_condition, first, times)
-                       or ClosureError(f"sample {first + k}{where}: the closure is singular here"))
+                       or ClosureError(f"sample {first + k}{_at(times, k)}: the closure is singular here"))
             guess[dep] += x
     inv = _dependent_inverses(jac, s, first, times)
     bad = _first_singular(jac, s, singular_condition, first, times, inv)
@@ -516,8 +527,7 @@ def _dependent_inverses(jac: np.ndarray, s: Structure, first: int = 0,
         return np.linalg.inv(Jd) if s.rank else np.zeros((jac.shape[0], 0, 0))
     except np.linalg.LinAlgError:
         k = next(k for k in range(len(Jd)) if np.linalg.matrix_rank(Jd[k]) < s.rank)
-        raise ClosureError(f"sample {first + k}{'' if times is None else f' (t = {times[k]:.6g} s)'}: the closure "
-                           "is singular here") from None
+        raise ClosureError(f"sample {first + k}{_at(times, k)}: the closure is singular here") from None
 
 
 def _conditions(jac: np.ndarray, s: Structure, inv: np.ndarray) -> np.ndarray:
@@ -541,7 +551,7 @@ def _first_singular(jac: np.ndarray, s: Structure, bound: float, first: int, tim
     if not bad.size:
         return None
     k = int(bad[0])
-    return _near_singularity(first + k, "" if times is None else f" (t = {times[k]:.6g} s)", cond[k], bound)
+    return _near_singularity(first + k, _at(times, k), cond[k], bound)
 
 
 def _near_singularity(k: int, where: str, condition: float, bound: float) -> ClosureError:
