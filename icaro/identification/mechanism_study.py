@@ -357,19 +357,11 @@ def format_robot_table(summary: dict[str, Any]) -> str:
 
 
 def write_robot_study(folder: Any, summary: dict[str, Any]) -> None:
-    """summary.json and base_parameters.csv of a robot's identification (no HTML/PDF report)."""
-    import csv
+    """summary.json and base_parameters.csv of a robot's identification (no HTML/PDF report):
+    :func:`.study.write_summary`, the files of I.Ca.Ro.'s study."""
+    from .study import write_summary
 
-    from .._files import to_json
-
-    folder = Path(folder)
-    (folder / "summary.json").write_text(to_json(summary), encoding="utf-8")
-    with open(folder / "base_parameters.csv", "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(["name", "combination", "true", "identified", "sigma", "reference"])
-        for r in summary["base_parameters"]:
-            w.writerow([r["name"], r["combination"], repr(r["true"]), repr(r["identified"]), repr(r["sigma"]),
-                        repr(r["reference"])])
+    write_summary(folder, summary)
 
 
 __all__ += ["format_robot_table", "write_robot_study"]

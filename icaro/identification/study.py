@@ -499,9 +499,10 @@ def within_3sigma_phrase(shares: list[float]) -> str:
     return f"within 3 sigma on {lo:.0f} % to {hi:.0f} % of the trials over the parameters"
 
 
-def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
-                reports: bool = True) -> None:
-    """summary.json, base_parameters.csv and (unless ``reports`` is false) the figures and reports."""
+def write_summary(folder: Any, summary: dict[str, Any]) -> None:
+    """summary.json and base_parameters.csv (name, combination, true, identified, sigma, reference of
+    every base parameter, ``repr`` floats) of an identification, I.Ca.Ro.'s or any robot's, into
+    ``folder`` (the output directory :func:`icaro._output.output_directory` made)."""
     import csv
     from pathlib import Path
 
@@ -513,6 +514,12 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
         for r in summary["base_parameters"]:
             w.writerow([r["name"], r["combination"], repr(r["true"]), repr(r["identified"]), repr(r["sigma"]),
                         repr(r["reference"])])
+
+
+def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], model_params: Params, *,
+                reports: bool = True) -> None:
+    """summary.json, base_parameters.csv and (unless ``reports`` is false) the figures and reports."""
+    write_summary(folder, summary)
     if reports:
         from .report import write_reports
 
@@ -521,4 +528,4 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
            "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
-           "run_study", "within_3sigma_phrase", "write_study"]
+           "run_study", "within_3sigma_phrase", "write_study", "write_summary"]
