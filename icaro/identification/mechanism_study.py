@@ -85,15 +85,15 @@ def motor_regressor(tree, structure, motion) -> np.ndarray:
     from ..multibody.pinocchio.mechanism import joint_torque_regressor
 
     s = structure
-    n_m = len(s.motors)
-    out = np.empty((motion.q.shape[0], n_m, 10 * s.nv))
-    for k in range(motion.q.shape[0]):
-        Y = joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k])
-        N = np.zeros((s.nv, s.mobility))
-        N[s.coordinates] = np.eye(s.mobility)
-        if s.rank:
-            N[s.dependent] = -(motion.dependent_inverse[k] @ s.coordinate_block(motion.jacobian[k]))
-        out[k] = (N.T @ Y)[:n_m]
+    n, n_m = motion.q.shape[0], len(s.motors)
+    # The engine's regressor sample by sample; the projection over every sample at once:
+    # (N^T Y)[motors] = Y[coordinates][motors] - (J_d^-1 J_{r,c})[:, motors]^T Y[dependent].
+    Y = np.array([joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k]) for k in range(n)]
+                 ).reshape(n, s.nv, 10 * s.nv)
+    out = Y[:, s.coordinates[:n_m]]
+    if s.rank:
+        J_rc = motion.jacobian[:, s.independent_rows][:, :, s.coordinates[:n_m]]
+        out = out - np.einsum("nij,nik->njk", motion.dependent_inverse @ J_rc, Y[:, s.dependent])
     return out
 
 
