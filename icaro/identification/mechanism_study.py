@@ -203,8 +203,7 @@ def _plant_tree(mechanism, pi: np.ndarray):
 
 
 def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *, seed: int = 0, periods: int = 3,
-                        trials: int = 4, jobs: int = 1, progress: Callable[[str], None] | None = None
-                        ) -> dict[str, Any]:
+                        trials: int = 4, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """The study of the module docstring; returns the summary (``summary.json``).
 
     Raises:
