@@ -35,7 +35,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import ClosureError, InputError
 from .base import base_parameters
 from .excitation import FourierMotion
 from .experiment import Filter, estimate_states
@@ -99,7 +99,6 @@ def motor_regressor(tree, structure, motion) -> np.ndarray:
 
 def random_closed_states(mechanism, tree, n: int, seed: int):
     """n closed states, each from home (:data:`STATES`' law in the module docstring)."""
-    from ..errors import ClosureError
     from ..multibody import closed_chain as cc
 
     s = mechanism.structure
@@ -248,7 +247,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
     for m in fourier_candidates(mech, n_m, seed + 2):
         try:
             cm = cc.close_motion(tree, s, mech.home, *_coordinates(mech, *m(t_grid)))
-        except Exception:  # noqa: BLE001 -- a candidate that does not close is skipped
+        except ClosureError:  # a candidate that does not close (or passes a singularity) is skipped
             continue
         c = condition_number(base, motor_regressor(tree, s, cm))
         if best is None or c < best[1]:
@@ -296,7 +295,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
         try:
             q2, qd2, qdd2 = m(t[:n1])
             vm = cc.close_motion(tree, s, mech.home, *_coordinates(mech, q2, qd2, qdd2))
-        except Exception:  # noqa: BLE001
+        except ClosureError:  # as for the exciting motion's candidates
             continue
         tau2 = cc.inverse_dynamics(plant, s, vm).tau[:, :n_m]
         W2, tau2_meas = estimate(seed + 11, q2, tau2)
