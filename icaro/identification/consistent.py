@@ -370,14 +370,14 @@ def determined_by_data(K: object, standard_names: Sequence[str], *, tol: float =
     K = np.asarray(K, dtype=float)
     out: dict[str, list[str]] = {"determined": [], "in_combination": [], "prior_only": []}
     scale = max(float(np.max(np.abs(K))), 1.0)
-    for j, name in enumerate(standard_names):
-        if np.max(np.abs(K[:, j])) <= tol * scale:
-            out["prior_only"].append(name)
-            continue
-        e = np.zeros(K.shape[1])
-        e[j] = 1.0
-        c = np.linalg.lstsq(K.T, e, rcond=None)[0]
-        out["determined" if np.max(np.abs(K.T @ c - e)) <= 1e-8 else "in_combination"].append(name)
+    # Every e_j at once: column j of Kᵀ C - 1 (C the least-squares solutions of Kᵀ C = 1) is e_j's
+    # distance from K's row space.
+    E = np.eye(K.shape[1])
+    C = np.linalg.lstsq(K.T, E, rcond=None)[0]
+    off_row_space = np.max(np.abs(K.T @ C - E), axis=0)
+    zero_column = np.max(np.abs(K), axis=0) <= tol * scale
+    for name, zero, off in zip(standard_names, zero_column, off_row_space):
+        out["prior_only" if zero else "determined" if off <= 1e-8 else "in_combination"].append(name)
     return out
 
 
