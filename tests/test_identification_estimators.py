@@ -111,6 +111,21 @@ def test_determined_by_data_of_a_known_map():
         "determined": ["c"], "in_combination": ["a", "b"], "prior_only": ["d"]}
 
 
+def test_summary_rows_error_over_sigma(base, prior):
+    """With the true base parameters, z = (β̂ - β_true)/σ and whether every |z| <= 3; without, neither."""
+    from icaro.identification.estimators import EstimatorResult, summary_rows
+
+    true = base.values(prior)
+    sigma = np.full(base.rank, 0.5)
+    beta = true + sigma * np.array([1.0, -2.0, 0.0, 3.0, 0.5, -0.5])
+    results = {"near": EstimatorResult(beta, sigma, np.diag(sigma**2), np.zeros(3), 0.0, None, 0.0),
+               "far": EstimatorResult(beta + 2 * sigma, sigma, np.diag(sigma**2), np.zeros(3), 0.0, None, 0.0)}
+    rows = summary_rows(base, results, STANDARD_NAMES, prior, true)
+    np.testing.assert_allclose(rows["near"]["error_over_sigma"], [1.0, -2.0, 0.0, 3.0, 0.5, -0.5], atol=1e-9)
+    assert rows["near"]["within_3sigma_of_true"] and not rows["far"]["within_3sigma_of_true"]
+    assert "error_over_sigma" not in summary_rows(base, results, STANDARD_NAMES, prior)["near"]
+
+
 def test_consistent_estimate_bad_input(base, prior):
     with pytest.raises(InputError, match="'information'"):
         cs.consistent_estimate(base.K, np.eye(3), np.zeros(6), paper_bodies(), prior)

@@ -82,11 +82,13 @@ def estimate_all(W_b: np.ndarray, tau: np.ndarray, base: BaseParameters, bodies:
 
 
 def summary_rows(base: BaseParameters, results: dict[str, EstimatorResult], standard_names: Sequence[str],
-                 prior: object) -> dict[str, Any]:
+                 prior: object, true: object | None = None) -> dict[str, Any]:
     """``summary.json``'s ``estimators``: per estimator the base parameters {name, value, sigma,
     rel_sigma} (rel_sigma = σ/|value|, a fraction), per body ``physically_consistent`` (bool),
     ``min_eigenvalue`` of J (SI), ``eigenvalue_shift`` (the least that makes the body realisable),
-    the closest-to-prior standard parameters, the solver time (s) and the residual RMS (N)."""
+    the closest-to-prior standard parameters, the solver time (s) and the residual RMS (N); with
+    ``true`` (the plant's base parameters, (r,)), ``error_over_sigma`` z = (β̂ - β_true)/σ and
+    ``within_3sigma_of_true`` (every |z| ≤ 3)."""
     prior = np.asarray(prior, dtype=float)
     out: dict[str, Any] = {}
     for name, r in results.items():
@@ -107,6 +109,10 @@ def summary_rows(base: BaseParameters, results: dict[str, EstimatorResult], stan
             d["realisable_tolerance"] = st.realisability.tolerance
             d["standard_parameters"] = {"values": dict(zip(standard_names, map(float, st.pi))),
                                         "base_residual": st.base_residual, "solve_s": st.solve_s}
+        if true is not None:
+            z = (r.beta - np.asarray(true, dtype=float)) / r.sigma
+            d["error_over_sigma"] = z.tolist()
+            d["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
         out[name] = d
     return out
 

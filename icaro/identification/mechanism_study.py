@@ -280,11 +280,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
 
     W_b, tau_used = estimate(seed + 7)
     results = estimate_all(W_b, tau_used, base, slices, prior)
-    estimators = summary_rows(base, results, names, prior)
-    for name, r in results.items():
-        z = (r.beta - beta_true) / r.sigma
-        estimators[name]["error_over_sigma"] = z.tolist()
-        estimators[name]["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
+    estimators = summary_rows(base, results, names, prior, beta_true)
     say("estimators: " + ", ".join(f"{n} max |err|/sigma {max(abs(x) for x in e['error_over_sigma']):.2f}, "
                                    f"realisable {e['all_bodies_realisable']}" for n, e in estimators.items()))
 

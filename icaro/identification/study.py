@@ -307,11 +307,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     bodies = paper_bodies()
     prior = standard_parameters(model_params)
     results = estimate_all(W_b, tau_used, base, bodies, prior)
-    estimators = summary_rows(base, results, STANDARD_NAMES, prior)
-    for name, r in results.items():
-        z = (r.beta - beta_true) / r.sigma
-        estimators[name]["error_over_sigma"] = z.tolist()
-        estimators[name]["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
+    estimators = summary_rows(base, results, STANDARD_NAMES, prior, beta_true)
     timing["estimators"] = time.perf_counter() - t4
     say("estimators: " + ", ".join(f"{n} realisable {estimators[n]['all_bodies_realisable']}" for n in results))
 
