@@ -44,6 +44,26 @@ def test_regressor_through_the_closure_is_the_closed_inverse_dynamics(robot):
     assert base.rank < base_parameters(Y_tree, names).rank
 
 
+def test_random_states_one_at_a_time_when_one_does_not_close(monkeypatch):
+    """The first n candidates are closed in one call; when one of them does not close, the states
+    are the first n that do, one at a time: the same states when every one closes."""
+    m = load_mechanism(ROBOTS / "five_bar_3d.urdf")
+    tree, _, _ = ms._mechanism_parts(m)
+    batch = ms.random_closed_states(m, tree, 20, seed=1)
+    assert np.all(batch.residual < 1e-9) and np.all(batch.condition >= 1)  # the closure's own, measured
+    real = cc.close_motion
+
+    def refuse_batches(*args, **kwargs):
+        if kwargs.get("guesses") is not None:
+            raise cc.ClosureError("sample 3: does not close (test)")
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(cc, "close_motion", refuse_batches)
+    single = ms.random_closed_states(m, tree, 20, seed=1)
+    for name in ("q", "v", "a", "residual", "condition", "jacobian", "dependent_inverse"):
+        np.testing.assert_array_equal(getattr(single, name), getattr(batch, name))
+
+
 def test_a_tree_robot_has_pinocchios_serial_count():
     erd = pytest.importorskip("example_robot_data")
     path = Path(erd.getModelPath("ur_description/urdf/ur5_robot.urdf")) / "ur_description/urdf/ur5_robot.urdf"

@@ -98,30 +98,33 @@ def motor_regressor(tree, structure, motion) -> np.ndarray:
 
 
 def random_closed_states(mechanism, tree, n: int, seed: int):
-    """n closed states, each from home (:data:`STATES`' law in the module docstring)."""
+    """n closed states, each from home (:data:`STATES`' law in the module docstring): the first n
+    of 4n random candidates that close."""
     from ..multibody import closed_chain as cc
 
     s = mechanism.structure
-    rng = np.random.default_rng(seed)
-    half = half_ranges(mechanism)
-    home_c = mechanism.home[s.coordinates]
-    qs, vs, As, jac, inv = [], [], [], [], []
-    for _ in range(4 * n):
-        qc = home_c + rng.uniform(-1, 1, s.mobility) * half
+    # Every candidate drawn up front, (q_c, q̇_c, q̈_c) of each in turn (the draws one at a time would be).
+    u = np.random.default_rng(seed).random((4 * n, 3, s.mobility))
+    q_c = mechanism.home[s.coordinates] + (-1 + 2 * u[:, 0]) * half_ranges(mechanism)
+    qd_c, qdd_c = -1 + 2 * u[:, 1], -5 + 10 * u[:, 2]
+    try:  # the first n all close (the usual case): one call, each sample's Newton from home
+        return cc.close_motion(tree, s, mechanism.home, q_c[:n], qd_c[:n], qdd_c[:n],
+                               guesses=np.tile(mechanism.home, (n, 1)))
+    except ClosureError:
+        pass
+    kept = []
+    for k in range(4 * n):
         try:
-            m = cc.close_motion(tree, s, mechanism.home, qc[None], rng.uniform(-1, 1, (1, s.mobility)),
-                                rng.uniform(-5, 5, (1, s.mobility)))
+            kept.append(cc.close_motion(tree, s, mechanism.home, q_c[k:k + 1], qd_c[k:k + 1], qdd_c[k:k + 1]))
         except ClosureError:
             continue
-        qs.append(m.q[0]), vs.append(m.v[0]), As.append(m.a[0]), jac.append(m.jacobian[0])
-        inv.append(m.dependent_inverse[0])
-        if len(qs) == n:
+        if len(kept) == n:
             break
-    if len(qs) < n:
-        raise InputError(f"{mechanism.description.source}: only {len(qs)} of {4 * n} random states about home "
+    if len(kept) < n:
+        raise InputError(f"{mechanism.description.source}: only {len(kept)} of {4 * n} random states about home "
                          f"close; expected {n}")
-    return cc.ClosedMotion(np.array(qs), np.array(vs), np.array(As), np.zeros(n), np.ones(n), np.array(jac),
-                           np.array(inv))
+    fields = cc.ClosedMotion._fields[:-1]  # tau_tree: not asked for
+    return cc.ClosedMotion(*(np.concatenate([getattr(m, f) for m in kept]) for f in fields))
 
 
 def plain_tree_rank(urdf: Path, gravity, n: int, seed: int) -> dict[str, Any]:
