@@ -35,7 +35,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import ClosureError, InputError
 from .base import base_parameters
 from .excitation import FourierMotion
 from .experiment import Filter, estimate_states
@@ -85,44 +85,46 @@ def motor_regressor(tree, structure, motion) -> np.ndarray:
     from ..multibody.pinocchio.mechanism import joint_torque_regressor
 
     s = structure
-    n_m = len(s.motors)
-    out = np.empty((motion.q.shape[0], n_m, 10 * s.nv))
-    for k in range(motion.q.shape[0]):
-        Y = joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k])
-        N = np.zeros((s.nv, s.mobility))
-        N[s.coordinates] = np.eye(s.mobility)
-        if s.rank:
-            N[s.dependent] = -(motion.dependent_inverse[k] @ s.coordinate_block(motion.jacobian[k]))
-        out[k] = (N.T @ Y)[:n_m]
+    n, n_m = motion.q.shape[0], len(s.motors)
+    # The engine's regressor sample by sample; the projection over every sample at once:
+    # (N^T Y)[motors] = Y[coordinates][motors] - (J_d^-1 J_{r,c})[:, motors]^T Y[dependent].
+    Y = np.array([joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k]) for k in range(n)]
+                 ).reshape(n, s.nv, 10 * s.nv)
+    out = Y[:, s.coordinates[:n_m]]
+    if s.rank:
+        J_rc = motion.jacobian[:, s.independent_rows][:, :, s.coordinates[:n_m]]
+        out = out - np.einsum("nij,nik->njk", motion.dependent_inverse @ J_rc, Y[:, s.dependent])
     return out
 
 
 def random_closed_states(mechanism, tree, n: int, seed: int):
-    """n closed states, each from home (:data:`STATES`' law in the module docstring)."""
-    from ..errors import ClosureError
+    """n closed states, each from home (:data:`STATES`' law in the module docstring): the first n
+    of 4n random candidates that close."""
     from ..multibody import closed_chain as cc
 
     s = mechanism.structure
-    rng = np.random.default_rng(seed)
-    half = half_ranges(mechanism)
-    home_c = mechanism.home[s.coordinates]
-    qs, vs, As, jac, inv = [], [], [], [], []
-    for _ in range(4 * n):
-        qc = home_c + rng.uniform(-1, 1, s.mobility) * half
+    # Every candidate drawn up front, (q_c, q̇_c, q̈_c) of each in turn (the draws one at a time would be).
+    u = np.random.default_rng(seed).random((4 * n, 3, s.mobility))
+    q_c = mechanism.home[s.coordinates] + (-1 + 2 * u[:, 0]) * half_ranges(mechanism)
+    qd_c, qdd_c = -1 + 2 * u[:, 1], -5 + 10 * u[:, 2]
+    try:  # the first n all close (the usual case): one call, each sample's Newton from home
+        return cc.close_motion(tree, s, mechanism.home, q_c[:n], qd_c[:n], qdd_c[:n],
+                               guesses=np.tile(mechanism.home, (n, 1)))
+    except ClosureError:
+        pass
+    kept = []
+    for k in range(4 * n):
         try:
-            m = cc.close_motion(tree, s, mechanism.home, qc[None], rng.uniform(-1, 1, (1, s.mobility)),
-                                rng.uniform(-5, 5, (1, s.mobility)))
+            kept.append(cc.close_motion(tree, s, mechanism.home, q_c[k:k + 1], qd_c[k:k + 1], qdd_c[k:k + 1]))
         except ClosureError:
             continue
-        qs.append(m.q[0]), vs.append(m.v[0]), As.append(m.a[0]), jac.append(m.jacobian[0])
-        inv.append(m.dependent_inverse[0])
-        if len(qs) == n:
+        if len(kept) == n:
             break
-    if len(qs) < n:
-        raise InputError(f"{mechanism.description.source}: only {len(qs)} of {4 * n} random states about home "
+    if len(kept) < n:
+        raise InputError(f"{mechanism.description.source}: only {len(kept)} of {4 * n} random states about home "
                          f"close; expected {n}")
-    return cc.ClosedMotion(np.array(qs), np.array(vs), np.array(As), np.zeros(n), np.ones(n), np.array(jac),
-                           np.array(inv))
+    fields = cc.ClosedMotion._fields[:-1]  # tau_tree: not asked for
+    return cc.ClosedMotion(*(np.concatenate([getattr(m, f) for m in kept]) for f in fields))
 
 
 def plain_tree_rank(urdf: Path, gravity, n: int, seed: int) -> dict[str, Any]:
@@ -203,8 +205,7 @@ def _plant_tree(mechanism, pi: np.ndarray):
 
 
 def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *, seed: int = 0, periods: int = 3,
-                        trials: int = 4, jobs: int = 1, progress: Callable[[str], None] | None = None
-                        ) -> dict[str, Any]:
+                        trials: int = 4, progress: Callable[[str], None] | None = None) -> dict[str, Any]:
     """The study of the module docstring; returns the summary (``summary.json``).
 
     Raises:
@@ -249,7 +250,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
     for m in fourier_candidates(mech, n_m, seed + 2):
         try:
             cm = cc.close_motion(tree, s, mech.home, *_coordinates(mech, *m(t_grid)))
-        except Exception:  # noqa: BLE001 -- a candidate that does not close is skipped
+        except ClosureError:  # a candidate that does not close (or passes a singularity) is skipped
             continue
         c = condition_number(base, motor_regressor(tree, s, cm))
         if best is None or c < best[1]:
@@ -282,11 +283,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
 
     W_b, tau_used = estimate(seed + 7)
     results = estimate_all(W_b, tau_used, base, slices, prior)
-    estimators = summary_rows(base, results, names, prior)
-    for name, r in results.items():
-        z = (r.beta - beta_true) / r.sigma
-        estimators[name]["error_over_sigma"] = z.tolist()
-        estimators[name]["within_3sigma_of_true"] = bool(np.all(np.abs(z) <= 3.0))
+    estimators = summary_rows(base, results, names, prior, beta_true)
     say("estimators: " + ", ".join(f"{n} max |err|/sigma {max(abs(x) for x in e['error_over_sigma']):.2f}, "
                                    f"realisable {e['all_bodies_realisable']}" for n, e in estimators.items()))
 
@@ -297,7 +294,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
         try:
             q2, qd2, qdd2 = m(t[:n1])
             vm = cc.close_motion(tree, s, mech.home, *_coordinates(mech, q2, qd2, qdd2))
-        except Exception:  # noqa: BLE001
+        except ClosureError:  # as for the exciting motion's candidates
             continue
         tau2 = cc.inverse_dynamics(plant, s, vm).tau[:, :n_m]
         W2, tau2_meas = estimate(seed + 11, q2, tau2)
@@ -357,19 +354,11 @@ def format_robot_table(summary: dict[str, Any]) -> str:
 
 
 def write_robot_study(folder: Any, summary: dict[str, Any]) -> None:
-    """summary.json and base_parameters.csv of a robot's identification (no HTML/PDF report)."""
-    import csv
+    """summary.json and base_parameters.csv of a robot's identification (no HTML/PDF report):
+    :func:`.study.write_summary`, the files of I.Ca.Ro.'s study."""
+    from .study import write_summary
 
-    from .._files import to_json
-
-    folder = Path(folder)
-    (folder / "summary.json").write_text(to_json(summary), encoding="utf-8")
-    with open(folder / "base_parameters.csv", "w", newline="", encoding="utf-8") as f:
-        w = csv.writer(f)
-        w.writerow(["name", "combination", "true", "identified", "sigma", "reference"])
-        for r in summary["base_parameters"]:
-            w.writerow([r["name"], r["combination"], repr(r["true"]), repr(r["identified"]), repr(r["sigma"]),
-                        repr(r["reference"])])
+    write_summary(folder, summary)
 
 
 __all__ += ["format_robot_table", "write_robot_study"]
