@@ -250,6 +250,19 @@ def test_cache_never_touches_a_folder_icaro_did_not_make(tmp_path):
     assert (foreign / path.parent.name / "mine.txt").read_text() == "mine"
 
 
+def test_cache_never_removes_a_changed_build(tmp_path):
+    """An icaro build whose files were changed since (the library deleted, the source edited) is
+    refused and left as it is: the source may be a user's edit."""
+    params = icaro.load_params()
+    path, lib = build(params, cache_dir=tmp_path)
+    path.unlink()
+    edited = path.parent / lib.source_name
+    edited.write_text("/* mine */")
+    with pytest.raises(icaro.OutputError, match="changed since"):
+        build(params, cache_dir=tmp_path)
+    assert edited.read_text() == "/* mine */" and not path.exists()
+
+
 def test_missing_compiler_is_a_clear_error(tmp_path, monkeypatch):
     monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
     with pytest.raises(BuildError, match="cannot run the C compiler"):

@@ -24,9 +24,10 @@ The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache
 text, the compiler and its flags, the instruction set ``-march=native`` selects, the Python and
 cffi versions), holding the header, the source, the compiled library (the binding module and its
 C, or the shared library) and a marker file naming it. A folder of that name that icaro did not
-make (no marker, or other files) is never written into: :class:`~icaro.errors.OutputError`. A
-library is built in a temporary folder beside it and
-renamed into place, so a crash or a second process at the same time never leaves half a library.
+make (no marker, or other files), or an icaro build whose files were changed since, is never
+written into nor removed: :class:`~icaro.errors.OutputError`. A library is built in a temporary
+folder beside it and renamed into place, so a crash or a second process at the same time never
+leaves half a library.
 """
 
 from __future__ import annotations
@@ -230,13 +231,35 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str 
         return None
     if not isinstance(data, dict) or data.get("written_by") != "icaro codegen":
         return None
-    present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
+    try:
+        present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
+    except OSError:
+        return None
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
     listed, library = data.get("files"), data.get("library")
     complete = (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
                 and set(required) <= set(present) and library in present)
     return str(library) if complete else False
+
+
+def _cached(folder: Path, key: str, files: list[str], required: list[str]) -> str | None:
+    """The file name of the compiled library of icaro's complete build of ``key`` in ``folder``, or
+    None when there is no ``folder``.
+
+    Raises:
+        OutputError: ``folder`` exists and is not that (made by someone else, or an icaro build
+            whose files were changed since): it is never written into nor removed.
+    """
+    if not os.path.lexists(folder):
+        return None
+    state = _ours(folder, key, files, required)
+    if state is None:
+        raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
+    if state is False:
+        raise OutputError(f"codegen cache {folder}: an icaro build whose files were changed since (some missing or "
+                          "added); remove it or pass another cache_dir")
+    return state
 
 
 def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
@@ -274,7 +297,8 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
     :data:`CFLAGS` alone.
 
     Raises:
-        OutputError: the cache folder for this library exists and is not icaro's.
+        OutputError: the cache folder for this library exists and is not icaro's complete build
+            of it (never written into nor removed).
         BuildError: the compiler is missing or fails.
     """
     lib = generate(params, prefix=prefix)
@@ -286,11 +310,9 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
     so_name = f"lib{lib.source_name[:-2]}.so"
     required = sorted([lib.header_name, lib.source_name])
     files = sorted([*required, so_name, *_binding_files(lib, key)])
-    state = _ours(folder, key, files, required) if folder.exists() else False
-    if state:
-        return folder / str(state), lib
-    if state is None:
-        raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
+    library = _cached(folder, key, files, required)
+    if library is not None:
+        return folder / library, lib
     try:
         root.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".codegen-{key}.tmp-", dir=root))
@@ -305,21 +327,15 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
                                               "files": sorted(p.name for p in tmp.iterdir()),
                                               "flags": list(flags)}), encoding="utf-8")
-        state = _ours(folder, key, files, required) if folder.exists() else False
-        if state is None:
-            raise OutputError(f"codegen cache {folder}: appeared during the build and was not made by icaro")
-        if state is False:
-            if folder.exists():  # icaro's, incomplete: replace it (only icaro's files are in it)
-                shutil.rmtree(folder)
+        done = _cached(folder, key, files, required)  # a folder that appeared meanwhile: used or refused
+        if done is None:
             try:
                 os.rename(tmp, folder)
-            except OSError:
-                state = _ours(folder, key, files, required)
-                if not state:  # not another process's finished build
+            except OSError:  # another process renamed its build there first
+                done = _cached(folder, key, files, required)
+                if done is None:
                     raise
-                library = state
-        else:  # another process finished the same build meanwhile; it is used, ours dropped
-            library = state
+        library = done or library  # another process's finished build: used, ours dropped
     except OSError as exc:
         raise OutputError(f"codegen cache {folder}: writing failed ({exc.strerror})") from None
     finally:
