@@ -269,6 +269,18 @@ def test_missing_compiler_is_a_clear_error(tmp_path, monkeypatch):
         build(icaro.load_params(), cache_dir=tmp_path)
 
 
+def test_bench_without_a_compiler_is_a_build_error(tmp_path, monkeypatch):
+    """The timing harness is compiled as the library is: no compiler is the BuildError ``icaro bench``
+    reports as skipped, not a traceback."""
+    from icaro.codegen import bench
+
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    params = icaro.load_params()
+    qa, qda, qdda = random_states(params, 10, seed=3)
+    with pytest.raises(BuildError, match="cannot run the C compiler"):
+        bench.run(params, qa, qda, qdda, repeats=1)
+
+
 def test_trace_checks_the_linearity_in_the_parameters(monkeypatch):
     """The regressor is ∂τ/∂π; a model whose constants were not linear in π is refused."""
     from icaro.codegen import trace

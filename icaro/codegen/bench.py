@@ -47,7 +47,7 @@ import numpy as np
 
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
-from .build import CFLAGS, BuildError, compiler, load, native_flags, write_sources
+from .build import CFLAGS, BuildError, compile_shared, compiler, load, native_flags, write_sources
 from .emit import generate
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
@@ -185,11 +185,8 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
         write_sources(folder, lib)
         (folder / "harness.c").write_text(HARNESS, encoding="utf-8")
         exe = folder / "harness"
-        flags = [f for f in (*CFLAGS, *native_flags(tuple(compiler()))[0]) if f != "-fPIC"]
-        cmd = [*compiler(), *flags, "-o", str(exe), str(folder / "harness.c"), str(folder / lib.source_name), "-lm"]
-        proc = subprocess.run(cmd, capture_output=True, text=True, cwd=folder)
-        if proc.returncode != 0:
-            raise BuildError(f"codegen bench: {' '.join(cmd)} failed: {proc.stderr.strip()}")
+        flags = tuple(f for f in (*CFLAGS, *native_flags(tuple(compiler()))[0]) if f != "-fPIC")
+        compile_shared(folder / "harness.c", exe, flags=flags, extra=(str(folder / lib.source_name),), shared=False)
         states = np.ascontiguousarray(np.concatenate([qa, qda, qdda]), dtype="<f8")
         states.tofile(folder / "states.bin")
         proc = subprocess.run([str(exe), str(folder / "states.bin"), str(n), str(repeats), str(min(C_BLOCK, n))],

@@ -160,14 +160,16 @@ def compiler() -> list[str]:
     return shlex.split(os.environ.get("CC", "")) or ["cc"]
 
 
-def compile_shared(source: Path, library: Path, *, flags: tuple[str, ...] = CFLAGS, extra: tuple[str, ...] = ()) -> str:
-    """Compile ``source`` (its header beside it) into the shared library ``library``; returns the
-    compiler's diagnostics (empty when it printed none).
+def compile_shared(source: Path, library: Path, *, flags: tuple[str, ...] = CFLAGS, extra: tuple[str, ...] = (),
+                   shared: bool = True) -> str:
+    """Compile ``source`` (its header beside it; ``extra``: more flags or sources) into the shared
+    library ``library`` (``shared`` False: an executable); returns the compiler's diagnostics
+    (empty when it printed none).
 
     Raises:
         BuildError: no compiler, or it failed (its output in the message).
     """
-    cmd = [*compiler(), *flags, *extra, "-shared", "-o", str(library), str(source), "-lm"]
+    cmd = [*compiler(), *flags, *extra, *(("-shared",) if shared else ()), "-o", str(library), str(source), "-lm"]
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=source.parent)
     except OSError as exc:
