@@ -36,7 +36,6 @@ many times, a block of 1000 seldom. Nothing here asserts a time.
 from __future__ import annotations
 
 import json
-import statistics
 import subprocess
 import tempfile
 import time
@@ -47,6 +46,7 @@ import numpy as np
 
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
+from ..validation.bench import _stats
 from .build import CFLAGS, BuildError, compile_shared, compiler, load, native_flags, write_sources
 from .emit import generate
 
@@ -156,7 +156,7 @@ def _blocks(fn, rows: list, repeats: int) -> dict[str, float]:
             for row in block:
                 fn(*row)
             times.append((time.perf_counter() - t0) / PY_BLOCK * 1e6)
-    return {"median": statistics.median(times), "min": min(times), "max": max(times)}
+    return _stats(times)
 
 
 def clock_hz() -> float | None:
