@@ -25,8 +25,7 @@ passes over them, each timed block by block (:data:`C_BLOCK` samples a block,
 ``clock_gettime(CLOCK_MONOTONIC)``); it prints the median, min and max over all blocks of the
 time per sample as JSON, and a checksum of the forces (so no call can be optimised away). It is
 compiled with the flags of the library :func:`icaro.codegen.load` builds on this machine
-(:data:`icaro.codegen.build.CFLAGS` without ``-fPIC``, and ``-march=native`` where the compiler
-takes it: ``codegen_cflags``) into a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
+(:func:`icaro.codegen.build.library_flags` without ``-fPIC``: ``codegen_cflags``) into a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
 the numpy model's single call beside it (``codegen_numpy_single_us``), for a like-for-like ratio
 (``codegen_binding_speedup``). Short blocks keep the median what the processor does when it is
 running this code: on a machine shared with other work, a pass of 100 000 calls is preempted
@@ -47,7 +46,7 @@ import numpy as np
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
 from ..validation.bench import _stats
-from .build import CFLAGS, BuildError, compile_shared, compiler, load, native_flags, write_sources
+from .build import BuildError, compile_shared, library_flags, load, write_sources
 from .emit import generate
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
@@ -185,7 +184,7 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
         write_sources(folder, lib)
         (folder / "harness.c").write_text(HARNESS, encoding="utf-8")
         exe = folder / "harness"
-        flags = tuple(f for f in (*CFLAGS, *native_flags(tuple(compiler()))[0]) if f != "-fPIC")
+        flags = tuple(f for f in library_flags()[0] if f != "-fPIC")
         compile_shared(folder / "harness.c", exe, flags=flags, extra=(str(folder / lib.source_name),), shared=False)
         states = np.ascontiguousarray(np.concatenate([qa, qda, qdda]), dtype="<f8")
         states.tofile(folder / "states.bin")

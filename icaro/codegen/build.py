@@ -68,7 +68,7 @@ rounding, where the instruction set has it (``-march=native``), so every operati
 numpy's does."""
 
 NATIVE_FLAGS: tuple[str, ...] = ("-march=native", "-mno-fma")
-"""Added to :data:`CFLAGS` by :func:`build` (the cache of :func:`load`, a library that stays on
+"""Added to :data:`CFLAGS` by :func:`library_flags` (the cache of :func:`load`, a library that stays on
 the machine that compiled it): the processor's widest vectors (AVX2: four samples per vector
 instruction of the batch kernels instead of SSE2's two; ``icaro bench``, ``codegen_batch_us``).
 ``-mno-fma``: no fused multiply-add instruction at all, since GCC 12's vectoriser fuses ``a * b ± c``
@@ -195,6 +195,13 @@ def native_flags(cc: tuple[str, ...]) -> tuple[tuple[str, ...], str]:
     return NATIVE_FLAGS, hashlib.sha256(macros.encode()).hexdigest()[:16]
 
 
+def library_flags() -> tuple[tuple[str, ...], str]:
+    """(The flags :func:`build` compiles with: :data:`CFLAGS` and :func:`native_flags` where the
+    compiler takes them; the digest of the instruction set they select, "" without)."""
+    extra, isa = native_flags(tuple(compiler()))
+    return (*CFLAGS, *extra), isa
+
+
 def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
     """(module name, cdef, C preamble) of the cffi binding module of ``lib`` (module docstring):
     the library's prototypes, and the fast module of :data:`FAST` in the preamble."""
@@ -289,24 +296,21 @@ def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...
     return so_name
 
 
-def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro",
-          native: bool = True, binding: bool = True) -> tuple[Path, Library]:
+def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) -> tuple[Path, Library]:
     """The compiled library of ``params`` in the cache (built on first use); (its path, the generated texts).
 
-    The library is the binding module (module docstring) where it can be built and ``binding``,
-    else the shared library ``lib<prefix>_model.so``; either exports the C functions of the header.
-    ``native``: compile with :func:`native_flags` (the default, for this machine's process); False:
-    :data:`CFLAGS` alone.
+    The library is the binding module (module docstring) where it can be built, else the shared
+    library ``libicaro_model.so``; either exports the C functions of the header. Compiled with
+    :func:`library_flags` (this machine's).
 
     Raises:
         OutputError: the cache folder for this library exists and is not icaro's complete build
             of it (never written into nor removed).
         BuildError: the compiler is missing or fails.
     """
-    lib = generate(params, prefix=prefix)
-    extra, isa = native_flags(tuple(compiler())) if native else ((), "")
-    flags = (*CFLAGS, *extra)
-    key = _key(lib, flags, isa + ("" if binding else " abi"))
+    lib = generate(params)
+    flags, isa = library_flags()
+    key = _key(lib, flags, isa)
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
@@ -322,7 +326,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         raise OutputError(f"codegen cache {root}: cannot write there ({exc.strerror}); pass another cache_dir") from None
     try:
         write_sources(tmp, lib)
-        library = _compile_binding(tmp, lib, key, flags) if binding else None
+        library = _compile_binding(tmp, lib, key, flags)
         if library is None:  # no binding module here: the shared library, for cffi's ABI mode
             compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
             library = so_name
