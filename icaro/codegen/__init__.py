@@ -6,7 +6,7 @@ Needs CasADi (the extra ``codegen``) and a C compiler; ``icaro.paper`` never imp
   one expression graph per generated function (the regressor as the exact derivative ∂τ/∂π);
 - :mod:`.emit`: the graphs written as C99 (a header and a source, libm only), with the reach and
   finiteness checks reported by return codes, batch entry points and the operation counts;
-- :mod:`.build`: compiling into icaro's cache and the ctypes binding, :func:`load` -> :class:`CModel`;
+- :mod:`.build`: compiling into icaro's cache and the cffi binding, :func:`load` -> :class:`CModel`;
 - :mod:`.bench`: the C timing harness behind the ``codegen_*`` figures of ``icaro bench``.
 
 ``icaro codegen [--params FILE] --out DIR [--build]`` writes the library to a folder.
