@@ -99,7 +99,7 @@ def _body(t: Traced, *, batch: bool = False, indent: str = "    "
 
     ``batch``: the statements of sample k of a block of samples held component by component
     (``qa[j][k]``, ...: structure of arrays), the body of the batch kernel's loop."""
-    def at(j: int, size: int) -> str:
+    def at(j: int) -> str:
         return f"[{j}][k]" if batch else f"[{j}]"
 
     f = t.function
@@ -127,7 +127,7 @@ def _body(t: Traced, *, batch: bool = False, indent: str = "    "
         op = f.instruction_id(k)
         ins, outs = f.instruction_input(k), f.instruction_output(k)
         if op == ca.OP_INPUT:
-            names[outs[0]] = f"{t.inputs[ins[0]]}{at(ins[1], 3)}"
+            names[outs[0]] = f"{t.inputs[ins[0]]}{at(ins[1])}"
         elif op == ca.OP_CONST:
             names[outs[0]] = _literal(f.instruction_constant(k))
         elif op == ca.OP_OUTPUT:
@@ -141,8 +141,8 @@ def _body(t: Traced, *, batch: bool = False, indent: str = "    "
             names[outs[0]] = emit(fmt.format(*(names[i] for i in ins)), kind)
         else:
             raise InputError(f"codegen: operation {op} of the traced {t.name} has no C form here")
-    out_lines = [f"{indent}{t.output}{at(j, t.size)} = {outputs.get((0, j), '0.0')};" for j in range(t.size)]
-    q3_lines = [f"{indent}q3{at(j, 3)} = {outputs.get((1, j), '0.0')};" for j in range(3)]
+    out_lines = [f"{indent}{t.output}{at(j)} = {outputs.get((0, j), '0.0')};" for j in range(t.size)]
+    q3_lines = [f"{indent}q3{at(j)} = {outputs.get((1, j), '0.0')};" for j in range(3)]
     return lines, q3_lines, out_lines, counts
 
 
@@ -166,19 +166,18 @@ def _batch_signature(prefix: str, t: Traced) -> str:
     return f"int {prefix}_{t.name}_batch(size_t n, {args}, double *{t.output}, size_t *failed)"
 
 
-def generate(params: Params, *, prefix: str = "icaro", header_name: str | None = None) -> Library:
+def generate(params: Params, *, prefix: str = "icaro") -> Library:
     """The C library of the paper's model for ``params``: header and source texts (module docstring).
 
     Args:
         params: the parameter set (its numbers become the code's constants).
         prefix: the C identifier every public name starts with (functions ``<prefix>_...``, macros
-            ``<PREFIX>_...``), so that two parameter sets can live in one program.
-        header_name: the header's file name (default ``<prefix>_model.h``).
+            ``<PREFIX>_...``), so that two parameter sets can live in one program; the files are
+            ``<prefix>_model.h`` and ``<prefix>_model.c``.
     """
     if not prefix.isidentifier() or not prefix.isascii():
         raise InputError(f"argument 'prefix': expected a C identifier, got {prefix!r}")
-    header_name = header_name or f"{prefix}_model.h"
-    source_name = header_name[:-2] + ".c" if header_name.endswith(".h") else header_name + ".c"
+    header_name, source_name = f"{prefix}_model.h", f"{prefix}_model.c"
     P = prefix.upper()
     traced = trace(params)
     digest = fingerprint(params)
