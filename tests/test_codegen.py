@@ -42,36 +42,36 @@ def other() -> icaro.Params:
                                source="tests: another parameter set")
 
 
-_PER_SAMPLE = True
-
-
-def _rel(c: np.ndarray, n: np.ndarray, scale: np.ndarray) -> float:
+def _rel(c: np.ndarray, n: np.ndarray, scale: np.ndarray, per_sample: bool = True) -> float:
     """max over samples of |c - n| / scale, the scale per sample (random states) or, along a motion
-    that starts at rest, the largest over the motion (eq. 48's normalisation)."""
+    that starts at rest (``per_sample`` False), the largest over the motion (eq. 48's normalisation)."""
     err = np.abs(c - n).reshape(n.shape[0], -1).max(axis=1)
-    return float(np.max(err / (scale if _PER_SAMPLE else scale.max())))
+    return float(np.max(err / (scale if per_sample else scale.max())))
 
 
-def _check_all(model, params: icaro.Params, qa, qda, qdda, *, regressor_samples: int) -> None:
+def _check_all(model, params: icaro.Params, qa, qda, qdda, *, regressor_samples: int, per_sample: bool = True) -> None:
     """Every generated function against the numpy model on the states given (N, 3), each sample's
-    error relative to the largest entry of that output (of τ for τ's parts)."""
+    error relative to the largest entry of that output (of τ for τ's parts; ``per_sample``: as :func:`_rel`)."""
+    def rel(c: np.ndarray, n: np.ndarray, scale: np.ndarray) -> float:
+        return _rel(c, n, scale, per_sample)
+
     for variant in paper.VARIANTS:
         f = paper.inverse_dynamics(params, qa, qda, qdda, variant=variant)
         scale = np.abs(f.total).max(axis=1)
-        assert _rel(model.inverse_dynamics(qa, qda, qdda, variant=variant), f.total, scale) < TOL
+        assert rel(model.inverse_dynamics(qa, qda, qdda, variant=variant), f.total, scale) < TOL
         for c, n in zip(model.inverse_dynamics_parts(qa, qda, qdda, variant=variant), f):
-            assert _rel(c, n, scale) < TOL, variant
+            assert rel(c, n, scale) < TOL, variant
         acc = paper.forward_dynamics(params, qa, qda, f.total, variant=variant)
-        assert _rel(model.forward_dynamics(qa, qda, f.total, variant=variant), acc, np.abs(acc).max(axis=1)) < TOL
+        assert rel(model.forward_dynamics(qa, qda, f.total, variant=variant), acc, np.abs(acc).max(axis=1)) < TOL
     M = paper.mass_matrix(params, qa)
-    assert _rel(model.mass_matrix(qa), M, np.abs(M).max(axis=(1, 2))) < TOL
+    assert rel(model.mass_matrix(qa), M, np.abs(M).max(axis=(1, 2))) < TOL
     zero = np.zeros_like(qa)
     f = paper.inverse_dynamics(params, qa, qda, zero)
-    assert _rel(model.bias(qa, qda), f.coriolis + f.gravity, np.abs(f.gravity).max(axis=1)) < TOL
-    assert _rel(model.gravity(qa), f.gravity, np.abs(f.gravity).max(axis=1)) < TOL
+    assert rel(model.bias(qa, qda), f.coriolis + f.gravity, np.abs(f.gravity).max(axis=1)) < TOL
+    assert rel(model.gravity(qa), f.gravity, np.abs(f.gravity).max(axis=1)) < TOL
     k = slice(0, regressor_samples)
     Y = regressor_total(params, qa[k], qda[k], qdda[k])  # eq. 46 body by body: independent of the trace
-    assert _rel(model.regressor(qa[k], qda[k], qdda[k]), Y, np.abs(Y).max(axis=(1, 2))) < TOL
+    assert rel(model.regressor(qa[k], qda[k], qdda[k]), Y, np.abs(Y).max(axis=(1, 2))) < TOL
 
 
 @pytest.mark.parametrize("which", ["reference", "other"])
@@ -89,16 +89,15 @@ def test_equal_to_numpy_on_random_states(which, cache, other):
     assert np.allclose(Y @ standard_parameters(params), tau, rtol=0, atol=TOL * np.abs(tau).max())
 
 
-def test_equal_to_numpy_on_every_validation_case(cache, other, monkeypatch):
+def test_equal_to_numpy_on_every_validation_case(cache, other):
     from icaro.validation.cases import load_cases
-
-    monkeypatch.setattr(sys.modules[__name__], "_PER_SAMPLE", False)  # the motions start at rest
 
     for params in (icaro.load_params(), other):
         model = load(params, cache_dir=cache)
         for case in load_cases(None):
             tr = case.trajectory(params)
-            _check_all(model, params, tr.qa, tr.qda, tr.qdda, regressor_samples=300)
+            _check_all(model, params, tr.qa, tr.qda, tr.qdda, regressor_samples=300,
+                       per_sample=False)  # the motions start at rest
 
 
 def test_comparison_fails_on_another_parameter_set(cache, other):
