@@ -42,7 +42,7 @@ from .._arrays import as_motion, as_states, same_shape
 from ..errors import InputError
 from .kinematics import check_reach
 from ..params import Params
-from .regressor import standard_parameters
+from .regressor import STANDARD_NAMES, standard_parameters
 from .screws import body_kinematics, body_masses
 
 Variant = Literal["full", "no_coriolis", "diagonal_mass"]
@@ -111,17 +111,16 @@ def inertial_constants(pi: Any) -> dict[str, Any]:
     - mc_y = m_1 c_{1y} + m_2 c_{2y}, mc_z = m_1 c_{1z};
     - m_T = m_platform + 3 m_cross (the mass that only translates with p).
     """
-    slider, link1, link2, cross, platform = (10 * k for k in range(5))
-    # within a body: 0 m, 1-3 m c, 4 I_xx (body_parameters' order)
+    j = STANDARD_NAMES.index  # the entry of π by its name, <parameter>_<body>
     return {
-        "m_a": pi[slider] + pi[link1] + pi[link2],
-        "m2": pi[link2],
-        "m2c2y": pi[link2 + 2],
-        "m2c2z": pi[link2 + 3],
-        "J": pi[link1 + 4] + pi[link2 + 4],
-        "mc_y": pi[link1 + 2] + pi[link2 + 2],
-        "mc_z": pi[link1 + 3],
-        "m_T": pi[platform] + 3.0 * pi[cross],
+        "m_a": pi[j("m_slider")] + pi[j("m_link1")] + pi[j("m_link2")],
+        "m2": pi[j("m_link2")],
+        "m2c2y": pi[j("my_link2")],
+        "m2c2z": pi[j("mz_link2")],
+        "J": pi[j("Ixx_link1")] + pi[j("Ixx_link2")],
+        "mc_y": pi[j("my_link1")] + pi[j("my_link2")],
+        "mc_z": pi[j("mz_link1")],
+        "m_T": pi[j("m_platform")] + 3.0 * pi[j("m_cross")],
     }
 
 
