@@ -24,9 +24,10 @@ The cache: ``$ICARO_CACHE_DIR``, else ``$XDG_CACHE_HOME/icaro``, else ``~/.cache
 text, the compiler and its flags, the instruction set ``-march=native`` selects, the Python and
 cffi versions), holding the header, the source, the compiled library (the binding module and its
 C, or the shared library) and a marker file naming it. A folder of that name that icaro did not
-make (no marker, or other files) is never written into: :class:`~icaro.errors.OutputError`. A
-library is built in a temporary folder beside it and
-renamed into place, so a crash or a second process at the same time never leaves half a library.
+make (no marker, or other files), or an icaro build whose files were changed since, is never
+written into nor removed: :class:`~icaro.errors.OutputError`. A library is built in a temporary
+folder beside it and renamed into place, so a crash or a second process at the same time never
+leaves half a library.
 """
 
 from __future__ import annotations
@@ -67,7 +68,7 @@ rounding, where the instruction set has it (``-march=native``), so every operati
 numpy's does."""
 
 NATIVE_FLAGS: tuple[str, ...] = ("-march=native", "-mno-fma")
-"""Added to :data:`CFLAGS` by :func:`build` (the cache of :func:`load`, a library that stays on
+"""Added to :data:`CFLAGS` by :func:`library_flags` (the cache of :func:`load`, a library that stays on
 the machine that compiled it): the processor's widest vectors (AVX2: four samples per vector
 instruction of the batch kernels instead of SSE2's two; ``icaro bench``, ``codegen_batch_us``).
 ``-mno-fma``: no fused multiply-add instruction at all, since GCC 12's vectoriser fuses ``a * b ± c``
@@ -159,14 +160,16 @@ def compiler() -> list[str]:
     return shlex.split(os.environ.get("CC", "")) or ["cc"]
 
 
-def compile_shared(source: Path, library: Path, *, flags: tuple[str, ...] = CFLAGS, extra: tuple[str, ...] = ()) -> str:
-    """Compile ``source`` (its header beside it) into the shared library ``library``; returns the
-    compiler's diagnostics (empty when it printed none).
+def compile_shared(source: Path, library: Path, *, flags: tuple[str, ...] = CFLAGS, extra: tuple[str, ...] = (),
+                   shared: bool = True) -> str:
+    """Compile ``source`` (its header beside it; ``extra``: more flags or sources) into the shared
+    library ``library`` (``shared`` False: an executable); returns the compiler's diagnostics
+    (empty when it printed none).
 
     Raises:
         BuildError: no compiler, or it failed (its output in the message).
     """
-    cmd = [*compiler(), *flags, *extra, "-shared", "-o", str(library), str(source), "-lm"]
+    cmd = [*compiler(), *flags, *extra, *(("-shared",) if shared else ()), "-o", str(library), str(source), "-lm"]
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, cwd=source.parent)
     except OSError as exc:
@@ -190,6 +193,13 @@ def native_flags(cc: tuple[str, ...]) -> tuple[tuple[str, ...], str]:
         return (), ""
     macros = "\n".join(sorted(proc.stdout.splitlines()))
     return NATIVE_FLAGS, hashlib.sha256(macros.encode()).hexdigest()[:16]
+
+
+def library_flags() -> tuple[tuple[str, ...], str]:
+    """(The flags :func:`build` compiles with: :data:`CFLAGS` and :func:`native_flags` where the
+    compiler takes them; the digest of the instruction set they select, "" without)."""
+    extra, isa = native_flags(tuple(compiler()))
+    return (*CFLAGS, *extra), isa
 
 
 def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
@@ -230,13 +240,35 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str 
         return None
     if not isinstance(data, dict) or data.get("written_by") != "icaro codegen":
         return None
-    present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
+    try:
+        present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
+    except OSError:
+        return None
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
     listed, library = data.get("files"), data.get("library")
     complete = (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
                 and set(required) <= set(present) and library in present)
     return str(library) if complete else False
+
+
+def _cached(folder: Path, key: str, files: list[str], required: list[str]) -> str | None:
+    """The file name of the compiled library of icaro's complete build of ``key`` in ``folder``, or
+    None when there is no ``folder``.
+
+    Raises:
+        OutputError: ``folder`` exists and is not that (made by someone else, or an icaro build
+            whose files were changed since): it is never written into nor removed.
+    """
+    if not os.path.lexists(folder):
+        return None
+    state = _ours(folder, key, files, required)
+    if state is None:
+        raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
+    if state is False:
+        raise OutputError(f"codegen cache {folder}: an icaro build whose files were changed since (some missing or "
+                          "added); remove it or pass another cache_dir")
+    return state
 
 
 def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
@@ -264,33 +296,29 @@ def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...
     return so_name
 
 
-def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, prefix: str = "icaro",
-          native: bool = True, binding: bool = True) -> tuple[Path, Library]:
+def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) -> tuple[Path, Library]:
     """The compiled library of ``params`` in the cache (built on first use); (its path, the generated texts).
 
-    The library is the binding module (module docstring) where it can be built and ``binding``,
-    else the shared library ``lib<prefix>_model.so``; either exports the C functions of the header.
-    ``native``: compile with :func:`native_flags` (the default, for this machine's process); False:
-    :data:`CFLAGS` alone.
+    The library is the binding module (module docstring) where it can be built, else the shared
+    library ``libicaro_model.so``; either exports the C functions of the header. Compiled with
+    :func:`library_flags` (this machine's).
 
     Raises:
-        OutputError: the cache folder for this library exists and is not icaro's.
+        OutputError: the cache folder for this library exists and is not icaro's complete build
+            of it (never written into nor removed).
         BuildError: the compiler is missing or fails.
     """
-    lib = generate(params, prefix=prefix)
-    extra, isa = native_flags(tuple(compiler())) if native else ((), "")
-    flags = (*CFLAGS, *extra)
-    key = _key(lib, flags, isa + ("" if binding else " abi"))
+    lib = generate(params)
+    flags, isa = library_flags()
+    key = _key(lib, flags, isa)
     root = Path(cache_dir) if cache_dir is not None else default_cache_dir()
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
     required = sorted([lib.header_name, lib.source_name])
     files = sorted([*required, so_name, *_binding_files(lib, key)])
-    state = _ours(folder, key, files, required) if folder.exists() else False
-    if state:
-        return folder / str(state), lib
-    if state is None:
-        raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
+    library = _cached(folder, key, files, required)
+    if library is not None:
+        return folder / library, lib
     try:
         root.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".codegen-{key}.tmp-", dir=root))
@@ -298,28 +326,22 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None, pr
         raise OutputError(f"codegen cache {root}: cannot write there ({exc.strerror}); pass another cache_dir") from None
     try:
         write_sources(tmp, lib)
-        library = _compile_binding(tmp, lib, key, flags) if binding else None
+        library = _compile_binding(tmp, lib, key, flags)
         if library is None:  # no binding module here: the shared library, for cffi's ABI mode
             compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
             library = so_name
         (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
                                               "files": sorted(p.name for p in tmp.iterdir()),
                                               "flags": list(flags)}), encoding="utf-8")
-        state = _ours(folder, key, files, required) if folder.exists() else False
-        if state is None:
-            raise OutputError(f"codegen cache {folder}: appeared during the build and was not made by icaro")
-        if state is False:
-            if folder.exists():  # icaro's, incomplete: replace it (only icaro's files are in it)
-                shutil.rmtree(folder)
+        done = _cached(folder, key, files, required)  # a folder that appeared meanwhile: used or refused
+        if done is None:
             try:
                 os.rename(tmp, folder)
-            except OSError:
-                state = _ours(folder, key, files, required)
-                if not state:  # not another process's finished build
+            except OSError:  # another process renamed its build there first
+                done = _cached(folder, key, files, required)
+                if done is None:
                     raise
-                library = state
-        else:  # another process finished the same build meanwhile; it is used, ours dropped
-            library = state
+        library = done or library  # another process's finished build: used, ours dropped
     except OSError as exc:
         raise OutputError(f"codegen cache {folder}: writing failed ({exc.strerror})") from None
     finally:
