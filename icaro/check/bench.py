@@ -15,7 +15,6 @@ Every figure is the median of ``repeats`` runs, with min and max.
 from __future__ import annotations
 
 import math
-import statistics
 import time
 from typing import Callable, Sequence
 
@@ -24,12 +23,9 @@ from ..multibody import closed_chain as cc
 from ..multibody.description import describe
 from ..multibody.mechanism import build_mechanism, tree_model
 from ..multibody.synthetic import five_bar_chain, four_bar_ladder
+from ..validation.bench import range_cell, timing_stats
 from . import motions
 from .run import adapter_missing
-
-
-def _median(runs: list[float]) -> dict[str, float]:
-    return {"median": statistics.median(runs), "min": min(runs), "max": max(runs)}
 
 
 def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 101, repeats: int = 3,
@@ -59,7 +55,7 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
                                          tree_forces=True)
                 cc.inverse_dynamics(tree, m.structure, closed)
                 runs.append(1e6 * (time.perf_counter() - t0) / samples)
-            s = _median(runs)
+            s = timing_stats(runs)
             out[f"{label}_{e}_us"], out[f"{label}_{e}_us_range"] = s["median"], [s["min"], s["max"]]
     ladder = four_bar_ladder(26)
     desc = describe(ladder.urdf(), ladder.sidecar())
@@ -72,7 +68,7 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
         m = build_mechanism(describe(ladder.urdf(), ladder.sidecar()), home=start, engine=reference)
         runs.append(time.perf_counter() - t0)
         residual = m.home_residual
-    s = _median(runs)
+    s = timing_stats(runs)
     out.update(big_joints=desc.nv, big_loops=len(desc.closures), big_structure_s=s["median"],
                big_structure_s_range=[s["min"], s["max"]], big_residual=float(residual),
                big_mobility=int(m.mobility))
@@ -82,8 +78,7 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
 def format_rows(r: dict) -> list[str]:
     """Markdown rows (``| measurement | median | min – max |``) of :func:`closed_chain_costs`."""
     def rng(key: str) -> str:
-        lo, hi = r[key + "_range"]
-        return f"{lo:.3g} – {hi:.3g}"
+        return range_cell(r, key)
 
     lines = []
     for label, what in (("icaro", "I.Ca.Ro."), ("chain30", "five-bar chain")):

@@ -45,7 +45,7 @@ import numpy as np
 
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
-from ..validation.bench import _stats
+from ..validation.bench import range_cell, timing_stats
 from .build import BuildError, compile_shared, library_flags, load, write_sources
 from .emit import generate
 
@@ -155,7 +155,7 @@ def _blocks(fn, rows: list, repeats: int) -> dict[str, float]:
             for row in block:
                 fn(*row)
             times.append((time.perf_counter() - t0) / PY_BLOCK * 1e6)
-    return _stats(times)
+    return timing_stats(times)
 
 
 def clock_hz() -> float | None:
@@ -231,8 +231,7 @@ def format_rows(r: dict[str, Any]) -> list[str]:
         return [f"| generated C | skipped: {r['codegen_skipped']} | |"] if "codegen_skipped" in r else []
 
     def rng(key: str) -> str:
-        lo, hi = r[key + "_range"]
-        return f"{lo:.3g} – {hi:.3g}"
+        return range_cell(r, key)
 
     rows = [
         f"| generated C, inverse dynamics, one call per sample, {r['codegen_samples']} samples (µs/call) | "

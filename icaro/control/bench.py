@@ -5,13 +5,13 @@ Nothing here asserts a time."""
 
 from __future__ import annotations
 
-import statistics
 import time
 from typing import Any
 
 import numpy as np
 
 from ..params import Params
+from ..validation.bench import timing_stats
 from .controllers import CONTROLLERS, make_controller
 from .interface import Reference
 
@@ -41,9 +41,9 @@ def loop_costs(model_params: Params, plant_params: Params, *, calls: int = 1000,
             for k, r in enumerate(refs):
                 ctrl(k / rate_hz, r.qa, r.qda, r)
             runs.append((time.perf_counter() - t0) / calls * 1e6)
-        med = statistics.median(runs)
-        out["controllers"][name] = {"us_per_call": med, "range": [min(runs), max(runs)],
-                                    "share_of_period": med / period_us}
+        st = timing_stats(runs)
+        out["controllers"][name] = {"us_per_call": st["median"], "range": [st["min"], st["max"]],
+                                    "share_of_period": st["median"] / period_us}
     plant = PinocchioPlant(plant_params)
     plant.assemble(traj.qa[0], traj.qda[0])
     tau = np.zeros(3)
@@ -54,8 +54,8 @@ def loop_costs(model_params: Params, plant_params: Params, *, calls: int = 1000,
         plant.integrate(tau, 1.0 / rate_hz, steps)
         runs.append((time.perf_counter() - t0) / steps * 1e6)
         plant.assemble(traj.qa[0], traj.qda[0])
-    out["plant_step_us"] = statistics.median(runs)
-    out["plant_step_us_range"] = [min(runs), max(runs)]
+    st = timing_stats(runs)
+    out["plant_step_us"], out["plant_step_us_range"] = st["median"], [st["min"], st["max"]]
     return out
 
 

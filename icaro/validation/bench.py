@@ -65,8 +65,15 @@ JSON_SIGNATURE = '"written_by": "icaro bench"'
 """What opens every JSON file ``icaro bench --json`` writes (and lets it replace one it wrote)."""
 
 
-def _stats(samples: list[float]) -> dict[str, float]:
+def timing_stats(samples: list[float]) -> dict[str, float]:
+    """Median, min and max of repeated timings: what every benchmark of icaro records."""
     return {"median": statistics.median(samples), "min": min(samples), "max": max(samples)}
+
+
+def range_cell(r: dict, key: str) -> str:
+    """``"min – max"`` of the figure ``key`` of a benchmark's results (its ``<key>_range``), for a table."""
+    lo, hi = r[key + "_range"]
+    return f"{lo:.3g} – {hi:.3g}"
 
 
 def _time_per_sample(fn: Callable[[], object], n_samples: int, repeats: int) -> dict[str, float]:
@@ -77,7 +84,7 @@ def _time_per_sample(fn: Callable[[], object], n_samples: int, repeats: int) -> 
         t0 = time.perf_counter()
         fn()
         runs.append((time.perf_counter() - t0) / n_samples * 1e6)
-    return _stats(runs)
+    return timing_stats(runs)
 
 
 def harmonic_trajectory(params: Params, samples: int) -> trajectories.Trajectory:
@@ -202,9 +209,8 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
 
 def format_table(r: dict) -> str:
     """The figures as a Markdown table (what the README's Performance section shows)."""
-    def rng(key):
-        lo, hi = r[key + "_range"]
-        return f"{lo:.3g} – {hi:.3g}"
+    def rng(key: str) -> str:
+        return range_cell(r, key)
 
     lines = [
         "| measurement | median | min – max |",
