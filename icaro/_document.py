@@ -105,6 +105,14 @@ class Table:
     align_left: Sequence[int] = ()  # columns aligned left (text); the rest centred
     col_widths: Sequence[float] | None = None  # PDF: relative widths
 
+    @classmethod
+    def of_text(cls, header: Sequence[object], rows: Sequence[Sequence[object]], *,
+                header_markup: Callable[[object], str] = esc, **options) -> "Table":
+        """A table of plain-text cells (each escaped, :func:`esc`), its header through
+        ``header_markup`` (:func:`esc`, or :func:`typeset` for the code's notation); ``options``:
+        the other fields."""
+        return cls([header_markup(h) for h in header], [[esc(v) for v in r] for r in rows], **options)
+
 
 @dataclass
 class Plot:

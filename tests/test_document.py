@@ -51,3 +51,11 @@ def test_pdf_is_a4_with_a_real_table_and_the_contents(tmp_path):
     text = "".join(p.extract_text() for p in reader.pages)
     assert "ε (%)" in text and "τ" in text  # Unicode symbols typeset in the embedded DejaVu Sans
     assert [o.title for o in reader.outline if not isinstance(o, list)][:2] == ["1 First", "2 Second"]
+
+
+def test_a_table_of_text_escapes_every_cell_and_marks_up_its_header():
+    t = Table.of_text(["tau_V (N)", "a<b"], [["x & y", 1.5]], header_markup=typeset, caption="c")
+    assert list(t.header) == ["τ<sub>V</sub> (N)", "a&lt;b"]
+    assert [list(r) for r in t.rows] == [["x &amp; y", "1.5"]]
+    assert t.caption == "c"
+    assert list(Table.of_text(["a<b"], []).header) == ["a&lt;b"]  # esc by default

@@ -195,8 +195,8 @@ def build_document(result: CheckResult):
             return None
         return "pass" if float(rows[r][k]) <= tol else "fail"
 
-    doc.add(Heading("Engines", 1), Table([esc(h) for h in ENGINE_HEADER], [[esc(v) for v in r] for r in rows],
-                                         cell_class=engine_class, caption=COLUMNS))
+    doc.add(Heading("Engines", 1), Table.of_text(ENGINE_HEADER, rows,
+                                                 cell_class=engine_class, caption=COLUMNS))
     pairs = list(result.agreement.items())
     doc.add(Heading("Agreement per pair", 1),
             Table(["pair", "max eq. 48", "within the gate"],

@@ -289,11 +289,11 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
             doc.add(Para(f"The same motion and the same parameter sets as <a href='#case-{esc(same)}'>{esc(same)}</a>: "
                          f"its runs are {esc(same)}'s, computed once; the figures are in {esc(same)}'s section."))
         dh, drows = detail_rows(summary, case)
-        doc.add(Table([typeset(h) for h in dh], [[esc(v) for v in r] for r in drows],
-                      caption="Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
-                              "platform's largest position error, the peak applied force per motor, the share of samples "
-                              "saturated per motor, the controller's median cost per step, the change of the errors with "
-                              "half the plant step, the largest weld residual (m, rad)."))
+        doc.add(Table.of_text(dh, drows, header_markup=typeset, caption=(
+            "Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
+            "platform's largest position error, the peak applied force per motor, the share of samples "
+            "saturated per motor, the controller's median cost per step, the change of the errors with "
+            "half the plant step, the largest weld residual (m, rad).")))
         stopped = [f"{c}: {m['failure']}" for c, m in summary["cases"][case].items() if not m.get("completed")]
         doc.add(*[Para(f"<span class='fail'>Stopped early</span>: {esc(x)}") for x in stopped])
         if same:

@@ -239,7 +239,7 @@ def build_document(summary: dict[str, Any], arrays: dict[str, Any] | None, param
             doc.add(Heading(title, 2), Plot(fig, esc(CAPTIONS[key]), html=html.get(key), png_name=key))
     for head, prose, header, rows in new_sections(s):  # issue 18: estimators, consistency, validation, Monte-Carlo
         doc.add(Heading(esc(head), 1), *[Para(esc(x)) for x in prose],
-                Table([esc(h) for h in header], [[esc(str(c)) for c in r] for r in rows]))
+                Table.of_text(header, rows))
     if arrays is not None and "validation_traces" in arrays:
         doc.add(Heading("Validation and Monte-Carlo figures", 2),
                 Plot(validation_figure(arrays["validation_traces"]["excitation_2"]), esc(NEW_CAPTIONS["validation"]),

@@ -176,12 +176,12 @@ def engines_blocks(summary: dict[str, Any], native: Any = None) -> list[Any]:
     out += [Heading("Forward dynamics, cross-validated", 2), Para(typeset(forward_note(summary)))]
     rows = forward_rows(summary)
     if rows:
-        out.append(Table([typeset(h) for h in FORWARD_HEADER], [[esc(v) for v in r] for r in rows],
-                         cell_class=lambda r, k: None if k != len(rows[r]) - 1 else
-                         "pass" if rows[r][-1] == "pass" else "fail" if rows[r][-1] == "FAIL" else "ungated"))
+        out.append(Table.of_text(FORWARD_HEADER, rows, header_markup=typeset,
+                                 cell_class=lambda r, k: None if k != len(rows[r]) - 1 else
+                                 "pass" if rows[r][-1] == "pass" else "fail" if rows[r][-1] == "FAIL" else "ungated"))
     else:
         out.append(Para("Not run (--no-forward)."))
     head, trows = timing_rows(summary)
     out += [Heading("Inverse dynamics, time per sample", 2),
-            Table([typeset(h) for h in head], [[esc(v) for v in r] for r in trows])]
+            Table.of_text(head, trows, header_markup=typeset)]
     return out
