@@ -7,7 +7,6 @@ figures (interactive in the HTML), and the experiment's set-up last.
 
 from __future__ import annotations
 
-import html
 from pathlib import Path
 from typing import Any
 
@@ -130,14 +129,13 @@ def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Fi
     return fig
 
 
-UNITS = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m", "I": "kg m²"}
+UNITS = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
 
 
 def unit(name: str) -> str:
-    """The SI unit of a base parameter from its name: a mass (kg), a first moment (kg m), an inertia (kg m²)."""
-    if name.startswith("I"):
-        return "kg m²"
-    return UNITS.get(name.split("_")[0], "")
+    """The SI unit of a base or standard parameter from its name (a base parameter is named after
+    its leading standard parameter): a mass (kg), a first moment (kg m), an inertia (kg m²)."""
+    return "kg m²" if name.startswith("I") else UNITS.get(name.split("_")[0], "")
 
 
 def _num(x: float) -> str:
@@ -332,10 +330,6 @@ def _pct(x: float) -> str:
     return f"{100 * x:.3g}"
 
 
-def _units(summary: dict[str, Any]) -> dict[str, str]:
-    return summary["units"]["base_parameters"]
-
-
 def estimator_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Base parameters ± σ and %σ per estimator, with the true value."""
     est = summary["estimators"]
@@ -344,7 +338,7 @@ def estimator_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]
         header += [f"{name} value", f"{name} σ", f"{name} %σ"]
     rows = []
     for k, r in enumerate(summary["base_parameters"]):
-        row = [r["name"], _units(summary)[r["name"]], _fmt(r["true"])]
+        row = [r["name"], unit(r["name"]), _fmt(r["true"])]
         for e in est.values():
             b = e["base_parameters"][k]
             row += [_fmt(b["value"]), f"{b['sigma']:.2g}", f"{100 * b['rel_sigma']:.3g}"]
@@ -378,8 +372,7 @@ def standard_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]
     rows = []
     for kind, label in (("determined", "data alone"), ("in_combination", "data (a sum) + prior (the split)")):
         for n in det[kind]:
-            unit = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}.get(n.split("_")[0], "kg m^2")
-            rows.append([n, unit, label, _fmt(prior[n]), _fmt(true[n]), _fmt(vals[n])])
+            rows.append([n, unit(n), label, _fmt(prior[n]), _fmt(true[n]), _fmt(vals[n])])
     return header, rows
 
 
@@ -416,7 +409,7 @@ def monte_carlo_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str
     """Per base parameter (wls): bias, spread, mean reported σ, mean z², share within 3σ."""
     header = ["base parameter", "unit", "bias", "std", "mean σ", "std / mean σ", "bias / mean σ", "mean z²",
               "within 3σ (%)"]
-    rows = [[r["name"], _units(summary)[r["name"]], f"{r['bias']:.2g}", f"{r['std']:.3g}", f"{r['mean_sigma']:.3g}",
+    rows = [[r["name"], unit(r["name"]), f"{r['bias']:.2g}", f"{r['std']:.3g}", f"{r['mean_sigma']:.3g}",
              f"{r['std'] / r['mean_sigma']:.3g}", f"{r['bias_over_sigma']:.2f}", f"{r['mean_z2']:.3f}",
              f"{100 * r['within_3sigma']:.0f}"] for r in summary["monte_carlo"]["parameters"]]
     return header, rows
@@ -425,7 +418,7 @@ def monte_carlo_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str
 def length_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """σ (wls) per base parameter for each experiment length."""
     names = [r["name"] for r in summary["base_parameters"]]
-    header = ["periods", "duration (s)"] + [f"σ {n} ({_units(summary)[n]})" for n in names]
+    header = ["periods", "duration (s)"] + [f"σ {n} ({unit(n)})" for n in names]
     rows = [[str(r["periods"]), f"{r['duration_s']:g}"] + [f"{r['sigma'][n]:.3g}" for n in names]
             for r in summary["length_study"]]
     first = summary["length_study"][0]
