@@ -30,6 +30,8 @@ from pathlib import Path
 from typing import Any, Callable
 
 ROOT = Path(__file__).resolve().parent.parent
+if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
+    sys.path.insert(0, str(ROOT))
 README = ROOT / "README.md"
 DOCUMENTS = ("README.md", "docs/model.md", "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root)."""
@@ -108,11 +110,10 @@ def identify_table(s: dict[str, Any]) -> str:
     rows = ["| base parameter | true | identified ± σ | reference set |", "|---|---|---|---|"]
     for p in s["base_parameters"]:
         n = p["name"]
-        unit = "kg m²" if n.startswith("I") else "kg m" if n[:1] == "m" and n[1:2] in ("x", "y", "z") else "kg"
         decimals = max(0, 1 - math.floor(math.log10(p["sigma"]))) if p["sigma"] > 0 else 6
         true, ident, ref = (_minus(f"{p['true']:.6g}"), _minus(f"{p['identified']:.{decimals}f}"),
                             _minus(f"{p['reference']:.6g}"))
-        rows.append(f"| {n} ({unit}) | {true} | {ident} ± {p['sigma']:.2g} | {ref} |")
+        rows.append(f"| {n} ({_unit(n)}) | {true} | {ident} ± {p['sigma']:.2g} | {ref} |")
     cn = s["condition_number"]
     worst = max(abs(p["error_over_sigma"]) for p in s["base_parameters"])
     rows += ["", f"Condition number of the exciting motion {cn['excitation']:.3g}, of the paper's harmonic case "
@@ -146,7 +147,6 @@ def _md(text: str) -> str:
     """A sentence of a summary (the code's ASCII notation: tau_V, eps, qdd) in the documents' one
     notation (the reports' :func:`icaro._document.typeset`: τ<sub>V</sub>, ε, q̈), for a Markdown
     table cell (pipes escaped)."""
-    sys.path.insert(0, str(ROOT))
     from icaro._document import typeset
 
     return typeset(text).replace("|", "\\|")
@@ -166,7 +166,6 @@ def control_claims(s: dict[str, Any]) -> str:
 
 
 def bench_table(s: dict[str, Any]) -> str:
-    sys.path.insert(0, str(ROOT))
     from icaro.check.bench import format_rows as closed_chain_rows
     from icaro.control.bench import format_rows
     from icaro.validation import bench
@@ -275,7 +274,6 @@ def codegen_table(s: dict[str, Any]) -> str:
     the ratios within it."""
     if "codegen_single_us" not in s:
         return f"The generated C was not timed in this run ({s.get('codegen_skipped', 'no figures')}).\n"
-    sys.path.insert(0, str(ROOT))
     from icaro.codegen.bench import format_rows
 
     def rng(key: str) -> str:
@@ -305,7 +303,11 @@ def codegen_table(s: dict[str, Any]) -> str:
 
 
 def _unit(name: str) -> str:
-    return "kg m²" if name.startswith("I") else "kg m" if name[:1] == "m" and name[1:2] in ("x", "y", "z") else "kg"
+    """The SI unit of a base parameter from its name (the reports' rule,
+    :func:`icaro.identification.report.unit`)."""
+    from icaro.identification.report import unit
+
+    return unit(name)
 
 
 def identify_rank(s: dict[str, Any]) -> str:
@@ -477,12 +479,10 @@ def identify_mc_timing(s: dict[str, Any]) -> str:
 
 def identify_mc(s: dict[str, Any]) -> str:
     mc = s["monte_carlo"]
-    units = s.get("units", {}).get("base_parameters", {})
     rows = ["| base parameter | bias | std | mean σ | mean z² | within 3σ |", "|---|---|---|---|---|---|"]
     for p in mc["parameters"]:
-        unit = units.get(p["name"], "").replace("^2", "²") or _unit(p["name"])
         bias = _minus(f"{p['bias']:.2g}")
-        rows.append(f"| {p['name']} ({unit}) | {bias} | "
+        rows.append(f"| {p['name']} ({_unit(p['name'])}) | {bias} | "
                     f"{p['std']:.3g} | {p['mean_sigma']:.3g} | {p['mean_z2']:.3f} | {100 * p['within_3sigma']:.0f} % |")
     z2 = [p["mean_z2"] for p in mc["parameters"]]
     bias = max(abs(p["bias_over_sigma"]) for p in mc["parameters"])
@@ -588,8 +588,7 @@ def robot_structure(s: dict[str, Any]) -> str:
 
 
 def robots_check(s: dict[str, Any]) -> str:
-    order = [r for r in ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg", "icaro") if r in s]
-    order += [r for r in s if r not in order]
+    order = _robot_order(s)
     engines = ("pinocchio", "mujoco", "drake")
     rows = ["| robot | worst pair, eq. 48 | worst round trip | idle force (motors) | native forward over 0.5 s, "
             + " / ".join(_ENGINE[e] for e in engines) + " (µm) |", "|---|---|---|---|---|"]
