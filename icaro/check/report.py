@@ -115,14 +115,20 @@ def _forces_figure(result: CheckResult) -> Figure:
     return fig
 
 
-def _errors_figure(result: CheckResult) -> Figure:
+def _worst_errors(result: CheckResult) -> dict[str, np.ndarray]:
+    """"<engine> vs <reference>" (and "model vs <reference>") -> eq. 48 of the worst coordinate per
+    sample, floored at 1e-18 for a log scale: the curves of the agreement figure and its plot."""
+    errors = {f"{e} vs {result.reference}": err for e, err in result.errors.items()}
+    if result.model_error is not None:
+        errors[f"model vs {result.reference}"] = result.model_error
+    return {k: np.maximum(np.max(err, axis=1), 1e-18) for k, err in errors.items()}
+
+
+def _errors_figure(result: CheckResult, errors: dict[str, np.ndarray]) -> Figure:
     fig = Figure(figsize=(10, 4.8))
     ax = fig.add_subplot()
-    t = result.motion.t
-    for name, err in result.errors.items():
-        ax.semilogy(t, np.maximum(np.max(err, axis=1), 1e-18), label=f"{name} vs {result.reference}")
-    if result.model_error is not None:
-        ax.semilogy(t, np.maximum(np.max(result.model_error, axis=1), 1e-18), label="model vs " + result.reference)
+    for label, worst in errors.items():
+        ax.semilogy(result.motion.t, worst, label=label)
     ax.axhline(result.tolerance, ls=":", color="k", label=f"gate {result.tolerance:g}")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("eq. 48, worst coordinate")
@@ -132,13 +138,21 @@ def _errors_figure(result: CheckResult) -> Figure:
     return fig
 
 
-def _conditioning_figure(result: CheckResult) -> Figure:
+def _conditioning(result: CheckResult) -> tuple[dict[str, np.ndarray], dict[str, np.ndarray]]:
+    """(engine -> the closure's condition number per sample, engine -> its residual max |r| (m, rad)
+    per sample, floored at 1e-18 for a log scale): the curves of the conditioning figure and plot."""
+    return ({e: r.motion.condition for e, r in result.engines.items()},
+            {e: np.maximum(r.motion.residual, 1e-18) for e, r in result.engines.items()})
+
+
+def _conditioning_figure(result: CheckResult, condition: dict[str, np.ndarray],
+                         residual: dict[str, np.ndarray]) -> Figure:
     fig = Figure(figsize=(10, 4.8))
     ax1, ax2 = fig.subplots(1, 2)
     t = result.motion.t
-    for name, r in result.engines.items():
-        ax1.semilogy(t, r.motion.condition, label=name)
-        ax2.semilogy(t, np.maximum(r.motion.residual, 1e-18), label=name)
+    for name in condition:
+        ax1.semilogy(t, condition[name], label=name)
+        ax2.semilogy(t, residual[name], label=name)
     ax1.set_title("condition number of the closure")
     ax2.set_title("closure residual max |r| (m, rad)")
     for ax in (ax1, ax2):
@@ -164,7 +178,7 @@ COLUMNS = ("eq. 48: per coordinate, |τ<sub>ref</sub> − τ| / max<sub>t</sub> 
 def build_document(result: CheckResult):
     """The report's blocks (module docstring): an :class:`icaro._document.Document`."""
     from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, verdict
-    from .._plotly import lines_html
+    from .._plotly import lines_html, stacked_html
     from .._viewer import robot_view_figure, robot_view_html
 
     m = result.mechanism
@@ -227,20 +241,19 @@ def build_document(result: CheckResult):
                                              f"{result.reference}" + (", the model dashed" if dash else "") + "."),
                  html=lines_html(t, series, title="Forces on the independent coordinates", xlabel="t (s)",
                                  ylabel="N or N m", dash=dash)))
-    errors = {f"{e} vs {result.reference}": np.maximum(np.max(err, axis=1), 1e-18) for e, err in result.errors.items()}
-    if result.model_error is not None:
-        errors[f"model vs {result.reference}"] = np.maximum(np.max(result.model_error, axis=1), 1e-18)
+    errors = _worst_errors(result)
     if errors:
         doc.add(Heading("Agreement along the motion", 1),
-                Plot(_errors_figure(result), esc("eq. 48, worst coordinate, per sample; the dotted line is the gate."),
+                Plot(_errors_figure(result, errors), esc("eq. 48, worst coordinate, per sample; the dotted line is the gate."),
                      html=lines_html(t, errors, title="eq. 48, worst coordinate", xlabel="t (s)", ylabel="eq. 48",
                                      log_y=True, hlines=[(tol, "gate")])))
+    condition, residual = _conditioning(result)
     doc.add(Heading("Conditioning along the motion", 1),
-            Plot(_conditioning_figure(result), esc("The 1-norm condition number of the closure's dependent block and "
+            Plot(_conditioning_figure(result, condition, residual), esc("The 1-norm condition number of the closure's dependent block and "
                                                    "the closure residual, per sample and engine."),
-                 html=lines_html(t, {e: r.motion.condition for e, r in result.engines.items()},
-                                 title="condition number of the closure", xlabel="t (s)", ylabel="1-norm condition",
-                                 log_y=True)))
+                 html=stacked_html(t, [condition, residual], title="The closure's condition number and residual",
+                                   xlabel="t (s)", ylabels=["1-norm condition", "max |r| (m, rad)"], log_y=True,
+                                   columns=2)))
     times, points, segments = stick_figure(result)
     home = {k: v[:1] for k, v in points.items()}
     doc.add(Heading("The robot", 1),
