@@ -238,7 +238,7 @@ def _numbers(doc: Document) -> dict[int, str]:
     return out
 
 
-def render_html(doc: Document, *, write_png: Callable[[str, bytes], None] | None = None) -> str:
+def render_html(doc: Document) -> str:
     """The page: title, verdicts, table of contents, then the blocks (plotly.js inline once)."""
     anchors, numbers = _anchors(doc), _numbers(doc)
     toc, body = [], []
