@@ -48,6 +48,12 @@ def lazy_call(div: str, body: str) -> str:
     return f"(window.icaroLazy||function(i,f){{f();}})('{div}',function(){{{body}}});"
 
 
+def evenly_spaced(n: int, at_most: int) -> np.ndarray:
+    """Indices of at most ``at_most`` of ``n`` samples, evenly spaced, the first and the last among
+    them (ascending, no repeats): how a plot, a 3D view or a report thins a long run."""
+    return np.unique(np.linspace(0, n - 1, min(n, at_most)).round().astype(int))
+
+
 def _clean(y: np.ndarray, digits: int = 7) -> list:
     """Floats for JSON at ``digits`` significant digits; NaN and inf as null (a gap)."""
     a = np.asarray(y, dtype=float).reshape(-1)
@@ -71,13 +77,14 @@ def line_traces(x: np.ndarray, series: Mapping[str, np.ndarray], *, dash: Mappin
                 max_points: int = 2000) -> list[dict]:
     """One line trace per series over ``x`` (thinned evenly to ``max_points`` samples)."""
     xv = np.asarray(x, dtype=float)
-    idx = np.unique(np.linspace(0, xv.shape[0] - 1, min(xv.shape[0], max_points)).round().astype(int))
+    idx = evenly_spaced(xv.shape[0], max_points)
+    x_json = _clean(xv[idx])  # the same abscissa for every series
     out = []
     for k, (name, y) in enumerate(series.items()):
         line = {"color": (color or {}).get(name, PALETTE[k % len(PALETTE)]), "width": 1.6}
         if dash and name in dash:
             line["dash"] = dash[name]
-        tr = {"type": "scatter", "mode": "lines", "name": name, "x": _clean(xv[idx]),
+        tr = {"type": "scatter", "mode": "lines", "name": name, "x": x_json,
               "y": _clean(np.asarray(y, dtype=float)[idx]), "line": line, "xaxis": xaxis, "yaxis": yaxis,
               "showlegend": showlegend}
         if legendgroup and name in legendgroup:

@@ -29,7 +29,7 @@ from typing import Mapping, Sequence
 
 import numpy as np
 
-from ._plotly import lazy_call
+from ._plotly import evenly_spaced, lazy_call
 from ._report import Figure  # Agg backend selected there
 
 MAX_FRAMES = 120
@@ -62,10 +62,6 @@ def _check(times: np.ndarray, points: Mapping[str, np.ndarray], segments: Sequen
         if pp.ndim != 2 or pp.shape[1] != 3:
             raise ValueError(f"robot view: path has shape {pp.shape}, expected (M, 3)")
     return t, pts, pp
-
-
-def _frames_index(k: int, max_frames: int) -> np.ndarray:
-    return np.unique(np.linspace(0, k - 1, min(k, max_frames)).round().astype(int))
 
 
 def _segments_xyz(pts: dict[str, np.ndarray], segments: Sequence[tuple[str, str]], j: int) -> list[list]:
@@ -110,7 +106,7 @@ def robot_view_html(times: np.ndarray, points: Mapping[str, np.ndarray], segment
         ValueError: a point not of shape (K, 3), a segment naming an unknown point, a bad path.
     """
     t, pts, pp = _check(times, points, segments, path)
-    idx = _frames_index(t.shape[0], max_frames)
+    idx = evenly_spaced(t.shape[0], max_frames)
     names = list(pts)
     allp = np.concatenate([pts[n] for n in names] + ([pp] if pp is not None else []))
     lo, hi = allp.min(axis=0), allp.max(axis=0)
@@ -183,7 +179,7 @@ def robot_view_figure(times: np.ndarray, points: Mapping[str, np.ndarray], segme
     t, pts, pp = _check(times, points, segments, path)
     fig = Figure(figsize=size)
     ax = fig.add_subplot(projection="3d")
-    idx = _frames_index(t.shape[0], max(instants, 1))
+    idx = evenly_spaced(t.shape[0], max(instants, 1))
     shades = np.linspace(0.35, 1.0, len(idx))
     for s, j in zip(shades, idx):
         colour = (0.12 * s + (1 - s) * 0.85, 0.30 * s + (1 - s) * 0.85, 0.60 * s + (1 - s) * 0.9)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._plotly import evenly_spaced
 from .._report import Figure, text_table
 from ..multibody.mechanism import Mechanism, tree_model
 from .run import CheckResult
@@ -88,8 +89,7 @@ def stick_figure(result: CheckResult, max_samples: int = 120) -> tuple[np.ndarra
     d = m.description
     tree = tree_model(m, result.reference)
     motion = result.reference_result.motion
-    idx = np.unique(np.linspace(0, len(result.motion.t) - 1, min(len(result.motion.t), max_samples)).round()
-                    .astype(int))
+    idx = evenly_spaced(len(result.motion.t), max_samples)
     links = list(d.links)
     pos = np.array([tree.frame_positions(motion.q[k], links) for k in idx])  # (K, L, 3)
     points = {ln: pos[:, j] for j, ln in enumerate(links)}

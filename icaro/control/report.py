@@ -209,8 +209,7 @@ def _claim_class(verdict: str) -> str:
 def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
     """(t, points, segments) of the robot along the plant's motion of one case, from the Pinocchio
     engine's frames, or None when the plant's parameter file is not at hand."""
-    import numpy as np
-
+    from .._plotly import evenly_spaced
     from ..errors import IcaroError
     from ..multibody.pinocchio.frames import robot_stick_figure
     from ..params import load_params
@@ -223,7 +222,7 @@ def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
     except IcaroError:
         return None
     r = runs.get("computed_torque_full") or next(iter(runs.values()))
-    idx = np.unique(np.linspace(0, r.t.size - 1, min(240, r.t.size)).round().astype(int))
+    idx = evenly_spaced(r.t.size, 240)
     try:
         sf = robot_stick_figure(params, r.qa[idx])
     except IcaroError:

@@ -262,11 +262,12 @@ def build_document(summary: dict[str, Any], arrays: dict[str, Any] | None, param
 
 def _robot(params: Any, ex_tr: dict[str, Any]):
     """(t, points, segments) along one period of the exciting motion, from Pinocchio's frames."""
+    from .._plotly import evenly_spaced
     from ..errors import IcaroError
     from ..multibody.pinocchio.frames import robot_stick_figure
 
     t = ex_tr["t"] - ex_tr["t"][0]
-    idx = np.unique(np.linspace(0, t.size - 1, min(240, t.size)).round().astype(int))
+    idx = evenly_spaced(t.size, 240)
     try:
         sf = robot_stick_figure(params, ex_tr["qa"][idx])
     except IcaroError:

@@ -236,9 +236,10 @@ ROBOT_SAMPLES = 240
 def robot_frames(result: "CaseResult", samples: int = ROBOT_SAMPLES) -> tuple[np.ndarray, dict[str, np.ndarray], list]:
     """(t, points, segments) of the robot along the case: Pinocchio's joint and link frames at the
     assembled configurations of ``samples`` evenly spaced instants (m, frame {0})."""
+    from .._plotly import evenly_spaced
     from ..multibody.pinocchio.frames import robot_stick_figure
 
     tr = result.trajectory
-    idx = np.unique(np.linspace(0, tr.t.size - 1, min(samples, tr.t.size)).round().astype(int))
+    idx = evenly_spaced(tr.t.size, samples)
     sf = robot_stick_figure(result.params_multibody, tr.qa[idx])
     return tr.t[idx], sf.points, sf.segments
