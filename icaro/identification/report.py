@@ -14,6 +14,7 @@ import numpy as np
 
 from .._report import png_bytes  # noqa: F401  (first: selects the Agg backend)
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
+from ..validation.metrics import eq48_error
 
 from matplotlib.figure import Figure  # noqa: E402
 
@@ -79,11 +80,17 @@ def parameters_figure(summary: dict[str, Any]) -> Figure:
     return fig
 
 
+def _cross_check_errors(tr: dict[str, Any]) -> dict[str, np.ndarray]:
+    """eq. 48 in % of the reference set's model ("before") and of the identified one ("after")
+    against the plant's forces on the circle case, per sample and axis, shape (N, 3)."""
+    return {key: 100 * eq48_error(tr["plant"], tr[key]) for key in ("before", "after")}
+
+
 def cross_check_figure(tr: dict[str, Any]) -> Figure:
     fig = Figure(figsize=(8.0, 5.8), layout="constrained")
     axes = fig.subplots(3, 2, sharex=True)
     t = tr["t"]
-    scale = np.max(np.abs(tr["plant"]), axis=0)
+    eps = _cross_check_errors(tr)
     for i in range(3):
         ax = axes[i, 0]
         ax.plot(t, tr["plant"][:, i], "k", lw=1.2, label="plant")
@@ -93,7 +100,7 @@ def cross_check_figure(tr: dict[str, Any]) -> Figure:
         ax.grid(alpha=0.3)
         ax = axes[i, 1]
         for key, style, color in (("before", "--", "tab:blue"), ("after", ":", "tab:red")):
-            ax.semilogy(t, 100 * np.abs(tr[key][:, i] - tr["plant"][:, i]) / scale[i] + 1e-10, style, color=color)
+            ax.semilogy(t, eps[key][:, i] + 1e-10, style, color=color)
         ax.axhline(1.0, color="k", ls=":", lw=0.8)
         ax.set_ylabel(f"ε{i + 1} (eq. 48, %)")
         ax.grid(alpha=0.3)
@@ -287,12 +294,11 @@ def _interactive(tr: dict[str, Any]) -> dict[str, str]:
                                   color={"measured": "#aaaaaa", "plant (noise-free)": "#000000",
                                          "identified model": "#d62728"}, dash={"identified model": "dash"})}
     c = tr["circle"]
-    scale = np.max(np.abs(c["plant"]), axis=0)
+    eps = _cross_check_errors(c)
     rows = []
     for i in range(3):
         rows.append({"plant": c["plant"][:, i], "reference set": c["before"][:, i], "identified": c["after"][:, i]})
-        rows.append({"reference set": 100 * np.abs(c["before"][:, i] - c["plant"][:, i]) / scale[i],
-                     "identified": 100 * np.abs(c["after"][:, i] - c["plant"][:, i]) / scale[i]})
+        rows.append({"reference set": eps["before"][:, i], "identified": eps["after"][:, i]})
     labels = []
     for i in range(3):
         labels += [f"τ<sub>{i + 1}</sub> (N)", f"ε<sub>{i + 1}</sub> (%)"]
