@@ -64,6 +64,14 @@ def _check(times: np.ndarray, points: Mapping[str, np.ndarray], segments: Sequen
     return t, pts, pp
 
 
+def _cube(pts: dict[str, np.ndarray], path: np.ndarray | None) -> tuple[np.ndarray, float]:
+    """(centre, half side), m: the smallest cube about every point and the path over the motion
+    (half side at least 1 mm): both views' equal-scale axes."""
+    allp = np.concatenate(list(pts.values()) + ([path] if path is not None else []))
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    return (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-3)
+
+
 def _segments_xyz(pts: dict[str, np.ndarray], segments: Sequence[tuple[str, str]], j: int) -> list[list]:
     xs, ys, zs = [], [], []
     for a, b in segments:
@@ -108,9 +116,8 @@ def robot_view_html(times: np.ndarray, points: Mapping[str, np.ndarray], segment
     t, pts, pp = _check(times, points, segments, path)
     idx = evenly_spaced(t.shape[0], max_frames)
     names = list(pts)
-    allp = np.concatenate([pts[n] for n in names] + ([pp] if pp is not None else []))
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-3) * 1.08
+    centre, half = _cube(pts, pp)
+    half *= 1.08  # an 8 % margin about the motion
     ranges = [[_r(c - half), _r(c + half)] for c in centre]
 
     def joints(j: int) -> list[list]:
@@ -189,9 +196,7 @@ def robot_view_figure(times: np.ndarray, points: Mapping[str, np.ndarray], segme
         ax.scatter(*np.array([pts[n][j] for n in pts]).T, color=colour, s=6, depthshade=False)
     if pp is not None:
         ax.plot(pp[:, 0], pp[:, 1], pp[:, 2], color=_PATH_COLOR, lw=1.2, label="platform path")
-    allp = np.concatenate(list(pts.values()) + ([pp] if pp is not None else []))
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    centre, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-3)
+    centre, half = _cube(pts, pp)
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)
     ax.set_zlim(centre[2] - half, centre[2] + half)
