@@ -12,11 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from .._report import png_bytes  # noqa: F401  (first: selects the Agg backend)
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
+from .._report import Figure  # matplotlib's, the Agg backend selected there
 from ..validation.metrics import eq48_error
-
-from matplotlib.figure import Figure  # noqa: E402
 
 CAPTIONS = {
     "forces": "One period of the exciting motion: measured motor forces (dots, every 20th sample), the plant's "
