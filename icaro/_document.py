@@ -54,7 +54,7 @@ _GREEK = {"tau": "τ", "eps": "ε", "lambda": "λ", "share": "share"}
 def typeset(text: object) -> str:
     """Plain text in the code's ASCII notation as markup in the reports' one notation: ``tau_M,i``
     -> τ<sub>M,i</sub>, ``eps_i`` -> ε<sub>i</sub>, ``lambda`` -> λ, ``S^T`` -> Sᵀ, ``um`` -> µm,
-    ``m/s^2`` -> m/s², ``->`` -> →, ``eps'`` -> ε′, ``<=`` -> ≤, `` ~ `` -> ≈, ``max|x|`` and ``max_t``
+    ``m/s^2`` -> m/s², ``(um)`` -> (µm), ``us/sample`` (step, call) -> µs/sample, ``->`` -> →, ``eps'`` -> ε′, ``<=`` -> ≤, `` ~ `` -> ≈, ``max|x|`` and ``max_t``
     kept readable. Escapes first."""
     s = esc(text)
     s = _SUBSCRIPTED.sub(lambda m: f"{_GREEK[m.group(1)]}<sub>{m.group(2).strip('{}')}</sub>", s)
@@ -63,7 +63,8 @@ def typeset(text: object) -> str:
     s = re.sub(r"\blambda\b", "λ", s)
     s = re.sub(r"\b([A-Za-z])_([a-z])\^T\b", r"\1<sub>\2</sub>ᵀ", s)
     s = re.sub(r"\^T\b", "ᵀ", s)
-    s = re.sub(r"(?<=\d) um\b", " µm", s).replace("[um]", "(µm)").replace(" um ", " µm ")
+    s = re.sub(r"(?<=\d) um\b", " µm", s).replace("[um]", "(µm)").replace("(um)", "(µm)").replace(" um ", " µm ")
+    s = re.sub(r"\bus/(sample|step|call)\b", r"µs/\1", s)
     s = re.sub(r"\bomega_n\b", "ω<sub>n</sub>", s)
     s = re.sub(r"\bzeta\b", "ζ", s)
     s = re.sub(r"\bK([pd])_i\b", r"K<sub>\1,i</sub>", s)

@@ -16,6 +16,8 @@ def test_typeset_turns_the_code_notation_into_one_typeset_notation():
     assert typeset("eps < 1 %; eps' <= 18 %; tau ~ M qdd") == "ε &lt; 1 %; ε′ ≤ 18 %; τ ≈ M q̈"
     assert typeset("[S^T J_c^T][tau_a; lambda] = tau_tree") == "[Sᵀ J<sub>c</sub>ᵀ][τ<sub>a</sub>; λ] = τ<sub>tree</sub>"
     assert typeset("dev [um]; 3.4 um") == "dev (µm); 3.4 µm"
+    assert typeset("native fwd (um), us/sample") == "native fwd (µm), µs/sample"
+    assert typeset("let us/them, bus/stop") == "let us/them, bus/stop"  # only a unit before the slash
     assert typeset("a_max 1.4 m/s^2, omega_n") == "a<sub>max</sub> 1.4 m/s², ω<sub>n</sub>"
     assert typeset("x < y & z") == "x &lt; y &amp; z"  # escaped first
     assert typeset("paper_fidelity, fast_circle") == "paper_fidelity, fast_circle"  # names untouched

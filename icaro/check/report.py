@@ -177,7 +177,7 @@ COLUMNS = ("eq. 48: per coordinate, |τ<sub>ref</sub> − τ| / max<sub>t</sub> 
 
 def build_document(result: CheckResult):
     """The report's blocks (module docstring): an :class:`icaro._document.Document`."""
-    from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, verdict
+    from .._document import Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
     from .._plotly import lines_html, stacked_html
     from .._viewer import robot_view_figure, robot_view_html
 
@@ -209,7 +209,7 @@ def build_document(result: CheckResult):
             return None
         return "pass" if float(rows[r][k]) <= tol else "fail"
 
-    doc.add(Heading("Engines", 1), Table.of_text(ENGINE_HEADER, rows,
+    doc.add(Heading("Engines", 1), Table.of_text(ENGINE_HEADER, rows, header_markup=typeset,
                                                  cell_class=engine_class, caption=COLUMNS))
     pairs = list(result.agreement.items())
     doc.add(Heading("Agreement per pair", 1),
