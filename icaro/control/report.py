@@ -189,11 +189,16 @@ CAPTIONS = {
 }
 
 
+def _case_runs(outputs: Sequence[Any], case: str) -> dict[str, Any]:
+    """controller -> its simulated run on ``case`` (the runs that produced samples)."""
+    return {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+
+
 def case_figures(summary: dict[str, Any], outputs: Sequence[Any]) -> dict[str, Figure]:
     """Every figure of the report: "rms", then "<case>_error" and "<case>_forces" per case."""
     figs = {"rms": rms_bar_figure(summary, title="RMS tracking error per controller and case")}
     for case, info in summary["case_info"].items():
-        runs = {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+        runs = _case_runs(outputs, case)
         if not runs:
             continue
         name = f"{case}: {info['title']}"
@@ -297,7 +302,7 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
         doc.add(*[Para(f"<span class='fail'>Stopped early</span>: {esc(x)}") for x in stopped])
         if same:
             continue
-        runs = {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+        runs = _case_runs(outputs, case)
         stick = _robot_points(summary, runs) if interactive_plots else None
         if stick is not None:
             from .._viewer import robot_view_figure, robot_view_html
