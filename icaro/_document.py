@@ -54,7 +54,7 @@ _GREEK = {"tau": "τ", "eps": "ε", "lambda": "λ", "share": "share"}
 def typeset(text: object) -> str:
     """Plain text in the code's ASCII notation as markup in the reports' one notation: ``tau_M,i``
     -> τ<sub>M,i</sub>, ``eps_i`` -> ε<sub>i</sub>, ``lambda`` -> λ, ``S^T`` -> Sᵀ, ``um`` -> µm,
-    ``m/s^2`` -> m/s², ``->`` -> →, ``eps'`` -> ε′, ``<=`` -> ≤, `` ~ `` -> ≈, ``max|x|`` and ``max_t``
+    ``m/s^2`` -> m/s², ``(um)`` -> (µm), ``us/sample`` (step, call) -> µs/sample, ``->`` -> →, ``eps'`` -> ε′, ``<=`` -> ≤, `` ~ `` -> ≈, ``max|x|`` and ``max_t``
     kept readable. Escapes first."""
     s = esc(text)
     s = _SUBSCRIPTED.sub(lambda m: f"{_GREEK[m.group(1)]}<sub>{m.group(2).strip('{}')}</sub>", s)
@@ -63,7 +63,8 @@ def typeset(text: object) -> str:
     s = re.sub(r"\blambda\b", "λ", s)
     s = re.sub(r"\b([A-Za-z])_([a-z])\^T\b", r"\1<sub>\2</sub>ᵀ", s)
     s = re.sub(r"\^T\b", "ᵀ", s)
-    s = re.sub(r"(?<=\d) um\b", " µm", s).replace("[um]", "(µm)").replace(" um ", " µm ")
+    s = re.sub(r"(?<=\d) um\b", " µm", s).replace("[um]", "(µm)").replace("(um)", "(µm)").replace(" um ", " µm ")
+    s = re.sub(r"\bus/(sample|step|call)\b", r"µs/\1", s)
     s = re.sub(r"\bomega_n\b", "ω<sub>n</sub>", s)
     s = re.sub(r"\bzeta\b", "ζ", s)
     s = re.sub(r"\bK([pd])_i\b", r"K<sub>\1,i</sub>", s)
@@ -104,6 +105,14 @@ class Table:
     caption: str | None = None
     align_left: Sequence[int] = ()  # columns aligned left (text); the rest centred
     col_widths: Sequence[float] | None = None  # PDF: relative widths
+
+    @classmethod
+    def of_text(cls, header: Sequence[object], rows: Sequence[Sequence[object]], *,
+                header_markup: Callable[[object], str] = esc, **options) -> "Table":
+        """A table of plain-text cells (each escaped, :func:`esc`), its header through
+        ``header_markup`` (:func:`esc`, or :func:`typeset` for the code's notation); ``options``:
+        the other fields."""
+        return cls([header_markup(h) for h in header], [[esc(v) for v in r] for r in rows], **options)
 
 
 @dataclass
@@ -230,7 +239,7 @@ def _numbers(doc: Document) -> dict[int, str]:
     return out
 
 
-def render_html(doc: Document, *, write_png: Callable[[str, bytes], None] | None = None) -> str:
+def render_html(doc: Document) -> str:
     """The page: title, verdicts, table of contents, then the blocks (plotly.js inline once)."""
     anchors, numbers = _anchors(doc), _numbers(doc)
     toc, body = [], []

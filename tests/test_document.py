@@ -16,6 +16,8 @@ def test_typeset_turns_the_code_notation_into_one_typeset_notation():
     assert typeset("eps < 1 %; eps' <= 18 %; tau ~ M qdd") == "ε &lt; 1 %; ε′ ≤ 18 %; τ ≈ M q̈"
     assert typeset("[S^T J_c^T][tau_a; lambda] = tau_tree") == "[Sᵀ J<sub>c</sub>ᵀ][τ<sub>a</sub>; λ] = τ<sub>tree</sub>"
     assert typeset("dev [um]; 3.4 um") == "dev (µm); 3.4 µm"
+    assert typeset("native fwd (um), us/sample") == "native fwd (µm), µs/sample"
+    assert typeset("let us/them, bus/stop") == "let us/them, bus/stop"  # only a unit before the slash
     assert typeset("a_max 1.4 m/s^2, omega_n") == "a<sub>max</sub> 1.4 m/s², ω<sub>n</sub>"
     assert typeset("x < y & z") == "x &lt; y &amp; z"  # escaped first
     assert typeset("paper_fidelity, fast_circle") == "paper_fidelity, fast_circle"  # names untouched
@@ -51,3 +53,11 @@ def test_pdf_is_a4_with_a_real_table_and_the_contents(tmp_path):
     text = "".join(p.extract_text() for p in reader.pages)
     assert "ε (%)" in text and "τ" in text  # Unicode symbols typeset in the embedded DejaVu Sans
     assert [o.title for o in reader.outline if not isinstance(o, list)][:2] == ["1 First", "2 Second"]
+
+
+def test_a_table_of_text_escapes_every_cell_and_marks_up_its_header():
+    t = Table.of_text(["tau_V (N)", "a<b"], [["x & y", 1.5]], header_markup=typeset, caption="c")
+    assert list(t.header) == ["τ<sub>V</sub> (N)", "a&lt;b"]
+    assert [list(r) for r in t.rows] == [["x &amp; y", "1.5"]]
+    assert t.caption == "c"
+    assert list(Table.of_text(["a<b"], []).header) == ["a&lt;b"]  # esc by default

@@ -189,11 +189,16 @@ CAPTIONS = {
 }
 
 
+def _case_runs(outputs: Sequence[Any], case: str) -> dict[str, Any]:
+    """controller -> its simulated run on ``case`` (the runs that produced samples)."""
+    return {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+
+
 def case_figures(summary: dict[str, Any], outputs: Sequence[Any]) -> dict[str, Figure]:
     """Every figure of the report: "rms", then "<case>_error" and "<case>_forces" per case."""
     figs = {"rms": rms_bar_figure(summary, title="RMS tracking error per controller and case")}
     for case, info in summary["case_info"].items():
-        runs = {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+        runs = _case_runs(outputs, case)
         if not runs:
             continue
         name = f"{case}: {info['title']}"
@@ -209,8 +214,7 @@ def _claim_class(verdict: str) -> str:
 def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
     """(t, points, segments) of the robot along the plant's motion of one case, from the Pinocchio
     engine's frames, or None when the plant's parameter file is not at hand."""
-    import numpy as np
-
+    from .._plotly import evenly_spaced
     from ..errors import IcaroError
     from ..multibody.pinocchio.frames import robot_stick_figure
     from ..params import load_params
@@ -223,7 +227,7 @@ def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
     except IcaroError:
         return None
     r = runs.get("computed_torque_full") or next(iter(runs.values()))
-    idx = np.unique(np.linspace(0, r.t.size - 1, min(240, r.t.size)).round().astype(int))
+    idx = evenly_spaced(r.t.size, 240)
     try:
         sf = robot_stick_figure(params, r.qa[idx])
     except IcaroError:
@@ -289,16 +293,16 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
             doc.add(Para(f"The same motion and the same parameter sets as <a href='#case-{esc(same)}'>{esc(same)}</a>: "
                          f"its runs are {esc(same)}'s, computed once; the figures are in {esc(same)}'s section."))
         dh, drows = detail_rows(summary, case)
-        doc.add(Table([typeset(h) for h in dh], [[esc(v) for v in r] for r in drows],
-                      caption="Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
-                              "platform's largest position error, the peak applied force per motor, the share of samples "
-                              "saturated per motor, the controller's median cost per step, the change of the errors with "
-                              "half the plant step, the largest weld residual (m, rad)."))
+        doc.add(Table.of_text(dh, drows, header_markup=typeset, caption=(
+            "Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
+            "platform's largest position error, the peak applied force per motor, the share of samples "
+            "saturated per motor, the controller's median cost per step, the change of the errors with "
+            "half the plant step, the largest weld residual (m, rad).")))
         stopped = [f"{c}: {m['failure']}" for c, m in summary["cases"][case].items() if not m.get("completed")]
         doc.add(*[Para(f"<span class='fail'>Stopped early</span>: {esc(x)}") for x in stopped])
         if same:
             continue
-        runs = {o.controller: o.result for o in outputs if o.case == case and o.result.t.size}
+        runs = _case_runs(outputs, case)
         stick = _robot_points(summary, runs) if interactive_plots else None
         if stick is not None:
             from .._viewer import robot_view_figure, robot_view_html

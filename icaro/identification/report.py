@@ -7,16 +7,14 @@ figures (interactive in the HTML), and the experiment's set-up last.
 
 from __future__ import annotations
 
-import html
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from .._report import png_bytes  # noqa: F401  (first: selects the Agg backend)
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
-
-from matplotlib.figure import Figure  # noqa: E402
+from .._report import Figure  # matplotlib's, the Agg backend selected there
+from ..validation.metrics import eq48_error
 
 CAPTIONS = {
     "forces": "One period of the exciting motion: measured motor forces (dots, every 20th sample), the plant's "
@@ -80,11 +78,17 @@ def parameters_figure(summary: dict[str, Any]) -> Figure:
     return fig
 
 
+def _cross_check_errors(tr: dict[str, Any]) -> dict[str, np.ndarray]:
+    """eq. 48 in % of the reference set's model ("before") and of the identified one ("after")
+    against the plant's forces on the circle case, per sample and axis, shape (N, 3)."""
+    return {key: 100 * eq48_error(tr["plant"], tr[key]) for key in ("before", "after")}
+
+
 def cross_check_figure(tr: dict[str, Any]) -> Figure:
     fig = Figure(figsize=(8.0, 5.8), layout="constrained")
     axes = fig.subplots(3, 2, sharex=True)
     t = tr["t"]
-    scale = np.max(np.abs(tr["plant"]), axis=0)
+    eps = _cross_check_errors(tr)
     for i in range(3):
         ax = axes[i, 0]
         ax.plot(t, tr["plant"][:, i], "k", lw=1.2, label="plant")
@@ -94,7 +98,7 @@ def cross_check_figure(tr: dict[str, Any]) -> Figure:
         ax.grid(alpha=0.3)
         ax = axes[i, 1]
         for key, style, color in (("before", "--", "tab:blue"), ("after", ":", "tab:red")):
-            ax.semilogy(t, 100 * np.abs(tr[key][:, i] - tr["plant"][:, i]) / scale[i] + 1e-10, style, color=color)
+            ax.semilogy(t, eps[key][:, i] + 1e-10, style, color=color)
         ax.axhline(1.0, color="k", ls=":", lw=0.8)
         ax.set_ylabel(f"ε{i + 1} (eq. 48, %)")
         ax.grid(alpha=0.3)
@@ -130,14 +134,13 @@ def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Fi
     return fig
 
 
-UNITS = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m", "I": "kg m²"}
+UNITS = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
 
 
 def unit(name: str) -> str:
-    """The SI unit of a base parameter from its name: a mass (kg), a first moment (kg m), an inertia (kg m²)."""
-    if name.startswith("I"):
-        return "kg m²"
-    return UNITS.get(name.split("_")[0], "")
+    """The SI unit of a base or standard parameter from its name (a base parameter is named after
+    its leading standard parameter): a mass (kg), a first moment (kg m), an inertia (kg m²)."""
+    return "kg m²" if name.startswith("I") else UNITS.get(name.split("_")[0], "")
 
 
 def _num(x: float) -> str:
@@ -239,7 +242,7 @@ def build_document(summary: dict[str, Any], arrays: dict[str, Any] | None, param
             doc.add(Heading(title, 2), Plot(fig, esc(CAPTIONS[key]), html=html.get(key), png_name=key))
     for head, prose, header, rows in new_sections(s):  # issue 18: estimators, consistency, validation, Monte-Carlo
         doc.add(Heading(esc(head), 1), *[Para(esc(x)) for x in prose],
-                Table([esc(h) for h in header], [[esc(str(c)) for c in r] for r in rows]))
+                Table.of_text(header, rows))
     if arrays is not None and "validation_traces" in arrays:
         doc.add(Heading("Validation and Monte-Carlo figures", 2),
                 Plot(validation_figure(arrays["validation_traces"]["excitation_2"]), esc(NEW_CAPTIONS["validation"]),
@@ -264,11 +267,12 @@ def build_document(summary: dict[str, Any], arrays: dict[str, Any] | None, param
 
 def _robot(params: Any, ex_tr: dict[str, Any]):
     """(t, points, segments) along one period of the exciting motion, from Pinocchio's frames."""
+    from .._plotly import evenly_spaced
     from ..errors import IcaroError
     from ..multibody.pinocchio.frames import robot_stick_figure
 
     t = ex_tr["t"] - ex_tr["t"][0]
-    idx = np.unique(np.linspace(0, t.size - 1, min(240, t.size)).round().astype(int))
+    idx = evenly_spaced(t.size, 240)
     try:
         sf = robot_stick_figure(params, ex_tr["qa"][idx])
     except IcaroError:
@@ -288,12 +292,11 @@ def _interactive(tr: dict[str, Any]) -> dict[str, str]:
                                   color={"measured": "#aaaaaa", "plant (noise-free)": "#000000",
                                          "identified model": "#d62728"}, dash={"identified model": "dash"})}
     c = tr["circle"]
-    scale = np.max(np.abs(c["plant"]), axis=0)
+    eps = _cross_check_errors(c)
     rows = []
     for i in range(3):
         rows.append({"plant": c["plant"][:, i], "reference set": c["before"][:, i], "identified": c["after"][:, i]})
-        rows.append({"reference set": 100 * np.abs(c["before"][:, i] - c["plant"][:, i]) / scale[i],
-                     "identified": 100 * np.abs(c["after"][:, i] - c["plant"][:, i]) / scale[i]})
+        rows.append({"reference set": eps["before"][:, i], "identified": eps["after"][:, i]})
     labels = []
     for i in range(3):
         labels += [f"τ<sub>{i + 1}</sub> (N)", f"ε<sub>{i + 1}</sub> (%)"]
@@ -332,10 +335,6 @@ def _pct(x: float) -> str:
     return f"{100 * x:.3g}"
 
 
-def _units(summary: dict[str, Any]) -> dict[str, str]:
-    return summary["units"]["base_parameters"]
-
-
 def estimator_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Base parameters ± σ and %σ per estimator, with the true value."""
     est = summary["estimators"]
@@ -344,7 +343,7 @@ def estimator_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]
         header += [f"{name} value", f"{name} σ", f"{name} %σ"]
     rows = []
     for k, r in enumerate(summary["base_parameters"]):
-        row = [r["name"], _units(summary)[r["name"]], _fmt(r["true"])]
+        row = [r["name"], unit(r["name"]), _fmt(r["true"])]
         for e in est.values():
             b = e["base_parameters"][k]
             row += [_fmt(b["value"]), f"{b['sigma']:.2g}", f"{100 * b['rel_sigma']:.3g}"]
@@ -378,8 +377,7 @@ def standard_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]
     rows = []
     for kind, label in (("determined", "data alone"), ("in_combination", "data (a sum) + prior (the split)")):
         for n in det[kind]:
-            unit = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}.get(n.split("_")[0], "kg m^2")
-            rows.append([n, unit, label, _fmt(prior[n]), _fmt(true[n]), _fmt(vals[n])])
+            rows.append([n, unit(n), label, _fmt(prior[n]), _fmt(true[n]), _fmt(vals[n])])
     return header, rows
 
 
@@ -416,7 +414,7 @@ def monte_carlo_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str
     """Per base parameter (wls): bias, spread, mean reported σ, mean z², share within 3σ."""
     header = ["base parameter", "unit", "bias", "std", "mean σ", "std / mean σ", "bias / mean σ", "mean z²",
               "within 3σ (%)"]
-    rows = [[r["name"], _units(summary)[r["name"]], f"{r['bias']:.2g}", f"{r['std']:.3g}", f"{r['mean_sigma']:.3g}",
+    rows = [[r["name"], unit(r["name"]), f"{r['bias']:.2g}", f"{r['std']:.3g}", f"{r['mean_sigma']:.3g}",
              f"{r['std'] / r['mean_sigma']:.3g}", f"{r['bias_over_sigma']:.2f}", f"{r['mean_z2']:.3f}",
              f"{100 * r['within_3sigma']:.0f}"] for r in summary["monte_carlo"]["parameters"]]
     return header, rows
@@ -425,7 +423,7 @@ def monte_carlo_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str
 def length_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """σ (wls) per base parameter for each experiment length."""
     names = [r["name"] for r in summary["base_parameters"]]
-    header = ["periods", "duration (s)"] + [f"σ {n} ({_units(summary)[n]})" for n in names]
+    header = ["periods", "duration (s)"] + [f"σ {n} ({unit(n)})" for n in names]
     rows = [[str(r["periods"]), f"{r['duration_s']:g}"] + [f"{r['sigma'][n]:.3g}" for n in names]
             for r in summary["length_study"]]
     first = summary["length_study"][0]
