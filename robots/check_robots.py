@@ -27,7 +27,13 @@ import numpy as np
 import pinocchio as pin
 import scipy.linalg
 
+from icaro._output import check_output_file, write_output_file
+from icaro.errors import OutputError
 from icaro.multibody.description import load_description
+
+WRITTEN_BY = "robots/check_robots.py"
+JSON_SIGNATURE = f'"written_by": "{WRITTEN_BY}"'
+"""What opens the --json file this script writes (and lets it replace one it wrote, never another file)."""
 
 HERE = Path(__file__).resolve().parent
 
@@ -143,10 +149,16 @@ def main(argv: list[str]) -> int:
         k = argv.index("--json")
         out, argv = Path(argv[k + 1]), argv[:k] + argv[k + 2:]
     paths = [Path(a) for a in argv] or [*sorted(HERE.glob("*.urdf")), HERE.parent / "urdf" / "icaro.urdf"]
+    if out is not None:  # refused before any work if the file is there and this script did not write it
+        try:
+            check_output_file(out, signature=JSON_SIGNATURE, flag="--json")
+        except OutputError as exc:
+            print(f"check_robots.py: {exc}", file=sys.stderr)
+            return 2
     facts = {p.stem: check(p) for p in paths}
     if out is not None:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        out.write_text(json.dumps(facts, indent=1) + "\n", encoding="utf-8")
+        write_output_file(out, json.dumps({"written_by": WRITTEN_BY, **facts}, indent=1) + "\n",
+                          signature=JSON_SIGNATURE, flag="--json")
     return 0
 
 

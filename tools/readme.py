@@ -716,7 +716,8 @@ _ROBOTS = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg", "icaro")
 
 
 def _robot_order(s: dict[str, Any]) -> list[str]:
-    return [r for r in _ROBOTS if r in s] + [r for r in s if r not in _ROBOTS]
+    """The robots of a per-robot file in the documents' order (its ``written_by`` key is not one)."""
+    return [r for r in _ROBOTS if r in s] + [r for r in s if r not in _ROBOTS and r != "written_by"]
 
 
 def robots_facts(s: dict[str, Any]) -> str:
@@ -735,7 +736,8 @@ def robots_facts(s: dict[str, Any]) -> str:
     sweep = {r: s[r]["sweep_worst_condition"] for r in order}
     centred = [r for r in order if s[r]["lm_iterations"] == 0]
     off = [r for r in order if s[r]["lm_iterations"] > 0]
-    text = (f"The condition number is that of the dependent columns of J_c (the rows kept). Along the ±25 % sweep of "
+    text = (f"The condition number is that of the dependent columns of J_c over all its rows (σ_max / σ_min; the "
+            f"library's is the 1-norm one of the square block of the rows kept). Along the ±25 % sweep of "
             f"the motors {'every joint stays inside its limits' if inside else 'a joint leaves its limits'} and the "
             f"worst condition is {_names([f'{sweep[r]:.3g}' for r in order])}.")
     if centred:
