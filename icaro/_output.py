@@ -370,11 +370,15 @@ def _signed_old(folder: Path, target: Path) -> bool:
 
 def _remove_tree(path: Path) -> bool:
     """Remove ``path`` (a folder icaro owns), making read-only sub-folders writable on the way;
-    whether it is gone."""
+    whether it is gone. The folder that holds ``path`` is the user's: its permissions are never
+    changed (when it cannot be written, ``path`` stays)."""
+    top = os.path.abspath(path)
+
     def writable_then_retry(func: Callable, p: str, _exc: object) -> None:
         try:
-            parent = os.path.dirname(p)
-            os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
+            parent = os.path.dirname(os.path.abspath(p))
+            if parent == top or parent.startswith(top + os.sep):
+                os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
             if os.path.isdir(p) and not os.path.islink(p):
                 os.chmod(p, os.stat(p).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
                 shutil.rmtree(p, ignore_errors=True)

@@ -206,6 +206,21 @@ def test_a_read_only_previous_folder_is_removed_without_leftovers(tmp_path):
     assert (out / "a.txt").read_text() == "x" and _leftovers(tmp_path) == []
 
 
+def test_removing_a_temporary_never_changes_the_permissions_of_the_users_folder(tmp_path):
+    parent = tmp_path / "p"
+    (parent / ".out.tmp-1" / "figures").mkdir(parents=True)
+    (parent / ".out.tmp-1" / "figures" / "b.txt").write_text("x")
+    os.chmod(parent, 0o555)  # the user's folder, read-only meanwhile: the temporary cannot go
+    try:
+        proc = _without_override("from pathlib import Path\nfrom icaro import _output\n"
+                                 "print(_output._remove_tree(Path('p/.out.tmp-1')))\n", tmp_path)
+        mode = os.stat(parent).st_mode & 0o777
+    finally:
+        os.chmod(parent, 0o755)
+    assert proc.returncode == 0 and proc.stdout.strip() == "False", proc.stderr
+    assert mode == 0o555
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
