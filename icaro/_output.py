@@ -371,7 +371,9 @@ def _signed_old(folder: Path, target: Path) -> bool:
 def _remove_tree(path: Path) -> bool:
     """Remove ``path`` (a folder icaro owns), making read-only sub-folders writable on the way;
     whether it is gone. The folder that holds ``path`` is the user's: its permissions are never
-    changed (when it cannot be written, ``path`` stays)."""
+    changed (when it cannot be written, ``path`` stays). In every folder the signature files
+    (:data:`MARKER`, :data:`_SWAP_FILE`) go last, so that a run killed during the removal leaves a
+    folder the next run still knows as icaro's (:func:`recover`)."""
     top = os.path.abspath(path)
 
     def writable_then_retry(func: Callable, p: str, _exc: object) -> None:
@@ -387,7 +389,24 @@ def _remove_tree(path: Path) -> bool:
         except OSError:
             pass
 
-    shutil.rmtree(path, onerror=writable_then_retry)
+    def remove(folder: str) -> None:
+        try:
+            names = sorted(os.listdir(folder), key=lambda n: n in (MARKER, _SWAP_FILE))
+        except OSError:
+            names = []  # unreadable: made readable and removed by rmtree below
+        for name in names:
+            p = os.path.join(folder, name)
+            if os.path.isdir(p) and not os.path.islink(p):
+                remove(p)
+            else:
+                try:
+                    os.unlink(p)
+                except OSError as exc:
+                    writable_then_retry(os.unlink, p, exc)
+        shutil.rmtree(folder, onerror=writable_then_retry)
+
+    if os.path.isdir(path) and not os.path.islink(path):
+        remove(top)
     return not os.path.lexists(path)
 
 

@@ -221,6 +221,28 @@ def test_removing_a_temporary_never_changes_the_permissions_of_the_users_folder(
     assert mode == 0o555
 
 
+def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypatch):
+    tmp = tmp_path / ".out.tmp-1"
+    (tmp / "figures").mkdir(parents=True)
+    for k in range(20):
+        (tmp / f"{k}.csv").write_text("1\n")
+        (tmp / "figures" / f"{k}.txt").write_text("1\n")
+    _output._write_marker(tmp, "test")
+    _output._write_marker(tmp / "figures", "test")
+    removed = []
+    unlink = os.unlink
+
+    def recorded(p, *a, **kw):
+        removed.append(os.path.relpath(os.fspath(p), tmp))
+        unlink(p, *a, **kw)
+
+    monkeypatch.setattr(os, "unlink", recorded)
+    assert _output._remove_tree(tmp) and not tmp.exists()
+    in_figures = [r for r in removed if r.startswith("figures/")]
+    assert removed[-1] == _output.MARKER and in_figures[-1] == f"figures/{_output.MARKER}", removed
+    assert len(removed) == 42
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
