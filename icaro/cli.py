@@ -131,6 +131,25 @@ def _cases_dir_help() -> str:
 # -- parsers ----------------------------------------------------------------------------------
 
 
+def _add_out_folder(p: argparse.ArgumentParser, default: Path | None) -> None:
+    """``--out DIR``, an output folder written through icaro._output (required when ``default`` is None)."""
+    what = "output folder, new, empty or written by icaro before"
+    if default is None:
+        p.add_argument("--out", type=_path, required=True, metavar="DIR", help=what)
+    else:
+        p.add_argument("--out", type=_path, default=default, metavar="DIR", help=f"{what} (default: {default})")
+
+
+def _add_cases_dir(p: argparse.ArgumentParser) -> None:
+    """``--cases-dir DIR``, the folder of validation case files."""
+    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+
+
+def _add_input_file(p: argparse.ArgumentParser, flag: str, help: str, metavar: str = "FILE") -> None:
+    """An optional input file ``flag`` (default None: the bundled one, or none)."""
+    p.add_argument(flag, type=_path, default=None, metavar=metavar, help=help)
+
+
 def _add_validate(sub: argparse._SubParsersAction) -> None:
     from .validation.results import DEFAULT_GATE
     from .validation.trajectories import MIN_SAMPLES
@@ -143,15 +162,12 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
                                    "the gate (and Pinocchio's forward dynamics follows the paper model's), 1 when "
                                    "one is not, 2 on bad input.")
     p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: every case)")
-    p.add_argument("--params", type=_path, default=None, metavar="FILE",
-                   help="parameter file of both models (default: the bundled reference set)")
-    p.add_argument("--multibody-params", type=_path, default=None, metavar="FILE",
-                   help="parameter file of the multibody model only (default: --params)")
-    p.add_argument("--out", type=_path, default=DEFAULT_OUT, metavar="DIR",
-                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_OUT})")
+    _add_input_file(p, "--params", "parameter file of both models (default: the bundled reference set)")
+    _add_input_file(p, "--multibody-params", "parameter file of the multibody model only (default: --params)")
+    _add_out_folder(p, DEFAULT_OUT)
     p.add_argument("--gate", type=_fraction, default=DEFAULT_GATE,
                    help=f"bound on max eq. 48 error (default {DEFAULT_GATE:g} = {100 * DEFAULT_GATE:g} %%)")
-    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+    _add_cases_dir(p)
     p.add_argument("--samples", type=_int_at_least(MIN_SAMPLES), default=None, metavar="N",
                    help="resample every case at N instants (faster; default: each case's dt)")
     p.add_argument("--no-reports", action="store_true", help="write CSV and summary.json only")
@@ -167,7 +183,7 @@ def _add_cases(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("cases", help="list the validation cases, one line each",
                        description="List the validation cases, one line each: name, motion kind, gated or not, "
                                    "title. A case is a TOML file of the cases folder.")
-    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+    _add_cases_dir(p)
     p.set_defaults(func=cmd_cases)
 
 
@@ -178,8 +194,7 @@ def _add_urdf(sub: argparse._SubParsersAction) -> None:
                        description="Write the URDF of I.Ca.Ro.'s spanning tree and, beside it with the same stem, "
                                    "the .yaml sidecar listing the loop closures and the actuated joints. An existing "
                                    "file is replaced only if icaro wrote it.")
-    p.add_argument("--params", type=_path, default=None, metavar="FILE",
-                   help="parameter set (TOML); default: the bundled reference set")
+    _add_input_file(p, "--params", "parameter set (TOML); default: the bundled reference set")
     p.add_argument("--out", type=_path, default=DEFAULT_URDF, metavar="FILE.urdf",
                    help=f"URDF to write (default: {DEFAULT_URDF}); the sidecar goes to the same stem .yaml")
     p.set_defaults(func=cmd_urdf)
@@ -200,8 +215,7 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                    help="repetitions of each measurement (default 7)")
     p.add_argument("--big-samples", type=_int_at_least(2), default=1_000_000, metavar="N",
                    help="size of the large batch timed for seconds_1e6 and peak_mib_1e6 (default 1000000)")
-    p.add_argument("--params", type=_path, default=None, metavar="FILE",
-                   help="parameter file (default: the reference set)")
+    _add_input_file(p, "--params", "parameter file (default: the reference set)")
     p.add_argument("--json", type=_path, default=None, metavar="FILE",
                    help="write the figures to this JSON file (replaced only if icaro bench wrote it)")
     p.add_argument("--no-validate", action="store_true", help="skip timing `icaro validate`")
@@ -215,14 +229,13 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                                    "motion (noisy forces and positions, derivatives estimated by filtering), then "
                                    "cross-check on the circle cases. Writes summary.json, base_parameters.csv, "
                                    "figures, report.html and report.pdf.")
-    p.add_argument("--plant-params", type=_path, default=None, metavar="FILE",
-                   help="the robot stand-in's true parameter set (default: the reference set changed like a "
-                        "real robot: heavier crosses, a 2 kg payload, a few per cent on the links)")
-    p.add_argument("--model-params", type=_path, default=None, metavar="FILE",
-                   help="what the identification believes (geometry, gravity, limits; its bodies give the "
-                        "'before' model); default: the bundled reference set")
-    p.add_argument("--out", type=_path, default=DEFAULT_IDENTIFY_OUT, metavar="DIR",
-                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_IDENTIFY_OUT})")
+    _add_input_file(p, "--plant-params",
+                    "the robot stand-in's true parameter set (default: the reference set changed like a "
+                    "real robot: heavier crosses, a 2 kg payload, a few per cent on the links)")
+    _add_input_file(p, "--model-params",
+                    "what the identification believes (geometry, gravity, limits; its bodies give the "
+                    "'before' model); default: the bundled reference set")
+    _add_out_folder(p, DEFAULT_IDENTIFY_OUT)
     p.add_argument("--periods", type=_int_at_least(1), default=3, metavar="N",
                    help="periods of the exciting motion recorded (default 3, 18 s at 1 kHz)")
     p.add_argument("--seed", type=_int_at_least(0), default=0, metavar="N", help="random seed (default 0)")
@@ -231,12 +244,12 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                         "figures use 100)")
     p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
                    help="worker processes for the Monte-Carlo trials (default 2)")
-    p.add_argument("--robot", type=_path, default=None, metavar="ROBOT.urdf",
-                   help="identify this closed chain (or tree robot) instead of I.Ca.Ro.: the regressor through "
-                        "its closure, loaded by load_mechanism (sidecar: --closures, default the .yaml beside it); "
-                        "writes summary.json and base_parameters.csv")
-    p.add_argument("--closures", type=_path, default=None, metavar="FILE.yaml",
-                   help="the loop-closure sidecar of --robot (default: ROBOT.yaml beside it; none: a tree robot)")
+    _add_input_file(p, "--robot",
+                    "identify this closed chain (or tree robot) instead of I.Ca.Ro.: the regressor through "
+                    "its closure, loaded by load_mechanism (sidecar: --closures, default the .yaml beside it); "
+                    "writes summary.json and base_parameters.csv", metavar="ROBOT.urdf")
+    _add_input_file(p, "--closures", metavar="FILE.yaml",
+                    help="the loop-closure sidecar of --robot (default: ROBOT.yaml beside it; none: a tree robot)")
     p.add_argument("--plant-engine", choices=ENGINE_NAMES, default="pinocchio",
                    help="engine whose constrained inverse dynamics gives the robot stand-in's forces (default "
                         "pinocchio; any engine through the engine interface)")
@@ -257,18 +270,17 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--controllers", type=_names, default=None, metavar="NAME[,NAME...]",
                    help="comma-separated controllers (default: all of pd, pd_gravity, feedforward, "
                         "computed_torque_full, computed_torque_no_coriolis, computed_torque_diagonal_mass)")
-    p.add_argument("--plant-params", type=_path, default=None, metavar="FILE",
-                   help="parameter file of the robot stand-in (default: the reference set, crosses included)")
-    p.add_argument("--model-params", type=_path, default=None, metavar="FILE",
-                   help="parameter file the controllers believe (default: the reference set without the U-joint "
-                        "crosses, the paper's model as the paper has it)")
+    _add_input_file(p, "--plant-params",
+                    "parameter file of the robot stand-in (default: the reference set, crosses included)")
+    _add_input_file(p, "--model-params",
+                    "parameter file the controllers believe (default: the reference set without the U-joint "
+                    "crosses, the paper's model as the paper has it)")
     p.add_argument("--rate", type=_number(0, strict=True), default=1000.0, metavar="HZ",
                    help="controller rate (default 1000)")
-    p.add_argument("--out", type=_path, default=DEFAULT_CONTROL_OUT, metavar="DIR",
-                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_CONTROL_OUT})")
+    _add_out_folder(p, DEFAULT_CONTROL_OUT)
     p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
                    help="worker processes for the independent runs (default 2)")
-    p.add_argument("--cases-dir", type=_path, default=None, metavar="DIR", help=_cases_dir_help())
+    _add_cases_dir(p)
     p.add_argument("--natural-frequency", type=_number(0, strict=True), default=10.0, metavar="HZ",
                    help="closed-loop natural frequency f_n = omega_n / 2 pi of every controller (default 10)")
     p.add_argument("--damping", type=_number(0, strict=True), default=1.0, metavar="ZETA",
@@ -341,8 +353,8 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                                    "Writes summary.json, one CSV per engine, report.html and report.pdf. Exit 0 "
                                    "passed, 1 a gate failed, 2 bad input.")
     p.add_argument("robot", type=_path, metavar="ROBOT.urdf", help="the URDF of the robot's spanning tree")
-    p.add_argument("--closures", type=_path, default=None, metavar="FILE",
-                   help="the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
+    _add_input_file(p, "--closures",
+                    "the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
     p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
                    help="gravity in the URDF's root frame, m/s^2 (default 0,0,-9.81; a URDF has none; write "
                         "negative values as --gravity=-5.66,-5.66,-5.66)")
@@ -378,10 +390,11 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                    help="span of the engines' native forward paths from the start (default 0.5; 0 skips them)")
     p.add_argument("--perturb-engine", type=_perturbation, default=None, metavar="ENGINE:LINK:FACTOR",
                    help="test aid: ENGINE models LINK with its mass and inertia times FACTOR (the gate must fail)")
-    p.add_argument("--out", type=_path, default=DEFAULT_CHECK_OUT, metavar="DIR",
-                   help=f"output folder, new, empty or written by icaro before (default: {DEFAULT_CHECK_OUT})")
+    _add_out_folder(p, DEFAULT_CHECK_OUT)
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
     p.set_defaults(func=cmd_check)
+
+
 def _add_codegen(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("codegen", help="write the paper's model of a parameter set as a C99 library",
                        description="Generate the paper's model of a parameter set as a self-contained C99 library "
@@ -389,10 +402,8 @@ def _add_codegen(sub: argparse._SubParsersAction) -> None:
                                    "dynamics and its parts in the three variants, mass matrix, V + G, G, forward "
                                    "dynamics, the identification regressor; one sample per call and batch entry "
                                    "points; states out of reach reported by return codes. Needs the extra codegen.")
-    p.add_argument("--params", type=_path, default=None, metavar="FILE",
-                   help="parameter set (TOML); default: the bundled reference set")
-    p.add_argument("--out", type=_path, required=True, metavar="DIR",
-                   help="output folder, new, empty or written by icaro before")
+    _add_input_file(p, "--params", "parameter set (TOML); default: the bundled reference set")
+    _add_out_folder(p, None)
     p.add_argument("--prefix", default="icaro", metavar="NAME",
                    help="C prefix of every public name (default icaro: icaro_inverse_dynamics, ICARO_OK, ...)")
     p.add_argument("--build", action="store_true",
@@ -621,6 +632,8 @@ def cmd_check(args: argparse.Namespace) -> int:
     from .check.main import check_command
 
     return check_command(args, progress=_progress)
+
+
 def cmd_codegen(args: argparse.Namespace) -> int:
     from ._output import check_output_directory, output_directory
     from .params import load_params
