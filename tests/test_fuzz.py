@@ -283,6 +283,18 @@ ALIAS_BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
     f"{chr(98 + k)}: &{chr(98 + k)} [" + ", ".join([f"*{chr(97 + k)}"] * 9) + "]\n" for k in range(8))
 
 
+def _garbled(draw, text: str, longest_deletion: int) -> bytes:
+    """``text``'s bytes after one to four edits: a few random bytes inserted, or up to ``longest_deletion`` deleted."""
+    data = bytearray(text.encode())
+    for _ in range(draw(st.integers(1, 4))):
+        at = draw(st.integers(0, len(data)))
+        if draw(st.booleans()):
+            data[at:at] = draw(st.binary(min_size=1, max_size=6))
+        else:
+            del data[at:at + draw(st.integers(1, longest_deletion))]
+    return bytes(data)
+
+
 @st.composite
 def sidecar_texts(draw) -> bytes:
     import yaml
@@ -302,14 +314,7 @@ def sidecar_texts(draw) -> bytes:
     if kind == "scratch":
         return yaml.safe_dump(draw(YAML_VALUES)).encode()
     if kind == "text":
-        data = bytearray(yaml_text(icaro.load_params()).encode())
-        for _ in range(draw(st.integers(1, 4))):
-            at = draw(st.integers(0, len(data)))
-            if draw(st.booleans()):
-                data[at:at] = draw(st.binary(min_size=1, max_size=6))
-            else:
-                del data[at:at + draw(st.integers(1, 30))]
-        return bytes(data)
+        return _garbled(draw, yaml_text(icaro.load_params()), longest_deletion=30)
     for _ in range(draw(st.integers(1, 3))):
         paths = _paths(base)
         path = draw(st.sampled_from(paths))
@@ -344,14 +349,7 @@ def urdf_texts(draw) -> bytes:
             "<robot>" + "<link name='x'>" * 3000 + "</link>" * 3000 + "</robot>",
         ])).encode()
     if kind == "text":
-        data = bytearray(text.encode())
-        for _ in range(draw(st.integers(1, 4))):
-            at = draw(st.integers(0, len(data)))
-            if draw(st.booleans()):
-                data[at:at] = draw(st.binary(min_size=1, max_size=6))
-            else:
-                del data[at:at + draw(st.integers(1, 40))]
-        return bytes(data)
+        return _garbled(draw, text, longest_deletion=40)
     root = ET.fromstring(text)
     elements = list(root.iter())
     for _ in range(draw(st.integers(1, 3))):
