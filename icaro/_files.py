@@ -35,7 +35,7 @@ def read_input_bytes(path: str | Path, what: str, error: type[IcaroError]) -> by
     except OSError as exc:
         raise error(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
     if stat.S_ISDIR(mode):
-        raise error(f"{path}: is a folder; expected a {what} (TOML)")
+        raise error(f"{path}: is a folder; expected a {what}")
     if not stat.S_ISREG(mode):
         raise error(f"{path}: is not a regular file (a FIFO, device or socket); expected a {what}")
     try:

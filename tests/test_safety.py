@@ -308,6 +308,15 @@ def test_bench_json_rules(tmp_path, capsys):
     one_line_error(code, err, "is a folder")
 
 
+def test_a_folder_given_as_an_input_file_is_named_as_what_was_expected(tmp_path):
+    from icaro._files import read_input_bytes
+    from icaro.errors import ParamsError
+
+    with pytest.raises(ParamsError) as info:
+        read_input_bytes(tmp_path, "URDF", ParamsError)
+    assert str(info.value) == f"{tmp_path}: is a folder; expected a URDF"  # not "(TOML)": a URDF is XML
+
+
 # --- 2. every bad input: exit 2, one line, before the work ------------------------------------------
 
 
