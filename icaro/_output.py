@@ -702,10 +702,12 @@ def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str
             f.write(text)
         make_ordinary(tmp, 0o666)
         os.replace(tmp, target)
-    except OSError as exc:
-        _remove_created(created)
-        raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); the previous file, if any, is kept") from None
-    finally:
-        if os.path.exists(tmp):
+    except BaseException as exc:  # the temporary first, so that the folders made for it are empty again
+        if os.path.lexists(tmp):
             os.unlink(tmp)
+        _remove_created(created)
+        if isinstance(exc, OSError):
+            raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); "
+                              "the previous file, if any, is kept") from None
+        raise
     return target

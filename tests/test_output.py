@@ -243,6 +243,18 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
     assert len(removed) == 42
 
 
+@pytest.mark.parametrize("failure", [OSError(28, "No space left on device"), KeyboardInterrupt()])
+def test_a_failed_file_write_leaves_no_temporary_and_no_folder_it_made(tmp_path, monkeypatch, failure):
+    def fail(*_args):
+        raise failure
+
+    monkeypatch.setattr(_output, "make_ordinary", fail)
+    with pytest.raises(OutputError if isinstance(failure, OSError) else KeyboardInterrupt):
+        _output.write_output_file(tmp_path / "new" / "sub" / "f.json", '{"written_by": "t"}\n',
+                                  signature='"written_by": "t"', flag="--json")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
