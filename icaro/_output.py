@@ -336,7 +336,10 @@ def _write_marker(folder: Path, command: str, state: str = "complete") -> None:
                     files[rel] = digest
     data = {"written_by": "icaro", "version": _version(), "command": command, "state": state,
             "files": dict(sorted(files.items())), "folders": sorted(folders)}
-    (folder / MARKER).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    # Written beside and renamed over: a run killed meanwhile leaves the previous marker whole.
+    partial = folder / f"{MARKER}.partial"
+    partial.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    os.replace(partial, folder / MARKER)
 
 
 def write_marker(folder: str | os.PathLike[str], command: str) -> None:

@@ -255,6 +255,25 @@ def test_a_failed_file_write_leaves_no_temporary_and_no_folder_it_made(tmp_path,
     assert list(tmp_path.iterdir()) == []
 
 
+def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_removes(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+
+    def killed(*_args):
+        raise SystemExit("killed")  # stands for SIGKILL: nothing after this point runs
+
+    with monkeypatch.context() as m:
+        m.setattr(_output, "_remove_tree", lambda path: False)  # a killed run removes nothing
+        with pytest.raises(SystemExit):
+            with _output.output_directory(out, command="test") as tmp:
+                (tmp / "a.txt").write_text("new a\n")
+                m.setattr(os, "replace", killed)
+    (left,) = _leftovers(tmp_path)
+    assert _output._signed_temporary(tmp_path / left) == "in progress"  # its first marker, whole
+    _write(out, NEW)
+    assert _leftovers(tmp_path) == [] and (out / "c.txt").read_text() == "new c\n"
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
