@@ -414,12 +414,14 @@ def _remove_tree(path: Path) -> bool:
 
 
 def _leftovers(target: Path, kind: str) -> list[Path]:
+    """The folders ``.<out>.<kind>-*`` beside ``target`` (``kind`` "tmp" or "old"); a name with a dot
+    after the prefix belongs to another output folder (``.<out>.tmp-b.tmp-*`` is ``<out>.tmp-b``'s)."""
     try:
         names = os.listdir(target.parent)
     except OSError:
         return []
     prefix = f".{target.name}.{kind}-"
-    return sorted(target.parent / n for n in names if n.startswith(prefix))
+    return sorted(target.parent / n for n in names if n.startswith(prefix) and "." not in n[len(prefix):])
 
 
 def recover(target: Path, *, say: Callable[[str], None] = notice) -> None:

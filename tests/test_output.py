@@ -274,6 +274,15 @@ def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_r
     assert _leftovers(tmp_path) == [] and (out / "c.txt").read_text() == "new c\n"
 
 
+def test_the_temporaries_of_an_output_folder_named_like_a_temporary_are_not_anothers(tmp_path):
+    other = tmp_path / ".out.tmp-b.tmp-12345678"  # the temporary of a run writing 'out.tmp-b'
+    other.mkdir()
+    _output._write_marker(other, "test", state="in progress")
+    (other / "half.csv").write_text("1,2\n")
+    _write(tmp_path / "out", NEW)
+    assert (other / "half.csv").read_text() == "1,2\n"
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
