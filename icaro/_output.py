@@ -562,7 +562,8 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
                                   "the previous contents, if any, are kept") from None
             finally:
                 if tmp is not None and os.path.lexists(tmp):
-                    _remove_tree(tmp)
+                    with _signals_held():  # a second Ctrl-C does not leave it half removed
+                        _remove_tree(tmp)
     except BaseException:
         _remove_created(created)
         raise

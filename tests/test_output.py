@@ -283,6 +283,21 @@ def test_the_temporaries_of_an_output_folder_named_like_a_temporary_are_not_anot
     assert (other / "half.csv").read_text() == "1,2\n"
 
 
+def test_a_second_ctrl_c_during_the_cleanup_still_leaves_no_temporary(tmp_path, monkeypatch):
+    remove = _output._remove_tree
+
+    def interrupted(path):
+        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C again, as the removal starts
+        return remove(path)
+
+    monkeypatch.setattr(_output, "_remove_tree", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        with _output.output_directory(tmp_path / "out", command="test") as tmp:
+            (tmp / "a.txt").write_text("x")
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
