@@ -150,6 +150,15 @@ def _paths(doc: object, prefix: tuple = ()) -> list[tuple]:
     return out
 
 
+def _slot(draw, doc: object) -> tuple[object, object]:
+    """A container inside ``doc`` and one of its keys or indices, drawn among every path (:func:`_paths`)."""
+    path = draw(st.sampled_from(_paths(doc)))
+    parent = doc
+    for k in path[:-1]:
+        parent = parent[k]
+    return parent, path[-1]
+
+
 def _serialise(doc: object) -> str:
     def value(v: object) -> str:
         if isinstance(v, Raw):
@@ -185,13 +194,9 @@ def mutated_toml(draw, base_text: str) -> bytes:
         return bytes(data)
     doc = tomllib.loads(base_text)
     for _ in range(draw(st.integers(1, 3))):
-        paths = _paths(doc)
-        path = draw(st.sampled_from(paths))
-        parent = doc
-        for k in path[:-1]:
-            parent = parent[k]
+        parent, key = _slot(draw, doc)
         op = draw(st.sampled_from(["scale", "scale", "scale", "replace", "replace", "deep", "drop", "add"]))
-        old = parent[path[-1]]
+        old = parent[key]
         if op == "scale" and isinstance(old, (int, float)) and not isinstance(old, bool):
             # the same number (or a neighbour) at another scale: plausible files with extreme values
             factor = draw(st.sampled_from([10.0 ** k for k in (-320, -300, -30, -12, -9, -6, -3, -1, 1, 3, 6, 9, 12,
@@ -199,15 +204,15 @@ def mutated_toml(draw, base_text: str) -> bytes:
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    parent[path[-1]] = float(old) * factor if old else draw(FLOATS)
+                    parent[key] = float(old) * factor if old else draw(FLOATS)
             except OverflowError:  # an integer of hundreds of digits put there by an earlier mutation
-                parent[path[-1]] = draw(FLOATS)
+                parent[key] = draw(FLOATS)
         elif op in ("scale", "replace"):
-            parent[path[-1]] = draw(VALUES)
+            parent[key] = draw(VALUES)
         elif op == "deep":
-            parent[path[-1]] = draw(DEEP)
+            parent[key] = draw(DEEP)
         elif op == "drop" and isinstance(parent, dict):
-            del parent[path[-1]]
+            del parent[key]
         elif op == "add" and isinstance(parent, dict):
             parent[draw(st.text(max_size=6))] = draw(VALUES)
     return _serialise(doc).encode()
@@ -316,15 +321,11 @@ def sidecar_texts(draw) -> bytes:
     if kind == "text":
         return _garbled(draw, yaml_text(icaro.load_params()), longest_deletion=30)
     for _ in range(draw(st.integers(1, 3))):
-        paths = _paths(base)
-        path = draw(st.sampled_from(paths))
-        parent = base
-        for k in path[:-1]:
-            parent = parent[k]
+        parent, key = _slot(draw, base)
         if draw(st.integers(0, 4)) == 0 and isinstance(parent, dict):
-            del parent[path[-1]]
+            del parent[key]
         else:
-            parent[path[-1]] = draw(YAML_VALUES)
+            parent[key] = draw(YAML_VALUES)
     return yaml.safe_dump(base).encode()
 
 
