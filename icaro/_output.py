@@ -336,7 +336,10 @@ def _write_marker(folder: Path, command: str, state: str = "complete") -> None:
                     files[rel] = digest
     data = {"written_by": "icaro", "version": _version(), "command": command, "state": state,
             "files": dict(sorted(files.items())), "folders": sorted(folders)}
-    (folder / MARKER).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    # Written beside and renamed over: a run killed meanwhile leaves the previous marker whole.
+    partial = folder / f"{MARKER}.partial"
+    partial.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    os.replace(partial, folder / MARKER)
 
 
 def write_marker(folder: str | os.PathLike[str], command: str) -> None:
@@ -370,11 +373,17 @@ def _signed_old(folder: Path, target: Path) -> bool:
 
 def _remove_tree(path: Path) -> bool:
     """Remove ``path`` (a folder icaro owns), making read-only sub-folders writable on the way;
-    whether it is gone."""
+    whether it is gone. The folder that holds ``path`` is the user's: its permissions are never
+    changed (when it cannot be written, ``path`` stays). In every folder the signature files
+    (:data:`MARKER`, :data:`_SWAP_FILE`) go last, so that a run killed during the removal leaves a
+    folder the next run still knows as icaro's (:func:`recover`)."""
+    top = os.path.abspath(path)
+
     def writable_then_retry(func: Callable, p: str, _exc: object) -> None:
         try:
-            parent = os.path.dirname(p)
-            os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
+            parent = os.path.dirname(os.path.abspath(p))
+            if parent == top or parent.startswith(top + os.sep):
+                os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
             if os.path.isdir(p) and not os.path.islink(p):
                 os.chmod(p, os.stat(p).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
                 shutil.rmtree(p, ignore_errors=True)
@@ -383,17 +392,36 @@ def _remove_tree(path: Path) -> bool:
         except OSError:
             pass
 
-    shutil.rmtree(path, onerror=writable_then_retry)
+    def remove(folder: str) -> None:
+        try:
+            names = sorted(os.listdir(folder), key=lambda n: n in (MARKER, _SWAP_FILE))
+        except OSError:
+            names = []  # unreadable: made readable and removed by rmtree below
+        for name in names:
+            p = os.path.join(folder, name)
+            if os.path.isdir(p) and not os.path.islink(p):
+                remove(p)
+            else:
+                try:
+                    os.unlink(p)
+                except OSError as exc:
+                    writable_then_retry(os.unlink, p, exc)
+        shutil.rmtree(folder, onerror=writable_then_retry)
+
+    if os.path.isdir(path) and not os.path.islink(path):
+        remove(top)
     return not os.path.lexists(path)
 
 
 def _leftovers(target: Path, kind: str) -> list[Path]:
+    """The folders ``.<out>.<kind>-*`` beside ``target`` (``kind`` "tmp" or "old"); a name with a dot
+    after the prefix belongs to another output folder (``.<out>.tmp-b.tmp-*`` is ``<out>.tmp-b``'s)."""
     try:
         names = os.listdir(target.parent)
     except OSError:
         return []
     prefix = f".{target.name}.{kind}-"
-    return sorted(target.parent / n for n in names if n.startswith(prefix))
+    return sorted(target.parent / n for n in names if n.startswith(prefix) and "." not in n[len(prefix):])
 
 
 def recover(target: Path, *, say: Callable[[str], None] = notice) -> None:
@@ -534,7 +562,8 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
                                   "the previous contents, if any, are kept") from None
             finally:
                 if tmp is not None and os.path.lexists(tmp):
-                    _remove_tree(tmp)
+                    with _signals_held():  # a second Ctrl-C does not leave it half removed
+                        _remove_tree(tmp)
     except BaseException:
         _remove_created(created)
         raise
@@ -679,10 +708,12 @@ def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str
             f.write(text)
         make_ordinary(tmp, 0o666)
         os.replace(tmp, target)
-    except OSError as exc:
-        _remove_created(created)
-        raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); the previous file, if any, is kept") from None
-    finally:
-        if os.path.exists(tmp):
+    except BaseException as exc:  # the temporary first, so that the folders made for it are empty again
+        if os.path.lexists(tmp):
             os.unlink(tmp)
+        _remove_created(created)
+        if isinstance(exc, OSError):
+            raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); "
+                              "the previous file, if any, is kept") from None
+        raise
     return target

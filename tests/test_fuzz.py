@@ -150,6 +150,15 @@ def _paths(doc: object, prefix: tuple = ()) -> list[tuple]:
     return out
 
 
+def _slot(draw, doc: object) -> tuple[object, object]:
+    """A container inside ``doc`` and one of its keys or indices, drawn among every path (:func:`_paths`)."""
+    path = draw(st.sampled_from(_paths(doc)))
+    parent = doc
+    for k in path[:-1]:
+        parent = parent[k]
+    return parent, path[-1]
+
+
 def _serialise(doc: object) -> str:
     def value(v: object) -> str:
         if isinstance(v, Raw):
@@ -185,13 +194,9 @@ def mutated_toml(draw, base_text: str) -> bytes:
         return bytes(data)
     doc = tomllib.loads(base_text)
     for _ in range(draw(st.integers(1, 3))):
-        paths = _paths(doc)
-        path = draw(st.sampled_from(paths))
-        parent = doc
-        for k in path[:-1]:
-            parent = parent[k]
+        parent, key = _slot(draw, doc)
         op = draw(st.sampled_from(["scale", "scale", "scale", "replace", "replace", "deep", "drop", "add"]))
-        old = parent[path[-1]]
+        old = parent[key]
         if op == "scale" and isinstance(old, (int, float)) and not isinstance(old, bool):
             # the same number (or a neighbour) at another scale: plausible files with extreme values
             factor = draw(st.sampled_from([10.0 ** k for k in (-320, -300, -30, -12, -9, -6, -3, -1, 1, 3, 6, 9, 12,
@@ -199,15 +204,15 @@ def mutated_toml(draw, base_text: str) -> bytes:
             try:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    parent[path[-1]] = float(old) * factor if old else draw(FLOATS)
+                    parent[key] = float(old) * factor if old else draw(FLOATS)
             except OverflowError:  # an integer of hundreds of digits put there by an earlier mutation
-                parent[path[-1]] = draw(FLOATS)
+                parent[key] = draw(FLOATS)
         elif op in ("scale", "replace"):
-            parent[path[-1]] = draw(VALUES)
+            parent[key] = draw(VALUES)
         elif op == "deep":
-            parent[path[-1]] = draw(DEEP)
+            parent[key] = draw(DEEP)
         elif op == "drop" and isinstance(parent, dict):
-            del parent[path[-1]]
+            del parent[key]
         elif op == "add" and isinstance(parent, dict):
             parent[draw(st.text(max_size=6))] = draw(VALUES)
     return _serialise(doc).encode()
@@ -283,6 +288,18 @@ ALIAS_BOMB = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
     f"{chr(98 + k)}: &{chr(98 + k)} [" + ", ".join([f"*{chr(97 + k)}"] * 9) + "]\n" for k in range(8))
 
 
+def _garbled(draw, text: str, longest_deletion: int) -> bytes:
+    """``text``'s bytes after one to four edits: a few random bytes inserted, or up to ``longest_deletion`` deleted."""
+    data = bytearray(text.encode())
+    for _ in range(draw(st.integers(1, 4))):
+        at = draw(st.integers(0, len(data)))
+        if draw(st.booleans()):
+            data[at:at] = draw(st.binary(min_size=1, max_size=6))
+        else:
+            del data[at:at + draw(st.integers(1, longest_deletion))]
+    return bytes(data)
+
+
 @st.composite
 def sidecar_texts(draw) -> bytes:
     import yaml
@@ -302,24 +319,13 @@ def sidecar_texts(draw) -> bytes:
     if kind == "scratch":
         return yaml.safe_dump(draw(YAML_VALUES)).encode()
     if kind == "text":
-        data = bytearray(yaml_text(icaro.load_params()).encode())
-        for _ in range(draw(st.integers(1, 4))):
-            at = draw(st.integers(0, len(data)))
-            if draw(st.booleans()):
-                data[at:at] = draw(st.binary(min_size=1, max_size=6))
-            else:
-                del data[at:at + draw(st.integers(1, 30))]
-        return bytes(data)
+        return _garbled(draw, yaml_text(icaro.load_params()), longest_deletion=30)
     for _ in range(draw(st.integers(1, 3))):
-        paths = _paths(base)
-        path = draw(st.sampled_from(paths))
-        parent = base
-        for k in path[:-1]:
-            parent = parent[k]
+        parent, key = _slot(draw, base)
         if draw(st.integers(0, 4)) == 0 and isinstance(parent, dict):
-            del parent[path[-1]]
+            del parent[key]
         else:
-            parent[path[-1]] = draw(YAML_VALUES)
+            parent[key] = draw(YAML_VALUES)
     return yaml.safe_dump(base).encode()
 
 
@@ -344,14 +350,7 @@ def urdf_texts(draw) -> bytes:
             "<robot>" + "<link name='x'>" * 3000 + "</link>" * 3000 + "</robot>",
         ])).encode()
     if kind == "text":
-        data = bytearray(text.encode())
-        for _ in range(draw(st.integers(1, 4))):
-            at = draw(st.integers(0, len(data)))
-            if draw(st.booleans()):
-                data[at:at] = draw(st.binary(min_size=1, max_size=6))
-            else:
-                del data[at:at + draw(st.integers(1, 40))]
-        return bytes(data)
+        return _garbled(draw, text, longest_deletion=40)
     root = ET.fromstring(text)
     elements = list(root.iter())
     for _ in range(draw(st.integers(1, 3))):

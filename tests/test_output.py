@@ -206,6 +206,98 @@ def test_a_read_only_previous_folder_is_removed_without_leftovers(tmp_path):
     assert (out / "a.txt").read_text() == "x" and _leftovers(tmp_path) == []
 
 
+def test_removing_a_temporary_never_changes_the_permissions_of_the_users_folder(tmp_path):
+    parent = tmp_path / "p"
+    (parent / ".out.tmp-1" / "figures").mkdir(parents=True)
+    (parent / ".out.tmp-1" / "figures" / "b.txt").write_text("x")
+    os.chmod(parent, 0o555)  # the user's folder, read-only meanwhile: the temporary cannot go
+    try:
+        proc = _without_override("from pathlib import Path\nfrom icaro import _output\n"
+                                 "print(_output._remove_tree(Path('p/.out.tmp-1')))\n", tmp_path)
+        mode = os.stat(parent).st_mode & 0o777
+    finally:
+        os.chmod(parent, 0o755)
+    assert proc.returncode == 0 and proc.stdout.strip() == "False", proc.stderr
+    assert mode == 0o555
+
+
+def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypatch):
+    tmp = tmp_path / ".out.tmp-1"
+    (tmp / "figures").mkdir(parents=True)
+    for k in range(20):
+        (tmp / f"{k}.csv").write_text("1\n")
+        (tmp / "figures" / f"{k}.txt").write_text("1\n")
+    _output._write_marker(tmp, "test")
+    _output._write_marker(tmp / "figures", "test")
+    removed = []
+    unlink = os.unlink
+
+    def recorded(p, *a, **kw):
+        removed.append(os.path.relpath(os.fspath(p), tmp))
+        unlink(p, *a, **kw)
+
+    monkeypatch.setattr(os, "unlink", recorded)
+    assert _output._remove_tree(tmp) and not tmp.exists()
+    in_figures = [r for r in removed if r.startswith("figures/")]
+    assert removed[-1] == _output.MARKER and in_figures[-1] == f"figures/{_output.MARKER}", removed
+    assert len(removed) == 42
+
+
+@pytest.mark.parametrize("failure", [OSError(28, "No space left on device"), KeyboardInterrupt()])
+def test_a_failed_file_write_leaves_no_temporary_and_no_folder_it_made(tmp_path, monkeypatch, failure):
+    def fail(*_args):
+        raise failure
+
+    monkeypatch.setattr(_output, "make_ordinary", fail)
+    with pytest.raises(OutputError if isinstance(failure, OSError) else KeyboardInterrupt):
+        _output.write_output_file(tmp_path / "new" / "sub" / "f.json", '{"written_by": "t"}\n',
+                                  signature='"written_by": "t"', flag="--json")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_removes(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    _write(out, PREVIOUS)
+
+    def killed(*_args):
+        raise SystemExit("killed")  # stands for SIGKILL: nothing after this point runs
+
+    with monkeypatch.context() as m:
+        m.setattr(_output, "_remove_tree", lambda path: False)  # a killed run removes nothing
+        with pytest.raises(SystemExit):
+            with _output.output_directory(out, command="test") as tmp:
+                (tmp / "a.txt").write_text("new a\n")
+                m.setattr(os, "replace", killed)
+    (left,) = _leftovers(tmp_path)
+    assert _output._signed_temporary(tmp_path / left) == "in progress"  # its first marker, whole
+    _write(out, NEW)
+    assert _leftovers(tmp_path) == [] and (out / "c.txt").read_text() == "new c\n"
+
+
+def test_the_temporaries_of_an_output_folder_named_like_a_temporary_are_not_anothers(tmp_path):
+    other = tmp_path / ".out.tmp-b.tmp-12345678"  # the temporary of a run writing 'out.tmp-b'
+    other.mkdir()
+    _output._write_marker(other, "test", state="in progress")
+    (other / "half.csv").write_text("1,2\n")
+    _write(tmp_path / "out", NEW)
+    assert (other / "half.csv").read_text() == "1,2\n"
+
+
+def test_a_second_ctrl_c_during_the_cleanup_still_leaves_no_temporary(tmp_path, monkeypatch):
+    remove = _output._remove_tree
+
+    def interrupted(path):
+        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C again, as the removal starts
+        return remove(path)
+
+    monkeypatch.setattr(_output, "_remove_tree", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        with _output.output_directory(tmp_path / "out", command="test") as tmp:
+            (tmp / "a.txt").write_text("x")
+            raise KeyboardInterrupt
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_a_fifo_at_the_lock_or_output_path_is_refused_without_blocking(tmp_path):
     os.mkfifo(tmp_path / ".out.icaro-lock")
     with pytest.raises(OutputError, match="not a regular file"):
