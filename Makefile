@@ -91,5 +91,9 @@ browser:
 fuzz: $(STAMP)
 	ICARO_FUZZ=long $(BIN)/python -m pytest -q -s -p no:cacheprovider tests/test_fuzz.py
 
+## make clean: the outputs under reports/ that icaro wrote (tools/clean.py: a folder only with icaro's marker and
+## nothing else in it, a file only with its writer's signature; anything else is kept and named), then the venv.
 clean:
-	rm -rf $(VENV) reports/latest reports/gate reports/bench.json reports/control reports/identify
+	@if [ -x $(BIN)/python ]; then $(BIN)/python tools/clean.py; \
+	else echo "make clean: no $(VENV); the outputs under reports/ are left as they are"; fi
+	rm -rf $(VENV)

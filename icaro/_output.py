@@ -413,6 +413,29 @@ def _remove_tree(path: Path) -> bool:
     return not os.path.lexists(path)
 
 
+def remove_output(path: str | os.PathLike[str], *, signature: str | None = None) -> str | None:
+    """Remove what icaro wrote at ``path`` (``make clean``): a folder only when icaro owns it whole
+    (its marker, and nothing but the files the marker lists, with the content it records); a file
+    only when ``signature`` is in its first 4 KiB. Returns None when ``path`` is gone (or was never
+    there), else why it was kept; nothing else is ever removed."""
+    target = Path(path)
+    if not os.path.lexists(target):
+        return None
+    if target.is_dir() and not target.is_symlink():
+        why = _not_owned(target)
+        if why is not None:
+            return why
+        return None if _remove_tree(target) else "could not be removed whole"
+    if signature is None:
+        return "is a file, and no signature says icaro wrote it"
+    try:
+        check_output_file(target, signature=signature, flag="make clean:")
+    except OutputError as exc:
+        return str(exc).split(": ", 2)[-1]
+    target.unlink()
+    return None
+
+
 def _leftovers(target: Path, kind: str) -> list[Path]:
     """The folders ``.<out>.<kind>-*`` beside ``target`` (``kind`` "tmp" or "old"); a name with a dot
     after the prefix belongs to another output folder (``.<out>.tmp-b.tmp-*`` is ``<out>.tmp-b``'s)."""

@@ -330,3 +330,24 @@ def test_temporaries_of_killed_runs_are_removed_and_foreign_ones_kept(tmp_path, 
 
 if __name__ == "__main__":  # the table of signals x swap steps
     print(_table(all_rows()))
+
+
+def test_remove_output_takes_only_what_icaro_wrote(tmp_path):
+    """make clean (tools/clean.py): an output folder icaro owns whole goes; one holding a file of the
+    user's stays whole; a file goes only with its writer's signature."""
+    owned, mixed = tmp_path / "owned", tmp_path / "mixed"
+    for folder in (owned, mixed):
+        with _output.output_directory(folder, command="test") as tmp:
+            (tmp / "summary.json").write_text("{}", encoding="utf-8")
+    (mixed / "my_notes.txt").write_text("mine", encoding="utf-8")
+    assert _output.remove_output(owned) is None and not owned.exists()
+    why = _output.remove_output(mixed)
+    assert why is not None and "my_notes.txt" in why
+    assert (mixed / "my_notes.txt").read_text(encoding="utf-8") == "mine" and (mixed / "summary.json").exists()
+    signed, plain = tmp_path / "bench.json", tmp_path / "other.json"
+    signed.write_text('{"written_by": "icaro bench"}\n', encoding="utf-8")
+    plain.write_text('{"mine": 1}\n', encoding="utf-8")
+    assert _output.remove_output(signed, signature='"written_by": "icaro bench"') is None and not signed.exists()
+    assert _output.remove_output(plain, signature='"written_by": "icaro bench"') is not None and plain.exists()
+    assert _output.remove_output(plain) is not None and plain.exists()
+    assert _output.remove_output(tmp_path / "absent") is None
