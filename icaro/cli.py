@@ -243,7 +243,8 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                    help="Monte-Carlo trials: the experiment repeated over N noise draws (default 4; the README's "
                         "figures use 100)")
     p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
-                   help="worker processes for the Monte-Carlo trials (default 2)")
+                   help="worker processes for the Monte-Carlo trials (default 2; I.Ca.Ro. only: with --robot "
+                        "the trials run in this process)")
     _add_input_file(p, "--robot",
                     "identify this closed chain (or tree robot) instead of I.Ca.Ro.: the regressor through "
                     "its closure, loaded by load_mechanism (sidecar: --closures, default the .yaml beside it); "
