@@ -23,6 +23,9 @@ class LinearTree:
     def closure(self, q):
         return self.A @ q - self.c, self.A.copy()
 
+    def residual(self, q):
+        return self.A @ q - self.c
+
     def drift(self, q, v):
         return np.zeros(self.A.shape[0])
 
@@ -251,8 +254,10 @@ class _Pinch:
     engine = "pinch"
 
     def closure(self, q):
-        r = np.array([q[1] + q[2] - 1.0, q[1] + (1.0 + q[0]) * q[2] - 1.0])
-        return r, np.array([[0.0, 1.0, 1.0], [q[2], 1.0, 1.0 + q[0]]])
+        return self.residual(q), np.array([[0.0, 1.0, 1.0], [q[2], 1.0, 1.0 + q[0]]])
+
+    def residual(self, q):
+        return np.array([q[1] + q[2] - 1.0, q[1] + (1.0 + q[0]) * q[2] - 1.0])
 
     def drift(self, q, v):
         return np.array([0.0, 2.0 * v[0] * v[2]])
@@ -295,3 +300,109 @@ def test_the_tree_forces_close_motion_computes_are_those_inverse_dynamics_would(
     a, b = cc.inverse_dynamics(t, s, plain), cc.inverse_dynamics(t, s, with_forces)
     np.testing.assert_array_equal(a.tau, b.tau)
     np.testing.assert_array_equal(a.lam, b.lam)
+
+
+class PlanarChain:
+    """Three revolute joints in a plane, link lengths L, the chain's end held at ``anchor``: two
+    closure rows r = p(q) − anchor, p = Σ L_i (cos φ_i, sin φ_i), φ_i = q_0 + ... + q_i; J and the drift
+    γ = J̇ v in closed form; unit masses at the link ends for the tree's dynamics are not needed here
+    (inverse dynamics returns M a with M = I). Counts its closure and residual evaluations."""
+
+    engine, description = "planar", None
+    L = np.array([1.0, 0.8, 0.9])
+
+    def __init__(self, anchor):
+        self.anchor, self.calls = np.asarray(anchor, dtype=float), {"closure": 0, "residual": 0}
+
+    def _phi(self, q):
+        return np.cumsum(q)
+
+    def residual(self, q):
+        self.calls["residual"] += 1
+        phi = self._phi(q)
+        return np.array([self.L @ np.cos(phi), self.L @ np.sin(phi)]) - self.anchor
+
+    def closure(self, q):
+        self.calls["closure"] += 1
+        self.calls["residual"] -= 1
+        phi = self._phi(q)
+        tail_x, tail_y = np.cumsum((self.L * -np.sin(phi))[::-1])[::-1], np.cumsum((self.L * np.cos(phi))[::-1])[::-1]
+        return self.residual(q), np.array([tail_x, tail_y])
+
+    def drift(self, q, v):
+        phi, rate = self._phi(q), np.cumsum(v)
+        return np.array([self.L @ (-np.cos(phi) * rate**2), self.L @ (-np.sin(phi) * rate**2)])
+
+    def inverse_dynamics(self, q, v, a):
+        return np.array(a, dtype=float)
+
+
+_HOME = np.array([0.3, 1.2, 1.2])
+_ANCHOR = PlanarChain([0.0, 0.0]).residual(_HOME)  # the end's position at home: closed there
+
+
+def _planar_motion(samples, *, random=False):
+    q = _HOME.copy()
+    s = cc.analyse(PlanarChain(_ANCHOR).closure(q)[1], np.array([0]), nv=3)
+    t = np.linspace(0.0, 2.0, samples)
+    if random:
+        q_c = q[0] + np.random.default_rng(5).uniform(-0.2, 0.2, size=(samples, 1))
+    else:
+        q_c = q[0] + 0.2 * np.sin(np.pi * t)[:, None]
+    return PlanarChain(_ANCHOR), s, q, t, q_c
+
+
+def _same_configurations(a, b):
+    """Two closings of one motion agree to what their residuals allow: |Δq_d| ≤ ‖J_d⁻¹‖∞ (|r_a| + |r_b|)
+    to first order (doubled for the second-order term), the coordinates exactly."""
+    bound = 2 * np.abs(a.dependent_inverse).sum(axis=2).max(axis=1) * (a.residual + b.residual) + 1e-15
+    assert np.all(np.abs(a.q - b.q).max(axis=1) <= bound)
+
+
+def _without_extrapolation(monkeypatch):
+    monkeypatch.setattr(cc, "_extrapolation_weights", lambda times, n: (np.zeros((n, 6)), np.zeros(n, bool)))
+
+
+@pytest.mark.parametrize("samples", [101, 201])
+def test_a_smooth_motion_closes_in_one_full_evaluation_a_sample(monkeypatch, samples):
+    """Past the first samples, the extrapolated start and its chord step close each sample, so Newton's
+    check is its one full evaluation (r and J_c) beside one of r alone; the result is the plain
+    continuation's (tangent starts, exact Newton) to round-off."""
+    tree, s, q0, t, q_c = _planar_motion(samples)
+    fast = cc.close_motion(tree, s, q0, q_c, 0 * q_c, 0 * q_c, times=t)
+    assert tree.calls["closure"] <= samples + 2 * cc.EXTRAPOLATION_ORDER
+    assert tree.calls["residual"] <= samples
+    assert fast.residual.max() < cc.ASSEMBLY_TOLERANCE
+    _without_extrapolation(monkeypatch)
+    plain_tree = PlanarChain(_ANCHOR)
+    plain = cc.close_motion(plain_tree, s, q0, q_c, 0 * q_c, 0 * q_c, times=t)
+    assert plain_tree.calls["residual"] == 0 and plain_tree.calls["closure"] > 1.5 * samples
+    _same_configurations(fast, plain)
+
+
+def test_independent_random_samples_and_repeated_times_start_from_the_tangent(monkeypatch):
+    """Where the extrapolation's residual is too large (independent random samples) or undefined
+    (two samples at one time), the start is the previous sample's tangent: every sample closes, onto
+    the plain continuation's configurations."""
+    tree, s, q0, t, q_c = _planar_motion(60, random=True)
+    t[10] = t[9]
+    got = cc.close_motion(tree, s, q0, q_c, 0 * q_c, 0 * q_c, times=t)
+    assert got.residual.max() < cc.ASSEMBLY_TOLERANCE
+    _without_extrapolation(monkeypatch)
+    plain = cc.close_motion(PlanarChain(_ANCHOR), s, q0, q_c, 0 * q_c, 0 * q_c, times=t)
+    _same_configurations(got, plain)
+
+
+def test_the_extrapolation_weights_are_exact_on_polynomials():
+    """The weights give x(t_{k+1}) exactly for a polynomial of degree EXTRAPOLATION_ORDER, on uneven times
+    and on sample numbers; where two times coincide they are not used."""
+    t = np.cumsum(np.random.default_rng(2).uniform(0.5, 1.5, size=12))
+    t[-3] = t[-4]
+    x = 0.3 + t - 0.2 * t**2 + 0.05 * t**5
+    for times, xs in ((t, x), (None, np.arange(12.0) ** 5)):
+        w, usable = cc._extrapolation_weights(times, 12)
+        p = cc.EXTRAPOLATION_ORDER
+        for k in np.flatnonzero(usable):
+            assert abs(w[k] @ xs[k - p:k + 1] - xs[k + 1]) < 1e-9 * abs(xs[k + 1])
+    w, usable = cc._extrapolation_weights(t, 12)
+    assert list(np.flatnonzero(usable)) == [5, 6, 7]  # k = 8..10 need t_{k-5..k+1} distinct; the last none

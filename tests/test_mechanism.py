@@ -166,3 +166,23 @@ def test_a_cad_exporter_s_zero_zero_limit_is_no_limit():
     assert (rocker.lower, rocker.upper) == (None, None)
     m = build_mechanism(d)
     assert m.home_residual < cc.ASSEMBLY_TOLERANCE and m.mobility == 1
+
+
+@pytest.mark.parametrize("engine", ["pinocchio", "mujoco", "drake"])
+def test_the_residual_alone_is_the_closure_s_residual(engine):
+    """TreeModel.residual(q) is closure(q)'s r (what close_motion's chord step evaluates instead of the
+    full closure), on 3d and 6d closures, at home and off it, whatever the tree evaluated before."""
+    from icaro.check.run import adapter_missing
+
+    if adapter_missing(engine):
+        pytest.skip(adapter_missing(engine))
+    rng = np.random.default_rng(3)
+    for name in ("five_bar_3d", "four_bar", "leg", "icaro"):
+        m = load_mechanism(_path(name), gravity=ICARO_GRAVITY)
+        tree = tree_model(m.description, engine)
+        for q in (m.home, m.home + 0.05 * rng.normal(size=m.nv)):
+            other = m.home + 0.2 * rng.normal(size=m.nv)
+            tree.closure(other)  # leaves the engine's state at another configuration
+            r = tree.residual(q)
+            assert r.shape == (m.structure.rows,)
+            np.testing.assert_allclose(r, tree.closure(q)[0], rtol=0, atol=1e-15, err_msg=f"{name}, {engine}")

@@ -137,7 +137,7 @@ def _position_rows(tree) -> np.ndarray:
 
 def test_tree_is_a_tree_model_and_cached(fourbar):
     methods = [n for n in vars(TreeModel) if not n.startswith("_") and callable(getattr(TreeModel, n))]
-    assert len(methods) == 7 and all(callable(getattr(fourbar, n)) for n in methods)
+    assert len(methods) == 8 and all(callable(getattr(fourbar, n)) for n in methods)
     assert fourbar.engine == "pinocchio" and fourbar.description.name == "fourbar"
     assert mm.load_tree(fourbar.description) is fourbar
     assert isinstance(mm.FACTS, EngineFacts) and mm.FACTS.display == "Pinocchio"

@@ -75,6 +75,15 @@ SINGULAR_CONDITION = 1e8
 counts as singular (forces there are amplified by that factor; eq. 48 at 1e-9 needs it well below
 1e7 to keep round-off honest, so 1e8 is the refusal bound, reported along every motion)."""
 
+EXTRAPOLATION_ORDER = 5
+"""Degree of the polynomial in time through the last EXTRAPOLATION_ORDER + 1 closed samples that
+predicts the next one's q and J_d (:func:`close_motion`)."""
+
+CHORD_RESIDUAL = 1e-5
+"""max |r| (m, rad) at the extrapolated start of a sample below which :func:`close_motion` takes
+the chord step from there; above it the extrapolation is not trusted and it starts from the
+previous sample moved along its tangent."""
+
 MAX_NEWTON = 30
 MAX_LM = 400
 RESTARTS = 12
@@ -418,17 +427,25 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     r"""Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
     ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
 
-    Continuation: Newton for sample k+1 starts from sample k moved along the closure's tangent,
-    :math:`q \mathrel{+}= N_k\,\Delta q_c` (:math:`\Delta q_c = q_{c,k+1} - q_{c,k}`), plus the
-    second-order term seen backwards, :math:`(q_{k-1} - q_k - N_k \Delta'_c)\,|\Delta q_c|^2 /
-    |\Delta'_c|^2` (:math:`\Delta'_c = q_{c,k-1} - q_{c,k}`): on a smooth, evenly sampled motion the
-    start is then of order h³ away from the solution. If Newton fails from there, it tries again from
-    sample k itself. ``guesses`` (N, nv), if given, replaces continuation: Newton starts sample k
-    from ``guesses[k]`` (a robot's own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused).
-    Error messages number the samples from ``first`` (a block of a longer motion).
+    Continuation, sample k+1 (once EXTRAPOLATION_ORDER + 1 samples are closed): q and J_d are
+    extrapolated in time by the polynomial through the last EXTRAPOLATION_ORDER + 1 samples (the
+    coordinates set to their values); if max |r| there, from ``tree.residual`` alone, is below
+    :data:`CHORD_RESIDUAL`, one chord step :math:`\delta q_d = -\tilde J_d^{-1} r_r` with the
+    extrapolated :math:`\tilde J_d` leaves an error of order ε|r| (ε the extrapolation's error on
+    J_d): on a smooth motion sampled as ``icaro check`` samples it, below the tolerance in that one
+    step. Newton (:func:`close`, exact J_c) then checks the sample, and steps on if it did not close.
+    Otherwise (the first samples, coarse or independent random samples) Newton starts from sample k
+    moved along the closure's tangent, :math:`q \mathrel{+}= N_k\,\Delta q_c`
+    (:math:`\Delta q_c = q_{c,k+1} - q_{c,k}`), plus the second-order term seen backwards,
+    :math:`(q_{k-1} - q_k - N_k \Delta'_c)\,|\Delta q_c|^2 / |\Delta'_c|^2`
+    (:math:`\Delta'_c = q_{c,k-1} - q_{c,k}`). If Newton fails, it tries again from sample k itself.
+    ``times`` (N,), if given, is the extrapolation's time (else the sample number). ``guesses``
+    (N, nv), if given, replaces continuation: Newton starts sample k from ``guesses[k]`` (a robot's
+    own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused). Error messages number the
+    samples from ``first`` (a block of a longer motion).
 
-    The positions are sequential (continuation; Newton by LAPACK's dgesv, one more solve a sample for
-    the predictor's tangent); J_d⁻¹, the condition numbers, :math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`
+    The positions are sequential (continuation; Newton by LAPACK's dgesv); J_d⁻¹, the condition
+    numbers, :math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`
     and :math:`\dot v_d = -J_d^{-1}(J_{r,c}\,\ddot q_c + \gamma_r)` are then computed over every
     sample at once, the drift γ(q, v) and, with ``tree_forces``, the tree's inverse dynamics at
     (q, v, v̇) sample by sample (``tau_tree``, what :func:`inverse_dynamics` needs). Batching the
@@ -451,12 +468,14 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         if x is not None and np.shape(x) != shape:
             raise InputError(f"close_motion: {name} has shape {np.shape(x)}; expected {shape}")
     nv, rank, rows, dep = s.nv, s.rank, s.independent_rows, s.dependent
-    Q, V, A, res = np.empty((n, nv)), np.empty((n, nv)), np.empty((n, nv)), np.empty(n)
+    # Each sample's q and J_d side by side, so that one product extrapolates both.
+    history = np.empty((n, nv + rank * rank))
+    Q, V, A, res = history[:, :nv], np.empty((n, nv)), np.empty((n, nv)), np.empty(n)
     jac = np.empty((n, s.rows, nv))
     V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
     block_d, block_c = _block_index(rows, dep, nv), _block_index(rows, s.coordinates, nv)
     continuation = guesses is None
-    # The predictor's coordinate step w_k = Δq_c − ρ_k Δ'_c (ρ_k = |Δq_c|² / |Δ'_c|²), negated: the
+    # The tangent predictor's coordinate step w_k = Δq_c − ρ_k Δ'_c (ρ_k = |Δq_c|² / |Δ'_c|²), negated: the
     # solve J_d x = J_{r,c} (−w_k) gives the dependent part of its tangent image N_k w_k.
     ratio, minus_w = np.zeros(n), np.zeros((n, s.mobility))
     if continuation and n > 1:
@@ -466,10 +485,21 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
                                    where=back2 > 0)
         minus_w[:n - 1] = -step
         minus_w[1:n - 1] -= ratio[1:n - 1, None] * step[:-1]
+    extrapolation, usable = _extrapolation_weights(times, n) if continuation and rank else (None, np.zeros(n, bool))
     coords = s.coordinates
     guess = np.array(q_start if guesses is None else guesses[0], dtype=float)
     for k in range(n):
         where = functools.partial(_at, times, k)  # formatted only in a message
+        if k and not continuation:
+            guess = np.array(guesses[k], dtype=float)
+        elif k:
+            guess = _extrapolated_start(tree, s, extrapolation[k - 1], history[k - 1 - EXTRAPOLATION_ORDER:k],
+                                        q_c[k]) if usable[k - 1] else None
+            if guess is None:
+                guess = _tangent_start(Q, k - 1, ratio[k - 1], minus_w[k - 1], jac[k - 1], block_d, block_c, dep)
+            if guess is None:  # exactly singular there: an earlier sample past the bound is the one to name
+                raise (_first_singular(jac[:k], s, singular_condition, first, times)
+                       or ClosureError(f"sample {first + k - 1}{_at(times, k - 1)}: the closure is singular here"))
         guess[coords] = q_c[k]
         try:
             try:
@@ -483,18 +513,9 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         except ClosureError as exc:  # a singularity passed earlier is the cause to name
             raise (_first_singular(jac[:k], s, singular_condition, first, times) or exc) from None
         Q[k], jac[k] = q, J
-        if k + 1 == n:
-            break
-        if not continuation:
-            guess = np.array(guesses[k + 1], dtype=float)
-            continue
-        guess = q + ratio[k] * (Q[k - 1] - q) if ratio[k] else q.copy()
-        if rank:
-            x, info = _dgesv(J.take(block_d), J.take(block_c) @ minus_w[k])[2:]
-            if info:  # exactly singular here: an earlier sample past the bound is the one to name
-                raise (_first_singular(jac[:k], s, singular_condition, first, times)
-                       or ClosureError(f"sample {first + k}{_at(times, k)}: the closure is singular here"))
-            guess[dep] += x
+        if continuation and rank:
+            history[k, nv:] = J.take(block_d).reshape(-1)
+    Q = np.ascontiguousarray(Q)
     inv = _dependent_inverses(jac, s, first, times)
     bad = _first_singular(jac, s, singular_condition, first, times, inv)
     if bad is not None:
@@ -508,6 +529,78 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     if tree_forces:
         tau_tree = np.array([tree.inverse_dynamics(Q[k], V[k], A[k]) for k in range(n)]).reshape(n, nv)
     return ClosedMotion(Q, V, A, res, _conditions(jac, s, inv), jac, inv, tau_tree)
+
+
+def _lagrange_at_one(nodes: np.ndarray) -> np.ndarray:
+    r"""The Lagrange weights :math:`\ell_j(1) = \prod_{i \ne j} (1 - s_i)/(s_j - s_i)` of the nodes
+    s (..., m) (last axis): :math:`p(1) = \sum_j \ell_j(1)\, p(s_j)` for every polynomial p of
+    degree < m. Not finite where two nodes coincide."""
+    m = nodes.shape[-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gaps = nodes[..., :, None] - nodes[..., None, :] + np.eye(m)  # s_j - s_i, 1 on the diagonal
+        others = 1.0 - nodes
+        return np.prod(others, axis=-1, keepdims=True) / others / np.prod(gaps, axis=-1)
+
+
+def _extrapolation_weights(times: np.ndarray | None, n: int) -> tuple[np.ndarray, np.ndarray]:
+    r"""(weights (n, p + 1), usable (n,)), p = :data:`EXTRAPOLATION_ORDER`: for each sample k, the
+    Lagrange weights at :math:`t_{k+1}` of the polynomial through :math:`t_{k-p}, \dots, t_k` (oldest
+    first; the sample numbers for t when ``times`` is None), so that
+    :math:`x_{k+1} \approx \sum_j w_{k,j}\, x_{k-p+j}`; ``usable`` where they exist (k ≥ p,
+    distinct times, not the last sample)."""
+    p = EXTRAPOLATION_ORDER
+    weights, usable = np.zeros((n, p + 1)), np.arange(n) >= p
+    usable[-1:] = False
+    ks = np.flatnonzero(usable)
+    if not ks.size:
+        return weights, usable
+    if times is None:  # s_j = (t_{k-j} - t_k) / (t_{k+1} - t_k) = -j
+        nodes = np.broadcast_to(-np.arange(p + 1, dtype=float), (ks.size, p + 1))
+    else:
+        t = np.asarray(times, dtype=float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            nodes = (t[ks[:, None] - np.arange(p + 1)] - t[ks, None]) / (t[ks + 1] - t[ks])[:, None]
+    w = _lagrange_at_one(nodes)[:, ::-1]
+    ok = np.all(np.isfinite(w), axis=1)
+    weights[ks[ok]], usable[ks[~ok]] = w[ok], False
+    return weights, usable
+
+
+def _extrapolated_start(tree: TreeModel, s: Structure, weights: np.ndarray, history: np.ndarray,
+                        q_c: np.ndarray) -> np.ndarray | None:
+    r""":func:`close_motion`'s start for a sample from the extrapolation of the previous ones
+    (``history`` (p + 1, nv + rank²): their q and J_d, oldest first; ``weights`` from
+    :func:`_extrapolation_weights`), the coordinates set to ``q_c``, then one chord step
+    :math:`\delta q_d = -\tilde J_d^{-1} r_r` with the extrapolated :math:`\tilde J_d` (r from
+    ``tree.residual`` alone); None if max |r| there is not below :data:`CHORD_RESIDUAL` (or not finite)."""
+    x = weights.dot(history)
+    q = x[:s.nv]
+    q[s.coordinates] = q_c
+    r = tree.residual(q)
+    err = _max_abs(r)
+    if not err < CHORD_RESIDUAL:
+        return None
+    if err >= ASSEMBLY_TOLERANCE:
+        step, info = _dgesv(x[s.nv:].reshape(s.rank, s.rank), r.take(s.independent_rows))[2:]
+        if info:
+            return None
+        q[s.dependent] -= step
+    return q
+
+
+def _tangent_start(Q: np.ndarray, k: int, ratio: float, minus_w: np.ndarray, J: np.ndarray, block_d: np.ndarray,
+                   block_c: np.ndarray, dep: np.ndarray) -> np.ndarray | None:
+    r""":func:`close_motion`'s start for sample k + 1 from sample k (Q[k], J_c = J there) moved along
+    the tangent, with the backward second-order term (``ratio`` ρ_k, ``minus_w`` −w_k); None if J_d
+    is exactly singular."""
+    q = Q[k]
+    guess = q + ratio * (Q[k - 1] - q) if ratio else q.copy()
+    if dep.size:
+        x, info = _dgesv(J.take(block_d), J.take(block_c) @ minus_w)[2:]
+        if info:
+            return None
+        guess[dep] += x
+    return guess
 
 
 def _dependent_blocks(jac: np.ndarray, s: Structure) -> np.ndarray:

@@ -49,6 +49,10 @@ class TreeModel(Protocol):
         """(r, J_c): the closure residual (m,) and the constraint Jacobian (m, nv) at q (nv,)."""
         ...
 
+    def residual(self, q: np.ndarray) -> np.ndarray:
+        """r, shape (m,), at q: what :meth:`closure` gives first, without the Jacobian's work."""
+        ...
+
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v, shape (m,), at (q, v)."""
         ...

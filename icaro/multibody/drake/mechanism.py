@@ -226,9 +226,18 @@ class DrakeTree:
     # -- TreeModel -----------------------------------------------------------------------------
     def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(r, J_c) at q: shapes (m,), (m, nv), rows world-aligned (linear; angular) (module docstring).
-        The residual's arithmetic on Python floats (:func:`log_relative`), J_c = D [J_frames]."""
-        self._set(q)
+        J_c = D [J_frames]."""
+        r = self.residual(q)
         plant, ctx, W = self.plant, self.context, self._world
+        J = np.dot(self._D, np.concatenate([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
+                                            for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
+        return r, (J if self.same_order else J[:, self._to_description])
+
+    def residual(self, q: np.ndarray) -> np.ndarray:
+        """r at q (m,): p_b − p_a and R_a log(R_aᵀ R_b) from the frames' poses (``CalcPoseInWorld``),
+        the arithmetic on Python floats (:func:`log_relative`)."""
+        self._set(q)
+        ctx = self.context
         X = [f.CalcPoseInWorld(ctx).GetAsMatrix34().tolist() for f in self._pose_frames]
         r: list[float] = []
         for ia, ib, six in self._pose_pairs:
@@ -236,9 +245,7 @@ class DrakeTree:
             r += (b0[3] - a0[3], b1[3] - a1[3], b2[3] - a2[3])
             if six:  # R_a log(R_aᵀ R_b) = log(R_b R_aᵀ)
                 r += log_relative(X[ia], X[ib])
-        J = np.dot(self._D, np.concatenate([plant.CalcJacobianSpatialVelocity(ctx, _KV, f, _ORIGIN, W, W)
-                                            for f in self._closure_frames] or [np.zeros((0, self.description.nv))]))
-        return np.array(r), (J if self.same_order else J[:, self._to_description])
+        return np.array(r)
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,): the paired bodies' spatial accelerations at v̇ = 0 (module docstring)."""

@@ -227,7 +227,8 @@ class MujocoTree:
         self._plant: mujoco.MjModel | None = None
 
     # --- state in MuJoCo's order -------------------------------------------------------------
-    def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None) -> None:
+    def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None, *,
+             com: bool = True) -> None:
         if self._ordered:
             self._qpos[:] = q
             if v is not None:
@@ -242,7 +243,8 @@ class MujocoTree:
                 self._qacc[self.dof] = a
         m, d = self.model, self.data
         mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
+        if com:
+            mujoco.mj_comPos(m, d)  # cdof, cinert, subtree com: what jacobians, rne, crb need
         if v is not None:
             mujoco.mj_comVel(m, d)  # cvel, cdof_dot: what mj_jacDot and mj_rne need
 
@@ -258,14 +260,23 @@ class MujocoTree:
         """(r (m,), J_c (m, nv)) at q, rows of :mod:`.tree` (world frame), from MuJoCo's poses of
         the closure frames (bodies, their sites at the origin) and ``mj_jacSite``."""
         self._set(q)
+        return self._residual_here(), self._rows_of(self._ws.closure_jacobian())
+
+    def residual(self, q: np.ndarray) -> np.ndarray:
+        """r at q (m,): :meth:`closure`'s residual after ``mj_kinematics`` alone (no Jacobian)."""
+        self._set(q, com=False)
+        return self._residual_here()
+
+    def _residual_here(self) -> np.ndarray:
+        """The residual (a new array) from the poses in ``data``: p_b − p_a and, for a weld,
+        R_a log3(R_aᵀ R_b), world frame."""
         for gap, pb, pa in self._position_args:  # views into r and d.xpos, made once
             mujoco.mju_sub3(gap, pb, pa)  # p_b - p_a, world frame
         for rot, log, qa, qb in self._rotation_args:  # views into r and d.xquat
             mujoco.mju_subQuat(log, qb, qa)  # quat(log) = q_a^-1 q_b: log3(R_a^T R_b), in frame a
             mujoco.mju_rotVecQuat(rot, log, qa)  # R_a log3(R_a^T R_b), world frame
-        J = self._ws.closure_jacobian()
         flat = self._r.reshape(-1)
-        return (flat.copy() if self._all_rows else flat[self._rows]), self._rows_of(J)
+        return flat.copy() if self._all_rows else flat[self._rows]
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,) at (q, v): ``mj_jacDot`` at the closure sites."""

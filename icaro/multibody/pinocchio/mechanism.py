@@ -166,15 +166,29 @@ class PinocchioTree:
         """(r, J_c) at q (nv,): residual (m,) in m and rad, J_c (m, nv), world coordinates (module doc)."""
         model, data = self.model, self.data
         pin.computeJointJacobians(model, data, q if self._identity else q.take(self.inverse_index))
-        for fa, fb, weld, r_p, r_w, J in self._closure_views:
-            Ma, Mb = _placement(model, data, fa), _placement(model, data, fb)
-            np.subtract(Mb.translation, Ma.translation, out=r_p)
-            if weld:  # R_a log3(R_a^T R_b), the relative rotation in world coordinates
-                np.dot(Ma.rotation, pin.log3(Ma.actInv(Mb).rotation), out=r_w)
+        self._residual_here()
+        for fa, fb, weld, _, _, J in self._closure_views:
+            if weld:
                 np.subtract(_jacobian(model, data, fb, _LWA), _jacobian(model, data, fa, _LWA), out=J)
             else:
                 np.subtract(_jacobian(model, data, fb, _LWA)[:3], _jacobian(model, data, fa, _LWA)[:3], out=J)
         return self._r.copy(), (self._J.copy() if self._identity else self._J.take(self.index, axis=1))
+
+    def residual(self, q: np.ndarray) -> np.ndarray:
+        """r at q (m,): :meth:`closure`'s residual from ``pin.forwardKinematics`` alone (no Jacobian)."""
+        pin.forwardKinematics(self.model, self.data, q if self._identity else q.take(self.inverse_index))
+        self._residual_here()
+        return self._r.copy()
+
+    def _residual_here(self) -> None:
+        """The residual into ``self._r`` from the joints' placements in ``data``: p_b − p_a and, for a
+        weld, R_a log3(R_aᵀ R_b), the relative rotation in world coordinates."""
+        model, data = self.model, self.data
+        for fa, fb, weld, r_p, r_w, _ in self._closure_views:
+            Ma, Mb = _placement(model, data, fa), _placement(model, data, fb)
+            np.subtract(Mb.translation, Ma.translation, out=r_p)
+            if weld:
+                np.dot(Ma.rotation, pin.log3(Ma.actInv(Mb).rotation), out=r_w)
 
     def drift(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """γ = J̇_c v (m,), m/s² and rad/s²: the frames' classical accelerations at zero joint accelerations."""
