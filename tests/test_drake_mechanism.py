@@ -471,3 +471,32 @@ def test_a_root_named_world_is_drakes_world(fourbar):
     assert tree.plant.num_positions() == d.nv
     _, v, a = random_state(d, q, 13, 0.0)
     assert rel(tree.inverse_dynamics(q, v, a), dm.load_tree(d0).inverse_dynamics(q, v, a)) < 1e-14
+
+
+def _rotation(axis, angle):
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_rotvec(angle * np.asarray(axis) / np.linalg.norm(axis)).as_matrix()
+
+
+@pytest.mark.parametrize("angle", [0.0, 1e-12, 1e-9, 3e-8, 1e-7, 1e-6, 3e-5, 1e-4, 0.3, 1.5, 2.5,
+                                   math.pi - 1e-3, math.pi - 1e-7, math.pi - 1e-9])
+def test_the_rotation_vector_is_right_at_every_angle(angle):
+    """log_so3 and log_relative against scipy's rotation vector, from 0 to near π: the closure residual
+    of a weld at the start of a Newton step is often 1e-8 to 1e-6 rad (it was wrong there once, which
+    stalled Newton on the five-bar chain), and near π the axis comes from the symmetric part."""
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        axis = rng.normal(size=3)
+        R_a = _rotation(rng.normal(size=3), rng.uniform(0, 3))
+        R = _rotation(axis, angle)
+        want = angle * axis / np.linalg.norm(axis)
+        # near π the sign of the axis is set by the antisymmetric part, itself of size π - θ
+        tol = 1e-15 + (1e-8 if angle > 3 else 1e-15) * angle
+        np.testing.assert_allclose(dm.log_so3(R), want, rtol=0, atol=tol)
+        Xa = np.hstack([R_a, np.zeros((3, 1))]).tolist()
+        Xb = np.hstack([R @ R_a, np.ones((3, 1))]).tolist()
+        np.testing.assert_allclose(dm.log_relative(Xa, Xb), want, rtol=0, atol=tol + 4e-16)
+        assert np.allclose(Rotation.from_rotvec(dm.log_so3(R)).as_matrix(), R, atol=1e-14)
