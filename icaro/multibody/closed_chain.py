@@ -292,11 +292,13 @@ def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordina
 
 
 def _max_abs(x: np.ndarray) -> float:
-    """max |x_i| (0 for an empty x)."""
-    return float(_MAXIMUM(_FABS(x))) if x.size else 0.0
-
-
-_MAXIMUM, _FABS = np.maximum.reduce, np.fabs
+    """max |x_i| (0 for an empty x; NaN if any x_i is NaN), on Python floats (a 1-D x of a few dozen
+    entries: cheaper than two numpy reductions)."""
+    v = x.tolist()
+    if not v:
+        return 0.0
+    total = sum(v)  # NaN if any entry is (max over floats skips a NaN depending on where it stands)
+    return max(map(abs, v)) if total == total else math.nan
 
 
 def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray, index: int,
@@ -471,6 +473,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     # Each sample's q and J_d side by side, so that one product extrapolates both.
     history = np.empty((n, nv + rank * rank))
     Q, V, A, res = history[:, :nv], np.empty((n, nv)), np.empty((n, nv)), np.empty(n)
+    jd = history[:, nv:].reshape(n, rank, rank)  # a view: J_d of each sample
     jac = np.empty((n, s.rows, nv))
     V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
     block_d, block_c = _block_index(rows, dep, nv), _block_index(rows, s.coordinates, nv)
@@ -497,10 +500,13 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
                                         q_c[k]) if usable[k - 1] else None
             if guess is None:
                 guess = _tangent_start(Q, k - 1, ratio[k - 1], minus_w[k - 1], jac[k - 1], block_d, block_c, dep)
-            if guess is None:  # exactly singular there: an earlier sample past the bound is the one to name
-                raise (_first_singular(jac[:k], s, singular_condition, first, times)
-                       or ClosureError(f"sample {first + k - 1}{_at(times, k - 1)}: the closure is singular here"))
-        guess[coords] = q_c[k]
+                if guess is None:  # exactly singular there: an earlier sample past the bound is the one to name
+                    raise (_first_singular(jac[:k], s, singular_condition, first, times)
+                           or ClosureError(f"sample {first + k - 1}{_at(times, k - 1)}: the closure is singular "
+                                           "here"))
+                guess[coords] = q_c[k]
+        if not k:
+            guess[coords] = q_c[k]
         try:
             try:
                 q, J, res[k] = _newton(tree, guess, rows, dep, block_d, first + k, where)
@@ -514,10 +520,11 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
             raise (_first_singular(jac[:k], s, singular_condition, first, times) or exc) from None
         Q[k], jac[k] = q, J
         if continuation and rank:
-            history[k, nv:] = J.take(block_d).reshape(-1)
+            J.take(block_d, out=jd[k])
     Q = np.ascontiguousarray(Q)
     inv = _dependent_inverses(jac, s, first, times)
-    bad = _first_singular(jac, s, singular_condition, first, times, inv)
+    conditions = _conditions(jac, s, inv)
+    bad = _first_singular(jac, s, singular_condition, first, times, inv, conditions)
     if bad is not None:
         raise bad
     if rank:  # v_d = −J_d⁻¹ J_{r,c} q̇_c, the drift sample by sample, v̇_d = −J_d⁻¹ (J_{r,c} q̈_c + γ_r)
@@ -528,7 +535,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     tau_tree = None
     if tree_forces:
         tau_tree = np.array([tree.inverse_dynamics(Q[k], V[k], A[k]) for k in range(n)]).reshape(n, nv)
-    return ClosedMotion(Q, V, A, res, _conditions(jac, s, inv), jac, inv, tau_tree)
+    return ClosedMotion(Q, V, A, res, conditions, jac, inv, tau_tree)
 
 
 def _lagrange_at_one(nodes: np.ndarray) -> np.ndarray:
@@ -574,14 +581,15 @@ def _extrapolated_start(tree: TreeModel, s: Structure, weights: np.ndarray, hist
     :math:`\delta q_d = -\tilde J_d^{-1} r_r` with the extrapolated :math:`\tilde J_d` (r from
     ``tree.residual`` alone); None if max |r| there is not below :data:`CHORD_RESIDUAL` (or not finite)."""
     x = weights.dot(history)
-    q = x[:s.nv]
+    nv, rank = q_c.shape[0] + s.rank, s.rank
+    q = x[:nv]
     q[s.coordinates] = q_c
     r = tree.residual(q)
     err = _max_abs(r)
     if not err < CHORD_RESIDUAL:
         return None
     if err >= ASSEMBLY_TOLERANCE:
-        step, info = _dgesv(x[s.nv:].reshape(s.rank, s.rank), r.take(s.independent_rows))[2:]
+        step, info = _dgesv(x[nv:].reshape(rank, rank), r.take(s.independent_rows))[2:]
         if info:
             return None
         q[s.dependent] -= step
@@ -631,15 +639,16 @@ def _conditions(jac: np.ndarray, s: Structure, inv: np.ndarray) -> np.ndarray:
 
 
 def _first_singular(jac: np.ndarray, s: Structure, bound: float, first: int, times: np.ndarray | None,
-                    inv: np.ndarray | None = None) -> ClosureError | None:
+                    inv: np.ndarray | None = None, cond: np.ndarray | None = None) -> ClosureError | None:
     """The refusal of the first sample whose condition number exceeds ``bound`` (or whose J_d is
-    singular), or None."""
+    singular), or None (``inv``, ``cond``: J_d⁻¹ and the condition numbers, if known)."""
     if not jac.shape[0]:
         return None
-    try:
-        cond = _conditions(jac, s, _dependent_inverses(jac, s, first, times) if inv is None else inv)
-    except ClosureError as exc:
-        return exc
+    if cond is None:
+        try:
+            cond = _conditions(jac, s, _dependent_inverses(jac, s, first, times) if inv is None else inv)
+        except ClosureError as exc:
+            return exc
     bad = np.flatnonzero(~(cond <= bound))
     if not bad.size:
         return None
