@@ -18,14 +18,12 @@ import math
 import time
 from typing import Callable, Sequence
 
-from .. import multibody
-from ..multibody import closed_chain as cc
 from ..multibody.description import describe
 from ..multibody.mechanism import build_mechanism, tree_model
 from ..multibody.synthetic import five_bar_chain, four_bar_ladder
 from ..validation.bench import range_cell, timing_stats
 from . import motions
-from .run import adapter_missing
+from .run import choose_engines, timed_inverse_dynamics
 
 
 def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 101, repeats: int = 3,
@@ -35,12 +33,11 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
     from ..params import load_params
 
     params = load_params()
-    names = [e for e in (engines or multibody.ENGINES) if adapter_missing(e) is None]
-    reference = multibody.REFERENCE_ENGINE if multibody.REFERENCE_ENGINE in names else names[0]
+    reference, names, _ = choose_engines(engines)  # InputError if none can run
     chain = five_bar_chain(6)
     robots = {"icaro": icaro_description(params),
               "chain30": describe(chain.urdf(), chain.sidecar())}
-    out: dict = {"engines": names, "samples": samples, "repeats": repeats}
+    out: dict = {"engines": list(names), "samples": samples, "repeats": repeats}
     for label, desc in robots.items():
         m = build_mechanism(desc, engine=reference)
         motion = motions.harmonic(m, samples=samples, duration=2.0)
@@ -48,13 +45,7 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
         for e in names:
             progress(f"closed chain: {label} ({m.nv} joints, {m.structure.rows} rows), {e}, {samples} samples")
             tree = tree_model(m, e)
-            runs = []
-            for _ in range(repeats):
-                t0 = time.perf_counter()
-                closed = cc.close_motion(tree, m.structure, m.home, motion.q_c, motion.qd_c, motion.qdd_c,
-                                         tree_forces=True)
-                cc.inverse_dynamics(tree, m.structure, closed)
-                runs.append(1e6 * (time.perf_counter() - t0) / samples)
+            runs = [1e6 * timed_inverse_dynamics(tree, m, motion)[2] / samples for _ in range(repeats)]
             s = timing_stats(runs)
             out[f"{label}_{e}_us"], out[f"{label}_{e}_us_range"] = s["median"], [s["min"], s["max"]]
     ladder = four_bar_ladder(26)

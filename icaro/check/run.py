@@ -40,6 +40,7 @@ from .. import multibody
 from ..errors import InputError
 from ..multibody import closed_chain as cc
 from ..multibody.description import RobotDescription
+from ..multibody.tree import TreeModel
 from ..multibody.mechanism import Mechanism, tree_model
 from ..validation import metrics
 from .motions import Motion, check_limits
@@ -235,6 +236,18 @@ def _native_forward(module, tree, mechanism: Mechanism, motion: Motion, closed: 
     return worst, None
 
 
+def timed_inverse_dynamics(tree: TreeModel, mechanism: Mechanism, motion: Motion,
+                           max_condition: float = cc.SINGULAR_CONDITION) -> tuple[cc.ClosedMotion, cc.Inverse, float]:
+    """(closed motion, constrained inverse dynamics, seconds): every sample of ``motion`` closed by
+    continuation from home in ``tree``, then the inverse dynamics: the step :func:`run_engine` times
+    (and ``icaro bench`` with it)."""
+    t0 = time.perf_counter()
+    closed = cc.close_motion(tree, mechanism.structure, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c,
+                             times=motion.t, singular_condition=max_condition, tree_forces=True)
+    inverse = cc.inverse_dynamics(tree, mechanism.structure, closed)
+    return closed, inverse, time.perf_counter() - t0
+
+
 def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description: RobotDescription | None = None,
                native_duration: float = NATIVE_DURATION, check_joint_limits: bool = False,
                max_condition: float = cc.SINGULAR_CONDITION) -> EngineResult:
@@ -245,11 +258,7 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     tree = tree_model(description or mechanism.description, engine)
     s = mechanism.structure
     notes = []
-    t0 = time.perf_counter()
-    closed = cc.close_motion(tree, s, mechanism.home, motion.q_c, motion.qd_c, motion.qdd_c, times=motion.t,
-                             singular_condition=max_condition, tree_forces=True)
-    inverse = cc.inverse_dynamics(tree, s, closed)
-    seconds = time.perf_counter() - t0
+    closed, inverse, seconds = timed_inverse_dynamics(tree, mechanism, motion, max_condition)
     if check_joint_limits:
         check_limits(mechanism, motion, closed.q)
     qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau, jacobian=closed.jacobian)

@@ -490,23 +490,19 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         minus_w[1:n - 1] -= ratio[1:n - 1, None] * step[:-1]
     extrapolation, usable = _extrapolation_weights(times, n) if continuation and rank else (None, np.zeros(n, bool))
     coords = s.coordinates
-    guess = np.array(q_start if guesses is None else guesses[0], dtype=float)
     for k in range(n):
         where = functools.partial(_at, times, k)  # formatted only in a message
-        if k and not continuation:
-            guess = np.array(guesses[k], dtype=float)
-        elif k:
+        if continuation and k:
             guess = _extrapolated_start(tree, s, extrapolation[k - 1], history[k - 1 - EXTRAPOLATION_ORDER:k],
                                         q_c[k]) if usable[k - 1] else None
             if guess is None:
                 guess = _tangent_start(Q, k - 1, ratio[k - 1], minus_w[k - 1], jac[k - 1], block_d, block_c, dep)
-                if guess is None:  # exactly singular there: an earlier sample past the bound is the one to name
-                    raise (_first_singular(jac[:k], s, singular_condition, first, times)
-                           or ClosureError(f"sample {first + k - 1}{_at(times, k - 1)}: the closure is singular "
-                                           "here"))
-                guess[coords] = q_c[k]
-        if not k:
-            guess[coords] = q_c[k]
+            if guess is None:  # exactly singular there: an earlier sample past the bound is the one to name
+                raise (_first_singular(jac[:k], s, singular_condition, first, times)
+                       or ClosureError(f"sample {first + k - 1}{_at(times, k - 1)}: the closure is singular here"))
+        else:
+            guess = np.array(q_start if guesses is None else guesses[k], dtype=float)
+        guess[coords] = q_c[k]
         try:
             try:
                 q, J, res[k] = _newton(tree, guess, rows, dep, block_d, first + k, where)
