@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from icaro.check import motions
 from icaro.errors import ClosureError
 from icaro.multibody import closed_chain as cc
 
@@ -344,7 +345,7 @@ _ANCHOR = PlanarChain([0.0, 0.0]).residual(_HOME)  # the end's position at home:
 def _planar_motion(samples, *, random=False):
     q = _HOME.copy()
     s = cc.analyse(PlanarChain(_ANCHOR).closure(q)[1], np.array([0]), nv=3)
-    t = np.linspace(0.0, 2.0, samples)
+    t = np.linspace(0.0, motions.DEFAULT_DURATION, samples)
     if random:
         q_c = q[0] + np.random.default_rng(5).uniform(-0.2, 0.2, size=(samples, 1))
     else:
@@ -363,11 +364,12 @@ def _without_extrapolation(monkeypatch):
     monkeypatch.setattr(cc, "_extrapolation_weights", lambda times, n: (np.zeros((n, 6)), np.zeros(n, bool)))
 
 
-@pytest.mark.parametrize("samples", [101, 201])
+@pytest.mark.parametrize("samples", [motions.DEFAULT_SAMPLES, 2 * motions.DEFAULT_SAMPLES])
 def test_a_smooth_motion_closes_in_one_full_evaluation_a_sample(monkeypatch, samples):
-    """Past the first samples, the extrapolated start and its chord step close each sample, so Newton's
-    check is its one full evaluation (r and J_c) beside one of r alone; the result is the plain
-    continuation's (tangent starts, exact Newton) to round-off."""
+    """Sampled as ``icaro check`` samples a motion by default (or finer), past the first samples the
+    extrapolated start and its chord step close each sample, so Newton's check is its one full
+    evaluation (r and J_c) beside one of r alone; the result is the plain continuation's (tangent
+    starts, exact Newton) to what the residuals allow."""
     tree, s, q0, t, q_c = _planar_motion(samples)
     fast = cc.close_motion(tree, s, q0, q_c, 0 * q_c, 0 * q_c, times=t)
     assert tree.calls["closure"] <= samples + 2 * cc.EXTRAPOLATION_ORDER

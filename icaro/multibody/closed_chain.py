@@ -77,7 +77,7 @@ counts as singular (forces there are amplified by that factor; eq. 48 at 1e-9 ne
 
 EXTRAPOLATION_ORDER = 5
 """Degree of the polynomial in time through the last EXTRAPOLATION_ORDER + 1 closed samples that
-predicts the next one's q and J_d (:func:`close_motion`)."""
+predicts the next one's q and J_d⁻¹ (:func:`close_motion`)."""
 
 CHORD_RESIDUAL = 1e-5
 """max |r| (m, rad) at the extrapolated start of a sample below which :func:`close_motion` takes
@@ -429,12 +429,12 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     r"""Every sample of a motion of the coordinates (N, n_c each) closed by continuation from
     ``q_start`` (an assembled configuration near the first sample), with v and v̇ completed.
 
-    Continuation, sample k+1 (once EXTRAPOLATION_ORDER + 1 samples are closed): q and J_d are
+    Continuation, sample k+1 (once EXTRAPOLATION_ORDER + 1 samples are closed): q and J_d⁻¹ are
     extrapolated in time by the polynomial through the last EXTRAPOLATION_ORDER + 1 samples (the
     coordinates set to their values); if max |r| there, from ``tree.residual`` alone, is below
-    :data:`CHORD_RESIDUAL`, one chord step :math:`\delta q_d = -\tilde J_d^{-1} r_r` with the
-    extrapolated :math:`\tilde J_d` leaves an error of order ε|r| (ε the extrapolation's error on
-    J_d): on a smooth motion sampled as ``icaro check`` samples it, below the tolerance in that one
+    :data:`CHORD_RESIDUAL`, one chord step :math:`\delta q_d = -\widetilde{J_d^{-1}}\, r_r` with
+    the extrapolated inverse leaves an error of order ε|r| (ε the extrapolation's error on J_d⁻¹):
+    on a smooth motion sampled as ``icaro check`` samples it, below the tolerance in that one
     step. Newton (:func:`close`, exact J_c) then checks the sample, and steps on if it did not close.
     Otherwise (the first samples, coarse or independent random samples) Newton starts from sample k
     moved along the closure's tangent, :math:`q \mathrel{+}= N_k\,\Delta q_c`
@@ -446,8 +446,8 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
     own closed-form guess, e.g. I.Ca.Ro.'s; ``q_start`` is then unused). Error messages number the
     samples from ``first`` (a block of a longer motion).
 
-    The positions are sequential (continuation; Newton by LAPACK's dgesv); J_d⁻¹, the condition
-    numbers, :math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`
+    The positions are sequential (continuation; Newton by LAPACK's dgesv, and J_d⁻¹ of each sample
+    for the extrapolation); the condition numbers, :math:`v_d = -J_d^{-1} J_{r,c}\,\dot q_c`
     and :math:`\dot v_d = -J_d^{-1}(J_{r,c}\,\ddot q_c + \gamma_r)` are then computed over every
     sample at once, the drift γ(q, v) and, with ``tree_forces``, the tree's inverse dynamics at
     (q, v, v̇) sample by sample (``tau_tree``, what :func:`inverse_dynamics` needs). Batching the
@@ -470,10 +470,11 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         if x is not None and np.shape(x) != shape:
             raise InputError(f"close_motion: {name} has shape {np.shape(x)}; expected {shape}")
     nv, rank, rows, dep = s.nv, s.rank, s.independent_rows, s.dependent
-    # Each sample's q and J_d side by side, so that one product extrapolates both.
+    # Each sample's q and J_d⁻¹ side by side, so that one product extrapolates both.
     history = np.empty((n, nv + rank * rank))
     Q, V, A, res = history[:, :nv], np.empty((n, nv)), np.empty((n, nv)), np.empty(n)
-    jd = history[:, nv:].reshape(n, rank, rank)  # a view: J_d of each sample
+    inverses = history[:, nv:].reshape(n, rank, rank)  # a view: J_d⁻¹ of each sample (continuation)
+    eye = np.eye(rank)
     jac = np.empty((n, s.rows, nv))
     V[:, s.coordinates], A[:, s.coordinates] = qd_c, qdd_c
     block_d, block_c = _block_index(rows, dep, nv), _block_index(rows, s.coordinates, nv)
@@ -496,10 +497,8 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
             guess = _extrapolated_start(tree, s, extrapolation[k - 1], history[k - 1 - EXTRAPOLATION_ORDER:k],
                                         q_c[k]) if usable[k - 1] else None
             if guess is None:
-                guess = _tangent_start(Q, k - 1, ratio[k - 1], minus_w[k - 1], jac[k - 1], block_d, block_c, dep)
-            if guess is None:  # exactly singular there: an earlier sample past the bound is the one to name
-                raise (_first_singular(jac[:k], s, singular_condition, first, times)
-                       or ClosureError(f"sample {first + k - 1}{_at(times, k - 1)}: the closure is singular here"))
+                guess = _tangent_start(Q, k - 1, ratio[k - 1], minus_w[k - 1], jac[k - 1], inverses[k - 1], block_c,
+                                       dep)
         else:
             guess = np.array(q_start if guesses is None else guesses[k], dtype=float)
         guess[coords] = q_c[k]
@@ -515,10 +514,13 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         except ClosureError as exc:  # a singularity passed earlier is the cause to name
             raise (_first_singular(jac[:k], s, singular_condition, first, times) or exc) from None
         Q[k], jac[k] = q, J
-        if continuation and rank:
-            J.take(block_d, out=jd[k])
+        if continuation and rank:  # J_d⁻¹ here, for the next samples' extrapolation and the velocities
+            inverses[k], info = _dgesv(J.take(block_d), eye)[2:]
+            if info:  # exactly singular here: an earlier sample past the bound is the one to name
+                raise (_first_singular(jac[:k], s, singular_condition, first, times)
+                       or ClosureError(f"sample {first + k}{_at(times, k)}: the closure is singular here"))
     Q = np.ascontiguousarray(Q)
-    inv = _dependent_inverses(jac, s, first, times)
+    inv = np.ascontiguousarray(inverses) if continuation else _dependent_inverses(jac, s, first, times)
     conditions = _conditions(jac, s, inv)
     bad = _first_singular(jac, s, singular_condition, first, times, inv, conditions)
     if bad is not None:
@@ -572,9 +574,9 @@ def _extrapolation_weights(times: np.ndarray | None, n: int) -> tuple[np.ndarray
 def _extrapolated_start(tree: TreeModel, s: Structure, weights: np.ndarray, history: np.ndarray,
                         q_c: np.ndarray) -> np.ndarray | None:
     r""":func:`close_motion`'s start for a sample from the extrapolation of the previous ones
-    (``history`` (p + 1, nv + rank²): their q and J_d, oldest first; ``weights`` from
+    (``history`` (p + 1, nv + rank²): their q and J_d⁻¹, oldest first; ``weights`` from
     :func:`_extrapolation_weights`), the coordinates set to ``q_c``, then one chord step
-    :math:`\delta q_d = -\tilde J_d^{-1} r_r` with the extrapolated :math:`\tilde J_d` (r from
+    :math:`\delta q_d = -\widetilde{J_d^{-1}}\, r_r` with the extrapolated inverse (r from
     ``tree.residual`` alone); None if max |r| there is not below :data:`CHORD_RESIDUAL` (or not finite)."""
     x = weights.dot(history)
     nv, rank = q_c.shape[0] + s.rank, s.rank
@@ -585,25 +587,18 @@ def _extrapolated_start(tree: TreeModel, s: Structure, weights: np.ndarray, hist
     if not err < CHORD_RESIDUAL:
         return None
     if err >= ASSEMBLY_TOLERANCE:
-        step, info = _dgesv(x[nv:].reshape(rank, rank), r.take(s.independent_rows))[2:]
-        if info:
-            return None
-        q[s.dependent] -= step
+        q[s.dependent] -= x[nv:].reshape(rank, rank).dot(r.take(s.independent_rows))
     return q
 
 
-def _tangent_start(Q: np.ndarray, k: int, ratio: float, minus_w: np.ndarray, J: np.ndarray, block_d: np.ndarray,
-                   block_c: np.ndarray, dep: np.ndarray) -> np.ndarray | None:
-    r""":func:`close_motion`'s start for sample k + 1 from sample k (Q[k], J_c = J there) moved along
-    the tangent, with the backward second-order term (``ratio`` ρ_k, ``minus_w`` −w_k); None if J_d
-    is exactly singular."""
+def _tangent_start(Q: np.ndarray, k: int, ratio: float, minus_w: np.ndarray, J: np.ndarray, J_d_inv: np.ndarray,
+                   block_c: np.ndarray, dep: np.ndarray) -> np.ndarray:
+    r""":func:`close_motion`'s start for sample k + 1 from sample k (Q[k], J_c = J and J_d⁻¹ there) moved
+    along the tangent, with the backward second-order term (``ratio`` ρ_k, ``minus_w`` −w_k)."""
     q = Q[k]
     guess = q + ratio * (Q[k - 1] - q) if ratio else q.copy()
     if dep.size:
-        x, info = _dgesv(J.take(block_d), J.take(block_c) @ minus_w)[2:]
-        if info:
-            return None
-        guess[dep] += x
+        guess[dep] += J_d_inv.dot(J.take(block_c).dot(minus_w))
     return guess
 
 
