@@ -186,3 +186,20 @@ def test_the_residual_alone_is_the_closure_s_residual(engine):
             r = tree.residual(q)
             assert r.shape == (m.structure.rows,)
             np.testing.assert_allclose(r, tree.closure(q)[0], rtol=0, atol=1e-15, err_msg=f"{name}, {engine}")
+
+
+def test_half_spans_and_the_motors_motion_completed_by_the_idle_coordinates():
+    """Mechanism.half_spans: half the limits' span, 1 where a joint has none; coordinate_motion: the
+    motors' columns as given, the idle coordinates at home and still."""
+    m = load_mechanism(_path("leg"))
+    lo, hi = m.limits()
+    c = m.structure.coordinates
+    want = np.where(np.isnan(lo[c]) | np.isnan(hi[c]), 1.0, 0.5 * (hi[c] - lo[c]))
+    np.testing.assert_array_equal(m.half_spans(c), want)
+    n_m = len(m.structure.motors)
+    q_m = m.home[m.structure.motors] + np.arange(2 * n_m).reshape(2, n_m) * 0.01
+    q, qd, qdd = m.coordinate_motion(q_m, np.ones_like(q_m), -np.ones_like(q_m))
+    assert q.shape == qd.shape == qdd.shape == (2, m.mobility) and m.mobility > n_m
+    np.testing.assert_array_equal(q[:, :n_m], q_m)
+    np.testing.assert_array_equal(q[:, n_m:], np.tile(m.home[c[n_m:]], (2, 1)))
+    assert np.all(qd[:, n_m:] == 0) and np.all(qdd[:, n_m:] == 0) and np.all(qd[:, :n_m] == 1)

@@ -59,15 +59,7 @@ class Motion(NamedTuple):
 
 def amplitudes(mechanism: Mechanism, amplitude: float) -> np.ndarray:
     """A_k for every motor (rad or m): ``amplitude`` times its half range, or ``amplitude`` itself."""
-    lo, hi = mechanism.limits()
-    m = mechanism.structure.motors
-    half = 0.5 * (hi[m] - lo[m])
-    return np.where(np.isnan(half), 1.0, half) * amplitude
-
-
-def _coordinates(mechanism: Mechanism, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    home_c = mechanism.home[mechanism.structure.coordinates]
-    return np.tile(home_c, (n, 1)), np.zeros((n, len(home_c))), np.zeros((n, len(home_c)))
+    return mechanism.half_spans(mechanism.structure.motors) * amplitude
 
 
 def harmonic(mechanism: Mechanism, *, amplitude: float = DEFAULT_AMPLITUDE, frequency: float = DEFAULT_FREQUENCY,
@@ -75,14 +67,13 @@ def harmonic(mechanism: Mechanism, *, amplitude: float = DEFAULT_AMPLITUDE, freq
     """The harmonic motion of the motors about home (module docstring), ``samples`` evenly over
     [0, ``duration``]."""
     t = np.linspace(0.0, duration, samples)
-    q, qd, qdd = _coordinates(mechanism, samples)
-    n_m = len(mechanism.structure.motors)
+    motors = mechanism.structure.motors
+    n_m = len(motors)
     A = amplitudes(mechanism, amplitude)
-    for k in range(n_m):
-        w = 2 * math.pi * frequency * (1 + k / (2 * n_m))
-        q[:, k] += A[k] * np.sin(w * t)
-        qd[:, k] = A[k] * w * np.cos(w * t)
-        qdd[:, k] = -A[k] * w**2 * np.sin(w * t)
+    w = 2 * math.pi * frequency * (1 + np.arange(n_m) / (2 * n_m))
+    wt = np.outer(t, w)
+    q, qd, qdd = mechanism.coordinate_motion(mechanism.home[motors] + A * np.sin(wt), A * w * np.cos(wt),
+                                             -A * w**2 * np.sin(wt))
     return Motion("harmonic", t, q, qd, qdd, True)
 
 
@@ -90,15 +81,12 @@ def random_states(mechanism: Mechanism, *, amplitude: float = DEFAULT_AMPLITUDE,
                   frequency: float = DEFAULT_FREQUENCY, samples: int = DEFAULT_SAMPLES, seed: int = 0) -> Motion:
     """Independent random states near home (module docstring); the first is home at rest."""
     rng = np.random.default_rng(seed)
-    q, qd, qdd = _coordinates(mechanism, samples)
-    n_m = len(mechanism.structure.motors)
+    motors = mechanism.structure.motors
     A = amplitudes(mechanism, amplitude)
     w = 2 * math.pi * frequency
-    u = rng.uniform(-1.0, 1.0, size=(3, samples, n_m))
+    u = rng.uniform(-1.0, 1.0, size=(3, samples, len(motors)))
     u[:, 0] = 0.0
-    q[:, :n_m] += A * u[0]
-    qd[:, :n_m] = A * w * u[1]
-    qdd[:, :n_m] = A * w**2 * u[2]
+    q, qd, qdd = mechanism.coordinate_motion(mechanism.home[motors] + A * u[0], A * w * u[1], A * w**2 * u[2])
     return Motion("random", np.arange(samples) * 1e-3, q, qd, qdd, False)
 
 

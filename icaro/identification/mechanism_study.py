@@ -73,10 +73,7 @@ def _mechanism_parts(mechanism):
 
 def half_ranges(mechanism) -> np.ndarray:
     """Half of :data:`RANGE` × each coordinate's limits span, rad or m (``RANGE`` where none)."""
-    lo, hi = mechanism.limits()
-    c = mechanism.structure.coordinates
-    span = np.where(np.isnan(lo[c]) | np.isnan(hi[c]), 2.0, hi[c] - lo[c])
-    return RANGE * 0.5 * span
+    return RANGE * mechanism.half_spans(mechanism.structure.coordinates)
 
 
 def motor_regressor(tree, structure, motion) -> np.ndarray:
@@ -163,17 +160,6 @@ def fourier_candidates(mechanism, n_motors: int, seed: int) -> list[FourierMotio
     return out
 
 
-def _coordinates(mechanism, motion_q, motion_qd, motion_qdd):
-    """Motor trajectories -> every coordinate (idle ones held at home)."""
-    s = mechanism.structure
-    n = motion_q.shape[0]
-    n_m = len(s.motors)
-    q_c = np.tile(mechanism.home[s.coordinates], (n, 1))
-    qd_c, qdd_c = np.zeros_like(q_c), np.zeros_like(q_c)
-    q_c[:, :n_m], qd_c[:, :n_m], qdd_c[:, :n_m] = motion_q, motion_qd, motion_qdd
-    return q_c, qd_c, qdd_c
-
-
 def true_parameters(prior: np.ndarray, slices, seed: int) -> np.ndarray:
     """The "true" robot: every body of the URDF with mass × U(0.9, 1.1), centre of mass moved by
     N(0, 2 mm) per axis and inertia about it × U(0.9, 1.1) (a body stays physical)."""
@@ -249,7 +235,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
     best = None
     for m in fourier_candidates(mech, n_m, seed + 2):
         try:
-            cm = cc.close_motion(tree, s, mech.home, *_coordinates(mech, *m(t_grid)))
+            cm = cc.close_motion(tree, s, mech.home, *mech.coordinate_motion(*m(t_grid)))
         except ClosureError:  # a candidate that does not close (or passes a singularity) is skipped
             continue
         c = condition_number(base, motor_regressor(tree, s, cm))
@@ -266,7 +252,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
     n1 = int(round(PERIOD * RATE))
     t = np.arange(n1 * periods) / RATE
     q_m, qd_m, qdd_m = motion(t)
-    exact_motion = cc.close_motion(tree, s, mech.home, *_coordinates(mech, q_m, qd_m, qdd_m))
+    exact_motion = cc.close_motion(tree, s, mech.home, *mech.coordinate_motion(q_m, qd_m, qdd_m))
     tau_exact = cc.inverse_dynamics(plant, s, exact_motion).tau[:, :n_m]
     scale = np.max(np.abs(tau_exact), axis=0)
     noise = Noise(force=float(0.005 * np.max(scale)), position=1e-5)
@@ -278,7 +264,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
         tau_meas = tau_all + rng.normal(0.0, noise.force, tau_all.shape)
         q, qd, qdd, keep = estimate_states(t[:q_all.shape[0]], q_meas, FILTER)
         cm = cc.close_motion(tree, s, exact_motion.q[np.flatnonzero(keep)[0]],
-                             *_coordinates(mech, q[keep], qd[keep], qdd[keep]))
+                             *mech.coordinate_motion(q[keep], qd[keep], qdd[keep]))
         return base.columns(motor_regressor(tree, s, cm)), tau_meas[keep]
 
     W_b, tau_used = estimate(seed + 7)
@@ -293,7 +279,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
     for m in fourier_candidates(mech, n_m, seed + 5):
         try:
             q2, qd2, qdd2 = m(t[:n1])
-            vm = cc.close_motion(tree, s, mech.home, *_coordinates(mech, q2, qd2, qdd2))
+            vm = cc.close_motion(tree, s, mech.home, *mech.coordinate_motion(q2, qd2, qdd2))
         except ClosureError:  # as for the exciting motion's candidates
             continue
         tau2 = cc.inverse_dynamics(plant, s, vm).tau[:, :n_m]

@@ -83,6 +83,24 @@ class Mechanism:
         """(lower, upper) of every joint, NaN where the URDF gives none."""
         return _limits(self.description)
 
+    def half_spans(self, joints: np.ndarray) -> np.ndarray:
+        """(upper − lower) / 2 of the joints at indices ``joints`` (rad or m), 1 where the URDF gives a
+        joint no limits: the scale the motions and studies take about home."""
+        lo, hi = self.limits()
+        half = 0.5 * (hi[joints] - lo[joints])
+        return np.where(np.isnan(half), 1.0, half)
+
+    def coordinate_motion(self, q_m: np.ndarray, qd_m: np.ndarray,
+                          qdd_m: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q_c, q̇_c, q̈_c), each (N, mobility): the motors' motion (N, motors each) completed by the
+        idle coordinates held at home."""
+        q_m = np.atleast_2d(np.asarray(q_m, dtype=float))
+        n, n_m = q_m.shape[0], len(self.structure.motors)
+        q_c = np.tile(self.home[self.structure.coordinates], (n, 1))
+        qd_c, qdd_c = np.zeros_like(q_c), np.zeros_like(q_c)
+        q_c[:, :n_m], qd_c[:, :n_m], qdd_c[:, :n_m] = q_m, qd_m, qdd_m
+        return q_c, qd_c, qdd_c
+
 
 def _limits(d: RobotDescription) -> tuple[np.ndarray, np.ndarray]:
     lo = np.array([np.nan if j.lower is None else j.lower for j in d.joints])
