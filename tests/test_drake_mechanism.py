@@ -1,6 +1,7 @@
 """Drake's TreeModel of any closed-chain robot (icaro.multibody.drake.mechanism): each primitive
 against finite differences of another, against Pinocchio's on the same tree URDF, the joint-order
-mapping, Drake's own SAP closed loop (welds and balls) and its native inverse dynamics.
+mapping, Drake's own SAP closed loop (welds and balls) and its native inverse dynamics
+(icaro.multibody.drake.native).
 
 Robots: I.Ca.Ro. (two 6d closures, massless leaves, gravity along -(1, 1, 1)) at an assembled
 configuration, and a planar four-bar with a 3d closure whose URDF lists its joints child first
@@ -21,7 +22,7 @@ pin = pytest.importorskip("pinocchio")
 import icaro  # noqa: E402
 from icaro.errors import ClosureError, DescriptionError, InputError  # noqa: E402
 from icaro.multibody.description import RobotDescription, describe, load_description  # noqa: E402
-from icaro.multibody.drake import mechanism as dm  # noqa: E402
+from icaro.multibody.drake import mechanism as dm, native as dn  # noqa: E402
 from icaro.multibody.pinocchio import joint_state  # noqa: E402
 from icaro.multibody.tree import EngineFacts, NativeRun  # noqa: E402
 from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
@@ -293,11 +294,11 @@ def test_bad_inputs_raise_icaro_errors(fourbar):
     with pytest.raises(InputError, match="nowhere"):
         tree.frame_positions(q, ["nowhere"])
     with pytest.raises(InputError, match="q0"):
-        dm.native_forward(tree, q[:2], q, lambda t: np.zeros(3), 1e-3, 0.01)
+        dn.native_forward(tree, q[:2], q, lambda t: np.zeros(3), 1e-3, 0.01)
     with pytest.raises(InputError, match="dt"):
-        dm.native_forward(tree, q, q, lambda t: np.zeros(3), 0.0, 0.01)
+        dn.native_forward(tree, q, q, lambda t: np.zeros(3), 0.0, 0.01)
     with pytest.raises(InputError, match="tau_of_t"):
-        dm.native_forward(tree, q, q, lambda t: np.zeros(2), 1e-3, 0.01)
+        dn.native_forward(tree, q, q, lambda t: np.zeros(2), 1e-3, 0.01)
     bad = FOURBAR_URDF.replace('izz="0.16', 'izz="9.16')  # violates the triangle inequality
     assert bad != FOURBAR_URDF
     with pytest.raises(DescriptionError, match="Drake"):
@@ -315,7 +316,7 @@ def test_native_forward_holds_a_ball_closure(fourbar):
     compliant ball joint keeps the loop closed to a small residual while the crank turns."""
     d, q = fourbar
     tree = dm.load_tree(d)
-    run = dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.3)
+    run = dn.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.3)
     assert isinstance(run, NativeRun) and run.q.shape == (301, d.nv) and np.allclose(run.t[-1], 0.3)
     k = d.joint_names.index("j1")
     assert abs(run.q[-1, k] - q[k]) > 0.05  # it moved
@@ -328,19 +329,19 @@ def test_native_forward_welds_icaro_with_its_massless_leaves(icaro_robot, monkey
     inertia across the welds and runs, the welds holding to a small residual under gravity."""
     d, q = icaro_robot
     tree = dm.load_tree(d)
-    run = dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.05)
+    run = dn.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.05)
     worst = max(np.max(np.abs(tree.closure(x)[0])) for x in run.q)
     assert worst < 1e-4 and np.max(np.abs(run.q[-1] - q)) > 1e-6
-    monkeypatch.setattr(dm, "_discrete", lambda tree, dt: dm._Discrete(tree, dt, share=False))
+    monkeypatch.setattr(dn, "_discrete", lambda tree, dt: dn._Discrete(tree, dt, share=False))
     with pytest.raises(ClosureError, match="positive-definite"):  # Drake's own refusal, as a ClosureError
-        dm.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.01)
+        dn.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 1e-3, 0.01)
 
 
 def test_native_inverse_dynamics_is_the_trees(icaro_robot):
     d, q = icaro_robot
     tree = dm.load_tree(d)
     _, v, a = random_state(d, q, 8, 0.0)
-    assert np.array_equal(dm.native_inverse_dynamics(tree, q, v, a), tree.inverse_dynamics(q, v, a))
+    assert np.array_equal(dn.native_inverse_dynamics(tree, q, v, a), tree.inverse_dynamics(q, v, a))
 
 
 def test_native_forward_is_first_order_in_dt(fourbar):
@@ -354,7 +355,7 @@ def test_native_forward_is_first_order_in_dt(fourbar):
     s = cc.analyse(tree.closure(q0)[1], d.motor_indices, nv=d.nv)
     assert (s.rank, s.mobility) == (2, 1)  # planar: the ball's z row is redundant
     exact = cc.simulate(tree, s, q0, np.zeros(1), lambda t, x, xd: np.zeros(1), 5e-3, 0.1).q[-1]
-    err = [np.max(np.abs(dm.native_forward(tree, q0, np.zeros(d.nv), lambda t: np.zeros(d.nv), dt, 0.1).q[-1] - exact))
+    err = [np.max(np.abs(dn.native_forward(tree, q0, np.zeros(d.nv), lambda t: np.zeros(d.nv), dt, 0.1).q[-1] - exact))
            for dt in (2e-3, 1e-3)]
     assert 1.6 < err[0] / err[1] < 2.4 and err[1] < 3e-3  # rad (seen: 2.9e-3, 1.5e-3)
 
@@ -419,7 +420,7 @@ def test_a_tree_robot_has_no_closure_rows():
     r, J = tree.closure(q)
     assert r.shape == (0,) and J.shape == (0, d.nv) and tree.drift(q, v).shape == (0,)
     assert rel(tree.inverse_dynamics(q, v, a), pinocchio_primitives(d, q, v, a)["tau"]) < AGREE
-    run = dm.native_forward(tree, q, v, lambda t: np.zeros(d.nv), 1e-3, 0.01)
+    run = dn.native_forward(tree, q, v, lambda t: np.zeros(d.nv), 1e-3, 0.01)
     assert run.q.shape == (11, d.nv)
 
 
@@ -434,11 +435,11 @@ def test_native_forward_shares_the_heavier_side_across_welds(monkeypatch):
     nv = m.description.nv
 
     def worst() -> float:
-        run = dm.native_forward(tree, m.home, np.zeros(nv), lambda t: np.zeros(nv), 1e-3, 0.1)
+        run = dn.native_forward(tree, m.home, np.zeros(nv), lambda t: np.zeros(nv), 1e-3, 0.1)
         return max(float(np.max(np.abs(tree.closure(x)[0]))) for x in run.q)
 
     assert worst() < 1e-5
-    monkeypatch.setattr(dm, "_discrete", lambda tree, dt: dm._Discrete(tree, dt, share=False))
+    monkeypatch.setattr(dn, "_discrete", lambda tree, dt: dn._Discrete(tree, dt, share=False))
     assert worst() > 5e-5
 
 

@@ -1,7 +1,8 @@
 """MuJoCo's tree model of any closed-chain robot (icaro.multibody.mujoco.mechanism): each primitive
 against central finite differences of another and against Pinocchio's (to 1e-9 relative), on
 I.Ca.Ro. (two 6d welds, massless leaves) and on a planar four-bar closed by a 3d closure whose URDF
-lists its joints out of depth-first order; and MuJoCo's own closed-loop paths."""
+lists its joints out of depth-first order; and MuJoCo's own closed-loop paths
+(icaro.multibody.mujoco.native)."""
 
 from __future__ import annotations
 
@@ -17,7 +18,7 @@ import icaro  # noqa: E402
 import icaro.multibody.pinocchio as pin_engine  # noqa: E402
 from icaro.errors import DescriptionError, InputError  # noqa: E402
 from icaro.multibody.description import describe  # noqa: E402
-from icaro.multibody.mujoco import mechanism  # noqa: E402
+from icaro.multibody.mujoco import mechanism, native as mn  # noqa: E402
 from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
 
 RELATIVE = 1e-9
@@ -350,18 +351,18 @@ def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_find
     closed = robot.inverse_dynamics("mujoco", params, qa, qda, qdda)[0]
     tree = mechanism.load_tree(icaro_robot)
     q, v, a = motion.q[0], motion.v[0], motion.a[0]
-    native = mechanism.native_inverse_dynamics(tree, q, v, a)
+    native = mn.native_inverse_dynamics(tree, q, v, a)
     assert native.shape == (icaro_robot.nv,) and np.all(np.isfinite(native))
     assert _rel(native[icaro_robot.motor_indices], closed) > 0.3  # mj_inverse misses the closure's load
     with pytest.raises(InputError, match="q: expected 15"):
-        mechanism.native_inverse_dynamics(tree, q[:3], v, a)
+        mn.native_inverse_dynamics(tree, q[:3], v, a)
 
 
 @pytest.mark.parametrize("name", ["four_bar", "icaro"])
 def test_native_forward_keeps_the_loops_closed_under_gravity(robots, name):
     description, q0 = robots[name]
     tree = mechanism.load_tree(description)
-    run = mechanism.native_forward(tree, q0, np.zeros(description.nv), lambda t: np.zeros(description.nv),
+    run = mn.native_forward(tree, q0, np.zeros(description.nv), lambda t: np.zeros(description.nv),
                                    5e-4, 0.1)
     assert run.q.shape == (201, description.nv) and np.allclose(run.t[-1], 0.1)
     assert np.array_equal(run.q[0], q0)
@@ -387,14 +388,14 @@ def test_native_forward_on_icaro_is_the_icaro_engines_simulation(params, icaro_r
         out[motors] = force(t)
         return out
 
-    run = mechanism.native_forward(mechanism.load_tree(icaro_robot), start.q[0], start.v[0], tau, 1e-3, 0.05)
+    run = mn.native_forward(mechanism.load_tree(icaro_robot), start.q[0], start.v[0], tau, 1e-3, 0.05)
     old = icaro_engine.simulate(params, qa0, qda0, lambda t, q, v: force(t), 1e-3, 0.05)
     assert np.max(np.abs(run.q - old.q)) < 1e-12 and np.max(np.abs(run.v - old.v)) < 1e-10
     assert np.max(np.abs(run.q[-1] - run.q[0])) > 1e-3
 
 
 def test_the_plant_gives_massless_welded_leaves_a_share_of_the_platform(icaro_robot):
-    plant = mechanism.load_tree(icaro_robot).plant()
+    plant = mn.plant(mechanism.load_tree(icaro_robot))
     masses = {n: plant.body_mass[mujoco.mj_name2id(plant, mujoco.mjtObj.mjOBJ_BODY, n)]
               for n in ("leg2_D", "leg3_D", "platform")}
     assert masses["leg2_D"] > 0 and np.isclose(masses["leg2_D"], masses["platform"])
@@ -435,5 +436,5 @@ def test_every_primitive_agrees_with_pinocchio_on_the_test_robots(name):
     r, J = tree.closure(q2)
     r_ref, J_ref = ref.closure(q2)
     assert _rel(r, r_ref) < RELATIVE and _rel(J, J_ref) < RELATIVE
-    run = mechanism.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 5e-4, 0.02)
+    run = mn.native_forward(tree, q, np.zeros(d.nv), lambda t: np.zeros(d.nv), 5e-4, 0.02)
     assert max(np.max(np.abs(tree.closure(x)[0][_position_rows(d)])) for x in run.q) < 1e-5  # m

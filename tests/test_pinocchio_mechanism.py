@@ -1,7 +1,7 @@
 """The Pinocchio tree of any closed-chain robot (icaro.multibody.pinocchio.mechanism): the closure rows
 against finite differences, the drift, the dynamics identities, the joint-order mapping, the
-regressor, and Pinocchio's own closed-loop forward path, on I.Ca.Ro. and on a planar four-bar
-closed by a point contact (3d) written below.
+regressor, and Pinocchio's own closed-loop forward path (icaro.multibody.pinocchio.native), on
+I.Ca.Ro. and on a planar four-bar closed by a point contact (3d) written below.
 
 Finite-difference tolerances: central differences with step h = 1e-6 have a truncation error of
 order h² |f'''| ~ 1e-12 and a round-off of order eps |f| / h ~ 1e-10 on quantities of order 1, so
@@ -22,7 +22,7 @@ import pytest
 import icaro.multibody.pinocchio as pm
 from icaro.errors import ClosureError, DescriptionError, InputError
 from icaro.multibody.description import describe, load_description
-from icaro.multibody.pinocchio import mechanism as mm
+from icaro.multibody.pinocchio import mechanism as mm, native as pn
 from icaro.multibody.tree import EngineFacts, NativeRun, TreeModel
 from tests.helpers import random_states
 
@@ -332,7 +332,7 @@ def test_native_inverse_dynamics_is_the_tree_s_and_not_the_motor_forces(params, 
     s, motors = icaro_states, icaro_tree.description.motor_indices
     tau_closed = pm.inverse_dynamics(params, s.q[:, motors], s.v[:, motors], s.a[:, motors])
     for k in range(len(s.q)):
-        native = mm.native_inverse_dynamics(icaro_tree, s.q[k], s.v[k], s.a[k])
+        native = pn.native_inverse_dynamics(icaro_tree, s.q[k], s.v[k], s.a[k])
         np.testing.assert_array_equal(native, icaro_tree.inverse_dynamics(s.q[k], s.v[k], s.a[k]))
         assert np.max(np.abs(native[motors] - tau_closed[k])) > 0.05 * np.max(np.abs(tau_closed[k]))
 
@@ -369,8 +369,8 @@ def test_native_acceleration_is_the_exact_constrained_one(fourbar, icaro_tree, i
     for tree, q, v in cases:
         tau = rng.normal(size=len(q)) * 10
         ref = _kkt_acceleration(tree, q, v, tau)
-        np.testing.assert_allclose(mm.native_acceleration(tree, q, v, tau), ref, atol=1e-11 * np.max(np.abs(ref)))
-    assert mm._forward_model(icaro_tree)[2] and not mm._forward_model(fourbar)[2]
+        np.testing.assert_allclose(pn.native_acceleration(tree, q, v, tau), ref, atol=1e-11 * np.max(np.abs(ref)))
+    assert pn._forward_model(icaro_tree)[2] and not pn._forward_model(fourbar)[2]
 
 
 def test_redundant_rows_need_mu(fourbar, monkeypatch):
@@ -379,9 +379,9 @@ def test_redundant_rows_need_mu(fourbar, monkeypatch):
     too large); with μ > 0 it is exact (test above)."""
     q, v = _fourbar_state(fourbar)
     ref = _kkt_acceleration(fourbar, q, v, np.zeros(3))
-    monkeypatch.setattr(mm, "PROXIMAL_MU", 0.0)
+    monkeypatch.setattr(pn, "PROXIMAL_MU", 0.0)  # the name native reads
     try:
-        a = mm.native_acceleration(fourbar, q, v, np.zeros(3))
+        a = pn.native_acceleration(fourbar, q, v, np.zeros(3))
     except ClosureError:
         return
     assert np.max(np.abs(a - ref)) > 0.01 * np.max(np.abs(ref))
@@ -390,15 +390,15 @@ def test_redundant_rows_need_mu(fourbar, monkeypatch):
 def test_massless_leaves_without_sharing_give_nan(params, icaro_states, monkeypatch):
     """Why the welded inertia is shared on I.Ca.Ro.: without it pin.constraintDynamics returns NaN."""
     tree = mm.load_tree(load_description("urdf/icaro.urdf", gravity=params.gravity))  # a new description: a new cache entry
-    monkeypatch.setattr(mm, "_subtree_is_inert", lambda model, j: False)
+    monkeypatch.setattr(pn, "_subtree_is_inert", lambda model, j: False)
     with pytest.raises(ClosureError, match="non-finite"):
-        mm.native_acceleration(tree, icaro_states.q[0], icaro_states.v[0], np.zeros(15))
+        pn.native_acceleration(tree, icaro_states.q[0], icaro_states.v[0], np.zeros(15))
 
 
 def test_a_massless_subtree_no_weld_can_help_is_refused():
     tree = mm.load_tree(describe(fourbar_urdf(masses={"crank": 0.5, "coupler": 0.8}), FOURBAR_SIDECAR))
     with pytest.raises(ClosureError, match="'rocker_joint' moves no inertia"):
-        mm.native_acceleration(tree, fourbar_assembled(0.7), np.zeros(3), np.zeros(3))
+        pn.native_acceleration(tree, fourbar_assembled(0.7), np.zeros(3), np.zeros(3))
 
 
 def test_native_forward_holds_icaro_closed_and_matches_the_existing_engine(params, icaro_tree, icaro_states):
@@ -411,7 +411,7 @@ def test_native_forward_holds_icaro_closed_and_matches_the_existing_engine(param
     tau = np.zeros(15)
     tau[motors] = force
     v0 = np.zeros(15)
-    run = mm.native_forward(icaro_tree, q0, v0, lambda t: tau, 1e-3, 0.2)
+    run = pn.native_forward(icaro_tree, q0, v0, lambda t: tau, 1e-3, 0.2)
     assert isinstance(run, NativeRun) and run.q.shape == (201, 15) and run.t[-1] == pytest.approx(0.2)
     residual = max(np.max(np.abs(icaro_tree.closure(q)[0])) for q in run.q)
     assert residual < 1e-9
@@ -424,7 +424,7 @@ def test_native_forward_holds_icaro_closed_and_matches_the_existing_engine(param
 def test_native_forward_holds_the_fourbar_closed_and_keeps_energy(fourbar):
     """No force, gravity only, 0.5 s at 1 ms: the contact holds and T + U stays constant (RK4's error)."""
     q0, v0 = _fourbar_state(fourbar, speed=3.0)
-    run = mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(3), 1e-3, 0.5)
+    run = pn.native_forward(fourbar, q0, v0, lambda t: np.zeros(3), 1e-3, 0.5)
     assert run.q.shape == (501, 3)
     assert max(np.max(np.abs(fourbar.closure(q)[0])) for q in run.q) < 1e-9
     energy = [0.5 * v @ fourbar.mass_matrix(q) @ v + fourbar.potential_energy(q) for q, v in zip(run.q, run.v)]
@@ -436,9 +436,9 @@ def test_native_forward_holds_the_fourbar_closed_and_keeps_energy(fourbar):
 def test_native_forward_refuses_a_wrong_force(fourbar):
     q0, v0 = _fourbar_state(fourbar)
     with pytest.raises(InputError, match=r"step 0 \(t = 0 s\): expected 3 finite generalised forces, got 2"):
-        mm.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
+        pn.native_forward(fourbar, q0, v0, lambda t: np.zeros(2), 1e-3, 0.01)
     with pytest.raises(InputError, match=r"step 1 \(t = 0.002 s\).* not all finite"):
-        mm.native_forward(fourbar, q0, v0, lambda t: np.array([0.0, np.nan if t > 1.5e-3 else 0.0, 0.0]), 1e-3, 0.01)
+        pn.native_forward(fourbar, q0, v0, lambda t: np.array([0.0, np.nan if t > 1.5e-3 else 0.0, 0.0]), 1e-3, 0.01)
 
 
 # --- with the shared closed-chain algebra ----------------------------------------------------------
@@ -477,7 +477,7 @@ def test_fourbar_as_a_mechanism_and_its_forward_dynamics_two_ways():
     qdd_c = cc.forward_dynamics(tree, s, mech.home, v, np.array([0.3]))
     tau = np.zeros(3)
     tau[s.coordinates] = 0.3
-    native = mm.native_acceleration(tree, mech.home, v, tau)
+    native = pn.native_acceleration(tree, mech.home, v, tau)
     np.testing.assert_allclose(native[s.coordinates], qdd_c, rtol=1e-10)
 
 
@@ -488,8 +488,8 @@ def test_a_tree_robot_has_no_rows_and_plain_forward_dynamics():
     r, J = tree.closure(q)
     assert r.shape == (0,) and J.shape == (0, 3) and tree.drift(q, v).shape == (0,)
     ref = np.linalg.solve(tree.mass_matrix(q), tau - tree.bias(q, v))
-    np.testing.assert_allclose(mm.native_acceleration(tree, q, v, tau), ref, rtol=1e-11, atol=1e-12)
-    assert mm.native_forward(tree, q, v, lambda t: tau, 1e-3, 0.01).q.shape == (11, 3)
+    np.testing.assert_allclose(pn.native_acceleration(tree, q, v, tau), ref, rtol=1e-11, atol=1e-12)
+    assert pn.native_forward(tree, q, v, lambda t: tau, 1e-3, 0.01).q.shape == (11, 3)
 
 
 # --- the test robots of robots/ --------------------------------------------------------------------
@@ -538,7 +538,7 @@ def test_every_test_robot_native_acceleration_is_the_kkt_one(robot):
     for _ in range(3):
         tau = rng.normal(size=m.nv)
         ref = _kkt_acceleration(tree, q, v, tau)
-        err = np.max(np.abs(mm.native_acceleration(tree, q, v, tau) - ref)) / np.max(np.abs(ref))
+        err = np.max(np.abs(pn.native_acceleration(tree, q, v, tau) - ref)) / np.max(np.abs(ref))
         assert err < 100 * np.finfo(float).eps * cond
 
 

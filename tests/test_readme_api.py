@@ -50,8 +50,8 @@ API = {
 OPTIONAL = {
     "icaro.multibody.mujoco": ("mujoco", ["build_model", "inverse_dynamics", "native_inverse_dynamics"]),
     "icaro.multibody.drake": ("pydrake", ["build_robot", "build_discrete_plant", "inverse_dynamics"]),
-    "icaro.multibody.drake.mechanism": ("pydrake", ["load_tree", "DrakeTree", "native_forward",
-                                                    "native_inverse_dynamics", "FACTS"]),
+    "icaro.multibody.drake.mechanism": ("pydrake", ["load_tree", "DrakeTree", "FACTS"]),
+    "icaro.multibody.drake.native": ("pydrake", ["native_forward", "native_inverse_dynamics"]),
     "icaro.codegen": ("casadi", ["load", "CModel", "generate", "build", "Library", "RETURN_CODES", "BuildError"]),
 }
 

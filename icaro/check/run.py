@@ -197,7 +197,7 @@ def coordinate_error(mechanism: Mechanism, tau_ref: np.ndarray, tau: np.ndarray)
     return err
 
 
-def _native_forward(module, tree, mechanism: Mechanism, motion: Motion, closed: cc.ClosedMotion,
+def _native_forward(native, tree, mechanism: Mechanism, motion: Motion, closed: cc.ClosedMotion,
                     tau_c: np.ndarray, duration: float) -> tuple[float | None, str | None]:
     """(largest link-origin deviation in m, or None, and the reason when None)."""
     from scipy.interpolate import CubicSpline
@@ -222,7 +222,7 @@ def _native_forward(module, tree, mechanism: Mechanism, motion: Motion, closed: 
         return full.copy()
 
     span = float(t[within[-1]] - t[0])
-    run = module.native_forward(tree, closed.q[0], closed.v[0], tau_of_t, dt, span)
+    run = native.native_forward(tree, closed.q[0], closed.v[0], tau_of_t, dt, span)
     links = [ln for ln in mechanism.description.links if ln != mechanism.description.root]
     worst = 0.0
     for j, k in enumerate(within):
@@ -241,7 +241,7 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     """One engine along ``motion`` (module docstring, steps 1-6). ``description``: the robot this
     engine models (default the mechanism's; :func:`perturbed` for the test aid); ``max_condition``:
     a sample whose closure's condition number exceeds it is refused (ClosureError naming it)."""
-    module = importlib.import_module(f"icaro.multibody.{engine}.mechanism")
+    native = importlib.import_module(f"icaro.multibody.{engine}.native")  # the engine's own checks
     tree = tree_model(description or mechanism.description, engine)
     s = mechanism.structure
     notes = []
@@ -263,12 +263,12 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     else:
         notes.append("energy balance skipped: the random states carry no time")
     deviation, why = (None, "native forward path skipped (--native-duration 0)") if native_duration <= 0 else \
-        _native_forward(module, tree, mechanism, motion, closed, inverse.tau, native_duration)
+        _native_forward(native, tree, mechanism, motion, closed, inverse.tau, native_duration)
     if why:
         notes.append(why)
-    native = np.array([module.native_inverse_dynamics(tree, q, v, a)[s.coordinates]
-                       for q, v, a in zip(closed.q, closed.v, closed.a)])
-    native_err = float(np.max(coordinate_error(mechanism, inverse.tau, native)))
+    tau_native = np.array([native.native_inverse_dynamics(tree, q, v, a)[s.coordinates]
+                           for q, v, a in zip(closed.q, closed.v, closed.a)])
+    native_err = float(np.max(coordinate_error(mechanism, inverse.tau, tau_native)))
     return EngineResult(engine, closed, inverse, round_trip, energy, deviation, native_err,
                         1e6 * seconds / len(motion.t), tuple(notes))
 

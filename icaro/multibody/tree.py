@@ -92,12 +92,13 @@ class NativeRun(NamedTuple):
 
 
 class EngineFacts(NamedTuple):
-    """What icaro knows about an engine, kept in the engine's subpackage (``FACTS``).
+    """What icaro knows about an engine, kept in the engine's subpackage (``mechanism.FACTS``,
+    :data:`ENGINE_MODULE`).
 
     Attributes:
         display: the name reports print ("Pinocchio").
-        native_forward: the engine's own forward path that :func:`native_forward` runs, in words.
-        native_inverse: the engine's own inverse dynamics that :func:`native_inverse_dynamics`
+        native_forward: the engine's own forward path that ``native.native_forward`` runs, in words.
+        native_inverse: the engine's own inverse dynamics that ``native.native_inverse_dynamics``
             calls, and what it gets wrong on a closed chain, in words.
         native_forward_gated: whether the native forward path is exact enough to gate (a compliant
             or regularised constraint solver is reported, not gated), and why, in words.
@@ -116,10 +117,17 @@ class EngineFacts(NamedTuple):
     held_force: bool
 
 
-ENGINE_MODULE = """Every engine subpackage ``icaro.multibody.<name>`` provides, in its module ``mechanism``::
+ENGINE_MODULE = """Every engine subpackage ``icaro.multibody.<name>`` provides two modules.
+
+``mechanism``, the adapter: the engine's model of any robot's spanning tree, which the shared
+closed-chain algebra (:mod:`icaro.multibody.closed_chain`) calls, and the facts about the engine::
 
     FACTS: EngineFacts
     load_tree(description: RobotDescription) -> TreeModel
+
+``native``, the engine's own forward path and inverse dynamics on the same robot (checks that do
+not share icaro's closed-chain algebra), given the tree ``load_tree`` returned::
+
     native_forward(tree, q0, v0, tau_of_t: GeneralisedForce, dt, duration) -> NativeRun
     native_inverse_dynamics(tree, q, v, a) -> np.ndarray (nv,)   # the engine's own API, a finding
 """

@@ -1,7 +1,7 @@
 """The independent multibody model of I.Ca.Ro. in Drake (needs ``drake``: ``pip install 'icaro[drake]'``).
 
 It shares nothing with the paper's model nor with the other engines but the parameter set and the
-URDF + YAML the project generates from it. The package is three things:
+URDF + YAML the project generates from it. The package is four things:
 
 - the generic adapter (:mod:`.mechanism`): Drake's model of any robot's spanning tree (frame poses,
   ``CalcJacobianSpatialVelocity``, ``CalcBiasSpatialAcceleration``, ``CalcInverseDynamics``,
@@ -9,6 +9,8 @@ URDF + YAML the project generates from it. The package is three things:
   through :mod:`icaro.multibody.icaro_robot` for I.Ca.Ro.: Newton from the robot's geometric guess,
   its workspace and stroke checks) gives the constrained inverse dynamics, the mechanism's forward
   dynamics and the closed joint states;
+- Drake's own checks on any robot, which do not share that algebra (:mod:`.native`: the discrete
+  SAP plant with weld and ball constraints, ``CalcInverseDynamics`` on the tree);
 - Drake's own closed-loop paths for I.Ca.Ro. (:mod:`.dynamics`): the discrete SAP plant with weld
   constraints, the engine's :func:`simulate`, and the tree's ``CalcInverseDynamics`` at the sliders
   (a finding), on the plants of :mod:`.plant` (the platform's inertia shared across the welds);
@@ -26,9 +28,9 @@ Engine protocol (:mod:`icaro.multibody.interface`; ``icaro.multibody.engine("dra
     joint_state(params, qa, qda=None, qdda=None) -> JointState
     native_inverse_dynamics(params, qa, qda, qdda) -> tau   # the tree's answer, ignoring the welds
 
-Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
-:data:`icaro.multibody.tree.ENGINE_MODULE` (``load_tree``, ``native_forward``,
-``native_inverse_dynamics``, ``FACTS``).
+Any closed-chain robot (URDF + sidecar): the two modules of
+:data:`icaro.multibody.tree.ENGINE_MODULE`, :mod:`.mechanism` (``load_tree``, ``FACTS``) and
+:mod:`.native` (``native_forward``, ``native_inverse_dynamics``).
 """
 
 from __future__ import annotations

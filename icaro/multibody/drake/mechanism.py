@@ -1,5 +1,5 @@
-r"""Drake's model of any closed-chain robot: the spanning tree as a :class:`~icaro.multibody.tree.TreeModel`,
-and Drake's own closed-loop paths (what :data:`icaro.multibody.tree.ENGINE_MODULE` asks of an engine).
+r"""Drake's model of any closed-chain robot's spanning tree: the :class:`~icaro.multibody.tree.TreeModel`
+of ``icaro.multibody.drake`` (:data:`icaro.multibody.tree.ENGINE_MODULE`).
 
 :func:`load_tree` loads ``description.tree_urdf`` into a continuous ``MultibodyPlant``
 (:func:`.plant.new_plant`: the root welded to the world, gravity ``description.gravity`` set
@@ -28,15 +28,12 @@ joint order, mapped by joint name through ``Joint.velocity_start()``; closure ro
 
 Massless bodies (I.Ca.Ro.'s ``leg2_D``, ``leg3_D``) are accepted by the continuous plant: its
 inverse dynamics, bias and mass matrix never invert M (M is then singular, as the description's
-tree is). Drake's discrete SAP plant refuses them ("An internal mass matrix associated with the
-joint ... is not positive-definite") and holds welds on light bodies softly: :func:`native_forward`
-shares the heavier side's inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`,
-exact for a rigid weld).
+tree is). Drake's own closed-loop paths, which do not share icaro's closed-chain algebra (the
+discrete SAP plant, which refuses massless bodies, and ``CalcInverseDynamics`` on the tree), are
+:mod:`.native`.
 
 The URDF is parsed strictly (:func:`.plant.new_plant`): where Drake would warn and model something
 else (an inertia it finds physically invalid), :func:`load_tree` raises DescriptionError instead.
-A massless body that is not the leaf of a 6d closure (or that only a 3d closure holds) still
-stops the SAP plant: :func:`native_forward` raises ClosureError with Drake's message.
 
 A :class:`DrakeTree` holds one mutable Context: use one tree per thread.
 """
@@ -49,12 +46,11 @@ from typing import Callable, Sequence
 
 import numpy as np
 from pydrake.multibody.tree import Frame, JacobianWrtVariable, MultibodyForces
-from pydrake.systems.analysis import Simulator
 
-from ...errors import ClosureError, DescriptionError, InputError
+from ...errors import DescriptionError, InputError
 from ..description import RobotDescription
-from ..tree import EngineFacts, GeneralisedForce, NativeRun
-from .plant import closed_loop_plant, new_plant, share_inertia_across_welds
+from ..tree import EngineFacts
+from .plant import new_plant
 
 FACTS = EngineFacts(
     display="Drake",
@@ -297,103 +293,4 @@ def load_tree(description: RobotDescription) -> DrakeTree:
     return DrakeTree(description)
 
 
-def _state(name: str, x: object, n: int) -> np.ndarray:
-    try:
-        a = np.array(x, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"argument '{name}': expected {n} numbers") from None
-    if a.shape != (n,) or not np.all(np.isfinite(a)):
-        raise InputError(f"argument '{name}': expected {n} finite numbers, got shape {a.shape}")
-    return a
-
-
-class _Discrete:
-    """Drake's closed-loop discrete plant of a tree at one time step (built by :func:`_discrete`)."""
-
-    def __init__(self, tree: DrakeTree, dt: float, share: bool = True) -> None:
-        d = tree.description
-        welds = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "6d"]
-        balls = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "3d"]
-        plant = closed_loop_plant(d.tree_urdf, d.gravity, dt, root=d.root, joints=d.joint_names,
-                                  welds=welds, balls=balls)
-        self.plant = plant
-        self.context = plant.CreateDefaultContext()
-        if share:
-            body = lambda name: plant.GetBodyByName(name).body_frame()  # noqa: E731
-            share_inertia_across_welds(plant, self.context, [(body(a), body(b)) for a, b in welds],
-                                       heavier_donates=True)
-        self.to_drake = np.array([plant.GetJointByName(n).velocity_start() for n in d.joint_names], dtype=int)
-
-
-@functools.lru_cache(maxsize=8)
-def _discrete(tree: DrakeTree, dt: float) -> _Discrete:
-    return _Discrete(tree, dt)
-
-
-def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: GeneralisedForce, dt: float,
-                   duration: float) -> NativeRun:
-    r"""Drake's own closed-loop simulation: the discrete SAP plant (:func:`.plant.closed_loop_plant`), step dt.
-
-    6d closures are ``AddWeldConstraint``, 3d ones ``AddBallConstraint``; the generalised forces
-    ``tau_of_t(t_k)`` (nv,) enter every joint through the applied generalized force input port,
-    held over step k. SAP solves each step implicitly with compliant constraints: first order in dt
-    (:data:`FACTS`). Across every 6d weld, a share of the heavier side's welded group of bodies is
-    moved onto the lighter side (:func:`.plant.share_inertia_across_welds`; exact for a rigid weld):
-    SAP refuses massless bodies, and regularises a weld more softly the lighter the bodies it holds
-    (docs/closed-chains.md section 6 gives what the share changed on robots/). The state starts at
-    (q0, v0) as given.
-
-    Args:
-        q0: rad / m, v0: rad/s / m/s, shape (nv,), the description's joint order; dt > 0, duration >= 0, s.
-
-    Returns:
-        :class:`NativeRun` with K = round(duration / dt) + 1 samples at t_k = k dt.
-
-    Raises:
-        InputError: bad arguments or a force of the wrong shape; ClosureError: Drake's solver fails.
-    """
-    nv = tree.description.nv
-    q0, v0 = _state("q0", q0, nv), _state("v0", v0, nv)
-    ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
-    if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
-    sim = _discrete(tree, float(dt))
-    plant, to_drake = sim.plant, sim.to_drake
-    context = sim.context.Clone()
-    x = np.empty(nv)
-    x[to_drake] = q0
-    plant.SetPositions(context, x)
-    x[to_drake] = v0
-    plant.SetVelocities(context, x)
-    port = plant.get_applied_generalized_force_input_port()
-    simulator = Simulator(plant, context)
-    steps = int(round(duration / dt))
-    t = np.arange(steps + 1) * float(dt)
-    Q, V = np.empty((steps + 1, nv)), np.empty((steps + 1, nv))
-    try:
-        simulator.Initialize()
-        for k in range(steps + 1):
-            Q[k] = plant.GetPositions(context)[to_drake]
-            V[k] = plant.GetVelocities(context)[to_drake]
-            if k == steps:
-                break
-            tau = _state(f"tau_of_t({t[k]:.6g})", tau_of_t(float(t[k])), nv)
-            x[to_drake] = tau
-            port.FixValue(context, x)
-            simulator.AdvanceTo(float(t[k + 1]))
-    except RuntimeError as exc:
-        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {_one_line(exc)}"
-                           ) from None
-    return NativeRun(t, Q, V)
-
-
-def native_inverse_dynamics(tree: DrakeTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
-    """Drake's own answer for a closed-chain motion: ``CalcInverseDynamics`` on the tree, (nv,), N / N m.
-
-    Drake's API knows nothing of the closures: every chain carries only its own bodies and no load
-    crosses a loop. A finding (:data:`FACTS`), far from the closed chain's τ at the motors.
-    """
-    return tree.inverse_dynamics(q, v, a)
-
-
-__all__ = ["DrakeTree", "FACTS", "load_tree", "native_forward", "native_inverse_dynamics"]
+__all__ = ["DrakeTree", "FACTS", "load_tree"]

@@ -1,12 +1,14 @@
 """The MuJoCo engine: an independent multibody model of I.Ca.Ro. (needs ``mujoco``: ``pip install 'icaro[mujoco]'``).
 
-It shares nothing with the paper's model but the parameter set. The package is three things:
+It shares nothing with the paper's model but the parameter set. The package is four things:
 
 - the generic adapter (:mod:`.mechanism`): MuJoCo's model of any robot's spanning tree (site poses
   and ``mj_jacSite``, ``mj_jacDot``, ``mj_rne``, ``mj_makeM``), on which the shared closed-chain
   algebra (:mod:`icaro.multibody.closed_chain`, through :mod:`icaro.multibody.icaro_robot` for
   I.Ca.Ro.: Newton from the robot's geometric guess, its workspace and stroke checks) gives the
   constrained inverse dynamics, the mechanism's forward dynamics and the closed joint states;
+- MuJoCo's own checks on any robot, which do not share that algebra (:mod:`.native`: its RK4 on
+  its stiff equality constraints, ``mj_inverse``);
 - MuJoCo's own closed-loop paths for I.Ca.Ro. (:mod:`.dynamics`: its RK4 on its soft, stiff site
   welds, the engine's :func:`simulate`; ``mj_inverse`` at the sliders, a finding), on the robot
   model of :mod:`.model`;
@@ -25,9 +27,9 @@ Public surface (the engine protocol, :class:`icaro.multibody.interface.Engine`):
     native_inverse_dynamics(params, qa, qda, qdda) -> tau   # mj_inverse at the sliders: a finding
     build_model(params) -> MujocoRobot; robot_from_text(urdf, yaml, gravity) -> MujocoRobot
 
-Any closed-chain robot (URDF + sidecar): :mod:`.mechanism`, the engine module of
-:data:`icaro.multibody.tree.ENGINE_MODULE` (``load_tree``, ``native_forward``,
-``native_inverse_dynamics``, ``FACTS``).
+Any closed-chain robot (URDF + sidecar): the two modules of
+:data:`icaro.multibody.tree.ENGINE_MODULE`, :mod:`.mechanism` (``load_tree``, ``FACTS``) and
+:mod:`.native` (``native_forward``, ``native_inverse_dynamics``).
 """
 
 from __future__ import annotations

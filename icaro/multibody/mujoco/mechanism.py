@@ -1,5 +1,5 @@
 r"""MuJoCo's model of any closed-chain robot's spanning tree: the :class:`~icaro.multibody.tree.TreeModel`
-of :mod:`icaro.multibody.tree`, and MuJoCo's own closed-loop paths (``ENGINE_MODULE`` there).
+of ``icaro.multibody.mujoco`` (:data:`icaro.multibody.tree.ENGINE_MODULE`).
 
 :func:`load_tree` compiles ``description.tree_urdf`` with ``mujoco.MjSpec`` (:func:`.model.tree_spec`:
 every URDF link a body of its own, ``fusestatic="false"``; the URDF's inertias untouched; gravity
@@ -31,31 +31,23 @@ Pinocchio): nothing of the placeholder remains. Kept instead, it would show: mea
 along the harmonic case, the closed-chain τ moves by 4.5e-5 relative per 1e-3 kg (linearly; 4.5e-11
 at 1e-9 kg). Gram masses compile as they are.
 
-MuJoCo's own closed-loop paths (:func:`native_forward`, :func:`native_inverse_dynamics`) run on a
-second model, the *plant*: the same tree with MuJoCo's equality constraints between the sites
-(``mjEQ_WELD`` for a ``6d`` closure, ``mjEQ_CONNECT`` for ``3d``; :func:`.model.add_closure_constraints`),
-stiff (solref 0.5 ms, ratio 1, MuJoCo's safety clamp ``mjDSBL_REFSAFE`` off; solimp 0.9999). Its
-constraint solver needs M positive definite, so the placeholder cannot be written back there:
-a massless body welded (6d) to a massive one receives a share of that body's spatial inertia
-across the weld (:func:`.model.move_inertia_across_welds`: exact for the constrained dynamics,
-welded bodies moving as one); a massless body with no such weld keeps :data:`PLACEHOLDER`
-(stated in :data:`FACTS`).
+MuJoCo's own closed-loop paths, which do not share icaro's closed-chain algebra, are :mod:`.native`
+(its RK4 on its stiff equality constraints, ``mj_inverse``), on a second model of the tree, the
+plant, where :data:`PLACEHOLDER` may stay (:data:`FACTS` says where).
 """
 
 from __future__ import annotations
 
-import copy
 import functools
 from typing import Sequence
 
 import mujoco
 import numpy as np
 
-from ...errors import DescriptionError, InputError
+from ...errors import DescriptionError
 from ..description import RobotDescription
-from ..tree import EngineFacts, GeneralisedForce, NativeRun
-from .model import (SITE_PREFIX, add_closure_constraints, inertia_of, move_inertia_across_welds, set_inertia,
-                    subtree_mass, tree_spec)
+from ..tree import EngineFacts
+from .model import SITE_PREFIX, inertia_of, set_inertia, subtree_mass, tree_spec
 
 MINVAL = 1e-15
 """MuJoCo's mjMINVAL: the smallest mass and principal moment of inertia of a moving body it compiles."""
@@ -224,7 +216,6 @@ class MujocoTree:
         self._out = np.empty(model.nv)
         self._M = np.empty((model.nv, model.nv))
         self._bodies: dict[tuple[str, ...], np.ndarray] = {}
-        self._plant: mujoco.MjModel | None = None
 
     # --- state in MuJoCo's order -------------------------------------------------------------
     def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None, *,
@@ -328,23 +319,6 @@ class MujocoTree:
             raise DescriptionError(f"{self.description.source}: frame {name!r} is not a link of the robot")
         return k
 
-    # --- MuJoCo's own closed-loop model ------------------------------------------------------
-    def plant(self) -> mujoco.MjModel:
-        """The plant (module docstring): the tree with MuJoCo's stiff equality constraints (cached)."""
-        if self._plant is None:
-            self._plant = _plant(self.description)
-        return self._plant
-
-
-def _plant(description: RobotDescription) -> mujoco.MjModel:
-    spec = tree_spec(description.tree_urdf, description.gravity, source=description.source, error=DescriptionError)
-    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
-    closures = [(c.frame_a, c.frame_b, c.kind) for c in description.closures]
-    move_inertia_across_welds(spec, closures, minimum=MINVAL, source=description.source)
-    _placeholder_inertias(spec)  # what no weld could give
-    add_closure_constraints(spec, closures, source=description.source, error=DescriptionError)
-    return _compile(spec, description.source)
-
 
 @functools.lru_cache(maxsize=32)
 def load_tree(description: RobotDescription) -> MujocoTree:
@@ -356,63 +330,4 @@ def load_tree(description: RobotDescription) -> MujocoTree:
     return MujocoTree(description)
 
 
-def _state(tree: MujocoTree, name: str, x: object) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    if a.shape != (tree.description.nv,) or not np.all(np.isfinite(a)):
-        raise InputError(f"{name}: expected {tree.description.nv} finite numbers (the joints in URDF order), "
-                         f"got shape {a.shape}")
-    return a
-
-
-def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: GeneralisedForce, dt: float,
-                   duration: float) -> NativeRun:
-    r"""MuJoCo's own closed-loop simulation: RK4 (``mj_RungeKutta``, step ``dt``) on the plant's
-    stiff equality constraints (module docstring), from (q0, v0) (assembled, in joint order).
-
-    The generalised forces ``tau_of_t(t)`` (nv,), joint order, N / N m, enter through
-    ``qfrc_applied``, which MuJoCo holds over a whole RK4 step: each step samples them once, at its
-    midpoint :math:`t_k + dt/2` (second-order accurate forcing).
-
-    Returns:
-        :class:`NativeRun`: t (K,) s, K = round(duration / dt) + 1; q, v (K, nv) in joint order.
-
-    Raises:
-        InputError: bad q0, v0, dt, duration, or a non-finite force.
-    """
-    q0, v0 = _state(tree, "q0", q0), _state(tree, "v0", v0)
-    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
-        raise InputError(f"dt, duration: expected dt > 0 and duration >= 0 (s), got {dt!r}, {duration!r}")
-    m = copy.copy(tree.plant())
-    m.opt.timestep = float(dt)
-    m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
-    d = mujoco.MjData(m)
-    dof = tree.dof
-    d.qpos[dof], d.qvel[dof] = q0, v0
-    steps = int(round(duration / dt))
-    q, v = np.empty((steps + 1, m.nv)), np.empty((steps + 1, m.nv))
-    for k in range(steps + 1):
-        q[k], v[k] = d.qpos, d.qvel
-        if k == steps:
-            break
-        f = np.asarray(tau_of_t(k * dt + dt / 2), dtype=float)
-        if f.shape != (m.nv,) or not np.all(np.isfinite(f)):
-            raise InputError(f"tau_of_t at step {k}: expected {m.nv} finite numbers, got shape {f.shape}")
-        d.qfrc_applied[dof] = f
-        mujoco.mj_forward(m, d)
-        mujoco.mj_RungeKutta(m, d, 4)
-    return NativeRun(np.arange(steps + 1) * dt, q[:, dof], v[:, dof])
-
-
-def native_inverse_dynamics(tree: MujocoTree, q: object, v: object, a: object) -> np.ndarray:
-    """What MuJoCo's own ``mj_inverse`` gives on the plant (equality constraints on), (nv,) in joint
-    order: a finding, wrong on a closed chain (:data:`FACTS`), not the closed chain's forces."""
-    q, v, a = _state(tree, "q", q), _state(tree, "v", v), _state(tree, "a", a)
-    m = tree.plant()
-    d = mujoco.MjData(m)
-    d.qpos[tree.dof], d.qvel[tree.dof], d.qacc[tree.dof] = q, v, a
-    mujoco.mj_inverse(m, d)
-    return d.qfrc_inverse[tree.dof].copy()
-
-
-__all__ = ["FACTS", "MINVAL", "MujocoTree", "PLACEHOLDER", "load_tree", "native_forward",
-           "native_inverse_dynamics"]
+__all__ = ["FACTS", "MINVAL", "MujocoTree", "PLACEHOLDER", "load_tree"]

@@ -40,7 +40,7 @@ internal weld wrenches split: of the platform's mass m_p, inertia I_p (about its
 
 and the leaf's own inertia (zero here) added by the parallel-axis theorem.
 
-:func:`move_inertia_across_welds` does the same for any robot (:mod:`.mechanism`'s plant): each
+:func:`move_inertia_across_welds` does the same for any robot (:func:`.native.plant`): each
 moving body too light for MuJoCo that a weld joins to a massive rigid body takes its share.
 :func:`tree_spec` (the URDF's tree) and :func:`add_closure_constraints` (weld or connect between
 sites) are the steps every MuJoCo model here is built from.

@@ -1,13 +1,15 @@
 """The Pinocchio engine: an independent multibody model of I.Ca.Ro. (needs ``pin``).
 
 It shares nothing with the paper's model (:mod:`icaro.paper`) but the parameter set. The package is
-three things:
+four things:
 
 - the generic adapter (:mod:`.mechanism`): Pinocchio's model of any robot's spanning tree (closure
   rows, drift, ``rnea``, ``crba``, the regressor), on which the shared closed-chain algebra
   (:mod:`icaro.multibody.closed_chain`, through :mod:`icaro.multibody.icaro_robot` for I.Ca.Ro.:
   Newton from the robot's geometric guess, its workspace and stroke checks) gives the constrained
   inverse dynamics, the mechanism's forward dynamics and the closed joint states;
+- Pinocchio's own checks on any robot, which do not share that algebra (:mod:`.native`:
+  ``pin.constraintDynamics`` with one constraint per closure under RK4, ``pin.rnea`` on the tree);
 - Pinocchio's own closed-loop forward path for I.Ca.Ro. (:mod:`.dynamics`: ``pin.constraintDynamics``
   with the welds of :mod:`.loader` under RK4), the engine's :func:`simulate`;
 - the facts about the engine (``mechanism.FACTS``), and what it serves beside: the identification

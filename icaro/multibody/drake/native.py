@@ -1,0 +1,129 @@
+r"""Drake's own forward path and inverse dynamics on any closed-chain robot: the checks of
+``icaro.multibody.drake`` that do not share icaro's closed-chain algebra (the ``native`` module of
+:data:`icaro.multibody.tree.ENGINE_MODULE`), run beside the :class:`~.mechanism.DrakeTree` of
+:mod:`.mechanism`.
+
+:func:`native_forward` is Drake's discrete SAP plant (:func:`.plant.closed_loop_plant`) with the
+closures as constraints. SAP refuses massless bodies ("An internal mass matrix associated with the
+joint ... is not positive-definite") and holds welds on light bodies softly: :func:`native_forward`
+shares the heavier side's inertia across each 6d closure (:func:`.plant.share_inertia_across_welds`,
+exact for a rigid weld). A massless body that is not the leaf of a 6d closure (or that only a 3d
+closure holds) still stops the SAP plant: :func:`native_forward` raises ClosureError with Drake's
+message. :func:`native_inverse_dynamics` is ``CalcInverseDynamics`` on the tree, which ignores the
+closures. Findings beside icaro's closed-chain algebra (:data:`~.mechanism.FACTS`).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from ...errors import ClosureError, InputError
+from ..tree import GeneralisedForce, NativeRun
+from .mechanism import DrakeTree, _one_line
+from .plant import closed_loop_plant, share_inertia_across_welds
+
+
+def _state(name: str, x: object, n: int) -> np.ndarray:
+    try:
+        a = np.array(x, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"argument '{name}': expected {n} numbers") from None
+    if a.shape != (n,) or not np.all(np.isfinite(a)):
+        raise InputError(f"argument '{name}': expected {n} finite numbers, got shape {a.shape}")
+    return a
+
+
+class _Discrete:
+    """Drake's closed-loop discrete plant of a tree at one time step (built by :func:`_discrete`)."""
+
+    def __init__(self, tree: DrakeTree, dt: float, share: bool = True) -> None:
+        d = tree.description
+        welds = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "6d"]
+        balls = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "3d"]
+        plant = closed_loop_plant(d.tree_urdf, d.gravity, dt, root=d.root, joints=d.joint_names,
+                                  welds=welds, balls=balls)
+        self.plant = plant
+        self.context = plant.CreateDefaultContext()
+        if share:
+            body = lambda name: plant.GetBodyByName(name).body_frame()  # noqa: E731
+            share_inertia_across_welds(plant, self.context, [(body(a), body(b)) for a, b in welds],
+                                       heavier_donates=True)
+        self.to_drake = np.array([plant.GetJointByName(n).velocity_start() for n in d.joint_names], dtype=int)
+
+
+@functools.lru_cache(maxsize=8)
+def _discrete(tree: DrakeTree, dt: float) -> _Discrete:
+    return _Discrete(tree, dt)
+
+
+def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: GeneralisedForce, dt: float,
+                   duration: float) -> NativeRun:
+    r"""Drake's own closed-loop simulation: the discrete SAP plant (:func:`.plant.closed_loop_plant`), step dt.
+
+    6d closures are ``AddWeldConstraint``, 3d ones ``AddBallConstraint``; the generalised forces
+    ``tau_of_t(t_k)`` (nv,) enter every joint through the applied generalized force input port,
+    held over step k. SAP solves each step implicitly with compliant constraints: first order in dt
+    (:data:`~.mechanism.FACTS`). Across every 6d weld, a share of the heavier side's welded group of
+    bodies is moved onto the lighter side (:func:`.plant.share_inertia_across_welds`; exact for a
+    rigid weld): SAP refuses massless bodies, and regularises a weld more softly the lighter the
+    bodies it holds (docs/closed-chains.md section 6 gives what the share changed on robots/). The
+    state starts at (q0, v0) as given.
+
+    Args:
+        q0: rad / m, v0: rad/s / m/s, shape (nv,), the description's joint order; dt > 0, duration >= 0, s.
+
+    Returns:
+        :class:`NativeRun` with K = round(duration / dt) + 1 samples at t_k = k dt.
+
+    Raises:
+        InputError: bad arguments or a force of the wrong shape; ClosureError: Drake's solver fails.
+    """
+    nv = tree.description.nv
+    q0, v0 = _state("q0", q0, nv), _state("v0", v0, nv)
+    ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
+    if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
+        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
+    sim = _discrete(tree, float(dt))
+    plant, to_drake = sim.plant, sim.to_drake
+    context = sim.context.Clone()
+    x = np.empty(nv)
+    x[to_drake] = q0
+    plant.SetPositions(context, x)
+    x[to_drake] = v0
+    plant.SetVelocities(context, x)
+    port = plant.get_applied_generalized_force_input_port()
+    simulator = Simulator(plant, context)
+    steps = int(round(duration / dt))
+    t = np.arange(steps + 1) * float(dt)
+    Q, V = np.empty((steps + 1, nv)), np.empty((steps + 1, nv))
+    try:
+        simulator.Initialize()
+        for k in range(steps + 1):
+            Q[k] = plant.GetPositions(context)[to_drake]
+            V[k] = plant.GetVelocities(context)[to_drake]
+            if k == steps:
+                break
+            tau = _state(f"tau_of_t({t[k]:.6g})", tau_of_t(float(t[k])), nv)
+            x[to_drake] = tau
+            port.FixValue(context, x)
+            simulator.AdvanceTo(float(t[k + 1]))
+    except RuntimeError as exc:
+        raise ClosureError(f"Drake's discrete SAP plant failed at step {k} (t = {t[k]:.6g} s): {_one_line(exc)}"
+                           ) from None
+    return NativeRun(t, Q, V)
+
+
+def native_inverse_dynamics(tree: DrakeTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """Drake's own answer for a closed-chain motion: ``CalcInverseDynamics`` on the tree, (nv,), N / N m.
+
+    Drake's API knows nothing of the closures: every chain carries only its own bodies and no load
+    crosses a loop. A finding (:data:`~.mechanism.FACTS`), far from the closed chain's τ at the motors.
+    """
+    return tree.inverse_dynamics(q, v, a)
+
+
+__all__ = ["native_forward", "native_inverse_dynamics"]

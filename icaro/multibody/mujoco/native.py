@@ -1,0 +1,103 @@
+r"""MuJoCo's own forward path and inverse dynamics on any closed-chain robot: the checks of
+``icaro.multibody.mujoco`` that do not share icaro's closed-chain algebra (the ``native`` module of
+:data:`icaro.multibody.tree.ENGINE_MODULE`), run beside the :class:`~.mechanism.MujocoTree` of
+:mod:`.mechanism`.
+
+They run on a second model, the *plant* (:func:`plant`): the same tree with MuJoCo's equality
+constraints between the sites (``mjEQ_WELD`` for a ``6d`` closure, ``mjEQ_CONNECT`` for ``3d``;
+:func:`.model.add_closure_constraints`), stiff (solref 0.5 ms, ratio 1, MuJoCo's safety clamp
+``mjDSBL_REFSAFE`` off; solimp 0.9999). Its constraint solver needs M positive definite, so the
+placeholder (:data:`~.mechanism.PLACEHOLDER`) cannot be written back there: a massless body welded
+(6d) to a massive one receives a share of that body's spatial inertia across the weld
+(:func:`.model.move_inertia_across_welds`: exact for the constrained dynamics, welded bodies moving
+as one); a massless body with no such weld keeps :data:`~.mechanism.PLACEHOLDER` (stated in
+:data:`~.mechanism.FACTS`).
+"""
+
+from __future__ import annotations
+
+import copy
+import functools
+
+import mujoco
+import numpy as np
+
+from ...errors import DescriptionError, InputError
+from ..tree import GeneralisedForce, NativeRun
+from .mechanism import MINVAL, MujocoTree, _compile, _placeholder_inertias
+from .model import add_closure_constraints, move_inertia_across_welds, tree_spec
+
+
+@functools.lru_cache(maxsize=32)
+def plant(tree: MujocoTree) -> mujoco.MjModel:
+    """The plant of ``tree`` (module docstring): its description's tree with MuJoCo's stiff equality
+    constraints (cached per tree)."""
+    description = tree.description
+    spec = tree_spec(description.tree_urdf, description.gravity, source=description.source, error=DescriptionError)
+    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
+    closures = [(c.frame_a, c.frame_b, c.kind) for c in description.closures]
+    move_inertia_across_welds(spec, closures, minimum=MINVAL, source=description.source)
+    _placeholder_inertias(spec)  # what no weld could give
+    add_closure_constraints(spec, closures, source=description.source, error=DescriptionError)
+    return _compile(spec, description.source)
+
+
+def _state(tree: MujocoTree, name: str, x: object) -> np.ndarray:
+    a = np.asarray(x, dtype=float)
+    if a.shape != (tree.description.nv,) or not np.all(np.isfinite(a)):
+        raise InputError(f"{name}: expected {tree.description.nv} finite numbers (the joints in URDF order), "
+                         f"got shape {a.shape}")
+    return a
+
+
+def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: GeneralisedForce, dt: float,
+                   duration: float) -> NativeRun:
+    r"""MuJoCo's own closed-loop simulation: RK4 (``mj_RungeKutta``, step ``dt``) on the plant's
+    stiff equality constraints (module docstring), from (q0, v0) (assembled, in joint order).
+
+    The generalised forces ``tau_of_t(t)`` (nv,), joint order, N / N m, enter through
+    ``qfrc_applied``, which MuJoCo holds over a whole RK4 step: each step samples them once, at its
+    midpoint :math:`t_k + dt/2` (second-order accurate forcing).
+
+    Returns:
+        :class:`NativeRun`: t (K,) s, K = round(duration / dt) + 1; q, v (K, nv) in joint order.
+
+    Raises:
+        InputError: bad q0, v0, dt, duration, or a non-finite force.
+    """
+    q0, v0 = _state(tree, "q0", q0), _state(tree, "v0", v0)
+    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
+        raise InputError(f"dt, duration: expected dt > 0 and duration >= 0 (s), got {dt!r}, {duration!r}")
+    m = copy.copy(plant(tree))
+    m.opt.timestep = float(dt)
+    m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    d = mujoco.MjData(m)
+    dof = tree.dof
+    d.qpos[dof], d.qvel[dof] = q0, v0
+    steps = int(round(duration / dt))
+    q, v = np.empty((steps + 1, m.nv)), np.empty((steps + 1, m.nv))
+    for k in range(steps + 1):
+        q[k], v[k] = d.qpos, d.qvel
+        if k == steps:
+            break
+        f = np.asarray(tau_of_t(k * dt + dt / 2), dtype=float)
+        if f.shape != (m.nv,) or not np.all(np.isfinite(f)):
+            raise InputError(f"tau_of_t at step {k}: expected {m.nv} finite numbers, got shape {f.shape}")
+        d.qfrc_applied[dof] = f
+        mujoco.mj_forward(m, d)
+        mujoco.mj_RungeKutta(m, d, 4)
+    return NativeRun(np.arange(steps + 1) * dt, q[:, dof], v[:, dof])
+
+
+def native_inverse_dynamics(tree: MujocoTree, q: object, v: object, a: object) -> np.ndarray:
+    """What MuJoCo's own ``mj_inverse`` gives on the plant (equality constraints on), (nv,) in joint
+    order: a finding, wrong on a closed chain (:data:`FACTS`), not the closed chain's forces."""
+    q, v, a = _state(tree, "q", q), _state(tree, "v", v), _state(tree, "a", a)
+    m = plant(tree)
+    d = mujoco.MjData(m)
+    d.qpos[tree.dof], d.qvel[tree.dof], d.qacc[tree.dof] = q, v, a
+    mujoco.mj_inverse(m, d)
+    return d.qfrc_inverse[tree.dof].copy()
+
+
+__all__ = ["native_forward", "native_inverse_dynamics", "plant"]

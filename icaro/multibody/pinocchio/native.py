@@ -1,0 +1,206 @@
+r"""Pinocchio's own forward path and inverse dynamics on any closed-chain robot: the checks of
+``icaro.multibody.pinocchio`` that do not share icaro's closed-chain algebra (the ``native`` module
+of :data:`icaro.multibody.tree.ENGINE_MODULE`), run on the :class:`~.mechanism.PinocchioTree` of
+:mod:`.mechanism`.
+
+:func:`native_forward` integrates ``pin.constraintDynamics`` with one ``RigidConstraintModel`` per
+closure (``CONTACT_6D`` for a weld, ``CONTACT_3D`` for a point contact, placed at the two frames,
+LOCAL), Baumgarte stabilisation and RK4 (where a joint's subtree is massless, on a copy of the model
+whose welded bodies share their inertia, an exact remedy; the :class:`~.mechanism.PinocchioTree`
+itself always keeps the URDF's inertias), with the proximal settings of :mod:`.mechanism`
+(:data:`~.mechanism.PROXIMAL_MU`, stated in ``FACTS``); :func:`native_acceleration` is one of its
+stages; :func:`native_inverse_dynamics` is what Pinocchio's API gives a user who ignores the loops,
+``pin.rnea`` on the tree. Findings beside icaro's closed-chain algebra (``FACTS.native_forward``,
+``FACTS.native_inverse``). Units: m, rad, s, kg, N, N m.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pinocchio as pin
+
+from ...errors import ClosureError, InputError
+from ..tree import GeneralisedForce, NativeRun
+from .loader import BAUMGARTE_OMEGA
+from .mechanism import PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU, PinocchioTree
+
+
+def native_inverse_dynamics(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+    """What Pinocchio's API gives a user who ignores the loops: ``pin.rnea`` on the tree, (nv,).
+
+    A finding, not the closed chain's inverse dynamics: it leaves out the closure forces J_cᵀλ, so
+    on a closed chain its values on the motors are not the motor forces (``FACTS.native_inverse``).
+    """
+    return tree.inverse_dynamics(np.asarray(q, dtype=float), np.asarray(v, dtype=float),
+                                 np.asarray(a, dtype=float))
+
+
+# -- Pinocchio's own closed-loop forward dynamics -----------------------------------------------------
+
+def _subtree_is_inert(model: pin.Model, jid: int) -> bool:
+    """True if no body of joint jid's subtree has inertia: M's row and column of jid are zero."""
+    return all(not np.any(model.inertias[k].toDynamicParameters()) for k in model.subtrees[jid])
+
+
+def _share_welded_inertia(model: pin.Model, welds: list[tuple[int, int]]) -> pin.Model:
+    r"""A copy of ``model`` with the spatial inertia of every set of welded bodies shared equally among them.
+
+    Bodies joined by 6d welds (directly or through other welds) move as one rigid body once the loops
+    are closed: its spatial inertia is the sum of theirs, and how that sum is split among them changes
+    neither the closed-chain motion nor the forces on the joints, only how the internal weld wrenches
+    split (an exact remedy, not a placeholder mass). A weld (a, b) relates the two joint frames by
+    :math:`{}^{j_a}M_{j_b} = {}^{j_a}M_a\,({}^{j_b}M_b)^{-1}` (the frames a and b coincide), which
+    carries inertias between them. Sets welded to the ground (joint 0) do not move and are left alone.
+    """
+    shared = pin.Model(model)
+    neighbours: dict[int, list[tuple[int, pin.SE3]]] = {}
+    for fa, fb in welds:
+        A, B = model.frames[fa], model.frames[fb]
+        if A.parentJoint == B.parentJoint:
+            continue
+        a_M_b = A.placement * B.placement.inverse()
+        neighbours.setdefault(A.parentJoint, []).append((B.parentJoint, a_M_b))
+        neighbours.setdefault(B.parentJoint, []).append((A.parentJoint, a_M_b.inverse()))
+    seen: set[int] = set()
+    for start in sorted(neighbours):
+        if start in seen:
+            continue
+        placement = {start: pin.SE3.Identity()}  # ^{start}M_j for every member j, breadth first
+        queue = [start]
+        while queue:
+            j = queue.pop(0)
+            for k, j_M_k in neighbours[j]:
+                if k not in placement:
+                    placement[k] = placement[j] * j_M_k
+                    queue.append(k)
+        seen.update(placement)
+        if 0 in placement:
+            continue
+        total = sum((placement[j].act(model.inertias[j]).toDynamicParameters() for j in placement),
+                    np.zeros(10))
+        share = pin.Inertia.FromDynamicParameters(total / len(placement))
+        for j, s_M_j in placement.items():
+            shared.inertias[j] = s_M_j.actInv(share)
+    return shared
+
+
+@functools.lru_cache(maxsize=32)
+def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidConstraintModel, bool]:
+    """(model, constraint models, whether the welded inertia was shared) for ``pin.constraintDynamics``.
+
+    The KKT factorisation of ``pin.constraintDynamics`` pivots on the tree's joint-space inertia from
+    the leaves up, so a joint whose subtree carries no inertia (a massless leaf at a weld: I.Ca.Ro.'s
+    legs 2 and 3) makes it return NaN (Pinocchio 4.1). Only then is the inertia of welded bodies shared
+    (:func:`_share_welded_inertia`, exact); a joint whose subtree still has none raises.
+    """
+    model, source = tree.model, tree.description.source
+    inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
+    remedied = bool(inert)
+    if inert:
+        welds = [(fa, fb) for fa, fb, n in tree.closure_frames if n == 6]
+        model = _share_welded_inertia(model, welds)
+        inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
+        if inert:
+            raise ClosureError(f"{source}: joint {model.names[inert[0]]!r} moves no inertia (its subtree is "
+                               "massless) and no weld joins it to a body with inertia; pin.constraintDynamics "
+                               "cannot factorise the tree")
+    gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)
+    cmodels = pin.StdVec_RigidConstraintModel()
+    for (fa, fb, n), c in zip(tree.closure_frames, tree.description.closures):
+        A, B = model.frames[fa], model.frames[fb]
+        kind = pin.ContactType.CONTACT_6D if n == 6 else pin.ContactType.CONTACT_3D
+        cm = pin.RigidConstraintModel(kind, model, A.parentJoint, A.placement, B.parentJoint, B.placement,
+                                      pin.ReferenceFrame.LOCAL)
+        cm.name = f"{c.frame_a}={c.frame_b}"
+        cm.setBaumgarteCorrectorParameters(gains)
+        cmodels.append(cm)
+    return model, cmodels, remedied
+
+
+class _ConstraintDynamics:
+    """``pin.constraintDynamics`` on the tree's forward model (:func:`_forward_model`), with its buffers."""
+
+    def __init__(self, tree: PinocchioTree) -> None:
+        self.model, self.cmodels, _ = _forward_model(tree)
+        self.data = self.model.createData()
+        self.cdatas = pin.StdVec_RigidConstraintData()
+        for cm in self.cmodels:
+            self.cdatas.append(cm.createData())
+        pin.initConstraintDynamics(self.model, self.data, self.cmodels, self.cdatas)
+        self.settings = pin.ProximalSettings(PROXIMAL_ACCURACY, PROXIMAL_MU, PROXIMAL_MAX_ITER)
+        self.source = tree.description.source
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, where: str) -> np.ndarray:
+        """v̇ (nv,) at (q, v) under τ, all in Pinocchio's order; ClosureError if not finite."""
+        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cmodels, self.cdatas, self.settings)
+        if not np.all(np.isfinite(a)):
+            raise ClosureError(f"{self.source}: {where}: pin.constraintDynamics returned non-finite accelerations")
+        return np.array(a)
+
+
+def native_acceleration(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """One call of Pinocchio's closed-loop forward dynamics (the stage of :func:`native_forward`): v̇ (nv,)
+    at (q, v) under the generalised forces τ (nv,), all in the description's order."""
+    solve = _ConstraintDynamics(tree)
+    p = tree.to_pinocchio
+    return tree.from_pinocchio(solve(p(np.asarray(q, dtype=float)), p(np.asarray(v, dtype=float)),
+                                     p(np.asarray(tau, dtype=float)), "native_acceleration"))
+
+
+def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: GeneralisedForce, dt: float,
+                   duration: float) -> NativeRun:
+    r"""Pinocchio's own closed-loop forward path: RK4 at dt on (q, v) with ``pin.constraintDynamics``.
+
+    Each stage solves the tree's KKT system with the closures (``FACTS.native_forward``): :math:`M \dot v
+    + b = \tau + J^\top\lambda`, :math:`J \dot v = -\gamma - K_d J v - K_p e`, e the constraints' placement
+    errors (Baumgarte, :data:`.loader.BAUMGARTE_OMEGA`), with the proximal settings
+    :data:`PROXIMAL_ACCURACY`, :data:`PROXIMAL_MU`, :data:`PROXIMAL_MAX_ITER`. If a joint's subtree is
+    massless the welded bodies' inertia is shared first (:func:`_forward_model`, exact).
+
+    Args:
+        q0, v0: the initial state (nv,), description order; assembled (r = 0, J_c v0 = 0) for a
+            meaningful run.
+        tau_of_t: t (s) -> generalised forces on the tree's joints (nv,), description order.
+        dt, duration: s.
+
+    Returns:
+        t (K,), q, v (K, nv) in the description's order, K = round(duration / dt) + 1.
+
+    Raises:
+        ClosureError: a non-finite acceleration (names the step), or a tree Pinocchio cannot factorise.
+        InputError: ``tau_of_t`` gave the wrong number of forces or a non-finite one (names the step).
+    """
+    solve = _ConstraintDynamics(tree)
+    to_pin, nv = tree.to_pinocchio, tree.model.nv
+
+    def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
+        tau = np.asarray(tau_of_t(t), dtype=float).reshape(-1)
+        if tau.shape != (nv,) or not np.all(np.isfinite(tau)):
+            raise InputError(f"tau_of_t at step {k} (t = {t:.6g} s): expected {nv} finite generalised forces, "
+                             f"got {tau.size} values" + ("" if tau.shape != (nv,) else " not all finite"))
+        return solve(q, v, to_pin(tau), f"step {k}")
+
+    steps = int(round(duration / dt))
+    out_q, out_v = np.empty((steps + 1, nv)), np.empty((steps + 1, nv))
+    q, v = to_pin(np.array(q0, dtype=float)), to_pin(np.array(v0, dtype=float))
+    for k in range(steps + 1):
+        out_q[k], out_v[k] = q, v
+        if k == steps:
+            break
+        t = k * dt  # RK4 on (q, v): one-dof joints, nq == nv, so the configuration is Euclidean
+        a1 = accel(t, q, v, k)
+        v2 = v + 0.5 * dt * a1
+        a2 = accel(t + 0.5 * dt, q + 0.5 * dt * v, v2, k)
+        v3 = v + 0.5 * dt * a2
+        a3 = accel(t + 0.5 * dt, q + 0.5 * dt * v2, v3, k)
+        v4 = v + dt * a3
+        a4 = accel(t + dt, q + dt * v3, v4, k)
+        q = q + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v = v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+    if not tree._identity:
+        out_q, out_v = out_q[:, tree.index], out_v[:, tree.index]
+    return NativeRun(np.arange(steps + 1) * dt, out_q, out_v)
+
+__all__ = ["native_acceleration", "native_forward", "native_inverse_dynamics"]

@@ -1,0 +1,52 @@
+"""icaro.multibody.tree: the engine-module contract ENGINE_MODULE holds for every installed engine,
+each name in the one module the contract gives it (the adapter ``mechanism``, the native checks
+``native``) and in no other."""
+
+from __future__ import annotations
+
+import importlib
+import re
+
+import pytest
+
+from icaro import multibody
+from icaro.multibody.tree import ENGINE_MODULE, EngineFacts
+
+
+def _contract() -> dict[str, list[str]]:
+    """{module: [names]} as ENGINE_MODULE lists them: each paragraph opening with ``module`` is
+    followed by an indented block of ``name: type`` or ``name(args) -> ...`` lines."""
+    out: dict[str, list[str]] = {}
+    module = None
+    for line in ENGINE_MODULE.splitlines():
+        opening = re.match(r"``(\w+)``", line)
+        if opening:
+            module = opening.group(1)
+            out[module] = []
+        elif line.startswith("    ") and line.strip() and module is not None:
+            out[module].append(re.match(r"\s+(\w+)", line).group(1))
+    return out
+
+
+def test_the_contract_names_both_modules():
+    assert _contract() == {"mechanism": ["FACTS", "load_tree"],
+                           "native": ["native_forward", "native_inverse_dynamics"]}
+
+
+@pytest.mark.parametrize("engine", multibody.ENGINES)
+def test_every_engine_provides_each_name_in_its_one_module(engine):
+    if not multibody.is_available(engine):
+        pytest.skip(f"{engine} is not installed")
+    contract = _contract()
+    modules = {m: importlib.import_module(f"icaro.multibody.{engine}.{m}") for m in contract}
+    for name, module in modules.items():
+        for attr in contract[name]:
+            assert hasattr(module, attr), f"icaro.multibody.{engine}.{name} lacks {attr}"
+            assert attr in module.__all__, f"icaro.multibody.{engine}.{name}.__all__ lacks {attr}"
+            for other, elsewhere in modules.items():
+                if other != name:
+                    assert not hasattr(elsewhere, attr), f"{attr} is in icaro.multibody.{engine}.{other} too"
+    assert isinstance(modules["mechanism"].FACTS, EngineFacts)
+    assert multibody.facts(engine) is modules["mechanism"].FACTS
+    for attr in contract["native"] + ["load_tree"]:
+        assert callable(getattr(modules["native" if attr.startswith("native") else "mechanism"], attr))
