@@ -22,7 +22,7 @@ pin = pytest.importorskip("pinocchio")
 import icaro  # noqa: E402
 from icaro.errors import ClosureError, DescriptionError, InputError  # noqa: E402
 from icaro.multibody.description import RobotDescription, describe, load_description  # noqa: E402
-from icaro.multibody.drake import mechanism as dm, native as dn  # noqa: E402
+from icaro.multibody.drake import mechanism as dm, native as dn, rotation as rot  # noqa: E402
 from icaro.multibody.pinocchio import joint_state  # noqa: E402
 from icaro.multibody.tree import EngineFacts, NativeRun  # noqa: E402
 from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
@@ -496,8 +496,8 @@ def test_the_rotation_vector_is_right_at_every_angle(angle):
         want = angle * axis / np.linalg.norm(axis)
         # near π the sign of the axis is set by the antisymmetric part, itself of size π - θ
         tol = 1e-15 + (1e-8 if angle > 3 else 1e-15) * angle
-        np.testing.assert_allclose(dm.log_so3(R), want, rtol=0, atol=tol)
+        np.testing.assert_allclose(rot.log_so3(R), want, rtol=0, atol=tol)
         Xa = np.hstack([R_a, np.zeros((3, 1))]).tolist()
         Xb = np.hstack([R @ R_a, np.ones((3, 1))]).tolist()
-        np.testing.assert_allclose(dm.log_relative(Xa, Xb), want, rtol=0, atol=tol + 4e-16)
-        assert np.allclose(Rotation.from_rotvec(dm.log_so3(R)).as_matrix(), R, atol=1e-14)
+        np.testing.assert_allclose(rot.log_relative(Xa, Xb), want, rtol=0, atol=tol + 4e-16)
+        assert np.allclose(Rotation.from_rotvec(rot.log_so3(R)).as_matrix(), R, atol=1e-14)

@@ -325,7 +325,7 @@ def test_a_wrong_gravity_or_joint_map_would_be_caught(four_bar):
 def test_without_the_write_back_the_placeholder_would_show_against_pinocchio(icaro_robot, icaro_state, monkeypatch):
     q, v, a = icaro_state
     ref = PinocchioTree(icaro_robot).inverse_dynamics(q, v, a)
-    monkeypatch.setattr(mechanism, "_write_back", lambda model, changed: None)
+    monkeypatch.setattr(mechanism, "write_back_inertias", lambda model, changed: None)
     broken = mechanism.MujocoTree(icaro_robot)  # not the cached one
     assert _rel(broken.inverse_dynamics(q, v, a), ref) > 1e-6
 

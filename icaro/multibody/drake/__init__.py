@@ -4,8 +4,9 @@ It shares nothing with the paper's model nor with the other engines but the para
 URDF + YAML the project generates from it. The package is four things:
 
 - the generic adapter (:mod:`.mechanism`): Drake's model of any robot's spanning tree (frame poses,
-  ``CalcJacobianSpatialVelocity``, ``CalcBiasSpatialAcceleration``, ``CalcInverseDynamics``,
-  ``CalcMassMatrix``), on which the shared closed-chain algebra (:mod:`icaro.multibody.closed_chain`,
+  their rotation vectors by :mod:`.rotation`, ``CalcJacobianSpatialVelocity``,
+  ``CalcBiasSpatialAcceleration``, ``CalcInverseDynamics``, ``CalcMassMatrix``), on which the
+  shared closed-chain algebra (:mod:`icaro.multibody.closed_chain`,
   through :mod:`icaro.multibody.icaro_robot` for I.Ca.Ro.: Newton from the robot's geometric guess,
   its workspace and stroke checks) gives the constrained inverse dynamics, the mechanism's forward
   dynamics and the closed joint states;

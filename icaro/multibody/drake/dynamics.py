@@ -26,7 +26,7 @@ from ..._arrays import as_force, as_initial_state, as_motion
 from ...params import Params
 from .. import icaro_robot
 from ..interface import Simulation, TauFunction
-from .mechanism import log_so3
+from .rotation import log_so3
 from .plant import DrakeRobot, build_discrete_plant, build_robot
 
 NAME = "drake"

@@ -41,8 +41,7 @@ A :class:`DrakeTree` holds one mutable Context: use one tree per thread.
 from __future__ import annotations
 
 import functools
-import math
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 from pydrake.multibody.tree import Frame, JacobianWrtVariable, MultibodyForces
@@ -51,6 +50,7 @@ from ...errors import DescriptionError, InputError
 from ..description import RobotDescription
 from ..tree import EngineFacts
 from .plant import new_plant
+from .rotation import log_relative
 
 FACTS = EngineFacts(
     display="Drake",
@@ -71,48 +71,6 @@ FACTS = EngineFacts(
 
 _KV = JacobianWrtVariable.kV
 _ORIGIN = np.zeros(3)
-
-
-def log_so3(R: np.ndarray) -> np.ndarray:
-    """The rotation vector phi of R (R = exp([phi]x)), rad; |phi| <= pi."""
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
-    return np.array(_rotation_vector(0.5 * (r21 - r12), 0.5 * (r02 - r20), 0.5 * (r10 - r01), r00 + r11 + r22,
-                                     lambda: R))
-
-
-def log_relative(Xa: list, Xb: list) -> tuple[float, float, float]:
-    """log_so3(R_b R_aᵀ) from the rows of two poses as nested lists ([[r00, r01, r02, p0], ...], what
-    ``RigidTransform.GetAsMatrix34().tolist()`` gives), rad: the entries of R_b R_aᵀ it needs, in
-    Python floats (a dozen numpy calls on 3 x 3 arrays cost more than the arithmetic)."""
-    (a00, a01, a02, _), (a10, a11, a12, _), (a20, a21, a22, _) = Xa
-    (b00, b01, b02, _), (b10, b11, b12, _), (b20, b21, b22, _) = Xb
-    # R_ij = b_i . a_j (rows of R_b and R_a)
-    trace = (b00 * a00 + b01 * a01 + b02 * a02) + (b10 * a10 + b11 * a11 + b12 * a12) + \
-        (b20 * a20 + b21 * a21 + b22 * a22)
-    wx = 0.5 * ((b20 * a10 + b21 * a11 + b22 * a12) - (b10 * a20 + b11 * a21 + b12 * a22))
-    wy = 0.5 * ((b00 * a20 + b01 * a21 + b02 * a22) - (b20 * a00 + b21 * a01 + b22 * a02))
-    wz = 0.5 * ((b10 * a00 + b11 * a01 + b12 * a02) - (b00 * a10 + b01 * a11 + b02 * a12))
-    return _rotation_vector(wx, wy, wz, trace, lambda: np.array(Xb)[:, :3] @ np.array(Xa)[:, :3].T)
-
-
-def _rotation_vector(wx: float, wy: float, wz: float, trace: float,
-                     rotation: Callable[[], np.ndarray]) -> tuple[float, float, float]:
-    r"""The rotation vector θn of a rotation R from its antisymmetric part (wx, wy, wz) = sin θ n and
-    its trace 1 + 2 cos θ: θ/sin θ times the first (by its series 1 + θ²/6 below 1e-4 rad, no 0/0 at
-    θ = 0); near θ = π, where sin θ vanishes, the axis from the symmetric part
-    :math:`(R + R^\top)/2 - \cos\theta\,I = (1 - \cos\theta)\,n n^\top` of ``rotation()`` (R, 3 x 3)."""
-    cos = min(1.0, max(-1.0, 0.5 * (trace - 1.0)))
-    sin = math.sqrt(wx * wx + wy * wy + wz * wz)
-    theta = math.atan2(sin, cos)
-    if cos > 0.0 or sin > 1e-6:
-        f = 1.0 + theta * theta / 6.0 if theta < 1e-4 else theta / sin
-        return f * wx, f * wy, f * wz
-    R = rotation()
-    B = 0.5 * (R + R.T) - cos * np.eye(3)
-    n = B[int(np.argmax(np.diag(B)))]
-    n = n / np.linalg.norm(n)
-    n = n if n @ np.array([wx, wy, wz]) >= 0 else -n
-    return tuple((theta * n).tolist())
 
 
 def _one_line(exc: Exception, limit: int = 400) -> str:

@@ -18,7 +18,7 @@ mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
   ``qfrc_bias``); U: ``mj_energyPos`` (energy flag on); link origins: ``xpos``. Armature is zero
   (a URDF has none; ``mj_rne`` would leave it out, ``mj_makeM`` would not).
 
-Massless moving bodies (:data:`PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
+Massless moving bodies (:data:`~.model.PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
 subtree has no mass, or a point mass with no inertia and no massive descendant: "mass and inertia
 of moving bodies must be larger than mjMINVAL" (1e-15; a massless body with a massive child
 compiles). CAD leaf links and I.Ca.Ro.'s ``leg2_D``, ``leg3_D`` are such bodies. The tree model
@@ -33,7 +33,7 @@ at 1e-9 kg). Gram masses compile as they are.
 
 MuJoCo's own closed-loop paths, which do not share icaro's closed-chain algebra, are :mod:`.native`
 (its RK4 on its stiff equality constraints, ``mj_inverse``), on a second model of the tree, the
-plant, where :data:`PLACEHOLDER` may stay (:data:`FACTS` says where).
+plant, where :data:`~.model.PLACEHOLDER` may stay (:data:`FACTS` says where).
 """
 
 from __future__ import annotations
@@ -47,15 +47,7 @@ import numpy as np
 from ...errors import DescriptionError
 from ..description import RobotDescription
 from ..tree import EngineFacts
-from .model import SITE_PREFIX, inertia_of, set_inertia, subtree_mass, tree_spec
-
-MINVAL = 1e-15
-"""MuJoCo's mjMINVAL: the smallest mass and principal moment of inertia of a moving body it compiles."""
-
-PLACEHOLDER = (1e-3, 1e-6)
-"""(kg, kg m^2): the mass and the principal moments a body below :data:`MINVAL` is compiled with
-(added to what it has); written back to the URDF's values in the tree model, kept in the plant
-only for a body that no 6d weld gives a share of a partner's inertia."""
+from .model import PLACEHOLDER, SITE_PREFIX, compile_spec, placeholder_inertias, tree_spec, write_back_inertias
 
 FACTS = EngineFacts(
     display="MuJoCo",
@@ -75,48 +67,6 @@ FACTS = EngineFacts(
     native_forward_brief="stiff soft welds",
     held_force=True,
 )
-
-
-def _placeholder_inertias(spec: mujoco.MjSpec) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
-    """Give every moving body MuJoCo would refuse :data:`PLACEHOLDER` on top of what it has: the
-    mass of its subtree below :data:`MINVAL`, or no massive descendant and a principal moment below
-    it. Returns (name, mass kg, com m, inertia about the com kg m^2, body frame) of each as the
-    URDF gives it."""
-    changed = []
-    for body in spec.bodies[1:]:  # [0] is the world; bodies without a joint are not checked
-        if not body.joints:
-            continue
-        mass, com, inertia = inertia_of(body)
-        subtree = subtree_mass(body)
-        if subtree >= MINVAL and (subtree > mass or np.linalg.eigvalsh(inertia)[0] >= MINVAL):
-            continue
-        changed.append((body.name, mass, com, inertia))
-        set_inertia(body, mass + PLACEHOLDER[0], com, inertia + PLACEHOLDER[1] * np.eye(3))
-    return changed
-
-
-def _write_back(model: mujoco.MjModel, changed: list[tuple[str, float, np.ndarray, np.ndarray]]) -> None:
-    """The URDF's exact inertias into the compiled model (principal moments along ``body_iquat``)."""
-    for name, mass, com, inertia in changed:
-        k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
-        moments, axes = np.linalg.eigh(inertia)
-        if np.linalg.det(axes) < 0:
-            axes[:, 0] = -axes[:, 0]
-        quat = np.empty(4)
-        mujoco.mju_mat2Quat(quat, np.ascontiguousarray(axes).reshape(-1))
-        model.body_mass[k], model.body_ipos[k] = mass, com
-        model.body_inertia[k], model.body_iquat[k] = np.maximum(moments, 0.0), quat
-    subtree = model.body_mass.copy()  # the subtree masses mj_comPos divides by (parents precede children)
-    for k in range(model.nbody - 1, 0, -1):
-        subtree[model.body_parentid[k]] += subtree[k]
-    model.body_subtreemass[:] = subtree
-
-
-def _compile(spec: mujoco.MjSpec, source: str) -> mujoco.MjModel:
-    try:
-        return spec.compile()
-    except ValueError as exc:
-        raise DescriptionError(f"{source}: MuJoCo cannot compile the tree ({' '.join(str(exc).split())})") from None
 
 
 class Workspace:
@@ -182,9 +132,9 @@ class MujocoTree:
             if body is None:
                 raise DescriptionError(f"{description.source}: closure frame {name!r} is not a body MuJoCo compiled")
             body.add_site(name=SITE_PREFIX + name, pos=[0.0, 0.0, 0.0], quat=[1.0, 0.0, 0.0, 0.0])
-        changed = _placeholder_inertias(spec)
-        model = _compile(spec, description.source)
-        _write_back(model, changed)
+        changed = placeholder_inertias(spec)
+        model = compile_spec(spec, description.source)
+        write_back_inertias(model, changed)
         self.spec, self.model, self.data = spec, model, mujoco.MjData(model)
         self.placeholders = tuple(c[0] for c in changed)
         joint = mujoco.mjtObj.mjOBJ_JOINT
@@ -330,4 +280,4 @@ def load_tree(description: RobotDescription) -> MujocoTree:
     return MujocoTree(description)
 
 
-__all__ = ["FACTS", "MINVAL", "MujocoTree", "PLACEHOLDER", "load_tree"]
+__all__ = ["FACTS", "MujocoTree", "load_tree"]

@@ -55,7 +55,7 @@ from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-from ...errors import ParamsError
+from ...errors import DescriptionError, ParamsError
 from ...params import Params
 from ..sidecar import closures_from_yaml
 from ..urdf import urdf_text, yaml_text  # the URDF generator every engine reads
@@ -72,6 +72,14 @@ WELD_SOLIMP = (0.9999, 0.9999, 0.001, 0.5, 2.0)
 
 SITE_PREFIX = "closure_"
 """The weld sites are called ``closure_<frame>`` after the closure frame they sit at."""
+
+MINVAL = 1e-15
+"""MuJoCo's mjMINVAL: the smallest mass and principal moment of inertia of a moving body it compiles."""
+
+PLACEHOLDER = (1e-3, 1e-6)
+"""(kg, kg m^2): the mass and the principal moments a body below :data:`MINVAL` is compiled with
+(added to what it has); written back to the URDF's values in the tree model, kept in the plant
+only for a body that no 6d weld gives a share of a partner's inertia."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -254,6 +262,49 @@ def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str
                 m, c, I = _sum_inertias(*inertia_of(X), share * m_z, R @ c_z + t, share * (R @ I_z @ R.T))
                 set_inertia(X, m, c, I)
     return [X.name for takers in receivers.values() for X, _, _ in takers]
+
+
+def placeholder_inertias(spec: mujoco.MjSpec) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
+    """Give every moving body MuJoCo would refuse :data:`PLACEHOLDER` on top of what it has: the
+    mass of its subtree below :data:`MINVAL`, or no massive descendant and a principal moment below
+    it. Returns (name, mass kg, com m, inertia about the com kg m^2, body frame) of each as the
+    URDF gives it."""
+    changed = []
+    for body in spec.bodies[1:]:  # [0] is the world; bodies without a joint are not checked
+        if not body.joints:
+            continue
+        mass, com, inertia = inertia_of(body)
+        subtree = subtree_mass(body)
+        if subtree >= MINVAL and (subtree > mass or np.linalg.eigvalsh(inertia)[0] >= MINVAL):
+            continue
+        changed.append((body.name, mass, com, inertia))
+        set_inertia(body, mass + PLACEHOLDER[0], com, inertia + PLACEHOLDER[1] * np.eye(3))
+    return changed
+
+
+def write_back_inertias(model: mujoco.MjModel, changed: list[tuple[str, float, np.ndarray, np.ndarray]]) -> None:
+    """The URDF's exact inertias into the compiled model (principal moments along ``body_iquat``)."""
+    for name, mass, com, inertia in changed:
+        k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name)
+        moments, axes = np.linalg.eigh(inertia)
+        if np.linalg.det(axes) < 0:
+            axes[:, 0] = -axes[:, 0]
+        quat = np.empty(4)
+        mujoco.mju_mat2Quat(quat, np.ascontiguousarray(axes).reshape(-1))
+        model.body_mass[k], model.body_ipos[k] = mass, com
+        model.body_inertia[k], model.body_iquat[k] = np.maximum(moments, 0.0), quat
+    subtree = model.body_mass.copy()  # the subtree masses mj_comPos divides by (parents precede children)
+    for k in range(model.nbody - 1, 0, -1):
+        subtree[model.body_parentid[k]] += subtree[k]
+    model.body_subtreemass[:] = subtree
+
+
+def compile_spec(spec: mujoco.MjSpec, source: str) -> mujoco.MjModel:
+    """``spec.compile()``; MuJoCo's refusal as a DescriptionError naming ``source``."""
+    try:
+        return spec.compile()
+    except ValueError as exc:
+        raise DescriptionError(f"{source}: MuJoCo cannot compile the tree ({' '.join(str(exc).split())})") from None
 
 
 def tree_spec(urdf: str, gravity: np.ndarray, *, source: str = "<text>",

@@ -7,10 +7,10 @@ They run on a second model, the *plant* (:func:`plant`): the same tree with MuJo
 constraints between the sites (``mjEQ_WELD`` for a ``6d`` closure, ``mjEQ_CONNECT`` for ``3d``;
 :func:`.model.add_closure_constraints`), stiff (solref 0.5 ms, ratio 1, MuJoCo's safety clamp
 ``mjDSBL_REFSAFE`` off; solimp 0.9999). Its constraint solver needs M positive definite, so the
-placeholder (:data:`~.mechanism.PLACEHOLDER`) cannot be written back there: a massless body welded
+placeholder (:data:`~.model.PLACEHOLDER`) cannot be written back there: a massless body welded
 (6d) to a massive one receives a share of that body's spatial inertia across the weld
 (:func:`.model.move_inertia_across_welds`: exact for the constrained dynamics, welded bodies moving
-as one); a massless body with no such weld keeps :data:`~.mechanism.PLACEHOLDER` (stated in
+as one); a massless body with no such weld keeps :data:`~.model.PLACEHOLDER` (stated in
 :data:`~.mechanism.FACTS`).
 """
 
@@ -24,8 +24,9 @@ import numpy as np
 
 from ...errors import DescriptionError, InputError
 from ..tree import GeneralisedForce, NativeRun
-from .mechanism import MINVAL, MujocoTree, _compile, _placeholder_inertias
-from .model import add_closure_constraints, move_inertia_across_welds, tree_spec
+from .mechanism import MujocoTree
+from .model import (MINVAL, add_closure_constraints, compile_spec, move_inertia_across_welds, placeholder_inertias,
+                    tree_spec)
 
 
 @functools.lru_cache(maxsize=32)
@@ -37,9 +38,9 @@ def plant(tree: MujocoTree) -> mujoco.MjModel:
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
     closures = [(c.frame_a, c.frame_b, c.kind) for c in description.closures]
     move_inertia_across_welds(spec, closures, minimum=MINVAL, source=description.source)
-    _placeholder_inertias(spec)  # what no weld could give
+    placeholder_inertias(spec)  # what no weld could give
     add_closure_constraints(spec, closures, source=description.source, error=DescriptionError)
-    return _compile(spec, description.source)
+    return compile_spec(spec, description.source)
 
 
 def _state(tree: MujocoTree, name: str, x: object) -> np.ndarray:
