@@ -503,7 +503,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     from .check.bench import closed_chain_costs, format_rows as closed_chain_rows
 
     result["closed_chain"] = closed_chain_costs(engines, samples=max(2, min(args.pinocchio_samples, 201)),
-                                                repeats=max(2, args.repeats // 2),
+                                                repeats=args.repeats,
                                                 progress=lambda s: _progress(f"[bench] {s}"))
     codegen_rows = _bench_codegen(params, result, args)
     from ._terminal import fit_terminal

@@ -9,7 +9,8 @@
   engine, from a start 0.05 rad off its assembled shape on every joint (the design pose itself
   would need no iteration).
 
-Every figure is the median of ``repeats`` runs, with min and max.
+Every figure is the median of ``repeats`` runs, with min and max; the engines take turns within
+each round of runs.
 """
 
 from __future__ import annotations
@@ -42,11 +43,15 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
         m = build_mechanism(desc, engine=reference)
         motion = motions.harmonic(m, samples=samples, duration=2.0)
         out[f"{label}_joints"], out[f"{label}_rows"] = m.nv, m.structure.rows
+        progress(f"closed chain: {label} ({m.nv} joints, {m.structure.rows} rows), {', '.join(names)}, "
+                 f"{samples} samples, {repeats} rounds")
+        trees = {e: tree_model(m, e) for e in names}
+        runs: dict[str, list[float]] = {e: [] for e in names}
+        for _ in range(repeats):  # the engines in turn within each round: a change of the machine's speed
+            for e in names:       # during the run falls on every engine alike
+                runs[e].append(1e6 * timed_inverse_dynamics(trees[e], m, motion)[2] / samples)
         for e in names:
-            progress(f"closed chain: {label} ({m.nv} joints, {m.structure.rows} rows), {e}, {samples} samples")
-            tree = tree_model(m, e)
-            runs = [1e6 * timed_inverse_dynamics(tree, m, motion)[2] / samples for _ in range(repeats)]
-            s = timing_stats(runs)
+            s = timing_stats(runs[e])
             out[f"{label}_{e}_us"], out[f"{label}_{e}_us_range"] = s["median"], [s["min"], s["max"]]
     ladder = four_bar_ladder(26)
     desc = describe(ladder.urdf(), ladder.sidecar())
