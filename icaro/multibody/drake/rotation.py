@@ -38,14 +38,19 @@ def log_relative(Xa: list, Xb: list) -> tuple[float, float, float]:
 def _rotation_vector(wx: float, wy: float, wz: float, trace: float,
                      rotation: Callable[[], np.ndarray]) -> tuple[float, float, float]:
     r"""The rotation vector θn of a rotation R from its antisymmetric part (wx, wy, wz) = sin θ n and
-    its trace 1 + 2 cos θ: θ/sin θ times the first (by its series 1 + θ²/6 below 1e-4 rad, no 0/0 at
-    θ = 0); near θ = π, where sin θ vanishes, the axis from the symmetric part
+    its trace 1 + 2 cos θ: θ/sin θ times the first; below sin θ = 1e-4 with cos θ > 0 (a closure
+    near closed, the usual case) by its series 1 + sin²θ/6, exact there to 1e-17 and without 0/0 at
+    θ = 0; near θ = π, where sin θ vanishes, the axis from the symmetric part
     :math:`(R + R^\top)/2 - \cos\theta\,I = (1 - \cos\theta)\,n n^\top` of ``rotation()`` (R, 3 x 3)."""
+    sin2 = wx * wx + wy * wy + wz * wz
+    if sin2 < 1e-8 and trace > 1.0:  # sin θ < 1e-4, cos θ > 0: θ/sin θ = 1 + sin²θ/6 + O(sin⁴θ)
+        f = 1.0 + sin2 / 6.0
+        return f * wx, f * wy, f * wz
     cos = min(1.0, max(-1.0, 0.5 * (trace - 1.0)))
-    sin = math.sqrt(wx * wx + wy * wy + wz * wz)
+    sin = math.sqrt(sin2)
     theta = math.atan2(sin, cos)
     if cos > 0.0 or sin > 1e-6:
-        f = 1.0 + theta * theta / 6.0 if theta < 1e-4 else theta / sin
+        f = theta / sin
         return f * wx, f * wy, f * wz
     R = rotation()
     B = 0.5 * (R + R.T) - cos * np.eye(3)
