@@ -23,6 +23,11 @@ class ClosureError(IcaroError, RuntimeError):
     """The loop-closure solver of the multibody model did not converge for a sample."""
 
 
+class SingularityError(ClosureError):
+    """A sample of a motion whose closure is past the singularity bound (its condition number named);
+    the caller that knows where the motion came from adds what to change."""
+
+
 class CaseError(IcaroError, ValueError):
     """A validation case file is missing, unreadable or invalid."""
 

@@ -15,9 +15,9 @@ from icaro import multibody
 from icaro.check import motions
 from icaro.check.run import adapter_missing, choose_engines, run_check
 from icaro.cli import main
-from icaro.errors import InputError
+from icaro.errors import InputError, SingularityError
 from icaro.multibody.description import load_description
-from icaro.multibody.mechanism import build_mechanism
+from icaro.multibody.mechanism import build_mechanism, load_mechanism
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ROOT / "robots"
@@ -257,9 +257,19 @@ def test_a_sample_near_a_singularity_is_refused(tmp_path, capsys):
                "--max-condition", "20.5", "--no-reports", "--out", str(tmp_path / "out")])
     assert rc == 2
     err = capsys.readouterr().err.strip().splitlines()[-1]
-    assert "near a singularity (condition number" in err and "> 20.5); try a smaller amplitude" in err
+    assert "near a singularity (condition number" in err and "> 20.5); try a smaller --amplitude" in err
     assert err.startswith("icaro: error: sample ") and "(t = " in err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_csv_motion_near_a_singularity_is_refused_without_the_amplitude_hint(mechanisms):
+    """The same refusal for the user's own motion names the sample and the number, and gives no
+    --amplitude advice (a CSV has none)."""
+    m = load_mechanism(ROBOTS / "five_bar_6d.urdf")
+    as_csv = motions.harmonic(m, samples=41)._replace(kind="csv")
+    with pytest.raises(SingularityError, match=r"^sample \d+ \(t = .* s\): the closure is near a singularity "
+                                               r"\(condition number .* > 20.5\)$"):
+        run_check(m, as_csv, engines=[REFERENCE], native_duration=0, max_condition=20.5)
 
 
 def test_named_idle_coordinates():

@@ -282,7 +282,7 @@ def test_a_motion_is_refused_at_its_first_sample_past_the_condition_bound():
     bound = 0.5 * (free.condition[k - 1] + free.condition[k])
     with pytest.raises(ClosureError, match=rf"^sample {k} \(t = {times[k]:.6g} s\): the closure is near a "
                                            rf"singularity \(condition number {free.condition[k]:.3g} > "
-                                           rf"{bound:.3g}\); try a smaller amplitude"):
+                                           rf"{bound:.3g}\)$"):
         cc.close_motion(t, s, np.array([1.0, 1.0, 0.0]), q0, -np.ones_like(q0), 0 * q0, times=times,
                         singular_condition=bound)
 

@@ -147,10 +147,15 @@ def check_limits(mechanism: Mechanism, motion: Motion, q_full: np.ndarray | None
     if out.any():
         k, j = (int(x) for x in np.argwhere(out)[0])
         what = "motion" if q_full is None else "closed motion"
-        hint = "" if motion.kind == "csv" else "; try a smaller --amplitude"
         raise InputError(f"the {what} leaves the joint limits: {names[idx[j]]} = {q[k, j]:.6g} at sample {k} "
-                         f"(t = {motion.t[k]:.6g} s), limits [{low[j]:.6g}, {high[j]:.6g}]{hint}")
+                         f"(t = {motion.t[k]:.6g} s), limits [{low[j]:.6g}, {high[j]:.6g}]{amplitude_hint(motion)}")
 
 
-__all__ = ["DEFAULT_AMPLITUDE", "DEFAULT_DURATION", "DEFAULT_FREQUENCY", "DEFAULT_SAMPLES", "Motion", "amplitudes",
+def amplitude_hint(motion: Motion) -> str:
+    """What to append to a refusal of ``motion`` (out of the limits, near a singularity): the advice
+    of a smaller ``--amplitude`` for the motions icaro makes, nothing for a CSV (the user's own)."""
+    return "" if motion.kind == "csv" else "; try a smaller --amplitude"
+
+
+__all__ = ["DEFAULT_AMPLITUDE", "DEFAULT_DURATION", "DEFAULT_FREQUENCY", "DEFAULT_SAMPLES", "Motion", "amplitude_hint", "amplitudes",
            "check_limits", "harmonic", "random_states", "read_csv"]

@@ -37,13 +37,13 @@ from typing import Callable, NamedTuple, Sequence
 import numpy as np
 
 from .. import multibody
-from ..errors import InputError
+from ..errors import InputError, SingularityError
 from ..multibody import closed_chain as cc
 from ..multibody.description import RobotDescription
 from ..multibody.tree import TreeModel
 from ..multibody.mechanism import Mechanism, tree_model
 from ..validation import metrics
-from .motions import Motion, check_limits
+from .motions import Motion, amplitude_hint, check_limits
 
 DEFAULT_TOLERANCE = 1e-9
 r"""Relative (eq. 48) tolerance of the engines' agreement, the round trips and a ``--model``. The
@@ -258,7 +258,10 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     tree = tree_model(description or mechanism.description, engine)
     s = mechanism.structure
     notes = []
-    closed, inverse, seconds = timed_inverse_dynamics(tree, mechanism, motion, max_condition)
+    try:
+        closed, inverse, seconds = timed_inverse_dynamics(tree, mechanism, motion, max_condition)
+    except SingularityError as exc:
+        raise SingularityError(f"{exc}{amplitude_hint(motion)}") from None
     if check_joint_limits:
         check_limits(mechanism, motion, closed.q)
     qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau, jacobian=closed.jacobian)

@@ -54,7 +54,7 @@ import numpy as np
 import scipy.linalg
 from scipy.linalg.lapack import dgesv as _dgesv, dgetrs as _dgetrs
 
-from ..errors import ClosureError, InputError
+from ..errors import ClosureError, InputError, SingularityError
 from .tree import TreeModel
 
 ASSEMBLY_TOLERANCE = 1e-12
@@ -647,9 +647,9 @@ def _first_singular(jac: np.ndarray, s: Structure, bound: float, first: int, tim
     return _near_singularity(first + k, _at(times, k), cond[k], bound)
 
 
-def _near_singularity(k: int, where: str, condition: float, bound: float) -> ClosureError:
-    return ClosureError(f"sample {k}{where}: the closure is near a singularity (condition number {condition:.3g} > "
-                        f"{bound:.3g}); try a smaller amplitude")
+def _near_singularity(k: int, where: str, condition: float, bound: float) -> SingularityError:
+    return SingularityError(f"sample {k}{where}: the closure is near a singularity (condition number {condition:.3g} > "
+                            f"{bound:.3g})")
 
 
 class Inverse(NamedTuple):
