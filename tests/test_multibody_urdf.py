@@ -151,6 +151,33 @@ def test_cli_writes_both_files(tmp_path, params):
     assert sorted(p.name for p in out.parent.iterdir()) == ["robot.urdf", "robot.yaml"]  # no temp file left
 
 
+def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, monkeypatch):
+    """The sidecar is written first (the same for every parameter set); if the URDF then fails, the
+    sidecar this call created goes too: the output is complete or absent, and an existing pair is kept."""
+    import icaro.multibody.urdf as um
+    from icaro.errors import OutputError
+
+    real = um.write_output_file
+
+    def failing_urdf(path, text, **kw):
+        if str(path).endswith(".urdf"):
+            raise OutputError("--out r.urdf: writing failed (test)")
+        return real(path, text, **kw)
+
+    monkeypatch.setattr(um, "write_output_file", failing_urdf)
+    out = tmp_path / "r.urdf"
+    with pytest.raises(OutputError, match="writing failed"):
+        um.write_urdf(params, out)
+    assert list(tmp_path.iterdir()) == []
+    monkeypatch.setattr(um, "write_output_file", real)
+    um.write_urdf(params, out)
+    before = out.read_text(encoding="utf-8")
+    monkeypatch.setattr(um, "write_output_file", failing_urdf)
+    with pytest.raises(OutputError):
+        um.write_urdf(params, out)
+    assert out.read_text(encoding="utf-8") == before and out.with_suffix(".yaml").exists()
+
+
 def test_cli_reads_a_params_file(tmp_path):
     src = ROOT / "icaro" / "data" / "icaro.toml"
     text = src.read_text(encoding="utf-8").replace("e = 0.10 ", "e = 0.12 ")

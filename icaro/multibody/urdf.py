@@ -266,7 +266,11 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     """Write the URDF of ``params`` to ``out`` (a ``.urdf`` path) and its YAML sidecar beside it.
 
     Both paths are checked before either is written: an existing file is replaced only when icaro
-    wrote it (its opening comment, :data:`URDF_SIGNATURE` / :data:`YAML_SIGNATURE`).
+    wrote it (its opening comment, :data:`URDF_SIGNATURE` / :data:`YAML_SIGNATURE`). Each file is
+    replaced atomically, the sidecar first: it is the same for every parameter set, so a run
+    stopped between the two leaves the previous URDF with a sidecar that fits it, never a new URDF
+    without its closures (which would load as a bare tree); a sidecar this call created is removed
+    again when the URDF cannot be written.
 
     Raises:
         OutputError: ``out`` does not end in .urdf, is a folder, or one of the two files exists and
@@ -274,7 +278,14 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     """
     urdf = check_output_file(out, signature=URDF_SIGNATURE, flag=flag, suffix=".urdf")
     side = sidecar_path(urdf)
-    check_output_file(side, signature=YAML_SIGNATURE, flag=f"{flag} (its sidecar {side.name})")
-    write_output_file(urdf, urdf_text(params), signature=URDF_SIGNATURE, flag=flag)
-    write_output_file(side, yaml_text(params), signature=YAML_SIGNATURE, flag=f"{flag} (its sidecar {side.name})")
+    side_flag = f"{flag} (its sidecar {side.name})"
+    check_output_file(side, signature=YAML_SIGNATURE, flag=side_flag)
+    new_side = not side.exists()
+    write_output_file(side, yaml_text(params), signature=YAML_SIGNATURE, flag=side_flag)
+    try:
+        write_output_file(urdf, urdf_text(params), signature=URDF_SIGNATURE, flag=flag)
+    except BaseException:
+        if new_side:
+            side.unlink(missing_ok=True)
+        raise
     return WrittenFiles(urdf, side)
