@@ -101,16 +101,16 @@ def test_html_loads_offline_and_the_robot_moves(report, request, tmp_path):
             page.goto(html.as_uri(), wait_until="load", timeout=120_000)
             assert page.locator(".robot-view").count() == views_expected
             assert page.locator("nav.toc a").count() >= 3  # a table of contents
-            # the plots are drawn as the reader scrolls to them: scroll through, every one draws
+            # the plots and 3D views are drawn as the reader scrolls to them: each, brought into view in
+            # turn, draws (one by one: a fast scroll past a plot while the page is busy drawing another
+            # may leave it for when the reader comes back to it, which is the lazy drawing's design)
             n_plots = page.locator(".plot").count()
             assert n_plots >= 2
-            height = page.evaluate("document.body.scrollHeight")
-            for y in range(0, height + 800, 800):
-                page.evaluate(f"window.scrollTo(0, {y})")
-                page.wait_for_timeout(60)
-            drawn = "Array.from(document.querySelectorAll('{}')).filter(d => d.querySelector('.main-svg')).length"
-            page.wait_for_function(f"{drawn.format('.plot')} >= {n_plots}", timeout=120_000)
-            page.wait_for_function(f"{drawn.format('.robot-view')} >= {views_expected}", timeout=60_000)
+            for selector, n in ((".plot", n_plots), (".robot-view", views_expected)):
+                for i in range(n):
+                    element = page.locator(selector).nth(i)
+                    element.scroll_into_view_if_needed()
+                    element.locator(".main-svg").first.wait_for(state="attached", timeout=60_000)
             assert errors == [], errors
             assert fetched == [], fetched
             first = page.locator(".robot-view").first
