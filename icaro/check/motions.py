@@ -157,5 +157,5 @@ def amplitude_hint(motion: Motion) -> str:
     return "" if motion.kind == "csv" else "; try a smaller --amplitude"
 
 
-__all__ = ["DEFAULT_AMPLITUDE", "DEFAULT_DURATION", "DEFAULT_FREQUENCY", "DEFAULT_SAMPLES", "Motion", "amplitude_hint", "amplitudes",
-           "check_limits", "harmonic", "random_states", "read_csv"]
+__all__ = ["DEFAULT_AMPLITUDE", "DEFAULT_DURATION", "DEFAULT_FREQUENCY", "DEFAULT_SAMPLES", "Motion", "amplitude_hint",
+           "amplitudes", "check_limits", "harmonic", "random_states", "read_csv"]

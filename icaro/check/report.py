@@ -244,13 +244,15 @@ def build_document(result: CheckResult):
     errors = _worst_errors(result)
     if errors:
         doc.add(Heading("Agreement along the motion", 1),
-                Plot(_errors_figure(result, errors), esc("eq. 48, worst coordinate, per sample; the dotted line is the gate."),
+                Plot(_errors_figure(result, errors),
+                     esc("eq. 48, worst coordinate, per sample; the dotted line is the gate."),
                      html=lines_html(t, errors, title="eq. 48, worst coordinate", xlabel="t (s)", ylabel="eq. 48",
                                      log_y=True, hlines=[(tol, "gate")])))
     condition, residual = _conditioning(result)
     doc.add(Heading("Conditioning along the motion", 1),
-            Plot(_conditioning_figure(result, condition, residual), esc("The 1-norm condition number of the closure's dependent block and "
-                                                   "the closure residual, per sample and engine."),
+            Plot(_conditioning_figure(result, condition, residual),
+                 esc("The 1-norm condition number of the closure's dependent block and the closure residual, per "
+                     "sample and engine."),
                  html=stacked_html(t, [condition, residual], title="The closure's condition number and residual",
                                    xlabel="t (s)", ylabels=["1-norm condition", "max |r| (m, rad)"], log_y=True,
                                    columns=2)))

@@ -40,8 +40,8 @@ from .. import multibody
 from ..errors import InputError, SingularityError
 from ..multibody import closed_chain as cc
 from ..multibody.description import RobotDescription
-from ..multibody.tree import TreeModel
 from ..multibody.mechanism import Mechanism, tree_model
+from ..multibody.tree import TreeModel
 from ..validation import metrics
 from .motions import Motion, amplitude_hint, check_limits
 

@@ -101,7 +101,9 @@ class Structure(NamedTuple):
         condition: 1-norm condition number of J_d at that configuration.
 
     The methods :meth:`dependent_block` and :meth:`coordinate_block` cut J_d and J_{r,c} out of a
-    J_c with one ``take`` each (the hot path calls them once per sample).
+    J_c with one ``take`` each (what the one-configuration paths use: :func:`null_basis`, the
+    completions, the forward dynamics; :func:`close_motion` takes the same blocks with the index
+    arrays it makes once).
     """
 
     rows: int
@@ -248,7 +250,7 @@ def _levenberg_marquardt(tree: TreeModel, q: np.ndarray, free: np.ndarray, lo: n
     cost = float(r @ r)
     mu = 1e-3
     for _ in range(MAX_LM):
-        err = float(np.abs(r).max()) if r.size else 0.0
+        err = _max_abs(r)
         if err < tolerance:
             return q, err
         Jf = J[:, free]
@@ -271,7 +273,7 @@ def _levenberg_marquardt(tree: TreeModel, q: np.ndarray, free: np.ndarray, lo: n
             mu *= 4
             if mu > 1e10:
                 break
-    return q, float(np.max(np.abs(r))) if r.size else 0.0
+    return q, _max_abs(r)
 
 
 def close(tree: TreeModel, structure: Structure, q_guess: np.ndarray, q_coordinates: np.ndarray, *,

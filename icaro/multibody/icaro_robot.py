@@ -215,5 +215,5 @@ def engine_calls(engine: str) -> tuple[Callable[..., np.ndarray], Callable[..., 
     return tuple(calls)  # type: ignore[return-value]
 
 
-__all__ = ["CHUNK", "check_stroke", "engine_calls", "check_workspace", "closed_motion", "description", "forward_dynamics", "geometric_guess",
-           "inverse_dynamics", "joint_state", "tree_and_structure"]
+__all__ = ["CHUNK", "check_stroke", "check_workspace", "closed_motion", "description", "engine_calls", "forward_dynamics",
+           "geometric_guess", "inverse_dynamics", "joint_state", "tree_and_structure"]
