@@ -280,12 +280,12 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     side = sidecar_path(urdf)
     side_flag = f"{flag} (its sidecar {side.name})"
     check_output_file(side, signature=YAML_SIGNATURE, flag=side_flag)
-    new_side = not side.exists()
-    write_output_file(side, yaml_text(params), signature=YAML_SIGNATURE, flag=side_flag)
+    new_side, side_text = not side.exists(), yaml_text(params)
+    write_output_file(side, side_text, signature=YAML_SIGNATURE, flag=side_flag)
     try:
         write_output_file(urdf, urdf_text(params), signature=URDF_SIGNATURE, flag=flag)
     except BaseException:
-        if new_side:
-            side.unlink(missing_ok=True)
+        if new_side and side.is_file() and not side.is_symlink() and side.read_text(encoding="utf-8") == side_text:
+            side.unlink()  # still the file this call wrote
         raise
     return WrittenFiles(urdf, side)
