@@ -39,15 +39,15 @@ BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<b
 
 
 def _g(x: float, d: int = 2) -> str:
-    """``d`` significant digits; an exponent only below 1e-3 (8.0e-14), none for large figures (1070)."""
+    """``d`` significant digits; an exponent only below 1e-3 (8.0e-14), none for large figures (1070),
+    nor for one that rounds up to ``10**d`` (99.96 -> 100, where ``g`` would print 1e+02)."""
     a = abs(x)
     if a == 0 or not math.isfinite(x):
         return f"{x:g}"
     if a < 1e-3:
         return f"{x:.{d - 1}e}"
-    if a >= 10 ** d:
-        return f"{x:.0f}"
-    return f"{x:.{d}g}"
+    text = f"{x:.{d}g}"
+    return f"{x:.0f}" if "e" in text else text
 
 
 def _pct(xs: list[float], d: int = 2) -> str:
