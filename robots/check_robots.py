@@ -28,7 +28,7 @@ import pinocchio as pin
 import scipy.linalg
 
 from icaro._output import check_output_file, write_output_file
-from icaro.errors import OutputError
+from icaro.errors import IcaroError, OutputError
 from icaro.multibody.description import load_description
 
 WRITTEN_BY = "robots/check_robots.py"
@@ -78,9 +78,8 @@ def levenberg_marquardt(model, data, desc, cols, q, *, damping: float, tol: floa
         q = q - np.linalg.solve(Jd.T @ Jd + damping * np.eye(desc.nv), Jd.T @ r)
 
 
-def check(path: Path) -> dict:
-    """The figures of one robot (also printed)."""
-    desc = load_description(path)
+def check(path: Path, desc) -> dict:
+    """The figures of one robot, ``desc`` its description read from ``path`` (also printed)."""
     model = pin.buildModelFromXML(desc.tree_urdf)
     data = model.createData()
     cols = columns(model, desc)
@@ -147,6 +146,9 @@ def main(argv: list[str]) -> int:
     out = None
     if "--json" in argv:
         k = argv.index("--json")
+        if k + 1 == len(argv):
+            print("check_robots.py: --json: expected a file name after it", file=sys.stderr)
+            return 2
         out, argv = Path(argv[k + 1]), argv[:k] + argv[k + 2:]
     paths = [Path(a) for a in argv] or [*sorted(HERE.glob("*.urdf")), HERE.parent / "urdf" / "icaro.urdf"]
     if out is not None:  # refused before any work if the file is there and this script did not write it
@@ -155,7 +157,12 @@ def main(argv: list[str]) -> int:
         except OutputError as exc:
             print(f"check_robots.py: {exc}", file=sys.stderr)
             return 2
-    facts = {p.stem: check(p) for p in paths}
+    try:  # every file read before any work: a bad one named in one line, exit 2
+        descriptions = {p: load_description(p) for p in paths}
+    except IcaroError as exc:
+        print(f"check_robots.py: {exc}", file=sys.stderr)
+        return 2
+    facts = {p.stem: check(p, d) for p, d in descriptions.items()}
     if out is not None:
         write_output_file(out, json.dumps({"written_by": WRITTEN_BY, **facts}, indent=1) + "\n",
                           signature=JSON_SIGNATURE, flag="--json")
