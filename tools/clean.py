@@ -37,9 +37,9 @@ def main() -> int:
         why = remove_output(path, signature=signature)
         if why is not None:
             kept.append(f"kept {path.relative_to(ROOT)}: {why}")
-    for group in PER_ROBOT:  # the per-robot folders themselves, once empty
+    for group in PER_ROBOT:  # the per-robot folders themselves, once empty (a link to one is the user's: kept)
         folder = REPORTS / group
-        if folder.is_dir() and not any(folder.iterdir()):
+        if folder.is_dir() and not folder.is_symlink() and not any(folder.iterdir()):
             folder.rmdir()
     for line in kept:
         print(f"make clean: {line}")
