@@ -32,7 +32,6 @@ from typing import Any, Callable
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
-README = ROOT / "README.md"
 DOCUMENTS = ("README.md", "docs/model.md", "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root)."""
 BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- /icaro:(?P=name) -->)", re.S)
