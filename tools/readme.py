@@ -942,9 +942,12 @@ def render(text: str, root: Path = ROOT) -> tuple[str, list[str]]:
     """A document's text with every block whose file exists re-rendered; and the blocks left as they were.
     A block's opening mark indented (inside a list item) indents its body and its closing mark alike."""
     missing = []
+    sources: dict[str, Any] = {}  # each file read once, however many blocks render it
 
     def sub(m: re.Match) -> str:
-        data = load_source(root / m.group("file"))
+        if m.group("file") not in sources:
+            sources[m.group("file")] = load_source(root / m.group("file"))
+        data = sources[m.group("file")]
         if data is None:
             missing.append(f"{m.group('name')}: {m.group('file')} not found")
             return m.group(0)
