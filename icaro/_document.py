@@ -73,8 +73,8 @@ def typeset(text: object) -> str:
     s = re.sub(r"\beps'", "ε′", s)
     s = re.sub(r"\beps\b", "ε", s)
     s = s.replace("&lt;=", "≤").replace("&gt;=", "≥").replace(" ~ ", " ≈ ")
-    s = s.replace("^-1", "⁻¹").replace("s^2", "s²").replace("^2", "²")
-    s = s.replace("m/s^2", "m/s²").replace("kg m^2", "kg m²").replace("-&gt;", "→").replace("max_t", "max<sub>t</sub>")
+    s = s.replace("^-1", "⁻¹").replace("^2", "²")  # m/s^2, kg m^2 among them
+    s = s.replace("-&gt;", "→").replace("max_t", "max<sub>t</sub>")
     return s
 
 
