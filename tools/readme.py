@@ -573,7 +573,7 @@ def control_cost(s: dict[str, Any]) -> str:
         text += (f"The whole study ({runs['reported']} case × controller runs, {runs['simulated']} simulated, "
                  f"{runs['step_halving']} of them again at half the step, CSVs, figures, report.html and report.pdf) "
                  f"took {_g(t['total'])} s ({_g(t['simulations'])} s of simulations on {t['jobs']} processes) "
-                 f"{_load(t.get('machine') or s.get('machine'))}.")
+                 f"{_load(s.get('machine'))}.")
     return text.strip() + "\n"
 
 
