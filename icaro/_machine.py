@@ -1,8 +1,9 @@
 """What a measured time was measured on: the processor, the interpreter, the libraries, the load.
 
-A time on a shared machine means little without its context, so every command that records times
-(``icaro bench``, ``icaro control``, ``icaro identify``) records :func:`machine` beside them, and the
-README states it with the times it quotes (``tools/readme.py``).
+A time on a shared machine means little without its context, so the commands whose times the
+documents quote (``icaro bench``, ``icaro control``, ``icaro identify``) record :func:`machine` beside
+them, and the documents state it with those times (``tools/readme.py``). ``icaro check``'s
+``us_per_sample`` and ``icaro validate``'s timings are recorded without it.
 """
 
 from __future__ import annotations
