@@ -32,22 +32,21 @@ from typing import Any, Callable
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
-README = ROOT / "README.md"
 DOCUMENTS = ("README.md", "docs/model.md", "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root)."""
 BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- /icaro:(?P=name) -->)", re.S)
 
 
 def _g(x: float, d: int = 2) -> str:
-    """``d`` significant digits; an exponent only below 1e-3 (8.0e-14), none for large figures (1070)."""
+    """``d`` significant digits; an exponent only below 1e-3 (8.0e-14), none for large figures (1070),
+    nor for one that rounds up to ``10**d`` (99.96 -> 100, where ``g`` would print 1e+02)."""
     a = abs(x)
     if a == 0 or not math.isfinite(x):
         return f"{x:g}"
     if a < 1e-3:
         return f"{x:.{d - 1}e}"
-    if a >= 10 ** d:
-        return f"{x:.0f}"
-    return f"{x:.{d}g}"
+    text = f"{x:.{d}g}"
+    return f"{x:.0f}" if "e" in text else text
 
 
 def _pct(xs: list[float], d: int = 2) -> str:
@@ -574,7 +573,7 @@ def control_cost(s: dict[str, Any]) -> str:
         text += (f"The whole study ({runs['reported']} case × controller runs, {runs['simulated']} simulated, "
                  f"{runs['step_halving']} of them again at half the step, CSVs, figures, report.html and report.pdf) "
                  f"took {_g(t['total'])} s ({_g(t['simulations'])} s of simulations on {t['jobs']} processes) "
-                 f"{_load(t.get('machine') or s.get('machine'))}.")
+                 f"{_load(s.get('machine'))}.")
     return text.strip() + "\n"
 
 
@@ -943,9 +942,12 @@ def render(text: str, root: Path = ROOT) -> tuple[str, list[str]]:
     """A document's text with every block whose file exists re-rendered; and the blocks left as they were.
     A block's opening mark indented (inside a list item) indents its body and its closing mark alike."""
     missing = []
+    sources: dict[str, Any] = {}  # each file read once, however many blocks render it
 
     def sub(m: re.Match) -> str:
-        data = load_source(root / m.group("file"))
+        if m.group("file") not in sources:
+            sources[m.group("file")] = load_source(root / m.group("file"))
+        data = sources[m.group("file")]
         if data is None:
             missing.append(f"{m.group('name')}: {m.group('file')} not found")
             return m.group(0)
