@@ -77,6 +77,7 @@ results then differed from the batch's and numpy's in the last bit for one entry
 generated source is the same; only the compiled library is this machine's. A compiler that takes
 neither (``-mno-fma`` is x86's) builds with :data:`CFLAGS` alone."""
 
+
 FAST: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
 """The single-state functions the binding module's fast module exposes (:data:`FAST_GLUE`)."""
 
@@ -215,11 +216,17 @@ def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
         methods.append(f'    {{"{name}", (PyCFunction)(void (*)(void)){lib.prefix}_fast_{name}, METH_FASTCALL, NULL}},\n')
     glue = FAST_GLUE.format(prefix=lib.prefix, module=f"_icaro_fast_{key}", functions="".join(functions),
                             methods="".join(methods))
-    return f"_icaro_codegen_{key}", lib.declarations, f'#include "{lib.header_name}"\n' + glue
+    return _module_name(key), lib.declarations, f'#include "{lib.header_name}"\n' + glue
 
 
-def _binding_files(lib: Library, key: str) -> list[str]:
-    module = _binding_module(lib, key)[0]
+def _module_name(key: str) -> str:
+    """The name of the binding module of the library ``key`` (:func:`is_binding_module` knows it by it)."""
+    return f"_icaro_codegen_{key}"
+
+
+def _binding_files(key: str) -> list[str]:
+    """(its C, the compiled extension): the file names of the binding module of the library ``key``."""
+    module = _module_name(key)
     return [f"{module}.c", module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")]
 
 
@@ -274,11 +281,11 @@ def _cached(folder: Path, key: str, files: list[str], required: list[str]) -> st
 def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
     """Build the binding module of ``lib`` in ``folder`` (beside the header and the source); its
     file name, or None when it cannot be built here (no Python headers, or the compiler fails)."""
-    module, cdef, preamble = _binding_module(lib, key)
-    c_name, so_name = _binding_files(lib, key)
     include = sysconfig.get_paths().get("include")
     if not include or not (Path(include) / "Python.h").exists():
         return None
+    module, cdef, preamble = _binding_module(lib, key)
+    c_name, so_name = _binding_files(key)
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     ffi.set_source(module, preamble)
@@ -315,7 +322,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) ->
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
     required = sorted([lib.header_name, lib.source_name])
-    files = sorted([*required, so_name, *_binding_files(lib, key)])
+    files = sorted([*required, so_name, *_binding_files(key)])
     library = _cached(folder, key, files, required)
     if library is not None:
         return folder / library, lib
@@ -363,7 +370,7 @@ def _import_extension(path: Path, name: str):  # noqa: ANN202 (a module)
 
 def is_binding_module(path: Path) -> bool:
     """Whether ``path`` (from :func:`build`) is a binding module rather than the plain shared library."""
-    return path.name.startswith("_icaro_codegen_")
+    return path.name.startswith(_module_name(""))
 
 
 def write_sources(folder: Path, lib: Library) -> list[Path]:
