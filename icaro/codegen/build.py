@@ -78,7 +78,13 @@ generated source is the same; only the compiled library is this machine's. A com
 neither (``-mno-fma`` is x86's) builds with :data:`CFLAGS` alone."""
 
 
-FAST: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
+def _suffix(variant: str) -> str:
+    """The suffix of the C functions of a model ``variant`` (one of :data:`~icaro.paper.dynamics.VARIANTS`):
+    none for the full model, ``_<variant>`` for the others (``inverse_dynamics_no_coriolis``, ...)."""
+    return "" if variant == "full" else f"_{variant}"
+
+
+FAST: tuple[str, ...] = (*(f"inverse_dynamics{_suffix(v)}" for v in VARIANTS), "gravity")
 """The single-state functions the binding module's fast module exposes (:data:`FAST_GLUE`)."""
 
 FAST_GLUE = r"""
@@ -411,7 +417,7 @@ class CModel:
             module, fast = (_import_extension(binding, name) for name in (
                 binding.name.split(".")[0], binding.name.split(".")[0].replace("_icaro_codegen_", "_icaro_fast_")))
             self._ffi, self._lib = ffi, lib = module.ffi, module.lib
-            self._fast = {v: getattr(fast, "inverse_dynamics" + ("" if v == "full" else f"_{v}")) for v in VARIANTS}
+            self._fast = {v: getattr(fast, f"inverse_dynamics{_suffix(v)}") for v in VARIANTS}
             self._fast_gravity = fast.gravity
         else:
             self._ffi = ffi = cffi.FFI()
@@ -430,7 +436,7 @@ class CModel:
         view = np.frombuffer(ffi.buffer(buf), dtype=np.float64)
         self._qa, self._qda, self._qdda, self._out = view[0:3], view[3:6], view[6:9], view[9:12]
         self._mqa, self._mqda, self._mqdda = (memoryview(v) for v in (self._qa, self._qda, self._qdda))
-        self._single = {v: (getattr(lib, f"{prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}"),
+        self._single = {v: (getattr(lib, f"{prefix}_inverse_dynamics{_suffix(v)}"),
                             (buf, buf + 3, buf + 6, buf + 9)) for v in VARIANTS}
         self._gravity_one = (getattr(lib, f"{prefix}_gravity"), (buf, buf + 9))
         self._failed = ffi.new("size_t *")
@@ -468,7 +474,7 @@ class CModel:
     def _variant(variant: str) -> str:
         if not isinstance(variant, str) or variant not in VARIANTS:
             raise InputError(f"argument 'variant': expected one of {', '.join(VARIANTS)}, got {variant!r}")
-        return "" if variant == "full" else f"_{variant}"
+        return _suffix(variant)
 
     def inverse_dynamics(self, qa: object, qda: object, qdda: object, *, variant: str = "full") -> np.ndarray:
         """τ = M q̈_a + V + G (eq. 47; ``variant`` as :func:`icaro.paper.inverse_dynamics`), N:
