@@ -47,7 +47,6 @@ from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
 from ..validation.bench import range_cell, timing_stats
 from .build import BuildError, compile_shared, library_flags, load, write_sources
-from .emit import generate
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
 #define _POSIX_C_SOURCE 199309L
@@ -176,7 +175,8 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
     Raises:
         BuildError: no C compiler, or it fails (the caller reports and skips).
     """
-    lib = generate(params)
+    model = load(params)  # built (or found) in the cache: the C it was generated from is timed here too
+    lib = model.library
     n = qa.shape[0]
     out: dict[str, Any] = {}
     with tempfile.TemporaryDirectory(prefix="icaro-bench-") as tmp:
@@ -202,7 +202,6 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
     out["codegen_samples"] = n
     out["codegen_cflags"] = " ".join(flags)
 
-    model = load(params)
     k = max(min(single_calls, n), PY_BLOCK)
     rows = [(qa[j % n].copy(), qda[j % n].copy(), qdda[j % n].copy()) for j in range(k)]
     s = _blocks(model.inverse_dynamics, rows, repeats)

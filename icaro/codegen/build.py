@@ -400,15 +400,15 @@ class CModel:
     ``abi``: load either in cffi's ABI mode (the binding module exports the header's functions too).
 
     Attributes:
-        params: the parameter set; path: the compiled library; flops: operations of each function;
-        fingerprint: of the parameter set, as the library reports it; binding: the binding module
+        params: the parameter set; path: the compiled library; library: its generated texts (and
+        ``library.flops``, the operations of each function); fingerprint: of the parameter set, as the library reports it; binding: the binding module
         in use, or None (ABI mode).
     """
 
     def __init__(self, params: Params, path: Path, library: Library, *, abi: bool = False) -> None:
         self.params = params
         self.path = path
-        self.flops = library.flops
+        self.library = library
         self._prefix = prefix = library.prefix
         self.binding = binding = None if abi or not is_binding_module(path) else path
         self._fast: dict[str, object] = {}  # the fast module's functions (binding module only)
