@@ -262,6 +262,23 @@ def test_cache_never_removes_a_changed_build(tmp_path):
     assert edited.read_text() == "/* mine */" and not path.exists()
 
 
+def test_cache_refuses_a_build_whose_content_changed(tmp_path):
+    """Ownership by content: the same names but a file edited (the library replaced, or only the
+    source) is not icaro's build any more; it is refused, never loaded, and left as it is."""
+    params = icaro.load_params()
+    path, lib = build(params, cache_dir=tmp_path)
+    assert build(params, cache_dir=tmp_path)[0] == path  # untouched: found again
+    for name in (path.name, lib.source_name):
+        target = path.parent / name
+        kept = target.read_bytes()
+        target.write_bytes(kept + b"\n")
+        with pytest.raises(icaro.OutputError, match="changed since"):
+            build(params, cache_dir=tmp_path)
+        assert target.read_bytes() == kept + b"\n"
+        target.write_bytes(kept)
+    assert build(params, cache_dir=tmp_path)[0] == path
+
+
 def test_missing_compiler_is_a_clear_error(tmp_path, monkeypatch):
     monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
     with pytest.raises(BuildError, match="cannot run the C compiler"):

@@ -51,6 +51,7 @@ import cffi
 import numpy as np
 
 from .._arrays import as_motion, as_states, same_shape
+from .._output import _sha256
 from ..errors import IcaroError, InputError, OutputError, ReachError
 from ..paper.dynamics import VARIANTS, Forces
 from ..paper.kinematics import check_reach
@@ -144,7 +145,8 @@ static PyObject *{prefix}_fast_{name}(PyObject *self, PyObject *const *args, Py_
 """
 
 MARKER = ".icaro-codegen"
-"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file, files, flags)."""
+"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file,
+files: each file's SHA-256 by name, flags)."""
 
 _CODES = {value: name for name, value, _ in RETURN_CODES}
 """Return code -> its name (the suffix of the C macro)."""
@@ -244,9 +246,10 @@ def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
 
 def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str | bool | None:
     """The file name of the compiled library when ``folder`` is icaro's complete build of ``key``,
-    False when it is icaro's but not that (or incomplete), None when icaro did not make it.
-    ``files``: every name it may hold (the marker lists those it does), ``required``: those it must
-    (the marker's ``library`` too)."""
+    False when it is icaro's but not that (incomplete, or a file's content is not the one the
+    marker records: ownership by content, as :mod:`icaro._output` decides it), None when icaro did
+    not make it. ``files``: every name it may hold (the marker lists those it does), ``required``:
+    those it must (the marker's ``library`` too)."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -260,8 +263,9 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str 
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
     listed, library = data.get("files"), data.get("library")
-    complete = (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
-                and set(required) <= set(present) and library in present)
+    complete = (data.get("key") == key and isinstance(listed, dict) and present == sorted(listed)
+                and set(required) <= set(present) and library in present
+                and all(_sha256(folder / name) == listed[name] for name in present))
     return str(library) if complete else False
 
 
@@ -279,8 +283,8 @@ def _cached(folder: Path, key: str, files: list[str], required: list[str]) -> st
     if state is None:
         raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
     if state is False:
-        raise OutputError(f"codegen cache {folder}: an icaro build whose files were changed since (some missing or "
-                          "added); remove it or pass another cache_dir")
+        raise OutputError(f"codegen cache {folder}: an icaro build whose files were changed since (some missing, "
+                          "added or edited); remove it or pass another cache_dir")
     return state
 
 
@@ -344,7 +348,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) ->
             compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
             library = so_name
         (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
-                                              "files": sorted(p.name for p in tmp.iterdir()),
+                                              "files": {p.name: _sha256(p) for p in sorted(tmp.iterdir())},
                                               "flags": list(flags)}), encoding="utf-8")
         done = _cached(folder, key, files, required)  # a folder that appeared meanwhile: used or refused
         if done is None:
