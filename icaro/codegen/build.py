@@ -56,8 +56,8 @@ from ..errors import IcaroError, InputError, OutputError, ReachError
 from ..paper.dynamics import VARIANTS, Forces
 from ..paper.kinematics import check_reach
 from ..paper.regressor import N_STANDARD
-from ..params import Params
-from .emit import RETURN_CODES, Library, generate
+from ..params import Params, load_params
+from .emit import RETURN_CODES, Library, fingerprint, generate
 
 CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-ffp-contract=off", "-Wall", "-Wextra")
 """Compiler flags of the shared library (portable: ``icaro codegen --build``): no ``-ffast-math``
@@ -405,8 +405,8 @@ class CModel:
 
     Attributes:
         params: the parameter set; path: the compiled library; library: its generated texts (and
-        ``library.flops``, the operations of each function); fingerprint: of the parameter set, as the library reports it; binding: the binding module
-        in use, or None (ABI mode).
+        ``library.flops``, the operations of each function); fingerprint: of the parameter set,
+        as the library reports it; binding: the binding module in use, or None (ABI mode).
     """
 
     def __init__(self, params: Params, path: Path, library: Library, *, abi: bool = False) -> None:
@@ -572,9 +572,6 @@ def load(params: Params | None = None, *, cache_dir: str | os.PathLike[str] | No
     Raises:
         BuildError: no C compiler, or it fails; OutputError: the cache folder is not icaro's.
     """
-    from ..params import load_params
-    from .emit import fingerprint
-
     params = params if params is not None else load_params()
     key = (fingerprint(params), str(cache_dir))
     if key not in _LOADED:
