@@ -404,9 +404,9 @@ class CModel:
     ``abi``: load either in cffi's ABI mode (the binding module exports the header's functions too).
 
     Attributes:
-        params: the parameter set; path: the compiled library; library: its generated texts (and
-        ``library.flops``, the operations of each function); fingerprint: of the parameter set,
-        as the library reports it; binding: the binding module in use, or None (ABI mode).
+        params: the parameter set; path: the compiled library; library: its generated texts;
+        flops: the operations of each function (``library.flops``); fingerprint: of the parameter
+        set, as the library reports it; binding: the binding module in use, or None (ABI mode).
     """
 
     def __init__(self, params: Params, path: Path, library: Library, *, abi: bool = False) -> None:
@@ -444,6 +444,11 @@ class CModel:
                             (buf, buf + 3, buf + 6, buf + 9)) for v in VARIANTS}
         self._gravity_one = (getattr(lib, f"{prefix}_gravity"), (buf, buf + 9))
         self._failed = ffi.new("size_t *")
+
+    @property
+    def flops(self) -> dict[str, dict[str, int]]:
+        """The floating-point operations of each generated function, by kind (:attr:`Library.flops`)."""
+        return self.library.flops
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
         where = "" if sample is None else f"sample {sample}: "
