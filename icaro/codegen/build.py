@@ -51,12 +51,13 @@ import cffi
 import numpy as np
 
 from .._arrays import as_motion, as_states, same_shape
+from .._output import _sha256
 from ..errors import IcaroError, InputError, OutputError, ReachError
 from ..paper.dynamics import VARIANTS, Forces
 from ..paper.kinematics import check_reach
 from ..paper.regressor import N_STANDARD
-from ..params import Params
-from .emit import RETURN_CODES, Library, generate
+from ..params import Params, load_params
+from .emit import RETURN_CODES, Library, fingerprint, generate
 
 CFLAGS: tuple[str, ...] = ("-O3", "-std=c99", "-fPIC", "-fno-math-errno", "-ffp-contract=off", "-Wall", "-Wextra")
 """Compiler flags of the shared library (portable: ``icaro codegen --build``): no ``-ffast-math``
@@ -77,7 +78,14 @@ results then differed from the batch's and numpy's in the last bit for one entry
 generated source is the same; only the compiled library is this machine's. A compiler that takes
 neither (``-mno-fma`` is x86's) builds with :data:`CFLAGS` alone."""
 
-FAST: tuple[str, ...] = ("inverse_dynamics", "inverse_dynamics_no_coriolis", "inverse_dynamics_diagonal_mass", "gravity")
+
+def _suffix(variant: str) -> str:
+    """The suffix of the C functions of a model ``variant`` (one of :data:`~icaro.paper.dynamics.VARIANTS`):
+    none for the full model, ``_<variant>`` for the others (``inverse_dynamics_no_coriolis``, ...)."""
+    return "" if variant == "full" else f"_{variant}"
+
+
+FAST: tuple[str, ...] = (*(f"inverse_dynamics{_suffix(v)}" for v in VARIANTS), "gravity")
 """The single-state functions the binding module's fast module exposes (:data:`FAST_GLUE`)."""
 
 FAST_GLUE = r"""
@@ -137,7 +145,8 @@ static PyObject *{prefix}_fast_{name}(PyObject *self, PyObject *const *args, Py_
 """
 
 MARKER = ".icaro-codegen"
-"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file, files, flags)."""
+"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file,
+files: each file's SHA-256 by name, flags)."""
 
 _CODES = {value: name for name, value, _ in RETURN_CODES}
 """Return code -> its name (the suffix of the C macro)."""
@@ -215,11 +224,17 @@ def _binding_module(lib: Library, key: str) -> tuple[str, str, str]:
         methods.append(f'    {{"{name}", (PyCFunction)(void (*)(void)){lib.prefix}_fast_{name}, METH_FASTCALL, NULL}},\n')
     glue = FAST_GLUE.format(prefix=lib.prefix, module=f"_icaro_fast_{key}", functions="".join(functions),
                             methods="".join(methods))
-    return f"_icaro_codegen_{key}", lib.declarations, f'#include "{lib.header_name}"\n' + glue
+    return _module_name(key), lib.declarations, f'#include "{lib.header_name}"\n' + glue
 
 
-def _binding_files(lib: Library, key: str) -> list[str]:
-    module = _binding_module(lib, key)[0]
+def _module_name(key: str) -> str:
+    """The name of the binding module of the library ``key`` (:func:`is_binding_module` knows it by it)."""
+    return f"_icaro_codegen_{key}"
+
+
+def _binding_files(key: str) -> list[str]:
+    """(its C, the compiled extension): the file names of the binding module of the library ``key``."""
+    module = _module_name(key)
     return [f"{module}.c", module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")]
 
 
@@ -231,9 +246,10 @@ def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
 
 def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str | bool | None:
     """The file name of the compiled library when ``folder`` is icaro's complete build of ``key``,
-    False when it is icaro's but not that (or incomplete), None when icaro did not make it.
-    ``files``: every name it may hold (the marker lists those it does), ``required``: those it must
-    (the marker's ``library`` too)."""
+    False when it is icaro's but not that (incomplete, or a file's content is not the one the
+    marker records: ownership by content, as :mod:`icaro._output` decides it), None when icaro did
+    not make it. ``files``: every name it may hold (the marker lists those it does), ``required``:
+    those it must (the marker's ``library`` too)."""
     try:
         data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
     except (OSError, ValueError):
@@ -247,8 +263,9 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str 
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
     listed, library = data.get("files"), data.get("library")
-    complete = (data.get("key") == key and isinstance(listed, list) and present == sorted(map(str, listed))
-                and set(required) <= set(present) and library in present)
+    complete = (data.get("key") == key and isinstance(listed, dict) and present == sorted(listed)
+                and set(required) <= set(present) and library in present
+                and all(_sha256(folder / name) == listed[name] for name in present))
     return str(library) if complete else False
 
 
@@ -266,19 +283,19 @@ def _cached(folder: Path, key: str, files: list[str], required: list[str]) -> st
     if state is None:
         raise OutputError(f"codegen cache {folder}: exists and was not made by icaro; remove it or pass another cache_dir")
     if state is False:
-        raise OutputError(f"codegen cache {folder}: an icaro build whose files were changed since (some missing or "
-                          "added); remove it or pass another cache_dir")
+        raise OutputError(f"codegen cache {folder}: an icaro build whose files were changed since (some missing, "
+                          "added or edited); remove it or pass another cache_dir")
     return state
 
 
 def _compile_binding(folder: Path, lib: Library, key: str, flags: tuple[str, ...]) -> str | None:
     """Build the binding module of ``lib`` in ``folder`` (beside the header and the source); its
     file name, or None when it cannot be built here (no Python headers, or the compiler fails)."""
-    module, cdef, preamble = _binding_module(lib, key)
-    c_name, so_name = _binding_files(lib, key)
     include = sysconfig.get_paths().get("include")
     if not include or not (Path(include) / "Python.h").exists():
         return None
+    module, cdef, preamble = _binding_module(lib, key)
+    c_name, so_name = _binding_files(key)
     ffi = cffi.FFI()
     ffi.cdef(cdef)
     ffi.set_source(module, preamble)
@@ -315,7 +332,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) ->
     folder = root / f"codegen-{key}"
     so_name = f"lib{lib.source_name[:-2]}.so"
     required = sorted([lib.header_name, lib.source_name])
-    files = sorted([*required, so_name, *_binding_files(lib, key)])
+    files = sorted([*required, so_name, *_binding_files(key)])
     library = _cached(folder, key, files, required)
     if library is not None:
         return folder / library, lib
@@ -331,7 +348,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) ->
             compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
             library = so_name
         (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
-                                              "files": sorted(p.name for p in tmp.iterdir()),
+                                              "files": {p.name: _sha256(p) for p in sorted(tmp.iterdir())},
                                               "flags": list(flags)}), encoding="utf-8")
         done = _cached(folder, key, files, required)  # a folder that appeared meanwhile: used or refused
         if done is None:
@@ -363,7 +380,7 @@ def _import_extension(path: Path, name: str):  # noqa: ANN202 (a module)
 
 def is_binding_module(path: Path) -> bool:
     """Whether ``path`` (from :func:`build`) is a binding module rather than the plain shared library."""
-    return path.name.startswith("_icaro_codegen_")
+    return path.name.startswith(_module_name(""))
 
 
 def write_sources(folder: Path, lib: Library) -> list[Path]:
@@ -387,15 +404,15 @@ class CModel:
     ``abi``: load either in cffi's ABI mode (the binding module exports the header's functions too).
 
     Attributes:
-        params: the parameter set; path: the compiled library; flops: operations of each function;
-        fingerprint: of the parameter set, as the library reports it; binding: the binding module
-        in use, or None (ABI mode).
+        params: the parameter set; path: the compiled library; library: its generated texts;
+        flops: the operations of each function (``library.flops``); fingerprint: of the parameter
+        set, as the library reports it; binding: the binding module in use, or None (ABI mode).
     """
 
     def __init__(self, params: Params, path: Path, library: Library, *, abi: bool = False) -> None:
         self.params = params
         self.path = path
-        self.flops = library.flops
+        self.library = library
         self._prefix = prefix = library.prefix
         self.binding = binding = None if abi or not is_binding_module(path) else path
         self._fast: dict[str, object] = {}  # the fast module's functions (binding module only)
@@ -404,7 +421,7 @@ class CModel:
             module, fast = (_import_extension(binding, name) for name in (
                 binding.name.split(".")[0], binding.name.split(".")[0].replace("_icaro_codegen_", "_icaro_fast_")))
             self._ffi, self._lib = ffi, lib = module.ffi, module.lib
-            self._fast = {v: getattr(fast, "inverse_dynamics" + ("" if v == "full" else f"_{v}")) for v in VARIANTS}
+            self._fast = {v: getattr(fast, f"inverse_dynamics{_suffix(v)}") for v in VARIANTS}
             self._fast_gravity = fast.gravity
         else:
             self._ffi = ffi = cffi.FFI()
@@ -423,10 +440,15 @@ class CModel:
         view = np.frombuffer(ffi.buffer(buf), dtype=np.float64)
         self._qa, self._qda, self._qdda, self._out = view[0:3], view[3:6], view[6:9], view[9:12]
         self._mqa, self._mqda, self._mqdda = (memoryview(v) for v in (self._qa, self._qda, self._qdda))
-        self._single = {v: (getattr(lib, f"{prefix}_inverse_dynamics{'' if v == 'full' else '_' + v}"),
+        self._single = {v: (getattr(lib, f"{prefix}_inverse_dynamics{_suffix(v)}"),
                             (buf, buf + 3, buf + 6, buf + 9)) for v in VARIANTS}
         self._gravity_one = (getattr(lib, f"{prefix}_gravity"), (buf, buf + 9))
         self._failed = ffi.new("size_t *")
+
+    @property
+    def flops(self) -> dict[str, dict[str, int]]:
+        """The floating-point operations of each generated function, by kind (:attr:`Library.flops`)."""
+        return self.library.flops
 
     def _raise(self, code: int, qa: np.ndarray, sample: int | None) -> None:
         where = "" if sample is None else f"sample {sample}: "
@@ -461,7 +483,7 @@ class CModel:
     def _variant(variant: str) -> str:
         if not isinstance(variant, str) or variant not in VARIANTS:
             raise InputError(f"argument 'variant': expected one of {', '.join(VARIANTS)}, got {variant!r}")
-        return "" if variant == "full" else f"_{variant}"
+        return _suffix(variant)
 
     def inverse_dynamics(self, qa: object, qda: object, qdda: object, *, variant: str = "full") -> np.ndarray:
         """τ = M q̈_a + V + G (eq. 47; ``variant`` as :func:`icaro.paper.inverse_dynamics`), N:
@@ -555,9 +577,6 @@ def load(params: Params | None = None, *, cache_dir: str | os.PathLike[str] | No
     Raises:
         BuildError: no C compiler, or it fails; OutputError: the cache folder is not icaro's.
     """
-    from ..params import load_params
-    from .emit import fingerprint
-
     params = params if params is not None else load_params()
     key = (fingerprint(params), str(cache_dir))
     if key not in _LOADED:
