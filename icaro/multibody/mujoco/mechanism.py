@@ -77,7 +77,6 @@ class Workspace:
         m = self.model = model
         self.data = data
         sites = [s for pair in closure_sites for s in pair]  # a_0, b_0, a_1, b_1
-        self.site_ids = np.array(sites, dtype=int)
         n = len(sites)
         self.jac = np.zeros((n, 2, 3, m.nv))      # (site, linear/angular, xyz, dof), world frame
         self.jac_dot = np.zeros((n, 2, 3, m.nv))
@@ -192,9 +191,10 @@ class MujocoTree:
     def _vector(self, x: np.ndarray) -> np.ndarray:
         return x.copy() if self._ordered else x[self.dof]
 
-    def _rows_of(self, x: np.ndarray) -> np.ndarray:
-        x = x if self._all_rows else x[self._rows]
-        return x if self._ordered else x[:, self.dof] if x.ndim == 2 else x
+    def _rows_of(self, J: np.ndarray) -> np.ndarray:
+        """The closure rows of a 6-per-closure Jacobian, columns in the description's order."""
+        J = J if self._all_rows else J[self._rows]
+        return J if self._ordered else J[:, self.dof]
 
     # --- the TreeModel ----------------------------------------------------------------------
     def closure(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -246,11 +246,9 @@ class MujocoTree:
 
     def potential_energy(self, q: np.ndarray) -> float:
         """U(q) = -Σ m_i gᵀ c_i, J: ``mj_energyPos``."""
-        d = self.data
-        self._qpos[self.dof] = q
-        mujoco.mj_kinematics(self.model, d)
-        mujoco.mj_energyPos(self.model, d)
-        return float(d.energy[0])
+        self._set(q, com=False)
+        mujoco.mj_energyPos(self.model, self.data)
+        return float(self.data.energy[0])
 
     def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
         """World positions of the named links' origins (len(frames), 3), m: MuJoCo's ``xpos``."""
@@ -259,8 +257,7 @@ class MujocoTree:
         if ids is None:
             ids = np.array([self._body(f) for f in key], dtype=int)
             self._bodies[key] = ids
-        self._qpos[self.dof] = q
-        mujoco.mj_kinematics(self.model, self.data)
+        self._set(q, com=False)
         return self._xpos[ids]
 
     def _body(self, name: str) -> int:
