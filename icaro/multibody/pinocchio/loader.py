@@ -18,7 +18,9 @@ of theirs, so moving a share of the platform's spatial inertia onto the leaf lin
 (expressed at the weld, where the frames coincide) changes neither the motion nor the actuator
 forces, only how the internal weld wrenches split. The URDF keeps the physical bodies (the whole
 platform on leg 1); the share is applied here, when the ``pin.Model`` is built, from the closures
-the YAML lists. If the cross and the platform both weigh nothing no share can help; forward
+the YAML lists, by :func:`share_welded_inertia` (the one algorithm Pinocchio's forward path of any
+robot, :mod:`.native`, uses too: the welded set's total split equally; the leaves weigh nothing, so
+each of the three joints gets a third of the platform joint's inertia). If the cross and the platform both weigh nothing no share can help; forward
 dynamics then reports it (inverse dynamics never needs the tree to be invertible).
 """
 
@@ -76,30 +78,46 @@ def _frame_id(model: pin.Model, name: str, source: str) -> int:
     return model.getFrameId(name)
 
 
-def _share_inertia_across_welds(model: pin.Model, closures: list[tuple[int, int]]) -> None:
-    """Move a share of the platform-side joint's inertia onto each welded leaf (exact, see module doc).
+def share_welded_inertia(model: pin.Model, welds: list[tuple[int, int]]) -> pin.Model:
+    r"""A copy of ``model`` with the spatial inertia of every set of welded bodies shared equally among them.
 
-    The platform side of every weld hangs on the same joint (the platform's); its inertia (platform
-    plus whatever is merged on that joint) is split in ``len(closures) + 1`` equal parts: one stays,
-    one goes across each weld, expressed in the leg-side joint through the coinciding frames.
+    Bodies joined by 6d welds (directly or through other welds) move as one rigid body once the loops
+    are closed: its spatial inertia is the sum of theirs, and how that sum is split among them changes
+    neither the closed-chain motion nor the forces on the joints, only how the internal weld wrenches
+    split (an exact remedy, not a placeholder mass). A weld (a, b) relates the two joint frames by
+    :math:`{}^{j_a}M_{j_b} = {}^{j_a}M_a\,({}^{j_b}M_b)^{-1}` (the frames a and b coincide), which
+    carries inertias between them. Sets welded to the ground (joint 0) do not move and are left alone.
     """
-    sides = {model.frames[fb].parentJoint for _, fb in closures}
-    if len(sides) != 1:
-        raise ParamsError("every closure must weld onto the same platform body")
-    jp = sides.pop()
-    share = 1.0 / (len(closures) + 1)
-    Y_p = model.inertias[jp]  # in the platform joint's frame
-    pi_share = share * Y_p.toDynamicParameters()
-    Y_share = pin.Inertia.FromDynamicParameters(pi_share)
-    model.inertias[jp] = pin.Inertia.FromDynamicParameters(pi_share.copy())  # the part that stays
-    for fa, fb in closures:
-        frame_a, frame_b = model.frames[fa], model.frames[fb]
-        # jointA_M_jointP: the two frames coincide when assembled, so
-        # ^{jA}M_{jP} = ^{jA}M_{fa} (^{jP}M_{fb})^{-1}.
-        jA_M_jP = frame_a.placement * frame_b.placement.inverse()
-        ja = frame_a.parentJoint
-        model.inertias[ja] = pin.Inertia.FromDynamicParameters(
-            model.inertias[ja].toDynamicParameters() + jA_M_jP.act(Y_share).toDynamicParameters())
+    shared = pin.Model(model)
+    neighbours: dict[int, list[tuple[int, pin.SE3]]] = {}
+    for fa, fb in welds:
+        A, B = model.frames[fa], model.frames[fb]
+        if A.parentJoint == B.parentJoint:
+            continue
+        a_M_b = A.placement * B.placement.inverse()
+        neighbours.setdefault(A.parentJoint, []).append((B.parentJoint, a_M_b))
+        neighbours.setdefault(B.parentJoint, []).append((A.parentJoint, a_M_b.inverse()))
+    seen: set[int] = set()
+    for start in sorted(neighbours):
+        if start in seen:
+            continue
+        placement = {start: pin.SE3.Identity()}  # ^{start}M_j for every member j, breadth first
+        queue = [start]
+        while queue:
+            j = queue.pop(0)
+            for k, j_M_k in neighbours[j]:
+                if k not in placement:
+                    placement[k] = placement[j] * j_M_k
+                    queue.append(k)
+        seen.update(placement)
+        if 0 in placement:
+            continue
+        total = sum((placement[j].act(model.inertias[j]).toDynamicParameters() for j in placement),
+                    np.zeros(10))
+        share = pin.Inertia.FromDynamicParameters(total / len(placement))
+        for j, s_M_j in placement.items():
+            shared.inertias[j] = s_M_j.actInv(share)
+    return shared
 
 
 def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> RobotModel:
@@ -116,7 +134,9 @@ def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     model.gravity.linear = np.asarray(gravity, dtype=float)
     pairs, motors = closures_from_yaml(sidecar, source=source)
     closures = [(_frame_id(model, a, source), _frame_id(model, b, source)) for a, b in pairs]
-    _share_inertia_across_welds(model, closures)
+    if len({model.frames[fb].parentJoint for _, fb in closures}) != 1:
+        raise ParamsError("every closure must weld onto the same platform body")
+    model = share_welded_inertia(model, closures)
 
     cmodels = pin.StdVec_RigidConstraintModel()
     gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)

@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun
-from .loader import BAUMGARTE_OMEGA
+from .loader import BAUMGARTE_OMEGA, share_welded_inertia
 from .mechanism import PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU, PinocchioTree
 
 
@@ -44,48 +44,6 @@ def _subtree_is_inert(model: pin.Model, jid: int) -> bool:
     return all(not np.any(model.inertias[k].toDynamicParameters()) for k in model.subtrees[jid])
 
 
-def _share_welded_inertia(model: pin.Model, welds: list[tuple[int, int]]) -> pin.Model:
-    r"""A copy of ``model`` with the spatial inertia of every set of welded bodies shared equally among them.
-
-    Bodies joined by 6d welds (directly or through other welds) move as one rigid body once the loops
-    are closed: its spatial inertia is the sum of theirs, and how that sum is split among them changes
-    neither the closed-chain motion nor the forces on the joints, only how the internal weld wrenches
-    split (an exact remedy, not a placeholder mass). A weld (a, b) relates the two joint frames by
-    :math:`{}^{j_a}M_{j_b} = {}^{j_a}M_a\,({}^{j_b}M_b)^{-1}` (the frames a and b coincide), which
-    carries inertias between them. Sets welded to the ground (joint 0) do not move and are left alone.
-    """
-    shared = pin.Model(model)
-    neighbours: dict[int, list[tuple[int, pin.SE3]]] = {}
-    for fa, fb in welds:
-        A, B = model.frames[fa], model.frames[fb]
-        if A.parentJoint == B.parentJoint:
-            continue
-        a_M_b = A.placement * B.placement.inverse()
-        neighbours.setdefault(A.parentJoint, []).append((B.parentJoint, a_M_b))
-        neighbours.setdefault(B.parentJoint, []).append((A.parentJoint, a_M_b.inverse()))
-    seen: set[int] = set()
-    for start in sorted(neighbours):
-        if start in seen:
-            continue
-        placement = {start: pin.SE3.Identity()}  # ^{start}M_j for every member j, breadth first
-        queue = [start]
-        while queue:
-            j = queue.pop(0)
-            for k, j_M_k in neighbours[j]:
-                if k not in placement:
-                    placement[k] = placement[j] * j_M_k
-                    queue.append(k)
-        seen.update(placement)
-        if 0 in placement:
-            continue
-        total = sum((placement[j].act(model.inertias[j]).toDynamicParameters() for j in placement),
-                    np.zeros(10))
-        share = pin.Inertia.FromDynamicParameters(total / len(placement))
-        for j, s_M_j in placement.items():
-            shared.inertias[j] = s_M_j.actInv(share)
-    return shared
-
-
 @functools.lru_cache(maxsize=32)
 def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidConstraintModel, bool]:
     """(model, constraint models, whether the welded inertia was shared) for ``pin.constraintDynamics``.
@@ -93,14 +51,14 @@ def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidCons
     The KKT factorisation of ``pin.constraintDynamics`` pivots on the tree's joint-space inertia from
     the leaves up, so a joint whose subtree carries no inertia (a massless leaf at a weld: I.Ca.Ro.'s
     legs 2 and 3) makes it return NaN (Pinocchio 4.1). Only then is the inertia of welded bodies shared
-    (:func:`_share_welded_inertia`, exact); a joint whose subtree still has none raises.
+    (:func:`.loader.share_welded_inertia`, exact); a joint whose subtree still has none raises.
     """
     model, source = tree.model, tree.description.source
     inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
     remedied = bool(inert)
     if inert:
         welds = [(fa, fb) for fa, fb, n in tree.closure_frames if n == 6]
-        model = _share_welded_inertia(model, welds)
+        model = share_welded_inertia(model, welds)
         inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
         if inert:
             raise ClosureError(f"{source}: joint {model.names[inert[0]]!r} moves no inertia (its subtree is "

@@ -16,7 +16,7 @@ the bodies' parameters, π_tree = P π. The map follows how the loader builds th
 from the ``pin.Model``: the slider, link 1, link 2 and cross of every leg are the joint bodies of
 ``leg{i}_q1`` ... ``leg{i}_q4`` in the body's own frame; the platform is merged into ``leg1_q5``
 through its fixed joint (^{D_1}M_1) and a third of the result is moved across each weld onto
-``leg2_q5`` and ``leg3_q5`` (:func:`.loader._share_inertia_across_welds`). The map is built with
+``leg2_q5`` and ``leg3_q5`` (:func:`.loader.share_welded_inertia`). The map is built with
 Pinocchio's own ``SE3.act`` on inertias (linear in the dynamic parameters) and checked against the
 model's inertias (:func:`tree_map`). Nothing of the paper's model is used.
 
