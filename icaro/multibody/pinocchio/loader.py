@@ -120,6 +120,24 @@ def share_welded_inertia(model: pin.Model, welds: list[tuple[int, int]]) -> pin.
     return shared
 
 
+def constraint_models(model: pin.Model, closures: list[tuple[int, int, bool, str]]
+                      ) -> pin.StdVec_RigidConstraintModel:
+    """One ``pin.RigidConstraintModel`` per closure (frame id a, frame id b, weld?, name): ``CONTACT_6D``
+    for a weld, ``CONTACT_3D`` for a point contact, placed at the two frames (LOCAL), with the
+    Baumgarte gains Kp = ω², Kd = 2ω of :data:`BAUMGARTE_OMEGA`."""
+    gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)
+    cmodels = pin.StdVec_RigidConstraintModel()
+    for fa, fb, weld, name in closures:
+        A, B = model.frames[fa], model.frames[fb]
+        kind = pin.ContactType.CONTACT_6D if weld else pin.ContactType.CONTACT_3D
+        cm = pin.RigidConstraintModel(kind, model, A.parentJoint, A.placement, B.parentJoint, B.placement,
+                                      pin.ReferenceFrame.LOCAL)
+        cm.name = name
+        cm.setBaumgarteCorrectorParameters(gains)
+        cmodels.append(cm)
+    return cmodels
+
+
 def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> RobotModel:
     """Build a :class:`RobotModel` from URDF and YAML texts (``pin.buildModelFromXML``).
 
@@ -138,15 +156,7 @@ def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
         raise ParamsError("every closure must weld onto the same platform body")
     model = share_welded_inertia(model, closures)
 
-    cmodels = pin.StdVec_RigidConstraintModel()
-    gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)
-    for (fa, fb), (na, nb) in zip(closures, pairs):
-        frame_a, frame_b = model.frames[fa], model.frames[fb]
-        cm = pin.RigidConstraintModel(pin.ContactType.CONTACT_6D, model, frame_a.parentJoint, frame_a.placement,
-                                      frame_b.parentJoint, frame_b.placement, pin.ReferenceFrame.LOCAL)
-        cm.name = f"{na}={nb}"
-        cm.setBaumgarteCorrectorParameters(gains)
-        cmodels.append(cm)
+    cmodels = constraint_models(model, [(fa, fb, True, f"{na}={nb}") for (fa, fb), (na, nb) in zip(closures, pairs)])
 
     actuated = []
     for name in motors:

@@ -23,7 +23,7 @@ import pinocchio as pin
 
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun
-from .loader import BAUMGARTE_OMEGA, share_welded_inertia
+from .loader import constraint_models, share_welded_inertia
 from .mechanism import PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU, PinocchioTree
 
 
@@ -64,16 +64,8 @@ def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidCons
             raise ClosureError(f"{source}: joint {model.names[inert[0]]!r} moves no inertia (its subtree is "
                                "massless) and no weld joins it to a body with inertia; pin.constraintDynamics "
                                "cannot factorise the tree")
-    gains = pin.BaumgarteCorrectorParameters(BAUMGARTE_OMEGA**2, 2.0 * BAUMGARTE_OMEGA)
-    cmodels = pin.StdVec_RigidConstraintModel()
-    for (fa, fb, n), c in zip(tree.closure_frames, tree.description.closures):
-        A, B = model.frames[fa], model.frames[fb]
-        kind = pin.ContactType.CONTACT_6D if n == 6 else pin.ContactType.CONTACT_3D
-        cm = pin.RigidConstraintModel(kind, model, A.parentJoint, A.placement, B.parentJoint, B.placement,
-                                      pin.ReferenceFrame.LOCAL)
-        cm.name = f"{c.frame_a}={c.frame_b}"
-        cm.setBaumgarteCorrectorParameters(gains)
-        cmodels.append(cm)
+    cmodels = constraint_models(model, [(fa, fb, n == 6, f"{c.frame_a}={c.frame_b}")
+                                        for (fa, fb, n), c in zip(tree.closure_frames, tree.description.closures)])
     return model, cmodels, remedied
 
 
