@@ -94,11 +94,17 @@ def native_inverse_dynamics(tree: MujocoTree, q: object, v: object, a: object) -
     """What MuJoCo's own ``mj_inverse`` gives on the plant (equality constraints on), (nv,) in joint
     order: a finding, wrong on a closed chain (:data:`FACTS`), not the closed chain's forces."""
     q, v, a = _state(tree, "q", q), _state(tree, "v", v), _state(tree, "a", a)
-    m = plant(tree)
-    d = mujoco.MjData(m)
+    m, d = plant(tree), _inverse_data(tree)
     d.qpos[tree.dof], d.qvel[tree.dof], d.qacc[tree.dof] = q, v, a
-    mujoco.mj_inverse(m, d)
+    mujoco.mj_inverse(m, d)  # a function of (qpos, qvel, qacc) alone: the data is reused, not carried over
     return d.qfrc_inverse[tree.dof].copy()
+
+
+@functools.lru_cache(maxsize=32)
+def _inverse_data(tree: MujocoTree) -> mujoco.MjData:
+    """The plant's working ``MjData`` for :func:`native_inverse_dynamics` (one per tree, made once:
+    ``icaro check`` calls it at every sample)."""
+    return mujoco.MjData(plant(tree))
 
 
 __all__ = ["native_forward", "native_inverse_dynamics", "plant"]
