@@ -417,11 +417,14 @@ def remove_output(path: str | os.PathLike[str], *, signature: str | None = None)
     """Remove what icaro wrote at ``path`` (``make clean``): a folder only when icaro owns it whole
     (its marker, and nothing but the files the marker lists, with the content it records); a file
     only when ``signature`` is in its first 4 KiB. Returns None when ``path`` is gone (or was never
-    there), else why it was kept; nothing else is ever removed."""
+    there), else why it was kept; nothing else is ever removed. A symbolic link is never removed:
+    icaro writes through links (:func:`_resolve`) and makes none, so a link there is the user's."""
     target = Path(path)
     if not os.path.lexists(target):
         return None
-    if target.is_dir() and not target.is_symlink():
+    if target.is_symlink():
+        return "is a symbolic link, which icaro does not make (it writes through links, into their targets)"
+    if target.is_dir():
         why = _not_owned(target)
         if why is not None:
             return why

@@ -351,3 +351,19 @@ def test_remove_output_takes_only_what_icaro_wrote(tmp_path):
     assert _output.remove_output(plain, signature='"written_by": "icaro bench"') is not None and plain.exists()
     assert _output.remove_output(plain) is not None and plain.exists()
     assert _output.remove_output(tmp_path / "absent") is None
+
+
+def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
+    """make clean: a link the user put at an output path stays, and so does what it points at, even
+    an icaro file or folder (icaro writes through links and makes none: the link is the user's)."""
+    sig = '"written_by": "icaro bench"'
+    signed, owned = tmp_path / "elsewhere.json", tmp_path / "owned"
+    signed.write_text('{"written_by": "icaro bench"}\n', encoding="utf-8")
+    with _output.output_directory(owned, command="test") as tmp:
+        (tmp / "summary.json").write_text("{}", encoding="utf-8")
+    for link, to in ((tmp_path / "bench.json", signed), (tmp_path / "latest", owned)):
+        link.symlink_to(to)
+        why = _output.remove_output(link, signature=sig)
+        assert why is not None and "symbolic link" in why
+        assert link.is_symlink() and to.exists()
+    assert (owned / "summary.json").exists()
