@@ -170,4 +170,11 @@ def excited_by(Y_part: object, base: BaseParameters, *, tolerance: float = RANK_
     return [name for name, v in zip(base.names, norms) if top > 0 and v > tolerance * top]
 
 
-__all__ = ["BaseParameters", "COEFFICIENT_TOL", "RANK_TOL", "base_parameters", "excited_by"]
+def parameter_unit(name: str) -> str:
+    """The SI unit of the standard parameter ``<kind>_<body>`` from its kind (a base parameter is
+    named after its leading standard parameter, :attr:`BaseParameters.names`): a mass m (kg), a
+    first moment mx, my, mz (kg m), else an inertia (kg m^2)."""
+    return {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}.get(name.split("_")[0], "kg m^2")
+
+
+__all__ = ["BaseParameters", "COEFFICIENT_TOL", "RANK_TOL", "base_parameters", "excited_by", "parameter_unit"]

@@ -15,6 +15,7 @@ import numpy as np
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
 from .._report import Figure  # matplotlib's, the Agg backend selected there
 from ..validation.metrics import eq48_error
+from .base import parameter_unit
 
 CAPTIONS = {
     "forces": "One period of the exciting motion: measured motor forces (dots, every 20th sample), the plant's "
@@ -134,13 +135,10 @@ def excitation_figure(tr: dict[str, Any], summary: dict[str, Any], params) -> Fi
     return fig
 
 
-UNITS = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
-
-
 def unit(name: str) -> str:
-    """The SI unit of a base or standard parameter from its name (a base parameter is named after
-    its leading standard parameter): a mass (kg), a first moment (kg m), an inertia (kg m²)."""
-    return "kg m²" if name.startswith("I") else UNITS.get(name.split("_")[0], "")
+    """The SI unit of a base or standard parameter from its name, typeset (kg m² for an inertia):
+    :func:`.base.parameter_unit`, the rule summary.json's units come from."""
+    return parameter_unit(name).replace("^2", "²")
 
 
 def _num(x: float) -> str:

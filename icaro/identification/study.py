@@ -36,7 +36,7 @@ from ..paper.regressor import STANDARD_NAMES, regressor, regressor_total, standa
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
-from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
+from .base import RANK_TOL, BaseParameters, base_parameters, excited_by, parameter_unit
 from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitations
 from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, base_regressor, consistency, record,
                          weighted_least_squares, with_cross_mass)
@@ -420,9 +420,8 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
 
 
 def base_units(base: BaseParameters) -> list[str]:
-    """The unit of each base parameter, from its leading standard parameter's kind."""
-    kinds = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
-    return [kinds.get(base.standard_names[j].split("_")[0], "kg m^2") for j in base.independent]
+    """The unit of each base parameter, from its leading standard parameter's kind (:func:`parameter_unit`)."""
+    return [parameter_unit(base.standard_names[j]) for j in base.independent]
 
 
 def done_checks(estimators: dict[str, Any], validation: dict[str, Any], monte_carlo: dict[str, Any]
@@ -523,5 +522,5 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
 
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
-           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
-           "run_study", "within_3sigma_phrase", "write_study", "write_summary"]
+           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states",
+           "repair_demonstration", "run_study", "within_3sigma_phrase", "write_study", "write_summary"]
