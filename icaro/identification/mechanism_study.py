@@ -100,7 +100,8 @@ def random_closed_states(mechanism, tree, n: int, seed: int):
     from ..multibody import closed_chain as cc
 
     s = mechanism.structure
-    # Every candidate drawn up front, (q_c, q̇_c, q̈_c) of each in turn (the draws one at a time would be).
+    # Every candidate drawn up front, (q_c, q̇_c, q̈_c) of each in turn: the numbers drawing them one at a
+    # time gives (uniform(a, b) is a + (b - a) random()).
     u = np.random.default_rng(seed).random((4 * n, 3, s.mobility))
     q_c = mechanism.home[s.coordinates] + (-1 + 2 * u[:, 0]) * half_ranges(mechanism)
     qd_c, qdd_c = -1 + 2 * u[:, 1], -5 + 10 * u[:, 2]
@@ -256,7 +257,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
     tau_exact = cc.inverse_dynamics(plant, s, exact_motion).tau[:, :n_m]
     scale = np.max(np.abs(tau_exact), axis=0)
     noise = Noise(force=float(0.005 * np.max(scale)), position=1e-5)
-    beta_true = base.values(true)
+    beta_true, beta_prior = base.values(true), base.values(prior)
 
     def estimate(seed_k: int, q_all=q_m, tau_all=tau_exact):
         rng = np.random.default_rng(seed_k)
@@ -284,7 +285,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
             continue
         tau2 = cc.inverse_dynamics(plant, s, vm).tau[:, :n_m]
         W2, tau2_meas = estimate(seed + 11, q2, tau2)
-        for name, beta in [("prior", base.values(prior))] + [(n, r.beta) for n, r in results.items()]:
+        for name, beta in [("prior", beta_prior)] + [(n, r.beta) for n, r in results.items()]:
             e = tau2_meas - W2 @ beta
             validation[name] = {"rms": np.sqrt(np.mean(e**2, axis=0)).tolist(), "max": np.max(np.abs(e), axis=0).tolist()}
         break
@@ -298,7 +299,7 @@ def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *,
 
     rows = [{"name": n, "combination": base.combinations[k], "true": float(beta_true[k]),
              "identified": float(results["wls"].beta[k]), "sigma": float(results["wls"].sigma[k]),
-             "reference": float(base.values(prior)[k])} for k, n in enumerate(base.names)]
+             "reference": float(beta_prior[k])} for k, n in enumerate(base.names)]
     return {
         "robot": mech.name, "urdf": str(urdf), "joints": mech.nv, "closure_rows": s.rows, "closure_rank": s.rank,
         "motors": list(mech.motor_names), "idle": list(mech.idle_names), "standard_parameters": len(names),

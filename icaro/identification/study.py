@@ -484,8 +484,9 @@ def estimator_lines(summary: dict[str, Any]) -> list[str]:
 
 def within_3sigma_phrase(shares: list[float]) -> str:
     """The share of Monte-Carlo trials within 3 σ, over the parameters, in words from the numbers:
-    "within 3 sigma on every trial for every parameter" when all are 1, else the range in per cent
-    ("within 3 sigma 98 % to 100 % of the trials over the parameters"), or the one share when equal."""
+    "within 3 sigma on every trial, every parameter" when all are 1, else the range in per cent
+    ("within 3 sigma on 98 % to 100 % of the trials over the parameters"), or the one share when
+    they round alike ("within 3 sigma on 98 % of the trials, every parameter")."""
     lo, hi = 100 * min(shares), 100 * max(shares)
     if lo == 100:
         return "within 3 sigma on every trial, every parameter"
