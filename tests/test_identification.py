@@ -364,3 +364,20 @@ def test_within_3sigma_phrase_follows_the_numbers():
     assert within_3sigma_phrase([0.98, 1.0, 1.0]) == "within 3 sigma on 98 % to 100 % of the trials over the parameters"
     assert within_3sigma_phrase([0.75, 0.75]) == "within 3 sigma on 75 % of the trials, every parameter"
     assert "or more" not in within_3sigma_phrase([0.5, 1.0])
+
+
+def test_a_parameter_unit_comes_from_its_kind_in_summary_and_report_alike():
+    """One rule (identification.base.parameter_unit) gives summary.json's units and the report's:
+    a mass in kg, a first moment in kg m, an inertia in kg m², for every standard parameter and the
+    base parameters named after them."""
+    from icaro.identification.base import parameter_unit
+    from icaro.identification.report import unit
+    from icaro.paper.regressor import STANDARD_NAMES
+
+    want = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
+    for name in STANDARD_NAMES:
+        kind = name.split("_")[0]
+        expected = want.get(kind, "kg m^2")
+        assert kind in want or kind.startswith("I")
+        assert parameter_unit(name) == parameter_unit(name + "_R") == expected
+        assert unit(name) == expected.replace("^2", "²")
