@@ -213,11 +213,11 @@ def _claim_class(verdict: str) -> str:
 
 def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
     """(t, points, segments) of the robot along the plant's motion of one case, from the Pinocchio
-    engine's frames, or None when the plant's parameter file is not at hand."""
-    from .._plotly import evenly_spaced
+    engine's frames (:func:`icaro.validation.figures.stick_figure_along`), or None when the plant's
+    parameter file is not at hand."""
     from ..errors import IcaroError
-    from ..multibody.pinocchio.frames import robot_stick_figure
     from ..params import load_params
+    from ..validation.figures import stick_figure_along
 
     path = Path(str(summary.get("plant_params", "")))
     if not path.is_file() or not runs:
@@ -227,12 +227,10 @@ def _robot_points(summary: dict[str, Any], runs: dict[str, Any]):
     except IcaroError:
         return None
     r = runs.get("computed_torque_full") or next(iter(runs.values()))
-    idx = evenly_spaced(r.t.size, 240)
     try:
-        sf = robot_stick_figure(params, r.qa[idx])
+        return stick_figure_along(params, r.t, r.qa)
     except IcaroError:
         return None
-    return r.t[idx], sf.points, sf.segments
 
 
 def _interactive(case: str, runs: dict[str, Any]) -> tuple[str, str]:

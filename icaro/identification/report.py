@@ -264,18 +264,15 @@ def build_document(summary: dict[str, Any], arrays: dict[str, Any] | None, param
 
 
 def _robot(params: Any, ex_tr: dict[str, Any]):
-    """(t, points, segments) along one period of the exciting motion, from Pinocchio's frames."""
-    from .._plotly import evenly_spaced
+    """(t, points, segments) along one period of the exciting motion, from Pinocchio's frames
+    (:func:`icaro.validation.figures.stick_figure_along`), or None where the robot cannot be assembled."""
     from ..errors import IcaroError
-    from ..multibody.pinocchio.frames import robot_stick_figure
+    from ..validation.figures import stick_figure_along
 
-    t = ex_tr["t"] - ex_tr["t"][0]
-    idx = evenly_spaced(t.size, 240)
     try:
-        sf = robot_stick_figure(params, ex_tr["qa"][idx])
+        return stick_figure_along(params, ex_tr["t"] - ex_tr["t"][0], ex_tr["qa"])
     except IcaroError:
         return None
-    return t[idx], sf.points, sf.segments
 
 
 def _interactive(tr: dict[str, Any]) -> dict[str, str]:

@@ -233,13 +233,24 @@ ROBOT_SAMPLES = 240
 """Samples of a case at which the robot's frames are evaluated for its 3D view (evenly spaced)."""
 
 
-def robot_frames(result: "CaseResult", samples: int = ROBOT_SAMPLES) -> tuple[np.ndarray, dict[str, np.ndarray], list]:
-    """(t, points, segments) of the robot along the case: Pinocchio's joint and link frames at the
-    assembled configurations of ``samples`` evenly spaced instants (m, frame {0})."""
+def stick_figure_along(params: "Params", t: np.ndarray, qa: np.ndarray, samples: int = ROBOT_SAMPLES
+                       ) -> tuple[np.ndarray, dict[str, np.ndarray], list]:
+    """(t, points, segments) of the robot along the motion (t s, q_a m, (K, 3)): Pinocchio's joint
+    and link frames at the assembled configurations of ``samples`` evenly spaced instants (m, frame
+    {0}); what every report's 3D view of the robot shows.
+
+    Raises:
+        IcaroError: a sample the robot cannot be assembled at.
+    """
     from .._plotly import evenly_spaced
     from ..multibody.pinocchio.frames import robot_stick_figure
 
+    idx = evenly_spaced(np.asarray(t).size, samples)
+    sf = robot_stick_figure(params, np.asarray(qa)[idx])
+    return np.asarray(t)[idx], sf.points, sf.segments
+
+
+def robot_frames(result: "CaseResult", samples: int = ROBOT_SAMPLES) -> tuple[np.ndarray, dict[str, np.ndarray], list]:
+    """(t, points, segments) of the robot along the case (:func:`stick_figure_along`)."""
     tr = result.trajectory
-    idx = evenly_spaced(tr.t.size, samples)
-    sf = robot_stick_figure(result.params_multibody, tr.qa[idx])
-    return tr.t[idx], sf.points, sf.segments
+    return stick_figure_along(result.params_multibody, tr.t, tr.qa, samples)
