@@ -36,7 +36,7 @@ from ..paper.regressor import STANDARD_NAMES, regressor, regressor_total, standa
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
-from .base import RANK_TOL, BaseParameters, base_parameters, excited_by
+from .base import RANK_TOL, BaseParameters, base_parameters, excited_by, parameter_unit
 from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitations
 from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, base_regressor, consistency, record,
                          weighted_least_squares, with_cross_mass)
@@ -420,9 +420,8 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
 
 
 def base_units(base: BaseParameters) -> list[str]:
-    """The unit of each base parameter, from its leading standard parameter's kind."""
-    kinds = {"m": "kg", "mx": "kg m", "my": "kg m", "mz": "kg m"}
-    return [kinds.get(base.standard_names[j].split("_")[0], "kg m^2") for j in base.independent]
+    """The unit of each base parameter, from its leading standard parameter's kind (:func:`parameter_unit`)."""
+    return [parameter_unit(base.standard_names[j]) for j in base.independent]
 
 
 def done_checks(estimators: dict[str, Any], validation: dict[str, Any], monte_carlo: dict[str, Any]
@@ -485,8 +484,9 @@ def estimator_lines(summary: dict[str, Any]) -> list[str]:
 
 def within_3sigma_phrase(shares: list[float]) -> str:
     """The share of Monte-Carlo trials within 3 σ, over the parameters, in words from the numbers:
-    "within 3 sigma on every trial for every parameter" when all are 1, else the range in per cent
-    ("within 3 sigma 98 % to 100 % of the trials over the parameters"), or the one share when equal."""
+    "within 3 sigma on every trial, every parameter" when all are 1, else the range in per cent
+    ("within 3 sigma on 98 % to 100 % of the trials over the parameters"), or the one share when
+    they round alike ("within 3 sigma on 98 % of the trials, every parameter")."""
     lo, hi = 100 * min(shares), 100 * max(shares)
     if lo == 100:
         return "within 3 sigma on every trial, every parameter"
@@ -523,5 +523,5 @@ def write_study(folder: Any, summary: dict[str, Any], arrays: dict[str, Any], mo
 
 
 __all__ = ["CROSS_CHECK_CASES", "PERIODS", "TRIALS", "base_units", "cross_mass_bound", "done_checks", "engine_check",
-           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states", "repair_demonstration",
-           "run_study", "within_3sigma_phrase", "write_study", "write_summary"]
+           "estimator_lines", "find_base", "format_table", "paper_bodies", "random_states",
+           "repair_demonstration", "run_study", "within_3sigma_phrase", "write_study", "write_summary"]
