@@ -773,7 +773,10 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
     c = s.coordinates
     state = {"q": np.asarray(q0, dtype=float)}
 
-    def deriv(t: float, x: np.ndarray, xd: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, float]:
+    def deriv(t: float, x: np.ndarray, xd: np.ndarray, k: int,
+              accelerate: bool = True) -> tuple[np.ndarray | None, np.ndarray, np.ndarray, float]:
+        """(q̈_c, τ_c, v, max |r|) at (t, x, ẋ), the dependent joints closed first; q̈_c None when
+        not ``accelerate`` (the last sample is recorded, not stepped from)."""
         q, J, res = close(tree, s, state["q"], x, index=k)
         state["q"] = q
         b = _blocks(J, s, k)
@@ -783,12 +786,12 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
             raise InputError(f"simulate: step {k} (t = {t:.6g} s): tau_of_t returned {f.shape} "
                              f"{'finite' if np.all(np.isfinite(f)) else 'non-finite'} values; expected "
                              f"{s.mobility} finite forces on the coordinates")
-        return _forward_one(tree, s, q, v, f, k, J), f, v, res
+        return (_forward_one(tree, s, q, v, f, k, J) if accelerate else None), f, v, res
 
     x, xd = np.asarray(q0, float)[c].copy(), np.asarray(qd_c0, float).copy()
     for k in range(K):
         t = T[k]
-        a1, f, v, res = deriv(t, x, xd, k)
+        a1, f, v, res = deriv(t, x, xd, k, accelerate=k < steps)
         Q[k], V[k], F[k], R[k] = state["q"], v, f, res
         if k == steps:
             break
