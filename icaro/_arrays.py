@@ -65,10 +65,36 @@ def as_initial_state(qa0: object, qda0: object, dt: object, duration: object
     v0, s1 = as_states("qda0", qda0)
     if not (s0 and s1):
         raise InputError("arguments 'qa0', 'qda0': expected one state of shape (3,)")
+    return (q0[0], v0[0], *as_time_span(dt, duration))
+
+
+def as_time_span(dt: object, duration: object, where: str = "arguments 'dt', 'duration'") -> tuple[float, float]:
+    """(dt, duration) of a simulation, checked: a step dt > 0 s and a duration >= 0 s, finite numbers
+    (a bool is not one).
+
+    Raises:
+        InputError: beginning with ``where``.
+    """
     ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
     if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
-    return q0[0], v0[0], float(dt), float(duration)
+        raise InputError(f"{where}: expected a step dt > 0 and a duration >= 0 (s), got dt = {dt!r}, "
+                         f"duration = {duration!r}")
+    return float(dt), float(duration)
+
+
+def as_joint_vector(name: str, value: object, n: int) -> np.ndarray:
+    """A vector of ``n`` finite numbers (a tree's joints, in its description's order), checked.
+
+    Raises:
+        InputError: naming ``name``.
+    """
+    try:
+        a = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: expected {n} numbers (the joints in URDF order)") from None
+    if a.shape != (n,) or not np.all(np.isfinite(a)):
+        raise InputError(f"{name}: expected {n} finite numbers (the joints in URDF order), got shape {a.shape}")
+    return a
 
 
 def as_force(name: str, value: object) -> np.ndarray:

@@ -50,3 +50,27 @@ def test_every_engine_provides_each_name_in_its_one_module(engine):
     assert multibody.facts(engine) is modules["mechanism"].FACTS
     for attr in contract["native"] + ["load_tree"]:
         assert callable(getattr(modules["native" if attr.startswith("native") else "mechanism"], attr))
+
+
+@pytest.mark.parametrize("engine", multibody.ENGINES)
+def test_every_native_forward_refuses_a_bad_step_or_state_in_one_line(engine):
+    """native_forward checks its arguments the same way in every engine (icaro._arrays), before any
+    work: dt = 0 was a ZeroDivisionError in one of them."""
+    if not multibody.is_available(engine):
+        pytest.skip(f"{engine} is not installed")
+    from pathlib import Path
+
+    import numpy as np
+
+    from icaro.errors import InputError
+    from icaro.multibody.mechanism import load_mechanism, tree_model
+
+    m = load_mechanism(Path(__file__).resolve().parents[1] / "robots" / "four_bar.urdf")
+    native = importlib.import_module(f"icaro.multibody.{engine}.native")
+    tree = tree_model(m, engine)
+    zero = np.zeros(m.nv)
+    for dt, duration in ((0.0, 0.1), (-1e-3, 0.1), (1e-3, float("nan")), (True, 0.1)):
+        with pytest.raises(InputError, match=r"^arguments 'dt', 'duration': expected a step dt > 0"):
+            native.native_forward(tree, m.home, zero, lambda t: zero, dt, duration)
+    with pytest.raises(InputError, match=rf"^v0: expected {m.nv} finite numbers"):
+        native.native_forward(tree, m.home, zero[:-1], lambda t: zero, 1e-3, 0.1)

@@ -54,6 +54,7 @@ import numpy as np
 import scipy.linalg
 from scipy.linalg.lapack import dgesv as _dgesv, dgetrs as _dgetrs
 
+from .._arrays import as_time_span
 from ..errors import ClosureError, InputError, SingularityError
 from .tree import TreeModel
 
@@ -763,9 +764,7 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
     closed by :func:`close` at every stage (so the loops never drift open), from the assembled q0.
     """
     s = structure
-    if not (math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
-        raise InputError(f"simulate: expected a step dt > 0 and a duration >= 0 (s), got dt = {dt!r}, "
-                         f"duration = {duration!r}")
+    dt, duration = as_time_span(dt, duration, "simulate")
     steps = int(round(duration / dt))
     K = steps + 1
     T, Q, V = np.arange(K) * dt, np.empty((K, s.nv)), np.empty((K, s.nv))

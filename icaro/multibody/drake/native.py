@@ -16,25 +16,15 @@ closures. Findings beside icaro's closed-chain algebra (:data:`~.mechanism.FACTS
 from __future__ import annotations
 
 import functools
-import math
 
 import numpy as np
 from pydrake.systems.analysis import Simulator
 
-from ...errors import ClosureError, InputError
+from ..._arrays import as_joint_vector, as_time_span
+from ...errors import ClosureError
 from ..tree import GeneralisedForce, NativeRun
 from .mechanism import DrakeTree, _one_line
 from .plant import closed_loop_plant, share_inertia_across_welds
-
-
-def _state(name: str, x: object, n: int) -> np.ndarray:
-    try:
-        a = np.array(x, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"argument '{name}': expected {n} numbers") from None
-    if a.shape != (n,) or not np.all(np.isfinite(a)):
-        raise InputError(f"argument '{name}': expected {n} finite numbers, got shape {a.shape}")
-    return a
 
 
 class _Discrete:
@@ -83,11 +73,9 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
         InputError: bad arguments or a force of the wrong shape; ClosureError: Drake's solver fails.
     """
     nv = tree.description.nv
-    q0, v0 = _state("q0", q0, nv), _state("v0", v0, nv)
-    ok = all(isinstance(x, (int, float, np.integer, np.floating)) and not isinstance(x, bool) for x in (dt, duration))
-    if not (ok and math.isfinite(dt) and dt > 0 and math.isfinite(duration) and duration >= 0):
-        raise InputError(f"arguments 'dt', 'duration': expected dt > 0 and duration >= 0 s, got {dt!r}, {duration!r}")
-    sim = _discrete(tree, float(dt))
+    q0, v0 = as_joint_vector("q0", q0, nv), as_joint_vector("v0", v0, nv)
+    dt, duration = as_time_span(dt, duration)
+    sim = _discrete(tree, dt)
     plant, to_drake = sim.plant, sim.to_drake
     context = sim.context.Clone()
     x = np.empty(nv)
@@ -107,7 +95,7 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
             V[k] = plant.GetVelocities(context)[to_drake]
             if k == steps:
                 break
-            tau = _state(f"tau_of_t({t[k]:.6g})", tau_of_t(float(t[k])), nv)
+            tau = as_joint_vector(f"tau_of_t({t[k]:.6g})", tau_of_t(float(t[k])), nv)
             x[to_drake] = tau
             port.FixValue(context, x)
             simulator.AdvanceTo(float(t[k + 1]))

@@ -22,6 +22,7 @@ import functools
 import mujoco
 import numpy as np
 
+from ..._arrays import as_joint_vector, as_time_span
 from ...errors import DescriptionError, InputError
 from ..tree import GeneralisedForce, NativeRun
 from .mechanism import MujocoTree
@@ -43,14 +44,6 @@ def plant(tree: MujocoTree) -> mujoco.MjModel:
     return compile_spec(spec, description.source)
 
 
-def _state(tree: MujocoTree, name: str, x: object) -> np.ndarray:
-    a = np.asarray(x, dtype=float)
-    if a.shape != (tree.description.nv,) or not np.all(np.isfinite(a)):
-        raise InputError(f"{name}: expected {tree.description.nv} finite numbers (the joints in URDF order), "
-                         f"got shape {a.shape}")
-    return a
-
-
 def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: GeneralisedForce, dt: float,
                    duration: float) -> NativeRun:
     r"""MuJoCo's own closed-loop simulation: RK4 (``mj_RungeKutta``, step ``dt``) on the plant's
@@ -66,9 +59,9 @@ def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: Generalis
     Raises:
         InputError: bad q0, v0, dt, duration, or a non-finite force.
     """
-    q0, v0 = _state(tree, "q0", q0), _state(tree, "v0", v0)
-    if not (np.isfinite(dt) and dt > 0 and np.isfinite(duration) and duration >= 0):
-        raise InputError(f"dt, duration: expected dt > 0 and duration >= 0 (s), got {dt!r}, {duration!r}")
+    nv = tree.description.nv
+    q0, v0 = as_joint_vector("q0", q0, nv), as_joint_vector("v0", v0, nv)
+    dt, duration = as_time_span(dt, duration)
     m = copy.copy(plant(tree))
     m.opt.timestep = float(dt)
     m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
@@ -93,7 +86,8 @@ def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: Generalis
 def native_inverse_dynamics(tree: MujocoTree, q: object, v: object, a: object) -> np.ndarray:
     """What MuJoCo's own ``mj_inverse`` gives on the plant (equality constraints on), (nv,) in joint
     order: a finding, wrong on a closed chain (:data:`FACTS`), not the closed chain's forces."""
-    q, v, a = _state(tree, "q", q), _state(tree, "v", v), _state(tree, "a", a)
+    nv = tree.description.nv
+    q, v, a = as_joint_vector("q", q, nv), as_joint_vector("v", v, nv), as_joint_vector("a", a, nv)
     m, d = plant(tree), _inverse_data(tree)
     d.qpos[tree.dof], d.qvel[tree.dof], d.qacc[tree.dof] = q, v, a
     mujoco.mj_inverse(m, d)  # a function of (qpos, qvel, qacc) alone: the data is reused, not carried over

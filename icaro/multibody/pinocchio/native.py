@@ -21,6 +21,7 @@ import functools
 import numpy as np
 import pinocchio as pin
 
+from ..._arrays import as_joint_vector, as_time_span
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun
 from .loader import constraint_models, share_welded_inertia
@@ -120,10 +121,13 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
     Raises:
         ClosureError: a non-finite acceleration (names the step), or a tree Pinocchio cannot factorise.
-        InputError: ``tau_of_t`` gave the wrong number of forces or a non-finite one (names the step).
+        InputError: bad q0, v0, dt or duration, or ``tau_of_t`` gave the wrong number of forces or a
+            non-finite one (names the step).
     """
-    solve = _ConstraintDynamics(tree)
     to_pin, nv = tree.to_pinocchio, tree.model.nv
+    q0, v0 = as_joint_vector("q0", q0, nv), as_joint_vector("v0", v0, nv)
+    dt, duration = as_time_span(dt, duration)
+    solve = _ConstraintDynamics(tree)
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
         tau = np.asarray(tau_of_t(t), dtype=float).reshape(-1)
@@ -134,7 +138,7 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
     steps = int(round(duration / dt))
     out_q, out_v = np.empty((steps + 1, nv)), np.empty((steps + 1, nv))
-    q, v = to_pin(np.array(q0, dtype=float)), to_pin(np.array(v0, dtype=float))
+    q, v = to_pin(q0), to_pin(v0)
     for k in range(steps + 1):
         out_q[k], out_v[k] = q, v
         if k == steps:
