@@ -238,9 +238,15 @@ def _binding_files(key: str) -> list[str]:
     return [f"{module}.c", module + (sysconfig.get_config_var("EXT_SUFFIX") or ".so")]
 
 
+MARKER_FORMAT = 2
+"""The layout of the marker's record (2: each file's SHA-256). Part of the cache key, so that a build
+an earlier icaro recorded otherwise sits in a folder of its own, untouched, not refused as changed."""
+
+
 def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
     text = "\n".join([lib.header, lib.source, " ".join(compiler()), " ".join(flags), isa,
-                      sysconfig.get_config_var("EXT_SUFFIX") or "", cffi.__version__, FAST_GLUE, _FAST_FUNCTION])
+                      sysconfig.get_config_var("EXT_SUFFIX") or "", cffi.__version__, FAST_GLUE, _FAST_FUNCTION,
+                      f"marker {MARKER_FORMAT}"])
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
