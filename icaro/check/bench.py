@@ -15,6 +15,7 @@ each round of runs.
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from typing import Callable, Sequence
@@ -22,7 +23,7 @@ from typing import Callable, Sequence
 from ..multibody.description import describe
 from ..multibody.mechanism import build_mechanism, tree_model
 from ..multibody.synthetic import five_bar_chain, four_bar_ladder
-from ..validation.bench import range_cell, timing_stats
+from .._timing import range_cell, timing_stats
 from . import motions
 from .run import choose_engines, timed_inverse_dynamics
 
@@ -73,9 +74,7 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
 
 def format_rows(r: dict) -> list[str]:
     """Markdown rows (``| measurement | median | min – max |``) of :func:`closed_chain_costs`."""
-    def rng(key: str) -> str:
-        return range_cell(r, key)
-
+    rng = functools.partial(range_cell, r)
     lines = []
     for label, what in (("icaro", "I.Ca.Ro."), ("chain30", "five-bar chain")):
         for e in r["engines"]:

@@ -34,6 +34,7 @@ many times, a block of 1000 seldom. Nothing here asserts a time.
 
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import tempfile
@@ -45,7 +46,7 @@ import numpy as np
 
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
-from ..validation.bench import range_cell, timing_stats
+from .._timing import range_cell, timing_stats
 from .build import BuildError, compile_shared, library_flags, load, write_sources
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
@@ -229,9 +230,7 @@ def format_rows(r: dict[str, Any]) -> list[str]:
     if "codegen_single_us" not in r:
         return [f"| generated C | skipped: {r['codegen_skipped']} | |"] if "codegen_skipped" in r else []
 
-    def rng(key: str) -> str:
-        return range_cell(r, key)
-
+    rng = functools.partial(range_cell, r)
     rows = [
         f"| generated C, inverse dynamics, one call per sample, {r['codegen_samples']} samples (µs/call) | "
         f"{r['codegen_single_us']:.3g} | {rng('codegen_single_us')} |",

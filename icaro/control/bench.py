@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..params import Params
-from ..validation.bench import timing_stats
+from .._timing import timing_stats
 from .controllers import CONTROLLERS, make_controller
 from .interface import Reference
 

@@ -37,6 +37,7 @@ and the generated C's figures (``codegen_single_us``, ``codegen_batch_us``,
 
 from __future__ import annotations
 
+import functools
 import statistics
 import subprocess
 import sys
@@ -52,6 +53,7 @@ from ..paper import dynamics as paper_dynamics
 from . import metrics, trajectories
 from .._machine import load_average, machine
 from .._resources import available_memory, fmt_bytes
+from .._timing import range_cell, timing_stats
 from ..errors import InputError
 from ..params import Params
 from ..multibody import display_name
@@ -63,17 +65,6 @@ four force arrays, about 180 B as measured (105 MiB for 1e6 samples), taken almo
 
 JSON_SIGNATURE = '"written_by": "icaro bench"'
 """What opens every JSON file ``icaro bench --json`` writes (and lets it replace one it wrote)."""
-
-
-def timing_stats(samples: list[float]) -> dict[str, float]:
-    """Median, min and max of repeated timings: what every benchmark of icaro records."""
-    return {"median": statistics.median(samples), "min": min(samples), "max": max(samples)}
-
-
-def range_cell(r: dict, key: str) -> str:
-    """``"min – max"`` of the figure ``key`` of a benchmark's results (its ``<key>_range``), for a table."""
-    lo, hi = r[key + "_range"]
-    return f"{lo:.3g} – {hi:.3g}"
 
 
 def _time_per_sample(fn: Callable[[], object], n_samples: int, repeats: int) -> dict[str, float]:
@@ -209,9 +200,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
 
 def format_table(r: dict) -> str:
     """The figures as a Markdown table (what the README's Performance section shows)."""
-    def rng(key: str) -> str:
-        return range_cell(r, key)
-
+    rng = functools.partial(range_cell, r)
     lines = [
         "| measurement | median | min – max |",
         "|---|---|---|",
