@@ -46,7 +46,6 @@ converges quadratically onto r = 0.
 
 from __future__ import annotations
 
-import functools
 import math
 from typing import Callable, NamedTuple
 
@@ -305,9 +304,9 @@ def _max_abs(x: np.ndarray) -> float:
 
 
 def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray, index: int,
-            at: str | Callable[[], str]) -> tuple[np.ndarray, np.ndarray, float]:
+            at: str | tuple[np.ndarray | None, int]) -> tuple[np.ndarray, np.ndarray, float]:
     """:func:`close`'s Newton on q (modified in place; coordinates already set), J_d = J_c.take(block);
-    ``at``: what follows the sample's number in a message (or a function giving it, called only then)."""
+    ``at``: what follows the sample's number in a message, or (times, k) to format it from (only then)."""
     step = None
     for _ in range(MAX_NEWTON):
         r, J = tree.closure(q)
@@ -334,8 +333,8 @@ def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, b
                        f"(residual {err:.3g}, tolerance {ASSEMBLY_TOLERANCE:g})")
 
 
-def _text(at: str | Callable[[], str]) -> str:
-    return at() if callable(at) else at
+def _text(at: str | tuple[np.ndarray | None, int]) -> str:
+    return at if isinstance(at, str) else _at(*at)
 
 
 def _at(times: np.ndarray | None, k: int) -> str:
@@ -494,17 +493,21 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
         minus_w[1:n - 1] -= ratio[1:n - 1, None] * step[:-1]
     extrapolation, usable = _extrapolation_weights(times, n) if continuation and rank else (None, np.zeros(n, bool))
     coords = s.coordinates
+    chord_rows = None if np.array_equal(rows, np.arange(s.rows)) else rows  # None: every row, in order
     for k in range(n):
-        where = functools.partial(_at, times, k)  # formatted only in a message
+        where = (times, k)  # formatted only in a message
+        guess = None
         if continuation and k:
-            guess = _extrapolated_start(tree, s, extrapolation[k - 1], history[k - 1 - EXTRAPOLATION_ORDER:k],
-                                        q_c[k]) if usable[k - 1] else None
+            if usable[k - 1]:  # the coordinates set to q_c[k] already
+                guess = _extrapolated_start(tree, s, chord_rows, extrapolation[k - 1],
+                                            history[k - 1 - EXTRAPOLATION_ORDER:k], q_c[k])
             if guess is None:
                 guess = _tangent_start(Q, k - 1, ratio[k - 1], minus_w[k - 1], jac[k - 1], inverses[k - 1], block_c,
                                        dep)
+                guess[coords] = q_c[k]
         else:
             guess = np.array(q_start if guesses is None else guesses[k], dtype=float)
-        guess[coords] = q_c[k]
+            guess[coords] = q_c[k]
         try:
             try:
                 q, J, res[k] = _newton(tree, guess, rows, dep, block_d, first + k, where)
@@ -518,7 +521,7 @@ def close_motion(tree: TreeModel, structure: Structure, q_start: np.ndarray, q_c
             raise (_first_singular(jac[:k], s, singular_condition, first, times) or exc) from None
         Q[k], jac[k] = q, J
         if continuation and rank:  # J_d⁻¹ here, for the next samples' extrapolation and the velocities
-            inverses[k], info = _dgesv(J.take(block_d), eye)[2:]
+            inverses[k], info = _dgesv(J.take(block_d), eye, overwrite_a=1)[2:]  # J.take is a copy
             if info:  # exactly singular here: an earlier sample past the bound is the one to name
                 raise (_first_singular(jac[:k], s, singular_condition, first, times)
                        or ClosureError(f"sample {first + k}{_at(times, k)}: the closure is singular here"))
@@ -574,13 +577,14 @@ def _extrapolation_weights(times: np.ndarray | None, n: int) -> tuple[np.ndarray
     return weights, usable
 
 
-def _extrapolated_start(tree: TreeModel, s: Structure, weights: np.ndarray, history: np.ndarray,
-                        q_c: np.ndarray) -> np.ndarray | None:
+def _extrapolated_start(tree: TreeModel, s: Structure, rows: np.ndarray | None, weights: np.ndarray,
+                        history: np.ndarray, q_c: np.ndarray) -> np.ndarray | None:
     r""":func:`close_motion`'s start for a sample from the extrapolation of the previous ones
     (``history`` (p + 1, nv + rank²): their q and J_d⁻¹, oldest first; ``weights`` from
     :func:`_extrapolation_weights`), the coordinates set to ``q_c``, then one chord step
     :math:`\delta q_d = -\widetilde{J_d^{-1}}\, r_r` with the extrapolated inverse (r from
-    ``tree.residual`` alone); None if max |r| there is not below :data:`CHORD_RESIDUAL` (or not finite)."""
+    ``tree.residual`` alone; ``rows``: the independent rows r_r, None when they are every row);
+    None if max |r| there is not below :data:`CHORD_RESIDUAL` (or not finite)."""
     x = weights.dot(history)
     nv, rank = q_c.shape[0] + s.rank, s.rank
     q = x[:nv]
@@ -590,7 +594,7 @@ def _extrapolated_start(tree: TreeModel, s: Structure, weights: np.ndarray, hist
     if not err < CHORD_RESIDUAL:
         return None
     if err >= ASSEMBLY_TOLERANCE:
-        q[s.dependent] -= x[nv:].reshape(rank, rank).dot(r.take(s.independent_rows))
+        q[s.dependent] -= x[nv:].reshape(rank, rank).dot(r if rows is None else r.take(rows))
     return q
 
 
