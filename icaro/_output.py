@@ -9,8 +9,9 @@ Every command that writes goes through here:
   folder is fine. A failure, Ctrl-C or SIGTERM leaves the previous folder as it was and no
   temporary behind; two runs into the same folder at once: the second is refused.
 - a single file (``icaro urdf --out``, ``icaro bench --json``) is written through a temporary
-  file and ``os.replace`` (:func:`write_output_file`); an existing file is replaced only when it
-  carries icaro's signature (the text icaro writes at its top).
+  file moved into place at the end (:func:`write_output_file`); an existing file is replaced only
+  when it carries icaro's signature (the text icaro writes at its top), and the move itself cannot
+  replace a file that appeared meanwhile (a hard link, or an atomic exchange checked afterwards).
 
 Ownership is decided by content: the marker records the SHA-256 of every file icaro wrote, and a
 file whose content does not match (or that is not a regular file, or a folder that cannot be read)
@@ -713,11 +714,59 @@ def _refuse_special(path: str | os.PathLike[str], target: Path, flag: str, shown
                               "socket); expected a file path")
 
 
+def _head(path: str | os.PathLike[str]) -> str:
+    """The first 4 KiB of the file at ``path`` as text ("" if it is not a regular file, a symbolic link
+    included, or cannot be read)."""
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOFOLLOW | getattr(os, "O_NOCTTY", 0))
+        try:
+            return os.read(fd, 4096).decode("utf-8", errors="replace") if stat.S_ISREG(os.fstat(fd).st_mode) else ""
+        finally:
+            os.close(fd)
+    except OSError:
+        return ""
+
+
+def _put_file(tmp: str, target: Path, signature: str, flag: str, shown: str) -> None:
+    """Move the written temporary ``tmp`` to ``target`` without ever replacing a file icaro did not write.
+
+    No file there: a hard link (which, unlike a rename, fails if a file appeared since the check),
+    then the temporary unlinked. A file there: the two exchanged in one atomic step
+    (:func:`_exchange`), and the one moved out checked for ``signature``; if it lacks it (it was
+    put there during the run) the exchange is undone and the run refused. Where the system can do
+    neither (no hard links, no ``renameat2``), ``os.replace`` after one more check.
+    """
+    if not os.path.lexists(target):
+        try:
+            os.link(tmp, target, follow_symlinks=False)
+        except FileExistsError:
+            pass  # appeared since the check: judged below, as any existing file
+        except OSError as exc:
+            if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.EMLINK):
+                raise
+        else:
+            os.unlink(tmp)
+            return
+    if os.path.lexists(target) and _exchange(Path(tmp), target):
+        if signature in _head(tmp):
+            os.unlink(tmp)  # the previous file icaro wrote
+            return
+        _exchange(Path(tmp), target)  # not icaro's: put it back; the caller removes the temporary
+        raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
+                          "kept; pick a new path")
+    if os.path.lexists(target) and signature not in _head(target):
+        raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
+                          "kept; pick a new path")
+    os.replace(tmp, target)
+
+
 def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str, flag: str) -> Path:
-    """Write ``text`` (which must contain ``signature`` near its top) to ``path`` atomically.
+    """Write ``text`` (which must contain ``signature`` near its top) to ``path`` atomically, never
+    replacing a file icaro did not write, not even one that appears while it writes (:func:`_put_file`).
 
     Raises:
-        OutputError: as :func:`check_output_file`, or the write fails (the old file is kept).
+        OutputError: as :func:`check_output_file`, or the write fails (the old file is kept), or a
+            file without the signature appeared at ``path`` during the write (it is kept).
     """
     if signature not in text[:4096]:
         raise ValueError("the text to write must carry its signature near its top")
@@ -733,7 +782,7 @@ def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
         make_ordinary(tmp, 0o666)
-        os.replace(tmp, target)
+        _put_file(tmp, target, signature, flag, shown)
     except BaseException as exc:  # the temporary first, so that the folders made for it are empty again
         if os.path.lexists(tmp):
             os.unlink(tmp)

@@ -12,6 +12,7 @@ removed without leftovers, FIFOs where a lock or an output file is expected.
 
 from __future__ import annotations
 
+import errno
 import json
 import os
 import shutil
@@ -253,6 +254,44 @@ def test_a_failed_file_write_leaves_no_temporary_and_no_folder_it_made(tmp_path,
         _output.write_output_file(tmp_path / "new" / "sub" / "f.json", '{"written_by": "t"}\n',
                                   signature='"written_by": "t"', flag="--json")
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("before", [None, '{"written_by": "t", "old": 1}\n'])
+def test_a_file_that_appears_during_a_file_write_is_kept(tmp_path, monkeypatch, before):
+    """The check passed (no file, or icaro's own); a user's file put there before the move survives it."""
+    target = tmp_path / "f.json"
+    if before is not None:
+        target.write_text(before)
+    real = _output.make_ordinary
+
+    def user_writes_meanwhile(*args):
+        real(*args)
+        if target.exists():
+            target.unlink()
+        target.write_text("the user's own file\n")
+
+    monkeypatch.setattr(_output, "make_ordinary", user_writes_meanwhile)
+    with pytest.raises(OutputError, match="appeared there during the run; it is kept"):
+        _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
+    assert target.read_text() == "the user's own file\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["f.json"]  # no temporary left
+
+
+@pytest.mark.parametrize("before", [None, '{"written_by": "t", "old": 1}\n'])
+@pytest.mark.parametrize("system", ["linux", "no hard links, no renameat2"])
+def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, system):
+    if system != "linux":
+        def no_link(*_args, **_kwargs):
+            raise OSError(errno.EPERM, "Operation not permitted")
+
+        monkeypatch.setattr(os, "link", no_link)
+        monkeypatch.setattr(_output, "_exchange", lambda a, b: False)
+    target = tmp_path / "f.json"
+    if before is not None:
+        target.write_text(before)
+    _output.write_output_file(target, '{"written_by": "t", "new": 2}\n', signature='"written_by": "t"', flag="--json")
+    assert target.read_text() == '{"written_by": "t", "new": 2}\n'
+    assert [p.name for p in tmp_path.iterdir()] == ["f.json"]
 
 
 def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_removes(tmp_path, monkeypatch):
