@@ -596,12 +596,12 @@ def output_directory(out: str | os.PathLike[str], *, command: str, flag: str = "
         raise
 
 
-_RENAME_EXCHANGE = 2
+_RENAME_NOREPLACE, _RENAME_EXCHANGE = 1, 2
 
 
-def _exchange(a: Path, b: Path) -> bool:
-    """Swap the paths ``a`` and ``b`` in one atomic step (Linux ``renameat2(RENAME_EXCHANGE)``);
-    False when this system or file system cannot (then nothing changed)."""
+def _renameat2(a: Path, b: Path, flags: int) -> bool:
+    """Linux ``renameat2(a, b, flags)``: True when done; False when this system or file system
+    cannot (then nothing changed); any other failure raises OSError (FileExistsError included)."""
     if not sys.platform.startswith("linux"):
         return False
     import ctypes
@@ -612,12 +612,34 @@ def _exchange(a: Path, b: Path) -> bool:
     except (OSError, AttributeError):
         return False
     at_fdcwd = -100
-    if renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), _RENAME_EXCHANGE) == 0:
+    if renameat2(at_fdcwd, os.fsencode(a), at_fdcwd, os.fsencode(b), flags) == 0:
         return True
     err = ctypes.get_errno()
     if err in (errno.ENOSYS, errno.EINVAL, errno.ENOTSUP, errno.EOPNOTSUPP):
         return False
     raise OSError(err, os.strerror(err), os.fspath(b))
+
+
+def _exchange(a: Path, b: Path) -> bool:
+    """Swap the paths ``a`` and ``b`` in one atomic step (``renameat2(RENAME_EXCHANGE)``); False
+    when this system or file system cannot (then nothing changed)."""
+    return _renameat2(a, b, _RENAME_EXCHANGE)
+
+
+def rename_no_replace(src: str | os.PathLike[str], dst: str | os.PathLike[str]) -> None:
+    """Rename ``src`` to ``dst`` in one step that fails, FileExistsError, if anything is at ``dst``
+    (``renameat2(RENAME_NOREPLACE)``; a plain rename would replace an empty folder there). Where the
+    system cannot, a check then ``os.rename``: only an empty folder made in between could be replaced.
+
+    Raises:
+        FileExistsError: something is at ``dst``; OSError: the rename fails otherwise.
+    """
+    src, dst = Path(src), Path(dst)
+    if _renameat2(src, dst, _RENAME_NOREPLACE):
+        return
+    if os.path.lexists(dst):
+        raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), os.fspath(dst))
+    os.rename(src, dst)
 
 
 def _swap(tmp: Path, target: Path, flag: str, shown: str) -> None:

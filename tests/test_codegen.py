@@ -4,6 +4,7 @@ codes, compiles without warnings, and is the same bytes when generated again."""
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import os
 import subprocess
 import sys
@@ -20,6 +21,8 @@ from icaro.codegen import BuildError, build, generate, load  # noqa: E402
 from icaro.codegen.build import CFLAGS, MARKER, compiler  # noqa: E402
 from icaro.paper.regressor import regressor_total, standard_parameters  # noqa: E402
 from tests.helpers import random_states  # noqa: E402
+
+build_module = importlib.import_module("icaro.codegen.build")  # the module (the package exports its function build)
 
 TOL = 1e-12
 """Relative agreement of the C with the numpy model: the C performs the model's operations in the
@@ -247,6 +250,27 @@ def test_cache_never_touches_a_folder_icaro_did_not_make(tmp_path):
     with pytest.raises(icaro.OutputError, match="not made by icaro"):
         build(params, cache_dir=foreign)
     assert (foreign / path.parent.name / "mine.txt").read_text() == "mine"
+
+
+def test_cache_never_replaces_an_empty_folder_made_during_the_build(tmp_path, monkeypatch):
+    """An empty folder made at the build's place after the last look and before the rename: a
+    plain rename would replace it; the build is refused instead, and the folder stays."""
+    params = icaro.load_params()
+    name = build(params, cache_dir=tmp_path / "first")[0].parent.name
+    cache = tmp_path / "second"
+    real, looks = build_module._cached, []
+
+    def user_makes_the_folder_after_the_last_look(folder, *args):
+        found = real(folder, *args)
+        looks.append(found)
+        if len(looks) == 2:  # the look just before the rename
+            folder.mkdir()
+        return found
+
+    monkeypatch.setattr(build_module, "_cached", user_makes_the_folder_after_the_last_look)
+    with pytest.raises(icaro.OutputError, match="not made by icaro"):
+        build(params, cache_dir=cache)
+    assert [p.name for p in cache.iterdir()] == [name] and not any((cache / name).iterdir())
 
 
 def test_cache_never_removes_a_changed_build(tmp_path):

@@ -294,6 +294,22 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
     assert [p.name for p in tmp_path.iterdir()] == ["f.json"]
 
 
+@pytest.mark.parametrize("system", ["linux", "no renameat2"])
+def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, system):
+    if system != "linux":
+        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)
+    src, dst = tmp_path / "src", tmp_path / "dst"
+    src.mkdir()
+    (src / "a.txt").write_text("a")
+    dst.mkdir()
+    with pytest.raises(FileExistsError):
+        _output.rename_no_replace(src, dst)
+    assert (src / "a.txt").exists() and dst.is_dir() and not any(dst.iterdir())
+    dst.rmdir()
+    _output.rename_no_replace(src, dst)
+    assert (dst / "a.txt").read_text() == "a" and not src.exists()
+
+
 def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_removes(tmp_path, monkeypatch):
     out = tmp_path / "out"
     _write(out, PREVIOUS)

@@ -51,7 +51,7 @@ import cffi
 import numpy as np
 
 from .._arrays import as_motion, as_states, same_shape
-from .._output import _sha256
+from .._output import _sha256, rename_no_replace
 from ..errors import IcaroError, InputError, OutputError, ReachError
 from ..paper.dynamics import VARIANTS, Forces
 from ..paper.kinematics import check_reach
@@ -359,7 +359,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) ->
         done = _cached(folder, key, files, required)  # a folder that appeared meanwhile: used or refused
         if done is None:
             try:
-                os.rename(tmp, folder)
+                rename_no_replace(tmp, folder)  # never onto anything that appeared meanwhile, an empty folder included
             except OSError:  # another process renamed its build there first
                 done = _cached(folder, key, files, required)
                 if done is None:
