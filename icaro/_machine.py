@@ -24,15 +24,29 @@ def load_average() -> float | None:
         return None
 
 
-def cpu_model() -> str | None:
-    """``/proc/cpuinfo``'s model name (None where there is none, e.g. not Linux)."""
+def _cpuinfo(field: str) -> str | None:
+    """The first ``field`` of ``/proc/cpuinfo`` (None where there is none, e.g. not Linux)."""
     try:
         for line in Path("/proc/cpuinfo").read_text(encoding="utf-8", errors="replace").splitlines():
-            if line.lower().startswith("model name"):
+            if line.lower().startswith(field):
                 return line.split(":", 1)[1].strip()
-    except OSError:
+    except (OSError, IndexError):
         pass
     return None
+
+
+def cpu_model() -> str | None:
+    """``/proc/cpuinfo``'s model name (None where there is none, e.g. not Linux)."""
+    return _cpuinfo("model name")
+
+
+def clock_hz() -> float | None:
+    """The processor's clock as ``/proc/cpuinfo`` reports it ("cpu MHz"), Hz; None where it does not."""
+    mhz = _cpuinfo("cpu mhz")
+    try:
+        return None if mhz is None else float(mhz) * 1e6
+    except ValueError:
+        return None
 
 
 def machine(engines: Sequence[str] = (), load_start: float | None = None) -> dict:

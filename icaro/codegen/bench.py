@@ -46,6 +46,7 @@ import numpy as np
 
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
+from .._machine import clock_hz
 from .._timing import range_cell, timing_stats
 from .build import BuildError, compile_shared, library_flags, load, write_sources
 
@@ -156,17 +157,6 @@ def _blocks(fn, rows: list, repeats: int) -> dict[str, float]:
                 fn(*row)
             times.append((time.perf_counter() - t0) / PY_BLOCK * 1e6)
     return timing_stats(times)
-
-
-def clock_hz() -> float | None:
-    """The processor's clock as ``/proc/cpuinfo`` reports it (Hz), or None where it does not."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.lower().startswith("cpu mhz"):
-                return float(line.split(":")[1]) * 1e6
-    except (OSError, ValueError, IndexError):
-        pass
-    return None
 
 
 def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, repeats: int = 7,

@@ -31,6 +31,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .._machine import load_average
 from ..errors import InputError
 from ..params import Params
 from .base import BaseParameters
@@ -75,7 +76,7 @@ def run_trials(model_params: Params, base: BaseParameters, experiment: Experimen
             raise InputError(f"argument '{name}': expected an integer >= 1, got {v!r}")
     shared = {"exact": experiment.exact, "noise": noise, "model_params": model_params, "base": base, "filt": filt}
     seeds = [seed + k for k in range(trials)]
-    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    load = load_average()
     t0 = time.perf_counter()
     if jobs == 1 or trials == 1:
         _init(shared)

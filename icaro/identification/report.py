@@ -145,6 +145,11 @@ def _num(x: float) -> str:
     return f"{x:.6g}".replace("-", "−")
 
 
+def _load(average: float | None) -> str:
+    """The load average a run started at, for a sentence (where the platform has none: so said)."""
+    return "load average not known" if average is None or average != average else f"load average {average:.2f}"
+
+
 def _yes(flag: bool) -> str:
     return "yes" if flag else "no"
 
@@ -479,7 +484,7 @@ def new_sections(summary: dict[str, Any]) -> list[tuple[str, list[str], list[str
         ], *validation_table(s)),
         (f"Monte-Carlo ({mc['trials']} noise draws of the same experiment, wls)", [
             f"{mc['trials']} trials in {mc['wall_s']:.1f} s wall on {mc['jobs']} processes ({mc['cpu_count']} cores, "
-            f"shared: load average {mc['load_average_1min_at_start']:.2f} at the start). A calibrated σ gives mean z² "
+            f"shared: {_load(mc['load_average_1min_at_start'])} at the start). A calibrated σ gives mean z² "
             f"≈ 1 ± {mc['mean_z2_spread_if_calibrated']:.2f} and std ≈ mean σ.",
         ], *monte_carlo_table(s)),
         ("σ against the experiment's length (wls, one experiment each)", [
