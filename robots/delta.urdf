@@ -170,7 +170,7 @@
     </inertial>
   </link>
   <joint name="arm2/elbow.a/r2" type="revolute">
-    <origin xyz="0 0 0" rpy="1.5707963267948966 0.905515429225732 -0.7017663245625625"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948966 0.9055154292257321 -0.7017663245625625"/>
     <parent link="arm2/elbow.a/cross1"/>
     <child link="arm2/elbow.a/cross2"/>
     <axis xyz="0 0 1.0"/>
@@ -220,7 +220,7 @@
     </inertial>
   </link>
   <joint name="arm2/elbow.b/r2" type="revolute">
-    <origin xyz="0 0 0" rpy="1.5707963267948966 0.905515429225732 -0.7017663245625622"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948966 0.9055154292257322 -0.7017663245625622"/>
     <parent link="arm2/elbow.b/cross1"/>
     <child link="arm2/elbow.b/cross2"/>
     <axis xyz="0 0 1.0"/>
@@ -292,7 +292,7 @@
     </inertial>
   </link>
   <joint name="arm3/elbow.a/r2" type="revolute">
-    <origin xyz="0 0 0" rpy="1.5707963267948966 -1.405515429225732 -0.7017663245625617"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948966 -1.4055154292257317 -0.7017663245625617"/>
     <parent link="arm3/elbow.a/cross1"/>
     <child link="arm3/elbow.a/cross2"/>
     <axis xyz="0 0 1.0"/>
@@ -342,7 +342,7 @@
     </inertial>
   </link>
   <joint name="arm3/elbow.b/r2" type="revolute">
-    <origin xyz="0 0 0" rpy="1.5707963267948966 -1.405515429225732 -0.7017663245625617"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948966 -1.4055154292257317 -0.7017663245625617"/>
     <parent link="arm3/elbow.b/cross1"/>
     <child link="arm3/elbow.b/cross2"/>
     <axis xyz="0 0 1.0"/>
@@ -392,7 +392,7 @@
     </inertial>
   </link>
   <joint name="arm1/wrist.a/r2" type="revolute">
-    <origin xyz="0 0 0" rpy="-1.5707963267948966 -0.30000000000000004 0.08363183883488624"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 -0.3 0.08363183883488624"/>
     <parent link="arm1/wrist.a/cross1"/>
     <child link="arm1/wrist.a/cross2"/>
     <axis xyz="0 0 1.0"/>
@@ -406,7 +406,7 @@
     </inertial>
   </link>
   <joint name="arm1/wrist.a/r3" type="revolute">
-    <origin xyz="0 0 0" rpy="1.5707963267948968 1.0707963267948972 -1.5707963267948966"/>
+    <origin xyz="0 0 0" rpy="1.5707963267948968 1.0707963267948966 -1.5707963267948966"/>
     <parent link="arm1/wrist.a/cross2"/>
     <child link="platform"/>
     <axis xyz="0 0 1.0"/>
@@ -442,7 +442,7 @@
     </inertial>
   </link>
   <joint name="arm1/wrist.b/r2" type="revolute">
-    <origin xyz="0 0 0" rpy="-1.5707963267948966 -0.5000000000000001 0.08363183883488623"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948966 -0.5 0.08363183883488623"/>
     <parent link="arm1/wrist.b/cross1"/>
     <child link="arm1/wrist.b/cross2"/>
     <axis xyz="0 0 1.0"/>
@@ -456,7 +456,7 @@
     </inertial>
   </link>
   <joint name="arm1/wrist.b/r3" type="revolute">
-    <origin xyz="0 0 0" rpy="-1.5707963267948968 1.3707963267948977 1.5707963267948966"/>
+    <origin xyz="0 0 0" rpy="-1.5707963267948968 1.3707963267948966 1.5707963267948966"/>
     <parent link="arm1/wrist.b/cross2"/>
     <child link="arm1/wrist.b/cup"/>
     <axis xyz="0 0 1.0"/>
@@ -477,7 +477,7 @@
   <link name="platform/seat.1b">
   </link>
   <joint name="arm2/rod.a/tip" type="fixed">
-    <origin xyz="0 0 0.41093248147594824" rpy="-2.151985102458155 0.6578457396616688 1.122477862035365"/>
+    <origin xyz="0 0 0.41093248147594824" rpy="-2.151985102458155 0.6578457396616687 1.122477862035365"/>
     <parent link="arm2/rod.a"/>
     <child link="arm2/ball.a/tip"/>
   </joint>
@@ -491,7 +491,7 @@
   <link name="platform/seat.2a">
   </link>
   <joint name="arm2/rod.b/tip" type="fixed">
-    <origin xyz="0 0 0.4109324814759483" rpy="-2.1519851024581547 0.6578457396616688 1.1224778620353653"/>
+    <origin xyz="0 0 0.4109324814759483" rpy="-2.1519851024581547 0.6578457396616687 1.1224778620353653"/>
     <parent link="arm2/rod.b"/>
     <child link="arm2/ball.b/tip"/>
   </joint>
@@ -505,7 +505,7 @@
   <link name="platform/seat.2b">
   </link>
   <joint name="arm3/rod.a/tip" type="fixed">
-    <origin xyz="0 0 0.4109324814759483" rpy="2.1519851024581556 0.6578457396616688 -1.1224778620353646"/>
+    <origin xyz="0 0 0.4109324814759483" rpy="2.1519851024581556 0.6578457396616686 -1.1224778620353646"/>
     <parent link="arm3/rod.a"/>
     <child link="arm3/ball.a/tip"/>
   </joint>
@@ -519,7 +519,7 @@
   <link name="platform/seat.3a">
   </link>
   <joint name="arm3/rod.b/tip" type="fixed">
-    <origin xyz="0 0 0.4109324814759483" rpy="2.1519851024581556 0.6578457396616688 -1.1224778620353646"/>
+    <origin xyz="0 0 0.4109324814759483" rpy="2.1519851024581556 0.6578457396616686 -1.1224778620353646"/>
     <parent link="arm3/rod.b"/>
     <child link="arm3/ball.b/tip"/>
   </joint>

@@ -74,7 +74,7 @@
     </inertial>
   </link>
   <joint name="knee/ball/r1" type="revolute">
-    <origin xyz="0 0 0" rpy="1.3958726102512318 0.7347815722437324 -0.1253755115357199"/>
+    <origin xyz="0 0 0" rpy="1.3958726102512318 0.7347815722437325 -0.1253755115357199"/>
     <parent link="knee/slider"/>
     <child link="knee/ball/cross1"/>
     <axis xyz="0 0 1.0"/>
@@ -102,7 +102,7 @@
     </inertial>
   </link>
   <joint name="knee/ball/r3" type="continuous">
-    <origin xyz="0 0 0" rpy="-0.12970253715591212 -1.5707963267948966 0"/>
+    <origin xyz="0 0 0" rpy="0 -1.5707963267948966 -0.12970253715591212"/>
     <parent link="knee/ball/cross2"/>
     <child link="knee/rod"/>
     <axis xyz="0 0 1.0"/>

@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 
 from icaro.multibody.description import describe
-from icaro.multibody.synthetic import Design, five_bar_chain, four_bar_ladder, rotation_about, rpy
+from icaro.multibody.synthetic import Design, five_bar_chain, four_bar_ladder, rotation_about
+from icaro.multibody.urdf import rpy_from_matrix
 
 
 def test_rpy_inverts_the_urdf_convention():
     rng = np.random.default_rng(3)
     for _ in range(20):
         R = rotation_about(rng.normal(size=3), rng.uniform(-3, 3))
-        r, p, y = rpy(R)
+        r, p, y = rpy_from_matrix(R)
         back = rotation_about((0, 0, 1), y) @ rotation_about((0, 1, 0), p) @ rotation_about((1, 0, 0), r)
         assert np.allclose(back, R, atol=1e-14)
 

@@ -25,6 +25,8 @@ from typing import Sequence
 
 import numpy as np
 
+from .urdf import rpy_from_matrix
+
 _LOCAL_AXES = {"z": (0.0, 0.0, 1.0), "-z": (0.0, 0.0, -1.0), "x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0)}
 
 
@@ -67,14 +69,6 @@ def _to_z(local: np.ndarray) -> np.ndarray:
     if np.linalg.norm(c) < 1e-12:
         return np.eye(3) if local @ z > 0 else rotation_about((1, 0, 0), math.pi)
     return rotation_about(c, math.acos(float(np.clip(local @ z, -1, 1))))
-
-
-def rpy(R: np.ndarray) -> tuple[float, float, float]:
-    """URDF roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll)."""
-    pitch = math.asin(float(np.clip(-R[2, 0], -1.0, 1.0)))
-    if abs(R[2, 0]) < 1 - 1e-12:
-        return math.atan2(R[2, 1], R[2, 2]), pitch, math.atan2(R[1, 0], R[0, 0])
-    return math.atan2(-R[1, 2], R[1, 1]), pitch, 0.0
 
 
 def rod_inertia(mass: float, p0: Sequence[float], p1: Sequence[float], radius: float
@@ -211,7 +205,7 @@ class Design:
         R_o = parent.R.T @ R
         p_o = parent.R.T @ (p - parent.p)
         out = [f'  <joint name="{j.name}" type="{j.type}">',
-               f'    <origin xyz="{_vec(p_o)}" rpy="{_vec(rpy(R_o))}"/>',
+               f'    <origin xyz="{_vec(p_o)}" rpy="{_vec(rpy_from_matrix(R_o))}"/>',
                f'    <parent link="{j.parent}"/>', f'    <child link="{j.child}"/>']
         if j.type != "fixed":
             out.append(f'    <axis xyz="{_vec(j.local_axis)}"/>')
@@ -353,4 +347,4 @@ def four_bar_ladder(n: int) -> Design:
 
 
 __all__ = ["Design", "ball_inertia", "circle_meet", "five_bar", "five_bar_chain", "four_bar_ladder", "frame_with_z", "rod_inertia",
-           "rotation_about", "rpy"]
+           "rotation_about"]
