@@ -13,7 +13,7 @@ import pytest
 import icaro.multibody as mb
 
 PACKAGE_DIR = Path(mb.__file__).resolve().parent
-ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro._arrays", "icaro._files", "icaro._output")
+ALLOWED_ICARO = ("icaro.params", "icaro.errors", "icaro._arrays", "icaro._files", "icaro._output", "icaro._rk4")
 
 
 def _imports(path: Path) -> set[str]:

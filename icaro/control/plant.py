@@ -42,6 +42,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._arrays import MAX_MAGNITUDE
+from .._rk4 import rk4_step
 from ..errors import IcaroError, InputError
 from ..params import Params
 from ..multibody import ENGINES
@@ -163,29 +164,19 @@ class PinocchioPlant:
         """Slider velocities, m/s, shape (3,) (a copy)."""
         return self.v[self.A]
 
-    def _acceleration(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    def _acceleration(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """v̇ at (q, v) under the held forces ``self.tau`` (t unused: they do not vary within a hold)."""
         return pin.constraintDynamics(self.model, self.data, q, v, self.tau, self.robot.constraint_models,
                                       self.cdatas, self.prox)
 
     def integrate(self, tau_a: np.ndarray, h: float, steps: int) -> None:
-        """Advance (q, v) by ``steps`` classic RK4 steps of ``h`` s under the actuator forces
-        ``tau_a`` (N, shape (3,)) held constant. Every joint is one-dof and Euclidean (nq == nv), so
-        q + h v is Pinocchio's ``integrate``."""
+        """Advance (q, v) by ``steps`` classic RK4 steps of ``h`` s (:func:`icaro._rk4.rk4_step`) under
+        the actuator forces ``tau_a`` (N, shape (3,)) held constant. Every joint is one-dof and
+        Euclidean (nq == nv), so q + h v is Pinocchio's ``integrate``."""
         self.tau[self.A] = tau_a
         q, v = self.q, self.v
-        half = 0.5 * h
-        sixth = h / 6.0
-        acc = self._acceleration
         for _ in range(steps):
-            a1 = acc(q, v)
-            v2 = v + half * a1
-            a2 = acc(q + half * v, v2)
-            v3 = v + half * a2
-            a3 = acc(q + half * v2, v3)
-            v4 = v + h * a3
-            a4 = acc(q + h * v3, v4)
-            q = q + sixth * (v + 2.0 * (v2 + v3) + v4)
-            v = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
+            q, v, _ = rk4_step(self._acceleration, 0.0, q, v, h)
         self.q, self.v = q, v
 
     def observe(self) -> tuple[np.ndarray, float]:

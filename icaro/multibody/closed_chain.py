@@ -55,6 +55,7 @@ import scipy.linalg
 from scipy.linalg.lapack import dgesv as _dgesv, dgetrs as _dgetrs
 
 from .._arrays import as_time_span
+from .._rk4 import rk4_step
 from ..errors import ClosureError, InputError, SingularityError
 from .tree import TreeModel
 
@@ -760,8 +761,9 @@ CoordinateForce = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 
 def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.ndarray, tau_of_t: CoordinateForce,
              dt: float, duration: float) -> ClosedSimulation:
-    """Integrate the closed chain in its coordinates by classical RK4 (step dt), the dependent joints
-    closed by :func:`close` at every stage (so the loops never drift open), from the assembled q0.
+    """Integrate the closed chain in its coordinates by classical RK4 (step dt, :func:`icaro._rk4.rk4_step`
+    on (q_c, q̇_c)), the dependent joints closed by :func:`close` at every stage (so the loops never
+    drift open), from the assembled q0.
     """
     s = structure
     dt, duration = as_time_span(dt, duration, "simulate")
@@ -795,12 +797,8 @@ def simulate(tree: TreeModel, structure: Structure, q0: np.ndarray, qd_c0: np.nd
         if k == steps:
             break
         q_k = state["q"]
-        a2 = deriv(t + dt / 2, x + xd * dt / 2, xd + a1 * dt / 2, k)[0]
-        a3 = deriv(t + dt / 2, x + (xd + a1 * dt / 2) * dt / 2, xd + a2 * dt / 2, k)[0]
-        a4 = deriv(t + dt, x + (xd + a2 * dt / 2) * dt, xd + a3 * dt, k)[0]
-        x = x + dt * (xd + (a1 + a2 + a3) * dt / 6)
-        xd = xd + dt * (a1 + 2 * a2 + 2 * a3 + a4) / 6
-        state["q"] = q_k
+        x, xd, _ = rk4_step(lambda ts, xs, xds: deriv(ts, xs, xds, k)[0], t, x, xd, dt, a1)
+        state["q"] = q_k  # each stage's Newton started from the stage before; the next sample's starts from q_k
     return ClosedSimulation(T, Q, V, F, R)
 
 

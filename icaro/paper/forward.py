@@ -15,8 +15,9 @@ simplified variants carry over: ``"no_coriolis"`` drops V, ``"diagonal_mass"`` s
 M' = diag(M) (eq. 50).
 
 :func:`simulate` integrates this 3-dof ODE in (q_a, q̇_a) with the classical fourth-order
-Runge-Kutta method (global error O(dt⁴) for smooth forces): the paper's model needs no closure,
-since q_a is a full set of coordinates of this parallel robot (docs/model.md section 3).
+Runge-Kutta method (:func:`icaro._rk4.rk4_step`; global error O(dt⁴) for smooth forces): the
+paper's model needs no closure, since q_a is a full set of coordinates of this parallel robot
+(docs/model.md section 3).
 
 Units: q_a m, q̇_a m/s, q̈_a m/s², τ N (τ_i the force motor i exerts on slider i along +a_i),
 all in {0}. Numpy only.
@@ -30,6 +31,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 
 from .._arrays import as_force, as_initial_state, as_motion
+from .._rk4 import rk4_step
 from ..errors import ReachError
 from ..params import Params
 # The single-state path shares the dynamics module's closed form of one leg (its private helpers,
@@ -199,15 +201,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         out_q[k], out_v[k], out_a[k], out_tau[k] = q, v, a1, f
         if k == steps:
             break
-        h = float(dt)
-        q2, v2 = q + 0.5 * h * v, v + 0.5 * h * a1
-        a2, _ = accel(t + 0.5 * h, q2, v2, k)
-        q3, v3 = q + 0.5 * h * v2, v + 0.5 * h * a2
-        a3, _ = accel(t + 0.5 * h, q3, v3, k)
-        q4, v4 = q + h * v3, v + h * a3
-        a4, _ = accel(t + h, q4, v4, k)
-        q = q + h / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        v = v + h / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        q, v, _ = rk4_step(lambda ts, qs, vs: accel(ts, qs, vs, k)[0], t, q, v, dt, a1)
     return PaperSimulation(t_out, out_q, out_v, out_a, out_tau)
 
 

@@ -21,6 +21,7 @@ import pinocchio as pin
 from ...errors import ClosureError
 from ...params import Params
 from ..._arrays import as_force, as_initial_state
+from ..._rk4 import rk4_step
 from .. import icaro_robot
 from ..interface import Simulation, TauFunction
 from .loader import RobotModel, build_model
@@ -98,14 +99,7 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
         if k == steps:
             break
         # RK4 on (q, v); every joint is one-dof and Euclidean (nq == nv), so pin.integrate is q + dq.
-        v2 = v + a1 * dt / 2
-        a2, _ = accel(t + dt / 2, pin.integrate(model, q, v * dt / 2), v2, k)
-        v3 = v + a2 * dt / 2
-        a3, _ = accel(t + dt / 2, pin.integrate(model, q, v2 * dt / 2), v3, k)
-        v4 = v + a3 * dt
-        a4, _ = accel(t + dt, pin.integrate(model, q, v3 * dt), v4, k)
-        q = pin.integrate(model, q, (v + 2 * v2 + 2 * v3 + v4) * dt / 6)
-        v = v + (a1 + 2 * a2 + 2 * a3 + a4) * dt / 6
+        q, v, _ = rk4_step(lambda ts, qs, vs: accel(ts, qs, vs, k)[0], t, q, v, dt, a1)
     return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q, out_v, res)
 
 

@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..._arrays import as_joint_vector, as_time_span
+from ..._rk4 import rk4_step
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun
 from .loader import constraint_models, share_welded_inertia
@@ -143,16 +144,8 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
         out_q[k], out_v[k] = q, v
         if k == steps:
             break
-        t = k * dt  # RK4 on (q, v): one-dof joints, nq == nv, so the configuration is Euclidean
-        a1 = accel(t, q, v, k)
-        v2 = v + 0.5 * dt * a1
-        a2 = accel(t + 0.5 * dt, q + 0.5 * dt * v, v2, k)
-        v3 = v + 0.5 * dt * a2
-        a3 = accel(t + 0.5 * dt, q + 0.5 * dt * v2, v3, k)
-        v4 = v + dt * a3
-        a4 = accel(t + dt, q + dt * v3, v4, k)
-        q = q + dt / 6.0 * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        v = v + dt / 6.0 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        # RK4 on (q, v): one-dof joints, nq == nv, so the configuration is Euclidean
+        q, v, _ = rk4_step(lambda ts, qs, vs: accel(ts, qs, vs, k), k * dt, q, v, dt)
     if not tree._identity:
         out_q, out_v = out_q[:, tree.index], out_v[:, tree.index]
     return NativeRun(np.arange(steps + 1) * dt, out_q, out_v)
