@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from icaro.check import motions
-from icaro.errors import ClosureError
+from icaro.errors import ClosureError, InputError
 from icaro.multibody import closed_chain as cc
 
 
@@ -118,6 +118,31 @@ def test_forward_dynamics_inverts_inverse_dynamics():
     np.testing.assert_allclose(qdd, motion.a[:, s.coordinates], atol=1e-12)
 
 
+def test_forward_dynamics_takes_the_known_dependent_inverse_and_gives_the_same_numbers():
+    """J_c and J_d⁻¹ of a closed motion passed in (what icaro check does): the same q̈_c as computing
+    them again, per sample or for one state; the inverse is used (a wrong one changes the answer),
+    and it needs the Jacobian it inverts."""
+    t = _tree(1)
+    q, _ = cc.assemble(t, np.zeros(6))
+    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
+    rng = np.random.default_rng(5)
+    motion = cc.close_motion(t, s, q, q[s.coordinates] + rng.normal(size=(4, 3)) * 0.1, rng.normal(size=(4, 3)),
+                             rng.normal(size=(4, 3)))
+    tau = cc.inverse_dynamics(t, s, motion).tau
+    plain = cc.forward_dynamics(t, s, motion.q, motion.v, tau)
+    known = cc.forward_dynamics(t, s, motion.q, motion.v, tau, jacobian=motion.jacobian,
+                                dependent_inverse=motion.dependent_inverse)
+    np.testing.assert_allclose(known, plain, rtol=0, atol=1e-14 * np.max(np.abs(plain)))
+    one = cc.forward_dynamics(t, s, motion.q[2], motion.v[2], tau[2], jacobian=motion.jacobian[2],
+                              dependent_inverse=motion.dependent_inverse[2])
+    np.testing.assert_array_equal(one, known[2])
+    wrong = cc.forward_dynamics(t, s, motion.q, motion.v, tau, jacobian=motion.jacobian,
+                                dependent_inverse=2 * motion.dependent_inverse)
+    assert np.max(np.abs(wrong - plain)) > 1e-3 * np.max(np.abs(plain))
+    with pytest.raises(InputError, match="'dependent_inverse' needs the 'jacobian'"):
+        cc.forward_dynamics(t, s, motion.q, motion.v, tau, dependent_inverse=motion.dependent_inverse)
+
+
 def test_simulation_conserves_energy_to_the_integrators_order():
     """Free motion (τ_c = 0): T + U constant; RK4's error falls 16-fold when dt halves."""
     t = _tree(2)
@@ -191,8 +216,6 @@ def test_named_idle_coordinates_must_be_distinct_passive_joints():
 def test_simulate_refuses_a_bad_step_and_bad_forces():
     """dt = 0 was a ZeroDivisionError, dt < 0 a numpy ValueError, a NaN force a NaN trajectory, a
     force of the wrong length a broadcasting error."""
-    from icaro.errors import InputError
-
     t = _tree(2)
     q, _ = cc.assemble(t, np.zeros(6))
     s = cc.analyse(t.A, np.array([0, 1]), nv=6)

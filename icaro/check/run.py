@@ -264,7 +264,8 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
         raise SingularityError(f"{exc}{amplitude_hint(motion)}") from None
     if check_joint_limits:
         check_limits(mechanism, motion, closed.q)
-    qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau, jacobian=closed.jacobian)
+    qdd_fd = cc.forward_dynamics(tree, s, closed.q, closed.v, inverse.tau, jacobian=closed.jacobian,
+                                 dependent_inverse=closed.dependent_inverse)
     scale = float(np.max(np.abs(motion.qdd_c)))
     round_trip = float(np.max(np.abs(qdd_fd - motion.qdd_c))) / (scale if scale > 0 else 1.0)
     energy = None

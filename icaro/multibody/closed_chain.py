@@ -707,28 +707,37 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
 
 
 def forward_dynamics(tree: TreeModel, structure: Structure, q: np.ndarray, v: np.ndarray,
-                     tau_c: np.ndarray, *, jacobian: np.ndarray | None = None) -> np.ndarray:
+                     tau_c: np.ndarray, *, jacobian: np.ndarray | None = None,
+                     dependent_inverse: np.ndarray | None = None) -> np.ndarray:
     """q̈_c from (NᵀMN) q̈_c = τ_c − Nᵀ(b + M v̇₀) at assembled states (module docstring); q, v (N, nv)
     or (nv,), τ_c (N, n_c) or (n_c,); the shape of τ_c. ``jacobian``: J_c at q if the caller has it
-    ((N, m, nv) or (m, nv)), saving a closure evaluation.
+    ((N, m, nv) or (m, nv)), saving a closure evaluation; ``dependent_inverse``: J_d⁻¹ of that
+    ``jacobian`` ((N, rank, rank) or (rank, rank), a :class:`ClosedMotion`'s), saving its inversion.
 
     Raises:
+        InputError: ``dependent_inverse`` without ``jacobian``.
         ClosureError: the mechanism's mass matrix NᵀMN is singular (a mobility without inertia).
     """
+    if dependent_inverse is not None and jacobian is None:
+        raise InputError("forward_dynamics: 'dependent_inverse' needs the 'jacobian' it is the inverse of")
     single = np.ndim(tau_c) == 1
     q, v, tau_c = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, v, tau_c))
-    J = None if jacobian is None else np.asarray(jacobian, dtype=float).reshape(q.shape[0], structure.rows, q.shape[1])
+    n, r = q.shape[0], structure.rank
+    J = None if jacobian is None else np.asarray(jacobian, dtype=float).reshape(n, structure.rows, q.shape[1])
+    inv = None if dependent_inverse is None else np.asarray(dependent_inverse, dtype=float).reshape(n, r, r)
     out = np.empty_like(tau_c)
-    for k in range(q.shape[0]):
-        out[k] = _forward_one(tree, structure, q[k], v[k], tau_c[k], k, None if J is None else J[k])
+    for k in range(n):
+        out[k] = _forward_one(tree, structure, q[k], v[k], tau_c[k], k, None if J is None else J[k],
+                              None if inv is None else inv[k])
     return out[0] if single else out
 
 
 def _forward_one(tree: TreeModel, s: Structure, q: np.ndarray, v: np.ndarray, tau_c: np.ndarray,
-                 index: int, J: np.ndarray | None = None) -> np.ndarray:
+                 index: int, J: np.ndarray | None = None, Jd_inv: np.ndarray | None = None) -> np.ndarray:
     if J is None:
         _, J = tree.closure(q)
-    b = _blocks(J, s, index)
+    # the condition number is not used here: NaN when J_d⁻¹ is given
+    b = _blocks(J, s, index) if Jd_inv is None else _Blocks(s.coordinate_block(J), Jd_inv, math.nan)
     N = _null_basis(b, s)
     a0 = _acceleration(b, tree.drift(q, v), s, np.zeros(s.mobility))
     M = tree.mass_matrix(q)

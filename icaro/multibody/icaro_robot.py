@@ -180,7 +180,8 @@ def forward_dynamics(engine: str, params: Params, qa: object, qda: object, tau: 
     a_qa, a_qd, a_tau, single = as_motion(qa, qda, tau, names=("qa", "qda", "tau"))
     tree, s = tree_and_structure(params, engine)
     motion = closed_motion(engine, params, a_qa, a_qd, np.zeros_like(a_qa))
-    out = _forward_dynamics(tree, s, motion.q, motion.v, a_tau, jacobian=motion.jacobian)
+    out = _forward_dynamics(tree, s, motion.q, motion.v, a_tau, jacobian=motion.jacobian,
+                            dependent_inverse=motion.dependent_inverse)
     return out[0] if single else out
 
 
