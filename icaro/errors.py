@@ -12,7 +12,8 @@ class ParamsError(IcaroError, ValueError):
 
 
 class InputError(IcaroError, ValueError):
-    """An array argument has the wrong shape or holds non-finite values."""
+    """An argument has the wrong shape, holds non-finite values, or names what does not exist (a frame
+    asked of a robot that has no such link)."""
 
 
 class ReachError(IcaroError, ValueError):

@@ -74,3 +74,28 @@ def test_every_native_forward_refuses_a_bad_step_or_state_in_one_line(engine):
             native.native_forward(tree, m.home, zero, lambda t: zero, dt, duration)
     with pytest.raises(InputError, match=rf"^v0: expected {m.nv} finite numbers"):
         native.native_forward(tree, m.home, zero[:-1], lambda t: zero, 1e-3, 0.1)
+
+
+@pytest.mark.parametrize("engine", multibody.ENGINES)
+def test_every_engine_refuses_an_unknown_link_in_frame_positions_as_a_bad_input(engine):
+    """A frame a caller asks for is an argument: an unknown one is an InputError with the same one
+    line in every engine (it was a DescriptionError in two of them), a known one is answered."""
+    if not multibody.is_available(engine):
+        pytest.skip(f"{engine} is not installed")
+    from pathlib import Path
+
+    import numpy as np
+
+    from icaro.errors import InputError
+    from icaro.multibody.mechanism import load_mechanism, tree_model
+
+    m = load_mechanism(Path(__file__).resolve().parents[1] / "robots" / "four_bar.urdf")
+    tree = tree_model(m, engine)
+    links = m.description.links
+    expected = rf"^frame 'nowhere': not a link of {re.escape(m.description.source)} \(its links: " \
+               rf"{re.escape(', '.join(links))}\)$"
+    for frames in (["nowhere"], [links[-1], "nowhere"]):
+        with pytest.raises(InputError, match=expected):
+            tree.frame_positions(m.home, frames)
+    p = tree.frame_positions(m.home, list(links))
+    assert p.shape == (len(links), 3) and np.all(np.isfinite(p))

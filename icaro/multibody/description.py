@@ -26,11 +26,12 @@ import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Sequence
 
 import numpy as np
 
 from .._files import decode_text
-from ..errors import DescriptionError
+from ..errors import DescriptionError, InputError
 from .sidecar import read_sidecar
 
 DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
@@ -149,6 +150,14 @@ class RobotDescription:
     @property
     def source(self) -> str:
         return str(self.urdf_path) if self.urdf_path is not None else f"<urdf {self.name}>"
+
+    def check_links(self, frames: Sequence[str]) -> None:
+        """Raise InputError naming the first of ``frames`` that is not one of :attr:`links`: a frame a
+        caller asks an engine for (``frame_positions``) is an argument, so an unknown one is a bad
+        input, whatever the engine."""
+        for name in frames:
+            if name not in self.links:
+                raise InputError(f"frame {name!r}: not a link of {self.source} (its links: {', '.join(self.links)})")
 
 
 def _read_text(path: Path, what: str) -> str:

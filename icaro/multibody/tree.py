@@ -74,7 +74,8 @@ class TreeModel(Protocol):
         ...
 
     def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
-        """World positions of the origins of the named links, shape (len(frames), 3), m."""
+        """World positions of the origins of the named links, shape (len(frames), 3), m; InputError
+        for a name that is not a link (:meth:`~.description.RobotDescription.check_links`)."""
         ...
 
 

@@ -46,7 +46,7 @@ from typing import Sequence
 import numpy as np
 from pydrake.multibody.tree import Frame, JacobianWrtVariable, MultibodyForces
 
-from ...errors import DescriptionError, InputError
+from ...errors import DescriptionError
 from ..description import RobotDescription
 from ..tree import EngineFacts
 from .plant import new_plant
@@ -152,8 +152,7 @@ class DrakeTree:
         """The body frame of the link ``name`` (by body: a fixed joint may share its child's name), cached."""
         f = self._frames.get(name)
         if f is None:
-            if name not in self.description.links:
-                raise InputError(f"frame {name!r}: not a link of {self.description.source}")
+            self.description.check_links((name,))
             f = self._frames[name] = self.plant.GetBodyByName(name).body_frame()
         return f
 
@@ -232,7 +231,11 @@ class DrakeTree:
         return float(self.plant.CalcPotentialEnergy(self.context))
 
     def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
-        """World positions of the origins of the named links (len(frames), 3), m."""
+        """World positions of the origins of the named links (len(frames), 3), m.
+
+        Raises:
+            InputError: a name that is not a link of the description (:meth:`RobotDescription.check_links`).
+        """
         found = [self.frame(n) for n in frames]
         self._set(q)
         out = np.empty((len(found), 3))

@@ -251,10 +251,16 @@ class MujocoTree:
         return float(self.data.energy[0])
 
     def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
-        """World positions of the named links' origins (len(frames), 3), m: MuJoCo's ``xpos``."""
+        """World positions of the named links' origins (len(frames), 3), m: MuJoCo's ``xpos``.
+
+        Raises:
+            InputError: a name that is not a link of the description (:meth:`RobotDescription.check_links`).
+            DescriptionError: a link of the description that is not a body MuJoCo compiled.
+        """
         key = tuple(frames)
         ids = self._bodies.get(key)
         if ids is None:
+            self.description.check_links(key)
             ids = np.array([self._body(f) for f in key], dtype=int)
             self._bodies[key] = ids
         self._set(q, com=False)
@@ -263,7 +269,7 @@ class MujocoTree:
     def _body(self, name: str) -> int:
         k = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name)
         if k < 0:
-            raise DescriptionError(f"{self.description.source}: frame {name!r} is not a link of the robot")
+            raise DescriptionError(f"{self.description.source}: link {name!r} is not a body MuJoCo compiled")
         return k
 
 

@@ -221,8 +221,13 @@ class PinocchioTree:
         return float(pin.computePotentialEnergy(self.model, self.data, self.to_pinocchio(q)))
 
     def frame_positions(self, q: np.ndarray, frames: Sequence[str]) -> np.ndarray:
-        """World positions of the named links' origins, (len(frames), 3), m."""
+        """World positions of the named links' origins, (len(frames), 3), m.
+
+        Raises:
+            InputError: a name that is not a link of the description (:meth:`RobotDescription.check_links`).
+        """
         model, data = self.model, self.data
+        self.description.check_links(frames)
         ids = [_frame(model, name, self.description.source) for name in frames]
         pin.forwardKinematics(model, data, self.to_pinocchio(q))
         out = np.empty((len(ids), 3))
