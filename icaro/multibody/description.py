@@ -157,7 +157,8 @@ class RobotDescription:
         input, whatever the engine."""
         for name in frames:
             if name not in self.links:
-                raise InputError(f"frame {name!r}: not a link of {self.source} (its links: {', '.join(self.links)})")
+                shown = ", ".join(self.links[:12]) + (f", ... ({len(self.links)} in all)" if len(self.links) > 12 else "")
+                raise InputError(f"frame {name!r}: not a link of {self.source} (its links: {shown})")
 
 
 def _read_text(path: Path, what: str) -> str:
