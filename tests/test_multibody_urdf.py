@@ -169,6 +169,11 @@ def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, m
     with pytest.raises(OutputError, match="writing failed"):
         um.write_urdf(params, out)
     assert list(tmp_path.iterdir()) == []
+    (tmp_path / "kept").mkdir()  # folders the sidecar's write made go too; one that was there stays
+    with pytest.raises(OutputError, match="writing failed"):
+        um.write_urdf(params, tmp_path / "kept" / "new" / "sub" / "r.urdf")
+    assert [p.name for p in tmp_path.iterdir()] == ["kept"] and not any((tmp_path / "kept").iterdir())
+    (tmp_path / "kept").rmdir()
     monkeypatch.setattr(um, "write_output_file", real)
     um.write_urdf(params, out)
     before = out.read_text(encoding="utf-8")

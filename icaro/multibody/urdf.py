@@ -23,7 +23,9 @@ bytes on every machine: the committed ``urdf/icaro.urdf`` can be checked for fre
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
@@ -270,7 +272,7 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     replaced atomically, the sidecar first: it is the same for every parameter set, so a run
     stopped between the two leaves the previous URDF with a sidecar that fits it, never a new URDF
     without its closures (which would load as a bare tree); a sidecar this call created is removed
-    again when the URDF cannot be written.
+    again when the URDF cannot be written, and so are the folders it made for them (if still empty).
 
     Raises:
         OutputError: ``out`` does not end in .urdf, is a folder, or one of the two files exists and
@@ -281,11 +283,15 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     side_flag = f"{flag} (its sidecar {side.name})"
     check_output_file(side, signature=YAML_SIGNATURE, flag=side_flag)
     new_side, side_text = not side.exists(), yaml_text(params)
+    missing = [p for p in (urdf.parent, *urdf.parent.parents) if not os.path.lexists(p)]  # made by the first write
     write_output_file(side, side_text, signature=YAML_SIGNATURE, flag=side_flag)
     try:
         write_output_file(urdf, urdf_text(params), signature=URDF_SIGNATURE, flag=flag)
     except BaseException:
         if new_side and side.is_file() and not side.is_symlink() and side.read_text(encoding="utf-8") == side_text:
             side.unlink()  # still the file this call wrote
+        for folder in missing:  # deepest first; only while empty, so nothing else is ever removed
+            with contextlib.suppress(OSError):
+                folder.rmdir()
         raise
     return WrittenFiles(urdf, side)
