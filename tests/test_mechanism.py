@@ -51,7 +51,24 @@ def test_the_idle_joints_are_the_rod_spins():
     # one spin per rod (arm i, rod a or b), taken at either of its spherical-like ends (their third axis)
     rods = {(n.split("/")[0], n.split("/")[1].split(".")[1]) for n in idle}
     assert len(idle) == 6 and rods == {(f"arm{i}", s) for i in (1, 2, 3) for s in "ab"}
-    assert all(n.endswith("/r3") for n in idle)
+    # Which revolute of a rod's end stands for its spin is a tie that round-off breaks (at the wrist
+    # of the rod carrying the platform the rod's axis lies between two of them); what holds is the
+    # motion: each idle coordinate alone moves no link's origin (a rod spinning about its own axis),
+    # where a motor moves the platform.
+    m = load_mechanism(ROBOTS / "delta.urdf")
+    tree, s = tree_model(m, "pinocchio"), m.structure
+    _, J = tree.closure(m.home)
+    links, h = list(m.description.links), 1e-6
+    for k in range(s.mobility):
+        qd_c = np.zeros(s.mobility)
+        qd_c[k] = 1.0
+        v = cc.complete_velocity(J, s, qd_c)
+        rate = (tree.frame_positions(m.home + h * v, links) - tree.frame_positions(m.home - h * v, links)) / (2 * h)
+        moved = float(np.max(np.abs(rate)))  # m/s per unit rate of the coordinate
+        if k < len(m.motor_names):
+            assert moved > 0.01, m.coordinate_names[k]
+        else:
+            assert moved < 1e-8, (m.coordinate_names[k], moved)
 
 
 def test_icaro_assembles_on_its_working_configuration_from_the_middle_of_its_limits():
