@@ -106,13 +106,18 @@ def test_inverse_dynamics_is_the_least_squares_solution_of_the_full_system():
         np.testing.assert_allclose(inv.lam[k], lam_k, rtol=0, atol=1e-13 * np.max(np.abs(lam_k)))
 
 
-def test_forward_dynamics_inverts_inverse_dynamics():
+def _random_motion(seed: int):
+    """(tree, structure, closed motion) of four random states of the one-loop test tree near its assembly."""
     t = _tree(1)
     q, _ = cc.assemble(t, np.zeros(6))
     s = cc.analyse(t.A, np.array([0, 1]), nv=6)
-    rng = np.random.default_rng(4)
-    motion = cc.close_motion(t, s, q, q[s.coordinates] + rng.normal(size=(4, 3)) * 0.1, rng.normal(size=(4, 3)),
-                             rng.normal(size=(4, 3)))
+    rng = np.random.default_rng(seed)
+    return t, s, cc.close_motion(t, s, q, q[s.coordinates] + rng.normal(size=(4, 3)) * 0.1, rng.normal(size=(4, 3)),
+                                 rng.normal(size=(4, 3)))
+
+
+def test_forward_dynamics_inverts_inverse_dynamics():
+    t, s, motion = _random_motion(4)
     inv = cc.inverse_dynamics(t, s, motion)
     qdd = cc.forward_dynamics(t, s, motion.q, motion.v, inv.tau)
     np.testing.assert_allclose(qdd, motion.a[:, s.coordinates], atol=1e-12)
@@ -122,12 +127,7 @@ def test_forward_dynamics_takes_the_known_dependent_inverse_and_gives_the_same_n
     """J_c and J_d⁻¹ of a closed motion passed in (what icaro check does): the same q̈_c as computing
     them again, per sample or for one state; the inverse is used (a wrong one changes the answer),
     and it needs the Jacobian it inverts."""
-    t = _tree(1)
-    q, _ = cc.assemble(t, np.zeros(6))
-    s = cc.analyse(t.A, np.array([0, 1]), nv=6)
-    rng = np.random.default_rng(5)
-    motion = cc.close_motion(t, s, q, q[s.coordinates] + rng.normal(size=(4, 3)) * 0.1, rng.normal(size=(4, 3)),
-                             rng.normal(size=(4, 3)))
+    t, s, motion = _random_motion(5)
     tau = cc.inverse_dynamics(t, s, motion).tau
     plain = cc.forward_dynamics(t, s, motion.q, motion.v, tau)
     known = cc.forward_dynamics(t, s, motion.q, motion.v, tau, jacobian=motion.jacobian,
