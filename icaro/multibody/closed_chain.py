@@ -349,22 +349,23 @@ def _non_finite(tree: TreeModel, index: int, where: str) -> ClosureError:
 
 
 class _Blocks(NamedTuple):
-    """J_c split for one configuration: J_r's coordinate block, J_d⁻¹, the condition number."""
+    """J_c split for one configuration: J_r's coordinate block and J_d⁻¹."""
 
     Jrc: np.ndarray
     Jd_inv: np.ndarray
-    condition: float
 
 
-def _blocks(J_c: np.ndarray, s: Structure, index: int = 0, where: str = "") -> _Blocks:
+def _blocks(J_c: np.ndarray, s: Structure, index: int = 0, where: str = "",
+            Jd_inv: np.ndarray | None = None) -> _Blocks:
+    """The blocks of J_c; ``Jd_inv``: J_d⁻¹ if the caller has it (a :class:`ClosedMotion`'s), else inverted here."""
     if not s.rank:
-        return _Blocks(np.zeros((0, s.mobility)), np.zeros((0, 0)), 1.0)
-    Jd = s.dependent_block(J_c)
-    try:
-        Jd_inv = np.linalg.inv(Jd)
-    except np.linalg.LinAlgError:
-        raise ClosureError(f"sample {index}{where}: the closure is singular here") from None
-    return _Blocks(s.coordinate_block(J_c), Jd_inv, _condition(Jd, Jd_inv))
+        return _Blocks(np.zeros((0, s.mobility)), np.zeros((0, 0)))
+    if Jd_inv is None:
+        try:
+            Jd_inv = np.linalg.inv(s.dependent_block(J_c))
+        except np.linalg.LinAlgError:
+            raise ClosureError(f"sample {index}{where}: the closure is singular here") from None
+    return _Blocks(s.coordinate_block(J_c), Jd_inv)
 
 
 def null_basis(J_c: np.ndarray, structure: Structure) -> np.ndarray:
@@ -587,7 +588,7 @@ def _extrapolated_start(tree: TreeModel, s: Structure, rows: np.ndarray | None, 
     ``tree.residual`` alone; ``rows``: the independent rows r_r, None when they are every row);
     None if max |r| there is not below :data:`CHORD_RESIDUAL` (or not finite)."""
     x = weights.dot(history)
-    nv, rank = q_c.shape[0] + s.rank, s.rank
+    nv, rank = s.nv, s.rank
     q = x[:nv]
     q[s.coordinates] = q_c
     r = tree.residual(q)
@@ -740,8 +741,7 @@ def _forward_one(tree: TreeModel, s: Structure, q: np.ndarray, v: np.ndarray, ta
                  index: int, J: np.ndarray | None = None, Jd_inv: np.ndarray | None = None) -> np.ndarray:
     if J is None:
         _, J = tree.closure(q)
-    # the condition number is not used here: NaN when J_d⁻¹ is given
-    b = _blocks(J, s, index) if Jd_inv is None else _Blocks(s.coordinate_block(J), Jd_inv, math.nan)
+    b = _blocks(J, s, index, Jd_inv=Jd_inv)
     N = _null_basis(b, s)
     a0 = _acceleration(b, tree.drift(q, v), s, np.zeros(s.mobility))
     M = tree.mass_matrix(q)
