@@ -480,12 +480,13 @@ def _rotation(axis, angle):
     return Rotation.from_rotvec(angle * np.asarray(axis) / np.linalg.norm(axis)).as_matrix()
 
 
-@pytest.mark.parametrize("angle", [0.0, 1e-12, 1e-9, 3e-8, 1e-7, 1e-6, 3e-5, 1e-4, 0.3, 1.5, 2.5,
-                                   math.pi - 1e-3, math.pi - 1e-7, math.pi - 1e-9])
+@pytest.mark.parametrize("angle", [0.0, 1e-12, 1e-9, 3e-8, 1e-7, 1e-6, 3e-5, 1e-4, 0.3, 1.5, math.pi / 2, 2.5,
+                                   math.pi - 1e-3, math.pi - 1e-5, math.pi - 2e-6, math.pi - 1e-7, math.pi - 1e-9])
 def test_the_rotation_vector_is_right_at_every_angle(angle):
     """log_so3 and log_relative against scipy's rotation vector, from 0 to near π: the closure residual
     of a weld at the start of a Newton step is often 1e-8 to 1e-6 rad (it was wrong there once, which
-    stalled Newton on the five-bar chain), and near π the axis comes from the symmetric part."""
+    stalled Newton on the five-bar chain), and past π/2 the axis comes from the symmetric part, to
+    round-off up to π (θ/sin θ times the antisymmetric part was 1e-10 rad off at π - 2e-6)."""
     from scipy.spatial.transform import Rotation
 
     rng = np.random.default_rng(4)
@@ -494,8 +495,7 @@ def test_the_rotation_vector_is_right_at_every_angle(angle):
         R_a = _rotation(rng.normal(size=3), rng.uniform(0, 3))
         R = _rotation(axis, angle)
         want = angle * axis / np.linalg.norm(axis)
-        # near π the sign of the axis is set by the antisymmetric part, itself of size π - θ
-        tol = 1e-15 + (1e-8 if angle > 3 else 1e-15) * angle
+        tol = 1e-15 + 1e-15 * angle  # rad: a few roundings of entries of size 1, times θ
         np.testing.assert_allclose(rot.log_so3(R), want, rtol=0, atol=tol)
         Xa = np.hstack([R_a, np.zeros((3, 1))]).tolist()
         Xb = np.hstack([R @ R_a, np.ones((3, 1))]).tolist()

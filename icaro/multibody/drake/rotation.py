@@ -38,10 +38,12 @@ def log_relative(Xa: list, Xb: list) -> tuple[float, float, float]:
 def _rotation_vector(wx: float, wy: float, wz: float, trace: float,
                      rotation: Callable[[], np.ndarray]) -> tuple[float, float, float]:
     r"""The rotation vector θn of a rotation R from its antisymmetric part (wx, wy, wz) = sin θ n and
-    its trace 1 + 2 cos θ: θ/sin θ times the first; below sin θ = 1e-4 with cos θ > 0 (a closure
+    its trace 1 + 2 cos θ. For cos θ > 0: θ/sin θ times the first; below sin θ = 1e-4 (a closure
     near closed, the usual case) by its series 1 + sin²θ/6, exact there to 1e-17 and without 0/0 at
-    θ = 0; near θ = π, where sin θ vanishes, the axis from the symmetric part
-    :math:`(R + R^\top)/2 - \cos\theta\,I = (1 - \cos\theta)\,n n^\top` of ``rotation()`` (R, 3 x 3)."""
+    θ = 0. For cos θ <= 0, where θ/sin θ grows to infinity at θ = π and multiplies the rounding of
+    the antisymmetric part (1e-10 rad at θ = π - 2e-6), the axis from the symmetric part
+    :math:`(R + R^\top)/2 - \cos\theta\,I = (1 - \cos\theta)\,n n^\top` of ``rotation()`` (R, 3 x 3),
+    its row of largest diagonal (n_i² >= 1/3), signed by the antisymmetric part."""
     sin2 = wx * wx + wy * wy + wz * wz
     if sin2 < 1e-8 and trace > 1.0:  # sin θ < 1e-4, cos θ > 0: θ/sin θ = 1 + sin²θ/6 + O(sin⁴θ)
         f = 1.0 + sin2 / 6.0
@@ -49,7 +51,7 @@ def _rotation_vector(wx: float, wy: float, wz: float, trace: float,
     cos = min(1.0, max(-1.0, 0.5 * (trace - 1.0)))
     sin = math.sqrt(sin2)
     theta = math.atan2(sin, cos)
-    if cos > 0.0 or sin > 1e-6:
+    if cos > 0.0:
         f = theta / sin
         return f * wx, f * wy, f * wz
     R = rotation()
