@@ -371,6 +371,17 @@ def test_native_forward_keeps_the_loops_closed_under_gravity(robots, name):
     assert worst < 1e-4  # m: soft but stiff constraints
 
 
+def test_native_forward_refuses_a_wrong_force_naming_the_step(robots):
+    """The forces are checked as every engine checks a joint vector (icaro._arrays.as_joint_vector),
+    sampled at the step's midpoint."""
+    description, q0 = robots["four_bar"]
+    tree, nv = mechanism.load_tree(description), description.nv
+    with pytest.raises(InputError, match=rf"^tau_of_t at step 0 \(t = 0.0005 s\): expected {nv} finite numbers"):
+        mn.native_forward(tree, q0, np.zeros(nv), lambda t: np.zeros(nv - 1), 1e-3, 0.01)
+    with pytest.raises(InputError, match=r"^tau_of_t at step 2 \(t = 0.0025 s\)"):
+        mn.native_forward(tree, q0, np.zeros(nv), lambda t: np.full(nv, np.nan if t > 2e-3 else 0.0), 1e-3, 0.01)
+
+
 def test_native_forward_on_icaro_is_the_icaro_engines_simulation(params, icaro_robot):
     """The same MuJoCo stepping, welds and inertia transfer: the same trajectory under the same forces."""
     import icaro.multibody.mujoco as icaro_engine

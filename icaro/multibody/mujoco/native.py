@@ -23,7 +23,7 @@ import mujoco
 import numpy as np
 
 from ..._arrays import as_joint_vector, as_time_span
-from ...errors import DescriptionError, InputError
+from ...errors import DescriptionError
 from ..tree import GeneralisedForce, NativeRun
 from .mechanism import MujocoTree
 from .model import (MINVAL, add_closure_constraints, compile_spec, move_inertia_across_welds, placeholder_inertias,
@@ -57,7 +57,8 @@ def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: Generalis
         :class:`NativeRun`: t (K,) s, K = round(duration / dt) + 1; q, v (K, nv) in joint order.
 
     Raises:
-        InputError: bad q0, v0, dt, duration, or a non-finite force.
+        InputError: bad q0, v0, dt, duration, or a force of the wrong shape or not finite (names
+            the step and its time).
     """
     nv = tree.description.nv
     q0, v0 = as_joint_vector("q0", q0, nv), as_joint_vector("v0", v0, nv)
@@ -74,10 +75,8 @@ def native_forward(tree: MujocoTree, q0: object, v0: object, tau_of_t: Generalis
         q[k], v[k] = d.qpos, d.qvel
         if k == steps:
             break
-        f = np.asarray(tau_of_t(k * dt + dt / 2), dtype=float)
-        if f.shape != (m.nv,) or not np.all(np.isfinite(f)):
-            raise InputError(f"tau_of_t at step {k}: expected {m.nv} finite numbers, got shape {f.shape}")
-        d.qfrc_applied[dof] = f
+        t = k * dt + dt / 2
+        d.qfrc_applied[dof] = as_joint_vector(f"tau_of_t at step {k} (t = {t:.6g} s)", tau_of_t(t), nv)
         mujoco.mj_forward(m, d)
         mujoco.mj_RungeKutta(m, d, 4)
     return NativeRun(np.arange(steps + 1) * dt, q[:, dof], v[:, dof])
