@@ -267,8 +267,8 @@ def move_inertia_across_welds(spec: mujoco.MjSpec, closures: list[tuple[str, str
 def placeholder_inertias(spec: mujoco.MjSpec) -> list[tuple[str, float, np.ndarray, np.ndarray]]:
     """Give every moving body MuJoCo would refuse :data:`PLACEHOLDER` on top of what it has: the
     mass of its subtree below :data:`MINVAL`, or no massive descendant and a principal moment below
-    it. Returns (name, mass kg, com m, inertia about the com kg m^2, body frame) of each as the
-    URDF gives it."""
+    it. Returns (name, mass kg, com m, inertia about the com kg m^2), in the body frame, of each as
+    the URDF gives it (what :func:`write_back_inertias` restores)."""
     changed = []
     for body in spec.bodies[1:]:  # [0] is the world; bodies without a joint are not checked
         if not body.joints:
