@@ -12,7 +12,7 @@ import pytest
 
 import icaro.multibody.pinocchio as pm
 from icaro.errors import ClosureError, InputError, ReachError
-from icaro.multibody.urdf import urdf_text
+from icaro.multibody.urdf import urdf_text, yaml_text
 from tests.helpers import random_states as _random_states, small_harmonic as harmonic
 from icaro.multibody import closed_chain, icaro_robot
 
@@ -249,6 +249,16 @@ def _unshared(params):
     for cm in robot.constraint_models:
         cms.append(pin.RigidConstraintModel(cm))
     return model, cms
+
+
+def test_welds_onto_two_bodies_are_refused_naming_the_file(params):
+    """The loader (for the regressor's map of the share) wants every weld onto the platform's body."""
+    from icaro.errors import ParamsError
+    from icaro.multibody.pinocchio.loader import model_from_text
+
+    sidecar = yaml_text(params).replace("['leg3_D', 'platform_D3']", "['platform_D3', 'leg3_D']")
+    with pytest.raises(ParamsError, match=r"^icaro.yaml: every closure must weld onto the same platform body"):
+        model_from_text(urdf_text(params), sidecar, params.gravity, source="icaro.yaml")
 
 
 def test_massless_leaves_defeat_constraint_dynamics_hence_the_share(params):

@@ -152,8 +152,10 @@ def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     model.gravity.linear = np.asarray(gravity, dtype=float)
     pairs, motors = closures_from_yaml(sidecar, source=source)
     closures = [(_frame_id(model, a, source), _frame_id(model, b, source)) for a, b in pairs]
-    if len({model.frames[fb].parentJoint for _, fb in closures}) != 1:
-        raise ParamsError("every closure must weld onto the same platform body")
+    platforms = {model.names[model.frames[fb].parentJoint] for _, fb in closures}
+    if len(platforms) != 1:
+        raise ParamsError(f"{source}: every closure must weld onto the same platform body (the second frame of "
+                          f"each pair in closed_loop), got bodies on joints {sorted(platforms)}")
     model = share_welded_inertia(model, closures)
 
     cmodels = constraint_models(model, [(fa, fb, True, f"{na}={nb}") for (fa, fb), (na, nb) in zip(closures, pairs)])
