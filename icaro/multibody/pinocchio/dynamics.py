@@ -18,34 +18,18 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ClosureError
 from ...params import Params
 from ..._arrays import as_force, as_initial_state
 from ..._rk4 import rk4_step
 from .. import icaro_robot
 from ..interface import Simulation, TauFunction
-from .loader import RobotModel, build_model
+from .loader import ConstraintDynamics, RobotModel, build_model
 
 NAME = "pinocchio"
 
 PROXIMAL_ACCURACY = 1e-13
 PROXIMAL_MU = 0.0  # the 12 weld rows are independent away from singularities: no regularisation needed
 PROXIMAL_MAX_ITER = 10
-
-
-def _proximal() -> pin.ProximalSettings:
-    return pin.ProximalSettings(PROXIMAL_ACCURACY, PROXIMAL_MU, PROXIMAL_MAX_ITER)
-
-
-def _constrained_acceleration(robot: RobotModel, data: pin.Data, cdatas: pin.StdVec_RigidConstraintData,
-                              q: np.ndarray, v: np.ndarray, tau_a: np.ndarray, index: int) -> np.ndarray:
-    tau = np.zeros(robot.model.nv)
-    tau[robot.actuated] = tau_a
-    ddq = pin.constraintDynamics(robot.model, data, q, v, tau, robot.constraint_models, cdatas, _proximal())
-    if not np.all(np.isfinite(ddq)):
-        raise ClosureError(f"sample {index}: pin.constraintDynamics returned non-finite accelerations "
-                           "(a leaf of the tree without inertia?)")
-    return np.array(ddq)
 
 
 def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, dt: float,
@@ -73,8 +57,9 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
     qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
     robot = build_model(params)
     model, A = robot.model, robot.actuated
-    data, cdatas = robot.create_data()
-    pin.initConstraintDynamics(model, data, robot.constraint_models, cdatas)
+    solve = ConstraintDynamics(model, robot.constraint_models,
+                               pin.ProximalSettings(PROXIMAL_ACCURACY, PROXIMAL_MU, PROXIMAL_MAX_ITER), params.source)
+    tau = np.zeros(model.nv)
     start = icaro_robot.joint_state(NAME, params, qa0, qda0)
     q, v = start.q, start.v
     steps = int(round(duration / dt))
@@ -87,13 +72,14 @@ def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, d
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
         f = force(t, q, v, k)
-        return _constrained_acceleration(robot, data, cdatas, q, v, f, k), f
+        tau[A] = f
+        return solve(q, v, tau, f"sample {k}"), f
 
     for k in range(K):
         t = k * dt
         a1, f = accel(t, q, v, k)
         out_q[k], out_v[k], out_a[k], out_tau[k] = q, v, a1[A], f
-        res[k] = _weld_residual(robot, data, q)
+        res[k] = _weld_residual(robot, solve.data, q)
         icaro_robot.check_workspace(params, q[None, A], first=k)
         icaro_robot.check_stroke(params, q[None], first=k)
         if k == steps:

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ParamsError
+from ...errors import ClosureError, ParamsError
 from ...params import Params
 from ..sidecar import closures_from_yaml
 from ..urdf import sidecar_path, urdf_text, yaml_text
@@ -136,6 +136,35 @@ def constraint_models(model: pin.Model, closures: list[tuple[int, int, bool, str
         cm.setBaumgarteCorrectorParameters(gains)
         cmodels.append(cm)
     return cmodels
+
+
+class ConstraintDynamics:
+    """``pin.constraintDynamics`` of a tree with its closures' constraint models (:func:`constraint_models`)
+    under fixed proximal settings, with its working buffers made once (``initConstraintDynamics``).
+
+    The buffers carry nothing from one call to the next (each call's v̇ is a function of its
+    arguments alone), so one instance serves any sequence of calls.
+    """
+
+    def __init__(self, model: pin.Model, cmodels: pin.StdVec_RigidConstraintModel,
+                 settings: pin.ProximalSettings, source: str) -> None:
+        self.model, self.cmodels, self.settings, self.source = model, cmodels, settings, source
+        self.data = model.createData()
+        self.cdatas = pin.StdVec_RigidConstraintData()
+        for cm in cmodels:
+            self.cdatas.append(cm.createData())
+        pin.initConstraintDynamics(model, self.data, cmodels, self.cdatas)
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, where: str) -> np.ndarray:
+        """v̇ (nv,) at (q, v) under the generalised forces τ (nv,), all in Pinocchio's order.
+
+        Raises:
+            ClosureError: a non-finite v̇ (a tree Pinocchio cannot factorise), naming ``where``.
+        """
+        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cmodels, self.cdatas, self.settings)
+        if not np.all(np.isfinite(a)):
+            raise ClosureError(f"{self.source}: {where}: pin.constraintDynamics returned non-finite accelerations")
+        return np.array(a)
 
 
 def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> RobotModel:

@@ -25,7 +25,7 @@ from ..._arrays import as_joint_vector, as_time_span
 from ..._rk4 import rk4_step
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun
-from .loader import constraint_models, share_welded_inertia
+from .loader import ConstraintDynamics, constraint_models, share_welded_inertia
 from .mechanism import PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU, PinocchioTree
 
 
@@ -71,31 +71,19 @@ def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidCons
     return model, cmodels, remedied
 
 
-class _ConstraintDynamics:
-    """``pin.constraintDynamics`` on the tree's forward model (:func:`_forward_model`), with its buffers."""
-
-    def __init__(self, tree: PinocchioTree) -> None:
-        self.model, self.cmodels, _ = _forward_model(tree)
-        self.data = self.model.createData()
-        self.cdatas = pin.StdVec_RigidConstraintData()
-        for cm in self.cmodels:
-            self.cdatas.append(cm.createData())
-        pin.initConstraintDynamics(self.model, self.data, self.cmodels, self.cdatas)
-        self.settings = pin.ProximalSettings(PROXIMAL_ACCURACY, PROXIMAL_MU, PROXIMAL_MAX_ITER)
-        self.source = tree.description.source
-
-    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, where: str) -> np.ndarray:
-        """v̇ (nv,) at (q, v) under τ, all in Pinocchio's order; ClosureError if not finite."""
-        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cmodels, self.cdatas, self.settings)
-        if not np.all(np.isfinite(a)):
-            raise ClosureError(f"{self.source}: {where}: pin.constraintDynamics returned non-finite accelerations")
-        return np.array(a)
+def _solver(tree: PinocchioTree) -> ConstraintDynamics:
+    """``pin.constraintDynamics`` on the tree's forward model (:func:`_forward_model`) with the proximal
+    settings of :mod:`.mechanism` (this module's names, read at each build: a test patches one), its
+    buffers made once per run (:class:`.loader.ConstraintDynamics`)."""
+    model, cmodels, _ = _forward_model(tree)
+    settings = pin.ProximalSettings(PROXIMAL_ACCURACY, PROXIMAL_MU, PROXIMAL_MAX_ITER)
+    return ConstraintDynamics(model, cmodels, settings, tree.description.source)
 
 
 def native_acceleration(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """One call of Pinocchio's closed-loop forward dynamics (the stage of :func:`native_forward`): v̇ (nv,)
     at (q, v) under the generalised forces τ (nv,), all in the description's order."""
-    solve = _ConstraintDynamics(tree)
+    solve = _solver(tree)
     p = tree.to_pinocchio
     return tree.from_pinocchio(solve(p(np.asarray(q, dtype=float)), p(np.asarray(v, dtype=float)),
                                      p(np.asarray(tau, dtype=float)), "native_acceleration"))
@@ -128,7 +116,7 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
     to_pin, nv = tree.to_pinocchio, tree.model.nv
     q0, v0 = as_joint_vector("q0", q0, nv), as_joint_vector("v0", v0, nv)
     dt, duration = as_time_span(dt, duration)
-    solve = _ConstraintDynamics(tree)
+    solve = _solver(tree)
 
     def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
         tau = np.asarray(tau_of_t(t), dtype=float).reshape(-1)
