@@ -77,6 +77,31 @@ def test_every_native_forward_refuses_a_bad_step_or_state_in_one_line(engine):
 
 
 @pytest.mark.parametrize("engine", multibody.ENGINES)
+def test_every_native_forward_refuses_a_wrong_force_naming_the_step_and_its_time(engine):
+    """tau_of_t's answer is an argument too: the wrong number of forces, or a non-finite one, is an
+    InputError naming the step and the time it was asked at, in every engine."""
+    if not multibody.is_available(engine):
+        pytest.skip(f"{engine} is not installed")
+    from pathlib import Path
+
+    import numpy as np
+
+    from icaro.errors import InputError
+    from icaro.multibody.mechanism import load_mechanism, tree_model
+
+    m = load_mechanism(Path(__file__).resolve().parents[1] / "robots" / "four_bar.urdf")
+    native = importlib.import_module(f"icaro.multibody.{engine}.native")
+    tree, zero = tree_model(m, engine), np.zeros(m.nv)
+    with pytest.raises(InputError, match=r"^tau_of_t at step 0 \(t = [0-9.e-]+ s\): expected"):
+        native.native_forward(tree, m.home, zero, lambda t: zero[:-1], 1e-3, 0.01)
+    with pytest.raises(InputError, match=r"^tau_of_t at step \d+ \(t = [0-9.e-]+ s\): expected") as bad:
+        native.native_forward(tree, m.home, zero, lambda t: zero + (np.nan if t > 2.9e-3 else 0.0), 1e-3, 0.01)
+    k, t = re.match(r"tau_of_t at step (\d+) \(t = ([0-9.e-]+) s\)", str(bad.value)).groups()
+    # the first time asked past 2.9 ms, within its step (a stage's time, or the step's midpoint or start)
+    assert 2.9e-3 < float(t) <= 3.5e-3 and int(k) * 1e-3 <= float(t) <= (int(k) + 1) * 1e-3
+
+
+@pytest.mark.parametrize("engine", multibody.ENGINES)
 def test_every_engine_refuses_an_unknown_link_in_frame_positions_as_a_bad_input(engine):
     """A frame a caller asks for is an argument: an unknown one is an InputError with the same one
     line in every engine (it was a DescriptionError in two of them), a known one is answered."""

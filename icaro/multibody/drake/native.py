@@ -95,7 +95,7 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
             V[k] = plant.GetVelocities(context)[to_drake]
             if k == steps:
                 break
-            tau = as_joint_vector(f"tau_of_t({t[k]:.6g})", tau_of_t(float(t[k])), nv)
+            tau = as_joint_vector(f"tau_of_t at step {k} (t = {t[k]:.6g} s)", tau_of_t(float(t[k])), nv)
             x[to_drake] = tau
             port.FixValue(context, x)
             simulator.AdvanceTo(float(t[k + 1]))
