@@ -246,7 +246,7 @@ class EnginePlant:
 
     def observe(self) -> tuple[np.ndarray, float]:
         """(platform position p, m in {0}, the engine's ``platform`` frame; max |r| of the closures)."""
-        r, _ = self.tree.closure(self.q)
+        r = self.tree.residual(self.q)  # r alone: the Jacobian of closure() is not needed here
         return self.tree.frame_positions(self.q, ["platform"])[0], float(np.max(np.abs(r)))
 
     def limit_violation(self) -> str | None:
