@@ -20,8 +20,13 @@ forces, only how the internal weld wrenches split. The URDF keeps the physical b
 platform on leg 1); the share is applied here, when the ``pin.Model`` is built, from the closures
 the YAML lists, by :func:`share_welded_inertia` (the one algorithm Pinocchio's forward path of any
 robot, :mod:`.native`, uses too: the welded set's total split equally; the leaves weigh nothing, so
-each of the three joints gets a third of the platform joint's inertia). If the cross and the platform both weigh nothing no share can help; forward
-dynamics then reports it (inverse dynamics never needs the tree to be invertible).
+each of the three joints gets a third of the platform joint's inertia). If the cross and the
+platform both weigh nothing no share can help; forward dynamics then reports it (inverse dynamics
+never needs the tree to be invertible).
+
+:class:`ConstraintDynamics` is ``pin.constraintDynamics`` with its buffers, written once for both
+forward paths (:mod:`.dynamics` for I.Ca.Ro., :mod:`.native` for any robot), each with its own
+proximal settings.
 """
 
 from __future__ import annotations
