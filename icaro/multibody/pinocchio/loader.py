@@ -20,8 +20,13 @@ forces, only how the internal weld wrenches split. The URDF keeps the physical b
 platform on leg 1); the share is applied here, when the ``pin.Model`` is built, from the closures
 the YAML lists, by :func:`share_welded_inertia` (the one algorithm Pinocchio's forward path of any
 robot, :mod:`.native`, uses too: the welded set's total split equally; the leaves weigh nothing, so
-each of the three joints gets a third of the platform joint's inertia). If the cross and the platform both weigh nothing no share can help; forward
-dynamics then reports it (inverse dynamics never needs the tree to be invertible).
+each of the three joints gets a third of the platform joint's inertia). If the cross and the
+platform both weigh nothing no share can help; forward dynamics then reports it (inverse dynamics
+never needs the tree to be invertible).
+
+:class:`ConstraintDynamics` is ``pin.constraintDynamics`` with its buffers, written once for both
+forward paths (:mod:`.dynamics` for I.Ca.Ro., :mod:`.native` for any robot), each with its own
+proximal settings.
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ...errors import ParamsError
+from ...errors import ClosureError, ParamsError
 from ...params import Params
 from ..sidecar import closures_from_yaml
 from ..urdf import sidecar_path, urdf_text, yaml_text
@@ -138,6 +143,35 @@ def constraint_models(model: pin.Model, closures: list[tuple[int, int, bool, str
     return cmodels
 
 
+class ConstraintDynamics:
+    """``pin.constraintDynamics`` of a tree with its closures' constraint models (:func:`constraint_models`)
+    under fixed proximal settings, with its working buffers made once (``initConstraintDynamics``).
+
+    The buffers carry nothing from one call to the next (each call's v̇ is a function of its
+    arguments alone), so one instance serves any sequence of calls.
+    """
+
+    def __init__(self, model: pin.Model, cmodels: pin.StdVec_RigidConstraintModel,
+                 settings: pin.ProximalSettings, source: str) -> None:
+        self.model, self.cmodels, self.settings, self.source = model, cmodels, settings, source
+        self.data = model.createData()
+        self.cdatas = pin.StdVec_RigidConstraintData()
+        for cm in cmodels:
+            self.cdatas.append(cm.createData())
+        pin.initConstraintDynamics(model, self.data, cmodels, self.cdatas)
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, where: str) -> np.ndarray:
+        """v̇ (nv,) at (q, v) under the generalised forces τ (nv,), all in Pinocchio's order.
+
+        Raises:
+            ClosureError: a non-finite v̇ (a tree Pinocchio cannot factorise), naming ``where``.
+        """
+        a = pin.constraintDynamics(self.model, self.data, q, v, tau, self.cmodels, self.cdatas, self.settings)
+        if not np.all(np.isfinite(a)):
+            raise ClosureError(f"{self.source}: {where}: pin.constraintDynamics returned non-finite accelerations")
+        return np.array(a)
+
+
 def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> RobotModel:
     """Build a :class:`RobotModel` from URDF and YAML texts (``pin.buildModelFromXML``).
 
@@ -152,8 +186,10 @@ def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     model.gravity.linear = np.asarray(gravity, dtype=float)
     pairs, motors = closures_from_yaml(sidecar, source=source)
     closures = [(_frame_id(model, a, source), _frame_id(model, b, source)) for a, b in pairs]
-    if len({model.frames[fb].parentJoint for _, fb in closures}) != 1:
-        raise ParamsError("every closure must weld onto the same platform body")
+    platforms = {model.names[model.frames[fb].parentJoint] for _, fb in closures}
+    if len(platforms) != 1:
+        raise ParamsError(f"{source}: every closure must weld onto the same platform body (the second frame of "
+                          f"each pair in closed_loop), got bodies on joints {sorted(platforms)}")
     model = share_welded_inertia(model, closures)
 
     cmodels = constraint_models(model, [(fa, fb, True, f"{na}={nb}") for (fa, fb), (na, nb) in zip(closures, pairs)])
