@@ -55,6 +55,19 @@ def test_all_three_engines_ran():
     assert RUN == multibody.ENGINES
 
 
+def test_an_engine_without_its_native_module_is_skipped_naming_it(monkeypatch):
+    """run_engine imports both of an engine's modules: one missing, the engine is skipped, not run."""
+    import importlib.util
+
+    from icaro.check import run as check_run
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(check_run.importlib.util, "find_spec",
+                        lambda name, *a: None if name == "icaro.multibody.pinocchio.native" else real(name, *a))
+    assert adapter_missing("pinocchio") == ("pinocchio: skipped, icaro.multibody.pinocchio.native (its own forward "
+                                            "path and inverse dynamics) is not available")
+
+
 def test_zero_is_not_assembled_and_home_is_the_middle_of_the_limits(mechanisms):
     from icaro.multibody.mechanism import tree_model
 

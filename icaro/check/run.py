@@ -126,12 +126,14 @@ class CheckResult(NamedTuple):
 
 
 def adapter_missing(engine: str) -> str | None:
-    """Why engine ``engine`` cannot run a closed-chain check (its package or its adapter module
-    ``icaro.multibody.<engine>.mechanism`` missing), or None when it can."""
+    """Why engine ``engine`` cannot run a closed-chain check (its package, or one of the modules
+    :func:`run_engine` imports, ``icaro.multibody.<engine>.mechanism`` and ``.native``, missing;
+    :data:`~icaro.multibody.tree.ENGINE_MODULE`), or None when it can."""
     if not multibody.is_available(engine):
         return f"{engine}: skipped, its package is not installed"
-    if importlib.util.find_spec(f"icaro.multibody.{engine}.mechanism") is None:
-        return f"{engine}: skipped, icaro.multibody.{engine}.mechanism (its tree model) is not available"
+    for module, what in (("mechanism", "its tree model"), ("native", "its own forward path and inverse dynamics")):
+        if importlib.util.find_spec(f"icaro.multibody.{engine}.{module}") is None:
+            return f"{engine}: skipped, icaro.multibody.{engine}.{module} ({what}) is not available"
     return None
 
 
