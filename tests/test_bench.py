@@ -76,3 +76,12 @@ def test_bench_refuses_a_batch_larger_than_the_memory(capsys):
     assert cli.main(["bench", "--samples", "100000000000", "--no-validate"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "available; ask for fewer" in err[0]
+
+
+def test_a_timing_is_kept_as_the_median_and_its_range_which_the_table_cell_reads():
+    from icaro._timing import put_timing, range_cell, timing_stats
+
+    out: dict = {}
+    put_timing(out, "x_us", timing_stats([3.0, 1.0, 2.0, 10.0]))
+    assert out == {"x_us": 2.5, "x_us_range": [1.0, 10.0]}
+    assert range_cell(out, "x_us") == "1 – 10"

@@ -23,7 +23,7 @@ from typing import Callable, Sequence
 from ..multibody.description import describe
 from ..multibody.mechanism import build_mechanism, tree_model
 from ..multibody.synthetic import five_bar_chain, four_bar_ladder
-from .._timing import range_cell, timing_stats
+from .._timing import put_timing, range_cell, timing_stats
 from . import motions
 from .run import choose_engines, timed_inverse_dynamics
 
@@ -52,8 +52,7 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
             for e in names:       # during the run falls on every engine alike
                 runs[e].append(1e6 * timed_inverse_dynamics(trees[e], m, motion)[2] / samples)
         for e in names:
-            s = timing_stats(runs[e])
-            out[f"{label}_{e}_us"], out[f"{label}_{e}_us_range"] = s["median"], [s["min"], s["max"]]
+            put_timing(out, f"{label}_{e}_us", timing_stats(runs[e]))
     ladder = four_bar_ladder(26)
     desc = describe(ladder.urdf(), ladder.sidecar())
     working = ladder.working()
@@ -65,10 +64,9 @@ def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 1
         m = build_mechanism(describe(ladder.urdf(), ladder.sidecar()), home=start, engine=reference)
         runs.append(time.perf_counter() - t0)
         residual = m.home_residual
-    s = timing_stats(runs)
-    out.update(big_joints=desc.nv, big_loops=len(desc.closures), big_structure_s=s["median"],
-               big_structure_s_range=[s["min"], s["max"]], big_residual=float(residual),
-               big_mobility=int(m.mobility))
+    out.update(big_joints=desc.nv, big_loops=len(desc.closures))
+    put_timing(out, "big_structure_s", timing_stats(runs))
+    out.update(big_residual=float(residual), big_mobility=int(m.mobility))
     return out
 
 

@@ -47,7 +47,7 @@ import numpy as np
 from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
 from .._machine import clock_hz
-from .._timing import range_cell, timing_stats
+from .._timing import put_timing, range_cell, timing_stats
 from .build import BuildError, compile_shared, library_flags, load, write_sources
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
@@ -197,11 +197,9 @@ def run(params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *, re
     rows = [(qa[j % n].copy(), qda[j % n].copy(), qdda[j % n].copy()) for j in range(k)]
     s = _blocks(model.inverse_dynamics, rows, repeats)
     out["codegen_binding"] = "abi" if model.binding is None else "api"
-    out["codegen_binding_single_us"] = s["median"]
-    out["codegen_binding_single_us_range"] = [s["min"], s["max"]]
-    s = _blocks(lambda a, ad, add: paper_inverse_dynamics(params, a, ad, add), rows, repeats)
-    out["codegen_numpy_single_us"] = s["median"]
-    out["codegen_numpy_single_us_range"] = [s["min"], s["max"]]
+    put_timing(out, "codegen_binding_single_us", s)
+    put_timing(out, "codegen_numpy_single_us", _blocks(lambda a, ad, add: paper_inverse_dynamics(params, a, ad, add),
+                                                       rows, repeats))
     out["codegen_binding_speedup"] = out["codegen_numpy_single_us"] / out["codegen_binding_single_us"]
 
     ops = lib.flops["inverse_dynamics"]

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..params import Params
-from .._timing import timing_stats
+from .._timing import put_timing, timing_stats
 from .controllers import CONTROLLERS, make_controller
 from .interface import Reference
 
@@ -54,8 +54,7 @@ def loop_costs(model_params: Params, plant_params: Params, *, calls: int = 1000,
         plant.integrate(tau, 1.0 / rate_hz, steps)
         runs.append((time.perf_counter() - t0) / steps * 1e6)
         plant.assemble(traj.qa[0], traj.qda[0])
-    st = timing_stats(runs)
-    out["plant_step_us"], out["plant_step_us_range"] = st["median"], [st["min"], st["max"]]
+    put_timing(out, "plant_step_us", timing_stats(runs))
     return out
 
 

@@ -38,7 +38,6 @@ and the generated C's figures (``codegen_single_us``, ``codegen_batch_us``,
 from __future__ import annotations
 
 import functools
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -53,7 +52,7 @@ from ..paper import dynamics as paper_dynamics
 from . import metrics, trajectories
 from .._machine import load_average, machine
 from .._resources import available_memory, fmt_bytes
-from .._timing import range_cell, timing_stats
+from .._timing import put_timing, range_cell, timing_stats
 from ..errors import InputError
 from ..params import Params
 from ..multibody import display_name
@@ -117,8 +116,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
         progress(f"paper model, {variant}, batch of {samples}")
         s = _time_per_sample(lambda: paper_dynamics.inverse_dynamics(params, qa, qda, qdda, variant=variant),
                              samples, repeats)
-        out[f"paper_{variant}_batch_us"] = s["median"]
-        out[f"paper_{variant}_batch_us_range"] = [s["min"], s["max"]]
+        put_timing(out, f"paper_{variant}_batch_us", s)
 
     n_single = min(samples, 2000)
     rows = [(qa[k], qda[k], qdda[k]) for k in range(n_single)]
@@ -129,8 +127,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
 
     progress(f"paper model, full, one sample per call x {n_single}")
     s = _time_per_sample(single_loop, n_single, repeats)
-    out["paper_full_single_us"] = s["median"]
-    out["paper_full_single_us_range"] = [s["min"], s["max"]]
+    put_timing(out, "paper_full_single_us", s)
     out["single_calls"] = n_single
 
     n_pin = min(samples, pinocchio_samples)
@@ -143,8 +140,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
         eng.inverse_dynamics(params, qa[:1], qda[:1], qdda[:1])  # builds and caches the model: not timed
         s = _time_per_sample(lambda: eng.inverse_dynamics(params, qa[idx], qda[idx], qdda[idx]),
                              n_pin, max(3, repeats // 2))
-        out[f"{name}_us"] = s["median"]
-        out[f"{name}_us_range"] = [s["min"], s["max"]]
+        put_timing(out, f"{name}_us", s)
         out[f"{name}_ratio_batch"] = out[f"{name}_us"] / out["paper_full_batch_us"]
         out[f"{name}_ratio_single"] = out[f"{name}_us"] / out["paper_full_single_us"]
     out["ratio_batch"] = out["pinocchio_ratio_batch"]
@@ -158,8 +154,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
         t0 = time.perf_counter()
         paper_dynamics.inverse_dynamics(params, big.qa, big.qda, big.qdda)
         runs.append(time.perf_counter() - t0)
-    out["seconds_1e6"] = statistics.median(runs)
-    out["seconds_1e6_range"] = [min(runs), max(runs)]
+    put_timing(out, "seconds_1e6", timing_stats(runs))
     tracemalloc.start()
     base = tracemalloc.get_traced_memory()[0]
     paper_dynamics.inverse_dynamics(params, big.qa, big.qda, big.qdda)
