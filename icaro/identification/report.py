@@ -150,10 +150,6 @@ def _load(average: float | None) -> str:
     return "load average not known" if average is None or average != average else f"load average {average:.2f}"
 
 
-def _yes(flag: bool) -> str:
-    return "yes" if flag else "no"
-
-
 def parameter_rows(summary: dict[str, Any]) -> list[list[str]]:
     """The base-parameter table (markup): name, unit, combination, true, identified ± σ, error/σ, reference."""
     rows = []
