@@ -351,8 +351,8 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
             notes.append(f"{e}: failed along the motion ({failures[e]})")
     ref_tau = results[reference].inverse.tau
     errors = {e: coordinate_error(mechanism, ref_tau, r.inverse.tau) for e, r in results.items() if e != reference}
-    agreement = {f"{a}/{b}": float(np.max(coordinate_error(mechanism, results[a].inverse.tau,
-                                                           results[b].inverse.tau)))
+    agreement = {f"{a}/{b}": float(np.max(errors[b] if a == reference else  # the pairs with the reference: errors
+                                          coordinate_error(mechanism, results[a].inverse.tau, results[b].inverse.tau)))
                  for a, b in itertools.combinations(results, 2)}
     model_tau = model_error = None
     if func is not None:
