@@ -305,13 +305,12 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     exp = record(plant_inverse_dynamics, plant, motion, periods=periods, noise=noise, seed=seed + 7)
     W_b, tau_used, keep = base_regressor(model_params, base, exp.measured, filt=filt)
     timing["experiment"] = time.perf_counter() - t2
-    beta_true = base.values(standard_parameters(plant))
-    beta_ref = base.values(standard_parameters(model_params))
+    prior, pi_true = standard_parameters(model_params), standard_parameters(plant)
+    beta_true, beta_ref = base.values(pi_true), base.values(prior)
 
     # The estimators side by side, their standard sets, and the solvers compared.
     t4 = time.perf_counter()
     bodies = paper_bodies()
-    prior = standard_parameters(model_params)
     results = estimate_all(W_b, tau_used, base, bodies, prior)
     est = _as_estimate(results["wls"], W_b, keep)  # = identify(...), the weighted fit estimate_all made
     say(f"identified {base.rank} base parameters from {est.samples} samples")
@@ -407,7 +406,7 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
         "estimators": estimators,
         "standard_parameters_determined": determined_by_data(base.K, STANDARD_NAMES),
         "standard_parameters_prior": dict(zip(STANDARD_NAMES, map(float, prior))),
-        "standard_parameters_true": dict(zip(STANDARD_NAMES, map(float, standard_parameters(plant)))),
+        "standard_parameters_true": dict(zip(STANDARD_NAMES, map(float, pi_true))),
         "solver": {"name": "CLARABEL", "comparison": repair.get("solvers", {}),
                    "comparison_on": "the repair demonstration's consistent estimate (a constraint active)"},
         "validation": validation,
