@@ -74,4 +74,4 @@ def machine(engines: Sequence[str] = (), load_start: float | None = None) -> dic
     }
 
 
-__all__ = ["cpu_model", "load_average", "machine"]
+__all__ = ["clock_hz", "cpu_model", "load_average", "machine"]
