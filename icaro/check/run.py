@@ -126,12 +126,14 @@ class CheckResult(NamedTuple):
 
 
 def adapter_missing(engine: str) -> str | None:
-    """Why engine ``engine`` cannot run a closed-chain check (its package or its adapter module
-    ``icaro.multibody.<engine>.mechanism`` missing), or None when it can."""
+    """Why engine ``engine`` cannot run a closed-chain check (its package, or one of the modules
+    :func:`run_engine` imports, ``icaro.multibody.<engine>.mechanism`` and ``.native``, missing;
+    :data:`~icaro.multibody.tree.ENGINE_MODULE`), or None when it can."""
     if not multibody.is_available(engine):
         return f"{engine}: skipped, its package is not installed"
-    if importlib.util.find_spec(f"icaro.multibody.{engine}.mechanism") is None:
-        return f"{engine}: skipped, icaro.multibody.{engine}.mechanism (its tree model) is not available"
+    for module, what in (("mechanism", "its tree model"), ("native", "its own forward path and inverse dynamics")):
+        if importlib.util.find_spec(f"icaro.multibody.{engine}.{module}") is None:
+            return f"{engine}: skipped, icaro.multibody.{engine}.{module} ({what}) is not available"
     return None
 
 
@@ -349,8 +351,8 @@ def run_check(mechanism: Mechanism, motion: Motion, *, engines: Sequence[str] | 
             notes.append(f"{e}: failed along the motion ({failures[e]})")
     ref_tau = results[reference].inverse.tau
     errors = {e: coordinate_error(mechanism, ref_tau, r.inverse.tau) for e, r in results.items() if e != reference}
-    agreement = {f"{a}/{b}": float(np.max(coordinate_error(mechanism, results[a].inverse.tau,
-                                                           results[b].inverse.tau)))
+    agreement = {f"{a}/{b}": float(np.max(errors[b] if a == reference else  # the pairs with the reference: errors
+                                          coordinate_error(mechanism, results[a].inverse.tau, results[b].inverse.tau)))
                  for a, b in itertools.combinations(results, 2)}
     model_tau = model_error = None
     if func is not None:
