@@ -38,7 +38,7 @@ from ..validation.cases import load_cases
 from ..validation.metrics import eq48_error
 from .base import RANK_TOL, BaseParameters, base_parameters, excited_by, parameter_unit
 from .excitation import PERIOD, FourierMotion, condition_number, fine_grid, optimise_excitations
-from .experiment import (SAMPLE_RATE, check_length, Estimate, Filter, Noise, base_regressor, consistency, record,
+from .experiment import (SAMPLE_RATE, check_length, Filter, Noise, base_regressor, consistency, record,
                          weighted_least_squares, with_cross_mass)
 
 CROSS_CHECK_CASES = ("circle", "fast_circle")
@@ -238,14 +238,6 @@ def repair_demonstration(model_params: Params, base: BaseParameters, plant_inver
     return out
 
 
-def _as_estimate(wls: Any, W_b: np.ndarray, used: np.ndarray) -> Estimate:
-    """:func:`.estimators.estimate_all`'s weighted fit (``wls``) on W_b (N, 3, r) as the
-    :class:`.experiment.Estimate` :func:`.experiment.identify` returns (the fitted forces W_b β̂, N,
-    and the samples of the record ``used``), so that the fit is made once."""
-    fitted = (W_b.reshape(-1, W_b.shape[2]) @ wls.beta).reshape(W_b.shape[:2])
-    return Estimate(wls.beta, wls.sigma, wls.covariance, wls.residual_rms, W_b.shape[0], fitted, used)
-
-
 def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, noise: Noise = Noise(),
               filt: Filter = Filter(), seed: int = 0, motion: FourierMotion | None = None,
               trials: int = TRIALS, jobs: int = 2, validation_motion: FourierMotion | None = None,
@@ -304,16 +296,16 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
     t2 = time.perf_counter()
     exp = record(plant_inverse_dynamics, plant, motion, periods=periods, noise=noise, seed=seed + 7)
     W_b, tau_used, keep = base_regressor(model_params, base, exp.measured, filt=filt)
+    est = weighted_least_squares(W_b, tau_used)._replace(used=keep)  # = identify(...)
     timing["experiment"] = time.perf_counter() - t2
     prior, pi_true = standard_parameters(model_params), standard_parameters(plant)
     beta_true, beta_ref = base.values(pi_true), base.values(prior)
+    say(f"identified {base.rank} base parameters from {est.samples} samples")
 
     # The estimators side by side, their standard sets, and the solvers compared.
     t4 = time.perf_counter()
     bodies = paper_bodies()
     results = estimate_all(W_b, tau_used, base, bodies, prior)
-    est = _as_estimate(results["wls"], W_b, keep)  # = identify(...), the weighted fit estimate_all made
-    say(f"identified {base.rank} base parameters from {est.samples} samples")
     estimators = summary_rows(base, results, STANDARD_NAMES, prior, beta_true)
     timing["estimators"] = time.perf_counter() - t4
     say("estimators: " + ", ".join(f"{n} realisable {estimators[n]['all_bodies_realisable']}" for n in results))
