@@ -710,11 +710,7 @@ def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str
     _refuse_special(path, target, flag, shown)
     if target.exists():
         try:
-            fd = os.open(target, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
-            try:
-                head = os.read(fd, 4096).decode("utf-8", errors="replace")
-            finally:
-                os.close(fd)
+            head = _head(target)
         except OSError as exc:
             raise OutputError(f"{flag} {shown}: exists and cannot be read ({_describe(exc)})") from None
         if signature not in head:
@@ -737,16 +733,25 @@ def _refuse_special(path: str | os.PathLike[str], target: Path, flag: str, shown
 
 
 def _head(path: str | os.PathLike[str]) -> str:
-    """The first 4 KiB of the file at ``path`` as text ("" if it is not a regular file, a symbolic link
-    included, or cannot be read)."""
+    """The first 4 KiB of the file at ``path`` as text, where a signature is looked for ("" when it is
+    not a regular file; a symbolic link is not followed, and a FIFO or a terminal never blocks).
+
+    Raises:
+        OSError: it cannot be opened or read (ELOOP: it is a symbolic link).
+    """
+    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOFOLLOW | getattr(os, "O_NOCTTY", 0))
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOFOLLOW | getattr(os, "O_NOCTTY", 0))
-        try:
-            return os.read(fd, 4096).decode("utf-8", errors="replace") if stat.S_ISREG(os.fstat(fd).st_mode) else ""
-        finally:
-            os.close(fd)
+        return os.read(fd, 4096).decode("utf-8", errors="replace") if stat.S_ISREG(os.fstat(fd).st_mode) else ""
+    finally:
+        os.close(fd)
+
+
+def _signed(path: str | os.PathLike[str], signature: str) -> bool:
+    """Whether ``path`` is a regular file (not a link) with ``signature`` in its first 4 KiB (:func:`_head`)."""
+    try:
+        return signature in _head(path)
     except OSError:
-        return ""
+        return False
 
 
 def _put_file(tmp: str, target: Path, signature: str, flag: str, shown: str) -> None:
@@ -770,13 +775,13 @@ def _put_file(tmp: str, target: Path, signature: str, flag: str, shown: str) -> 
             os.unlink(tmp)
             return
     if os.path.lexists(target) and _exchange(Path(tmp), target):
-        if signature in _head(tmp):
+        if _signed(tmp, signature):
             os.unlink(tmp)  # the previous file icaro wrote
             return
         _exchange(Path(tmp), target)  # not icaro's: put it back; the caller removes the temporary
         raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
                           "kept; pick a new path")
-    if os.path.lexists(target) and signature not in _head(target):
+    if os.path.lexists(target) and not _signed(target, signature):
         raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
                           "kept; pick a new path")
     os.replace(tmp, target)
