@@ -11,7 +11,8 @@ Every command that writes goes through here:
 - a single file (``icaro urdf --out``, ``icaro bench --json``) is written through a temporary
   file moved into place at the end (:func:`write_output_file`); an existing file is replaced only
   when it carries icaro's signature (the text icaro writes at its top), and the move itself cannot
-  replace a file that appeared meanwhile (a hard link, or an atomic exchange checked afterwards).
+  replace a file that appeared meanwhile (a rename that never replaces, or an atomic exchange
+  checked afterwards).
 
 Ownership is decided by content: the marker records the SHA-256 of every file icaro wrote, and a
 file whose content does not match (or that is not a regular file, or a folder that cannot be read)
@@ -39,7 +40,7 @@ import stat
 import sys
 import tempfile
 import threading
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Callable, Iterator
 
@@ -626,10 +627,16 @@ def _exchange(a: Path, b: Path) -> bool:
     return _renameat2(a, b, _RENAME_EXCHANGE)
 
 
+_NO_HARD_LINKS = (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.EMLINK)
+"""The errors of ``os.link`` that mean the file system cannot make the link (not that a file is there)."""
+
+
 def rename_no_replace(src: str | os.PathLike[str], dst: str | os.PathLike[str]) -> None:
     """Rename ``src`` to ``dst`` in one step that fails, FileExistsError, if anything is at ``dst``
-    (``renameat2(RENAME_NOREPLACE)``; a plain rename would replace an empty folder there). Where the
-    system cannot, a check then ``os.rename``: only an empty folder made in between could be replaced.
+    (``renameat2(RENAME_NOREPLACE)``; a plain rename would replace a file or an empty folder there).
+    Where the system cannot: a file is hard-linked to ``dst`` (which fails likewise), then ``src``
+    unlinked; a folder (or a file where hard links fail too) is checked for, then renamed: only what
+    appears in between (an empty folder, or a file) could be replaced.
 
     Raises:
         FileExistsError: something is at ``dst``; OSError: the rename fails otherwise.
@@ -637,6 +644,15 @@ def rename_no_replace(src: str | os.PathLike[str], dst: str | os.PathLike[str]) 
     src, dst = Path(src), Path(dst)
     if _renameat2(src, dst, _RENAME_NOREPLACE):
         return
+    if not stat.S_ISDIR(os.lstat(src).st_mode):
+        try:
+            os.link(src, dst, follow_symlinks=False)
+        except OSError as exc:
+            if exc.errno not in _NO_HARD_LINKS:
+                raise  # FileExistsError included
+        else:
+            os.unlink(src)
+            return
     if os.path.lexists(dst):
         raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), os.fspath(dst))
     os.rename(src, dst)
@@ -757,33 +773,29 @@ def _signed(path: str | os.PathLike[str], signature: str) -> bool:
 def _put_file(tmp: str, target: Path, signature: str, flag: str, shown: str) -> None:
     """Move the written temporary ``tmp`` to ``target`` without ever replacing a file icaro did not write.
 
-    No file there: a hard link (which, unlike a rename, fails if a file appeared since the check),
-    then the temporary unlinked. A file there: the two exchanged in one atomic step
-    (:func:`_exchange`), and the one moved out checked for ``signature``; if it lacks it (it was
-    put there during the run) the exchange is undone and the run refused. Where the system can do
-    neither (no hard links, no ``renameat2``), ``os.replace`` after one more check.
+    No file there: renamed without replacing (:func:`rename_no_replace`: a file that appeared since
+    the check makes it fail). A file there: the two exchanged in one atomic step (:func:`_exchange`),
+    and the one moved out checked for ``signature``; if it lacks it (it was put there during the
+    run) the exchange is undone and the run refused. Where the system cannot exchange,
+    ``os.replace`` after one more check.
     """
-    if not os.path.lexists(target):
-        try:
-            os.link(tmp, target, follow_symlinks=False)
-        except FileExistsError:
-            pass  # appeared since the check: judged below, as any existing file
-        except OSError as exc:
-            if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.EMLINK):
-                raise
-        else:
-            os.unlink(tmp)
-            return
-    if os.path.lexists(target) and _exchange(Path(tmp), target):
+    try:
+        rename_no_replace(tmp, target)
+        return
+    except FileExistsError:
+        pass  # icaro's file, checked before the write, or one that appeared since: judged below
+    appeared = f"{flag} {shown}: a file not written by icaro appeared there during the run"
+    if _exchange(Path(tmp), target):
         if _signed(tmp, signature):
             os.unlink(tmp)  # the previous file icaro wrote
             return
-        _exchange(Path(tmp), target)  # not icaro's: put it back; the caller removes the temporary
-        raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
-                          "kept; pick a new path")
-    if os.path.lexists(target) and not _signed(target, signature):
-        raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
-                          "kept; pick a new path")
+        try:  # not icaro's: put back; the caller removes the temporary (it checks which file it is)
+            _exchange(Path(tmp), target)
+        except OSError as exc:
+            raise OutputError(f"{appeared}; it could not be put back ({_describe(exc)}): it is at {tmp}") from None
+        raise OutputError(f"{appeared}; it is kept; pick a new path")
+    if not _signed(target, signature):
+        raise OutputError(f"{appeared}; it is kept; pick a new path")
     os.replace(tmp, target)
 
 
@@ -805,14 +817,16 @@ def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str
     except OSError as exc:
         _remove_created(created)
         raise OutputError(f"{flag} {shown}: cannot write in {target.parent} ({_describe(exc)})") from None
+    written = os.fstat(fd)  # the temporary, known by its inode: whatever else comes to its name is not removed
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
         make_ordinary(tmp, 0o666)
         _put_file(tmp, target, signature, flag, shown)
     except BaseException as exc:  # the temporary first, so that the folders made for it are empty again
-        if os.path.lexists(tmp):
-            os.unlink(tmp)
+        with suppress(FileNotFoundError):
+            if os.path.samestat(os.lstat(tmp), written):
+                os.unlink(tmp)
         _remove_created(created)
         if isinstance(exc, OSError):
             raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); "

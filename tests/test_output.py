@@ -285,7 +285,7 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
             raise OSError(errno.EPERM, "Operation not permitted")
 
         monkeypatch.setattr(os, "link", no_link)
-        monkeypatch.setattr(_output, "_exchange", lambda a, b: False)
+        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)  # no exchange either
     target = tmp_path / "f.json"
     if before is not None:
         target.write_text(before)
@@ -308,6 +308,47 @@ def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, s
     dst.rmdir()
     _output.rename_no_replace(src, dst)
     assert (dst / "a.txt").read_text() == "a" and not src.exists()
+
+
+@pytest.mark.parametrize("system", ["linux", "no renameat2"])
+def test_rename_no_replace_refuses_a_file_there(tmp_path, monkeypatch, system):
+    """A file onto a file: a plain rename would replace it; without renameat2, a hard link refuses it."""
+    if system != "linux":
+        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)
+    src, dst = tmp_path / "src", tmp_path / "dst"
+    src.write_text("new")
+    dst.write_text("the user's")
+    with pytest.raises(FileExistsError):
+        _output.rename_no_replace(src, dst)
+    assert src.read_text() == "new" and dst.read_text() == "the user's"
+    dst.unlink()
+    _output.rename_no_replace(src, dst)
+    assert dst.read_text() == "new" and not src.exists()
+
+
+def test_a_users_file_that_cannot_be_put_back_is_not_removed_with_the_temporary(tmp_path, monkeypatch):
+    """The exchange moved a file that appeared meanwhile onto the temporary's name, and the undo fails:
+    the cleanup removes only its own temporary (by inode), and the refusal says where the file is."""
+    target = tmp_path / "f.json"
+    real_make, real_exchange = _output.make_ordinary, _output._exchange
+    calls = []
+
+    def user_writes_meanwhile(*args):
+        real_make(*args)
+        target.write_text("the user's own file\n")
+
+    def undo_fails(a, b):
+        calls.append((a, b))
+        if len(calls) == 2:
+            raise OSError(errno.EIO, "Input/output error")
+        return real_exchange(a, b)
+
+    monkeypatch.setattr(_output, "make_ordinary", user_writes_meanwhile)
+    monkeypatch.setattr(_output, "_exchange", undo_fails)
+    with pytest.raises(OutputError, match=r"could not be put back \(Input/output error\): it is at .*f\.json\."):
+        _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
+    (moved,) = [p for p in tmp_path.iterdir() if p != target]
+    assert moved.read_text() == "the user's own file\n" and target.read_text() == '{"written_by": "t"}\n'
 
 
 def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_removes(tmp_path, monkeypatch):
