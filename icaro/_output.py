@@ -417,27 +417,40 @@ def _remove_tree(path: Path) -> bool:
 
 def remove_output(path: str | os.PathLike[str], *, signature: str | None = None) -> str | None:
     """Remove what icaro wrote at ``path`` (``make clean``): a folder only when icaro owns it whole
-    (its marker, and nothing but the files the marker lists, with the content it records); a file
-    only when ``signature`` is in its first 4 KiB. Returns None when ``path`` is gone (or was never
-    there), else why it was kept; nothing else is ever removed. A symbolic link is never removed:
-    icaro writes through links (:func:`_resolve`) and makes none, so a link there is the user's."""
+    (its marker, and nothing but the files the marker lists, with the content it records; an empty
+    folder has no marker: it stays); a file only when it is a regular file with ``signature`` in its
+    first 4 KiB (:func:`_head`), and still the file that was read when it is unlinked. Returns None
+    when ``path`` is gone (or was never there), else why it was kept; nothing else is ever removed.
+    A symbolic link is never removed: icaro writes through links (:func:`_resolve`) and makes none,
+    so a link there is the user's."""
     target = Path(path)
-    if not os.path.lexists(target):
+    try:
+        before = os.lstat(target)
+    except FileNotFoundError:
         return None
-    if target.is_symlink():
+    except OSError as exc:
+        return f"cannot be examined ({_describe(exc)})"
+    if stat.S_ISLNK(before.st_mode):
         return "is a symbolic link, which icaro does not make (it writes through links, into their targets)"
-    if target.is_dir():
+    if stat.S_ISDIR(before.st_mode):
         why = _not_owned(target)
+        if why is None and _icaro_files(target) is None:
+            why = f"is an empty folder without icaro's {MARKER} marker"
         if why is not None:
             return why
         return None if _remove_tree(target) else "could not be removed whole"
     if signature is None:
         return "is a file, and no signature says icaro wrote it"
+    if not stat.S_ISREG(before.st_mode):
+        return "is not a regular file (a FIFO, device or socket), so not a file icaro wrote"
+    if not _signed(target, signature):
+        return f"does not carry the signature of its writer ({signature}) in its first 4 KiB"
     try:
-        check_output_file(target, signature=signature, flag="make clean:")
-    except OutputError as exc:
-        return str(exc).split(": ", 2)[-1]
-    target.unlink()
+        if not os.path.samestat(os.lstat(target), before):
+            return "was replaced while it was checked"
+        target.unlink()
+    except OSError as exc:
+        return f"could not be removed ({_describe(exc)})"
     return None
 
 

@@ -447,6 +447,10 @@ def test_remove_output_takes_only_what_icaro_wrote(tmp_path):
     assert _output.remove_output(plain, signature='"written_by": "icaro bench"') is not None and plain.exists()
     assert _output.remove_output(plain) is not None and plain.exists()
     assert _output.remove_output(tmp_path / "absent") is None
+    (tmp_path / "empty").mkdir()  # no marker: not known as icaro's, so kept
+    assert "without icaro's" in _output.remove_output(tmp_path / "empty") and (tmp_path / "empty").is_dir()
+    os.mkfifo(tmp_path / "fifo.json")  # never opened for reading in a way that blocks
+    assert "not a regular file" in _output.remove_output(tmp_path / "fifo.json", signature="x")
 
 
 def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
@@ -463,3 +467,4 @@ def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
         assert why is not None and "symbolic link" in why
         assert link.is_symlink() and to.exists()
     assert (owned / "summary.json").exists()
+
