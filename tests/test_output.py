@@ -468,3 +468,29 @@ def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
         assert link.is_symlink() and to.exists()
     assert (owned / "summary.json").exists()
 
+
+def test_make_clean_removes_icaros_outputs_and_names_what_it_keeps(tmp_path, monkeypatch, capsys):
+    """tools/clean.py: icaro's folders and signed files go, per-robot folders included (and the group
+    once empty); a user's file, a folder holding one, and a link to a group stay, named one line each."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_clean", Path(__file__).resolve().parents[1] / "tools" / "clean.py")
+    clean = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(clean)
+    reports = tmp_path / "reports"
+    monkeypatch.setattr(clean, "ROOT", tmp_path)
+    monkeypatch.setattr(clean, "REPORTS", reports)
+    elsewhere = tmp_path / "elsewhere"
+    for folder in (reports / "latest", reports / "control", reports / "robots" / "four_bar", elsewhere / "ur5"):
+        with _output.output_directory(folder, command="test") as tmp:
+            (tmp / "summary.json").write_text("{}", encoding="utf-8")
+    (reports / "control" / "mine.txt").write_text("mine", encoding="utf-8")
+    (reports / "bench.json").write_text('{"written_by": "icaro bench"}\n', encoding="utf-8")
+    (reports / "robot_facts.json").write_text('{"mine": 1}\n', encoding="utf-8")
+    (reports / "identify-robots").symlink_to(elsewhere)
+    assert clean.main() == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert sorted(p.name for p in reports.iterdir()) == ["control", "identify-robots", "robot_facts.json"]
+    assert (reports / "control" / "mine.txt").exists() and (elsewhere / "ur5" / "summary.json").exists()
+    assert len(lines) == 3 and all(line.startswith("make clean: kept reports/") for line in lines), lines
+    assert any("mine.txt" in line for line in lines) and any("symbolic link" in line for line in lines)

@@ -29,18 +29,23 @@ def main() -> int:
     kept = []
     targets: list[tuple[Path, str | None]] = [(REPORTS / f, None) for f in FOLDERS]
     targets += [(REPORTS / name, sig) for name, sig in FILES.items()]
-    for group in PER_ROBOT:
+    for group in PER_ROBOT:  # a link there is the user's (as remove_output keeps one): not gone through
         folder = REPORTS / group
-        if folder.is_dir():
+        if folder.is_symlink():
+            kept.append(f"kept {folder.relative_to(ROOT)}: is a symbolic link, which icaro does not make")
+        elif folder.is_dir():
             targets += [(sub, None) for sub in sorted(folder.iterdir())]
     for path, signature in targets:
         why = remove_output(path, signature=signature)
         if why is not None:
             kept.append(f"kept {path.relative_to(ROOT)}: {why}")
-    for group in PER_ROBOT:  # the per-robot folders themselves, once empty (a link to one is the user's: kept)
+    for group in PER_ROBOT:  # the per-robot folders themselves, once empty
         folder = REPORTS / group
         if folder.is_dir() and not folder.is_symlink() and not any(folder.iterdir()):
-            folder.rmdir()
+            try:
+                folder.rmdir()
+            except OSError as exc:
+                kept.append(f"kept {folder.relative_to(ROOT)}: could not be removed ({exc.strerror or exc})")
     for line in kept:
         print(f"make clean: {line}")
     return 0
