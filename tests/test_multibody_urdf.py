@@ -183,6 +183,27 @@ def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, m
     assert out.read_text(encoding="utf-8") == before and out.with_suffix(".yaml").exists()
 
 
+def test_a_new_sidecar_written_through_a_link_goes_when_the_urdf_fails(tmp_path, params, monkeypatch):
+    """The sidecar's path is a link to a file not there yet: it is written through the link, and
+    removed from there again when the URDF cannot be written (the link, the user's, stays)."""
+    import icaro.multibody.urdf as um
+    from icaro.errors import OutputError
+
+    real = um.write_output_file
+
+    def failing_urdf(path, text, **kw):
+        if str(path).endswith(".urdf"):
+            raise OutputError("--out r.urdf: writing failed (test)")
+        return real(path, text, **kw)
+
+    monkeypatch.setattr(um, "write_output_file", failing_urdf)
+    (tmp_path / "elsewhere").mkdir()
+    (tmp_path / "r.yaml").symlink_to(tmp_path / "elsewhere" / "side.yaml")
+    with pytest.raises(OutputError, match="writing failed"):
+        um.write_urdf(params, tmp_path / "r.urdf")
+    assert list((tmp_path / "elsewhere").iterdir()) == [] and (tmp_path / "r.yaml").is_symlink()
+
+
 def test_cli_reads_a_params_file(tmp_path):
     src = ROOT / "icaro" / "data" / "icaro.toml"
     text = src.read_text(encoding="utf-8").replace("e = 0.10 ", "e = 0.12 ")

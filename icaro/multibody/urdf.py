@@ -282,14 +282,16 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     side = sidecar_path(urdf)
     side_flag = f"{flag} (its sidecar {side.name})"
     check_output_file(side, signature=YAML_SIGNATURE, flag=side_flag)
-    new_side, side_text = not side.exists(), yaml_text(params)
+    new_side = not side.exists()
     missing = [p for p in (urdf.parent, *urdf.parent.parents) if not os.path.lexists(p)]  # made by the first write
-    write_output_file(side, side_text, signature=YAML_SIGNATURE, flag=side_flag)
+    written = write_output_file(side, yaml_text(params), signature=YAML_SIGNATURE, flag=side_flag)  # through a link
+    written_stat = os.lstat(written)
     try:
         write_output_file(urdf, urdf_text(params), signature=URDF_SIGNATURE, flag=flag)
     except BaseException:
-        if new_side and side.is_file() and not side.is_symlink() and side.read_text(encoding="utf-8") == side_text:
-            side.unlink()  # still the file this call wrote
+        with contextlib.suppress(OSError):
+            if new_side and os.path.samestat(os.lstat(written), written_stat):
+                written.unlink()  # still the file this call wrote (by inode)
         for folder in missing:  # deepest first; only while empty, so nothing else is ever removed
             with contextlib.suppress(OSError):
                 folder.rmdir()
