@@ -34,7 +34,6 @@ import fcntl
 import hashlib
 import json
 import os
-import shutil
 import signal
 import stat
 import sys
@@ -373,45 +372,78 @@ def _signed_old(folder: Path, target: Path) -> bool:
         return False
 
 
+_RWX = stat.S_IRUSR | stat.S_IWUSR | stat.S_IXUSR
+
+
+def _open_folder(name: str, dir_fd: int | None) -> int:
+    """A descriptor of the folder ``name`` (relative to ``dir_fd``), never through a symbolic link
+    (ELOOP or ENOTDIR if it is one, or not a folder); an icaro folder without u+rwx is given them
+    first (one that cannot be read cannot be opened)."""
+    flags = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW
+    try:
+        fd = os.open(name, flags, dir_fd=dir_fd)
+    except PermissionError:
+        mode = os.stat(name, dir_fd=dir_fd, follow_symlinks=False).st_mode
+        if not stat.S_ISDIR(mode):
+            raise
+        os.chmod(name, mode | _RWX, dir_fd=dir_fd)
+        fd = os.open(name, flags, dir_fd=dir_fd)
+    mode = os.fstat(fd).st_mode
+    if mode & _RWX != _RWX:
+        os.chmod(fd, mode | _RWX)  # the folder just opened, not whatever comes to its name
+    return fd
+
+
+def _clear_folder(fd: int) -> None:
+    """Remove everything in the folder open as ``fd``, relative to it (a folder swapped for a link
+    meanwhile is not gone through: only the link goes), the signature files last."""
+    try:
+        names = os.listdir(fd)
+    except OSError:
+        return
+    for name in sorted(names, key=lambda n: n in (MARKER, _SWAP_FILE)):
+        try:
+            is_dir = stat.S_ISDIR(os.stat(name, dir_fd=fd, follow_symlinks=False).st_mode)
+        except OSError:
+            continue
+        if is_dir:
+            try:
+                sub = _open_folder(name, fd)
+            except OSError as exc:
+                if exc.errno in (errno.ELOOP, errno.ENOTDIR):  # no longer a folder: that entry alone goes
+                    with suppress(OSError):
+                        os.unlink(name, dir_fd=fd)
+                continue
+            try:
+                _clear_folder(sub)
+            finally:
+                os.close(sub)
+            with suppress(OSError):
+                os.rmdir(name, dir_fd=fd)
+        else:
+            with suppress(OSError):
+                os.unlink(name, dir_fd=fd)
+
+
 def _remove_tree(path: Path) -> bool:
     """Remove ``path`` (a folder icaro owns), making read-only sub-folders writable on the way;
-    whether it is gone. The folder that holds ``path`` is the user's: its permissions are never
-    changed (when it cannot be written, ``path`` stays). In every folder the signature files
-    (:data:`MARKER`, :data:`_SWAP_FILE`) go last, so that a run killed during the removal leaves a
-    folder the next run still knows as icaro's (:func:`recover`)."""
+    whether it is gone. Each folder is gone through by a descriptor opened without following links
+    (as ``shutil.rmtree`` does), so that a folder swapped for a link meanwhile never leads outside.
+    The folder that holds ``path`` is the user's: its permissions are never changed (when it cannot
+    be written, ``path`` stays). In every folder the signature files (:data:`MARKER`,
+    :data:`_SWAP_FILE`) go last, so that a run killed during the removal leaves a folder the next
+    run still knows as icaro's (:func:`recover`)."""
     top = os.path.abspath(path)
-
-    def writable_then_retry(func: Callable, p: str, _exc: object) -> None:
-        try:
-            parent = os.path.dirname(os.path.abspath(p))
-            if parent == top or parent.startswith(top + os.sep):
-                os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
-            if os.path.isdir(p) and not os.path.islink(p):
-                os.chmod(p, os.stat(p).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
-                shutil.rmtree(p, ignore_errors=True)
-            else:
-                func(p)
-        except OSError:
-            pass
-
-    def remove(folder: str) -> None:
-        try:
-            names = sorted(os.listdir(folder), key=lambda n: n in (MARKER, _SWAP_FILE))
-        except OSError:
-            names = []  # unreadable: made readable and removed by rmtree below
-        for name in names:
-            p = os.path.join(folder, name)
-            if os.path.isdir(p) and not os.path.islink(p):
-                remove(p)
-            else:
-                try:
-                    os.unlink(p)
-                except OSError as exc:
-                    writable_then_retry(os.unlink, p, exc)
-        shutil.rmtree(folder, onerror=writable_then_retry)
-
-    if os.path.isdir(path) and not os.path.islink(path):
-        remove(top)
+    try:
+        fd = _open_folder(top, None)
+    except OSError:
+        return not os.path.lexists(path)
+    try:
+        _clear_folder(fd)
+    finally:
+        os.close(fd)
+    with suppress(OSError):
+        os.rmdir(top)
     return not os.path.lexists(path)
 
 

@@ -233,8 +233,9 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
     removed = []
     unlink = os.unlink
 
-    def recorded(p, *a, **kw):
-        removed.append(os.path.relpath(os.fspath(p), tmp))
+    def recorded(p, *a, **kw):  # the path of what goes, also when named relative to a folder's descriptor
+        base = os.readlink(f"/proc/self/fd/{kw['dir_fd']}") if kw.get("dir_fd") is not None else ""
+        removed.append(os.path.relpath(os.path.join(base, os.fspath(p)), os.path.realpath(tmp)))
         unlink(p, *a, **kw)
 
     monkeypatch.setattr(os, "unlink", recorded)
@@ -242,6 +243,41 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
     in_figures = [r for r in removed if r.startswith("figures/")]
     assert removed[-1] == _output.MARKER and in_figures[-1] == f"figures/{_output.MARKER}", removed
     assert len(removed) == 42
+
+
+def test_a_folder_swapped_for_a_link_during_a_removal_is_not_gone_through(tmp_path, monkeypatch):
+    """Another program puts a link to the user's folder in the place of a sub-folder of a temporary
+    while it is being removed (after it was seen to be a folder): the user's files stay."""
+    users = tmp_path / "users"
+    users.mkdir()
+    (users / "thesis.tex").write_text("mine")
+    tmp = tmp_path / ".out.tmp-1"
+    (tmp / "sub").mkdir(parents=True)
+    (tmp / "sub" / "a.csv").write_text("1\n")
+    real_open, real_listdir = os.open, os.listdir
+    swapped = []
+
+    def swap_once(name):
+        if not swapped and os.path.basename(os.fspath(name)) == "sub":
+            swapped.append(True)
+            shutil.rmtree(tmp / "sub")
+            (tmp / "sub").symlink_to(users)
+
+    def spy_open(name, *a, **kw):
+        swap_once(name)
+        return real_open(name, *a, **kw)
+
+    def spy_listdir(name="."):
+        if not isinstance(name, int):
+            swap_once(name)
+        return real_listdir(name)
+
+    monkeypatch.setattr(os, "open", spy_open)
+    monkeypatch.setattr(os, "listdir", spy_listdir)
+    _output._remove_tree(tmp)
+    monkeypatch.undo()
+    assert swapped and (users / "thesis.tex").read_text() == "mine"
+    assert not tmp.exists()  # the link went, not what it points at
 
 
 @pytest.mark.parametrize("failure", [OSError(28, "No space left on device"), KeyboardInterrupt()])
