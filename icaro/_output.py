@@ -450,7 +450,7 @@ def _remove_tree(path: Path) -> bool:
 def remove_output(path: str | os.PathLike[str], *, signature: str | None = None) -> str | None:
     """Remove what icaro wrote at ``path`` (``make clean``): a folder only when icaro owns it whole
     (its marker, and nothing but the files the marker lists, with the content it records; an empty
-    folder has no marker: it stays); a file only when it is a regular file with ``signature`` in its
+    folder has no marker: it stays), checked again once moved aside (:func:`_remove_owned_folder`); a file only when it is a regular file with ``signature`` in its
     first 4 KiB (:func:`_head`), and still the file that was read when it is unlinked. Returns None
     when ``path`` is gone (or was never there), else why it was kept; nothing else is ever removed.
     A symbolic link is never removed: icaro writes through links (:func:`_resolve`) and makes none,
@@ -470,7 +470,10 @@ def remove_output(path: str | os.PathLike[str], *, signature: str | None = None)
             why = f"is an empty folder without icaro's {MARKER} marker"
         if why is not None:
             return why
-        return None if _remove_tree(target) else "could not be removed whole"
+        try:
+            return _remove_owned_folder(target)
+        except OSError as exc:
+            return f"could not be removed ({_describe(exc)})"
     if signature is None:
         return "is a file, and no signature says icaro wrote it"
     if not stat.S_ISREG(before.st_mode):
@@ -484,6 +487,30 @@ def remove_output(path: str | os.PathLike[str], *, signature: str | None = None)
     except OSError as exc:
         return f"could not be removed ({_describe(exc)})"
     return None
+
+
+def _remove_owned_folder(target: Path) -> str | None:
+    """Remove the folder ``target``, found icaro's: moved aside first into a signed ``.<out>.old-*``
+    folder (as a swap does, :func:`_swap`), checked once more there, where no other program reaches
+    it by its name, then removed; a file put in it meanwhile has it moved back (None: removed, else
+    why it was kept). A removal killed midway leaves what :func:`recover` puts back."""
+    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
+    (old / _SWAP_FILE).write_text(_swap_signature(target), encoding="utf-8")
+    previous = old / "previous"
+    try:
+        os.rename(target, previous)
+    except OSError:
+        _remove_tree(old)
+        raise
+    why = _not_owned(previous)
+    if why is not None:
+        try:
+            rename_no_replace(previous, target)
+        except OSError as exc:
+            return f"{why} (changed while it was checked); it is in {previous} ({_describe(exc)} at its name)"
+        _remove_tree(old)
+        return f"{why} (changed while it was checked)"
+    return None if _remove_tree(old) else f"could not be removed whole (what is left is in {old})"
 
 
 def _leftovers(target: Path, kind: str) -> list[Path]:

@@ -489,6 +489,29 @@ def test_remove_output_takes_only_what_icaro_wrote(tmp_path):
     assert "not a regular file" in _output.remove_output(tmp_path / "fifo.json", signature="x")
 
 
+def test_remove_output_keeps_a_folder_a_file_was_put_in_during_its_check(tmp_path, monkeypatch):
+    """make clean: the folder is moved aside and checked again before it goes; a user's file that
+    came in after the first check keeps it, back at its name, with no temporary left."""
+    out = tmp_path / "latest"
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "summary.json").write_text("{}", encoding="utf-8")
+    real = _output._not_owned
+    calls = []
+
+    def user_writes_after_the_first_check(folder):
+        why = real(folder)
+        if not calls:
+            (out / "notes.txt").write_text("mine", encoding="utf-8")
+        calls.append(folder)
+        return why
+
+    monkeypatch.setattr(_output, "_not_owned", user_writes_after_the_first_check)
+    why = _output.remove_output(out)
+    assert why is not None and "notes.txt" in why and "changed while it was checked" in why
+    assert (out / "notes.txt").read_text(encoding="utf-8") == "mine" and (out / "summary.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["latest"]
+
+
 def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
     """make clean: a link the user put at an output path stays, and so does what it points at, even
     an icaro file or folder (icaro writes through links and makes none: the link is the user's)."""
