@@ -362,13 +362,10 @@ def test_native_flags_only_where_the_compiler_takes_them():
 def test_the_marker_layout_is_part_of_the_cache_key(monkeypatch):
     """A build an earlier icaro recorded with another marker layout (file names, not their SHA-256)
     lives under another key: it is left alone, not refused as a changed build of this one."""
-    import importlib
-
-    b = importlib.import_module("icaro.codegen.build")  # the module (icaro.codegen.build is also a function)
     lib = generate(icaro.load_params())
-    now = b._key(lib, CFLAGS, "")
-    monkeypatch.setattr(b, "MARKER_FORMAT", b.MARKER_FORMAT - 1)
-    assert b._key(lib, CFLAGS, "") != now
+    now = build_module._key(lib, CFLAGS, "")
+    monkeypatch.setattr(build_module, "MARKER_FORMAT", build_module.MARKER_FORMAT - 1)
+    assert build_module._key(lib, CFLAGS, "") != now
 
 
 def test_binding_module_and_abi_mode_give_the_same_numbers(cache):
