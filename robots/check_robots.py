@@ -29,7 +29,7 @@ import scipy.linalg
 
 from icaro._output import check_output_file, write_output_file
 from icaro.errors import IcaroError, OutputError
-from icaro.multibody.description import load_description
+from icaro.multibody.description import RobotDescription, load_description
 
 WRITTEN_BY = "robots/check_robots.py"
 JSON_SIGNATURE = f'"written_by": "{WRITTEN_BY}"'
@@ -78,7 +78,7 @@ def levenberg_marquardt(model, data, desc, cols, q, *, damping: float, tol: floa
         q = q - np.linalg.solve(Jd.T @ Jd + damping * np.eye(desc.nv), Jd.T @ r)
 
 
-def check(path: Path, desc) -> dict:
+def check(path: Path, desc: RobotDescription) -> dict:
     """The figures of one robot, ``desc`` its description read from ``path`` (also printed)."""
     model = pin.buildModelFromXML(desc.tree_urdf)
     data = model.createData()
@@ -164,8 +164,12 @@ def main(argv: list[str]) -> int:
         return 2
     facts = {p.stem: check(p, d) for p, d in descriptions.items()}
     if out is not None:
-        write_output_file(out, json.dumps({"written_by": WRITTEN_BY, **facts}, indent=1) + "\n",
-                          signature=JSON_SIGNATURE, flag="--json")
+        try:  # refused at the end too when a file not this script's came to the path during the run
+            write_output_file(out, json.dumps({"written_by": WRITTEN_BY, **facts}, indent=1) + "\n",
+                              signature=JSON_SIGNATURE, flag="--json")
+        except OutputError as exc:
+            print(f"check_robots.py: {exc}", file=sys.stderr)
+            return 2
     return 0
 
 
