@@ -103,11 +103,16 @@ def _resolve(out: str | os.PathLike[str], flag: str) -> Path:
     return Path(os.path.realpath(os.path.abspath(text)))
 
 
+_READ_FLAGS = os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0)
+"""How a file is opened to be judged (:func:`_sha256`, :func:`_head`): never through a symbolic link,
+never blocking on a FIFO, never taking a terminal as the controlling one."""
+
+
 def _sha256(path: Path) -> str | None:
     """The SHA-256 of the regular file ``path`` (not followed if a link), or None when it is not a
     regular file or cannot be read (neither of which icaro wrote)."""
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+        fd = os.open(path, _READ_FLAGS)
     except OSError:
         return None
     try:
@@ -828,7 +833,7 @@ def _head(path: str | os.PathLike[str]) -> str:
     Raises:
         OSError: it cannot be opened or read (ELOOP: it is a symbolic link).
     """
-    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOFOLLOW | getattr(os, "O_NOCTTY", 0))
+    fd = os.open(path, _READ_FLAGS)
     try:
         return os.read(fd, 4096).decode("utf-8", errors="replace") if stat.S_ISREG(os.fstat(fd).st_mode) else ""
     finally:
