@@ -32,7 +32,7 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
-from .._output import check_output_file, write_output_file
+from .._output import _make_parents, _remove_created, check_output_file, write_output_file
 from ..params import Params
 
 LEG_ROTATIONS: tuple[np.ndarray, ...] = (
@@ -283,17 +283,16 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     side_flag = f"{flag} (its sidecar {side.name})"
     check_output_file(side, signature=YAML_SIGNATURE, flag=side_flag)
     new_side = not side.exists()
-    missing = [p for p in (urdf.parent, *urdf.parent.parents) if not os.path.lexists(p)]  # made by the first write
-    written = write_output_file(side, yaml_text(params), signature=YAML_SIGNATURE, flag=side_flag)  # through a link
-    written_stat = os.lstat(written)
+    created = _make_parents(urdf.parent, flag, os.fspath(out))  # here, for both: removed again on failure
+    written = None  # the new sidecar (where it went, through a link if its name is one) and its inode
     try:
+        side_path = write_output_file(side, yaml_text(params), signature=YAML_SIGNATURE, flag=side_flag)
+        written = (side_path, os.lstat(side_path)) if new_side else None
         write_output_file(urdf, urdf_text(params), signature=URDF_SIGNATURE, flag=flag)
     except BaseException:
         with contextlib.suppress(OSError):
-            if new_side and os.path.samestat(os.lstat(written), written_stat):
-                written.unlink()  # still the file this call wrote (by inode)
-        for folder in missing:  # deepest first; only while empty, so nothing else is ever removed
-            with contextlib.suppress(OSError):
-                folder.rmdir()
+            if written is not None and os.path.samestat(os.lstat(written[0]), written[1]):
+                written[0].unlink()  # still the file this call wrote
+        _remove_created(created)  # only while empty, so nothing else is ever removed
         raise
     return WrittenFiles(urdf, side)
