@@ -457,10 +457,10 @@ def remove_output(path: str | os.PathLike[str], *, signature: str | None = None)
     (its marker, and nothing but the files the marker lists, with the content it records; an empty
     folder has no marker: it stays), checked again once moved aside (:func:`_remove_owned_folder`);
     a file only when it is a regular file with ``signature`` in its first 4 KiB (:func:`_head`),
-    and still the file that was read when it is unlinked. Returns None
-    when ``path`` is gone (or was never there), else why it was kept; nothing else is ever removed.
-    A symbolic link is never removed: icaro writes through links (:func:`_resolve`) and makes none,
-    so a link there is the user's."""
+    and still the file that was read when it is unlinked. Returns None when ``path`` is gone (or
+    was never there), else why it was kept; nothing else is ever removed. A symbolic link is never
+    removed: icaro writes through links (:func:`_resolve`) and makes none, so a link there is the
+    user's."""
     target = Path(path)
     try:
         before = os.lstat(target)
