@@ -11,7 +11,8 @@ Every command that writes goes through here:
 - a single file (``icaro urdf --out``, ``icaro bench --json``) is written through a temporary
   file moved into place at the end (:func:`write_output_file`); an existing file is replaced only
   when it carries icaro's signature (the text icaro writes at its top), and the move itself cannot
-  replace a file that appeared meanwhile (a hard link, or an atomic exchange checked afterwards).
+  replace a file that appeared meanwhile (a rename that never replaces, or an atomic exchange
+  checked afterwards).
 
 Ownership is decided by content: the marker records the SHA-256 of every file icaro wrote, and a
 file whose content does not match (or that is not a regular file, or a folder that cannot be read)
@@ -33,13 +34,12 @@ import fcntl
 import hashlib
 import json
 import os
-import shutil
 import signal
 import stat
 import sys
 import tempfile
 import threading
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 from typing import Callable, Iterator
 
@@ -103,11 +103,16 @@ def _resolve(out: str | os.PathLike[str], flag: str) -> Path:
     return Path(os.path.realpath(os.path.abspath(text)))
 
 
+_READ_FLAGS = os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0)
+"""How a file is opened to be judged (:func:`_sha256`, :func:`_head`): never through a symbolic link,
+never blocking on a FIFO, never taking a terminal as the controlling one."""
+
+
 def _sha256(path: Path) -> str | None:
     """The SHA-256 of the regular file ``path`` (not followed if a link), or None when it is not a
     regular file or cannot be read (neither of which icaro wrote)."""
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+        fd = os.open(path, _READ_FLAGS)
     except OSError:
         return None
     try:
@@ -372,72 +377,146 @@ def _signed_old(folder: Path, target: Path) -> bool:
         return False
 
 
+_RWX = stat.S_IRUSR | stat.S_IWUSR | stat.S_IXUSR
+
+
+def _open_folder(name: str, dir_fd: int | None) -> int:
+    """A descriptor of the folder ``name`` (relative to ``dir_fd``), never through a symbolic link
+    (ELOOP or ENOTDIR if it is one, or not a folder); an icaro folder without u+rwx is given them
+    first (one that cannot be read cannot be opened)."""
+    flags = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW
+    try:
+        fd = os.open(name, flags, dir_fd=dir_fd)
+    except PermissionError:
+        mode = os.stat(name, dir_fd=dir_fd, follow_symlinks=False).st_mode
+        if not stat.S_ISDIR(mode):
+            raise
+        os.chmod(name, mode | _RWX, dir_fd=dir_fd)
+        fd = os.open(name, flags, dir_fd=dir_fd)
+    mode = os.fstat(fd).st_mode
+    if mode & _RWX != _RWX:
+        os.chmod(fd, mode | _RWX)  # the folder just opened, not whatever comes to its name
+    return fd
+
+
+def _clear_folder(fd: int) -> None:
+    """Remove everything in the folder open as ``fd``, relative to it (a folder swapped for a link
+    meanwhile is not gone through: only the link goes), the signature files last."""
+    try:
+        names = os.listdir(fd)
+    except OSError:
+        return
+    for name in sorted(names, key=lambda n: n in (MARKER, _SWAP_FILE)):
+        try:
+            is_dir = stat.S_ISDIR(os.stat(name, dir_fd=fd, follow_symlinks=False).st_mode)
+        except OSError:
+            continue
+        if is_dir:
+            try:
+                sub = _open_folder(name, fd)
+            except OSError as exc:
+                if exc.errno in (errno.ELOOP, errno.ENOTDIR):  # no longer a folder: that entry alone goes
+                    with suppress(OSError):
+                        os.unlink(name, dir_fd=fd)
+                continue
+            try:
+                _clear_folder(sub)
+            finally:
+                os.close(sub)
+            with suppress(OSError):
+                os.rmdir(name, dir_fd=fd)
+        else:
+            with suppress(OSError):
+                os.unlink(name, dir_fd=fd)
+
+
 def _remove_tree(path: Path) -> bool:
     """Remove ``path`` (a folder icaro owns), making read-only sub-folders writable on the way;
-    whether it is gone. The folder that holds ``path`` is the user's: its permissions are never
-    changed (when it cannot be written, ``path`` stays). In every folder the signature files
-    (:data:`MARKER`, :data:`_SWAP_FILE`) go last, so that a run killed during the removal leaves a
-    folder the next run still knows as icaro's (:func:`recover`)."""
+    whether it is gone. Each folder is gone through by a descriptor opened without following links
+    (as ``shutil.rmtree`` does), so that a folder swapped for a link meanwhile never leads outside.
+    The folder that holds ``path`` is the user's: its permissions are never changed (when it cannot
+    be written, ``path`` stays). In every folder the signature files (:data:`MARKER`,
+    :data:`_SWAP_FILE`) go last, so that a run killed during the removal leaves a folder the next
+    run still knows as icaro's (:func:`recover`)."""
     top = os.path.abspath(path)
-
-    def writable_then_retry(func: Callable, p: str, _exc: object) -> None:
-        try:
-            parent = os.path.dirname(os.path.abspath(p))
-            if parent == top or parent.startswith(top + os.sep):
-                os.chmod(parent, os.stat(parent).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
-            if os.path.isdir(p) and not os.path.islink(p):
-                os.chmod(p, os.stat(p).st_mode | stat.S_IWUSR | stat.S_IXUSR | stat.S_IRUSR)
-                shutil.rmtree(p, ignore_errors=True)
-            else:
-                func(p)
-        except OSError:
-            pass
-
-    def remove(folder: str) -> None:
-        try:
-            names = sorted(os.listdir(folder), key=lambda n: n in (MARKER, _SWAP_FILE))
-        except OSError:
-            names = []  # unreadable: made readable and removed by rmtree below
-        for name in names:
-            p = os.path.join(folder, name)
-            if os.path.isdir(p) and not os.path.islink(p):
-                remove(p)
-            else:
-                try:
-                    os.unlink(p)
-                except OSError as exc:
-                    writable_then_retry(os.unlink, p, exc)
-        shutil.rmtree(folder, onerror=writable_then_retry)
-
-    if os.path.isdir(path) and not os.path.islink(path):
-        remove(top)
+    try:
+        fd = _open_folder(top, None)
+    except OSError:
+        return not os.path.lexists(path)
+    try:
+        _clear_folder(fd)
+    finally:
+        os.close(fd)
+    with suppress(OSError):
+        os.rmdir(top)
     return not os.path.lexists(path)
 
 
 def remove_output(path: str | os.PathLike[str], *, signature: str | None = None) -> str | None:
     """Remove what icaro wrote at ``path`` (``make clean``): a folder only when icaro owns it whole
-    (its marker, and nothing but the files the marker lists, with the content it records); a file
-    only when ``signature`` is in its first 4 KiB. Returns None when ``path`` is gone (or was never
-    there), else why it was kept; nothing else is ever removed. A symbolic link is never removed:
-    icaro writes through links (:func:`_resolve`) and makes none, so a link there is the user's."""
+    (its marker, and nothing but the files the marker lists, with the content it records; an empty
+    folder has no marker: it stays), checked again once moved aside (:func:`_remove_owned_folder`);
+    a file only when it is a regular file with ``signature`` in its first 4 KiB (:func:`_head`),
+    and still the file that was read when it is unlinked. Returns None when ``path`` is gone (or
+    was never there), else why it was kept; nothing else is ever removed. A symbolic link is never
+    removed: icaro writes through links (:func:`_resolve`) and makes none, so a link there is the
+    user's."""
     target = Path(path)
-    if not os.path.lexists(target):
+    try:
+        before = os.lstat(target)
+    except FileNotFoundError:
         return None
-    if target.is_symlink():
+    except OSError as exc:
+        return f"cannot be examined ({_describe(exc)})"
+    if stat.S_ISLNK(before.st_mode):
         return "is a symbolic link, which icaro does not make (it writes through links, into their targets)"
-    if target.is_dir():
+    if stat.S_ISDIR(before.st_mode):
         why = _not_owned(target)
+        if why is None and _icaro_files(target) is None:
+            why = f"is an empty folder without icaro's {MARKER} marker"
         if why is not None:
             return why
-        return None if _remove_tree(target) else "could not be removed whole"
+        try:
+            return _remove_owned_folder(target)
+        except OSError as exc:
+            return f"could not be removed ({_describe(exc)})"
     if signature is None:
         return "is a file, and no signature says icaro wrote it"
+    if not stat.S_ISREG(before.st_mode):
+        return "is not a regular file (a FIFO, device or socket), so not a file icaro wrote"
+    if not _signed(target, signature):
+        return f"does not carry the signature of its writer ({signature}) in its first 4 KiB"
     try:
-        check_output_file(target, signature=signature, flag="make clean:")
-    except OutputError as exc:
-        return str(exc).split(": ", 2)[-1]
-    target.unlink()
+        if not os.path.samestat(os.lstat(target), before):
+            return "was replaced while it was checked"
+        target.unlink()
+    except OSError as exc:
+        return f"could not be removed ({_describe(exc)})"
     return None
+
+
+def _remove_owned_folder(target: Path) -> str | None:
+    """Remove the folder ``target``, found icaro's: moved aside first into a signed ``.<out>.old-*``
+    folder (as a swap does, :func:`_swap`), checked once more there, where no other program reaches
+    it by its name, then removed; a file put in it meanwhile has it moved back (None: removed, else
+    why it was kept). A removal killed midway leaves what :func:`recover` puts back."""
+    old = Path(tempfile.mkdtemp(prefix=f".{target.name}.old-", dir=target.parent))
+    (old / _SWAP_FILE).write_text(_swap_signature(target), encoding="utf-8")
+    previous = old / "previous"
+    try:
+        os.rename(target, previous)
+    except OSError:
+        _remove_tree(old)
+        raise
+    why = _not_owned(previous)
+    if why is not None:
+        try:
+            rename_no_replace(previous, target)
+        except OSError as exc:
+            return f"{why} (changed while it was checked); it is in {previous} ({_describe(exc)} at its name)"
+        _remove_tree(old)
+        return f"{why} (changed while it was checked)"
+    return None if _remove_tree(old) else f"could not be removed whole (what is left is in {old})"
 
 
 def _leftovers(target: Path, kind: str) -> list[Path]:
@@ -626,10 +705,16 @@ def _exchange(a: Path, b: Path) -> bool:
     return _renameat2(a, b, _RENAME_EXCHANGE)
 
 
+_NO_HARD_LINKS = (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.EMLINK)
+"""The errors of ``os.link`` that mean the file system cannot make the link (not that a file is there)."""
+
+
 def rename_no_replace(src: str | os.PathLike[str], dst: str | os.PathLike[str]) -> None:
     """Rename ``src`` to ``dst`` in one step that fails, FileExistsError, if anything is at ``dst``
-    (``renameat2(RENAME_NOREPLACE)``; a plain rename would replace an empty folder there). Where the
-    system cannot, a check then ``os.rename``: only an empty folder made in between could be replaced.
+    (``renameat2(RENAME_NOREPLACE)``; a plain rename would replace a file or an empty folder there).
+    Where the system cannot: a file is hard-linked to ``dst`` (which fails likewise), then ``src``
+    unlinked; a folder (or a file where hard links fail too) is checked for, then renamed: only what
+    appears in between (an empty folder, or a file) could be replaced.
 
     Raises:
         FileExistsError: something is at ``dst``; OSError: the rename fails otherwise.
@@ -637,6 +722,15 @@ def rename_no_replace(src: str | os.PathLike[str], dst: str | os.PathLike[str]) 
     src, dst = Path(src), Path(dst)
     if _renameat2(src, dst, _RENAME_NOREPLACE):
         return
+    if not stat.S_ISDIR(os.lstat(src).st_mode):
+        try:
+            os.link(src, dst, follow_symlinks=False)
+        except OSError as exc:
+            if exc.errno not in _NO_HARD_LINKS:
+                raise  # FileExistsError included
+        else:
+            os.unlink(src)
+            return
     if os.path.lexists(dst):
         raise FileExistsError(errno.EEXIST, os.strerror(errno.EEXIST), os.fspath(dst))
     os.rename(src, dst)
@@ -710,11 +804,7 @@ def check_output_file(path: str | os.PathLike[str], *, signature: str, flag: str
     _refuse_special(path, target, flag, shown)
     if target.exists():
         try:
-            fd = os.open(target, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
-            try:
-                head = os.read(fd, 4096).decode("utf-8", errors="replace")
-            finally:
-                os.close(fd)
+            head = _head(target)
         except OSError as exc:
             raise OutputError(f"{flag} {shown}: exists and cannot be read ({_describe(exc)})") from None
         if signature not in head:
@@ -737,48 +827,53 @@ def _refuse_special(path: str | os.PathLike[str], target: Path, flag: str, shown
 
 
 def _head(path: str | os.PathLike[str]) -> str:
-    """The first 4 KiB of the file at ``path`` as text ("" if it is not a regular file, a symbolic link
-    included, or cannot be read)."""
+    """The first 4 KiB of the file at ``path`` as text, where a signature is looked for ("" when it is
+    not a regular file; a symbolic link is not followed, and a FIFO or a terminal never blocks).
+
+    Raises:
+        OSError: it cannot be opened or read (ELOOP: it is a symbolic link).
+    """
+    fd = os.open(path, _READ_FLAGS)
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_NOFOLLOW | getattr(os, "O_NOCTTY", 0))
-        try:
-            return os.read(fd, 4096).decode("utf-8", errors="replace") if stat.S_ISREG(os.fstat(fd).st_mode) else ""
-        finally:
-            os.close(fd)
+        return os.read(fd, 4096).decode("utf-8", errors="replace") if stat.S_ISREG(os.fstat(fd).st_mode) else ""
+    finally:
+        os.close(fd)
+
+
+def _signed(path: str | os.PathLike[str], signature: str) -> bool:
+    """Whether ``path`` is a regular file (not a link) with ``signature`` in its first 4 KiB (:func:`_head`)."""
+    try:
+        return signature in _head(path)
     except OSError:
-        return ""
+        return False
 
 
 def _put_file(tmp: str, target: Path, signature: str, flag: str, shown: str) -> None:
     """Move the written temporary ``tmp`` to ``target`` without ever replacing a file icaro did not write.
 
-    No file there: a hard link (which, unlike a rename, fails if a file appeared since the check),
-    then the temporary unlinked. A file there: the two exchanged in one atomic step
-    (:func:`_exchange`), and the one moved out checked for ``signature``; if it lacks it (it was
-    put there during the run) the exchange is undone and the run refused. Where the system can do
-    neither (no hard links, no ``renameat2``), ``os.replace`` after one more check.
+    No file there: renamed without replacing (:func:`rename_no_replace`: a file that appeared since
+    the check makes it fail). A file there: the two exchanged in one atomic step (:func:`_exchange`),
+    and the one moved out checked for ``signature``; if it lacks it (it was put there during the
+    run) the exchange is undone and the run refused. Where the system cannot exchange,
+    ``os.replace`` after one more check.
     """
-    if not os.path.lexists(target):
-        try:
-            os.link(tmp, target, follow_symlinks=False)
-        except FileExistsError:
-            pass  # appeared since the check: judged below, as any existing file
-        except OSError as exc:
-            if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV, errno.EMLINK):
-                raise
-        else:
-            os.unlink(tmp)
-            return
-    if os.path.lexists(target) and _exchange(Path(tmp), target):
-        if signature in _head(tmp):
+    try:
+        rename_no_replace(tmp, target)
+        return
+    except FileExistsError:
+        pass  # icaro's file, checked before the write, or one that appeared since: judged below
+    appeared = f"{flag} {shown}: a file not written by icaro appeared there during the run"
+    if _exchange(Path(tmp), target):
+        if _signed(tmp, signature):
             os.unlink(tmp)  # the previous file icaro wrote
             return
-        _exchange(Path(tmp), target)  # not icaro's: put it back; the caller removes the temporary
-        raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
-                          "kept; pick a new path")
-    if os.path.lexists(target) and signature not in _head(target):
-        raise OutputError(f"{flag} {shown}: a file not written by icaro appeared there during the run; it is "
-                          "kept; pick a new path")
+        try:  # not icaro's: put back; the caller removes the temporary (it checks which file it is)
+            _exchange(Path(tmp), target)
+        except OSError as exc:
+            raise OutputError(f"{appeared}; it could not be put back ({_describe(exc)}): it is at {tmp}") from None
+        raise OutputError(f"{appeared}; it is kept; pick a new path")
+    if not _signed(target, signature):
+        raise OutputError(f"{appeared}; it is kept; pick a new path")
     os.replace(tmp, target)
 
 
@@ -800,14 +895,16 @@ def write_output_file(path: str | os.PathLike[str], text: str, *, signature: str
     except OSError as exc:
         _remove_created(created)
         raise OutputError(f"{flag} {shown}: cannot write in {target.parent} ({_describe(exc)})") from None
+    written = os.fstat(fd)  # the temporary, known by its inode: whatever else comes to its name is not removed
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
             f.write(text)
         make_ordinary(tmp, 0o666)
         _put_file(tmp, target, signature, flag, shown)
     except BaseException as exc:  # the temporary first, so that the folders made for it are empty again
-        if os.path.lexists(tmp):
-            os.unlink(tmp)
+        with suppress(FileNotFoundError):
+            if os.path.samestat(os.lstat(tmp), written):
+                os.unlink(tmp)
         _remove_created(created)
         if isinstance(exc, OSError):
             raise OutputError(f"{flag} {shown}: writing failed ({_describe(exc)}); "

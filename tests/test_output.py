@@ -233,8 +233,9 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
     removed = []
     unlink = os.unlink
 
-    def recorded(p, *a, **kw):
-        removed.append(os.path.relpath(os.fspath(p), tmp))
+    def recorded(p, *a, **kw):  # the path of what goes, also when named relative to a folder's descriptor
+        base = os.readlink(f"/proc/self/fd/{kw['dir_fd']}") if kw.get("dir_fd") is not None else ""
+        removed.append(os.path.relpath(os.path.join(base, os.fspath(p)), os.path.realpath(tmp)))
         unlink(p, *a, **kw)
 
     monkeypatch.setattr(os, "unlink", recorded)
@@ -242,6 +243,41 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
     in_figures = [r for r in removed if r.startswith("figures/")]
     assert removed[-1] == _output.MARKER and in_figures[-1] == f"figures/{_output.MARKER}", removed
     assert len(removed) == 42
+
+
+def test_a_folder_swapped_for_a_link_during_a_removal_is_not_gone_through(tmp_path, monkeypatch):
+    """Another program puts a link to the user's folder in the place of a sub-folder of a temporary
+    while it is being removed (after it was seen to be a folder): the user's files stay."""
+    users = tmp_path / "users"
+    users.mkdir()
+    (users / "thesis.tex").write_text("mine")
+    tmp = tmp_path / ".out.tmp-1"
+    (tmp / "sub").mkdir(parents=True)
+    (tmp / "sub" / "a.csv").write_text("1\n")
+    real_open, real_listdir = os.open, os.listdir
+    swapped = []
+
+    def swap_once(name):
+        if not swapped and os.path.basename(os.fspath(name)) == "sub":
+            swapped.append(True)
+            shutil.rmtree(tmp / "sub")
+            (tmp / "sub").symlink_to(users)
+
+    def spy_open(name, *a, **kw):
+        swap_once(name)
+        return real_open(name, *a, **kw)
+
+    def spy_listdir(name="."):
+        if not isinstance(name, int):
+            swap_once(name)
+        return real_listdir(name)
+
+    monkeypatch.setattr(os, "open", spy_open)
+    monkeypatch.setattr(os, "listdir", spy_listdir)
+    _output._remove_tree(tmp)
+    monkeypatch.undo()
+    assert swapped and (users / "thesis.tex").read_text() == "mine"
+    assert not tmp.exists()  # the link went, not what it points at
 
 
 @pytest.mark.parametrize("failure", [OSError(28, "No space left on device"), KeyboardInterrupt()])
@@ -285,7 +321,7 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
             raise OSError(errno.EPERM, "Operation not permitted")
 
         monkeypatch.setattr(os, "link", no_link)
-        monkeypatch.setattr(_output, "_exchange", lambda a, b: False)
+        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)  # no exchange either
     target = tmp_path / "f.json"
     if before is not None:
         target.write_text(before)
@@ -308,6 +344,47 @@ def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, s
     dst.rmdir()
     _output.rename_no_replace(src, dst)
     assert (dst / "a.txt").read_text() == "a" and not src.exists()
+
+
+@pytest.mark.parametrize("system", ["linux", "no renameat2"])
+def test_rename_no_replace_refuses_a_file_there(tmp_path, monkeypatch, system):
+    """A file onto a file: a plain rename would replace it; without renameat2, a hard link refuses it."""
+    if system != "linux":
+        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)
+    src, dst = tmp_path / "src", tmp_path / "dst"
+    src.write_text("new")
+    dst.write_text("the user's")
+    with pytest.raises(FileExistsError):
+        _output.rename_no_replace(src, dst)
+    assert src.read_text() == "new" and dst.read_text() == "the user's"
+    dst.unlink()
+    _output.rename_no_replace(src, dst)
+    assert dst.read_text() == "new" and not src.exists()
+
+
+def test_a_users_file_that_cannot_be_put_back_is_not_removed_with_the_temporary(tmp_path, monkeypatch):
+    """The exchange moved a file that appeared meanwhile onto the temporary's name, and the undo fails:
+    the cleanup removes only its own temporary (by inode), and the refusal says where the file is."""
+    target = tmp_path / "f.json"
+    real_make, real_exchange = _output.make_ordinary, _output._exchange
+    calls = []
+
+    def user_writes_meanwhile(*args):
+        real_make(*args)
+        target.write_text("the user's own file\n")
+
+    def undo_fails(a, b):
+        calls.append((a, b))
+        if len(calls) == 2:
+            raise OSError(errno.EIO, "Input/output error")
+        return real_exchange(a, b)
+
+    monkeypatch.setattr(_output, "make_ordinary", user_writes_meanwhile)
+    monkeypatch.setattr(_output, "_exchange", undo_fails)
+    with pytest.raises(OutputError, match=r"could not be put back \(Input/output error\): it is at .*f\.json\."):
+        _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
+    (moved,) = [p for p in tmp_path.iterdir() if p != target]
+    assert moved.read_text() == "the user's own file\n" and target.read_text() == '{"written_by": "t"}\n'
 
 
 def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_removes(tmp_path, monkeypatch):
@@ -406,6 +483,33 @@ def test_remove_output_takes_only_what_icaro_wrote(tmp_path):
     assert _output.remove_output(plain, signature='"written_by": "icaro bench"') is not None and plain.exists()
     assert _output.remove_output(plain) is not None and plain.exists()
     assert _output.remove_output(tmp_path / "absent") is None
+    (tmp_path / "empty").mkdir()  # no marker: not known as icaro's, so kept
+    assert "without icaro's" in _output.remove_output(tmp_path / "empty") and (tmp_path / "empty").is_dir()
+    os.mkfifo(tmp_path / "fifo.json")  # never opened for reading in a way that blocks
+    assert "not a regular file" in _output.remove_output(tmp_path / "fifo.json", signature="x")
+
+
+def test_remove_output_keeps_a_folder_a_file_was_put_in_during_its_check(tmp_path, monkeypatch):
+    """make clean: the folder is moved aside and checked again before it goes; a user's file that
+    came in after the first check keeps it, back at its name, with no temporary left."""
+    out = tmp_path / "latest"
+    with _output.output_directory(out, command="test") as tmp:
+        (tmp / "summary.json").write_text("{}", encoding="utf-8")
+    real = _output._not_owned
+    calls = []
+
+    def user_writes_after_the_first_check(folder):
+        why = real(folder)
+        if not calls:
+            (out / "notes.txt").write_text("mine", encoding="utf-8")
+        calls.append(folder)
+        return why
+
+    monkeypatch.setattr(_output, "_not_owned", user_writes_after_the_first_check)
+    why = _output.remove_output(out)
+    assert why is not None and "notes.txt" in why and "changed while it was checked" in why
+    assert (out / "notes.txt").read_text(encoding="utf-8") == "mine" and (out / "summary.json").exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["latest"]
 
 
 def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
@@ -422,3 +526,30 @@ def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
         assert why is not None and "symbolic link" in why
         assert link.is_symlink() and to.exists()
     assert (owned / "summary.json").exists()
+
+
+def test_make_clean_removes_icaros_outputs_and_names_what_it_keeps(tmp_path, monkeypatch, capsys):
+    """tools/clean.py: icaro's folders and signed files go, per-robot folders included (and the group
+    once empty); a user's file, a folder holding one, and a link to a group stay, named one line each."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("_clean", Path(__file__).resolve().parents[1] / "tools" / "clean.py")
+    clean = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(clean)
+    reports = tmp_path / "reports"
+    monkeypatch.setattr(clean, "ROOT", tmp_path)
+    monkeypatch.setattr(clean, "REPORTS", reports)
+    elsewhere = tmp_path / "elsewhere"
+    for folder in (reports / "latest", reports / "control", reports / "robots" / "four_bar", elsewhere / "ur5"):
+        with _output.output_directory(folder, command="test") as tmp:
+            (tmp / "summary.json").write_text("{}", encoding="utf-8")
+    (reports / "control" / "mine.txt").write_text("mine", encoding="utf-8")
+    (reports / "bench.json").write_text('{"written_by": "icaro bench"}\n', encoding="utf-8")
+    (reports / "robot_facts.json").write_text('{"mine": 1}\n', encoding="utf-8")
+    (reports / "identify-robots").symlink_to(elsewhere)
+    assert clean.main() == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert sorted(p.name for p in reports.iterdir()) == ["control", "identify-robots", "robot_facts.json"]
+    assert (reports / "control" / "mine.txt").exists() and (elsewhere / "ur5" / "summary.json").exists()
+    assert len(lines) == 3 and all(line.startswith("make clean: kept reports/") for line in lines), lines
+    assert any("mine.txt" in line for line in lines) and any("symbolic link" in line for line in lines)
