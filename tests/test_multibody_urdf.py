@@ -151,9 +151,8 @@ def test_cli_writes_both_files(tmp_path, params):
     assert sorted(p.name for p in out.parent.iterdir()) == ["robot.urdf", "robot.yaml"]  # no temp file left
 
 
-def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, monkeypatch):
-    """The sidecar is written first (the same for every parameter set); if the URDF then fails, the
-    sidecar this call created goes too: the output is complete or absent, and an existing pair is kept."""
+def _urdf_write_failing():
+    """(the urdf module, its real write_output_file, a stand-in that fails on the .urdf only)."""
     import icaro.multibody.urdf as um
     from icaro.errors import OutputError
 
@@ -163,6 +162,15 @@ def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, m
         if str(path).endswith(".urdf"):
             raise OutputError("--out r.urdf: writing failed (test)")
         return real(path, text, **kw)
+
+    return um, real, failing_urdf
+
+
+def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, monkeypatch):
+    """The sidecar is written first (the same for every parameter set); if the URDF then fails, the
+    sidecar this call created goes too: the output is complete or absent, and an existing pair is kept."""
+    um, real, failing_urdf = _urdf_write_failing()
+    from icaro.errors import OutputError
 
     monkeypatch.setattr(um, "write_output_file", failing_urdf)
     out = tmp_path / "r.urdf"
@@ -186,15 +194,8 @@ def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, m
 def test_a_new_sidecar_written_through_a_link_goes_when_the_urdf_fails(tmp_path, params, monkeypatch):
     """The sidecar's path is a link to a file not there yet: it is written through the link, and
     removed from there again when the URDF cannot be written (the link, the user's, stays)."""
-    import icaro.multibody.urdf as um
+    um, real, failing_urdf = _urdf_write_failing()
     from icaro.errors import OutputError
-
-    real = um.write_output_file
-
-    def failing_urdf(path, text, **kw):
-        if str(path).endswith(".urdf"):
-            raise OutputError("--out r.urdf: writing failed (test)")
-        return real(path, text, **kw)
 
     monkeypatch.setattr(um, "write_output_file", failing_urdf)
     (tmp_path / "elsewhere").mkdir()
