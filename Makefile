@@ -36,8 +36,10 @@ test: $(STAMP) browser
 
 ## make docs: the documentation site in build/docs (open build/docs/index.html): the pages of docs/
 ## (Markdown, myst-parser) and the API reference from the docstrings (Sphinx autodoc); a fresh build
-## (-E: no warning hidden by a cached page) where a warning is an error (-W, all of them listed).
+## (-E: no warning hidden by a cached page; the API stubs regenerated, none left of a module gone) where a
+## warning is an error (-W, all of them listed).
 docs: $(STAMP)
+	rm -rf docs/api/generated
 	$(BIN)/python -m sphinx -b html -E -W --keep-going -q docs build/docs
 	@echo "make docs: build/docs/index.html"
 
@@ -71,7 +73,7 @@ robots: $(STAMP)
 	for r in pendulum bricard four_bar_chain; do $(BIN)/icaro check robots/benchmarks/$$r.urdf \
 		--out reports/robots/benchmarks/$$r || exit $$?; done
 	$(BIN)/icaro check urdf/icaro.urdf --gravity=-5.663806141,-5.663806141,-5.663806141 \
-		--model icaro.check.paper:forces --out reports/robots/icaro
+		--model icaro.icaro_robot.paper_model:forces --out reports/robots/icaro
 	$(BIN)/python robots/check_robots.py --json reports/robot_facts.json
 
 ## make simulate: icaro simulate (passive motion under gravity, all three engines, their native paths) on the

@@ -110,7 +110,7 @@ def _plain_bars(app, what, name, obj, options, lines: list[str]) -> None:
 _GROUPED = re.compile(r"(\s*:ivar )([\w, ]+?):")
 
 # A docstring's relative reference means what a relative import would: :mod:`.native` in
-# icaro.multibody.pinocchio.loader is icaro.multibody.pinocchio.native, :func:`.dynamics.f` in
+# icaro.multibody.pinocchio.constraints is icaro.multibody.pinocchio.native, :func:`.dynamics.f` in
 # icaro.paper.forward is icaro.paper.dynamics.f. Sphinx reads a leading dot as "any object whose
 # name ends so" (every engine has a ``native``), ambiguous or wrong; _absolute writes the reference
 # out in full, from the docstring's own module (its package first, then the module itself, then the
@@ -147,7 +147,7 @@ def _absolute(m: re.Match, module: str) -> str:
 
 
 # -- cross-references -----------------------------------------------------------------------------
-# A docstring's relative reference, :mod:`.native` in icaro.multibody.pinocchio.loader, means the
+# A docstring's relative reference, :mod:`.native` in icaro.multibody.pinocchio.constraints, means the
 # sibling module; Sphinx resolves it as any object whose name ends so (every engine has a
 # ``native``) and warns that the target is ambiguous. _NearestPython keeps, among several
 # matches, those nearest the current module (the longest common package prefix), and among

@@ -14,7 +14,7 @@ Public surface::
     icaro.load_params(path=None) -> Params
     icaro.paper.inverse_dynamics(params, qa, qda, qdda, *, variant="full") -> Forces
     icaro.paper.mass_matrix(params, qa)
-    icaro.multibody.engine("pinocchio").inverse_dynamics(params, qa, qda, qdda)   # needs pin
+    icaro.icaro_robot.engine("pinocchio").inverse_dynamics(params, qa, qda, qdda)   # needs pin
 """
 
 from __future__ import annotations

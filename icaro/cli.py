@@ -201,7 +201,7 @@ def _add_cases(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_urdf(sub: argparse._SubParsersAction) -> None:
-    from .multibody.urdf import DEFAULT_URDF
+    from .icaro_robot.urdf_writer import DEFAULT_URDF
 
     p = sub.add_parser("urdf", help="write the URDF (and its .yaml sidecar of loop closures) of a parameter set",
                        description="Write the URDF of I.Ca.Ro.'s spanning tree and, beside it with the same stem, "
@@ -400,7 +400,7 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                    help="the actuated joints, overriding the file's (an MJCF's <actuator>, a sidecar's name_mot)")
     p.add_argument("--model", default=None, metavar="package.module:function",
                    help="a model of the robot, f(q_c, qd_c, qdd_c) -> forces, arrays (N, n_c) in the coordinates' "
-                        "order: gated against the reference engine (I.Ca.Ro.: icaro.check.paper:forces)")
+                        "order: gated against the reference engine (I.Ca.Ro.: icaro.icaro_robot.paper_model:forces)")
     p.add_argument("--gate", type=_number(0, strict=True), default=None, metavar="TOL",
                    help="relative tolerance of the agreement (eq. 48), round trips and model (default 1e-9)")
     p.add_argument("--max-condition", type=_number(1, strict=False), default=None, metavar="K",
@@ -637,7 +637,7 @@ def cmd_cases(args: argparse.Namespace) -> int:
 
 
 def cmd_urdf(args: argparse.Namespace) -> int:
-    from .multibody.urdf import write_urdf
+    from .icaro_robot.urdf_writer import write_urdf
     from .params import load_params
 
     params = load_params(args.params)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import icaro.multibody.pinocchio as pm
+import icaro.icaro_robot.pinocchio as pm
 from icaro import paper
 from icaro.validation.cases import load_cases
 from tests.helpers import random_states as _random_states, small_harmonic as harmonic

@@ -208,14 +208,14 @@ def test_the_paper_model_passes_on_icaro(tmp_path):
     out = tmp_path / "out"
     gravity = ",".join(repr(g) for g in ICARO_GRAVITY)
     rc = main(["check", str(ROOT / "urdf" / "icaro.urdf"), f"--gravity={gravity}", "--model",
-               "icaro.check.paper:forces", *FAST, "--no-reports", "--out", str(out)])
+               "icaro.icaro_robot.paper_model:forces", *FAST, "--no-reports", "--out", str(out)])
     assert rc == 0
     s = json.loads((out / "summary.json").read_text())
     assert s["coordinates"] == ["leg1_q1", "leg2_q1", "leg3_q1"] and s["model"]["max_error"] < 1e-9
 
 
 def test_the_paper_model_fails_without_icaros_gravity(tmp_path):
-    rc = main(["check", str(ROOT / "urdf" / "icaro.urdf"), "--model", "icaro.check.paper:forces", *FAST,
+    rc = main(["check", str(ROOT / "urdf" / "icaro.urdf"), "--model", "icaro.icaro_robot.paper_model:forces", *FAST,
                "--no-reports", "--out", str(tmp_path / "out")])
     assert rc == 1
 
@@ -241,7 +241,7 @@ def _good_csv(tmp_path):
     (["robots/four_bar.urdf", "--motion", "CSV"], "column 'qdd_crank' is missing"),
     (["robots/four_bar.urdf", "--amplitude", "1.5"], "leaves the joint limits: crank"),
     (["robots/four_bar.urdf", "--model", "icaro.nope:forces"], "--model: cannot import 'icaro.nope'"),
-    (["robots/four_bar.urdf", "--model", "icaro.check.paper"], "--model: expected package.module:function"),
+    (["robots/four_bar.urdf", "--model", "icaro.icaro_robot.paper_model"], "--model: expected package.module:function"),
     (["robots/four_bar.urdf", "--perturb-engine", f"{REFERENCE}:nolink:1.01"], "link 'nolink' is not a link"),
     (["robots/four_bar.urdf", "--idle", "nojoint"], "idle: joint 'nojoint' is not"),
     (["robots/four_bar.urdf", "--home", "crank=abc"], "JOINT=VALUE"),

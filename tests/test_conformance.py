@@ -72,7 +72,7 @@ def icaro_description():
 def icaro_states():
     """Assembled I.Ca.Ro. states (q, v, a) in the URDF's joint order, from the reference engine's
     I.Ca.Ro. path (test data only: each engine's primitives are then checked on their own)."""
-    from icaro.multibody import pinocchio as pm
+    from icaro.icaro_robot import pinocchio as pm
     from tests.helpers import random_states
 
     params = icaro.load_params()

@@ -138,7 +138,7 @@ def test_sensor_quantises_and_its_noise_is_seeded():
 def test_the_plant_hovers_under_the_engines_own_gravity_forces():
     """The plant's integrator against the engine it integrates: held at the engine's static forces
     (its constrained inverse dynamics at rest), the robot stays put and on its closed loops."""
-    from icaro.multibody import pinocchio as engine
+    from icaro.icaro_robot import pinocchio as engine
 
     params = icaro.load_params()
     home = params.workspace_center + params.c + np.array([0.05, -0.03, 0.02])

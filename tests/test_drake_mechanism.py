@@ -26,9 +26,9 @@ from icaro.errors import ClosureError, DescriptionError, InputError  # noqa: E40
 from icaro.multibody.description import Inertial, RobotDescription, describe  # noqa: E402
 from icaro.multibody.mechanism import tree_model  # noqa: E402
 from icaro.multibody.drake import mechanism as dm, native as dn, rotation as rot  # noqa: E402
-from icaro.multibody.pinocchio import joint_state  # noqa: E402
+from icaro.icaro_robot.pinocchio import joint_state  # noqa: E402
 from icaro.multibody.tree import EngineFacts, NativeRun  # noqa: E402
-from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
+from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402
 
 AGREE = 1e-9
 """Relative agreement of two engines' exact computations (round-off is ~1e-15; the margin covers
@@ -261,8 +261,8 @@ def test_native_forward_is_first_order_in_dt(fourbar):
 def test_closed_chain_inverse_dynamics_matches_the_icaro_engine():
     """closed_chain's inverse dynamics on this tree equals the I.Ca.Ro.-specific Drake engine
     (icaro.multibody.drake.inverse_dynamics) along the harmonic validation case (every 40th sample)."""
-    import icaro.multibody.drake as dk
-    from icaro.multibody import icaro_robot
+    import icaro.icaro_robot.drake as dk
+    from icaro.icaro_robot import closure as icaro_robot
     from icaro.validation.cases import default_cases_dir, load_case
 
     params = icaro.load_params()

@@ -11,6 +11,7 @@ import itertools
 import numpy as np
 import pytest
 
+from icaro.icaro_robot import engine as icaro_engine
 from icaro import multibody, paper
 from icaro.validation.cases import load_cases
 from icaro.validation.engines import AGREEMENT_TOLERANCE
@@ -35,7 +36,7 @@ def states(params):
 def taus(params, states):
     """Each engine's inverse dynamics on the random states (computed once per engine)."""
     qa, qd, qdd = states
-    return {name: multibody.engine(name).inverse_dynamics(params, qa, qd, qdd) for name in ENGINES}
+    return {name: icaro_engine(name).inverse_dynamics(params, qa, qd, qdd) for name in ENGINES}
 
 
 def test_the_reference_engine_is_installed():
@@ -64,7 +65,7 @@ def test_engines_agree_along_every_case(params, case):
     (c,) = load_cases([case])
     traj = c.trajectory(params, samples=400)
     pr = params.without(*c.multibody_neglects)
-    tau = {n: multibody.engine(n).inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda) for n in ENGINES}
+    tau = {n: icaro_engine(n).inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda) for n in ENGINES}
     if sorted(c.paper_model_neglects) == sorted(c.multibody_neglects):
         tau_paper = paper.inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda).total
         for n in ENGINES:
@@ -79,11 +80,11 @@ def test_engine_forward_dynamics_inverts_the_paper_model(params, states, name):
     agrees with the paper model's own forward dynamics."""
     qa, qd, qdd = (x[:200] for x in states)
     tau_paper = paper.inverse_dynamics(params, qa, qd, qdd).total
-    back = multibody.engine(name).forward_dynamics(params, qa, qd, tau_paper)
+    back = icaro_engine(name).forward_dynamics(params, qa, qd, tau_paper)
     np.testing.assert_allclose(back, qdd, rtol=0, atol=1e-8)
     rng = np.random.default_rng(11)
     forces = rng.uniform(-300.0, 300.0, qa.shape)
-    np.testing.assert_allclose(multibody.engine(name).forward_dynamics(params, qa, qd, forces),
+    np.testing.assert_allclose(icaro_engine(name).forward_dynamics(params, qa, qd, forces),
                                paper.forward_dynamics(params, qa, qd, forces), rtol=0, atol=1e-8)
 
 
@@ -93,7 +94,7 @@ def test_native_closed_chain_api_is_a_finding(params, states, taus, name):
     (MuJoCo's mj_inverse at the sliders, Drake's CalcInverseDynamics), which the projection
     through the welds (the engine's inverse_dynamics) fixes."""
     qa, qd, qdd = (x[:200] for x in states)
-    native = multibody.engine(name).native_inverse_dynamics(params, qa, qd, qdd)
+    native = icaro_engine(name).native_inverse_dynamics(params, qa, qd, qdd)
     if native is None:
         assert name == "pinocchio"  # the one without a closed-chain inverse dynamics of its own
         return
@@ -109,7 +110,7 @@ def test_native_closed_chain_api_is_a_finding(params, states, taus, name):
 def test_engine_sees_a_one_percent_mass_change(params, states, taus, name):
     qa, qd, qdd = (x[:100] for x in states)
     heavier = params.with_body("link2", mass=1.01 * params.body("link2").mass)
-    tau = multibody.engine(name).inverse_dynamics(heavier, qa, qd, qdd)
+    tau = icaro_engine(name).inverse_dynamics(heavier, qa, qd, qdd)
     assert np.max(_relative(taus[name][:100], tau)) > 1e-4
 
 
@@ -121,12 +122,12 @@ def test_engine_sees_a_one_percent_mass_change(params, states, taus, name):
 ])
 @pytest.mark.parametrize("name", ENGINES)
 def test_a_bad_closure_sidecar_is_a_params_error_in_every_engine(params, name, sidecar, message):
-    """Every engine reads the sidecar through icaro.multibody.sidecar: one message, never a traceback."""
+    """Every engine's I.Ca.Ro. model reads the sidecar through icaro.multibody.sidecar: one message, never a
+    traceback."""
     from icaro.errors import ParamsError
-    from icaro.multibody.urdf import urdf_text
+    from icaro.icaro_robot.urdf_writer import urdf_text
 
-    where = {"pinocchio": ("loader", "model_from_text"), "mujoco": ("model", "robot_from_text"),
-             "drake": ("plant", "robot_from_text")}[name]
-    build = getattr(importlib.import_module(f"icaro.multibody.{name}.{where[0]}"), where[1])
+    build = getattr(importlib.import_module(f"icaro.icaro_robot.{name}"),
+                    "model_from_text" if name == "pinocchio" else "robot_from_text")
     with pytest.raises(ParamsError, match=message):
         build(urdf_text(params), sidecar, params.gravity, source="icaro.yaml")

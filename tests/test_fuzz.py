@@ -225,7 +225,7 @@ def mutated_toml(draw, base_text: str) -> bytes:
 @given(data=mutated_toml(REFERENCE_TEXT))
 def test_fuzz_parameter_files(data):
     from icaro import paper
-    from icaro.multibody.urdf import urdf_text, yaml_text
+    from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text
 
     folder = Path(tempfile.mkdtemp())
     try:
@@ -304,7 +304,7 @@ def _garbled(draw, text: str, longest_deletion: int) -> bytes:
 def sidecar_texts(draw) -> bytes:
     import yaml
 
-    from icaro.multibody.urdf import yaml_text
+    from icaro.icaro_robot.urdf_writer import yaml_text
 
     base = yaml.safe_load(yaml_text(icaro.load_params()))
     kind = draw(st.sampled_from(["values", "values", "text", "scratch", "special"]))
@@ -337,7 +337,7 @@ URDF_NUMBERS = st.one_of(FLOATS.map(repr), HUGE_INTS.map(str), st.text(max_size=
 def urdf_texts(draw) -> bytes:
     import xml.etree.ElementTree as ET
 
-    from icaro.multibody.urdf import urdf_text
+    from icaro.icaro_robot.urdf_writer import urdf_text
 
     text = urdf_text(icaro.load_params())
     kind = draw(st.sampled_from(["attributes", "attributes", "elements", "text", "special"]))

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from icaro.icaro_robot import engine as icaro_engine
 import icaro
 from icaro.cli import main
 from icaro.errors import ParamsError
@@ -22,8 +23,8 @@ from icaro.validation.cases import load_cases
 from tests.helpers import random_states
 
 pin = pytest.importorskip("pinocchio")
-from icaro.multibody.pinocchio import inverse_dynamics as engine_inverse_dynamics  # noqa: E402
-from icaro.multibody.pinocchio.regressor import (actuator_regressor, actuator_regressor_tree,  # noqa: E402
+from icaro.icaro_robot.pinocchio import inverse_dynamics as engine_inverse_dynamics  # noqa: E402
+from icaro.icaro_robot.regressor import (actuator_regressor, actuator_regressor_tree,  # noqa: E402
                                                  tree_map, tree_parameters)
 
 
@@ -352,8 +353,8 @@ def test_the_plant_can_be_any_engine(plant_engine):
     model = icaro.load_params()
     plant = plant_params(model)
     motion = FourierMotion(model.workspace_center + model.c, np.full((3, 2), 0.02), np.full((3, 2), -0.01), 6.0)
-    ref = record(multibody.engine("pinocchio").inverse_dynamics, plant, motion, periods=1, rate=50.0)
-    other = record(multibody.engine(plant_engine).inverse_dynamics, plant, motion, periods=1, rate=50.0)
+    ref = record(icaro_engine("pinocchio").inverse_dynamics, plant, motion, periods=1, rate=50.0)
+    other = record(icaro_engine(plant_engine).inverse_dynamics, plant, motion, periods=1, rate=50.0)
     assert np.max(np.abs(other.exact.tau - ref.exact.tau)) < 1e-9 * np.max(np.abs(ref.exact.tau))
     assert build_parser().parse_args(["identify", "--plant-engine", plant_engine]).plant_engine == plant_engine
 

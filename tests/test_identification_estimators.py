@@ -18,7 +18,7 @@ from icaro.paper.regressor import STANDARD_NAMES, standard_parameters
 
 pytest.importorskip("cvxpy")
 pin = pytest.importorskip("pinocchio")
-from icaro.multibody.pinocchio import inverse_dynamics as engine_inverse_dynamics  # noqa: E402
+from icaro.icaro_robot.pinocchio import inverse_dynamics as engine_inverse_dynamics  # noqa: E402
 
 
 @pytest.fixture(scope="module")

@@ -1,5 +1,5 @@
-"""Imports run one way: cli -> studies (check, simulate, workspace, control, identification) -> (validation, codegen)
--> (paper, multibody) -> params and the private helpers; the paper's model and the engines never import each other; and
+"""Imports run one way: cli -> studies (check, simulate, workspace, control, identification) -> (validation, codegen,
+the I.Ca.Ro. tenant icaro_robot) -> (paper, multibody) -> params and the private helpers; the paper's model and the engines never import each other; and
 no two modules of a package import each other in a circle (lazy imports inside functions count)."""
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import icaro
 ROOT = Path(icaro.__file__).resolve().parent
 
 LAYER = {"cli": 4, "check": 3, "simulate": 3, "workspace": 3, "control": 3, "identification": 3, "validation": 2,
-         "codegen": 2, "paper": 1,
+         "codegen": 2, "icaro_robot": 2, "paper": 1,
          "multibody": 1}
 """Layer of each top part of the package; everything else (params, errors, _files, ...) is 0."""
 

@@ -12,15 +12,17 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
+from icaro.icaro_robot import engine as icaro_engine  # noqa: E402
 import icaro.multibody as mb  # noqa: E402
-import icaro.multibody.mujoco as mj  # noqa: E402
+import icaro.icaro_robot.mujoco as mj  # noqa: E402
 from icaro import paper  # noqa: E402
 from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
-from icaro.multibody import closed_chain, icaro_robot  # noqa: E402
-from icaro.multibody.mujoco import dynamics as dynamics_mod  # noqa: E402
+from icaro.multibody import closed_chain  # noqa: E402
+from icaro.icaro_robot import closure as icaro_robot  # noqa: E402
+from icaro.icaro_robot import mujoco as dynamics_mod  # noqa: E402
 from icaro.multibody.mujoco import mechanism as mechanism_mod  # noqa: E402
-from icaro.multibody.mujoco import model as model_mod  # noqa: E402
-from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
+from icaro.icaro_robot import mujoco as model_mod  # noqa: E402
+from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402
 from icaro.validation.cases import load_cases  # noqa: E402
 from tests.helpers import random_states  # noqa: E402
 
@@ -47,7 +49,7 @@ def harmonic_case(params):
 # --- the engine protocol -----------------------------------------------------------------------------
 
 def test_the_registry_returns_this_engine_with_every_call_of_the_protocol():
-    eng = mb.engine("mujoco")
+    eng = icaro_engine("mujoco")
     assert eng is mj and eng.NAME == "mujoco" and "mujoco" in mb.available_engines()
     for call in ("inverse_dynamics", "forward_dynamics", "simulate", "joint_state", "native_inverse_dynamics"):
         assert callable(getattr(eng, call)), call
@@ -64,9 +66,9 @@ def test_the_model_is_compiled_once_per_parameter_set(params):
 def test_running_the_engine_loads_neither_the_paper_model_nor_another_engine():
     code = (
         "import sys, numpy as np\n"
-        "from icaro import multibody\n"
+        "from icaro.icaro_robot import engine as icaro_engine\n"
         "from icaro.params import load_params\n"
-        "e = multibody.engine('mujoco')\n"
+        "e = icaro_engine('mujoco')\n"
         "p = load_params()\n"
         "q = p.workspace_center + p.c\n"
         "t = e.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
@@ -90,7 +92,7 @@ def test_agrees_with_the_paper_model_on_random_states(random_set):
 
 
 def test_agrees_with_the_pinocchio_engine_on_random_states(params, random_set):
-    pm = pytest.importorskip("icaro.multibody.pinocchio")
+    pm = pytest.importorskip("icaro.icaro_robot.pinocchio")
     qa, qd, qdd, _, tau_mj = random_set
     eps = _relative(tau_mj, pm.inverse_dynamics(params, qa, qd, qdd))
     print(f"\nmujoco vs pinocchio, {N_RANDOM} random states: {eps}")
@@ -98,7 +100,7 @@ def test_agrees_with_the_pinocchio_engine_on_random_states(params, random_set):
 
 
 def test_agrees_with_both_along_the_harmonic_validation_case(params, harmonic_case):
-    pm = pytest.importorskip("icaro.multibody.pinocchio")
+    pm = pytest.importorskip("icaro.icaro_robot.pinocchio")
     qa, qd, qdd = harmonic_case
     tau_mj = mj.inverse_dynamics(params, qa, qd, qdd)
     eps_paper = _relative(tau_mj, paper.inverse_dynamics(params, qa, qd, qdd).total)
@@ -110,7 +112,7 @@ def test_agrees_with_both_along_the_harmonic_validation_case(params, harmonic_ca
 def test_joint_state_matches_pinocchio_joint_by_joint(params):
     """Same tree, same URDF order (by joint name): q, v, a of the two engines' closures agree."""
     pin = pytest.importorskip("pinocchio")
-    pm = pytest.importorskip("icaro.multibody.pinocchio")
+    pm = pytest.importorskip("icaro.icaro_robot.pinocchio")
     assert list(mj.build_model(params).joint_names) == list(pin.buildModelFromXML(urdf_text(params)).names)[1:]
     qa, qd, qdd = random_states(params, 100, seed=7)
     a, b = mj.joint_state(params, qa, qd, qdd), pm.joint_state(params, qa, qd, qdd)

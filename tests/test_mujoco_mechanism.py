@@ -13,12 +13,12 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 pin = pytest.importorskip("pinocchio")
 
-import icaro.multibody.pinocchio as pin_engine  # noqa: E402
+import icaro.icaro_robot.pinocchio as pin_engine  # noqa: E402
 from icaro.errors import DescriptionError, InputError  # noqa: E402
 from icaro.multibody.description import Inertial, describe  # noqa: E402
 from icaro.multibody.mechanism import tree_model  # noqa: E402
 from icaro.multibody.mujoco import mechanism, native as mn  # noqa: E402
-from icaro.multibody.urdf import urdf_text, yaml_text  # noqa: E402
+from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402
 
 RELATIVE = 1e-9
 """Agreement with Pinocchio: max|Δ| / max|reference| (both exact up to round-off)."""
@@ -148,7 +148,7 @@ def test_massless_moving_bodies_compile_with_a_placeholder_that_is_written_back(
     q5 = [icaro_robot.joint_names.index(f"leg{i}_q5") for i in (2, 3)]
     assert np.all(M[q5][:, q5] == 0.0)  # the massless leaf's row, as in Pinocchio
     with pytest.raises(ValueError, match="mjMINVAL"):  # why the placeholder is needed
-        from icaro.multibody.mujoco.model import tree_spec
+        from icaro.multibody.mujoco.spec import tree_spec
         tree_spec(icaro_robot.tree_urdf, icaro_robot.gravity).compile()
 
 
@@ -190,8 +190,8 @@ def test_without_the_write_back_the_placeholder_would_show_against_pinocchio(ica
 
 
 def test_closed_chain_inverse_dynamics_with_this_tree_is_the_icaro_engines(params):
-    from icaro.multibody import icaro_robot
-    from icaro.multibody.mujoco import inverse_dynamics as icaro_engine
+    from icaro.icaro_robot import closure as icaro_robot
+    from icaro.icaro_robot.mujoco import inverse_dynamics as icaro_engine
     from icaro.validation.cases import load_cases
 
     tr = load_cases(["harmonic"])[0].trajectory(params)
@@ -202,7 +202,7 @@ def test_closed_chain_inverse_dynamics_with_this_tree_is_the_icaro_engines(param
 
 
 def test_native_inverse_dynamics_on_the_closed_chain_is_the_tree_dynamics_a_finding(params, icaro_robot):
-    from icaro.multibody import icaro_robot as robot
+    from icaro.icaro_robot import closure as robot
 
     qa, qda, qdda = (np.array(x)[None] for x in ((0.05, -0.03, 0.08), (0.3, -0.4, 0.2), (2.0, 1.0, -3.0)))
     qa = qa + params.workspace_center + params.c
@@ -243,8 +243,8 @@ def test_native_forward_refuses_a_wrong_force_naming_the_step(robots):
 
 def test_native_forward_on_icaro_is_the_icaro_engines_simulation(params, icaro_robot):
     """The same MuJoCo stepping, welds and inertia transfer: the same trajectory under the same forces."""
-    import icaro.multibody.mujoco as icaro_engine
-    from icaro.multibody import icaro_robot as robot
+    import icaro.icaro_robot.mujoco as icaro_engine
+    from icaro.icaro_robot import closure as robot
 
     qa0, qda0 = params.workspace_center + params.c, np.array([0.2, -0.1, 0.3])
     start = robot.closed_motion("mujoco", params, qa0[None], qda0[None], np.zeros((1, 3)))

@@ -1,5 +1,7 @@
 """The multibody side shares nothing with the paper's model: no module of icaro.multibody imports
-icaro.paper (nor one engine another), checked on the source (ast) and on a running process."""
+icaro.paper (nor one engine another, nor the I.Ca.Ro. tenant), and no module of the tenant
+icaro.icaro_robot but its ``--model`` example imports icaro.paper; checked on the source (ast) and
+on a running process."""
 
 from __future__ import annotations
 
@@ -10,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from icaro.icaro_robot import engine as icaro_engine
 import icaro.multibody as mb
 
 PACKAGE_DIR = Path(mb.__file__).resolve().parent
@@ -34,6 +37,24 @@ def _imports(path: Path) -> set[str]:
     return out
 
 
+def test_the_tenant_uses_no_paper_model_but_in_its_model_example():
+    """icaro.icaro_robot (I.Ca.Ro.'s engine protocol on the generic adapters) imports icaro.paper only
+    in paper_model.py, the ``icaro check --model`` example that is the paper's model."""
+    tenant = PACKAGE_DIR.parent / "icaro_robot"
+    modules = sorted(tenant.rglob("*.py"))
+    assert {p.name for p in modules} >= {"__init__.py", "closure.py", "protocol.py", "pinocchio.py", "paper_model.py"}
+    for path in modules:
+        if path.name == "paper_model.py":
+            continue
+        engine = path.stem if path.stem in mb.ENGINES else None
+        for name in _imports(path):
+            assert not name.startswith("icaro.paper"), f"icaro_robot/{path.name} imports the paper model ({name})"
+            for other in set(mb.ENGINES) - {engine}:  # I.Ca.Ro. on one engine touches no other
+                if engine is not None:
+                    assert not name.startswith((f"icaro.multibody.{other}", other, f"icaro.icaro_robot.{other}")), \
+                        f"icaro_robot/{path.name} imports another engine ({name})"
+
+
 def _engine_of(path: Path) -> str | None:
     rel = path.relative_to(PACKAGE_DIR).parts
     return rel[0] if len(rel) > 1 else None
@@ -42,7 +63,8 @@ def _engine_of(path: Path) -> str | None:
 def test_no_module_of_the_multibody_side_imports_the_paper_model():
     modules = sorted(PACKAGE_DIR.rglob("*.py"))
     assert {p.relative_to(PACKAGE_DIR).as_posix() for p in modules} >= {
-        "__init__.py", "interface.py", "urdf.py", "pinocchio/loader.py", "pinocchio/dynamics.py"}
+        "__init__.py", "registry.py", "description.py", "pinocchio/mechanism.py", "pinocchio/constraints.py",
+        "mujoco/spec.py", "drake/plant.py"}
     for path in modules:
         own = _engine_of(path)
         for name in _imports(path):
@@ -63,9 +85,9 @@ def test_running_the_pinocchio_engine_loads_no_paper_module():
     pytest.importorskip("pinocchio")
     code = (
         "import sys, numpy as np\n"
-        "from icaro import multibody\n"
+        "from icaro.icaro_robot import engine as icaro_engine\n"
         "from icaro.params import load_params\n"
-        "pm = multibody.engine('pinocchio')\n"
+        "pm = icaro_engine('pinocchio')\n"
         "p = load_params()\n"
         "q = p.workspace_center + p.c\n"
         "t = pm.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
@@ -79,10 +101,10 @@ def test_running_the_pinocchio_engine_loads_no_paper_module():
 
 def test_an_unknown_or_missing_engine_is_a_clear_error(monkeypatch):
     with pytest.raises(mb.EngineError, match="unknown engine 'bullet'"):
-        mb.engine("bullet")
+        icaro_engine("bullet")
     from icaro.multibody import registry
 
     monkeypatch.setitem(registry._BY_NAME, "drake", registry.info("drake")._replace(package="no_such_package_xyz"))
     with pytest.raises(mb.EngineError, match=r"pip install 'icaro\[drake\]'"):
-        mb.engine("drake")
+        icaro_engine("drake")
     assert "drake" not in mb.available_engines()

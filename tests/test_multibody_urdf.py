@@ -13,9 +13,9 @@ import yaml
 
 from icaro.cli import main
 from icaro.params import BODY_NAMES, load_params
-from icaro.multibody.pinocchio import build_model, load_model
-from icaro.multibody.urdf import urdf_text, yaml_text
-from icaro.multibody.urdf import LEG_ROTATIONS, attachment_offset
+from icaro.icaro_robot.pinocchio import build_model, load_model
+from icaro.icaro_robot.urdf_writer import urdf_text, write_urdf, yaml_text
+from icaro.icaro_robot.urdf_writer import LEG_ROTATIONS, attachment_offset
 
 ROOT = Path(__file__).resolve().parents[1]
 COMMITTED_URDF = ROOT / "urdf" / "icaro.urdf"
@@ -128,7 +128,7 @@ def test_committed_pair_loads_to_the_same_model_as_the_params(params):
 def test_inertia_sharing_keeps_the_total(params):
     """The loader moves platform inertia across the welds; at an assembled state the system's
     total spatial inertia is unchanged (the welded bodies coincide)."""
-    from icaro.multibody.pinocchio import joint_state
+    from icaro.icaro_robot.pinocchio import joint_state
 
     raw, shared = _raw_model(), build_model(params).model
     q = joint_state(params, params.workspace_center + params.c + np.array([0.1, -0.05, 0.2])).q
@@ -152,8 +152,8 @@ def test_cli_writes_both_files(tmp_path, params):
 
 
 def _urdf_write_failing():
-    """(the urdf module, its real write_output_file, a stand-in that fails on the .urdf only)."""
-    import icaro.multibody.urdf as um
+    """(the pair writer's module, its real write_output_file, a stand-in that fails on the .urdf only)."""
+    import icaro.multibody.formats.urdf_write as um
     from icaro.errors import OutputError
 
     real = um.write_output_file
@@ -175,19 +175,19 @@ def test_a_urdf_that_cannot_be_written_leaves_no_new_sidecar(tmp_path, params, m
     monkeypatch.setattr(um, "write_output_file", failing_urdf)
     out = tmp_path / "r.urdf"
     with pytest.raises(OutputError, match="writing failed"):
-        um.write_urdf(params, out)
+        write_urdf(params, out)
     assert list(tmp_path.iterdir()) == []
     (tmp_path / "kept").mkdir()  # folders the sidecar's write made go too; one that was there stays
     with pytest.raises(OutputError, match="writing failed"):
-        um.write_urdf(params, tmp_path / "kept" / "new" / "sub" / "r.urdf")
+        write_urdf(params, tmp_path / "kept" / "new" / "sub" / "r.urdf")
     assert [p.name for p in tmp_path.iterdir()] == ["kept"] and not any((tmp_path / "kept").iterdir())
     (tmp_path / "kept").rmdir()
     monkeypatch.setattr(um, "write_output_file", real)
-    um.write_urdf(params, out)
+    write_urdf(params, out)
     before = out.read_text(encoding="utf-8")
     monkeypatch.setattr(um, "write_output_file", failing_urdf)
     with pytest.raises(OutputError):
-        um.write_urdf(params, out)
+        write_urdf(params, out)
     assert out.read_text(encoding="utf-8") == before and out.with_suffix(".yaml").exists()
 
 
@@ -201,7 +201,7 @@ def test_a_new_sidecar_written_through_a_link_goes_when_the_urdf_fails(tmp_path,
     (tmp_path / "elsewhere").mkdir()
     (tmp_path / "r.yaml").symlink_to(tmp_path / "elsewhere" / "side.yaml")
     with pytest.raises(OutputError, match="writing failed"):
-        um.write_urdf(params, tmp_path / "r.urdf")
+        write_urdf(params, tmp_path / "r.urdf")
     assert list((tmp_path / "elsewhere").iterdir()) == [] and (tmp_path / "r.yaml").is_symlink()
 
 

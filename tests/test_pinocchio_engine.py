@@ -10,11 +10,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import icaro.multibody.pinocchio as pm
+import icaro.icaro_robot.pinocchio as pm
 from icaro.errors import ClosureError, InputError, ReachError
-from icaro.multibody.urdf import urdf_text, yaml_text
+from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text
 from tests.helpers import random_states as _random_states, small_harmonic as harmonic
-from icaro.multibody import closed_chain, icaro_robot
+from icaro.multibody import closed_chain
+from icaro.icaro_robot import closure as icaro_robot
 
 
 def random_states(params, n, seed):
@@ -254,7 +255,7 @@ def _unshared(params):
 def test_welds_onto_two_bodies_are_refused_naming_the_file(params):
     """The loader (for the regressor's map of the share) wants every weld onto the platform's body."""
     from icaro.errors import ParamsError
-    from icaro.multibody.pinocchio.loader import model_from_text
+    from icaro.icaro_robot.pinocchio import model_from_text
 
     sidecar = yaml_text(params).replace("['leg3_D', 'platform_D3']", "['platform_D3', 'leg3_D']")
     with pytest.raises(ParamsError, match=r"^icaro.yaml: every closure must weld onto the same platform body"):

@@ -14,7 +14,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import icaro.multibody.pinocchio as pm
+import icaro.icaro_robot.pinocchio as pm
 from icaro.errors import ClosureError, DescriptionError, InputError
 from icaro.multibody.description import describe, load_description
 from icaro.multibody.pinocchio import mechanism as mm, native as pn
@@ -166,7 +166,7 @@ def test_redundant_rows_need_mu(fourbar, monkeypatch):
     too large); with μ > 0 it is exact (test above)."""
     q, v = _fourbar_state(fourbar)
     ref = _kkt_acceleration(fourbar, q, v, np.zeros(3))
-    from icaro.multibody.pinocchio import loader
+    from icaro.multibody.pinocchio import constraints as loader
 
     monkeypatch.setattr(loader, "PROXIMAL_MU", 0.0)  # the name proximal_settings reads
     try:
@@ -236,7 +236,8 @@ def test_closed_chain_inverse_dynamics_on_icaro_matches_the_existing_engine(para
     """closed_chain with this tree (I.Ca.Ro.'s description from the parameter set) against the
     I.Ca.Ro.-specific Pinocchio engine (its own Newton, J_c LOCAL, inertia shared across the welds):
     the same physics by two routes, to 1e-9 relative; and forward dynamics gives q̈_a back."""
-    from icaro.multibody import closed_chain as cc, icaro_robot
+    from icaro.multibody import closed_chain as cc
+    from icaro.icaro_robot import closure as icaro_robot
 
     qa, qd, qdd = random_states(params, 30, seed=5, accel=4.0)
     tau = icaro_robot.inverse_dynamics("pinocchio", params, qa, qd, qdd)
@@ -321,7 +322,8 @@ def test_every_test_robot_native_acceleration_is_the_kkt_one(robot):
 def test_closed_chain_regressor_gives_the_motor_forces(params):
     """Nᵀ Y π = τ_c: the tree's regressor through the closure's null basis gives I.Ca.Ro.'s motor
     forces (what identification builds on)."""
-    from icaro.multibody import closed_chain as cc, icaro_robot
+    from icaro.multibody import closed_chain as cc
+    from icaro.icaro_robot import closure as icaro_robot
 
     qa, qd, qdd = random_states(params, 5, seed=9, accel=4.0)
     tree, s = icaro_robot.tree_and_structure(params, "pinocchio")

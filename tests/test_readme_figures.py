@@ -107,7 +107,7 @@ FRESH: dict[str, tuple[str, list[tuple[str, list[str]]]]] = {
     "reports/control/summary.json": ("summary.json", [("", ["icaro", "control", "--no-reports", "--out", "{out}"])]),
     "reports/robots": ("", [(r, ["icaro", "check", f"robots/{r}.urdf", "--no-reports", "--out", "{out}"]) for r in _ROBOTS]
                        + [("icaro", ["icaro", "check", "urdf/icaro.urdf", _ICARO_GRAVITY, "--model",
-                                     "icaro.check.paper:forces", "--no-reports", "--out", "{out}"])]),
+                                     "icaro.icaro_robot.paper_model:forces", "--no-reports", "--out", "{out}"])]),
     "reports/robot_facts.json": ("facts.json", [("", ["python", "robots/check_robots.py", "--json", "{out}/facts.json"])]),
     "reports/identify-robots": ("", [(r, ["icaro", "identify", "--robot", path, "--no-reports", "--out", "{out}"])
                                      for r, path in (("four_bar", "robots/four_bar.urdf"),

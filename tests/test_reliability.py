@@ -254,7 +254,7 @@ def test_importing_the_mujoco_engine_starts_no_child_process():
     code = ("import subprocess\n"
             "def refuse(*a, **k): raise SystemExit('a child process was started')\n"
             "subprocess.Popen.__init__ = refuse\n"
-            "import icaro.multibody.mujoco\n")
+            "import icaro.icaro_robot.mujoco\n")
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120,
                           env={k: v for k, v in os.environ.items() if k != "MUJOCO_GL"})
     assert proc.returncode == 0, proc.stderr
@@ -316,7 +316,7 @@ def test_a_yaml_alias_bomb_in_a_sidecar_is_refused_at_once():
 
 def test_a_urdf_mass_without_a_value_is_a_description_error(tmp_path):
     from icaro.multibody.description import load_description
-    from icaro.multibody.urdf import urdf_text
+    from icaro.icaro_robot.urdf_writer import urdf_text
 
     text = urdf_text(icaro.load_params()).replace('<mass value="2.62"/>', "<mass/>", 1)
     assert "<mass/>" in text

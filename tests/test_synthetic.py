@@ -7,7 +7,7 @@ import pytest
 
 from icaro.multibody.description import describe
 from icaro.multibody.synthetic import Design, five_bar_chain, four_bar_ladder, rotation_about
-from icaro.multibody.urdf import rpy_from_matrix
+from icaro.multibody.formats._frames import rpy_from_matrix
 
 
 def test_rpy_inverts_the_urdf_convention():

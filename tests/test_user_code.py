@@ -85,8 +85,8 @@ def test_a_module_that_raises_while_imported_is_named_with_its_line(tmp_path, mo
     ("nomodule", "expected package.module:function, got 'nomodule'"),
     (":f", "expected package.module:function"),
     ("icaro.nope:f", "cannot import 'icaro.nope'"),
-    ("icaro.check.paper:nope", "'icaro.check.paper' has no function 'nope'"),
-    ("icaro.check.paper:COORDINATES", "has no function 'COORDINATES'"),
+    ("icaro.icaro_robot.paper_model:nope", "'icaro.icaro_robot.paper_model' has no function 'nope'"),
+    ("icaro.icaro_robot.paper_model:COORDINATES", "has no function 'COORDINATES'"),
 ])
 def test_a_bad_specification_is_named(spec, match):
     with pytest.raises(UserCodeError, match=match):

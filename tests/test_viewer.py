@@ -67,7 +67,7 @@ def test_plotly_script_is_the_offline_bundle():
 
 
 def test_stick_figure_from_pinocchio_closes_the_loops(params):
-    frames = pytest.importorskip("icaro.multibody.pinocchio.frames")
+    frames = pytest.importorskip("icaro.icaro_robot.pinocchio")
     p = params
     t = np.linspace(0.0, 1.0, 7)
     qa = p.workspace_center + p.c + 0.05 * np.c_[np.sin(3 * t), np.cos(2 * t), t]

@@ -87,7 +87,7 @@ def cad_costs(names: Sequence[str], reference: str, out: dict, *, samples: int, 
 def closed_chain_costs(engines: Sequence[str] | None = None, *, samples: int = 101, repeats: int = 3,
                        progress: Callable[[str], None] = lambda s: None) -> dict:
     """The figures of the module docstring, as a dict (keys as there; ``*_range`` = [min, max])."""
-    from ..multibody.icaro_robot import description as icaro_description
+    from ..icaro_robot.closure import description as icaro_description
     from ..params import load_params
 
     params = load_params()

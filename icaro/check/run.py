@@ -28,7 +28,6 @@ reference's errors, such as a sample near a singularity, are the run's: exit 2).
 
 from __future__ import annotations
 
-import importlib
 import itertools
 import time
 from typing import Callable, NamedTuple, Sequence
@@ -40,7 +39,7 @@ from .._user_code import call as call_user
 from .._user_code import load_function
 from .. import multibody
 from ..errors import ClosureError, InputError, SingularityError
-from ..multibody import EngineError
+from ..multibody import EngineError, adapter
 from ..multibody import closed_chain as cc
 from ..multibody.description import Inertial, RobotDescription
 from ..multibody.mechanism import Mechanism, tree_model
@@ -246,7 +245,7 @@ def run_engine(engine: str, mechanism: Mechanism, motion: Motion, *, description
     """One engine along ``motion`` (module docstring, steps 1-6). ``description``: the robot this
     engine models (default the mechanism's; :func:`perturbed` for the test aid); ``max_condition``:
     a sample whose closure's condition number exceeds it is refused (ClosureError naming it)."""
-    native = importlib.import_module(f"icaro.multibody.{engine}.native")  # the engine's own checks
+    native = adapter(engine, "native")  # the engine's own checks
     tree = tree_model(description or mechanism.description, engine)
     s = mechanism.structure
     notes = []

@@ -1,15 +1,15 @@
 r"""The robot stand-in and the digital control loop around it.
 
-The plant is the independent Pinocchio model of I.Ca.Ro. (:mod:`icaro.multibody.pinocchio`) on its own
+The plant is the independent Pinocchio model of I.Ca.Ro. (:mod:`icaro.icaro_robot.pinocchio`) on its own
 parameter set: the 15-joint spanning tree closed by the two 6D welds, whose constrained forward
 dynamics ``pin.constraintDynamics`` gives
 
 .. math:: M(q)\,\dot v + b(q, v) = S^\top \tau_a + J_c^\top \lambda, \qquad
           J_c \dot v + \gamma = -K_d J_c v - K_p\,r(q)
 
-(the welds' Baumgarte stabilisation of :mod:`icaro.multibody.pinocchio.loader`, which keeps the tree on
+(the welds' Baumgarte stabilisation of :mod:`icaro.multibody.pinocchio.constraints`, which keeps the tree on
 the closed loops). Nothing here evaluates the paper's model: the plant knows only the engine's
-:class:`~icaro.multibody.pinocchio.RobotModel` (``build_model``), its assembly
+:class:`~icaro.icaro_robot.pinocchio.RobotModel` (``build_model``), its assembly
 (``joint_state``) and its solver settings, and integrates (q, v) of the tree itself with classic
 RK4, because the engine's ``simulate`` calls the force law at every RK4 stage (a continuous-time
 controller), whereas a digital controller holds its output between samples.
@@ -45,9 +45,8 @@ from .._arrays import MAX_MAGNITUDE
 from .._rk4 import rk4_step
 from ..errors import IcaroError, InputError
 from ..params import Params
-from ..multibody.pinocchio import build_model, joint_state
-from ..multibody.pinocchio.dynamics import NAME as PINOCCHIO
-from ..multibody.pinocchio.loader import ConstraintDynamics
+from ..icaro_robot.pinocchio import NAME as PINOCCHIO, build_model, joint_state
+from ..multibody.pinocchio.constraints import ConstraintDynamics
 from ..multibody.registry import ENGINES, REFERENCE_ENGINE
 from .interface import Controller, Reference
 
@@ -135,7 +134,7 @@ class PinocchioPlant:
 
     engine = PINOCCHIO
     """The engine whose plant this is (:func:`make_plant` builds it for that engine)."""
-    description = ("icaro.multibody.pinocchio: constrained forward dynamics (pin.constraintDynamics, 6D welds, "
+    description = ("icaro.icaro_robot.pinocchio: constrained forward dynamics (pin.constraintDynamics, 6D welds, "
                    "Baumgarte), RK4 on the tree's (q, v)")
     """What the plant is, in words (the control study's summary)."""
 
@@ -212,13 +211,13 @@ class EnginePlant:
     """
 
     def __init__(self, params: Params, engine: str) -> None:
-        from ..multibody import icaro_robot
+        from ..icaro_robot import closure
 
         self.params = params
         self.engine = engine
         self.description = plant_description(engine)
-        self.tree, self.structure = icaro_robot.tree_and_structure(params, engine)
-        self._robot = icaro_robot
+        self.tree, self.structure = closure.tree_and_structure(params, engine)
+        self._robot = closure
         d = self.tree.description
         self.lower = np.array([j.lower for j in d.joints]) - LIMIT_SLACK
         self.upper = np.array([j.upper for j in d.joints]) + LIMIT_SLACK

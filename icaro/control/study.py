@@ -542,7 +542,7 @@ def gravity_gap(plant_params: Params, model_params: Params, gains: Gains) -> dic
     torque is left with (ë + k_d ė + k_p e = M̂⁻¹ ΔG), M̂ the model's mass matrix at home. When the
     sets differ by bodies that only weigh, like the crosses, this is the size of the model-based
     controllers' errors."""
-    from ..multibody.pinocchio import inverse_dynamics as engine_inverse_dynamics
+    from ..icaro_robot.pinocchio import inverse_dynamics as engine_inverse_dynamics
 
     home = np.asarray(model_params.workspace_center, dtype=float) + model_params.c
     zero = np.zeros(3)

@@ -1,6 +1,6 @@
 r"""The identification experiment: a plant standing in for the robot, noisy measurements, least squares.
 
-The plant is the Pinocchio engine (:mod:`icaro.multibody.pinocchio`) on a "true" parameter set the
+The plant is the Pinocchio engine (:mod:`icaro.icaro_robot.pinocchio`) on a "true" parameter set the
 identification never reads: its inverse dynamics along the exciting motion gives the motor forces.
 The identification sees only sampled positions and forces, both noisy (:class:`Noise`), and the
 geometry and gravity of its own parameter set; velocities and accelerations are estimated from the

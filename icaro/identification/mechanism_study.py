@@ -62,7 +62,7 @@ PARAMETERS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 
 def _mechanism_parts(mechanism):
     from ..multibody.mechanism import tree_model
-    from ..multibody.pinocchio.dynamics import NAME as PINOCCHIO  # the regressor is Pinocchio's own
+    PINOCCHIO = "pinocchio"  # the regressor is Pinocchio's own
     from ..multibody.pinocchio.mechanism import regressor_bodies
 
     tree = tree_model(mechanism, PINOCCHIO)

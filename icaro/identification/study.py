@@ -4,7 +4,7 @@ Steps (each documented in its module):
 
 1. base parameters of the paper model's regressor (:mod:`.base`) on random states, checked against
    the Pinocchio engine's own joint-torque regressor projected through the loop closure
-   (:mod:`icaro.multibody.pinocchio.regressor`): same rank, same combinations, same base values;
+   (:mod:`icaro.icaro_robot.regressor`): same rank, same combinations, same base values;
 2. which base parameters gravity alone, velocity alone and acceleration alone excite;
 3. the exciting motion (:mod:`.excitation`) and its condition number beside the harmonic case's;
 4. the experiment on the plant (:mod:`.experiment`) and the weighted least squares;
@@ -95,7 +95,7 @@ def find_base(model_params: Params, *, seed: int = 0) -> tuple[BaseParameters, A
 
 def engine_check(model_params: Params, base: BaseParameters, *, seed: int = 1) -> dict[str, Any]:
     """The independent count: the engine's projected regressor's rank, combinations and base values."""
-    from ..multibody.pinocchio.regressor import actuator_regressor
+    from ..icaro_robot.regressor import actuator_regressor
 
     states = random_states(model_params, ENGINE_STATES, seed)
     Y_engine = actuator_regressor(model_params, *states)
@@ -254,10 +254,10 @@ def run_study(model_params: Params, plant: Params, *, periods: int = PERIODS, no
             still computed and reported).
         trials: Monte-Carlo trials (:mod:`.monte_carlo`); jobs: their worker processes.
         plant_engine: the engine whose constrained inverse dynamics measures the plant's forces,
-            through the engine interface (``icaro.multibody.engine(name).inverse_dynamics``).
+            through the engine interface (``icaro.icaro_robot.engine(name).inverse_dynamics``).
         validation_motion: the second exciting motion, instead of optimising one (:mod:`.holdout`).
     """
-    from ..multibody import engine
+    from ..icaro_robot import engine
     from .consistent import determined_by_data
     from .estimators import estimate_all, summary_rows
     from .holdout import validate, validation_motions

@@ -1,9 +1,12 @@
-"""The independent multibody models of I.Ca.Ro., one subpackage per engine behind one interface
-(:mod:`.interface`): ``pinocchio`` (the reference), ``mujoco`` and ``drake``, optional extras.
+"""The multibody engines of any closed-chain robot: a format-neutral description of the robot
+(:mod:`.description`, read from URDF + sidecar, MJCF or SDFormat by :mod:`.formats`), one adapter
+subpackage per engine (``pinocchio``, the reference, ``mujoco`` and ``drake``, optional extras; each
+its own tree kinematics and dynamics, :mod:`.tree`, and its own closed-loop paths), the engines'
+registry (:mod:`.registry`), and the closed-chain algebra every engine shares
+(:mod:`.closed_chain`, on a :mod:`.mechanism`).
 
-They share nothing with the paper's model (:mod:`icaro.paper`) but the parameter set, the tree
-URDF and its closure sidecar (:mod:`.urdf`, read by :mod:`.sidecar`) and the trajectories. Importing this package imports no
-engine; :func:`engine` imports the one asked for.
+Nothing here is particular to one robot, and nothing uses the paper's model (:mod:`icaro.paper`);
+I.Ca.Ro. is a tenant (:mod:`icaro.icaro_robot`). Importing this package imports no engine.
 """
 
 from __future__ import annotations
@@ -12,19 +15,17 @@ import importlib
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-from .registry import ENGINES, REFERENCE_ENGINE, EngineError, info
+from .registry import ENGINE_MODULES, ENGINES, REFERENCE_ENGINE, EngineError, info
 from .registry import display_name as display_name
 from .registry import installed_engines as _installed_engines
 from .registry import is_installed as _is_installed
 
 if TYPE_CHECKING:
-    from .interface import Engine, JointState, Simulation, TauFunction
     from .tree import EngineFacts
 
-_LAZY = {"Engine": "interface", "JointState": "interface", "Simulation": "interface", "TauFunction": "interface",
-         "load_mechanism": "mechanism", "Mechanism": "mechanism", "load_description": "description",
+_LAZY = {"load_mechanism": "mechanism", "Mechanism": "mechanism", "load_description": "description",
          "RobotDescription": "description"}
-"""Names imported on first use (PEP 562): the interface needs numpy, the mechanism loader scipy;
+"""Names imported on first use (PEP 562): the mechanism loader needs numpy and scipy;
 importing this package (the command line's start-up) imports neither."""
 
 
@@ -38,18 +39,20 @@ def available_engines() -> tuple[str, ...]:
     return _installed_engines()
 
 
-def engine(name: str) -> Engine:
-    """The engine subpackage ``icaro.multibody.<name>`` (see :class:`.interface.Engine`).
+def adapter(name: str, part: str = "mechanism") -> ModuleType:
+    """Module ``icaro.multibody.<name>.<part>`` of engine ``name``'s adapter (``part`` one of
+    :data:`.registry.ENGINE_MODULES`): the one place an engine's name becomes its code.
 
     Raises:
         EngineError: ``name`` is not one of :data:`ENGINES`, or its package is not installed
             (the message names the pip extra to install).
     """
     e = info(name)
+    if part not in ENGINE_MODULES:
+        raise ValueError(f"an engine adapter's modules are {', '.join(ENGINE_MODULES)}, not {part!r}")
     if not is_available(name):
         raise EngineError(f"engine {name!r} needs the package {e.package!r}: pip install 'icaro[{e.extra}]'")
-    module: ModuleType = importlib.import_module(f"{__name__}.{name}")
-    return module  # type: ignore[return-value]
+    return importlib.import_module(f"{__name__}.{name}.{part}")
 
 
 def facts(name: str) -> "EngineFacts":
@@ -57,10 +60,9 @@ def facts(name: str) -> "EngineFacts":
     display name, native paths, what is gated and why; imports the engine).
 
     Raises:
-        EngineError: as :func:`engine`.
+        EngineError: as :func:`adapter`.
     """
-    engine(name)
-    return importlib.import_module(f"{__name__}.{name}.mechanism").FACTS
+    return adapter(name).FACTS
 
 
 def __getattr__(name: str):
@@ -76,14 +78,10 @@ __all__ = [
     "load_description",
     "load_mechanism",
     "REFERENCE_ENGINE",
-    "Engine",
     "EngineError",
-    "JointState",
-    "Simulation",
-    "TauFunction",
+    "adapter",
     "available_engines",
     "display_name",
-    "engine",
     "facts",
     "is_available",
 ]

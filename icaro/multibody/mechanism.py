@@ -13,7 +13,6 @@ Every engine then closes samples with its own primitives from this home (:func:`
 
 from __future__ import annotations
 
-import importlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping
@@ -21,7 +20,7 @@ from typing import Mapping
 import numpy as np
 
 from ..errors import ClosureError, DescriptionError
-from . import REFERENCE_ENGINE, engine as _engine_package
+from . import REFERENCE_ENGINE, adapter
 from .closed_chain import ASSEMBLY_TOLERANCE, SINGULAR_CONDITION, Structure, analyse, assemble, close
 from .closed_chain.assembly import RESTARTS, _max_abs
 from .description import DEFAULT_GRAVITY, RobotDescription, load_description
@@ -133,9 +132,7 @@ def tree_model(description: RobotDescription | Mechanism, engine: str = REFERENC
         EngineError: an unknown or missing engine (the message names the pip extra).
     """
     d = description.description if isinstance(description, Mechanism) else description
-    package = _engine_package(engine)
-    module = importlib.import_module(f"{package.__name__}.mechanism")
-    return module.load_tree(d)
+    return adapter(engine).load_tree(d)
 
 
 def _indices(d: RobotDescription, names: object, what: str) -> np.ndarray:

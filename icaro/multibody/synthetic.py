@@ -25,7 +25,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .urdf import rpy_from_matrix
+from .formats._frames import rpy_from_matrix
 
 _LOCAL_AXES = {"z": (0.0, 0.0, 1.0), "-z": (0.0, 0.0, -1.0), "x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0)}
 

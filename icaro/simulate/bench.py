@@ -39,7 +39,7 @@ def simulate_costs(engines: Sequence[str] | None = None, *, repeats: int = 3,
     """The figures of the module docstring, as a dict (``*_range`` = [min, max])."""
     from ..check.run import choose_engines
     from ..multibody.description import describe
-    from ..multibody.icaro_robot import description as icaro_description
+    from ..icaro_robot.closure import description as icaro_description
     from ..multibody.mechanism import build_mechanism, tree_model
     from ..multibody.pinocchio.native import native_forward
     from ..multibody.synthetic import five_bar_chain

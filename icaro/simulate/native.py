@@ -13,12 +13,12 @@ difference come from the engine's ``FACTS.native_forward``.
 
 from __future__ import annotations
 
-import importlib
 import time
 from typing import NamedTuple
 
 import numpy as np
 
+from ..multibody import adapter, facts as multibody_facts
 from ..multibody.mechanism import Mechanism
 from ..multibody.tree import TreeModel
 from .forces import ForceFunction, State
@@ -50,7 +50,7 @@ def native_tau(tree: TreeModel, forces: ForceFunction):
 
 def settings(engine: str, dt: float) -> str:
     """The engine's native forward path and its step, in words."""
-    facts = importlib.import_module(f"icaro.multibody.{engine}.mechanism").FACTS
+    facts = multibody_facts(engine)
     return f"{facts.native_forward}; step {dt:g} s"
 
 
@@ -61,7 +61,7 @@ def run_native(tree: TreeModel, q0: np.ndarray, v0: np.ndarray, forces: ForceFun
     ``error``; the force function's bad input propagates (InputError)."""
     from ..errors import InputError
 
-    native = importlib.import_module(f"icaro.multibody.{tree.engine}.native")
+    native = adapter(tree.engine, "native")
     h = float(t_out[1] - t_out[0]) if len(t_out) > 1 else 0.0
     dt = h / stride if h > 0 else 1e-3
     duration = float(t_out[-1])

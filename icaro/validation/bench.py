@@ -11,7 +11,7 @@ Figures (keys of the JSON file; times in microseconds per sample unless said oth
   :func:`icaro.paper.dynamics.inverse_dynamics` on a batch of ``--samples`` samples;
 - ``paper_full_single_us``: the same on one sample per call (a 1 kHz control loop's call);
 - ``<engine>_us`` for every engine run (``engines``; default every installed one):
-  ``icaro.multibody.engine(name).inverse_dynamics`` on ``pinocchio_samples`` of the trajectory's
+  ``icaro.icaro_robot.engine(name).inverse_dynamics`` on ``pinocchio_samples`` of the trajectory's
   samples (evenly spaced along the harmonic case), after one untimed call that builds the model;
 - ``<engine>_ratio_batch``, ``<engine>_ratio_single``: that engine per sample over the paper model
   per sample; ``ratio_batch``, ``ratio_single``: the same for Pinocchio, the reference;
@@ -96,7 +96,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
     :func:`icaro.validation.engines.resolve_engines` (default every installed one; the reference
     always runs).
     """
-    from .. import multibody  # only the benchmark needs the models in one process
+    from .. import icaro_robot  # only the benchmark needs the models in one process
     from .engines import resolve_engines
 
     names = resolve_engines(engines)
@@ -135,7 +135,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
     out["engines"] = list(names)
     out["pinocchio_samples"] = n_pin
     for name in names:
-        eng = multibody.engine(name)
+        eng = icaro_robot.engine(name)
         progress(f"{name}, {n_pin} samples")
         eng.inverse_dynamics(params, qa[:1], qda[:1], qdda[:1])  # builds and caches the model: not timed
         s = _time_per_sample(lambda: eng.inverse_dynamics(params, qa[idx], qda[idx], qdda[idx]),
@@ -172,7 +172,7 @@ def run(params: Params, *, samples: int = 100_000, repeats: int = 7, pinocchio_s
     tau_paper = paper_dynamics.inverse_dynamics(params, ra, rd, rdd).total
     out["agreement_samples"] = agreement_samples
     for name in names:
-        eng = multibody.engine(name)
+        eng = icaro_robot.engine(name)
         tau_engine = eng.inverse_dynamics(params, ra, rd, rdd)
         # eq. 48 with the paper model as the reference: max_t |τ_e − τ_p| / max_t |τ_p| per axis
         out[f"{name}_agreement_max_rel"] = np.max(metrics.eq48_error(tau_paper, tau_engine), axis=0).tolist()

@@ -25,7 +25,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .. import multibody
+from .. import icaro_robot
 from ..multibody import REFERENCE_ENGINE
 from ..multibody.registry import choose_engines, parse_engine_list
 from ..params import Params
@@ -92,7 +92,7 @@ def run_engines(names: Sequence[str], params: Params, qa: np.ndarray, qda: np.nd
     """
     out = {}
     for name in names:
-        eng = multibody.engine(name)
+        eng = icaro_robot.engine(name)
         if name == REFERENCE_ENGINE and reference_tau is not None:
             tau, seconds = reference_tau, float(reference_seconds or 0.0)
         else:

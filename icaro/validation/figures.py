@@ -221,7 +221,7 @@ def engines_figure(result: "CaseResult") -> Figure | None:
 
 def robot_figure(result: "CaseResult", stick: "object | None" = None) -> Figure:
     """The robot at four instants and the platform's path, from the Pinocchio engine's own frames
-    (:func:`icaro.multibody.pinocchio.frames.robot_stick_figure`), not the paper's kinematics."""
+    (:func:`icaro.icaro_robot.pinocchio.robot_stick_figure`), not the paper's kinematics."""
     from .._viewer import robot_view_figure
 
     t, pts, segs = stick if stick is not None else robot_frames(result)
@@ -243,7 +243,7 @@ def stick_figure_along(params: "Params", t: np.ndarray, qa: np.ndarray, samples:
         IcaroError: a sample the robot cannot be assembled at.
     """
     from .._plotly import evenly_spaced
-    from ..multibody.pinocchio.frames import robot_stick_figure
+    from ..icaro_robot.pinocchio import robot_stick_figure
 
     idx = evenly_spaced(np.asarray(t).size, samples)
     sf = robot_stick_figure(params, np.asarray(qa)[idx])

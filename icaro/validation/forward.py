@@ -52,7 +52,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from .. import multibody, paper
+from .. import icaro_robot, paper
 from ..errors import IcaroError
 from ..multibody import REFERENCE_ENGINE
 from ..multibody.registry import info
@@ -156,7 +156,7 @@ def _deviation(sim_qa: np.ndarray, ref_qa: np.ndarray) -> list[float]:
 
 def engine_from_paper(name: str, grid: Grid, paper_params: Params, engine_params: Params) -> dict[str, Any]:
     """Direction 1 (module docstring): the paper model's τ(t) open loop into the engine's simulate."""
-    eng = multibody.engine(name)
+    eng = icaro_robot.engine(name)
     win = grid.window
     tau = np.asarray(paper.inverse_dynamics(paper_params, win.qa, win.qda, win.qdda).total)
     t0 = time.perf_counter()
@@ -177,7 +177,7 @@ def engine_from_paper(name: str, grid: Grid, paper_params: Params, engine_params
 
 def paper_from_engine(name: str, grid: Grid, paper_params: Params, engine_params: Params) -> dict[str, Any]:
     """Direction 2: the engine's inverse dynamics τ(t) into the paper model's simulate."""
-    eng = multibody.engine(name)
+    eng = icaro_robot.engine(name)
     win = grid.window
     tau = np.asarray(eng.inverse_dynamics(engine_params, win.qa, win.qda, win.qdda), dtype=float)
     sim = paper.simulate(paper_params, win.qa[0], win.qda[0], _forces_of_t(win.t, tau), grid.step,

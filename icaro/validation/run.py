@@ -96,7 +96,7 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
         ReachError: the motion leaves the workspace or the legs' reach.
         EngineError: an engine asked for is unknown or not installed.
     """
-    from .. import multibody
+    from .. import icaro_robot, multibody
     from ..paper import dynamics as paper_dynamics
     from . import engines as engines_mod, forward as forward_mod
 
@@ -110,7 +110,7 @@ def run_case(case: Case, params: Params, multibody_params: Params | None = None,
     forces = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="full")
     diag = paper_dynamics.inverse_dynamics(pm, traj.qa, traj.qda, traj.qdda, variant="diagonal_mass")
     t_paper = time.perf_counter()
-    reference = multibody.engine(multibody.REFERENCE_ENGINE)
+    reference = icaro_robot.engine(multibody.REFERENCE_ENGINE)
     reference.inverse_dynamics(pr, traj.qa[:1], traj.qda[:1], traj.qdda[:1])  # model build and cache, untimed
     t2 = time.perf_counter()
     n = traj.t.size

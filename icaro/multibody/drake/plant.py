@@ -1,39 +1,29 @@
-r"""The Drake model of I.Ca.Ro.: the spanning tree from the URDF, the loop closures from its YAML.
+r"""Drake's ``MultibodyPlant`` of a robot's spanning tree and of its closures: what every Drake model of
+icaro is built from (the tree of :mod:`.mechanism`, the plant of :mod:`.native`, I.Ca.Ro.'s plants of
+:mod:`icaro.icaro_robot.drake`).
 
-A :class:`DrakeRobot` holds what never changes for one parameter set: the finalised continuous
-``MultibodyPlant`` of the tree (``time_step = 0``, used for kinematics and dynamics), a prepared
-``Context`` (cloned per call, never mutated by a public function), the closure frame pairs and the
-index maps from joint names to Drake's position / velocity slots.
+Three things Drake needs that a URDF does not say (each pinned by a test):
 
-Three things Drake needs here that a URDF does not say (each pinned by a test):
-
-- the URDF has no ``world`` link, so Drake would give ``base`` a quaternion floating joint (22
-  positions, 21 velocities): ``base`` is welded to the world before ``Finalize()``;
-- gravity comes from the parameter set (Drake's default is -9.81 m/s^2 along z of {0}, not this
-  robot's), set before ``Finalize()``;
-- the leaf links ``leg2_D`` and ``leg3_D`` are massless, so the tree's mass matrix is singular in
-  their joints and Drake's forward dynamics and discrete solver cannot use it. Bodies joined by a weld
-  move as one rigid body whose spatial inertia is the sum of theirs, so moving a share of the platform's
-  spatial inertia across each weld (expressed at the weld, where the paired frames coincide) changes
-  neither the motion nor the actuator forces, only how the internal weld wrenches split. The share is
-  computed with Drake's ``CalcSpatialInertia`` of the welded group and written into the context with
-  ``RigidBody.SetSpatialInertiaInBodyFrame`` (:func:`share_inertia_across_welds`); the URDF keeps the
-  physical bodies.
+- a URDF without a ``world`` link: Drake would float its root on a quaternion joint, so the root is
+  welded to the world before ``Finalize()`` (:func:`new_plant`);
+- gravity (Drake's default is -9.81 m/s^2 along z of {0}, not every robot's), set before
+  ``Finalize()``;
+- massless bodies at a weld (CAD leaf links; I.Ca.Ro.'s ``leg2_D``, ``leg3_D``): the tree's mass
+  matrix is singular in their joints and Drake's discrete solver cannot use it. Bodies joined by a
+  weld move as one rigid body whose spatial inertia is the sum of theirs, so moving a share of it
+  across each weld (expressed at the weld, where the paired frames coincide) changes neither the
+  motion nor the forces on the joints, only how the internal weld wrenches split
+  (:func:`share_inertia_across_welds`, with Drake's ``CalcSpatialInertia`` of the welded group,
+  written into a context with ``RigidBody.SetSpatialInertiaInBodyFrame``).
 
 The URDF is parsed strictly (``Parser.SetStrictParsing``): a parser warning, such as an inertia
 Drake finds physically invalid and would replace, is an error, so Drake never models something
 other than the file the other engines load.
-
-Coordinates are always mapped by joint name (``Joint.position_start()``), never by position: the
-tree vectors the engine returns are in the URDF's order of its 15 one-dof joints.
 """
 
 from __future__ import annotations
 
-import functools
 import math
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -41,25 +31,6 @@ from pydrake.multibody.parsing import Parser
 from pydrake.multibody.plant import DiscreteContactApproximation, MultibodyPlant
 from pydrake.multibody.tree import BodyIndex, Frame, RigidBody, SpatialInertia
 from pydrake.systems.framework import Context
-
-from ...errors import ParamsError
-from ...params import Params
-from ..sidecar import closures_from_yaml
-from ..urdf import urdf_text, yaml_text
-
-
-def _urdf_and_yaml(params: Params) -> tuple[str, str]:
-    """The URDF + YAML texts the project's generator (:mod:`icaro.multibody.urdf`) writes for ``params``."""
-    return urdf_text(params), yaml_text(params)
-
-
-def tree_joint_names(urdf: str, source: str) -> tuple[str, ...]:
-    """Names of the URDF's movable joints in document order (the order of the tree vectors q, v)."""
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ParamsError(f"{source}: not valid URDF XML ({exc})") from None
-    return tuple(j.get("name", "") for j in root.iter("joint") if j.get("type") != "fixed")
 
 
 def new_plant(urdf: str, gravity: np.ndarray, time_step: float = 0.0, *, root: str = "base") -> MultibodyPlant:
@@ -175,129 +146,4 @@ def _scaled(M: SpatialInertia, s: float) -> SpatialInertia:
     return SpatialInertia(M.get_mass() * s, M.get_com(), M.get_unit_inertia(), skip_validity_check=True)
 
 
-@dataclass(frozen=True, eq=False)
-class DrakeRobot:
-    """The closed-loop robot in Drake (constants only; see the module docstring).
-
-    Attributes:
-        plant: the finalised continuous ``MultibodyPlant`` of the tree (15 one-dof joints).
-        context: a prepared context (platform inertia shared across the welds); clone it, never
-            mutate it (:meth:`new_context`).
-        closures: (leg-side frame A_k, platform-side frame B_k) of each weld, Drake frames.
-        joint_names: the 15 movable joints, in the URDF's order (the order of the tree vectors).
-        to_drake_q, to_drake_v: for each tree index (URDF order), the Drake position / velocity slot.
-        actuated: tree indices of the actuated sliders, in the order of qa (shape (3,)).
-        passive: tree indices of the 12 passive joints.
-        gravity: m/s^2 in {0}, as set in the plant.
-        urdf: the text the plant was built from (for the discrete plant).
-    """
-
-    plant: MultibodyPlant
-    context: Context
-    closures: tuple[tuple[Frame, Frame], ...]
-    joint_names: tuple[str, ...]
-    to_drake_q: np.ndarray
-    to_drake_v: np.ndarray
-    actuated: np.ndarray
-    passive: np.ndarray
-    gravity: np.ndarray
-    urdf: str
-
-    @functools.cached_property
-    def same_order(self) -> bool:
-        """Whether Drake's position and velocity slots happen to follow the URDF's joint order."""
-        ident = np.arange(len(self.joint_names))
-        return bool(np.array_equal(self.to_drake_q, ident) and np.array_equal(self.to_drake_v, ident))
-
-    def new_context(self) -> Context:
-        """A fresh working context (a clone of the prepared one)."""
-        return self.context.Clone()
-
-
-def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> DrakeRobot:
-    """Build a :class:`DrakeRobot` from URDF and YAML texts.
-
-    Args:
-        urdf: the spanning tree; sidecar: its closures (Gepetto's convention); gravity: m/s^2 in {0}.
-    """
-    pairs, motors = closures_from_yaml(sidecar, source=source)
-    names = tree_joint_names(urdf, source)
-    plant = new_plant(urdf, gravity)
-    plant.Finalize()
-    if plant.num_positions() != len(names) or plant.num_velocities() != len(names):
-        raise ParamsError(f"{source}: expected {len(names)} one-dof joints, Drake has nq={plant.num_positions()}, "
-                          f"nv={plant.num_velocities()}")
-    joints = [plant.GetJointByName(n) for n in names]
-    to_q = np.array([j.position_start() for j in joints], dtype=int)
-    to_v = np.array([j.velocity_start() for j in joints], dtype=int)
-
-    def frame(name: str) -> Frame:
-        if not plant.HasFrameNamed(name):
-            raise ParamsError(f"{source}: frame {name!r} of the closures is not in the URDF")
-        return plant.GetFrameByName(name)
-
-    closures = tuple((frame(a), frame(b)) for a, b in pairs)
-    for m in motors:
-        if m not in names:
-            raise ParamsError(f"{source}: actuated joint {m!r} is not a movable joint of the URDF")
-    actuated = np.array([names.index(m) for m in motors], dtype=int)
-    passive = np.array([k for k in range(len(names)) if k not in set(actuated.tolist())], dtype=int)
-    if len(passive) != 6 * len(closures):
-        raise ParamsError(f"{source}: {len(passive)} passive joints for {6 * len(closures)} closure equations; "
-                          "the closure would not determine them")
-    context = plant.CreateDefaultContext()
-    share_inertia_across_welds(plant, context, list(closures))
-    return DrakeRobot(plant, context, closures, names, to_q, to_v, actuated, passive, np.array(gravity, dtype=float),
-                      urdf)
-
-
-@functools.lru_cache(maxsize=16)
-def build_robot(params: Params) -> DrakeRobot:
-    """The :class:`DrakeRobot` of ``params``, from the URDF and YAML the generator writes for it.
-
-    Cached per Params object (hashable by identity; a Params is immutable). Only gravity is taken
-    from ``params`` directly; everything else comes from the two texts.
-    """
-    urdf, sidecar = _urdf_and_yaml(params)
-    return robot_from_text(urdf, sidecar, params.gravity, source=params.source)
-
-
-@dataclass(frozen=True, eq=False)
-class DiscretePlant:
-    """Drake's discrete (SAP) plant of the closed robot: welds as ``AddWeldConstraint``, motors as
-    ``AddJointActuator`` on the sliders.
-
-    Attributes:
-        plant: the finalised discrete plant, time step ``time_step`` s.
-        context: a prepared context (inertia shared as in the continuous plant); clone it.
-        to_drake_q, to_drake_v: tree index (URDF order) -> Drake slot, as in :class:`DrakeRobot`.
-        time_step: s.
-    """
-
-    plant: MultibodyPlant
-    context: Context
-    closures: tuple[tuple[Frame, Frame], ...]
-    to_drake_q: np.ndarray
-    to_drake_v: np.ndarray
-    time_step: float
-
-
-@functools.lru_cache(maxsize=8)
-def build_discrete_plant(params: Params, time_step: float) -> DiscretePlant:
-    r"""Drake's own closed-loop plant of I.Ca.Ro.: :func:`closed_loop_plant` with the two welds and
-    motors on the sliders, the platform's inertia shared across the welds (the leaves are massless)."""
-    robot = build_robot(params)
-    plant = closed_loop_plant(robot.urdf, params.gravity, time_step, joints=robot.joint_names,
-                              welds=[(fa.name(), fb.name()) for fa, fb in robot.closures],
-                              actuated=[robot.joint_names[k] for k in robot.actuated])
-    joints = [plant.GetJointByName(n) for n in robot.joint_names]
-    closures = tuple((plant.GetFrameByName(fa.name()), plant.GetFrameByName(fb.name())) for fa, fb in robot.closures)
-    context = plant.CreateDefaultContext()
-    share_inertia_across_welds(plant, context, list(closures))
-    return DiscretePlant(plant, context, closures, np.array([j.position_start() for j in joints], dtype=int),
-                         np.array([j.velocity_start() for j in joints], dtype=int), float(time_step))
-
-
-__all__ = ["DiscretePlant", "DrakeRobot", "build_discrete_plant", "build_robot", "closed_loop_plant",
-           "closures_from_yaml", "new_plant", "robot_from_text", "share_inertia_across_welds",
-           "tree_joint_names"]
+__all__ = ["closed_loop_plant", "new_plant", "share_inertia_across_welds"]

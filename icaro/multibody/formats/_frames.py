@@ -13,7 +13,15 @@ import math
 import numpy as np
 
 from ..description import Placement
-from ..urdf import rpy_from_matrix
+
+
+def rpy_from_matrix(R: np.ndarray) -> tuple[float, float, float]:
+    """URDF roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix, with gimbal lock."""
+    sy = math.hypot(R[0, 0], R[1, 0])
+    if sy > 1e-9:
+        return (math.atan2(R[2, 1], R[2, 2]), math.atan2(-R[2, 0], sy), math.atan2(R[1, 0], R[0, 0]))
+    # pitch = +-pi/2: only yaw - roll (or yaw + roll) is defined; take roll = 0.
+    return (0.0, math.atan2(-R[2, 0], sy), math.atan2(-R[0, 1], R[1, 1]))
 
 
 def transform(R: np.ndarray | None = None, p: np.ndarray | None = None) -> np.ndarray:
@@ -53,4 +61,4 @@ def placement(T: np.ndarray) -> Placement:
     return Placement(tuple(_clean(v) for v in T[:3, 3]), tuple(_clean(v) for v in rpy_from_matrix(T[:3, :3])))  # type: ignore[arg-type]
 
 
-__all__ = ["axis_rotation", "inverse", "placement", "transform", "translation"]
+__all__ = ["axis_rotation", "inverse", "placement", "rpy_from_matrix", "transform", "translation"]

@@ -1,5 +1,6 @@
-"""URDF out: the one writer of the tree every engine loads (:func:`tree_urdf`), and a description
-written as a URDF with its closure sidecar (:func:`write_urdf_pair`, ``icaro convert``).
+"""URDF out: the one writer of the tree every engine loads (:func:`tree_urdf`), a description
+written as a URDF with its closure sidecar (:func:`write_urdf_pair`, ``icaro convert``), and the
+writer of any URDF + sidecar pair that replaces only files icaro wrote (:func:`write_pair`).
 
 :func:`tree_urdf` writes a description's tree: links with their inertias and nothing else (dynamics
 needs no geometry, and CAD exports name meshes, ``package://``, that rarely resolve), joints with
@@ -10,9 +11,13 @@ link on a fixed joint to its link.
 
 from __future__ import annotations
 
+import contextlib
+import os
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 
+from ..._output import _make_parents, _remove_created, check_output_file, write_output_file
 from ...errors import DescriptionError
 from ..description import OPEN_LIMIT, Link, Placement, RobotDescription
 from ._text import num, vec
@@ -119,19 +124,65 @@ def _quoted(name: str) -> str:
 
 def write_urdf_pair(description: RobotDescription, path: str | Path, *, flag: str = "OUT") -> tuple[Path, Path]:
     """Write ``description`` as a URDF at ``path`` (a ``.urdf`` path) and its sidecar beside it
-    (:func:`urdf_pair_text`), through :func:`icaro.multibody.urdf.write_pair` (nothing a user owns
+    (:func:`urdf_pair_text`), through :func:`write_pair` (nothing a user owns
     replaced; the sidecar first). Returns (URDF path, sidecar path).
 
     Raises:
-        OutputError: as :func:`icaro.multibody.urdf.write_pair`.
+        OutputError: as :func:`write_pair`.
     """
-    from ..urdf import write_pair
-
     urdf, yaml = urdf_pair_text(description)
     files = write_pair(urdf, yaml, path, urdf_signature=PAIR_URDF_SIGNATURE, yaml_signature=PAIR_YAML_SIGNATURE,
                        flag=flag)
     return files.urdf, files.yaml
 
 
+def sidecar_path(urdf_path: str | Path) -> Path:
+    """The YAML sidecar beside a URDF: same stem, ``.yaml``."""
+    return Path(urdf_path).with_suffix(".yaml")
 
-__all__ = ["PAIR_URDF_SIGNATURE", "PAIR_YAML_SIGNATURE", "tree_urdf", "urdf_pair_text", "write_urdf_pair"]
+
+@dataclass(frozen=True)
+class WrittenFiles:
+    """Paths written by :func:`write_pair`."""
+
+    urdf: Path
+    yaml: Path
+
+
+def write_pair(urdf: str, yaml: str, out: str | Path, *, urdf_signature: str, yaml_signature: str,
+               flag: str = "--out") -> WrittenFiles:
+    """Write the URDF text ``urdf`` to ``out`` (a ``.urdf`` path) and the sidecar text ``yaml`` beside it.
+
+    Both paths are checked before either is written: an existing file is replaced only when icaro
+    wrote it (its opening comment, ``urdf_signature`` / ``yaml_signature``). Each file is replaced
+    atomically, the sidecar first: a run stopped between the two leaves the previous URDF with the
+    new sidecar, never a new URDF without its closures (which would load as a bare tree); a sidecar
+    this call created is removed again when the URDF cannot be written, and so are the folders it
+    made for them (if still empty).
+
+    Raises:
+        OutputError: ``out`` does not end in .urdf, is a folder, or one of the two files exists and
+            was not written by icaro, or cannot be written.
+    """
+    target = check_output_file(out, signature=urdf_signature, flag=flag, suffix=".urdf")
+    side = sidecar_path(target)
+    side_flag = f"{flag} (its sidecar {side.name})"
+    check_output_file(side, signature=yaml_signature, flag=side_flag)
+    new_side = not side.exists()
+    created = _make_parents(target.parent, flag, os.fspath(out))  # here, for both: removed again on failure
+    written = None  # the new sidecar (where it went, through a link if its name is one) and its inode
+    try:
+        side_path = write_output_file(side, yaml, signature=yaml_signature, flag=side_flag)
+        written = (side_path, os.lstat(side_path)) if new_side else None
+        write_output_file(target, urdf, signature=urdf_signature, flag=flag)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            if written is not None and os.path.samestat(os.lstat(written[0]), written[1]):
+                written[0].unlink()  # still the file this call wrote
+        _remove_created(created)  # only while empty, so nothing else is ever removed
+        raise
+    return WrittenFiles(target, side)
+
+
+__all__ = ["PAIR_URDF_SIGNATURE", "PAIR_YAML_SIGNATURE", "WrittenFiles", "sidecar_path", "tree_urdf", "urdf_pair_text",
+           "write_pair", "write_urdf_pair"]

@@ -1,7 +1,7 @@
 r"""MuJoCo's model of any closed-chain robot's spanning tree: the :class:`~icaro.multibody.tree.TreeModel`
 of ``icaro.multibody.mujoco`` (:data:`icaro.multibody.tree.ENGINE_MODULE`).
 
-:func:`load_tree` compiles ``description.tree_urdf`` with ``mujoco.MjSpec`` (:func:`.model.tree_spec`:
+:func:`load_tree` compiles ``description.tree_urdf`` with ``mujoco.MjSpec`` (:func:`.spec.tree_spec`:
 every URDF link a body of its own, ``fusestatic="false"``; the URDF's inertias untouched; gravity
 ``description.gravity``; contacts and joint limits off) and adds a site at the origin of every
 closure frame. Every quantity then comes from MuJoCo's own functions, in MuJoCo's dof order, and is
@@ -18,7 +18,7 @@ mapped to the description's joint order by joint name (:attr:`MujocoTree.dof`):
   ``qfrc_bias``); U: ``mj_energyPos`` (energy flag on); link origins: ``xpos``. Armature is zero
   (a URDF has none; ``mj_rne`` would leave it out, ``mj_makeM`` would not).
 
-Massless moving bodies (:data:`~.model.PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
+Massless moving bodies (:data:`~.spec.PLACEHOLDER`): MuJoCo refuses to compile a moving body whose
 subtree has no mass, a point mass with no inertia and no massive descendant, or the first of two
 massless bodies in a row: "mass and inertia of moving bodies must be larger than mjMINVAL" (1e-15;
 a massless body with a massive child compiles). CAD leaf links, the massless links between the
@@ -35,7 +35,7 @@ at 1e-9 kg). Gram masses compile as they are.
 
 MuJoCo's own closed-loop paths, which do not share icaro's closed-chain algebra, are :mod:`.native`
 (its RK4 on its stiff equality constraints, ``mj_inverse``), on a second model of the tree, the
-plant, where :data:`~.model.PLACEHOLDER` may stay (:data:`FACTS` says where).
+plant, where :data:`~.spec.PLACEHOLDER` may stay (:data:`FACTS` says where).
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ import numpy as np
 from ...errors import DescriptionError
 from ..description import RobotDescription
 from ..tree import engine_facts
-from .model import PLACEHOLDER, SITE_PREFIX, compile_spec, placeholder_inertias, tree_spec, write_back_inertias
+from .spec import PLACEHOLDER, SITE_PREFIX, compile_spec, placeholder_inertias, tree_spec, write_back_inertias
 
 FACTS = engine_facts(  # the static facts are the registry's (readable without importing the engine)
     "mujoco",

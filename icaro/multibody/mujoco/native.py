@@ -5,12 +5,12 @@ r"""MuJoCo's own forward path and inverse dynamics on any closed-chain robot: th
 
 They run on a second model, the *plant* (:func:`plant`): the same tree with MuJoCo's equality
 constraints between the sites (``mjEQ_WELD`` for a ``6d`` closure, ``mjEQ_CONNECT`` for ``3d``;
-:func:`.model.add_closure_constraints`), stiff (solref 0.5 ms, ratio 1, MuJoCo's safety clamp
+:func:`.spec.add_closure_constraints`), stiff (solref 0.5 ms, ratio 1, MuJoCo's safety clamp
 ``mjDSBL_REFSAFE`` off; solimp 0.9999). Its constraint solver needs M positive definite, so the
-placeholder (:data:`~.model.PLACEHOLDER`) cannot be written back there: a massless body welded
+placeholder (:data:`~.spec.PLACEHOLDER`) cannot be written back there: a massless body welded
 (6d) to a massive one receives a share of that body's spatial inertia across the weld
-(:func:`.model.move_inertia_across_welds`: exact for the constrained dynamics, welded bodies moving
-as one); a massless body with no such weld keeps :data:`~.model.PLACEHOLDER` (stated in
+(:func:`.spec.move_inertia_across_welds`: exact for the constrained dynamics, welded bodies moving
+as one); a massless body with no such weld keeps :data:`~.spec.PLACEHOLDER` (stated in
 :data:`~.mechanism.FACTS`).
 """
 
@@ -26,7 +26,7 @@ from ..._arrays import as_joint_vector, as_time_span
 from ...errors import DescriptionError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
 from .mechanism import MujocoTree
-from .model import (MINVAL, add_closure_constraints, compile_spec, move_inertia_across_welds, placeholder_inertias,
+from .spec import (MINVAL, add_closure_constraints, compile_spec, move_inertia_across_welds, placeholder_inertias,
                     tree_spec)
 
 
@@ -107,7 +107,7 @@ def _inverse_data(tree: MujocoTree) -> mujoco.MjData:
 def native_mass_matrix(tree: MujocoTree, q: object) -> np.ndarray:
     """The plant's mass matrix at q (``mj_kinematics``, ``mj_comPos``, ``mj_makeM``, ``mj_fullM``), (nv, nv),
     joint order: the tree's with the plant's inertias (the shares across welds, and
-    :data:`~.model.PLACEHOLDER` where no weld gives any), for
+    :data:`~.spec.PLACEHOLDER` where no weld gives any), for
     :func:`icaro.check.run.regularisation_bound`."""
     nv = tree.description.nv
     q = as_joint_vector("q", q, nv)

@@ -3,7 +3,7 @@
 For the 3D views of the reports (:mod:`icaro._viewer`): the points are the world placements
 Pinocchio computes (``pin.framesForwardKinematics``) at the assembled joint vectors of the tree,
 so the figure shows the robot the engine simulates, closed by the shared closure on Pinocchio's
-tree (:func:`icaro.multibody.pinocchio.joint_state`), not the paper model's kinematics. Any tree ``pin.Model`` works
+tree (:func:`icaro.icaro_robot.pinocchio.joint_state` for I.Ca.Ro.), not the paper model's kinematics. Any tree ``pin.Model`` works
 (the reference robot, or a robot of ``icaro check`` read from its URDF).
 
 Points (base frame {0}, m): every joint's origin (``oMi``), named after the joint; every link
@@ -21,10 +21,6 @@ from typing import NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from ...params import Params
-from .. import icaro_robot
-from .dynamics import NAME
-from .loader import build_model
 
 _COINCIDE = 1e-9  # m: a link frame this close to its anchor at every sample is not drawn apart
 
@@ -86,8 +82,4 @@ def stick_figure(model: pin.Model, q: np.ndarray) -> StickFigure:
     return StickFigure(points, segments)
 
 
-def robot_stick_figure(params: Params, qa: object) -> StickFigure:
-    """The reference robot's stick figure along the slider positions ``qa`` (m, shape (K, 3)):
-    the tree closed by the shared closure on Pinocchio's tree at each sample, then :func:`stick_figure`."""
-    st = icaro_robot.joint_state(NAME, params, qa)
-    return stick_figure(build_model(params).model, np.atleast_2d(st.q))
+__all__ = ["StickFigure", "stick_figure"]

@@ -22,7 +22,7 @@ origin and the angular acceleration, at zero joint accelerations, so that
 
 Pinocchio's own closed-loop paths, which do not share icaro's closed-chain algebra, are
 :mod:`.native` (``pin.constraintDynamics``, ``pin.rnea`` on the tree); :data:`FACTS` states the proximal
-settings they run with (:data:`.loader.PROXIMAL_MU` ..., Pinocchio's one set).
+settings they run with (:data:`.constraints.PROXIMAL_MU` ..., Pinocchio's one set).
 
 A :class:`PinocchioTree` owns one ``pin.Data`` (working buffers) that every call reuses: a tree is not
 to be shared between threads. Units: m, rad, s, kg, N, N m.
@@ -39,7 +39,7 @@ import pinocchio as pin
 from ...errors import DescriptionError
 from ..description import RobotDescription
 from ..tree import engine_facts
-from .loader import BAUMGARTE_OMEGA, PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU
+from .constraints import BAUMGARTE_OMEGA, PROXIMAL_ACCURACY, PROXIMAL_MAX_ITER, PROXIMAL_MU
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _BODY = pin.FrameType.BODY

@@ -8,7 +8,7 @@ closure (``CONTACT_6D`` for a weld, ``CONTACT_3D`` for a point contact, placed a
 LOCAL), Baumgarte stabilisation and RK4 (where a joint's subtree is massless, on a copy of the model
 whose welded bodies share their inertia, an exact remedy; the :class:`~.mechanism.PinocchioTree`
 itself always keeps the URDF's inertias), with Pinocchio's one set of proximal settings
-(:data:`~.loader.PROXIMAL_MU`, stated in ``FACTS``); :func:`native_acceleration` is one of its
+(:data:`~.constraints.PROXIMAL_MU`, stated in ``FACTS``); :func:`native_acceleration` is one of its
 stages; :func:`native_inverse_dynamics` is what Pinocchio's API gives a user who ignores the loops,
 ``pin.rnea`` on the tree. Findings beside icaro's closed-chain algebra (``FACTS.native_forward``,
 ``FACTS.native_inverse``). Units: m, rad, s, kg, N, N m.
@@ -25,7 +25,7 @@ from ..._arrays import as_joint_vector, as_time_span
 from ..._rk4 import rk4_step
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
-from .loader import ConstraintDynamics, constraint_models, share_welded_inertia
+from .constraints import ConstraintDynamics, constraint_models, share_welded_inertia
 from .mechanism import PinocchioTree
 
 
@@ -53,7 +53,7 @@ def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidCons
     The KKT factorisation of ``pin.constraintDynamics`` pivots on the tree's joint-space inertia from
     the leaves up, so a joint whose subtree carries no inertia (a massless leaf at a weld: I.Ca.Ro.'s
     legs 2 and 3) makes it return NaN (Pinocchio 4.1). Only then is the inertia of welded bodies shared
-    (:func:`.loader.share_welded_inertia`, exact); a joint whose subtree still has none raises.
+    (:func:`.constraints.share_welded_inertia`, exact); a joint whose subtree still has none raises.
     """
     model, source = tree.model, tree.description.source
     inert = [j for j in range(1, model.njoints) if _subtree_is_inert(model, j)]
@@ -73,8 +73,8 @@ def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidCons
 
 def _solver(tree: PinocchioTree) -> ConstraintDynamics:
     """``pin.constraintDynamics`` on the tree's forward model (:func:`_forward_model`) with Pinocchio's
-    proximal settings (:func:`.loader.proximal_settings`, read at each build), its buffers made once per
-    run (:class:`.loader.ConstraintDynamics`)."""
+    proximal settings (:func:`.constraints.proximal_settings`, read at each build), its buffers made once per
+    run (:class:`.constraints.ConstraintDynamics`)."""
     model, cmodels, _ = _forward_model(tree)
     return ConstraintDynamics(model, cmodels, tree.description.source)
 
@@ -94,8 +94,8 @@ def native_forward(tree: PinocchioTree, q0: np.ndarray, v0: np.ndarray, tau_of_t
 
     Each stage solves the tree's KKT system with the closures (``FACTS.native_forward``): :math:`M \dot v
     + b = \tau + J^\top\lambda`, :math:`J \dot v = -\gamma - K_d J v - K_p e`, e the constraints' placement
-    errors (Baumgarte, :data:`.loader.BAUMGARTE_OMEGA`), with the proximal settings
-    :data:`.loader.PROXIMAL_ACCURACY`, :data:`.loader.PROXIMAL_MU`, :data:`.loader.PROXIMAL_MAX_ITER`. If a joint's subtree is
+    errors (Baumgarte, :data:`.constraints.BAUMGARTE_OMEGA`), with the proximal settings
+    :data:`.constraints.PROXIMAL_ACCURACY`, :data:`.constraints.PROXIMAL_MU`, :data:`.constraints.PROXIMAL_MAX_ITER`. If a joint's subtree is
     massless the welded bodies' inertia is shared first (:func:`_forward_model`, exact).
 
     Args:

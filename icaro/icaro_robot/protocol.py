@@ -1,12 +1,12 @@
-"""What a multibody engine provides: the calls every engine subpackage exposes, and their result types.
+"""I.Ca.Ro.'s engine protocol: the calls each engine's I.Ca.Ro. module exposes, and their result types.
 
 An engine is an independent model of the same robot: it reads the tree URDF and the closure
-sidecar of :mod:`icaro.multibody.urdf` (the committed ``urdf/icaro.urdf`` + ``urdf/icaro.yaml`` for
+sidecar of :mod:`icaro.icaro_robot.urdf_writer` (the committed ``urdf/icaro.urdf`` + ``urdf/icaro.yaml`` for
 the reference set), takes gravity from the parameter set, and solves the closed chain with its own
 kinematics and dynamics. It shares nothing with the paper's model (:mod:`icaro.paper`), nor with
 another engine.
 
-Every engine subpackage ``icaro.multibody.<name>`` exposes, at module level::
+Every engine's tenant module ``icaro.icaro_robot.<name>`` exposes, at module level::
 
     NAME: str
     inverse_dynamics(params, qa, qda, qdda) -> tau              # N, (3,) or (N, 3)
@@ -16,7 +16,7 @@ Every engine subpackage ``icaro.multibody.<name>`` exposes, at module level::
     native_inverse_dynamics(params, qa, qda, qdda) -> tau | None  # the engine's own API, as a finding
 
 Units and sign convention are the paper's: q_a in m, τ_i the force motor i exerts on slider i
-along +a_i, in N. :class:`Engine` states this as a typing Protocol; :func:`icaro.multibody.engine`
+along +a_i, in N. :class:`Engine` states this as a typing Protocol; :func:`icaro.icaro_robot.engine`
 returns the module of a named engine.
 """
 
@@ -70,7 +70,7 @@ class Simulation(NamedTuple):
 
 
 class Engine(Protocol):
-    """The calls of an engine subpackage (see the module docstring)."""
+    """The calls of an engine's I.Ca.Ro. module (see the module docstring)."""
 
     NAME: str
 

@@ -1,64 +1,39 @@
-r"""The MuJoCo model of I.Ca.Ro.: the spanning tree from the URDF, site welds from its YAML sidecar.
+r"""The ``mujoco.MjSpec`` of a robot's spanning tree and of its closures: what every MuJoCo model of
+icaro is built from (the tree model of :mod:`.mechanism`, the plant of :mod:`.native`, I.Ca.Ro.'s
+model of :mod:`icaro.icaro_robot.mujoco`).
 
-The URDF the generator writes for a parameter set (``urdf_text`` / ``yaml_text``, the committed
-``urdf/icaro.urdf`` + ``urdf/icaro.yaml`` for the reference set) is read by
-``mujoco.MjSpec.from_string``, after injecting these compiler options (:data:`COMPILER_OPTIONS`):
+- :func:`tree_spec`: the URDF read by ``mujoco.MjSpec.from_string`` after injecting the compiler
+  options :data:`COMPILER_OPTIONS`: ``fusestatic="false"`` (by default MuJoCo fuses the bodies of
+  fixed joints into their parent, and the closure frames a sidecar names, often links on fixed
+  joints, would be no bodies of the compiled model), ``inertiafromgeom="false"``,
+  ``balanceinertia="false"``, ``discardvisual="true"`` (the inertias are the URDF's, untouched;
+  visual shapes carry no mass); gravity set (a URDF carries none); contacts and joint limits off.
+- :func:`add_closure_constraints`: a site at the origin of each closure frame and one equality per
+  closure between the two sites (``mjEQ_WELD`` for ``6d``, ``mjEQ_CONNECT`` for ``3d``): site-based,
+  because a *body*-based weld takes its relative pose from qpos0 = 0, which is not an assembled
+  configuration in general; stiff (:data:`WELD_SOLREF`, :data:`WELD_SOLIMP`).
+- Massless moving bodies, which MuJoCo refuses to compile ("mass and inertia of moving bodies must
+  be larger than mjMINVAL"): :func:`move_inertia_across_welds` gives a body too light that a ``6d``
+  weld joins to a massive one a share of that body's spatial inertia (exact for the constrained
+  dynamics: two welded bodies move as one rigid body, whose spatial inertia is the sum of theirs; of
+  a donor's mass m, inertia I about its com c, a share goes to each receiver, expressed in its frame
+  through the coinciding closure frames,
 
-- ``fusestatic="false"``: by default MuJoCo fuses the bodies of fixed joints into their parent,
-  which merges ``platform`` and the closure frames ``platform_D2``, ``platform_D3`` into
-  ``leg1_D`` (and ``base`` into the world): the frames the sidecar names are then no bodies of the
-  compiled model. (Sites added to the spec before compiling are carried into the fused body, so
-  the site welds below would survive fusing; checked, 9e-16 on the torques. The option keeps every
-  URDF link a body of its own, addressable by name.)
-- ``inertiafromgeom="false"``, ``balanceinertia="false"``, ``discardvisual="true"``: the inertias
-  are the URDF's, untouched; visual boxes carry no mass.
+  .. math:: c' = R\,c + t, \qquad I' = R\,I\,R^\top, \qquad (R, t) = {}^{X}T_{Z},
 
-Then, in MuJoCo terms (:func:`spec_from_text`):
-
-- Gravity ^0g from the parameter set (m/s^2, in {0}); nothing else comes from it.
-- Contacts off, joint limits off (the model is limit-free, like the paper's). The URDF's slider
-  limits are kept aside as the workspace cube (:attr:`MujocoRobot.actuated_range`) and joint 3's as
-  its stroke (:attr:`MujocoRobot.stroke_range`).
-- A site at the origin of each closure frame, and one ``mjEQ_WELD`` per closure between the two
-  sites (site-based: the welded pose is "sites coincide"; a *body*-based weld would take its
-  relative pose from qpos0 = 0, which is not an assembled configuration of this robot).
-- The welds made stiff for simulation (:data:`WELD_SOLREF`, :data:`WELD_SOLIMP`, MuJoCo's safety
-  clamp of the time constant to 2 timesteps disabled with ``mjDSBL_REFSAFE``).
-- A motor actuator on each slider with ctrlrange ±max_force taken from the URDF's effort limit
-  (the simulator applies forces through ``qfrc_applied`` instead, unclamped).
-
-Why the platform's inertia is moved across the welds: the leaf bodies ``leg2_D`` and ``leg3_D``
-carry no mass (the URDF hangs the whole platform on leg 1), and MuJoCo refuses to compile a moving
-body without mass ("mass and inertia of moving bodies must be larger than mjMINVAL"). Two bodies
-joined by a weld move as one rigid body, whose spatial inertia is the sum of theirs, so moving a
-share of the platform's spatial inertia onto each welded leaf (expressed in the leaf's frame through
-the coinciding closure frames) changes neither the motion nor the actuator forces, only how the
-internal weld wrenches split: of the platform's mass m_p, inertia I_p (about its com c_p, in {1}),
-1/3 stays and 1/3 goes to each leaf, with
-
-.. math:: c' = R\,c_p + t, \qquad I' = R\,I_p\,R^\top, \qquad (R, t) = {}^{D_i}T_{1} = ({}^{1}T_{D_i})^{-1}
-
-and the leaf's own inertia (zero here) added by the parallel-axis theorem.
-
-:func:`move_inertia_across_welds` does the same for any robot (:func:`.native.plant`): each
-moving body too light for MuJoCo that a weld joins to a massive rigid body takes its share.
-:func:`tree_spec` (the URDF's tree) and :func:`add_closure_constraints` (weld or connect between
-sites) are the steps every MuJoCo model here is built from.
+  and the receiver's own inertia added by the parallel-axis theorem); :func:`placeholder_inertias`
+  and :func:`write_back_inertias` compile any other with :data:`PLACEHOLDER` and write the URDF's
+  exact values back into the compiled model.
 """
 
 from __future__ import annotations
 
-import functools
 import re
-import xml.etree.ElementTree as ET
-from dataclasses import dataclass
 
 import mujoco
 import numpy as np
+
 from ...errors import DescriptionError, ParamsError
-from ...params import Params
-from ..sidecar import closures_from_yaml
-from ..urdf import urdf_text, yaml_text  # the URDF generator every engine reads
 
 COMPILER_OPTIONS = ('<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="false" '
                     'inertiafromgeom="false"/></mujoco>')
@@ -87,45 +62,6 @@ with (1e-3 kg, 1e-6 kg m^2), 0.2 mm with (1e-6, 1e-9) and 18 µm with (1e-9, 1e-
 (:func:`icaro.check.run.regularisation_bound`: 1.8e-8 of the closed chain's inertia there)."""
 
 
-@dataclass(frozen=True, eq=False)
-class MujocoRobot:
-    """The closed-loop robot in MuJoCo (constants; per-call buffers are ``mujoco.MjData(robot.model)``).
-
-    Attributes:
-        model: the compiled ``mujoco.MjModel``: 15 one-dof joints (nq == nv == 15), two site welds.
-        spec: the ``mujoco.MjSpec`` it was compiled from (``spec.to_xml()`` to inspect it).
-        joint_names: the 15 movable joints in the URDF's order (the order of every q, v of icaro).
-        qpos_index: MuJoCo's qpos (== dof) address of each joint of ``joint_names``, shape (15,).
-        actuated: positions in ``joint_names`` of the sliders, in the order of qa (shape (3,)).
-        passive: positions in ``joint_names`` of the 12 passive joints.
-        actuated_dof, stroke_dof: the same joints' MuJoCo qpos (== dof) addresses;
-            every internal vector is in MuJoCo's order, the public ones in the URDF's.
-        closure_sites: (leg-side site id, platform-side site id) per weld.
-        actuated_range: (3, 2) the URDF's slider limits, m: the workspace cube in slider coordinates.
-        stroke_index: positions in ``joint_names`` of joint 3 of each leg, shape (3,).
-        stroke_range: (3, 2) the URDF's limits of joint 3, m: singularity margin and reach.
-    """
-
-    model: mujoco.MjModel
-    spec: mujoco.MjSpec
-    joint_names: tuple[str, ...]
-    qpos_index: np.ndarray
-    actuated: np.ndarray
-    passive: np.ndarray
-    closure_sites: tuple[tuple[int, int], ...]
-    actuated_range: np.ndarray
-    stroke_index: np.ndarray
-    stroke_range: np.ndarray
-
-    @property
-    def actuated_dof(self) -> np.ndarray:
-        return self.qpos_index[self.actuated]
-
-    @property
-    def stroke_dof(self) -> np.ndarray:
-        return self.qpos_index[self.stroke_index]
-
-
 def with_compiler_options(urdf: str, options: str = COMPILER_OPTIONS, *, source: str = "<text>") -> str:
     """The URDF text with MuJoCo's ``<mujoco>`` extension element inserted right after ``<robot ...>``."""
     for match in re.finditer(r"<robot\b[^>]*>", urdf):
@@ -133,15 +69,6 @@ def with_compiler_options(urdf: str, options: str = COMPILER_OPTIONS, *, source:
         if opened <= closed:  # not inside a comment
             return urdf[:match.end()] + "\n  " + options + urdf[match.end():]
     raise ParamsError(f"{source}: no <robot> element in the URDF")
-
-
-def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], ET.Element]:
-    """The movable joints of a URDF in document order, and the parsed document."""
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ParamsError(f"{source}: not valid XML ({exc})") from None
-    return [str(j.get("name")) for j in root.iter("joint") if j.get("type") != "fixed"], root
 
 
 def _rotation(quat: np.ndarray) -> np.ndarray:
@@ -365,89 +292,3 @@ def add_closure_constraints(spec: mujoco.MjSpec, closures: list[tuple[str, str, 
         else:
             eq.objtype, eq.name1, eq.name2 = mujoco.mjtObj.mjOBJ_BODY, a, b
         eq.solref, eq.solimp = WELD_SOLREF, WELD_SOLIMP
-
-
-def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>",
-                   move_inertia: bool = True, site_welds: bool = True) -> mujoco.MjSpec:
-    """The ``MjSpec`` of the closed-loop robot (module docstring), not yet compiled.
-
-    Args:
-        urdf, sidecar: the URDF of the spanning tree and its YAML sidecar.
-        gravity: m/s^2, shape (3,), in {0}.
-        move_inertia: False only to show why it is needed (the spec then fails to compile).
-        site_welds: False only to show why sites are needed: body-based welds instead, whose
-            relative pose MuJoCo takes from qpos0.
-    """
-    spec = tree_spec(urdf, gravity, source=source, error=ParamsError)
-    pairs, _ = closures_from_yaml(sidecar, source=source)
-    spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
-    if move_inertia:
-        move_inertia_across_welds(spec, pairs, source=source)
-    add_closure_constraints(spec, [(a, b, "6d") for a, b in pairs], source=source, site_welds=site_welds)
-    return spec
-
-
-def _limits(root: ET.Element, name: str, source: str) -> tuple[float, float]:
-    for j in root.iter("joint"):
-        if j.get("name") == name:
-            lim = j.find("limit")
-            if lim is None or lim.get("lower") is None or lim.get("upper") is None:
-                break
-            return float(lim.get("lower")), float(lim.get("upper"))
-    raise ParamsError(f"{source}: joint {name!r} needs <limit lower upper> (the workspace / stroke)")
-
-
-def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>") -> MujocoRobot:
-    """Build and compile the :class:`MujocoRobot` from URDF and YAML texts.
-
-    Raises:
-        ParamsError: a file MuJoCo cannot read or compile, a closure frame or motor not in the URDF,
-            or closures that would not determine the passive joints.
-    """
-    spec = spec_from_text(urdf, sidecar, gravity, source=source)
-    pairs, motors = closures_from_yaml(sidecar, source=source)
-    names, root = urdf_joints(urdf, source=source)
-    # motors as actuators (not used by the simulator, which applies qfrc_applied; a user's handle)
-    effort = {j.get("name"): j.find("limit").get("effort") for j in root.iter("joint")
-              if j.find("limit") is not None and j.find("limit").get("effort") is not None}
-    for name in motors:
-        if name not in names:
-            raise ParamsError(f"{source}: actuated joint {name!r} is not in the URDF")
-        act = spec.add_actuator(name=f"motor_{name}", target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
-        act.set_to_motor()
-        if name in effort:
-            f = float(effort[name])
-            act.ctrllimited = mujoco.mjtLimited.mjLIMITED_TRUE
-            act.ctrlrange = [-f, f]
-    try:
-        model = spec.compile()
-    except ValueError as exc:
-        raise ParamsError(f"{source}: MuJoCo cannot compile the robot ({str(exc).splitlines()[0]})") from None
-    if model.nq != model.nv or model.njnt != len(names):
-        raise ParamsError(f"{source}: expected one-dof joints only, got nq={model.nq}, nv={model.nv}")
-    qpos_index = np.array([model.jnt_qposadr[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, n)]
-                           for n in names], dtype=int)
-    actuated = np.array([names.index(n) for n in motors], dtype=int)
-    passive = np.array([k for k in range(len(names)) if k not in set(actuated)], dtype=int)
-    if len(passive) != 6 * len(pairs):
-        raise ParamsError(f"{source}: {len(passive)} passive joints for {6 * len(pairs)} closure equations; "
-                          "the closure would not determine them")
-    sites = tuple(tuple(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, SITE_PREFIX + n) for n in pair)
-                  for pair in pairs)
-    # joint 3 of each leg: the passive prismatic joint (the stroke q_3), by its name leg<i>_q3
-    strokes = [k for k, n in enumerate(names) if n.endswith("_q3")]
-    return MujocoRobot(
-        model=model, spec=spec, joint_names=tuple(names), qpos_index=qpos_index, actuated=actuated,
-        passive=passive, closure_sites=sites,
-        actuated_range=np.array([_limits(root, n, source) for n in motors]),
-        stroke_index=np.array(strokes, dtype=int),
-        stroke_range=np.array([_limits(root, names[k], source) for k in strokes]))
-
-
-@functools.lru_cache(maxsize=16)
-def build_model(params: Params) -> MujocoRobot:
-    """The :class:`MujocoRobot` of ``params``, from the URDF and YAML the generator writes for it.
-
-    Cached per Params object (hashable by identity; a Params is immutable): one compile per set.
-    """
-    return robot_from_text(urdf_text(params), yaml_text(params), params.gravity, source=params.source)

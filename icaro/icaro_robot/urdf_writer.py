@@ -23,18 +23,16 @@ bytes on every machine: the committed ``urdf/icaro.urdf`` can be checked for fre
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Sequence
 
 import numpy as np
 
-from .._output import _make_parents, _remove_created, check_output_file, write_output_file
+from ..multibody.formats._frames import rpy_from_matrix
+from ..multibody.formats._text import num, vec
+from ..multibody.formats.urdf_write import WrittenFiles, write_pair
 from ..params import Params
-from .formats._text import num, vec
 
 LEG_ROTATIONS: tuple[np.ndarray, ...] = (
     np.eye(3),
@@ -71,15 +69,6 @@ def attachment_offset(params: Params, leg: int) -> np.ndarray:
     e_1 = -(e/sqrt 2)(0, 1, 1); the others by the leg permutation, e_i = R_i e_1.
     """
     return LEG_ROTATIONS[leg - 1] @ (-(params.e / math.sqrt(2.0)) * np.array([0.0, 1.0, 1.0]))
-
-
-def rpy_from_matrix(R: np.ndarray) -> tuple[float, float, float]:
-    """URDF roll-pitch-yaw (R = Rz(yaw) Ry(pitch) Rx(roll)) of a rotation matrix, with gimbal lock."""
-    sy = math.hypot(R[0, 0], R[1, 0])
-    if sy > 1e-9:
-        return (math.atan2(R[2, 1], R[2, 2]), math.atan2(-R[2, 0], sy), math.atan2(R[1, 0], R[0, 0]))
-    # pitch = +-pi/2: only yaw - roll (or yaw + roll) is defined; take roll = 0.
-    return (0.0, math.atan2(-R[2, 0], sy), math.atan2(-R[0, 1], R[1, 1]))
 
 
 def _origin(xyz: Sequence[float] = (0.0, 0.0, 0.0), R: np.ndarray | None = None) -> str:
@@ -243,19 +232,6 @@ def yaml_text(params: Params) -> str:
     )
 
 
-def sidecar_path(urdf_path: str | Path) -> Path:
-    """The YAML sidecar beside a URDF: same stem, ``.yaml``."""
-    return Path(urdf_path).with_suffix(".yaml")
-
-
-@dataclass(frozen=True)
-class WrittenFiles:
-    """Paths written by :func:`write_urdf`."""
-
-    urdf: Path
-    yaml: Path
-
-
 def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> WrittenFiles:
     """Write the URDF of ``params`` to ``out`` (a ``.urdf`` path) and its YAML sidecar beside it
     (:func:`write_pair`, with :data:`URDF_SIGNATURE` / :data:`YAML_SIGNATURE`).
@@ -266,38 +242,3 @@ def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> Writt
     """
     return write_pair(urdf_text(params), yaml_text(params), out, urdf_signature=URDF_SIGNATURE,
                       yaml_signature=YAML_SIGNATURE, flag=flag)
-
-
-def write_pair(urdf: str, yaml: str, out: str | Path, *, urdf_signature: str, yaml_signature: str,
-               flag: str = "--out") -> WrittenFiles:
-    """Write the URDF text ``urdf`` to ``out`` (a ``.urdf`` path) and the sidecar text ``yaml`` beside it.
-
-    Both paths are checked before either is written: an existing file is replaced only when icaro
-    wrote it (its opening comment, ``urdf_signature`` / ``yaml_signature``). Each file is replaced
-    atomically, the sidecar first: a run stopped between the two leaves the previous URDF with the
-    new sidecar, never a new URDF without its closures (which would load as a bare tree); a sidecar
-    this call created is removed again when the URDF cannot be written, and so are the folders it
-    made for them (if still empty).
-
-    Raises:
-        OutputError: ``out`` does not end in .urdf, is a folder, or one of the two files exists and
-            was not written by icaro, or cannot be written.
-    """
-    target = check_output_file(out, signature=urdf_signature, flag=flag, suffix=".urdf")
-    side = sidecar_path(target)
-    side_flag = f"{flag} (its sidecar {side.name})"
-    check_output_file(side, signature=yaml_signature, flag=side_flag)
-    new_side = not side.exists()
-    created = _make_parents(target.parent, flag, os.fspath(out))  # here, for both: removed again on failure
-    written = None  # the new sidecar (where it went, through a link if its name is one) and its inode
-    try:
-        side_path = write_output_file(side, yaml, signature=yaml_signature, flag=side_flag)
-        written = (side_path, os.lstat(side_path)) if new_side else None
-        write_output_file(target, urdf, signature=urdf_signature, flag=flag)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            if written is not None and os.path.samestat(os.lstat(written[0]), written[1]):
-                written[0].unlink()  # still the file this call wrote
-        _remove_created(created)  # only while empty, so nothing else is ever removed
-        raise
-    return WrittenFiles(target, side)

@@ -1,6 +1,6 @@
 """The paper's model of I.Ca.Ro. as an ``icaro check --model`` (the worked example of the option).
 
-``icaro check urdf/icaro.urdf --gravity GX,GY,GZ --model icaro.check.paper:forces`` gates the
+``icaro check urdf/icaro.urdf --gravity GX,GY,GZ --model icaro.icaro_robot.paper_model:forces`` gates the
 paper's inverse dynamics (:func:`icaro.paper.inverse_dynamics` with :func:`icaro.load_params`)
 against the engines' closed-chain forces on the same motion. I.Ca.Ro.'s independent coordinates
 are its three motors, ``leg1_q1``, ``leg2_q1``, ``leg3_q1`` (the sidecar's order; no idle
@@ -29,7 +29,7 @@ def forces(q_c: np.ndarray, qd_c: np.ndarray, qdd_c: np.ndarray) -> np.ndarray:
 
     q_c = np.asarray(q_c, dtype=float)
     if q_c.ndim != 2 or q_c.shape[1] != 3:
-        raise InputError(f"icaro.check.paper.forces: expected I.Ca.Ro.'s coordinates {', '.join(COORDINATES)} "
+        raise InputError(f"icaro.icaro_robot.paper_model.forces: expected I.Ca.Ro.'s coordinates {', '.join(COORDINATES)} "
                          f"(N, 3), got shape {q_c.shape}")
     return np.asarray(paper.inverse_dynamics(load_params(), q_c, qd_c, qdd_c).total, dtype=float)
 

@@ -1,6 +1,6 @@
 r"""I.Ca.Ro. as one closed-chain robot among others: its description from the parameter set, and
 its constrained inverse dynamics and joint states in any engine through the shared algebra
-(:mod:`.closed_chain`), with the two facts of this robot that the generic path does not know.
+(:mod:`icaro.multibody.closed_chain`), with the two facts of this robot that the generic path does not know.
 
 - **Where Newton starts**: the geometric guess (:func:`geometric_guess`), each leg aimed at its
   attachment point on the platform, which for this translational robot is already the exact
@@ -25,13 +25,13 @@ import numpy as np
 
 from .._arrays import as_motion, as_partial_motion
 from ..errors import ClosureError, ReachError
+from ..multibody.closed_chain import ClosedMotion, Structure, analyse, close_motion
+from ..multibody.closed_chain import forward_dynamics as _forward_dynamics, inverse_dynamics as _inverse_dynamics
+from ..multibody.description import RobotDescription, describe
+from ..multibody.tree import TreeModel
 from ..params import Params
-from .closed_chain import ClosedMotion, Structure, analyse, close_motion
-from .closed_chain import forward_dynamics as _forward_dynamics, inverse_dynamics as _inverse_dynamics
-from .description import RobotDescription, describe
-from .interface import JointState
-from .tree import TreeModel
-from .urdf import LEG_ROTATIONS, attachment_offset, urdf_text, yaml_text
+from .protocol import JointState
+from .urdf_writer import LEG_ROTATIONS, attachment_offset, urdf_text, yaml_text
 
 _SLACK = 1e-9  # m: rounding slack on the workspace cube and the q_3 stroke
 
@@ -105,8 +105,8 @@ def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structur
     parameter set whose workspace centre is singular is refused sample by sample, not here). The
     structure is analysed at the workspace centre (where the geometric guess closes the loops; the
     engine's Newton confirms it); if that configuration is singular, the condition number is inf."""
-    from .closed_chain import close
-    from .mechanism import tree_model
+    from ..multibody.closed_chain import close
+    from ..multibody.mechanism import tree_model
 
     d = description(params)
     tree = tree_model(d, engine)
@@ -129,7 +129,7 @@ def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, 
                   first: int = 0, tree_forces: bool = False) -> ClosedMotion:
     """Every sample of a slider motion (N, 3 each) closed in engine ``engine`` from the geometric guess
     (error messages number the samples from ``first``; ``tree_forces``: with the tree's inverse
-    dynamics, as :func:`.closed_chain.close_motion`).
+    dynamics, as :func:`icaro.multibody.closed_chain.close_motion`).
 
     Raises:
         ReachError: a slider outside the workspace cube, a leg's q_3 outside its stroke.
@@ -150,9 +150,9 @@ sample) stay within some 10 MB however long the motion."""
 
 def inverse_dynamics(engine: str, params: Params, qa: object, qda: object, qdda: object) -> np.ndarray:
     r"""τ_a, N, the shape of ``qa`` ((3,) or (N, 3)): :math:`\tau_c = N^\top \tau_{tree}`
-    (:func:`.closed_chain.inverse_dynamics`) with engine ``engine``'s tree, along samples closed by
+    (:func:`icaro.multibody.closed_chain.inverse_dynamics`) with engine ``engine``'s tree, along samples closed by
     :func:`closed_motion`, in blocks of :data:`CHUNK` samples (error messages name the sample's
-    index in the whole motion). The ``inverse_dynamics`` of every engine subpackage.
+    index in the whole motion). The ``inverse_dynamics`` of every engine's I.Ca.Ro. module.
 
     Raises:
         InputError: wrong shapes or non-finite values (before any work); ReachError, ClosureError.
@@ -170,9 +170,9 @@ def inverse_dynamics(engine: str, params: Params, qa: object, qda: object, qdda:
 def forward_dynamics(engine: str, params: Params, qa: object, qda: object, tau: object) -> np.ndarray:
     r"""q̈_a, m/s², the shape of ``qa``: the mechanism's forward dynamics
     :math:`(N^\top M N)\,\ddot q_a = \tau_a - N^\top(b + M \dot v_0)`
-    (:func:`.closed_chain.forward_dynamics`) with engine ``engine``'s tree, at the states
+    (:func:`icaro.multibody.closed_chain.forward_dynamics`) with engine ``engine``'s tree, at the states
     :func:`closed_motion` closes (q_a in m, q̇_a in m/s, τ_a in N). The ``forward_dynamics`` of every
-    engine subpackage.
+    engine's I.Ca.Ro. module.
 
     Raises:
         InputError; ReachError; ClosureError (a singular state or NᵀMN), naming the sample.
@@ -189,7 +189,7 @@ def joint_state(engine: str, params: Params, qa: object, qda: object | None = No
                 qdda: object | None = None) -> JointState:
     """The tree's 15 joints closed on the sliders (:func:`closed_motion`), joint order; v and a
     only if ``qda`` (and ``qdda``) are given; residual the engine's max |r| (m, rad) per sample.
-    The ``joint_state`` of every engine subpackage.
+    The ``joint_state`` of every engine's I.Ca.Ro. module.
 
     Raises:
         InputError, ReachError, ClosureError (naming the sample index).
@@ -207,11 +207,11 @@ def engine_calls(engine: str) -> tuple[Callable[..., np.ndarray], Callable[..., 
     """``inverse_dynamics(params, qa, qda, qdda)``, ``forward_dynamics(params, qa, qda, tau)`` and
     ``joint_state(params, qa, qda=None, qdda=None)`` of :func:`inverse_dynamics`,
     :func:`forward_dynamics` and :func:`joint_state` with ``engine`` bound: the three calls every
-    engine subpackage exports as its own (:class:`~icaro.multibody.interface.Engine`)."""
+    engine's I.Ca.Ro. module exports as its own (:class:`~icaro.icaro_robot.protocol.Engine`)."""
     calls = []
     for shared in (inverse_dynamics, forward_dynamics, joint_state):
         call = functools.wraps(shared)(functools.partial(shared, engine))
-        call.__doc__ = f"{shared.__name__} of I.Ca.Ro. on {engine}'s tree: :func:`icaro.multibody.icaro_robot.{shared.__name__}`."
+        call.__doc__ = f"{shared.__name__} of I.Ca.Ro. on {engine}'s tree: :func:`icaro.icaro_robot.closure.{shared.__name__}`."
         calls.append(call)
     return tuple(calls)  # type: ignore[return-value]
 

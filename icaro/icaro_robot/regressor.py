@@ -1,4 +1,4 @@
-r"""The actuator-force regressor of the closed-loop robot from Pinocchio's joint-torque regressor.
+r"""I.Ca.Ro.'s actuator-force regressor from Pinocchio's joint-torque regressor.
 
 Pinocchio gives the tree's regressor, τ_tree = Y_tree(q, v, \dot v) π_tree
 (``pin.computeJointTorqueRegressor``, gravity from ``model.gravity``), with π_tree the ten dynamic
@@ -7,7 +7,7 @@ parameters of every joint's body in that joint's frame, Pinocchio's order
 The actuator forces follow through the same elimination of the closure forces as the engine's
 inverse dynamics (:func:`icaro.multibody.closed_chain.inverse_dynamics`, :math:`\tau_a = N^\top
 \tau_{tree}`), with N the null basis of the shared closure (:func:`icaro.multibody.closed_chain.null_basis`,
-v = N q̇_a) at each sample closed by :func:`icaro.multibody.icaro_robot.closed_motion`:
+v = N q̇_a) at each sample closed by :func:`icaro.multibody.closure.closed_motion`:
 
 .. math:: Y_a = N^\top Y_{tree}, \qquad \tau_a = Y_a\, \pi_{tree}.
 
@@ -16,7 +16,7 @@ the bodies' parameters, π_tree = P π. The map follows how the loader builds th
 from the ``pin.Model``: the slider, link 1, link 2 and cross of every leg are the joint bodies of
 ``leg{i}_q1`` ... ``leg{i}_q4`` in the body's own frame; the platform is merged into ``leg1_q5``
 through its fixed joint (^{D_1}M_1) and a third of the result is moved across each weld onto
-``leg2_q5`` and ``leg3_q5`` (:func:`.loader.share_welded_inertia`). The map is built with
+``leg2_q5`` and ``leg3_q5`` (:func:`icaro.multibody.pinocchio.constraints.share_welded_inertia`). The map is built with
 Pinocchio's own ``SE3.act`` on inertias (linear in the dynamic parameters) and checked against the
 model's inertias (:func:`tree_map`). Nothing of the paper's model is used.
 
@@ -28,13 +28,12 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..._arrays import as_motion
-from ...errors import ParamsError
-from ...params import BODY_NAMES, Params
-from .. import icaro_robot
-from ..closed_chain import null_basis
-from .dynamics import NAME
-from .loader import build_model
+from .._arrays import as_motion
+from ..errors import ParamsError
+from ..multibody.closed_chain import null_basis
+from ..params import BODY_NAMES, Params
+from . import closure
+from .pinocchio import NAME, build_model
 
 _LEG_BODIES = ("slider", "link1", "link2", "cross")  # joints leg{i}_q1 .. leg{i}_q4
 _MAP_RTOL = 1e-12
@@ -119,8 +118,8 @@ def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: objec
     robot = build_model(params)
     model = robot.model
     data = model.createData()
-    _, s = icaro_robot.tree_and_structure(params, NAME)
-    motion = icaro_robot.closed_motion(NAME, params, a_qa, a_qd, a_qdd)
+    _, s = closure.tree_and_structure(params, NAME)
+    motion = closure.closed_motion(NAME, params, a_qa, a_qd, a_qdd)
     out = np.empty((a_qa.shape[0], len(robot.actuated), 10 * (model.njoints - 1)))
     for k in range(a_qa.shape[0]):
         Y_tree = pin.computeJointTorqueRegressor(model, data, motion.q[k], motion.v[k], motion.a[k])

@@ -1,0 +1,49 @@
+"""I.Ca.Ro., icaro's first tenant: the 3-CPU translational parallel robot of the 2013 paper, as one
+closed-chain robot among others, built on the generic engine adapters of :mod:`icaro.multibody`.
+
+What is particular to this robot lives here, and nothing of it in the engines:
+
+- :mod:`.urdf_writer`: its spanning tree's URDF and closure sidecar, written from a parameter set
+  (``icaro urdf``; the committed ``urdf/icaro.urdf`` + ``urdf/icaro.yaml``);
+- :mod:`.closure`: its description, its geometric guess (where Newton starts), its workspace and
+  stroke checks, and the constrained inverse dynamics, forward dynamics and joint states in any
+  engine through the shared closed-chain algebra;
+- :mod:`.protocol`: its engine protocol (:class:`~.protocol.Engine`: ``inverse_dynamics(params, qa,
+  qda, qdda)`` and the others, in the paper's units and signs), what the validation suite, the
+  control and identification studies and the benchmark call;
+- :mod:`.pinocchio`, :mod:`.mujoco`, :mod:`.drake`: the protocol on each engine, with each engine's
+  own closed-loop forward path for this robot (``simulate``) and its native inverse dynamics (a
+  finding); :func:`engine` returns one;
+- :mod:`.regressor`: its actuator-force regressor from Pinocchio's joint-torque regressor;
+- :mod:`.paper_model`: the paper's model as an ``icaro check --model`` (``icaro.icaro_robot.paper_model:forces``).
+
+Importing this package imports no engine; :func:`engine` imports the one asked for.
+"""
+
+from __future__ import annotations
+
+import importlib
+from types import ModuleType
+from typing import TYPE_CHECKING
+
+from ..multibody.registry import EngineError, info, is_installed
+
+if TYPE_CHECKING:
+    from .protocol import Engine
+
+
+def engine(name: str) -> "Engine":
+    """I.Ca.Ro. on engine ``name``: the module ``icaro.icaro_robot.<name>`` (:class:`.protocol.Engine`).
+
+    Raises:
+        EngineError: ``name`` is not a registered engine, or its package is not installed (the
+            message names the pip extra to install).
+    """
+    e = info(name)
+    if not is_installed(name):
+        raise EngineError(f"engine {name!r} needs the package {e.package!r}: pip install 'icaro[{e.extra}]'")
+    module: ModuleType = importlib.import_module(f"{__name__}.{name}")
+    return module  # type: ignore[return-value]
+
+
+__all__ = ["engine"]
