@@ -25,6 +25,7 @@ from pathlib import Path
 import pytest
 
 from icaro import _output
+from icaro._output import files, folder, ownership, removal, renames
 from icaro.errors import OutputError
 
 SIGNALS = ("SIGTERM", "SIGINT", "SIGHUP", "SIGKILL")
@@ -35,11 +36,12 @@ _SCRIPT = r"""
 import os, signal, sys
 from pathlib import Path
 from icaro import _output, cli
+from icaro._output import folder
 
 out, step, sig, mode = Path(sys.argv[1]), sys.argv[2], getattr(signal, sys.argv[3]), sys.argv[4]
 if mode == "rename":  # a system without an atomic exchange of two folders
-    _output._exchange = lambda a, b: False
-_output._after_step = lambda s: os.kill(os.getpid(), sig) if s == step else None
+    folder.exchange = lambda a, b: False
+folder._after_step = lambda s: os.kill(os.getpid(), sig) if s == step else None
 signal.signal(signal.SIGTERM, cli._on_sigterm)
 signal.signal(signal.SIGHUP, cli._on_sigterm)
 # Python's own SIGINT handler, whatever this process inherited: a shell's background job starts with
@@ -89,7 +91,7 @@ def kill_at(step: str, sig: str, mode: str = "exchange") -> dict[str, object]:
         right_after, left = _state(out), _leftovers(parent)
         lines: list[str] = []
         if left:  # the next run's first step, under its lock
-            with _output._lock(out, "--out", str(out)):
+            with _output.lock(out, "--out", str(out)):
                 _output.recover(out, say=lines.append)
         return {"step": step, "signal": sig, "mode": mode, "code": proc.returncode, "stderr": proc.stderr,
                 "right_after": right_after, "leftovers": left, "recovered": _state(out),
@@ -213,8 +215,8 @@ def test_removing_a_temporary_never_changes_the_permissions_of_the_users_folder(
     (parent / ".out.tmp-1" / "figures" / "b.txt").write_text("x")
     os.chmod(parent, 0o555)  # the user's folder, read-only meanwhile: the temporary cannot go
     try:
-        proc = _without_override("from pathlib import Path\nfrom icaro import _output\n"
-                                 "print(_output._remove_tree(Path('p/.out.tmp-1')))\n", tmp_path)
+        proc = _without_override("from pathlib import Path\nfrom icaro._output.removal import remove_tree\n"
+                                 "print(remove_tree(Path('p/.out.tmp-1')))\n", tmp_path)
         mode = os.stat(parent).st_mode & 0o777
     finally:
         os.chmod(parent, 0o755)
@@ -228,8 +230,8 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
     for k in range(20):
         (tmp / f"{k}.csv").write_text("1\n")
         (tmp / "figures" / f"{k}.txt").write_text("1\n")
-    _output._write_marker(tmp, "test")
-    _output._write_marker(tmp / "figures", "test")
+    _output.write_marker(tmp, "test")
+    _output.write_marker(tmp / "figures", "test")
     removed = []
     unlink = os.unlink
 
@@ -239,7 +241,7 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
         unlink(p, *a, **kw)
 
     monkeypatch.setattr(os, "unlink", recorded)
-    assert _output._remove_tree(tmp) and not tmp.exists()
+    assert removal.remove_tree(tmp) and not tmp.exists()
     in_figures = [r for r in removed if r.startswith("figures/")]
     assert removed[-1] == _output.MARKER and in_figures[-1] == f"figures/{_output.MARKER}", removed
     assert len(removed) == 42
@@ -274,7 +276,7 @@ def test_a_folder_swapped_for_a_link_during_a_removal_is_not_gone_through(tmp_pa
 
     monkeypatch.setattr(os, "open", spy_open)
     monkeypatch.setattr(os, "listdir", spy_listdir)
-    _output._remove_tree(tmp)
+    removal.remove_tree(tmp)
     monkeypatch.undo()
     assert swapped and (users / "thesis.tex").read_text() == "mine"
     assert not tmp.exists()  # the link went, not what it points at
@@ -285,7 +287,7 @@ def test_a_failed_file_write_leaves_no_temporary_and_no_folder_it_made(tmp_path,
     def fail(*_args):
         raise failure
 
-    monkeypatch.setattr(_output, "make_ordinary", fail)
+    monkeypatch.setattr(files, "make_ordinary", fail)
     with pytest.raises(OutputError if isinstance(failure, OSError) else KeyboardInterrupt):
         _output.write_output_file(tmp_path / "new" / "sub" / "f.json", '{"written_by": "t"}\n',
                                   signature='"written_by": "t"', flag="--json")
@@ -298,7 +300,7 @@ def test_a_file_that_appears_during_a_file_write_is_kept(tmp_path, monkeypatch, 
     target = tmp_path / "f.json"
     if before is not None:
         target.write_text(before)
-    real = _output.make_ordinary
+    real = files.make_ordinary
 
     def user_writes_meanwhile(*args):
         real(*args)
@@ -306,7 +308,7 @@ def test_a_file_that_appears_during_a_file_write_is_kept(tmp_path, monkeypatch, 
             target.unlink()
         target.write_text("the user's own file\n")
 
-    monkeypatch.setattr(_output, "make_ordinary", user_writes_meanwhile)
+    monkeypatch.setattr(files, "make_ordinary", user_writes_meanwhile)
     with pytest.raises(OutputError, match="appeared there during the run; it is kept"):
         _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
     assert target.read_text() == "the user's own file\n"
@@ -321,7 +323,7 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
             raise OSError(errno.EPERM, "Operation not permitted")
 
         monkeypatch.setattr(os, "link", no_link)
-        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)  # no exchange either
+        monkeypatch.setattr(renames, "_renameat2", lambda a, b, flags: False)  # no exchange either
     target = tmp_path / "f.json"
     if before is not None:
         target.write_text(before)
@@ -333,7 +335,7 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
 @pytest.mark.parametrize("system", ["linux", "no renameat2"])
 def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, system):
     if system != "linux":
-        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)
+        monkeypatch.setattr(renames, "_renameat2", lambda a, b, flags: False)
     src, dst = tmp_path / "src", tmp_path / "dst"
     src.mkdir()
     (src / "a.txt").write_text("a")
@@ -350,7 +352,7 @@ def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, s
 def test_rename_no_replace_refuses_a_file_there(tmp_path, monkeypatch, system):
     """A file onto a file: a plain rename would replace it; without renameat2, a hard link refuses it."""
     if system != "linux":
-        monkeypatch.setattr(_output, "_renameat2", lambda a, b, flags: False)
+        monkeypatch.setattr(renames, "_renameat2", lambda a, b, flags: False)
     src, dst = tmp_path / "src", tmp_path / "dst"
     src.write_text("new")
     dst.write_text("the user's")
@@ -366,7 +368,7 @@ def test_a_users_file_that_cannot_be_put_back_is_not_removed_with_the_temporary(
     """The exchange moved a file that appeared meanwhile onto the temporary's name, and the undo fails:
     the cleanup removes only its own temporary (by inode), and the refusal says where the file is."""
     target = tmp_path / "f.json"
-    real_make, real_exchange = _output.make_ordinary, _output._exchange
+    real_make, real_exchange = files.make_ordinary, files.exchange
     calls = []
 
     def user_writes_meanwhile(*args):
@@ -379,8 +381,8 @@ def test_a_users_file_that_cannot_be_put_back_is_not_removed_with_the_temporary(
             raise OSError(errno.EIO, "Input/output error")
         return real_exchange(a, b)
 
-    monkeypatch.setattr(_output, "make_ordinary", user_writes_meanwhile)
-    monkeypatch.setattr(_output, "_exchange", undo_fails)
+    monkeypatch.setattr(files, "make_ordinary", user_writes_meanwhile)
+    monkeypatch.setattr(files, "exchange", undo_fails)
     with pytest.raises(OutputError, match=r"could not be put back \(Input/output error\): it is at .*f\.json\."):
         _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
     (moved,) = [p for p in tmp_path.iterdir() if p != target]
@@ -395,13 +397,13 @@ def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_r
         raise SystemExit("killed")  # stands for SIGKILL: nothing after this point runs
 
     with monkeypatch.context() as m:
-        m.setattr(_output, "_remove_tree", lambda path: False)  # a killed run removes nothing
+        m.setattr(folder, "remove_tree", lambda path: False)  # a killed run removes nothing
         with pytest.raises(SystemExit):
             with _output.output_directory(out, command="test") as tmp:
                 (tmp / "a.txt").write_text("new a\n")
                 m.setattr(os, "replace", killed)
     (left,) = _leftovers(tmp_path)
-    assert _output._signed_temporary(tmp_path / left) == "in progress"  # its first marker, whole
+    assert ownership.signed_temporary(tmp_path / left) == "in progress"  # its first marker, whole
     _write(out, NEW)
     assert _leftovers(tmp_path) == [] and (out / "c.txt").read_text() == "new c\n"
 
@@ -409,20 +411,20 @@ def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_r
 def test_the_temporaries_of_an_output_folder_named_like_a_temporary_are_not_anothers(tmp_path):
     other = tmp_path / ".out.tmp-b.tmp-12345678"  # the temporary of a run writing 'out.tmp-b'
     other.mkdir()
-    _output._write_marker(other, "test", state="in progress")
+    _output.write_marker(other, "test", state="in progress")
     (other / "half.csv").write_text("1,2\n")
     _write(tmp_path / "out", NEW)
     assert (other / "half.csv").read_text() == "1,2\n"
 
 
 def test_a_second_ctrl_c_during_the_cleanup_still_leaves_no_temporary(tmp_path, monkeypatch):
-    remove = _output._remove_tree
+    remove = folder.remove_tree
 
     def interrupted(path):
         os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C again, as the removal starts
         return remove(path)
 
-    monkeypatch.setattr(_output, "_remove_tree", interrupted)
+    monkeypatch.setattr(folder, "remove_tree", interrupted)
     with pytest.raises(KeyboardInterrupt):
         with _output.output_directory(tmp_path / "out", command="test") as tmp:
             (tmp / "a.txt").write_text("x")
@@ -447,7 +449,7 @@ def test_temporaries_of_killed_runs_are_removed_and_foreign_ones_kept(tmp_path, 
     for k in range(3):  # what SIGKILL left of three runs: signed temporaries
         tmp = tmp_path / f".out.tmp-{k}"
         tmp.mkdir()
-        _output._write_marker(tmp, "test", state="in progress")
+        _output.write_marker(tmp, "test", state="in progress")
         (tmp / "half.csv").write_text("1,2\n")
     (tmp_path / ".out.tmp-empty").mkdir()
     mine = tmp_path / ".out.tmp-mine"
@@ -495,7 +497,7 @@ def test_remove_output_keeps_a_folder_a_file_was_put_in_during_its_check(tmp_pat
     out = tmp_path / "latest"
     with _output.output_directory(out, command="test") as tmp:
         (tmp / "summary.json").write_text("{}", encoding="utf-8")
-    real = _output._not_owned
+    real = removal.not_owned
     calls = []
 
     def user_writes_after_the_first_check(folder):
@@ -505,7 +507,7 @@ def test_remove_output_keeps_a_folder_a_file_was_put_in_during_its_check(tmp_pat
         calls.append(folder)
         return why
 
-    monkeypatch.setattr(_output, "_not_owned", user_writes_after_the_first_check)
+    monkeypatch.setattr(removal, "not_owned", user_writes_after_the_first_check)
     why = _output.remove_output(out)
     assert why is not None and "notes.txt" in why and "changed while it was checked" in why
     assert (out / "notes.txt").read_text(encoding="utf-8") == "mine" and (out / "summary.json").exists()

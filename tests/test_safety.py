@@ -241,7 +241,7 @@ def test_a_file_put_into_the_old_folder_during_the_run_is_kept(tmp_path, monkeyp
             (out / "mine.txt").write_text("keep me\n")
         return result
 
-    monkeypatch.setattr(_output, "check_output_directory", check_then_intrude)
+    monkeypatch.setattr(_output.folder, "check_output_directory", check_then_intrude)
     with pytest.raises(icaro.errors.OutputError, match="mine.txt"):
         with _output.output_directory(out, command="test") as tmp:
             (tmp / "a.txt").write_text("second\n")

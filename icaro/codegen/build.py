@@ -51,7 +51,7 @@ import cffi
 import numpy as np
 
 from .._arrays import as_motion, as_states, same_shape
-from .._output import _sha256, rename_no_replace
+from .._output import rename_no_replace, sha256
 from ..errors import IcaroError, InputError, OutputError, ReachError
 from ..paper.dynamics import VARIANTS, Forces
 from ..paper.kinematics import check_reach
@@ -304,7 +304,7 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str 
     listed, library = data.get("files"), data.get("library")
     complete = (data.get("key") == key and isinstance(listed, dict) and present == sorted(listed)
                 and set(required) <= set(present) and library in present
-                and all(_sha256(folder / name) == listed[name] for name in present))
+                and all(sha256(folder / name) == listed[name] for name in present))
     return str(library) if complete else False
 
 
@@ -387,7 +387,7 @@ def build(params: Params, *, cache_dir: str | os.PathLike[str] | None = None) ->
             compile_shared(tmp / lib.source_name, tmp / so_name, flags=flags)
             library = so_name
         (tmp / MARKER).write_text(json.dumps({"written_by": "icaro codegen", "key": key, "library": library,
-                                              "files": {p.name: _sha256(p) for p in sorted(tmp.iterdir())},
+                                              "files": {p.name: sha256(p) for p in sorted(tmp.iterdir())},
                                               "flags": list(flags)}), encoding="utf-8")
         done = _cached(folder, key, files, required)  # a folder that appeared meanwhile: used or refused
         if done is None:
