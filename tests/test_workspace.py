@@ -117,6 +117,28 @@ def test_only_partitions_icaro_signed_are_ever_removed_from_the_work_folder(tmp_
     assert user.exists() and w.path.is_dir()  # the folder stays: it holds the user's file
 
 
+def test_the_work_folder_is_held_by_the_output_lock(tmp_path):
+    """The work folder's lock is an output folder's (icaro._output.lock, beside it, removed after the
+    run); a second run of the same output is refused meanwhile; missing parents are made; the lock file
+    an earlier icaro kept inside a work folder does not make it foreign."""
+    from icaro.errors import OutputError
+    from icaro.workspace.dataset import WorkFolder
+
+    parent = tmp_path / "new" / "sub"
+    out, lock = parent / "atlas", parent / "..atlas.icaro-workspace.icaro-lock"
+    with WorkFolder(out, {"run": 1}) as w:
+        assert lock.is_file() and w.path.is_dir()
+        with pytest.raises(OutputError, match="another icaro run is writing"):
+            with WorkFolder(out, {"run": 1}):
+                pass
+        assert lock.is_file()
+    assert not lock.exists() and sorted(p.name for p in parent.iterdir()) == [".atlas.icaro-workspace"]
+    (w.path / ".lock").write_bytes(b"")  # what an earlier icaro left
+    with WorkFolder(out, {"run": 1}) as w:
+        w.remove()
+    assert sorted(p.name for p in parent.iterdir()) == []
+
+
 def test_resume_after_a_kill_gives_the_same_bytes(tmp_path):
     """A run killed (SIGKILL) once a few partitions are in, then run again, gives the dataset of an
     uninterrupted run byte for byte, every partition; the second run says it resumed."""

@@ -16,8 +16,11 @@ owns). What must survive a kill lives meanwhile in the work folder ``.OUT.icaro-
   Parquet metadata, and a partition or temporary is removed only when it does (:func:`is_icaros`):
   a file of such a name that icaro did not write is never removed (a killed write's truncated
   temporary stays too).
-- ``.lock``: flock'ed by the run (a second run of the same output is refused while one runs; the
-  kernel drops the lock of a killed run).
+
+The run holds the lock of the work folder, ``..OUT.icaro-workspace.icaro-lock`` beside it
+(:func:`icaro._output.lock`, the lock of every output folder: a second run of the same output is
+refused while one runs; the kernel drops the lock of a killed run). Its missing parents are made as
+an output folder's are (:func:`icaro._output.make_parents`).
 
 A new run with the same parameters resumes: it keeps the partitions there, removes stale
 temporaries, and computes only the missing chunks. Every value of a sample depends on that sample
@@ -28,25 +31,27 @@ the old partitions (saying so). The work folder is removed once the output is in
 
 from __future__ import annotations
 
-import errno
-import fcntl
 import hashlib
 import io
 import json
 import os
 import re
 import shutil
+from contextlib import ExitStack
 from pathlib import Path
 
 import pandas as pd
 
 from .._files import to_json
-from .._output import notice, rename_no_replace
+from .._output import lock, make_parents, notice, remove_created, rename_no_replace
 from ..errors import OutputError
 
 SIGNATURE = "icaro workspace work folder"
 _NAME = re.compile(r"^(part|map|check-[a-z]+)-\d{6}\.parquet$")
 _TEMPORARY = re.compile(r"^\.((part|map|check-[a-z]+)-\d{6}\.parquet|run\.json)\.tmp-\d+$")
+_OWN = ("run.json", ".lock")
+"""The work folder's own files by name: the run's record, and the lock file an earlier icaro kept inside
+it (empty; a work folder it left is still resumed, and its lock file removed with it)."""
 
 
 def partition_name(family: str, chunk: int) -> str:
@@ -94,17 +99,31 @@ class WorkFolder:
     def __init__(self, out: Path, parameters: dict, flag: str = "--out") -> None:
         self.out, self.path, self.flag = out, work_path(out), flag
         self.parameters, self.key = parameters, run_key(parameters)
-        self._fd: int | None = None
+        self._held: ExitStack | None = None
         self.resumed = 0
 
     def __enter__(self) -> "WorkFolder":
+        p, shown = self.path, os.fspath(self.out)
+        created = make_parents(p.parent, self.flag, shown)
+        held = ExitStack()
+        try:
+            held.enter_context(lock(p, self.flag, shown))
+            self._open()
+        except BaseException:
+            held.close()
+            remove_created(created)
+            raise
+        self._held = held
+        return self
+
+    def _open(self) -> None:
+        """With the lock held: the work folder made, or checked icaro's; the partitions of a run with
+        other parameters and stale temporaries removed (only icaro's); ``run.json`` written."""
         p = self.path
         if os.path.lexists(p):
             self._check_owned()
         else:
-            p.parent.mkdir(parents=True, exist_ok=True)
             p.mkdir()
-        self._lock()
         run = p / "run.json"
         try:
             old = json.loads(run.read_text(encoding="utf-8")) if run.exists() else None
@@ -119,12 +138,11 @@ class WorkFolder:
         self.resumed = sum(1 for e in os.listdir(p) if _NAME.match(e))
         if old is None or old.get("key") != self.key:
             _atomic_write(run, to_json({"written_by": SIGNATURE, "key": self.key, "parameters": self.parameters}))
-        return self
 
     def __exit__(self, *exc: object) -> None:
-        if self._fd is not None:
-            os.close(self._fd)
-            self._fd = None
+        if self._held is not None:
+            self._held.close()  # the lock released, its file removed
+            self._held = None
 
     def _check_owned(self) -> None:
         p, shown = self.path, f"{self.flag} {self.out}"
@@ -137,22 +155,10 @@ class WorkFolder:
             ok = json.loads((p / "run.json").read_text(encoding="utf-8")).get("written_by") == SIGNATURE
         except (OSError, ValueError, AttributeError):
             ok = False
-        foreign = [e for e in entries if e not in ("run.json", ".lock") and not _NAME.match(e) and not _TEMPORARY.match(e)]
+        foreign = [e for e in entries if e not in _OWN and not _NAME.match(e) and not _TEMPORARY.match(e)]
         if not ok or foreign:
             what = f"holds {foreign[0]!r}, which icaro did not write" if foreign else f"has no {SIGNATURE} run.json"
             raise OutputError(f"{shown}: {p} {what}; move it away")
-
-    def _lock(self) -> None:
-        fd = os.open(self.path / ".lock", os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError as exc:
-            os.close(fd)
-            if exc.errno in (errno.EAGAIN, errno.EACCES):
-                raise OutputError(f"{self.flag} {self.out}: another icaro workspace run is writing it; wait for it "
-                                  "to finish") from None
-            raise
-        self._fd = fd
 
     def has(self, name: str) -> bool:
         return (self.path / name).is_file()
@@ -177,7 +183,7 @@ class WorkFolder:
     def export(self, family: str, folder: Path) -> None:
         """The partitions of ``family`` into ``folder`` (made), as ``part-<chunk>.parquet``: hard links
         where the file system allows (the same bytes, no copy), else copies."""
-        folder.mkdir(parents=True, exist_ok=True)
+        make_parents(folder, self.flag, os.fspath(self.out))
         for n in self.names(family):
             dst = folder / ("part-" + n.rsplit("-", 1)[1])
             try:
@@ -188,7 +194,7 @@ class WorkFolder:
     def remove(self) -> None:
         """The work folder removed (only its own files: :meth:`_check_owned` ran on entry)."""
         for e in os.listdir(self.path):
-            if e in ("run.json", ".lock") or ((_NAME.match(e) or _TEMPORARY.match(e)) and is_icaros(self.path / e)):
+            if e in _OWN or ((_NAME.match(e) or _TEMPORARY.match(e)) and is_icaros(self.path / e)):
                 os.unlink(self.path / e)
         try:
             os.rmdir(self.path)
