@@ -252,6 +252,19 @@ def test_cache_never_touches_a_folder_icaro_did_not_make(tmp_path):
     assert (foreign / path.parent.name / "mine.txt").read_text() == "mine"
 
 
+def test_cache_marker_is_read_as_an_output_folders_marker_is(tmp_path):
+    """One reader of icaro's markers (icaro._output.read_marker): a cache folder whose marker is a
+    symbolic link (icaro makes none), even to the build's own marker, is not icaro's; it is left as it is."""
+    params = icaro.load_params()
+    path, _ = build(params, cache_dir=tmp_path)
+    marker, kept = path.parent / MARKER, tmp_path / "kept-marker"
+    marker.rename(kept)
+    marker.symlink_to(kept)
+    with pytest.raises(icaro.OutputError, match="not made by icaro"):
+        build(params, cache_dir=tmp_path)
+    assert marker.is_symlink() and path.exists()
+
+
 def test_cache_never_replaces_an_empty_folder_made_during_the_build(tmp_path, monkeypatch):
     """An empty folder made at the build's place after the last look and before the rename: a
     plain rename would replace it; the build is refused instead, and the folder stays."""

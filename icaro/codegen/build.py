@@ -51,7 +51,7 @@ import cffi
 import numpy as np
 
 from .._arrays import as_motion, as_states, same_shape
-from .._output import rename_no_replace, sha256
+from .._output import read_marker, recorded_files, rename_no_replace, sha256
 from ..errors import IcaroError, InputError, OutputError, ReachError
 from ..paper.dynamics import VARIANTS, Forces
 from ..paper.kinematics import check_reach
@@ -150,8 +150,10 @@ static PyObject *{prefix}_fast_{name}(PyObject *self, PyObject *const *args, Py_
 """
 
 MARKER = ".icaro-codegen"
-"""The marker file of a cache folder icaro built (JSON: written_by, key, library: the compiled file,
-files: each file's SHA-256 by name, flags)."""
+"""The marker file of a cache folder icaro built (JSON: written_by "icaro codegen", key, library: the
+compiled file, files: each file's SHA-256 by name, flags), read by :func:`icaro._output.read_marker`
+as an output folder's marker is. A name of its own: a cache folder is not an output folder (no
+sub-folders, a key, and never replaced: reused or refused)."""
 
 _CODES = {value: name for name, value, _ in RETURN_CODES}
 """Return code -> its name (the suffix of the C macro)."""
@@ -286,14 +288,11 @@ def _key(lib: Library, flags: tuple[str, ...], isa: str) -> str:
 def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str | bool | None:
     """The file name of the compiled library when ``folder`` is icaro's complete build of ``key``,
     False when it is icaro's but not that (incomplete, or a file's content is not the one the
-    marker records: ownership by content, as :mod:`icaro._output` decides it), None when icaro did
-    not make it. ``files``: every name it may hold (the marker lists those it does), ``required``:
-    those it must (the marker's ``library`` too)."""
-    try:
-        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if not isinstance(data, dict) or data.get("written_by") != "icaro codegen":
+    marker records: ownership by content, with :mod:`icaro._output`'s reader and hashes), None when
+    icaro did not make it. ``files``: every name it may hold (the marker lists those it does),
+    ``required``: those it must (the marker's ``library`` too)."""
+    data = read_marker(folder, MARKER, written_by="icaro codegen")
+    if data is None:
         return None
     try:
         present = sorted(p.name for p in folder.iterdir() if p.name != MARKER)
@@ -301,8 +300,8 @@ def _ours(folder: Path, key: str, files: list[str], required: list[str]) -> str 
         return None
     if not set(present) <= set(files):
         return None  # something else is in there: not ours to touch
-    listed, library = data.get("files"), data.get("library")
-    complete = (data.get("key") == key and isinstance(listed, dict) and present == sorted(listed)
+    listed, library = recorded_files(data), data.get("library")
+    complete = (data.get("key") == key and listed is not None and present == sorted(listed)
                 and set(required) <= set(present) and library in present
                 and all(sha256(folder / name) == listed[name] for name in present))
     return str(library) if complete else False
