@@ -8,6 +8,9 @@ lock) and looks again. ``.venv/bin/python tests/test_output.py`` prints the tabl
 Also: ownership by content (a file whose bytes are not the ones recorded is not icaro's), an
 unreadable sub-folder (checked without root's override capabilities), a read-only previous folder
 removed without leftovers, FIFOs where a lock or an output file is expected.
+
+Faults are injected into the module that looks a name up (``_output.folder``, ``_output.files``,
+``_output.renames``, ...): a name the package re-exports is a copy, and patching it changes nothing.
 """
 
 from __future__ import annotations
@@ -25,7 +28,6 @@ from pathlib import Path
 import pytest
 
 from icaro import _output
-from icaro._output import files, folder, ownership, removal, renames
 from icaro.errors import OutputError
 
 SIGNALS = ("SIGTERM", "SIGINT", "SIGHUP", "SIGKILL")
@@ -36,12 +38,11 @@ _SCRIPT = r"""
 import os, signal, sys
 from pathlib import Path
 from icaro import _output, cli
-from icaro._output import folder
 
 out, step, sig, mode = Path(sys.argv[1]), sys.argv[2], getattr(signal, sys.argv[3]), sys.argv[4]
 if mode == "rename":  # a system without an atomic exchange of two folders
-    folder.exchange = lambda a, b: False
-folder._after_step = lambda s: os.kill(os.getpid(), sig) if s == step else None
+    _output.folder.exchange = lambda a, b: False
+_output.folder._after_step = lambda s: os.kill(os.getpid(), sig) if s == step else None
 signal.signal(signal.SIGTERM, cli._on_sigterm)
 signal.signal(signal.SIGHUP, cli._on_sigterm)
 # Python's own SIGINT handler, whatever this process inherited: a shell's background job starts with
@@ -241,7 +242,7 @@ def test_a_removal_killed_midway_leaves_a_folder_still_signed(tmp_path, monkeypa
         unlink(p, *a, **kw)
 
     monkeypatch.setattr(os, "unlink", recorded)
-    assert removal.remove_tree(tmp) and not tmp.exists()
+    assert _output.removal.remove_tree(tmp) and not tmp.exists()
     in_figures = [r for r in removed if r.startswith("figures/")]
     assert removed[-1] == _output.MARKER and in_figures[-1] == f"figures/{_output.MARKER}", removed
     assert len(removed) == 42
@@ -276,7 +277,7 @@ def test_a_folder_swapped_for_a_link_during_a_removal_is_not_gone_through(tmp_pa
 
     monkeypatch.setattr(os, "open", spy_open)
     monkeypatch.setattr(os, "listdir", spy_listdir)
-    removal.remove_tree(tmp)
+    _output.removal.remove_tree(tmp)
     monkeypatch.undo()
     assert swapped and (users / "thesis.tex").read_text() == "mine"
     assert not tmp.exists()  # the link went, not what it points at
@@ -287,7 +288,7 @@ def test_a_failed_file_write_leaves_no_temporary_and_no_folder_it_made(tmp_path,
     def fail(*_args):
         raise failure
 
-    monkeypatch.setattr(files, "make_ordinary", fail)
+    monkeypatch.setattr(_output.files, "make_ordinary", fail)
     with pytest.raises(OutputError if isinstance(failure, OSError) else KeyboardInterrupt):
         _output.write_output_file(tmp_path / "new" / "sub" / "f.json", '{"written_by": "t"}\n',
                                   signature='"written_by": "t"', flag="--json")
@@ -300,7 +301,7 @@ def test_a_file_that_appears_during_a_file_write_is_kept(tmp_path, monkeypatch, 
     target = tmp_path / "f.json"
     if before is not None:
         target.write_text(before)
-    real = files.make_ordinary
+    real = _output.files.make_ordinary
 
     def user_writes_meanwhile(*args):
         real(*args)
@@ -308,7 +309,7 @@ def test_a_file_that_appears_during_a_file_write_is_kept(tmp_path, monkeypatch, 
             target.unlink()
         target.write_text("the user's own file\n")
 
-    monkeypatch.setattr(files, "make_ordinary", user_writes_meanwhile)
+    monkeypatch.setattr(_output.files, "make_ordinary", user_writes_meanwhile)
     with pytest.raises(OutputError, match="appeared there during the run; it is kept"):
         _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
     assert target.read_text() == "the user's own file\n"
@@ -323,7 +324,7 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
             raise OSError(errno.EPERM, "Operation not permitted")
 
         monkeypatch.setattr(os, "link", no_link)
-        monkeypatch.setattr(renames, "_renameat2", lambda a, b, flags: False)  # no exchange either
+        monkeypatch.setattr(_output.renames, "_renameat2", lambda a, b, flags: False)  # no exchange either
     target = tmp_path / "f.json"
     if before is not None:
         target.write_text(before)
@@ -335,7 +336,7 @@ def test_a_file_write_puts_the_new_text_in_place(tmp_path, monkeypatch, before, 
 @pytest.mark.parametrize("system", ["linux", "no renameat2"])
 def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, system):
     if system != "linux":
-        monkeypatch.setattr(renames, "_renameat2", lambda a, b, flags: False)
+        monkeypatch.setattr(_output.renames, "_renameat2", lambda a, b, flags: False)
     src, dst = tmp_path / "src", tmp_path / "dst"
     src.mkdir()
     (src / "a.txt").write_text("a")
@@ -352,7 +353,7 @@ def test_rename_no_replace_refuses_even_an_empty_folder(tmp_path, monkeypatch, s
 def test_rename_no_replace_refuses_a_file_there(tmp_path, monkeypatch, system):
     """A file onto a file: a plain rename would replace it; without renameat2, a hard link refuses it."""
     if system != "linux":
-        monkeypatch.setattr(renames, "_renameat2", lambda a, b, flags: False)
+        monkeypatch.setattr(_output.renames, "_renameat2", lambda a, b, flags: False)
     src, dst = tmp_path / "src", tmp_path / "dst"
     src.write_text("new")
     dst.write_text("the user's")
@@ -368,7 +369,7 @@ def test_a_users_file_that_cannot_be_put_back_is_not_removed_with_the_temporary(
     """The exchange moved a file that appeared meanwhile onto the temporary's name, and the undo fails:
     the cleanup removes only its own temporary (by inode), and the refusal says where the file is."""
     target = tmp_path / "f.json"
-    real_make, real_exchange = files.make_ordinary, files.exchange
+    real_make, real_exchange = _output.files.make_ordinary, _output.files.exchange
     calls = []
 
     def user_writes_meanwhile(*args):
@@ -381,8 +382,8 @@ def test_a_users_file_that_cannot_be_put_back_is_not_removed_with_the_temporary(
             raise OSError(errno.EIO, "Input/output error")
         return real_exchange(a, b)
 
-    monkeypatch.setattr(files, "make_ordinary", user_writes_meanwhile)
-    monkeypatch.setattr(files, "exchange", undo_fails)
+    monkeypatch.setattr(_output.files, "make_ordinary", user_writes_meanwhile)
+    monkeypatch.setattr(_output.files, "exchange", undo_fails)
     with pytest.raises(OutputError, match=r"could not be put back \(Input/output error\): it is at .*f\.json\."):
         _output.write_output_file(target, '{"written_by": "t"}\n', signature='"written_by": "t"', flag="--json")
     (moved,) = [p for p in tmp_path.iterdir() if p != target]
@@ -397,13 +398,13 @@ def test_a_run_killed_while_writing_its_marker_leaves_a_temporary_the_next_run_r
         raise SystemExit("killed")  # stands for SIGKILL: nothing after this point runs
 
     with monkeypatch.context() as m:
-        m.setattr(folder, "remove_tree", lambda path: False)  # a killed run removes nothing
+        m.setattr(_output.folder, "remove_tree", lambda path: False)  # a killed run removes nothing
         with pytest.raises(SystemExit):
             with _output.output_directory(out, command="test") as tmp:
                 (tmp / "a.txt").write_text("new a\n")
                 m.setattr(os, "replace", killed)
     (left,) = _leftovers(tmp_path)
-    assert ownership.signed_temporary(tmp_path / left) == "in progress"  # its first marker, whole
+    assert _output.ownership.signed_temporary(tmp_path / left) == "in progress"  # its first marker, whole
     _write(out, NEW)
     assert _leftovers(tmp_path) == [] and (out / "c.txt").read_text() == "new c\n"
 
@@ -418,13 +419,13 @@ def test_the_temporaries_of_an_output_folder_named_like_a_temporary_are_not_anot
 
 
 def test_a_second_ctrl_c_during_the_cleanup_still_leaves_no_temporary(tmp_path, monkeypatch):
-    remove = folder.remove_tree
+    remove = _output.folder.remove_tree
 
     def interrupted(path):
         os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C again, as the removal starts
         return remove(path)
 
-    monkeypatch.setattr(folder, "remove_tree", interrupted)
+    monkeypatch.setattr(_output.folder, "remove_tree", interrupted)
     with pytest.raises(KeyboardInterrupt):
         with _output.output_directory(tmp_path / "out", command="test") as tmp:
             (tmp / "a.txt").write_text("x")
@@ -497,7 +498,7 @@ def test_remove_output_keeps_a_folder_a_file_was_put_in_during_its_check(tmp_pat
     out = tmp_path / "latest"
     with _output.output_directory(out, command="test") as tmp:
         (tmp / "summary.json").write_text("{}", encoding="utf-8")
-    real = removal.not_owned
+    real = _output.removal.not_owned
     calls = []
 
     def user_writes_after_the_first_check(folder):
@@ -507,7 +508,7 @@ def test_remove_output_keeps_a_folder_a_file_was_put_in_during_its_check(tmp_pat
         calls.append(folder)
         return why
 
-    monkeypatch.setattr(removal, "not_owned", user_writes_after_the_first_check)
+    monkeypatch.setattr(_output.removal, "not_owned", user_writes_after_the_first_check)
     why = _output.remove_output(out)
     assert why is not None and "notes.txt" in why and "changed while it was checked" in why
     assert (out / "notes.txt").read_text(encoding="utf-8") == "mine" and (out / "summary.json").exists()
