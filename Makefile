@@ -99,7 +99,7 @@ workspace: $(STAMP)
 ## 1e6 five-bar samples on this machine, the scheduler's overhead per task, the projection to 6.4e7); some
 ## minutes; figures in reports/workspace-bench.json.
 workspace-bench: $(STAMP)
-	$(BIN)/python -m icaro.workspace.bench --json reports/workspace-bench.json
+	$(BIN)/python tools/workspace_bench.py --json reports/workspace-bench.json
 
 ## make identify: the inertial parameters identified from the engine's simulated measurements; reports in reports/identify.
 identify: $(STAMP)

@@ -6,7 +6,7 @@ No matplotlib or numpy here: the commands import it before any heavy work.
 from __future__ import annotations
 
 import textwrap
-from typing import Sequence
+from typing import Callable, Sequence
 
 
 TERMINAL_WIDTH = 100
@@ -28,3 +28,8 @@ def span(lo: float, hi: float, fmt: str = "{:.3g}", unit: str = "") -> str:
     """A range in words from a run's numbers: "54.2x" when both ends print the same, "1.3x to 2.2x" if not."""
     a, b = fmt.format(lo) + unit, fmt.format(hi) + unit
     return a if a == b else f"{a} to {b}"
+
+
+def tagged(tag: str, progress: Callable[[str], None] | None) -> Callable[[str], None]:
+    """``progress`` with every line headed ``[tag]`` (a command's progress lines); a no-op without one."""
+    return (lambda _line: None) if progress is None else (lambda line: progress(f"[{tag}] {line}"))

@@ -1,4 +1,7 @@
-"""The ``icaro`` command line: every parser is here; each handler imports what it needs when it runs.
+"""The ``icaro`` command line: every parser is here (no other module of icaro parses arguments); each
+handler turns the parsed arguments into its command's typed options and calls the command's module,
+imported when it runs (``icaro check``: :func:`icaro.check.main.run`; ``icaro bench``:
+:func:`icaro.bench.run`; ...).
 
     icaro validate [CASE ...]   run the validation cases and write the reports
     icaro cases                 list the validation cases, one line each
@@ -22,31 +25,41 @@ from __future__ import annotations
 
 import sys
 
+
+def _kept() -> str:
+    """What an interrupted run left at its output: the signal lands before or after the swap
+    (:mod:`icaro._output` holds it back during the swap), never inside it."""
+    output = sys.modules.get("icaro._output")
+    if output is not None and getattr(output, "swapped", False):
+        return "the new outputs were already in place"
+    return "previous outputs are kept"
+
+
+def _stopped(*, terminated: bool) -> int:
+    """A run a signal stopped: its one line on stderr and its exit code (130 Ctrl-C; 143 SIGTERM or
+    SIGHUP), whether the signal landed while the command line loaded, in a command or in a library."""
+    print(f"icaro: {'terminated' if terminated else 'interrupted'}; {_kept()}", file=sys.stderr)
+    return 143 if terminated else 130
+
+
 try:  # a Ctrl-C while the command line loads, before main() can catch it: one line, no traceback
     import argparse
     import dataclasses
     import math
     import os
     import signal
-    import time
     from pathlib import Path
-    from typing import Callable, Sequence
+    from typing import Callable, Sequence, TypeVar
 
     from .errors import IcaroError
     from .multibody.registry import ENGINES as ENGINE_NAMES
     from .multibody.registry import REFERENCE_ENGINE, REGISTRY
 except KeyboardInterrupt:
-    sys.stderr.write("icaro: interrupted; previous outputs are kept\n")
-    raise SystemExit(130) from None
+    raise SystemExit(_stopped(terminated=False)) from None
+
+_T = TypeVar("_T")
 
 _ENGINE_LIST = ", ".join(ENGINE_NAMES)  # the help strings' list of engines (the registry's)
-
-DEFAULT_OUT = Path("reports/latest")
-DEFAULT_IDENTIFY_OUT = Path("reports/identify")
-DEFAULT_CONTROL_OUT = Path("reports/control")
-DEFAULT_CHECK_OUT = Path("reports/check")
-DEFAULT_SIMULATE_OUT = Path("reports/simulate")
-DEFAULT_WORKSPACE_OUT = Path("reports/workspace")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -132,6 +145,56 @@ def _path(text: str) -> Path:
     return Path(text)
 
 
+def _float(text: str) -> float:
+    """``text`` as a float, NaN when it is none (refused with the option's own message)."""
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def _vector3(text: str) -> tuple[float, float, float]:
+    try:
+        values = tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected three comma-separated numbers GX,GY,GZ, got {text!r}") from None
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(f"expected three finite comma-separated numbers GX,GY,GZ, got {text!r}")
+    return values  # type: ignore[return-value]
+
+
+def _joint_values(text: str) -> dict[str, float]:
+    out = {}
+    for item in (x.strip() for x in text.split(",")):
+        name, sep, value = item.rpartition("=")
+        out[name] = _float(value)
+        if not sep or not name or not math.isfinite(out[name]):
+            raise argparse.ArgumentTypeError(f"expected JOINT=VALUE[,JOINT=VALUE...], got {item!r}")
+    return out
+
+
+def _perturbation(text: str) -> tuple[str, str, float]:
+    engine, _, rest = text.partition(":")
+    link, _, factor = rest.rpartition(":")
+    value = _float(factor)
+    if not engine or not link or not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected ENGINE:LINK:FACTOR with FACTOR > 0, got {text!r}")
+    return engine, link, value
+
+
+def _initial(text: str) -> dict[str, float] | str:
+    """``--initial``: JOINT=VALUE[,...] (a mapping) or the name of a CSV file (kept as text)."""
+    return _joint_values(text) if "=" in text else text
+
+
+def _payload(text: str) -> tuple[str, float]:
+    link, _, mass = text.rpartition(":")
+    value = _float(mass)
+    if not link or not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expected LINK:MASS with MASS > 0 (kg), got {text!r}")
+    return link, value
+
+
 def _cases_dir_help() -> str:
     from .validation.cases import default_cases_dir
 
@@ -163,7 +226,17 @@ def _add_input_file(p: argparse.ArgumentParser, flag: str, help: str, metavar: s
     p.add_argument(flag, type=_path, default=None, metavar=metavar, help=help)
 
 
+def _add_robot(p: argparse.ArgumentParser, what: str, gravity_default: str) -> None:
+    """``ROBOT.urdf`` (help ``what``), ``--closures`` and ``--gravity`` (its help's default ``gravity_default``)."""
+    p.add_argument("robot", type=_path, metavar="ROBOT.urdf", help=what)
+    _add_input_file(p, "--closures",
+                    "the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
+    p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
+                   help=f"gravity in the URDF's root frame, m/s^2 (default {gravity_default})")
+
+
 def _add_validate(sub: argparse._SubParsersAction) -> None:
+    from .validation.main import ValidateOptions
     from .validation.results import DEFAULT_GATE
     from .validation.trajectories import MIN_SAMPLES
 
@@ -177,7 +250,7 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("cases", nargs="*", metavar="CASE", help="case names (default: every case)")
     _add_input_file(p, "--params", "parameter file of both models (default: the bundled reference set)")
     _add_input_file(p, "--multibody-params", "parameter file of the multibody model only (default: --params)")
-    _add_out_folder(p, DEFAULT_OUT)
+    _add_out_folder(p, ValidateOptions.out)
     p.add_argument("--gate", type=_fraction, default=DEFAULT_GATE,
                    help=f"bound on max eq. 48 error (default {DEFAULT_GATE:g} = {100 * DEFAULT_GATE:g} %%)")
     _add_cases_dir(p)
@@ -219,8 +292,8 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
                                    "engine's constrained inverse dynamics on the harmonic trajectory, in one run.")
     p.add_argument("--samples", type=_int_at_least(2), default=100_000, metavar="N", help="batch size (default 100000)")
     p.add_argument("--engine-samples", "--pinocchio-samples", type=_int_at_least(2), default=500, metavar="N",
-                   dest="pinocchio_samples", help="samples of the harmonic case given to each engine (default 500; "
-                                                  "--pinocchio-samples is its old name)")
+                   dest="engine_samples", help="samples of the harmonic case given to each engine (default 500; "
+                                               "--pinocchio-samples is its old name)")
     p.add_argument("--engines", default=None, metavar="LIST",
                    help=f"comma-separated engines to time, of {_ENGINE_LIST} (default: every installed one; "
                         f"{REFERENCE_ENGINE}, the reference, always runs)")
@@ -236,6 +309,8 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_identify(sub: argparse._SubParsersAction) -> None:
+    from .identification.main import IdentifyOptions
+
     p = sub.add_parser("identify", help="identify the inertial parameters from (simulated) measurements",
                        description="Identify the base inertial parameters of the paper's model from the motor forces "
                                    "the Pinocchio engine gives on a 'true' parameter set along an optimised exciting "
@@ -248,7 +323,7 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
     _add_input_file(p, "--model-params",
                     "what the identification believes (geometry, gravity, limits; its bodies give the "
                     "'before' model); default: the bundled reference set")
-    _add_out_folder(p, DEFAULT_IDENTIFY_OUT)
+    _add_out_folder(p, IdentifyOptions.out)
     p.add_argument("--periods", type=_int_at_least(1), default=3, metavar="N",
                    help="periods of the exciting motion recorded (default 3, 18 s at 1 kHz)")
     p.add_argument("--seed", type=_int_at_least(0), default=0, metavar="N", help="random seed (default 0)")
@@ -272,6 +347,8 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
 
 
 def _add_control(sub: argparse._SubParsersAction) -> None:
+    from .control.main import ControlOptions
+
     p = sub.add_parser("control", help="the control study: the paper's model in the controllers, the engine as the robot",
                        description="Closed-loop simulations: controllers built on the paper's model (PD, PD + gravity, "
                                    "PD + feedforward, computed torque in its three variants) drive the Pinocchio "
@@ -291,7 +368,7 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
                     "crosses, the paper's model as the paper has it)")
     p.add_argument("--rate", type=_number(0, strict=True), default=1000.0, metavar="HZ",
                    help="controller rate (default 1000)")
-    _add_out_folder(p, DEFAULT_CONTROL_OUT)
+    _add_out_folder(p, ControlOptions.out)
     p.add_argument("--jobs", type=_int_at_least(1), default=2, metavar="N",
                    help="worker processes for the independent runs (default 2)")
     _add_cases_dir(p)
@@ -323,42 +400,9 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_control)
 
 
-def _vector3(text: str) -> tuple[float, float, float]:
-    try:
-        values = tuple(float(x) for x in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected three comma-separated numbers GX,GY,GZ, got {text!r}") from None
-    if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"expected three finite comma-separated numbers GX,GY,GZ, got {text!r}")
-    return values  # type: ignore[return-value]
-
-
-def _joint_values(text: str) -> dict[str, float]:
-    out = {}
-    for item in (x.strip() for x in text.split(",")):
-        name, sep, value = item.rpartition("=")
-        try:
-            out[name] = float(value)
-        except ValueError:
-            name = ""
-        if not sep or not name or not math.isfinite(out.get(name, math.nan)):
-            raise argparse.ArgumentTypeError(f"expected JOINT=VALUE[,JOINT=VALUE...], got {item!r}")
-    return out
-
-
-def _perturbation(text: str) -> tuple[str, str, float]:
-    engine, _, rest = text.partition(":")
-    link, _, factor = rest.rpartition(":")
-    try:
-        value = float(factor)
-    except ValueError:
-        value = math.nan
-    if not engine or not link or not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected ENGINE:LINK:FACTOR with FACTOR > 0, got {text!r}")
-    return engine, link, value
-
-
 def _add_check(sub: argparse._SubParsersAction) -> None:
+    from .check.main import CheckOptions
+
     p = sub.add_parser("check", help="any closed-chain robot (URDF + closure sidecar) in every engine, agreement gated",
                        description="Read a robot's tree URDF and its loop-closure sidecar (the .yaml beside it: "
                                    "closed_loop, type 6d/3d, name_mot), assemble it, analyse its structure (rank, "
@@ -367,13 +411,8 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                                    "engines' native paths) and gate the engines' agreement (eq. 48 per coordinate). "
                                    "Writes summary.json, one CSV per engine, report.html and report.pdf. Exit 0 "
                                    "passed, 1 a gate failed, 2 bad input.")
-    p.add_argument("robot", type=_path, metavar="ROBOT.urdf",
-                   help="the URDF of the robot's spanning tree (or an MJCF or SDFormat file with its closures)")
-    _add_input_file(p, "--closures",
-                    "the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
-    p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
-                   help="gravity in the URDF's root frame, m/s^2 (default 0,0,-9.81; a URDF has none; write "
-                        "negative values as --gravity=-5.66,-5.66,-5.66)")
+    _add_robot(p, "the URDF of the robot's spanning tree (or an MJCF or SDFormat file with its closures)",
+               "0,0,-9.81; a URDF has none; write negative values as --gravity=-5.66,-5.66,-5.66")
     p.add_argument("--structure", action="store_true", help="print the structure table and stop")
     p.add_argument("--engines", default=None, metavar="LIST",
                    help=f"comma-separated engines, of {_ENGINE_LIST} (default: every installed one, those that "
@@ -410,19 +449,14 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                    help="span of the engines' native forward paths from the start (default 0.5; 0 skips them)")
     p.add_argument("--perturb-engine", type=_perturbation, default=None, metavar="ENGINE:LINK:FACTOR",
                    help="test aid: ENGINE models LINK with its mass and inertia times FACTOR (the gate must fail)")
-    _add_out_folder(p, DEFAULT_CHECK_OUT)
+    _add_out_folder(p, CheckOptions.out)
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
     p.set_defaults(func=cmd_check)
 
 
-def _initial(text: str) -> dict[str, float] | str:
-    """``--initial``: JOINT=VALUE[,...] (a mapping) or the name of a CSV file (kept as text)."""
-    if "=" not in text:
-        return text
-    return _joint_values(text)
-
-
 def _add_simulate(sub: argparse._SubParsersAction) -> None:
+    from .simulate.main import SimulateOptions
+
     p = sub.add_parser("simulate", help="how a closed-chain robot moves under given forces, in every engine",
                        description="Read a robot's tree URDF and its loop-closure sidecar, assemble its initial "
                                    "state and integrate its motion under gravity and the given forces with an "
@@ -432,11 +466,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
                                    "deviation from the reference (m), the closure drift, the energy balance, the "
                                    "steps and us per step. Writes summary.json, one CSV per engine, report.html "
                                    "and report.pdf. Exit 0 passed, 1 a gate failed, 2 bad input.")
-    p.add_argument("robot", type=_path, metavar="ROBOT.urdf", help="the URDF of the robot's spanning tree")
-    _add_input_file(p, "--closures",
-                    "the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
-    p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
-                   help="gravity in the URDF's root frame, m/s^2 (default 0,0,-9.81)")
+    _add_robot(p, "the URDF of the robot's spanning tree", "0,0,-9.81")
     p.add_argument("--forces", default=None, metavar="package.module:function",
                    help="a force function f(state) -> generalised forces (nv,) on the tree's joints (see "
                         "docs/simulate.md; helpers in icaro.simulate.forces); default: none, passive motion")
@@ -467,7 +497,7 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--no-native", action="store_true", help="skip the engines' native simulations")
     p.add_argument("--perturb-engine", type=_perturbation, default=None, metavar="ENGINE:LINK:FACTOR",
                    help="test aid: ENGINE models LINK with its mass and inertia times FACTOR (the gate must fail)")
-    _add_out_folder(p, DEFAULT_SIMULATE_OUT)
+    _add_out_folder(p, SimulateOptions.out)
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
     p.set_defaults(func=cmd_simulate)
 
@@ -509,18 +539,9 @@ def _add_convert(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=cmd_convert)
 
 
-def _payload(text: str) -> tuple[str, float]:
-    link, _, mass = text.rpartition(":")
-    try:
-        value = float(mass)
-    except ValueError:
-        value = math.nan
-    if not link or not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected LINK:MASS with MASS > 0 (kg), got {text!r}")
-    return link, value
-
-
 def _add_workspace(sub: argparse._SubParsersAction) -> None:
+    from .workspace.main import WorkspaceOptions
+
     p = sub.add_parser("workspace", help="where a closed-chain robot assembles, its singular loci and motor forces, "
                                          "on Dask",
                        description="Sample a closed-chain robot's motors over their ranges (a grid or a Sobol "
@@ -533,12 +554,8 @@ def _add_workspace(sub: argparse._SubParsersAction) -> None:
                                    "1% of the samples (at least 100) is cross-checked by every other engine (gated at "
                                    "1e-9). Writes dataset/, summary.json, report.html and report.pdf. Exit 0 passed, "
                                    "1 the cross-check failed, 2 bad input.")
-    p.add_argument("robot", type=_path, metavar="ROBOT.urdf", help="the URDF of the robot's spanning tree")
-    _add_input_file(p, "--closures",
-                    "the loop-closure sidecar (default: ROBOT.yaml beside the URDF; none: a tree robot)")
-    p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
-                   help="gravity in the URDF's root frame, m/s^2 (default 0,0,-9.81; write negative values as "
-                        "--gravity=-5.66,-5.66,-5.66)")
+    _add_robot(p, "the URDF of the robot's spanning tree",
+               "0,0,-9.81; write negative values as --gravity=-5.66,-5.66,-5.66")
     p.add_argument("--points", type=_int_at_least(1), default=None, metavar="N",
                    help="N samples of a scrambled Sobol sequence over the motors' ranges")
     p.add_argument("--grid", type=_int_at_least(2), default=None, metavar="K",
@@ -566,7 +583,7 @@ def _add_workspace(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--home", type=_joint_values, default=None, metavar="JOINT=VALUE[,...]",
                    help="where assembly starts for the joints named")
     p.add_argument("--idle", type=_names, default=None, metavar="NAMES", help="the idle coordinates; held at home")
-    _add_out_folder(p, DEFAULT_WORKSPACE_OUT)
+    _add_out_folder(p, WorkspaceOptions.out)
     p.add_argument("--no-reports", action="store_true", help="write the dataset and summary.json only")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=cmd_workspace)
@@ -589,7 +606,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-# -- handlers ---------------------------------------------------------------------------------
+# -- handlers: each builds its command's options from the parsed arguments and calls its module ----
+
+
+def _options(kind: type[_T], args: argparse.Namespace) -> _T:
+    """``kind``, a command's frozen dataclass of options, from the parsed ``args`` (its fields' names)."""
+    return kind(**{f.name: getattr(args, f.name) for f in dataclasses.fields(kind)})  # type: ignore[arg-type]
 
 
 def _progress(message: str) -> None:
@@ -600,260 +622,72 @@ def _progress(message: str) -> None:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from ._output import check_output_directory
-    from .params import load_params
-    from .validation.cases import load_cases
+    from .validation.main import ValidateOptions, validate
 
-    # Every input is checked before any computation, so bad input fails fast with exit 2.
-    from .multibody.registry import choose_engines, parse_engine_list
-
-    check_output_directory(args.out)
-    engines = choose_engines(None if args.engines is None else parse_engine_list(args.engines)).engines
-    params = load_params(args.params)
-    multibody_params = load_params(args.multibody_params) if args.multibody_params is not None else None
-    cases = load_cases(args.cases, cases_dir=args.cases_dir)
-
-    from .validation.report import format_table
-    from .validation.run import run_validation
-
-    start = time.perf_counter()
-    summary = run_validation(cases, params, multibody_params, out=args.out, gate=args.gate, samples=args.samples,
-                             figures=not args.no_reports, progress=_progress, engines=engines,
-                             forward=not args.no_forward)
-    print(format_table(summary))
-    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
-    return 0 if summary["passed"] else 1
+    return validate(_options(ValidateOptions, args), progress=_progress)
 
 
 def cmd_cases(args: argparse.Namespace) -> int:
-    from .validation.cases import load_cases
+    from .validation.main import list_cases
 
-    cases = load_cases(None, cases_dir=args.cases_dir)
-    width = max(len(c.name) for c in cases)
-    kw = max(len(c.kind) for c in cases)
-    for c in cases:
-        print(f"{c.name:<{width}}  {c.kind:<{kw}}  {'gated  ' if c.gated else 'ungated'}  {c.title}")
-    return 0
+    return list_cases(args.cases_dir)
 
 
 def cmd_urdf(args: argparse.Namespace) -> int:
     from .multibody.urdf import write_urdf
     from .params import load_params
 
-    params = load_params(args.params)
-    files = write_urdf(params, args.out)
+    files = write_urdf(load_params(args.params), args.out)
     print(f"wrote {files.urdf} and {files.yaml}")
     return 0
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from ._files import to_json
-    from ._output import check_output_file, write_output_file
-    from .params import load_params
-    from .validation import bench
-    from .multibody.registry import choose_engines, parse_engine_list
+    from .bench import BenchOptions, run
 
-    if args.json is not None:
-        check_output_file(args.json, signature=bench.JSON_SIGNATURE, flag="--json")
-    engines = choose_engines(None if args.engines is None else parse_engine_list(args.engines)).engines
-    params = load_params(args.params)
-    result = bench.run(params, samples=args.samples, repeats=args.repeats, pinocchio_samples=args.pinocchio_samples,
-                       big_samples=args.big_samples, validate=not args.no_validate, engines=engines,
-                       progress=lambda s: _progress(f"[bench] {s}"))
-    from .control.bench import format_rows, loop_costs
-
-    _progress("[bench] control loop: every controller's call, one plant period")
-    result["control"] = loop_costs(params.without("cross"), params, repeats=max(2, args.repeats // 2))
-    from .check.bench import closed_chain_costs, format_rows as closed_chain_rows
-
-    result["closed_chain"] = closed_chain_costs(engines, samples=max(2, min(args.pinocchio_samples, 201)),
-                                                repeats=args.repeats,
-                                                progress=lambda s: _progress(f"[bench] {s}"))
-    from .simulate.bench import format_rows as simulate_rows, simulate_costs
-
-    result["simulate"] = simulate_costs(engines, repeats=min(args.repeats, 3),
-                                        progress=lambda s: _progress(f"[bench] {s}"))
-    codegen_rows = _bench_codegen(params, result, args)
-    from ._terminal import fit_terminal
-
-    # within 100 columns (rows wrapped); the README's Markdown table is rendered from --json (make readme)
-    print(fit_terminal(bench.format_table(result).splitlines() + format_rows(result["control"])
-                       + closed_chain_rows(result["closed_chain"]) + simulate_rows(result["simulate"])
-                       + codegen_rows))
-    if args.json is not None:
-        write_output_file(args.json, to_json({"written_by": "icaro bench", **result}),
-                          signature=bench.JSON_SIGNATURE, flag="--json")
-    return 0
-
-
-def _bench_codegen(params, result: dict, args: argparse.Namespace) -> list[str]:
-    """The generated C's figures (icaro.codegen.bench) added to ``result``; its table rows. Skipped,
-    and said so, without the extra codegen or a C compiler."""
-    try:
-        from .codegen import bench as codegen_bench
-        from .codegen.build import BuildError
-    except ModuleNotFoundError as exc:
-        result["codegen_skipped"] = f"needs the package {exc.name!r}: pip install 'icaro[codegen]'"
-        return [f"| generated C | skipped: {result['codegen_skipped']} | |"]
-    from .validation.bench import harmonic_trajectory
-
-    _progress("[bench] generated C: the C timing harness, then the Python binding")
-    traj = harmonic_trajectory(params, args.samples)
-    try:
-        result.update(codegen_bench.run(params, traj.qa, traj.qda, traj.qdda, repeats=args.repeats))
-    except BuildError as exc:
-        result["codegen_skipped"] = str(exc)
-    return codegen_bench.format_rows(result)
+    return run(_options(BenchOptions, args), progress=_progress)
 
 
 def cmd_identify(args: argparse.Namespace) -> int:
-    from ._output import check_output_directory, output_directory
-    from .params import load_params
+    from .identification.main import IdentifyOptions, run
 
-    check_output_directory(args.out)
-    if args.robot is not None:
-        return _identify_robot(args)
-    model_params = load_params(args.model_params)
-
-    from .identification.experiment import plant_params
-    from .identification.study import format_table, run_study, write_study
-
-    plant = load_params(args.plant_params) if args.plant_params is not None else plant_params(model_params)
-    start = time.perf_counter()
-    # The lock is held for the whole study: a second run into the same --out is refused at once.
-    with output_directory(args.out, command="identify") as tmp:
-        summary, arrays = run_study(model_params, plant, periods=args.periods, seed=args.seed, trials=args.trials,
-                                    jobs=args.jobs, progress=lambda s: _progress(f"[identify] {s}"),
-                                    plant_engine=args.plant_engine)
-        write_study(tmp, summary, arrays, model_params, reports=not args.no_reports)
-    from ._terminal import fit_terminal
-
-    print(fit_terminal(format_table(summary).splitlines()))
-    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
-    return 0
-
-
-def _identify_robot(args: argparse.Namespace) -> int:
-    """``icaro identify --robot``: any closed chain (icaro.identification.mechanism_study)."""
-    from ._output import output_directory
-    from .identification.mechanism_study import format_robot_table, run_mechanism_study, write_robot_study
-
-    for flag, value in (("--plant-params", args.plant_params), ("--model-params", args.model_params)):
-        if value is not None:
-            raise IcaroError(f"{flag}: applies to I.Ca.Ro. only, not with --robot")
-    start = time.perf_counter()
-    with output_directory(args.out, command="identify") as tmp:  # the lock held for the whole study
-        summary = run_mechanism_study(args.robot, args.closures, seed=args.seed, periods=args.periods,
-                                      trials=args.trials, progress=lambda s: _progress(f"[identify] {s}"))
-        write_robot_study(tmp, summary)
-    print(format_robot_table(summary))
-    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
-    return 0
+    return run(_options(IdentifyOptions, args), progress=_progress)
 
 
 def cmd_control(args: argparse.Namespace) -> int:
-    from ._output import check_output_directory, output_directory
-    from .control.controllers import CONTROLLERS, Gains, check_names
-    from .control.plant import Sensor
-    from .control.study import DEFAULT_STEP_CHECK, StudyConfig
-    from .params import load_params
-    from .validation.cases import load_cases
+    from .control.main import ControlOptions, run
 
-    # Every input is checked before any simulation, so bad input fails fast with exit 2.
-    start = time.perf_counter()
-    check_output_directory(args.out)
-    plant_params = load_params(args.plant_params)
-    if args.model_params is not None:
-        model_params = load_params(args.model_params)
-    else:  # the paper's model as the paper has it: the U-joint crosses neglected
-        reference_set = load_params()
-        model_params = dataclasses.replace(reference_set.without("cross"),
-                                           source=f"{reference_set.source} without the U-joint crosses")
-    cases = load_cases(args.cases, cases_dir=args.cases_dir)
-    controllers = check_names(args.controllers or list(CONTROLLERS))
-    if args.step_check is None:
-        step_check: str | tuple[str, ...] = DEFAULT_STEP_CHECK
-    elif args.step_check in ("all", "none"):
-        step_check = "all" if args.step_check == "all" else ()
-    else:
-        step_check = check_names(args.step_check)
-    config = StudyConfig(rate_hz=args.rate, gains=Gains(omega_n=2 * math.pi * args.natural_frequency, zeta=args.damping),
-                         sensor=Sensor(position_resolution_m=args.encoder_resolution,
-                                       position_noise_m=args.position_noise,
-                                       velocity_noise_m_s=args.velocity_noise, seed=args.seed),
-                         duration_cap_s=args.duration_cap, step_check=step_check, plant_engine=args.plant_engine,
-                         controller_backend=args.controller_backend)
-
-    from .control.report import format_table
-    from .control.study import run_study, write_outputs
-
-    with output_directory(args.out, command="control") as tmp:
-        summary, outputs, _ = run_study(cases, controllers, plant_params, model_params, config, jobs=args.jobs,
-                                        csv_folder=tmp, progress=_progress)
-        write_outputs(tmp, summary, outputs, reports=not args.no_reports, progress=_progress, started=start)
-    print(format_table(summary))
-    t = summary["timing_s"]
-    print(f"outputs in {args.out} (simulations {t['simulations']:.1f} s on {args.jobs} process(es), "
-          f"total {t['total']:.1f} s)")
-    return 0
+    return run(_options(ControlOptions, args), progress=_progress)
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from .check.main import check_command
+    from .check.main import CheckOptions, run
 
-    return check_command(args, progress=_progress)
+    return run(_options(CheckOptions, args), progress=_progress)
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulate.main import simulate_command
+    from .simulate.main import SimulateOptions, run
 
-    return simulate_command(args, progress=_progress)
+    return run(_options(SimulateOptions, args), progress=_progress)
 
 
 def cmd_workspace(args: argparse.Namespace) -> int:
-    from .workspace.main import workspace_command
+    from .workspace.main import WorkspaceOptions, run
 
-    return workspace_command(args)
+    return run(_options(WorkspaceOptions, args))
 
 
 def cmd_codegen(args: argparse.Namespace) -> int:
-    from ._output import check_output_directory, output_directory
-    from .params import load_params
+    from .codegen.main import CodegenOptions, run
 
-    check_output_directory(args.out)
-    params = load_params(args.params)
-
-    from .codegen.build import compile_shared, write_sources
-    from .codegen.emit import generate
-
-    lib = generate(params, prefix=args.prefix)
-    with output_directory(args.out, command="codegen") as tmp:
-        files = write_sources(tmp, lib)
-        if args.build:
-            so = tmp / f"lib{lib.source_name[:-2]}.so"
-            compile_shared(files[1], so)
-            files.append(so)
-    ops = lib.flops["inverse_dynamics"]["total"]
-    print(f"wrote {', '.join(f.name for f in files)} in {args.out} "
-          f"(parameter set {lib.fingerprint}; inverse dynamics: {ops} floating-point operations)")
-    return 0
+    return run(_options(CodegenOptions, args))
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
-    from .multibody.formats.convert import ConvertError, convert
+    from .multibody.formats.main import ConvertOptions, run
 
-    try:
-        done = convert(args.robot, args.to, args.out, closures=args.closures, motors=args.motors,
-                       gravity=args.gravity)
-    except ConvertError as exc:
-        print(f"icaro: convert failed: {exc}", file=sys.stderr)
-        return 1
-    for note in done.notes:
-        print(f"note: {note}")
-    c = done.comparison
-    print(f"wrote {' and '.join(str(f) for f in done.files)} (read back: tree forces {c.forces:.1e}, closure "
-          f"residuals {c.residuals:.1e} relative, {c.engine})")
-    return 0
+    return run(_options(ConvertOptions, args))
 
 
 # -- entry point ------------------------------------------------------------------------------
@@ -874,7 +708,7 @@ _SIGNALLED: list[int] = []
 """The signals :func:`main` received (SIGINT, SIGTERM, SIGHUP), first first. A library being imported
 when one lands may turn the exception it raises into its own error (numpy: an ImportError saying
 "PyCapsule_Import could not import module"; pydrake: "initialization failed"): that error, after a
-signal, is the interruption, not a failure (:func:`_signalled_exit`)."""
+signal, is the interruption, not a failure (:func:`_failed`)."""
 
 
 def _on_sigterm(signum: int, frame: object) -> None:
@@ -887,25 +721,24 @@ def _on_sigint(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 
 
-def _signalled_exit() -> int | None:
-    """After a signal (:data:`_SIGNALLED`): its one line and exit code (130 Ctrl-C, 143 SIGTERM or
-    SIGHUP); None when none came."""
-    if not _SIGNALLED:
+def _failed(exc: Exception) -> int | None:
+    """The exit code of what a command raised, its one line printed on stderr; None for a bug (which
+    :func:`main` raises again)."""
+    if isinstance(exc, OSError):  # the file system refused a path of the user's: bad input, one line
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"icaro: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    if _SIGNALLED:  # what a library (or a --model module) made of a signal that landed in its import
+        return _stopped(terminated=_SIGNALLED[0] != signal.SIGINT)
+    if isinstance(exc, IcaroError):
+        print(f"icaro: error: {exc}", file=sys.stderr)
+        return 2
+    extra = _EXTRAS.get((exc.name or "").split(".")[0]) if isinstance(exc, ModuleNotFoundError) else None
+    if extra is None:
         return None
-    if _SIGNALLED[0] == signal.SIGINT:
-        print(f"icaro: interrupted; {_kept()}", file=sys.stderr)
-        return 130
-    print(f"icaro: terminated; {_kept()}", file=sys.stderr)
-    return 143
-
-
-def _kept() -> str:
-    """What an interrupted run left at its output: the signal lands before or after the swap
-    (:mod:`icaro._output` holds it back during the swap), never inside it."""
-    output = sys.modules.get("icaro._output")
-    if output is not None and getattr(output, "swapped", False):
-        return "the new outputs were already in place"
-    return "previous outputs are kept"
+    print(f"icaro: error: this command needs the package {exc.name!r}, which is not installed: "
+          f"pip install 'icaro[{extra}]'", file=sys.stderr)
+    return 2
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -926,35 +759,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.print_help()
             return 2
         return int(args.func(args) or 0)
-    except IcaroError as exc:
-        if _SIGNALLED:  # e.g. a --model module whose import was interrupted
-            return int(_signalled_exit() or 0)
-        print(f"icaro: error: {exc}", file=sys.stderr)
-        return 2
-    except ModuleNotFoundError as exc:
-        extra = _EXTRAS.get((exc.name or "").split(".")[0])
-        if _SIGNALLED or extra is None:
-            code = _signalled_exit()
-            if code is None:
-                raise
-            return code
-        print(f"icaro: error: this command needs the package {exc.name!r}, which is not installed: "
-              f"pip install 'icaro[{extra}]'", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"icaro: interrupted; {_kept()}", file=sys.stderr)
-        return 130
-    except Terminated:
-        print(f"icaro: terminated; {_kept()}", file=sys.stderr)
-        return 143
     except BrokenPipeError:
         return 0
-    except OSError as exc:  # the file system refused a path of the user's: bad input, one line
-        where = f"{exc.filename}: " if exc.filename else ""
-        print(f"icaro: error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 2
-    except Exception:  # what a library made of a signal that landed in its import (_SIGNALLED)
-        code = _signalled_exit()
+    except (KeyboardInterrupt, Terminated) as exc:
+        return _stopped(terminated=isinstance(exc, Terminated))
+    except Exception as exc:
+        code = _failed(exc)
         if code is None:
             raise
         return code

@@ -1,4 +1,5 @@
-"""Imports run one way: cli -> studies (check, simulate, workspace, control, identification) -> (validation, codegen)
+"""Imports run one way: cli -> studies (check, simulate, workspace, control, identification, and bench, which
+composes ``icaro bench`` of theirs) -> (validation, codegen)
 -> (paper, multibody) -> params and the private helpers; the paper's model and the engines never import each other; and
 no two modules of a package import each other in a circle (lazy imports inside functions count)."""
 
@@ -13,7 +14,7 @@ import icaro
 
 ROOT = Path(icaro.__file__).resolve().parent
 
-LAYER = {"cli": 4, "check": 3, "simulate": 3, "workspace": 3, "control": 3, "identification": 3, "validation": 2,
+LAYER = {"cli": 4, "bench": 3, "check": 3, "simulate": 3, "workspace": 3, "control": 3, "identification": 3, "validation": 2,
          "codegen": 2, "paper": 1,
          "multibody": 1}
 """Layer of each top part of the package; everything else (params, errors, _files, ...) is 0."""
@@ -87,3 +88,16 @@ def test_no_import_cycles_within_a_package():
                 if nxt not in seen:
                     seen.add(nxt)
                     stack.append((nxt, path + [nxt]))
+
+
+def test_only_the_command_line_parses_arguments():
+    """Every parser is in icaro.cli; a command's module takes its typed options (issue 27)."""
+    def imports_argparse(path: Path) -> bool:
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.Import) and any(a.name.split(".")[0] == "argparse" for a in node.names):
+                return True
+            if isinstance(node, ast.ImportFrom) and (node.module or "").split(".")[0] == "argparse":
+                return True
+        return False
+
+    assert sorted(m for m, p in MODULES.items() if imports_argparse(p)) == ["icaro.cli"]

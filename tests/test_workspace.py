@@ -272,3 +272,19 @@ def test_a_scheduler_address_runs_the_same_dataset(tmp_path):
                 proc.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 proc.kill()
+
+
+def test_the_workspace_bench_records_its_figures_and_machine(tmp_path, monkeypatch, capsys):
+    """tools/workspace_bench.py's run (make workspace-bench), its measurements stubbed: the figures
+    and the machine (with Pinocchio's version) land in the JSON file, signed."""
+    from icaro.workspace import bench
+
+    rates = {"five_bar": {"static": {"samples_per_second": 1000.0}}}
+    monkeypatch.setattr(bench, "per_worker_rates", lambda samples: rates)
+    monkeypatch.setattr(bench, "cluster_figures", lambda samples, tasks: {"overhead_ms_per_task": 2.0})
+    out = tmp_path / "bench.json"
+    assert bench.run(bench.WorkspaceBenchOptions(json=out, million=0)) == 0
+    data = json.loads(out.read_text())
+    assert data["written_by"] == "icaro workspace bench" and data["rates"] == rates and "million" not in data
+    assert set(data["machine"]["versions"]) == {"pinocchio"} and data["projection"]["robot"] == "five_bar"
+    assert f"figures in {out}" in capsys.readouterr().out

@@ -8,20 +8,43 @@ output folder is opened, so the outputs of an earlier run stay as they were and 
 
 from __future__ import annotations
 
-import argparse
+import dataclasses
 import time
 from pathlib import Path
 from typing import Callable
 
+from ..check.main import RobotOptions
 from ..errors import InputError
 
 
-def simulate_command(args: argparse.Namespace, progress: Callable[[str], None] | None = None) -> int:
-    """Run ``icaro simulate`` with the parsed ``args`` (see ``icaro simulate --help``)."""
+@dataclasses.dataclass(frozen=True)
+class SimulateOptions(RobotOptions):
+    """``icaro simulate``'s options, as typed on the command line (``icaro simulate --help``); None:
+    the default the help states. ``initial``: a mapping JOINT -> value or the name of a CSV file."""
+
+    forces: str | None = None
+    duration: float | None = None
+    samples: int | None = None
+    rtol: float | None = None
+    atol: float | None = None
+    stiff: bool = False
+    initial: dict[str, float] | str | None = None
+    engines: str | None = None
+    gate: float | None = None
+    max_condition: float | None = None
+    max_steps: int | None = None
+    no_limits: bool = False
+    no_native: bool = False
+    perturb_engine: tuple[str, str, float] | None = None
+    out: Path = Path("reports/simulate")
+    no_reports: bool = False
+
+
+def run(options: SimulateOptions, progress: Callable[[str], None] | None = None) -> int:
+    """Run ``icaro simulate`` with ``options`` (see ``icaro simulate --help``); the exit code."""
     from .._output import check_output_directory, output_directory
     from ..check.run import choose_engines, perturbed
     from ..multibody import closed_chain as cc
-    from ..multibody.description import load_description
     from ..multibody.mechanism import build_mechanism
     from ..validation.engines import parse_engine_list
     from .forces import checked, load_forces, name_of, no_forces
@@ -30,33 +53,34 @@ def simulate_command(args: argparse.Namespace, progress: Callable[[str], None] |
     from .report import format_result, write_reports
     from .run import DEFAULT_DURATION, DEFAULT_GATE, initial_state, read_initial, run_simulation
 
-    check_output_directory(args.out)
-    names = None if args.engines is None else parse_engine_list(args.engines)
-    reference, run, notes = choose_engines(names)
-    rtol = DEFAULT_RTOL if args.rtol is None else args.rtol
-    atol = DEFAULT_ATOL if args.atol is None else args.atol
+    check_output_directory(options.out)
+    names = None if options.engines is None else parse_engine_list(options.engines)
+    reference, engines_run, notes = choose_engines(names)
+    rtol = DEFAULT_RTOL if options.rtol is None else options.rtol
+    atol = DEFAULT_ATOL if options.atol is None else options.atol
     check_tolerances(rtol, atol)
-    description = load_description(args.robot, args.closures, gravity=args.gravity)
-    if args.forces is None:
+    description = options.description()
+    if options.forces is None:
         func, label = no_forces, "none (passive motion under gravity)"
     else:
-        func = load_forces(args.forces)
-        label = f"{args.forces} ({name_of(func)})"
-    forces = checked(func, description.nv, args.forces or "no_forces")
+        func = load_forces(options.forces)
+        label = f"{options.forces} ({name_of(func)})"
+    forces = checked(func, description.nv, options.forces or "no_forces")
     descriptions = {}
-    if args.perturb_engine is not None:
-        engine, link, factor = args.perturb_engine
-        if engine not in run:
-            raise InputError(f"--perturb-engine: engine {engine!r} is not among the engines run ({', '.join(run)})")
+    if options.perturb_engine is not None:
+        engine, link, factor = options.perturb_engine
+        if engine not in engines_run:
+            raise InputError(f"--perturb-engine: engine {engine!r} is not among the engines run "
+                             f"({', '.join(engines_run)})")
         descriptions[engine] = perturbed(description, link, factor)
         notes = notes + (f"test aid: {engine} models link {link!r} with its inertia times {factor:g}",)
     initial = None
-    if args.initial is not None:
-        spec = args.initial
+    if options.initial is not None:
+        spec = options.initial
         if not isinstance(spec, dict) and not Path(spec).is_file():
             raise InputError(f"--initial: expected JOINT=VALUE[,...] or a CSV file, got {spec!r} (not a file)")
         initial = read_initial(spec, description)
-    max_condition = cc.SINGULAR_CONDITION if args.max_condition is None else args.max_condition
+    max_condition = cc.SINGULAR_CONDITION if options.max_condition is None else options.max_condition
     from ..errors import ClosureError
 
     positions = {k[2:]: v for k, v in (initial or {}).items() if k.startswith("q_")}
@@ -66,21 +90,21 @@ def simulate_command(args: argparse.Namespace, progress: Callable[[str], None] |
         raise type(exc)(f"--initial: {exc}" if positions else str(exc)) from None
     mechanism, q0, qd_c0 = initial_state(mechanism, initial or {}, max_condition)
     start = time.perf_counter()
-    result = run_simulation(mechanism, forces, forces_name=label, engines=run, reference=reference,
-                            duration=DEFAULT_DURATION if args.duration is None else args.duration,
-                            samples=args.samples, q0=q0, qd_c0=qd_c0, rtol=rtol, atol=atol, stiff=args.stiff,
-                            limits=not args.no_limits, max_condition=max_condition,
-                            gate=DEFAULT_GATE if args.gate is None else args.gate, native=not args.no_native,
+    result = run_simulation(mechanism, forces, forces_name=label, engines=engines_run, reference=reference,
+                            duration=DEFAULT_DURATION if options.duration is None else options.duration,
+                            samples=options.samples, q0=q0, qd_c0=qd_c0, rtol=rtol, atol=atol, stiff=options.stiff,
+                            limits=not options.no_limits, max_condition=max_condition,
+                            gate=DEFAULT_GATE if options.gate is None else options.gate, native=not options.no_native,
                             descriptions=descriptions, notes=notes, progress=progress,
-                            **({} if args.max_steps is None else {"max_steps": args.max_steps}))
-    with output_directory(args.out, command="simulate") as folder:
+                            **({} if options.max_steps is None else {"max_steps": options.max_steps}))
+    with output_directory(options.out, command="simulate") as folder:
         write_summary(result, folder / "summary.json")
         write_csvs(result, folder)
-        if not args.no_reports:
+        if not options.no_reports:
             write_reports(result, folder)
     print(format_result(result))
-    print(f"outputs in {args.out} ({time.perf_counter() - start:.1f} s)")
+    print(f"outputs in {options.out} ({time.perf_counter() - start:.1f} s)")
     return 0 if result.passed else 1
 
 
-__all__ = ["simulate_command"]
+__all__ = ["SimulateOptions", "run"]

@@ -1,5 +1,5 @@
 """``icaro workspace``'s speed and scale, measured, printed and written as JSON (``make
-workspace-bench``; ``python -m icaro.workspace.bench --json FILE``). Figures, not gates:
+workspace-bench``; ``python tools/workspace_bench.py --json FILE``, :func:`run`). Figures, not gates:
 
 1. **Samples per second per worker** (one process, no Dask): :func:`~.evaluate.evaluate_chunk` on
    ``rate_samples`` Sobol samples over the motors' limits, static forces only and with the force
@@ -22,7 +22,7 @@ workspace-bench``; ``python -m icaro.workspace.bench --json FILE``). Figures, no
 
 from __future__ import annotations
 
-import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -190,34 +190,37 @@ def projection(rates: dict, cluster: dict, target: float = 6.4e7, chunk: int = 5
     return res
 
 
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m icaro.workspace.bench", description=__doc__.splitlines()[0])
-    parser.add_argument("--json", default=None, help="write the figures here")
-    parser.add_argument("--rate-samples", type=int, default=2000)
-    parser.add_argument("--speedup-samples", type=int, default=20000)
-    parser.add_argument("--overhead-tasks", type=int, default=2000)
-    parser.add_argument("--million", type=int, default=10**6, help="samples of the scale run (0: skip it)")
-    args = parser.parse_args(argv)
-    from .._machine import machine
+@dataclasses.dataclass(frozen=True)
+class WorkspaceBenchOptions:
+    """What :func:`run` measures: the samples of each figure (``million`` 0: skip the scale run) and
+    where the figures go (``json``; None: printed only)."""
 
-    if args.json:
+    json: Path | None = None
+    rate_samples: int = 2000
+    speedup_samples: int = 20000
+    overhead_tasks: int = 2000
+    million: int = 10**6
+
+
+def run(options: WorkspaceBenchOptions) -> int:
+    """Measure the figures of the module docstring, print them (and write them to ``options.json``)."""
+    from .._machine import machine
+    from ..multibody.registry import distributions
+
+    if options.json:
         from .._output import check_output_file
 
-        check_output_file(args.json, signature=JSON_SIGNATURE, flag="--json")
-    result: dict = {"written_by": "icaro workspace bench", "machine": machine(("pinocchio",))}
-    result["rates"] = per_worker_rates(args.rate_samples)
-    result["cluster"] = cluster_figures(args.speedup_samples, args.overhead_tasks)
+        check_output_file(options.json, signature=JSON_SIGNATURE, flag="--json")
+    result: dict = {"written_by": "icaro workspace bench", "machine": machine(distributions(("pinocchio",)))}
+    result["rates"] = per_worker_rates(options.rate_samples)
+    result["cluster"] = cluster_figures(options.speedup_samples, options.overhead_tasks)
     result["projection"] = projection(result["rates"], result["cluster"])
-    if args.million:
-        result["million"] = million(args.million)
-    if args.json:
+    if options.million:
+        result["million"] = million(options.million)
+    if options.json:
         from .._files import to_json
         from .._output import write_output_file
 
-        write_output_file(args.json, to_json(result), signature=JSON_SIGNATURE, flag="--json")
-        print(f"figures in {args.json}")
+        write_output_file(options.json, to_json(result), signature=JSON_SIGNATURE, flag="--json")
+        print(f"figures in {options.json}")
     return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())
