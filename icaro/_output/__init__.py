@@ -52,10 +52,6 @@ from .paths import make_parents, remove_created
 from .removal import remove_output
 from .renames import rename_no_replace
 
-_make_parents, _remove_created = make_parents, remove_created
-"""The names :mod:`icaro.multibody.urdf` imports (until it takes the public ones)."""
-
-
 def __getattr__(name: str) -> Any:
     """``swapped`` read live from :mod:`.folder` (True once this process has renamed new outputs into
     place; the command line's message on a signal right after the swap says so): a copy here would

@@ -17,7 +17,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..._output import _make_parents, _remove_created, check_output_file, write_output_file
+from ..._output import check_output_file, make_parents, remove_created, write_output_file
 from ...errors import DescriptionError
 from ..description import OPEN_LIMIT, Link, Placement, RobotDescription
 from ._text import num, vec
@@ -169,7 +169,7 @@ def write_pair(urdf: str, yaml: str, out: str | Path, *, urdf_signature: str, ya
     side_flag = f"{flag} (its sidecar {side.name})"
     check_output_file(side, signature=yaml_signature, flag=side_flag)
     new_side = not side.exists()
-    created = _make_parents(target.parent, flag, os.fspath(out))  # here, for both: removed again on failure
+    created = make_parents(target.parent, flag, os.fspath(out))  # here, for both: removed again on failure
     written = None  # the new sidecar (where it went, through a link if its name is one) and its inode
     try:
         side_path = write_output_file(side, yaml, signature=yaml_signature, flag=side_flag)
@@ -179,7 +179,7 @@ def write_pair(urdf: str, yaml: str, out: str | Path, *, urdf_signature: str, ya
         with contextlib.suppress(OSError):
             if written is not None and os.path.samestat(os.lstat(written[0]), written[1]):
                 written[0].unlink()  # still the file this call wrote
-        _remove_created(created)  # only while empty, so nothing else is ever removed
+        remove_created(created)  # only while empty, so nothing else is ever removed
         raise
     return WrittenFiles(target, side)
 
