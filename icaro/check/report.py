@@ -19,6 +19,7 @@ from .._plotly import evenly_spaced
 from .._report import Figure, text_table
 from ..multibody.description import Closure, RobotDescription
 from ..multibody.mechanism import Mechanism, tree_model
+from ..multibody.stick import link_origins
 from .run import CheckResult, engine_regularisation
 
 
@@ -115,15 +116,9 @@ def stick_figure(result: CheckResult, max_samples: int = 120) -> tuple[np.ndarra
                                                                         list[tuple[str, str]]]:
     """(times, link name -> origins (K, 3) m, segments) of the reference engine's motion, thinned."""
     m = result.mechanism
-    d = m.description
-    tree = tree_model(m, result.reference)
-    motion = result.reference_result.motion
     idx = evenly_spaced(len(result.motion.t), max_samples)
-    links = list(d.links) + [s.name for s in d.sites]  # a site (a closure's anchor) is a point of its own
-    pos = np.array([tree.frame_positions(motion.q[k], links) for k in idx])  # (K, L, 3)
-    points = {ln: pos[:, j] for j, ln in enumerate(links)}
-    segments = [(j.parent, j.child) for j in d.joints + d.fixed_joints] + [(s.link, s.name) for s in d.sites]
-    segments += [(c.frame_a, c.frame_b) for c in d.closures]
+    points, segments = link_origins(tree_model(m, result.reference), m.description,
+                                    result.reference_result.motion.q[idx])
     return result.motion.t[idx], points, segments
 
 

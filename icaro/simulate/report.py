@@ -13,6 +13,7 @@ from .._plotly import evenly_spaced
 from .._report import Figure, text_table
 from ..multibody.closed_chain import ASSEMBLY_TOLERANCE
 from ..multibody.mechanism import tree_model
+from ..multibody.stick import link_origins
 from .run import SimulationResult
 
 ENGINE_HEADER = ("engine", "deviation (m)", "closure |r|", "energy", "energy (ref model)", "steps", "us/step",
@@ -101,12 +102,8 @@ def build_document(result: SimulationResult):
                                                                    else "")), small=True))
     doc.add(*[Para(esc(f"Note: {n}"), small=True) for n in result.notes])
     # the robot moving
-    tree = tree_model(m.description, result.reference)
     idx = evenly_spaced(len(t), 120)
-    d = m.description
-    pos = np.array([tree.frame_positions(ref.q[k], list(d.links)) for k in idx])
-    points = {ln: pos[:, j] for j, ln in enumerate(d.links)}
-    segments = [(j.parent, j.child) for j in d.joints + d.fixed_joints] + [(c.frame_a, c.frame_b) for c in d.closures]
+    points, segments = link_origins(tree_model(m.description, result.reference), m.description, ref.q[idx])
     doc.add(Heading("The robot moving", 1),
             Plot(robot_view_figure(t[idx], points, segments, title=f"{m.name}, {result.reference}"),
                  esc("The link origins at four instants (light to dark); in the HTML, drag to rotate, play or scrub."),
@@ -142,7 +139,7 @@ def build_document(result: SimulationResult):
                      html=lines_html(t, {k: v for k, v in deviation.items()}, title="Largest link deviation",
                                      xlabel="t (s)", ylabel="m", log_y=True, hlines=[(result.gate, "gate")])))
     jt = {f"{name}": ref.jt_lambda[:, k] for k, name in enumerate(m.joint_names)}
-    if d.closures:
+    if m.description.closures:
         doc.add(Heading("Constraint forces", 1),
                 Plot(_lines_figure(t, jt, "Closure forces on the joints, J_c^T lambda", "N m or N"),
                      esc(f"The closures' generalised force on every tree joint, J_cᵀλ ({result.reference}), N m or N."),
