@@ -16,7 +16,7 @@ Why plotly: its offline bundle is one JavaScript file with WebGL 3D scatter/line
 built-in animation machinery (frames, slider, play button), so a view is data plus a few lines of
 layout, with no server (meshcat needs a running server or a recorded static file from its own
 viewer) and no hand-written three.js. The points come from whoever calls: the reports take them
-from the engines' frames (:func:`icaro.multibody.pinocchio.frames.stick_figure`), never from the
+from the engines' own kinematics (:func:`icaro.multibody.stick.link_origins`), never from the
 paper model's kinematics.
 """
 

@@ -1,5 +1,5 @@
 """The 3D robot view (icaro._viewer), the interactive plots' fragments (icaro._plotly) and the
-stick figure from Pinocchio's frames (icaro.multibody.pinocchio.frames)."""
+robot's stick figure along a motion (icaro.validation.figures.stick_figure_along)."""
 
 from __future__ import annotations
 
@@ -66,22 +66,24 @@ def test_plotly_script_is_the_offline_bundle():
     assert f["data"][0]["y"] == [0, 1, 4, 9, 16] and f["layout"]["shapes"][0]["y0"] == 3.0
 
 
-def test_stick_figure_from_pinocchio_closes_the_loops(params):
-    frames = pytest.importorskip("icaro.icaro_robot.pinocchio")
+def test_the_robot_view_closes_the_loops(params):
+    """I.Ca.Ro.'s 3D view (the reference engine's link origins at the closed configurations)."""
+    from icaro.validation.figures import stick_figure_along
+
     p = params
     t = np.linspace(0.0, 1.0, 7)
     qa = p.workspace_center + p.c + 0.05 * np.c_[np.sin(3 * t), np.cos(2 * t), t]
-    sf = frames.robot_stick_figure(p, qa)
-    pts = sf.points
-    assert all(v.shape == (7, 3) for v in pts.values())
-    # the welds of legs 2 and 3 close: the leg's last joint sits on the platform's frame of D_i
-    np.testing.assert_allclose(pts["leg2_q3"], pts["platform_D2"], atol=1e-11)
-    np.testing.assert_allclose(pts["leg3_q3"], pts["platform_D3"], atol=1e-11)
+    times, pts, segments = stick_figure_along(p, t, qa)
+    assert np.array_equal(times, t) and all(v.shape == (7, 3) for v in pts.values())
+    # the welds of legs 2 and 3 close: the leg's last link sits on the platform's frame of D_i
+    np.testing.assert_allclose(pts["leg2_D"], pts["platform_D2"], atol=1e-11)
+    np.testing.assert_allclose(pts["leg3_D"], pts["platform_D3"], atol=1e-11)
     # the sliders are where q_a puts them, on their axes a_i
     for i in range(3):
-        np.testing.assert_allclose(pts[f"leg{i + 1}_q1"][:, i], qa[:, i], atol=1e-12)
+        np.testing.assert_allclose(pts[f"leg{i + 1}_slider"][:, i], qa[:, i], atol=1e-12)
     # the translational mode: the platform moves as the sliders do (p = q_a - c (1, 1, 1))
     np.testing.assert_allclose(pts["platform"] - pts["platform"][0], qa - qa[0], atol=1e-10)
+    sf = type("S", (), {"segments": segments})
     names = set(pts)
     assert all(a in names and b in names for a, b in sf.segments)
     frag = _viewer.robot_view_html(t, pts, sf.segments, path=pts["platform"], title="I.Ca.Ro.")

@@ -37,7 +37,6 @@ from .._rk4 import rk4_step
 from ..errors import ParamsError
 from ..multibody.formats.urdf_write import sidecar_path
 from ..multibody.pinocchio.constraints import ConstraintDynamics, constraint_models, share_welded_inertia
-from ..multibody.pinocchio.frames import StickFigure, stick_figure
 from ..multibody.sidecar import closures_from_yaml
 from ..params import Params
 from . import closure
@@ -226,14 +225,6 @@ def native_inverse_dynamics(params: object, qa: object, qda: object, qdda: objec
     return None
 
 
-def robot_stick_figure(params: Params, qa: object) -> StickFigure:
-    """The reference robot's stick figure along the slider positions ``qa`` (m, shape (K, 3)):
-    the tree closed by the shared closure on Pinocchio's tree at each sample, then
-    :func:`~icaro.multibody.pinocchio.frames.stick_figure`."""
-    st = joint_state(params, qa)
-    return stick_figure(build_model(params).model, np.atleast_2d(st.q))
-
-
 __all__ = ["NAME", "JointState", "RobotModel", "Simulation", "build_model", "forward_dynamics", "inverse_dynamics",
            "joint_state", "load_model", "model_from_text", "native_inverse_dynamics", "passive_joint_positions",
-           "robot_stick_figure", "simulate"]
+           "simulate"]

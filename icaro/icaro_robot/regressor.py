@@ -30,7 +30,8 @@ import pinocchio as pin
 
 from .._arrays import as_motion
 from ..errors import ParamsError
-from ..multibody.closed_chain import null_basis
+from ..multibody.closed_chain import project_to_coordinates
+from ..multibody.pinocchio.mechanism import joint_torque_regressor
 from ..params import BODY_NAMES, Params
 from . import closure
 from .pinocchio import NAME, build_model
@@ -111,19 +112,18 @@ def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: objec
     r"""Y_a with τ_a = Y_a π_tree, shape (3, 10 n_joints) or (N, 3, 10 n_joints) (module docstring).
 
     Per sample: the shared closure (Newton from I.Ca.Ro.'s geometric guess) gives (q, v, \dot v) and
-    J_c, ``pin.computeJointTorqueRegressor`` gives Y_tree (joint order: the loader's tree numbers its
-    joints as the description does, which :func:`tree_map` relies on too), and Nᵀ maps it to the actuators.
+    J_c, Pinocchio's joint-torque regressor of the tree gives Y_tree
+    (:func:`icaro.multibody.pinocchio.mechanism.joint_torque_regressor`, the description's joint order,
+    which is the order of the model's joints :func:`tree_map` reads), and Nᵀ carries it to the
+    actuators (:func:`icaro.multibody.closed_chain.project_to_coordinates`, the one projection every
+    regressor through a closed chain uses).
     """
     a_qa, a_qd, a_qdd, single = as_motion(qa, qda, qdda)
-    robot = build_model(params)
-    model = robot.model
-    data = model.createData()
-    _, s = closure.tree_and_structure(params, NAME)
+    tree, s = closure.tree_and_structure(params, NAME)
     motion = closure.closed_motion(NAME, params, a_qa, a_qd, a_qdd)
-    out = np.empty((a_qa.shape[0], len(robot.actuated), 10 * (model.njoints - 1)))
-    for k in range(a_qa.shape[0]):
-        Y_tree = pin.computeJointTorqueRegressor(model, data, motion.q[k], motion.v[k], motion.a[k])
-        out[k] = null_basis(motion.jacobian[k], s).T @ Y_tree
+    n = a_qa.shape[0]
+    Y_tree = np.array([joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k]) for k in range(n)])
+    out = project_to_coordinates(s, motion, Y_tree)
     return out[0] if single else out
 
 

@@ -61,11 +61,9 @@ PARAMETERS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
 
 
 def _mechanism_parts(mechanism):
-    from ..multibody.mechanism import tree_model
-    PINOCCHIO = "pinocchio"  # the regressor is Pinocchio's own
-    from ..multibody.pinocchio.mechanism import regressor_bodies
+    from ..multibody.pinocchio.mechanism import load_tree, regressor_bodies  # the regressor is Pinocchio's own
 
-    tree = tree_model(mechanism, PINOCCHIO)
+    tree = load_tree(mechanism.description)
     bodies = regressor_bodies(tree)
     names = tuple(f"{p}_{b}" for b in bodies for p in PARAMETERS)
     slices = [(b, slice(10 * k, 10 * k + 10)) for k, b in enumerate(bodies)]
@@ -80,19 +78,15 @@ def half_ranges(mechanism) -> np.ndarray:
 def motor_regressor(tree, structure, motion) -> np.ndarray:
     """Y_c of the module docstring along a :class:`~icaro.multibody.closed_chain.ClosedMotion`, motor
     rows: (N, n_motors, 10 nv)."""
+    from ..multibody.closed_chain import project_to_coordinates
     from ..multibody.pinocchio.mechanism import joint_torque_regressor
 
     s = structure
-    n, n_m = motion.q.shape[0], len(s.motors)
-    # The engine's regressor sample by sample; the projection over every sample at once:
-    # (N^T Y)[motors] = Y[coordinates][motors] - (J_d^-1 J_{r,c})[:, motors]^T Y[dependent].
+    n = motion.q.shape[0]
+    # The engine's regressor sample by sample; the projection (the closed chain's N^T) over every sample at once.
     Y = np.array([joint_torque_regressor(tree, motion.q[k], motion.v[k], motion.a[k]) for k in range(n)]
                  ).reshape(n, s.nv, 10 * s.nv)
-    out = Y[:, s.coordinates[:n_m]]
-    if s.rank:
-        J_rc = motion.jacobian[:, s.independent_rows][:, :, s.coordinates[:n_m]]
-        out = out - np.einsum("nij,nik->njk", motion.dependent_inverse @ J_rc, Y[:, s.dependent])
-    return out
+    return project_to_coordinates(s, motion, Y, len(s.motors))
 
 
 def random_closed_states(mechanism, tree, n: int, seed: int):

@@ -13,6 +13,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.ticker import LogLocator, NullLocator
 
+from ..multibody.registry import REFERENCE_ENGINE, display_name
+
 if TYPE_CHECKING:  # pragma: no cover
     from ..params import Params
     from .results import CaseResult
@@ -220,13 +222,14 @@ def engines_figure(result: "CaseResult") -> Figure | None:
 
 
 def robot_figure(result: "CaseResult", stick: "object | None" = None) -> Figure:
-    """The robot at four instants and the platform's path, from the Pinocchio engine's own frames
-    (:func:`icaro.icaro_robot.pinocchio.robot_stick_figure`), not the paper's kinematics."""
+    """The robot at four instants and the platform's path, from the reference engine's own kinematics
+    (:func:`stick_figure_along`), not the paper's."""
     from .._viewer import robot_view_figure
 
     t, pts, segs = stick if stick is not None else robot_frames(result)
     return robot_view_figure(t, pts, segs, path=pts.get("platform"), title=f"{result.case.name}: the robot "
-                             "(Pinocchio's frames) and the platform's path", instants=4, size=(6.4, 5.4))
+                             f"({display_name(REFERENCE_ENGINE)}'s frames) and the platform's path", instants=4,
+                             size=(6.4, 5.4))
 
 
 ROBOT_SAMPLES = 240
@@ -235,19 +238,23 @@ ROBOT_SAMPLES = 240
 
 def stick_figure_along(params: "Params", t: np.ndarray, qa: np.ndarray, samples: int = ROBOT_SAMPLES
                        ) -> tuple[np.ndarray, dict[str, np.ndarray], list]:
-    """(t, points, segments) of the robot along the motion (t s, q_a m, (K, 3)): Pinocchio's joint
-    and link frames at the assembled configurations of ``samples`` evenly spaced instants (m, frame
-    {0}); what every report's 3D view of the robot shows.
+    """(t, points, segments) of the robot along the motion (t s, q_a m, (K, 3)): the link origins
+    where the reference engine puts them (:func:`icaro.multibody.stick.link_origins`) at the
+    configurations the shared closure assembles (:func:`icaro.icaro_robot.closure.joint_state`) at
+    ``samples`` evenly spaced instants (m, frame {0}); what every report's 3D view of the robot shows.
 
     Raises:
         IcaroError: a sample the robot cannot be assembled at.
     """
     from .._plotly import evenly_spaced
-    from ..icaro_robot.pinocchio import robot_stick_figure
+    from ..icaro_robot import closure
+    from ..multibody.stick import link_origins
 
     idx = evenly_spaced(np.asarray(t).size, samples)
-    sf = robot_stick_figure(params, np.asarray(qa)[idx])
-    return np.asarray(t)[idx], sf.points, sf.segments
+    q = closure.joint_state(REFERENCE_ENGINE, params, np.asarray(qa)[idx]).q
+    tree, _ = closure.tree_and_structure(params, REFERENCE_ENGINE)
+    points, segments = link_origins(tree, closure.description(params), np.atleast_2d(q))
+    return np.asarray(t)[idx], points, segments
 
 
 def robot_frames(result: "CaseResult", samples: int = ROBOT_SAMPLES) -> tuple[np.ndarray, dict[str, np.ndarray], list]:

@@ -53,8 +53,8 @@ from __future__ import annotations
 from .assembly import ASSEMBLY_TOLERANCE, assemble, close, close_or_none
 from .continuation import ClosedMotion, close_motion
 from .dynamics import (ClosedSimulation, CoordinateForce, Inverse, StateDynamics, energy_balance, forward_dynamics,
-                       inverse_dynamics, kinetic_energy, simulate, state_dynamics)
+                       inverse_dynamics, kinetic_energy, project_to_coordinates, simulate, state_dynamics)
 from .structure import (RANK_TOLERANCE, SINGULAR_CONDITION, Structure, analyse, complete_acceleration, complete_velocity,
                         null_basis)
 
-__all__ = ["ASSEMBLY_TOLERANCE", "ClosedMotion", "ClosedSimulation", "CoordinateForce", "Inverse", "RANK_TOLERANCE", "SINGULAR_CONDITION", "StateDynamics", "Structure", "analyse", "assemble", "close", "close_motion", "close_or_none", "complete_acceleration", "complete_velocity", "energy_balance", "forward_dynamics", "inverse_dynamics", "kinetic_energy", "null_basis", "simulate", "state_dynamics"]
+__all__ = ["ASSEMBLY_TOLERANCE", "ClosedMotion", "ClosedSimulation", "CoordinateForce", "Inverse", "RANK_TOLERANCE", "SINGULAR_CONDITION", "StateDynamics", "Structure", "analyse", "assemble", "close", "close_motion", "close_or_none", "complete_acceleration", "complete_velocity", "energy_balance", "forward_dynamics", "inverse_dynamics", "kinetic_energy", "null_basis", "project_to_coordinates", "simulate", "state_dynamics"]

@@ -72,6 +72,25 @@ def inverse_dynamics(tree: TreeModel, structure: Structure, motion: ClosedMotion
     return Inverse(tau, jt, lam, tt)
 
 
+def project_to_coordinates(structure: Structure, motion: ClosedMotion, Y_tree: np.ndarray,
+                           coordinates: int | None = None) -> np.ndarray:
+    r"""Nᵀ Y along ``motion``: a tree quantity that is linear in something (the identification
+    regressor Y_tree, τ_tree = Y_tree π; or τ_tree itself) carried to the coordinates as
+    :func:`inverse_dynamics` carries τ_tree, on every sample at once. With v = N q̇_c,
+
+    .. math:: (N^	op Y)_{c} = Y_{c} - (J_d^{-1} J_{r,c})^	op Y_{d},
+
+    Y_tree of shape (N, nv, p) in the description's joint order; the result (N, n_c, p) for the first
+    ``coordinates`` coordinates (all by default; the motors are the first of them)."""
+    s = structure
+    cols = s.coordinates if coordinates is None else s.coordinates[:coordinates]
+    out = Y_tree[:, cols]
+    if s.rank:
+        J_rc = motion.jacobian[:, s.independent_rows][:, :, cols]
+        out = out - np.einsum("nij,nik->njk", motion.dependent_inverse @ J_rc, Y_tree[:, s.dependent])
+    return out
+
+
 def forward_dynamics(tree: TreeModel, structure: Structure, q: np.ndarray, v: np.ndarray,
                      tau_c: np.ndarray, *, jacobian: np.ndarray | None = None,
                      dependent_inverse: np.ndarray | None = None) -> np.ndarray:
@@ -242,4 +261,5 @@ def state_dynamics(tree: TreeModel, structure: Structure, q: np.ndarray, jacobia
     return StateDynamics(v, N @ qdd + a0, qdd, N, condition)
 
 
-__all__ = ["ClosedSimulation", "CoordinateForce", "Inverse", "StateDynamics", "energy_balance", "forward_dynamics", "inverse_dynamics", "kinetic_energy", "simulate", "state_dynamics"]
+__all__ = ["ClosedSimulation", "CoordinateForce", "Inverse", "StateDynamics", "energy_balance", "forward_dynamics",
+           "inverse_dynamics", "kinetic_energy", "project_to_coordinates", "simulate", "state_dynamics"]

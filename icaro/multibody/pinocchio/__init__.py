@@ -10,8 +10,7 @@ The two modules of :data:`icaro.multibody.tree.ENGINE_MODULE`:
 - :mod:`.native`: Pinocchio's own closed-loop paths, which do not share that algebra
   (``pin.constraintDynamics`` with one constraint per closure under RK4, ``pin.rnea`` on the tree);
 
-and what they are built from: :mod:`.constraints` (the constraint models, the welded-inertia share,
-``pin.constraintDynamics`` with Pinocchio's one set of proximal settings) and :mod:`.frames` (the
-stick figure of the reports from Pinocchio's frames). I.Ca.Ro.'s model in Pinocchio is its tenant's
+and what they are built from, :mod:`.constraints` (the constraint models, the welded-inertia share,
+``pin.constraintDynamics`` with Pinocchio's one set of proximal settings). I.Ca.Ro.'s model in Pinocchio is its tenant's
 (:mod:`icaro.icaro_robot.pinocchio`).
 """
