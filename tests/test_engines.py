@@ -1,4 +1,4 @@
-"""Every installed multibody engine, through the engine protocol only (``icaro.multibody.engine``):
+"""Every installed multibody engine, through I.Ca.Ro.'s engine protocol only (``icaro.icaro_robot.engine``):
 against the paper model and against each other on random states and along every case, to 1e-9;
 forward dynamics against the paper model's; the native closed-chain API, a finding, computed.
 (Engine-specific traps are in each engine's own tests.)"""
@@ -131,3 +131,50 @@ def test_a_bad_closure_sidecar_is_a_params_error_in_every_engine(params, name, s
                     "model_from_text" if name == "pinocchio" else "robot_from_text")
     with pytest.raises(ParamsError, match=message):
         build(urdf_text(params), sidecar, params.gravity, source="icaro.yaml")
+
+
+# What a new engine gets: I.Ca.Ro.'s protocol from its adapter alone (icaro.icaro_robot.native).
+ADAPTER_TOLERANCE = {"pinocchio": 1e-12, "mujoco": 1e-9, "drake": 1e-12}
+"""m: the sliders of the adapter's simulation against the engine's own I.Ca.Ro. simulation over 0.3 s. Pinocchio
+and Drake integrate the same constrained dynamics with the same integrator (measured: bitwise the same);
+MuJoCo's plant is the adapter's (the tree's compiled model with its own weld sites, no motor actuators): 6e-12
+measured."""
+
+
+@pytest.mark.parametrize("name", ENGINES)
+def test_the_protocol_from_the_adapter_simulates_as_the_engines_own(params, name):
+    from icaro.icaro_robot.native import protocol
+
+    tr = load_cases(["harmonic"])[0].trajectory(params)
+    tau = np.asarray(paper.inverse_dynamics(params, tr.qa[:400], tr.qda[:400], tr.qdda[:400]).total)
+
+    def forces(t, qa, qda):
+        return np.array([np.interp(t, tr.t[:400], tau[:, i]) for i in range(3)])
+
+    step = 5e-4 if name == "mujoco" else 1e-3  # MuJoCo's welds need the finer step (icaro_robot.mujoco)
+    generic = protocol(name).simulate(params, tr.qa[0], tr.qda[0], forces, step, 0.3)
+    own = icaro_engine(name).simulate(params, tr.qa[0], tr.qda[0], forces, step, 0.3)
+    assert generic.qa.shape == own.qa.shape and np.array_equal(generic.t, own.t)
+    assert np.max(np.abs(generic.qa - own.qa)) <= ADAPTER_TOLERANCE[name]
+    assert np.max(generic.residual) < 1e-5  # on the loops (Drake's SAP welds yield some µm by construction)
+    tau_generic = protocol(name).inverse_dynamics(params, tr.qa[:50], tr.qda[:50], tr.qdda[:50])
+    np.testing.assert_array_equal(tau_generic, icaro_engine(name).inverse_dynamics(params, tr.qa[:50], tr.qda[:50],
+                                                                                      tr.qdda[:50]))
+    assert protocol(name).native_inverse_dynamics(params, tr.qa[:3], tr.qda[:3], tr.qdda[:3]).shape == (3, 3)
+
+
+def test_an_engine_without_an_icaro_module_gets_the_protocol_from_its_adapter(monkeypatch):
+    """A registered engine whose I.Ca.Ro. module does not exist (a new engine) is served by
+    :func:`icaro.icaro_robot.native.protocol`: its subpackage and registry line are enough."""
+    import importlib.util
+
+    pytest.importorskip("mujoco")
+    import icaro.icaro_robot as tenant
+    from icaro.icaro_robot.native import protocol
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "icaro.icaro_robot.mujoco" else real(name, *a))
+    assert tenant.engine("mujoco") is protocol("mujoco") and tenant.engine("mujoco").NAME == "mujoco"
+    assert tenant.engine("pinocchio") is importlib.import_module("icaro.icaro_robot.pinocchio")
+

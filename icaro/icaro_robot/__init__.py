@@ -13,7 +13,8 @@ What is particular to this robot lives here, and nothing of it in the engines:
   control and identification studies and the benchmark call;
 - :mod:`.pinocchio`, :mod:`.mujoco`, :mod:`.drake`: the protocol on each engine, with each engine's
   own closed-loop forward path for this robot (``simulate``) and its native inverse dynamics (a
-  finding); :func:`engine` returns one;
+  finding); :func:`engine` returns one, and for an engine with no module here the protocol built
+  from its adapter alone (:func:`.native.protocol`);
 - :mod:`.regressor`: its actuator-force regressor from Pinocchio's joint-torque regressor;
 - :mod:`.paper_model`: the paper's model as an ``icaro check --model`` (``icaro.icaro_robot.paper_model:forces``).
 
@@ -23,6 +24,7 @@ Importing this package imports no engine; :func:`engine` imports the one asked f
 from __future__ import annotations
 
 import importlib
+import importlib.util
 from types import ModuleType
 from typing import TYPE_CHECKING
 
@@ -33,7 +35,10 @@ if TYPE_CHECKING:
 
 
 def engine(name: str) -> "Engine":
-    """I.Ca.Ro. on engine ``name``: the module ``icaro.icaro_robot.<name>`` (:class:`.protocol.Engine`).
+    """I.Ca.Ro. on engine ``name`` (:class:`.protocol.Engine`): the module ``icaro.icaro_robot.<name>``,
+    or, for a registered engine with no such module, the protocol built from its adapter
+    (:func:`.native.protocol`: a new engine runs I.Ca.Ro.'s studies from its subpackage and its
+    registry line alone).
 
     Raises:
         EngineError: ``name`` is not a registered engine, or its package is not installed (the
@@ -42,6 +47,10 @@ def engine(name: str) -> "Engine":
     e = info(name)
     if not is_installed(name):
         raise EngineError(f"engine {name!r} needs the package {e.package!r}: pip install 'icaro[{e.extra}]'")
+    if importlib.util.find_spec(f"{__name__}.{name}") is None:
+        from .native import protocol
+
+        return protocol(name)
     module: ModuleType = importlib.import_module(f"{__name__}.{name}")
     return module  # type: ignore[return-value]
 
