@@ -41,13 +41,14 @@ def simulate_costs(engines: Sequence[str] | None = None, *, repeats: int = 3,
     from ..multibody.description import describe
     from ..icaro_robot.closure import description as icaro_description
     from ..multibody.mechanism import build_mechanism, tree_model
-    from ..multibody.pinocchio.native import native_forward
+    from ..multibody import adapter
     from ..multibody.synthetic import five_bar_chain
     from ..params import load_params
     from .forces import checked, no_forces
     from .integrate import integrate
 
     reference, names, _ = choose_engines(engines)
+    native_forward = adapter(reference, "native").native_forward  # the reference's own closed-loop path
     chain = five_bar_chain(6)
     robots = {"icaro": icaro_description(load_params()), "chain30": describe(chain.urdf(), chain.sidecar())}
     out: dict = {"engines": list(names), "span_s": SPAN, "rtol": RTOL, "repeats": repeats}
@@ -63,7 +64,7 @@ def simulate_costs(engines: Sequence[str] | None = None, *, repeats: int = 3,
         per_s: dict[str, list[float]] = {e: [] for e in names}
         steps: dict[str, int] = {}
         native_step, native_per_s = [], []
-        pin_tree = tree_model(m, "pinocchio") if "pinocchio" in names else None
+        pin_tree = tree_model(m, reference) if reference in names else None  # the reference's native path
         zero = np.zeros(m.nv)
         for _ in range(repeats):
             for e in names:
@@ -83,8 +84,8 @@ def simulate_costs(engines: Sequence[str] | None = None, *, repeats: int = 3,
             put_timing(out, f"{label}_{e}_s_per_s", timing_stats(per_s[e]))
             out[f"{label}_{e}_steps"] = steps[e]
         if native_step:
-            put_timing(out, f"{label}_pinocchio_native_us_step", timing_stats(native_step))
-            put_timing(out, f"{label}_pinocchio_native_s_per_s", timing_stats(native_per_s))
+            put_timing(out, f"{label}_{reference}_native_us_step", timing_stats(native_step))
+            put_timing(out, f"{label}_{reference}_native_s_per_s", timing_stats(native_per_s))
     return out
 
 

@@ -31,6 +31,8 @@ import threading
 import time
 from pathlib import Path
 
+from ..multibody.registry import REFERENCE_ENGINE
+
 JSON_SIGNATURE = '"written_by": "icaro workspace bench"'
 ROOT = Path(__file__).resolve().parents[2]
 ICARO_GRAVITY = (-5.663806141,) * 3
@@ -48,7 +50,7 @@ def _problem(name: str, velocity: float = 0.0, acceleration: float = 0.0):
     d = load_description(ROOT / path, gravity=DEFAULT_GRAVITY if gravity is None else gravity)
     m = build_mechanism(d)
     lo, hi, src = motor_ranges(m, tree_model(d), {})
-    p = make_problem(m, engine="pinocchio", end=end or default_end(d), velocity=velocity, acceleration=acceleration,
+    p = make_problem(m, engine=REFERENCE_ENGINE, end=end or default_end(d), velocity=velocity, acceleration=acceleration,
                      lower=lo, upper=hi)
     return m, p, lo, hi, src
 
@@ -211,7 +213,7 @@ def run(options: WorkspaceBenchOptions) -> int:
         from .._output import check_output_file
 
         check_output_file(options.json, signature=JSON_SIGNATURE, flag="--json")
-    result: dict = {"written_by": "icaro workspace bench", "machine": machine(distributions(("pinocchio",)))}
+    result: dict = {"written_by": "icaro workspace bench", "machine": machine(distributions((REFERENCE_ENGINE,)))}
     result["rates"] = per_worker_rates(options.rate_samples)
     result["cluster"] = cluster_figures(options.speedup_samples, options.overhead_tasks)
     result["projection"] = projection(result["rates"], result["cluster"])

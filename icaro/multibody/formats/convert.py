@@ -22,6 +22,7 @@ import numpy as np
 
 from ...errors import DescriptionError, InputError
 from ..description import DEFAULT_GRAVITY, RobotDescription
+from ..registry import REFERENCE_ENGINE
 
 TARGETS = ("mjcf", "urdf")
 
@@ -68,7 +69,7 @@ def with_motors(d: RobotDescription, names: Sequence[str], *, flag: str = "--mot
     return dataclasses.replace(d, motors=tuple(names), notes=kept)
 
 
-def compare(a: RobotDescription, b: RobotDescription, *, engine: str = "pinocchio", seed: int = 0) -> Comparison:
+def compare(a: RobotDescription, b: RobotDescription, *, engine: str = REFERENCE_ENGINE, seed: int = 0) -> Comparison:
     """Compare two descriptions of one robot: the same one-dof joints (by name; ``b``'s order may
     differ), the same closure kinds and motors, then at ``SAMPLES`` random states (q, v, a ~ U(-1, 1))
     in ``engine``: the tree's inverse dynamics (relative max |Δτ| / max |τ|) and the closure residuals
