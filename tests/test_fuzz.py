@@ -379,7 +379,7 @@ def urdf_texts(draw) -> bytes:
 @given(urdf=urdf_texts(), sidecar=st.one_of(st.none(), sidecar_texts()))
 def test_fuzz_urdfs_and_sidecars(urdf, sidecar):
     from icaro.multibody.description import load_description
-    from icaro.multibody.sidecar import closures_from_yaml
+    from icaro.icaro_robot.urdf_writer import closures_from_yaml
 
     folder = Path(tempfile.mkdtemp())
     try:

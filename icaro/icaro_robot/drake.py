@@ -38,11 +38,10 @@ from .._arrays import as_force, as_initial_state, as_motion
 from ..errors import ParamsError
 from ..multibody.drake.plant import closed_loop_plant, new_plant, share_inertia_across_welds
 from ..multibody.drake.rotation import log_so3
-from ..multibody.sidecar import closures_from_yaml
 from ..params import Params
 from . import closure
 from .protocol import JointState, Simulation, TauFunction
-from .urdf_writer import urdf_text, yaml_text
+from .urdf_writer import closures_from_yaml, urdf_text, yaml_text
 
 NAME = "drake"
 

@@ -46,11 +46,10 @@ from .._arrays import as_force, as_initial_state, as_motion  # noqa: E402
 from ..errors import ParamsError  # noqa: E402
 from ..multibody.mujoco.spec import (SITE_PREFIX, add_closure_constraints, move_inertia_across_welds,  # noqa: E402
                                      tree_spec)
-from ..multibody.sidecar import closures_from_yaml  # noqa: E402
 from ..params import Params  # noqa: E402
 from . import closure  # noqa: E402
 from .protocol import JointState, Simulation, TauFunction  # noqa: E402
-from .urdf_writer import urdf_text, yaml_text  # noqa: E402
+from .urdf_writer import closures_from_yaml, urdf_text, yaml_text  # noqa: E402
 
 NAME = "mujoco"
 

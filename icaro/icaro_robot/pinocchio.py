@@ -37,11 +37,10 @@ from .._rk4 import rk4_step
 from ..errors import ParamsError
 from ..multibody.formats.urdf_write import sidecar_path
 from ..multibody.pinocchio.constraints import ConstraintDynamics, constraint_models, share_welded_inertia
-from ..multibody.sidecar import closures_from_yaml
 from ..params import Params
 from . import closure
 from .protocol import JointState, Simulation, TauFunction
-from .urdf_writer import urdf_text, yaml_text
+from .urdf_writer import closures_from_yaml, urdf_text, yaml_text
 
 NAME = "pinocchio"
 

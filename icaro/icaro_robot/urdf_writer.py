@@ -29,9 +29,11 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from ..errors import DescriptionError, ParamsError
 from ..multibody.formats._frames import rpy_from_matrix
 from ..multibody.formats._text import num, vec
 from ..multibody.formats.urdf_write import WrittenFiles, write_pair
+from ..multibody.sidecar import read_sidecar
 from ..params import Params
 
 LEG_ROTATIONS: tuple[np.ndarray, ...] = (
@@ -230,6 +232,25 @@ def yaml_text(params: Params) -> str:
         f"type: [{', '.join(repr('6d') for _ in CLOSURES)}]\n"
         f"name_mot: [{', '.join(repr(n) for n in ACTUATED_JOINTS)}]\n"
     )
+
+
+def closures_from_yaml(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, str]], list[str]]:
+    """(leg-side frame, platform-side frame) pairs and the actuated joint names of I.Ca.Ro.'s sidecar
+    (:func:`yaml_text`; read by :func:`icaro.multibody.sidecar.read_sidecar`), which closes its loops
+    by welds only: what each engine's I.Ca.Ro. model reads back.
+
+    Raises:
+        ParamsError: what :func:`~icaro.multibody.sidecar.read_sidecar` refuses, or a closure that is
+            not a weld.
+    """
+    try:
+        pairs, kinds, motors = read_sidecar(text, source=source)
+    except DescriptionError as exc:
+        raise ParamsError(str(exc)) from None
+    bad = [t for t in kinds if t != "6d"]
+    if bad:
+        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
+    return pairs, motors
 
 
 def write_urdf(params: Params, out: str | Path, *, flag: str = "--out") -> WrittenFiles:

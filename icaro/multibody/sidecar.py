@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import yaml
 
 from .._arrays import shown
-from ..errors import DescriptionError, ParamsError
+from ..errors import DescriptionError
 from .description import CLOSURE_KINDS
 
 
@@ -133,24 +133,4 @@ def read_sidecar_file(text: str, *, source: str = "<text>") -> Sidecar:
                    tuple(changes))  # type: ignore[arg-type]
 
 
-def closures_from_yaml(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, str]], list[str]]:
-    """(leg-side frame, platform-side frame) pairs and the actuated joint names of I.Ca.Ro.'s
-    sidecar, which closes its loops by welds only.
-
-    Raises:
-        ParamsError: as :func:`read_sidecar`, or a closure that is not a weld.
-    """
-    try:
-        sc = read_sidecar_file(text, source=source)
-    except DescriptionError as exc:
-        raise ParamsError(str(exc)) from None
-    pairs, kinds, motors = [tuple(p) for p in sc.pairs], list(sc.kinds), list(sc.motors)
-    if sc.joint_types:
-        raise ParamsError(f"{source}: joint_name/joint_type: I.Ca.Ro.'s sidecar changes no joint; expected none")
-    bad = [t for t in kinds if t != "6d"]
-    if bad:
-        raise ParamsError(f"{source}: only 6d closures are supported, got {bad[0]!r}")
-    return pairs, motors
-
-
-__all__ = ["CLOSURE_KINDS", "JOINT_TYPES", "KEYS", "Sidecar", "closures_from_yaml", "read_sidecar", "read_sidecar_file"]
+__all__ = ["CLOSURE_KINDS", "JOINT_TYPES", "KEYS", "Sidecar", "read_sidecar", "read_sidecar_file"]
