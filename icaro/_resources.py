@@ -19,11 +19,3 @@ def available_memory() -> int:
         return max(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"), 256 * 2**20)
     except (ValueError, OSError, AttributeError):
         return 2**32
-
-
-def fmt_bytes(n: float) -> str:
-    """``n`` bytes for people: 1.5 GiB, 320 MiB."""
-    for unit, size in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
-        if n >= size:
-            return f"{n / size:.3g} {unit}"
-    return f"{n:.0f} B"

@@ -1,4 +1,4 @@
-"""What the commands print: lines fitted to the terminal's width, ranges worded from a run's numbers.
+"""What the commands print: lines fitted to the terminal's width (their numbers: :mod:`icaro._numbers`).
 
 No matplotlib or numpy here: the commands import it before any heavy work.
 """
@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import textwrap
 from typing import Sequence
-
 
 TERMINAL_WIDTH = 100
 """Columns the terminal output of every command fits in (the full tables are in the files)."""
@@ -24,7 +23,3 @@ def fit_terminal(lines: Sequence[str], width: int = TERMINAL_WIDTH) -> str:
     return "\n".join(out)
 
 
-def span(lo: float, hi: float, fmt: str = "{:.3g}", unit: str = "") -> str:
-    """A range in words from a run's numbers: "54.2x" when both ends print the same, "1.3x to 2.2x" if not."""
-    a, b = fmt.format(lo) + unit, fmt.format(hi) + unit
-    return a if a == b else f"{a} to {b}"

@@ -6,7 +6,8 @@ from __future__ import annotations
 import pytest
 
 import icaro
-from icaro._terminal import TERMINAL_WIDTH, fit_terminal, span
+from icaro._numbers import span
+from icaro._terminal import TERMINAL_WIDTH, fit_terminal
 from icaro.cli import build_parser, main
 
 

@@ -326,11 +326,3 @@ def test_a_folder_source_gives_every_robot(tmp_path):
     (tmp_path / "notes").mkdir()  # no summary.json: not a robot
     assert readme.load_source(tmp_path) == {"four_bar": {"robot": {"name": "four_bar"}}, "leg": {"robot": {"name": "leg"}}}
     assert readme.load_source(tmp_path / "absent") is None
-
-
-def test_a_figure_is_never_printed_with_a_positive_exponent():
-    """``d`` significant digits, an exponent only below 1e-3: a figure that rounds up to 10**d (a
-    gravity share of 99.96 %) reads 100, not 1e+02."""
-    assert [readme._g(x) for x in (99.96, 99.4, 1070.2, 0.0123, 8.04e-14)] == ["100", "99", "1070", "0.012", "8.0e-14"]
-    assert readme._g(9.96, 1) == "10" and readme._g(999.7, 3) == "1000" and readme._g(-99.96) == "-100"
-    assert readme._range([0.9996, 0.999]) == "100"  # a share range 99.9–99.96 %: one figure, no exponent

@@ -37,6 +37,7 @@ from typing import Any, Callable
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
+from icaro._numbers import minus, percents, sig, slashed, value_range  # noqa: E402
 from icaro.multibody.registry import ENGINES, REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
@@ -44,28 +45,6 @@ DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob
 of the documentation site's folder (a page added there is covered without an edit here) and the test
 robots' README."""
 BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- /icaro:(?P=name) -->)", re.S)
-
-
-def _g(x: float, d: int = 2) -> str:
-    """``d`` significant digits; an exponent only below 1e-3 (8.0e-14), none for large figures (1070),
-    nor for one that rounds up to ``10**d`` (99.96 -> 100, where ``g`` would print 1e+02)."""
-    a = abs(x)
-    if a == 0 or not math.isfinite(x):
-        return f"{x:g}"
-    if a < 1e-3:
-        return f"{x:.{d - 1}e}"
-    text = f"{x:.{d}g}"
-    return f"{x:.0f}" if "e" in text else text
-
-
-def _pct(xs: list[float], d: int = 2) -> str:
-    return " / ".join(_g(100 * x, d) for x in xs)
-
-
-def _range(xs: list[float], d: int = 2, scale: float = 100.0) -> str:
-    lo, hi = min(xs) * scale, max(xs) * scale
-    a, b = _g(lo, d), _g(hi, d)
-    return a if a == b else f"{a}–{b}"
 
 
 # -- the blocks ----------------------------------------------------------------------------------
@@ -76,9 +55,9 @@ def validation_table(s: dict[str, Any]) -> str:
             "| max eq. 51 (%) | peak \\|τ\\| (N) |", "|---|---|---|---|---|---|"]
     for name, c in s["cases"].items():
         sh = c["shares"]
-        rows.append(f"| {name} | {'yes' if c['gated'] else 'no'} | {_pct(c['max_error'])} | "
-                    + " / ".join(_range(sh[k]) for k in ("inertia", "coriolis", "gravity"))
-                    + f" | {_g(100 * max(c['eq51_max_error']), 3)} | {max(c['motor_limits']['max_force']):.0f} |")
+        rows.append(f"| {name} | {'yes' if c['gated'] else 'no'} | {percents(c['max_error'])} | "
+                    + " / ".join(value_range(sh[k]) for k in ("inertia", "coriolis", "gravity"))
+                    + f" | {sig(100 * max(c['eq51_max_error']), 3)} | {max(c['motor_limits']['max_force']):.0f} |")
     eq48 = s.get("gate_eq48_passed", s["passed"])
     rows.append("")
     rows.append(f"Gate {100 * s['gate']:g} % on every gated case: {'passed' if eq48 else 'FAILED'}.")
@@ -90,7 +69,7 @@ def validation_table(s: dict[str, Any]) -> str:
 
 def engine_agreement(s: dict[str, Any]) -> str:
     pairs = s.get("engine_agreement", {})
-    text = ", ".join(f"{'/'.join(display_name(n) for n in p.split('/'))} {_g(e)}" for p, e in pairs.items())
+    text = ", ".join(f"{'/'.join(display_name(n) for n in p.split('/'))} {sig(e)}" for p, e in pairs.items())
     return f"Worst eq. 48 between engines over the cases: {text}.\n"
 
 
@@ -103,15 +82,10 @@ def forward_table(s: dict[str, Any]) -> str:
         f = c.get("forward", {})
         if not c["gated"] or not f:
             continue
-        cells = [_g(1e6 * max(f[n]["max_deviation_m"])) if n in f and "max_deviation_m" in f[n] else "–" for n in engines]
+        cells = [sig(1e6 * max(f[n]["max_deviation_m"])) if n in f and "max_deviation_m" in f[n] else "–" for n in engines]
         back = f.get(ref, {}).get("paper_from_engine", {}).get("max_deviation_m")
-        rows.append(f"| {name} | " + " | ".join(cells) + f" | {_g(1e6 * max(back)) if back else '–'} |")
+        rows.append(f"| {name} | " + " | ".join(cells) + f" | {sig(1e6 * max(back)) if back else '–'} |")
     return "\n".join(rows) + "\n"
-
-
-def _minus(text: str) -> str:
-    """A leading minus typeset (−), an exponent's left as it is."""
-    return "−" + text[1:] if text.startswith("-") else text
 
 
 def identify_table(s: dict[str, Any]) -> str:
@@ -119,8 +93,8 @@ def identify_table(s: dict[str, Any]) -> str:
     for p in s["base_parameters"]:
         n = p["name"]
         decimals = max(0, 1 - math.floor(math.log10(p["sigma"]))) if p["sigma"] > 0 else 6
-        true, ident, ref = (_minus(f"{p['true']:.6g}"), _minus(f"{p['identified']:.{decimals}f}"),
-                            _minus(f"{p['reference']:.6g}"))
+        true, ident, ref = (minus(f"{p['true']:.6g}"), minus(f"{p['identified']:.{decimals}f}"),
+                            minus(f"{p['reference']:.6g}"))
         rows.append(f"| {n} ({_unit(n)}) | {true} | {ident} ± {p['sigma']:.2g} | {ref} |")
     cn = s["condition_number"]
     worst = max(abs(p["error_over_sigma"]) for p in s["base_parameters"])
@@ -146,7 +120,7 @@ def control_table(s: dict[str, Any]) -> str:
     ctrls = s["controllers"]
     rows = ["| case | " + " | ".join(_CTRL.get(c, c) for c in ctrls) + " |", "|---" * (len(ctrls) + 1) + "|"]
     for case, runs in s["cases"].items():
-        cells = [_g(1e6 * runs[c]["rms_error_norm_m"], 3) if runs[c].get("completed") else "stopped" for c in ctrls]
+        cells = [sig(1e6 * runs[c]["rms_error_norm_m"], 3) if runs[c].get("completed") else "stopped" for c in ctrls]
         rows.append(f"| {case} | " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n"
 
@@ -166,9 +140,9 @@ def control_claims(s: dict[str, Any]) -> str:
     rows = ["| the paper's claim | measured | our answer |", "|---|---|---|"]
     for c in s["claims"]:
         lo, hi = c["ratio_range"]
-        measured = (f"{_CTRL.get(c['numerator'], c['numerator'])} {_g(1e6 * c['rms_numerator_m'], 3)} µm against "
-                    f"{_CTRL.get(c['denominator'], c['denominator'])} {_g(1e6 * c['rms_denominator_m'], 3)} µm on "
-                    f"{c['case']}: ratio {_g(c['ratio'], 3)} ({_g(lo, 3)}–{_g(hi, 3)} over the cases)")
+        measured = (f"{_CTRL.get(c['numerator'], c['numerator'])} {sig(1e6 * c['rms_numerator_m'], 3)} µm against "
+                    f"{_CTRL.get(c['denominator'], c['denominator'])} {sig(1e6 * c['rms_denominator_m'], 3)} µm on "
+                    f"{c['case']}: ratio {sig(c['ratio'], 3)} ({sig(lo, 3)}–{sig(hi, 3)} over the cases)")
         rows.append(f"| {_md(c['paper'])} | {measured} | {_md(c['verdict'])} |")
     return "\n".join(rows) + "\n"
 
@@ -200,7 +174,7 @@ def _load(m: dict[str, Any] | None) -> str:
     load = [x for x in m.get("load_average", []) if x is not None]
     text = f"on a {m.get('cpus', '?')}-core {cpu}"
     if load:
-        a, b = _g(min(load)), _g(max(load))
+        a, b = sig(min(load)), sig(max(load))
         text += f" at a load average of {a}" + ("" if a == b else f" to {b}")
     return text
 
@@ -222,19 +196,19 @@ def engines_forward(s: dict[str, Any]) -> str:
         en = max(abs(f["energy_balance_rel"]) for _, f in fs)
         who = display_name(e)
         if e == ref:
-            parts.insert(0, f"{who}'s closure residual stays under {_g(res)} m and its energy balance within {_g(en)} "
+            parts.insert(0, f"{who}'s closure residual stays under {sig(res)} m and its energy balance within {sig(en)} "
                             "of the energy the motors exchange")
         else:
-            energy = "" if worst and e == worst[0] else f" (energy balance within {_g(en)})"
-            parts.append(f"{who}'s {kind.get(e, 'welds')} give up to {_g(res)} m{energy}")
+            energy = "" if worst and e == worst[0] else f" (energy balance within {sig(en)})"
+            parts.append(f"{who}'s {kind.get(e, 'welds')} give up to {sig(res)} m{energy}")
     text = "; ".join(parts) + "."
     if worst:
         e, case, f = worst
         others = [abs(g["energy_balance_rel"]) for c, g in runs[e] if c != case]
         text += (f" {display_name(e)}'s is first order in the step: its energy balance misses by up to "
-                 f"{_g(100 * max(others))} % on the other cases and {_g(100 * abs(f['energy_balance_rel']))} % on "
-                 f"{case}, where its sliders leave the motion by {_g(1e3 * max(f['max_deviation_m']))} mm in "
-                 f"{_g(f['window_s'])} s.")
+                 f"{sig(100 * max(others))} % on the other cases and {sig(100 * abs(f['energy_balance_rel']))} % on "
+                 f"{case}, where its sliders leave the motion by {sig(1e3 * max(f['max_deviation_m']))} mm in "
+                 f"{sig(f['window_s'])} s.")
     return text + "\n"
 
 
@@ -246,7 +220,7 @@ def engines_native(s: dict[str, Any]) -> str:
         return "No engine's own closed-chain inverse dynamics ran in this run.\n"
     return ("The engines' own closed-chain answers are a finding: MuJoCo's `mj_inverse` at the sliders and Drake's "
             "`CalcInverseDynamics` both return the tree's forces without the welds' share, "
-            f"{_range(worst, 2)} % off (eq. 48 with their answer as τ_r, worst axis, over the cases); the projection "
+            f"{value_range(worst, 2)} % off (eq. 48 with their answer as τ_r, worst axis, over the cases); the projection "
             "through the welds fixes both.\n")
 
 
@@ -257,9 +231,9 @@ def bench_agreement(s: dict[str, Any]) -> str:
     rt = max(engines, key=lambda e: s[f"{e}_round_trip_max_abs"])
     return (f"With identical parameters the independent models agree to round-off: on {s['agreement_samples']} random "
             "states over the workspace cube, the largest per-axis disagreement of an engine with the paper model is "
-            f"{_g(max(s[f'{worst}_agreement_max_rel']))} of max |τ| ({display_name(worst)}), and the paper model's "
+            f"{sig(max(s[f'{worst}_agreement_max_rel']))} of max |τ| ({display_name(worst)}), and the paper model's "
             "τ fed to each engine's constrained forward dynamics gives back q̈_a to "
-            f"{_g(s[f'{rt}_round_trip_max_abs'])} m/s² ({display_name(rt)}; `make bench`, the "
+            f"{sig(s[f'{rt}_round_trip_max_abs'])} m/s² ({display_name(rt)}; `make bench`, the "
             "[Performance](performance.md) table).\n")
 
 
@@ -294,16 +268,16 @@ def codegen_table(s: dict[str, Any]) -> str:
             f"| paper model (numpy), full, one sample per call (µs/call) | {s['paper_full_single_us']:.3g} | "
             f"{rng('paper_full_single_us')} |", *format_rows(s)]
     single, batch = s["codegen_single_us"], s["codegen_batch_us"]
-    text = (f"One call of the generated inverse dynamics takes {_g(single)} µs")
+    text = (f"One call of the generated inverse dynamics takes {sig(single)} µs")
     if s.get("codegen_compute_limit_us"):
-        text += (f", {_g(s['codegen_ratio_to_limit'])} times the time of its {s['codegen_flops']} operations at two "
+        text += (f", {sig(s['codegen_ratio_to_limit'])} times the time of its {s['codegen_flops']} operations at two "
                  "per cycle (the compute limit is a reference rate, not a bound; the core has more floating-point "
                  "pipes)")
-    text += (f". That is {_g(s['paper_full_single_us'] / single)} times faster than the numpy single call of the same "
-             f"run, and {_g(s['paper_full_batch_us'] / single)} times faster than its batch per sample; the batch entry "
-             f"point, vectorised across samples, takes {_g(batch)} µs per sample. Through the binding one call costs "
-             f"{_g(s['codegen_binding_single_us'])} µs, {_g(s['codegen_binding_speedup'])} times less than the numpy "
-             f"single call timed the same way ({_g(s['codegen_numpy_single_us'])} µs); the rest is Python's ("
+    text += (f". That is {sig(s['paper_full_single_us'] / single)} times faster than the numpy single call of the same "
+             f"run, and {sig(s['paper_full_batch_us'] / single)} times faster than its batch per sample; the batch entry "
+             f"point, vectorised across samples, takes {sig(batch)} µs per sample. Through the binding one call costs "
+             f"{sig(s['codegen_binding_single_us'])} µs, {sig(s['codegen_binding_speedup'])} times less than the numpy "
+             f"single call timed the same way ({sig(s['codegen_numpy_single_us'])} µs); the rest is Python's ("
              + ("the call through the extension's own entry point and the result's array"
                 if s.get("codegen_binding") == "api" else
                 "cffi's ABI mode: the arguments' copies, the call, the result's copy") + ").")
@@ -320,7 +294,7 @@ def _unit(name: str) -> str:
 
 def identify_rank(s: dict[str, Any]) -> str:
     kept, dropped = s["rank_gap"]
-    return (f"The last kept |R_kk|/|R_11| is {_g(kept)} and the first dropped one {_g(dropped, 1)}: rank "
+    return (f"The last kept |R_kk|/|R_11| is {sig(kept)} and the first dropped one {sig(dropped, 1)}: rank "
             f"**{s['rank']}** of {s['standard_parameters']}.\n")
 
 
@@ -328,16 +302,16 @@ def identify_engine_check(s: dict[str, Any]) -> str:
     e = s["engine_check"]
     same = "the same combinations" if e["same_combinations"] else "other combinations"
     values = ("the same base values" if e["max_base_value_difference"] == 0
-              else f"base values within {_g(e['max_base_value_difference'])}")
+              else f"base values within {sig(e['max_base_value_difference'])}")
     return (f"The projected tree regressor gives rank {e['rank']}, {same}, {values}, and columns equal to the paper "
             "model's to "
-            f"{_g(e['max_column_difference_relative'])} (relative, on {e['states']} other random states).\n")
+            f"{sig(e['max_column_difference_relative'])} (relative, on {e['states']} other random states).\n")
 
 
 def identify_timing(s: dict[str, Any]) -> str:
     t = s["timing_s"]
-    return (f"In the run of the tables below `icaro identify` took {_g(t['total'])} s inside the command "
-            f"({_g(t['excitation'])} s of it optimising the excitation) {_load(s.get('machine'))}.\n")
+    return (f"In the run of the tables below `icaro identify` took {sig(t['total'])} s inside the command "
+            f"({sig(t['excitation'])} s of it optimising the excitation) {_load(s.get('machine'))}.\n")
 
 
 def identify_bound(s: dict[str, Any]) -> str:
@@ -345,17 +319,17 @@ def identify_bound(s: dict[str, Any]) -> str:
     changed = c["changed"]
     if len(changed) == 1:
         (name, d), = changed.items()
-        what = (f"changes one base parameter only, {name}, by {_g(d / b['reference_mass_kg'])} m_cross "
-                f"({_g(d, 3)} kg for the reference set's {_g(b['reference_mass_kg'], 3)} kg crosses, "
-                f"{_g(100 * c['relative'][name])} %)")
+        what = (f"changes one base parameter only, {name}, by {sig(d / b['reference_mass_kg'])} m_cross "
+                f"({sig(d, 3)} kg for the reference set's {sig(b['reference_mass_kg'], 3)} kg crosses, "
+                f"{sig(100 * c['relative'][name])} %)")
     else:
-        what = "changes " + _names([f"{n} by {_g(d, 3)}" for n, d in changed.items()])
+        what = "changes " + _names([f"{n} by {sig(d, 3)}" for n, d in changed.items()])
     rest = (f"; the other {len(c['unchanged'])} do not depend on the crosses at all" if c["unchanged"] else "")
     return (f"**The paper's simplification.** Neglecting the U-joint crosses {what}{rest}. On the paper's "
-            f"{b['case']} case, the paper's model (crosses neglected) stays within {_g(100 * b['gate'])} % (eq. 48) of "
-            f"the robot with crosses up to **{_g(b['mass_kg'], 3)} kg per cross** (bisection on the cross mass through "
+            f"{b['case']} case, the paper's model (crosses neglected) stays within {sig(100 * b['gate'])} % (eq. 48) of "
+            f"the robot with crosses up to **{sig(b['mass_kg'], 3)} kg per cross** (bisection on the cross mass through "
             f"the regressor; the engine gives {100 * b['eq48_at_bound_engine']:.4f} % at that mass). The reference "
-            f"set's {_g(b['reference_mass_kg'], 3)} kg crosses give {_g(100 * b['eq48_at_reference_mass'])} %.\n")
+            f"set's {sig(b['reference_mass_kg'], 3)} kg crosses give {sig(100 * b['eq48_at_reference_mass'])} %.\n")
 
 
 _EST = ("ols", "wls", "pc_wls")
@@ -368,9 +342,9 @@ def identify_estimators(s: dict[str, Any]) -> str:
         cells = []
         for n in _EST:
             b = est[n]["base_parameters"][k]
-            value = _minus(f"{b['value']:.6g}")
-            cells.append(f"{value} ± {b['sigma']:.2g} ({_g(100 * b['rel_sigma'])} %)")
-        true = _minus(f"{p['true']:.6g}")
+            value = minus(f"{b['value']:.6g}")
+            cells.append(f"{value} ± {b['sigma']:.2g} ({sig(100 * b['rel_sigma'])} %)")
+        true = minus(f"{p['true']:.6g}")
         rows.append(f"| {p['name']} ({_unit(p['name'])}) | {true} | " + " | ".join(cells) + " |")
     real = [n for n in _EST if est[n]["all_bodies_realisable"]]
     shift = max(max(est[n]["eigenvalue_shift"].values()) for n in _EST)
@@ -378,15 +352,15 @@ def identify_estimators(s: dict[str, Any]) -> str:
     worst = [max(abs(z) for z in est[n]["error_over_sigma"]) for n in _EST]
     if len(real) == len(_EST):
         head = (f"Every body is realisable for all three (the least eigenvalue shift a body's J needs is at most "
-                f"{_g(shift)} against the tolerance {_g(tol)}, SI), so the consistent estimate's constraints are "
+                f"{sig(shift)} against the tolerance {sig(tol)}, SI), so the consistent estimate's constraints are "
                 "inactive")
     else:
         head = f"Realisable: {_names(real) if real else 'none'}; the consistent estimate's constraints are active"
-    sig = {n: [b["sigma"] for b in est[n]["base_parameters"]] for n in _EST}
+    sigmas = [b["sigma"] for b in est["wls"]["base_parameters"]]
     gap = max(abs(a["value"] - b["value"]) / sg for a, b, sg in
-              zip(est["pc_wls"]["base_parameters"], est["wls"]["base_parameters"], sig["wls"]))
+              zip(est["pc_wls"]["base_parameters"], est["wls"]["base_parameters"], sigmas))
     head += ("; it equals `wls` to the solver's accuracy (within 1e-6 σ)" if gap < 1e-6 else
-             f"; it differs from `wls` by up to {_g(gap)} σ")
+             f"; it differs from `wls` by up to {sig(gap)} σ")
     same = len({f"{w:.3g}" for w in worst}) == 1
     tail = (f"the largest |value − true|/σ is {worst[0]:.3g} for each" if same else
             "the largest |value − true|/σ is " + ", ".join(f"{w:.3g} ({n})" for w, n in zip(worst, _EST)))
@@ -401,11 +375,11 @@ def identify_solvers(s: dict[str, Any]) -> str:
         cl, scs = sv["clarabel"], sv["scs"]
         text = (f"The solver is **{s['solver']['name'].capitalize()}** (interior point; SCS, first-order, is installed "
                 f"too): on the active-constraint programme of the repair below it took "
-                f"{_g(1e3 * cl['pc_wls_solve_s'])} ms against SCS's {_g(1e3 * scs['pc_wls_solve_s'])} ms (capped at "
+                f"{sig(1e3 * cl['pc_wls_solve_s'])} ms against SCS's {sig(1e3 * scs['pc_wls_solve_s'])} ms (capped at "
                 f"{scs['options'].get('max_iters')} iterations, `study.SCS_MAX_ITERS`), and the two estimates agree to "
-                f"{_g(s['repair']['clarabel_minus_scs_max_over_sigma'])} σ. ")
+                f"{sig(s['repair']['clarabel_minus_scs_max_over_sigma'])} σ. ")
     text += ("Wall times of the three estimators " + _load(s.get("machine")) + ": "
-             + ", ".join(f"{_g(1e3 * est[n]['solve_s'])} ms ({n})" for n in _EST)
+             + ", ".join(f"{sig(1e3 * est[n]['solve_s'])} ms ({n})" for n in _EST)
              + "; on a shared machine they measure its load as much as the estimators.\n")
     return text
 
@@ -417,8 +391,8 @@ def identify_repair(s: dict[str, Any]) -> str:
     r = s["repair"]
     n = len(r["draws_tried"])
     which = _ORDINAL.get(n, f"{n}th")
-    head = (f"The true set lies {_g(r['true_margin_kg_m2'])} kg m² inside it; one period with "
-            f"{_g(r['noise_force_N'])} N force noise: ")
+    head = (f"The true set lies {sig(r['true_margin_kg_m2'])} kg m² inside it; one period with "
+            f"{sig(r['noise_force_N'])} N force noise: ")
     if not r.get("found"):
         return head + f"every one of the {n} noise draws tried gives a realisable least-squares estimate.\n"
     e = r["estimators"]
@@ -428,9 +402,9 @@ def identify_repair(s: dict[str, Any]) -> str:
     pc = e["pc_wls"]
     state = "is" if pc["all_bodies_realisable"] else "is not"
     bodies = [b.replace("link", "link ") if b[-1:].isdigit() else b for b in bodies]
-    pc_lam = _minus(_g(min(pc["min_eigenvalue"].values())))
+    pc_lam = minus(sig(min(pc["min_eigenvalue"].values())))
     return (head + f"on the {which} noise draw tried, {_names(bad)} {'is' if len(bad) == 1 else 'are'} not realisable "
-            f"({_names(bodies)}, its J's λ_min {_minus(_g(lam))}), pc_wls {state} (λ_min {pc_lam}), "
+            f"({_names(bodies)}, its J's λ_min {minus(sig(lam))}), pc_wls {state} (λ_min {pc_lam}), "
             f"within {max(abs(z) for z in pc['error_over_sigma']):.3g} σ of the truth, and "
             + ("closer to it" if pc["weighted_distance_to_true"] <= e["wls"]["weighted_distance_to_true"] else
                "farther from it")
@@ -442,7 +416,7 @@ def identify_repair(s: dict[str, Any]) -> str:
 def identify_standard(s: dict[str, Any]) -> str:
     d = s["standard_parameters_determined"]
     res = s["estimators"]["pc_wls"]["standard_parameters"]["base_residual"]
-    fit = "exactly" if res == 0 else f"to {_g(res)}"
+    fit = "exactly" if res == 0 else f"to {sig(res)}"
     return ("**Standard parameters from the base ones** (`consistent.standard_from_base`): the standard set "
             "closest to the prior (min Σ_b ‖J_b − J_b,prior‖_F, SI) with K π = β exactly and every J_b ⪰ 0 "
             f"(closed-form least norm when its cones hold, else the programme); for the estimate above, K π = β {fit}. "
@@ -451,29 +425,25 @@ def identify_standard(s: dict[str, Any]) -> str:
             f"the other {len(d['prior_only'])} come from the prior alone.\n")
 
 
-def _three(xs: list[float], d: int) -> str:
-    return " / ".join(f"{x:#.{d}g}".rstrip(".") for x in xs)
-
-
 def identify_holdout(s: dict[str, Any]) -> str:
     rows = ["| motion | model | RMS τ1 / τ2 / τ3 (N) | max τ1 / τ2 / τ3 (N) | eq. 48 max (%) |", "|---|---|---|---|---|"]
     worst_gap, spread = 0.0, 0.0
     for motion, v in s["validation"].items():
-        rows.append(f"| {motion} | prior (reference set) | {_three(v['prior']['rms_n'], 4)} | "
-                    f"{_three(v['prior']['max_n'], 3)} | {100 * max(v['prior']['eq48_max']):.3g} |")
+        rows.append(f"| {motion} | prior (reference set) | {slashed(v['prior']['rms_n'], 4)} | "
+                    f"{slashed(v['prior']['max_n'], 3)} | {100 * max(v['prior']['eq48_max']):.3g} |")
         cells: dict[str, list[str]] = {}
         for n in _EST:
-            key = f"| {_three(v[n]['rms_n'], 4)} | {_three(v[n]['max_n'], 3)} | {100 * max(v[n]['eq48_max']):.2g} |"
+            key = f"| {slashed(v[n]['rms_n'], 4)} | {slashed(v[n]['max_n'], 3)} | {100 * max(v[n]['eq48_max']):.2g} |"
             cells.setdefault(key, []).append(n)
             worst_gap = max(worst_gap, max(abs(a - b) for a, b in zip(v[n]["rms_n"], v["noise_rms_n"])))
             spread = max(spread, max(abs(a - b) / b for a, b in zip(v[n]["rms_n"], v["wls"]["rms_n"])))
         rows += [f"| {motion} | {', '.join(ns)} {key}" for key, ns in cells.items()]
-        rows.append(f"| {motion} | the noise drawn | {_three(v['noise_rms_n'], 4)} | | |")
+        rows.append(f"| {motion} | the noise drawn | {slashed(v['noise_rms_n'], 4)} | | |")
     no_worse = s["checks"]["pc_wls_validation_rms_no_worse_than_wls"]
     digits = int(math.floor(-math.log10(spread))) if spread > 0 else 15
     verdict = ("is no worse than wls on every motion (to 1e-6 relative)" if all(no_worse.values()) else
                "is worse than wls on " + _names([m for m, ok in no_worse.items() if not ok]))
-    return ("\n".join(rows) + f"\n\nThe identified models predict to the noise (within {_g(worst_gap)} N RMS); pc_wls "
+    return ("\n".join(rows) + f"\n\nThe identified models predict to the noise (within {sig(worst_gap)} N RMS); pc_wls "
             f"{verdict}. The three estimators' RMS agree to {digits} digits here.\n")
 
 
@@ -481,7 +451,7 @@ def identify_mc_timing(s: dict[str, Any]) -> str:
     mc = s["monte_carlo"]
     return (f"**Monte-Carlo** (`icaro.identification.monte_carlo`, `make identify-mc`: `icaro identify --trials "
             f"{mc['trials']}`): the same experiment, {mc['trials']} noise draws, weighted least squares; "
-            f"{mc['trials']} trials in {_g(mc['wall_s'])} s wall on {mc['jobs']} processes {_load(s.get('machine'))} "
+            f"{mc['trials']} trials in {sig(mc['wall_s'])} s wall on {mc['jobs']} processes {_load(s.get('machine'))} "
             "(`make identify` runs 4):\n")
 
 
@@ -489,14 +459,14 @@ def identify_mc(s: dict[str, Any]) -> str:
     mc = s["monte_carlo"]
     rows = ["| base parameter | bias | std | mean σ | mean z² | within 3σ |", "|---|---|---|---|---|---|"]
     for p in mc["parameters"]:
-        bias = _minus(f"{p['bias']:.2g}")
+        bias = minus(f"{p['bias']:.2g}")
         rows.append(f"| {p['name']} ({_unit(p['name'])}) | {bias} | "
                     f"{p['std']:.3g} | {p['mean_sigma']:.3g} | {p['mean_z2']:.3f} | {100 * p['within_3sigma']:.0f} % |")
     z2 = [p["mean_z2"] for p in mc["parameters"]]
     bias = max(abs(p["bias_over_sigma"]) for p in mc["parameters"])
     spread = max(abs(p["std"] / p["mean_sigma"] - 1) for p in mc["parameters"])
     text = (f"Mean z² lies in [{min(z2):.2f}, {max(z2):.2f}] (a calibrated σ gives 1 ± {math.sqrt(2 / mc['trials']):.2f} "
-            f"at {mc['trials']} trials), every bias is below {_g(math.ceil(100 * bias) / 100)} σ, and the spread "
+            f"at {mc['trials']} trials), every bias is below {sig(math.ceil(100 * bias) / 100)} σ, and the spread "
             f"matches the reported σ to {math.ceil(100 * spread):.0f} %.")
     ls = s.get("length_study", [])
     if len(ls) > 1:
@@ -518,12 +488,12 @@ def control_plant(s: dict[str, Any]) -> str:
     h = s["plant_step_s"]
     ctrl = [f"`{c}`" for c in s.get("step_halving_controllers", [])]
     text = (f"- Plant: Pinocchio's constrained forward dynamics (`pin.constraintDynamics` on the tree with its two 6D "
-            f"welds, Baumgarte-stabilised), integrated by RK4 with a {_g(1e3 * h)} ms step. ")
+            f"welds, Baumgarte-stabilised), integrated by RK4 with a {sig(1e3 * h)} ms step. ")
     if ctrl:
-        text += (f"The runs of {_names(ctrl)} are repeated on every case with a {_g(1e3 * h / 2)} ms step "
+        text += (f"The runs of {_names(ctrl)} are repeated on every case with a {sig(1e3 * h / 2)} ms step "
                  f"(`--step-check all`: every run): their RMS and max tracking errors change by at most "
-                 f"{_g(s['step_halving_max_relative_change'])} (relative); ")
-    text += (f"the weld residual stays below {_g(res)} m over every run. `--plant-engine mujoco` or `drake` puts the "
+                 f"{sig(s['step_halving_max_relative_change'])} (relative); ")
+    text += (f"the weld residual stays below {sig(res)} m over every run. `--plant-engine mujoco` or `drake` puts the "
              "same robot in that engine instead, through the engine interface only "
              "(`icaro.control.plant.EnginePlant`: the engine's tree and the shared closed-chain algebra, RK4 on the "
              "sliders with the passive joints closed at every stage); the default, `pinocchio`, is the plant above.\n")
@@ -533,8 +503,8 @@ def control_plant(s: dict[str, Any]) -> str:
 def control_gains(s: dict[str, Any]) -> str:
     g = s["gains"]
     m = g["decentralised_kp_n_m"][0] / g["omega_n_rad_s"] ** 2
-    return (f"- One gain rule for all: closed-loop natural frequency {_g(g['natural_frequency_hz'])} Hz "
-            f"(ω_n = {g['omega_n_rad_s']:.1f} rad/s), ζ = {_g(g['zeta'])}; computed torque k_p = ω_n², k_d = 2ζω_n; "
+    return (f"- One gain rule for all: closed-loop natural frequency {sig(g['natural_frequency_hz'])} Hz "
+            f"(ω_n = {g['omega_n_rad_s']:.1f} rad/s), ζ = {sig(g['zeta'])}; computed torque k_p = ω_n², k_d = 2ζω_n; "
             "the decentralised controllers K_p,i = M_ii ω_n², K_d,i = 2ζω_n M_ii with M the paper model's mass matrix "
             f"at home ({m:.3g} kg).\n")
 
@@ -558,10 +528,10 @@ def control_findings(s: dict[str, Any]) -> str:
           if c == "computed_torque_full" and m.get("completed")]
     gap = s["gravity_gap_at_home"]
     if ct:
-        text += (f"Full computed torque's errors, {_range([m['rms_error_norm_m'] for m in ct], 2, 1e6)} µm over the "
-                 f"cases ({_range([x for m in ct for x in m['rms_error_m']], 2, 1e6)} µm per slider), are the crosses "
-                 f"the paper's model neglects: their weight, {_range(gap['force_n'], 2, 1)} N per motor, which computed "
-                 f"torque turns into a static error M⁻¹ ΔG / ω_n² of {_range(gap['static_error_m'], 2, 1e6)} µm per "
+        text += (f"Full computed torque's errors, {value_range([m['rms_error_norm_m'] for m in ct], 2, 1e6)} µm over the "
+                 f"cases ({value_range([x for m in ct for x in m['rms_error_m']], 2, 1e6)} µm per slider), are the crosses "
+                 f"the paper's model neglects: their weight, {value_range(gap['force_n'], 2, 1)} N per motor, which computed "
+                 f"torque turns into a static error M⁻¹ ΔG / ω_n² of {value_range(gap['static_error_m'], 2, 1e6)} µm per "
                  "slider (M at home; `summary.json`, `gravity_gap_at_home`). With the plant's own parameters in the "
                  "model, computed torque's error falls to the zero-order hold's share (`tests/test_control.py` derives "
                  "the bound and holds the error under it).")
@@ -575,13 +545,13 @@ def control_cost(s: dict[str, Any]) -> str:
     text = ""
     if cost is not None:
         text += (f"Cost and time: in this run the paper's model in the loop (computed torque, full, one state per call, "
-                 f"{s['controller_backend']}) took {_g(cost)} µs per call (median), "
-                 f"{_g(100 * cost * 1e-6 / period)} % of the {_g(1e3 * period)} ms period, with the study's other runs "
+                 f"{s['controller_backend']}) took {sig(cost)} µs per call (median), "
+                 f"{sig(100 * cost * 1e-6 / period)} % of the {sig(1e3 * period)} ms period, with the study's other runs "
                  "beside it (`make bench` times the same call alone: the Performance page's table). ")
     if runs:
         text += (f"The whole study ({runs['reported']} case × controller runs, {runs['simulated']} simulated, "
                  f"{runs['step_halving']} of them again at half the step, CSVs, figures, report.html and report.pdf) "
-                 f"took {_g(t['total'])} s ({_g(t['simulations'])} s of simulations on {t['jobs']} processes) "
+                 f"took {sig(t['total'])} s ({sig(t['simulations'])} s of simulations on {t['jobs']} processes) "
                  f"{_load(s.get('machine'))}.")
     return text.strip() + "\n"
 
@@ -592,7 +562,7 @@ def robot_structure(s: dict[str, Any]) -> str:
     return (f"For the leg of `robots/` (`icaro check robots/leg.urdf --structure`; `make robots` writes its "
             f"`summary.json`): {len(r['joints'])} joints, {r['constraint_rows']} rows of rank {r['constraint_rank']} "
             f"({r['redundant_rows']} redundant), mobility {r['mobility']} = {len(r['motors'])} motors{idle}, "
-            f"condition {_g(r['condition_at_home'])}, residual {_g(r['home_residual'], 1)}.\n")
+            f"condition {sig(r['condition_at_home'])}, residual {sig(r['home_residual'], 1)}.\n")
 
 
 def robots_check(s: dict[str, Any]) -> str:
@@ -603,14 +573,14 @@ def robots_check(s: dict[str, Any]) -> str:
     for r in order:
         x = s[r]
         pair = x["engine_agreement"][x["engine_agreement_worst"]] if x.get("engine_agreement_worst") else None
-        worst = _g(pair) if pair is not None else "–"
+        worst = sig(pair) if pair is not None else "–"
         if x.get("model"):
-            worst += f" (paper model: {_g(x['model']['max_error'])})"
+            worst += f" (paper model: {sig(x['model']['max_error'])})"
         rt = max(v["round_trip"] for v in x["engines"].values())
-        idle = (f"{_g(x['idle_force_max'])} N m ({_g(x['motor_force_max'], 3)})" if x["robot"]["idle"] else "–")
+        idle = (f"{sig(x['idle_force_max'])} N m ({sig(x['motor_force_max'], 3)})" if x["robot"]["idle"] else "–")
         dev = {e: 1e6 * x["engines"][e]["native_forward_deviation_m"] for e in engines if e in x["engines"]}
-        native = " / ".join(_g(dev[e], 2 if dev[e] < 1e-3 else 3) if e in dev else "–" for e in engines)
-        rows.append(f"| {r} | {worst} | {_g(rt)} | {idle} | {native} |")
+        native = " / ".join(sig(dev[e], 2 if dev[e] < 1e-3 else 3) if e in dev else "–" for e in engines)
+        rows.append(f"| {r} | {worst} | {sig(rt)} | {idle} | {native} |")
     return "\n".join(rows) + "\n"
 
 
@@ -627,7 +597,7 @@ def engines_native_table(s: dict[str, Any]) -> str:
             continue
         cells = [f"{100 * max(c['engines'][e]['native_max_error']):.0f} %" for e in native]
         proj = max(max(v["max_error"]) for v in c["engines"].values())
-        rows.append(f"| {case} | " + " | ".join(cells) + f" | ≤ {_g(proj)} |")
+        rows.append(f"| {case} | " + " | ".join(cells) + f" | ≤ {sig(proj)} |")
     return "\n".join(rows) + "\n\n" + engine_agreement(s)
 
 
@@ -648,10 +618,10 @@ def forward_exact(s: dict[str, Any]) -> str:
         both = max(max(f["max_deviation_m"]), max(f.get("paper_from_engine", {}).get("max_deviation_m", [0.0])))
         (dev if c["gated"] else ungated).append(both)
     worst = max(dev)
-    text = (f"The exact pair stays within {_g(1e6 * worst)} µm, {math.floor(math.log10(gate / worst))} orders of "
+    text = (f"The exact pair stays within {sig(1e6 * worst)} µm, {math.floor(math.log10(gate / worst))} orders of "
             "magnitude inside the gate.")
     if ungated:
-        text += (f" On the ungated case every simulation deviates by {_g(1e3 * min(ungated))} mm or more: the paper "
+        text += (f" On the ungated case every simulation deviates by {sig(1e3 * min(ungated))} mm or more: the paper "
                  "model's forces lack the crosses' weight and inertia that the engines' robot carries, and the other "
                  "way round.")
     return text + "\n"
@@ -661,16 +631,16 @@ def control_step(s: dict[str, Any]) -> str:
     runs = [m for c in s["cases"].values() for m in c.values() if m.get("completed")]
     ctrl = _names([f"`{c}`" for c in s.get("step_halving_controllers", [])]) if s.get("step_halving_controllers") else ""
     return (f"Halving the plant step changes the RMS and max errors of {ctrl or 'no run'} by at most "
-            f"{_g(s['step_halving_max_relative_change'])} (relative); the weld residual stays below "
-            f"{_g(max(m['closure_residual_max'] for m in runs))} m.\n")
+            f"{sig(s['step_halving_max_relative_change'])} (relative); the weld residual stays below "
+            f"{sig(max(m['closure_residual_max'] for m in runs))} m.\n")
 
 
 def identify_residual(s: dict[str, Any]) -> str:
     e = s["estimate"]
     held = [k for k, ok in e["consistency"].items() if ok]
     failed = [k for k, ok in e["consistency"].items() if not ok]
-    text = (f"Measured (`make identify`): residual RMS {_three(e['residual_rms_N'], 3)} N on the motors against the "
-            f"force noise of {_g(s['noise']['force_N'])} N; ")
+    text = (f"Measured (`make identify`): residual RMS {slashed(e['residual_rms_N'], 3)} N on the motors against the "
+            f"force noise of {sig(s['noise']['force_N'])} N; ")
     text += ("both consistency conditions hold" if not failed else
              f"{_names(held) or 'none'} hold{'s' if len(held) == 1 else ''}, {_names(failed)} fail{'s' if len(failed) == 1 else ''}")
     return text + ":\n"
@@ -690,18 +660,18 @@ def validation_reading(s: dict[str, Any]) -> str:
     """What the findings table says, in figures of the run."""
     cases = s["cases"]
     gated = [x for c in cases.values() if c["gated"] for x in c["max_error"]]
-    out = [f"- The gated cases agree to {_g(max(gated))} of the peak force at most ({_g(100 * max(gated))} %), i.e. "
+    out = [f"- The gated cases agree to {sig(max(gated))} of the peak force at most ({sig(100 * max(gated))} %), i.e. "
            "to round-off: the two models are the same mechanics computed two independent ways (section 9)."]
     facts = []
     if "circle" in cases:
-        facts.append(f"τ_M reaches {_g(100 * max(cases['circle']['shares']['inertia']))} % of the force on the circle "
+        facts.append(f"τ_M reaches {sig(100 * max(cases['circle']['shares']['inertia']))} % of the force on the circle "
                      "(paper ≈ 20 %)")
     if "fast_circle" in cases:
         fc = cases["fast_circle"]
-        facts.append(f"M' errs by {_g(max(fc['eq51_max_overestimate_N']))} N and {_g(100 * max(fc['eq51_max_error']))} % "
+        facts.append(f"M' errs by {sig(max(fc['eq51_max_overestimate_N']))} N and {sig(100 * max(fc['eq51_max_error']))} % "
                      "on the fast circle (paper 30 N and 18 %)")
     if "harmonic" in cases:
-        facts.append(f"τ_V is {_range(cases['harmonic']['shares']['coriolis'], 1)} % on the harmonic motion, where the "
+        facts.append(f"τ_V is {value_range(cases['harmonic']['shares']['coriolis'], 1)} % on the harmonic motion, where the "
                      "paper calls it negligible")
     if facts:
         out.append("- The paper's qualitative findings hold: gravity is the largest term in every motion, the inertia "
@@ -714,8 +684,8 @@ def validation_reading(s: dict[str, Any]) -> str:
         left = _names([{"cross": "the U-joint crosses"}.get(b, b) for b in c["paper_model_neglects"]])
         out.append(f"- {name}: the paper's model leaves out {left} (the three crosses translate with the platform, "
                    "so each motor carries their weight divided by √3 plus their inertia), "
-                   f"against peak forces of {_range(c['motor_limits']['max_force'], 3, 1)} N; leaving them out of one "
-                   f"model costs {_range(c['max_error'], 2)} %. The paper's 1 % implies lighter joint members than our "
+                   f"against peak forces of {value_range(c['motor_limits']['max_force'], 3, 1)} N; leaving them out of one "
+                   f"model costs {value_range(c['max_error'], 2)} %. The paper's 1 % implies lighter joint members than our "
                    "estimate (or a different CAD); the project reports the figure rather than tune the mass.")
     return "\n".join(out) + "\n"
 
@@ -750,12 +720,12 @@ def robots_facts(s: dict[str, Any]) -> str:
             f"worst condition is {_names([f'{sweep[r]:.3g}' for r in order])}.")
     if centred:
         res = [s[r]["residual_at_middle"] for r in centred]
-        text += (f" At the middle of the limits the residual of {_names(centred)} is {_g(min(res), 1)} to "
-                 f"{_g(max(res), 1)} (the design pose, written in full precision)")
+        text += (f" At the middle of the limits the residual of {_names(centred)} is {sig(min(res), 1)} to "
+                 f"{sig(max(res), 1)} (the design pose, written in full precision)")
     for r in off:
         x = s[r]
-        text += (f"; {r}'s limits are not centred on its home (residual {_g(x['residual_at_middle'], 1)} at their "
-                 f"middle, assembled by LM in {x['lm_iterations']} iterations, {_g(x['max_from_middle'])} rad or m "
+        text += (f"; {r}'s limits are not centred on its home (residual {sig(x['residual_at_middle'], 1)} at their "
+                 f"middle, assembled by LM in {x['lm_iterations']} iterations, {sig(x['max_from_middle'])} rad or m "
                  "from the middle)")
     return "\n".join(rows) + "\n\n" + text + ".\n"
 
@@ -768,7 +738,7 @@ def robots_delta(s: dict[str, Any]) -> str:
         return "The Delta robot has not run.\n"
     gate = s["delta"]["gate"]["tolerance"]
     within = "still within" if rt["delta"] <= gate else "beyond"
-    return (f"The Delta's round trip ({_g(rt['delta'])}, against {_g(max(others))} at most on the other robots) is the "
+    return (f"The Delta's round trip ({sig(rt['delta'])}, against {sig(max(others))} at most on the other robots) is the "
             "rods' spin: an axial inertia of 3.6e-8 kg m² beside 1e-2 on the motors makes the mechanism's mass matrix "
             f"NᵀMN ill-conditioned (round-off in the idle coordinates' accelerations), {within} the {gate:.0e} gate. "
             "The native forward paths are findings, not gated: MuJoCo's and Drake's closures are compliant (soft "
@@ -789,9 +759,9 @@ def identify_robots(s: dict[str, Any]) -> str:
         real = ", ".join("yes" if est[n]["all_bodies_realisable"] else "no" for n in _EST)
         val = next(iter(x["validation"].values()))
         # the worst motor's RMS (N for a prismatic motor, N m for a revolute one: the robots here have revolute motors)
-        rms = f"{_g(max(val['prior']['rms']), 3)} → {_g(max(val['pc_wls']['rms']), 3)} N m (noise {_g(x['noise']['force'], 3)})"
+        rms = f"{sig(max(val['prior']['rms']), 3)} → {sig(max(val['pc_wls']['rms']), 3)} N m (noise {sig(x['noise']['force'], 3)})"
         rows.append(f"| {r}{' (tree)' if tree else ''} | {closure} | {len(x['motors'])} | {x['rank']} of "
-                    f"{x['standard_parameters']} | {_g(x['regressor_check_relative'])} | "
+                    f"{x['standard_parameters']} | {sig(x['regressor_check_relative'])} | "
                     f"{max(abs(z) for z in est['wls']['error_over_sigma']):.3g} | {real} | {rms} |")
         if x.get("tree_check"):
             trees.append((r, x["tree_check"]))
@@ -807,9 +777,9 @@ def control_gains_default(s: dict[str, Any]) -> str:
     g = s["gains"]
     m = [kp / g["omega_n_rad_s"] ** 2 for kp in g["decentralised_kp_n_m"]]
     same = len({f"{x:.3g}" for x in m}) == 1
-    return (f"With the default sets M̂_ii = {_g(m[0], 3) if same else ' / '.join(_g(x, 3) for x in m)} kg"
-            f"{' on each axis' if same else ''}, so K_p,i = {_three(g['decentralised_kp_n_m'][:1 if same else 3], 4)} N/m "
-            f"and K_d,i = {_three(g['decentralised_kd_n_s_m'][:1 if same else 3], 4)} N s/m (`summary.json`, `gains`).\n")
+    return (f"With the default sets M̂_ii = {sig(m[0], 3) if same else ' / '.join(sig(x, 3) for x in m)} kg"
+            f"{' on each axis' if same else ''}, so K_p,i = {slashed(g['decentralised_kp_n_m'][:1 if same else 3], 4)} N/m "
+            f"and K_d,i = {slashed(g['decentralised_kd_n_s_m'][:1 if same else 3], 4)} N s/m (`summary.json`, `gains`).\n")
 
 
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {

@@ -15,15 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .._numbers import fmt
 from .._plotly import evenly_spaced
 from .._report import Figure, text_table
 from ..multibody.description import Closure, RobotDescription
 from ..multibody.mechanism import Mechanism, tree_model
 from .run import CheckResult, engine_regularisation
-
-
-def _g(x: float | None, fmt: str = ".3g") -> str:
-    return "-" if x is None else format(float(x), fmt)
 
 
 def closure_frame(description: RobotDescription, name: str) -> str:
@@ -64,7 +61,7 @@ def structure_rows(mechanism: Mechanism) -> list[tuple[str, str]]:
             ("idle coordinates", f"{len(m.idle_names)}: {', '.join(m.idle_names)}" if m.idle_names else "0"),
             ("massless moving bodies", f"{len(m.massless_bodies)}: {', '.join(m.massless_bodies[:4])}"
                                        f"{', ...' if len(m.massless_bodies) > 4 else ''}" if m.massless_bodies else "0"),
-            ("condition number at home", _g(s.condition)),
+            ("condition number at home", fmt(s.condition)),
             ("home residual", f"{m.home_residual:.2e} (m, rad)"),
             ("gravity", " ".join(f"{g:.6g}" for g in d.gravity) + " m/s^2"),
             *[("note", n) for n in d.notes]]
@@ -78,10 +75,10 @@ def engine_rows(result: CheckResult) -> list[list[str]]:
     rows = []
     for name, r in result.engines.items():
         err = result.errors.get(name)
-        rows.append([name, "reference" if err is None else _g(float(np.max(err)), ".2e"), _g(r.round_trip, ".2e"),
-                     _g(float(np.max(r.motion.residual)), ".1e"), _g(r.energy_residual, ".2e"),
+        rows.append([name, "reference" if err is None else fmt(float(np.max(err)), ".2e"), fmt(r.round_trip, ".2e"),
+                     fmt(float(np.max(r.motion.residual)), ".1e"), fmt(r.energy_residual, ".2e"),
                      "-" if r.native_forward_deviation_m is None else f"{r.native_forward_deviation_m * 1e6:.3g}",
-                     _g(r.native_max_error, ".3g"), f"{r.us_per_sample:.0f}"])
+                     fmt(r.native_max_error, ".3g"), f"{r.us_per_sample:.0f}"])
     rows += [[name, "failed"] + ["-"] * (len(ENGINE_HEADER) - 2) for name in result.failures]
     return rows
 

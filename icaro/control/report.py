@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Sequence
 
+from .._numbers import fmt, micrometres
 from .._terminal import fit_terminal
 from .._report import text_table  # first: selects the Agg backend
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset
@@ -36,18 +37,6 @@ def _short(name: str) -> str:
     return SHORT.get(name, name)
 
 
-def um(x: float | None) -> str:
-    """A length in m written in µm, 3 significant digits."""
-    if x is None:
-        return "n/a"
-    v = 1e6 * float(x)
-    return f"{v:.3g}" if abs(v) < 1000 else f"{v:.0f}"
-
-
-def _fmt(x: float | None, digits: int = 3) -> str:
-    return "n/a" if x is None else f"{x:.{digits}g}"
-
-
 def rms_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """(header, rows) of the RMS tracking error norm table, µm: one row per case."""
     ctrls = summary["controllers"]
@@ -57,7 +46,7 @@ def rms_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
         row = [case]
         for c in ctrls:
             m = runs[c]
-            row.append(um(m.get("rms_error_norm_m")) + ("" if m.get("completed") else " (stopped)"))
+            row.append(micrometres(m.get("rms_error_norm_m")) + ("" if m.get("completed") else " (stopped)"))
         rows.append(row)
     return header, rows
 
@@ -92,9 +81,9 @@ def detail_rows(summary: dict[str, Any], case: str) -> tuple[list[str], list[lis
                   f"{100 * max(halving['rms_relative_change'], halving['max_relative_change']):.2g}")
         rows.append([
             ctrl + ("" if m["completed"] else " (stopped)"),
-            " / ".join(um(x) for x in m["rms_error_m"]),
-            um(max(m["max_error_m"])),
-            um(m["platform_error_max_m"]),
+            " / ".join(micrometres(x) for x in m["rms_error_m"]),
+            micrometres(max(m["max_error_m"])),
+            micrometres(m["platform_error_max_m"]),
             " / ".join(f"{x:.0f}" for x in m["peak_force_n"]),
             " / ".join(f"{100 * x:.2g}" for x in m["saturation_fraction"]),
             f"{m['compute_us']['median']:.1f}",
@@ -112,9 +101,9 @@ def claim_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
         rng = c.get("ratio_range")
         rows.append([
             c["paper"],
-            f"{_short(c['numerator'])} {um(c['rms_numerator_m'])} µm vs {_short(c['denominator'])} "
-            f"{um(c['rms_denominator_m'])} µm on {c['case']}",
-            _fmt(c["ratio"]),
+            f"{_short(c['numerator'])} {micrometres(c['rms_numerator_m'])} µm vs {_short(c['denominator'])} "
+            f"{micrometres(c['rms_denominator_m'])} µm on {c['case']}",
+            fmt(c["ratio"], missing="n/a"),
             "n/a" if rng is None else f"{rng[0]:.3g} – {rng[1]:.3g}",
             c["verdict"],
         ])
@@ -146,7 +135,7 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
     if gap and max(abs(x) for x in gap["force_n"]) > 1e-6:
         mismatch += (f" At rest at home the controllers miss {max(abs(x) for x in gap['force_n']):.3g} N per motor "
                      f"(the engine's static forces less the model's G), which computed torque turns into a static "
-                     f"error of {um(max(gap['static_error_m']))} µm per slider (M^-1 dG / omega_n^2): the size of "
+                     f"error of {micrometres(max(gap['static_error_m']))} µm per slider (M^-1 dG / omega_n^2): the size of "
                      "the model-based controllers' errors here.")
     lines = [
         f"Plant (the robot): {summary['plant']}, parameters {summary['plant_params']}.",

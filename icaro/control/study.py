@@ -42,8 +42,9 @@ import numpy as np
 
 from .._machine import load_average, machine
 from .._files import to_json
-from .._resources import available_memory, fmt_bytes
-from .._terminal import fit_terminal, span
+from .._numbers import fmt_bytes, span
+from .._resources import available_memory
+from .._terminal import fit_terminal
 from ..errors import InputError
 from ..multibody.registry import REFERENCE_ENGINE, distributions
 from ..params import Params

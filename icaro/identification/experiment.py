@@ -29,7 +29,8 @@ from typing import NamedTuple
 import numpy as np
 import scipy.signal
 
-from .._resources import available_memory, fmt_bytes
+from .._numbers import fmt_bytes
+from .._resources import available_memory
 from ..errors import InputError
 from ..params import Params
 from ..paper.regressor import regressor_total

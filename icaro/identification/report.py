@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
+from .._numbers import fmt, signed
 from .._report import Figure  # matplotlib's, the Agg backend selected there
 from ..validation.metrics import eq48_error
 from .base import parameter_unit
@@ -141,10 +142,6 @@ def unit(name: str) -> str:
     return parameter_unit(name).replace("^2", "²")
 
 
-def _num(x: float) -> str:
-    return f"{x:.6g}".replace("-", "−")
-
-
 def _load(average: float | None) -> str:
     """The load average a run started at, for a sentence (where the platform has none: so said)."""
     return "load average not known" if average is None or average != average else f"load average {average:.2f}"
@@ -154,9 +151,9 @@ def parameter_rows(summary: dict[str, Any]) -> list[list[str]]:
     """The base-parameter table (markup): name, unit, combination, true, identified ± σ, error/σ, reference."""
     rows = []
     for r in summary["base_parameters"]:
-        rows.append([f"<b>{esc(r['name'])}</b>", unit(r["name"]), esc(r["combination"]), _num(r["true"]),
-                     f"{_num(r['identified'])} ± {r['sigma']:.2g}", f"{r['error_over_sigma']:+.2f}".replace("-", "−"),
-                     _num(r["reference"])])
+        rows.append([f"<b>{esc(r['name'])}</b>", unit(r["name"]), esc(r["combination"]), signed(r["true"]),
+                     f"{signed(r['identified'])} ± {r['sigma']:.2g}", f"{r['error_over_sigma']:+.2f}".replace("-", "−"),
+                     signed(r["reference"])])
     return rows
 
 
@@ -310,10 +307,6 @@ def write_reports(folder: str | Path, summary: dict[str, Any], arrays: dict[str,
 __all__ = ["build_document", "parameter_rows", "unit", "write_reports"]
 
 
-def _fmt(x: float) -> str:
-    return f"{x:.6g}"
-
-
 # --- The estimators, physical consistency, validation and Monte-Carlo (issue 18) ------------------
 
 NEW_CAPTIONS = {
@@ -327,10 +320,6 @@ NEW_CAPTIONS = {
 }
 
 
-def _pct(x: float) -> str:
-    return f"{100 * x:.3g}"
-
-
 def estimator_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
     """Base parameters ± σ and %σ per estimator, with the true value."""
     est = summary["estimators"]
@@ -339,10 +328,10 @@ def estimator_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]
         header += [f"{name} value", f"{name} σ", f"{name} %σ"]
     rows = []
     for k, r in enumerate(summary["base_parameters"]):
-        row = [r["name"], unit(r["name"]), _fmt(r["true"])]
+        row = [r["name"], unit(r["name"]), fmt(r["true"], ".6g")]
         for e in est.values():
             b = e["base_parameters"][k]
-            row += [_fmt(b["value"]), f"{b['sigma']:.2g}", f"{100 * b['rel_sigma']:.3g}"]
+            row += [fmt(b["value"], ".6g"), f"{b['sigma']:.2g}", f"{100 * b['rel_sigma']:.3g}"]
         rows.append(row)
     rows.append(["max |value − true|/σ", "1", ""] + sum(
         ([f"{max(abs(z) for z in e['error_over_sigma']):.2f}", "", ""] for e in est.values()), []))
@@ -373,7 +362,7 @@ def standard_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]
     rows = []
     for kind, label in (("determined", "data alone"), ("in_combination", "data (a sum) + prior (the split)")):
         for n in det[kind]:
-            rows.append([n, unit(n), label, _fmt(prior[n]), _fmt(true[n]), _fmt(vals[n])])
+            rows.append([n, unit(n), label, fmt(prior[n], ".6g"), fmt(true[n], ".6g"), fmt(vals[n], ".6g")])
     return header, rows
 
 
@@ -401,7 +390,7 @@ def validation_table(summary: dict[str, Any]) -> tuple[list[str], list[list[str]
         for model in ["prior"] + list(summary["estimators"]):
             m = v[model]
             rows.append([motion, model] + [f"{x:.4g}" for x in m["rms_n"]] + [f"{x:.4g}" for x in m["max_n"]]
-                        + [_pct(max(m["eq48_max"]))])
+                        + [fmt(100 * max(m["eq48_max"]))])
         rows.append([motion, "noise drawn"] + [f"{x:.4g}" for x in v["noise_rms_n"]] + ["", "", "", ""])
     return header, rows
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._numbers import fmt
 from .._plotly import evenly_spaced
 from .._report import Figure, text_table
 from ..multibody.closed_chain import ASSEMBLY_TOLERANCE
@@ -19,19 +20,15 @@ ENGINE_HEADER = ("engine", "deviation (m)", "closure |r|", "energy", "energy (re
                  "native dev. (m)", "stopped")
 
 
-def _g(x: float | None, fmt: str = ".2e") -> str:
-    return "-" if x is None else format(float(x), fmt)
-
-
 def engine_rows(result: SimulationResult) -> list[list[str]]:
     rows = []
     for name, r in result.engines.items():
         i = r.integration
         ref = name == result.reference
-        rows.append([name, "reference" if ref else _g(r.max_deviation), _g(float(np.max(i.residual)), ".1e"),
-                     _g(i.energy_balance()), "-" if ref else _g(r.reference_energy_balance), str(i.steps),
-                     _g(r.us_per_step, ".0f"),
-                     "-" if r.native is None else ("failed" if r.native.error else _g(r.native_max_deviation)),
+        rows.append([name, "reference" if ref else fmt(r.max_deviation, ".2e"), fmt(float(np.max(i.residual)), ".1e"),
+                     fmt(i.energy_balance(), ".2e"), "-" if ref else fmt(r.reference_energy_balance, ".2e"), str(i.steps),
+                     fmt(r.us_per_step, ".0f"),
+                     "-" if r.native is None else ("failed" if r.native.error else fmt(r.native_max_deviation, ".2e")),
                      "no" if i.stop is None else f"t = {i.t[-1]:.4g} s"])
     rows += [[name, "failed"] + ["-"] * (len(ENGINE_HEADER) - 2) for name in result.failures]
     return rows

@@ -51,7 +51,8 @@ import numpy as np
 from ..paper import dynamics as paper_dynamics
 from . import metrics, trajectories
 from .._machine import load_average, machine
-from .._resources import available_memory, fmt_bytes
+from .._numbers import fmt_bytes
+from .._resources import available_memory
 from .._timing import put_timing, range_cell, timing_stats
 from ..errors import InputError
 from ..params import Params

@@ -18,7 +18,7 @@ from typing import Any
 from .. import multibody
 from ..multibody.registry import info
 from .engines import AGREEMENT_TOLERANCE
-from .findings import fmt_num
+from .._numbers import fmt, sig
 
 PAPER = "paper model"
 
@@ -78,8 +78,8 @@ def native_findings(summary: dict[str, Any]) -> list[str]:
             continue
         worst, case, axis = max(native)
         best = min(native)
-        out.append(f"{name}: its native closed-chain answer misses the paper model by {fmt_num(100 * best[0])} % "
-                   f"to {fmt_num(100 * worst)} % (eq. 48 with its answer as tau_r; worst on {case}, motor {axis}); the "
+        out.append(f"{name}: its native closed-chain answer misses the paper model by {sig(100 * best[0], 3, style='fixed')} % "
+                   f"to {sig(100 * worst, 3, style='fixed')} % (eq. 48 with its answer as tau_r; worst on {case}, motor {axis}); the "
                    f"same engine with the welds projected out ([S^T J_c^T][tau_a; lambda] = tau_tree) agrees to "
                    f"{max(projected):.2g}.")
     return out
@@ -103,8 +103,8 @@ def forward_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
             verdict = ("pass" if f["within_tolerance"] else "FAIL") if f["gated"] else (
                 "within" if f["within_tolerance"] else "beyond") + " tol."
             rows.append((case, name, "yes" if f["gated"] else "no",
-                         fmt_num(1e6 * max(f["max_deviation_m"])), f"{f['closure_residual_max']:.2g}",
-                         f"{f['energy_balance_rel']:.2g}", fmt_num(1e6 * max(back["max_deviation_m"])),
+                         sig(1e6 * max(f["max_deviation_m"]), 3, style='fixed'), f"{f['closure_residual_max']:.2g}",
+                         f"{f['energy_balance_rel']:.2g}", sig(1e6 * max(back["max_deviation_m"]), 3, style='fixed'),
                          f"{back['energy_balance_rel']:.2g}", verdict))
     return rows
 
@@ -115,12 +115,8 @@ def timing_rows(summary: dict[str, Any]) -> tuple[list[str], list[tuple[str, ...
     rows = []
     for case, c in summary["cases"].items():
         rows.append((case, str(c["samples"])) + tuple(
-            fmt_num(c["engines"][n]["us_per_sample"]) if n in c.get("engines", {}) else "-" for n in names))
+            sig(c["engines"][n]["us_per_sample"], 3, style="fixed") if n in c.get("engines", {}) else "-" for n in names))
     return ["case", "samples"] + [f"{n} (µs/sample)" for n in names], rows
-
-
-def _fmt_cell(x: float | None) -> str:
-    return "-" if x is None else f"{x:.2g}"
 
 
 def _brief(engine: str) -> str:
@@ -164,7 +160,7 @@ def engines_blocks(summary: dict[str, Any], native: Any = None) -> list[Any]:
              f"τ<sub>r</sub> columns: {esc(str(summary.get('reference_engine', '')))}. Each solves the closed chain "
              "with its own kinematics and dynamics from the same URDF and closure sidecar."),
         Heading("Pairwise agreement", 2),
-        Table([""] + [esc(x) for x in labels], [[f"<b>{esc(lab)}</b>"] + [_fmt_cell(x) for x in row]
+        Table([""] + [esc(x) for x in labels], [[f"<b>{esc(lab)}</b>"] + [fmt(x, ".2g") for x in row]
                                                  for lab, row in zip(labels, m)],
               caption="Worst eq. 48 over the cases (dimensionless) of the column's model against the row's; the "
                       f"paper model column: the cases on which both models carry the same parameters.{held}"),

@@ -1,28 +1,13 @@
-"""Our findings, in words: the sentence each case's summary carries beside the paper's finding,
-and the number formatting the tables and reports share. From summary entries only (no arrays,
-no model calls), so :mod:`.results` can phrase a finding without importing the report.
+"""Our findings, in words: the sentence each case's summary carries beside the paper's finding
+(its numbers by :mod:`icaro._numbers`). From summary entries only (no arrays, no model calls), so
+:mod:`.results` can phrase a finding without importing the report.
 """
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import Any
 
-import numpy as np
-
-
-def fmt_num(x: float, digits: int = 3) -> str:
-    """A number for people: 3 significant digits, no exponent above 1e-3 (99.96 -> '100.0')."""
-    if not np.isfinite(x):
-        return str(x)
-    if abs(x) >= 10:
-        return f"{x:.1f}"
-    if abs(x) >= 1e-3 or x == 0:
-        return f"{x:.{digits}g}"
-    return f"{x:.{max(digits - 1, 1)}e}"
-
-
-def fmt_pct(values: Sequence[float], digits: int = 3) -> str:
-    return " / ".join(fmt_num(100 * float(v), digits) for v in values)
+from .._numbers import percents
 
 
 def our_finding(c: dict[str, Any]) -> str:
@@ -34,15 +19,15 @@ def our_finding(c: dict[str, Any]) -> str:
     verdict = "under" if c["passed"] else "NOT under"
     gate_note = "" if c["gated"] else " (ungated case)"
     parts = [
-        f"eq. 48: max {fmt_pct(c['max_error'])} %, mean {fmt_pct(c['mean_error'])} % per axis, "
+        f"eq. 48: max {percents(c['max_error'], 3, style='fixed')} %, mean {percents(c['mean_error'], 3, style='fixed')} % per axis, "
         f"{verdict} the gate{gate_note}",
         f"{names[dominant]} dominates",
-        f"tau_V share {fmt_pct(sh['coriolis'], 2)} % "
+        f"tau_V share {percents(sh['coriolis'], 2, style='fixed')} % "
         f"({'negligible' if peak['coriolis'] < 0.02 else 'small' if peak['coriolis'] < 0.1 else 'NOT negligible'})",
-        f"max|tau_M,i| = {fmt_pct(sh['inertia'], 2)} % of max|tau_i|",
-        f"tau_G share {fmt_pct(sh['gravity'], 2)} %",
+        f"max|tau_M,i| = {percents(sh['inertia'], 2, style='fixed')} % of max|tau_i|",
+        f"tau_G share {percents(sh['gravity'], 2, style='fixed')} %",
         f"M' overestimates |tau_M| by up to {max(c['eq51_max_overestimate_N']):.3g} N, "
-        f"eq. 51 max {fmt_pct(c['eq51_max_error'])} %",
+        f"eq. 51 max {percents(c['eq51_max_error'], 3, style='fixed')} %",
     ]
     lim = c["motor_limits"]
     parts.append(f"peak force {max(lim['max_force']):.4g} N ({100 * max(lim['force_ratio']):.3g} % of the limit"

@@ -23,7 +23,7 @@ from .._report import text_table  # first: selects the Agg backend
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
 
 from .figures import case_figures, native_figure, robot_frames
-from .findings import fmt_num, fmt_pct
+from .._numbers import percents, sig
 from .engines_report import engines_blocks
 from . import interactive
 
@@ -79,12 +79,12 @@ def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
             name,
             "yes" if c["gated"] else "no",
             str(c["samples"]),
-            fmt_pct(c["max_error"], 2),
-            fmt_pct(c["mean_error"], 2),
+            percents(c["max_error"], 2, style="fixed"),
+            percents(c["mean_error"], 2, style="fixed"),
             ("pass" if c["passed"] else "FAIL") if c["gated"] else
             ("under gate (ungated)" if c["passed"] else "over gate (ungated)"),
-            fmt_num(100 * max(c["eq51_max_error"])),
-            " / ".join(fmt_num(100 * max(sh[k])) for k in ("inertia", "coriolis", "gravity")),
+            sig(100 * max(c["eq51_max_error"]), 3, style="fixed"),
+            " / ".join(sig(100 * max(sh[k]), 3, style="fixed") for k in ("inertia", "coriolis", "gravity")),
             f"{max(lim['max_force']):.4g}",
             ("exceeded: " + ", ".join(flags)) if flags else "within",
         ))
@@ -128,7 +128,7 @@ def _verdicts(summary: dict[str, Any]) -> Verdicts:
     worst = max((max(c["max_error"]) for n, c in summary["cases"].items() if c["gated"]), default=float("nan"))
     which = "the gated case" if len(gated) == 1 else f"the {len(gated)} gated cases"
     lines = [f"Gate, eq. 48: max<sub>t</sub> ε<sub>i</sub> &lt; {100 * summary['gate']:g} % on every axis of "
-             f"{which} (worst {fmt_num(100 * worst)} %): {verdict(ok)}"]
+             f"{which} (worst {sig(100 * worst, 3, style='fixed')} %): {verdict(ok)}"]
     fwd = forward_gate_line(summary, micro="µm")
     if fwd is not None:
         lines.append(f"Gate, {esc(fwd)}: {verdict(summary['forward_gate']['passed'])}")
