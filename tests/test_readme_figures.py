@@ -326,3 +326,9 @@ def test_a_folder_source_gives_every_robot(tmp_path):
     (tmp_path / "notes").mkdir()  # no summary.json: not a robot
     assert readme.load_source(tmp_path) == {"four_bar": {"robot": {"name": "four_bar"}}, "leg": {"robot": {"name": "leg"}}}
     assert readme.load_source(tmp_path / "absent") is None
+
+
+def test_a_builders_table_in_markdown():
+    """A study's (header, rows) as the documents' rows: pipes escaped, an empty cell one space wide."""
+    assert readme.markdown(["a", "max |τ|"], [["1", ""], ["x|y", "2"]]) == (
+        "| a | max \\|τ\\| |\n|---|---|\n| 1 | |\n| x\\|y | 2 |")

@@ -38,6 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
 from icaro._numbers import minus, percents, sig, slashed, value_range  # noqa: E402
+from icaro.identification import tables as identification  # noqa: E402
 from icaro.multibody.registry import ENGINES, REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
@@ -45,6 +46,15 @@ DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob
 of the documentation site's folder (a page added there is covered without an edit here) and the test
 robots' README."""
 BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- /icaro:(?P=name) -->)", re.S)
+
+
+def markdown(header: list[str], rows: list[list[str]]) -> str:
+    """A table of a study's builder (``(header, rows)``, plain text cells) as Markdown rows, with no
+    newline after the last: a cell's pipes escaped, an empty cell one space wide."""
+    def row(cells: list[str]) -> str:
+        return "|" + "|".join(" " + c.replace("|", "\\|") + " " if c else " " for c in cells) + "|"
+
+    return "\n".join([row(header), "|---" * len(header) + "|", *(row(r) for r in rows)])
 
 
 # -- the blocks ----------------------------------------------------------------------------------
@@ -89,26 +99,15 @@ def forward_table(s: dict[str, Any]) -> str:
 
 
 def identify_table(s: dict[str, Any]) -> str:
-    rows = ["| base parameter | true | identified ± σ | reference set |", "|---|---|---|---|"]
-    for p in s["base_parameters"]:
-        n = p["name"]
-        decimals = max(0, 1 - math.floor(math.log10(p["sigma"]))) if p["sigma"] > 0 else 6
-        true, ident, ref = (minus(f"{p['true']:.6g}"), minus(f"{p['identified']:.{decimals}f}"),
-                            minus(f"{p['reference']:.6g}"))
-        rows.append(f"| {n} ({_unit(n)}) | {true} | {ident} ± {p['sigma']:.2g} | {ref} |")
     cn = s["condition_number"]
     worst = max(abs(p["error_over_sigma"]) for p in s["base_parameters"])
-    rows += ["", f"Condition number of the exciting motion {cn['excitation']:.3g}, of the paper's harmonic case "
-                 f"{cn['harmonic']:.3g}; every identified value within {worst:.2g} σ of the true one."]
-    return "\n".join(rows) + "\n"
+    return (markdown(*identification.parameters_compact(s)) + f"\n\nCondition number of the exciting motion "
+            f"{cn['excitation']:.3g}, of the paper's harmonic case {cn['harmonic']:.3g}; every identified value within "
+            f"{worst:.2g} σ of the true one.\n")
 
 
 def identify_crosscheck(s: dict[str, Any]) -> str:
-    rows = ["| case | reference set (before) | identified (after) | paper's model, no crosses |", "|---|---|---|---|"]
-    for case, c in s["cross_check"].items():
-        rows.append(f"| {case} | {100 * max(c['eq48_before']):.3g} % | {100 * max(c['eq48_after']):.2g} % | "
-                    f"{100 * max(c['eq48_paper_no_crosses']):.3g} % |")
-    return "\n".join(rows) + "\n"
+    return markdown(*identification.cross_check_worst(s)) + "\n"
 
 
 _CTRL = {"pd": "PD", "pd_gravity": "PD + gravity", "feedforward": "PD + feedforward",
@@ -284,12 +283,7 @@ def codegen_table(s: dict[str, Any]) -> str:
     return "\n".join(rows) + "\n\n" + text + "\n"
 
 
-def _unit(name: str) -> str:
-    """The SI unit of a base parameter from its name (the reports' rule,
-    :func:`icaro.identification.report.unit`)."""
-    from icaro.identification.report import unit
 
-    return unit(name)
 
 
 def identify_rank(s: dict[str, Any]) -> str:
@@ -332,20 +326,11 @@ def identify_bound(s: dict[str, Any]) -> str:
             f"set's {sig(b['reference_mass_kg'], 3)} kg crosses give {sig(100 * b['eq48_at_reference_mass'])} %.\n")
 
 
-_EST = ("ols", "wls", "pc_wls")
+_EST = identification.ESTIMATORS
 
 
 def identify_estimators(s: dict[str, Any]) -> str:
     est = s["estimators"]
-    rows = ["| base parameter | true | " + " | ".join(f"{n} ± σ (%σ)" for n in _EST) + " |", "|---" * 5 + "|"]
-    for k, p in enumerate(s["base_parameters"]):
-        cells = []
-        for n in _EST:
-            b = est[n]["base_parameters"][k]
-            value = minus(f"{b['value']:.6g}")
-            cells.append(f"{value} ± {b['sigma']:.2g} ({sig(100 * b['rel_sigma'])} %)")
-        true = minus(f"{p['true']:.6g}")
-        rows.append(f"| {p['name']} ({_unit(p['name'])}) | {true} | " + " | ".join(cells) + " |")
     real = [n for n in _EST if est[n]["all_bodies_realisable"]]
     shift = max(max(est[n]["eigenvalue_shift"].values()) for n in _EST)
     tol = est["pc_wls"]["realisable_tolerance"]
@@ -364,7 +349,7 @@ def identify_estimators(s: dict[str, Any]) -> str:
     same = len({f"{w:.3g}" for w in worst}) == 1
     tail = (f"the largest |value − true|/σ is {worst[0]:.3g} for each" if same else
             "the largest |value − true|/σ is " + ", ".join(f"{w:.3g} ({n})" for w, n in zip(worst, _EST)))
-    return "\n".join(rows) + "\n\n" + head + "; " + tail + ".\n"
+    return markdown(*identification.estimators_compact(s)) + "\n\n" + head + "; " + tail + ".\n"
 
 
 def identify_solvers(s: dict[str, Any]) -> str:
@@ -426,25 +411,18 @@ def identify_standard(s: dict[str, Any]) -> str:
 
 
 def identify_holdout(s: dict[str, Any]) -> str:
-    rows = ["| motion | model | RMS τ1 / τ2 / τ3 (N) | max τ1 / τ2 / τ3 (N) | eq. 48 max (%) |", "|---|---|---|---|---|"]
     worst_gap, spread = 0.0, 0.0
-    for motion, v in s["validation"].items():
-        rows.append(f"| {motion} | prior (reference set) | {slashed(v['prior']['rms_n'], 4)} | "
-                    f"{slashed(v['prior']['max_n'], 3)} | {100 * max(v['prior']['eq48_max']):.3g} |")
-        cells: dict[str, list[str]] = {}
+    for v in s["validation"].values():
         for n in _EST:
-            key = f"| {slashed(v[n]['rms_n'], 4)} | {slashed(v[n]['max_n'], 3)} | {100 * max(v[n]['eq48_max']):.2g} |"
-            cells.setdefault(key, []).append(n)
             worst_gap = max(worst_gap, max(abs(a - b) for a, b in zip(v[n]["rms_n"], v["noise_rms_n"])))
             spread = max(spread, max(abs(a - b) / b for a, b in zip(v[n]["rms_n"], v["wls"]["rms_n"])))
-        rows += [f"| {motion} | {', '.join(ns)} {key}" for key, ns in cells.items()]
-        rows.append(f"| {motion} | the noise drawn | {slashed(v['noise_rms_n'], 4)} | | |")
     no_worse = s["checks"]["pc_wls_validation_rms_no_worse_than_wls"]
     digits = int(math.floor(-math.log10(spread))) if spread > 0 else 15
     verdict = ("is no worse than wls on every motion (to 1e-6 relative)" if all(no_worse.values()) else
                "is worse than wls on " + _names([m for m, ok in no_worse.items() if not ok]))
-    return ("\n".join(rows) + f"\n\nThe identified models predict to the noise (within {sig(worst_gap)} N RMS); pc_wls "
-            f"{verdict}. The three estimators' RMS agree to {digits} digits here.\n")
+    return (markdown(*identification.validation_compact(s)) + f"\n\nThe identified models predict to the noise "
+            f"(within {sig(worst_gap)} N RMS); pc_wls {verdict}. The three estimators' RMS agree to {digits} digits "
+            "here.\n")
 
 
 def identify_mc_timing(s: dict[str, Any]) -> str:
@@ -457,11 +435,6 @@ def identify_mc_timing(s: dict[str, Any]) -> str:
 
 def identify_mc(s: dict[str, Any]) -> str:
     mc = s["monte_carlo"]
-    rows = ["| base parameter | bias | std | mean σ | mean z² | within 3σ |", "|---|---|---|---|---|---|"]
-    for p in mc["parameters"]:
-        bias = minus(f"{p['bias']:.2g}")
-        rows.append(f"| {p['name']} ({_unit(p['name'])}) | {bias} | "
-                    f"{p['std']:.3g} | {p['mean_sigma']:.3g} | {p['mean_z2']:.3f} | {100 * p['within_3sigma']:.0f} % |")
     z2 = [p["mean_z2"] for p in mc["parameters"]]
     bias = max(abs(p["bias_over_sigma"]) for p in mc["parameters"])
     spread = max(abs(p["std"] / p["mean_sigma"] - 1) for p in mc["parameters"])
@@ -475,11 +448,11 @@ def identify_mc(s: dict[str, Any]) -> str:
         b = [r["sigma"][s["base_parameters"][-1]["name"]] for r in ls]
         last = s["base_parameters"][-1]["name"]
         text += (f" σ against the length (one experiment each, {_names([str(p) for p in per])} periods): "
-                 f"σ(m_slider_R) {', '.join(f'{x:#.3g}' for x in a)} {_unit('m_slider_R')}, σ({last}) "
-                 f"{', '.join(f'{x:#.3g}' for x in b)} {_unit(last)}: ratios to one period "
+                 f"σ(m_slider_R) {', '.join(f'{x:#.3g}' for x in a)} {identification.unit('m_slider_R')}, σ({last}) "
+                 f"{', '.join(f'{x:#.3g}' for x in b)} {identification.unit(last)}: ratios to one period "
                  f"{', '.join(f'{x / a[0]:.3f}' for x in a[1:])} against 1/√length "
                  f"{', '.join(f'{1 / math.sqrt(p / per[0]):.3f}' for p in per[1:])}.")
-    return "\n".join(rows) + "\n\n" + text + "\n"
+    return markdown(*identification.monte_carlo_compact(s)) + "\n\n" + text + "\n"
 
 
 def control_plant(s: dict[str, Any]) -> str:
@@ -747,30 +720,15 @@ def robots_delta(s: dict[str, Any]) -> str:
 
 def identify_robots(s: dict[str, Any]) -> str:
     """``icaro identify --robot`` on each robot of ``make identify-robots`` (reports/identify-robots/<robot>)."""
-    rows = ["| robot | closure rows (rank) | motors | rank of Y_c (of 10 nv) | Y_c π vs closed inverse dynamics | "
-            "max \\|wls − true\\|/σ | realisable (ols, wls, pc_wls) | validation RMS, prior → pc_wls |",
-            "|---" * 8 + "|"]
-    trees = []
-    for r in sorted(s, key=lambda r: (s[r]["closure_rows"] == 0, r)):
-        x = s[r]
-        est = x["estimators"]
-        tree = x["closure_rows"] == 0
-        closure = "0" if tree else f"{x['closure_rows']} ({x['closure_rank']})"
-        real = ", ".join("yes" if est[n]["all_bodies_realisable"] else "no" for n in _EST)
-        val = next(iter(x["validation"].values()))
-        # the worst motor's RMS (N for a prismatic motor, N m for a revolute one: the robots here have revolute motors)
-        rms = f"{sig(max(val['prior']['rms']), 3)} → {sig(max(val['pc_wls']['rms']), 3)} N m (noise {sig(x['noise']['force'], 3)})"
-        rows.append(f"| {r}{' (tree)' if tree else ''} | {closure} | {len(x['motors'])} | {x['rank']} of "
-                    f"{x['standard_parameters']} | {sig(x['regressor_check_relative'])} | "
-                    f"{max(abs(z) for z in est['wls']['error_over_sigma']):.3g} | {real} | {rms} |")
-        if x.get("tree_check"):
-            trees.append((r, x["tree_check"]))
     text = ""
-    for r, t in trees:
-        same = "equals" if t["same_rank"] else "differs from"
-        text += (f"On {r}, a tree, the rank {same} that of Pinocchio's plain `computeJointTorqueRegressor` stacked over "
-                 f"{t['states']} random states of the URDF's model ({t['rank']}; `summary.json`'s `tree_check`). ")
-    return "\n".join(rows) + "\n" + ("\n" + text.strip() + "\n" if text else "")
+    for r in sorted(s, key=lambda r: (s[r]["closure_rows"] == 0, r)):
+        t = s[r].get("tree_check")
+        if t:
+            same = "equals" if t["same_rank"] else "differs from"
+            text += (f"On {r}, a tree, the rank {same} that of Pinocchio's plain `computeJointTorqueRegressor` stacked "
+                     f"over {t['states']} random states of the URDF's model ({t['rank']}; `summary.json`'s "
+                     "`tree_check`). ")
+    return markdown(*identification.robots(s)) + "\n" + ("\n" + text.strip() + "\n" if text else "")
 
 
 def control_gains_default(s: dict[str, Any]) -> str:
