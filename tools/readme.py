@@ -37,8 +37,10 @@ from typing import Any, Callable
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
-from icaro._numbers import minus, percents, sig, slashed, value_range  # noqa: E402
+from icaro._numbers import minus, sig, slashed, value_range  # noqa: E402
+from icaro.control import tables as control  # noqa: E402
 from icaro.identification import tables as identification  # noqa: E402
+from icaro.validation import tables as validation  # noqa: E402
 from icaro.multibody.registry import ENGINES, REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
@@ -61,20 +63,9 @@ def markdown(header: list[str], rows: list[list[str]]) -> str:
 
 
 def validation_table(s: dict[str, Any]) -> str:
-    rows = ["| case | gated | max eq. 48 (%), axes 1/2/3 | τ_M / τ_V / τ_G share of max\\|τ\\| (%), range over the motors "
-            "| max eq. 51 (%) | peak \\|τ\\| (N) |", "|---|---|---|---|---|---|"]
-    for name, c in s["cases"].items():
-        sh = c["shares"]
-        rows.append(f"| {name} | {'yes' if c['gated'] else 'no'} | {percents(c['max_error'])} | "
-                    + " / ".join(value_range(sh[k]) for k in ("inertia", "coriolis", "gravity"))
-                    + f" | {sig(100 * max(c['eq51_max_error']), 3)} | {max(c['motor_limits']['max_force']):.0f} |")
     eq48 = s.get("gate_eq48_passed", s["passed"])
-    rows.append("")
-    rows.append(f"Gate {100 * s['gate']:g} % on every gated case: {'passed' if eq48 else 'FAILED'}.")
-    return "\n".join(rows) + "\n"
-
-
-"""Engine name -> the name documents print (the registry's)."""
+    return (markdown(*validation.cases_compact(s))
+            + f"\n\nGate {100 * s['gate']:g} % on every gated case: {'passed' if eq48 else 'FAILED'}.\n")
 
 
 def engine_agreement(s: dict[str, Any]) -> str:
@@ -84,18 +75,7 @@ def engine_agreement(s: dict[str, Any]) -> str:
 
 
 def forward_table(s: dict[str, Any]) -> str:
-    engines = [n for n in s.get("engines", []) if any(n in c.get("forward", {}) for c in s["cases"].values())]
-    ref = s.get("reference_engine", REFERENCE_ENGINE)
-    rows = ["| case | " + " | ".join(f"{display_name(n)} (µm)" for n in engines)
-            + f" | {display_name(ref)} τ → paper model (µm) |", "|---" * (len(engines) + 2) + "|"]
-    for name, c in s["cases"].items():
-        f = c.get("forward", {})
-        if not c["gated"] or not f:
-            continue
-        cells = [sig(1e6 * max(f[n]["max_deviation_m"])) if n in f and "max_deviation_m" in f[n] else "–" for n in engines]
-        back = f.get(ref, {}).get("paper_from_engine", {}).get("max_deviation_m")
-        rows.append(f"| {name} | " + " | ".join(cells) + f" | {sig(1e6 * max(back)) if back else '–'} |")
-    return "\n".join(rows) + "\n"
+    return markdown(*validation.forward_compact(s)) + "\n"
 
 
 def identify_table(s: dict[str, Any]) -> str:
@@ -110,40 +90,23 @@ def identify_crosscheck(s: dict[str, Any]) -> str:
     return markdown(*identification.cross_check_worst(s)) + "\n"
 
 
-_CTRL = {"pd": "PD", "pd_gravity": "PD + gravity", "feedforward": "PD + feedforward",
-         "computed_torque_full": "computed torque, full", "computed_torque_no_coriolis": "no Coriolis",
-         "computed_torque_diagonal_mass": "diagonal M'"}
-
-
 def control_table(s: dict[str, Any]) -> str:
-    ctrls = s["controllers"]
-    rows = ["| case | " + " | ".join(_CTRL.get(c, c) for c in ctrls) + " |", "|---" * (len(ctrls) + 1) + "|"]
-    for case, runs in s["cases"].items():
-        cells = [sig(1e6 * runs[c]["rms_error_norm_m"], 3) if runs[c].get("completed") else "stopped" for c in ctrls]
-        rows.append(f"| {case} | " + " | ".join(cells) + " |")
-    return "\n".join(rows) + "\n"
+    return markdown(*control.rms_compact(s)) + "\n"
 
 
 def _md(text: str) -> str:
     """A sentence of a summary (the code's ASCII notation: tau_V, eps, qdd) in the documents' one
-    notation (the reports' :func:`icaro._document.typeset`: τ<sub>V</sub>, ε, q̈), for a Markdown
-    table cell (pipes escaped)."""
+    notation (the reports' :func:`icaro._document.typeset`: τ<sub>V</sub>, ε, q̈)."""
     from icaro._document import typeset
 
-    return typeset(text).replace("|", "\\|")
+    return typeset(text)
 
 
 def control_claims(s: dict[str, Any]) -> str:
-    """The paper's three claims on control, measured: the ratio of two controllers' RMS errors on
-    the claim's case, its range over the cases, and the study's verdict (its own sentence)."""
-    rows = ["| the paper's claim | measured | our answer |", "|---|---|---|"]
-    for c in s["claims"]:
-        lo, hi = c["ratio_range"]
-        measured = (f"{_CTRL.get(c['numerator'], c['numerator'])} {sig(1e6 * c['rms_numerator_m'], 3)} µm against "
-                    f"{_CTRL.get(c['denominator'], c['denominator'])} {sig(1e6 * c['rms_denominator_m'], 3)} µm on "
-                    f"{c['case']}: ratio {sig(c['ratio'], 3)} ({sig(lo, 3)}–{sig(hi, 3)} over the cases)")
-        rows.append(f"| {_md(c['paper'])} | {measured} | {_md(c['verdict'])} |")
-    return "\n".join(rows) + "\n"
+    """The paper's three claims on control, measured (:func:`icaro.control.tables.claims_compact`),
+    the claim and the verdict in the documents' notation."""
+    head, rows = control.claims_compact(s)
+    return markdown(head, [[_md(a), b, _md(c)] for a, b, c in rows]) + "\n"
 
 
 def bench_table(s: dict[str, Any]) -> str:
@@ -491,7 +454,7 @@ def control_findings(s: dict[str, Any]) -> str:
     sat = [(case, ctrl, m) for case, runs in s["cases"].items() if case not in same for ctrl, m in runs.items()
            if m.get("saturated_samples")]
     if sat:
-        text += _names([f"{_CTRL.get(ctrl, ctrl)} saturates on {case} ({m['saturated_samples']} samples on motor"
+        text += _names([f"{control.name(ctrl)} saturates on {case} ({m['saturated_samples']} samples on motor"
                         f"{'s' if sum(f > 0 for f in m['saturation_fraction']) > 1 else ''} "
                         f"{_names([str(k + 1) for k, f in enumerate(m['saturation_fraction']) if f > 0])})"
                         for case, ctrl, m in sat]) + "; no other run saturates. "
@@ -560,23 +523,12 @@ def robots_check(s: dict[str, Any]) -> str:
 def engines_native_table(s: dict[str, Any]) -> str:
     """Per case, each engine's own closed-chain inverse dynamics against the paper model (eq. 48,
     worst motor) beside the projected answers', and the pairs' worst agreement."""
-    native = [e for e in s["engines"] if any(c["engines"].get(e, {}).get("native_max_error")
-                                             for c in s["cases"].values())]
-    api = {e.name: f"{e.display} `{e.native_inverse_api}`" for e in REGISTRY}
-    rows = ["| case | " + " | ".join(api.get(e, display_name(e)) for e in native)
-            + " | projected answers, any engine |", "|---" * (len(native) + 2) + "|"]
-    for case, c in s["cases"].items():
-        if not c["gated"]:
-            continue
-        cells = [f"{100 * max(c['engines'][e]['native_max_error']):.0f} %" for e in native]
-        proj = max(max(v["max_error"]) for v in c["engines"].values())
-        rows.append(f"| {case} | " + " | ".join(cells) + f" | ≤ {sig(proj)} |")
-    return "\n".join(rows) + "\n\n" + engine_agreement(s)
+    return markdown(*validation.native_compact(s)) + "\n\n" + engine_agreement(s)
 
 
 def forward_table_all(s: dict[str, Any]) -> str:
     """The forward table with the ungated cases too (docs/model.md section 10)."""
-    return forward_table({**s, "cases": {n: {**c, "gated": True} for n, c in s["cases"].items()}})
+    return markdown(*validation.forward_compact(s, ungated=True)) + "\n"
 
 
 def forward_exact(s: dict[str, Any]) -> str:
@@ -620,13 +572,10 @@ def identify_residual(s: dict[str, Any]) -> str:
 
 
 def validation_findings(s: dict[str, Any]) -> str:
-    """The paper's finding and ours per case, the sentences ``icaro validate`` writes
-    (``paper_finding``, ``our_finding``: icaro.validation.findings)."""
-    rows = ["| case | the paper's finding | ours |", "|---|---|---|"]
-    for name, c in s["cases"].items():
-        paper, ours = (_md(c[k]) for k in ("paper_finding", "our_finding"))
-        rows.append(f"| {name} | {paper} | {ours} |")
-    return "\n".join(rows) + "\n"
+    """The paper's finding and ours per case (:func:`icaro.validation.tables.findings`) in the
+    documents' notation."""
+    head, rows = validation.findings(s)
+    return markdown(head, [[name, _md(paper), _md(ours)] for name, paper, ours in rows]) + "\n"
 
 
 def validation_reading(s: dict[str, Any]) -> str:

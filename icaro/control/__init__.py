@@ -10,7 +10,13 @@ Modules, imports pointing one way (study -> plant, controllers -> interface):
 - :mod:`.plant`: the robot stand-in, the Pinocchio model's constrained dynamics integrated by
   RK4, and the digital loop (zero-order hold, sensor, clipping at the motors' limit). It never
   imports the paper's model.
-- :mod:`.study`: every case x controller in parallel processes, the metrics, summary.json, CSVs.
+- :mod:`.study`: every case x controller in parallel processes (:func:`~.study.run_study`), with
+  the names of the modules it stands on re-exported: :mod:`.config` (the set-up, StudyConfig),
+  :mod:`.references` (a case's reference at the controller's instants), :mod:`.metrics` (a run's
+  metrics, the paper's claims), :mod:`.summary` (summary.json), :mod:`.outputs` (the CSVs and the
+  files of an output folder).
+- :mod:`.tables`: every table of the study, built once from summary.json (the report, the
+  terminal and the documents' blocks).
 - :mod:`.figures`, :mod:`.report`: the figures, report.html and report.pdf.
 
 The command line is ``icaro control`` (:mod:`icaro.cli`). Importing this package imports only

@@ -1,5 +1,5 @@
 """The control study's reports, report.html and report.pdf, from one list of blocks
-(:mod:`icaro._document`), and the terminal table.
+(:mod:`icaro._document`; the tables of :mod:`.tables`), and the terminal table.
 
 Results first: the paper's three claims with our verdicts and the RMS table open both reports,
 then the contents, the claims in full, one section per case (the robot moving in 3D from the
@@ -13,101 +13,31 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Sequence
 
-from .._numbers import fmt, micrometres
+from .._numbers import micrometres
 from .._terminal import fit_terminal
 from .._report import text_table  # first: selects the Agg backend
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset
 
 from matplotlib.figure import Figure  # noqa: E402
 
+from . import tables  # noqa: E402
 from .figures import CONTROLLER_STYLE, error_figure, force_figure, rms_bar_figure  # noqa: E402
-
-SHORT = {
-    "pd": "PD",
-    "pd_gravity": "PD+G",
-    "feedforward": "PD+FF",
-    "computed_torque_full": "CT full",
-    "computed_torque_no_coriolis": "CT no V",
-    "computed_torque_diagonal_mass": "CT M'",
-}
-"""Column headings of the tables (the full names are in the legend of :data:`LEGEND`)."""
-
-
-def _short(name: str) -> str:
-    return SHORT.get(name, name)
-
-
-def rms_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """(header, rows) of the RMS tracking error norm table, µm: one row per case."""
-    ctrls = summary["controllers"]
-    header = ["case"] + [_short(c) for c in ctrls]
-    rows = []
-    for case, runs in summary["cases"].items():
-        row = [case]
-        for c in ctrls:
-            m = runs[c]
-            row.append(micrometres(m.get("rms_error_norm_m")) + ("" if m.get("completed") else " (stopped)"))
-        rows.append(row)
-    return header, rows
-
+from .tables import SHORT, short  # noqa: E402
 
 def format_table(summary: dict[str, Any]) -> str:
     """The RMS table as plain text (the terminal), then the claims, one line each."""
     lines = ["RMS tracking error |e| (µm) (e = q_ref - q_a of the plant)"]
-    lines += text_table(*rms_rows(summary), right_from=1)
+    lines += text_table(*tables.rms(summary), right_from=1)
     for k, c in enumerate(summary.get("claims", []), 1):
         lines.append(f"claim {k}: {c['claim']}: {c['verdict']}")
     sat = [(case, ctrl, m["saturated_samples"]) for case, runs in summary["cases"].items()
            for ctrl, m in runs.items() if m.get("saturated_samples")]
     if sat:
-        lines.append("saturated: " + ", ".join(f"{case}/{_short(ctrl)} {n} samples" for case, ctrl, n in sat))
+        lines.append("saturated: " + ", ".join(f"{case}/{short(ctrl)} {n} samples" for case, ctrl, n in sat))
     stopped = [f"{case}/{ctrl}: {m['failure']}" for case, runs in summary["cases"].items()
                for ctrl, m in runs.items() if not m.get("completed")]
     lines += [f"STOPPED {s}" for s in stopped]
     return fit_terminal(lines)
-
-
-def detail_rows(summary: dict[str, Any], case: str) -> tuple[list[str], list[list[str]]]:
-    """(header, rows) of one case's table: one row per controller."""
-    header = ["controller", "RMS e1/e2/e3 (µm)", "max |e| (µm)", "max |p - p_ref| (µm)", "peak |τ| (N)",
-              "saturated (%)", "cost (µs/step)", "h/2 change (%)", "weld residual (m, rad)"]
-    rows = []
-    for ctrl, m in summary["cases"][case].items():
-        if "rms_error_m" not in m:
-            rows.append([ctrl, "stopped: " + str(m.get("failure"))] + [""] * (len(header) - 2))
-            continue
-        halving = m.get("step_halving", {})
-        change = ("n/a" if "rms_relative_change" not in halving else
-                  f"{100 * max(halving['rms_relative_change'], halving['max_relative_change']):.2g}")
-        rows.append([
-            ctrl + ("" if m["completed"] else " (stopped)"),
-            " / ".join(micrometres(x) for x in m["rms_error_m"]),
-            micrometres(max(m["max_error_m"])),
-            micrometres(m["platform_error_max_m"]),
-            " / ".join(f"{x:.0f}" for x in m["peak_force_n"]),
-            " / ".join(f"{100 * x:.2g}" for x in m["saturation_fraction"]),
-            f"{m['compute_us']['median']:.1f}",
-            change,
-            f"{m['closure_residual_max']:.1e}",
-        ])
-    return header, rows
-
-
-def claim_rows(summary: dict[str, Any]) -> tuple[list[str], list[list[str]]]:
-    """(header, rows) of the paper's three claims beside our measured answers."""
-    header = ["the paper's claim", "measured", "ratio (RMS |e|)", "over the cases", "our answer"]
-    rows = []
-    for c in summary.get("claims", []):
-        rng = c.get("ratio_range")
-        rows.append([
-            c["paper"],
-            f"{_short(c['numerator'])} {micrometres(c['rms_numerator_m'])} µm vs {_short(c['denominator'])} "
-            f"{micrometres(c['rms_denominator_m'])} µm on {c['case']}",
-            fmt(c["ratio"], missing="n/a"),
-            "n/a" if rng is None else f"{rng[0]:.3g} – {rng[1]:.3g}",
-            c["verdict"],
-        ])
-    return header, rows
 
 
 def setup_lines(summary: dict[str, Any]) -> list[str]:
@@ -152,13 +82,13 @@ def setup_lines(summary: dict[str, Any]) -> list[str]:
         f"Kd_i = 2 zeta omega_n M_ii(home) = {g['decentralised_kd_n_s_m'][0]:.4g} N s/m, M the paper model's "
         "mass matrix at the workspace centre.",
         f"Plant integration: RK4 on the tree's (q, v), step h = {1e3 * summary['plant_step_s']:.3g} ms; "
-        + (f"the runs of {', '.join(_short(c) for c in summary['step_halving_controllers'])} repeated on every "
+        + (f"the runs of {', '.join(short(c) for c in summary['step_halving_controllers'])} repeated on every "
            f"case with h/2 change the RMS and max tracking errors by at most {100 * halving:.2g} % (per slider, "
            "relative)." if halving is not None else "no run was repeated with h/2 (--step-check none)."),
         "Durations: " + ("every case's whole motion." if not caps else
                          f"capped at {cap:g} s: " + ", ".join(caps) + "."),
         f"Cost of a controller step, the model through {_BACKEND_NAMES.get(summary.get('controller_backend', 'numpy'))} "
-        "(median, µs): " + ", ".join(f"{_short(k)} {v:.2g}" for k, v in costs.items())
+        "(median, µs): " + ", ".join(f"{short(k)} {v:.2g}" for k, v in costs.items())
         + (f"; the paper's model in the loop (computed torque, full) takes {ct:.2g} µs = "
            f"{100 * ct_share:.2g} % of the period." if ct is not None else "."),
         f"Wall time: simulations {summary['timing_s']['simulations']:.1f} s on {summary['timing_s']['jobs']} "
@@ -257,12 +187,12 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
     claims = summary.get("claims", [])
     doc.add(Verdicts([f"{esc(c['claim'])}: <span class='{_claim_class(c['verdict'])}'><b>"
                       f"{esc(c['verdict'].split(':')[0])}</b></span>" for c in claims]))
-    head, rows = rms_rows(summary)
+    head, rows = tables.rms(summary)
     doc.add(Table([esc(h) if k == 0 else f"{esc(h)} (µm)" for k, h in enumerate(head)],
                   [[f"<a href='#case-{esc(r[0])}'>{esc(r[0])}</a>"] + [esc(v) for v in r[1:]] for r in rows],
                   caption="RMS tracking error |e| of the sliders, µm (e = q<sub>ref</sub> − q<sub>a</sub> of the plant, "
                           "the RMS of its Euclidean norm over the run). " + esc(LEGEND) + "."))
-    ch, crows = claim_rows(summary)
+    ch, crows = tables.claims(summary)
     doc.add(Heading("The paper's claims and our measured answers", 1, anchor="claims"),
             Table([esc(h) for h in ch], [[typeset(r[0]), typeset(r[1]), esc(r[2]), esc(r[3]), typeset(r[4])] for r in crows],
                   cell_class=lambda r, k: _claim_class(crows[r][4]) if k == 4 else None, align_left=(0, 1, 4),
@@ -278,7 +208,7 @@ def build_document(summary: dict[str, Any], outputs: Sequence[Any], *, interacti
         if same:
             doc.add(Para(f"The same motion and the same parameter sets as <a href='#case-{esc(same)}'>{esc(same)}</a>: "
                          f"its runs are {esc(same)}'s, computed once; the figures are in {esc(same)}'s section."))
-        dh, drows = detail_rows(summary, case)
+        dh, drows = tables.case_detail(summary, case)
         doc.add(Table.of_text(dh, drows, header_markup=typeset, caption=(
             "Per controller: RMS e<sub>1</sub>/e<sub>2</sub>/e<sub>3</sub>, the largest |e|, the "
             "platform's largest position error, the peak applied force per motor, the share of samples "
@@ -318,5 +248,4 @@ def write_reports(folder: str | Path, summary: dict[str, Any], outputs: Sequence
     write_document(build_document(summary, outputs), folder)
 
 
-__all__ = ["CONTROLLER_STYLE", "claim_rows", "detail_rows", "format_table", "rms_rows", "setup_lines",
-           "write_reports"]
+__all__ = ["CONTROLLER_STYLE", "SHORT", "build_document", "format_table", "setup_lines", "write_reports"]

@@ -18,58 +18,19 @@ from typing import Any
 from .. import multibody
 from ..multibody.registry import info
 from .engines import AGREEMENT_TOLERANCE
-from .._numbers import fmt, sig
-
-PAPER = "paper model"
-
-
-def _engines(summary: dict[str, Any]) -> list[str]:
-    names: list[str] = []
-    for c in summary["cases"].values():
-        for n in c.get("engines", {}):
-            if n not in names:
-                names.append(n)
-    return names
-
-
-def _same_parameters(summary: dict[str, Any], c: dict[str, Any]) -> bool:
-    """Whether the paper model and the engines carry the same parameter set on case ``c``."""
-    return (summary.get("params") == summary.get("multibody_params")
-            and sorted(c["paper_model_neglects"]) == sorted(c["multibody_neglects"]))
-
-
-def agreement_matrix(summary: dict[str, Any]) -> tuple[list[str], list[list[float | None]]]:
-    """(labels, matrix): worst eq. 48 over the cases of the row's model against the column's.
-
-    Engines against engines from ``summary["engine_agreement"]``; an engine against the paper model
-    from its ``max_error`` over the cases where both carry the same parameters (None if no case does).
-    Symmetric by construction (the diagonal is None).
-    """
-    names = _engines(summary)
-    labels = names + [PAPER]
-    m: list[list[float | None]] = [[None] * len(labels) for _ in labels]
-    agreement = summary.get("engine_agreement", {})
-    for i, a in enumerate(names):
-        for j, b in enumerate(names):
-            key = f"{a}/{b}" if f"{a}/{b}" in agreement else f"{b}/{a}"
-            if i != j and key in agreement:
-                m[i][j] = agreement[key]
-        same = [max(c["engines"][a]["max_error"]) for c in summary["cases"].values()
-                if a in c.get("engines", {}) and _same_parameters(summary, c)]
-        if same:
-            m[i][-1] = m[-1][i] = max(same)
-    return labels, m
-
+from .._numbers import sig
+from .tables import FORWARD_HEADER, agreement_matrix, engines, same_parameters
+from . import tables
 
 def native_findings(summary: dict[str, Any]) -> list[str]:
     """One sentence per engine with a native closed-chain API: how far it is from the paper model,
     and what the projection through the welds gives instead (both worst over the cases)."""
     out = []
-    for name in _engines(summary):
+    for name in engines(summary):
         native, projected = [], []
         for case, c in summary["cases"].items():
             e = c.get("engines", {}).get(name)
-            if e is None or e["native_max_error"] is None or not _same_parameters(summary, c):
+            if e is None or e["native_max_error"] is None or not same_parameters(summary, c):
                 continue
             k = max(range(3), key=lambda i: e["native_max_error"][i])
             native.append((e["native_max_error"][k], case, k + 1))
@@ -85,40 +46,6 @@ def native_findings(summary: dict[str, Any]) -> list[str]:
     return out
 
 
-FORWARD_HEADER = ("case", "engine", "gated", "paper->engine max deviation [um]", "closure residual (m, rad)",
-                  "energy balance (relative)", "engine->paper max deviation [um]", "energy balance (relative)",
-                  "result")
-
-
-def forward_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
-    """The forward-dynamics table, one row per (case, engine), columns :data:`FORWARD_HEADER`."""
-    rows = []
-    for case, c in summary["cases"].items():
-        for name, f in c.get("forward", {}).items():
-            if "error" in f:
-                rows.append((case, name, "yes" if f["gated"] else "no", "failed: " + f["error"], "", "", "", "",
-                             "FAIL" if f["gated"] else "-"))
-                continue
-            back = f["paper_from_engine"]
-            verdict = ("pass" if f["within_tolerance"] else "FAIL") if f["gated"] else (
-                "within" if f["within_tolerance"] else "beyond") + " tol."
-            rows.append((case, name, "yes" if f["gated"] else "no",
-                         sig(1e6 * max(f["max_deviation_m"]), 3, style='fixed'), f"{f['closure_residual_max']:.2g}",
-                         f"{f['energy_balance_rel']:.2g}", sig(1e6 * max(back["max_deviation_m"]), 3, style='fixed'),
-                         f"{back['energy_balance_rel']:.2g}", verdict))
-    return rows
-
-
-def timing_rows(summary: dict[str, Any]) -> tuple[list[str], list[tuple[str, ...]]]:
-    """(header, rows): µs per sample of each engine's inverse dynamics along each case."""
-    names = _engines(summary)
-    rows = []
-    for case, c in summary["cases"].items():
-        rows.append((case, str(c["samples"])) + tuple(
-            sig(c["engines"][n]["us_per_sample"], 3, style="fixed") if n in c.get("engines", {}) else "-" for n in names))
-    return ["case", "samples"] + [f"{n} (µs/sample)" for n in names], rows
-
-
 def _brief(engine: str) -> str:
     """Why an engine's forward dynamics is not held to the exact pair's tolerance, in a few words
     (the registry's facts; :mod:`.forward`)."""
@@ -130,7 +57,7 @@ def forward_note(summary: dict[str, Any]) -> str:
     ran forward but are not gated (from the summary)."""
     g = summary.get("forward_gate", {})
     gated = set(g.get("engines", []))
-    ungated = [n for n in _engines(summary) if n not in gated
+    ungated = [n for n in engines(summary) if n not in gated
                and any(n in c.get("forward", {}) for c in summary["cases"].values())]
     return (f"Forward dynamics: over the first {g.get('window_s', 0):g} s of each case at a step of "
             f"{1e3 * g.get('step_s', 0):g} ms, the paper model's forces drive each engine's simulation open loop "
@@ -150,18 +77,18 @@ def engines_blocks(summary: dict[str, Any], native: Any = None) -> list[Any]:
     from .._document import Heading, Para, Table, esc, typeset
 
     labels, m = agreement_matrix(summary)
+    head, matrix = tables.agreement(summary)
     worst = max((x if math.isfinite(x) else math.inf for row in m for x in row if x is not None), default=None)
     held = "" if worst is None else (
         f" Worst entry {worst:.2g}: {'within' if worst < AGREEMENT_TOLERANCE else '<b>beyond</b>'} the "
         f"{AGREEMENT_TOLERANCE:g} the tests hold every pair to.")
     out: list[Any] = [
         Heading("Multibody engines", 1, anchor="engines"),
-        Para(f"Engines run: {esc(', '.join(_engines(summary)))}; the reference of the 1 % gate and of the "
+        Para(f"Engines run: {esc(', '.join(engines(summary)))}; the reference of the 1 % gate and of the "
              f"τ<sub>r</sub> columns: {esc(str(summary.get('reference_engine', '')))}. Each solves the closed chain "
              "with its own kinematics and dynamics from the same URDF and closure sidecar."),
         Heading("Pairwise agreement", 2),
-        Table([""] + [esc(x) for x in labels], [[f"<b>{esc(lab)}</b>"] + [fmt(x, ".2g") for x in row]
-                                                 for lab, row in zip(labels, m)],
+        Table([esc(x) for x in head], [[f"<b>{esc(row[0])}</b>", *row[1:]] for row in matrix],
               caption="Worst eq. 48 over the cases (dimensionless) of the column's model against the row's; the "
                       f"paper model column: the cases on which both models carry the same parameters.{held}"),
         Heading("The engines' native closed-chain APIs (a finding, not gated)", 2),
@@ -171,14 +98,14 @@ def engines_blocks(summary: dict[str, Any], native: Any = None) -> list[Any]:
     if native is not None:
         out.append(native)
     out += [Heading("Forward dynamics, cross-validated", 2), Para(typeset(forward_note(summary)))]
-    rows = forward_rows(summary)
+    _, rows = tables.forward(summary)
     if rows:
         out.append(Table.of_text(FORWARD_HEADER, rows, header_markup=typeset,
                                  cell_class=lambda r, k: None if k != len(rows[r]) - 1 else
                                  "pass" if rows[r][-1] == "pass" else "fail" if rows[r][-1] == "FAIL" else "ungated"))
     else:
         out.append(Para("Not run (--no-forward)."))
-    head, trows = timing_rows(summary)
+    head, trows = tables.timing(summary)
     out += [Heading("Inverse dynamics, time per sample", 2),
             Table.of_text(head, trows, header_markup=typeset)]
     return out

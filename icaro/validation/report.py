@@ -23,7 +23,9 @@ from .._report import text_table  # first: selects the Agg backend
 from .._document import write_document, Document, Heading, Para, Plot, Table, Verdicts, esc, typeset, verdict
 
 from .figures import case_figures, native_figure, robot_frames
-from .._numbers import percents, sig
+from .._numbers import sig
+from . import tables
+from .tables import REPORT_HEADER, TABLE_HEADER, TERMINAL_COLUMNS
 from .engines_report import engines_blocks
 from . import interactive
 
@@ -50,16 +52,6 @@ NATIVE_CAPTION = ("The engines' own closed-chain inverse dynamics (native: MuJoC
                   "model's curve (the agreement matrix gives how closely).")
 
 
-TABLE_HEADER = ("case", "gated", "samples", "max eq.48 (%) 1/2/3", "mean eq.48 (%)", "result",
-                "max eq.51 (%)", "share M/V/G (%)", "peak |tau| (N)", "limits")
-"""The columns of the case table (terminal spelling; :data:`REPORT_HEADER` is the reports')."""
-
-REPORT_HEADER = ("case", "gated", "samples", "max<sub>t</sub> ε<sub>i</sub> (%), i = 1 / 2 / 3",
-                 "mean<sub>t</sub> ε<sub>i</sub> (%)", "result (gate on max ε)", "max ε'<sub>i</sub> (%) (eq. 51)",
-                 "share<sub>M</sub> / share<sub>V</sub> / share<sub>G</sub> (%), max over i",
-                 "peak |τ<sub>i</sub>| (N)", "motor limits")
-
-
 def forward_gate_line(summary: dict[str, Any], micro: str = "um") -> str | None:
     """The forward-dynamics gate in one sentence without its verdict, or None when it did not run."""
     fg = summary.get("forward_gate", {})
@@ -69,41 +61,15 @@ def forward_gate_line(summary: dict[str, Any], micro: str = "um") -> str | None:
             f"{1e6 * fg['tolerance_m']:g} {micro} over {fg['window_s']:g} s at {1e3 * fg['step_s']:g} ms")
 
 
-def table_rows(summary: dict[str, Any]) -> list[tuple[str, ...]]:
-    """The summary table, one row per case (strings), columns :data:`TABLE_HEADER`."""
-    rows = []
-    for name, c in summary["cases"].items():
-        sh, lim = c["shares"], c["motor_limits"]
-        flags = [f for f, on in (("force", lim["force_exceeded"]), ("speed", lim["speed_exceeded"])) if on]
-        rows.append((
-            name,
-            "yes" if c["gated"] else "no",
-            str(c["samples"]),
-            percents(c["max_error"], 2, style="fixed"),
-            percents(c["mean_error"], 2, style="fixed"),
-            ("pass" if c["passed"] else "FAIL") if c["gated"] else
-            ("under gate (ungated)" if c["passed"] else "over gate (ungated)"),
-            sig(100 * max(c["eq51_max_error"]), 3, style="fixed"),
-            " / ".join(sig(100 * max(sh[k]), 3, style="fixed") for k in ("inertia", "coriolis", "gravity")),
-            f"{max(lim['max_force']):.4g}",
-            ("exceeded: " + ", ".join(flags)) if flags else "within",
-        ))
-    return rows
-
-
 def _result_class(row: Sequence[str]) -> str:
-    """"pass", "fail" or "ungated": the colour of a :func:`table_rows` row's result cell."""
+    """"pass", "fail" or "ungated": the colour of a :func:`.tables.cases` row's result cell."""
     return "pass" if row[5] == "pass" else "ungated" if row[1] == "no" else "fail"
-
-
-TERMINAL_COLUMNS = (0, 1, 3, 5, 8, 9)
-"""The columns of :data:`TABLE_HEADER` the terminal shows (within 100 columns; the reports have all)."""
 
 
 def format_table(summary: dict[str, Any]) -> str:
     """The summary table as plain text for the terminal, within 100 columns (the columns of
     :data:`TERMINAL_COLUMNS`; report.html, report.pdf and summary.json have every column)."""
-    rows = [[r[k] for k in TERMINAL_COLUMNS] for r in table_rows(summary)]
+    rows = [[r[k] for k in TERMINAL_COLUMNS] for r in tables.cases(summary)[1]]
     lines = text_table([TABLE_HEADER[k] for k in TERMINAL_COLUMNS], rows)
     eq48 = summary.get("gate_eq48_passed", summary["passed"])
     lines.append(f"gate {100 * summary['gate']:g} % on every gated case: {'PASSED' if eq48 else 'FAILED'}")
@@ -145,7 +111,7 @@ def _verdicts(summary: dict[str, Any]) -> Verdicts:
 
 
 def _case_table(summary: dict[str, Any]) -> Table:
-    rows = table_rows(summary)
+    _, rows = tables.cases(summary)
     classes = [_result_class(r) for r in rows]
     names = list(summary["cases"])
     cells = [[f"<a href='#case-{esc(r[0])}'>{esc(r[0])}</a>"] + [esc(v) for v in r[1:]] for r in rows]
@@ -192,9 +158,9 @@ def build_document(summary: dict[str, Any], results: Sequence[Any], *, interacti
 
     doc.add(Heading("The paper's findings and ours", 1, anchor="findings"))
     find_rows = []
-    for name, c in summary["cases"].items():
-        figs = f" ({esc(c['paper_figures'])})" if c.get("paper_figures") else ""
-        find_rows.append([f"<b>{esc(name)}</b>{figs}", typeset(c["paper_finding"]), typeset(c["our_finding"])])
+    for name, paper, ours in tables.findings(summary)[1]:
+        figs = summary["cases"][name].get("paper_figures")
+        find_rows.append([f"<b>{esc(name)}</b>" + (f" ({esc(figs)})" if figs else ""), typeset(paper), typeset(ours)])
     doc.add(Table(["case", "the paper's finding", "ours (computed from this run)"], find_rows, align_left=(1, 2),
                   col_widths=(14, 38, 48)))
 
