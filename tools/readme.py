@@ -38,10 +38,11 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
 from icaro._numbers import minus, sig, slashed, value_range  # noqa: E402
+from icaro.check import tables as check  # noqa: E402
 from icaro.control import tables as control  # noqa: E402
 from icaro.identification import tables as identification  # noqa: E402
 from icaro.validation import tables as validation  # noqa: E402
-from icaro.multibody.registry import ENGINES, REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
+from icaro.multibody.registry import REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root): the README, every page
@@ -502,22 +503,7 @@ def robot_structure(s: dict[str, Any]) -> str:
 
 
 def robots_check(s: dict[str, Any]) -> str:
-    order = _robot_order(s)
-    engines = ENGINES
-    rows = ["| robot | worst pair, eq. 48 | worst round trip | idle force (motors) | native forward over 0.5 s, "
-            + " / ".join(display_name(e) for e in engines) + " (µm) |", "|---|---|---|---|---|"]
-    for r in order:
-        x = s[r]
-        pair = x["engine_agreement"][x["engine_agreement_worst"]] if x.get("engine_agreement_worst") else None
-        worst = sig(pair) if pair is not None else "–"
-        if x.get("model"):
-            worst += f" (paper model: {sig(x['model']['max_error'])})"
-        rt = max(v["round_trip"] for v in x["engines"].values())
-        idle = (f"{sig(x['idle_force_max'])} N m ({sig(x['motor_force_max'], 3)})" if x["robot"]["idle"] else "–")
-        dev = {e: 1e6 * x["engines"][e]["native_forward_deviation_m"] for e in engines if e in x["engines"]}
-        native = " / ".join(sig(dev[e], 2 if dev[e] < 1e-3 else 3) if e in dev else "–" for e in engines)
-        rows.append(f"| {r} | {worst} | {sig(rt)} | {idle} | {native} |")
-    return "\n".join(rows) + "\n"
+    return markdown(*check.robots(s)) + "\n"
 
 
 def engines_native_table(s: dict[str, Any]) -> str:
@@ -612,26 +598,9 @@ def validation_reading(s: dict[str, Any]) -> str:
     return "\n".join(out) + "\n"
 
 
-_ROBOTS = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg", "icaro")
-
-
-def _robot_order(s: dict[str, Any]) -> list[str]:
-    """The robots of a per-robot file in the documents' order (its ``written_by`` key is not one)."""
-    return [r for r in _ROBOTS if r in s] + [r for r in s if r not in _ROBOTS and r != "written_by"]
-
-
 def robots_facts(s: dict[str, Any]) -> str:
     """robots/check_robots.py's figures (Pinocchio directly), per robot, and the sweep's conditions."""
-    rows = ["| robot | joints (fixed) | closures | rows | rank | redundant | mobility | motors | idle | \\|r\\| at q = 0 "
-            "| condition at home | LM from middle + 0.1 |", "|---" * 12 + "|"]
-    order = _robot_order(s)
-    for r in order:
-        x = s[r]
-        closures = " + ".join(f"{n} × {k}" for k, n in x["closures"].items() if n)
-        idle = f"{len(x['idle'])}" + (f" ({', '.join(f'`{n}`' for n in x['idle'])})" if 0 < len(x["idle"]) <= 2 else "")
-        rows.append(f"| {r} | {x['joints']} ({x['fixed_joints']}) | {closures} | {x['rows']} | {x['rank']} | "
-                    f"{x['redundant']} | {x['mobility']} | {x['motors']} | {idle} | {x['residual_at_zero']:.3g} | "
-                    f"{x['condition_at_home']:.3g} | {x['lm_perturbed_iterations']} it. → {x['lm_perturbed_residual']:.1e} |")
+    order = check.robot_order(s)
     inside = all(s[r]["sweep_worst_limit_excess"] <= 0 for r in order)
     sweep = {r: s[r]["sweep_worst_condition"] for r in order}
     centred = [r for r in order if s[r]["lm_iterations"] == 0]
@@ -649,7 +618,7 @@ def robots_facts(s: dict[str, Any]) -> str:
         text += (f"; {r}'s limits are not centred on its home (residual {sig(x['residual_at_middle'], 1)} at their "
                  f"middle, assembled by LM in {x['lm_iterations']} iterations, {sig(x['max_from_middle'])} rad or m "
                  "from the middle)")
-    return "\n".join(rows) + "\n\n" + text + ".\n"
+    return markdown(*check.robot_facts(s)) + "\n\n" + text + ".\n"
 
 
 def robots_delta(s: dict[str, Any]) -> str:
