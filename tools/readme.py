@@ -5,9 +5,13 @@ Every block of README.md, docs/*.md and robots/README.md (:data:`DOCUMENTS`) bet
 [NAME] on FILE, a summary the commands write (``make validate`` -> reports/latest/summary.json,
 ``make identify``, ``make identify-mc``, ``make identify-robots``, ``make control``, ``make bench``,
 ``make robots``; a folder stands for the ``summary.json`` of each of its sub-folders), so a figure
-the documents quote, in a table or in a sentence, is the latest run's, never typed by hand; the
-sentences are computed from the numbers (their wording follows them), a paragraph is wrapped to
-:data:`WIDTH`, and a block opened inside a list item keeps its indentation::
+the documents quote, in a table or in a sentence, is the latest run's, never typed by hand. The
+tables are the studies' own builders (``icaro.<study>.tables``, the ones their reports and terminal
+output use, written here as Markdown by :func:`markdown`), the sentences their ``prose`` modules
+(computed from the numbers: their wording follows them); this file keeps the plumbing (finding the
+blocks, the committed copies, the comparison within the noise, writing) and the benchmark's blocks.
+A paragraph is wrapped to :data:`WIDTH`, and a block opened inside a list item keeps its
+indentation::
 
     python tools/readme.py            # rewrite the blocks whose file exists; say which are missing
     python tools/readme.py --check    # exit 1 when a block differs from its file beyond the noise
@@ -37,12 +41,13 @@ from typing import Any, Callable
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
-from icaro._numbers import minus, sig, slashed, value_range  # noqa: E402
-from icaro.check import tables as check  # noqa: E402
-from icaro.control import tables as control  # noqa: E402
-from icaro.identification import tables as identification  # noqa: E402
-from icaro.validation import tables as validation  # noqa: E402
-from icaro.multibody.registry import REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
+from icaro._numbers import sig  # noqa: E402
+from icaro._prose import measured_on  # noqa: E402
+from icaro.check import prose as check_prose, tables as check  # noqa: E402
+from icaro.control import prose as control_prose, tables as control  # noqa: E402
+from icaro.identification import prose as identification_prose, tables as identification  # noqa: E402
+from icaro.validation import prose as validation_prose, tables as validation  # noqa: E402
+from icaro.multibody.registry import REFERENCE_ENGINE, display_name  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root): the README, every page
@@ -63,51 +68,12 @@ def markdown(header: list[str], rows: list[list[str]]) -> str:
 # -- the blocks ----------------------------------------------------------------------------------
 
 
-def validation_table(s: dict[str, Any]) -> str:
-    eq48 = s.get("gate_eq48_passed", s["passed"])
-    return (markdown(*validation.cases_compact(s))
-            + f"\n\nGate {100 * s['gate']:g} % on every gated case: {'passed' if eq48 else 'FAILED'}.\n")
-
-
-def engine_agreement(s: dict[str, Any]) -> str:
-    pairs = s.get("engine_agreement", {})
-    text = ", ".join(f"{'/'.join(display_name(n) for n in p.split('/'))} {sig(e)}" for p, e in pairs.items())
-    return f"Worst eq. 48 between engines over the cases: {text}.\n"
-
-
-def forward_table(s: dict[str, Any]) -> str:
-    return markdown(*validation.forward_compact(s)) + "\n"
-
-
-def identify_table(s: dict[str, Any]) -> str:
-    cn = s["condition_number"]
-    worst = max(abs(p["error_over_sigma"]) for p in s["base_parameters"])
-    return (markdown(*identification.parameters_compact(s)) + f"\n\nCondition number of the exciting motion "
-            f"{cn['excitation']:.3g}, of the paper's harmonic case {cn['harmonic']:.3g}; every identified value within "
-            f"{worst:.2g} σ of the true one.\n")
-
-
-def identify_crosscheck(s: dict[str, Any]) -> str:
-    return markdown(*identification.cross_check_worst(s)) + "\n"
-
-
-def control_table(s: dict[str, Any]) -> str:
-    return markdown(*control.rms_compact(s)) + "\n"
-
-
 def _md(text: str) -> str:
     """A sentence of a summary (the code's ASCII notation: tau_V, eps, qdd) in the documents' one
     notation (the reports' :func:`icaro._document.typeset`: τ<sub>V</sub>, ε, q̈)."""
     from icaro._document import typeset
 
     return typeset(text)
-
-
-def control_claims(s: dict[str, Any]) -> str:
-    """The paper's three claims on control, measured (:func:`icaro.control.tables.claims_compact`),
-    the claim and the verdict in the documents' notation."""
-    head, rows = control.claims_compact(s)
-    return markdown(head, [[_md(a), b, _md(c)] for a, b, c in rows]) + "\n"
 
 
 def bench_table(s: dict[str, Any]) -> str:
@@ -120,71 +86,7 @@ def bench_table(s: dict[str, Any]) -> str:
     return bench.format_table(s) + "\n" + ("\n".join(rows) + "\n" if rows else "")
 
 
-# -- the prose figures: sentences computed from the summaries -------------------------------------
-
-
-def _names(xs: list[str]) -> str:
-    """a, b and c."""
-    xs = list(xs)
-    return xs[0] if len(xs) == 1 else ", ".join(xs[:-1]) + " and " + xs[-1]
-
-
-def _load(m: dict[str, Any] | None) -> str:
-    """The machine a run's times were measured on (``machine`` of its summary, icaro._machine)."""
-    if not m:
-        return "on a machine the summary does not describe"
-    cpu = m.get("cpu_model") or m.get("processor") or "processor"
-    load = [x for x in m.get("load_average", []) if x is not None]
-    text = f"on a {m.get('cpus', '?')}-core {cpu}"
-    if load:
-        a, b = sig(min(load)), sig(max(load))
-        text += f" at a load average of {a}" + ("" if a == b else f" to {b}")
-    return text
-
-
-def engines_forward(s: dict[str, Any]) -> str:
-    """Each engine's closure residual and energy balance along its own closed-loop simulation
-    (``cases.<c>.forward.<engine>``, every case), worst over the cases."""
-    ref = s.get("reference_engine", REFERENCE_ENGINE)
-    runs: dict[str, list[tuple[str, dict]]] = {}
-    for case, c in s["cases"].items():
-        for e, f in c.get("forward", {}).items():
-            runs.setdefault(e, []).append((case, f))
-    kind = {e.name: e.native_closures for e in REGISTRY}
-    worst = max(((e, case, f) for e, fs in runs.items() if e != ref for case, f in fs),
-                key=lambda x: abs(x[2]["energy_balance_rel"]), default=None)
-    parts = []
-    for e, fs in runs.items():
-        res = max(f["closure_residual_max"] for _, f in fs)
-        en = max(abs(f["energy_balance_rel"]) for _, f in fs)
-        who = display_name(e)
-        if e == ref:
-            parts.insert(0, f"{who}'s closure residual stays under {sig(res)} m and its energy balance within {sig(en)} "
-                            "of the energy the motors exchange")
-        else:
-            energy = "" if worst and e == worst[0] else f" (energy balance within {sig(en)})"
-            parts.append(f"{who}'s {kind.get(e, 'welds')} give up to {sig(res)} m{energy}")
-    text = "; ".join(parts) + "."
-    if worst:
-        e, case, f = worst
-        others = [abs(g["energy_balance_rel"]) for c, g in runs[e] if c != case]
-        text += (f" {display_name(e)}'s is first order in the step: its energy balance misses by up to "
-                 f"{sig(100 * max(others))} % on the other cases and {sig(100 * abs(f['energy_balance_rel']))} % on "
-                 f"{case}, where its sliders leave the motion by {sig(1e3 * max(f['max_deviation_m']))} mm in "
-                 f"{sig(f['window_s'])} s.")
-    return text + "\n"
-
-
-def engines_native(s: dict[str, Any]) -> str:
-    """The engines' own closed-chain inverse dynamics (``native_max_error``) against the projected one."""
-    worst = [max(v["native_max_error"]) for c in s["cases"].values() for v in c["engines"].values()
-             if v.get("native_max_error")]
-    if not worst:
-        return "No engine's own closed-chain inverse dynamics ran in this run.\n"
-    return ("The engines' own closed-chain answers are a finding: MuJoCo's `mj_inverse` at the sliders and Drake's "
-            "`CalcInverseDynamics` both return the tree's forces without the welds' share, "
-            f"{value_range(worst, 2)} % off (eq. 48 with their answer as τ_r, worst axis, over the cases); the projection "
-            "through the welds fixes both.\n")
+# -- the benchmark's blocks (icaro bench's composition of the studies' rows) ---------------------
 
 
 def bench_agreement(s: dict[str, Any]) -> str:
@@ -207,7 +109,7 @@ def bench_machine(s: dict[str, Any]) -> str:
     libs = ", ".join([f"Python {m.get('python')}", f"numpy {m.get('numpy')}"]
                      + [f"{display_name(k)} {x}" for k, x in v.items() if x])
     return (f"`make bench` (`icaro bench --engines {','.join(s.get('engines', []))} --json reports/bench.json`), "
-            f"one run {_load(m)} ({m.get('processor')}, {libs}; the load average at the start and at the end "
+            f"one run {measured_on(m)} ({m.get('processor')}, {libs}; the load average at the start and at the end "
             f"of its engine measurements), medians of {s['repeats']} runs with min and max; each engine's figure is "
             f"on {s['pinocchio_samples']} samples spread over the harmonic trajectory; the control loop's rows time "
             "each controller's call (the paper's model inside a 1 kHz loop) and one RK4 period of the Pinocchio "
@@ -248,460 +150,75 @@ def codegen_table(s: dict[str, Any]) -> str:
 
 
 
+class Md:
+    """A study's table builder (``summary -> (header, rows)``) rendered as a Markdown table; the
+    cells of the columns ``typeset`` put in the documents' notation (:func:`_md`)."""
+
+    def __init__(self, build: Callable[..., tuple[list[str], list[list[str]]]], *, typeset: tuple[int, ...] = (),
+                 **options: Any) -> None:
+        self.build, self.typeset, self.options = build, typeset, options
+
+    def __call__(self, s: dict[str, Any]) -> str:
+        head, rows = self.build(s, **self.options)
+        return markdown(head, [[_md(c) if k in self.typeset else c for k, c in enumerate(r)] for r in rows])
 
 
-def identify_rank(s: dict[str, Any]) -> str:
-    kept, dropped = s["rank_gap"]
-    return (f"The last kept |R_kk|/|R_11| is {sig(kept)} and the first dropped one {sig(dropped, 1)}: rank "
-            f"**{s['rank']}** of {s['standard_parameters']}.\n")
+def parts(*ps: Callable[[dict[str, Any]], str]) -> Callable[[dict[str, Any]], str]:
+    """A block's renderer from its parts (each ``summary -> Markdown``: a table of :class:`Md`, a
+    sentence of a study's ``prose`` module), one blank line between two (an empty part left out)."""
+    def render(s: dict[str, Any]) -> str:
+        return "\n\n".join(t for t in (p(s).rstrip("\n") for p in ps) if t) + "\n"
 
-
-def identify_engine_check(s: dict[str, Any]) -> str:
-    e = s["engine_check"]
-    same = "the same combinations" if e["same_combinations"] else "other combinations"
-    values = ("the same base values" if e["max_base_value_difference"] == 0
-              else f"base values within {sig(e['max_base_value_difference'])}")
-    return (f"The projected tree regressor gives rank {e['rank']}, {same}, {values}, and columns equal to the paper "
-            "model's to "
-            f"{sig(e['max_column_difference_relative'])} (relative, on {e['states']} other random states).\n")
-
-
-def identify_timing(s: dict[str, Any]) -> str:
-    t = s["timing_s"]
-    return (f"In the run of the tables below `icaro identify` took {sig(t['total'])} s inside the command "
-            f"({sig(t['excitation'])} s of it optimising the excitation) {_load(s.get('machine'))}.\n")
-
-
-def identify_bound(s: dict[str, Any]) -> str:
-    c, b = s["crosses"], s["crosses"]["mass_bound"]
-    changed = c["changed"]
-    if len(changed) == 1:
-        (name, d), = changed.items()
-        what = (f"changes one base parameter only, {name}, by {sig(d / b['reference_mass_kg'])} m_cross "
-                f"({sig(d, 3)} kg for the reference set's {sig(b['reference_mass_kg'], 3)} kg crosses, "
-                f"{sig(100 * c['relative'][name])} %)")
-    else:
-        what = "changes " + _names([f"{n} by {sig(d, 3)}" for n, d in changed.items()])
-    rest = (f"; the other {len(c['unchanged'])} do not depend on the crosses at all" if c["unchanged"] else "")
-    return (f"**The paper's simplification.** Neglecting the U-joint crosses {what}{rest}. On the paper's "
-            f"{b['case']} case, the paper's model (crosses neglected) stays within {sig(100 * b['gate'])} % (eq. 48) of "
-            f"the robot with crosses up to **{sig(b['mass_kg'], 3)} kg per cross** (bisection on the cross mass through "
-            f"the regressor; the engine gives {100 * b['eq48_at_bound_engine']:.4f} % at that mass). The reference "
-            f"set's {sig(b['reference_mass_kg'], 3)} kg crosses give {sig(100 * b['eq48_at_reference_mass'])} %.\n")
-
-
-_EST = identification.ESTIMATORS
-
-
-def identify_estimators(s: dict[str, Any]) -> str:
-    est = s["estimators"]
-    real = [n for n in _EST if est[n]["all_bodies_realisable"]]
-    shift = max(max(est[n]["eigenvalue_shift"].values()) for n in _EST)
-    tol = est["pc_wls"]["realisable_tolerance"]
-    worst = [max(abs(z) for z in est[n]["error_over_sigma"]) for n in _EST]
-    if len(real) == len(_EST):
-        head = (f"Every body is realisable for all three (the least eigenvalue shift a body's J needs is at most "
-                f"{sig(shift)} against the tolerance {sig(tol)}, SI), so the consistent estimate's constraints are "
-                "inactive")
-    else:
-        head = f"Realisable: {_names(real) if real else 'none'}; the consistent estimate's constraints are active"
-    sigmas = [b["sigma"] for b in est["wls"]["base_parameters"]]
-    gap = max(abs(a["value"] - b["value"]) / sg for a, b, sg in
-              zip(est["pc_wls"]["base_parameters"], est["wls"]["base_parameters"], sigmas))
-    head += ("; it equals `wls` to the solver's accuracy (within 1e-6 σ)" if gap < 1e-6 else
-             f"; it differs from `wls` by up to {sig(gap)} σ")
-    same = len({f"{w:.3g}" for w in worst}) == 1
-    tail = (f"the largest |value − true|/σ is {worst[0]:.3g} for each" if same else
-            "the largest |value − true|/σ is " + ", ".join(f"{w:.3g} ({n})" for w, n in zip(worst, _EST)))
-    return markdown(*identification.estimators_compact(s)) + "\n\n" + head + "; " + tail + ".\n"
-
-
-def identify_solvers(s: dict[str, Any]) -> str:
-    sv = s["repair"].get("solvers", {})
-    est = s["estimators"]
-    text = ""
-    if sv:
-        cl, scs = sv["clarabel"], sv["scs"]
-        text = (f"The solver is **{s['solver']['name'].capitalize()}** (interior point; SCS, first-order, is installed "
-                f"too): on the active-constraint programme of the repair below it took "
-                f"{sig(1e3 * cl['pc_wls_solve_s'])} ms against SCS's {sig(1e3 * scs['pc_wls_solve_s'])} ms (capped at "
-                f"{scs['options'].get('max_iters')} iterations, `study.SCS_MAX_ITERS`), and the two estimates agree to "
-                f"{sig(s['repair']['clarabel_minus_scs_max_over_sigma'])} σ. ")
-    text += ("Wall times of the three estimators " + _load(s.get("machine")) + ": "
-             + ", ".join(f"{sig(1e3 * est[n]['solve_s'])} ms ({n})" for n in _EST)
-             + "; on a shared machine they measure its load as much as the estimators.\n")
-    return text
-
-
-_ORDINAL = {1: "first", 2: "second", 3: "third", 4: "fourth", 5: "fifth"}
-
-
-def identify_repair(s: dict[str, Any]) -> str:
-    r = s["repair"]
-    n = len(r["draws_tried"])
-    which = _ORDINAL.get(n, f"{n}th")
-    head = (f"The true set lies {sig(r['true_margin_kg_m2'])} kg m² inside it; one period with "
-            f"{sig(r['noise_force_N'])} N force noise: ")
-    if not r.get("found"):
-        return head + f"every one of the {n} noise draws tried gives a realisable least-squares estimate.\n"
-    e = r["estimators"]
-    bad = [m for m in ("ols", "wls") if not e[m]["all_bodies_realisable"]]
-    bodies = sorted({b for m in bad for b, ok in e[m]["physically_consistent"].items() if not ok})
-    lam = min(min(e[m]["min_eigenvalue"][b] for b in bodies) for m in bad)
-    pc = e["pc_wls"]
-    state = "is" if pc["all_bodies_realisable"] else "is not"
-    bodies = [b.replace("link", "link ") if b[-1:].isdigit() else b for b in bodies]
-    pc_lam = minus(sig(min(pc["min_eigenvalue"].values())))
-    return (head + f"on the {which} noise draw tried, {_names(bad)} {'is' if len(bad) == 1 else 'are'} not realisable "
-            f"({_names(bodies)}, its J's λ_min {minus(sig(lam))}), pc_wls {state} (λ_min {pc_lam}), "
-            f"within {max(abs(z) for z in pc['error_over_sigma']):.3g} σ of the truth, and "
-            + ("closer to it" if pc["weighted_distance_to_true"] <= e["wls"]["weighted_distance_to_true"] else
-               "farther from it")
-            + f" in the weighted norm, (β̂ − β)ᵀ F (β̂ − β) = {pc['weighted_distance_to_true']:.3g} against "
-            f"{e['wls']['weighted_distance_to_true']:.4g} for wls (the projection onto a convex set that holds the "
-            "truth never moves away from it; the tests hold this on every draw).\n")
-
-
-def identify_standard(s: dict[str, Any]) -> str:
-    d = s["standard_parameters_determined"]
-    res = s["estimators"]["pc_wls"]["standard_parameters"]["base_residual"]
-    fit = "exactly" if res == 0 else f"to {sig(res)}"
-    return ("**Standard parameters from the base ones** (`consistent.standard_from_base`): the standard set "
-            "closest to the prior (min Σ_b ‖J_b − J_b,prior‖_F, SI) with K π = β exactly and every J_b ⪰ 0 "
-            f"(closed-form least norm when its cones hold, else the programme); for the estimate above, K π = β {fit}. "
-            f"The data determine {_names(d['determined'])} alone; they fix only combinations (the table of base "
-            f"parameters) of {_names(d['in_combination'])} (the split comes from the prior and the constraints); "
-            f"the other {len(d['prior_only'])} come from the prior alone.\n")
-
-
-def identify_holdout(s: dict[str, Any]) -> str:
-    worst_gap, spread = 0.0, 0.0
-    for v in s["validation"].values():
-        for n in _EST:
-            worst_gap = max(worst_gap, max(abs(a - b) for a, b in zip(v[n]["rms_n"], v["noise_rms_n"])))
-            spread = max(spread, max(abs(a - b) / b for a, b in zip(v[n]["rms_n"], v["wls"]["rms_n"])))
-    no_worse = s["checks"]["pc_wls_validation_rms_no_worse_than_wls"]
-    digits = int(math.floor(-math.log10(spread))) if spread > 0 else 15
-    verdict = ("is no worse than wls on every motion (to 1e-6 relative)" if all(no_worse.values()) else
-               "is worse than wls on " + _names([m for m, ok in no_worse.items() if not ok]))
-    return (markdown(*identification.validation_compact(s)) + f"\n\nThe identified models predict to the noise "
-            f"(within {sig(worst_gap)} N RMS); pc_wls {verdict}. The three estimators' RMS agree to {digits} digits "
-            "here.\n")
-
-
-def identify_mc_timing(s: dict[str, Any]) -> str:
-    mc = s["monte_carlo"]
-    return (f"**Monte-Carlo** (`icaro.identification.monte_carlo`, `make identify-mc`: `icaro identify --trials "
-            f"{mc['trials']}`): the same experiment, {mc['trials']} noise draws, weighted least squares; "
-            f"{mc['trials']} trials in {sig(mc['wall_s'])} s wall on {mc['jobs']} processes {_load(s.get('machine'))} "
-            "(`make identify` runs 4):\n")
-
-
-def identify_mc(s: dict[str, Any]) -> str:
-    mc = s["monte_carlo"]
-    z2 = [p["mean_z2"] for p in mc["parameters"]]
-    bias = max(abs(p["bias_over_sigma"]) for p in mc["parameters"])
-    spread = max(abs(p["std"] / p["mean_sigma"] - 1) for p in mc["parameters"])
-    text = (f"Mean z² lies in [{min(z2):.2f}, {max(z2):.2f}] (a calibrated σ gives 1 ± {math.sqrt(2 / mc['trials']):.2f} "
-            f"at {mc['trials']} trials), every bias is below {sig(math.ceil(100 * bias) / 100)} σ, and the spread "
-            f"matches the reported σ to {math.ceil(100 * spread):.0f} %.")
-    ls = s.get("length_study", [])
-    if len(ls) > 1:
-        per = [r["periods"] for r in ls]
-        a = [r["sigma"]["m_slider_R"] for r in ls]
-        b = [r["sigma"][s["base_parameters"][-1]["name"]] for r in ls]
-        last = s["base_parameters"][-1]["name"]
-        text += (f" σ against the length (one experiment each, {_names([str(p) for p in per])} periods): "
-                 f"σ(m_slider_R) {', '.join(f'{x:#.3g}' for x in a)} {identification.unit('m_slider_R')}, σ({last}) "
-                 f"{', '.join(f'{x:#.3g}' for x in b)} {identification.unit(last)}: ratios to one period "
-                 f"{', '.join(f'{x / a[0]:.3f}' for x in a[1:])} against 1/√length "
-                 f"{', '.join(f'{1 / math.sqrt(p / per[0]):.3f}' for p in per[1:])}.")
-    return markdown(*identification.monte_carlo_compact(s)) + "\n\n" + text + "\n"
-
-
-def control_plant(s: dict[str, Any]) -> str:
-    runs = [m for c in s["cases"].values() for m in c.values() if m.get("completed")]
-    res = max(m["closure_residual_max"] for m in runs)
-    h = s["plant_step_s"]
-    ctrl = [f"`{c}`" for c in s.get("step_halving_controllers", [])]
-    text = (f"- Plant: Pinocchio's constrained forward dynamics (`pin.constraintDynamics` on the tree with its two 6D "
-            f"welds, Baumgarte-stabilised), integrated by RK4 with a {sig(1e3 * h)} ms step. ")
-    if ctrl:
-        text += (f"The runs of {_names(ctrl)} are repeated on every case with a {sig(1e3 * h / 2)} ms step "
-                 f"(`--step-check all`: every run): their RMS and max tracking errors change by at most "
-                 f"{sig(s['step_halving_max_relative_change'])} (relative); ")
-    text += (f"the weld residual stays below {sig(res)} m over every run. `--plant-engine mujoco` or `drake` puts the "
-             "same robot in that engine instead, through the engine interface only "
-             "(`icaro.control.plant.EnginePlant`: the engine's tree and the shared closed-chain algebra, RK4 on the "
-             "sliders with the passive joints closed at every stage); the default, `pinocchio`, is the plant above.\n")
-    return text
-
-
-def control_gains(s: dict[str, Any]) -> str:
-    g = s["gains"]
-    m = g["decentralised_kp_n_m"][0] / g["omega_n_rad_s"] ** 2
-    return (f"- One gain rule for all: closed-loop natural frequency {sig(g['natural_frequency_hz'])} Hz "
-            f"(ω_n = {g['omega_n_rad_s']:.1f} rad/s), ζ = {sig(g['zeta'])}; computed torque k_p = ω_n², k_d = 2ζω_n; "
-            "the decentralised controllers K_p,i = M_ii ω_n², K_d,i = 2ζω_n M_ii with M the paper model's mass matrix "
-            f"at home ({m:.3g} kg).\n")
-
-
-def control_findings(s: dict[str, Any]) -> str:
-    same = {c: i["same_runs_as"] for c, i in s["case_info"].items() if i.get("same_runs_as")}
-    text = ""
-    for dup, orig in same.items():
-        text += (f"`{dup}` is the {orig} motion with the study's sets already that case's (the crosses in the robot, "
-                 f"not in the model), so its runs are the {orig}'s, computed once. ")
-    sat = [(case, ctrl, m) for case, runs in s["cases"].items() if case not in same for ctrl, m in runs.items()
-           if m.get("saturated_samples")]
-    if sat:
-        text += _names([f"{control.name(ctrl)} saturates on {case} ({m['saturated_samples']} samples on motor"
-                        f"{'s' if sum(f > 0 for f in m['saturation_fraction']) > 1 else ''} "
-                        f"{_names([str(k + 1) for k, f in enumerate(m['saturation_fraction']) if f > 0])})"
-                        for case, ctrl, m in sat]) + "; no other run saturates. "
-    else:
-        text += "No run saturates. "
-    ct = [m for case, runs in s["cases"].items() if case not in same for c, m in runs.items()
-          if c == "computed_torque_full" and m.get("completed")]
-    gap = s["gravity_gap_at_home"]
-    if ct:
-        text += (f"Full computed torque's errors, {value_range([m['rms_error_norm_m'] for m in ct], 2, 1e6)} µm over the "
-                 f"cases ({value_range([x for m in ct for x in m['rms_error_m']], 2, 1e6)} µm per slider), are the crosses "
-                 f"the paper's model neglects: their weight, {value_range(gap['force_n'], 2, 1)} N per motor, which computed "
-                 f"torque turns into a static error M⁻¹ ΔG / ω_n² of {value_range(gap['static_error_m'], 2, 1e6)} µm per "
-                 "slider (M at home; `summary.json`, `gravity_gap_at_home`). With the plant's own parameters in the "
-                 "model, computed torque's error falls to the zero-order hold's share (`tests/test_control.py` derives "
-                 "the bound and holds the error under it).")
-    return text.strip() + "\n"
-
-
-def control_cost(s: dict[str, Any]) -> str:
-    t, runs = s["timing_s"], s.get("runs", {})
-    cost = s["controller_cost_us"].get("computed_torque_full")
-    period = 1.0 / s["rate_hz"]
-    text = ""
-    if cost is not None:
-        text += (f"Cost and time: in this run the paper's model in the loop (computed torque, full, one state per call, "
-                 f"{s['controller_backend']}) took {sig(cost)} µs per call (median), "
-                 f"{sig(100 * cost * 1e-6 / period)} % of the {sig(1e3 * period)} ms period, with the study's other runs "
-                 "beside it (`make bench` times the same call alone: the Performance page's table). ")
-    if runs:
-        text += (f"The whole study ({runs['reported']} case × controller runs, {runs['simulated']} simulated, "
-                 f"{runs['step_halving']} of them again at half the step, CSVs, figures, report.html and report.pdf) "
-                 f"took {sig(t['total'])} s ({sig(t['simulations'])} s of simulations on {t['jobs']} processes) "
-                 f"{_load(s.get('machine'))}.")
-    return text.strip() + "\n"
-
-
-def robot_structure(s: dict[str, Any]) -> str:
-    r = s["leg"]["robot"]
-    idle = f" + {len(r['idle'])} idle ({', '.join(f'`{n}`' for n in r['idle'])})" if r["idle"] else ""
-    return (f"For the leg of `robots/` (`icaro check robots/leg.urdf --structure`; `make robots` writes its "
-            f"`summary.json`): {len(r['joints'])} joints, {r['constraint_rows']} rows of rank {r['constraint_rank']} "
-            f"({r['redundant_rows']} redundant), mobility {r['mobility']} = {len(r['motors'])} motors{idle}, "
-            f"condition {sig(r['condition_at_home'])}, residual {sig(r['home_residual'], 1)}.\n")
-
-
-def robots_check(s: dict[str, Any]) -> str:
-    return markdown(*check.robots(s)) + "\n"
-
-
-def engines_native_table(s: dict[str, Any]) -> str:
-    """Per case, each engine's own closed-chain inverse dynamics against the paper model (eq. 48,
-    worst motor) beside the projected answers', and the pairs' worst agreement."""
-    return markdown(*validation.native_compact(s)) + "\n\n" + engine_agreement(s)
-
-
-def forward_table_all(s: dict[str, Any]) -> str:
-    """The forward table with the ungated cases too (docs/model.md section 10)."""
-    return markdown(*validation.forward_compact(s, ungated=True)) + "\n"
-
-
-def forward_exact(s: dict[str, Any]) -> str:
-    """How far the exact pair stays inside its gate, and the ungated case's deviation."""
-    ref = s.get("reference_engine", REFERENCE_ENGINE)
-    gate = s["forward_gate"]["tolerance_m"]
-    dev, ungated = [], []
-    for c in s["cases"].values():
-        f = c.get("forward", {}).get(ref)
-        if not f:
-            continue
-        both = max(max(f["max_deviation_m"]), max(f.get("paper_from_engine", {}).get("max_deviation_m", [0.0])))
-        (dev if c["gated"] else ungated).append(both)
-    worst = max(dev)
-    text = (f"The exact pair stays within {sig(1e6 * worst)} µm, {math.floor(math.log10(gate / worst))} orders of "
-            "magnitude inside the gate.")
-    if ungated:
-        text += (f" On the ungated case every simulation deviates by {sig(1e3 * min(ungated))} mm or more: the paper "
-                 "model's forces lack the crosses' weight and inertia that the engines' robot carries, and the other "
-                 "way round.")
-    return text + "\n"
-
-
-def control_step(s: dict[str, Any]) -> str:
-    runs = [m for c in s["cases"].values() for m in c.values() if m.get("completed")]
-    ctrl = _names([f"`{c}`" for c in s.get("step_halving_controllers", [])]) if s.get("step_halving_controllers") else ""
-    return (f"Halving the plant step changes the RMS and max errors of {ctrl or 'no run'} by at most "
-            f"{sig(s['step_halving_max_relative_change'])} (relative); the weld residual stays below "
-            f"{sig(max(m['closure_residual_max'] for m in runs))} m.\n")
-
-
-def identify_residual(s: dict[str, Any]) -> str:
-    e = s["estimate"]
-    held = [k for k, ok in e["consistency"].items() if ok]
-    failed = [k for k, ok in e["consistency"].items() if not ok]
-    text = (f"Measured (`make identify`): residual RMS {slashed(e['residual_rms_N'], 3)} N on the motors against the "
-            f"force noise of {sig(s['noise']['force_N'])} N; ")
-    text += ("both consistency conditions hold" if not failed else
-             f"{_names(held) or 'none'} hold{'s' if len(held) == 1 else ''}, {_names(failed)} fail{'s' if len(failed) == 1 else ''}")
-    return text + ":\n"
-
-
-def validation_findings(s: dict[str, Any]) -> str:
-    """The paper's finding and ours per case (:func:`icaro.validation.tables.findings`) in the
-    documents' notation."""
-    head, rows = validation.findings(s)
-    return markdown(head, [[name, _md(paper), _md(ours)] for name, paper, ours in rows]) + "\n"
-
-
-def validation_reading(s: dict[str, Any]) -> str:
-    """What the findings table says, in figures of the run."""
-    cases = s["cases"]
-    gated = [x for c in cases.values() if c["gated"] for x in c["max_error"]]
-    out = [f"- The gated cases agree to {sig(max(gated))} of the peak force at most ({sig(100 * max(gated))} %), i.e. "
-           "to round-off: the two models are the same mechanics computed two independent ways (section 9)."]
-    facts = []
-    if "circle" in cases:
-        facts.append(f"τ_M reaches {sig(100 * max(cases['circle']['shares']['inertia']))} % of the force on the circle "
-                     "(paper ≈ 20 %)")
-    if "fast_circle" in cases:
-        fc = cases["fast_circle"]
-        facts.append(f"M' errs by {sig(max(fc['eq51_max_overestimate_N']))} N and {sig(100 * max(fc['eq51_max_error']))} % "
-                     "on the fast circle (paper 30 N and 18 %)")
-    if "harmonic" in cases:
-        facts.append(f"τ_V is {value_range(cases['harmonic']['shares']['coriolis'], 1)} % on the harmonic motion, where the "
-                     "paper calls it negligible")
-    if facts:
-        out.append("- The paper's qualitative findings hold: gravity is the largest term in every motion, the inertia "
-                   "term grows to about half the force on the fast circle, and the diagonal mass matrix overestimates "
-                   "the inertia term. Our magnitudes differ where the paper's unprinted quantities enter (c, e, the "
-                   "gravity direction, the motion laws, sections 6 and 8): " + ", ".join(facts) + ".")
-    for name, c in cases.items():
-        if c["gated"] or not c.get("multibody_neglects") == [] or not c.get("paper_model_neglects"):
-            continue
-        left = _names([{"cross": "the U-joint crosses"}.get(b, b) for b in c["paper_model_neglects"]])
-        out.append(f"- {name}: the paper's model leaves out {left} (the three crosses translate with the platform, "
-                   "so each motor carries their weight divided by √3 plus their inertia), "
-                   f"against peak forces of {value_range(c['motor_limits']['max_force'], 3, 1)} N; leaving them out of one "
-                   f"model costs {value_range(c['max_error'], 2)} %. The paper's 1 % implies lighter joint members than our "
-                   "estimate (or a different CAD); the project reports the figure rather than tune the mass.")
-    return "\n".join(out) + "\n"
-
-
-def robots_facts(s: dict[str, Any]) -> str:
-    """robots/check_robots.py's figures (Pinocchio directly), per robot, and the sweep's conditions."""
-    order = check.robot_order(s)
-    inside = all(s[r]["sweep_worst_limit_excess"] <= 0 for r in order)
-    sweep = {r: s[r]["sweep_worst_condition"] for r in order}
-    centred = [r for r in order if s[r]["lm_iterations"] == 0]
-    off = [r for r in order if s[r]["lm_iterations"] > 0]
-    text = (f"The condition number is that of the dependent columns of J_c over all its rows (σ_max / σ_min; the "
-            f"library's is the 1-norm one of the square block of the rows kept). Along the ±25 % sweep of "
-            f"the motors {'every joint stays inside its limits' if inside else 'a joint leaves its limits'} and the "
-            f"worst condition is {_names([f'{sweep[r]:.3g}' for r in order])}.")
-    if centred:
-        res = [s[r]["residual_at_middle"] for r in centred]
-        text += (f" At the middle of the limits the residual of {_names(centred)} is {sig(min(res), 1)} to "
-                 f"{sig(max(res), 1)} (the design pose, written in full precision)")
-    for r in off:
-        x = s[r]
-        text += (f"; {r}'s limits are not centred on its home (residual {sig(x['residual_at_middle'], 1)} at their "
-                 f"middle, assembled by LM in {x['lm_iterations']} iterations, {sig(x['max_from_middle'])} rad or m "
-                 "from the middle)")
-    return markdown(*check.robot_facts(s)) + "\n\n" + text + ".\n"
-
-
-def robots_delta(s: dict[str, Any]) -> str:
-    """The Delta robot's round trip against the others'."""
-    rt = {r: max(v["round_trip"] for v in x["engines"].values()) for r, x in s.items()}
-    others = [v for r, v in rt.items() if r != "delta"]
-    if "delta" not in rt or not others:
-        return "The Delta robot has not run.\n"
-    gate = s["delta"]["gate"]["tolerance"]
-    within = "still within" if rt["delta"] <= gate else "beyond"
-    return (f"The Delta's round trip ({sig(rt['delta'])}, against {sig(max(others))} at most on the other robots) is the "
-            "rods' spin: an axial inertia of 3.6e-8 kg m² beside 1e-2 on the motors makes the mechanism's mass matrix "
-            f"NᵀMN ill-conditioned (round-off in the idle coordinates' accelerations), {within} the {gate:.0e} gate. "
-            "The native forward paths are findings, not gated: MuJoCo's and Drake's closures are compliant (soft "
-            "equality constraints; SAP's regularised welds and balls), Pinocchio's is its constraint solver.\n")
-
-
-def identify_robots(s: dict[str, Any]) -> str:
-    """``icaro identify --robot`` on each robot of ``make identify-robots`` (reports/identify-robots/<robot>)."""
-    text = ""
-    for r in sorted(s, key=lambda r: (s[r]["closure_rows"] == 0, r)):
-        t = s[r].get("tree_check")
-        if t:
-            same = "equals" if t["same_rank"] else "differs from"
-            text += (f"On {r}, a tree, the rank {same} that of Pinocchio's plain `computeJointTorqueRegressor` stacked "
-                     f"over {t['states']} random states of the URDF's model ({t['rank']}; `summary.json`'s "
-                     "`tree_check`). ")
-    return markdown(*identification.robots(s)) + "\n" + ("\n" + text.strip() + "\n" if text else "")
-
-
-def control_gains_default(s: dict[str, Any]) -> str:
-    g = s["gains"]
-    m = [kp / g["omega_n_rad_s"] ** 2 for kp in g["decentralised_kp_n_m"]]
-    same = len({f"{x:.3g}" for x in m}) == 1
-    return (f"With the default sets M̂_ii = {sig(m[0], 3) if same else ' / '.join(sig(x, 3) for x in m)} kg"
-            f"{' on each axis' if same else ''}, so K_p,i = {slashed(g['decentralised_kp_n_m'][:1 if same else 3], 4)} N/m "
-            f"and K_d,i = {slashed(g['decentralised_kd_n_s_m'][:1 if same else 3], 4)} N s/m (`summary.json`, `gains`).\n")
+    return render
 
 
 BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     # name: (renderer, noise class of its figures, :data:`NOISE`)
-    "validation-table": (validation_table, "roundoff-below-1e-9"),
-    "engine-agreement": (engine_agreement, "roundoff"),
-    "forward-table": (forward_table, "roundoff-below-1e-3"),
-    "identify-table": (identify_table, "printed"),
-    "identify-crosscheck": (identify_crosscheck, "printed"),
-    "control-table": (control_table, "printed"),
-    "control-claims": (control_claims, "printed"),
-    "bench-table": (bench_table, "timing"),
-    "engines-forward": (engines_forward, "roundoff-below-1e-9"),
-    "engines-native": (engines_native, "printed"),
-    "bench-agreement": (bench_agreement, "roundoff"),
-    "bench-machine": (bench_machine, "timing"),
-    "codegen-table": (codegen_table, "timing"),
-    "identify-rank": (identify_rank, "roundoff-below-1e-9"),
-    "identify-engine-check": (identify_engine_check, "roundoff-below-1e-9"),
-    "identify-timing": (identify_timing, "timing"),
-    "identify-bound": (identify_bound, "printed"),
-    "identify-estimators": (identify_estimators, "roundoff-below-1e-6"),
-    "identify-solvers": (identify_solvers, "timing"),
-    "identify-repair": (identify_repair, "roundoff-below-1e-6"),
-    "identify-standard": (identify_standard, "printed"),
-    "identify-holdout": (identify_holdout, "printed"),
-    "identify-mc-timing": (identify_mc_timing, "timing"),
-    "identify-mc": (identify_mc, "printed"),
-    "control-plant": (control_plant, "roundoff-below-1e-9"),
-    "control-gains": (control_gains, "printed"),
-    "control-findings": (control_findings, "printed"),
-    "control-cost": (control_cost, "timing"),
-    "robot-structure": (robot_structure, "roundoff-below-1e-9"),
-    "robots-check": (robots_check, "roundoff-below-1e-9"),
-    "engines-native-table": (engines_native_table, "roundoff-below-1e-9"),
-    "forward-table-all": (forward_table_all, "roundoff-below-1e-3"),
-    "forward-exact": (forward_exact, "roundoff-below-1e-3"),
-    "control-step": (control_step, "roundoff-below-1e-9"),
-    "identify-residual": (identify_residual, "printed"),
-    "validation-findings": (validation_findings, "roundoff-below-1e-9"),
-    "validation-reading": (validation_reading, "roundoff-below-1e-9"),
-    "robots-facts": (robots_facts, "roundoff-below-1e-9"),
-    "robots-delta": (robots_delta, "roundoff-below-1e-9"),
-    "identify-robots": (identify_robots, "roundoff-below-1e-9"),
-    "control-gains-default": (control_gains_default, "printed"),
+    "validation-table": (parts(Md(validation.cases_compact), validation_prose.gate), "roundoff-below-1e-9"),
+    "engine-agreement": (parts(validation_prose.engine_agreement), "roundoff"),
+    "forward-table": (parts(Md(validation.forward_compact)), "roundoff-below-1e-3"),
+    "identify-table": (parts(Md(identification.parameters_compact), identification_prose.conditioning), "printed"),
+    "identify-crosscheck": (parts(Md(identification.cross_check_worst)), "printed"),
+    "control-table": (parts(Md(control.rms_compact)), "printed"),
+    "control-claims": (parts(Md(control.claims_compact, typeset=(0, 2))), "printed"),
+    "bench-table": (parts(bench_table), "timing"),
+    "engines-forward": (parts(validation_prose.engines_forward), "roundoff-below-1e-9"),
+    "engines-native": (parts(validation_prose.engines_native), "printed"),
+    "bench-agreement": (parts(bench_agreement), "roundoff"),
+    "bench-machine": (parts(bench_machine), "timing"),
+    "codegen-table": (parts(codegen_table), "timing"),
+    "identify-rank": (parts(identification_prose.rank), "roundoff-below-1e-9"),
+    "identify-engine-check": (parts(identification_prose.engine_check), "roundoff-below-1e-9"),
+    "identify-timing": (parts(identification_prose.timing), "timing"),
+    "identify-bound": (parts(identification_prose.crosses_bound), "printed"),
+    "identify-estimators": (parts(Md(identification.estimators_compact), identification_prose.estimators_note), "roundoff-below-1e-6"),
+    "identify-solvers": (parts(identification_prose.solvers), "timing"),
+    "identify-repair": (parts(identification_prose.repair), "roundoff-below-1e-6"),
+    "identify-standard": (parts(identification_prose.standard), "printed"),
+    "identify-holdout": (parts(Md(identification.validation_compact), identification_prose.validation_note), "printed"),
+    "identify-mc-timing": (parts(identification_prose.monte_carlo_timing), "timing"),
+    "identify-mc": (parts(Md(identification.monte_carlo_compact), identification_prose.monte_carlo_note), "printed"),
+    "control-plant": (parts(control_prose.plant), "roundoff-below-1e-9"),
+    "control-gains": (parts(control_prose.gains), "printed"),
+    "control-findings": (parts(control_prose.findings), "printed"),
+    "control-cost": (parts(control_prose.cost), "timing"),
+    "robot-structure": (parts(check_prose.leg_structure), "roundoff-below-1e-9"),
+    "robots-check": (parts(Md(check.robots)), "roundoff-below-1e-9"),
+    "engines-native-table": (parts(Md(validation.native_compact), validation_prose.engine_agreement), "roundoff-below-1e-9"),
+    "forward-table-all": (parts(Md(validation.forward_compact, ungated=True)), "roundoff-below-1e-3"),
+    "forward-exact": (parts(validation_prose.forward_exact), "roundoff-below-1e-3"),
+    "control-step": (parts(control_prose.step), "roundoff-below-1e-9"),
+    "identify-residual": (parts(identification_prose.residual), "printed"),
+    "validation-findings": (parts(Md(validation.findings, typeset=(1, 2))), "roundoff-below-1e-9"),
+    "validation-reading": (parts(validation_prose.reading), "roundoff-below-1e-9"),
+    "robots-facts": (parts(Md(check.robot_facts), check_prose.facts_note), "roundoff-below-1e-9"),
+    "robots-delta": (parts(check_prose.delta), "roundoff-below-1e-9"),
+    "identify-robots": (parts(Md(identification.robots), identification_prose.robots_note), "roundoff-below-1e-9"),
+    "control-gains-default": (parts(control_prose.gains_default), "printed"),
 }
+"""Block name -> its renderer (:func:`parts`: the studies' table builders, ``icaro.<study>.tables``,
+and sentences, ``icaro.<study>.prose``; the benchmark's renderers above) and the noise class of its
+figures."""
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
          "roundoff-below-1e-3": 1e-3,

@@ -6,6 +6,7 @@ in every engine, their agreement gated, and the reports.
   and the agreement and its gate;
 - :mod:`.outputs`: summary.json and one CSV per engine;
 - :mod:`.report`: the structure table, report.html and report.pdf;
-- :mod:`.tables`: the documents' tables over the test robots, from their summaries;
+- :mod:`.tables`, :mod:`.prose`: the documents' tables and sentences over the test robots, from their
+  summaries;
 - :mod:`.paper`: the paper's model of I.Ca.Ro. as a ``--model`` (the worked example).
 """

@@ -16,7 +16,7 @@ Modules, imports pointing one way (study -> plant, controllers -> interface):
   metrics, the paper's claims), :mod:`.summary` (summary.json), :mod:`.outputs` (the CSVs and the
   files of an output folder).
 - :mod:`.tables`: every table of the study, built once from summary.json (the report, the
-  terminal and the documents' blocks).
+  terminal and the documents' blocks); :mod:`.prose`: the sentences the documents quote from a run.
 - :mod:`.figures`, :mod:`.report`: the figures, report.html and report.pdf.
 
 The command line is ``icaro control`` (:mod:`icaro.cli`). Importing this package imports only

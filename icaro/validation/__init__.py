@@ -19,6 +19,8 @@ Modules, imports pointing one way (run -> report -> figures -> results -> metric
   :mod:`.interactive` their interactive counterparts and the 3D robot view (HTML).
 - :mod:`.report`: report.html (self-contained) and report.pdf; :mod:`.engines_report` their
   engines section.
+- :mod:`.tables`: every table of a run, built once from its summary (the reports, the terminal,
+  the documents' blocks); :mod:`.prose`: the sentences the documents quote from a run.
 - :mod:`.bench`: the benchmark behind ``icaro bench``.
 
 The command line (``icaro validate``, ``icaro cases``, ``icaro bench``) is in :mod:`icaro.cli`.
