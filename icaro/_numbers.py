@@ -13,6 +13,12 @@ because their strings differ at the edges (:func:`sig`):
   ``g`` from 1e-3 to 10, an exponent with ``digits - 1`` decimals below.
 
 Zero, nan and ±inf print as ``g`` prints them (``0``, ``nan``, ``inf``, ``-inf``) in every style.
+
+Beside it: :func:`fmt` (a format spec, and what a missing figure reads: the report modules' ``-``,
+the control report's ``n/a``), :func:`micrometres`, :func:`minus` and :func:`signed` (the typeset
+minus: the leading one, the documents', or every one, the identification report's),
+:func:`percents`, :func:`share_percent`, :func:`value_range`, :func:`span`, :func:`slashed`,
+:func:`fmt_bytes`. No numpy: the terminal imports this before any heavy work.
 """
 
 from __future__ import annotations
@@ -89,6 +95,17 @@ def slashed(xs: Iterable[float], digits: int) -> str:
     return " / ".join(f"{x:#.{digits}g}".rstrip(".") for x in xs)
 
 
+def share_percent(share: float) -> str:
+    """``share`` (a fraction) in per cent, no decimals unless they are needed to keep a share below
+    one from reading 100 or a share above zero from reading 0 (99.96 % is "99.96", not "100")."""
+    for digits in range(7):
+        text = f"{100 * share:.{digits}f}"
+        if not ((text.strip("0.") == "1" and text.startswith("100") and share < 1)
+                or (text.strip("0.") == "" and share > 0)):
+            return text
+    return f"{100 * share:.7g}"
+
+
 def fmt_bytes(n: float) -> str:
     """``n`` bytes for people: 1.5 GiB, 320 MiB, 12 B."""
     for unit, size in (("GiB", 2**30), ("MiB", 2**20), ("KiB", 2**10)):
@@ -97,5 +114,5 @@ def fmt_bytes(n: float) -> str:
     return f"{n:.0f} B"
 
 
-__all__ = ["fmt", "fmt_bytes", "micrometres", "minus", "percents", "sig", "signed", "slashed", "span",
+__all__ = ["fmt", "fmt_bytes", "micrometres", "minus", "percents", "share_percent", "sig", "signed", "slashed", "span",
            "value_range"]

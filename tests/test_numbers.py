@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from icaro._numbers import fmt, fmt_bytes, micrometres, minus, percents, sig, signed, slashed, span, value_range
+from icaro._numbers import (fmt, fmt_bytes, micrometres, minus, percents, share_percent, sig, signed, slashed, span,
+                           value_range)
 
 
 @pytest.mark.parametrize("x, digits, text", [
@@ -76,3 +77,10 @@ def test_lists_and_ranges():
                                      (320 * 2**20, "320 MiB"), (5 * 2**40, "5.12e+03 GiB")])
 def test_bytes(n, text):
     assert fmt_bytes(n) == text
+
+
+@pytest.mark.parametrize("share, text", [(1.0, "100"), (0.0, "0"), (0.98, "98"), (0.997, "99.7"), (0.9996, "99.96"),
+                                         (0.001, "0.1"), (1e-6, "0.0001"), (1e-9, "1e-07"), (1 - 1e-12, "100")])
+def test_a_share_in_per_cent_keeps_the_decimals_it_needs(share, text):
+    """Within six decimals; past them (a share of 1e-9, or 1 - 1e-12) seven significant digits."""
+    assert share_percent(share) == text

@@ -29,6 +29,7 @@ import numpy as np
 
 from .._files import to_json
 from .._machine import load_average, machine
+from .._numbers import share_percent
 from ..errors import IcaroError, ParamsError
 from ..multibody.registry import REFERENCE_ENGINE, distributions
 from ..paper.kinematics import actuated_from_platform, leg_geometry
@@ -482,24 +483,13 @@ def estimator_lines(summary: dict[str, Any]) -> list[str]:
     return lines
 
 
-def _percent(share: float) -> str:
-    """``share`` (a fraction) in per cent, no decimals unless they are needed to keep a share below
-    one from reading 100 or a share above zero from reading 0 (99.96 % is "99.96", not "100")."""
-    for digits in range(7):
-        text = f"{100 * share:.{digits}f}"
-        if not ((text.strip("0.") == "1" and text.startswith("100") and share < 1)
-                or (text.strip("0.") == "" and share > 0)):
-            return text
-    return f"{100 * share:.7g}"
-
-
 def within_3sigma_phrase(shares: list[float]) -> str:
     """The share of Monte-Carlo trials within 3 σ, over the parameters, in words from the numbers:
     "within 3 sigma on every trial, every parameter" when all are 1, else the range in per cent
     ("within 3 sigma on 98 % to 100 % of the trials over the parameters"), or the one share when
     they print alike ("within 3 sigma on 98 % of the trials, every parameter"); a share below one
-    never prints as 100 % (:func:`_percent`: 99.7 % stays 99.7 %)."""
-    lo, hi = _percent(min(shares)), _percent(max(shares))
+    never prints as 100 % (:func:`icaro._numbers.share_percent`: 99.7 % stays 99.7 %)."""
+    lo, hi = share_percent(min(shares)), share_percent(max(shares))
     if min(shares) == 1:
         return "within 3 sigma on every trial, every parameter"
     if lo == hi:
