@@ -76,6 +76,9 @@ def _md(text: str) -> str:
     return typeset(text)
 
 
+# -- the benchmark's blocks (icaro bench's composition of the studies' rows) ---------------------
+
+
 def bench_table(s: dict[str, Any]) -> str:
     from icaro.check.bench import format_rows as closed_chain_rows
     from icaro.control.bench import format_rows
@@ -84,9 +87,6 @@ def bench_table(s: dict[str, Any]) -> str:
     rows = format_rows(s["control"]) if "control" in s else []
     rows += closed_chain_rows(s["closed_chain"]) if "closed_chain" in s else []
     return bench.format_table(s) + "\n" + ("\n".join(rows) + "\n" if rows else "")
-
-
-# -- the benchmark's blocks (icaro bench's composition of the studies' rows) ---------------------
 
 
 def bench_agreement(s: dict[str, Any]) -> str:
@@ -149,6 +149,8 @@ def codegen_table(s: dict[str, Any]) -> str:
     return "\n".join(rows) + "\n\n" + text + "\n"
 
 
+# -- the blocks' mapping -------------------------------------------------------------------------
+
 
 class Md:
     """A study's table builder (``summary -> (header, rows)``) rendered as a Markdown table; the
@@ -191,7 +193,8 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "identify-engine-check": (parts(identification_prose.engine_check), "roundoff-below-1e-9"),
     "identify-timing": (parts(identification_prose.timing), "timing"),
     "identify-bound": (parts(identification_prose.crosses_bound), "printed"),
-    "identify-estimators": (parts(Md(identification.estimators_compact), identification_prose.estimators_note), "roundoff-below-1e-6"),
+    "identify-estimators": (parts(Md(identification.estimators_compact), identification_prose.estimators_note),
+                            "roundoff-below-1e-6"),
     "identify-solvers": (parts(identification_prose.solvers), "timing"),
     "identify-repair": (parts(identification_prose.repair), "roundoff-below-1e-6"),
     "identify-standard": (parts(identification_prose.standard), "printed"),
@@ -204,7 +207,8 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "control-cost": (parts(control_prose.cost), "timing"),
     "robot-structure": (parts(check_prose.leg_structure), "roundoff-below-1e-9"),
     "robots-check": (parts(Md(check.robots)), "roundoff-below-1e-9"),
-    "engines-native-table": (parts(Md(validation.native_compact), validation_prose.engine_agreement), "roundoff-below-1e-9"),
+    "engines-native-table": (parts(Md(validation.native_compact), validation_prose.engine_agreement),
+                             "roundoff-below-1e-9"),
     "forward-table-all": (parts(Md(validation.forward_compact, ungated=True)), "roundoff-below-1e-3"),
     "forward-exact": (parts(validation_prose.forward_exact), "roundoff-below-1e-3"),
     "control-step": (parts(control_prose.step), "roundoff-below-1e-9"),
