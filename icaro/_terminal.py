@@ -6,7 +6,7 @@ No matplotlib or numpy here: the commands import it before any heavy work.
 from __future__ import annotations
 
 import textwrap
-from typing import Sequence
+from typing import Callable, Sequence
 
 TERMINAL_WIDTH = 100
 """Columns the terminal output of every command fits in (the full tables are in the files)."""
@@ -23,3 +23,6 @@ def fit_terminal(lines: Sequence[str], width: int = TERMINAL_WIDTH) -> str:
     return "\n".join(out)
 
 
+def tagged(tag: str, progress: Callable[[str], None] | None) -> Callable[[str], None]:
+    """``progress`` with every line headed ``[tag]`` (a command's progress lines); a no-op without one."""
+    return (lambda _line: None) if progress is None else (lambda line: progress(f"[{tag}] {line}"))
