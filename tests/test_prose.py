@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from icaro import bench
 from icaro._prose import and_list, measured_on
 from icaro.check import prose as check_prose
 from icaro.control import prose as control_prose
@@ -29,13 +30,13 @@ def test_the_machine_a_time_was_measured_on():
 
 @pytest.mark.parametrize("module, figures", [
     (validation_prose, "latest"), (identification_prose, "identify"), (control_prose, "control"),
-    (check_prose, "robots"),
+    (check_prose, "robots"), (bench, "bench"),
 ])
 def test_every_sentence_reads_its_committed_summary(module, figures):
     s = json.loads((ROOT / f"docs/figures/{figures}.json").read_text(encoding="utf-8"))
     skip = {"robots_note", "monte_carlo_note", "monte_carlo_timing", "facts_note"}  # other summaries' sentences
     for name in module.__all__:
-        if name in skip:
+        if name in skip or module is bench and name in {"BenchOptions", "run", "table_lines"}:
             continue
         text = getattr(module, name)(s)
         assert text.strip() and "{" not in text, name

@@ -8,8 +8,9 @@ Every block of README.md, docs/*.md and robots/README.md (:data:`DOCUMENTS`) bet
 the documents quote, in a table or in a sentence, is the latest run's, never typed by hand. The
 tables are the studies' own builders (``icaro.<study>.tables``, the ones their reports and terminal
 output use, written here as Markdown by :func:`markdown`), the sentences their ``prose`` modules
-(computed from the numbers: their wording follows them); this file keeps the plumbing (finding the
-blocks, the committed copies, the comparison within the noise, writing) and the benchmark's blocks.
+(computed from the numbers: their wording follows them; the benchmark's, :mod:`icaro.bench`);
+this file keeps the plumbing (finding the blocks, the committed copies, the comparison within the
+noise, writing) and the mapping of the blocks to them.
 A paragraph is wrapped to :data:`WIDTH`, and a block opened inside a list item keeps its
 indentation::
 
@@ -41,19 +42,20 @@ from typing import Any, Callable
 ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
-from icaro._numbers import sig  # noqa: E402
-from icaro._prose import measured_on  # noqa: E402
+from icaro import bench  # noqa: E402
 from icaro.check import prose as check_prose, tables as check  # noqa: E402
 from icaro.control import prose as control_prose, tables as control  # noqa: E402
 from icaro.identification import prose as identification_prose, tables as identification  # noqa: E402
 from icaro.validation import prose as validation_prose, tables as validation  # noqa: E402
-from icaro.multibody.registry import REFERENCE_ENGINE, display_name  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root): the README, every page
 of the documentation site's folder (a page added there is covered without an edit here) and the test
 robots' README."""
 BLOCK = re.compile(r"(<!-- icaro:(?P<name>[\w-]+) from (?P<file>\S+) -->\n)(?P<body>.*?)(<!-- /icaro:(?P=name) -->)", re.S)
+
+
+# -- Markdown --------------------------------------------------------------------------------------
 
 
 def markdown(header: list[str], rows: list[list[str]]) -> str:
@@ -65,88 +67,12 @@ def markdown(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join([row(header), "|---" * len(header) + "|", *(row(r) for r in rows)])
 
 
-# -- the blocks ----------------------------------------------------------------------------------
-
-
 def _md(text: str) -> str:
     """A sentence of a summary (the code's ASCII notation: tau_V, eps, qdd) in the documents' one
     notation (the reports' :func:`icaro._document.typeset`: τ<sub>V</sub>, ε, q̈)."""
     from icaro._document import typeset
 
     return typeset(text)
-
-
-# -- the benchmark's blocks (icaro bench's composition of the studies' rows) ---------------------
-
-
-def bench_table(s: dict[str, Any]) -> str:
-    from icaro.check.bench import format_rows as closed_chain_rows
-    from icaro.control.bench import format_rows
-    from icaro.validation import bench
-
-    rows = format_rows(s["control"]) if "control" in s else []
-    rows += closed_chain_rows(s["closed_chain"]) if "closed_chain" in s else []
-    return bench.format_table(s) + "\n" + ("\n".join(rows) + "\n" if rows else "")
-
-
-def bench_agreement(s: dict[str, Any]) -> str:
-    """The engines against the paper model on random states, from ``icaro bench``."""
-    engines = s.get("engines", [REFERENCE_ENGINE])
-    worst = max(engines, key=lambda e: max(s[f"{e}_agreement_max_rel"]))
-    rt = max(engines, key=lambda e: s[f"{e}_round_trip_max_abs"])
-    return (f"With identical parameters the independent models agree to round-off: on {s['agreement_samples']} random "
-            "states over the workspace cube, the largest per-axis disagreement of an engine with the paper model is "
-            f"{sig(max(s[f'{worst}_agreement_max_rel']))} of max |τ| ({display_name(worst)}), and the paper model's "
-            "τ fed to each engine's constrained forward dynamics gives back q̈_a to "
-            f"{sig(s[f'{rt}_round_trip_max_abs'])} m/s² ({display_name(rt)}; `make bench`, the "
-            "[Performance](performance.md) table).\n")
-
-
-def bench_machine(s: dict[str, Any]) -> str:
-    """What the Performance table was measured on."""
-    m = s.get("machine", {})
-    v = m.get("versions", {})
-    libs = ", ".join([f"Python {m.get('python')}", f"numpy {m.get('numpy')}"]
-                     + [f"{display_name(k)} {x}" for k, x in v.items() if x])
-    return (f"`make bench` (`icaro bench --engines {','.join(s.get('engines', []))} --json reports/bench.json`), "
-            f"one run {measured_on(m)} ({m.get('processor')}, {libs}; the load average at the start and at the end "
-            f"of its engine measurements), medians of {s['repeats']} runs with min and max; each engine's figure is "
-            f"on {s['pinocchio_samples']} samples spread over the harmonic trajectory; the control loop's rows time "
-            "each controller's call (the paper's model inside a 1 kHz loop) and one RK4 period of the Pinocchio "
-            "plant; the closed-chain rows, any robot's (`icaro.check.bench`):\n")
-
-
-def codegen_table(s: dict[str, Any]) -> str:
-    """The generated C's figures of ``icaro bench`` beside the numpy model's of the same run, and
-    the ratios within it."""
-    if "codegen_single_us" not in s:
-        return f"The generated C was not timed in this run ({s.get('codegen_skipped', 'no figures')}).\n"
-    from icaro.codegen.bench import format_rows
-
-    def rng(key: str) -> str:
-        lo, hi = s[key + "_range"]
-        return f"{lo:.3g} – {hi:.3g}"
-
-    rows = ["| measurement | median | min – max |", "|---|---|---|",
-            f"| paper model (numpy), full, batch of {s['samples']} (µs/sample) | {s['paper_full_batch_us']:.3g} | "
-            f"{rng('paper_full_batch_us')} |",
-            f"| paper model (numpy), full, one sample per call (µs/call) | {s['paper_full_single_us']:.3g} | "
-            f"{rng('paper_full_single_us')} |", *format_rows(s)]
-    single, batch = s["codegen_single_us"], s["codegen_batch_us"]
-    text = (f"One call of the generated inverse dynamics takes {sig(single)} µs")
-    if s.get("codegen_compute_limit_us"):
-        text += (f", {sig(s['codegen_ratio_to_limit'])} times the time of its {s['codegen_flops']} operations at two "
-                 "per cycle (the compute limit is a reference rate, not a bound; the core has more floating-point "
-                 "pipes)")
-    text += (f". That is {sig(s['paper_full_single_us'] / single)} times faster than the numpy single call of the same "
-             f"run, and {sig(s['paper_full_batch_us'] / single)} times faster than its batch per sample; the batch entry "
-             f"point, vectorised across samples, takes {sig(batch)} µs per sample. Through the binding one call costs "
-             f"{sig(s['codegen_binding_single_us'])} µs, {sig(s['codegen_binding_speedup'])} times less than the numpy "
-             f"single call timed the same way ({sig(s['codegen_numpy_single_us'])} µs); the rest is Python's ("
-             + ("the call through the extension's own entry point and the result's array"
-                if s.get("codegen_binding") == "api" else
-                "cffi's ABI mode: the arguments' copies, the call, the result's copy") + ").")
-    return "\n".join(rows) + "\n\n" + text + "\n"
 
 
 # -- the blocks' mapping -------------------------------------------------------------------------
@@ -183,12 +109,12 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "identify-crosscheck": (parts(Md(identification.cross_check_worst)), "printed"),
     "control-table": (parts(Md(control.rms_compact)), "printed"),
     "control-claims": (parts(Md(control.claims_compact, typeset=(0, 2))), "printed"),
-    "bench-table": (parts(bench_table), "timing"),
+    "bench-table": (parts(bench.table), "timing"),
     "engines-forward": (parts(validation_prose.engines_forward), "roundoff-below-1e-9"),
     "engines-native": (parts(validation_prose.engines_native), "printed"),
-    "bench-agreement": (parts(bench_agreement), "roundoff"),
-    "bench-machine": (parts(bench_machine), "timing"),
-    "codegen-table": (parts(codegen_table), "timing"),
+    "bench-agreement": (parts(bench.agreement), "roundoff"),
+    "bench-machine": (parts(bench.machine), "timing"),
+    "codegen-table": (parts(bench.codegen), "timing"),
     "identify-rank": (parts(identification_prose.rank), "roundoff-below-1e-9"),
     "identify-engine-check": (parts(identification_prose.engine_check), "roundoff-below-1e-9"),
     "identify-timing": (parts(identification_prose.timing), "timing"),
@@ -221,8 +147,8 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "control-gains-default": (parts(control_prose.gains_default), "printed"),
 }
 """Block name -> its renderer (:func:`parts`: the studies' table builders, ``icaro.<study>.tables``,
-and sentences, ``icaro.<study>.prose``; the benchmark's renderers above) and the noise class of its
-figures."""
+and sentences, ``icaro.<study>.prose``; the benchmark's, :mod:`icaro.bench`) and the noise
+class of its figures."""
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
          "roundoff-below-1e-3": 1e-3,
