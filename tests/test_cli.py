@@ -7,7 +7,8 @@ import pytest
 
 import icaro
 from icaro.errors import InputError
-from icaro._terminal import TERMINAL_WIDTH, fit_terminal, span
+from icaro._numbers import span
+from icaro._terminal import TERMINAL_WIDTH, fit_terminal
 from icaro.cli import build_parser, main
 
 

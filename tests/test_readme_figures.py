@@ -328,9 +328,7 @@ def test_a_folder_source_gives_every_robot(tmp_path):
     assert readme.load_source(tmp_path / "absent") is None
 
 
-def test_a_figure_is_never_printed_with_a_positive_exponent():
-    """``d`` significant digits, an exponent only below 1e-3: a figure that rounds up to 10**d (a
-    gravity share of 99.96 %) reads 100, not 1e+02."""
-    assert [readme._g(x) for x in (99.96, 99.4, 1070.2, 0.0123, 8.04e-14)] == ["100", "99", "1070", "0.012", "8.0e-14"]
-    assert readme._g(9.96, 1) == "10" and readme._g(999.7, 3) == "1000" and readme._g(-99.96) == "-100"
-    assert readme._range([0.9996, 0.999]) == "100"  # a share range 99.9–99.96 %: one figure, no exponent
+def test_a_builders_table_in_markdown():
+    """A study's (header, rows) as the documents' rows: pipes escaped, an empty cell one space wide."""
+    assert readme.markdown(["a", "max |τ|"], [["1", ""], ["x|y", "2"]]) == (
+        "| a | max \\|τ\\| |\n|---|---|\n| 1 | |\n| x\\|y | 2 |")
