@@ -744,6 +744,9 @@ def _failed(exc: Exception) -> int | None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the console script; returns the process exit code."""
     _SIGNALLED.clear()
+    folder = sys.modules.get("icaro._output.folder")
+    if folder is not None:  # a run earlier in this process (a test, a notebook) swapped its outputs: not this one
+        folder.swapped = False
     previous = signal.signal(signal.SIGTERM, _on_sigterm)
     previous_hup = signal.signal(signal.SIGHUP, _on_sigterm)  # a closed terminal: as SIGTERM
     previous_int = signal.getsignal(signal.SIGINT)
