@@ -219,4 +219,4 @@ def test_mujoco_refuses_two_massless_links_in_a_row_without_the_placeholder(monk
     d = _description("rssr_spherical")
     monkeypatch.setattr(mj_mechanism, "placeholder_inertias", lambda spec: [])
     with pytest.raises(DescriptionError, match=r"mjMINVAL.*coupler_top_int1"):
-        mj_mechanism.MujocoTree(d)
+        mj_mechanism.MujocoModel(d)

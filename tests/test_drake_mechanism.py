@@ -175,10 +175,12 @@ def test_the_context_follows_every_new_state(fourbar):
     assert np.max(np.abs(tree.drift(x, v) - g1)) > 1e-3
 
 
-def test_load_tree_is_cached_and_massless_bodies_are_accepted(icaro_robot):
+def test_the_compiled_tree_is_cached_and_massless_bodies_are_accepted(icaro_robot):
     d, q = icaro_robot
     tree = dm.load_tree(d)
-    assert dm.load_tree(d) is tree and tree.engine == "drake" and tree.description is d
+    again = dm.load_tree(d)  # a new evaluator (its own Context) on the one compiled model
+    assert again is not tree and again.compiled is tree.compiled and again.context is not tree.context
+    assert tree.engine == "drake" and tree.description is d
     eig = np.linalg.eigvalsh(tree.mass_matrix(q))
     assert eig[0] < 1e-12 * eig[-1]  # leg2_D, leg3_D are massless: M singular, yet the tree's dynamics work
 
@@ -200,7 +202,7 @@ def test_bad_inputs_raise_icaro_errors(fourbar):
     i = good.bodies["coupler"].inertial
     bad = good.with_inertial("coupler", Inertial(i.mass, i.origin, i.inertia[:5] + (i.inertia[5] + 9.0,)))
     with pytest.raises(DescriptionError, match="Drake"):
-        dm.DrakeTree(bad)
+        dm.DrakeModel(bad)
 
 
 def test_facts_say_the_native_forward_is_not_gated():

@@ -114,9 +114,11 @@ def robots(four_bar, icaro_robot, icaro_state):
 
 # --- structure --------------------------------------------------------------------------------------------
 
-def test_the_tree_is_cached_per_description_and_has_every_link_as_a_body(four_bar, icaro_robot):
+def test_the_compiled_tree_is_cached_per_description_and_has_every_link_as_a_body(four_bar, icaro_robot):
     tree = mechanism.load_tree(four_bar)
-    assert mechanism.load_tree(four_bar) is tree and tree.engine == "mujoco"
+    again = mechanism.load_tree(four_bar)  # a new evaluator (its own MjData) on the one compiled model
+    assert again is not tree and again.compiled is tree.compiled and again.data is not tree.data
+    assert tree.engine == "mujoco"
     for name in four_bar.links:  # fusestatic off: the fixed links stay bodies
         assert mujoco.mj_name2id(tree.model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0, name
     assert tree.model.neq == 0 and tree.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
@@ -183,9 +185,9 @@ def test_without_mj_comvel_jacdot_and_rne_would_be_silently_wrong(robots):
 def test_without_the_write_back_the_placeholder_would_show_against_pinocchio(icaro_robot, icaro_state, monkeypatch):
     q, v, a = icaro_state
     ref = tree_model(icaro_robot, "pinocchio").inverse_dynamics(q, v, a)
-    assert _rel(mechanism.MujocoTree(icaro_robot).inverse_dynamics(q, v, a), ref) < 1e-13
+    assert _rel(mechanism.MujocoTree(mechanism.MujocoModel(icaro_robot)).inverse_dynamics(q, v, a), ref) < 1e-13
     monkeypatch.setattr(mechanism, "write_back_inertias", lambda model, changed: None)
-    broken = mechanism.MujocoTree(icaro_robot)  # not the cached one
+    broken = mechanism.MujocoTree(mechanism.MujocoModel(icaro_robot))  # not the cached one
     assert _rel(broken.inverse_dynamics(q, v, a), ref) > 1e-12  # PLACEHOLDER's 1e-9 kg: 4.5e-11 relative
 
 
@@ -197,7 +199,8 @@ def test_closed_chain_inverse_dynamics_with_this_tree_is_the_icaro_engines(param
     tr = load_cases(["harmonic"])[0].trajectory(params)
     qa, qda, qdda = tr.qa[::40], tr.qda[::40], tr.qdda[::40]
     tau = icaro_robot.inverse_dynamics("mujoco", params, qa, qda, qdda)
-    assert mechanism.load_tree(icaro_robot.description(params)) is icaro_robot.tree_and_structure(params, "mujoco")[0]
+    compiled = mechanism.load_model(icaro_robot.description(params))
+    assert compiled is icaro_robot.tree_and_structure(params, "mujoco")[0].compiled
     assert _rel(tau, icaro_engine(params, qa, qda, qdda)) < RELATIVE
 
 

@@ -51,11 +51,13 @@ def _fourbar_state(tree, theta=0.7, speed=2.0):
 
 # --- the protocol ----------------------------------------------------------------------------------
 
-def test_tree_is_a_tree_model_and_cached(fourbar):
+def test_tree_is_a_tree_model_on_a_cached_compiled_model(fourbar):
     methods = [n for n in vars(TreeModel) if not n.startswith("_") and callable(getattr(TreeModel, n))]
     assert len(methods) == 8 and all(callable(getattr(fourbar, n)) for n in methods)
     assert fourbar.engine == "pinocchio" and fourbar.description.name == "fourbar"
-    assert mm.load_tree(fourbar.description) is fourbar
+    again = mm.load_tree(fourbar.description)  # a new evaluator on the one compiled model
+    assert again is not fourbar and again.data is not fourbar.data
+    assert again.compiled is fourbar.compiled is mm.load_model(fourbar.description)
     assert isinstance(mm.FACTS, EngineFacts) and mm.FACTS.display == "Pinocchio"
     assert fourbar.model.nv == 3 and fourbar.rows == 3
 
@@ -157,7 +159,7 @@ def test_native_acceleration_is_the_exact_constrained_one(fourbar, icaro_tree, i
         tau = rng.normal(size=len(q)) * 10
         ref = _kkt_acceleration(tree, q, v, tau)
         np.testing.assert_allclose(pn.native_acceleration(tree, q, v, tau), ref, atol=1e-11 * np.max(np.abs(ref)))
-    assert pn._forward_model(icaro_tree)[2] and not pn._forward_model(fourbar)[2]
+    assert pn._forward_model(icaro_tree.compiled)[2] and not pn._forward_model(fourbar.compiled)[2]
 
 
 def test_redundant_rows_need_mu(fourbar, monkeypatch):

@@ -29,7 +29,7 @@ def _contract() -> dict[str, list[str]]:
 
 
 def test_the_contract_names_both_modules():
-    assert _contract() == {"mechanism": ["FACTS", "load_tree"],
+    assert _contract() == {"mechanism": ["FACTS", "load_model", "load_tree"],
                            "native": ["native_forward", "native_inverse_dynamics", "native_mass_matrix"]}
 
 

@@ -28,7 +28,7 @@ from ..errors import ClosureError, ReachError
 from ..multibody.closed_chain import ClosedMotion, Structure, analyse, close_motion
 from ..multibody.closed_chain import forward_dynamics as _forward_dynamics, inverse_dynamics as _inverse_dynamics
 from ..multibody.description import RobotDescription, describe
-from ..multibody.tree import TreeModel
+from ..multibody.tree import TreeModel, per_thread
 from ..params import Params
 from .protocol import JointState
 from .urdf_writer import LEG_ROTATIONS, attachment_offset, urdf_text, yaml_text
@@ -98,13 +98,24 @@ def check_stroke(params: Params, q: np.ndarray, first: int = 0) -> None:
                          f"[{lo[leg]:.6g}, {hi[leg]:.6g}] m (reach or singularity margin)")
 
 
-@functools.lru_cache(maxsize=16)
 def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structure]:
-    """Engine ``engine``'s tree of I.Ca.Ro. and the structure of its closures: the 12 weld rows
+    """Engine ``engine``'s tree of I.Ca.Ro., the calling thread's own evaluator (kept per thread,
+    :func:`~icaro.multibody.tree.per_thread`, on the engine's cached compiled model), and the
+    structure of its closures (:func:`_structure`, cached: it is immutable)."""
+    from ..multibody.mechanism import tree_model
+
+    return (per_thread(("icaro_robot", params, engine), lambda: tree_model(description(params), engine)),
+            _structure(params, engine))
+
+
+@functools.lru_cache(maxsize=16)
+def _structure(params: Params, engine: str) -> Structure:
+    """The structure of I.Ca.Ro.'s closures in engine ``engine``: the 12 weld rows
     independent, the 12 passive joints dependent, no idle mobility (a fact of this robot, so a
     parameter set whose workspace centre is singular is refused sample by sample, not here). The
     structure is analysed at the workspace centre (where the geometric guess closes the loops; the
-    engine's Newton confirms it); if that configuration is singular, the condition number is inf."""
+    engine's Newton confirms it, on a tree of its own); if that configuration is singular, the
+    condition number is inf."""
     from ..multibody.closed_chain import close
     from ..multibody.mechanism import tree_model
 
@@ -117,12 +128,12 @@ def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structur
         _, J = tree.closure(q)
         rough = analyse(J, d.motor_indices, nv=d.nv, idle=none)
         q, J, _ = close(tree, rough, q, centre[0])
-        return tree, analyse(J, d.motor_indices, nv=d.nv, idle=none)
+        return analyse(J, d.motor_indices, nv=d.nv, idle=none)
     except ClosureError:
         motors = np.asarray(d.motor_indices, dtype=int)
         rows = np.arange(d.nv - len(motors))
         passive = np.array([j for j in range(d.nv) if j not in set(motors.tolist())], dtype=int)
-        return tree, Structure(len(rows), len(rows), rows, none, motors, none, motors, passive, math.inf)
+        return Structure(len(rows), len(rows), rows, none, motors, none, motors, passive, math.inf)
 
 
 def closed_motion(engine: str, params: Params, qa: np.ndarray, qda: np.ndarray, qdda: np.ndarray, *,

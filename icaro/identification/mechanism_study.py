@@ -182,14 +182,13 @@ def true_parameters(prior: np.ndarray, slices, seed: int) -> np.ndarray:
 def _plant_tree(mechanism, pi: np.ndarray):
     """A second Pinocchio tree of the robot whose bodies carry π (the plant, never the model)."""
     import pinocchio as pin
-    from ..multibody.pinocchio.mechanism import PinocchioTree
+    from ..multibody.pinocchio.mechanism import PinocchioModel, PinocchioTree
 
-    tree = PinocchioTree(mechanism.description)
-    model = tree.model
+    compiled = PinocchioModel(mechanism.description)  # its own, not the cached one: π written before any use
+    model = compiled.model
     for k, name in enumerate(mechanism.description.joint_names):
         model.inertias[model.getJointId(name)] = pin.Inertia.FromDynamicParameters(pi[10 * k:10 * k + 10])
-    tree.data = model.createData()
-    return tree
+    return PinocchioTree(compiled)
 
 
 def run_mechanism_study(urdf: str | Path, closures: str | Path | None = None, *, seed: int = 0, periods: int = 3,

@@ -24,6 +24,13 @@ what Newton's and Levenberg–Marquardt's steps need. The drift :math:`\gamma = 
 accelerations of the origins and angular accelerations, world coordinates), so that
 :math:`\ddot r = J_c \dot v + \gamma` on a closed configuration.
 
+Model and data apart (Pinocchio's ``Model`` / ``Data``, Drake's System / Context): each engine
+compiles a description once into an immutable model (its engine's model, index maps, closure
+frames; ``load_model(description)``, cached per description) and ``load_tree(description)`` returns a
+new :class:`TreeModel` on it each call, an evaluator with its own working buffers, which every call
+writes into: an evaluator is not to be shared between threads. A caller that keeps one for reuse
+keeps it per thread (:func:`per_thread`); no module-level cache holds an evaluator.
+
 The tree's dynamics: :math:`\tau = M(q)\dot v + b(q, v)`, b holding the Coriolis, centrifugal
 and gravity terms (gravity ``description.gravity``), τ the generalised forces on the joints (N for
 prismatic, N m for revolute joints).
@@ -31,7 +38,8 @@ prismatic, N m for revolute joints).
 
 from __future__ import annotations
 
-from typing import Callable, NamedTuple, Protocol, Sequence
+import threading
+from typing import Callable, Hashable, NamedTuple, Protocol, Sequence, TypeVar
 
 import numpy as np
 
@@ -39,7 +47,8 @@ from .description import RobotDescription
 
 
 class TreeModel(Protocol):
-    """An engine's model of a robot's spanning tree (module docstring for the conventions)."""
+    """An engine's model of a robot's spanning tree (module docstring for the conventions): an
+    evaluator (its own buffers on the engine's immutable compiled model ``compiled``), one per thread."""
 
     description: RobotDescription
     engine: str
@@ -77,6 +86,25 @@ class TreeModel(Protocol):
         """World positions of the origins of the named links, shape (len(frames), 3), m; InputError
         for a name that is not a link (:meth:`~.description.RobotDescription.check_links`)."""
         ...
+
+
+_T = TypeVar("_T")
+_THREAD = threading.local()
+PER_THREAD = 64
+"""How many values :func:`per_thread` keeps per thread (the oldest made is dropped first)."""
+
+
+def per_thread(key: Hashable, make: Callable[[], _T]) -> _T:
+    """The calling thread's own value for ``key``, ``make()`` on its first use in this thread: how a
+    caller keeps an evaluator (a :class:`TreeModel`, mutable) for reuse without sharing it between
+    threads (module docstring); at most :data:`PER_THREAD` per thread."""
+    kept: dict = _THREAD.__dict__.setdefault("kept", {})
+    got = kept.get(key)
+    if got is None:
+        if len(kept) >= PER_THREAD:
+            kept.pop(next(iter(kept)))
+        got = kept[key] = make()
+    return got
 
 
 GeneralisedForce = Callable[[float], np.ndarray]
@@ -153,7 +181,8 @@ ENGINE_MODULE = """Every engine subpackage ``icaro.multibody.<name>`` provides t
 closed-chain algebra (:mod:`icaro.multibody.closed_chain`) calls, and the facts about the engine::
 
     FACTS: EngineFacts
-    load_tree(description: RobotDescription) -> TreeModel
+    load_model(description: RobotDescription) -> the compiled model (immutable, cached per description)
+    load_tree(description: RobotDescription) -> TreeModel   # a new evaluator on load_model's, each call
 
 ``native``, the engine's own forward path and inverse dynamics on the same robot (checks that do
 not share icaro's closed-chain algebra), given the tree ``load_tree`` returned::
@@ -163,4 +192,5 @@ not share icaro's closed-chain algebra), given the tree ``load_tree`` returned::
     native_mass_matrix(tree, q) -> np.ndarray (nv, nv)   # M of the model native_forward integrates
 """
 
-__all__ = ["ENGINE_MODULE", "EngineFacts", "GeneralisedForce", "NativeRun", "TreeModel", "engine_facts", "is_state_dependent"]
+__all__ = ["ENGINE_MODULE", "EngineFacts", "GeneralisedForce", "NativeRun", "PER_THREAD", "TreeModel", "engine_facts",
+           "is_state_dependent", "per_thread"]

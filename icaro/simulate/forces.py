@@ -42,7 +42,7 @@ import numpy as np
 from .._user_code import describe_exception, load_function
 from ..errors import InputError
 from ..multibody.description import Closure, RobotDescription
-from ..multibody.tree import TreeModel
+from ..multibody.tree import TreeModel, per_thread
 
 
 class State:
@@ -167,23 +167,19 @@ def joint_torque(joint: str, value: float | Callable[[float], float]) -> ForceFu
     return f
 
 
-_PAIR_TREES: dict[tuple[int, str, str, str, str], tuple[RobotDescription, TreeModel]] = {}
-
-
 def _pair_tree(tree: TreeModel, a: str, b: str, kind: str = "3d") -> TreeModel:
     """The engine's tree of ``tree.description`` with the single closure ``Closure(a, b, kind)``
     (``3d``: its residual p_b − p_a, its Jacobian J_b − J_a; :mod:`icaro.multibody.tree`), built once
-    per (description, engine, pair, kind)."""
+    per (description, engine, pair, kind) and thread (:func:`~icaro.multibody.tree.per_thread`)."""
     from ..multibody.mechanism import tree_model
 
     d = tree.description
-    key = (id(d), tree.engine, a, b, kind)
-    hit = _PAIR_TREES.get(key)
-    if hit is None or hit[0] is not d:
+
+    def make() -> TreeModel:
         d.check_links([a, b])
-        pair = dataclasses.replace(d, closures=(Closure(a, b, kind),))
-        hit = _PAIR_TREES[key] = (d, tree_model(pair, tree.engine))
-    return hit[1]
+        return tree_model(dataclasses.replace(d, closures=(Closure(a, b, kind),)), tree.engine)
+
+    return per_thread(("pair", d, tree.engine, a, b, kind), make)
 
 
 def spring_length(state: State, a: str, b: str) -> tuple[float, float, np.ndarray]:

@@ -28,7 +28,7 @@ from ..errors import InputError
 from ..multibody import closed_chain as cc
 from ..multibody.description import Closure, Inertial, Placement, RobotDescription
 from ..multibody.mechanism import Mechanism, tree_model
-from ..multibody.tree import TreeModel
+from ..multibody.tree import TreeModel, per_thread
 
 CONTINUATION_STEP = 0.125
 """The largest step of a continuation path from home, a fraction of each motor's sampled range
@@ -73,16 +73,12 @@ def augmented(d: RobotDescription, end: str) -> RobotDescription:
     return dataclasses.replace(d, closures=d.closures + (Closure(d.root, end, "6d"),))
 
 
-_MODELS: dict[str, tuple[TreeModel, TreeModel]] = {}
-
-
 def models(problem: Problem) -> tuple[TreeModel, TreeModel]:
-    """(tree, augmented tree) of the problem's engine, loaded once per process (a worker keeps them)."""
-    got = _MODELS.get(problem.key)
-    if got is None:
-        d = problem.mechanism.description
-        got = _MODELS[problem.key] = (tree_model(d, problem.engine), tree_model(augmented(d, problem.end), problem.engine))
-    return got
+    """(tree, augmented tree) of the problem's engine, loaded once per thread (a worker keeps them;
+    :func:`~icaro.multibody.tree.per_thread`)."""
+    d = problem.mechanism.description
+    return per_thread(("workspace", problem.key), lambda: (tree_model(d, problem.engine),
+                                                          tree_model(augmented(d, problem.end), problem.engine)))
 
 
 def default_end(d: RobotDescription) -> str:

@@ -3,7 +3,7 @@ of ``icaro.multibody.drake`` (:data:`icaro.multibody.tree.ENGINE_MODULE`).
 
 :func:`load_tree` loads ``description.tree_urdf`` into a continuous ``MultibodyPlant``
 (:func:`.plant.new_plant`: the root welded to the world, gravity ``description.gravity`` set
-before ``Finalize()``) and answers every primitive from Drake's own calls on one cached
+before ``Finalize()``) and answers every primitive from Drake's own calls on the evaluator's
 ``Context``, in the conventions of :mod:`icaro.multibody.tree` (joint vectors in the description's
 joint order, mapped by joint name through ``Joint.velocity_start()``; closure rows world-aligned,
 (linear; angular)):
@@ -35,7 +35,10 @@ discrete SAP plant, which refuses massless bodies, and ``CalcInverseDynamics`` o
 The URDF is parsed strictly (:func:`.plant.new_plant`): where Drake would warn and model something
 else (an inertia it finds physically invalid), :func:`load_tree` raises DescriptionError instead.
 
-A :class:`DrakeTree` holds one mutable Context: use one tree per thread.
+Model and context apart, as Drake's System / Context: a :class:`DrakeModel` (the finalised plant,
+index maps, closure frames) is immutable and cached per description; a :class:`DrakeTree`, the
+evaluator, adds one Context that every call writes into: it is not to be shared between threads,
+and :func:`load_tree` returns a new one each call.
 """
 
 from __future__ import annotations
@@ -82,17 +85,17 @@ def _one_line(exc: Exception, limit: int = 400) -> str:
     return text if len(text) <= limit else text[:limit - 3] + "..."
 
 
-class DrakeTree:
-    """Drake's continuous ``MultibodyPlant`` of ``description``'s spanning tree (:class:`TreeModel`).
+class DrakeModel:
+    """Drake's finalised continuous ``MultibodyPlant`` of ``description``'s spanning tree and its
+    closure bookkeeping, immutable: built once and shared by every :class:`DrakeTree` of it
+    (:func:`load_model` caches one per description; no Context of it is kept here).
 
     Attributes:
-        description: the robot; engine: ``"drake"``.
-        plant: the finalised continuous plant (do not mutate); context: its one working Context.
+        description: the robot.
+        plant: the finalised continuous plant (do not mutate).
         to_drake: for each joint k of the description, its Drake position / velocity slot (nq == nv).
         same_order: whether Drake's slots follow the description's joint order.
     """
-
-    engine = "drake"
 
     def __init__(self, description: RobotDescription) -> None:
         self.description = description
@@ -111,52 +114,74 @@ class DrakeTree:
         to_v = np.array([j.velocity_start() for j in joints], dtype=int)
         if not np.array_equal(to_q, to_v):  # one-dof joints: Drake keeps the two orders equal
             raise DescriptionError(f"{description.source}: Drake orders positions and velocities differently")
-        self.plant = plant
-        self.context = plant.CreateDefaultContext()
-        self.to_drake = to_v
-        self.same_order = bool(np.array_equal(to_v, np.arange(nv)))
-        self._to_description = to_v                       # x_description = x_drake[to_v]
-        self._from_description = np.argsort(to_v)        # x_drake = x_description[argsort]
-        self._world = plant.world_frame()
-        self._forces = MultibodyForces(plant)
-        self._frames: dict[str, Frame] = {}
+        to_v.flags.writeable = False
+        self.plant, self.to_drake, self.same_order = plant, to_v, bool(np.array_equal(to_v, np.arange(nv)))
+        self.from_description = np.argsort(to_v)        # x_drake = x_description[argsort]
         # The closures' distinct moving frames (each Drake call once per frame; a frame welded to the
         # world has no Jacobian nor bias), and D (m, 6 x frames): the rows of J_c and γ from Drake's
         # stacked (angular; linear) rows of those frames, J_c = D J_frames.
         fixed = {int(b.index()) for b in plant.GetBodiesWeldedTo(plant.world_body())}
         used: list[Frame] = []
-        self._closures = []
+        closures = []
         for c in description.closures:
             fa, fb = self.frame(c.frame_a), self.frame(c.frame_b)
-            self._closures.append((fa, fb, c.kind == "6d"))
+            closures.append((fa, fb, c.kind == "6d"))
             used += [f for f in (fa, fb) if f not in used and int(f.body().index()) not in fixed]
         self.rows = description.constraint_rows
         D = np.zeros((self.rows, 6 * len(used)))
         row = 0
-        for (fa, fb, _), c in zip(self._closures, description.closures):
+        for (fa, fb, _), c in zip(closures, description.closures):
             for f, sign in ((fb, 1.0), (fa, -1.0)):
                 if f in used:
                     for j, col in enumerate((3, 4, 5, 0, 1, 2)[:c.rows]):  # linear rows, then angular (6d)
                         D[row + j, 6 * used.index(f) + col] = sign
             row += c.rows
-        self._closure_frames = tuple(used)
+        D.flags.writeable = False
+        self.D, self.closure_frames = D, tuple(used)
         poses: list[Frame] = []
-        for fa, fb, _ in self._closures:
+        for fa, fb, _ in closures:
             poses += [f for f in (fa, fb) if f not in poses]
-        self._pose_frames = tuple(poses)  # every closure frame, for its pose (world-fixed ones too)
-        self._pose_pairs = tuple((poses.index(fa), poses.index(fb), six) for fa, fb, six in self._closures)
-        self._closure_bodies = tuple(int(f.body().index()) for f in used)  # A_WB is listed by BodyIndex
-        self._zero_v = np.zeros(nv)
-        self._D = D
+        self.pose_frames = tuple(poses)  # every closure frame, for its pose (world-fixed ones too)
+        self.pose_pairs = tuple((poses.index(fa), poses.index(fb), six) for fa, fb, six in closures)
+        self.closure_bodies = tuple(int(f.body().index()) for f in used)  # A_WB is listed by BodyIndex
+
+    def frame(self, name: str) -> Frame:
+        """The body frame of the link ``name`` (by body: a fixed joint may share its child's name)."""
+        self.description.check_links((name,))
+        return self.plant.GetBodyByName(name).body_frame()
+
+
+class DrakeTree:
+    """Drake's continuous ``MultibodyPlant`` of ``description``'s spanning tree (:class:`TreeModel`): an
+    evaluator, the shared :class:`DrakeModel` and its own working Context, which every call reuses:
+    one evaluator per thread (:func:`load_tree` makes a new one each call).
+
+    Attributes:
+        compiled: the :class:`DrakeModel`; description, plant, to_drake, same_order: its own.
+        context: the evaluator's Context of the plant.
+    """
+
+    engine = "drake"
+
+    def __init__(self, compiled: DrakeModel) -> None:
+        self.compiled, self.description, self.plant = compiled, compiled.description, compiled.plant
+        self.to_drake, self.same_order, self.rows = compiled.to_drake, compiled.same_order, compiled.rows
+        self._to_description, self._from_description = compiled.to_drake, compiled.from_description
+        self._D, self._closure_frames, self._closure_bodies = compiled.D, compiled.closure_frames, compiled.closure_bodies
+        self._pose_frames, self._pose_pairs = compiled.pose_frames, compiled.pose_pairs
+        self.context = self.plant.CreateDefaultContext()
+        self._world = self.plant.world_frame()
+        self._forces = MultibodyForces(self.plant)
+        self._frames: dict[str, Frame] = {}
+        self._zero_v = np.zeros(self.description.nv)
         self._q_key = self._v_key = b""
 
     # -- state -------------------------------------------------------------------------------
     def frame(self, name: str) -> Frame:
-        """The body frame of the link ``name`` (by body: a fixed joint may share its child's name), cached."""
+        """The body frame of the link ``name`` (:meth:`DrakeModel.frame`), cached."""
         f = self._frames.get(name)
         if f is None:
-            self.description.check_links((name,))
-            f = self._frames[name] = self.plant.GetBodyByName(name).body_frame()
+            f = self._frames[name] = self.compiled.frame(name)
         return f
 
     def _set(self, q: np.ndarray, v: np.ndarray | None = None) -> None:
@@ -248,13 +273,19 @@ class DrakeTree:
 
 
 @functools.lru_cache(maxsize=32)
-def load_tree(description: RobotDescription) -> DrakeTree:
-    """Drake's :class:`DrakeTree` of ``description`` (cached per description object).
+def load_model(description: RobotDescription) -> DrakeModel:
+    """Drake's :class:`DrakeModel` of ``description`` (cached per description object: it is immutable).
 
     Raises:
         DescriptionError: Drake refuses the tree URDF (its first line of explanation).
     """
-    return DrakeTree(description)
+    return DrakeModel(description)
 
 
-__all__ = ["DrakeTree", "FACTS", "load_tree"]
+def load_tree(description: RobotDescription) -> DrakeTree:
+    """A new :class:`DrakeTree` of ``description``: its own Context on the cached :class:`DrakeModel`
+    (:func:`load_model`; its DescriptionError)."""
+    return DrakeTree(load_model(description))
+
+
+__all__ = ["DrakeModel", "DrakeTree", "FACTS", "load_model", "load_tree"]

@@ -23,14 +23,15 @@ from pydrake.systems.analysis import Simulator
 from ..._arrays import as_joint_vector, as_time_span
 from ...errors import ClosureError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
-from .mechanism import DrakeTree, _one_line
+from .mechanism import DrakeModel, DrakeTree, _one_line
 from .plant import closed_loop_plant, share_inertia_across_welds
 
 
 class _Discrete:
-    """Drake's closed-loop discrete plant of a tree at one time step (built by :func:`_discrete`)."""
+    """Drake's closed-loop discrete plant of a tree at one time step (built by :func:`_discrete`) and a
+    prepared Context of it (the inertia shared), immutable: every run works on a Clone of it."""
 
-    def __init__(self, tree: DrakeTree, dt: float, share: bool = True) -> None:
+    def __init__(self, tree: DrakeModel, dt: float, share: bool = True) -> None:
         d = tree.description
         welds = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "6d"]
         balls = [(c.frame_a, c.frame_b) for c in d.closures if c.kind == "3d"]
@@ -46,7 +47,7 @@ class _Discrete:
 
 
 @functools.lru_cache(maxsize=8)
-def _discrete(tree: DrakeTree, dt: float) -> _Discrete:
+def _discrete(tree: DrakeModel, dt: float) -> _Discrete:
     return _Discrete(tree, dt)
 
 
@@ -75,7 +76,7 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
     nv = tree.description.nv
     q0, v0 = as_joint_vector("q0", q0, nv), as_joint_vector("v0", v0, nv)
     dt, duration = as_time_span(dt, duration)
-    sim = _discrete(tree, dt)
+    sim = _discrete(tree.compiled, dt)
     plant, to_drake = sim.plant, sim.to_drake
     context = sim.context.Clone()
     x = np.empty(nv)
@@ -121,7 +122,7 @@ def native_mass_matrix(tree: DrakeTree, q: np.ndarray, dt: float = 1e-3) -> np.n
     shared across the welds), (nv, nv), joint order, for :func:`icaro.check.run.regularisation_bound`."""
     nv = tree.description.nv
     q = as_joint_vector("q", q, nv)
-    sim = _discrete(tree, dt)
+    sim = _discrete(tree.compiled, dt)
     context = sim.context.Clone()
     x = np.empty(nv)
     x[sim.to_drake] = q

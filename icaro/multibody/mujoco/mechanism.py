@@ -33,6 +33,11 @@ Pinocchio): nothing of the placeholder remains. Kept instead, it would show: mea
 along the harmonic case, the closed-chain τ moves by 4.5e-5 relative per 1e-3 kg (linearly; 4.5e-11
 at 1e-9 kg). Gram masses compile as they are.
 
+Model and data apart, as MuJoCo's ``MjModel`` / ``MjData``: a :class:`MujocoModel` (the compiled
+model, index maps, closure sites) is immutable and cached per description; a :class:`MujocoTree`,
+the evaluator, adds one ``MjData`` that every call reuses: it is not to be shared between threads,
+and :func:`load_tree` returns a new one each call.
+
 MuJoCo's own closed-loop paths, which do not share icaro's closed-chain algebra, are :mod:`.native`
 (its RK4 on its stiff equality constraints, ``mj_inverse``), on a second model of the tree, the
 plant, where :data:`~.spec.PLACEHOLDER` may stay (:data:`FACTS` says where).
@@ -108,20 +113,18 @@ class Workspace:
         return (jd[1::2] - jd[0::2]).reshape(-1, m.nv) @ self._qvel
 
 
-class MujocoTree:
-    """MuJoCo's model of ``description``'s spanning tree (module docstring; a :class:`TreeModel`).
+class MujocoModel:
+    """MuJoCo's compiled tree of ``description``, immutable: built once and shared by every
+    :class:`MujocoTree` of it (:func:`load_model` caches one per description; nothing writes into it).
 
     Attributes:
-        description: the robot; engine: ``"mujoco"``.
-        model, data: the compiled ``MjModel`` (URDF inertias exact) and its working ``MjData``
-            (one evaluation at a time: not for concurrent use).
+        description: the robot.
+        model: the compiled ``MjModel`` (URDF inertias exact).
         spec: the ``MjSpec`` compiled (with the placeholders; ``spec.to_xml()`` to inspect it).
         dof: MuJoCo's dof (== qpos) address of each joint of ``description.joint_names``, (nv,).
         closure_sites: (site at frame a, site at frame b) per closure.
         placeholders: the bodies compiled with :data:`PLACEHOLDER` and written back.
     """
-
-    engine = "mujoco"
 
     def __init__(self, description: RobotDescription) -> None:
         self.description = description
@@ -136,37 +139,55 @@ class MujocoTree:
         changed = placeholder_inertias(spec)
         model = compile_spec(spec, description.source)
         write_back_inertias(model, changed)
-        self.spec, self.model, self.data = spec, model, mujoco.MjData(model)
+        self.spec, self.model = spec, model
         self.placeholders = tuple(c[0] for c in changed)
         joint = mujoco.mjtObj.mjOBJ_JOINT
         if model.nq != model.nv or model.nv != description.nv:
             raise DescriptionError(f"{description.source}: MuJoCo compiled nq={model.nq}, nv={model.nv} for "
                                    f"{description.nv} one-dof joints")
         self.dof = np.array([model.jnt_dofadr[mujoco.mj_name2id(model, joint, n)] for n in description.joint_names])
-        self._ordered = bool(np.array_equal(self.dof, np.arange(model.nv)))
-        site = mujoco.mjtObj.mjOBJ_SITE
+        self.dof.flags.writeable = False
+        self.ordered = bool(np.array_equal(self.dof, np.arange(model.nv)))
+        site, body = mujoco.mjtObj.mjOBJ_SITE, mujoco.mjtObj.mjOBJ_BODY
         self.closure_sites = tuple((mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_a),
                                     mujoco.mj_name2id(model, site, SITE_PREFIX + c.frame_b))
                                    for c in description.closures)
-        self._ws = Workspace(self.closure_sites, model, self.data)  # site Jacobians and jacDot, 6 rows per closure
-        self._rows = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
-                                    + [np.zeros(0, dtype=int)])
-        self._all_rows = len(self._rows) == 6 * len(description.closures)
-        d = self.data
+        self.row_index = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
+                                        + [np.zeros(0, dtype=int)])
+        self.all_rows = len(self.row_index) == 6 * len(description.closures)
+        self.closure_bodies = tuple((mujoco.mj_name2id(model, body, c.frame_a), mujoco.mj_name2id(model, body, c.frame_b),
+                                     c.kind == "6d") for c in description.closures)
+
+
+class MujocoTree:
+    """MuJoCo's model of ``description``'s spanning tree (module docstring; a :class:`TreeModel`): an
+    evaluator, the shared :class:`MujocoModel` and its own ``MjData`` with the views into it, which
+    every call reuses: one evaluator per thread (:func:`load_tree` makes a new one each call).
+
+    Attributes:
+        compiled: the :class:`MujocoModel`; description, model, spec, dof, closure_sites, placeholders: its own.
+        data: the evaluator's working ``MjData``.
+    """
+
+    engine = "mujoco"
+
+    def __init__(self, compiled: MujocoModel) -> None:
+        self.compiled, self.description, self.model, self.spec = compiled, compiled.description, compiled.model, compiled.spec
+        self.dof, self._ordered, self.closure_sites = compiled.dof, compiled.ordered, compiled.closure_sites
+        self._rows, self._all_rows, self.placeholders = compiled.row_index, compiled.all_rows, compiled.placeholders
+        model, n = self.model, len(compiled.closure_bodies)
+        d = self.data = mujoco.MjData(model)
+        self._ws = Workspace(self.closure_sites, model, d)  # site Jacobians and jacDot, 6 rows per closure
         self._qpos, self._qvel, self._qacc, self._xpos = d.qpos, d.qvel, d.qacc, d.xpos  # views, bound once
-        body = mujoco.mjtObj.mjOBJ_BODY
-        self._frame_a = np.array([mujoco.mj_name2id(model, body, c.frame_a) for c in description.closures], dtype=int)
-        self._frame_b = np.array([mujoco.mj_name2id(model, body, c.frame_b) for c in description.closures], dtype=int)
-        self._r = np.zeros((len(description.closures), 6))
-        self._log = np.zeros((len(description.closures), 3))
-        self._position_args = [(self._r[k, :3], d.xpos[b], d.xpos[a])
-                               for k, (a, b) in enumerate(zip(self._frame_a, self._frame_b))]
+        self._r, self._log = np.zeros((n, 6)), np.zeros((n, 3))
+        self._position_args = [(self._r[k, :3], d.xpos[b], d.xpos[a]) for k, (a, b, _) in enumerate(compiled.closure_bodies)]
         self._rotation_args = [(self._r[k, 3:], self._log[k], d.xquat[a], d.xquat[b])
-                               for k, (a, b, c) in enumerate(zip(self._frame_a, self._frame_b, description.closures))
-                               if c.kind == "6d"]
+                               for k, (a, b, six) in enumerate(compiled.closure_bodies) if six]
         self._out = np.empty(model.nv)
         self._M = np.empty((model.nv, model.nv))
         self._bodies: dict[tuple[str, ...], np.ndarray] = {}
+        self.plant_data: mujoco.MjData | None = None
+        """The plant's ``MjData`` of :func:`.native.native_inverse_dynamics` (made there on first use)."""
 
     # --- state in MuJoCo's order -------------------------------------------------------------
     def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None, *,
@@ -276,13 +297,19 @@ class MujocoTree:
 
 
 @functools.lru_cache(maxsize=32)
-def load_tree(description: RobotDescription) -> MujocoTree:
-    """MuJoCo's :class:`MujocoTree` of ``description`` (cached per description object).
+def load_model(description: RobotDescription) -> MujocoModel:
+    """MuJoCo's :class:`MujocoModel` of ``description`` (cached per description object: it is immutable).
 
     Raises:
         DescriptionError: a URDF MuJoCo cannot read or compile, or a closure frame it did not keep.
     """
-    return MujocoTree(description)
+    return MujocoModel(description)
 
 
-__all__ = ["FACTS", "MujocoTree", "load_tree"]
+def load_tree(description: RobotDescription) -> MujocoTree:
+    """A new :class:`MujocoTree` of ``description``: its own ``MjData`` on the cached
+    :class:`MujocoModel` (:func:`load_model`; its DescriptionError)."""
+    return MujocoTree(load_model(description))
+
+
+__all__ = ["FACTS", "MujocoModel", "MujocoTree", "load_model", "load_tree"]

@@ -25,16 +25,20 @@ import numpy as np
 from ..._arrays import as_joint_vector, as_time_span
 from ...errors import DescriptionError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
-from .mechanism import MujocoTree
+from .mechanism import MujocoModel, MujocoTree
 from .spec import (MINVAL, add_closure_constraints, compile_spec, move_inertia_across_welds, placeholder_inertias,
                     tree_spec)
 
 
-@functools.lru_cache(maxsize=32)
 def plant(tree: MujocoTree) -> mujoco.MjModel:
     """The plant of ``tree`` (module docstring): its description's tree with MuJoCo's stiff equality
-    constraints (cached per tree)."""
-    description = tree.description
+    constraints (an immutable ``MjModel``, cached per compiled tree, :func:`_plant`)."""
+    return _plant(tree.compiled)
+
+
+@functools.lru_cache(maxsize=32)
+def _plant(compiled: MujocoModel) -> mujoco.MjModel:
+    description = compiled.description
     spec = tree_spec(description.tree_urdf, description.gravity, source=description.source, error=DescriptionError)
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
     closures = [(c.frame_a, c.frame_b, c.kind) for c in description.closures]
@@ -91,17 +95,13 @@ def native_inverse_dynamics(tree: MujocoTree, q: object, v: object, a: object) -
     order: a finding, wrong on a closed chain (:data:`FACTS`), not the closed chain's forces."""
     nv = tree.description.nv
     q, v, a = as_joint_vector("q", q, nv), as_joint_vector("v", v, nv), as_joint_vector("a", a, nv)
-    m, d = plant(tree), _inverse_data(tree)
+    m = plant(tree)
+    if tree.plant_data is None:  # the evaluator's own (icaro check calls this at every sample)
+        tree.plant_data = mujoco.MjData(m)
+    d = tree.plant_data
     d.qpos[tree.dof], d.qvel[tree.dof], d.qacc[tree.dof] = q, v, a
     mujoco.mj_inverse(m, d)  # a function of (qpos, qvel, qacc) alone: the data is reused, not carried over
     return d.qfrc_inverse[tree.dof].copy()
-
-
-@functools.lru_cache(maxsize=32)
-def _inverse_data(tree: MujocoTree) -> mujoco.MjData:
-    """The plant's working ``MjData`` for :func:`native_inverse_dynamics` (one per tree, made once:
-    ``icaro check`` calls it at every sample)."""
-    return mujoco.MjData(plant(tree))
 
 
 def native_mass_matrix(tree: MujocoTree, q: object) -> np.ndarray:

@@ -3,7 +3,7 @@ of ``icaro.multibody.pinocchio`` (:data:`icaro.multibody.tree.ENGINE_MODULE`).
 
 :func:`load_tree` builds the tree from ``description.tree_urdf`` (``pin.buildModelFromXML``; a URDF
 carries no gravity, so ``model.gravity`` is set from ``description.gravity``) and returns a
-:class:`PinocchioTree`, cached per description. Every vector in and out is in the description's joint
+:class:`PinocchioTree` (below: model and data apart). Every vector in and out is in the description's joint
 order: Pinocchio numbers the joints depth-first through the tree, which differs from the URDF's order
 when the URDF lists a branch's joints apart; the tree maps by joint name (:attr:`PinocchioTree.index`).
 
@@ -24,8 +24,10 @@ Pinocchio's own closed-loop paths, which do not share icaro's closed-chain algeb
 :mod:`.native` (``pin.constraintDynamics``, ``pin.rnea`` on the tree); :data:`FACTS` states the proximal
 settings they run with (:data:`.constraints.PROXIMAL_MU` ..., Pinocchio's one set).
 
-A :class:`PinocchioTree` owns one ``pin.Data`` (working buffers) that every call reuses: a tree is not
-to be shared between threads. Units: m, rad, s, kg, N, N m.
+Model and data apart, as Pinocchio's own ``Model`` / ``Data``: a :class:`PinocchioModel` (the
+``pin.Model``, index maps, closure frames) is immutable and cached per description; a
+:class:`PinocchioTree`, the evaluator, adds one ``pin.Data`` (working buffers) that every call
+reuses: it is not to be shared between threads, and :func:`load_tree` returns a new one each call. Units: m, rad, s, kg, N, N m.
 """
 
 from __future__ import annotations
@@ -76,20 +78,17 @@ def _frame(model: pin.Model, name: str, source: str) -> int:
     return model.getFrameId(name, _BODY)
 
 
-class PinocchioTree:
-    """The spanning tree in Pinocchio (:class:`~icaro.multibody.tree.TreeModel`; module docstring).
+class PinocchioModel:
+    """The compiled tree in Pinocchio, immutable: built once from the description and shared by every
+    :class:`PinocchioTree` of it (:func:`load_model` caches one per description; nothing writes into it).
 
     Attributes:
         description: the robot.
-        engine: ``"pinocchio"``.
         model: the ``pin.Model`` of the tree (joints in Pinocchio's depth-first order, gravity set).
-        data: its ``pin.Data``, reused by every call.
         index: Pinocchio's velocity index of each joint of the description, shape (nv,):
             ``x_pin[index] = x`` for a joint vector x in the description's order.
         closure_frames: (frame id of a, frame id of b, rows) per closure.
     """
-
-    engine = "pinocchio"
 
     def __init__(self, description: RobotDescription) -> None:
         source = description.source
@@ -106,28 +105,51 @@ class PinocchioTree:
             if not model.existJointName(name):
                 raise DescriptionError(f"{source}: joint {name!r} is not in the Pinocchio model")
             index.append(model.joints[model.getJointId(name)].idx_v)
-        self.description = description
-        self.model = model
-        self.data = model.createData()
-        self.index = np.array(index, dtype=int)
-        self.inverse_index = np.argsort(self.index)  # x = x_pin[index]; x_pin = x[inverse_index]
-        self._identity = bool(np.array_equal(self.index, np.arange(model.nv)))
+        self.description, self.model, self.rows = description, model, description.constraint_rows
+        self.index = _frozen(np.array(index, dtype=int))
+        self.inverse_index = _frozen(np.argsort(self.index))  # x = x_pin[index]; x_pin = x[inverse_index]
+        self.identity = bool(np.array_equal(self.index, np.arange(model.nv)))
         self.closure_frames = tuple((_frame(model, c.frame_a, source), _frame(model, c.frame_b, source), c.rows)
                                     for c in description.closures)
-        self.rows = m = description.constraint_rows
+        # Regressor columns in the description's order: the body of joint k is the block of its joint id.
+        jids = [model.getJointId(name) for name in description.joint_names]
+        self.regressor_columns = _frozen(np.concatenate([np.arange(10 * (j - 1), 10 * j) for j in jids]))
+
+
+def _frozen(x: np.ndarray) -> np.ndarray:
+    x.flags.writeable = False
+    return x
+
+
+class PinocchioTree:
+    """The spanning tree in Pinocchio (:class:`~icaro.multibody.tree.TreeModel`; module docstring): an
+    evaluator, the shared :class:`PinocchioModel` and its own working buffers (one ``pin.Data``), which
+    every call reuses: one evaluator per thread (:func:`load_tree` makes a new one each call).
+
+    Attributes:
+        compiled: the :class:`PinocchioModel`; description, model, index, closure_frames: its own.
+        data: the evaluator's ``pin.Data``.
+    """
+
+    engine = "pinocchio"
+
+    def __init__(self, compiled: PinocchioModel) -> None:
+        self.compiled, self.description, model = compiled, compiled.description, compiled.model
+        self.model, self.index, self.inverse_index = model, compiled.index, compiled.inverse_index
+        self._identity, self.closure_frames, self.rows = compiled.identity, compiled.closure_frames, compiled.rows
+        self._regressor_columns = compiled.regressor_columns
+        self.data = model.createData()
         self._zero = np.zeros(model.nv)
         self._lower = np.tril_indices(model.nv, -1)
         # Working buffers of closure() and drift(), and per closure the views of its rows in them
         # (copied out at return): the hot path allocates nothing else.
+        m = self.rows
         self._r, self._J, self._gamma = np.empty(m), np.empty((m, model.nv)), np.empty(m)
         self._closure_views, self._drift_views, i = [], [], 0
         for fa, fb, n in self.closure_frames:
             self._closure_views.append((fa, fb, n == 6, self._r[i:i + 3], self._r[i + 3:i + n], self._J[i:i + n]))
             self._drift_views.append((fa, fb, n, self._gamma[i:i + n]))
             i += n
-        # Regressor columns in the description's order: the body of joint k is the block of its joint id.
-        jids = [model.getJointId(name) for name in description.joint_names]
-        self._regressor_columns = np.concatenate([np.arange(10 * (j - 1), 10 * j) for j in jids])
 
     # -- order mapping -------------------------------------------------------------------------------
     def to_pinocchio(self, x: np.ndarray) -> np.ndarray:
@@ -224,14 +246,20 @@ class PinocchioTree:
 
 
 @functools.lru_cache(maxsize=32)
-def load_tree(description: RobotDescription) -> PinocchioTree:
-    """The :class:`PinocchioTree` of ``description`` (cached per description object).
+def load_model(description: RobotDescription) -> PinocchioModel:
+    """The :class:`PinocchioModel` of ``description`` (cached per description object: it is immutable).
 
     Raises:
         DescriptionError: Pinocchio does not build the tree the description reads (a joint or a
             closure frame missing, nq != nv).
     """
-    return PinocchioTree(description)
+    return PinocchioModel(description)
+
+
+def load_tree(description: RobotDescription) -> PinocchioTree:
+    """A new :class:`PinocchioTree` of ``description``, its own buffers on the cached
+    :class:`PinocchioModel` (:func:`load_model`; its DescriptionError)."""
+    return PinocchioTree(load_model(description))
 
 
 def joint_torque_regressor(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -272,5 +300,6 @@ def body_links(tree: PinocchioTree) -> tuple[tuple[str, ...], ...]:
 
 
 
-__all__ = ["FACTS", "PROXIMAL_ACCURACY", "PROXIMAL_MAX_ITER", "PROXIMAL_MU", "PinocchioTree",
-           "REGRESSOR_PARAMETERS", "body_links", "joint_torque_regressor", "load_tree", "regressor_bodies"]
+__all__ = ["FACTS", "PROXIMAL_ACCURACY", "PROXIMAL_MAX_ITER", "PROXIMAL_MU", "PinocchioModel", "PinocchioTree",
+           "REGRESSOR_PARAMETERS", "body_links", "joint_torque_regressor", "load_model", "load_tree",
+           "regressor_bodies"]

@@ -26,7 +26,7 @@ from ..._rk4 import rk4_step
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
 from .constraints import ConstraintDynamics, constraint_models, share_welded_inertia
-from .mechanism import PinocchioTree
+from .mechanism import PinocchioModel, PinocchioTree
 
 
 def native_inverse_dynamics(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -47,8 +47,9 @@ def _subtree_is_inert(model: pin.Model, jid: int) -> bool:
 
 
 @functools.lru_cache(maxsize=32)
-def _forward_model(tree: PinocchioTree) -> tuple[pin.Model, pin.StdVec_RigidConstraintModel, bool]:
-    """(model, constraint models, whether the welded inertia was shared) for ``pin.constraintDynamics``.
+def _forward_model(tree: PinocchioModel) -> tuple[pin.Model, pin.StdVec_RigidConstraintModel, bool]:
+    """(model, constraint models, whether the welded inertia was shared) for ``pin.constraintDynamics``,
+    cached per compiled tree (immutable: each run makes its own buffers, :func:`_solver`).
 
     The KKT factorisation of ``pin.constraintDynamics`` pivots on the tree's joint-space inertia from
     the leaves up, so a joint whose subtree carries no inertia (a massless leaf at a weld: I.Ca.Ro.'s
@@ -75,7 +76,7 @@ def _solver(tree: PinocchioTree) -> ConstraintDynamics:
     """``pin.constraintDynamics`` on the tree's forward model (:func:`_forward_model`) with Pinocchio's
     proximal settings (:func:`.constraints.proximal_settings`, read at each build), its buffers made once per
     run (:class:`.constraints.ConstraintDynamics`)."""
-    model, cmodels, _ = _forward_model(tree)
+    model, cmodels, _ = _forward_model(tree.compiled)
     return ConstraintDynamics(model, cmodels, tree.description.source)
 
 
@@ -145,7 +146,7 @@ def native_mass_matrix(tree: PinocchioTree, q: np.ndarray) -> np.ndarray:
     """The tree's mass matrix in the model :func:`native_forward` integrates (``pin.crba`` on
     :func:`_forward_model`'s model: the URDF's, or its copy with the welded inertia shared), (nv, nv),
     description order: what :func:`icaro.check.run.regularisation_bound` compares with the tree's."""
-    model = _forward_model(tree)[0]
+    model = _forward_model(tree.compiled)[0]
     data = model.createData()
     M = pin.crba(model, data, tree.to_pinocchio(np.asarray(q, dtype=float)))
     M = np.triu(M) + np.triu(M, 1).T
