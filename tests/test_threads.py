@@ -149,4 +149,4 @@ def test_icaro_robot_tree_is_per_thread_and_its_structure_shared(params):
     tree, s = closure.tree_and_structure(params, "pinocchio")
     assert closure.tree_and_structure(params, "pinocchio")[0] is tree
     other, s_other = _in_threads([lambda: closure.tree_and_structure(params, "pinocchio")])[0]
-    assert other is not tree and other.compiled is tree.compiled and s_other is s
+    assert other is not tree and other.description is tree.description and s_other is s

@@ -4,7 +4,7 @@ command line's help, its error messages and the reports read these facts where a
 installed.
 
 Adding an engine: its subpackage ``icaro.multibody.<name>`` (:data:`~icaro.multibody.tree.ENGINE_MODULE`:
-``mechanism`` with ``load_tree`` and ``FACTS``, the facts that depend on its code's settings;
+``mechanism`` with ``load_model``, ``load_tree`` and ``FACTS``, the facts that depend on its code's settings;
 ``native``) and one :class:`EngineInfo` line in :data:`REGISTRY`.
 
 The rule (:func:`choose_engines`), the same for ``icaro validate``, ``check``, ``bench``, ``control``

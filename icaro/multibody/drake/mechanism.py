@@ -167,8 +167,9 @@ class DrakeTree:
         self.compiled, self.description, self.plant = compiled, compiled.description, compiled.plant
         self.to_drake, self.same_order, self.rows = compiled.to_drake, compiled.same_order, compiled.rows
         self._to_description, self._from_description = compiled.to_drake, compiled.from_description
-        self._D, self._closure_frames, self._closure_bodies = compiled.D, compiled.closure_frames, compiled.closure_bodies
-        self._pose_frames, self._pose_pairs = compiled.pose_frames, compiled.pose_pairs
+        self._D, self._closure_frames = compiled.D, compiled.closure_frames
+        self._closure_bodies, self._pose_frames, self._pose_pairs = (compiled.closure_bodies, compiled.pose_frames,
+                                                                     compiled.pose_pairs)
         self.context = self.plant.CreateDefaultContext()
         self._world = self.plant.world_frame()
         self._forces = MultibodyForces(self.plant)

@@ -155,8 +155,9 @@ class MujocoModel:
         self.row_index = np.concatenate([6 * k + np.arange(c.rows) for k, c in enumerate(description.closures)]
                                         + [np.zeros(0, dtype=int)])
         self.all_rows = len(self.row_index) == 6 * len(description.closures)
-        self.closure_bodies = tuple((mujoco.mj_name2id(model, body, c.frame_a), mujoco.mj_name2id(model, body, c.frame_b),
-                                     c.kind == "6d") for c in description.closures)
+        self.closure_bodies = tuple((mujoco.mj_name2id(model, body, c.frame_a),  # (body a, body b, weld)
+                                     mujoco.mj_name2id(model, body, c.frame_b), c.kind == "6d")
+                                    for c in description.closures)
 
 
 class MujocoTree:
@@ -167,12 +168,14 @@ class MujocoTree:
     Attributes:
         compiled: the :class:`MujocoModel`; description, model, spec, dof, closure_sites, placeholders: its own.
         data: the evaluator's working ``MjData``.
+        plant_data: the plant's ``MjData`` of :func:`.native.native_inverse_dynamics` (made there on first use).
     """
 
     engine = "mujoco"
 
     def __init__(self, compiled: MujocoModel) -> None:
-        self.compiled, self.description, self.model, self.spec = compiled, compiled.description, compiled.model, compiled.spec
+        self.compiled, self.description, self.model = compiled, compiled.description, compiled.model
+        self.spec = compiled.spec
         self.dof, self._ordered, self.closure_sites = compiled.dof, compiled.ordered, compiled.closure_sites
         self._rows, self._all_rows, self.placeholders = compiled.row_index, compiled.all_rows, compiled.placeholders
         model, n = self.model, len(compiled.closure_bodies)
@@ -180,14 +183,14 @@ class MujocoTree:
         self._ws = Workspace(self.closure_sites, model, d)  # site Jacobians and jacDot, 6 rows per closure
         self._qpos, self._qvel, self._qacc, self._xpos = d.qpos, d.qvel, d.qacc, d.xpos  # views, bound once
         self._r, self._log = np.zeros((n, 6)), np.zeros((n, 3))
-        self._position_args = [(self._r[k, :3], d.xpos[b], d.xpos[a]) for k, (a, b, _) in enumerate(compiled.closure_bodies)]
+        self._position_args = [(self._r[k, :3], d.xpos[b], d.xpos[a])
+                               for k, (a, b, _) in enumerate(compiled.closure_bodies)]
         self._rotation_args = [(self._r[k, 3:], self._log[k], d.xquat[a], d.xquat[b])
                                for k, (a, b, six) in enumerate(compiled.closure_bodies) if six]
         self._out = np.empty(model.nv)
         self._M = np.empty((model.nv, model.nv))
         self._bodies: dict[tuple[str, ...], np.ndarray] = {}
         self.plant_data: mujoco.MjData | None = None
-        """The plant's ``MjData`` of :func:`.native.native_inverse_dynamics` (made there on first use)."""
 
     # --- state in MuJoCo's order -------------------------------------------------------------
     def _set(self, q: np.ndarray, v: np.ndarray | None = None, a: np.ndarray | None = None, *,

@@ -27,7 +27,8 @@ settings they run with (:data:`.constraints.PROXIMAL_MU` ..., Pinocchio's one se
 Model and data apart, as Pinocchio's own ``Model`` / ``Data``: a :class:`PinocchioModel` (the
 ``pin.Model``, index maps, closure frames) is immutable and cached per description; a
 :class:`PinocchioTree`, the evaluator, adds one ``pin.Data`` (working buffers) that every call
-reuses: it is not to be shared between threads, and :func:`load_tree` returns a new one each call. Units: m, rad, s, kg, N, N m.
+reuses: it is not to be shared between threads, and :func:`load_tree` returns a new one each call.
+Units: m, rad, s, kg, N, N m.
 """
 
 from __future__ import annotations
