@@ -101,7 +101,7 @@ def check_stroke(params: Params, q: np.ndarray, first: int = 0) -> None:
 def tree_and_structure(params: Params, engine: str) -> tuple[TreeModel, Structure]:
     """Engine ``engine``'s tree of I.Ca.Ro., the calling thread's own evaluator (kept per thread,
     :func:`~icaro.multibody.tree.per_thread`, on the engine's cached compiled model), and the
-    structure of its closures (:func:`_structure`, cached: it is immutable)."""
+    structure of its closures (``_structure``, cached: it is immutable)."""
     from ..multibody.mechanism import tree_model
 
     return (per_thread(("icaro_robot", params, engine), lambda: tree_model(description(params), engine)),

@@ -168,7 +168,8 @@ class MujocoTree:
     Attributes:
         compiled: the :class:`MujocoModel`; description, model, spec, dof, closure_sites, placeholders: its own.
         data: the evaluator's working ``MjData``.
-        plant_data: the plant's ``MjData`` of :func:`.native.native_inverse_dynamics` (made there on first use).
+        plant_data: the plant's ``MjData`` of
+            :func:`~icaro.multibody.mujoco.native.native_inverse_dynamics` (made there on first use).
     """
 
     engine = "mujoco"
