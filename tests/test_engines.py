@@ -1,7 +1,9 @@
 """Every installed multibody engine, through I.Ca.Ro.'s engine protocol only (``icaro.icaro_robot.engine``):
 against the paper model and against each other on random states and along every case, to 1e-9;
-forward dynamics against the paper model's; the native closed-chain API, a finding, computed.
-(Engine-specific traps are in each engine's own tests.)"""
+forward dynamics against the paper model's; the native closed-chain API, a finding, computed; a
+one percent mass change seen; bad robot files one message in every engine; the protocol from an
+engine's adapter alone. (The protocol's own contract, engine by engine: tests/test_icaro_protocol.py;
+engine-specific traps and native paths: each engine's own tests.)"""
 
 from __future__ import annotations
 
@@ -77,15 +79,17 @@ def test_engines_agree_along_every_case(params, case):
 @pytest.mark.parametrize("name", ENGINES)
 def test_engine_forward_dynamics_inverts_the_paper_model(params, states, name):
     """The engine's forward dynamics of the paper model's forces gives back the accelerations, and
-    agrees with the paper model's own forward dynamics."""
-    qa, qd, qdd = (x[:200] for x in states)
+    agrees with the paper model's own forward dynamics under arbitrary forces (up to 400 N), on the
+    1000 random states (measured: 1e-14 m/s^2 in every engine)."""
+    qa, qd, qdd = states
     tau_paper = paper.inverse_dynamics(params, qa, qd, qdd).total
     back = icaro_engine(name).forward_dynamics(params, qa, qd, tau_paper)
-    np.testing.assert_allclose(back, qdd, rtol=0, atol=1e-8)
+    print(name, "forward round trip of the paper's forces, max |q̈ error|:", np.max(np.abs(back - qdd)))
+    np.testing.assert_allclose(back, qdd, rtol=0, atol=1e-11)
     rng = np.random.default_rng(11)
-    forces = rng.uniform(-300.0, 300.0, qa.shape)
+    forces = rng.uniform(-400.0, 400.0, qa.shape)
     np.testing.assert_allclose(icaro_engine(name).forward_dynamics(params, qa, qd, forces),
-                               paper.forward_dynamics(params, qa, qd, forces), rtol=0, atol=1e-8)
+                               paper.forward_dynamics(params, qa, qd, forces), rtol=0, atol=1e-11)
 
 
 @pytest.mark.parametrize("name", ENGINES)
@@ -119,6 +123,7 @@ def test_engine_sees_a_one_percent_mass_change(params, states, taus, name):
     ("closed_loop: [[a, b, c]]\ntype: [6d]\nname_mot: [leg1_q1]\n", r"closed_loop\[0\]: expected a pair of frame names"),
     ("closed_loop: [[a, b]]\ntype: [3d]\nname_mot: [leg1_q1]\n", "only 6d closures"),
     ("closed_loop: [[a, b]]\ntype: [6d]\nname_mot: leg1_q1\n", "name_mot: expected a list of joint names"),
+    ("closed_loop: []\n", "key 'type' is missing; expected closed_loop, type and name_mot"),
 ])
 @pytest.mark.parametrize("name", ENGINES)
 def test_a_bad_closure_sidecar_is_a_params_error_in_every_engine(params, name, sidecar, message):
@@ -127,10 +132,53 @@ def test_a_bad_closure_sidecar_is_a_params_error_in_every_engine(params, name, s
     from icaro.errors import ParamsError
     from icaro.icaro_robot.urdf_writer import urdf_text
 
-    build = getattr(importlib.import_module(f"icaro.icaro_robot.{name}"),
-                    "model_from_text" if name == "pinocchio" else "robot_from_text")
     with pytest.raises(ParamsError, match=message):
-        build(urdf_text(params), sidecar, params.gravity, source="icaro.yaml")
+        _builder(name)(urdf_text(params), sidecar, params.gravity, source="icaro.yaml")
+
+
+def _builder(name):
+    return getattr(importlib.import_module(f"icaro.icaro_robot.{name}"),
+                   "model_from_text" if name == "pinocchio" else "robot_from_text")
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("platform_D3", "platform_D9", r"^icaro\.yaml: .*'platform_D9'"),
+    ("leg3_q1", "leg9_q1", r"^icaro\.yaml: actuated joint 'leg9_q1' is not"),
+])
+@pytest.mark.parametrize("name", ENGINES)
+def test_a_sidecar_naming_what_the_urdf_lacks_is_a_params_error(params, name, old, new, message):
+    from icaro.errors import ParamsError
+    from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text
+
+    with pytest.raises(ParamsError, match=message):
+        _builder(name)(urdf_text(params), yaml_text(params).replace(old, new), params.gravity, source="icaro.yaml")
+
+
+NOT_A_URDF = {"no <robot> element": "<foo/>", "not XML": "not xml <"}
+NOT_A_URDF_GAP = {
+    ("pinocchio", "no <robot> element"): "Pinocchio's ValueError ('The XML stream does not contain a valid URDF model')",
+    ("pinocchio", "not XML"): "Pinocchio's ValueError ('The XML stream does not contain a valid URDF model')",
+    ("drake", "no <robot> element"): "Drake's RuntimeError ('URDF does not contain a robot tag')",
+}
+"""Where an engine's I.Ca.Ro. model builder (``model_from_text``, ``robot_from_text``) lets the engine's
+own exception out instead of a ParamsError naming the file: an icaro change to make in
+icaro/icaro_robot/<engine>.py. Strict xfails, so the test fails once the builder is fixed."""
+
+
+@pytest.mark.parametrize("name, text", [
+    pytest.param(n, t, marks=[pytest.mark.xfail(strict=True, raises=(ValueError, RuntimeError),
+                                                reason=NOT_A_URDF_GAP[n, t])] if (n, t) in NOT_A_URDF_GAP else [])
+    for n in ENGINES for t in NOT_A_URDF])
+def test_a_text_that_is_not_a_urdf_is_a_params_error_naming_the_file(params, name, text):
+    from icaro.errors import ParamsError
+    from icaro.icaro_robot.urdf_writer import yaml_text
+
+    try:
+        _builder(name)(NOT_A_URDF[text], yaml_text(params), params.gravity, source="icaro.urdf")
+    except ParamsError as exc:
+        assert str(exc).startswith("icaro.urdf: "), exc
+    else:
+        pytest.fail("accepted")
 
 
 # What a new engine gets: I.Ca.Ro.'s protocol from its adapter alone (icaro.icaro_robot.native).
