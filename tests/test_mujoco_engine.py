@@ -1,23 +1,21 @@
-"""The MuJoCo engine: agreement with the paper's model and with the Pinocchio engine, forward
-dynamics, MuJoCo's own simulation, the traps of MuJoCo on this closed chain (each pinned by a test
-that fails if its workaround is removed), and the native mj_inverse finding."""
+"""The MuJoCo engine's particulars (icaro.icaro_robot.mujoco): its compiled model (once per parameter
+set, contacts off, gravity from the parameters, joints in the URDF's order), its weld error (a
+half-turn is not closed), its own simulation (MuJoCo's RK4 with soft, stiff welds along the paper's
+feedforward), the traps of MuJoCo on this closed chain (each pinned by a test that fails if its
+workaround is removed), and what its native mj_inverse computes. (The engine protocol every engine
+meets is in tests/test_icaro_protocol.py; agreement with the paper model and the other engines,
+forward dynamics, the native finding and the robot files' errors in tests/test_engines.py; its tree
+primitives in tests/test_conformance.py.)"""
 
 from __future__ import annotations
-
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
-from icaro.icaro_robot import engine as icaro_engine  # noqa: E402
-import icaro.multibody as mb  # noqa: E402
 import icaro.icaro_robot.mujoco as mj  # noqa: E402
 from icaro import paper  # noqa: E402
-from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
-from icaro.multibody import closed_chain  # noqa: E402
 from icaro.icaro_robot import closure as icaro_robot  # noqa: E402
 from icaro.icaro_robot import mujoco as dynamics_mod  # noqa: E402
 from icaro.multibody.mujoco import mechanism as mechanism_mod  # noqa: E402
@@ -26,34 +24,13 @@ from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402
 from icaro.validation.cases import load_cases  # noqa: E402
 from tests.helpers import random_states  # noqa: E402
 
-N_RANDOM = 1000
-
 
 def _relative(tau_a, tau_b):
     """max|Δτ| / max|τ| per axis."""
     return np.max(np.abs(tau_a - tau_b), axis=0) / np.max(np.abs(tau_b), axis=0)
 
 
-@pytest.fixture(scope="module")
-def random_set(params):
-    qa, qd, qdd = random_states(params, N_RANDOM, seed=20261214)
-    return qa, qd, qdd, paper.inverse_dynamics(params, qa, qd, qdd).total, mj.inverse_dynamics(params, qa, qd, qdd)
-
-
-@pytest.fixture(scope="module")
-def harmonic_case(params):
-    tr = load_cases(["harmonic"])[0].trajectory(params)
-    return tr.qa, tr.qda, tr.qdda
-
-
-# --- the engine protocol -----------------------------------------------------------------------------
-
-def test_the_registry_returns_this_engine_with_every_call_of_the_protocol():
-    eng = icaro_engine("mujoco")
-    assert eng is mj and eng.NAME == "mujoco" and "mujoco" in mb.available_engines()
-    for call in ("inverse_dynamics", "forward_dynamics", "simulate", "joint_state", "native_inverse_dynamics"):
-        assert callable(getattr(eng, call)), call
-
+# --- the compiled model ------------------------------------------------------------------------------
 
 def test_the_model_is_compiled_once_per_parameter_set(params):
     assert mj.build_model(params) is mj.build_model(params)
@@ -61,95 +38,10 @@ def test_the_model_is_compiled_once_per_parameter_set(params):
     assert robot.model.nq == robot.model.nv == 15 and robot.model.neq == 2
     assert robot.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
     assert np.array_equal(robot.model.opt.gravity, params.gravity)
+    assert list(robot.joint_names) == list(icaro_robot.description(params).joint_names)  # the URDF's order
 
 
-def test_running_the_engine_loads_neither_the_paper_model_nor_another_engine():
-    code = (
-        "import sys, numpy as np\n"
-        "from icaro.icaro_robot import engine as icaro_engine\n"
-        "from icaro.params import load_params\n"
-        "e = icaro_engine('mujoco')\n"
-        "p = load_params()\n"
-        "q = p.workspace_center + p.c\n"
-        "t = e.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
-        "e.forward_dynamics(p, q, np.zeros(3), t)\n"
-        "e.native_inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
-        "e.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
-        "print(','.join(m for m in sys.modules if m.startswith(('icaro.paper', 'pinocchio', 'pydrake',"
-        " 'icaro.multibody.pinocchio', 'icaro.multibody.drake'))))\n"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert proc.stdout.strip() == ""
-
-
-# --- agreement with the paper's model and with Pinocchio ---------------------------------------------
-
-def test_agrees_with_the_paper_model_on_random_states(random_set):
-    *_, tau_paper, tau_mj = random_set
-    eps = _relative(tau_mj, tau_paper)
-    print(f"\nmujoco vs paper, {N_RANDOM} random states: {eps}")
-    assert np.all(eps < 1e-9), eps
-
-
-def test_agrees_with_the_pinocchio_engine_on_random_states(params, random_set):
-    pm = pytest.importorskip("icaro.icaro_robot.pinocchio")
-    qa, qd, qdd, _, tau_mj = random_set
-    eps = _relative(tau_mj, pm.inverse_dynamics(params, qa, qd, qdd))
-    print(f"\nmujoco vs pinocchio, {N_RANDOM} random states: {eps}")
-    assert np.all(eps < 1e-9), eps
-
-
-def test_agrees_with_both_along_the_harmonic_validation_case(params, harmonic_case):
-    pm = pytest.importorskip("icaro.icaro_robot.pinocchio")
-    qa, qd, qdd = harmonic_case
-    tau_mj = mj.inverse_dynamics(params, qa, qd, qdd)
-    eps_paper = _relative(tau_mj, paper.inverse_dynamics(params, qa, qd, qdd).total)
-    eps_pin = _relative(tau_mj, pm.inverse_dynamics(params, qa, qd, qdd))
-    print(f"\nharmonic case, {len(qa)} samples: mujoco vs paper {eps_paper}, vs pinocchio {eps_pin}")
-    assert np.all(eps_paper < 1e-9) and np.all(eps_pin < 1e-9), (eps_paper, eps_pin)
-
-
-def test_joint_state_matches_pinocchio_joint_by_joint(params):
-    """Same tree, same URDF order (by joint name): q, v, a of the two engines' closures agree."""
-    pin = pytest.importorskip("pinocchio")
-    pm = pytest.importorskip("icaro.icaro_robot.pinocchio")
-    assert list(mj.build_model(params).joint_names) == list(pin.buildModelFromXML(urdf_text(params)).names)[1:]
-    qa, qd, qdd = random_states(params, 100, seed=7)
-    a, b = mj.joint_state(params, qa, qd, qdd), pm.joint_state(params, qa, qd, qdd)
-    for x, y in ((a.q, b.q), (a.v, b.v), (a.a, b.a)):
-        np.testing.assert_allclose(x, y, rtol=0, atol=1e-10)
-    assert np.max(a.residual) < closed_chain.ASSEMBLY_TOLERANCE
-    one = mj.joint_state(params, qa[0])
-    assert one.q.shape == (15,) and one.v is None and one.a is None and one.residual.shape == ()
-
-
-def test_a_one_percent_mass_change_is_detected(params, random_set):
-    qa, qd, qdd, tau_paper, _ = random_set
-    heavier = params.with_body("link2", mass=1.01 * params.body("link2").mass)
-    assert np.max(_relative(mj.inverse_dynamics(heavier, qa[:200], qd[:200], qdd[:200]), tau_paper[:200])) > 1e-4
-
-
-# --- Newton, when the guess is not exact -------------------------------------------------------------
-
-def test_newton_closes_the_loops_from_a_perturbed_guess(params, monkeypatch):
-    qa, qd, qdd = random_states(params, 20, seed=3)
-    exact = mj.joint_state(params, qa, qd, qdd)
-    guess = icaro_robot.geometric_guess
-    rng = np.random.default_rng(0)
-    passive = np.zeros(15)
-    passive[mj.build_model(params).passive] = 1.0  # q_a stays where it is given
-
-    def perturbed(p, q):
-        return guess(p, q) + rng.uniform(-0.02, 0.02, (len(q), 15)) * passive
-
-    monkeypatch.setattr(icaro_robot, "geometric_guess", perturbed)
-    moved = mj.joint_state(params, qa, qd, qdd)
-    np.testing.assert_allclose(moved.q, exact.q, rtol=0, atol=1e-11)
-    np.testing.assert_allclose(moved.a, exact.a, rtol=0, atol=1e-9)
-    monkeypatch.setattr(closed_chain.assembly, "MAX_NEWTON", 1)
-    with pytest.raises(ClosureError, match="sample 0: Newton did not close"):
-        mj.joint_state(params, qa, qd, qdd)
-
+# --- its weld error ----------------------------------------------------------------------------------
 
 def test_a_half_turn_at_a_weld_is_not_a_closed_loop(params):
     """½ vee(W − Wᵀ) is sin θ times the axis: zero for a half-turn too. The closure's weld error is
@@ -169,15 +61,7 @@ def test_a_half_turn_at_a_weld_is_not_a_closed_loop(params):
     assert dynamics_mod.weld_error(xpos, xmat)[0] == pytest.approx(2.0)
 
 
-# --- forward dynamics and simulation -----------------------------------------------------------------
-
-def test_forward_dynamics_round_trips_the_paper_forces(params, random_set):
-    qa, qd, qdd, tau_paper, _ = random_set
-    back = mj.forward_dynamics(params, qa, qd, tau_paper)
-    print(f"\nforward round trip, max |q̈ error|: {np.max(np.abs(back - qdd)):.3g} m/s^2")
-    np.testing.assert_allclose(back, qdd, rtol=0, atol=1e-11)
-    assert mj.forward_dynamics(params, qa[0], qd[0], tau_paper[0]).shape == (3,)
-
+# --- its simulation ----------------------------------------------------------------------------------
 
 def test_simulation_follows_the_paper_feedforward_along_the_harmonic_case(params):
     """The paper's τ(t) along its harmonic case, open loop, through MuJoCo's RK4 with stiff welds.
@@ -296,46 +180,29 @@ def test_trap_mj_rne_needs_the_com_stages(params):
     assert np.max(np.abs(stale_drift - drift)) > 1e-3 * np.max(np.abs(drift))
 
 
-# --- the native answer: a finding --------------------------------------------------------------------
+# --- the native answer: what mj_inverse computes -----------------------------------------------------
 
-def test_native_mj_inverse_is_far_from_the_closed_chain_forces(params, random_set):
-    qa, qd, qdd, tau_paper, tau_mj = random_set
-    native = mj.native_inverse_dynamics(params, qa[:200], qd[:200], qdd[:200])
-    eps = _relative(native, tau_mj[:200])
-    home = params.workspace_center + params.c
-    at_home = (mj.native_inverse_dynamics(params, home, np.zeros(3), np.zeros(3)),
-               mj.inverse_dynamics(params, home, np.zeros(3), np.zeros(3)))
-    print(f"\nnative mj_inverse relative error {eps}; at home {at_home[0]} N instead of {at_home[1]} N")
-    assert np.all(eps > 0.1), eps
-
-
-# --- errors ------------------------------------------------------------------------------------------
-
-def test_bad_input_is_a_clear_error(params):
-    home = params.workspace_center + params.c
-    with pytest.raises(InputError, match="argument 'qda'"):
-        mj.inverse_dynamics(params, home, np.zeros(4), np.zeros(3))
-    with pytest.raises(InputError, match="argument 'qa'"):
-        mj.forward_dynamics(params, [np.nan, 0.5, 0.5], np.zeros(3), np.zeros(3))
-    with pytest.raises(InputError, match="qdda"):
-        mj.joint_state(params, home, None, np.zeros(3))
-    with pytest.raises(ReachError, match="sample 1: slider 2"):
-        mj.inverse_dynamics(params, [home, home + [0.0, 1.0, 0.0]], np.zeros((2, 3)), np.zeros((2, 3)))
-    with pytest.raises(InputError, match="dt"):
-        mj.simulate(params, home, np.zeros(3), lambda t, a, b: np.zeros(3), 0.0, 1.0)
-    with pytest.raises(InputError, match="tau_of_t at step 0"):
-        mj.simulate(params, home, np.zeros(3), lambda t, a, b: np.zeros(2), 1e-3, 1e-2)
-
-
-def test_bad_robot_files_are_a_clear_error(params):
-    from icaro.errors import ParamsError
-
-    u, y, g = urdf_text(params), yaml_text(params), params.gravity
-    with pytest.raises(ParamsError, match="no <robot> element"):
-        mj.robot_from_text("<foo/>", y, g)
-    with pytest.raises(ParamsError, match="key 'type' is missing; expected closed_loop, type and name_mot"):
-        mj.robot_from_text(u, "closed_loop: []\n", g)
-    with pytest.raises(ParamsError, match="closure frame 'platform_D9'"):
-        mj.robot_from_text(u, y.replace("platform_D3", "platform_D9"), g)
-    with pytest.raises(ParamsError, match="actuated joint 'leg9_q1'"):
-        mj.robot_from_text(u, y.replace("leg3_q1", "leg9_q1"), g)
+def test_native_mj_inverse_is_each_leg_s_tree_the_soft_welds_carrying_almost_nothing(params):
+    """mj_inverse at the exact closed-chain state: MuJoCo's soft welds hold to round-off there, so its
+    inverse constraint model gives them (almost) no force, and qfrc_inverse at the sliders is the
+    tree's own M a + b (each leg with its third of the platform, :func:`robot_from_text`), to 1e-6 of
+    it (measured 7e-8: the welds' residual force), far (order one) from the closed chain's."""
+    qa, qd, qdd = random_states(params, 200, seed=20261214, accel=4.0)
+    native = mj.native_inverse_dynamics(params, qa, qd, qdd)
+    robot = mj.build_model(params)
+    m, idx = robot.model, robot.qpos_index
+    motion = icaro_robot.closed_motion("mujoco", params, qa, qd, qdd)
+    tree = np.empty_like(native)
+    for k in range(len(qa)):
+        d = mujoco.MjData(m)
+        d.qpos[idx], d.qvel[idx] = motion.q[k], motion.v[k]
+        mujoco.mj_forward(m, d)
+        M = np.empty((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, M)
+        qacc = np.zeros(m.nv)
+        qacc[idx] = motion.a[k]
+        tree[k] = (M @ qacc + d.qfrc_bias)[robot.actuated_dof]
+    eps_tree, eps_closed = _relative(native, tree), _relative(native, mj.inverse_dynamics(params, qa, qd, qdd))
+    print(f"\nnative mj_inverse against the tree's M a + b {eps_tree}, against the closed chain {eps_closed}")
+    assert np.all(eps_tree < 1e-6) and np.max(eps_tree) > 0.0  # the welds do carry a little
+    assert np.all(eps_closed > 0.1)
