@@ -1,12 +1,16 @@
-"""The Drake engine (icaro.multibody.drake): independence, closure, closed-chain inverse dynamics
-against the paper model and the Pinocchio model, forward dynamics, Drake's own SAP simulation,
-and each of Drake's traps pinned by a test that fails if its workaround is removed."""
+"""The Drake engine's particulars (icaro.icaro_robot.drake): its model (the committed URDF, built once
+per parameter set; its plant's vectors mapped to the URDF's joint order by name), its own simulation
+(the discrete SAP plant with compliant welds, first order in the step), the share of the platform's
+inertia changing no actuator force, and each of Drake's traps pinned by a test that fails if its
+workaround is removed (the floating base, gravity, the force elements, spatial vectors' order, the
+massless leaves on the SAP plant). (The engine protocol every engine meets is in
+tests/test_icaro_protocol.py; agreement with the paper model and the other engines, forward dynamics,
+the native finding and the robot files' errors in tests/test_engines.py; its tree primitives in
+tests/test_conformance.py.)"""
 
 from __future__ import annotations
 
 import dataclasses
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,11 +23,8 @@ from pydrake.multibody.plant import MultibodyPlant  # noqa: E402
 from pydrake.multibody.tree import JacobianWrtVariable, MultibodyForces  # noqa: E402
 from pydrake.systems.analysis import Simulator  # noqa: E402
 
-from icaro.icaro_robot import engine as icaro_engine  # noqa: E402
-import icaro.multibody as mb  # noqa: E402
 import icaro.icaro_robot.drake as dk  # noqa: E402
 from icaro import paper  # noqa: E402
-from icaro.errors import ClosureError, InputError, ReachError  # noqa: E402
 from icaro.multibody import closed_chain  # noqa: E402
 from icaro.icaro_robot import closure as icaro_robot  # noqa: E402
 from icaro.icaro_robot import drake as ddynamics  # noqa: E402
@@ -45,80 +46,22 @@ def _paper(params, qa, qd, qdd):
     return paper.inverse_dynamics(params, qa, qd, qdd).total
 
 
-def _pinocchio(params, qa, qd, qdd):
-    pytest.importorskip("pinocchio")
-    return icaro_engine("pinocchio").inverse_dynamics(params, qa, qd, qdd)
-
-
 @pytest.fixture(scope="module")
 def compared(params):
     qa, qd, qdd = random_states(params, N_RANDOM, seed=20130185)
     return qa, qd, qdd, dk.inverse_dynamics(params, qa, qd, qdd), _paper(params, qa, qd, qdd)
 
 
-@pytest.fixture(scope="module")
-def harmonic_case(params):
-    return load_case(default_cases_dir() / "harmonic.toml").trajectory(params)
-
-
-# --- independence -----------------------------------------------------------------------------------
-
-PAPER_MODULES = ("icaro.paper",)
-OTHER_ENGINES = ("icaro.multibody.pinocchio", "icaro.multibody.mujoco", "pinocchio", "mujoco")
-
-
-def test_running_the_engine_loads_no_paper_module():
-    code = (
-        "import sys, numpy as np\n"
-        "import icaro.icaro_robot.drake as dk\n"
-        "from icaro.params import load_params\n"
-        "p = load_params()\n"
-        "q = p.workspace_center + p.c\n"
-        "t = dk.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
-        "dk.forward_dynamics(p, q, np.zeros(3), t)\n"
-        "dk.native_inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
-        "dk.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
-        f"bad = [m for m in sys.modules if m.startswith({PAPER_MODULES + OTHER_ENGINES!r})]\n"
-        "print(','.join(bad))\n"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert proc.stdout.strip() == ""
-
-
-def test_engine_protocol_and_cache(params):
-    assert dk.NAME == "drake"
-    assert icaro_engine("drake") is dk and "drake" in mb.available_engines()
-    for name in ("inverse_dynamics", "forward_dynamics", "simulate", "joint_state", "native_inverse_dynamics"):
-        assert callable(getattr(dk, name))
-    assert dk.build_robot(params) is dk.build_robot(params)
-    q = params.workspace_center + params.c
-    assert isinstance(dk.joint_state(params, q), dk.JointState)
-    assert isinstance(dk.simulate(params, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 1e-3), dk.Simulation)
-
+# --- its model ---------------------------------------------------------------------------------------
 
 def test_the_model_is_the_committed_urdf(params):
-    """For the reference set the engine's texts are the committed urdf/icaro.urdf and .yaml."""
+    """For the reference set the engine's texts are the committed urdf/icaro.urdf and .yaml; its
+    robot is built once per parameter set."""
+    assert dk.build_robot(params) is dk.build_robot(params)
     root = Path(__file__).resolve().parents[1] / "urdf"
     urdf, sidecar = ddynamics._urdf_and_yaml(params)
     assert urdf == (root / "icaro.urdf").read_text(encoding="utf-8")
     assert sidecar == (root / "icaro.yaml").read_text(encoding="utf-8")
-
-
-# --- closure ----------------------------------------------------------------------------------------
-
-def test_closure_residual_and_constraints(params):
-    qa, qd, qdd = random_states(params, 200, seed=1)
-    st = dk.joint_state(params, qa, qd, qdd)
-    assert st.q.shape == st.v.shape == st.a.shape == (200, 15)
-    assert np.max(st.residual) < 1e-12
-    robot = dk.build_robot(params)
-    tree, _ = icaro_robot.tree_and_structure(params, "drake")
-    for k in range(0, 200, 20):  # Drake's own J_c and drift (its tree), at the returned state
-        r, Jc = tree.closure(st.q[k])
-        assert np.max(np.abs(r)) < 1e-12
-        assert np.max(np.abs(Jc @ st.v[k])) < 1e-12
-        assert np.max(np.abs(Jc @ st.a[k] + tree.drift(st.q[k], st.v[k]))) < 1e-11
-    np.testing.assert_array_equal(st.q[:, robot.actuated], qa)
 
 
 def test_tree_vectors_are_in_the_urdf_joint_order_by_name(params):
@@ -134,113 +77,6 @@ def test_tree_vectors_are_in_the_urdf_joint_order_by_name(params):
         joint = robot.plant.GetJointByName(name)
         assert joint.GetOnePosition(ctx) == st.q[k]
         assert joint.GetOneVelocity(ctx) == st.v[k]
-
-
-def test_agrees_with_the_pinocchio_closure(params):
-    pytest.importorskip("pinocchio")
-    pm = icaro_engine("pinocchio")
-    qa, qd, qdd = random_states(params, 100, seed=4)
-    a, b = dk.joint_state(params, qa, qd, qdd), pm.joint_state(params, qa, qd, qdd)
-    for x, y in zip(a[:3], b[:3]):
-        np.testing.assert_allclose(x, y, rtol=0, atol=1e-12)
-
-
-def test_newton_converges_from_a_poor_start(params):
-    """The geometric guess is only a start: Newton (the shared closure) on Drake's residual and
-    Jacobian rows finds the same root from far off (a mismatched row order would not converge)."""
-    tree, s = icaro_robot.tree_and_structure(params, "drake")
-    qa = params.workspace_center + params.c + np.array([0.2, -0.1, 0.25])
-    exact = dk.joint_state(params, qa)
-    poor = exact.q.copy()
-    poor[s.dependent] += np.random.default_rng(3).uniform(-0.15, 0.15, s.dependent.shape)
-    q, _, err = closed_chain.close(tree, s, poor, qa)
-    assert err < 1e-12
-    np.testing.assert_allclose(q[s.dependent], exact.q[s.dependent], atol=1e-11)
-
-
-# --- inverse dynamics: agreement --------------------------------------------------------------------
-
-def test_agrees_with_the_paper_model_on_random_states(compared):
-    *_, tau, tau_paper = compared
-    eps = _relative(tau, tau_paper)
-    print(f"\ndrake vs paper model, {N_RANDOM} random states: {eps}")
-    assert np.all(eps < TOL), eps
-
-
-def test_agrees_with_the_pinocchio_model_on_random_states(params, compared):
-    qa, qd, qdd, tau, _ = compared
-    eps = _relative(tau, _pinocchio(params, qa, qd, qdd))
-    print(f"\ndrake vs pinocchio, {N_RANDOM} random states: {eps}")
-    assert np.all(eps < TOL), eps
-
-
-def test_agrees_with_the_mujoco_model(params, compared, harmonic_case):
-    """The third engine: MuJoCo's closed-chain answer on the random states and the harmonic case."""
-    pytest.importorskip("mujoco")
-    mj = icaro_engine("mujoco")
-    qa, qd, qdd, tau, _ = compared
-    eps_random = _relative(tau, mj.inverse_dynamics(params, qa, qd, qdd))
-    tr = harmonic_case
-    eps_case = _relative(dk.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda),
-                         mj.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda))
-    print(f"\ndrake vs mujoco: {N_RANDOM} random states {eps_random}, harmonic case {eps_case}")
-    assert np.all(eps_random < TOL) and np.all(eps_case < TOL)
-
-
-def test_agrees_along_the_harmonic_validation_case(params, harmonic_case):
-    tr = harmonic_case
-    tau = dk.inverse_dynamics(params, tr.qa, tr.qda, tr.qdda)
-    eps_paper = _relative(tau, _paper(params, tr.qa, tr.qda, tr.qdda))
-    eps_pin = _relative(tau, _pinocchio(params, tr.qa, tr.qda, tr.qdda))
-    print(f"\nharmonic case ({tr.t.size} samples): drake vs paper {eps_paper}, vs pinocchio {eps_pin}")
-    assert np.all(eps_paper < TOL) and np.all(eps_pin < TOL)
-
-
-def test_shapes(params):
-    q = params.workspace_center + params.c
-    z = np.zeros(3)
-    assert dk.inverse_dynamics(params, q, z, z).shape == (3,)
-    assert dk.inverse_dynamics(params, q[None], z[None], z[None]).shape == (1, 3)
-    assert dk.forward_dynamics(params, q, z, z).shape == (3,)
-    assert dk.native_inverse_dynamics(params, q, z, z).shape == (3,)
-    st = dk.joint_state(params, q)
-    assert st.q.shape == (15,) and st.v is None and st.a is None and st.residual.shape == ()
-
-
-def test_a_one_percent_mass_change_is_detected(params, compared):
-    qa, qd, qdd, _, tau_paper = compared
-    heavier = params.with_body("link2", mass=1.01 * params.body("link2").mass)
-    assert np.max(_relative(dk.inverse_dynamics(heavier, qa[:100], qd[:100], qdd[:100]), tau_paper[:100])) > 1e-4
-
-
-def test_native_inverse_dynamics_is_far_from_the_truth(params, compared):
-    """Drake's CalcInverseDynamics at the sliders ignores the welds (leg 1 carries the platform):
-    the answer users get silently. Measured, not typed: its relative error is of order one."""
-    qa, qd, qdd, tau, _ = compared
-    native = dk.native_inverse_dynamics(params, qa, qd, qdd)
-    eps = _relative(native, tau)
-    print(f"\nnative CalcInverseDynamics vs closed chain: relative error {eps}")
-    assert np.all(eps > 0.1), eps
-
-
-# --- forward dynamics -------------------------------------------------------------------------------
-
-def test_forward_dynamics_round_trip(params, compared):
-    qa, qd, qdd, _, tau_paper = compared
-    back = dk.forward_dynamics(params, qa[:300], qd[:300], tau_paper[:300])
-    print(f"\nforward(paper tau) max |qdd error|: {np.max(np.abs(back - qdd[:300])):.3g} m/s^2")
-    np.testing.assert_allclose(back, qdd[:300], rtol=0, atol=1e-8)
-
-
-def test_forward_dynamics_agrees_with_pinocchio_under_any_force(params):
-    """Arbitrary motor forces (not an inverse-dynamics answer): Drake's KKT solve against
-    Pinocchio's constraintDynamics."""
-    pytest.importorskip("pinocchio")
-    qa, qd, _ = random_states(params, 100, seed=9)
-    tau = np.random.default_rng(9).uniform(-400.0, 400.0, (100, 3))
-    ours, theirs = dk.forward_dynamics(params, qa, qd, tau), icaro_engine("pinocchio").forward_dynamics(params, qa, qd, tau)
-    print(f"\nforward dynamics, drake vs pinocchio: max |dqdd| {np.max(np.abs(ours - theirs)):.3g} m/s^2")
-    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-8)
 
 
 # --- Drake's own simulation -------------------------------------------------------------------------
@@ -379,70 +215,3 @@ def test_the_share_changes_no_actuator_force(params, compared):
         tree = ddynamics.tree_inverse_dynamics(robot, unshared, motion.a[k])
         out[k] = closed_chain.null_basis(motion.jacobian[k], structure).T @ tree
     np.testing.assert_allclose(out, tau[:50], rtol=0, atol=1e-10)
-
-
-# --- errors -----------------------------------------------------------------------------------------
-
-def test_bad_shapes_and_values(params):
-    q = params.workspace_center + params.c
-    z = np.zeros(3)
-    with pytest.raises(InputError, match="qda"):
-        dk.inverse_dynamics(params, q, np.zeros(2), z)
-    with pytest.raises(InputError, match="qa"):
-        dk.inverse_dynamics(params, [np.nan, 0, 0], z, z)
-    with pytest.raises(InputError, match="qdda"):
-        dk.inverse_dynamics(params, q[None].repeat(2, 0), z[None].repeat(2, 0), z)
-    with pytest.raises(InputError, match="tau"):
-        dk.forward_dynamics(params, q, z, "x")
-    with pytest.raises(InputError, match="dt"):
-        dk.simulate(params, q, z, lambda t, a, b: z, 0.0, 1.0)
-    with pytest.raises(InputError, match="tau_of_t"):
-        dk.simulate(params, q, z, lambda t, a, b: np.zeros(4), 1e-3, 2e-3)
-
-
-def test_outside_the_workspace_names_the_sample(params):
-    qa = np.tile(params.workspace_center + params.c, (3, 1))
-    qa[2, 1] += params.workspace_edge
-    with pytest.raises(ReachError, match="sample 2: slider 2"):
-        dk.inverse_dynamics(params, qa, np.zeros((3, 3)), np.zeros((3, 3)))
-
-
-def test_newton_failure_is_never_silent(params, monkeypatch):
-    good = icaro_robot.geometric_guess
-    passive = dk.build_robot(params).passive
-
-    def poor_guess(params_, qa):
-        q = good(params_, qa)
-        q[:, passive] += 0.2
-        return q
-
-    monkeypatch.setattr(icaro_robot, "geometric_guess", poor_guess)
-    monkeypatch.setattr(closed_chain.assembly, "MAX_NEWTON", 2)
-    with pytest.raises(ClosureError, match=r"^sample 0: Newton did not close the loops"):
-        dk.inverse_dynamics(params, params.workspace_center + params.c, np.zeros(3), np.zeros(3))
-
-
-def test_outside_the_stroke_names_the_sample(params):
-    narrow = dataclasses.replace(params, q3_range=(0.3, 1.1))
-    lo = narrow.workspace_bounds[0] + narrow.c
-    qa = np.array([narrow.workspace_center + narrow.c, lo])  # the low corner brings D_i near each axis
-    with pytest.raises(ReachError, match=r"^sample 1: leg \d needs q3 = .* outside its stroke"):
-        dk.inverse_dynamics(narrow, qa, np.zeros((2, 3)), np.zeros((2, 3)))
-
-
-def test_near_a_singularity(params):
-    """D_1 on leg 1's axis (q_{3,1} = 0): the closure refuses the state."""
-    e = params.e / np.sqrt(2.0)
-    p = np.array([0.5, e, e])  # D_1 = p + e_1 = (0.5, 0, 0)
-    wide = dataclasses.replace(params, workspace_center=p, q3_range=(1e-12, 2.0))
-    with pytest.raises((ReachError, ClosureError), match="sample 0"):
-        dk.inverse_dynamics(wide, p + wide.c, np.zeros(3), np.zeros(3))
-
-
-def test_simulation_outside_the_workspace_names_the_step(params):
-    """A force that drives slider 1 out of the cube: Drake's plant follows, the engine stops there."""
-    q = params.workspace_center + params.c
-    q[0] = params.workspace_bounds[1][0] + params.c - 1e-3
-    push = np.array([4000.0, 0.0, 0.0])
-    with pytest.raises(ReachError, match=r"^sample \d+: slider 1"):
-        dk.simulate(params, q, np.array([0.5, 0.0, 0.0]), lambda t, a, b: push, 1e-3, 0.2)
