@@ -62,10 +62,11 @@ def test_engines_agree_with_each_other_on_random_states(taus, a, b):
 
 @pytest.mark.parametrize("case", [c.name for c in load_cases(None)])
 def test_engines_agree_along_every_case(params, case):
-    """Along every validation motion (400 instants), with the case's own bodies, each engine against
-    the paper model (where both carry the same bodies) and against every other engine."""
+    """Along every validation motion at the case's own sampling (732 to 1295 instants), with the case's
+    own bodies, each engine against the paper model (where both carry the same bodies) and against
+    every other engine."""
     (c,) = load_cases([case])
-    traj = c.trajectory(params, samples=400)
+    traj = c.trajectory(params)
     pr = params.without(*c.multibody_neglects)
     tau = {n: icaro_engine(n).inverse_dynamics(pr, traj.qa, traj.qda, traj.qdda) for n in ENGINES}
     if sorted(c.paper_model_neglects) == sorted(c.multibody_neglects):
