@@ -143,8 +143,15 @@ def test_resume_after_a_kill_gives_the_same_bytes(tmp_path):
 
 
 def test_two_worker_local_cluster_gives_the_same_bytes(tmp_path, capsys):
+    """And leaves the process's environment as it found it: Dask's nanny sets OPENBLAS_NUM_THREADS=1
+    (and the like) in the process that starts its workers, which every later subprocess inherited
+    (``icaro identify`` run by tests/test_readme_figures.py after this file gave other figures)."""
     common = [str(FIVE_BAR), "--grid", "12", "--chunk", "30", "--engines", "pinocchio", "--quiet", "--no-reports"]
+    before = dict(os.environ)
     assert main(["workspace", *common, "--workers", "2", "--out", str(tmp_path / "dask")]) == 0
+    after = dict(os.environ)
+    changed = {k: (before.get(k), after.get(k)) for k in set(before) | set(after) if before.get(k) != after.get(k)}
+    assert not changed, f"the local cluster left the environment changed: {changed}"
     assert main(["workspace", *common, "--workers", "0", "--out", str(tmp_path / "local")]) == 0
     s = json.loads((tmp_path / "dask" / "summary.json").read_text())
     assert s["speed"]["workers"] == 2 and len(s["speed"]["worker_seconds"]) == 2  # both workers computed

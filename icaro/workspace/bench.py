@@ -89,11 +89,9 @@ def _noop(x: int) -> int:
 
 
 def cluster_figures(samples: int, tasks: int) -> dict:
-    import logging
+    from distributed import wait
 
-    from distributed import Client, LocalCluster, wait
-
-    from .cluster import Runner
+    from .cluster import Runner, local_cluster
     from .dataset import WorkFolder
     from .run import run_workspace
     from .sampling import Sampling
@@ -102,10 +100,7 @@ def cluster_figures(samples: int, tasks: int) -> dict:
     s = Sampling("sobol", samples, 0, lo, hi, src)
     out: dict = {"samples": samples}
     for n in (1, 2):
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-        client = Client(cluster)
-        try:
+        with local_cluster(n) as client:
             with tempfile.TemporaryDirectory() as tmp:
                 with WorkFolder(Path(tmp) / "out", {"bench": n}) as work:
                     client.run(_warm, p, s.points(0, 2))  # every worker loads the engine's models first
@@ -120,9 +115,6 @@ def cluster_figures(samples: int, tasks: int) -> dict:
                 futures = client.map(_noop, range(tasks), pure=False)
                 wait(futures)
                 out["overhead_ms_per_task"] = (time.perf_counter() - start) / tasks * 1e3
-        finally:
-            client.close()
-            cluster.close()
     out["speedup"] = out["wall_seconds_1"] / out["wall_seconds_2"]
     print(f"five-bar, {samples} samples: {out['wall_seconds_1']:.1f} s on 1 worker, {out['wall_seconds_2']:.1f} s on 2 "
           f"(speed-up {out['speedup']:.2f}; load average {out['load_average_1']:.1f} and {out['load_average_2']:.1f} on "

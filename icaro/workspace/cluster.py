@@ -134,22 +134,56 @@ def runner(*, scheduler: str | None, workers: int | None) -> Iterator[Runner]:
     if n == 0:
         yield Runner(None, "this process (no Dask)")
         return
+    with local_cluster(n) as client:
+        yield Runner(client, f"local Dask cluster, {n} worker process{'es' if n > 1 else ''} of one thread")
+
+
+@contextmanager
+def environment_kept() -> Iterator[None]:
+    """The process's environment variables on exit as they were on entry (a variable added removed,
+    one changed or removed set back)."""
+    saved = dict(os.environ)
+    try:
+        yield
+    finally:
+        for name in set(os.environ) - set(saved):
+            del os.environ[name]
+        for name, value in saved.items():
+            if os.environ.get(name) != value:
+                os.environ[name] = value
+
+
+@contextmanager
+def local_cluster(n: int) -> Iterator[object]:
+    """A client of a local Dask cluster of ``n`` worker processes of one thread each; on exit the
+    client and the cluster closed and the process's environment as it was (:func:`environment_kept`).
+
+    Dask's nanny writes its ``distributed.nanny.pre-spawn-environ`` (``OMP_NUM_THREADS``,
+    ``MKL_NUM_THREADS`` and ``OPENBLAS_NUM_THREADS`` = 1, ``MALLOC_TRIM_THRESHOLD_``,
+    ``PYTHONHASHSEED``) into ``os.environ`` of the process that starts the workers, for them to
+    inherit, and leaves it there: every later subprocess of that process would run its BLAS on one
+    thread, and what that changes is not round-off everywhere (``icaro identify``'s exciting motion,
+    optimised by SLSQP on finite differences, ends elsewhere on a flat optimum: every identification
+    figure moves, some by 1e-3 relative)."""
     import logging
+    import warnings
 
     from distributed import Client, LocalCluster
 
-    import warnings
+    with environment_kept():
+        with warnings.catch_warnings():  # its HTTP server moves to a free port when 8787 is taken: nothing to tell
+            warnings.filterwarnings("ignore", message="Port .* is already in use")
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)
+        try:
+            client = Client(cluster)
+            try:
+                yield client
+            finally:
+                client.close()
+        finally:
+            cluster.close()
 
-    with warnings.catch_warnings():  # its HTTP server moves to a free port when 8787 is taken: nothing to tell
-        warnings.filterwarnings("ignore", message="Port .* is already in use")
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
-    client = Client(cluster)
-    try:
-        yield Runner(client, f"local Dask cluster, {n} worker process{'es' if n > 1 else ''} of one thread")
-    finally:
-        client.close()
-        cluster.close()
 
-
-__all__ = ["CONNECT_TIMEOUT", "Runner", "Task", "check_address", "compute_chunk", "runner"]
+__all__ = ["CONNECT_TIMEOUT", "Runner", "Task", "check_address", "compute_chunk", "environment_kept", "local_cluster",
+           "runner"]
