@@ -317,6 +317,9 @@ def test_study_writes_the_summary_and_reports(params, plant, motion, tmp_path):
     mc = s["monte_carlo"]
     assert mc["trials"] == 2 and len(mc["parameters"]) == s["rank"]
     assert set(mc["parameters"][0]) >= {"name", "bias", "std", "mean_sigma", "mean_z2", "within_3sigma"}
+    assert set(mc["per_trial"]) == {"ols", "wls"}  # every trial's estimate, the rows' source
+    assert [len(mc["per_trial"]["wls"][k]) for k in ("beta", "sigma")] == [2, 2]
+    assert len(mc["per_trial"]["wls"]["beta"][0]) == s["rank"]
     assert [r["periods"] for r in s["length_study"]] == [1, 2, 3]
     assert s["repair"]["true_realisable"]
     assert "pc_wls" in html and "Monte-Carlo" in html

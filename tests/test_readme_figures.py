@@ -14,6 +14,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -83,13 +84,6 @@ def test_figures_match_their_committed_summary(item):
     doc, m = item
     file, noise = m.group("file"), readme.BLOCKS[m.group("name")][1]
     copy = ROOT / readme.snapshot(file)
-    if file in readme.PENDING and not copy.is_file():
-        latest = readme.load_source(ROOT / file)
-        if latest is None:
-            pytest.skip(f"{file}: no committed copy yet (tools/readme.py PENDING) and not written on this machine")
-        diffs = readme.compare(m.group("body"), _render(m.group("name"), latest, file), noise)
-        assert not diffs, f"{doc} block {m.group('name')} disagrees with {file} (make readme): {diffs}"
-        return
     assert copy.is_file(), f"{doc} block {m.group('name')}: no {readme.snapshot(file)} (run the command, then make readme)"
     diffs = readme.compare(m.group("body"), _render(m.group("name"), json.loads(copy.read_text(encoding="utf-8")),
                                                     str(copy)), noise)
@@ -102,8 +96,11 @@ def test_figures_match_their_committed_summary(item):
 
 _ROBOTS = ("five_bar_3d", "five_bar_6d", "four_bar", "delta", "leg")
 _ICARO_GRAVITY = "--gravity=-5.663806141,-5.663806141,-5.663806141"
+_IDENTIFY = ("summary.json", [("", ["icaro", "identify", "--no-reports", "--out", "{out}"])])
+"""``make identify``'s run (without its reports): the Monte-Carlo at ``icaro identify``'s default
+trials (``study.TRIALS``, 4), which is also the quick profile of ``make identify-mc`` (:data:`QUICK`)."""
 FRESH: dict[str, tuple[str, list[tuple[str, list[str]]]]] = {
-    "reports/identify/summary.json": ("summary.json", [("", ["icaro", "identify", "--no-reports", "--out", "{out}"])]),
+    "reports/identify/summary.json": _IDENTIFY,
     "reports/control/summary.json": ("summary.json", [("", ["icaro", "control", "--no-reports", "--out", "{out}"])]),
     "reports/robots": ("", [(r, ["icaro", "check", f"robots/{r}.urdf", "--no-reports", "--out", "{out}"]) for r in _ROBOTS]
                        + [("icaro", ["icaro", "check", "urdf/icaro.urdf", _ICARO_GRAVITY, "--model",
@@ -123,6 +120,25 @@ def _ur5() -> str:
     """example-robot-data's UR5 (make identify-robots' third robot)."""
     e = pytest.importorskip("example_robot_data")
     return e.getModelPath("ur_description/urdf/ur5_robot.urdf") + "/ur_description/urdf/ur5_robot.urdf"
+
+
+_RUNS: dict[str, dict] = {}
+"""The summaries of the commands run in this session, by command (a command of :data:`FRESH` and
+:data:`QUICK` alike runs once)."""
+
+
+@pytest.fixture(scope="module")
+def fresh_run(tmp_path_factory):
+    """``fresh_run(spec)``: :func:`_fresh_run` of an entry of :data:`FRESH` or :data:`QUICK`, run
+    once per session."""
+
+    def run(spec: tuple[str, list[tuple[str, list[str]]]]) -> dict:
+        key = json.dumps(spec)
+        if key not in _RUNS:
+            _RUNS[key] = _fresh_run(spec, tmp_path_factory.mktemp("fresh") / "run")
+        return _RUNS[key]
+
+    return run
 
 
 def _fresh_run(spec: tuple[str, list[tuple[str, list[str]]]], root: Path) -> dict:
@@ -154,11 +170,11 @@ def _same_figures(file: str, copy: dict, fresh: dict) -> list[str]:
 
 
 @pytest.mark.parametrize("file", sorted(FRESH))
-def test_a_fresh_run_reproduces_the_committed_summary(file, tmp_path):
+def test_a_fresh_run_reproduces_the_committed_summary(file, fresh_run):
     """A stale copy fails: the command run now (this checkout's code) gives the committed figures
     within their noise."""
     copy = json.loads((ROOT / readme.snapshot(file)).read_text(encoding="utf-8"))
-    diffs = _same_figures(file, copy, _fresh_run(FRESH[file], tmp_path / "run"))
+    diffs = _same_figures(file, copy, fresh_run(FRESH[file]))
     assert not diffs, f"{readme.snapshot(file)} is stale (run its command, then make readme): {diffs}"
 
 
@@ -183,48 +199,132 @@ def test_a_stale_committed_summary_is_caught():
     assert _same_figures(VALIDATION, v, v) == [] and _same_figures(VALIDATION, v, worse)
 
 
+
+def test_a_stale_monte_carlo_copy_is_caught():
+    """The quick check of the committed Monte-Carlo summary (:func:`_first_trials`) on the copy and on
+    a quick run made of its first 4 trials, then with one figure moved: a trial's estimate (by 3e-9
+    relative: beyond round-off, far below what the documents print), a row of the table (mean z² by
+    0.001), a length-study σ (by 1 %), the draws of other seeds."""
+    copy = json.loads((ROOT / readme.snapshot(MC)).read_text(encoding="utf-8"))
+
+    def first(s: dict, n: int = 4) -> dict:
+        q = json.loads(json.dumps(s))
+        mc = q["monte_carlo"]
+        mc["trials"], mc["seeds"] = n, [mc["seeds"][0], mc["seeds"][0] + n - 1]
+        mc["per_trial"] = {e: {k: v[:n] for k, v in t.items()} for e, t in mc["per_trial"].items()}
+        return q
+
+    quick = first(copy)
+    assert copy["monte_carlo"]["trials"] == 100 and _first_trials(copy, copy) == [] and _first_trials(copy, quick) == []
+    moved = json.loads(json.dumps(quick))
+    moved["monte_carlo"]["per_trial"]["wls"]["beta"][3][1] *= 1 + 3e-9
+    diffs = _first_trials(copy, moved)
+    assert len(diffs) == 1 and diffs[0].startswith("trial 3: wls beta[1]: copy "), diffs
+    row = json.loads(json.dumps(copy))
+    row["monte_carlo"]["parameters"][2]["mean_z2"] += 1e-3
+    assert _first_trials(row, quick)  # the table's row is no longer its trials' (nor the wls row)
+    row["monte_carlo"]["estimators"]["wls"][2]["mean_z2"] += 1e-3
+    assert [d for d in _first_trials(row, quick) if "mean_z2" in d]
+    length = json.loads(json.dumps(quick))
+    length["length_study"][0]["sigma"]["m_slider_R"] *= 1.01
+    assert [d for d in _first_trials(copy, length) if d.startswith("length study, 1 periods")]
+    other = json.loads(json.dumps(quick))
+    other["monte_carlo"]["seeds"] = [2000, 2003]
+    assert _first_trials(copy, other)
+
+
+MC = "reports/identify-mc/summary.json"
+
 QUICK = {
     "reports/bench.json": ("bench.json", [("", ["icaro", "bench", "--samples", "2000", "--engine-samples", "20",
                                                 "--repeats", "2", "--big-samples", "2000", "--no-validate",
                                                 "--json", "{out}/bench.json"])]),
+    MC: _IDENTIFY,
 }
-"""Commands too long to rerun whole in ``make test`` (``make bench``: minutes), run in a quick profile
-(fewer samples and repeats, some seconds): the figures that do not depend on the profile (the
-engines' agreement with the paper model on 1000 random states) are checked against the documents,
-and every block is rendered from the quick run (the summary's layout is what the renderers read);
-the times are measurements of the machine the documents name."""
+"""Commands too long to rerun whole in ``make test``, run in a quick profile, and every block rendered
+from the quick run (the summary's layout is what the renderers read). ``make bench`` (minutes) with
+fewer samples and repeats (some seconds): the figures that do not depend on the profile (the
+engines' agreement with the paper model on 1000 random states) are checked against the documents;
+the times are measurements of the machine the documents name. ``make identify-mc`` (100 trials)
+at ``icaro identify``'s default 4 trials, the run of ``make identify`` (:data:`_IDENTIFY`, run once
+for both): every figure of its blocks is over the 100 trials, so its committed copy is checked by
+:func:`_first_trials` instead (:data:`QUICK_CHECKS`)."""
+
+
+def _close(a: float, b: float, rel: float) -> bool:
+    return abs(a - b) <= rel * max(abs(a), abs(b))
+
+
+def _first_trials(copy: dict, quick: dict) -> list[str]:
+    """A committed Monte-Carlo summary (``monte_carlo`` of ``make identify-mc``, T trials) against a
+    quick run of n <= T trials: the quick run's trials are the copy's first n, β̂ and σ of every
+    estimator within round-off (trial k's noise from seed ``seeds[0] + k``, whatever the trials'
+    number: the same draws); the copy's rows (bias, std, mean σ, mean z², within 3σ) are
+    ``monte_carlo.summarise`` of its own trials (what the documents' table prints comes from the
+    trials checked, and from the others computed alike); the length study (one experiment per
+    length, not a trial) within round-off."""
+    from icaro.identification.monte_carlo import summarise
+
+    out = []
+    mc, qc = copy["monte_carlo"], quick["monte_carlo"]
+    n = qc["trials"]
+    if qc["seeds"][0] != mc["seeds"][0] or n > mc["trials"]:
+        return [f"the quick run's trials (seeds {qc['seeds']}) are not the first of the copy's ({mc['seeds']})"]
+    for est, trials in mc["per_trial"].items():
+        for key in ("beta", "sigma"):
+            mine, fresh = trials[key][:n], qc["per_trial"][est][key]
+            out += [f"trial {k}: {est} {key}[{j}]: copy {a:.12g}, run {b:.12g}" for k, (x, y) in
+                    enumerate(zip(mine, fresh)) for j, (a, b) in enumerate(zip(x, y)) if not _close(a, b, 1e-9)]
+    names = [p["name"] for p in copy["base_parameters"]]
+    true = np.array([p["true"] for p in copy["base_parameters"]])
+    for est, trials in mc["per_trial"].items():
+        rows = summarise(names, true, np.array(trials["beta"]), np.array(trials["sigma"]))
+        out += [f"{est} {r['name']} {k}: the copy's {x[k]:.12g}, its trials' {r[k]:.12g}"
+                for r, x in zip(rows, mc["estimators"][est]) for k in r if k != "name" and not _close(x[k], r[k], 1e-9)]
+    if mc["parameters"] != mc["estimators"][mc["estimator"]]:
+        out.append(f"the copy's parameters are not its {mc['estimator']} rows")
+    for a, b in zip(copy["length_study"], quick["length_study"], strict=True):
+        out += [f"length study, {a['periods']} periods: sigma {k}: copy {a['sigma'][k]:.12g}, run {b['sigma'][k]:.12g}"
+                for k in a["sigma"] if not _close(a["sigma"][k], b["sigma"][k], 1e-9)]
+    return out
+
+
+QUICK_CHECKS = {MC: _first_trials}
+"""The quick runs whose blocks' figures all depend on the profile: their committed copy checked
+against the quick run by a comparison of their own, ``check(copy, quick) -> disagreements``."""
 
 
 @pytest.mark.parametrize("file", sorted(QUICK))
-def test_a_quick_run_reproduces_the_documents_figures(file, tmp_path):
-    fresh = _fresh_run(QUICK[file], tmp_path / "run")
-    checked = []
+def test_a_quick_run_reproduces_the_documents_figures(file, fresh_run):
+    fresh = fresh_run(QUICK[file])
+    checked, rendered_all = [], set()
     for doc, m in ALL:
         if m.group("file") != file:
             continue
         name = m.group("name")
         rendered = _render(name, fresh, "the quick run")
+        rendered_all.add(name)
         noise = readme.BLOCKS[name][1]
-        if noise != "timing":
+        if noise != "timing" and file not in QUICK_CHECKS:
             diffs = readme.compare(m.group("body"), rendered, noise)
             assert not diffs, f"{doc} block {name} disagrees with a quick run of its command: {diffs}"
             checked.append(name)
+    assert rendered_all, f"no document renders {file}"
+    if file in QUICK_CHECKS:
+        copy = json.loads((ROOT / readme.snapshot(file)).read_text(encoding="utf-8"))
+        diffs = QUICK_CHECKS[file](copy, fresh)
+        assert not diffs, f"{readme.snapshot(file)} disagrees with a quick run of its command (run it, then make readme): {diffs}"
+        checked.append(file)
     assert checked, f"no figure of {file} is independent of the quick profile"
 
 
 def test_every_summary_is_checked_against_a_fresh_run():
-    """No summary's figures go unchecked: each is rerun here (FRESH, or the validation run), or is
-    pending its first committed copy."""
+    """No summary's figures go unchecked: each is rerun here (FRESH, QUICK, or the validation run),
+    and has its committed copy."""
     files = {m.group("file") for _, m in ALL}
-    unchecked = files - set(FRESH) - set(QUICK) - {VALIDATION} - set(readme.PENDING)
+    unchecked = files - set(FRESH) - set(QUICK) - {VALIDATION}
     assert not unchecked, f"add their command to FRESH (or QUICK) here: {unchecked}"
-
-
-def test_pending_summaries_are_still_pending():
-    """A summary leaves PENDING when its copy is committed (and every block's summary is either)."""
-    assert not [f for f in readme.PENDING if (ROOT / readme.snapshot(f)).is_file()], "drop them from PENDING"
-    files = {m.group("file") for _, m in ALL}
-    assert set(readme.PENDING) <= files
+    assert not [f for f in files if not (ROOT / readme.snapshot(f)).is_file()], "run their command, then make readme"
 
 
 def test_snapshot_names():

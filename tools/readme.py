@@ -14,8 +14,7 @@ sentences are computed from the numbers (their wording follows them), a paragrap
 
 A block is rendered from its command's latest run when that is newer than the committed copy of the
 summary in docs/figures/ (:func:`snapshot`), and the copy is then updated with it; otherwise from the
-copy. The copies are committed with the documents, so the tests check every block wherever they run
-(:data:`PENDING`: the summaries not committed yet).
+copy. The copies are committed with the documents, so the tests check every block wherever they run.
 
 :func:`compare` is the noise rule ``tests/test_readme_figures.py`` applies too: the same numbers in
 the same order, each within the room of its block's noise class (:data:`NOISE`: round-off figures
@@ -926,11 +925,6 @@ FIGURES = "docs/figures"
 """The committed copies of the summaries the blocks are rendered from (paths from the root): a block
 is checked against its copy wherever the tests run, with no command run first, and the copy against
 a fresh run of its command (``tests/test_readme_figures.py``)."""
-
-PENDING = ("reports/identify-mc/summary.json",)
-"""Summaries with no committed copy yet (``make bench`` and ``make identify-mc`` take minutes; the
-next run of each, then ``make readme``, commits it and its entry goes): their blocks are checked
-only where the command has run, and the tests say so."""
 
 
 def snapshot(file: str) -> str:

@@ -107,13 +107,17 @@ def summarise(names: Sequence[str], true: np.ndarray, beta: np.ndarray, sigma: n
 
 def monte_carlo_summary(base: BaseParameters, true: np.ndarray, runs: dict[str, Any]) -> dict[str, Any]:
     """``summary.json``'s ``monte_carlo``: ``parameters`` are the weighted least squares' rows,
-    ``estimators`` every repeated estimator's."""
+    ``estimators`` every repeated estimator's, ``per_trial`` every trial's β̂ and σ per estimator
+    (``{"wls": {"beta": (T, r), "sigma": (T, r)}, ...}``, trial k from seed ``seeds[0] + k``: the
+    rows are :func:`summarise` of them, and the first trials of a shorter run are the same draws)."""
     per = {name: summarise(base.names, true, runs["beta"][:, k], runs["sigma"][:, k])
            for k, name in enumerate(MC_ESTIMATORS)}
+    trials = {name: {"beta": runs["beta"][:, k].tolist(), "sigma": runs["sigma"][:, k].tolist()}
+              for k, name in enumerate(MC_ESTIMATORS)}
     return {"trials": int(runs["beta"].shape[0]), "estimator": "wls", "parameters": per["wls"], "estimators": per,
             "wall_s": runs["wall_s"], "jobs": runs["jobs"], "cpu_count": runs["cpu_count"],
             "load_average_1min_at_start": runs["load_average_1min_at_start"], "seeds": runs["seeds"],
-            "mean_z2_spread_if_calibrated": float(np.sqrt(2.0 / runs["beta"].shape[0]))}
+            "mean_z2_spread_if_calibrated": float(np.sqrt(2.0 / runs["beta"].shape[0])), "per_trial": trials}
 
 
 def length_study(model_params: Params, base: BaseParameters, plant_inverse_dynamics, plant: Params, motion, *,
