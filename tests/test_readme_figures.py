@@ -109,11 +109,30 @@ FRESH: dict[str, tuple[str, list[tuple[str, list[str]]]]] = {
     "reports/identify-robots": ("", [(r, ["icaro", "identify", "--robot", path, "--no-reports", "--out", "{out}"])
                                      for r, path in (("four_bar", "robots/four_bar.urdf"),
                                                      ("five_bar_3d", "robots/five_bar_3d.urdf"), ("ur5", "{ur5}"))]),
+    # make workspace on three of its seven robots (the others take tens of seconds each): the four-bar's serial
+    # flags, five_bar_sym's every status, I.Ca.Ro.'s paper figures; in this process (--workers 0: the same
+    # figures, without a local cluster's start)
+    "reports/workspace": ("", [(r, ["icaro", "workspace", f"robots/{r}.urdf", "--workers", "0", "--quiet", "--no-reports",
+                                    "--out", "{out}"]) for r in ("four_bar", "five_bar_sym")]
+                          + [("icaro", ["icaro", "workspace", "urdf/icaro.urdf", _ICARO_GRAVITY, "--end", "platform",
+                                        "--velocity", "0.6", "--acceleration", "1.4", "--workers", "0", "--quiet",
+                                        "--no-reports", "--out", "{out}"])]),
 }
 """The commands whose committed summary a fresh run checks, as the make targets run them (without
 their reports: the figures are deterministic, seeded): per summary, the file of the run to read
 ("" for a folder of runs, one summary.json per sub-folder) and the runs, (sub-folder, command) with
-``{out}`` the sub-folder."""
+``{out}`` the sub-folder. A folder's copy is checked on the sub-folders run (:func:`_run_part`)."""
+
+
+def _run_part(spec: tuple[str, list[tuple[str, list[str]]]], copy: dict) -> dict:
+    """A committed copy of a folder of runs restricted to the sub-folders ``spec`` runs (every one
+    of them in the copy), or the copy as it is for a single run."""
+    read, runs = spec
+    if read:
+        return copy
+    subs = [sub for sub, _ in runs]
+    assert set(subs) <= set(copy), f"the copy lacks {set(subs) - set(copy)}"
+    return {sub: copy[sub] for sub in sorted(subs)}
 
 
 def _ur5() -> str:
@@ -173,7 +192,7 @@ def _same_figures(file: str, copy: dict, fresh: dict) -> list[str]:
 def test_a_fresh_run_reproduces_the_committed_summary(file, fresh_run):
     """A stale copy fails: the command run now (this checkout's code) gives the committed figures
     within their noise."""
-    copy = json.loads((ROOT / readme.snapshot(file)).read_text(encoding="utf-8"))
+    copy = _run_part(FRESH[file], json.loads((ROOT / readme.snapshot(file)).read_text(encoding="utf-8")))
     diffs = _same_figures(file, copy, fresh_run(FRESH[file]))
     assert not diffs, f"{readme.snapshot(file)} is stale (run its command, then make readme): {diffs}"
 
@@ -186,8 +205,9 @@ def test_the_validation_run_reproduces_the_committed_summary(validation_summary)
 
 def test_a_stale_committed_summary_is_caught():
     """The fresh-run comparison on the committed identification summary with one figure moved (the
-    identified mass of the first base parameter by 1 mg), and on the validation summary with a
-    round-off figure moved beyond its factor (eq. 48 of the harmonic case times 10)."""
+    identified mass of the first base parameter by 1 mg), on the validation summary with a
+    round-off figure moved beyond its factor (eq. 48 of the harmonic case times 10), and on the
+    workspace atlas (a count of samples, I.Ca.Ro.'s peak static force by 1 N)."""
     copy = json.loads((ROOT / readme.snapshot("reports/identify/summary.json")).read_text(encoding="utf-8"))
     moved = json.loads(json.dumps(copy))
     moved["base_parameters"][0]["identified"] += 1e-3
@@ -197,6 +217,18 @@ def test_a_stale_committed_summary_is_caught():
     worse = json.loads(json.dumps(v))
     worse["cases"]["harmonic"]["max_error"] = [10 * x for x in worse["cases"]["harmonic"]["max_error"]]
     assert _same_figures(VALIDATION, v, v) == [] and _same_figures(VALIDATION, v, worse)
+    # the workspace atlas on the robots FRESH runs: a count of samples and I.Ca.Ro.'s peak static force moved
+    ws = _run_part(FRESH["reports/workspace"], json.loads((ROOT / readme.snapshot("reports/workspace")).read_text(
+        encoding="utf-8")))
+    assert _same_figures("reports/workspace", ws, ws) == []
+    for robot, path, by in (("five_bar_sym", ("counts", "none"), 5), ("icaro", ("worst_motor_force", 0, "static"), 1.0)):
+        moved = json.loads(json.dumps(ws))
+        *head, last = path
+        node = moved[robot]
+        for k in head:
+            node = node[k]
+        node[last] += by
+        assert _same_figures("reports/workspace", ws, moved), (robot, path)
 
 
 

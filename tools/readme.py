@@ -37,6 +37,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
 from icaro.multibody.registry import ENGINES, REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
+from icaro.workspace.atlas import atlas_speed, atlas_table, icaro_findings  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root): the README, every page
@@ -854,6 +855,9 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "robots-delta": (robots_delta, "roundoff-below-1e-9"),
     "identify-robots": (identify_robots, "roundoff-below-1e-9"),
     "control-gains-default": (control_gains_default, "printed"),
+    "workspace-atlas": (atlas_table, "roundoff-below-1e-9"),
+    "workspace-atlas-speed": (lambda s: atlas_speed(s, _load), "timing"),
+    "workspace-icaro": (icaro_findings, "printed"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,

@@ -6,5 +6,6 @@ resumable Parquet dataset, cross-checked by every other engine (``docs/workspace
 Modules: :mod:`.sampling` (the samples), :mod:`.problem` (what one run evaluates), :mod:`.evaluate`
 (one chunk), :mod:`.loci` (the singular loci from neighbouring samples), :mod:`.dataset`
 (partitions and resume), :mod:`.cluster` (Dask), :mod:`.run` (a whole run), :mod:`.main` (the
-command), :mod:`.outputs` (summary.json), :mod:`.report` (HTML and PDF), :mod:`.bench`.
+command), :mod:`.outputs` (summary.json), :mod:`.report` (HTML and PDF), :mod:`.bench`, :mod:`.atlas` (the
+documents' atlas, from the summaries).
 """

@@ -8,7 +8,9 @@ The output folder:
   columns; ``crosscheck/<engine>/``: the cross-checked samples as each other engine computed them.
 - ``summary.json`` (:func:`summary`): the robot, the sampling, the counts (assembled on home's
   branch, on another branch, not assembled, singular), the worst motor force and where, the
-  agreement of the engines, the speed (samples per second, per worker).
+  agreement of the engines, the speed (samples per second, per worker) and the machine it was
+  measured on (``machine``: its cores, processor, versions and the load average at the start and at
+  the end of the samples' computation, :func:`icaro._machine.machine`).
 - ``report.html``, ``report.pdf`` (:mod:`.report`).
 """
 
@@ -19,6 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from .._files import finite_or_none as _num, to_json
+from .._machine import machine
+from ..multibody.registry import distributions
 from .._report import text_table
 from .evaluate import STATUS_HOME, force_columns, motor_columns
 from .run import WorkspaceResult, counts
@@ -94,6 +98,8 @@ def summary(result: WorkspaceResult, notes: tuple[str, ...] = ()) -> dict:
                                              "sigma_max_relative": _num(a.sigma_max_relative), "passed": a.passed}
                                   for a in result.agreements}},
         "speed": speed(result),
+        "machine": machine(distributions((p.engine, *(a.engine for a in result.agreements))),
+                           load_start=result.timing.get("load_average_start")),
         "notes": list(notes),
     }
 

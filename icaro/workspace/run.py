@@ -149,6 +149,9 @@ def run_workspace(problem: Problem, sampling: Sampling, others: list[str], runne
         timing["workers"][worker] += seconds
         timing["tasks"] += 1
 
+    from .._machine import load_average
+
+    timing["load_average_start"] = load_average()
     start = time.perf_counter()
     runner.run(problem, todo, done, progress=progress)
     timing["wall_seconds"] = time.perf_counter() - start
