@@ -7,7 +7,9 @@
 - ``summary.json``: the robot's structure (each closure's tree links ``frames``, the frames as the
   file named them ``names``, their ``kinds``: link, joint, fixed joint or site, and the ``source``
   it was read from; the reader's ``notes``), the coordinates, each engine's figures, the agreement,
-  the idle forces, the ``--model``'s error and the gate (:func:`summary`).
+  the idle forces, the ``--model``'s error, the gate and the machine its times were measured on
+  (``machine``, :func:`icaro._machine.machine`: the load average when the summary is written)
+  (:func:`summary`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from pathlib import Path
 import numpy as np
 
 from .._files import to_json
+from .._machine import machine
+from ..multibody.registry import distributions
 from .run import CheckResult, engine_regularisation
 
 
@@ -89,6 +93,7 @@ def summary(result: CheckResult) -> dict:
                  "checks": "every engine pair's eq. 48 per coordinate, every engine's round trip"
                            + (", the model's eq. 48" if result.model_name else "")},
         "notes": list(result.notes),
+        "machine": machine(distributions(tuple(result.engines))),
     }
     return out
 
