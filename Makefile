@@ -78,13 +78,18 @@ robots: $(STAMP)
 ## community's benchmark problems of robots/benchmarks/ with their published settings (10 s; the N-four-bar
 ## from its published crank speed) and on the test robots four_bar, five_bar_3d and leg (1 s); reports in
 ## reports/simulate/<robot>. A run that stops at an event (a joint limit, a singular passage) still reports.
+## four_bar and leg again with --no-limits (their joint limits stop them at 0.16 s), the whole second:
+## docs/simulate.md's table, reports/simulate/no-limits/<robot>.
 SIMULATE_ROBOTS := four_bar five_bar_3d leg
+SIMULATE_NO_LIMITS := four_bar leg
 simulate: $(STAMP)
 	$(BIN)/icaro simulate robots/benchmarks/pendulum.urdf --duration 10 --rtol 1e-10 --out reports/simulate/pendulum
 	$(BIN)/icaro simulate robots/benchmarks/bricard.urdf --duration 10 --rtol 1e-10 --out reports/simulate/bricard
 	$(BIN)/icaro simulate robots/benchmarks/four_bar_chain.urdf --duration 10 --rtol 1e-10 --initial v_crank0=-1 \
 		--out reports/simulate/four_bar_chain
 	for r in $(SIMULATE_ROBOTS); do $(BIN)/icaro simulate robots/$$r.urdf --out reports/simulate/$$r || exit $$?; done
+	for r in $(SIMULATE_NO_LIMITS); do $(BIN)/icaro simulate robots/$$r.urdf --no-limits --out reports/simulate/no-limits/$$r \
+		|| exit $$?; done
 
 ## make workspace: icaro workspace on every test robot of robots/ and on I.Ca.Ro. (its gravity, the paper's
 ## 0.6 m/s and 1.4 m/s^2), all three engines; reports in reports/workspace/<robot>.

@@ -117,6 +117,9 @@ FRESH: dict[str, tuple[str, list[tuple[str, list[str]]]]] = {
                           + [("icaro", ["icaro", "workspace", "urdf/icaro.urdf", _ICARO_GRAVITY, "--end", "platform",
                                         "--velocity", "0.6", "--acceleration", "1.4", "--workers", "0", "--quiet",
                                         "--no-reports", "--out", "{out}"])]),
+    # make simulate's --no-limits runs, the four-bar's (the leg's takes as long again, some 9 s on a loaded machine)
+    "reports/simulate/no-limits": ("", [("four_bar", ["icaro", "simulate", "robots/four_bar.urdf", "--no-limits",
+                                                      "--no-reports", "--out", "{out}"])]),
     # make robots' CAD exports, two of eight (some seconds each): a massless spherical joint's two links, and an
     # amplitude probed down from the default
     "reports/robots/cad": ("", [(r, ["icaro", "check", f"robots/cad/{r}.urdf", "--no-reports", "--out", "{out}"])
@@ -211,8 +214,8 @@ def test_a_stale_committed_summary_is_caught():
     """The fresh-run comparison on the committed identification summary with one figure moved (the
     identified mass of the first base parameter by 1 mg), on the validation summary with a
     round-off figure moved beyond its factor (eq. 48 of the harmonic case times 10), and on the
-    workspace atlas (a count of samples, I.Ca.Ro.'s peak static force by 1 N), and on the CAD exports'
-    table (a native deviation by 10 %)."""
+    workspace atlas (a count of samples, I.Ca.Ro.'s peak static force by 1 N), the simulate table (a
+    count of steps) and the CAD exports' table (a native deviation by 10 %)."""
     copy = json.loads((ROOT / readme.snapshot("reports/identify/summary.json")).read_text(encoding="utf-8"))
     moved = json.loads(json.dumps(copy))
     moved["base_parameters"][0]["identified"] += 1e-3
@@ -234,6 +237,12 @@ def test_a_stale_committed_summary_is_caught():
             node = node[k]
         node[last] += by
         assert _same_figures("reports/workspace", ws, moved), (robot, path)
+    # the simulate table: the leg's steps in Drake by 2
+    sim = json.loads((ROOT / readme.snapshot("reports/simulate/no-limits")).read_text(encoding="utf-8"))
+    moved = json.loads(json.dumps(sim))
+    moved["leg"]["engines"]["drake"]["steps"] += 2
+    assert _same_figures("reports/simulate/no-limits", sim, sim) == [] and _same_figures(
+        "reports/simulate/no-limits", sim, moved)
     # the CAD exports' table: MuJoCo's native deviation on rssr_spherical by 10 %
     cad = _run_part(FRESH["reports/robots/cad"], json.loads((ROOT / readme.snapshot("reports/robots/cad")).read_text(
         encoding="utf-8")))

@@ -39,6 +39,7 @@ if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
 from icaro.multibody.registry import ENGINES, REFERENCE_ENGINE, REGISTRY, display_name  # noqa: E402
 from icaro.workspace.atlas import atlas_speed, atlas_table, icaro_findings  # noqa: E402
 from icaro.check import cad_table  # noqa: E402
+from icaro.simulate import measured as simulate_measured  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root): the README, every page
@@ -861,6 +862,8 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "workspace-icaro": (icaro_findings, "printed"),
     "cad-robots": (cad_table.table, "roundoff-below-1e-3"),
     "cad-robots-speed": (lambda s: cad_table.speed(s, _load), "timing"),
+    "simulate-table": (simulate_measured.table, "roundoff-below-1e-9"),
+    "simulate-closure": (simulate_measured.closure, "roundoff-below-1e-9"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,

@@ -7,5 +7,5 @@
   shared algebra (:mod:`icaro.multibody.closed_chain`), with the joint-limit and singularity events;
 - :mod:`.native`: each engine's own closed-loop simulation over the same forces;
 - :mod:`.run`, :mod:`.outputs`, :mod:`.report`, :mod:`.main`: the command, as :mod:`icaro.check`;
-- :mod:`.bench`: the costs ``icaro bench`` prints.
+- :mod:`.bench`: the costs ``icaro bench`` prints; :mod:`.measured`: ``docs/simulate.md``'s table.
 """
