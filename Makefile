@@ -78,10 +78,10 @@ robots: $(STAMP)
 ## community's benchmark problems of robots/benchmarks/ with their published settings (10 s; the N-four-bar
 ## from its published crank speed) and on the test robots four_bar, five_bar_3d and leg (1 s); reports in
 ## reports/simulate/<robot>. A run that stops at an event (a joint limit, a singular passage) still reports.
-## four_bar and leg again with --no-limits (their joint limits stop them at 0.16 s), the whole second:
-## docs/simulate.md's table, reports/simulate/no-limits/<robot>.
+## four_bar, leg and five_bar_3d again with --no-limits (their joint limits stop them at 0.16 s): the
+## whole second, the five-bar's singular passage; docs/simulate.md's figures, reports/simulate/no-limits/<robot>.
 SIMULATE_ROBOTS := four_bar five_bar_3d leg
-SIMULATE_NO_LIMITS := four_bar leg
+SIMULATE_NO_LIMITS := four_bar five_bar_3d leg
 simulate: $(STAMP)
 	$(BIN)/icaro simulate robots/benchmarks/pendulum.urdf --duration 10 --rtol 1e-10 --out reports/simulate/pendulum
 	$(BIN)/icaro simulate robots/benchmarks/bricard.urdf --duration 10 --rtol 1e-10 --out reports/simulate/bricard

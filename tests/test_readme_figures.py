@@ -117,9 +117,10 @@ FRESH: dict[str, tuple[str, list[tuple[str, list[str]]]]] = {
                           + [("icaro", ["icaro", "workspace", "urdf/icaro.urdf", _ICARO_GRAVITY, "--end", "platform",
                                         "--velocity", "0.6", "--acceleration", "1.4", "--workers", "0", "--quiet",
                                         "--no-reports", "--out", "{out}"])]),
-    # make simulate's --no-limits runs, the four-bar's (the leg's takes as long again, some 9 s on a loaded machine)
-    "reports/simulate/no-limits": ("", [("four_bar", ["icaro", "simulate", "robots/four_bar.urdf", "--no-limits",
-                                                      "--no-reports", "--out", "{out}"])]),
+    # make simulate's --no-limits runs: the four-bar's second and the five-bar's singular passage (the leg's takes as
+    # long as the four-bar's)
+    "reports/simulate/no-limits": ("", [(r, ["icaro", "simulate", f"robots/{r}.urdf", "--no-limits", "--no-reports",
+                                             "--out", "{out}"]) for r in ("four_bar", "five_bar_3d")]),
     # make robots' CAD exports, two of eight (some seconds each): a massless spherical joint's two links, and an
     # amplitude probed down from the default
     "reports/robots/cad": ("", [(r, ["icaro", "check", f"robots/cad/{r}.urdf", "--no-reports", "--out", "{out}"])

@@ -864,6 +864,7 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "cad-robots-speed": (lambda s: cad_table.speed(s, _load), "timing"),
     "simulate-table": (simulate_measured.table, "roundoff-below-1e-9"),
     "simulate-closure": (simulate_measured.closure, "roundoff-below-1e-9"),
+    "simulate-stopped": (simulate_measured.stopped, "roundoff-below-1e-9"),
 }
 
 NOISE = {"printed": 0.0, "roundoff": math.inf, "roundoff-below-1e-9": 1e-9, "roundoff-below-1e-6": 1e-6,
