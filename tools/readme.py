@@ -19,8 +19,7 @@ indentation::
 
 A block is rendered from its command's latest run when that is newer than the committed copy of the
 summary in docs/figures/ (:func:`snapshot`), and the copy is then updated with it; otherwise from the
-copy. The copies are committed with the documents, so the tests check every block wherever they run
-(:data:`PENDING`: the summaries not committed yet).
+copy. The copies are committed with the documents, so the tests check every block wherever they run.
 
 :func:`compare` is the noise rule ``tests/test_readme_figures.py`` applies too: the same numbers in
 the same order, each within the room of its block's noise class (:data:`NOISE`: round-off figures
@@ -43,10 +42,14 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:  # the renderers import icaro from this checkout
     sys.path.insert(0, str(ROOT))
 from icaro import bench  # noqa: E402
+from icaro._prose import measured_on  # noqa: E402
 from icaro.check import prose as check_prose, tables as check  # noqa: E402
 from icaro.control import prose as control_prose, tables as control  # noqa: E402
 from icaro.identification import prose as identification_prose, tables as identification  # noqa: E402
 from icaro.validation import prose as validation_prose, tables as validation  # noqa: E402
+from icaro.workspace.atlas import atlas_speed, atlas_table, icaro_findings  # noqa: E402
+from icaro.check import cad_table  # noqa: E402
+from icaro.simulate import measured as simulate_measured  # noqa: E402
 
 DOCUMENTS = ("README.md", *sorted(f"docs/{p.name}" for p in (ROOT / "docs").glob("*.md")), "robots/README.md")
 """The documents whose blocks are rendered (paths from the repository's root): the README, every page
@@ -145,6 +148,14 @@ BLOCKS: dict[str, tuple[Callable[[dict[str, Any]], str], str]] = {
     "robots-delta": (parts(check_prose.delta), "roundoff-below-1e-9"),
     "identify-robots": (parts(Md(identification.robots), identification_prose.robots_note), "roundoff-below-1e-9"),
     "control-gains-default": (parts(control_prose.gains_default), "printed"),
+    "workspace-atlas": (atlas_table, "roundoff-below-1e-9"),
+    "workspace-atlas-speed": (lambda s: atlas_speed(s, measured_on), "timing"),
+    "workspace-icaro": (icaro_findings, "printed"),
+    "cad-robots": (cad_table.table, "roundoff-below-1e-3"),
+    "cad-robots-speed": (lambda s: cad_table.speed(s, measured_on), "timing"),
+    "simulate-table": (simulate_measured.table, "roundoff-below-1e-9"),
+    "simulate-closure": (simulate_measured.closure, "roundoff-below-1e-9"),
+    "simulate-stopped": (simulate_measured.stopped, "roundoff-below-1e-9"),
 }
 """Block name -> its renderer (:func:`parts`: the studies' table builders, ``icaro.<study>.tables``,
 and sentences, ``icaro.<study>.prose``; the benchmark's, :mod:`icaro.bench`) and the noise
@@ -219,11 +230,6 @@ FIGURES = "docs/figures"
 """The committed copies of the summaries the blocks are rendered from (paths from the root): a block
 is checked against its copy wherever the tests run, with no command run first, and the copy against
 a fresh run of its command (``tests/test_readme_figures.py``)."""
-
-PENDING = ("reports/identify-mc/summary.json",)
-"""Summaries with no committed copy yet (``make bench`` and ``make identify-mc`` take minutes; the
-next run of each, then ``make readme``, commits it and its entry goes): their blocks are checked
-only where the command has run, and the tests say so."""
 
 
 def snapshot(file: str) -> str:
