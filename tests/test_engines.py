@@ -156,20 +156,7 @@ def test_a_sidecar_naming_what_the_urdf_lacks_is_a_params_error(params, name, ol
 
 
 NOT_A_URDF = {"no <robot> element": "<foo/>", "not XML": "not xml <"}
-NOT_A_URDF_GAP = {
-    ("pinocchio", "no <robot> element"): "Pinocchio's ValueError ('The XML stream does not contain a valid URDF model')",
-    ("pinocchio", "not XML"): "Pinocchio's ValueError ('The XML stream does not contain a valid URDF model')",
-    ("drake", "no <robot> element"): "Drake's RuntimeError ('URDF does not contain a robot tag')",
-}
-"""Where an engine's I.Ca.Ro. model builder (``model_from_text``, ``robot_from_text``) lets the engine's
-own exception out instead of a ParamsError naming the file: an icaro change to make in
-icaro/icaro_robot/<engine>.py. Strict xfails, so the test fails once the builder is fixed."""
-
-
-@pytest.mark.parametrize("name, text", [
-    pytest.param(n, t, marks=[pytest.mark.xfail(strict=True, raises=(ValueError, RuntimeError),
-                                                reason=NOT_A_URDF_GAP[n, t])] if (n, t) in NOT_A_URDF_GAP else [])
-    for n in ENGINES for t in NOT_A_URDF])
+@pytest.mark.parametrize("name, text", [(n, t) for n in ENGINES for t in NOT_A_URDF])
 def test_a_text_that_is_not_a_urdf_is_a_params_error_naming_the_file(params, name, text):
     from icaro.errors import ParamsError
     from icaro.icaro_robot.urdf_writer import yaml_text

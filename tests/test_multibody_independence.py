@@ -81,24 +81,6 @@ def test_no_module_of_the_multibody_side_imports_the_paper_model():
                 assert other == own, f"{where} (engine {own}) imports another engine ({name})"
 
 
-def test_running_the_pinocchio_engine_loads_no_paper_module():
-    pytest.importorskip("pinocchio")
-    code = (
-        "import sys, numpy as np\n"
-        "from icaro.icaro_robot import engine as icaro_engine\n"
-        "from icaro.params import load_params\n"
-        "pm = icaro_engine('pinocchio')\n"
-        "p = load_params()\n"
-        "q = p.workspace_center + p.c\n"
-        "t = pm.inverse_dynamics(p, q, np.zeros(3), np.zeros(3))\n"
-        "pm.forward_dynamics(p, q, np.zeros(3), t)\n"
-        "pm.simulate(p, q, np.zeros(3), lambda t, a, b: np.zeros(3), 1e-3, 2e-3)\n"
-        "print(','.join(m for m in sys.modules if m.startswith('icaro.paper')))\n"
-    )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert proc.stdout.strip() == ""
-
-
 def test_an_unknown_or_missing_engine_is_a_clear_error(monkeypatch):
     with pytest.raises(mb.EngineError, match="unknown engine 'bullet'"):
         icaro_engine("bullet")

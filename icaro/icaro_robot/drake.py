@@ -25,7 +25,6 @@ The constrained inverse and forward dynamics are the shared algebra's on Drake's
 from __future__ import annotations
 
 import functools
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
 import numpy as np
@@ -41,7 +40,7 @@ from ..multibody.drake.rotation import log_so3
 from ..params import Params
 from . import closure
 from .protocol import JointState, Simulation, TauFunction
-from .urdf_writer import closures_from_yaml, urdf_text, yaml_text
+from .urdf_writer import closures_from_yaml, tree_joints, urdf_text, yaml_text
 
 NAME = "drake"
 
@@ -49,15 +48,6 @@ NAME = "drake"
 def _urdf_and_yaml(params: Params) -> tuple[str, str]:
     """The URDF + YAML texts the project's generator (:mod:`.urdf_writer`) writes for ``params``."""
     return urdf_text(params), yaml_text(params)
-
-
-def tree_joint_names(urdf: str, source: str) -> tuple[str, ...]:
-    """Names of the URDF's movable joints in document order (the order of the tree vectors q, v)."""
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ParamsError(f"{source}: not valid URDF XML ({exc})") from None
-    return tuple(j.get("name", "") for j in root.iter("joint") if j.get("type") != "fixed")
 
 
 
@@ -107,7 +97,7 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
         urdf: the spanning tree; sidecar: its closures (Gepetto's convention); gravity: m/s^2 in {0}.
     """
     pairs, motors = closures_from_yaml(sidecar, source=source)
-    names = tree_joint_names(urdf, source)
+    names = tuple(tree_joints(urdf, source=source)[0])
     plant = new_plant(urdf, gravity)
     plant.Finalize()
     if plant.num_positions() != len(names) or plant.num_velocities() != len(names):

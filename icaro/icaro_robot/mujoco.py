@@ -49,7 +49,7 @@ from ..multibody.mujoco.spec import (SITE_PREFIX, add_closure_constraints, move_
 from ..params import Params  # noqa: E402
 from . import closure  # noqa: E402
 from .protocol import JointState, Simulation, TauFunction  # noqa: E402
-from .urdf_writer import closures_from_yaml, urdf_text, yaml_text  # noqa: E402
+from .urdf_writer import closures_from_yaml, tree_joints, urdf_text, yaml_text  # noqa: E402
 
 NAME = "mujoco"
 
@@ -93,16 +93,6 @@ class MujocoRobot:
         return self.qpos_index[self.stroke_index]
 
 
-def urdf_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], ET.Element]:
-    """The movable joints of a URDF in document order, and the parsed document."""
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ParamsError(f"{source}: not valid XML ({exc})") from None
-    return [str(j.get("name")) for j in root.iter("joint") if j.get("type") != "fixed"], root
-
-
-
 def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str = "<text>",
                    move_inertia: bool = True, site_welds: bool = True) -> mujoco.MjSpec:
     """The ``MjSpec`` of the closed-loop robot (module docstring), not yet compiled.
@@ -114,6 +104,7 @@ def spec_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str 
         site_welds: False only to show why sites are needed: body-based welds instead, whose
             relative pose MuJoCo takes from qpos0.
     """
+    tree_joints(urdf, source=source)  # a text that is no URDF: refused here, naming the file
     spec = tree_spec(urdf, gravity, source=source, error=ParamsError)
     pairs, _ = closures_from_yaml(sidecar, source=source)
     spec.option.disableflags |= mujoco.mjtDisableBit.mjDSBL_REFSAFE
@@ -142,7 +133,7 @@ def robot_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
     """
     spec = spec_from_text(urdf, sidecar, gravity, source=source)
     pairs, motors = closures_from_yaml(sidecar, source=source)
-    names, root = urdf_joints(urdf, source=source)
+    names, root = tree_joints(urdf, source=source)
     # motors as actuators (not used by the simulator, which applies qfrc_applied; a user's handle)
     effort = {j.get("name"): j.find("limit").get("effort") for j in root.iter("joint")
               if j.find("limit") is not None and j.find("limit").get("effort") is not None}

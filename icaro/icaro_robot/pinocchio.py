@@ -40,7 +40,7 @@ from ..multibody.pinocchio.constraints import ConstraintDynamics, constraint_mod
 from ..params import Params
 from . import closure
 from .protocol import JointState, Simulation, TauFunction
-from .urdf_writer import closures_from_yaml, urdf_text, yaml_text
+from .urdf_writer import closures_from_yaml, tree_joints, urdf_text, yaml_text
 
 NAME = "pinocchio"
 
@@ -90,6 +90,7 @@ def model_from_text(urdf: str, sidecar: str, gravity: np.ndarray, *, source: str
         sidecar: the closures in Gepetto's convention (``closed_loop``, ``type``, ``name_mot``).
         gravity: m/s^2, shape (3,), in {0}.
     """
+    tree_joints(urdf, source=source)  # a text that is no URDF: refused here, naming the file
     model = pin.buildModelFromXML(urdf)
     if model.nq != model.nv:
         raise ParamsError(f"{source}: expected one-dof joints only (nq == nv), got nq={model.nq}, nv={model.nv}")

@@ -24,6 +24,7 @@ bytes on every machine: the committed ``urdf/icaro.urdf`` can be checked for fre
 from __future__ import annotations
 
 import math
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -232,6 +233,23 @@ def yaml_text(params: Params) -> str:
         f"type: [{', '.join(repr('6d') for _ in CLOSURES)}]\n"
         f"name_mot: [{', '.join(repr(n) for n in ACTUATED_JOINTS)}]\n"
     )
+
+
+def tree_joints(urdf: str, *, source: str = "<text>") -> tuple[list[str], ET.Element]:
+    """The movable joints of a tree URDF in document order (the order of the tree vectors q, v), and
+    its parsed ``<robot>`` element: what each engine's I.Ca.Ro. model reads before its engine does, so
+    a text that is no URDF is a ParamsError naming ``source``, whatever the engine would have raised.
+
+    Raises:
+        ParamsError: not XML, or a root element other than ``<robot>``.
+    """
+    try:
+        root = ET.fromstring(urdf)
+    except ET.ParseError as exc:
+        raise ParamsError(f"{source}: not valid URDF XML ({exc})") from None
+    if root.tag != "robot":
+        raise ParamsError(f"{source}: expected a URDF (a <robot> element), got <{root.tag}>")
+    return [str(j.get("name")) for j in root.iter("joint") if j.get("type") != "fixed"], root
 
 
 def closures_from_yaml(text: str, *, source: str = "<text>") -> tuple[list[tuple[str, str]], list[str]]:
