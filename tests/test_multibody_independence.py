@@ -1,7 +1,7 @@
 """The multibody side shares nothing with the paper's model: no module of icaro.multibody imports
 icaro.paper (nor one engine another, nor the I.Ca.Ro. tenant), and no module of the tenant
-icaro.icaro_robot but its ``--model`` example imports icaro.paper; checked on the source (ast) and
-on a running process."""
+icaro.icaro_robot but its ``--model`` example imports icaro.paper; checked on the source (ast) (on a
+running process: tests/test_icaro_protocol.py)."""
 
 from __future__ import annotations
 
