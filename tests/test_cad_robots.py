@@ -214,7 +214,7 @@ def test_mujoco_refuses_two_massless_links_in_a_row_without_the_placeholder(monk
     """What the placeholder is for: MuJoCo 4.0.1 refuses the first of the spherical joint's massless links
     although a massive rod follows; with the placeholder written back the tree compiles and is exact."""
     from icaro.errors import DescriptionError
-    from icaro.multibody.mujoco import mechanism as mj_mechanism
+    from icaro.multibody.mujoco import tree as mj_mechanism
 
     d = _description("rssr_spherical")
     monkeypatch.setattr(mj_mechanism, "placeholder_inertias", lambda spec: [])

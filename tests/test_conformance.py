@@ -105,7 +105,7 @@ def test_the_tree_is_a_tree_model_with_the_engine_s_facts(engine, fourbar_descri
     methods = [n for n in vars(TreeModel) if not n.startswith("_") and callable(getattr(TreeModel, n))]
     assert len(methods) == 8 and all(callable(getattr(tree, n)) for n in methods)
     assert tree.engine == engine and tree.description is fourbar_description
-    facts = importlib.import_module(f"icaro.multibody.{engine}.mechanism").FACTS
+    facts = importlib.import_module(f"icaro.multibody.{engine}.tree").FACTS
     assert isinstance(facts, EngineFacts) and facts.display
 
 

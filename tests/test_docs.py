@@ -92,10 +92,10 @@ def test_relative_references_are_made_absolute():
     """A reference resolves as a relative import would (the package first, then the module), and one
     that imports nowhere is left as written (Sphinx then warns if it is ambiguous)."""
     importlib.import_module("icaro.multibody.pinocchio.constraints")  # autodoc has imported it when it reads it
-    lines = [":mod:`.native` and :func:`~.mechanism.load_tree`, :class:`.nowhere.Thing`"]
+    lines = [":mod:`.native` and :func:`~.tree.load_tree`, :class:`.nowhere.Thing`"]
     CONF["_plain_bars"](None, "module", "icaro.multibody.pinocchio.constraints", None, {}, lines)
     assert lines == [":mod:`~icaro.multibody.pinocchio.native` and "
-                     ":func:`~icaro.multibody.pinocchio.mechanism.load_tree`, :class:`.nowhere.Thing`"]
+                     ":func:`~icaro.multibody.pinocchio.tree.load_tree`, :class:`.nowhere.Thing`"]
 
 
 def test_grouped_attributes_stay_one_field():

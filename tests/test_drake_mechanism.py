@@ -1,4 +1,4 @@
-"""What is Drake's own in its TreeModel of any closed-chain robot (icaro.multibody.drake.mechanism):
+"""What is Drake's own in its TreeModel of any closed-chain robot (icaro.multibody.drake.tree):
 the welded root, its context cache, closure frames welded to the world, its bias acceleration as the
 drift, the rotation vector at every angle, Drake's own SAP closed loop (welds and balls) and its
 native inverse dynamics (icaro.multibody.drake.native). What every engine's tree must give (rows,
@@ -25,7 +25,7 @@ import icaro  # noqa: E402
 from icaro.errors import ClosureError, DescriptionError, InputError  # noqa: E402
 from icaro.multibody.description import Inertial, RobotDescription, describe  # noqa: E402
 from icaro.multibody.mechanism import tree_model  # noqa: E402
-from icaro.multibody.drake import mechanism as dm, native as dn, rotation as rot  # noqa: E402
+from icaro.multibody.drake import tree as dm, native as dn, rotation as rot  # noqa: E402
 from icaro.icaro_robot.pinocchio import joint_state  # noqa: E402
 from icaro.multibody.tree import EngineFacts, NativeRun  # noqa: E402
 from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402

@@ -38,7 +38,7 @@ def test_regressor_through_the_closure_is_the_closed_inverse_dynamics(robot):
     assert np.max(np.abs(tau_true - tau)) > 1e-4 * np.max(np.abs(tau))  # the plant does differ
     # The closure lowers the rank below the tree's: the loop's rows tie the bodies together.
     base = base_parameters(W.reshape(-1, W.shape[-1]), names)
-    from icaro.multibody.pinocchio.mechanism import joint_torque_regressor
+    from icaro.multibody.pinocchio.tree import joint_torque_regressor
 
     Y_tree = np.array([joint_torque_regressor(tree, q, v, a)
                        for q, v, a in zip(states.q, states.v, states.a)])

@@ -18,7 +18,7 @@ import icaro.icaro_robot.mujoco as mj  # noqa: E402
 from icaro import paper  # noqa: E402
 from icaro.icaro_robot import closure as icaro_robot  # noqa: E402
 from icaro.icaro_robot import mujoco as dynamics_mod  # noqa: E402
-from icaro.multibody.mujoco import mechanism as mechanism_mod  # noqa: E402
+from icaro.multibody.mujoco import tree as mechanism_mod  # noqa: E402
 from icaro.icaro_robot import mujoco as model_mod  # noqa: E402
 from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402
 from icaro.validation.cases import load_cases  # noqa: E402
@@ -143,7 +143,7 @@ def test_trap_a_body_based_weld_takes_its_pose_from_qpos0(params):
 
 def test_trap_mj_rne_needs_the_com_stages(params):
     """(3) mj_rne (and mj_jacDot) on stale com-position / com-velocity stages return wrong numbers
-    without an error; MuJoCo's tree (the engine's, :mod:`.mechanism`) runs mj_comPos and mj_comVel
+    without an error; MuJoCo's tree (the engine's, ``icaro.multibody.mujoco.tree``) runs mj_comPos and mj_comVel
     on each state first."""
     tree, _ = icaro_robot.tree_and_structure(params, "mujoco")
     m = tree.model

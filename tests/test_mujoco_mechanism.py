@@ -1,4 +1,4 @@
-"""What is MuJoCo's own in its tree model of any closed-chain robot (icaro.multibody.mujoco.mechanism):
+"""What is MuJoCo's own in its tree model of any closed-chain robot (icaro.multibody.mujoco.tree):
 its dof order, the placeholder inertias of massless bodies written back, the calls it needs in order
 (mj_comVel), on I.Ca.Ro. (two 6d welds, massless leaves) and on a planar four-bar closed by a 3d
 closure whose URDF lists its joints out of depth-first order; and MuJoCo's own closed-loop paths
@@ -17,7 +17,7 @@ import icaro.icaro_robot.pinocchio as pin_engine  # noqa: E402
 from icaro.errors import DescriptionError, InputError  # noqa: E402
 from icaro.multibody.description import Inertial, describe  # noqa: E402
 from icaro.multibody.mechanism import tree_model  # noqa: E402
-from icaro.multibody.mujoco import mechanism, native as mn  # noqa: E402
+from icaro.multibody.mujoco import tree as mechanism, native as mn  # noqa: E402
 from icaro.icaro_robot.urdf_writer import urdf_text, yaml_text  # noqa: E402
 
 RELATIVE = 1e-9

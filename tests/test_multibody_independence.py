@@ -61,7 +61,7 @@ def _engine_of(path: Path) -> str | None:
 def test_no_module_of_the_multibody_side_imports_the_paper_model():
     modules = sorted(PACKAGE_DIR.rglob("*.py"))
     assert {p.relative_to(PACKAGE_DIR).as_posix() for p in modules} >= {
-        "__init__.py", "registry.py", "description.py", "pinocchio/mechanism.py", "pinocchio/constraints.py",
+        "__init__.py", "registry.py", "description.py", "pinocchio/tree.py", "pinocchio/constraints.py",
         "mujoco/spec.py", "drake/plant.py"}
     for path in modules:
         own = _engine_of(path)

@@ -1,4 +1,4 @@
-"""What is Pinocchio's own in its tree of any closed-chain robot (icaro.multibody.pinocchio.mechanism):
+"""What is Pinocchio's own in its tree of any closed-chain robot (icaro.multibody.pinocchio.tree):
 its joint-index maps, world-aligned orientation rows, the regressor, its parser's refusals, and
 Pinocchio's own closed-loop forward path (icaro.multibody.pinocchio.native), on I.Ca.Ro. and on a
 planar four-bar closed by a point contact (3d) written below. What every engine's tree must give
@@ -17,7 +17,7 @@ import pytest
 import icaro.icaro_robot.pinocchio as pm
 from icaro.errors import ClosureError, DescriptionError, InputError
 from icaro.multibody.description import describe, load_description
-from icaro.multibody.pinocchio import mechanism as mm, native as pn
+from icaro.multibody.pinocchio import tree as mm, native as pn
 from icaro.multibody.tree import EngineFacts, NativeRun, TreeModel
 from tests.fourbar import FOURBAR_SIDECAR, ORDER, fourbar_assembled, fourbar_urdf
 from tests.helpers import random_states

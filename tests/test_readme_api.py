@@ -46,7 +46,7 @@ API = {
     "icaro.icaro_robot.urdf_writer": ["urdf_text", "yaml_text", "closures_from_yaml", "write_urdf", "ACTUATED_JOINTS", "PASSIVE_JOINTS", "CLOSURES"],
     "icaro.icaro_robot.pinocchio": ["NAME", "inverse_dynamics", "forward_dynamics", "simulate", "joint_state",
                                   "native_inverse_dynamics", "passive_joint_positions", "build_model", "load_model"],
-    "icaro.multibody.pinocchio.mechanism": ["load_tree", "FACTS", "joint_torque_regressor"],
+    "icaro.multibody.pinocchio.tree": ["load_tree", "FACTS", "joint_torque_regressor"],
     "icaro.multibody.pinocchio.native": ["native_forward", "native_inverse_dynamics"],
     "icaro.multibody.pinocchio.constraints": ["constraint_models", "share_welded_inertia", "ConstraintDynamics"],
     "icaro.icaro_robot.regressor": ["actuator_regressor", "tree_map"],
@@ -70,8 +70,8 @@ API = {
 OPTIONAL = {
     "icaro.icaro_robot.mujoco": ("mujoco", ["build_model", "inverse_dynamics", "native_inverse_dynamics"]),
     "icaro.icaro_robot.drake": ("pydrake", ["build_robot", "build_discrete_plant", "inverse_dynamics"]),
-    "icaro.multibody.mujoco.mechanism": ("mujoco", ["load_tree", "FACTS"]),
-    "icaro.multibody.drake.mechanism": ("pydrake", ["load_tree", "DrakeTree", "FACTS"]),
+    "icaro.multibody.mujoco.tree": ("mujoco", ["load_tree", "FACTS"]),
+    "icaro.multibody.drake.tree": ("pydrake", ["load_tree", "DrakeTree", "FACTS"]),
     "icaro.multibody.drake.native": ("pydrake", ["native_forward", "native_inverse_dynamics"]),
     "icaro.codegen": ("casadi", ["load", "CModel", "generate", "build", "Library", "RETURN_CODES", "BuildError"]),
 }

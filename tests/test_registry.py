@@ -34,7 +34,7 @@ def test_every_engine_s_facts_are_the_registry_s():
     for e in registry.REGISTRY:
         if registry.why_not_runnable(e.name) is not None:
             continue
-        facts = importlib.import_module(f"icaro.multibody.{e.name}.mechanism").FACTS
+        facts = importlib.import_module(f"icaro.multibody.{e.name}.tree").FACTS
         assert (facts.display, facts.native_inverse, facts.native_forward_gated, facts.native_forward_brief,
                 facts.held_force) == (e.display, e.native_inverse_wrong, e.native_forward_gated,
                                       e.native_forward_brief, e.held_force)

@@ -1,5 +1,5 @@
 """icaro.multibody.tree: the engine-module contract ENGINE_MODULE holds for every installed engine,
-each name in the one module the contract gives it (the adapter ``mechanism``, the native checks
+each name in the one module the contract gives it (the adapter ``tree``, the native checks
 ``native``) and in no other."""
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def _contract() -> dict[str, list[str]]:
 
 
 def test_the_contract_names_both_modules():
-    assert _contract() == {"mechanism": ["FACTS", "load_model", "load_tree"],
+    assert _contract() == {"tree": ["FACTS", "load_model", "load_tree"],
                            "native": ["native_forward", "native_inverse_dynamics", "native_mass_matrix"]}
 
 
@@ -46,10 +46,10 @@ def test_every_engine_provides_each_name_in_its_one_module(engine):
             for other, elsewhere in modules.items():
                 if other != name:
                     assert not hasattr(elsewhere, attr), f"{attr} is in icaro.multibody.{engine}.{other} too"
-    assert isinstance(modules["mechanism"].FACTS, EngineFacts)
-    assert multibody.facts(engine) is modules["mechanism"].FACTS
+    assert isinstance(modules["tree"].FACTS, EngineFacts)
+    assert multibody.facts(engine) is modules["tree"].FACTS
     for attr in contract["native"] + ["load_tree"]:
-        assert callable(getattr(modules["native" if attr.startswith("native") else "mechanism"], attr))
+        assert callable(getattr(modules["native" if attr.startswith("native") else "tree"], attr))
 
 
 @pytest.mark.parametrize("engine", multibody.ENGINES)

@@ -1,6 +1,6 @@
 """The sentences the documents quote from ``icaro check`` over the test robots (their summaries),
 computed from their numbers so that their wording follows them (``tools/readme.py`` renders them
-into robots/README.md and docs/*.md; the tables: :mod:`.tables`). Markdown; the numbers by
+into robots/README.md and ``docs/*.md``; the tables: :mod:`.tables`). Markdown; the numbers by
 :mod:`icaro._numbers`.
 """
 

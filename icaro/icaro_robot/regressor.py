@@ -31,7 +31,7 @@ import pinocchio as pin
 from .._arrays import as_motion
 from ..errors import ParamsError
 from ..multibody.closed_chain import project_to_coordinates
-from ..multibody.pinocchio.mechanism import joint_torque_regressor
+from ..multibody.pinocchio.tree import joint_torque_regressor
 from ..params import BODY_NAMES, Params
 from . import closure
 from .pinocchio import NAME, build_model
@@ -113,7 +113,7 @@ def actuator_regressor_tree(params: Params, qa: object, qda: object, qdda: objec
 
     Per sample: the shared closure (Newton from I.Ca.Ro.'s geometric guess) gives (q, v, \dot v) and
     J_c, Pinocchio's joint-torque regressor of the tree gives Y_tree
-    (:func:`icaro.multibody.pinocchio.mechanism.joint_torque_regressor`, the description's joint order,
+    (:func:`icaro.multibody.pinocchio.tree.joint_torque_regressor`, the description's joint order,
     which is the order of the model's joints :func:`tree_map` reads), and Nᵀ carries it to the
     actuators (:func:`icaro.multibody.closed_chain.project_to_coordinates`, the one projection every
     regressor through a closed chain uses).

@@ -3,7 +3,7 @@ r"""Identification of any closed chain loaded by :func:`icaro.multibody.mechanis
 The regressor through the closure: along a closed motion (q, v, v̇ of every joint, from the
 independent coordinates q_c by :func:`icaro.multibody.closed_chain.close_motion`), Pinocchio's
 joint-torque regressor of the spanning tree, τ_tree = Y(q, v, v̇) π
-(:func:`icaro.multibody.pinocchio.mechanism.joint_torque_regressor`, ten parameters per joint body,
+(:func:`icaro.multibody.pinocchio.tree.joint_torque_regressor`, ten parameters per joint body,
 π the URDF's inertias), projected onto the coordinates by the closure's null basis N (v = N q̇_c):
 
 .. math:: \tau_c = N^\top \tau_{tree} = N^\top Y(q, v, \dot v)\,\pi = Y_c\,\pi,
@@ -57,11 +57,11 @@ CANDIDATES = 6
 RATE = 1000.0
 """Hz, sampling."""
 PARAMETERS = ("m", "mx", "my", "mz", "Ixx", "Ixy", "Iyy", "Ixz", "Iyz", "Izz")
-"""Names of the ten parameters of a body (Pinocchio's order, :data:`...pinocchio.mechanism.REGRESSOR_PARAMETERS`)."""
+"""Names of the ten parameters of a body (Pinocchio's order, :data:`icaro.multibody.pinocchio.tree.REGRESSOR_PARAMETERS`)."""
 
 
 def _mechanism_parts(mechanism):
-    from ..multibody.pinocchio.mechanism import load_tree, regressor_bodies  # the regressor is Pinocchio's own
+    from ..multibody.pinocchio.tree import load_tree, regressor_bodies  # the regressor is Pinocchio's own
 
     tree = load_tree(mechanism.description)
     bodies = regressor_bodies(tree)
@@ -79,7 +79,7 @@ def motor_regressor(tree, structure, motion) -> np.ndarray:
     """Y_c of the module docstring along a :class:`~icaro.multibody.closed_chain.ClosedMotion`, motor
     rows: (N, n_motors, 10 nv)."""
     from ..multibody.closed_chain import project_to_coordinates
-    from ..multibody.pinocchio.mechanism import joint_torque_regressor
+    from ..multibody.pinocchio.tree import joint_torque_regressor
 
     s = structure
     n = motion.q.shape[0]
@@ -176,7 +176,7 @@ def true_parameters(prior: np.ndarray, slices, seed: int) -> np.ndarray:
 def _plant_tree(mechanism, pi: np.ndarray):
     """A second Pinocchio tree of the robot whose bodies carry π (the plant, never the model)."""
     import pinocchio as pin
-    from ..multibody.pinocchio.mechanism import PinocchioModel, PinocchioTree
+    from ..multibody.pinocchio.tree import PinocchioModel, PinocchioTree
 
     compiled = PinocchioModel(mechanism.description)  # its own, not the cached one: π written before any use
     model = compiled.model

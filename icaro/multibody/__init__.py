@@ -39,7 +39,7 @@ def available_engines() -> tuple[str, ...]:
     return _installed_engines()
 
 
-def adapter(name: str, part: str = "mechanism") -> ModuleType:
+def adapter(name: str, part: str = "tree") -> ModuleType:
     """Module ``icaro.multibody.<name>.<part>`` of engine ``name``'s adapter (``part`` one of
     :data:`.registry.ENGINE_MODULES`): the one place an engine's name becomes its code.
 
@@ -56,7 +56,7 @@ def adapter(name: str, part: str = "mechanism") -> ModuleType:
 
 
 def facts(name: str) -> "EngineFacts":
-    """The facts engine ``name``'s subpackage keeps about it (``icaro.multibody.<name>.mechanism.FACTS``:
+    """The facts engine ``name``'s subpackage keeps about it (``icaro.multibody.<name>.tree.FACTS``:
     display name, native paths, what is gated and why; imports the engine).
 
     Raises:

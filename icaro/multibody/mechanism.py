@@ -126,7 +126,7 @@ def _limits(d: RobotDescription) -> tuple[np.ndarray, np.ndarray]:
 
 
 def tree_model(description: RobotDescription | Mechanism, engine: str = REFERENCE_ENGINE) -> TreeModel:
-    """Engine ``engine``'s model of the tree (``icaro.multibody.<engine>.mechanism.load_tree``): a new
+    """Engine ``engine``'s model of the tree (``icaro.multibody.<engine>.tree.load_tree``): a new
     evaluator each call, on the engine's cached compiled model (:mod:`.tree`: one per thread).
 
     Raises:

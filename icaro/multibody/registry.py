@@ -4,7 +4,7 @@ command line's help, its error messages and the reports read these facts where a
 installed.
 
 Adding an engine: its subpackage ``icaro.multibody.<name>`` (:data:`~icaro.multibody.tree.ENGINE_MODULE`:
-``mechanism`` with ``load_model``, ``load_tree`` and ``FACTS``, the facts that depend on its code's settings;
+``tree`` with ``load_model``, ``load_tree`` and ``FACTS``, the facts that depend on its code's settings;
 ``native``) and one :class:`EngineInfo` line in :data:`REGISTRY`.
 
 The rule (:func:`choose_engines`), the same for ``icaro validate``, ``check``, ``bench``, ``control``
@@ -115,7 +115,7 @@ REFERENCE_ENGINE: str = ENGINES[0]
 
 _BY_NAME = {e.name: e for e in REGISTRY}
 
-ENGINE_MODULES: tuple[str, ...] = ("mechanism", "native")
+ENGINE_MODULES: tuple[str, ...] = ("tree", "native")
 """The modules every engine subpackage has beside its ``__init__`` (:data:`~icaro.multibody.tree.ENGINE_MODULE`)."""
 
 

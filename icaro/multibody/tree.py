@@ -128,7 +128,7 @@ class NativeRun(NamedTuple):
 
 
 class EngineFacts(NamedTuple):
-    """What icaro knows about an engine, kept in the engine's subpackage (``mechanism.FACTS``,
+    """What icaro knows about an engine, kept in the engine's subpackage (``tree.FACTS``,
     :data:`ENGINE_MODULE`).
 
     Attributes:
@@ -177,7 +177,7 @@ def engine_facts(name: str, *, native_forward: str, file_parsers: str = "", regu
 
 ENGINE_MODULE = """Every engine subpackage ``icaro.multibody.<name>`` provides two modules.
 
-``mechanism``, the adapter: the engine's model of any robot's spanning tree, which the shared
+``tree``, the adapter: the engine's model of any robot's spanning tree, which the shared
 closed-chain algebra (:mod:`icaro.multibody.closed_chain`) calls, and the facts about the engine::
 
     FACTS: EngineFacts

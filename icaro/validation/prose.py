@@ -1,6 +1,6 @@
 """The sentences the documents quote from a validation run (summary.json), computed from its
 numbers so that their wording follows them (``tools/readme.py`` renders them into README.md and
-docs/*.md; the tables: :mod:`.tables`). Markdown; the numbers by :mod:`icaro._numbers`.
+``docs/*.md``; the tables: :mod:`.tables`). Markdown; the numbers by :mod:`icaro._numbers`.
 """
 
 from __future__ import annotations

@@ -3,12 +3,12 @@ closed-chain robot.
 
 The two modules of :data:`icaro.multibody.tree.ENGINE_MODULE`:
 
-- :mod:`.mechanism`: Drake's model of a robot's spanning tree (frame poses, their rotation vectors
+- :mod:`.tree`: Drake's model of a robot's spanning tree (frame poses, their rotation vectors
   by :mod:`.rotation`, ``CalcJacobianSpatialVelocity``, ``CalcBiasSpatialAcceleration``,
   ``CalcInverseDynamics``, ``CalcMassMatrix``), the :class:`~icaro.multibody.tree.TreeModel` on which
   the shared closed-chain algebra (:mod:`icaro.multibody.closed_chain`) gives the constrained inverse
   dynamics, the mechanism's forward dynamics and the closed joint states; and the engine's facts
-  (``mechanism.FACTS``);
+  (``tree.FACTS``);
 - :mod:`.native`: Drake's own closed-loop paths, which do not share that algebra (the discrete SAP
   plant with weld and ball constraints, ``CalcInverseDynamics`` on the tree);
 

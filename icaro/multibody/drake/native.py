@@ -1,7 +1,7 @@
 r"""Drake's own forward path and inverse dynamics on any closed-chain robot: the checks of
 ``icaro.multibody.drake`` that do not share icaro's closed-chain algebra (the ``native`` module of
-:data:`icaro.multibody.tree.ENGINE_MODULE`), run beside the :class:`~.mechanism.DrakeTree` of
-:mod:`.mechanism`.
+:data:`icaro.multibody.tree.ENGINE_MODULE`), run beside the :class:`~.tree.DrakeTree` of
+:mod:`.tree`.
 
 :func:`native_forward` is Drake's discrete SAP plant (:func:`.plant.closed_loop_plant`) with the
 closures as constraints. SAP refuses massless bodies ("An internal mass matrix associated with the
@@ -10,7 +10,7 @@ shares the heavier side's inertia across each 6d closure (:func:`.plant.share_in
 exact for a rigid weld). A massless body that is not the leaf of a 6d closure (or that only a 3d
 closure holds) still stops the SAP plant: :func:`native_forward` raises ClosureError with Drake's
 message. :func:`native_inverse_dynamics` is ``CalcInverseDynamics`` on the tree, which ignores the
-closures. Findings beside icaro's closed-chain algebra (:data:`~.mechanism.FACTS`).
+closures. Findings beside icaro's closed-chain algebra (:data:`~.tree.FACTS`).
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from pydrake.systems.analysis import Simulator
 from ..._arrays import as_joint_vector, as_time_span
 from ...errors import ClosureError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
-from .mechanism import DrakeModel, DrakeTree, _one_line
+from .tree import DrakeModel, DrakeTree, _one_line
 from .plant import closed_loop_plant, share_inertia_across_welds
 
 
@@ -58,7 +58,7 @@ def native_forward(tree: DrakeTree, q0: np.ndarray, v0: np.ndarray, tau_of_t: Ge
     6d closures are ``AddWeldConstraint``, 3d ones ``AddBallConstraint``; the generalised forces
     ``tau_of_t(t_k)`` (nv,) enter every joint through the applied generalized force input port,
     held over step k. SAP solves each step implicitly with compliant constraints: first order in dt
-    (:data:`~.mechanism.FACTS`). Across every 6d weld, a share of the heavier side's welded group of
+    (:data:`~.tree.FACTS`). Across every 6d weld, a share of the heavier side's welded group of
     bodies is moved onto the lighter side (:func:`.plant.share_inertia_across_welds`; exact for a
     rigid weld): SAP refuses massless bodies, and regularises a weld more softly the lighter the
     bodies it holds (docs/closed-chains.md section 6 gives what the share changed on robots/). The
@@ -112,7 +112,7 @@ def native_inverse_dynamics(tree: DrakeTree, q: np.ndarray, v: np.ndarray, a: np
     """Drake's own answer for a closed-chain motion: ``CalcInverseDynamics`` on the tree, (nv,), N / N m.
 
     Drake's API knows nothing of the closures: every chain carries only its own bodies and no load
-    crosses a loop. A finding (:data:`~.mechanism.FACTS`), far from the closed chain's τ at the motors.
+    crosses a loop. A finding (:data:`~.tree.FACTS`), far from the closed chain's τ at the motors.
     """
     return tree.inverse_dynamics(q, v, a)
 

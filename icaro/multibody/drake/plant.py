@@ -1,5 +1,5 @@
 r"""Drake's ``MultibodyPlant`` of a robot's spanning tree and of its closures: what every Drake model of
-icaro is built from (the tree of :mod:`.mechanism`, the plant of :mod:`.native`, I.Ca.Ro.'s plants of
+icaro is built from (the tree of :mod:`.tree`, the plant of :mod:`.native`, I.Ca.Ro.'s plants of
 :mod:`icaro.icaro_robot.drake`).
 
 Three things Drake needs that a URDF does not say (each pinned by a test):

@@ -1,4 +1,4 @@
-"""Rotation vectors of Drake's poses for the closure residual (:mod:`.mechanism`) and the weld
+"""Rotation vectors of Drake's poses for the closure residual (:mod:`.tree`) and the weld
 residual of the native plants (:mod:`icaro.icaro_robot.drake`): φ = θn with R = exp([φ]×), |φ| ≤ π, rad.
 
 Written on Python floats: a dozen numpy calls on 3 x 3 arrays cost more than the arithmetic, and

@@ -3,11 +3,11 @@ closed-chain robot.
 
 The two modules of :data:`icaro.multibody.tree.ENGINE_MODULE`:
 
-- :mod:`.mechanism`: MuJoCo's model of a robot's spanning tree (site poses and ``mj_jacSite``,
+- :mod:`.tree`: MuJoCo's model of a robot's spanning tree (site poses and ``mj_jacSite``,
   ``mj_jacDot``, ``mj_rne``, ``mj_makeM``), the :class:`~icaro.multibody.tree.TreeModel` on which the
   shared closed-chain algebra (:mod:`icaro.multibody.closed_chain`) gives the constrained inverse
   dynamics, the mechanism's forward dynamics and the closed joint states; and the engine's facts
-  (``mechanism.FACTS``);
+  (``tree.FACTS``);
 - :mod:`.native`: MuJoCo's own closed-loop paths, which do not share that algebra (its RK4 on its
   stiff equality constraints, ``mj_inverse``);
 

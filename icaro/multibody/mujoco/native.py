@@ -1,7 +1,7 @@
 r"""MuJoCo's own forward path and inverse dynamics on any closed-chain robot: the checks of
 ``icaro.multibody.mujoco`` that do not share icaro's closed-chain algebra (the ``native`` module of
-:data:`icaro.multibody.tree.ENGINE_MODULE`), run beside the :class:`~.mechanism.MujocoTree` of
-:mod:`.mechanism`.
+:data:`icaro.multibody.tree.ENGINE_MODULE`), run beside the :class:`~.tree.MujocoTree` of
+:mod:`.tree`.
 
 They run on a second model, the *plant* (:func:`plant`): the same tree with MuJoCo's equality
 constraints between the sites (``mjEQ_WELD`` for a ``6d`` closure, ``mjEQ_CONNECT`` for ``3d``;
@@ -11,7 +11,7 @@ placeholder (:data:`~.spec.PLACEHOLDER`) cannot be written back there: a massles
 (6d) to a massive one receives a share of that body's spatial inertia across the weld
 (:func:`.spec.move_inertia_across_welds`: exact for the constrained dynamics, welded bodies moving
 as one); a massless body with no such weld keeps :data:`~.spec.PLACEHOLDER` (stated in
-:data:`~.mechanism.FACTS`).
+:data:`~.tree.FACTS`).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ import numpy as np
 from ..._arrays import as_joint_vector, as_time_span
 from ...errors import DescriptionError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
-from .mechanism import MujocoModel, MujocoTree
+from .tree import MujocoModel, MujocoTree
 from .spec import (MINVAL, add_closure_constraints, compile_spec, move_inertia_across_welds, placeholder_inertias,
                     tree_spec)
 

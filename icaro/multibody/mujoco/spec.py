@@ -1,5 +1,5 @@
 r"""The ``mujoco.MjSpec`` of a robot's spanning tree and of its closures: what every MuJoCo model of
-icaro is built from (the tree model of :mod:`.mechanism`, the plant of :mod:`.native`, I.Ca.Ro.'s
+icaro is built from (the tree model of :mod:`.tree`, the plant of :mod:`.native`, I.Ca.Ro.'s
 model of :mod:`icaro.icaro_robot.mujoco`).
 
 - :func:`tree_spec`: the URDF read by ``mujoco.MjSpec.from_string`` after injecting the compiler

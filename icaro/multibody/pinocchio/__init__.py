@@ -2,11 +2,11 @@
 
 The two modules of :data:`icaro.multibody.tree.ENGINE_MODULE`:
 
-- :mod:`.mechanism`: Pinocchio's model of a robot's spanning tree (closure rows, drift, ``rnea``,
+- :mod:`.tree`: Pinocchio's model of a robot's spanning tree (closure rows, drift, ``rnea``,
   ``crba``, the joint-torque regressor), the :class:`~icaro.multibody.tree.TreeModel` on which the
   shared closed-chain algebra (:mod:`icaro.multibody.closed_chain`) gives the constrained inverse
   dynamics, the mechanism's forward dynamics and the closed joint states; and the engine's facts
-  (``mechanism.FACTS``);
+  (``tree.FACTS``);
 - :mod:`.native`: Pinocchio's own closed-loop paths, which do not share that algebra
   (``pin.constraintDynamics`` with one constraint per closure under RK4, ``pin.rnea`` on the tree);
 

@@ -1,12 +1,12 @@
 r"""Pinocchio's own forward path and inverse dynamics on any closed-chain robot: the checks of
 ``icaro.multibody.pinocchio`` that do not share icaro's closed-chain algebra (the ``native`` module
-of :data:`icaro.multibody.tree.ENGINE_MODULE`), run on the :class:`~.mechanism.PinocchioTree` of
-:mod:`.mechanism`.
+of :data:`icaro.multibody.tree.ENGINE_MODULE`), run on the :class:`~.tree.PinocchioTree` of
+:mod:`.tree`.
 
 :func:`native_forward` integrates ``pin.constraintDynamics`` with one ``RigidConstraintModel`` per
 closure (``CONTACT_6D`` for a weld, ``CONTACT_3D`` for a point contact, placed at the two frames,
 LOCAL), Baumgarte stabilisation and RK4 (where a joint's subtree is massless, on a copy of the model
-whose welded bodies share their inertia, an exact remedy; the :class:`~.mechanism.PinocchioTree`
+whose welded bodies share their inertia, an exact remedy; the :class:`~.tree.PinocchioTree`
 itself always keeps the URDF's inertias), with Pinocchio's one set of proximal settings
 (:data:`~.constraints.PROXIMAL_MU`, stated in ``FACTS``); :func:`native_acceleration` is one of its
 stages; :func:`native_inverse_dynamics` is what Pinocchio's API gives a user who ignores the loops,
@@ -26,7 +26,7 @@ from ..._rk4 import rk4_step
 from ...errors import ClosureError, InputError
 from ..tree import GeneralisedForce, NativeRun, is_state_dependent
 from .constraints import ConstraintDynamics, constraint_models, share_welded_inertia
-from .mechanism import PinocchioModel, PinocchioTree
+from .tree import PinocchioModel, PinocchioTree
 
 
 def native_inverse_dynamics(tree: PinocchioTree, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
