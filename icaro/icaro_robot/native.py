@@ -57,7 +57,8 @@ def simulate(engine: str, params: Params, qa0: object, qda0: object, tau_of_t: T
 
     def forces(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         tau = np.zeros(nv)
-        tau[motors] = as_force(f"tau_of_t at t = {t:.6g} s", tau_of_t(t, q[motors].copy(), v[motors].copy()))
+        step = int(t / dt + 1e-9)  # the step whose stage this is (its last stage: the next one's start)
+        tau[motors] = as_force(f"tau_of_t at step {step}", tau_of_t(t, q[motors].copy(), v[motors].copy()))
         return tau
 
     forces.state_dependent = True  # type: ignore[attr-defined]

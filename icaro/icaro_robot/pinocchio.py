@@ -1,6 +1,7 @@
-r"""I.Ca.Ro. in Pinocchio: its closed-loop model from the URDF and sidecar the generator writes, the
-engine protocol's calls (:class:`~icaro.icaro_robot.protocol.Engine`), and Pinocchio's own closed-loop
-forward path for it, ``pin.constraintDynamics`` under RK4 (:func:`simulate`).
+r"""I.Ca.Ro. in Pinocchio: the engine protocol's calls (:class:`~icaro.icaro_robot.protocol.Engine`),
+Pinocchio's own closed-loop forward path for it (:func:`simulate`: the engine's native path on any
+robot), and its closed-loop model from the URDF and sidecar the generator writes (:class:`RobotModel`,
+what the control study's plant and the regressor's body map read).
 
 A :class:`RobotModel` plays the part of Pinocchio's ``Model`` for the closed-loop robot: the tree
 ``pin.Model`` (gravity from the parameter set, since a URDF carries none), the 6D welds
@@ -11,8 +12,9 @@ across them (:func:`icaro.multibody.pinocchio.constraints.share_welded_inertia`:
 frames). Cutting each loop *at the weld* between {D_i} and the platform's frame of D_i leaves a tree
 made of exactly the robot's joints (5 per leg) and lets Pinocchio's own 6D frame constraint close it.
 
-:func:`simulate` (the forward-dynamics stage of ``icaro validate``) solves, at every RK4 stage,
-Pinocchio's proximal KKT system
+:func:`simulate` (the forward-dynamics stage of ``icaro validate``) is
+:func:`icaro.multibody.pinocchio.native.native_forward` on the tree of I.Ca.Ro.'s description, through
+:func:`.native.simulate`: at every RK4 stage, Pinocchio's proximal KKT system
 
 .. math:: M(q)\,\dot v + b(q, v) = S^\top \tau_a + J_c^\top \lambda, \qquad
           J_c \dot v + \gamma = -K_d J_c v - K_p\,e(q)
@@ -32,11 +34,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .._arrays import as_force, as_initial_state
-from .._rk4 import rk4_step
 from ..errors import ParamsError
 from ..multibody.formats.urdf_write import sidecar_path
-from ..multibody.pinocchio.constraints import ConstraintDynamics, constraint_models, share_welded_inertia
+from ..multibody.pinocchio.constraints import constraint_models, share_welded_inertia
 from ..params import Params
 from . import closure
 from .protocol import JointState, Simulation, TauFunction
@@ -147,64 +147,25 @@ def build_model(params: Params) -> RobotModel:
 
 def simulate(params: Params, qa0: object, qda0: object, tau_of_t: TauFunction, dt: float,
              duration: float) -> Simulation:
-    r"""Integrate the closed-loop dynamics from an assembled state (RK4 on the tree's (q, v)).
-
-    Each stage calls ``pin.constraintDynamics`` with the welds' Baumgarte stabilisation
-    (Kp = ω², Kd = 2ω, :data:`~icaro.multibody.pinocchio.constraints.BAUMGARTE_OMEGA`), which pulls the tree back onto the closed
-    loops instead of letting the integration drift off them. The actuator forces are
-    ``tau_of_t(t, qa, qda)`` (N, shape (3,)); a function of time alone ignores the last two.
+    r"""Pinocchio's own closed-loop forward path for I.Ca.Ro.: the engine's native path on any robot
+    (:func:`icaro.multibody.pinocchio.native.native_forward`: RK4 on the tree's (q, v), each stage
+    ``pin.constraintDynamics`` with one 6D weld per closure, Baumgarte
+    :data:`~icaro.multibody.pinocchio.constraints.BAUMGARTE_OMEGA`, the welded inertia shared), through
+    :func:`.native.simulate` (the motors' forces ``tau_of_t(t, qa, qda)`` at every stage, N, shape
+    (3,); the motion checked against the workspace cube and the strokes; residual the tree's own
+    closure residual per sample).
 
     Args:
         qa0: m, shape (3,); qda0: m/s, shape (3,) (the shared closure assembles the tree from them).
         dt: s, step; duration: s.
 
-    Returns:
-        :class:`~icaro.icaro_robot.protocol.Simulation`; residual: max |log₆(ᵃM_b)| of the welds
-        (rad / m), Pinocchio's own measure of how far they are apart.
-
     Raises:
-        InputError: bad arguments or a non-finite force; ReachError: the motion leaves the
-            workspace cube or a leg's stroke (names the step, :mod:`.closure`'s
-            checks); ClosureError.
+        InputError: bad arguments or a non-finite force; ReachError: the motion leaves the workspace
+            cube or a leg's stroke (names the sample); ClosureError.
     """
-    qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
-    robot = build_model(params)
-    model, A = robot.model, robot.actuated
-    solve = ConstraintDynamics(model, robot.constraint_models, params.source)  # Pinocchio's one set of settings
-    tau = np.zeros(model.nv)
-    start = closure.joint_state(NAME, params, qa0, qda0)
-    q, v = start.q, start.v
-    steps = int(round(duration / dt))
-    K = steps + 1
-    out_q, out_v = np.empty((K, model.nq)), np.empty((K, model.nv))
-    out_a, out_tau, res = np.empty((K, 3)), np.empty((K, 3)), np.empty(K)
+    from .native import simulate as on_the_adapter
 
-    def force(t: float, q: np.ndarray, v: np.ndarray, k: int) -> np.ndarray:
-        return as_force(f"tau_of_t at step {k}", tau_of_t(t, q[A].copy(), v[A].copy()))
-
-    def accel(t: float, q: np.ndarray, v: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
-        f = force(t, q, v, k)
-        tau[A] = f
-        return solve(q, v, tau, f"sample {k}"), f
-
-    for k in range(K):
-        t = k * dt
-        a1, f = accel(t, q, v, k)
-        out_q[k], out_v[k], out_a[k], out_tau[k] = q, v, a1[A], f
-        res[k] = _weld_residual(robot, solve.data, q)
-        closure.check_workspace(params, q[None, A], first=k)
-        closure.check_stroke(params, q[None], first=k)
-        if k == steps:
-            break
-        # RK4 on (q, v); every joint is one-dof and Euclidean (nq == nv), so pin.integrate is q + dq.
-        q, v, _ = rk4_step(lambda ts, qs, vs: accel(ts, qs, vs, k)[0], t, q, v, dt, a1)
-    return Simulation(np.arange(K) * dt, out_q[:, A], out_v[:, A], out_a, out_tau, out_q, out_v, res)
-
-
-def _weld_residual(robot: RobotModel, data: pin.Data, q: np.ndarray) -> float:
-    pin.framesForwardKinematics(robot.model, data, q)
-    return max(float(np.max(np.abs(pin.log6(data.oMf[fa].actInv(data.oMf[fb])).vector)))
-               for fa, fb in robot.closure_frames)
+    return on_the_adapter(NAME, params, qa0, qda0, tau_of_t, dt, duration)
 
 
 inverse_dynamics, forward_dynamics, joint_state = closure.engine_calls(NAME)

@@ -129,27 +129,52 @@ def _max_abs(x: np.ndarray) -> float:
     return max(map(abs, v)) if total == total else math.nan
 
 
-def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray, index: int,
-            at: str | tuple[np.ndarray | None, int]) -> tuple[np.ndarray, np.ndarray, float]:
-    """:func:`close`'s Newton on q (modified in place; coordinates already set), J_d = J_c.take(block);
-    ``at``: what follows the sample's number in a message, or (times, k) to format it from (only then)."""
-    step = None
+def _newton_steps(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray,
+                  give_up_growths: int | None = None) -> tuple[np.ndarray | None, np.ndarray, float, str]:
+    r"""The Newton iteration :func:`close` and :func:`close_or_none` both run, on q (modified in place;
+    coordinates already set): :math:`\delta q_d = -J_d^{-1} r_r`, J_d = J_c.take(block), until max |r|
+    is below :data:`ASSEMBLY_TOLERANCE` (or below :data:`ROUND_OFF_FLOOR` once steps stall at
+    round-off). Returns (q, J_c, max |r|, "") closed, or (None, r, max |r|, why) with why one of
+    "non-finite", "no dependent joint", "singular", "grown" (max |r| grew ``give_up_growths`` times;
+    never when None) and "steps" (:data:`MAX_NEWTON` steps)."""
+    step, last, grown = None, math.inf, 0
     for _ in range(MAX_NEWTON):
         r, J = tree.closure(q)
         err = _max_abs(r)
         if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and step is not None
                                         and _max_abs(step) < 1e-13 * (1 + _max_abs(q))):
-            return q, J, err
+            return q, J, err, ""
         if not math.isfinite(err):  # also a NaN in J_c, through the NaN step it gave
-            raise _non_finite(tree, index, _text(at))
+            return None, r, err, "non-finite"
         if not dep.size:
-            raise ClosureError(f"sample {index}{_text(at)}: residual {err:.3g} and no dependent joint to close it "
-                               "(the closure rows do not depend on the joints here)")
+            return None, r, err, "no dependent joint"
+        if give_up_growths is not None:
+            grown += err > last
+            if grown >= give_up_growths:
+                return None, r, err, "grown"
+            last = err
         # J_d δ = r_r by LAPACK's dgesv directly (numpy's solve wrapper costs more than the 12 x 12 solve)
         step, info = _dgesv(J.take(block), r.take(rows))[2:]
         if info:
-            raise ClosureError(f"sample {index}{_text(at)}: the closure is singular (residual {err:.3g})")
+            return None, r, err, "singular"
         q[dep] -= step
+    return None, r, err, "steps"
+
+
+def _newton(tree: TreeModel, q: np.ndarray, rows: np.ndarray, dep: np.ndarray, block: np.ndarray, index: int,
+            at: str | tuple[np.ndarray | None, int]) -> tuple[np.ndarray, np.ndarray, float]:
+    """:func:`close`'s Newton (:func:`_newton_steps`), a failure raised with its reason; ``at``: what
+    follows the sample's number in a message, or (times, k) to format it from (only then)."""
+    closed, r, err, why = _newton_steps(tree, q, rows, dep, block)
+    if closed is not None:
+        return closed, r, err
+    if why == "non-finite":
+        raise _non_finite(tree, index, _text(at))
+    if why == "no dependent joint":
+        raise ClosureError(f"sample {index}{_text(at)}: residual {err:.3g} and no dependent joint to close it "
+                           "(the closure rows do not depend on the joints here)")
+    if why == "singular":
+        raise ClosureError(f"sample {index}{_text(at)}: the closure is singular (residual {err:.3g})")
     kept = float(np.abs(r[rows]).max())
     if kept < ASSEMBLY_TOLERANCE:  # Newton closed the rows it solves; the others are not their consequence here
         raise ClosureError(f"sample {index}{_text(at)}: the independent rows are closed (residual {kept:.3g}) but "
@@ -173,26 +198,8 @@ def close_or_none(tree: TreeModel, structure: Structure, q_guess: np.ndarray,
     q = np.array(q_guess, dtype=float)
     q[structure.coordinates] = q_coordinates
     rows, dep = structure.independent_rows, structure.dependent
-    block = _block_index(rows, dep, q.shape[0])
-    step, last, grown = None, math.inf, 0
-    for _ in range(MAX_NEWTON):
-        r, J = tree.closure(q)
-        err = _max_abs(r)
-        if err < ASSEMBLY_TOLERANCE or (err < ROUND_OFF_FLOOR and step is not None
-                                        and _max_abs(step) < 1e-13 * (1 + _max_abs(q))):
-            return q, J, err
-        if not math.isfinite(err) or not dep.size:
-            return None
-        if err > last:
-            grown += 1
-            if grown >= GIVE_UP_GROWTHS:
-                return None
-        last = err
-        step, info = _dgesv(J.take(block), r.take(rows))[2:]
-        if info:
-            return None
-        q[dep] -= step
-    return None
+    closed, J, err, _ = _newton_steps(tree, q, rows, dep, _block_index(rows, dep, q.shape[0]), GIVE_UP_GROWTHS)
+    return None if closed is None else (closed, J, err)
 
 
 __all__ = ["ASSEMBLY_TOLERANCE", "assemble", "close", "close_or_none"]
