@@ -23,7 +23,7 @@ from typing import Any, Iterator
 
 SKIPPED = re.compile(r"(^|_)(us|ms|s|seconds|time|times|wall|load|machine|python|numpy|version|versions|date|"
                      r"host|cpu|clock|path|paths|out|outputs|urdf|file|files|generated|started|elapsed|range)(_|$)"
-                     r"|per_sample|per_second|timing|duration_s|_us_|speed", re.IGNORECASE)
+                     r"|per_sample|per_second|timing|duration_s|_us_|speed|cost_fraction", re.IGNORECASE)
 """Keys whose values are the run's (timings, machine, paths), not the code's figures."""
 
 
@@ -105,4 +105,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except BrokenPipeError:  # its output piped into head: what was read is what was wanted
+        sys.exit(0)
