@@ -29,6 +29,7 @@ import numpy as np
 
 from .._arrays import as_force, as_initial_state, as_motion
 from ..multibody import adapter
+from ..multibody.closed_chain import forward_dynamics
 from ..params import Params
 from . import closure
 from .protocol import Engine, Simulation, TauFunction
@@ -41,8 +42,8 @@ def simulate(engine: str, params: Params, qa0: object, qda0: object, tau_of_t: T
 
     Returns:
         :class:`~.protocol.Simulation`: ``tau[k]`` the motors' forces at sample k's state, ``qdda[k]``
-        the step's mean acceleration (v_{k+1} − v_k)/dt at the sliders (the last sample repeats the
-        one before), ``residual`` the engine's closure residual max |r(q)| per sample (m, rad: the
+        the sliders' acceleration there under them (the mechanism's forward dynamics on the engine's
+        tree, :func:`icaro.multibody.closed_chain.forward_dynamics`), ``residual`` the engine's closure residual max |r(q)| per sample (m, rad: the
         tree's own, :meth:`~icaro.multibody.tree.TreeModel.residual`).
 
     Raises:
@@ -50,7 +51,7 @@ def simulate(engine: str, params: Params, qa0: object, qda0: object, tau_of_t: T
             cube or a leg's stroke (naming the sample); ClosureError: the start does not close.
     """
     qa0, qda0, dt, duration = as_initial_state(qa0, qda0, dt, duration)
-    tree, _ = closure.tree_and_structure(params, engine)
+    tree, structure = closure.tree_and_structure(params, engine)
     motors = np.asarray(closure.description(params).motor_indices, dtype=int)
     start = closure.joint_state(engine, params, qa0, qda0)
     nv = tree.description.nv
@@ -67,10 +68,7 @@ def simulate(engine: str, params: Params, qa0: object, qda0: object, tau_of_t: T
     closure.check_stroke(params, run.q)
     tau = np.array([forces(t, q, v)[motors] for t, q, v in zip(run.t, run.q, run.v)])
     v_a = run.v[:, motors]
-    qdda = np.zeros_like(v_a)
-    if len(v_a) > 1:
-        qdda[:-1] = np.diff(v_a, axis=0) / dt
-        qdda[-1] = qdda[-2]
+    qdda = forward_dynamics(tree, structure, run.q, run.v, tau)  # the sliders' acceleration at each sample
     residual = np.array([float(np.max(np.abs(tree.residual(q)), initial=0.0)) for q in run.q])
     return Simulation(run.t, run.q[:, motors], v_a, qdda, tau, run.q, run.v, residual)
 
