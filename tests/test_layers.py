@@ -91,7 +91,7 @@ def test_no_import_cycles_within_a_package():
 
 
 def test_only_the_command_line_parses_arguments():
-    """Every parser is in icaro.cli; a command's module takes its typed options (issue 27)."""
+    """Every parser is in the package icaro.cli; a command's module takes its typed options (issue 27)."""
     def imports_argparse(path: Path) -> bool:
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if isinstance(node, ast.Import) and any(a.name.split(".")[0] == "argparse" for a in node.names):
@@ -100,4 +100,5 @@ def test_only_the_command_line_parses_arguments():
                 return True
         return False
 
-    assert sorted(m for m, p in MODULES.items() if imports_argparse(p)) == ["icaro.cli"]
+    parsing = sorted(m for m, p in MODULES.items() if imports_argparse(p))
+    assert parsing and all(m == "icaro.cli" or m.startswith("icaro.cli.") for m in parsing), parsing

@@ -1,202 +1,22 @@
-"""The ``icaro`` command line: every parser is here (no other module of icaro parses arguments); each
-handler turns the parsed arguments into its command's typed options and calls the command's module,
-imported when it runs (``icaro check``: :func:`icaro.check.main.run`; ``icaro bench``:
-:func:`icaro.bench.run`; ...).
-
-    icaro validate [CASE ...]   run the validation cases and write the reports
-    icaro cases                 list the validation cases, one line each
-    icaro urdf                  write the URDF (and its closure sidecar) of a parameter set
-    icaro bench                 time the paper's model against the multibody engines
-    icaro identify              identify the inertial parameters from (simulated) measurements
-    icaro control [CASE ...]    the control study: the paper's model in the controllers, the engine as the robot
-    icaro check ROBOT.urdf      any closed-chain robot (URDF + closure sidecar) in every engine, agreement gated
-    icaro codegen --out DIR     write the paper's model of a parameter set as a C99 library
-    icaro convert ROBOT --to mjcf|urdf OUT   the same robot, closures included, in another format
-    icaro simulate ROBOT.urdf   how a closed-chain robot moves under given forces, in every engine
-    icaro workspace ROBOT.urdf  where a closed-chain robot assembles, its singular loci and motor forces, on Dask
-
-``icaro --help`` and ``icaro urdf`` stay fast: matplotlib, pandas and the engines are imported by
-the handlers that need them. Exit codes: 0 success; 1 a check failed (the validation gate); 2 bad
-input, with a one-line message on stderr and no traceback; 130 interrupted (Ctrl-C), 143
-terminated (SIGTERM). An interrupted or terminated run leaves its previous outputs intact.
-"""
+"""The parser of every command of the command line (no other module of icaro parses arguments): each
+command's options, their types (:mod:`.arguments`), defaults and help. The command a line names is
+``args.command``; :func:`icaro.cli.main` runs its handler."""
 
 from __future__ import annotations
 
-import sys
+import argparse
+from pathlib import Path
 
-
-def _kept() -> str:
-    """What an interrupted run left at its output: the signal lands before or after the swap
-    (:mod:`icaro._output` holds it back during the swap), never inside it."""
-    output = sys.modules.get("icaro._output")
-    if output is not None and getattr(output, "swapped", False):
-        return "the new outputs were already in place"
-    return "previous outputs are kept"
-
-
-def _stopped(*, terminated: bool) -> int:
-    """A run a signal stopped: its one line on stderr and its exit code (130 Ctrl-C; 143 SIGTERM or
-    SIGHUP), whether the signal landed while the command line loaded, in a command or in a library."""
-    print(f"icaro: {'terminated' if terminated else 'interrupted'}; {_kept()}", file=sys.stderr)
-    return 143 if terminated else 130
-
-
-try:  # a Ctrl-C while the command line loads, before main() can catch it: one line, no traceback
-    import argparse
-    import dataclasses
-    import math
-    import os
-    import signal
-    from pathlib import Path
-    from typing import Callable, Sequence, TypeVar
-
-    from .errors import IcaroError
-    from .multibody.registry import ENGINES as ENGINE_NAMES
-    from .multibody.registry import REFERENCE_ENGINE, REGISTRY
-except KeyboardInterrupt:
-    raise SystemExit(_stopped(terminated=False)) from None
-
-_T = TypeVar("_T")
+from ..multibody.registry import ENGINES as ENGINE_NAMES
+from ..errors import IcaroError
+from ..multibody.registry import REFERENCE_ENGINE
+from .arguments import _fraction, _initial, _int_at_least, _joint_values, _names, _number, _path, _payload, _perturbation, _step_check, _vector3, _Parser
 
 _ENGINE_LIST = ", ".join(ENGINE_NAMES)  # the help strings' list of engines (the registry's)
 
 
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, exit 2, as for any bad input
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
-# -- argument types ---------------------------------------------------------------------------
-
-
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (math.isfinite(value) and 0 < value < 1):
-        raise argparse.ArgumentTypeError(f"expected a fraction in (0, 1) such as 0.01 for 1 %, got {text!r}")
-    return value
-
-
-def _int_at_least(low: int) -> Callable[[str], int]:
-    def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
-        if value < low:
-            raise argparse.ArgumentTypeError(f"expected an integer >= {low}, got {value}")
-        return value
-
-    parse.__name__ = f"integer >= {low}"
-    return parse
-
-
-_MAX_NUMBER = 1e9
-"""The largest number an option takes (SI units; icaro._arrays.MAX_MAGNITUDE, not imported here so
-that ``icaro --help`` stays numpy-free)."""
-
-
-def _number(low: float, *, strict: bool) -> Callable[[str], float]:
-    """A finite float > low (``strict``) or >= low."""
-    def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not math.isfinite(value) or (value <= low if strict else value < low):
-            raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} {low:g}, got {text!r}")
-        if value > _MAX_NUMBER:  # every gain, rate and count derived from it then stays finite
-            raise argparse.ArgumentTypeError(f"expected a number of at most {_MAX_NUMBER:g}, got {text!r}")
-        return value
-
-    parse.__name__ = f"number {'>' if strict else '>='} {low:g}"
-    return parse
-
-
-def _names(text: str) -> list[str]:
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    if not names:
-        raise argparse.ArgumentTypeError(f"expected comma-separated names, got {text!r}")
-    return names
-
-
-def _step_check(text: str) -> str | list[str]:
-    return text if text in ("all", "none") else _names(text)
-
-
-_NAME_MAX, _PATH_MAX = 255, 4096
-"""Bytes in one file name and in a whole path (Linux's limits): a longer path is refused here, not
-by the first ``stat`` that meets it."""
-
-
-def _path(text: str) -> Path:
-    if text.strip() == "":
-        raise argparse.ArgumentTypeError("expected a path, got an empty string")
-    if "\0" in text:
-        raise argparse.ArgumentTypeError("expected a path, got a string with a NUL character")
-    raw = os.fsencode(text)
-    longest = max(len(part) for part in raw.split(b"/"))
-    if longest > _NAME_MAX or len(raw) >= _PATH_MAX:
-        raise argparse.ArgumentTypeError(f"expected a path of names of at most {_NAME_MAX} bytes, "
-                                         f"{_PATH_MAX - 1} in all; got {len(raw)} bytes, a name of {longest}")
-    return Path(text)
-
-
-def _float(text: str) -> float:
-    """``text`` as a float, NaN when it is none (refused with the option's own message)."""
-    try:
-        return float(text)
-    except ValueError:
-        return math.nan
-
-
-def _vector3(text: str) -> tuple[float, float, float]:
-    try:
-        values = tuple(float(x) for x in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected three comma-separated numbers GX,GY,GZ, got {text!r}") from None
-    if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise argparse.ArgumentTypeError(f"expected three finite comma-separated numbers GX,GY,GZ, got {text!r}")
-    return values  # type: ignore[return-value]
-
-
-def _joint_values(text: str) -> dict[str, float]:
-    out = {}
-    for item in (x.strip() for x in text.split(",")):
-        name, sep, value = item.rpartition("=")
-        out[name] = _float(value)
-        if not sep or not name or not math.isfinite(out[name]):
-            raise argparse.ArgumentTypeError(f"expected JOINT=VALUE[,JOINT=VALUE...], got {item!r}")
-    return out
-
-
-def _perturbation(text: str) -> tuple[str, str, float]:
-    engine, _, rest = text.partition(":")
-    link, _, factor = rest.rpartition(":")
-    value = _float(factor)
-    if not engine or not link or not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected ENGINE:LINK:FACTOR with FACTOR > 0, got {text!r}")
-    return engine, link, value
-
-
-def _initial(text: str) -> dict[str, float] | str:
-    """``--initial``: JOINT=VALUE[,...] (a mapping) or the name of a CSV file (kept as text)."""
-    return _joint_values(text) if "=" in text else text
-
-
-def _payload(text: str) -> tuple[str, float]:
-    link, _, mass = text.rpartition(":")
-    value = _float(mass)
-    if not link or not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"expected LINK:MASS with MASS > 0 (kg), got {text!r}")
-    return link, value
-
-
 def _cases_dir_help() -> str:
-    from .validation.cases import default_cases_dir
+    from ..validation.cases import default_cases_dir
 
     try:
         return f"folder of case files (default: {default_cases_dir()})"
@@ -236,9 +56,9 @@ def _add_robot(p: argparse.ArgumentParser, what: str, gravity_default: str) -> N
 
 
 def _add_validate(sub: argparse._SubParsersAction) -> None:
-    from .validation.main import ValidateOptions
-    from .validation.results import DEFAULT_GATE
-    from .validation.trajectories import MIN_SAMPLES
+    from ..validation.main import ValidateOptions
+    from ..validation.results import DEFAULT_GATE
+    from ..validation.trajectories import MIN_SAMPLES
 
     p = sub.add_parser("validate", help="run the validation cases and write the reports",
                        description="Run the validation cases (every bundled case by default): the paper's model "
@@ -262,7 +82,6 @@ def _add_validate(sub: argparse._SubParsersAction) -> None:
                         f"installed one); {REFERENCE_ENGINE}, the reference of the gate, always runs")
     p.add_argument("--no-forward", action="store_true",
                    help="skip the forward-dynamics cross-validation (and its gate on the exact pair)")
-    p.set_defaults(func=cmd_validate)
 
 
 def _add_cases(sub: argparse._SubParsersAction) -> None:
@@ -270,11 +89,10 @@ def _add_cases(sub: argparse._SubParsersAction) -> None:
                        description="List the validation cases, one line each: name, motion kind, gated or not, "
                                    "title. A case is a TOML file of the cases folder.")
     _add_cases_dir(p)
-    p.set_defaults(func=cmd_cases)
 
 
 def _add_urdf(sub: argparse._SubParsersAction) -> None:
-    from .icaro_robot.urdf_writer import DEFAULT_URDF
+    from ..icaro_robot.urdf_writer import DEFAULT_URDF
 
     p = sub.add_parser("urdf", help="write the URDF (and its .yaml sidecar of loop closures) of a parameter set",
                        description="Write the URDF of I.Ca.Ro.'s spanning tree and, beside it with the same stem, "
@@ -283,7 +101,6 @@ def _add_urdf(sub: argparse._SubParsersAction) -> None:
     _add_input_file(p, "--params", "parameter set (TOML); default: the bundled reference set")
     p.add_argument("--out", type=_path, default=DEFAULT_URDF, metavar="FILE.urdf",
                    help=f"URDF to write (default: {DEFAULT_URDF}); the sidecar goes to the same stem .yaml")
-    p.set_defaults(func=cmd_urdf)
 
 
 def _add_bench(sub: argparse._SubParsersAction) -> None:
@@ -305,11 +122,10 @@ def _add_bench(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", type=_path, default=None, metavar="FILE",
                    help="write the figures to this JSON file (replaced only if icaro bench wrote it)")
     p.add_argument("--no-validate", action="store_true", help="skip timing `icaro validate`")
-    p.set_defaults(func=cmd_bench)
 
 
 def _add_identify(sub: argparse._SubParsersAction) -> None:
-    from .identification.main import IdentifyOptions
+    from ..identification.main import IdentifyOptions
 
     p = sub.add_parser("identify", help="identify the inertial parameters from (simulated) measurements",
                        description="Identify the base inertial parameters of the paper's model from the motor forces "
@@ -343,11 +159,10 @@ def _add_identify(sub: argparse._SubParsersAction) -> None:
                    help="engine whose constrained inverse dynamics gives the robot stand-in's forces (default "
                         f"{REFERENCE_ENGINE}; any engine through the engine interface)")
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSV only")
-    p.set_defaults(func=cmd_identify)
 
 
 def _add_control(sub: argparse._SubParsersAction) -> None:
-    from .control.main import ControlOptions
+    from ..control.main import ControlOptions
 
     p = sub.add_parser("control", help="the control study: the paper's model in the controllers, the engine as the robot",
                        description="Closed-loop simulations: controllers built on the paper's model (PD, PD + gravity, "
@@ -397,11 +212,10 @@ def _add_control(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--controller-backend", choices=("numpy", "c"), default="numpy",
                    help="how the model-based controllers evaluate the paper's model: numpy (icaro.paper, default) "
                         "or c, its generated C (icaro.codegen; needs the extra codegen and a C compiler)")
-    p.set_defaults(func=cmd_control)
 
 
 def _add_check(sub: argparse._SubParsersAction) -> None:
-    from .check.main import CheckOptions
+    from ..check.main import CheckOptions
 
     p = sub.add_parser("check", help="any closed-chain robot (URDF + closure sidecar) in every engine, agreement gated",
                        description="Read a robot's tree URDF and its loop-closure sidecar (the .yaml beside it: "
@@ -451,11 +265,10 @@ def _add_check(sub: argparse._SubParsersAction) -> None:
                    help="test aid: ENGINE models LINK with its mass and inertia times FACTOR (the gate must fail)")
     _add_out_folder(p, CheckOptions.out)
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
-    p.set_defaults(func=cmd_check)
 
 
 def _add_simulate(sub: argparse._SubParsersAction) -> None:
-    from .simulate.main import SimulateOptions
+    from ..simulate.main import SimulateOptions
 
     p = sub.add_parser("simulate", help="how a closed-chain robot moves under given forces, in every engine",
                        description="Read a robot's tree URDF and its loop-closure sidecar, assemble its initial "
@@ -499,7 +312,6 @@ def _add_simulate(sub: argparse._SubParsersAction) -> None:
                    help="test aid: ENGINE models LINK with its mass and inertia times FACTOR (the gate must fail)")
     _add_out_folder(p, SimulateOptions.out)
     p.add_argument("--no-reports", action="store_true", help="write summary.json and the CSVs only")
-    p.set_defaults(func=cmd_simulate)
 
 
 def _add_codegen(sub: argparse._SubParsersAction) -> None:
@@ -515,7 +327,6 @@ def _add_codegen(sub: argparse._SubParsersAction) -> None:
                    help="C prefix of every public name (default icaro: icaro_inverse_dynamics, ICARO_OK, ...)")
     p.add_argument("--build", action="store_true",
                    help="also compile the shared library lib<prefix>_model.so with the C compiler ($CC, else cc)")
-    p.set_defaults(func=cmd_codegen)
 
 
 def _add_convert(sub: argparse._SubParsersAction) -> None:
@@ -536,11 +347,10 @@ def _add_convert(sub: argparse._SubParsersAction) -> None:
                    help="the actuated joints, overriding the file's")
     p.add_argument("--gravity", type=_vector3, default=(0.0, 0.0, -9.81), metavar="GX,GY,GZ",
                    help="gravity in the root frame, m/s^2 (default 0,0,-9.81; written into an MJCF's <option>)")
-    p.set_defaults(func=cmd_convert)
 
 
 def _add_workspace(sub: argparse._SubParsersAction) -> None:
-    from .workspace.main import WorkspaceOptions
+    from ..workspace.main import WorkspaceOptions
 
     p = sub.add_parser("workspace", help="where a closed-chain robot assembles, its singular loci and motor forces, "
                                          "on Dask",
@@ -586,12 +396,11 @@ def _add_workspace(sub: argparse._SubParsersAction) -> None:
     _add_out_folder(p, WorkspaceOptions.out)
     p.add_argument("--no-reports", action="store_true", help="write the dataset and summary.json only")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.set_defaults(func=cmd_workspace)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The parser of every command."""
-    from . import __version__
+    from .. import __version__
 
     parser = _Parser(prog="icaro", description="Dynamics of any closed-chain robot in three engines, cross-checked "
                                                "(icaro check); the I.Ca.Ro. parallel robot's paper model, its "
@@ -604,179 +413,3 @@ def build_parser() -> argparse.ArgumentParser:
                 _add_codegen, _add_convert, _add_simulate, _add_workspace):
         add(sub)
     return parser
-
-
-# -- handlers: each builds its command's options from the parsed arguments and calls its module ----
-
-
-def _options(kind: type[_T], args: argparse.Namespace) -> _T:
-    """``kind``, a command's frozen dataclass of options, from the parsed ``args`` (its fields' names)."""
-    return kind(**{f.name: getattr(args, f.name) for f in dataclasses.fields(kind)})  # type: ignore[arg-type]
-
-
-def _progress(message: str) -> None:
-    """A progress line on stderr, wrapped to the terminal's width (:func:`icaro._terminal.fit_terminal`)."""
-    from ._terminal import fit_terminal
-
-    print(fit_terminal([message]), file=sys.stderr, flush=True)
-
-
-def cmd_validate(args: argparse.Namespace) -> int:
-    from .validation.main import ValidateOptions, validate
-
-    return validate(_options(ValidateOptions, args), progress=_progress)
-
-
-def cmd_cases(args: argparse.Namespace) -> int:
-    from .validation.main import list_cases
-
-    return list_cases(args.cases_dir)
-
-
-def cmd_urdf(args: argparse.Namespace) -> int:
-    from .icaro_robot.urdf_writer import write_urdf
-    from .params import load_params
-
-    files = write_urdf(load_params(args.params), args.out)
-    print(f"wrote {files.urdf} and {files.yaml}")
-    return 0
-
-
-def cmd_bench(args: argparse.Namespace) -> int:
-    from .bench import BenchOptions, run
-
-    return run(_options(BenchOptions, args), progress=_progress)
-
-
-def cmd_identify(args: argparse.Namespace) -> int:
-    from .identification.main import IdentifyOptions, run
-
-    return run(_options(IdentifyOptions, args), progress=_progress)
-
-
-def cmd_control(args: argparse.Namespace) -> int:
-    from .control.main import ControlOptions, run
-
-    return run(_options(ControlOptions, args), progress=_progress)
-
-
-def cmd_check(args: argparse.Namespace) -> int:
-    from .check.main import CheckOptions, run
-
-    return run(_options(CheckOptions, args), progress=_progress)
-
-
-def cmd_simulate(args: argparse.Namespace) -> int:
-    from .simulate.main import SimulateOptions, run
-
-    return run(_options(SimulateOptions, args), progress=_progress)
-
-
-def cmd_workspace(args: argparse.Namespace) -> int:
-    from .workspace.main import WorkspaceOptions, run
-
-    return run(_options(WorkspaceOptions, args))
-
-
-def cmd_codegen(args: argparse.Namespace) -> int:
-    from .codegen.main import CodegenOptions, run
-
-    return run(_options(CodegenOptions, args))
-
-
-def cmd_convert(args: argparse.Namespace) -> int:
-    from .multibody.formats.main import ConvertOptions, run
-
-    return run(_options(ConvertOptions, args))
-
-
-# -- entry point ------------------------------------------------------------------------------
-
-
-# A package the numpy-only install lacks -> the extra that brings it.
-_EXTRAS = {"pandas": "validation", "matplotlib": "validation", "yaml": "validation", "scipy": "validation",
-           "plotly": "validation", "reportlab": "validation", "casadi": "codegen", "dask": "workspace",
-           "distributed": "workspace", "pyarrow": "workspace", "tqdm": "workspace",
-           **{e.package: e.extra for e in REGISTRY}}  # an engine's package: the registry's extra
-
-
-class Terminated(BaseException):
-    """Raised in the main thread on SIGTERM, so that every ``finally`` (temporary outputs) runs."""
-
-
-_SIGNALLED: list[int] = []
-"""The signals :func:`main` received (SIGINT, SIGTERM, SIGHUP), first first. A library being imported
-when one lands may turn the exception it raises into its own error (numpy: an ImportError saying
-"PyCapsule_Import could not import module"; pydrake: "initialization failed"): that error, after a
-signal, is the interruption, not a failure (:func:`_failed`)."""
-
-
-def _on_sigterm(signum: int, frame: object) -> None:
-    _SIGNALLED.append(signum)
-    raise Terminated()
-
-
-def _on_sigint(signum: int, frame: object) -> None:
-    _SIGNALLED.append(signum)
-    raise KeyboardInterrupt
-
-
-def _failed(exc: Exception) -> int | None:
-    """The exit code of what a command raised, its one line printed on stderr; None for a bug (which
-    :func:`main` raises again)."""
-    if isinstance(exc, OSError):  # the file system refused a path of the user's: bad input, one line
-        where = f"{exc.filename}: " if exc.filename else ""
-        print(f"icaro: error: {where}{exc.strerror or exc}", file=sys.stderr)
-        return 2
-    if _SIGNALLED:  # what a library (or a --model module) made of a signal that landed in its import
-        return _stopped(terminated=_SIGNALLED[0] != signal.SIGINT)
-    if isinstance(exc, IcaroError):
-        print(f"icaro: error: {exc}", file=sys.stderr)
-        return 2
-    extra = _EXTRAS.get((exc.name or "").split(".")[0]) if isinstance(exc, ModuleNotFoundError) else None
-    if extra is None:
-        return None
-    print(f"icaro: error: this command needs the package {exc.name!r}, which is not installed: "
-          f"pip install 'icaro[{extra}]'", file=sys.stderr)
-    return 2
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the console script; returns the process exit code."""
-    _SIGNALLED.clear()
-    folder = sys.modules.get("icaro._output.folder")
-    if folder is not None:  # a run earlier in this process (a test, a notebook) swapped its outputs: not this one
-        folder.swapped = False
-    previous = signal.signal(signal.SIGTERM, _on_sigterm)
-    previous_hup = signal.signal(signal.SIGHUP, _on_sigterm)  # a closed terminal: as SIGTERM
-    previous_int = signal.getsignal(signal.SIGINT)
-    if previous_int is signal.default_int_handler:  # Python's own (not an ignored SIGINT): recorded too
-        signal.signal(signal.SIGINT, _on_sigint)
-    try:
-        try:
-            parser = build_parser()
-            args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
-        except SystemExit as exc:  # --help (0) or a usage error (2, already printed on one line)
-            return exc.code if isinstance(exc.code, int) else 2
-        if getattr(args, "func", None) is None:  # no command: the usage and the list of commands
-            parser.print_help()
-            return 2
-        return int(args.func(args) or 0)
-    except BrokenPipeError:
-        return 0
-    except (KeyboardInterrupt, Terminated) as exc:
-        return _stopped(terminated=isinstance(exc, Terminated))
-    except Exception as exc:
-        code = _failed(exc)
-        if code is None:
-            raise
-        return code
-    finally:
-        signal.signal(signal.SIGTERM, previous)
-        signal.signal(signal.SIGHUP, previous_hup)
-        if previous_int is signal.default_int_handler:
-            signal.signal(signal.SIGINT, previous_int)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
