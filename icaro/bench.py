@@ -92,7 +92,7 @@ def _codegen(params, result: dict[str, Any], options: BenchOptions, say: _Progre
     and said so, without the extra codegen or a C compiler."""
     try:
         from .codegen import bench as codegen_bench
-        from .codegen.build import BuildError
+        from .codegen.compiler import BuildError
     except ModuleNotFoundError as exc:
         result["codegen_skipped"] = f"needs the package {exc.name!r}: pip install 'icaro[codegen]'"
         return [f"| generated C | skipped: {result['codegen_skipped']} | |"]

@@ -18,7 +18,8 @@ pytest.importorskip("casadi")
 import icaro  # noqa: E402
 from icaro import paper  # noqa: E402
 from icaro.codegen import BuildError, build, generate, load  # noqa: E402
-from icaro.codegen.build import CFLAGS, MARKER, compiler  # noqa: E402
+from icaro.codegen.build import MARKER  # noqa: E402
+from icaro.codegen.compiler import CFLAGS, compiler  # noqa: E402
 from icaro.paper.regressor import regressor_total, standard_parameters  # noqa: E402
 from tests.helpers import random_states  # noqa: E402
 
@@ -363,13 +364,14 @@ def test_flags_keep_the_models_arithmetic():
 
 def test_native_flags_only_where_the_compiler_takes_them():
     """-march=native is probed, and the instruction set it selects is part of the cache key."""
-    from icaro.codegen.build import NATIVE_FLAGS, _key, native_flags
+    from icaro.codegen.build import _key
+    from icaro.codegen.compiler import NATIVE_FLAGS, fuses_multiply_add, native_flags, predefined_macros
 
     assert native_flags(("false",)) == ((), "")  # a compiler that refuses: the portable flags
     flags, isa = native_flags(tuple(compiler()))
     assert flags in ((), NATIVE_FLAGS) and (flags == ()) == (isa == "")
     if flags:  # taken: the instruction set they select has no fused multiply-add
-        assert not build_module.fuses_multiply_add(build_module.predefined_macros(tuple(compiler()), flags))
+        assert not fuses_multiply_add(predefined_macros(tuple(compiler()), flags))
     lib = generate(icaro.load_params())
     assert _key(lib, CFLAGS, "a") != _key(lib, CFLAGS, "b") != _key(lib, (*CFLAGS, *NATIVE_FLAGS), "b")
 
@@ -379,7 +381,7 @@ def test_native_flags_refuse_an_instruction_set_with_a_fused_multiply_add():
     are refused (the portable flags instead). The fusing flags: ``-march=native -mno-fma`` on an
     AVX-512 processor (the flags that gave the last-bit differences), ``-mfma`` on any x86-64,
     none at all on AArch64 (its base instruction set has the instruction)."""
-    from icaro.codegen.build import fuses_multiply_add, native_flags, predefined_macros
+    from icaro.codegen.compiler import fuses_multiply_add, native_flags, predefined_macros
 
     assert fuses_multiply_add("#define __FP_FAST_FMA 1\n#define __x86_64__ 1")
     assert not fuses_multiply_add("#define __FP_FAST_FMAF 1\n#define __FP_FAST_FMAF64 1\n#define __AVX2__ 1")
@@ -407,14 +409,14 @@ def test_binding_module_and_abi_mode_give_the_same_numbers(cache):
 
     A single-state call and the batch entry point are the same operations in the same order: equal
     bit for bit where the library's instruction set has no fused multiply-add (the compiler cannot
-    fuse: :func:`~icaro.codegen.build.library_fuses`; x86-64, by :data:`NATIVE_FLAGS`). Where it has
+    fuse: :func:`~icaro.codegen.compiler.library_fuses`; x86-64, by :data:`NATIVE_FLAGS`). Where it has
     one (AArch64) they rely on the compiler honouring ``-ffp-contract=off``, which GCC 12's vectoriser
     did not on x86: a fused operation skips one rounding of a product, and through the model's
     operations that is round-off, bounded as the C against the numpy model is (:data:`TOL`)."""
     import sysconfig
 
     from icaro.codegen import CModel
-    from icaro.codegen.build import library_fuses
+    from icaro.codegen.compiler import library_fuses
 
     def same(a: np.ndarray, b: np.ndarray) -> bool:
         if not library_fuses():

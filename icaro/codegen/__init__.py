@@ -12,7 +12,9 @@ Needs CasADi (the extra ``codegen``) and a C compiler; ``icaro.paper`` never imp
 ``icaro codegen [--params FILE] --out DIR [--build]`` writes the library to a folder.
 """
 
-from .build import BuildError, CModel, build, load
+from .build import build
+from .compiler import BuildError
+from .model import CModel, load
 from .emit import RETURN_CODES, Library, generate
 
 __all__ = ["RETURN_CODES", "BuildError", "CModel", "Library", "build", "generate", "load"]

@@ -25,7 +25,7 @@ passes over them, each timed block by block (:data:`C_BLOCK` samples a block,
 ``clock_gettime(CLOCK_MONOTONIC)``); it prints the median, min and max over all blocks of the
 time per sample as JSON, and a checksum of the forces (so no call can be optimised away). It is
 compiled with the flags of the library :func:`icaro.codegen.load` builds on this machine
-(:func:`icaro.codegen.build.library_flags` without ``-fPIC``: ``codegen_cflags``) into a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
+(:func:`icaro.codegen.compiler.library_flags` without ``-fPIC``: ``codegen_cflags``) into a temporary folder. The binding is timed the same way, :data:`PY_BLOCK` calls a block, and so is
 the numpy model's single call beside it (``codegen_numpy_single_us``), for a like-for-like ratio
 (``codegen_binding_speedup``). Short blocks keep the median what the processor does when it is
 running this code: on a machine shared with other work, a pass of 100 000 calls is preempted
@@ -48,7 +48,9 @@ from ..paper.dynamics import inverse_dynamics as paper_inverse_dynamics
 from ..params import Params
 from .._machine import clock_hz
 from .._timing import put_timing, range_cell, timing_stats
-from .build import BuildError, compile_shared, library_flags, load, write_sources
+from .build import write_sources
+from .compiler import BuildError, compile_shared, library_flags
+from .model import load
 
 HARNESS = r"""/* icaro bench: timing harness of the generated inverse dynamics. */
 #define _POSIX_C_SOURCE 199309L

@@ -26,7 +26,8 @@ def run(options: CodegenOptions) -> int:
     check_output_directory(options.out)
     params = load_params(options.params)
 
-    from .build import compile_shared, write_sources
+    from .build import write_sources
+    from .compiler import compile_shared
     from .emit import generate
 
     lib = generate(params, prefix=options.prefix)
