@@ -117,6 +117,26 @@ def test_only_partitions_icaro_signed_are_ever_removed_from_the_work_folder(tmp_
     assert user.exists() and w.path.is_dir()  # the folder stays: it holds the user's file
 
 
+def test_a_work_folder_icaro_did_not_make_is_never_removed(tmp_path):
+    """An empty folder of the work folder's name that icaro did not make is used but kept at the end
+    (only icaro's files go), and so is a .lock that is not the empty file an earlier icaro kept."""
+    import pandas as pd
+
+    from icaro.workspace.dataset import WorkFolder, partition_name, to_parquet_bytes
+
+    out = tmp_path / "atlas"
+    (tmp_path / ".atlas.icaro-workspace").mkdir()  # the user's
+    with WorkFolder(out, {"run": 1}) as w:
+        w.write(partition_name("part", 0), to_parquet_bytes(pd.DataFrame({"x": [1.0]})))
+        w.remove()
+    assert w.path.is_dir() and os.listdir(w.path) == []
+    other = tmp_path / "other"
+    with WorkFolder(other, {"run": 1}) as w:  # a work folder icaro made, a user's .lock put in it
+        (w.path / ".lock").write_text("the user's notes")
+        w.remove()
+    assert os.listdir(w.path) == [".lock"] and (w.path / ".lock").read_text() == "the user's notes"
+
+
 def test_the_work_folder_is_held_by_the_output_lock(tmp_path):
     """The work folder's lock is an output folder's (icaro._output.lock, beside it, removed after the
     run); a second run of the same output is refused meanwhile; missing parents are made; the lock file

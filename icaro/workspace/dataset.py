@@ -35,6 +35,7 @@ import hashlib
 import io
 import json
 import os
+import stat
 import re
 import shutil
 from contextlib import ExitStack
@@ -101,6 +102,7 @@ class WorkFolder:
         self.parameters, self.key = parameters, run_key(parameters)
         self._held: ExitStack | None = None
         self.resumed = 0
+        self._ours = False  # the folder is icaro's: made by this run, or holding icaro's run.json when opened
 
     def __enter__(self) -> "WorkFolder":
         p, shown = self.path, os.fspath(self.out)
@@ -121,9 +123,10 @@ class WorkFolder:
         other parameters and stale temporaries removed (only icaro's); ``run.json`` written."""
         p = self.path
         if os.path.lexists(p):
-            self._check_owned()
+            self._ours = self._check_owned()
         else:
             p.mkdir()
+            self._ours = True
         run = p / "run.json"
         try:
             old = json.loads(run.read_text(encoding="utf-8")) if run.exists() else None
@@ -144,21 +147,22 @@ class WorkFolder:
             self._held.close()  # the lock released, its file removed
             self._held = None
 
-    def _check_owned(self) -> None:
+    def _check_owned(self) -> bool:
+        """OutputError unless the existing work folder may be written into: empty (it is then used
+        but not icaro's: never removed, False), or holding icaro's run.json and only the files icaro
+        writes there (True)."""
         p, shown = self.path, f"{self.flag} {self.out}"
         if p.is_symlink() or not p.is_dir():
             raise OutputError(f"{shown}: {p} exists and is not icaro's work folder; move it away")
         entries = os.listdir(p)
         if not entries:
-            return
-        try:
-            ok = json.loads((p / "run.json").read_text(encoding="utf-8")).get("written_by") == SIGNATURE
-        except (OSError, ValueError, AttributeError):
-            ok = False
+            return False
+        ok = _signed_run(p / "run.json")
         foreign = [e for e in entries if e not in _OWN and not _NAME.match(e) and not _TEMPORARY.match(e)]
         if not ok or foreign:
             what = f"holds {foreign[0]!r}, which icaro did not write" if foreign else f"has no {SIGNATURE} run.json"
             raise OutputError(f"{shown}: {p} {what}; move it away")
+        return True
 
     def has(self, name: str) -> bool:
         return (self.path / name).is_file()
@@ -192,14 +196,36 @@ class WorkFolder:
                 shutil.copyfile(self.path / n, dst)
 
     def remove(self) -> None:
-        """The work folder removed (only its own files: :meth:`_check_owned` ran on entry)."""
+        """icaro's files removed from the work folder, each recognised by its content (a signed
+        partition or run.json, the empty lock file an earlier icaro kept there), and the folder
+        itself when it is icaro's (made by this run or found with icaro's run.json) and then empty."""
         for e in os.listdir(self.path):
-            if e in _OWN or ((_NAME.match(e) or _TEMPORARY.match(e)) and is_icaros(self.path / e)):
-                os.unlink(self.path / e)
-        try:
-            os.rmdir(self.path)
-        except OSError:
-            pass
+            path = self.path / e
+            if ((e == "run.json" and _signed_run(path)) or (e == ".lock" and _empty_file(path))
+                    or ((_NAME.match(e) or _TEMPORARY.match(e)) and is_icaros(path))):
+                os.unlink(path)
+        if self._ours:
+            try:
+                os.rmdir(self.path)
+            except OSError:  # not empty: something icaro did not write is in it, and stays
+                pass
+
+
+def _signed_run(path: Path) -> bool:
+    """Whether ``path`` is a run.json icaro wrote (``written_by`` :data:`SIGNATURE`)."""
+    try:
+        return json.loads(path.read_text(encoding="utf-8")).get("written_by") == SIGNATURE
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+def _empty_file(path: Path) -> bool:
+    """Whether ``path`` is an empty regular file (not a link): the lock file an earlier icaro kept."""
+    try:
+        st = os.lstat(path)
+    except OSError:
+        return False
+    return stat.S_ISREG(st.st_mode) and st.st_size == 0
 
 
 def _atomic_write(path: Path, text: str) -> None:
