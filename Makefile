@@ -5,6 +5,7 @@ PYTHON  ?= python3
 VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.icaro-installed
+MADE    := $(VENV)/.icaro-made-by-make
 OUT     ?= reports/latest
 ENGINES := pinocchio,mujoco,drake
 
@@ -16,6 +17,7 @@ $(BIN)/python:
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' || { echo "make: $(PYTHON) is Python $$($(PYTHON) -c 'import platform; print(platform.python_version())'); icaro needs 3.11 or newer: make $(MAKECMDGOALS) PYTHON=/path/to/python3.12" >&2; exit 2; }
 	@echo "make: creating the virtual environment $(VENV) with $(PYTHON) (first run only)"
 	$(PYTHON) -m venv $(VENV)
+	@touch $(MADE)
 
 # Everything: the validation suite, the tests, and the optional engines MuJoCo and Drake.
 $(STAMP): pyproject.toml setup.py | $(BIN)/python
@@ -148,8 +150,10 @@ fuzz: $(STAMP)
 	ICARO_FUZZ=long $(BIN)/python -m pytest -q -s -p no:cacheprovider tests/test_fuzz.py
 
 ## make clean: the outputs under reports/ that icaro wrote (tools/clean.py: a folder only with icaro's marker and
-## nothing else in it, a file only with its writer's signature; anything else is kept and named), then the venv.
+## nothing else in it, a file only with its writer's signature; anything else is kept and named), then the venv
+## when make created it (a VENV=... of the user's is kept).
 clean:
-	@if [ -x $(BIN)/python ]; then $(BIN)/python tools/clean.py; \
-	else echo "make clean: no $(VENV); the outputs under reports/ are left as they are"; fi
-	rm -rf $(VENV)
+	@if [ -f $(STAMP) ]; then $(BIN)/python tools/clean.py; \
+	else echo "make clean: icaro is not installed in $(VENV); the outputs under reports/ are left as they are"; fi
+	@if [ -f $(MADE) ]; then echo "rm -rf $(VENV)"; rm -rf $(VENV); \
+	elif [ -e $(VENV) ]; then echo "make clean: kept $(VENV): make did not create it (no $(MADE))"; fi

@@ -532,8 +532,9 @@ def test_remove_output_keeps_a_symbolic_link_of_the_users(tmp_path):
 
 
 def test_make_clean_removes_icaros_outputs_and_names_what_it_keeps(tmp_path, monkeypatch, capsys):
-    """tools/clean.py: icaro's folders and signed files go, per-robot folders included (and the group
-    once empty); a user's file, a folder holding one, and a link to a group stay, named one line each."""
+    """tools/clean.py: icaro's folders and signed files go, per-robot folders included, in groups too
+    (robots/cad/<robot>, simulate/no-limits/<robot>; each group once empty); a user's file, a folder
+    holding one, and a link to a group stay, named one line each."""
     import importlib.util
 
     spec = importlib.util.spec_from_file_location("_clean", Path(__file__).resolve().parents[1] / "tools" / "clean.py")
@@ -543,16 +544,23 @@ def test_make_clean_removes_icaros_outputs_and_names_what_it_keeps(tmp_path, mon
     monkeypatch.setattr(clean, "ROOT", tmp_path)
     monkeypatch.setattr(clean, "REPORTS", reports)
     elsewhere = tmp_path / "elsewhere"
-    for folder in (reports / "latest", reports / "control", reports / "robots" / "four_bar", elsewhere / "ur5"):
+    for folder in (reports / "latest", reports / "control", reports / "robots" / "four_bar",
+                   reports / "robots" / "cad" / "biped", reports / "simulate" / "no-limits" / "leg",
+                   reports / "workspace" / "delta", elsewhere / "ur5"):
         with _output.output_directory(folder, command="test") as tmp:
             (tmp / "summary.json").write_text("{}", encoding="utf-8")
     (reports / "control" / "mine.txt").write_text("mine", encoding="utf-8")
     (reports / "bench.json").write_text('{"written_by": "icaro bench"}\n', encoding="utf-8")
     (reports / "robot_facts.json").write_text('{"mine": 1}\n', encoding="utf-8")
+    (reports / "workspace-bench.json").write_text('{"written_by": "icaro workspace bench"}\n', encoding="utf-8")
+    (reports / "robots" / "formats").mkdir()
+    (reports / "robots" / "formats" / "notes.txt").write_text("mine", encoding="utf-8")  # a group holding a user's file
     (reports / "identify-robots").symlink_to(elsewhere)
     assert clean.main() == 0
     lines = capsys.readouterr().out.splitlines()
-    assert sorted(p.name for p in reports.iterdir()) == ["control", "identify-robots", "robot_facts.json"]
+    assert sorted(p.name for p in reports.iterdir()) == ["control", "identify-robots", "robot_facts.json", "robots"]
+    assert sorted(p.name for p in (reports / "robots").iterdir()) == ["formats"]  # cad/biped gone, then cad
     assert (reports / "control" / "mine.txt").exists() and (elsewhere / "ur5" / "summary.json").exists()
-    assert len(lines) == 3 and all(line.startswith("make clean: kept reports/") for line in lines), lines
+    assert (reports / "robots" / "formats" / "notes.txt").exists()
+    assert len(lines) == 4 and all(line.startswith("make clean: kept reports/") for line in lines), lines
     assert any("mine.txt" in line for line in lines) and any("symbolic link" in line for line in lines)
