@@ -3,7 +3,7 @@
 :func:`convert` reads a robot file (URDF + sidecar, MJCF or SDFormat, :func:`icaro.multibody.formats.read`),
 writes it as an MJCF (:func:`~icaro.multibody.formats.mjcf.mjcf_text`: closures as ``connect`` /
 ``weld`` equalities between sites, motors as ``<motor>`` actuators) or as a URDF with its sidecar
-(:func:`~icaro.multibody.formats.urdf_write.write_urdf_pair`), reads what it wrote back with the reader of
+(:func:`~icaro.multibody.formats.urdf_write.write_pair`), reads what it wrote back with the reader of
 that format, and compares the two descriptions (:func:`compare`) before anything is written: the
 same joints, closures and motors, and the same tree dynamics and closure residuals at random
 states. A file that would not read back the same is not written (exit 1 from the command line).
@@ -146,7 +146,7 @@ def convert(robot: str | Path, to: str, out: str | Path, *, closures: str | Path
     from ..._output import check_output_file, write_output_file
     from .. import description as _description
     from .mjcf import MJCF_SIGNATURE
-    from .urdf_write import PAIR_URDF_SIGNATURE, PAIR_YAML_SIGNATURE, write_urdf_pair
+    from .urdf_write import PAIR_URDF_SIGNATURE, PAIR_YAML_SIGNATURE, write_pair
 
     if to not in TARGETS:
         raise InputError(f"--to: expected one of {', '.join(TARGETS)}, got {to!r}")
@@ -173,7 +173,9 @@ def convert(robot: str | Path, to: str, out: str | Path, *, closures: str | Path
     if to == "mjcf":
         files: tuple[Path, ...] = (write_output_file(out, text, signature=MJCF_SIGNATURE, flag="OUT"),)
     else:
-        files = write_urdf_pair(d, out, flag="OUT")
+        pair = write_pair(text, sidecar or "", out, urdf_signature=PAIR_URDF_SIGNATURE,  # the bytes read back
+                          yaml_signature=PAIR_YAML_SIGNATURE, flag="OUT")
+        files = (pair.urdf, pair.yaml)
     notes = list(d.notes)
     if d.meshes:
         notes.append(f"{len(d.meshes)} mesh reference(s) not written: the written robot has no geometry")

@@ -1,5 +1,5 @@
 """URDF out: the one writer of the tree every engine loads (:func:`tree_urdf`), a description
-written as a URDF with its closure sidecar (:func:`write_urdf_pair`, ``icaro convert``), and the
+written as a URDF with its closure sidecar (:func:`urdf_pair_text`, ``icaro convert``), and the
 writer of any URDF + sidecar pair that replaces only files icaro wrote (:func:`write_pair`).
 
 :func:`tree_urdf` writes a description's tree: links with their inertias and nothing else (dynamics
@@ -122,20 +122,6 @@ def _quoted(name: str) -> str:
     return "'" + name.replace("'", "''") + "'"  # YAML's single-quoted scalar
 
 
-def write_urdf_pair(description: RobotDescription, path: str | Path, *, flag: str = "OUT") -> tuple[Path, Path]:
-    """Write ``description`` as a URDF at ``path`` (a ``.urdf`` path) and its sidecar beside it
-    (:func:`urdf_pair_text`), through :func:`write_pair` (nothing a user owns
-    replaced; the sidecar first). Returns (URDF path, sidecar path).
-
-    Raises:
-        OutputError: as :func:`write_pair`.
-    """
-    urdf, yaml = urdf_pair_text(description)
-    files = write_pair(urdf, yaml, path, urdf_signature=PAIR_URDF_SIGNATURE, yaml_signature=PAIR_YAML_SIGNATURE,
-                       flag=flag)
-    return files.urdf, files.yaml
-
-
 def sidecar_path(urdf_path: str | Path) -> Path:
     """The YAML sidecar beside a URDF: same stem, ``.yaml``."""
     return Path(urdf_path).with_suffix(".yaml")
@@ -185,4 +171,4 @@ def write_pair(urdf: str, yaml: str, out: str | Path, *, urdf_signature: str, ya
 
 
 __all__ = ["PAIR_URDF_SIGNATURE", "PAIR_YAML_SIGNATURE", "WrittenFiles", "sidecar_path", "tree_urdf", "urdf_pair_text",
-           "write_pair", "write_urdf_pair"]
+           "write_pair"]
