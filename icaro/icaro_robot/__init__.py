@@ -28,7 +28,7 @@ import importlib.util
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-from ..multibody.registry import EngineError, info, is_installed
+from ..multibody import require
 
 if TYPE_CHECKING:
     from .protocol import Engine
@@ -44,9 +44,7 @@ def engine(name: str) -> "Engine":
         EngineError: ``name`` is not a registered engine, or its package is not installed (the
             message names the pip extra to install).
     """
-    e = info(name)
-    if not is_installed(name):
-        raise EngineError(f"engine {name!r} needs the package {e.package!r}: pip install 'icaro[{e.extra}]'")
+    require(name)
     if importlib.util.find_spec(f"{__name__}.{name}") is None:
         from .native import protocol
 

@@ -7,7 +7,7 @@ parameters of every joint's body in that joint's frame, Pinocchio's order
 The actuator forces follow through the same elimination of the closure forces as the engine's
 inverse dynamics (:func:`icaro.multibody.closed_chain.inverse_dynamics`, :math:`\tau_a = N^\top
 \tau_{tree}`), with N the null basis of the shared closure (:func:`icaro.multibody.closed_chain.null_basis`,
-v = N q̇_a) at each sample closed by :func:`icaro.multibody.closure.closed_motion`:
+v = N q̇_a) at each sample closed by :func:`icaro.icaro_robot.closure.closed_motion`:
 
 .. math:: Y_a = N^\top Y_{tree}, \qquad \tau_a = Y_a\, \pi_{tree}.
 

@@ -47,12 +47,18 @@ def adapter(name: str, part: str = "tree") -> ModuleType:
         EngineError: ``name`` is not one of :data:`ENGINES`, or its package is not installed
             (the message names the pip extra to install).
     """
-    e = info(name)
     if part not in ENGINE_MODULES:
         raise ValueError(f"an engine adapter's modules are {', '.join(ENGINE_MODULES)}, not {part!r}")
+    require(name)
+    return importlib.import_module(f"{__name__}.{name}.{part}")
+
+
+def require(name: str) -> None:
+    """EngineError unless engine ``name`` is registered and its package installed (the message names
+    the pip extra to install); imports nothing."""
+    e = info(name)
     if not is_available(name):
         raise EngineError(f"engine {name!r} needs the package {e.package!r}: pip install 'icaro[{e.extra}]'")
-    return importlib.import_module(f"{__name__}.{name}.{part}")
 
 
 def facts(name: str) -> "EngineFacts":
@@ -84,4 +90,5 @@ __all__ = [
     "display_name",
     "facts",
     "is_available",
+    "require",
 ]

@@ -24,6 +24,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from .._timing import put_timing, range_cell, timing_stats
+from ..multibody.registry import REFERENCE_ENGINE
 
 SPAN = 0.2
 """s of simulated motion per run."""
@@ -101,11 +102,11 @@ def format_rows(r: dict) -> list[str]:
                          f"{r['span_s']:g} s): µs/step | {r[k]:.4g} | {rng(k)} |")
             k = f"{label}_{e}_s_per_s"
             lines.append(f"| {head}, {e}: wall s per simulated s | {r[k]:.3g} | {rng(k)} |")
-        k = f"{label}_pinocchio_native_us_step"
+        k = f"{label}_{REFERENCE_ENGINE}_native_us_step"
         if k in r:
             lines.append(f"| {head}, Pinocchio's own constraintDynamics RK4 at {NATIVE_DT * 1e3:g} ms: µs/step | "
                          f"{r[k]:.4g} | {rng(k)} |")
-            k = f"{label}_pinocchio_native_s_per_s"
+            k = f"{label}_{REFERENCE_ENGINE}_native_s_per_s"
             lines.append(f"| {head}, Pinocchio's own constraintDynamics: wall s per simulated s | {r[k]:.3g} | "
                          f"{rng(k)} |")
     return lines
