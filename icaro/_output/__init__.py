@@ -43,25 +43,12 @@ is a copy, and patching it changes nothing where the work is done.
 
 from __future__ import annotations
 
-from typing import Any
-
 from .files import check_output_file, write_output_file
 from .folder import SWAP_STEPS, check_output_directory, lock, notice, output_directory, recover
 from .ownership import MARKER, read_marker, recorded_files, sha256, write_marker
 from .paths import make_parents, remove_created
 from .removal import remove_output
 from .renames import rename_no_replace
-
-def __getattr__(name: str) -> Any:
-    """``swapped`` read live from :mod:`.folder` (True once this process has renamed new outputs into
-    place; the command line's message on a signal right after the swap says so): a copy here would
-    stay False."""
-    if name == "swapped":
-        from . import folder
-
-        return folder.swapped
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
 
 __all__ = ["MARKER", "SWAP_STEPS", "check_output_directory", "check_output_file", "lock", "make_parents", "notice",
            "output_directory", "read_marker", "recorded_files", "recover", "remove_created", "remove_output",

@@ -173,14 +173,9 @@ def write_marker(folder: str | os.PathLike[str], command: str, *, state: str = "
 def signed_temporary(folder: Path) -> str | None:
     """The state ("in progress" or "complete") of the marker an icaro run writes into its temporary
     folder ``folder`` (``.<out>.tmp-*``) the moment it creates it, or None when there is none."""
-    try:
-        data = json.loads((folder / MARKER).read_text(encoding="utf-8"))
-        if isinstance(data, dict) and data.get("written_by") == "icaro" and data.get("state") in ("in progress",
-                                                                                                 "complete"):
-            return data["state"]
-    except (OSError, ValueError, RecursionError):
-        pass
-    return None
+    data = read_marker(folder)  # a regular file only: a link or a FIFO of that name is not icaro's
+    state = None if data is None else data.get("state")
+    return state if state in ("in progress", "complete") else None
 
 
 def swap_signature(target: Path) -> str:

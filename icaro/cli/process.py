@@ -14,8 +14,8 @@ from ..multibody.registry import REGISTRY
 def _kept() -> str:
     """What an interrupted run left at its output: the signal lands before or after the swap
     (:mod:`icaro._output` holds it back during the swap), never inside it."""
-    output = sys.modules.get("icaro._output")
-    if output is not None and getattr(output, "swapped", False):
+    folder = sys.modules.get("icaro._output.folder")  # loaded only once a run has written outputs
+    if folder is not None and folder.swapped:
         return "the new outputs were already in place"
     return "previous outputs are kept"
 
