@@ -31,13 +31,6 @@ def _run_columns(r: LoopResult) -> np.ndarray:
                             r.tau, r.saturated.astype(float), np.linalg.norm(r.p - r.p_ref, axis=1), r.residual])
 
 
-def run_frame(r: LoopResult):
-    """The per-sample table of one run as a pandas DataFrame with :data:`CSV_COLUMNS`."""
-    import pandas as pd
-
-    return pd.DataFrame(_run_columns(r), columns=list(CSV_COLUMNS))
-
-
 def write_run_csv(path: Path, r: LoopResult) -> None:
     """The table of :func:`run_frame` as CSV, 12 significant digits (deterministic text; numpy's
     writer, several times faster than pandas' on these sizes)."""
@@ -95,4 +88,4 @@ def write_outputs(folder: Path, summary: dict[str, Any], outputs: Sequence[RunOu
     (folder / "summary.json").write_text(to_json(summary), encoding="utf-8")
 
 
-__all__ = ["CSV_COLUMNS", "mkparent", "rms_table_frame", "run_csv_path", "run_frame", "write_outputs", "write_run_csv"]
+__all__ = ["CSV_COLUMNS", "mkparent", "rms_table_frame", "run_csv_path", "write_outputs", "write_run_csv"]

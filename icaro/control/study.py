@@ -7,7 +7,7 @@ set) along it, from the reference's first state. The runs are independent, so th
 processes (``jobs``); the results do not depend on how many.
 
 The controller's instants: a case of duration D runs K = ⌈D · rate⌉ periods of T = D / K
-(:func:`controller_periods`; the samples land on both ends of the motion, as ``case.trajectory``
+(:func:`.config.controller_periods`; the samples land on both ends of the motion, as ``case.trajectory``
 samples them; T ≤ 1 / rate, shorter by less than 1 / K relative: 0.1 % for the shortest case at
 1 kHz). The effective rate is in the summary.
 
@@ -45,13 +45,12 @@ from .._terminal import fit_terminal
 from ..errors import InputError
 from ..multibody.registry import distributions
 from ..params import Params
-from .config import (BYTES_PER_RUN_SAMPLE, DEFAULT_RATE_HZ, DEFAULT_STEP_CHECK, MAX_PLANT_STEP_S, StudyConfig,
-                     check_memory, controller_periods)
+from .config import DEFAULT_STEP_CHECK, StudyConfig, check_memory
 from .controllers import CONTROLLERS, check_names, make_controller
-from .metrics import CLAIM_CASE, RunOutput, claims, relative_change, run_metrics
-from .outputs import CSV_COLUMNS, mkparent, rms_table_frame, run_csv_path, run_frame, write_outputs, write_run_csv
+from .metrics import RunOutput, claims, relative_change, run_metrics
+from .outputs import CSV_COLUMNS, mkparent, run_csv_path, write_outputs, write_run_csv
 from .plant import closed_loop, make_plant
-from .references import CaseReference, case_duration, case_reference, params_fingerprint
+from .references import CaseReference, case_duration, case_reference
 from .summary import summary_dict
 
 
@@ -186,7 +185,4 @@ def run_study(cases: Sequence[Any], controllers: Sequence[str] | None, plant_par
     return summary, outputs, refs
 
 
-__all__ = ["BYTES_PER_RUN_SAMPLE", "CLAIM_CASE", "CSV_COLUMNS", "CaseReference", "DEFAULT_RATE_HZ", "DEFAULT_STEP_CHECK",
-           "MAX_PLANT_STEP_S", "RunOutput", "StudyConfig", "case_duration", "case_reference", "claims",
-           "controller_periods", "params_fingerprint", "rms_table_frame", "run_csv_path", "run_frame", "run_metrics",
-           "run_study", "summary_dict", "write_outputs", "write_run_csv"]
+__all__ = ["CSV_COLUMNS", "DEFAULT_STEP_CHECK", "StudyConfig", "case_reference", "claims", "run_study", "write_outputs"]

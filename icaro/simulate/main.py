@@ -46,7 +46,7 @@ def run(options: SimulateOptions, progress: Callable[[str], None] | None = None)
     from ..check.run import choose_engines, perturbed
     from ..multibody import closed_chain as cc
     from ..multibody.mechanism import build_mechanism
-    from ..validation.engines import parse_engine_list
+    from ..multibody.registry import parse_engine_list
     from .forces import checked, load_forces, name_of, no_forces
     from .integrate import DEFAULT_ATOL, DEFAULT_RTOL, check_tolerances
     from .outputs import write_csvs, write_summary

@@ -27,7 +27,7 @@ import numpy as np
 
 from .. import icaro_robot
 from ..multibody import REFERENCE_ENGINE
-from ..multibody.registry import choose_engines, parse_engine_list
+from ..multibody.registry import choose_engines
 from ..params import Params
 from . import metrics
 
@@ -113,4 +113,4 @@ def pairwise_agreement(taus: dict[str, np.ndarray]) -> dict[str, float]:
             for a, b in itertools.combinations(taus, 2)}
 
 
-__all__ = ["AGREEMENT_TOLERANCE", "EngineRun", "pairwise_agreement", "parse_engine_list", "resolve_engines", "run_engines"]
+__all__ = ["AGREEMENT_TOLERANCE", "EngineRun", "pairwise_agreement", "resolve_engines", "run_engines"]

@@ -10,7 +10,6 @@ from typing import Any
 
 import numpy as np
 
-from ..agreement import eq48_error_coordinates  # eq. 48 (re-exported: icaro.validation.metrics.eq48_error_coordinates)
 from ..agreement import relative_error as _relative
 from ..errors import InputError
 
@@ -117,4 +116,4 @@ def motor_limits(tau: object, qda: object, *, max_force: float, max_speed: float
     }
 
 
-__all__ = ["eq48_error", "eq48_error_coordinates", "eq51_error", "error_stats", "gate_passed", "motor_limits", "shares"]
+__all__ = ["eq48_error", "eq51_error", "error_stats", "gate_passed", "motor_limits", "shares"]

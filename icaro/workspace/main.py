@@ -46,7 +46,7 @@ def run(options: WorkspaceOptions) -> int:
     from .._output import check_output_directory, output_directory
     from ..check.run import DEFAULT_TOLERANCE, choose_engines
     from ..multibody.mechanism import build_mechanism, tree_model
-    from ..validation.engines import parse_engine_list
+    from ..multibody.registry import parse_engine_list
     from .cluster import runner
     from .dataset import WorkFolder
     from .outputs import format_result, write_summary
