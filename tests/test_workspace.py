@@ -337,3 +337,18 @@ def test_the_workspace_bench_records_its_figures_and_machine(tmp_path, monkeypat
     assert data["written_by"] == "icaro workspace bench" and data["rates"] == rates and "million" not in data
     assert set(data["machine"]["versions"]) == {"pinocchio"} and data["projection"]["robot"] == "five_bar"
     assert f"figures in {out}" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("kind", ["sobol", "grid"])
+def test_points_at_any_indices_are_the_sequences_own(kind):
+    """Sampling.points_at (one generator, in order, in blocks: what a run's chunks and cross-checks
+    are made from) gives bitwise the samples points(start, count) gives, for consecutive and for
+    scattered indices."""
+    from icaro.workspace.sampling import Sampling
+
+    s = Sampling(kind, 30000 if kind == "sobol" else 31 ** 3, 31, np.array([-1.0, 0.0, 2.0]), np.array([1.0, 3.0, 5.0]),
+                 ())
+    whole = np.concatenate([s.points(k, min(4000, s.count - k)) for k in range(0, s.count, 4000)])
+    assert np.array_equal(s.points_at(np.arange(s.count), block=1024), whole)
+    some = np.sort(np.random.default_rng(3).choice(s.count, 500, replace=False))
+    assert np.array_equal(s.points_at(some, block=700), whole[some])

@@ -104,17 +104,16 @@ def map_points(problem: Problem, sampling: Sampling, motors: tuple[int, int]) ->
 
 
 def _chunks(family: str, engine: str, samples: np.ndarray, points: Callable[[np.ndarray], np.ndarray],
-            chunk: int) -> list[Task]:
-    return [Task(partition_name(family, k), engine, samples[s:s + chunk], points(samples[s:s + chunk]))
-            for k, s in enumerate(range(0, len(samples), chunk))]
-
-
-def _sampling_points(sampling: Sampling) -> Callable[[np.ndarray], np.ndarray]:
-    def points(idx: np.ndarray) -> np.ndarray:
-        if len(idx) and idx[-1] - idx[0] + 1 == len(idx):  # consecutive: a chunk
-            return sampling.points(int(idx[0]), len(idx))
-        return sampling.points(0, int(idx[-1]) + 1)[idx]
-    return points
+            chunk: int, done: Callable[[str], bool]) -> list[Task]:
+    """The tasks of the chunks of ``samples`` not ``done`` yet; their points made for them only, by one
+    call of ``points`` on every sample they hold (in order)."""
+    todo = [(partition_name(family, k), samples[s:s + chunk]) for k, s in enumerate(range(0, len(samples), chunk))]
+    todo = [(name, idx) for name, idx in todo if not done(name)]
+    if not todo:
+        return []
+    pts = points(np.concatenate([idx for _, idx in todo]))
+    cuts = np.cumsum([len(idx) for _, idx in todo])[:-1]
+    return [Task(name, engine, idx, p) for (name, idx), p in zip(todo, np.split(pts, cuts))]
 
 
 def run_workspace(problem: Problem, sampling: Sampling, others: list[str], runner: Runner, work: WorkFolder, *,
@@ -123,19 +122,17 @@ def run_workspace(problem: Problem, sampling: Sampling, others: list[str], runne
     """Compute what ``work`` lacks, then read it all back (module docstring)."""
     n = sampling.count
     all_samples = np.arange(n, dtype=np.int64)
-    tasks = _chunks("part", problem.engine, all_samples, _sampling_points(sampling), chunk)
+    todo = _chunks("part", problem.engine, all_samples, sampling.points_at, chunk, work.has)
     n_m = sampling.motors
     if n_m >= 2:
         mpts, mlo, mhi = map_points(problem, sampling, map_motors)
-        tasks += _chunks("map", problem.engine, np.arange(len(mpts), dtype=np.int64), lambda i: mpts[i], chunk)
+        todo += _chunks("map", problem.engine, np.arange(len(mpts), dtype=np.int64), lambda i: mpts[i], chunk,
+                        work.has)
     else:
         mlo, mhi = sampling.lower, sampling.upper
     checked = cross_check_samples(n)
-    check_points = _sampling_points(sampling)(checked) if len(checked) else np.zeros((0, n_m))
-    lookup = {int(s): k for k, s in enumerate(checked)}
-    for e in others:
-        tasks += _chunks(f"check-{e}", e, checked, lambda i: check_points[[lookup[int(x)] for x in i]], chunk)
-    todo = [t for t in tasks if not work.has(t.name)]
+    for e in others:  # the same points for every engine: the checked samples' (drawn once per engine, in order)
+        todo += _chunks(f"check-{e}", e, checked, sampling.points_at, chunk, work.has)
     timing: dict = {"task_seconds": defaultdict(float), "task_cpu_seconds": defaultdict(float),
                     "task_samples": defaultdict(int), "workers": defaultdict(float), "tasks": 0}
 

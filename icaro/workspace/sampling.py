@@ -60,6 +60,33 @@ class Sampling(NamedTuple):
             return grid_points(self.lower, self.upper, self.per_motor, start, count)
         return sobol_points(self.lower, self.upper, start, count)
 
+    def points_at(self, idx: np.ndarray, block: int = 1 << 16) -> np.ndarray:
+        """Samples ``idx`` (sorted indices), (len(idx), n_m): a grid's directly; a Sobol sequence's drawn
+        once, in order, ``block`` points at a time by one generator, keeping the wanted ones (time
+        linear in the last index, memory one block; :meth:`points` with its ``fast_forward`` per call
+        would cost the square of the sample count over a run's chunks)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        if self.kind == "grid" or not len(idx):
+            u = np.stack(np.unravel_index(idx, (self.per_motor,) * self.motors), axis=1) / (self.per_motor - 1) \
+                if self.kind == "grid" else np.zeros((0, self.motors))
+            return self.lower + u * (self.upper - self.lower)
+        from scipy.stats import qmc
+
+        engine = qmc.Sobol(d=self.motors, scramble=True, seed=SOBOL_SEED)
+        out, start, end = [], 0, int(idx[-1]) + 1
+        lo = 0  # the first index of idx not taken yet
+        with warnings.catch_warnings():  # as sobol_points
+            warnings.simplefilter("ignore", UserWarning)
+            while start < end:
+                hi = int(np.searchsorted(idx, start + block))
+                if hi == lo:  # nothing wanted in this block: skip it
+                    engine.fast_forward(min(block, end - start))
+                else:
+                    u = engine.random(min(block, end - start))
+                    out.append(u[idx[lo:hi] - start])
+                lo, start = hi, start + block
+        return self.lower + np.concatenate(out) * (self.upper - self.lower)
+
 
 
 def grid_points(lower: np.ndarray, upper: np.ndarray, per_motor: int, start: int, count: int) -> np.ndarray:
