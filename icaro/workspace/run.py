@@ -11,11 +11,14 @@ The tasks (:mod:`.cluster`) of one run, all submitted at once:
   :data:`CROSS_CHECK_MIN`, seeded) computed by every other engine, each with its own tree
   closing its own loops from home.
 
-**Agreement** (the gate, as ``icaro check``'s): for each other engine, over the cross-checked
-samples on home's branch in both, :math:`\max_i |\tau_{e,i} - \tau_{ref,i}| / \max_i
-|\tau_{ref,i}|` (the static forces, and the bounds when computed) at most ``tolerance``
-(:data:`icaro.check.run.DEFAULT_TOLERANCE`, 1e-9), and the same status (branch) at every
-cross-checked sample. The singularity measures' relative differences are reported beside.
+**Agreement** (the gate, at ``icaro check``'s tolerance): for each other engine, over the
+cross-checked samples on home's branch in both, the largest per-sample relative difference
+:math:`\max_i |\tau_{e,i} - \tau_{ref,i}| / \max_i |\tau_{ref,i}|` (the static forces, and the bounds
+when computed) at most ``tolerance`` (:data:`icaro.check.run.DEFAULT_TOLERANCE`, 1e-9), and the
+same status (branch) at every cross-checked sample. Each sample is scaled by its own largest force,
+not by a coordinate's largest over the samples as eq. 48 along a motion is (``icaro check``,
+:func:`icaro.agreement.relative_error`): the samples are independent states, not a motion, and a
+state whose forces are all small is held to the same relative bound. The singularity measures' relative differences are reported beside.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from typing import Callable, NamedTuple
 import numpy as np
 import pandas as pd
 
+from ..check.run import DEFAULT_TOLERANCE
 from .cluster import Runner, Task
 from .dataset import WorkFolder, partition_name
 from .evaluate import STATUS_HOME, STATUS_NONE, STATUS_OTHER, STATUS_UNREACHED, force_columns, motor_columns
@@ -117,7 +121,8 @@ def _chunks(family: str, engine: str, samples: np.ndarray, points: Callable[[np.
 
 
 def run_workspace(problem: Problem, sampling: Sampling, others: list[str], runner: Runner, work: WorkFolder, *,
-                  chunk: int = DEFAULT_CHUNK, map_motors: tuple[int, int] = (0, 1), tolerance: float = 1e-9,
+                  chunk: int = DEFAULT_CHUNK, map_motors: tuple[int, int] = (0, 1),
+                  tolerance: float = DEFAULT_TOLERANCE,
                   progress: bool = True) -> WorkspaceResult:
     """Compute what ``work`` lacks, then read it all back (module docstring)."""
     n = sampling.count
