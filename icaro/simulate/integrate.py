@@ -38,6 +38,7 @@ import scipy.optimize
 
 from ..errors import ClosureError, InputError
 from ..multibody import closed_chain as cc
+from ..multibody.closed_chain.structure import _dependent_inverses
 from ..multibody.mechanism import LIMIT_SLACK, Mechanism
 from ..multibody.tree import TreeModel
 from .forces import ForceFunction, State
@@ -311,7 +312,6 @@ def _sampled(tree: TreeModel, mechanism: Mechanism, system: _System, forces: For
     Q, V, A, F = (np.empty((K, nv)) for _ in range(4))
     R, C, T, U = (np.empty(K) for _ in range(4))
     jac = np.empty((K, s.rows, nv))
-    inv = np.empty((K, s.rank, s.rank))
     system.q = np.array(q0, dtype=float)
     system._last = None
     evaluations = system.evaluations
@@ -319,11 +319,10 @@ def _sampled(tree: TreeModel, mechanism: Mechanism, system: _System, forces: For
         ev = system.evaluate(float(t[k]), Y[k])
         Q[k], V[k], A[k], F[k], R[k], C[k] = ev.q, ev.dyn.v, ev.dyn.a, ev.tau, ev.residual, ev.dyn.condition
         jac[k] = ev.J
-        if s.rank:
-            inv[k] = np.linalg.inv(s.dependent_block(ev.J))
         T[k] = cc.kinetic_energy(tree, ev.q, ev.dyn.v)
         U[k] = tree.potential_energy(ev.q)
     tt = np.array([tree.inverse_dynamics(Q[k], V[k], A[k]) for k in range(K)]).reshape(K, nv) - F
+    inv = _dependent_inverses(jac, s, times=t)  # every sample's J_d⁻¹ in one batched call
     motion = cc.ClosedMotion(Q, V, A, R, C, jac, inv, tt)
     inverse = cc.inverse_dynamics(tree, s, motion)
     d = mechanism.description
