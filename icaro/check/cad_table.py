@@ -10,19 +10,17 @@ from __future__ import annotations
 
 from typing import Any, Callable, Mapping
 
-ENGINES = ("pinocchio", "mujoco", "drake")
-"""The engines' columns, in order (P / M / D)."""
+from .._numbers import fmt as number
+from ..multibody.registry import ENGINES  # the engines' columns, in order (P / M / D)
+
 HEADER = ("| robot | joints / rows (rank) / loops | mobility (idle) | massless bodies | amplitude | worst pair (eq. 48) | "
           "native fwd, µm (P / M / D) | energy residual | regularisation ρ (P / M / D) | gate |\n"
           "|---|---|---|---|---|---|---|---|---|---|")
 
 
 def _per_engine(engines: Mapping[str, Any], key: str, fmt: str, scale: float = 1.0) -> str:
-    cells = []
-    for e in ENGINES:
-        v = engines.get(e, {}).get(key)
-        cells.append("-" if v is None else format(v * scale, fmt))
-    return " / ".join(cells)
+    return " / ".join(number(None if (v := engines.get(e, {}).get(key)) is None else v * scale, fmt)
+                      for e in ENGINES)
 
 
 def row(stem: str, s: Mapping[str, Any]) -> str:

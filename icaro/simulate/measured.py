@@ -9,9 +9,11 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
+from .._numbers import fmt
+
 
 def _e(x: float | None) -> str:
-    return "-" if x is None else f"{x:.2e}"
+    return fmt(x, ".2e")
 
 
 def _whole(s: Mapping[str, Any]) -> bool:

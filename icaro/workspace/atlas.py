@@ -9,6 +9,8 @@ from __future__ import annotations
 import math
 from typing import Any, Callable, Mapping
 
+from .._numbers import minus, sig
+
 TIE = 1e-9
 """Relative difference within which two motors' worst static forces are the same figure (a
 symmetric robot's motors differ by round-off: the first of them is named)."""
@@ -19,15 +21,7 @@ LABELS = {"icaro": "I.Ca.Ro."}
 
 def _g(x: float, d: int = 2) -> str:
     """``d`` significant digits, an exponent only below 1e-3, a leading minus typeset (−)."""
-    a = abs(x)
-    if a == 0 or not math.isfinite(x):
-        text = f"{x:g}"
-    elif a < 1e-3:
-        text = f"{x:.{d - 1}e}"
-    else:
-        text = f"{x:.{d}g}"
-        text = f"{x:.0f}" if "e" in text else text
-    return "−" + text[1:] if text.startswith("-") else text
+    return minus(sig(x, d))
 
 
 def _span(xs: list[float]) -> str:
