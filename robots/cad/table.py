@@ -13,22 +13,15 @@ import json
 import sys
 from pathlib import Path
 
+from icaro._prose import measured_on
 from icaro.check.cad_table import speed, table
-
-
-def _machine(m: dict | None) -> str:
-    if not m:
-        return "on a machine the summaries do not describe"
-    load = [x for x in m.get("load_average", []) if x is not None]
-    return (f"on a {m.get('cpus')}-core {m.get('cpu_model') or m.get('processor')}"
-            + (f" at a load average of {min(load):.2g} to {max(load):.2g}" if load else ""))
 
 
 def main(argv: list[str]) -> int:
     folder = Path(argv[0] if argv else "reports/robots/cad")
     summaries = {p.parent.name: json.loads(p.read_text(encoding="utf-8")) for p in sorted(folder.glob("*/summary.json"))}
     print(table(summaries))
-    print(speed(summaries, _machine))
+    print(speed(summaries, measured_on))  # the words the page has (tools/readme.py)
     return 0
 
 
